@@ -1,0 +1,71 @@
+# dronegen: the front door.
+#   make            regenerate the IR, build, print the hover linearization, run hover-recovery
+#   make test       every check CI runs (format, lints, Rust and Python tests, IR freshness, no_std build, docs)
+#   make generate   re-derive the model (CasADi) into generated/ir/*.json
+#   make bench      criterion benchmarks
+
+SHELL := /bin/bash
+.SHELLFLAGS := -eu -o pipefail -c
+.DEFAULT_GOAL := all
+
+PYTHON ?= python3
+VENV := .venv
+PY := $(VENV)/bin/python
+CARGO ?= cargo
+OUT := target/dronegen
+
+.PHONY: all venv generate build demo test test-rust test-python check-ir lint nostd docs bench clean
+
+all: generate build demo
+
+# The Python venv with CasADi (build-time only); rebuilt when the pins change.
+$(VENV)/.installed: codegen/requirements.txt
+	$(PYTHON) -m venv $(VENV)
+	$(PY) -m pip install --quiet --disable-pip-version-check -r codegen/requirements.txt
+	touch $@
+
+venv: $(VENV)/.installed
+
+generate: venv
+	$(PY) codegen/export.py --out generated/ir
+
+build:
+	$(CARGO) build --release -p dronegen-cli
+
+demo: build
+	mkdir -p $(OUT)
+	@echo "== hover linearization of the default airframe =="
+	./target/release/dronegen linearize quadrotor
+	@echo "== closed-loop hover-recovery =="
+	./target/release/dronegen simulate --scenario hover-recovery --duration 10 \
+		--out $(OUT)/hover-recovery.csv --plot $(OUT)/hover-recovery.svg
+	@echo "wrote $(OUT)/hover-recovery.csv and $(OUT)/hover-recovery.svg"
+
+test: lint test-rust nostd docs test-python check-ir
+
+lint:
+	$(CARGO) fmt --all --check
+	$(CARGO) clippy --workspace --all-targets -- -D warnings
+
+test-rust:
+	CI=true $(CARGO) test --workspace
+
+nostd:
+	$(CARGO) build -p drone-dynamics --no-default-features --features libm
+
+docs:
+	RUSTDOCFLAGS="-D warnings" $(CARGO) doc --workspace --no-deps
+
+test-python: venv
+	$(PY) -m pytest -q codegen/tests
+
+# The committed IR must be what the derivation emits today.
+check-ir: venv
+	$(PY) codegen/export.py --check generated/ir
+
+bench:
+	$(CARGO) bench -p dronegen-bench
+
+clean:
+	$(CARGO) clean
+	rm -rf $(VENV)

@@ -1,0 +1,92 @@
+//! Errors of the hand-written API: non-physical parameters and bad inputs.
+
+/// Non-physical or unknown parameters.
+#[derive(Clone, Copy, Debug, PartialEq, thiserror::Error)]
+pub enum ParamError {
+    /// A name that is not one of the model's parameters (see `NAMES`).
+    #[error("unknown parameter name")]
+    UnknownName,
+    /// NaN or infinite.
+    #[error("parameter `{name}` is not finite ({value})")]
+    NotFinite {
+        /// MODEL.md name of the parameter.
+        name: &'static str,
+        /// The offending value.
+        value: f64,
+    },
+    /// Must be strictly positive.
+    #[error("parameter `{name}` must be positive, got {value}")]
+    NotPositive {
+        /// MODEL.md name of the parameter.
+        name: &'static str,
+        /// The offending value.
+        value: f64,
+    },
+    /// Must not be negative.
+    #[error("parameter `{name}` must not be negative, got {value}")]
+    Negative {
+        /// MODEL.md name of the parameter.
+        name: &'static str,
+        /// The offending value.
+        value: f64,
+    },
+    /// `Jx Jz <= Jxz^2`: the inertia matrix is not positive definite.
+    #[error("inertia is not positive definite: Jx*Jz = {} <= Jxz^2 = {}", .jx * .jz, .jxz * .jxz)]
+    InertiaNotPositiveDefinite {
+        /// `Jx` (kg m^2).
+        jx: f64,
+        /// `Jz` (kg m^2).
+        jz: f64,
+        /// `Jxz` (kg m^2).
+        jxz: f64,
+    },
+    /// `l <= D`: neighbouring rotor discs overlap.
+    #[error("rotor discs overlap: side l = {l} m must exceed the diameter D = {d} m")]
+    RotorsOverlap {
+        /// Side of the rotor square (m).
+        l: f64,
+        /// Propeller diameter (m).
+        d: f64,
+    },
+}
+
+/// A state or input vector the checked evaluation APIs refuse.
+#[derive(Clone, Copy, Debug, PartialEq, thiserror::Error)]
+pub enum InputError {
+    /// A state entry is NaN or infinite.
+    #[error("state x[{index}] ({label}) is not finite ({value})")]
+    StateNotFinite {
+        /// Index in the state vector.
+        index: usize,
+        /// State label.
+        label: &'static str,
+        /// The offending value.
+        value: f64,
+    },
+    /// An input entry is NaN or infinite.
+    #[error("input u[{index}] ({label}) is not finite ({value})")]
+    InputNotFinite {
+        /// Index in the input vector.
+        index: usize,
+        /// Input label.
+        label: &'static str,
+        /// The offending value.
+        value: f64,
+    },
+    /// A rotor speed below zero (thrust goes with `n^2`, so this is not a reversed rotor).
+    #[error("rotor speed u[{index}] ({label}) is negative ({value} rev/s)")]
+    NegativeRotorSpeed {
+        /// Index in the input vector.
+        index: usize,
+        /// Input label.
+        label: &'static str,
+        /// The offending value.
+        value: f64,
+    },
+    /// `cos(theta)` is (numerically) zero: the Euler kinematics are singular (gimbal lock).
+    #[error("singular attitude: theta = {theta} rad makes cos(theta) = 0 (gimbal lock)")]
+    SingularAttitude {
+        /// The pitch angle (rad).
+        theta: f64,
+    },
+}

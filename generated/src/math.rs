@@ -1,0 +1,94 @@
+//! The one place transcendental functions come from.
+//!
+//! Generated code calls `crate::math::sin(x)`, never `x.sin()`, so the same
+//! code runs on `std` (the default) and on `no_std` targets with the `libm`
+//! feature. When both features are on, `std` is used.
+
+#[cfg(not(any(feature = "std", feature = "libm")))]
+compile_error!("drone-dynamics needs feature `std` (default) or `libm` for its math functions");
+
+/// Defines each function twice: on `std` as the inherent `f64` method, on
+/// `libm` as the function of the same name.
+macro_rules! math_functions {
+    ($( $(#[$doc:meta])* $name:ident ( $($arg:ident),+ ) => $method:ident ;)*) => {
+        $(
+            $(#[$doc])*
+            #[cfg(feature = "std")]
+            #[inline]
+            #[must_use]
+            pub fn $name($($arg: f64),+) -> f64 {
+                math_functions!(@call $method $($arg),+)
+            }
+
+            $(#[$doc])*
+            #[cfg(all(not(feature = "std"), feature = "libm"))]
+            #[inline]
+            #[must_use]
+            pub fn $name($($arg: f64),+) -> f64 {
+                libm::$name($($arg),+)
+            }
+        )*
+    };
+    (@call $method:ident $first:ident $(, $rest:ident)*) => {
+        $first.$method($($rest),*)
+    };
+}
+
+math_functions! {
+    /// Square root.
+    sqrt(x) => sqrt;
+    /// Natural exponential.
+    exp(x) => exp;
+    /// Natural logarithm.
+    log(x) => ln;
+    /// Sine (radians).
+    sin(x) => sin;
+    /// Cosine (radians).
+    cos(x) => cos;
+    /// Tangent (radians).
+    tan(x) => tan;
+    /// Arcsine.
+    asin(x) => asin;
+    /// Arccosine.
+    acos(x) => acos;
+    /// Arctangent.
+    atan(x) => atan;
+    /// Hyperbolic sine.
+    sinh(x) => sinh;
+    /// Hyperbolic cosine.
+    cosh(x) => cosh;
+    /// Hyperbolic tangent.
+    tanh(x) => tanh;
+    /// Absolute value.
+    fabs(x) => abs;
+    /// Largest integer not above `x`.
+    floor(x) => floor;
+    /// Smallest integer not below `x`.
+    ceil(x) => ceil;
+    /// `x` raised to the real power `y`.
+    pow(x, y) => powf;
+    /// Four-quadrant arctangent of `y / x`.
+    atan2(y, x) => atan2;
+    /// Minimum of two numbers (the number if the other is NaN).
+    fmin(x, y) => min;
+    /// Maximum of two numbers (the number if the other is NaN).
+    fmax(x, y) => max;
+    /// Magnitude of `x` with the sign of `y`.
+    copysign(x, y) => copysign;
+    /// `sqrt(x^2 + y^2)` without undue overflow.
+    hypot(x, y) => hypot;
+}
+
+/// Sign of `x`: `-1`, `0` or `1`; NaN for NaN.
+#[inline]
+#[must_use]
+pub fn sign(x: f64) -> f64 {
+    if x > 0.0 {
+        1.0
+    } else if x < 0.0 {
+        -1.0
+    } else {
+        // Zero keeps its sign of zero; NaN stays NaN.
+        x
+    }
+}

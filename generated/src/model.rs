@@ -1,0 +1,221 @@
+//! Model types: validated parameters plus the generated functions.
+//!
+//! Controllers hold a model value and call its methods with `x` and `u` only.
+//! `new` is the one place where parameter-only work happens, so moving more of
+//! it there (hoisting) changes no caller.
+
+use nalgebra::{SMatrix, SVector};
+
+use crate::error::{InputError, ParamError};
+use crate::labels::{rotor, state, wrench};
+use crate::params::{QuadrotorParams, RigidBodyParams};
+use crate::{math, quadrotor, rigid_body};
+
+/// Below this `|cos(theta)|` the checked APIs report gimbal lock.
+pub const SINGULAR_COS_THETA: f64 = 1e-9;
+
+/// Checks a state for finite values and a defined Euler kinematics.
+fn check_state(x: &[f64; state::LEN]) -> Result<(), InputError> {
+    for (index, &value) in x.iter().enumerate() {
+        if !value.is_finite() {
+            return Err(InputError::StateNotFinite { index, label: state::LABELS[index], value });
+        }
+    }
+    let theta = x[state::THETA];
+    if math::fabs(math::cos(theta)) < SINGULAR_COS_THETA {
+        return Err(InputError::SingularAttitude { theta });
+    }
+    Ok(())
+}
+
+/// Checks an input vector for finite values.
+fn check_finite_input(u: &[f64], labels: &[&'static str]) -> Result<(), InputError> {
+    for (index, (&value, &label)) in u.iter().zip(labels).enumerate() {
+        if !value.is_finite() {
+            return Err(InputError::InputNotFinite { index, label, value });
+        }
+    }
+    Ok(())
+}
+
+/// The parts shared by both model types; `$check_input` adds model-specific input checks.
+macro_rules! model_type {
+    (
+        $(#[$doc:meta])*
+        $name:ident, $params:ty, $module:ident, nu = $nu:literal, nb = $nb:literal,
+        labels = $labels:expr, check_input = $check_input:expr
+    ) => {
+        $(#[$doc])*
+        #[derive(Clone, Copy, Debug, PartialEq)]
+        pub struct $name {
+            params: $params,
+            values: [f64; <$params>::LEN],
+        }
+
+        impl $name {
+            /// Number of inputs.
+            pub const INPUTS: usize = $nu;
+
+            /// Validates the parameters once; every evaluation after that is unchecked.
+            pub fn new(params: $params) -> Result<Self, ParamError> {
+                params.validate()?;
+                Ok(Self { params, values: params.to_array() })
+            }
+
+            /// The validated parameters.
+            #[must_use]
+            pub const fn params(&self) -> &$params {
+                &self.params
+            }
+
+            /// The parameter array passed to the generated functions.
+            #[must_use]
+            pub const fn param_array(&self) -> &[f64; <$params>::LEN] {
+                &self.values
+            }
+
+            /// State derivative `x_dot = f(x, u)`, in state order.
+            #[inline]
+            #[must_use]
+            pub fn dynamics(&self, x: &[f64; state::LEN], u: &[f64; $nu]) -> [f64; state::LEN] {
+                $module::dynamics(x, u, &self.values)
+            }
+
+            /// `(A, B)` with `A = df/dx` (12x12) and `B = df/du` (12xNU), flat column-major:
+            /// `A[row + 12*col]`.
+            #[inline]
+            #[must_use]
+            pub fn jacobians(&self, x: &[f64; state::LEN], u: &[f64; $nu]) -> ([f64; 144], [f64; $nb]) {
+                $module::jacobians(x, u, &self.values)
+            }
+
+            /// `(f, A, B)` in one pass that shares intermediate terms.
+            #[inline]
+            #[must_use]
+            pub fn dynamics_and_jacobians(
+                &self,
+                x: &[f64; state::LEN],
+                u: &[f64; $nu],
+            ) -> ([f64; state::LEN], [f64; 144], [f64; $nb]) {
+                $module::dynamics_and_jacobians(x, u, &self.values)
+            }
+
+            /// Checks `x` and `u`: finite values, a non-singular attitude
+            /// (`|cos(theta)| >= SINGULAR_COS_THETA`) and the model's input rules.
+            pub fn check(x: &[f64; state::LEN], u: &[f64; $nu]) -> Result<(), InputError> {
+                check_state(x)?;
+                check_finite_input(u, &$labels)?;
+                let check_input: fn(&[f64; $nu]) -> Result<(), InputError> = $check_input;
+                check_input(u)
+            }
+
+            /// [`Self::dynamics`] after [`Self::check`].
+            pub fn checked_dynamics(
+                &self,
+                x: &[f64; state::LEN],
+                u: &[f64; $nu],
+            ) -> Result<[f64; state::LEN], InputError> {
+                Self::check(x, u)?;
+                Ok(self.dynamics(x, u))
+            }
+
+            /// [`Self::jacobians`] after [`Self::check`].
+            pub fn checked_jacobians(
+                &self,
+                x: &[f64; state::LEN],
+                u: &[f64; $nu],
+            ) -> Result<([f64; 144], [f64; $nb]), InputError> {
+                Self::check(x, u)?;
+                Ok(self.jacobians(x, u))
+            }
+
+            /// [`Self::dynamics_and_jacobians`] after [`Self::check`].
+            pub fn checked_dynamics_and_jacobians(
+                &self,
+                x: &[f64; state::LEN],
+                u: &[f64; $nu],
+            ) -> Result<([f64; state::LEN], [f64; 144], [f64; $nb]), InputError> {
+                Self::check(x, u)?;
+                Ok(self.dynamics_and_jacobians(x, u))
+            }
+
+            /// [`Self::dynamics`] on nalgebra vectors.
+            #[must_use]
+            pub fn dynamics_vector(
+                &self,
+                x: &SVector<f64, { state::LEN }>,
+                u: &SVector<f64, $nu>,
+            ) -> SVector<f64, { state::LEN }> {
+                SVector::from(self.dynamics(&(*x).into(), &(*u).into()))
+            }
+
+            /// [`Self::jacobians`] as nalgebra matrices `(A, B)`.
+            #[must_use]
+            pub fn jacobian_matrices(
+                &self,
+                x: &SVector<f64, { state::LEN }>,
+                u: &SVector<f64, $nu>,
+            ) -> (SMatrix<f64, { state::LEN }, { state::LEN }>, SMatrix<f64, { state::LEN }, $nu>) {
+                let (a, b) = self.jacobians(&(*x).into(), &(*u).into());
+                // Both sides are column-major, so the flat arrays are the storage.
+                (SMatrix::from_column_slice(&a), SMatrix::from_column_slice(&b))
+            }
+        }
+    };
+}
+
+/// Rotor speeds must not be negative.
+fn check_rotor_speeds(u: &[f64; rotor::COUNT]) -> Result<(), InputError> {
+    for (index, &value) in u.iter().enumerate() {
+        if value < 0.0 {
+            return Err(InputError::NegativeRotorSpeed { index, label: rotor::LABELS[index], value });
+        }
+    }
+    Ok(())
+}
+
+model_type! {
+    /// The `quadrotor` model (MODEL.md): four rotors, input `u = [n1, n2, n3, n4]` in rev/s.
+    Quadrotor, QuadrotorParams, quadrotor, nu = 4, nb = 48,
+    labels = rotor::LABELS, check_input = check_rotor_speeds
+}
+
+model_type! {
+    /// The `rigid_body` model (MODEL.md): any aircraft, input `u = [X, Y, Z, L, M, N]`,
+    /// body-axis force (N) and moment (N m), gravity added by the model.
+    RigidBody, RigidBodyParams, rigid_body, nu = 6, nb = 72,
+    labels = wrench::LABELS, check_input = |_| Ok(())
+}
+
+/// A hover equilibrium of the quadrotor: level, at rest, all rotors at one speed.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct HoverTrim {
+    /// Trim state: origin, level, `psi = 0`, at rest.
+    pub x: [f64; state::LEN],
+    /// Trim input: every rotor at `rotor_speed`.
+    pub u: [f64; rotor::COUNT],
+    /// `n_h = sqrt(m g / (4 rho D^4 CT0))` (rev/s).
+    pub rotor_speed: f64,
+}
+
+/// The closed-form hover trim of MODEL.md, after validating `params`.
+///
+/// At rest the inflow `V_a` is zero, so only `CT0` matters:
+/// `n_h = sqrt(m g / (4 rho D^4 CT0))`.
+pub fn hover_trim(params: &QuadrotorParams) -> Result<HoverTrim, ParamError> {
+    params.validate()?;
+    Ok(hover_trim_unchecked(params))
+}
+
+fn hover_trim_unchecked(params: &QuadrotorParams) -> HoverTrim {
+    let rotor_speed = math::sqrt(params.m * params.g / (4.0 * params.thrust_constant()));
+    HoverTrim { x: [0.0; state::LEN], u: [rotor_speed; rotor::COUNT], rotor_speed }
+}
+
+impl Quadrotor {
+    /// The closed-form hover trim of these (already validated) parameters.
+    #[must_use]
+    pub fn hover_trim(&self) -> HoverTrim {
+        hover_trim_unchecked(&self.params)
+    }
+}
