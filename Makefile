@@ -2,7 +2,6 @@
 #   make            regenerate the IR, build, print the hover linearization, run hover-recovery
 #   make test       every check CI runs (format, lints, Rust and Python tests, IR freshness, no_std build, docs)
 #   make generate   re-derive the model (CasADi) into generated/ir/*.json
-#   make bench      criterion benchmarks
 
 SHELL := /bin/bash
 .SHELLFLAGS := -eu -o pipefail -c
@@ -14,7 +13,7 @@ PY := $(VENV)/bin/python
 CARGO ?= cargo
 OUT := target/dronegen
 
-.PHONY: all venv generate build demo test test-rust test-python check-ir lint nostd docs bench clean
+.PHONY: all venv generate build demo test test-rust test-python check-ir lint nostd docs clean
 
 all: generate build demo
 
@@ -62,9 +61,6 @@ test-python: venv
 # The committed IR must be what the derivation emits today.
 check-ir: venv
 	$(PY) codegen/export.py --check generated/ir
-
-bench:
-	$(CARGO) bench -p dronegen-bench
 
 clean:
 	$(CARGO) clean
