@@ -1,0 +1,91 @@
+//! Random valid points for the cross-checks: states away from gimbal lock,
+//! rotor speeds, wrenches and physically valid parameter sets.
+
+use crate::params::{Airframe, MassProperties};
+use crate::rng::SplitMix64;
+use core::f64::consts::{FRAC_PI_2, PI};
+
+/// Margin kept from gimbal lock: `|theta| <= pi/2 - THETA_MARGIN`, so
+/// `|cos(theta)| >= sin(THETA_MARGIN)`, about 0.2.
+pub const THETA_MARGIN: f64 = 0.2;
+
+/// A random state: position within 100 m, any roll and yaw, pitch at least
+/// `THETA_MARGIN` from `±pi/2`, speeds up to 10 m/s, rates up to 5 rad/s.
+pub fn state(rng: &mut SplitMix64) -> [f64; 12] {
+    [
+        rng.symmetric(100.0),
+        rng.symmetric(100.0),
+        rng.symmetric(100.0),
+        rng.symmetric(PI),
+        rng.symmetric(FRAC_PI_2 - THETA_MARGIN),
+        rng.symmetric(PI),
+        rng.symmetric(10.0),
+        rng.symmetric(10.0),
+        rng.symmetric(10.0),
+        rng.symmetric(5.0),
+        rng.symmetric(5.0),
+        rng.symmetric(5.0),
+    ]
+}
+
+/// Random rotor speeds in `[0, 2*n_h)` for the airframe `p` (rev/s).
+pub fn rotor_speeds(rng: &mut SplitMix64, p: &Airframe) -> [f64; 4] {
+    let top = 2.0 * p.hover_rotor_speed();
+    core::array::from_fn(|_| rng.uniform(0.0, top))
+}
+
+/// A random wrench `[X, Y, Z, L, M, N]`: forces up to twice the weight,
+/// moments up to `weight * 0.5 m`.
+pub fn wrench(rng: &mut SplitMix64, body: &MassProperties) -> [f64; 6] {
+    let weight = body.m * body.g;
+    core::array::from_fn(|i| {
+        if i < 3 {
+            rng.symmetric(2.0 * weight)
+        } else {
+            rng.symmetric(0.5 * weight)
+        }
+    })
+}
+
+/// Random mass properties: `m` in 0.1..100 kg, `g` in 1..25 m/s^2,
+/// principal inertias 1e-3..1 kg m^2 and `Jxz` up to 90 % of
+/// `sqrt(Jx*Jz)` of either sign, so `J` is positive definite.
+pub fn mass_properties(rng: &mut SplitMix64) -> MassProperties {
+    let jx = rng.log_uniform(1e-3, 1.0);
+    let jy = rng.log_uniform(1e-3, 1.0);
+    let jz = rng.log_uniform(1e-3, 1.0);
+    MassProperties {
+        m: rng.log_uniform(0.1, 100.0),
+        g: rng.uniform(1.0, 25.0),
+        jx,
+        jy,
+        jz,
+        jxz: 0.9 * rng.symmetric(1.0) * (jx * jz).sqrt(),
+    }
+}
+
+/// A random valid airframe: the mass properties above, `D` in 0.05..0.6 m,
+/// `l` in `(1.05..3)*D`, `rho` in 0.3..1.5, `CT0` in 0.05..0.2 with
+/// nonzero `CT1`, `CT2`, `CQ1`, `CQ2` of either sign, `Jp` and `Kc` from 0.
+pub fn airframe(rng: &mut SplitMix64) -> Airframe {
+    let body = mass_properties(rng);
+    let d = rng.uniform(0.05, 0.6);
+    Airframe {
+        body,
+        jp: rng.uniform(0.0, 1e-3),
+        l: d * rng.uniform(1.05, 3.0),
+        d,
+        rho: rng.uniform(0.3, 1.5),
+        ct: [
+            rng.uniform(0.05, 0.2),
+            rng.uniform(-0.2, 0.05),
+            rng.symmetric(0.2),
+        ],
+        cq: [
+            rng.uniform(0.001, 0.02),
+            rng.symmetric(0.02),
+            rng.symmetric(0.02),
+        ],
+        kc: rng.uniform(0.0, 0.5),
+    }
+}
