@@ -1,0 +1,103 @@
+"""Frames and rotations: seed sections "Rotational Kinematics" and
+"Translational Kinematics" (seed eq. 1, 10-17), MODEL.md "Frames and rotations".
+
+Earth frame E is North-East-Down, body frame b is x forward, y right, z down;
+Euler angles are Z-Y-X (yaw `psi`, pitch `theta`, roll `phi`). All functions
+take and return CasADi SX expressions.
+"""
+
+import casadi as ca
+
+
+def rotation_x(phi):
+    """Elementary frame rotation about x by the roll angle `phi`.
+
+    `R_x(phi) = [[1, 0, 0], [0, cos(phi), sin(phi)], [0, -sin(phi), cos(phi)]]`
+    """
+    c, s = ca.cos(phi), ca.sin(phi)
+    return ca.blockcat([[1, 0, 0], [0, c, s], [0, -s, c]])
+
+
+def rotation_y(theta):
+    """Elementary frame rotation about y by the pitch angle `theta`.
+
+    `R_y(theta) = [[cos(theta), 0, -sin(theta)], [0, 1, 0], [sin(theta), 0, cos(theta)]]`
+    """
+    c, s = ca.cos(theta), ca.sin(theta)
+    return ca.blockcat([[c, 0, -s], [0, 1, 0], [s, 0, c]])
+
+
+def rotation_z(psi):
+    """Elementary frame rotation about z by the yaw angle `psi`.
+
+    `R_z(psi) = [[cos(psi), sin(psi), 0], [-sin(psi), cos(psi), 0], [0, 0, 1]]`
+    """
+    c, s = ca.cos(psi), ca.sin(psi)
+    return ca.blockcat([[c, s, 0], [-s, c, 0], [0, 0, 1]])
+
+
+def rotation_earth_to_body(euler):
+    """Rotation matrix `R_E^b` from NED earth axes to body axes (seed eq. 1 and 15).
+
+    `R_E^b = R_x(phi) * R_y(theta) * R_z(psi)` for Z-Y-X Euler angles
+    `Theta = [phi, theta, psi]`; a vector transforms as `p^b = R_E^b * p^E`.
+    """
+    phi, theta, psi = ca.vertsplit(euler)
+    return ca.mtimes([rotation_x(phi), rotation_y(theta), rotation_z(psi)])
+
+
+def rotation_body_to_earth(euler):
+    """Rotation matrix `R_b^E = (R_E^b)^T` from body axes to NED earth axes (seed eq. 17).
+    """
+    return rotation_earth_to_body(euler).T
+
+
+def euler_rate_matrix(euler):
+    """Euler-rate matrix `H(Theta)` with `omega = H(Theta) * Theta_dot` (seed eq. 13).
+
+    `H(Theta) = [[1, 0, -sin(theta)], [0, cos(phi), sin(phi)*cos(theta)], [0, -sin(phi), cos(phi)*cos(theta)]]`;
+    it maps Euler-angle rates `[phi_dot, theta_dot, psi_dot]` to body rates `[p, q, r]`.
+    `det H = cos(theta)`: singular at `theta = +-pi/2` (gimbal lock).
+    """
+    phi, theta, _psi = ca.vertsplit(euler)
+    c_phi, s_phi = ca.cos(phi), ca.sin(phi)
+    c_th, s_th = ca.cos(theta), ca.sin(theta)
+    return ca.blockcat(
+        [[1, 0, -s_th], [0, c_phi, s_phi * c_th], [0, -s_phi, c_phi * c_th]]
+    )
+
+
+def euler_rate_matrix_inverse(euler):
+    """Inverse Euler-rate matrix `H(Theta)^-1` with `Theta_dot = H(Theta)^-1 * omega` (seed eq. 14).
+
+    `H^-1 = [[1, sin(phi)*tan(theta), cos(phi)*tan(theta)], [0, cos(phi), -sin(phi)], [0, sin(phi)/cos(theta), cos(phi)/cos(theta)]]`;
+    defined only where `cos(theta) != 0` (at `theta = +-pi/2` roll and yaw rates
+    are not separately defined: gimbal lock, MODEL.md errata 8).
+    """
+    phi, theta, _psi = ca.vertsplit(euler)
+    c_phi, s_phi = ca.cos(phi), ca.sin(phi)
+    t_th, c_th = ca.tan(theta), ca.cos(theta)
+    return ca.blockcat(
+        [
+            [1, s_phi * t_th, c_phi * t_th],
+            [0, c_phi, -s_phi],
+            [0, s_phi / c_th, c_phi / c_th],
+        ]
+    )
+
+
+def euler_rates(euler, rates):
+    """Rotational kinematics `Theta_dot = H(Theta)^-1 * omega` (seed eq. 14 and 21).
+
+    `Theta_dot = [p + (q*sin(phi) + r*cos(phi))*tan(theta), q*cos(phi) - r*sin(phi), (q*sin(phi) + r*cos(phi))/cos(theta)]`
+    """
+    return ca.mtimes(euler_rate_matrix_inverse(euler), rates)
+
+
+def velocity_ned(euler, velocity_body):
+    """Ground velocity in NED earth axes `V^E = R_b^E * V^b` (seed eq. 16, 17 and 20).
+
+    `V^E = [V_N, V_E, V_D]` is also the position rate `pE_dot` (air at rest, flat
+    earth); `V^b = [u, v, w]` is the body-axis velocity.
+    """
+    return ca.mtimes(rotation_body_to_earth(euler), velocity_body)

@@ -1,0 +1,87 @@
+"""Full equations of motion and their linearization: seed sections "Full
+Equations of Motion" (eq. 20-23) and "Linearization", MODEL.md models
+`rigid_body` and `quadrotor`.
+
+State `x = [p_n, p_e, p_d, phi, theta, psi, u, v, w, p, q, r]` in that order
+(MODEL.md errata 9: the seed stacks `x_dot` in another order).
+"""
+
+import casadi as ca
+
+from forces import drag_force, gravity_body, rotor_forces_moments
+from frames import euler_rates, velocity_ned
+from momentum import (
+    inertia_matrix,
+    inertia_matrix_inverse,
+    rotational_dynamics,
+    rotor_angular_momentum,
+    translational_dynamics,
+)
+from params import QuadrotorParams, RigidBodyParams
+
+
+def split_state(x):
+    """Split the 12-state into position `pE`, Euler angles `Theta`, body velocity `V^b`, body rates `omega`."""
+    return ca.vertsplit(x, [0, 3, 6, 9, 12])
+
+
+def rigid_body_dynamics(x, u, params):
+    """Rigid-body equations of motion `x_dot = f(x, u, params)` (seed eq. 20-23, no aerodynamics).
+
+    Input `u = [X, Y, Z, L, M, N]` is the body-axis force `F` and moment from
+    propulsion and controls, gravity excluded; `params = [m, g, Jx, Jy, Jz, Jxz]`.
+    `pE_dot = R_b^E * V^b`; `Theta_dot = H(Theta)^-1 * omega`;
+    `V_dot = (F + F_g^b)/m - omega x V^b` with `F_g^b = m*g*[-sin(theta), cos(theta)*sin(phi), cos(theta)*cos(phi)]`;
+    `omega_dot = J^-1*([L, M, N] - omega x (J*omega))`, `J = [[Jx, 0, -Jxz], [0, Jy, 0], [-Jxz, 0, Jz]]`.
+    """
+    P = RigidBodyParams(*ca.vertsplit(params))
+    _position, euler, velocity, rates = split_state(x)
+    force, moments = u[0:3], u[3:6]
+    J = inertia_matrix(P.Jx, P.Jy, P.Jz, P.Jxz)
+    J_inv = inertia_matrix_inverse(P.Jx, P.Jy, P.Jz, P.Jxz)
+    total_force = force + gravity_body(euler, P.m, P.g)
+    return ca.vertcat(
+        velocity_ned(euler, velocity),
+        euler_rates(euler, rates),
+        translational_dynamics(velocity, rates, total_force, P.m),
+        rotational_dynamics(rates, moments, J, J_inv, ca.SX.zeros(3, 1)),
+    )
+
+
+def quadrotor_dynamics(x, u, params):
+    """Quadrotor equations of motion `x_dot = f(x, u, params)` (seed eq. 20-23 with the propeller momentum of problem 2).
+
+    Input `u = [n1, n2, n3, n4]` (rev/s); `params = [m, g, Jx, Jy, Jz, Jxz, Jp, l, D, rho, CT0, CT1, CT2, CQ0, CQ1, CQ2, Kc]`.
+    `pE_dot = R_b^E * V^b`; `Theta_dot = H(Theta)^-1 * omega`;
+    `V_dot = (F_T + F_g^b + F_A)/m - omega x V^b`;
+    `omega_dot = J^-1*([L, M, N] - omega x (J*omega + h_r))`, with
+    rotor thrust `T_i = rho*D^4*(CT0*n_i^2 + CT1*n_i*V_a/D + CT2*(V_a/D)^2)` and torque
+    `Q_i = rho*D^5*(CQ0*n_i^2 + CQ1*n_i*V_a/D + CQ2*(V_a/D)^2)`, inflow `V_a = -w`;
+    `F_T = [0, 0, -(T1 + T2 + T3 + T4)]`, `L = (l/2)*(-T1 - T2 + T3 + T4)`,
+    `M = (l/2)*(T1 - T2 - T3 + T4)`, `N = -Q1 + Q2 - Q3 + Q4`;
+    gravity `F_g^b = m*g*[-sin(theta), cos(theta)*sin(phi), cos(theta)*cos(phi)]`;
+    drag `F_A = -rho*CT0*D^4*(n1^2 + n2^2 + n3^2 + n4^2)*Kc*V^b`;
+    rotor momentum `h_r = [0, 0, Jp*2*pi*(n1 - n2 + n3 - n4)]`.
+    """
+    P = QuadrotorParams(*ca.vertsplit(params))
+    _position, euler, velocity, rates = split_state(x)
+    rotor_force, moments = rotor_forces_moments(u, velocity, P)
+    total_force = rotor_force + gravity_body(euler, P.m, P.g) + drag_force(velocity, u, P)
+    J = inertia_matrix(P.Jx, P.Jy, P.Jz, P.Jxz)
+    J_inv = inertia_matrix_inverse(P.Jx, P.Jy, P.Jz, P.Jxz)
+    h_r = rotor_angular_momentum(u, P.Jp)
+    return ca.vertcat(
+        velocity_ned(euler, velocity),
+        euler_rates(euler, rates),
+        translational_dynamics(velocity, rates, total_force, P.m),
+        rotational_dynamics(rates, moments, J, J_inv, h_r),
+    )
+
+
+def linearization(xdot, x, u):
+    """Jacobians `A = d(x_dot)/dx` and `B = d(x_dot)/du` (seed "Linearization", MODEL.md "Linearization").
+
+    Symbolic in `(x, u, params)`, so valid at any point where `cos(theta) != 0`,
+    not only at hover; structural zeros stay out of the sparsity pattern.
+    """
+    return ca.jacobian(xdot, x), ca.jacobian(xdot, u)

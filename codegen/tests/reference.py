@@ -1,0 +1,112 @@
+"""Hand-written numpy version of MODEL.md, independent of the CasADi derivation.
+
+Written from MODEL.md in a different shape on purpose: the rotation from the
+seed's expanded matrix, `H^-1` by a linear solve, `J^-1` by a linear solve,
+thrust with the advance ratio `J = V_a/(n*D)` not multiplied out, moments as
+cross products `r_i x F_i` over the rotor positions.
+"""
+
+import numpy as np
+
+ROTOR_POSITIONS = np.array(  # (x, y) in units of l/2: FR, RR, RL, FL
+    [[+1.0, +1.0], [-1.0, +1.0], [-1.0, -1.0], [+1.0, -1.0]]
+)
+SPIN = np.array([+1.0, -1.0, +1.0, -1.0])
+
+
+def rotation_earth_to_body(phi, theta, psi):
+    """The seed's expanded `R_E^b` ("Rotational Matrix from Earth Frame to Body Frame")."""
+    cf, sf = np.cos(phi), np.sin(phi)
+    ct, st = np.cos(theta), np.sin(theta)
+    cp, sp = np.cos(psi), np.sin(psi)
+    return np.array([
+        [cp * ct, ct * sp, -st],
+        [cp * sf * st - cf * sp, cf * cp + sf * sp * st, ct * sf],
+        [sf * sp + cf * cp * st, cf * sp * st - cp * sf, cf * ct],
+    ])
+
+
+def euler_rate_matrix(phi, theta):
+    return np.array([
+        [1.0, 0.0, -np.sin(theta)],
+        [0.0, np.cos(phi), np.sin(phi) * np.cos(theta)],
+        [0.0, -np.sin(phi), np.cos(phi) * np.cos(theta)],
+    ])
+
+
+def inertia(Jx, Jy, Jz, Jxz):
+    return np.array([[Jx, 0.0, -Jxz], [0.0, Jy, 0.0], [-Jxz, 0.0, Jz]])
+
+
+def gravity_body(phi, theta, psi, m, g):
+    return rotation_earth_to_body(phi, theta, psi) @ np.array([0.0, 0.0, m * g])
+
+
+def thrust_torque(n, w, a):
+    """Per-rotor T, Q from `C_T(J)`, `C_Q(J)` with `J = V_a/(n*D)`, `V_a = -w` (n != 0)."""
+    n = np.asarray(n, float)
+    Va = -w
+    J = Va / (n * a["D"])
+    CT = a["CT0"] + a["CT1"] * J + a["CT2"] * J**2
+    CQ = a["CQ0"] + a["CQ1"] * J + a["CQ2"] * J**2
+    T = a["rho"] * n**2 * a["D"] ** 4 * CT
+    Q = a["rho"] * n**2 * a["D"] ** 5 * CQ
+    return T, Q
+
+
+def rotor_forces_moments(n, w, a):
+    T, Q = thrust_torque(n, w, a)
+    force = np.zeros(3)
+    moment = np.zeros(3)
+    for i in range(4):
+        r_i = np.array([*(a["l"] / 2 * ROTOR_POSITIONS[i]), 0.0])
+        F_i = np.array([0.0, 0.0, -T[i]])
+        force += F_i
+        moment += np.cross(r_i, F_i) + np.array([0.0, 0.0, -SPIN[i] * Q[i]])
+    return force, moment
+
+
+def drag(V, n, a):
+    return -a["rho"] * a["CT0"] * a["D"] ** 4 * np.sum(np.square(n)) * a["Kc"] * np.asarray(V)
+
+
+def rotor_momentum(n, a):
+    return np.array([0.0, 0.0, a["Jp"] * np.sum(SPIN * 2 * np.pi * np.asarray(n))])
+
+
+def rigid_body_xdot(x, force, moment, a):
+    """Seed eq. 20-23: `x_dot` for a body force (gravity excluded) and moment, optional rotor momentum."""
+    return _xdot(x, force, moment, a, np.zeros(3))
+
+
+def _xdot(x, force, moment, a, h_r):
+    phi, theta, psi = x[3:6]
+    V, omega = x[6:9], x[9:12]
+    R = rotation_earth_to_body(phi, theta, psi)
+    J = inertia(a["Jx"], a["Jy"], a["Jz"], a["Jxz"])
+    F = force + gravity_body(phi, theta, psi, a["m"], a["g"])
+    return np.concatenate([
+        R.T @ V,
+        np.linalg.solve(euler_rate_matrix(phi, theta), omega),
+        F / a["m"] - np.cross(omega, V),
+        np.linalg.solve(J, moment - np.cross(omega, J @ omega + h_r)),
+    ])
+
+
+def quadrotor_xdot(x, n, a):
+    """MODEL.md quadrotor equations of motion."""
+    V = x[6:9]
+    F_T, moment = rotor_forces_moments(n, V[2], a)
+    return _xdot(x, F_T + drag(V, n, a), moment, a, rotor_momentum(n, a))
+
+
+def central_difference(f, z, h):
+    """Jacobian of `f` at `z` by central differences with steps `h` (array or scalar)."""
+    z = np.asarray(z, float)
+    h = np.broadcast_to(h, z.shape)
+    columns = []
+    for j in range(z.size):
+        e = np.zeros_like(z)
+        e[j] = h[j]
+        columns.append((f(z + e) - f(z - e)) / (2 * h[j]))
+    return np.stack(columns, axis=1)
