@@ -142,12 +142,18 @@ def _model_functions(dynamics, inputs, n_inputs):
         xdot_expr = dynamics(x, u, params)
         return [xdot_expr, *models.linearization(xdot_expr, x, u)]
 
-    jacobian_doc = doc_lines(models.linearization)
+    jacobian_doc = [
+        f"Jacobians `A = d(x_dot)/dx` (12x12) and `B = d(x_dot)/du` (12x{n_inputs}) of `dynamics`"
+        " (seed \"Linearization\", MODEL.md \"Linearization\").",
+        "",
+        "Symbolic in `(x, u, params)`, so valid at any point where `cos(theta) != 0`, not only",
+        "at hover; only structural non-zeros are listed.",
+    ]
     return [
         FunctionSpec("dynamics", doc_lines(dynamics), inputs, [xdot], build_dynamics),
         FunctionSpec(
             "jacobians",
-            [f"Jacobians `A` (12x12) and `B` (12x{n_inputs}) of `dynamics`.", ""] + jacobian_doc,
+            jacobian_doc,
             inputs, [A, B], build_jacobians,
         ),
         FunctionSpec(

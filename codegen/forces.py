@@ -57,8 +57,7 @@ def rotor_thrust_torque(rotor_speeds, velocity_body, P):
     `T_i = rho*D^4*(CT0*n_i^2 + CT1*n_i*V_a/D + CT2*(V_a/D)^2)`,
     `Q_i = rho*D^5*(CQ0*n_i^2 + CQ1*n_i*V_a/D + CQ2*(V_a/D)^2)`, with the
     polynomials `C_T(J)`, `C_Q(J)` in the advance ratio `J = V_a/(n*D)`
-    multiplied out, and the axial inflow `V_a = -w`.
-    Returns `(T, Q)`, two 4x1 vectors.
+    multiplied out, and the axial inflow `V_a = -w`. One entry per rotor.
     """
     inflow = inflow_speed(velocity_body)
     speeds = ca.vertsplit(rotor_speeds)
@@ -75,7 +74,7 @@ def rotor_forces_moments(rotor_speeds, velocity_body, P):
     `M = (l/2)*(T1 - T2 - T3 + T4)` (sum of `x_i*T_i`),
     `N = -Q1 + Q2 - Q3 + Q4` (reaction torque `-s_i*Q_i`, spin `s = [+1, -1, +1, -1]`).
     Rotors 1..4 sit front-right, rear-right, rear-left, front-left on a square of
-    side `l`. Returns `(F_T, moments)`, two 3x1 vectors.
+    side `l`.
     """
     thrust, torque = rotor_thrust_torque(rotor_speeds, velocity_body, P)
     T = ca.vertsplit(thrust)

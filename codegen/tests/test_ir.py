@@ -1,0 +1,338 @@
+"""The IR files: README format v1, valid SSA, determinism, freshness, and the
+exporter's slot mapping checked by evaluating the IR itself."""
+
+import math
+import os
+import re
+import shutil
+import struct
+import subprocess
+import sys
+
+import casadi as ca
+import numpy as np
+import pytest
+
+import export
+import ir
+import ir_interpreter
+from conftest import CODEGEN, casadi_function, evaluate, ir_files, ir_function, param_vector, random_airframe, random_state
+
+REPO = os.path.dirname(CODEGEN)
+COMMITTED = os.path.join(REPO, "generated", "ir")
+README_OPS = {
+    "input": 0, "const": 0, "add": 2, "sub": 2, "mul": 2, "div": 2, "neg": 1, "sq": 1,
+    "twice": 1, "inv": 1, "sqrt": 1, "exp": 1, "log": 1, "sin": 1, "cos": 1, "tan": 1,
+    "asin": 1, "acos": 1, "atan": 1, "sinh": 1, "cosh": 1, "tanh": 1, "fabs": 1, "sign": 1,
+    "floor": 1, "ceil": 1, "pow": 2, "constpow": 2, "atan2": 2, "fmin": 2, "fmax": 2,
+    "copysign": 2, "hypot": 2,
+}
+STATE = ["p_n", "p_e", "p_d", "phi", "theta", "psi", "u", "v", "w", "p", "q", "r"]
+QUAD_PARAMS = ["m", "g", "Jx", "Jy", "Jz", "Jxz", "Jp", "l", "D", "rho",
+               "CT0", "CT1", "CT2", "CQ0", "CQ1", "CQ2", "Kc"]
+# README "The files and their functions": (inputs with lengths, outputs with shapes).
+EXPECTED = {
+    "rigid_body": {
+        name: ([("x", 12), ("u", 6), ("params", 6)], outs)
+        for name, outs in [
+            ("dynamics", [("xdot", 12, 1)]),
+            ("jacobians", [("A", 12, 12), ("B", 12, 6)]),
+            ("dynamics_and_jacobians", [("xdot", 12, 1), ("A", 12, 12), ("B", 12, 6)]),
+        ]
+    },
+    "quadrotor": {
+        name: ([("x", 12), ("u", 4), ("params", 17)], outs)
+        for name, outs in [
+            ("dynamics", [("xdot", 12, 1)]),
+            ("jacobians", [("A", 12, 12), ("B", 12, 4)]),
+            ("dynamics_and_jacobians", [("xdot", 12, 1), ("A", 12, 12), ("B", 12, 4)]),
+        ]
+    },
+    "blocks": {
+        "rotation_earth_to_body": ([("euler", 3)], [("R", 3, 3)]),
+        "euler_rate_matrix": ([("euler", 3)], [("H", 3, 3)]),
+        "euler_rate_matrix_inverse": ([("euler", 3)], [("H_inv", 3, 3)]),
+        "gravity_body": ([("euler", 3), ("mass_gravity", 2)], [("F_g", 3, 1)]),
+        "velocity_ned": ([("euler", 3), ("velocity_body", 3)], [("V_E", 3, 1)]),
+        "drag_force": ([("velocity_body", 3), ("rotor_speeds", 4), ("params", 17)], [("F_A", 3, 1)]),
+        "rotor_thrust_torque": ([("rotor_speeds", 4), ("velocity_body", 3), ("params", 17)], [("T", 4, 1), ("Q", 4, 1)]),
+        "rotor_forces_moments": ([("rotor_speeds", 4), ("velocity_body", 3), ("params", 17)], [("F_T", 3, 1), ("moments", 3, 1)]),
+        "angular_momentum": ([("rates", 3), ("rotor_speeds", 4), ("params", 17)], [("H_total", 3, 1)]),
+    },
+}
+
+
+def all_functions():
+    for file_name, data in sorted(ir_files().items()):
+        for fn in data["functions"]:
+            yield data["model"], fn
+
+
+def test_file_set_and_function_tables():
+    assert sorted(ir_files()) == ["blocks.json", "quadrotor.json", "rigid_body.json"]
+    for model, table in EXPECTED.items():
+        data = ir_files()[f"{model}.json"]
+        assert list(data) == ["format", "version", "generator", "casadi_version", "model", "doc", "functions"]
+        assert (data["format"], data["version"], data["model"]) == ("dronegen-ir", 1, model)
+        assert data["casadi_version"] == ca.__version__
+        assert [fn["name"] for fn in data["functions"]] == list(table)
+        for fn in data["functions"]:
+            inputs, outputs = table[fn["name"]]
+            assert [(i["name"], len(i["labels"])) for i in fn["inputs"]] == inputs
+            assert [(o["name"], o["rows"], o["cols"]) for o in fn["outputs"]] == outputs
+
+
+def test_labels_and_units():
+    for model in ("rigid_body", "quadrotor"):
+        for fn in ir_files()[f"{model}.json"]["functions"]:
+            x, u, params = fn["inputs"]
+            assert x["labels"] == STATE
+            assert x["units"] == ["m"] * 3 + ["rad"] * 3 + ["m/s"] * 3 + ["rad/s"] * 3
+            for out in fn["outputs"]:
+                assert out["row_labels"] == STATE
+                if out["name"] == "A":
+                    assert out["col_labels"] == STATE
+                if out["name"] == "B":
+                    assert out["col_labels"] == u["labels"]
+    rb = ir_function("rigid_body", "dynamics")
+    assert rb["inputs"][1]["labels"] == ["X", "Y", "Z", "L", "M", "N"]
+    assert rb["inputs"][1]["units"] == ["N"] * 3 + ["N m"] * 3
+    assert rb["inputs"][2]["labels"] == QUAD_PARAMS[:6]
+    assert rb["inputs"][2]["units"] == ["kg", "m/s^2"] + ["kg m^2"] * 4
+    quad = ir_function("quadrotor", "dynamics")
+    assert quad["inputs"][1]["labels"] == ["n1", "n2", "n3", "n4"]
+    assert quad["inputs"][1]["units"] == ["rev/s"] * 4
+    assert quad["inputs"][2]["labels"] == QUAD_PARAMS
+    assert quad["inputs"][2]["units"] == (
+        ["kg", "m/s^2"] + ["kg m^2"] * 5 + ["m", "m", "kg/m^3"] + ["-"] * 6 + ["s/m"]
+    )
+    blocks = {fn["name"]: fn for fn in ir_files()["blocks.json"]["functions"]}
+    assert blocks["gravity_body"]["inputs"][0]["labels"] == ["phi", "theta", "psi"]
+    assert blocks["gravity_body"]["inputs"][1]["labels"] == ["m", "g"]
+    assert blocks["velocity_ned"]["inputs"][1]["labels"] == ["u", "v", "w"]
+    assert blocks["angular_momentum"]["inputs"][0]["labels"] == ["p", "q", "r"]
+
+
+IDENT = re.compile(r"^[A-Za-z_][A-Za-z0-9_]*$")
+RUST_KEYWORDS = {"as", "fn", "let", "mut", "ref", "self", "Self", "type", "use", "mod", "in", "do", "box", "move"}
+
+
+@pytest.mark.parametrize("model,fn", list(all_functions()), ids=lambda v: v if isinstance(v, str) else v["name"])
+def test_valid_ssa_and_readme_rules(model, fn):
+    """An independent reading of the README rules (not `ir.check_function`)."""
+    assert list(fn) == ["name", "doc", "inputs", "outputs", "instructions", "op_counts"]
+    assert fn["doc"] and all(isinstance(line, str) for line in fn["doc"])
+    labels = [label for inp in fn["inputs"] for label in inp["labels"]]
+    assert len(labels) == len(set(labels))
+    for name in labels + [fn["name"]] + [i["name"] for i in fn["inputs"]] + [o["name"] for o in fn["outputs"]]:
+        assert IDENT.match(name) and name not in RUST_KEYWORDS, name
+    for inp in fn["inputs"]:
+        assert list(inp) == ["name", "doc", "labels", "units"]
+        assert len(inp["units"]) == len(inp["labels"]) >= 1 and "\n" not in inp["doc"]
+    n = len(fn["instructions"])
+    for index, ins in enumerate(fn["instructions"]):
+        op = ins["op"]
+        assert op in README_OPS, op
+        if op == "input":
+            assert list(ins) == ["op", "input", "index"]
+            assert ins["index"] < len(fn["inputs"][ins["input"]]["labels"])
+        elif op == "const":
+            assert list(ins) == ["op", "value", "bits"]
+            assert re.fullmatch(r"[0-9a-f]{16}", ins["bits"])
+            value = struct.unpack(">d", bytes.fromhex(ins["bits"]))[0]
+            assert ins["value"] == value and math.isfinite(value)
+        else:
+            assert list(ins) == ["op", "args"]
+            assert len(ins["args"]) == README_OPS[op]
+            assert all(0 <= a < index for a in ins["args"])
+    counted = {}
+    for ins in fn["instructions"]:
+        if ins["op"] not in ("input", "const"):
+            counted[ins["op"]] = counted.get(ins["op"], 0) + 1
+    assert fn["op_counts"] == {"total": sum(counted.values()), "by_op": dict(sorted(counted.items()))}
+    assert list(fn["op_counts"]["by_op"]) == sorted(fn["op_counts"]["by_op"])
+    for out in fn["outputs"]:
+        assert list(out)[:4] == ["name", "doc", "rows", "cols"] and list(out)[-1] == "nonzeros"
+        keys = [(nz["col"], nz["row"]) for nz in out["nonzeros"]]
+        assert keys == sorted(set(keys))
+        for nz in out["nonzeros"]:
+            assert list(nz) == ["row", "col", "value"]
+            assert 0 <= nz["row"] < out["rows"] and 0 <= nz["col"] < out["cols"] and 0 <= nz["value"] < n
+
+
+def random_inputs(fn, rng):
+    """Random valid input vectors for an IR function, by input name."""
+    a = random_airframe(rng)
+    make = {
+        "x": lambda: random_state(rng),
+        "params": lambda: param_vector(a) if len(fn["inputs"][-1]["labels"]) == 17 else param_vector(a)[:6],
+        "euler": lambda: rng.uniform(-1.2, 1.2, 3),
+        "velocity_body": lambda: rng.normal(0, 3, 3),
+        "rates": lambda: rng.normal(0, 2, 3),
+        "rotor_speeds": lambda: rng.uniform(10, 150, 4),
+        "mass_gravity": lambda: [rng.uniform(0.5, 5), 9.81],
+    }
+    values = []
+    for inp in fn["inputs"]:
+        if inp["name"] == "u":
+            values.append(rng.uniform(10, 150, len(inp["labels"])))
+        else:
+            values.append(np.asarray(make[inp["name"]](), float))
+    return values
+
+
+@pytest.mark.parametrize("model,fn", list(all_functions()), ids=lambda v: v if isinstance(v, str) else v["name"])
+def test_ir_evaluates_like_casadi(model, fn, rng):
+    function = casadi_function(model, fn["name"])
+    for _ in range(5):
+        args = random_inputs(fn, rng)
+        expected = evaluate(function, *args)
+        got = ir_interpreter.run(fn, *args)
+        for e, g in zip(expected, got):
+            np.testing.assert_allclose(g, e, rtol=1e-13, atol=1e-13)
+
+
+def test_readme_example_lowers_to_the_readme_instructions():
+    spec = ir.FunctionSpec(
+        "example", ["README example"],
+        [ir.InputSpec("x", "x", ("a", "b"), ("-", "-"))],
+        [ir.OutputSpec("y", "y", None, None)],
+        lambda x: [ca.vertcat(ca.sin(x[0]) * x[1], 2 * x[0], 3)],
+    )
+    fn = ir.lower_function(spec)
+    assert fn["instructions"] == [
+        {"op": "input", "input": 0, "index": 0},
+        {"op": "sin", "args": [0]},
+        {"op": "input", "input": 0, "index": 1},
+        {"op": "mul", "args": [1, 2]},
+        {"op": "twice", "args": [0]},
+        {"op": "const", "value": 3.0, "bits": "4008000000000000"},
+    ]
+    assert fn["outputs"][0]["nonzeros"] == [
+        {"row": 0, "col": 0, "value": 3}, {"row": 1, "col": 0, "value": 4}, {"row": 2, "col": 0, "value": 5},
+    ]
+
+
+def test_output_may_be_an_input_and_slots_are_reused():
+    """An output that is an input value, and CasADi's in-place slot reuse (`sq` writing its own operand's slot)."""
+    spec = ir.FunctionSpec(
+        "reuse", ["slots"],
+        [ir.InputSpec("x", "x", ("a", "b"), ("-", "-")), ir.InputSpec("y", "y", ("c",), ("-",))],
+        [ir.OutputSpec("J", "J", None, None)],
+        lambda x, y: [ca.jacobian(ca.vertcat(x[0] * y, ca.sin(x[1]) ** 2 + x[1] * y), x)],
+    )
+    fn = ir.lower_function(spec)
+    for _ in range(3):
+        x, y = np.random.default_rng(1).normal(size=2), np.array([0.7])
+        (got,) = ir_interpreter.run(fn, x, y)
+        expected = np.array([[y[0], 0.0], [0.0, 2 * math.sin(x[1]) * math.cos(x[1]) + y[0]]])
+        np.testing.assert_allclose(got, expected, rtol=1e-14)
+    assert [(nz["row"], nz["col"]) for nz in fn["outputs"][0]["nonzeros"]] == [(0, 0), (1, 1)]
+
+
+def test_exact_zeros_leave_the_sparsity_pattern():
+    (H,) = ir_function("blocks", "euler_rate_matrix")["outputs"]
+    assert [(nz["row"], nz["col"]) for nz in H["nonzeros"]] == [(0, 0), (1, 1), (2, 1), (0, 2), (1, 2), (2, 2)]
+    (F_T, _moments) = ir_function("blocks", "rotor_forces_moments")["outputs"]
+    assert [(nz["row"], nz["col"]) for nz in F_T["nonzeros"]] == [(2, 0)]
+
+
+def test_unsupported_operation_is_rejected_by_name():
+    spec = ir.FunctionSpec(
+        "bad", ["bad"], [ir.InputSpec("x", "x", ("a",), ("-",))], [ir.OutputSpec("y", "y", None, None)],
+        lambda x: [ca.erf(x)],
+    )
+    with pytest.raises(ir.IRError, match="'erf' is not in IR format v1"):
+        ir.lower_function(spec)
+
+
+def test_free_variables_are_rejected():
+    free = ca.SX.sym("free")
+    spec = ir.FunctionSpec(
+        "leaky", ["leaky"], [ir.InputSpec("x", "x", ("a",), ("-",))], [ir.OutputSpec("y", "y", None, None)],
+        lambda x: [x * free],
+    )
+    with pytest.raises(ir.IRError, match="free"):
+        ir.lower_function(spec)
+
+
+def test_op_names_come_from_casadi():
+    for name in README_OPS:
+        if name not in ("input", "const"):
+            assert ir.OP_NAMES[getattr(ca, "OP_" + name.upper())] == name
+    assert ir.OP_NAMES[ca.OP_OUTPUT] == "output"
+
+
+def test_check_function_catches_broken_ssa():
+    fn = ir.lower_function(
+        ir.FunctionSpec(
+            "ok", ["ok"], [ir.InputSpec("x", "x", ("a",), ("-",))], [ir.OutputSpec("y", "y", None, None)],
+            lambda x: [ca.sin(x) * x],
+        )
+    )
+    broken = dict(fn, instructions=[dict(i) for i in fn["instructions"]])
+    broken["instructions"][-1] = {"op": "mul", "args": [len(broken["instructions"]) - 1, 0]}
+    with pytest.raises(ir.IRError, match="earlier value"):
+        ir.check_function(broken)
+    wrong_bits = dict(fn, instructions=fn["instructions"] + [{"op": "const", "value": 1.0, "bits": "4000000000000000"}])
+    with pytest.raises(ir.IRError, match="disagrees"):
+        ir.check_function(wrong_bits)
+
+
+def test_dynamics_and_jacobians_share_intermediates():
+    for model in ("rigid_body", "quadrotor"):
+        total = {fn["name"]: fn["op_counts"]["total"] for fn in ir_files()[f"{model}.json"]["functions"]}
+        assert total["dynamics_and_jacobians"] < total["dynamics"] + total["jacobians"]
+        assert total["dynamics_and_jacobians"] >= max(total["dynamics"], total["jacobians"])
+
+
+def run_exporter(*args, env=None):
+    return subprocess.run(
+        [sys.executable, os.path.join(CODEGEN, "export.py"), *args],
+        cwd=REPO, capture_output=True, text=True, env=env,
+    )
+
+
+def test_export_is_deterministic_across_processes(tmp_path):
+    first, second = tmp_path / "a", tmp_path / "b"
+    env = dict(os.environ)
+    assert run_exporter("--out", str(first), env=dict(env, PYTHONHASHSEED="1")).returncode == 0
+    assert run_exporter("--out", str(second), env=dict(env, PYTHONHASHSEED="2")).returncode == 0
+    names = sorted(os.listdir(first))
+    assert names == sorted(os.listdir(second)) == ["blocks.json", "quadrotor.json", "rigid_body.json"]
+    for name in names:
+        data = (first / name).read_bytes()
+        assert data == (second / name).read_bytes(), name
+        assert data.endswith(b"}\n") and b"\r" not in data
+        assert str(tmp_path).encode() not in data and str(REPO).encode() not in data
+
+
+def test_committed_ir_is_up_to_date():
+    result = run_exporter("--check", "generated/ir")
+    assert result.returncode == 0, result.stderr
+    assert "up to date" in result.stdout
+
+
+def test_check_reports_stale_missing_and_extra_files(tmp_path):
+    target = tmp_path / "ir"
+    export.write(str(target))
+    assert export.check(str(target)) == []
+    quad = target / "quadrotor.json"
+    quad.write_bytes(quad.read_bytes().replace(b'"version": 1', b'"version": 1 '))
+    (target / "blocks.json").unlink()
+    (target / "old.json").write_text("{}\n")
+    problems = export.check(str(target))
+    assert f"{target}/quadrotor.json is not up to date: run `make generate`" in problems
+    assert f"{target}/blocks.json is missing: run `make generate`" in problems
+    assert any(p.startswith(f"{target}/old.json ") for p in problems)
+    result = run_exporter("--check", str(target))
+    assert result.returncode == 1
+    assert f"{target}/quadrotor.json is not up to date: run `make generate`" in result.stderr
+    # `make generate` fixes all three, and a second write changes nothing.
+    export.write(str(target))
+    assert export.check(str(target)) == []
+    mtime = quad.stat().st_mtime_ns
+    result = run_exporter("--out", str(target))
+    assert result.returncode == 0 and result.stdout == ""
+    assert quad.stat().st_mtime_ns == mtime
+    shutil.rmtree(target)
