@@ -143,6 +143,8 @@ def walk_instructions(function):
         res = list(function.instruction_output(k))
         if code == ca.OP_OUTPUT:
             out, nz = res
+            if nz in outputs[out]:
+                raise IRError(f"function '{name}', CasADi instruction {k}: output {out} non-zero {nz} written twice")
             outputs[out][nz] = read(k, args[0])
             continue
         if code == ca.OP_ASSIGN:  # a copy between slots: no new value
