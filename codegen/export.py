@@ -80,7 +80,7 @@ RIGID_BODY_PARAMS = InputSpec(
 )
 _ROTOR_SPEEDS_DOC = (
     _vector_doc("rotor speeds", ROTOR_SPEED_LABELS)
-    + " (rev/s, each >= 0): 1 front-right, 2 rear-right, 3 rear-left, 4 front-left;"
+    + " (rev/s, non-negative): 1 front-right, 2 rear-right, 3 rear-left, 4 front-left;"
     " 1 and 3 turn clockwise seen from above"
 )
 ROTOR_SPEEDS_U = InputSpec("u", _ROTOR_SPEEDS_DOC, ROTOR_SPEED_LABELS, ROTOR_SPEED_UNITS)
