@@ -1,0 +1,219 @@
+//! The hover LQR controller: `u = u_trim - K (x - x_ref)`.
+//!
+//! `K` is the discrete LQR gain of the generated `A`, `B` at the closed-form
+//! hover trim (heading 0), discretized with a zero-order hold at the controller
+//! rate. The reference is a hover point: a position and a heading. Position and
+//! heading enter as deviations: the heading error is wrapped to `[-pi, pi)`, and
+//! the position error is expressed in the reference heading's frame
+//! (`R_z(psi_ref) (p - p_ref)`), which is exactly how the linearization at
+//! heading `psi_ref` differs from the one at heading 0. So one gain serves every
+//! hover point.
+//!
+//! Saturation: the model has no reversed rotors, so each commanded speed is
+//! clamped to `>= 0` ([`HoverLqr::control`]); there is no upper limit (the model
+//! has none). The unclamped law is [`HoverLqr::command`]. The clamp is not
+//! anticipated by the design: a command that saturates for long (large
+//! deviations) loses the LQR's guarantees.
+
+use crate::discretize::{DiscretizeError, discretize_zoh};
+use crate::riccati::{DareOptions, Lqr, RiccatiError, dlqr};
+use crate::trim::{Trim, hover_trim};
+use core::f64::consts::PI;
+use drone_dynamics::{InputError, Quadrotor, rotor, state};
+use nalgebra::{SMatrix, SVector};
+
+/// Diagonal LQR weights: `Q = diag(state)`, `R = diag(input)`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct LqrWeights {
+    /// State weights, in the order of [`drone_dynamics::state`], SI units^-2.
+    pub state: [f64; 12],
+    /// Rotor speed weights, (rev/s)^-2.
+    pub input: [f64; 4],
+}
+
+impl LqrWeights {
+    /// Bryson's rule: each weight is one over the square of the largest
+    /// acceptable deviation.
+    #[must_use]
+    pub fn bryson(max_state: [f64; 12], max_input: [f64; 4]) -> Self {
+        Self {
+            state: max_state.map(|d| 1.0 / (d * d)),
+            input: max_input.map(|d| 1.0 / (d * d)),
+        }
+    }
+}
+
+impl Default for LqrWeights {
+    /// Bryson's rule with: position 0.1 m, roll and pitch 0.1 rad, heading
+    /// 0.2 rad, velocity 0.5 m/s, roll and pitch rates 1 rad/s, yaw rate
+    /// 2 rad/s, rotor speeds 10 rev/s.
+    fn default() -> Self {
+        Self::bryson(
+            [0.1, 0.1, 0.1, 0.1, 0.1, 0.2, 0.5, 0.5, 0.5, 1.0, 1.0, 2.0],
+            [10.0; 4],
+        )
+    }
+}
+
+/// A hover point: position (NED, m) and heading (rad).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct HoverReference {
+    /// `[p_n, p_e, p_d]`, m.
+    pub position: [f64; 3],
+    /// Heading `psi`, rad.
+    pub yaw: f64,
+}
+
+/// Why a hover controller could not be designed.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+pub enum ControllerError {
+    /// The controller rate is zero, negative or not finite.
+    #[error("controller rate must be positive and finite, got {rate} Hz")]
+    InvalidRate {
+        /// The rate, Hz.
+        rate: f64,
+    },
+    /// A weight is negative (state), not positive (input) or not finite.
+    #[error("LQR weight for {label} must be {requirement} and finite, got {value}")]
+    InvalidWeight {
+        /// State or input label.
+        label: &'static str,
+        /// `"non-negative"` or `"positive"`.
+        requirement: &'static str,
+        /// The weight.
+        value: f64,
+    },
+    /// The model rejected the trim point.
+    #[error("hover controller: linearization at the trim failed: {0}")]
+    Linearization(#[from] InputError),
+    /// The ZOH discretization failed.
+    #[error("hover controller: {0}")]
+    Discretize(#[from] DiscretizeError),
+    /// The Riccati equation has no acceptable solution.
+    #[error("hover controller: {0}")]
+    Riccati(#[from] RiccatiError),
+}
+
+/// Discrete LQR hover controller, see the module documentation.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct HoverLqr {
+    trim: Trim,
+    rate: f64,
+    a: SMatrix<f64, 12, 12>,
+    b: SMatrix<f64, 12, 4>,
+    lqr: Lqr<12, 4>,
+}
+
+/// Wraps an angle to `[-pi, pi)`.
+#[must_use]
+pub fn wrap_angle(angle: f64) -> f64 {
+    (angle + PI).rem_euclid(2.0 * PI) - PI
+}
+
+impl HoverLqr {
+    /// Designs the controller for `quad` at `rate` Hz with the given weights.
+    pub fn new(quad: &Quadrotor, weights: &LqrWeights, rate: f64) -> Result<Self, ControllerError> {
+        if !(rate.is_finite() && rate > 0.0) {
+            return Err(ControllerError::InvalidRate { rate });
+        }
+        for (label, value) in state::LABELS.iter().zip(weights.state) {
+            if !(value.is_finite() && value >= 0.0) {
+                return Err(ControllerError::InvalidWeight {
+                    label,
+                    requirement: "non-negative",
+                    value,
+                });
+            }
+        }
+        for (label, value) in rotor::LABELS.iter().zip(weights.input) {
+            if !(value.is_finite() && value > 0.0) {
+                return Err(ControllerError::InvalidWeight {
+                    label,
+                    requirement: "positive",
+                    value,
+                });
+            }
+        }
+        let trim = hover_trim(quad);
+        let (a, b) = quad.checked_jacobians(&trim.x, &trim.u)?;
+        let a = SMatrix::<f64, 12, 12>::from_column_slice(&a);
+        let b = SMatrix::<f64, 12, 4>::from_column_slice(&b);
+        let (ad, bd) = discretize_zoh(&a, &b, 1.0 / rate)?;
+        let q = SMatrix::<f64, 12, 12>::from_diagonal(&SVector::from(weights.state));
+        let r = SMatrix::<f64, 4, 4>::from_diagonal(&SVector::from(weights.input));
+        let lqr = dlqr(&ad, &bd, &q, &r, &DareOptions::default())?;
+        Ok(Self {
+            trim,
+            rate,
+            a,
+            b,
+            lqr,
+        })
+    }
+
+    /// The hover trim the controller regulates about (heading 0, origin).
+    #[must_use]
+    pub fn trim(&self) -> &Trim {
+        &self.trim
+    }
+
+    /// Controller rate, Hz.
+    #[must_use]
+    pub fn rate(&self) -> f64 {
+        self.rate
+    }
+
+    /// Sample time `1 / rate`, s.
+    #[must_use]
+    pub fn sample_time(&self) -> f64 {
+        1.0 / self.rate
+    }
+
+    /// The continuous linearization `(A, B)` at the trim.
+    #[must_use]
+    pub fn linearization(&self) -> (&SMatrix<f64, 12, 12>, &SMatrix<f64, 12, 4>) {
+        (&self.a, &self.b)
+    }
+
+    /// The LQR design: gain `K`, Riccati solution and its checks.
+    #[must_use]
+    pub fn lqr(&self) -> &Lqr<12, 4> {
+        &self.lqr
+    }
+
+    /// The gain `K` (4x12) of `u = u_trim - K dx`.
+    #[must_use]
+    pub fn gain(&self) -> &SMatrix<f64, 4, 12> {
+        &self.lqr.gain
+    }
+
+    /// The deviation `dx` from the hover point `reference` that the gain acts on:
+    /// position error in the reference heading's frame, wrapped heading error,
+    /// the rest as is.
+    #[must_use]
+    pub fn deviation(&self, x: &[f64; 12], reference: &HoverReference) -> [f64; 12] {
+        let mut dx: [f64; 12] = core::array::from_fn(|i| x[i] - self.trim.x[i]);
+        let en = x[state::P_N] - reference.position[0];
+        let ee = x[state::P_E] - reference.position[1];
+        let (s, c) = reference.yaw.sin_cos();
+        dx[state::P_N] = c * en + s * ee;
+        dx[state::P_E] = -s * en + c * ee;
+        dx[state::P_D] = x[state::P_D] - reference.position[2];
+        dx[state::PSI] = wrap_angle(x[state::PSI] - reference.yaw);
+        dx
+    }
+
+    /// The unclamped control law `u_trim - K dx`, rev/s (may be negative).
+    #[must_use]
+    pub fn command(&self, x: &[f64; 12], reference: &HoverReference) -> [f64; 4] {
+        let dx = SVector::<f64, 12>::from(self.deviation(x, reference));
+        let du = self.lqr.gain * dx;
+        core::array::from_fn(|i| self.trim.u[i] - du[i])
+    }
+
+    /// The control law with each rotor speed clamped to `>= 0`, rev/s.
+    #[must_use]
+    pub fn control(&self, x: &[f64; 12], reference: &HoverReference) -> [f64; 4] {
+        self.command(x, reference).map(|n| n.max(0.0))
+    }
+}

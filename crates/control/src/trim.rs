@@ -1,0 +1,303 @@
+//! Trim: inputs and states of steady flight.
+//!
+//! Hover has a closed form (MODEL.md: `n_h = sqrt(m g / (4 rho D^4 CT0))`,
+//! [`hover_trim`]). Steady rectilinear flight at another velocity does not once
+//! the rotor coefficients depend on the inflow (`CT1 != 0`) or the drag acts,
+//! so [`steady_trim`] solves it with Newton's method on the generated dynamics
+//! and Jacobians:
+//!
+//! - given: the earth-frame (NED) velocity `V^E` and the yaw `psi`; rates are
+//!   zero and the body velocity is `V^b = R_E^b(phi, theta, psi) V^E`;
+//! - unknowns: roll `phi`, pitch `theta` and the four rotor speeds;
+//! - equations: `u_dot = v_dot = w_dot = p_dot = q_dot = r_dot = 0`
+//!   (the position moves at `V^E`, the angles stay since the rates are zero).
+//!
+//! The Newton matrix is `[A[6..12, {phi, theta}] + A[6..12, 6..9] dV^b/d(phi, theta),
+//! B[6..12, :]]`, from the generated `A` and `B`. A vertical climb or descent
+//! ([`climb_trim`]) is the case `V^E = [0, 0, w]`: level attitude, four equal
+//! rotor speeds.
+
+use drone_dynamics::{InputError, Quadrotor, rotor, state};
+use nalgebra::{Matrix3, SMatrix, SVector, Vector3};
+
+/// A trimmed flight condition: state and input with (up to the tolerance)
+/// zero velocity and rate derivatives.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Trim {
+    /// State, position at the origin.
+    pub x: [f64; 12],
+    /// Rotor speeds, rev/s.
+    pub u: [f64; 4],
+    /// Newton iterations used (0 for the closed form).
+    pub iterations: usize,
+    /// Largest absolute velocity or rate derivative left, m/s^2 or rad/s^2.
+    pub residual: f64,
+}
+
+/// A steady rectilinear flight condition.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SteadyFlight {
+    /// Velocity over ground in NED, m/s (`[0, 0, -1]` climbs at 1 m/s).
+    pub velocity_ned: [f64; 3],
+    /// Heading `psi`, rad.
+    pub yaw: f64,
+}
+
+/// Settings of the Newton trim.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct TrimOptions {
+    /// Converged when every velocity and rate derivative is below this (SI).
+    pub tolerance: f64,
+    /// Give up after this many Newton steps.
+    pub max_iterations: usize,
+}
+
+impl Default for TrimOptions {
+    fn default() -> Self {
+        Self {
+            tolerance: 1e-12,
+            max_iterations: 50,
+        }
+    }
+}
+
+/// Why a trim could not be found.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+pub enum TrimError {
+    /// A component of the flight condition is NaN or infinite.
+    #[error("trim: flight condition {name} is not finite ({value})")]
+    InvalidCondition {
+        /// Which component.
+        name: &'static str,
+        /// Its value.
+        value: f64,
+    },
+    /// The Newton iteration did not reach the tolerance.
+    #[error(
+        "trim: no steady flight at V = [{}, {}, {}] m/s found: Newton stopped after {iterations} iterations with residual {residual:e} (the condition may be beyond the airframe, e.g. |V| >= 1/Kc)",
+        velocity_ned[0], velocity_ned[1], velocity_ned[2]
+    )]
+    NotConverged {
+        /// The requested velocity, NED, m/s.
+        velocity_ned: [f64; 3],
+        /// Iterations run.
+        iterations: usize,
+        /// Largest velocity or rate derivative left, SI.
+        residual: f64,
+    },
+    /// The Newton matrix became singular.
+    #[error("trim: singular Newton matrix at iteration {iteration}")]
+    Singular {
+        /// The iteration.
+        iteration: usize,
+    },
+    /// The equations are solved only with a negative rotor speed: infeasible.
+    #[error(
+        "trim: infeasible, steady flight at V = [{}, {}, {}] m/s needs rotor {label} at {value} rev/s < 0",
+        velocity_ned[0], velocity_ned[1], velocity_ned[2]
+    )]
+    NegativeRotorSpeed {
+        /// The requested velocity, NED, m/s.
+        velocity_ned: [f64; 3],
+        /// Zero-based rotor index.
+        index: usize,
+        /// Rotor label.
+        label: &'static str,
+        /// The speed found, rev/s.
+        value: f64,
+    },
+    /// An iterate left the domain of the model (gimbal lock, non-finite values).
+    #[error("trim: iteration {iteration} left the model's domain: {source}")]
+    Domain {
+        /// The iteration.
+        iteration: usize,
+        /// What the model rejected.
+        source: InputError,
+    },
+}
+
+/// Hover trim from the closed form of MODEL.md: level, at rest at the origin,
+/// heading 0, all rotors at `n_h`.
+#[must_use]
+pub fn hover_trim(quad: &Quadrotor) -> Trim {
+    let hover = quad.hover_trim();
+    let f = quad.dynamics(&hover.x, &hover.u);
+    Trim {
+        x: hover.x,
+        u: hover.u,
+        iterations: 0,
+        residual: max_abs(&f[6..12]),
+    }
+}
+
+/// Steady vertical flight at body (= earth, since level) down velocity `w`,
+/// m/s: `w < 0` climbs, `w > 0` descends. See [`steady_trim`].
+pub fn climb_trim(quad: &Quadrotor, w: f64, options: &TrimOptions) -> Result<Trim, TrimError> {
+    steady_trim(
+        quad,
+        &SteadyFlight {
+            velocity_ned: [0.0, 0.0, w],
+            yaw: 0.0,
+        },
+        options,
+    )
+}
+
+fn max_abs(v: &[f64]) -> f64 {
+    v.iter().fold(0.0, |m, x| m.max(x.abs()))
+}
+
+/// Frame rotations `R_x(phi)`, `R_y(theta)`, `R_z(psi)` of MODEL.md and their
+/// derivatives.
+fn rx(phi: f64) -> (Matrix3<f64>, Matrix3<f64>) {
+    let (s, c) = phi.sin_cos();
+    (
+        Matrix3::new(1.0, 0.0, 0.0, 0.0, c, s, 0.0, -s, c),
+        Matrix3::new(0.0, 0.0, 0.0, 0.0, -s, c, 0.0, -c, -s),
+    )
+}
+
+fn ry(theta: f64) -> (Matrix3<f64>, Matrix3<f64>) {
+    let (s, c) = theta.sin_cos();
+    (
+        Matrix3::new(c, 0.0, -s, 0.0, 1.0, 0.0, s, 0.0, c),
+        Matrix3::new(-s, 0.0, -c, 0.0, 0.0, 0.0, c, 0.0, -s),
+    )
+}
+
+fn rz(psi: f64) -> Matrix3<f64> {
+    let (s, c) = psi.sin_cos();
+    Matrix3::new(c, s, 0.0, -s, c, 0.0, 0.0, 0.0, 1.0)
+}
+
+/// `V^b = R_E^b V^E` and its derivatives by roll and pitch.
+fn body_velocity(
+    phi: f64,
+    theta: f64,
+    psi: f64,
+    v_ned: &Vector3<f64>,
+) -> (Vector3<f64>, Vector3<f64>, Vector3<f64>) {
+    let (rx, drx) = rx(phi);
+    let (ry, dry) = ry(theta);
+    let vz = rz(psi) * v_ned;
+    (rx * ry * vz, drx * ry * vz, rx * dry * vz)
+}
+
+/// Trim for steady rectilinear flight by Newton's method on the generated
+/// dynamics and Jacobians, started from the closed-form hover trim. Errors
+/// report non-convergence (with the residual), a singular Newton matrix,
+/// iterates outside the model's domain and solutions with a negative rotor
+/// speed.
+pub fn steady_trim(
+    quad: &Quadrotor,
+    condition: &SteadyFlight,
+    options: &TrimOptions,
+) -> Result<Trim, TrimError> {
+    let names = ["v_n", "v_e", "v_d"];
+    for (name, value) in names.iter().zip(condition.velocity_ned) {
+        if !value.is_finite() {
+            return Err(TrimError::InvalidCondition { name, value });
+        }
+    }
+    if !condition.yaw.is_finite() {
+        return Err(TrimError::InvalidCondition {
+            name: "yaw",
+            value: condition.yaw,
+        });
+    }
+    let v_ned = Vector3::from(condition.velocity_ned);
+    let psi = condition.yaw;
+    let hover = quad.hover_trim();
+
+    // unknowns z = [phi, theta, n1, n2, n3, n4]
+    let mut z = SVector::<f64, 6>::new(0.0, 0.0, hover.u[0], hover.u[1], hover.u[2], hover.u[3]);
+    let point = |z: &SVector<f64, 6>| {
+        let (vb, dvb_phi, dvb_theta) = body_velocity(z[0], z[1], psi, &v_ned);
+        let mut x = [0.0; 12];
+        x[state::PHI] = z[0];
+        x[state::THETA] = z[1];
+        x[state::PSI] = psi;
+        x[state::U..=state::W].copy_from_slice(vb.as_slice());
+        let u = [z[2], z[3], z[4], z[5]];
+        (x, u, dvb_phi, dvb_theta)
+    };
+    let residual_at = |z: &SVector<f64, 6>, iteration: usize| {
+        let (x, u, dphi, dtheta) = point(z);
+        // the speeds' sign is checked at the end: an iterate may cross zero
+        Quadrotor::check(&x, &u.map(f64::abs))
+            .map_err(|source| TrimError::Domain { iteration, source })?;
+        let (f, a, b) = quad.dynamics_and_jacobians(&x, &u);
+        let r = SVector::<f64, 6>::from_column_slice(&f[6..12]);
+        Ok::<_, TrimError>((r, x, u, a, b, dphi, dtheta))
+    };
+
+    let mut iterations = 0;
+    let (mut r, mut x, mut u, mut a, mut b, mut dphi, mut dtheta) = residual_at(&z, 0)?;
+    let mut norm = r.amax();
+    while norm > options.tolerance {
+        if iterations >= options.max_iterations {
+            return Err(TrimError::NotConverged {
+                velocity_ned: condition.velocity_ned,
+                iterations,
+                residual: norm,
+            });
+        }
+        iterations += 1;
+        let a_mat = SMatrix::<f64, 12, 12>::from_column_slice(&a);
+        let b_mat = SMatrix::<f64, 12, 4>::from_column_slice(&b);
+        let a_vel = a_mat.fixed_view::<6, 3>(6, 6);
+        let mut jac = SMatrix::<f64, 6, 6>::zeros();
+        jac.set_column(0, &(a_mat.fixed_view::<6, 1>(6, state::PHI) + a_vel * dphi));
+        jac.set_column(
+            1,
+            &(a_mat.fixed_view::<6, 1>(6, state::THETA) + a_vel * dtheta),
+        );
+        jac.fixed_view_mut::<6, 4>(0, 2)
+            .copy_from(&b_mat.fixed_view::<6, 4>(6, 0));
+        let step = jac
+            .lu()
+            .solve(&r)
+            .filter(|s| s.iter().all(|v| v.is_finite()))
+            .ok_or(TrimError::Singular {
+                iteration: iterations,
+            })?;
+        // damped Newton: halve the step until the residual drops
+        let mut scale = 1.0;
+        let mut accepted = false;
+        for _ in 0..40 {
+            let candidate = z - step * scale;
+            if let Ok(next) = residual_at(&candidate, iterations) {
+                let next_norm = next.0.amax();
+                if next_norm < norm {
+                    z = candidate;
+                    (r, x, u, a, b, dphi, dtheta) = next;
+                    norm = next_norm;
+                    accepted = true;
+                    break;
+                }
+            }
+            scale *= 0.5;
+        }
+        if !accepted {
+            return Err(TrimError::NotConverged {
+                velocity_ned: condition.velocity_ned,
+                iterations,
+                residual: norm,
+            });
+        }
+    }
+    if let Some(index) = (0..rotor::COUNT).find(|&i| u[i] < 0.0) {
+        return Err(TrimError::NegativeRotorSpeed {
+            velocity_ned: condition.velocity_ned,
+            index,
+            label: rotor::LABELS[index],
+            value: u[index],
+        });
+    }
+    Ok(Trim {
+        x,
+        u,
+        iterations,
+        residual: norm,
+    })
+}
