@@ -1,0 +1,172 @@
+//! Lowering of IR instructions to the small set of forms the emitted Rust
+//! uses, shared by the emitter and the reference evaluator so that both
+//! compute the same thing, and liveness (which values an output needs).
+
+use crate::ir::{Function, Instruction, Op};
+
+/// An arithmetic operator written as Rust infix.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) enum BinOp {
+    Add,
+    Sub,
+    Mul,
+    Div,
+}
+
+/// One SSA value as the emitted code computes it.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(crate) enum Lowered {
+    /// `input[index]`.
+    Input { input: usize, index: usize },
+    /// A constant with these bits.
+    Const(u64),
+    /// `a OP b`.
+    Binary(BinOp, usize, usize),
+    /// `-a`.
+    Neg(usize),
+    /// `a * a` (`sq`, `constpow` with exponent 2).
+    Square(usize),
+    /// `a * a * a` (`constpow` with exponent 3).
+    Cube(usize),
+    /// `(a * a) * (a * a)` (`constpow` with exponent 4).
+    Fourth(usize),
+    /// `2.0 * a`.
+    Twice(usize),
+    /// `1.0 / a` (`inv`, `constpow` with exponent -1).
+    Recip(usize),
+    /// `-1`, `1`, or `a` itself for a zero or NaN.
+    Sign(usize),
+    /// `math::NAME(a)`, `NAME` the op's name.
+    Call1(Op, usize),
+    /// `math::NAME(a, b)`, `NAME` the op's name (`pow` for `constpow`).
+    Call2(Op, usize, usize),
+}
+
+impl Lowered {
+    /// The value ids this form reads.
+    pub(crate) fn operands(&self) -> impl Iterator<Item = usize> {
+        let (first, second) = match *self {
+            Lowered::Input { .. } | Lowered::Const(_) => (None, None),
+            Lowered::Neg(a)
+            | Lowered::Square(a)
+            | Lowered::Cube(a)
+            | Lowered::Fourth(a)
+            | Lowered::Twice(a)
+            | Lowered::Recip(a)
+            | Lowered::Sign(a)
+            | Lowered::Call1(_, a) => (Some(a), None),
+            Lowered::Binary(_, a, b) | Lowered::Call2(_, a, b) => (Some(a), Some(b)),
+        };
+        first.into_iter().chain(second)
+    }
+}
+
+/// The constant exponent of a `constpow`, if operand `b` is a `const`.
+fn const_exponent(function: &Function, b: usize) -> Option<f64> {
+    match function.instructions.get(b) {
+        Some(Instruction::Const { bits, .. }) => Some(f64::from_bits(*bits)),
+        _ => None,
+    }
+}
+
+/// Lowers one instruction. Arity is assumed checked; a missing operand reads
+/// as value 0 (which validation rules out) rather than panicking.
+pub(crate) fn lower_instruction(function: &Function, instruction: &Instruction) -> Lowered {
+    let (op, args) = match instruction {
+        Instruction::Input { input, index } => {
+            return Lowered::Input {
+                input: *input,
+                index: *index,
+            };
+        }
+        Instruction::Const { bits, .. } => return Lowered::Const(*bits),
+        Instruction::Apply { op, args } => (*op, args),
+    };
+    let a = args.first().copied().unwrap_or(0);
+    let b = args.get(1).copied().unwrap_or(0);
+    match op {
+        Op::Add => Lowered::Binary(BinOp::Add, a, b),
+        Op::Sub => Lowered::Binary(BinOp::Sub, a, b),
+        Op::Mul => Lowered::Binary(BinOp::Mul, a, b),
+        Op::Div => Lowered::Binary(BinOp::Div, a, b),
+        Op::Neg => Lowered::Neg(a),
+        Op::Sq => Lowered::Square(a),
+        Op::Twice => Lowered::Twice(a),
+        Op::Inv => Lowered::Recip(a),
+        Op::Sign => Lowered::Sign(a),
+        Op::Constpow => match const_exponent(function, b) {
+            // Exact small powers as products: cheaper than `pow`, no libm call.
+            Some(2.0) => Lowered::Square(a),
+            Some(3.0) => Lowered::Cube(a),
+            Some(4.0) => Lowered::Fourth(a),
+            Some(-1.0) => Lowered::Recip(a),
+            _ => Lowered::Call2(Op::Pow, a, b),
+        },
+        Op::Sqrt
+        | Op::Exp
+        | Op::Log
+        | Op::Sin
+        | Op::Cos
+        | Op::Tan
+        | Op::Asin
+        | Op::Acos
+        | Op::Atan
+        | Op::Sinh
+        | Op::Cosh
+        | Op::Tanh
+        | Op::Fabs
+        | Op::Floor
+        | Op::Ceil => Lowered::Call1(op, a),
+        Op::Pow | Op::Atan2 | Op::Fmin | Op::Fmax | Op::Copysign | Op::Hypot => {
+            Lowered::Call2(op, a, b)
+        }
+    }
+}
+
+/// Lowers every instruction of a function, in order.
+pub(crate) fn lower(function: &Function) -> Vec<Lowered> {
+    function
+        .instructions
+        .iter()
+        .map(|instruction| lower_instruction(function, instruction))
+        .collect()
+}
+
+/// Which values some output needs, through the lowered forms (so that the
+/// exponent of a `constpow` written as a product is not live).
+pub(crate) fn liveness(function: &Function, lowered: &[Lowered]) -> Vec<bool> {
+    let mut live = vec![false; lowered.len()];
+    for output in &function.outputs {
+        for nonzero in &output.nonzeros {
+            if let Some(flag) = live.get_mut(nonzero.value) {
+                *flag = true;
+            }
+        }
+    }
+    for id in (0..lowered.len()).rev() {
+        if !live.get(id).copied().unwrap_or(false) {
+            continue;
+        }
+        if let Some(form) = lowered.get(id) {
+            for operand in form.operands() {
+                if let Some(flag) = live.get_mut(operand) {
+                    *flag = true;
+                }
+            }
+        }
+    }
+    live
+}
+
+/// Which inputs a live `input` instruction reads.
+pub(crate) fn used_inputs(function: &Function, lowered: &[Lowered], live: &[bool]) -> Vec<bool> {
+    let mut used = vec![false; function.inputs.len()];
+    for (form, &is_live) in lowered.iter().zip(live) {
+        if let (Lowered::Input { input, .. }, true) = (form, is_live) {
+            if let Some(flag) = used.get_mut(*input) {
+                *flag = true;
+            }
+        }
+    }
+    used
+}
