@@ -294,14 +294,14 @@ def _json_files(directory):
     return sorted(name for name in os.listdir(directory) if name.endswith(".json"))
 
 
-def write(directory):
+def write(directory, log=print):
     """Write every IR file into `directory`, only files whose text changed; remove stale `.json` files."""
     os.makedirs(directory, exist_ok=True)
     files = render()
     for name in _json_files(directory):
         if name not in files:
             os.remove(os.path.join(directory, name))
-            print(f"removed {os.path.join(directory, name)}")
+            log(f"removed {os.path.join(directory, name)}")
     for name, text in files.items():
         path = os.path.join(directory, name)
         data = text.encode("utf-8")
@@ -311,19 +311,14 @@ def write(directory):
                     continue
         with open(path, "wb") as out:
             out.write(data)
-        print(f"wrote {path}")
+        log(f"wrote {path}")
 
 
 def check(directory):
     """Messages for every IR file in `directory` that differs from a fresh export; empty when up to date."""
     problems = []
     with tempfile.TemporaryDirectory() as fresh_dir:
-        with open(os.devnull, "w") as quiet:
-            stdout, sys.stdout = sys.stdout, quiet
-            try:
-                write(fresh_dir)
-            finally:
-                sys.stdout = stdout
+        write(fresh_dir, log=lambda _message: None)
         fresh = _json_files(fresh_dir)
         present = _json_files(directory) if os.path.isdir(directory) else []
         for name in sorted(set(fresh) | set(present)):

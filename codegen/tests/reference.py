@@ -44,7 +44,7 @@ def gravity_body(phi, theta, psi, m, g):
 
 def thrust_torque(n, w, a):
     """Per-rotor T, Q from `C_T(J)`, `C_Q(J)` with `J = V_a/(n*D)`, `V_a = -w` (n != 0)."""
-    n = np.asarray(n, float)
+    n = np.asarray(n)
     Va = -w
     J = Va / (n * a["D"])
     CT = a["CT0"] + a["CT1"] * J + a["CT2"] * J**2
@@ -56,8 +56,8 @@ def thrust_torque(n, w, a):
 
 def rotor_forces_moments(n, w, a):
     T, Q = thrust_torque(n, w, a)
-    force = np.zeros(3)
-    moment = np.zeros(3)
+    force = np.zeros(3, dtype=T.dtype)
+    moment = np.zeros(3, dtype=T.dtype)
     for i in range(4):
         r_i = np.array([*(a["l"] / 2 * ROTOR_POSITIONS[i]), 0.0])
         F_i = np.array([0.0, 0.0, -T[i]])
@@ -71,7 +71,7 @@ def drag(V, n, a):
 
 
 def rotor_momentum(n, a):
-    return np.array([0.0, 0.0, a["Jp"] * np.sum(SPIN * 2 * np.pi * np.asarray(n))])
+    return np.array([0.0, 0.0, a["Jp"] * np.sum(SPIN * 2 * np.pi * np.asarray(n))], dtype=np.asarray(n).dtype)
 
 
 def rigid_body_xdot(x, force, moment, a):
@@ -98,6 +98,21 @@ def quadrotor_xdot(x, n, a):
     V = x[6:9]
     F_T, moment = rotor_forces_moments(n, V[2], a)
     return _xdot(x, F_T + drag(V, n, a), moment, a, rotor_momentum(n, a))
+
+
+def complex_step(f, z, h=1e-30):
+    """Jacobian of `f` at real `z` by complex steps: exact to round-off, no cancellation.
+
+    `f` must be analytic and written with operations that carry complex numbers
+    (everything in this module is).
+    """
+    z = np.asarray(z, float)
+    columns = []
+    for j in range(z.size):
+        zc = z.astype(complex)
+        zc[j] += 1j * h
+        columns.append(np.imag(f(zc)) / h)
+    return np.stack(columns, axis=1)
 
 
 def central_difference(f, z, h):

@@ -1,4 +1,6 @@
-"""The exported Jacobians against central finite differences of the numpy reference model."""
+"""The exported Jacobians against derivatives of the numpy reference model:
+central finite differences (loose, round-off limited) and complex steps
+(exact to round-off, so the tolerance is tight)."""
 
 import numpy as np
 import pytest
@@ -14,6 +16,11 @@ def check_against_fd(A, B, f_x, f_u, x, u):
     B_fd = reference.central_difference(f_u, u, 1e-6 * np.maximum(1.0, np.abs(u)))
     np.testing.assert_allclose(A, A_fd, rtol=1e-6, atol=1e-6 * max(1.0, np.max(np.abs(A_fd))))
     np.testing.assert_allclose(B, B_fd, rtol=1e-6, atol=1e-6 * max(1.0, np.max(np.abs(B_fd))))
+    A_cs = reference.complex_step(f_x, x)
+    B_cs = reference.complex_step(f_u, u)
+    scale = max(np.max(np.abs(A_cs)), np.max(np.abs(B_cs)))
+    np.testing.assert_allclose(A, A_cs, rtol=1e-10, atol=1e-13 * scale)
+    np.testing.assert_allclose(B, B_cs, rtol=1e-10, atol=1e-13 * scale)
 
 
 def test_quadrotor_jacobians_match_finite_differences(rng):
@@ -45,6 +52,20 @@ def test_rigid_body_jacobians_match_finite_differences(rng):
             lambda z: reference.rigid_body_xdot(x, z[0:3], z[3:6], a),
             x, u,
         )
+
+
+def test_jacobians_at_extreme_points():
+    """Large rates, very unequal inertia, strong wrench: where finite differences lose digits to round-off."""
+    x = np.array([
+        67.1, -72.5, -58.0, -1.648, 0.4969, 1.5018, 1.474, -5.906, 9.673, -2.277, 0.2424, 2.810,
+    ])
+    wrench = np.array([-22.3, 423.7, 528.7, -76.5, 122.5, -11.3])
+    body = {"m": 32.4, "g": 8.38, "Jx": 0.00102, "Jy": 0.00587, "Jz": 0.00464, "Jxz": -0.00193}
+    A, B = evaluate(casadi_function("rigid_body", "jacobians"), x, wrench, [body[k] for k in RIGID_BODY_ORDER])
+    A_cs = reference.complex_step(lambda z: reference.rigid_body_xdot(z, wrench[:3], wrench[3:], body), x)
+    B_cs = reference.complex_step(lambda z: reference.rigid_body_xdot(x, z[:3], z[3:], body), wrench)
+    np.testing.assert_allclose(A, A_cs, rtol=1e-11, atol=1e-13 * np.max(np.abs(A_cs)))
+    np.testing.assert_allclose(B, B_cs, rtol=1e-11, atol=1e-13 * np.max(np.abs(B_cs)))
 
 
 @pytest.mark.parametrize("model", ["rigid_body", "quadrotor"])
