@@ -298,6 +298,40 @@ def model_ir(model, doc, functions):
     }
 
 
+def _is_scalar(value):
+    return not isinstance(value, (dict, list))
+
+
+def _is_leaf(value):
+    """A list of scalars, or an object whose values are scalars or lists of scalars."""
+    if isinstance(value, list):
+        return all(_is_scalar(v) for v in value)
+    if isinstance(value, dict):
+        return all(_is_scalar(v) or (isinstance(v, list) and all(_is_scalar(x) for x in v))
+                   for v in value.values())
+    return True
+
+
+_LINE = 120
+
+
+def _dump(value, indent):
+    if _is_leaf(value):
+        line = json.dumps(value, allow_nan=False, ensure_ascii=False, separators=(", ", ": "))
+        if _is_scalar(value) or len(line) <= _LINE or not value:
+            return line
+    pad = "  " * (indent + 1)
+    if isinstance(value, list):
+        items = [pad + _dump(v, indent + 1) for v in value]
+        return "[\n" + ",\n".join(items) + "\n" + "  " * indent + "]"
+    items = [pad + json.dumps(k) + ": " + _dump(v, indent + 1) for k, v in value.items()]
+    return "{\n" + ",\n".join(items) + "\n" + "  " * indent + "}"
+
+
 def dumps(ir_object):
-    """Deterministic JSON text: insertion-ordered keys, two-space indent, final newline."""
-    return json.dumps(ir_object, indent=2, allow_nan=False) + "\n"
+    """Deterministic JSON text: insertion-ordered keys, two-space indent, final newline.
+
+    Short leaves (an instruction, a non-zero, a label list) stay on one line, so a
+    model edit reads as a diff of whole instructions.
+    """
+    return _dump(ir_object, 0) + "\n"
