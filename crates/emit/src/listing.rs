@@ -81,7 +81,11 @@ pub(crate) fn function_listing(ir: &Ir, function: &Function) -> String {
     let mut text = String::new();
     let _ = writeln!(text, "{}::{}", ir.model, function.name);
     for line in function.doc.iter().flat_map(|line| split_lines(line)) {
-        let _ = writeln!(text, "  {line}");
+        if line.is_empty() {
+            text.push('\n');
+        } else {
+            let _ = writeln!(text, "  {line}");
+        }
     }
     text.push_str("inputs:\n");
     for input in &function.inputs {
@@ -93,8 +97,7 @@ pub(crate) fn function_listing(ir: &Ir, function: &Function) -> String {
             input.labels.join(" ")
         );
     }
-    let lowered = lower::lower(function);
-    let live = lower::liveness(function, &lowered);
+    let live = lower::ir_liveness(function);
     for (id, instruction) in function.instructions.iter().enumerate() {
         if let Some(rhs) = rhs(function, instruction) {
             let dead = if live.get(id).copied().unwrap_or(false) {

@@ -135,7 +135,28 @@ pub(crate) fn lower(function: &Function) -> Vec<Lowered> {
 /// Which values some output needs, through the lowered forms (so that the
 /// exponent of a `constpow` written as a product is not live).
 pub(crate) fn liveness(function: &Function, lowered: &[Lowered]) -> Vec<bool> {
-    let mut live = vec![false; lowered.len()];
+    live_values(function, |id| {
+        lowered.get(id).into_iter().flat_map(Lowered::operands)
+    })
+}
+
+/// Which values some output needs, through the IR's own operands.
+pub(crate) fn ir_liveness(function: &Function) -> Vec<bool> {
+    live_values(function, |id| {
+        function
+            .instructions
+            .get(id)
+            .map_or(&[][..], Instruction::args)
+            .iter()
+            .copied()
+    })
+}
+
+fn live_values<I: Iterator<Item = usize>>(
+    function: &Function,
+    operands: impl Fn(usize) -> I,
+) -> Vec<bool> {
+    let mut live = vec![false; function.instructions.len()];
     for output in &function.outputs {
         for nonzero in &output.nonzeros {
             if let Some(flag) = live.get_mut(nonzero.value) {
@@ -143,15 +164,14 @@ pub(crate) fn liveness(function: &Function, lowered: &[Lowered]) -> Vec<bool> {
             }
         }
     }
-    for id in (0..lowered.len()).rev() {
+    // Operands come strictly earlier, so one backward sweep suffices.
+    for id in (0..live.len()).rev() {
         if !live.get(id).copied().unwrap_or(false) {
             continue;
         }
-        if let Some(form) = lowered.get(id) {
-            for operand in form.operands() {
-                if let Some(flag) = live.get_mut(operand) {
-                    *flag = true;
-                }
+        for operand in operands(id) {
+            if let Some(flag) = live.get_mut(operand) {
+                *flag = true;
             }
         }
     }

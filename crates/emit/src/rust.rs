@@ -252,8 +252,8 @@ impl<'a> Emitter<'a> {
 
                 #[test]
                 fn every_literal_round_trips_bit_for_bit() {
-                    for (i, (value, bits)) in LITERALS.iter().enumerate() {
-                        assert_eq!(value.to_bits(), *bits, "literal {i}: {value:?}");
+                    for (i, &(value, bits)) in LITERALS.iter().enumerate() {
+                        assert_eq!(value.to_bits(), bits, "literal {i}: {value:?}");
                     }
                 }
             }
@@ -339,11 +339,12 @@ fn input_doc(lines: &mut Vec<String>, input: &Input, used: bool) {
     } else {
         " (not used by this function)"
     };
+    let len = input.labels.len();
     lines.push(format!(
-        "- `{}`: {}; {} entries{unused}:",
+        "- `{}`: {}; {len} entr{}{unused}:",
         input.name,
         one_line(&input.doc),
-        input.labels.len()
+        if len == 1 { "y" } else { "ies" },
     ));
     for (index, (label, unit)) in input.labels.iter().zip(&input.units).enumerate() {
         lines.push(format!("  - {index}: `{label}` ({})", one_line(unit)));
@@ -405,12 +406,23 @@ fn one_line(text: &str) -> String {
 
 /// Formats tokens as a Rust file; on failure the error carries the tokens.
 pub(crate) fn format_file(file: &str, tokens: TokenStream) -> Result<String, EmitError> {
-    match syn::parse2::<syn::File>(tokens.clone()) {
-        Ok(parsed) => Ok(prettyplease::unparse(&parsed)),
-        Err(e) => Err(EmitError::Format {
-            file: file.to_owned(),
-            message: e.to_string(),
-            tokens: tokens.to_string(),
-        }),
-    }
+    let parsed = syn::parse2::<syn::File>(tokens.clone()).map_err(|e| EmitError::Format {
+        file: file.to_owned(),
+        message: e.to_string(),
+        tokens: tokens.to_string(),
+    })?;
+    // Item by item, so that items are separated by a blank line, as rustfmt
+    // would leave them (prettyplease puts none).
+    let items: Vec<String> = parsed
+        .items
+        .into_iter()
+        .map(|item| {
+            prettyplease::unparse(&syn::File {
+                shebang: None,
+                attrs: Vec::new(),
+                items: vec![item],
+            })
+        })
+        .collect();
+    Ok(items.join("\n"))
 }

@@ -1,0 +1,31 @@
+//! Prints the emitted Rust (or, with `--listing FUNCTION`, a listing) of an IR file.
+
+use std::process::ExitCode;
+
+fn main() -> ExitCode {
+    let args: Vec<String> = std::env::args().skip(1).collect();
+    let Some(path) = args.first() else {
+        eprintln!("usage: emit IR.json [--listing FUNCTION]");
+        return ExitCode::from(2);
+    };
+    let result = std::fs::read_to_string(path)
+        .map_err(|e| format!("{path}: {e}"))
+        .and_then(|json| dronegen_emit::parse(&json, path).map_err(|e| e.to_string()))
+        .and_then(|ir| match args.get(1).map(String::as_str) {
+            Some("--listing") => {
+                let function = args.get(2).map_or("", String::as_str);
+                dronegen_emit::listing(&ir, function).map_err(|e| e.to_string())
+            }
+            _ => dronegen_emit::emit(&ir).map_err(|e| e.to_string()),
+        });
+    match result {
+        Ok(text) => {
+            print!("{text}");
+            ExitCode::SUCCESS
+        }
+        Err(message) => {
+            eprintln!("error: {message}");
+            ExitCode::FAILURE
+        }
+    }
+}
