@@ -44,12 +44,18 @@ impl LqrWeights {
 }
 
 impl Default for LqrWeights {
-    /// Bryson's rule with: position 0.1 m, roll and pitch 0.1 rad, heading
-    /// 0.2 rad, velocity 0.5 m/s, roll and pitch rates 1 rad/s, yaw rate
-    /// 2 rad/s, rotor speeds 10 rev/s.
+    /// Bryson's rule with: horizontal position 1 m, height 0.5 m, roll and
+    /// pitch 0.35 rad (20 deg), heading 0.5 rad, velocity 1 m/s, body rates
+    /// 3 rad/s, rotor speeds 10 rev/s.
+    ///
+    /// Taking the 1 m step of the `step` scenario as the acceptable position
+    /// deviation keeps that step gentle (default airframe: peak rotor speed
+    /// about 1.2 `n_h`, tilt about 12 deg, settled within 5 cm in about 4 s);
+    /// the attitude and rate limits recover a 20 deg tilt in about 2.5 s without
+    /// driving a rotor near zero.
     fn default() -> Self {
         Self::bryson(
-            [0.1, 0.1, 0.1, 0.1, 0.1, 0.2, 0.5, 0.5, 0.5, 1.0, 1.0, 2.0],
+            [1.0, 1.0, 0.5, 0.35, 0.35, 0.5, 1.0, 1.0, 1.0, 3.0, 3.0, 3.0],
             [10.0; 4],
         )
     }

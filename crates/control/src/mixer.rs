@@ -73,8 +73,8 @@ impl Mixer {
     /// coefficients of `params` (assumed validated, e.g. those of a
     /// [`drone_dynamics::Quadrotor`]).
     pub fn new(params: &QuadrotorParams) -> Result<Self, MixerError> {
-        let k = params.rho * params.d.powi(4) * params.ct0;
-        let kq = params.rho * params.d.powi(5) * params.cq0;
+        let k = params.thrust_constant();
+        let kq = params.torque_constant();
         let half = params.l / 2.0;
         let allocation = Matrix4::from_fn(|row, i| {
             let [x, y] = rotor::POSITION[i];

@@ -1,0 +1,110 @@
+//! The SVG plot: position, attitude (degrees) and rotor speeds against time.
+
+use crate::run::{SimError, Trajectory};
+use core::f64::consts::PI;
+use drone_dynamics::{rotor, state};
+use plotters::prelude::*;
+
+const COLORS: [RGBColor; 4] = [
+    RGBColor(31, 119, 180),
+    RGBColor(214, 39, 40),
+    RGBColor(44, 160, 44),
+    RGBColor(148, 103, 189),
+];
+
+/// One panel: a title, a y label and named series of `(t, value)`.
+struct Panel {
+    title: &'static str,
+    y_label: &'static str,
+    series: Vec<(&'static str, Vec<(f64, f64)>)>,
+}
+
+fn range(panel: &Panel) -> (f64, f64) {
+    let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
+    for (_, points) in &panel.series {
+        for &(_, v) in points {
+            lo = lo.min(v);
+            hi = hi.max(v);
+        }
+    }
+    if !(lo.is_finite() && hi.is_finite()) {
+        return (-1.0, 1.0);
+    }
+    let pad = ((hi - lo) * 0.05).max(1e-3 * hi.abs().max(1.0));
+    (lo - pad, hi + pad)
+}
+
+fn panels(trajectory: &Trajectory) -> [Panel; 3] {
+    let column = |f: &dyn Fn(&crate::run::Sample) -> f64| -> Vec<(f64, f64)> {
+        trajectory.samples.iter().map(|s| (s.t, f(s))).collect()
+    };
+    let deg = 180.0 / PI;
+    [
+        Panel {
+            title: "position (NED)",
+            y_label: "m",
+            series: (state::P_N..=state::P_D)
+                .map(|i| (state::LABELS[i], column(&|s| s.x[i])))
+                .collect(),
+        },
+        Panel {
+            title: "attitude",
+            y_label: "deg",
+            series: (state::PHI..=state::PSI)
+                .map(|i| (state::LABELS[i], column(&|s| s.x[i] * deg)))
+                .collect(),
+        },
+        Panel {
+            title: "rotor speeds",
+            y_label: "rev/s",
+            series: (0..rotor::COUNT)
+                .map(|i| (rotor::LABELS[i], column(&|s| s.u[i])))
+                .collect(),
+        },
+    ]
+}
+
+/// Draws the three panels of `trajectory` into the SVG file `path`.
+pub fn plot_svg(trajectory: &Trajectory, path: &str) -> Result<(), SimError> {
+    let fail = |e: &dyn std::fmt::Display| SimError::Plot {
+        path: path.to_string(),
+        message: e.to_string(),
+    };
+    let t_end = trajectory.last().map_or(1.0, |s| s.t).max(1e-9);
+    let root = SVGBackend::new(path, (900, 900)).into_drawing_area();
+    root.fill(&WHITE).map_err(|e| fail(&e))?;
+    let areas = root.split_evenly((3, 1));
+    for (area, panel) in areas.iter().zip(panels(trajectory)) {
+        let (lo, hi) = range(&panel);
+        let mut chart = ChartBuilder::on(area)
+            .caption(panel.title, ("sans-serif", 18))
+            .margin(8)
+            .x_label_area_size(30)
+            .y_label_area_size(60)
+            .build_cartesian_2d(0.0..t_end, lo..hi)
+            .map_err(|e| fail(&e))?;
+        chart
+            .configure_mesh()
+            .x_desc("t (s)")
+            .y_desc(panel.y_label)
+            .draw()
+            .map_err(|e| fail(&e))?;
+        for (k, (label, points)) in panel.series.into_iter().enumerate() {
+            let color = COLORS[k % COLORS.len()];
+            chart
+                .draw_series(LineSeries::new(points, color.stroke_width(2)))
+                .map_err(|e| fail(&e))?
+                .label(label)
+                .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], color));
+        }
+        chart
+            .configure_series_labels()
+            .background_style(WHITE.mix(0.8))
+            .border_style(BLACK)
+            .position(SeriesLabelPosition::UpperRight)
+            .draw()
+            .map_err(|e| fail(&e))?;
+    }
+    root.present().map_err(|e| fail(&e))?;
+    Ok(())
+}
