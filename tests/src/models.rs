@@ -100,6 +100,20 @@ pub fn quadrotor_xdot(x: &State, n: &Vector4<f64>, p: &Airframe) -> State {
     rigid_body_equations(x, &(thrust + drag), &moment, &h_r, &p.body)
 }
 
+/// [`rigid_body_xdot`] on the flat arrays the generated functions take:
+/// `x` (12), `u = [X, Y, Z, L, M, N]`, `params = [m, g, Jx, Jy, Jz, Jxz]`.
+pub fn rigid_body_dynamics(x: &[f64; 12], u: &[f64; 6], params: &[f64; 6]) -> [f64; 12] {
+    let body = MassProperties::from_array(params);
+    rigid_body_xdot(&State::from(*x), &Vector6::from(*u), &body).into()
+}
+
+/// [`quadrotor_xdot`] on the flat arrays the generated functions take:
+/// `x` (12), `u = [n1, n2, n3, n4]`, `params` (17, `MODEL.md` order).
+pub fn quadrotor_dynamics(x: &[f64; 12], u: &[f64; 4], params: &[f64; 17]) -> [f64; 12] {
+    let p = Airframe::from_array(params);
+    quadrotor_xdot(&State::from(*x), &Vector4::from(*u), &p).into()
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

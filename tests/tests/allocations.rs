@@ -1,0 +1,113 @@
+//! No evaluation allocates: a counting global allocator around `System`,
+//! in its own test binary so it counts nothing but this file's one test.
+
+use std::alloc::{GlobalAlloc, Layout, System};
+use std::hint::black_box;
+use std::sync::atomic::{AtomicUsize, Ordering};
+
+use drone_dynamics::{Quadrotor, QuadrotorParams, RigidBody, RigidBodyParams, blocks};
+
+/// Counts every allocation and reallocation, then defers to `System`.
+struct CountingAllocator;
+
+static ALLOCATIONS: AtomicUsize = AtomicUsize::new(0);
+
+// SAFETY: every call is forwarded unchanged to `System`, which upholds the
+// `GlobalAlloc` contract; counting has no effect on the memory handed out.
+unsafe impl GlobalAlloc for CountingAllocator {
+    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
+        ALLOCATIONS.fetch_add(1, Ordering::SeqCst);
+        // SAFETY: same contract as the caller's.
+        unsafe { System.alloc(layout) }
+    }
+
+    unsafe fn alloc_zeroed(&self, layout: Layout) -> *mut u8 {
+        ALLOCATIONS.fetch_add(1, Ordering::SeqCst);
+        // SAFETY: same contract as the caller's.
+        unsafe { System.alloc_zeroed(layout) }
+    }
+
+    unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
+        ALLOCATIONS.fetch_add(1, Ordering::SeqCst);
+        // SAFETY: same contract as the caller's.
+        unsafe { System.realloc(ptr, layout, new_size) }
+    }
+
+    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
+        // SAFETY: same contract as the caller's.
+        unsafe { System.dealloc(ptr, layout) }
+    }
+}
+
+#[global_allocator]
+static GLOBAL: CountingAllocator = CountingAllocator;
+
+/// Allocations made while `f` runs.
+fn allocations_during(f: impl FnOnce()) -> usize {
+    let before = ALLOCATIONS.load(Ordering::SeqCst);
+    f();
+    ALLOCATIONS.load(Ordering::SeqCst) - before
+}
+
+/// One test function, so no other test thread allocates while it counts.
+#[test]
+fn evaluation_does_not_allocate() {
+    let quad = Quadrotor::new(QuadrotorParams::default()).expect("valid");
+    let rigid = RigidBody::new(RigidBodyParams::default()).expect("valid");
+    let params = quad.params().to_array();
+    let x = [
+        1.0, -2.0, -3.0, 0.1, -0.2, 0.3, 1.5, -0.5, 0.2, 0.3, -0.1, 0.05,
+    ];
+    let n = [70.0, 71.0, 72.0, 73.0];
+    let w = [1.0, 2.0, -12.0, 0.1, -0.1, 0.01];
+    let euler = [0.1, -0.2, 0.3];
+    let v = [1.5, -0.5, 0.2];
+    let rates = [0.3, -0.1, 0.05];
+
+    let count = allocations_during(|| {
+        for _ in 0..10 {
+            black_box(quad.dynamics(black_box(&x), black_box(&n)));
+            black_box(quad.jacobians(black_box(&x), black_box(&n)));
+            black_box(quad.dynamics_and_jacobians(black_box(&x), black_box(&n)));
+            black_box(quad.checked_dynamics(black_box(&x), black_box(&n)).ok());
+            black_box(quad.hover_trim());
+            black_box(rigid.dynamics(black_box(&x), black_box(&w)));
+            black_box(rigid.jacobians(black_box(&x), black_box(&w)));
+            black_box(rigid.dynamics_and_jacobians(black_box(&x), black_box(&w)));
+            black_box(blocks::rotation_earth_to_body(black_box(&euler)));
+            black_box(blocks::euler_rate_matrix(black_box(&euler)));
+            black_box(blocks::euler_rate_matrix_inverse(black_box(&euler)));
+            black_box(blocks::gravity_body(
+                black_box(&euler),
+                black_box(&[1.2, 9.81]),
+            ));
+            black_box(blocks::velocity_ned(black_box(&euler), black_box(&v)));
+            black_box(blocks::drag_force(
+                black_box(&v),
+                black_box(&n),
+                black_box(&params),
+            ));
+            black_box(blocks::rotor_thrust_torque(
+                black_box(&n),
+                black_box(&v),
+                black_box(&params),
+            ));
+            black_box(blocks::rotor_forces_moments(
+                black_box(&n),
+                black_box(&v),
+                black_box(&params),
+            ));
+            black_box(blocks::angular_momentum(
+                black_box(&rates),
+                black_box(&n),
+                black_box(&params),
+            ));
+        }
+    });
+    // Sanity: the counter sees allocations at all.
+    let boxed = allocations_during(|| {
+        black_box(Box::new(black_box(1u64)));
+    });
+    assert_eq!(boxed, 1, "the counting allocator must see a Box");
+    assert_eq!(count, 0, "evaluation allocated {count} times");
+}

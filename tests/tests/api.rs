@@ -1,0 +1,372 @@
+//! The hand-written API of `drone-dynamics`: parameter names, defaults,
+//! conversions and validation; the checked evaluation functions.
+
+use drone_dynamics::{
+    InputError, ParamError, Quadrotor, QuadrotorParams, RigidBody, RigidBodyParams, hover_trim,
+    rotor, state, wrench,
+};
+use dronegen_tests::{Airframe, MassProperties, SplitMix64, rotors, sampling};
+
+#[test]
+fn names_are_model_md_order() {
+    assert_eq!(QuadrotorParams::NAMES, Airframe::NAMES);
+    assert_eq!(RigidBodyParams::NAMES, MassProperties::NAMES);
+    assert_eq!(QuadrotorParams::LEN, 17);
+    assert_eq!(RigidBodyParams::LEN, 6);
+    assert_eq!(
+        state::LABELS,
+        [
+            "p_n", "p_e", "p_d", "phi", "theta", "psi", "u", "v", "w", "p", "q", "r"
+        ]
+    );
+    assert_eq!(rotor::LABELS, ["n1", "n2", "n3", "n4"]);
+    assert_eq!(wrench::LABELS, ["X", "Y", "Z", "L", "M", "N"]);
+    assert_eq!(rotor::SPIN, rotors::SPIN);
+    assert_eq!(rotor::POSITION, rotors::LAYOUT);
+    let indices = [
+        state::P_N,
+        state::P_E,
+        state::P_D,
+        state::PHI,
+        state::THETA,
+        state::PSI,
+        state::U,
+        state::V,
+        state::W,
+        state::P,
+        state::Q,
+        state::R,
+    ];
+    assert_eq!(indices, core::array::from_fn(|i| i));
+}
+
+#[test]
+fn named_fields_follow_names() {
+    // Each field set through its name lands at its MODEL.md index.
+    for (i, name) in QuadrotorParams::NAMES.iter().enumerate() {
+        let mut p = QuadrotorParams::default();
+        p.set(name, 1000.0 + i as f64).expect("known name");
+        assert_eq!(p.to_array()[i], 1000.0 + i as f64, "{name}");
+        assert_eq!(p.get(name), Some(1000.0 + i as f64));
+    }
+    let p = QuadrotorParams::default();
+    assert_eq!(
+        (p.m, p.g, p.jx, p.jy, p.jz, p.jxz, p.jp, p.l, p.d, p.rho),
+        (
+            1.2, 9.81, 0.0123, 0.0123, 0.0224, 0.0, 6.0e-5, 0.32, 0.254, 1.225
+        )
+    );
+    assert_eq!(
+        (p.ct0, p.ct1, p.ct2, p.cq0, p.cq1, p.cq2, p.kc),
+        (0.11, 0.0, 0.0, 0.0072, 0.0, 0.0, 0.22)
+    );
+    let mut q = QuadrotorParams::default();
+    assert_eq!(q.set("mass", 1.0), Err(ParamError::UnknownName));
+    assert_eq!(q.get("mass"), None);
+    assert_eq!(
+        q.set("kc", 1.0),
+        Err(ParamError::UnknownName),
+        "names are case-sensitive MODEL.md spellings"
+    );
+}
+
+#[test]
+fn defaults_are_model_md_airframe_and_valid() {
+    assert_eq!(
+        QuadrotorParams::default().to_array(),
+        Airframe::model_md_default().to_array()
+    );
+    assert_eq!(
+        RigidBodyParams::default().to_array(),
+        Airframe::model_md_default().body.to_array()
+    );
+    assert_eq!(
+        QuadrotorParams::default().rigid_body(),
+        RigidBodyParams::default()
+    );
+    assert_eq!(QuadrotorParams::default().validate(), Ok(()));
+    assert_eq!(RigidBodyParams::default().validate(), Ok(()));
+    assert!(Quadrotor::new(QuadrotorParams::default()).is_ok());
+    assert!(RigidBody::new(RigidBodyParams::default()).is_ok());
+}
+
+#[test]
+fn array_round_trip() {
+    let mut rng = SplitMix64::new(0xa91_0001);
+    for _ in 0..100 {
+        let a: [f64; 17] = core::array::from_fn(|_| rng.symmetric(10.0));
+        assert_eq!(QuadrotorParams::from_array(&a).to_array(), a);
+        let b: [f64; 6] = core::array::from_fn(|_| rng.symmetric(10.0));
+        assert_eq!(RigidBodyParams::from_array(&b).to_array(), b);
+    }
+    let p = QuadrotorParams::from_array(&core::array::from_fn(|i| i as f64));
+    assert_eq!(p.rigid_body().to_array(), [0.0, 1.0, 2.0, 3.0, 4.0, 5.0]);
+    let model = Quadrotor::new(QuadrotorParams::default()).expect("valid");
+    assert_eq!(model.params(), &QuadrotorParams::default());
+}
+
+#[test]
+fn sampled_airframes_are_valid() {
+    let mut rng = SplitMix64::new(0xa91_0002);
+    for _ in 0..1000 {
+        let p = sampling::airframe(&mut rng);
+        assert_eq!(
+            QuadrotorParams::from_array(&p.to_array()).validate(),
+            Ok(()),
+            "{p:?}"
+        );
+        assert_eq!(
+            RigidBodyParams::from_array(&p.body.to_array()).validate(),
+            Ok(()),
+            "{p:?}"
+        );
+    }
+}
+
+/// The default airframe with one parameter changed.
+fn with(name: &str, value: f64) -> QuadrotorParams {
+    let mut p = QuadrotorParams::default();
+    p.set(name, value).expect("known name");
+    p
+}
+
+#[test]
+fn non_physical_parameters_are_rejected() {
+    for name in ["m", "g", "Jx", "Jy", "Jz", "l", "D", "rho", "CT0"] {
+        for value in [0.0, -1.0] {
+            match with(name, value).validate() {
+                Err(ParamError::NotPositive {
+                    name: reported,
+                    value: v,
+                }) => {
+                    assert_eq!((reported, v), (name, value));
+                }
+                // A negative Jx or Jz may also be caught as indefinite inertia.
+                Err(ParamError::InertiaNotPositiveDefinite { .. })
+                    if name == "Jx" || name == "Jz" => {}
+                // l <= D is also an overlap; either report is correct.
+                Err(ParamError::RotorsOverlap { .. }) if name == "l" => {}
+                other => panic!("{name} = {value}: expected NotPositive, got {other:?}"),
+            }
+            assert!(
+                Quadrotor::new(with(name, value)).is_err(),
+                "{name} = {value}"
+            );
+        }
+    }
+    for name in ["Jp", "Kc", "CQ0"] {
+        assert_eq!(
+            with(name, -1e-9).validate(),
+            Err(ParamError::Negative { name, value: -1e-9 }),
+            "{name}"
+        );
+        assert_eq!(with(name, 0.0).validate(), Ok(()), "{name} = 0 is physical");
+    }
+    for name in QuadrotorParams::NAMES {
+        for value in [f64::NAN, f64::INFINITY, f64::NEG_INFINITY] {
+            match with(name, value).validate() {
+                Err(ParamError::NotFinite {
+                    name: reported,
+                    value: v,
+                }) => {
+                    assert_eq!(reported, name);
+                    assert!(v.is_nan() == value.is_nan() && (v.is_nan() || v == value));
+                }
+                other => panic!("{name} = {value}: expected NotFinite, got {other:?}"),
+            }
+        }
+    }
+    // J positive definite: Jx Jz > Jxz^2, with either sign of Jxz.
+    let p = QuadrotorParams::default();
+    let limit = (p.jx * p.jz).sqrt();
+    for jxz in [limit * 1.0001, -limit * 1.0001, 1.0] {
+        assert!(
+            matches!(
+                with("Jxz", jxz).validate(),
+                Err(ParamError::InertiaNotPositiveDefinite { .. })
+            ),
+            "Jxz = {jxz}"
+        );
+    }
+    assert_eq!(with("Jxz", 0.999 * limit).validate(), Ok(()));
+    assert_eq!(with("Jxz", -0.999 * limit).validate(), Ok(()));
+    // Rotor discs must not overlap: l > D.
+    assert!(matches!(
+        with("l", 0.254).validate(),
+        Err(ParamError::RotorsOverlap { .. })
+    ));
+    assert!(matches!(
+        with("D", 0.33).validate(),
+        Err(ParamError::RotorsOverlap { .. })
+    ));
+    // CT1, CT2, CQ1, CQ2 may have either sign.
+    for name in ["CT1", "CT2", "CQ1", "CQ2"] {
+        assert_eq!(with(name, -0.1).validate(), Ok(()), "{name}");
+    }
+    assert!(hover_trim(&with("m", -1.0)).is_err());
+
+    // The rigid body: same rules for m, g and J.
+    let r = RigidBodyParams {
+        m: 0.0,
+        ..Default::default()
+    };
+    assert_eq!(
+        r.validate(),
+        Err(ParamError::NotPositive {
+            name: "m",
+            value: 0.0
+        })
+    );
+    let r = RigidBodyParams {
+        jxz: 1.0,
+        ..Default::default()
+    };
+    assert!(matches!(
+        r.validate(),
+        Err(ParamError::InertiaNotPositiveDefinite { .. })
+    ));
+    let r = RigidBodyParams {
+        g: f64::NAN,
+        ..Default::default()
+    };
+    assert!(matches!(
+        r.validate(),
+        Err(ParamError::NotFinite { name: "g", .. })
+    ));
+    assert!(RigidBody::new(r).is_err());
+}
+
+#[test]
+fn checked_apis_reject_bad_inputs() {
+    let model = Quadrotor::new(QuadrotorParams::default()).expect("valid");
+    let trim = model.hover_trim();
+    assert_eq!(
+        model.checked_dynamics(&trim.x, &trim.u),
+        Ok(model.dynamics(&trim.x, &trim.u))
+    );
+    assert_eq!(
+        model.checked_jacobians(&trim.x, &trim.u),
+        Ok(model.jacobians(&trim.x, &trim.u))
+    );
+    assert_eq!(
+        model.checked_dynamics_and_jacobians(&trim.x, &trim.u),
+        Ok(model.dynamics_and_jacobians(&trim.x, &trim.u))
+    );
+
+    let mut x = trim.x;
+    x[state::V] = f64::NAN;
+    match model.checked_dynamics(&x, &trim.u) {
+        Err(InputError::StateNotFinite {
+            index,
+            label,
+            value,
+        }) => {
+            assert_eq!((index, label), (7, "v"));
+            assert!(value.is_nan());
+        }
+        other => panic!("NaN state: {other:?}"),
+    }
+    assert!(matches!(
+        model.checked_jacobians(&x, &trim.u),
+        Err(InputError::StateNotFinite { index: 7, .. })
+    ));
+    x[state::V] = f64::INFINITY;
+    assert!(matches!(
+        Quadrotor::check(&x, &trim.u),
+        Err(InputError::StateNotFinite {
+            index: 7,
+            label: "v",
+            ..
+        })
+    ));
+
+    let mut u = trim.u;
+    u[2] = -1.0;
+    assert_eq!(
+        model.checked_dynamics(&trim.x, &u),
+        Err(InputError::NegativeRotorSpeed {
+            index: 2,
+            label: "n3",
+            value: -1.0
+        })
+    );
+    assert_eq!(
+        model.checked_jacobians(&trim.x, &u),
+        Err(InputError::NegativeRotorSpeed {
+            index: 2,
+            label: "n3",
+            value: -1.0
+        })
+    );
+    u[2] = 0.0;
+    assert!(
+        model.checked_dynamics(&trim.x, &u).is_ok(),
+        "a stopped rotor is valid"
+    );
+    u[3] = f64::NAN;
+    assert!(matches!(
+        model.checked_dynamics(&trim.x, &u),
+        Err(InputError::InputNotFinite {
+            index: 3,
+            label: "n4",
+            ..
+        })
+    ));
+
+    for theta in [
+        std::f64::consts::FRAC_PI_2,
+        -std::f64::consts::FRAC_PI_2,
+        3.0 * std::f64::consts::FRAC_PI_2,
+    ] {
+        let mut x = trim.x;
+        x[state::THETA] = theta;
+        assert_eq!(
+            model.checked_dynamics(&x, &trim.u),
+            Err(InputError::SingularAttitude { theta }),
+            "theta = {theta}"
+        );
+        assert_eq!(
+            model.checked_jacobians(&x, &trim.u),
+            Err(InputError::SingularAttitude { theta })
+        );
+    }
+    let mut x = trim.x;
+    x[state::THETA] = 1.5; // steep but defined
+    assert!(model.checked_dynamics(&x, &trim.u).is_ok());
+
+    let rigid = RigidBody::new(RigidBodyParams::default()).expect("valid");
+    let w = [-10.0, 5.0, -30.0, -1.0, 0.5, -0.2];
+    assert_eq!(
+        rigid.checked_dynamics(&[0.0; 12], &w),
+        Ok(rigid.dynamics(&[0.0; 12], &w)),
+        "negative forces are valid"
+    );
+    let mut x = [0.0; 12];
+    x[state::THETA] = std::f64::consts::FRAC_PI_2;
+    assert_eq!(
+        rigid.checked_dynamics(&x, &w),
+        Err(InputError::SingularAttitude {
+            theta: std::f64::consts::FRAC_PI_2
+        })
+    );
+    let mut w_bad = w;
+    w_bad[wrench::N] = f64::NEG_INFINITY;
+    assert!(matches!(
+        rigid.checked_jacobians(&[0.0; 12], &w_bad),
+        Err(InputError::InputNotFinite {
+            index: 5,
+            label: "N",
+            ..
+        })
+    ));
+    x[state::THETA] = 0.0;
+    x[state::P_N] = f64::NAN;
+    assert!(matches!(
+        RigidBody::check(&x, &w),
+        Err(InputError::StateNotFinite {
+            index: 0,
+            label: "p_n",
+            ..
+        })
+    ));
+}
