@@ -107,7 +107,8 @@ type Jacobians<const NU: usize, const NB: usize, const NP: usize> =
     fn(&[f64; 12], &[f64; NU], &[f64; NP]) -> ([f64; 144], [f64; NB]);
 
 /// Checks A and B of one point against finite differences of `f` with both
-/// schemes; returns the worst error of each.
+/// schemes; returns the worst error of each (central, five-point), then the
+/// same with round-off counted as error.
 fn check_point<const NU: usize, const NB: usize, const NP: usize>(
     label: &str,
     f: Dynamics<NU, NP>,
@@ -115,14 +116,14 @@ fn check_point<const NU: usize, const NB: usize, const NP: usize>(
     x: &[f64; 12],
     u: &[f64; NU],
     params: &[f64; NP],
-) -> [f64; 2] {
+) -> [f64; 4] {
     let (a_flat, b_flat) = jac(x, u, params);
     let a = SMatrix::<f64, 12, 12>::from_column_slice(&a_flat);
     let b = SMatrix::<f64, 12, NU>::from_column_slice(&b_flat);
     let f0 = f(x, u, params);
     let scales = row_scales(&a, &b);
     let sizes = term_sizes(&f0, &a, &b, x, u);
-    let mut worst = [0.0; 2];
+    let mut worst = [0.0; 4];
     for (k, scheme) in [CENTRAL, FIVE_POINT].iter().enumerate() {
         let (a_fd, b_fd) = if k == 0 {
             (
@@ -154,6 +155,10 @@ fn check_point<const NU: usize, const NB: usize, const NP: usize>(
             b_fd[(ib, jb)]
         );
         worst[k] = ea.max(eb);
+        // For the record only: the error with the round-off counted too.
+        let raw_a = jacobian_error(&a, &a_fd, &scales, &[0.0; 12], &x_steps).0;
+        let raw_b = jacobian_error(&b, &b_fd, &scales, &[0.0; 12], &u_steps).0;
+        worst[2 + k] = raw_a.max(raw_b);
     }
     worst
 }
@@ -161,11 +166,19 @@ fn check_point<const NU: usize, const NB: usize, const NP: usize>(
 #[test]
 fn quadrotor_jacobians_match_finite_differences() {
     let mut rng = SplitMix64::new(0x1ac_0001);
-    let mut worst = [0.0_f64; 2];
+    let mut worst = [0.0_f64; 4];
     for k in 0..SAMPLES {
         let airframe = sampling::airframe(&mut rng);
-        let x = sampling::state(&mut rng);
-        let u = sampling::rotor_speeds(&mut rng, &airframe);
+        let mut x = sampling::state(&mut rng);
+        let mut u = sampling::rotor_speeds(&mut rng, &airframe);
+        // Now and then a stopped rotor (the thrust polynomial is multiplied
+        // out, so n = 0 is smooth) or no inflow.
+        if k % 10 == 0 {
+            u[(k / 10) % 4] = 0.0;
+        }
+        if k % 7 == 0 {
+            x[8] = 0.0;
+        }
         let label = format!("quadrotor sample {k}");
         let err = check_point(
             &label,
@@ -175,18 +188,18 @@ fn quadrotor_jacobians_match_finite_differences() {
             &u,
             &airframe.to_array(),
         );
-        worst = [worst[0].max(err[0]), worst[1].max(err[1])];
+        worst = core::array::from_fn(|i| worst[i].max(err[i]));
     }
     eprintln!(
-        "quadrotor jacobians over {SAMPLES} samples: worst error {:.2e} (central), {:.2e} (five-point)",
-        worst[0], worst[1]
+        "quadrotor jacobians over {SAMPLES} samples: worst error beyond round-off {:.2e} (central), {:.2e} (five-point); with round-off {:.2e}, {:.2e}",
+        worst[0], worst[1], worst[2], worst[3]
     );
 }
 
 #[test]
 fn rigid_body_jacobians_match_finite_differences() {
     let mut rng = SplitMix64::new(0x1ac_0002);
-    let mut worst = [0.0_f64; 2];
+    let mut worst = [0.0_f64; 4];
     for k in 0..SAMPLES {
         let body = sampling::mass_properties(&mut rng);
         let x = sampling::state(&mut rng);
@@ -200,11 +213,11 @@ fn rigid_body_jacobians_match_finite_differences() {
             &u,
             &body.to_array(),
         );
-        worst = [worst[0].max(err[0]), worst[1].max(err[1])];
+        worst = core::array::from_fn(|i| worst[i].max(err[i]));
     }
     eprintln!(
-        "rigid_body jacobians over {SAMPLES} samples: worst error {:.2e} (central), {:.2e} (five-point)",
-        worst[0], worst[1]
+        "rigid_body jacobians over {SAMPLES} samples: worst error beyond round-off {:.2e} (central), {:.2e} (five-point); with round-off {:.2e}, {:.2e}",
+        worst[0], worst[1], worst[2], worst[3]
     );
 }
 
