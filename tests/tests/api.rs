@@ -370,3 +370,39 @@ fn checked_apis_reject_bad_inputs() {
         })
     ));
 }
+
+#[test]
+fn error_messages_name_the_culprit() {
+    let message = with("rho", -1.0)
+        .validate()
+        .expect_err("rejected")
+        .to_string();
+    assert!(
+        message.contains("rho") && message.contains("-1"),
+        "{message}"
+    );
+    let message = with("Jxz", 1.0)
+        .validate()
+        .expect_err("rejected")
+        .to_string();
+    assert!(message.contains("positive definite"), "{message}");
+    let model = Quadrotor::new(QuadrotorParams::default()).expect("valid");
+    let trim = model.hover_trim();
+    let mut u = trim.u;
+    u[1] = -3.0;
+    let message = model
+        .checked_dynamics(&trim.x, &u)
+        .expect_err("rejected")
+        .to_string();
+    assert!(
+        message.contains("n2") && message.contains("-3"),
+        "{message}"
+    );
+    let mut x = trim.x;
+    x[state::THETA] = std::f64::consts::FRAC_PI_2;
+    let message = model
+        .checked_dynamics(&x, &trim.u)
+        .expect_err("rejected")
+        .to_string();
+    assert!(message.contains("gimbal lock"), "{message}");
+}
