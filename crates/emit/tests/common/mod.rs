@@ -1,0 +1,44 @@
+//! Shared by the integration tests: the hand-written fixture and ways to
+//! break it.
+
+#![allow(dead_code)]
+
+use serde_json::Value;
+
+/// The display name the fixture is parsed under.
+pub const FILE: &str = "example.json";
+
+/// The fixture's text.
+pub const EXAMPLE: &str = include_str!("../fixtures/example.json");
+
+/// The fixture as a JSON value, to mutate.
+pub fn example_value() -> Value {
+    serde_json::from_str(EXAMPLE).expect("the fixture is JSON")
+}
+
+/// The fixture parsed and validated.
+pub fn example_ir() -> dronegen_emit::Ir {
+    dronegen_emit::parse(EXAMPLE, FILE).expect("the fixture is a valid IR")
+}
+
+/// Parses the fixture after `edit`, expecting an error; returns its message
+/// and the error.
+pub fn broken(edit: impl FnOnce(&mut Value)) -> (String, dronegen_emit::EmitError) {
+    let mut value = example_value();
+    edit(&mut value);
+    let text = serde_json::to_string_pretty(&value).expect("serialisable");
+    match dronegen_emit::parse(&text, FILE) {
+        Ok(_) => panic!("the edited fixture was accepted"),
+        Err(error) => (error.to_string(), error),
+    }
+}
+
+/// Function `index` of the fixture (0: `readme`, 1: `all_ops`).
+pub fn function(value: &mut Value, index: usize) -> &mut Value {
+    &mut value["functions"][index]
+}
+
+/// Instruction `id` of function `index`.
+pub fn instruction(value: &mut Value, index: usize, id: usize) -> &mut Value {
+    &mut value["functions"][index]["instructions"][id]
+}

@@ -1,0 +1,221 @@
+//! The emitted code compiles warning-free with `rustc -D warnings`, its
+//! literal test passes, and it computes exactly (bit for bit) what the
+//! reference evaluator computes: both use the same lowering and, here, the
+//! same `std` functions.
+//!
+//! Runs for the fixture and for each of the real IR files present in
+//! `generated/ir/`.
+
+mod common;
+
+use std::fmt::Write as _;
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+use dronegen_emit::Ir;
+
+/// A `math` module with the libm names over `std`.
+const MATH: &str = r#"
+#[allow(dead_code)]
+mod math {
+    pub fn sqrt(x: f64) -> f64 { x.sqrt() }
+    pub fn exp(x: f64) -> f64 { x.exp() }
+    pub fn log(x: f64) -> f64 { x.ln() }
+    pub fn sin(x: f64) -> f64 { x.sin() }
+    pub fn cos(x: f64) -> f64 { x.cos() }
+    pub fn tan(x: f64) -> f64 { x.tan() }
+    pub fn asin(x: f64) -> f64 { x.asin() }
+    pub fn acos(x: f64) -> f64 { x.acos() }
+    pub fn atan(x: f64) -> f64 { x.atan() }
+    pub fn sinh(x: f64) -> f64 { x.sinh() }
+    pub fn cosh(x: f64) -> f64 { x.cosh() }
+    pub fn tanh(x: f64) -> f64 { x.tanh() }
+    pub fn fabs(x: f64) -> f64 { x.abs() }
+    pub fn floor(x: f64) -> f64 { x.floor() }
+    pub fn ceil(x: f64) -> f64 { x.ceil() }
+    pub fn pow(x: f64, y: f64) -> f64 { x.powf(y) }
+    pub fn atan2(y: f64, x: f64) -> f64 { y.atan2(x) }
+    pub fn fmin(x: f64, y: f64) -> f64 { x.min(y) }
+    pub fn fmax(x: f64, y: f64) -> f64 { x.max(y) }
+    pub fn copysign(x: f64, y: f64) -> f64 { x.copysign(y) }
+    pub fn hypot(x: f64, y: f64) -> f64 { x.hypot(y) }
+}
+
+fn print(values: &[f64]) {
+    let bits: Vec<String> = values.iter().map(|v| format!("{:016x}", v.to_bits())).collect();
+    println!("{}", bits.join(" "));
+}
+"#;
+
+/// Deterministic inputs in [0.5, 1.5): positive, away from the singular
+/// points of the usual functions.
+fn inputs_for(function: &dronegen_emit::ir::Function, seed: u64) -> Vec<Vec<f64>> {
+    let mut state = seed.wrapping_mul(0x9e37_79b9_7f4a_7c15) | 1;
+    function
+        .inputs
+        .iter()
+        .map(|input| {
+            input
+                .labels
+                .iter()
+                .map(|_| {
+                    state ^= state << 13;
+                    state ^= state >> 7;
+                    state ^= state << 17;
+                    0.5 + (state >> 11) as f64 / (1u64 << 53) as f64
+                })
+                .collect()
+        })
+        .collect()
+}
+
+/// A `main.rs` that includes the emitted module and prints every output of
+/// every function at the inputs of [`inputs_for`], as bit patterns.
+fn driver(ir: &Ir, module_file: &Path) -> String {
+    let mut main = format!(
+        "#![forbid(unsafe_code)]\n{MATH}\nmod {} {{ include!({:?}); }}\n\nfn main() {{\n",
+        ir.model,
+        module_file.display().to_string()
+    );
+    for (seed, function) in ir.functions.iter().enumerate() {
+        let args: Vec<String> = inputs_for(function, seed as u64)
+            .iter()
+            .map(|values| {
+                let entries: Vec<String> = values
+                    .iter()
+                    .map(|v| format!("f64::from_bits({:#x})", v.to_bits()))
+                    .collect();
+                format!("&[{}]", entries.join(", "))
+            })
+            .collect();
+        let _ = writeln!(
+            main,
+            "    let r = {}::{}({});",
+            ir.model,
+            function.name,
+            args.join(", ")
+        );
+        if function.outputs.len() == 1 {
+            main.push_str("    print(&r);\n");
+        } else {
+            for index in 0..function.outputs.len() {
+                let _ = writeln!(main, "    print(&r.{index});");
+            }
+        }
+    }
+    main.push_str("}\n");
+    main
+}
+
+fn rustc() -> String {
+    std::env::var("RUSTC").unwrap_or_else(|_| "rustc".to_owned())
+}
+
+fn run(command: &mut Command, what: &str) -> String {
+    let output = command
+        .output()
+        .unwrap_or_else(|e| panic!("{what}: cannot run: {e}"));
+    assert!(
+        output.status.success(),
+        "{what} failed:\n{}\n{}",
+        String::from_utf8_lossy(&output.stdout),
+        String::from_utf8_lossy(&output.stderr)
+    );
+    String::from_utf8_lossy(&output.stdout).into_owned()
+}
+
+/// Emits `ir`, compiles it twice (program and tests), runs both, and
+/// compares the program's numbers with the evaluator's.
+fn check(ir: &Ir) {
+    let dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join(format!("compile-{}", ir.model));
+    std::fs::create_dir_all(&dir).unwrap();
+    let module = dir.join(format!("{}.rs", ir.model));
+    std::fs::write(&module, dronegen_emit::emit(ir).unwrap()).unwrap();
+    let main = dir.join("main.rs");
+    std::fs::write(&main, driver(ir, &module)).unwrap();
+
+    let program = dir.join("program");
+    run(
+        Command::new(rustc())
+            .args([
+                "--edition",
+                "2024",
+                "-D",
+                "warnings",
+                "-C",
+                "opt-level=1",
+                "-o",
+            ])
+            .arg(&program)
+            .arg(&main),
+        &format!("compiling {}", ir.model),
+    );
+    let tests = dir.join("tests");
+    run(
+        Command::new(rustc())
+            .args([
+                "--edition",
+                "2024",
+                "--test",
+                "-D",
+                "warnings",
+                "-A",
+                "dead_code",
+                "-o",
+            ])
+            .arg(&tests)
+            .arg(&main),
+        &format!("compiling the tests of {}", ir.model),
+    );
+    let report = run(&mut Command::new(&tests), "the literal test");
+    assert!(
+        report.contains("every_literal_round_trips_bit_for_bit ... ok")
+            || !dronegen_emit::emit(ir)
+                .unwrap()
+                .contains("literal_round_trip"),
+        "{report}"
+    );
+
+    let stdout = run(&mut Command::new(&program), "the program");
+    let mut lines = stdout.lines();
+    for (seed, function) in ir.functions.iter().enumerate() {
+        let inputs = inputs_for(function, seed as u64);
+        let slices: Vec<&[f64]> = inputs.iter().map(Vec::as_slice).collect();
+        let expected = dronegen_emit::evaluate(function, &slices).unwrap();
+        for (output, values) in function.outputs.iter().zip(expected) {
+            let line = lines.next().unwrap_or_default();
+            let want: Vec<String> = values
+                .iter()
+                .map(|v| format!("{:016x}", v.to_bits()))
+                .collect();
+            assert_eq!(
+                line,
+                want.join(" "),
+                "{}::{} output `{}`: compiled code and evaluator differ",
+                ir.model,
+                function.name,
+                output.name
+            );
+        }
+    }
+    assert_eq!(lines.next(), None);
+}
+
+#[test]
+fn fixture_compiles_and_matches_the_evaluator() {
+    check(&common::example_ir());
+}
+
+#[test]
+fn real_ir_files_compile_and_match_the_evaluator() {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../generated/ir");
+    for model in ["rigid_body", "quadrotor", "blocks"] {
+        let path = dir.join(format!("{model}.json"));
+        let Ok(json) = std::fs::read_to_string(&path) else {
+            eprintln!("{} not present; skipped", path.display());
+            continue;
+        };
+        let ir = dronegen_emit::parse(&json, &format!("generated/ir/{model}.json")).unwrap();
+        check(&ir);
+    }
+}
