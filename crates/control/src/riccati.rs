@@ -78,7 +78,7 @@ pub enum RiccatiError {
     },
     /// The doubling iteration did not settle.
     #[error(
-        "Riccati doubling did not converge in {iterations} iterations (relative change {change:e}, DARE residual {residual:e})"
+        "Riccati doubling did not converge in {iterations} iterations (relative change {change:.3e}, DARE residual {residual:.3e})"
     )]
     NotConverged {
         /// Iterations run.
@@ -89,7 +89,9 @@ pub enum RiccatiError {
         residual: f64,
     },
     /// The iteration settled but the result does not satisfy the DARE well enough.
-    #[error("Riccati solution rejected: relative DARE residual {residual:e} exceeds {tolerance:e}")]
+    #[error(
+        "Riccati solution rejected: relative DARE residual {residual:.3e} exceeds {tolerance:.1e}"
+    )]
     ResidualTooLarge {
         /// Relative DARE residual.
         residual: f64,

@@ -74,7 +74,7 @@ pub enum TrimError {
     },
     /// The Newton iteration did not reach the tolerance.
     #[error(
-        "trim: no steady flight at V = [{}, {}, {}] m/s found: Newton stopped after {iterations} iterations with residual {residual:e} (the condition may be beyond the airframe, e.g. |V| >= 1/Kc)",
+        "trim: no steady flight at V = [{}, {}, {}] m/s found: Newton stopped after {iterations} iterations with residual {residual:.3e} (the condition may be beyond the airframe, e.g. |V| >= 1/Kc)",
         velocity_ned[0], velocity_ned[1], velocity_ned[2]
     )]
     NotConverged {

@@ -18,9 +18,9 @@ pub fn csv_header() -> String {
 pub fn write_csv<W: Write>(trajectory: &Trajectory, mut out: W) -> io::Result<()> {
     writeln!(out, "{}", csv_header())?;
     for s in &trajectory.samples {
-        write!(out, "{}", s.t)?;
+        write!(out, "{:?}", s.t)?;
         for v in s.x.iter().chain(s.u.iter()) {
-            write!(out, ",{v}")?;
+            write!(out, ",{v:?}")?;
         }
         writeln!(out)?;
     }

@@ -206,7 +206,7 @@ fn step_counts(config: &SimConfig, rate: f64) -> Result<(usize, usize), SimError
         )));
     }
     let steps = (duration / dt).round();
-    if steps < 1.0 || steps > 1e9 {
+    if !(1.0..=1e9).contains(&steps) {
         return Err(SimError::InvalidConfig(format!(
             "duration {duration} s with step {dt} s gives {steps} steps (allowed 1 to 1e9)"
         )));

@@ -1,0 +1,37 @@
+//! `dronegen params [MODEL]`: the parameters as TOML, one `name = value` a line.
+
+use crate::ParamArgs;
+use crate::error::CliError;
+use crate::input::Model;
+use crate::params_source::{ParamSet, load};
+use drone_dynamics::{QuadrotorParams, RigidBodyParams};
+use std::io::Write;
+
+/// TOML of a parameter set, with the unit of each value as a comment.
+fn to_toml<P: ParamSet>(params: &P) -> String {
+    let mut text = format!(
+        "# {} parameters (MODEL.md names, SI units); use with --params FILE\n",
+        P::MODEL.name()
+    );
+    let values = params.values();
+    let name_width = P::NAMES.iter().map(|n| n.len()).max().unwrap_or(0);
+    // Debug formatting of f64 is the shortest text that reads back to the same
+    // bits, and always a valid TOML float (`1.2`, `0.0`, `6e-5`)
+    let literals: Vec<String> = values.iter().map(|v| format!("{v:?}")).collect();
+    let value_width = literals.iter().map(String::len).max().unwrap_or(0);
+    for ((name, unit), literal) in P::NAMES.iter().zip(P::UNITS).zip(&literals) {
+        text.push_str(&format!(
+            "{name:<name_width$} = {literal:<value_width$}  # {unit}\n"
+        ));
+    }
+    text
+}
+
+/// Runs the subcommand.
+pub fn run(model: &str, params: &ParamArgs, out: &mut dyn Write) -> Result<(), CliError> {
+    let text = match Model::parse(model)? {
+        Model::Quadrotor => to_toml(&load::<QuadrotorParams>(params)?),
+        Model::RigidBody => to_toml(&load::<RigidBodyParams>(params)?),
+    };
+    out.write_all(text.as_bytes()).map_err(CliError::Stdout)
+}

@@ -1,0 +1,69 @@
+//! Parsing what the user typed: model names, numbers, comma-separated vectors.
+
+use crate::error::CliError;
+
+/// The models of MODEL.md.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Model {
+    /// Four rotors, rotor-speed input.
+    Quadrotor,
+    /// Any aircraft, force and moment input.
+    RigidBody,
+}
+
+impl Model {
+    /// Parses `quadrotor` or `rigid_body`.
+    pub fn parse(name: &str) -> Result<Self, CliError> {
+        match name {
+            "quadrotor" => Ok(Model::Quadrotor),
+            "rigid_body" => Ok(Model::RigidBody),
+            _ => Err(CliError::UnknownModel(name.to_string())),
+        }
+    }
+
+    /// The name, as in MODEL.md.
+    pub fn name(self) -> &'static str {
+        match self {
+            Model::Quadrotor => "quadrotor",
+            Model::RigidBody => "rigid_body",
+        }
+    }
+}
+
+/// Parses one number given to `origin` (a flag, or `--param NAME=...`).
+pub fn parse_number(origin: &str, text: &str) -> Result<f64, CliError> {
+    let t = text.trim();
+    t.parse::<f64>().map_err(|_| CliError::BadValue {
+        origin: origin.to_string(),
+        message: if t.is_empty() {
+            "expected a number, got nothing".to_string()
+        } else {
+            format!("`{t}` is not a number")
+        },
+    })
+}
+
+/// Parses `v0,v1,...` given to `flag`, exactly `labels.len()` numbers.
+pub fn parse_vector<const N: usize>(
+    flag: &str,
+    text: &str,
+    what: &str,
+    labels: &[&str; N],
+) -> Result<[f64; N], CliError> {
+    let items: Vec<&str> = text.split(',').collect();
+    if items.len() != N {
+        return Err(CliError::BadValue {
+            origin: flag.to_string(),
+            message: format!(
+                "{what} expects {N} comma-separated values ({}), got {}",
+                labels.join(", "),
+                items.len()
+            ),
+        });
+    }
+    let mut values = [0.0; N];
+    for (i, item) in items.iter().enumerate() {
+        values[i] = parse_number(&format!("{flag} value {i} ({})", labels[i]), item)?;
+    }
+    Ok(values)
+}

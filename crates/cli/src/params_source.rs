@@ -1,0 +1,139 @@
+//! Parameters from `--params FILE` (TOML, `name = value`) and `--param NAME=VALUE`.
+
+use crate::ParamArgs;
+use crate::error::CliError;
+use crate::input::{Model, parse_number};
+use drone_dynamics::{ParamError, QuadrotorParams, RigidBodyParams};
+
+/// What the CLI needs of a parameter set; both models' sets have it.
+pub trait ParamSet: Default {
+    /// MODEL.md names, in order.
+    const NAMES: &'static [&'static str];
+    /// Units, in order.
+    const UNITS: &'static [&'static str];
+    /// The model.
+    const MODEL: Model;
+    /// Sets one by name.
+    fn set(&mut self, name: &str, value: f64) -> Result<(), ParamError>;
+    /// Physical checks.
+    fn validate(&self) -> Result<(), ParamError>;
+    /// The values, in order.
+    fn values(&self) -> Vec<f64>;
+}
+
+impl ParamSet for QuadrotorParams {
+    const NAMES: &'static [&'static str] = &QuadrotorParams::NAMES;
+    const UNITS: &'static [&'static str] = &QuadrotorParams::UNITS;
+    const MODEL: Model = Model::Quadrotor;
+    fn set(&mut self, name: &str, value: f64) -> Result<(), ParamError> {
+        QuadrotorParams::set(self, name, value)
+    }
+    fn validate(&self) -> Result<(), ParamError> {
+        QuadrotorParams::validate(self)
+    }
+    fn values(&self) -> Vec<f64> {
+        self.to_array().to_vec()
+    }
+}
+
+impl ParamSet for RigidBodyParams {
+    const NAMES: &'static [&'static str] = &RigidBodyParams::NAMES;
+    const UNITS: &'static [&'static str] = &RigidBodyParams::UNITS;
+    const MODEL: Model = Model::RigidBody;
+    fn set(&mut self, name: &str, value: f64) -> Result<(), ParamError> {
+        RigidBodyParams::set(self, name, value)
+    }
+    fn validate(&self) -> Result<(), ParamError> {
+        RigidBodyParams::validate(self)
+    }
+    fn values(&self) -> Vec<f64> {
+        self.to_array().to_vec()
+    }
+}
+
+fn set_named<P: ParamSet>(
+    params: &mut P,
+    origin: String,
+    name: &str,
+    value: f64,
+) -> Result<(), CliError> {
+    params.set(name, value).map_err(|_| CliError::UnknownParam {
+        origin,
+        model: P::MODEL.name(),
+        name: name.to_string(),
+        known: P::NAMES.join(", "),
+    })
+}
+
+/// 1-based line and column of a byte offset.
+fn line_col(text: &str, offset: usize) -> (usize, usize) {
+    let before = &text[..offset.min(text.len())];
+    let line = before.matches('\n').count() + 1;
+    let col = before.len() - before.rfind('\n').map_or(0, |i| i + 1) + 1;
+    (line, col)
+}
+
+fn apply_file<P: ParamSet>(params: &mut P, path: &str) -> Result<(), CliError> {
+    let fail = |message: String| CliError::ParamsFile {
+        path: path.to_string(),
+        message,
+    };
+    let text = std::fs::read_to_string(path).map_err(|e| fail(format!("cannot read: {e}")))?;
+    let table: toml::Table = toml::from_str(&text).map_err(|e| {
+        let at = e.span().map(|s| line_col(&text, s.start));
+        let message = e.message().trim().replace('\n', " ");
+        match at {
+            Some((line, col)) => fail(format!("line {line}, column {col}: {message}")),
+            None => fail(message),
+        }
+    })?;
+    for (name, value) in &table {
+        let number = match value {
+            toml::Value::Float(f) => *f,
+            // integers convert exactly up to 2^53, far beyond any parameter
+            toml::Value::Integer(i) => *i as f64,
+            other => {
+                return Err(fail(format!(
+                    "`{name}` must be a number, got a {}",
+                    other.type_str()
+                )));
+            }
+        };
+        set_named(params, format!("--params {path}"), name, number)?;
+    }
+    Ok(())
+}
+
+/// The parameters: defaults, then the file, then each `--param`, validated.
+pub fn load<P: ParamSet>(args: &ParamArgs) -> Result<P, CliError> {
+    let mut params = P::default();
+    let mut origins = Vec::new();
+    if let Some(path) = &args.file {
+        apply_file(&mut params, path)?;
+        origins.push(format!("--params {path}"));
+    }
+    for item in &args.overrides {
+        let origin = format!("--param {item}");
+        let Some((name, value)) = item.split_once('=') else {
+            return Err(CliError::BadValue {
+                origin,
+                message: "expected NAME=VALUE".to_string(),
+            });
+        };
+        let value = parse_number(&origin, value)?;
+        set_named(&mut params, origin.clone(), name.trim(), value)?;
+        origins.push(origin);
+    }
+    params
+        .validate()
+        .map_err(|source| CliError::InvalidParams {
+            model: P::MODEL.name(),
+            origin: if origins.is_empty() {
+                "defaults".to_string()
+            } else {
+                origins.join(", ")
+            },
+            source,
+        })?;
+    Ok(params)
+}
