@@ -16,6 +16,10 @@ pub const FORMAT: &str = "dronegen-ir";
 /// The only format version this crate reads and writes.
 pub const VERSION: u64 = 1;
 
+/// The most entries (`rows * cols`) an output may have: each becomes an
+/// element of an array literal in the emitted code.
+pub const MAX_OUTPUT_LEN: usize = 1 << 20;
+
 /// One IR file: a model and its functions.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -336,7 +340,7 @@ pub fn parse_bits(text: &str) -> Option<u64> {
 /// checked. [`crate::parse`] reads this form so that its errors can name the
 /// function and the instruction.
 #[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
+#[serde(deny_unknown_fields, expecting = "an instruction object")]
 pub(crate) struct RawInstruction {
     pub(crate) op: String,
     #[serde(default, skip_serializing_if = "Option::is_none")]
@@ -478,7 +482,7 @@ impl From<Instruction> for RawInstruction {
 
 /// [`Ir`] as spelled in JSON, instructions unchecked; see [`RawInstruction`].
 #[derive(Deserialize)]
-#[serde(deny_unknown_fields)]
+#[serde(deny_unknown_fields, expecting = "an IR object")]
 pub(crate) struct RawIr {
     pub(crate) format: String,
     pub(crate) version: u64,
@@ -491,7 +495,7 @@ pub(crate) struct RawIr {
 
 /// [`Function`] as spelled in JSON, instructions unchecked.
 #[derive(Deserialize)]
-#[serde(deny_unknown_fields)]
+#[serde(deny_unknown_fields, expecting = "a function object")]
 pub(crate) struct RawFunction {
     pub(crate) name: String,
     pub(crate) doc: Vec<String>,
@@ -499,14 +503,4 @@ pub(crate) struct RawFunction {
     pub(crate) outputs: Vec<Output>,
     pub(crate) instructions: Vec<RawInstruction>,
     pub(crate) op_counts: OpCounts,
-}
-
-/// Just enough of a file to check its format and version before the rest,
-/// so that a file of another version is reported as such.
-#[derive(Deserialize)]
-pub(crate) struct Header {
-    #[serde(default)]
-    pub(crate) format: Option<serde_json::Value>,
-    #[serde(default)]
-    pub(crate) version: Option<serde_json::Value>,
 }

@@ -103,20 +103,23 @@ impl Default for EmitOptions {
 pub fn parse(json: &str, file: &str) -> Result<Ir, EmitError> {
     // Format and version first, so that a file of another version is
     // reported as such rather than as an unknown field.
-    let header: ir::Header = serde_json::from_str(json).map_err(|e| json_error(file, &e))?;
-    let found = |value: Option<serde_json::Value>| {
-        value.map_or_else(|| "missing".to_owned(), |v| v.to_string())
+    let header: serde_json::Map<String, serde_json::Value> =
+        serde_json::from_str(json).map_err(|e| json_error(file, &e))?;
+    let found = |key: &str| {
+        header
+            .get(key)
+            .map_or_else(|| "missing".to_owned(), ToString::to_string)
     };
-    if header.format.as_ref().and_then(|v| v.as_str()) != Some(ir::FORMAT) {
+    if header.get("format").and_then(serde_json::Value::as_str) != Some(ir::FORMAT) {
         return Err(EmitError::UnsupportedFormat {
             file: file.to_owned(),
-            found: found(header.format),
+            found: found("format"),
         });
     }
-    if header.version.as_ref().and_then(serde_json::Value::as_u64) != Some(ir::VERSION) {
+    if header.get("version").and_then(serde_json::Value::as_u64) != Some(ir::VERSION) {
         return Err(EmitError::UnsupportedVersion {
             file: file.to_owned(),
-            found: found(header.version),
+            found: found("version"),
         });
     }
     let raw: ir::RawIr = serde_json::from_str(json).map_err(|e| json_error(file, &e))?;

@@ -4,7 +4,7 @@
 use std::collections::{BTreeMap, BTreeSet};
 
 use crate::error::EmitError;
-use crate::ir::{FORMAT, Function, Input, Instruction, Ir, Op, Output, VERSION};
+use crate::ir::{FORMAT, Function, Input, Instruction, Ir, MAX_OUTPUT_LEN, Op, Output, VERSION};
 
 /// Rust's strict and reserved keywords (edition 2024, so `gen` too): none
 /// of them can name a function or a parameter.
@@ -284,9 +284,9 @@ fn check_output_shape(file: &str, function: &str, output: &Output) -> Result<(),
             output.rows, output.cols
         )));
     }
-    if output.len().is_none_or(|len| len > isize::MAX as usize / 8) {
+    if output.len().is_none_or(|len| len > MAX_OUTPUT_LEN) {
         return Err(shape_error(format!(
-            "shape {}x{} is too large for an array",
+            "shape {}x{} is too large (more than {MAX_OUTPUT_LEN} entries)",
             output.rows, output.cols
         )));
     }

@@ -44,6 +44,23 @@ fn json_syntax_error_has_line_and_column() {
 }
 
 #[test]
+fn json_of_another_shape_is_rejected() {
+    let error = dronegen_emit::parse("[1, 2]", FILE).unwrap_err();
+    assert_eq!(
+        error.to_string(),
+        "example.json: line 1, column 0: invalid type: sequence, expected a map"
+    );
+    let (message, _) = broken(|v| function(v, 0)["instructions"][2] = json!(7));
+    assert_names(
+        &message,
+        &[
+            "invalid type: integer `7`, expected an instruction object",
+            "line ",
+        ],
+    );
+}
+
+#[test]
 fn json_shape_error_names_the_unknown_field() {
     let (message, error) = broken(|v| function(v, 0)["extra"] = json!(1));
     assert!(matches!(error, EmitError::Json { .. }), "{error:?}");
