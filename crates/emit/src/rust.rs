@@ -426,3 +426,29 @@ pub(crate) fn format_file(file: &str, tokens: TokenStream) -> Result<String, Emi
         .collect();
     Ok(items.join("\n"))
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn unparsable_tokens_are_a_format_error_carrying_them() {
+        let tokens = quote!(pub fn broken() -> -> {});
+        match format_file("x.json", tokens) {
+            Err(EmitError::Format { file, tokens, .. }) => {
+                assert_eq!(file, "x.json");
+                assert!(tokens.contains("pub fn broken"), "{tokens}");
+            }
+            other => panic!("expected a format error, got {other:?}"),
+        }
+    }
+
+    #[test]
+    fn local_names_are_recognised() {
+        assert!(is_local_name("t0"));
+        assert!(is_local_name("t123"));
+        assert!(!is_local_name("t"));
+        assert!(!is_local_name("theta"));
+        assert!(!is_local_name("t1a"));
+    }
+}

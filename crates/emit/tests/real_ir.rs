@@ -190,3 +190,15 @@ fn combined_functions_agree_with_their_parts_and_jacobians_with_finite_differenc
         }
     }
 }
+
+#[test]
+fn real_files_emit_deterministically() {
+    for model in ["rigid_body", "quadrotor", "blocks"] {
+        let Some(ir) = load(model) else {
+            continue;
+        };
+        let first = dronegen_emit::emit(&ir).unwrap();
+        let again = load(model).map(|ir| dronegen_emit::emit(&ir).unwrap());
+        assert_eq!(Some(first), again, "{model}");
+    }
+}
