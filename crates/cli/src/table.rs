@@ -75,7 +75,7 @@ mod tests {
         );
         assert_eq!(
             t,
-            "        a      b\na_dot      1  -22.5\nb_dot      0      3\n"
+            "           a      b\na_dot      1  -22.5\nb_dot      0      3\n"
         );
     }
 }

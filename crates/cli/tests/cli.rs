@@ -1,0 +1,537 @@
+//! The built `dronegen` binary against the libraries and independent checks.
+
+use drone_dynamics::{Quadrotor, QuadrotorParams, RigidBody, RigidBodyParams};
+use dronegen_control::{TrimOptions, climb_trim};
+use serde_json::Value;
+use std::process::{Command, Output};
+
+fn dronegen(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_dronegen"))
+        .args(args)
+        .output()
+        .expect("the binary runs")
+}
+
+/// Runs a command that must succeed; returns its stdout.
+fn ok(args: &[&str]) -> String {
+    let out = dronegen(args);
+    assert!(
+        out.status.success(),
+        "dronegen {args:?} failed: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    String::from_utf8(out.stdout).unwrap()
+}
+
+fn json(args: &[&str]) -> Value {
+    serde_json::from_str(&ok(args)).expect("valid JSON")
+}
+
+fn vector(v: &Value) -> Vec<f64> {
+    v.as_array()
+        .unwrap()
+        .iter()
+        .map(|x| x.as_f64().unwrap())
+        .collect()
+}
+
+fn matrix(v: &Value) -> Vec<Vec<f64>> {
+    v.as_array().unwrap().iter().map(vector).collect()
+}
+
+fn csv(values: &[f64]) -> String {
+    values
+        .iter()
+        .map(|v| format!("{v:?}"))
+        .collect::<Vec<_>>()
+        .join(",")
+}
+
+fn tmp(name: &str) -> String {
+    format!("{}/{name}", env!("CARGO_TARGET_TMPDIR"))
+}
+
+const X: [f64; 12] = [
+    1.0, -2.0, -3.0, 0.1, -0.2, 0.3, 1.5, -0.4, 0.3, 0.2, -0.1, 0.05,
+];
+
+#[test]
+fn eval_quadrotor_matches_the_library_and_finite_differences() {
+    let u = [70.0, 72.5, 68.0, 71.0];
+    let v = json(&["eval", "quadrotor", "--x", &csv(&X), "--u", &csv(&u)]);
+    assert_eq!(v["model"], "quadrotor");
+    let quad = Quadrotor::new(QuadrotorParams::default()).unwrap();
+    let (f, a, b) = quad.dynamics_and_jacobians(&X, &u);
+    assert_eq!(vector(&v["xdot"]), f.to_vec());
+    let (am, bm) = (matrix(&v["A"]), matrix(&v["B"]));
+    assert_eq!(
+        (am.len(), am[0].len(), bm.len(), bm[0].len()),
+        (12, 12, 12, 4)
+    );
+    for i in 0..12 {
+        for j in 0..12 {
+            assert_eq!(am[i][j], a[j * 12 + i]);
+            // orientation checked independently: A[i][j] = d xdot_i / d x_j
+            let h = 1e-6;
+            let (mut xp, mut xm) = (X, X);
+            xp[j] += h;
+            xm[j] -= h;
+            let fd = (quad.dynamics(&xp, &u)[i] - quad.dynamics(&xm, &u)[i]) / (2.0 * h);
+            assert!(
+                (am[i][j] - fd).abs() < 1e-5 * (1.0 + fd.abs()),
+                "A[{i}][{j}]"
+            );
+        }
+        for j in 0..4 {
+            assert_eq!(bm[i][j], b[j * 12 + i]);
+            let h = 1e-5;
+            let (mut up, mut um) = (u, u);
+            up[j] += h;
+            um[j] -= h;
+            let fd = (quad.dynamics(&X, &up)[i] - quad.dynamics(&X, &um)[i]) / (2.0 * h);
+            assert!(
+                (bm[i][j] - fd).abs() < 1e-6 * (1.0 + fd.abs()),
+                "B[{i}][{j}]"
+            );
+        }
+    }
+}
+
+#[test]
+fn eval_rigid_body_with_a_params_file_and_overrides() {
+    let file = tmp("rb.toml");
+    std::fs::write(&file, "m = 3\nJxz = 0.001\n").unwrap();
+    let u = [1.0, -2.0, -30.0, 0.1, 0.2, -0.3];
+    let v = json(&[
+        "eval",
+        "rigid_body",
+        "--x",
+        &csv(&X),
+        "--u",
+        &csv(&u),
+        "--params",
+        &file,
+        "--param",
+        "m=4.5",
+        "--param",
+        "g=9.8",
+    ]);
+    assert_eq!(v["model"], "rigid_body");
+    let p = RigidBodyParams {
+        m: 4.5,
+        g: 9.8,
+        jxz: 0.001,
+        ..RigidBodyParams::default()
+    };
+    let body = RigidBody::new(p).unwrap();
+    let (f, a, b) = body.dynamics_and_jacobians(&X, &u);
+    assert_eq!(vector(&v["xdot"]), f.to_vec());
+    let (am, bm) = (matrix(&v["A"]), matrix(&v["B"]));
+    for i in 0..12 {
+        for j in 0..12 {
+            assert_eq!(am[i][j], a[j * 12 + i]);
+        }
+        for j in 0..6 {
+            assert_eq!(bm[i][j], b[j * 12 + i]);
+        }
+    }
+    // force along body x only accelerates u: B[u][X] = 1/m
+    assert!((bm[6][0] - 1.0 / 4.5).abs() < 1e-15);
+}
+
+#[test]
+fn trim_is_the_hover_formula_and_newton_climb() {
+    let v = json(&["trim", "--param", "m=2"]);
+    let p = QuadrotorParams {
+        m: 2.0,
+        ..QuadrotorParams::default()
+    };
+    let n_h = (p.m * p.g / (4.0 * p.rho * p.d.powi(4) * p.ct0)).sqrt();
+    assert_eq!(vector(&v["x"]), vec![0.0; 12]);
+    for n in vector(&v["u"]) {
+        assert!((n - n_h).abs() < 1e-12 * n_h);
+    }
+    assert_eq!(v.as_object().unwrap().len(), 2, "exactly x and u");
+
+    let v = json(&["trim", "--w", "-1.5", "--param", "CT1=-0.05"]);
+    let quad = Quadrotor::new(QuadrotorParams {
+        ct1: -0.05,
+        ..QuadrotorParams::default()
+    })
+    .unwrap();
+    let t = climb_trim(&quad, -1.5, &TrimOptions::default()).unwrap();
+    assert_eq!(vector(&v["x"]), t.x.to_vec());
+    assert_eq!(vector(&v["u"]), t.u.to_vec());
+    let x: [f64; 12] = vector(&v["x"]).try_into().unwrap();
+    let u: [f64; 4] = vector(&v["u"]).try_into().unwrap();
+    assert!(quad.dynamics(&x, &u)[3..].iter().all(|d| d.abs() < 1e-10));
+}
+
+#[test]
+fn linearize_json_is_the_jacobian_at_the_equilibrium() {
+    let v = json(&["linearize", "quadrotor", "--json"]);
+    let quad = Quadrotor::new(QuadrotorParams::default()).unwrap();
+    let trim = quad.hover_trim();
+    let (a, b) = quad.jacobians(&trim.x, &trim.u);
+    assert_eq!(vector(&v["x"]), trim.x.to_vec());
+    assert_eq!(vector(&v["u"]), trim.u.to_vec());
+    let (am, bm) = (matrix(&v["A"]), matrix(&v["B"]));
+    for i in 0..12 {
+        for j in 0..12 {
+            assert_eq!(am[i][j], a[j * 12 + i]);
+        }
+        for j in 0..4 {
+            assert_eq!(bm[i][j], b[j * 12 + i]);
+        }
+    }
+    // MODEL.md's hover linearization: A[6][4] = -g, A[7][3] = +g, A[6][6] = -g Kc
+    let p = QuadrotorParams::default();
+    assert!((am[6][4] + p.g).abs() < 1e-12 && (am[7][3] - p.g).abs() < 1e-12);
+    assert!((am[6][6] + p.g * p.kc).abs() < 1e-12);
+
+    let v = json(&["linearize", "rigid_body", "--json", "--param", "m=3"]);
+    let u = vector(&v["u"]);
+    assert_eq!(u, vec![0.0, 0.0, -3.0 * 9.81, 0.0, 0.0, 0.0]);
+    let body = RigidBody::new(RigidBodyParams {
+        m: 3.0,
+        ..RigidBodyParams::default()
+    })
+    .unwrap();
+    let u: [f64; 6] = u.try_into().unwrap();
+    assert!(
+        body.dynamics(&[0.0; 12], &u)
+            .iter()
+            .all(|d| d.abs() < 1e-12),
+        "an equilibrium"
+    );
+    let (a, _) = body.jacobians(&[0.0; 12], &u);
+    let am = matrix(&v["A"]);
+    for i in 0..12 {
+        for j in 0..12 {
+            assert_eq!(am[i][j], a[j * 12 + i]);
+        }
+    }
+}
+
+#[test]
+fn linearize_table_is_labelled() {
+    let text = ok(&["linearize", "quadrotor"]);
+    assert!(text.contains("A = d(xdot)/dx") && text.contains("B = d(xdot)/du"));
+    let header = text
+        .lines()
+        .find(|l| l.trim_start().starts_with("p_n "))
+        .unwrap();
+    let columns: Vec<&str> = header.split_whitespace().collect();
+    assert_eq!(columns, drone_dynamics::state::LABELS);
+    let row = text.lines().find(|l| l.starts_with("u_dot ")).unwrap();
+    let cells: Vec<&str> = row.split_whitespace().collect();
+    assert_eq!(cells.len(), 13);
+    assert_eq!(cells[1 + 4], "-9.81", "A[u][theta] = -g");
+    let b_header = text
+        .lines()
+        .find(|l| l.trim_start().starts_with("n1 "))
+        .unwrap();
+    assert_eq!(
+        b_header.split_whitespace().collect::<Vec<_>>(),
+        ["n1", "n2", "n3", "n4"]
+    );
+}
+
+#[test]
+fn params_print_back_to_the_defaults() {
+    let text = ok(&["params"]);
+    let table: toml::Table = toml::from_str(&text).unwrap();
+    let p = QuadrotorParams::default();
+    assert_eq!(table.len(), QuadrotorParams::LEN);
+    for name in QuadrotorParams::NAMES {
+        assert_eq!(table[name].as_float(), p.get(name), "{name}");
+    }
+    assert!(text.contains("# kg"), "unit comments");
+    assert_eq!(ok(&["params", "quadrotor"]), text);
+
+    let text = ok(&["params", "rigid_body", "--param", "m=37194.57434"]);
+    let table: toml::Table = toml::from_str(&text).unwrap();
+    assert_eq!(table.len(), RigidBodyParams::LEN);
+    assert_eq!(table["m"].as_float(), Some(37194.57434));
+    assert_eq!(table["Jz"].as_float(), Some(RigidBodyParams::default().jz));
+
+    // the printed file is a valid --params file
+    let file = tmp("round_trip.toml");
+    std::fs::write(&file, ok(&["params", "--param", "Kc=0.1"])).unwrap();
+    assert_eq!(
+        ok(&["params", "--params", &file]),
+        ok(&["params", "--param", "Kc=0.1"])
+    );
+}
+
+#[test]
+fn simulate_writes_csv_and_svg() {
+    let (csv_path, svg_path) = (tmp("step.csv"), tmp("step.svg"));
+    let out = dronegen(&[
+        "simulate",
+        "--scenario",
+        "step",
+        "--duration",
+        "6",
+        "--out",
+        &csv_path,
+        "--plot",
+        &svg_path,
+    ]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert!(out.stderr.is_empty(), "a short run is quiet");
+    let text = std::fs::read_to_string(&csv_path).unwrap();
+    let mut lines = text.lines();
+    assert_eq!(
+        lines.next().unwrap(),
+        "t,p_n,p_e,p_d,phi,theta,psi,u,v,w,p,q,r,n1,n2,n3,n4"
+    );
+    let last: Vec<f64> = lines
+        .last()
+        .unwrap()
+        .split(',')
+        .map(|v| v.parse().unwrap())
+        .collect();
+    assert!((last[0] - 6.0).abs() < 1e-9);
+    assert!(
+        (last[1] - 1.0).abs() < 0.05 && (last[3] + 1.0).abs() < 0.05,
+        "{last:?}"
+    );
+    let svg = std::fs::read_to_string(&svg_path).unwrap();
+    assert!(svg.contains("<svg") && svg.contains("rotor speeds"));
+}
+
+#[test]
+fn long_runs_show_progress_unless_quiet() {
+    let args = [
+        "simulate",
+        "--scenario",
+        "hover-recovery",
+        "--duration",
+        "10",
+        "--dt",
+        "0.0005",
+    ];
+    let out = dronegen(&args);
+    assert!(out.status.success());
+    let stderr = String::from_utf8(out.stderr).unwrap();
+    let lines: Vec<&str> = stderr.lines().collect();
+    assert_eq!(lines.len(), 10, "{stderr}");
+    assert!(lines[0].contains("10%") && lines[9].contains("100%"));
+    let summary = String::from_utf8(out.stdout).unwrap();
+    assert!(
+        summary.starts_with("hover-recovery: t = 10.000 s"),
+        "{summary}"
+    );
+
+    let mut quiet = args.to_vec();
+    quiet.push("--quiet");
+    let out = dronegen(&quiet);
+    assert!(out.status.success() && out.stderr.is_empty());
+}
+
+/// A bad input: exit status 2, nothing on stdout, one line `error: ...` on stderr.
+fn assert_error(args: &[&str], needles: &[&str]) {
+    let out = dronegen(args);
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "dronegen {args:?}: {stderr}");
+    assert!(out.stdout.is_empty(), "dronegen {args:?} printed to stdout");
+    let lines: Vec<&str> = stderr.lines().collect();
+    assert_eq!(lines.len(), 1, "dronegen {args:?}: not one line: {stderr}");
+    assert!(lines[0].starts_with("error: "), "{stderr}");
+    for needle in needles {
+        assert!(
+            lines[0].contains(needle),
+            "dronegen {args:?}: `{needle}` not in {stderr}"
+        );
+    }
+    assert!(!stderr.contains("panicked") && !stderr.contains("backtrace"));
+}
+
+#[test]
+fn bad_input_is_one_error_line_and_exit_2() {
+    let x0 = csv(&[0.0; 12]);
+    let hover = "72,72,72,72";
+    let bad_toml = tmp("bad.toml");
+    std::fs::write(&bad_toml, "m = 1.5\nJx = = 2\n").unwrap();
+    let string_toml = tmp("string.toml");
+    std::fs::write(&string_toml, "m = \"heavy\"\n").unwrap();
+    let unknown_toml = tmp("unknown.toml");
+    std::fs::write(&unknown_toml, "m = 1.5\nmass = 2\n").unwrap();
+    let missing = tmp("does-not-exist.toml");
+    let mut gimbal = [0.0; 12];
+    gimbal[4] = std::f64::consts::FRAC_PI_2;
+    let gimbal = csv(&gimbal);
+    let cases: Vec<(Vec<&str>, Vec<&str>)> = vec![
+        // unknown model
+        (
+            vec!["eval", "hexacopter", "--x", &x0, "--u", hover],
+            vec!["unknown model `hexacopter`"],
+        ),
+        (vec!["linearize", "plane"], vec!["unknown model `plane`"]),
+        (vec!["params", "plane"], vec!["unknown model `plane`"]),
+        // unknown parameter, on the command line and in a file
+        (
+            vec!["trim", "--param", "mass=2"],
+            vec!["--param mass=2", "unknown quadrotor parameter `mass`"],
+        ),
+        (
+            vec!["linearize", "rigid_body", "--param", "CT0=0.1"],
+            vec!["unknown rigid_body parameter `CT0`"],
+        ),
+        (
+            vec!["trim", "--params", &unknown_toml],
+            vec![&unknown_toml, "`mass`"],
+        ),
+        // wrong vector length
+        (
+            vec!["eval", "quadrotor", "--x", "0,0,0", "--u", hover],
+            vec!["--x", "12", "got 3"],
+        ),
+        (
+            vec!["eval", "quadrotor", "--x", &x0, "--u", "1,2,3,4,5,6"],
+            vec!["--u", "4", "got 6"],
+        ),
+        (
+            vec!["eval", "rigid_body", "--x", &x0, "--u", hover],
+            vec!["--u", "6", "got 4"],
+        ),
+        // not a number
+        (
+            vec![
+                "eval",
+                "quadrotor",
+                "--x",
+                "0,0,0,0,0,0,0,0,0,0,zero,0",
+                "--u",
+                hover,
+            ],
+            vec!["--x value 10 (q)", "`zero` is not a number"],
+        ),
+        (
+            vec!["trim", "--param", "m=heavy"],
+            vec!["--param m=heavy", "not a number"],
+        ),
+        (
+            vec!["trim", "--param", "m"],
+            vec!["--param m", "NAME=VALUE"],
+        ),
+        (vec!["trim", "--w", "fast"], vec!["--w", "`fast`"]),
+        (
+            vec!["simulate", "--scenario", "step", "--duration", "long"],
+            vec!["--duration"],
+        ),
+        (
+            vec!["trim", "--params", &string_toml],
+            vec![&string_toml, "`m` must be a number"],
+        ),
+        // non-physical parameters
+        (
+            vec!["trim", "--param", "m=-1"],
+            vec!["--param m=-1", "`m` must be positive"],
+        ),
+        (
+            vec!["linearize", "quadrotor", "--param", "l=0.2"],
+            vec!["overlap"],
+        ),
+        (
+            vec!["params", "--param", "Jxz=0.5"],
+            vec!["positive definite"],
+        ),
+        (
+            vec![
+                "eval",
+                "rigid_body",
+                "--x",
+                &x0,
+                "--u",
+                "0,0,0,0,0,0",
+                "--param",
+                "g=nan",
+            ],
+            vec!["`g`"],
+        ),
+        // infeasible trim
+        (
+            vec!["trim", "--w", "-5"],
+            vec!["no steady flight", "[0, 0, -5]"],
+        ),
+        (
+            vec!["trim", "--w", "-6", "--param", "CT1=-0.5"],
+            vec!["infeasible", "rotor n1"],
+        ),
+        // unreadable or malformed params file
+        (
+            vec!["trim", "--params", &missing],
+            vec![&missing, "cannot read"],
+        ),
+        (
+            vec!["trim", "--params", &bad_toml],
+            vec![&bad_toml, "line 2"],
+        ),
+        // inputs the checked model rejects
+        (
+            vec!["eval", "quadrotor", "--x", &x0, "--u", "72,-1,72,72"],
+            vec!["n2", "negative"],
+        ),
+        (
+            vec!["eval", "quadrotor", "--x", &gimbal, "--u", hover],
+            vec!["gimbal lock"],
+        ),
+        (
+            vec![
+                "eval",
+                "quadrotor",
+                "--x",
+                "0,0,0,NaN,0,0,0,0,0,0,0,0",
+                "--u",
+                hover,
+            ],
+            vec!["phi", "not finite"],
+        ),
+        // simulation settings
+        (
+            vec!["simulate", "--scenario", "loop"],
+            vec!["unknown scenario `loop`"],
+        ),
+        (
+            vec!["simulate", "--scenario", "step", "--duration", "-1"],
+            vec!["duration"],
+        ),
+        (
+            vec!["simulate", "--scenario", "step", "--dt", "0.003"],
+            vec!["multiple"],
+        ),
+        (
+            vec![
+                "simulate",
+                "--scenario",
+                "step",
+                "--duration",
+                "0.1",
+                "--out",
+                "/nonexistent-dir/x.csv",
+            ],
+            vec!["/nonexistent-dir/x.csv"],
+        ),
+    ];
+    for (args, needles) in &cases {
+        assert_error(args, needles);
+    }
+}
+
+#[test]
+fn usage_errors_exit_2() {
+    for args in [
+        vec!["eval", "quadrotor", "--u", "1,2,3,4"],
+        vec!["frobnicate"],
+        vec!["simulate"],
+    ] {
+        assert_eq!(dronegen(&args).status.code(), Some(2), "{args:?}");
+    }
+    assert!(dronegen(&["--help"]).status.success());
+}
