@@ -173,29 +173,43 @@ pub fn dare_residual<const N: usize, const M: usize>(
 }
 
 /// Spectral radius of a square matrix: from the real Schur form, or, should
-/// that not converge, bounded from above by `|M^(2^20)|^(2^-20)` by squaring.
+/// that not converge, [`spectral_radius_by_squaring`].
 fn spectral_radius(m: &DMatrix<f64>) -> f64 {
-    if let Some(schur) = nalgebra::Schur::try_new(m.clone(), 1e-15, 100_000) {
-        return schur
+    match nalgebra::Schur::try_new(m.clone(), 1e-15, 100_000) {
+        Some(schur) => schur
             .complex_eigenvalues()
             .iter()
             .map(|z| z.norm())
-            .fold(0.0, f64::max);
+            .fold(0.0, f64::max),
+        None => spectral_radius_by_squaring(m),
     }
+}
+
+/// `|M^(2^20)|_F^(2^-20)` by repeated squaring (rescaled each time to stay in
+/// range): an upper bound of the spectral radius that Gelfand's formula makes
+/// tight up to a factor `c^(2^-20)`.
+fn spectral_radius_by_squaring(m: &DMatrix<f64>) -> f64 {
     let mut p = m.clone();
-    let mut log_scale = 0.0_f64; // log of the factor taken out of p
-    let mut exponent = 1.0_f64;
+    let mut log_radius = 0.0_f64; // log of the factors taken out, per power
+    let mut power = 1.0_f64;
     for _ in 0..20 {
         let norm = p.norm();
-        if norm == 0.0 || !norm.is_finite() {
-            return if norm == 0.0 { 0.0 } else { f64::INFINITY };
+        if norm == 0.0 {
+            return 0.0;
+        }
+        if !norm.is_finite() {
+            return f64::INFINITY;
         }
         p /= norm;
-        log_scale += norm.ln() / exponent;
+        log_radius += norm.ln() / power;
         p = &p * &p;
-        exponent *= 2.0;
+        power *= 2.0;
     }
-    (log_scale + p.norm().ln() / exponent).exp()
+    let norm = p.norm();
+    if norm == 0.0 {
+        return 0.0;
+    }
+    (log_radius + norm.ln() / power).exp()
 }
 
 /// Discrete LQR: solves the DARE for `(A, B, Q, R)` and returns the gain of
@@ -359,8 +373,16 @@ mod tests {
     }
 
     #[test]
-    fn spectral_radius_by_powers_agrees() {
+    fn spectral_radius_both_ways() {
+        // triangular: the eigenvalues are the diagonal, 0.5 and -0.8
         let m = DMatrix::from_row_slice(2, 2, &[0.5, 1.0, 0.0, -0.8]);
         assert!((spectral_radius(&m) - 0.8).abs() < 1e-12);
+        assert!((spectral_radius_by_squaring(&m) - 0.8).abs() < 1e-5);
+        // a rotation scaled by 0.9: complex pair of modulus 0.9
+        let (s, c) = 0.7_f64.sin_cos();
+        let r = DMatrix::from_row_slice(2, 2, &[c, -s, s, c]) * 0.9;
+        assert!((spectral_radius(&r) - 0.9).abs() < 1e-12);
+        assert!((spectral_radius_by_squaring(&r) - 0.9).abs() < 1e-5);
+        assert_eq!(spectral_radius_by_squaring(&DMatrix::zeros(3, 3)), 0.0);
     }
 }

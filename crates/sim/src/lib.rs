@@ -17,5 +17,8 @@ pub mod scenario;
 pub use csv::{csv_header, write_csv};
 pub use integrate::rk4_step;
 pub use plot::plot_svg;
-pub use run::{Progress, Sample, SimConfig, SimError, Trajectory, run_scenario, simulate};
+pub use run::{
+    MAX_SAMPLES, MAX_STEPS, Progress, Sample, SimConfig, SimError, Trajectory, run_scenario,
+    simulate,
+};
 pub use scenario::{Scenario, UnknownScenario};

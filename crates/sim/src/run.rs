@@ -192,6 +192,11 @@ pub fn simulate(
     })
 }
 
+/// The most integration steps a run may take.
+pub const MAX_STEPS: f64 = 1e8;
+/// The most samples (controller updates) a run may record.
+pub const MAX_SAMPLES: f64 = 1e6;
+
 /// Number of integration steps, and steps per controller period.
 fn step_counts(config: &SimConfig, rate: f64) -> Result<(usize, usize), SimError> {
     let SimConfig { duration, dt, .. } = *config;
@@ -206,9 +211,9 @@ fn step_counts(config: &SimConfig, rate: f64) -> Result<(usize, usize), SimError
         )));
     }
     let steps = (duration / dt).round();
-    if !(1.0..=1e9).contains(&steps) {
+    if !(1.0..=MAX_STEPS).contains(&steps) {
         return Err(SimError::InvalidConfig(format!(
-            "duration {duration} s with step {dt} s gives {steps} steps (allowed 1 to 1e9)"
+            "duration {duration} s with step {dt} s gives {steps} steps (allowed 1 to {MAX_STEPS:e})"
         )));
     }
     let period = 1.0 / rate;
@@ -218,7 +223,13 @@ fn step_counts(config: &SimConfig, rate: f64) -> Result<(usize, usize), SimError
             "controller period 1/{rate} Hz = {period} s must be a whole multiple of the time step {dt} s"
         )));
     }
-    // both checked above to lie in 1..=1e9
+    let samples = steps / per_control;
+    if samples > MAX_SAMPLES {
+        return Err(SimError::InvalidConfig(format!(
+            "duration {duration} s at {rate} Hz would record {samples} samples (at most {MAX_SAMPLES:e}); shorten the run"
+        )));
+    }
+    // both checked above to lie in 1..=MAX_STEPS
     Ok((steps as usize, per_control as usize))
 }
 
