@@ -18,7 +18,11 @@ pub const SINGULAR_COS_THETA: f64 = 1e-9;
 fn check_state(x: &[f64; state::LEN]) -> Result<(), InputError> {
     for (index, &value) in x.iter().enumerate() {
         if !value.is_finite() {
-            return Err(InputError::StateNotFinite { index, label: state::LABELS[index], value });
+            return Err(InputError::StateNotFinite {
+                index,
+                label: state::LABELS[index],
+                value,
+            });
         }
     }
     let theta = x[state::THETA];
@@ -32,7 +36,11 @@ fn check_state(x: &[f64; state::LEN]) -> Result<(), InputError> {
 fn check_finite_input(u: &[f64], labels: &[&'static str]) -> Result<(), InputError> {
     for (index, (&value, &label)) in u.iter().zip(labels).enumerate() {
         if !value.is_finite() {
-            return Err(InputError::InputNotFinite { index, label, value });
+            return Err(InputError::InputNotFinite {
+                index,
+                label,
+                value,
+            });
         }
     }
     Ok(())
@@ -168,7 +176,11 @@ macro_rules! model_type {
 fn check_rotor_speeds(u: &[f64; rotor::COUNT]) -> Result<(), InputError> {
     for (index, &value) in u.iter().enumerate() {
         if value < 0.0 {
-            return Err(InputError::NegativeRotorSpeed { index, label: rotor::LABELS[index], value });
+            return Err(InputError::NegativeRotorSpeed {
+                index,
+                label: rotor::LABELS[index],
+                value,
+            });
         }
     }
     Ok(())
@@ -209,7 +221,11 @@ pub fn hover_trim(params: &QuadrotorParams) -> Result<HoverTrim, ParamError> {
 
 fn hover_trim_unchecked(params: &QuadrotorParams) -> HoverTrim {
     let rotor_speed = math::sqrt(params.m * params.g / (4.0 * params.thrust_constant()));
-    HoverTrim { x: [0.0; state::LEN], u: [rotor_speed; rotor::COUNT], rotor_speed }
+    HoverTrim {
+        x: [0.0; state::LEN],
+        u: [rotor_speed; rotor::COUNT],
+        rotor_speed,
+    }
 }
 
 impl Quadrotor {

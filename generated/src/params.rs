@@ -164,7 +164,14 @@ fn non_negative(name: &'static str, value: f64) -> Result<(), ParamError> {
 }
 
 /// Mass, gravity and a positive definite inertia matrix: what both models need.
-fn validate_rigid_body(m: f64, g: f64, jx: f64, jy: f64, jz: f64, jxz: f64) -> Result<(), ParamError> {
+fn validate_rigid_body(
+    m: f64,
+    g: f64,
+    jx: f64,
+    jy: f64,
+    jz: f64,
+    jxz: f64,
+) -> Result<(), ParamError> {
     positive("m", m)?;
     positive("g", g)?;
     positive("Jx", jx)?;
@@ -201,7 +208,10 @@ impl QuadrotorParams {
         non_negative("CQ0", self.cq0)?;
         non_negative("Kc", self.kc)?;
         if self.l <= self.d {
-            return Err(ParamError::RotorsOverlap { l: self.l, d: self.d });
+            return Err(ParamError::RotorsOverlap {
+                l: self.l,
+                d: self.d,
+            });
         }
         Ok(())
     }
@@ -209,7 +219,14 @@ impl QuadrotorParams {
     /// The rigid-body part of this airframe: mass, gravity and inertia.
     #[must_use]
     pub const fn rigid_body(&self) -> RigidBodyParams {
-        RigidBodyParams { m: self.m, g: self.g, jx: self.jx, jy: self.jy, jz: self.jz, jxz: self.jxz }
+        RigidBodyParams {
+            m: self.m,
+            g: self.g,
+            jx: self.jx,
+            jy: self.jy,
+            jz: self.jz,
+            jxz: self.jxz,
+        }
     }
 
     /// Static thrust constant `k = rho D^4 CT0` (N per (rev/s)^2): `T = k n^2` without inflow.
