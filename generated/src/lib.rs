@@ -26,8 +26,8 @@ pub mod params;
 
 pub use error::{InputError, ParamError};
 pub use labels::{rotor, state, wrench};
-pub use model::{HoverTrim, Quadrotor, RigidBody, SINGULAR_COS_THETA, hover_trim};
-pub use params::{QuadrotorParams, RigidBodyParams};
+pub use model::{DynamicsModel, HoverTrim, Quadrotor, RigidBody, SINGULAR_COS_THETA, hover_trim};
+pub use params::{ParameterSet, QuadrotorParams, RigidBodyParams};
 
 /// Includes one generated module; lint allowances stay inside it.
 macro_rules! generated_module {

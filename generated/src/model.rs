@@ -8,11 +8,24 @@ use nalgebra::{SMatrix, SVector};
 
 use crate::error::{InputError, ParamError};
 use crate::labels::{rotor, state, wrench};
-use crate::params::{QuadrotorParams, RigidBodyParams};
+use crate::params::{ParameterSet, QuadrotorParams, RigidBodyParams};
 use crate::{math, quadrotor, rigid_body};
 
 /// Below this `|cos(theta)|` the checked APIs report gimbal lock.
 pub const SINGULAR_COS_THETA: f64 = 1e-9;
+
+/// What every model type offers regardless of its input size: construction
+/// from validated parameters. Lets code be generic over models.
+pub trait DynamicsModel: Sized {
+    /// The model's parameter set.
+    type Params: ParameterSet;
+    /// Number of inputs.
+    const INPUTS: usize;
+    /// Validates the parameters once and builds the model.
+    fn new(params: Self::Params) -> Result<Self, ParamError>;
+    /// The validated parameters.
+    fn params(&self) -> &Self::Params;
+}
 
 /// Checks a state for finite values and a defined Euler kinematics.
 fn check_state(x: &[f64; state::LEN]) -> Result<(), InputError> {
@@ -167,6 +180,19 @@ macro_rules! model_type {
                 let (a, b) = self.jacobians(&(*x).into(), &(*u).into());
                 // Both sides are column-major, so the flat arrays are the storage.
                 (SMatrix::from_column_slice(&a), SMatrix::from_column_slice(&b))
+            }
+        }
+
+        impl DynamicsModel for $name {
+            type Params = $params;
+            const INPUTS: usize = $nu;
+
+            fn new(params: $params) -> Result<Self, ParamError> {
+                Self::new(params)
+            }
+
+            fn params(&self) -> &$params {
+                Self::params(self)
             }
         }
     };

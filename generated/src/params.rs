@@ -2,12 +2,29 @@
 
 use crate::error::ParamError;
 
+/// What every model's parameter set offers, for code generic over models
+/// (command lines, parameter files, sweeps).
+pub trait ParameterSet: Copy + Default + PartialEq + core::fmt::Debug {
+    /// The model the parameters belong to (`quadrotor`, `rigid_body`).
+    const MODEL: &'static str;
+    /// Parameter names as in MODEL.md, in array order.
+    const NAMES: &'static [&'static str];
+    /// SI unit of each parameter, in array order.
+    const UNITS: &'static [&'static str];
+    /// Value of the parameter called `name`, if there is one.
+    fn get(&self, name: &str) -> Option<f64>;
+    /// Sets the parameter called `name` ([`ParamError::UnknownName`] if none).
+    fn set(&mut self, name: &str, value: f64) -> Result<(), ParamError>;
+    /// Checks that the parameters are physical.
+    fn validate(&self) -> Result<(), ParamError>;
+}
+
 /// Defines a parameter struct with named fields, `Default` (MODEL.md's default
 /// airframe), and conversion to and from the IR's parameter array.
 macro_rules! parameter_set {
     (
         $(#[$doc:meta])*
-        $name:ident [$len:literal] {
+        $name:ident [$len:literal] model $model:literal {
             $( $(#[$field_doc:meta])* $field:ident : $label:literal [$unit:literal] = $default:expr ),* $(,)?
         }
     ) => {
@@ -79,6 +96,24 @@ macro_rules! parameter_set {
                 Ok(())
             }
         }
+
+        impl ParameterSet for $name {
+            const MODEL: &'static str = $model;
+            const NAMES: &'static [&'static str] = &Self::NAMES;
+            const UNITS: &'static [&'static str] = &Self::UNITS;
+
+            fn get(&self, name: &str) -> Option<f64> {
+                Self::get(self, name)
+            }
+
+            fn set(&mut self, name: &str, value: f64) -> Result<(), ParamError> {
+                Self::set(self, name, value)
+            }
+
+            fn validate(&self) -> Result<(), ParamError> {
+                Self::validate(self)
+            }
+        }
     };
 }
 
@@ -86,7 +121,7 @@ parameter_set! {
     /// Parameters of the `rigid_body` model: `params = [m, g, Jx, Jy, Jz, Jxz]`.
     ///
     /// The defaults are those of MODEL.md's default quadrotor airframe.
-    RigidBodyParams [6] {
+    RigidBodyParams [6] model "rigid_body" {
         /// Mass `m` (kg).
         m: "m" ["kg"] = 1.2,
         /// Gravity `g` (m/s^2), acting along +z of NED.
@@ -107,7 +142,7 @@ parameter_set! {
     /// `params = [m, g, Jx, Jy, Jz, Jxz, Jp, l, D, rho, CT0, CT1, CT2, CQ0, CQ1, CQ2, Kc]`.
     ///
     /// `Default` is MODEL.md's default airframe (1.2 kg, 10-inch propellers).
-    QuadrotorParams [17] {
+    QuadrotorParams [17] model "quadrotor" {
         /// Mass `m` (kg).
         m: "m" ["kg"] = 1.2,
         /// Gravity `g` (m/s^2), acting along +z of NED.

@@ -2,56 +2,10 @@
 
 use crate::ParamArgs;
 use crate::error::CliError;
-use crate::input::{Model, parse_number};
-use drone_dynamics::{ParamError, QuadrotorParams, RigidBodyParams};
+use crate::input::parse_number;
+use drone_dynamics::{DynamicsModel, ParameterSet};
 
-/// What the CLI needs of a parameter set; both models' sets have it.
-pub trait ParamSet: Default {
-    /// MODEL.md names, in order.
-    const NAMES: &'static [&'static str];
-    /// Units, in order.
-    const UNITS: &'static [&'static str];
-    /// The model.
-    const MODEL: Model;
-    /// Sets one by name.
-    fn set(&mut self, name: &str, value: f64) -> Result<(), ParamError>;
-    /// Physical checks.
-    fn validate(&self) -> Result<(), ParamError>;
-    /// The values, in order.
-    fn values(&self) -> Vec<f64>;
-}
-
-impl ParamSet for QuadrotorParams {
-    const NAMES: &'static [&'static str] = &QuadrotorParams::NAMES;
-    const UNITS: &'static [&'static str] = &QuadrotorParams::UNITS;
-    const MODEL: Model = Model::Quadrotor;
-    fn set(&mut self, name: &str, value: f64) -> Result<(), ParamError> {
-        QuadrotorParams::set(self, name, value)
-    }
-    fn validate(&self) -> Result<(), ParamError> {
-        QuadrotorParams::validate(self)
-    }
-    fn values(&self) -> Vec<f64> {
-        self.to_array().to_vec()
-    }
-}
-
-impl ParamSet for RigidBodyParams {
-    const NAMES: &'static [&'static str] = &RigidBodyParams::NAMES;
-    const UNITS: &'static [&'static str] = &RigidBodyParams::UNITS;
-    const MODEL: Model = Model::RigidBody;
-    fn set(&mut self, name: &str, value: f64) -> Result<(), ParamError> {
-        RigidBodyParams::set(self, name, value)
-    }
-    fn validate(&self) -> Result<(), ParamError> {
-        RigidBodyParams::validate(self)
-    }
-    fn values(&self) -> Vec<f64> {
-        self.to_array().to_vec()
-    }
-}
-
-fn set_named<P: ParamSet>(
+fn set_named<P: ParameterSet>(
     params: &mut P,
     origin: String,
     name: &str,
@@ -59,7 +13,7 @@ fn set_named<P: ParamSet>(
 ) -> Result<(), CliError> {
     params.set(name, value).map_err(|_| CliError::UnknownParam {
         origin,
-        model: P::MODEL.name(),
+        model: P::MODEL,
         name: name.to_string(),
         known: P::NAMES.join(", "),
     })
@@ -73,7 +27,7 @@ fn line_col(text: &str, offset: usize) -> (usize, usize) {
     (line, col)
 }
 
-fn apply_file<P: ParamSet>(params: &mut P, path: &str) -> Result<(), CliError> {
+fn apply_file<P: ParameterSet>(params: &mut P, path: &str) -> Result<(), CliError> {
     let fail = |message: String| CliError::ParamsFile {
         path: path.to_string(),
         message,
@@ -105,7 +59,7 @@ fn apply_file<P: ParamSet>(params: &mut P, path: &str) -> Result<(), CliError> {
 }
 
 /// The parameters: defaults, then the file, then each `--param`, validated.
-pub fn load<P: ParamSet>(args: &ParamArgs) -> Result<P, CliError> {
+pub fn load<P: ParameterSet>(args: &ParamArgs) -> Result<P, CliError> {
     let mut params = P::default();
     let mut origins = Vec::new();
     if let Some(path) = &args.file {
@@ -127,7 +81,7 @@ pub fn load<P: ParamSet>(args: &ParamArgs) -> Result<P, CliError> {
     params
         .validate()
         .map_err(|source| CliError::InvalidParams {
-            model: P::MODEL.name(),
+            model: P::MODEL,
             origin: if origins.is_empty() {
                 "defaults".to_string()
             } else {
@@ -136,4 +90,14 @@ pub fn load<P: ParamSet>(args: &ParamArgs) -> Result<P, CliError> {
             source,
         })?;
     Ok(params)
+}
+
+/// The model built from [`load`]ed parameters.
+pub fn load_model<M: DynamicsModel>(args: &ParamArgs) -> Result<M, CliError> {
+    let params = load::<M::Params>(args)?;
+    M::new(params).map_err(|source| CliError::InvalidParams {
+        model: <M::Params as ParameterSet>::MODEL,
+        origin: "validated".to_string(),
+        source,
+    })
 }

@@ -4,10 +4,8 @@ use super::{ensure_finite, print_json, row_major};
 use crate::ParamArgs;
 use crate::error::CliError;
 use crate::input::{Model, parse_vector};
-use crate::params_source::load;
-use drone_dynamics::{
-    Quadrotor, QuadrotorParams, RigidBody, RigidBodyParams, rotor, state, wrench,
-};
+use crate::params_source::load_model;
+use drone_dynamics::{Quadrotor, RigidBody, rotor, state, wrench};
 use serde_json::json;
 use std::io::Write;
 
@@ -28,25 +26,13 @@ pub fn run(
     let (xdot, a, b, nu) = match model {
         Model::Quadrotor => {
             let u = parse_vector("--u", u, "quadrotor input", &rotor::LABELS)?;
-            let quad = Quadrotor::new(load::<QuadrotorParams>(params)?).map_err(|source| {
-                CliError::InvalidParams {
-                    model: "quadrotor",
-                    origin: "validated".to_string(),
-                    source,
-                }
-            })?;
+            let quad = load_model::<Quadrotor>(params)?;
             let (f, a, b) = quad.checked_dynamics_and_jacobians(&x, &u).map_err(input)?;
             (f, a, b.to_vec(), rotor::COUNT)
         }
         Model::RigidBody => {
             let u = parse_vector("--u", u, "rigid_body input", &wrench::LABELS)?;
-            let body = RigidBody::new(load::<RigidBodyParams>(params)?).map_err(|source| {
-                CliError::InvalidParams {
-                    model: "rigid_body",
-                    origin: "validated".to_string(),
-                    source,
-                }
-            })?;
+            let body = load_model::<RigidBody>(params)?;
             let (f, a, b) = body.checked_dynamics_and_jacobians(&x, &u).map_err(input)?;
             (f, a, b.to_vec(), wrench::LEN)
         }

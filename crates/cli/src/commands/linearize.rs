@@ -4,11 +4,9 @@ use super::{ensure_finite, print_json, row_major};
 use crate::ParamArgs;
 use crate::error::CliError;
 use crate::input::Model;
-use crate::params_source::load;
+use crate::params_source::load_model;
 use crate::table::{format_number, matrix_table};
-use drone_dynamics::{
-    Quadrotor, QuadrotorParams, RigidBody, RigidBodyParams, rotor, state, wrench,
-};
+use drone_dynamics::{Quadrotor, RigidBody, rotor, state, wrench};
 use serde_json::json;
 use std::io::Write;
 
@@ -23,19 +21,13 @@ struct Linearization {
 }
 
 fn linearize(model: Model, params: &ParamArgs) -> Result<Linearization, CliError> {
-    let invalid = |model, source| CliError::InvalidParams {
-        model,
-        origin: "validated".to_string(),
-        source,
-    };
     let input = |source| CliError::Input {
         command: "linearize",
         source,
     };
     match model {
         Model::Quadrotor => {
-            let quad = Quadrotor::new(load::<QuadrotorParams>(params)?)
-                .map_err(|e| invalid("quadrotor", e))?;
+            let quad = load_model::<Quadrotor>(params)?;
             let trim = quad.hover_trim();
             let (a, b) = quad.checked_jacobians(&trim.x, &trim.u).map_err(input)?;
             Ok(Linearization {
@@ -51,8 +43,8 @@ fn linearize(model: Model, params: &ParamArgs) -> Result<Linearization, CliError
             })
         }
         Model::RigidBody => {
-            let p = load::<RigidBodyParams>(params)?;
-            let body = RigidBody::new(p).map_err(|e| invalid("rigid_body", e))?;
+            let body = load_model::<RigidBody>(params)?;
+            let p = body.params();
             let x = [0.0; 12];
             let mut u = [0.0; 6];
             u[wrench::Z] = -p.m * p.g;

@@ -3,21 +3,24 @@
 use crate::ParamArgs;
 use crate::error::CliError;
 use crate::input::Model;
-use crate::params_source::{ParamSet, load};
-use drone_dynamics::{QuadrotorParams, RigidBodyParams};
+use crate::params_source::load;
+use drone_dynamics::{ParameterSet, QuadrotorParams, RigidBodyParams};
 use std::io::Write;
 
 /// TOML of a parameter set, with the unit of each value as a comment.
-fn to_toml<P: ParamSet>(params: &P) -> String {
+fn to_toml<P: ParameterSet>(params: &P) -> String {
     let mut text = format!(
         "# {} parameters (MODEL.md names, SI units); use with --params FILE\n",
-        P::MODEL.name()
+        P::MODEL
     );
-    let values = params.values();
     let name_width = P::NAMES.iter().map(|n| n.len()).max().unwrap_or(0);
     // Debug formatting of f64 is the shortest text that reads back to the same
     // bits, and always a valid TOML float (`1.2`, `0.0`, `6e-5`)
-    let literals: Vec<String> = values.iter().map(|v| format!("{v:?}")).collect();
+    let literals: Vec<String> = P::NAMES
+        .iter()
+        .filter_map(|name| params.get(name))
+        .map(|v| format!("{v:?}"))
+        .collect();
     let value_width = literals.iter().map(String::len).max().unwrap_or(0);
     for ((name, unit), literal) in P::NAMES.iter().zip(P::UNITS).zip(&literals) {
         text.push_str(&format!(

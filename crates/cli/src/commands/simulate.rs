@@ -3,8 +3,8 @@
 use crate::ParamArgs;
 use crate::error::CliError;
 use crate::input::parse_number;
-use crate::params_source::load;
-use drone_dynamics::{Quadrotor, QuadrotorParams};
+use crate::params_source::load_model;
+use drone_dynamics::Quadrotor;
 use dronegen_sim::{Progress, Scenario, SimConfig, SimError, plot_svg, run_scenario, write_csv};
 use std::io::{BufWriter, Write};
 
@@ -56,13 +56,7 @@ pub fn run(options: &Options<'_>, params: &ParamArgs, out: &mut dyn Write) -> Re
         controller_rate: parse_number("--rate", options.rate)?,
         ..SimConfig::default()
     };
-    let quad = Quadrotor::new(load::<QuadrotorParams>(params)?).map_err(|source| {
-        CliError::InvalidParams {
-            model: "quadrotor",
-            origin: "validated".to_string(),
-            source,
-        }
-    })?;
+    let quad = load_model::<Quadrotor>(params)?;
     let show = !options.quiet && config.duration / config.dt >= PROGRESS_MIN_STEPS;
     let mut progress = |p: Progress| {
         if show {

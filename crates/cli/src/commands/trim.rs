@@ -4,8 +4,8 @@ use super::{ensure_finite, print_json};
 use crate::ParamArgs;
 use crate::error::CliError;
 use crate::input::{parse_number, parse_vector};
-use crate::params_source::load;
-use drone_dynamics::{Quadrotor, QuadrotorParams};
+use crate::params_source::load_model;
+use drone_dynamics::Quadrotor;
 use dronegen_control::{SteadyFlight, TrimOptions, hover_trim, steady_trim};
 use serde_json::json;
 use std::io::Write;
@@ -18,13 +18,7 @@ pub fn run(
     params: &ParamArgs,
     out: &mut dyn Write,
 ) -> Result<(), CliError> {
-    let quad = Quadrotor::new(load::<QuadrotorParams>(params)?).map_err(|source| {
-        CliError::InvalidParams {
-            model: "quadrotor",
-            origin: "validated".to_string(),
-            source,
-        }
-    })?;
+    let quad = load_model::<Quadrotor>(params)?;
     let velocity_ned = match (w, velocity) {
         (Some(w), _) => Some([0.0, 0.0, parse_number("--w", w)?]),
         (None, Some(v)) => Some(parse_vector(
