@@ -1,7 +1,8 @@
 # dronegen: the front door.
 #   make            regenerate the IR, build, print the hover linearization, run hover-recovery
 #   make test       every check CI runs (format, lints, Rust and Python tests, IR freshness, no_std build, docs)
-#   make generate   re-derive the model (CasADi) into generated/ir/*.json
+#   make generate   re-derive the model (CasADi) into generated/ir/*.json and crates/bench/casadi/*.{c,h}
+#   make bench      criterion benchmarks of the generated code against its anchors (CasADi C, AD, finite differences)
 
 SHELL := /bin/bash
 .SHELLFLAGS := -eu -o pipefail -c
@@ -13,7 +14,7 @@ PY := $(VENV)/bin/python
 CARGO ?= cargo
 OUT := target/dronegen
 
-.PHONY: all venv generate build demo test test-rust test-python check-ir lint nostd docs clean
+.PHONY: all venv generate build demo test test-rust test-python check-ir lint nostd docs bench clean
 
 all: generate build demo
 
@@ -27,6 +28,7 @@ venv: $(VENV)/.installed
 
 generate: venv
 	$(PY) codegen/export.py --out generated/ir
+	$(PY) codegen/export_c.py --out crates/bench/casadi
 
 build:
 	$(CARGO) build --release -p dronegen-cli
@@ -58,9 +60,14 @@ docs:
 test-python: venv
 	$(PY) -m pytest -q codegen/tests
 
-# The committed IR must be what the derivation emits today.
+# The committed IR (and CasADi's C of the benchmark anchor) must be what the derivation emits today.
 check-ir: venv
 	$(PY) codegen/export.py --check generated/ir
+	$(PY) codegen/export_c.py --check crates/bench/casadi
+
+# Speed is measured here, never in tests: one criterion run, anchors side by side.
+bench:
+	$(CARGO) bench -p dronegen-bench
 
 clean:
 	$(CARGO) clean

@@ -1,0 +1,42 @@
+//! Speed anchors for the generated quadrotor dynamics of `drone-dynamics`.
+//!
+//! `make bench` (`cargo bench -p dronegen-bench`) times the generated Rust
+//! side by side with what it should be measured against, in one criterion run
+//! (`benches/anchors.rs`), one group per quantity (`f`, `A_B`, `f_A_B`):
+//!
+//! - [`casadi`]: CasADi's own C code of the same functions
+//!   (`casadi/quadrotor.c`, written by `codegen/export_c.py`), compiled with
+//!   `-O3` and called through its C calling convention ([`CasadiQuadrotor`]).
+//! - [`finite_difference`]: central differences of the generated `f`, the
+//!   cheapest way to get `A` and `B` without a derivation.
+//! - [`forward_ad`]: forward-mode automatic differentiation with [`dual`]
+//!   numbers through [`reference`](mod@reference), a hand-written `f` of MODEL.md that shares
+//!   no code with the derivation.
+//!
+//! [`operating_point`] is the flight condition every benchmark evaluates at.
+//! `tests/anchors_agree.rs` checks that each anchor computes the generated
+//! code's numbers, so a benchmark cannot silently compare different things.
+//!
+//! The only `unsafe` of the workspace outside generated code is the FFI in
+//! [`casadi`], each block with its reason.
+
+#![warn(missing_docs)]
+#![deny(unsafe_code)]
+#![deny(unsafe_op_in_unsafe_fn)]
+#![warn(clippy::undocumented_unsafe_blocks)]
+
+#[allow(unsafe_code)]
+pub mod casadi;
+pub mod casadi_quadrotor;
+pub mod dual;
+pub mod finite_difference;
+pub mod forward_ad;
+pub mod operating_point;
+pub mod reference;
+pub mod sparsity;
+
+pub use casadi::CasadiError;
+pub use casadi_quadrotor::CasadiQuadrotor;
+pub use dual::{Dual, Scalar};
+pub use operating_point::OperatingPoint;
+pub use sparsity::Sparsity;

@@ -1,0 +1,124 @@
+//! Every benchmark anchor computes the generated code's numbers at the
+//! benchmark's operating point, so `make bench` compares like with like.
+//!
+//! Tolerances, per entry, against the generated Rust `g`: CasADi's C runs the
+//! same algorithm, `|c - g| <= 1e-12 |g|`; forward AD through the hand-written
+//! model differs by rounding only, `|ad - g| <= 1e-10 max(|g|, 1)`; central
+//! differences have truncation error, `|fd - g| <= 1e-5 max(|g|, 1)`.
+
+use drone_dynamics::quadrotor;
+use dronegen_bench::{CasadiQuadrotor, OperatingPoint, finite_difference, forward_ad, reference};
+
+/// Largest `|actual - expected| / max(|expected|, floor)` over the entries;
+/// fails naming the entry when it exceeds `tolerance`.
+fn assert_close(
+    what: &str,
+    rows: usize,
+    actual: &[f64],
+    expected: &[f64],
+    tolerance: f64,
+    floor: f64,
+) -> f64 {
+    assert_eq!(actual.len(), expected.len(), "{what}: lengths");
+    let mut worst = 0.0_f64;
+    for (k, (&a, &e)) in actual.iter().zip(expected).enumerate() {
+        let error = (a - e).abs() / e.abs().max(floor);
+        assert!(
+            error.is_finite() && error <= tolerance,
+            "{what}[{}, {}]: {a:e} vs generated {e:e} (relative error {error:e} > {tolerance:e})",
+            k % rows,
+            k / rows
+        );
+        worst = worst.max(error);
+    }
+    worst
+}
+
+/// Strictly relative, and exact where the generated value is 0.
+fn assert_relative(
+    what: &str,
+    rows: usize,
+    actual: &[f64],
+    expected: &[f64],
+    tolerance: f64,
+) -> f64 {
+    assert_close(what, rows, actual, expected, tolerance, f64::MIN_POSITIVE)
+}
+
+#[test]
+fn casadi_c_matches_generated_rust() {
+    let point = OperatingPoint::new();
+    let params = point.param_array();
+    let (x, u) = (&point.x, &point.u);
+    let mut casadi = CasadiQuadrotor::new(point.model.params()).expect("CasADi C metadata");
+
+    let f = quadrotor::dynamics(x, u, &params);
+    let mut worst = assert_relative("f", 12, &casadi.dynamics(x, u).unwrap(), &f, 1e-12);
+
+    let (a, b) = quadrotor::jacobians(x, u, &params);
+    let (ca, cb) = casadi.jacobians(x, u).unwrap();
+    worst = worst.max(assert_relative("A", 12, &ca, &a, 1e-12));
+    worst = worst.max(assert_relative("B", 12, &cb, &b, 1e-12));
+
+    let (cf, ca, cb) = casadi.dynamics_and_jacobians(x, u).unwrap();
+    let (f2, a2, b2) = quadrotor::dynamics_and_jacobians(x, u, &params);
+    worst = worst.max(assert_relative("f of f_A_B", 12, &cf, &f2, 1e-12));
+    worst = worst.max(assert_relative("A of f_A_B", 12, &ca, &a2, 1e-12));
+    worst = worst.max(assert_relative("B of f_A_B", 12, &cb, &b2, 1e-12));
+    println!("CasADi C: worst relative error {worst:e}");
+
+    // CasADi's patterns are the IR's: every entry outside them is 0 in the
+    // generated Rust, and those inside are structurally non-zero here.
+    assert_eq!(
+        (casadi.a_pattern().nnz(), casadi.b_pattern().nnz()),
+        (60, 24)
+    );
+    for (row, col) in casadi.a_pattern().positions() {
+        assert_ne!(a[row + 12 * col], 0.0, "A[{row}, {col}] is structural");
+    }
+    let (a_nz, b_nz) = casadi.jacobian_nonzeros(x, u).unwrap();
+    assert_eq!(a_nz.len() + b_nz.len(), 84);
+}
+
+#[test]
+fn forward_ad_of_the_handwritten_model_matches_generated_jacobians() {
+    let point = OperatingPoint::new();
+    let params = point.param_array();
+    let (f, a, b) = quadrotor::dynamics_and_jacobians(&point.x, &point.u, &params);
+    let (ad_f, ad_a, ad_b) =
+        forward_ad::dynamics_and_jacobians(&point.x, &point.u, point.model.params());
+    let worst = [
+        assert_close("AD f", 12, &ad_f, &f, 1e-10, 1.0),
+        assert_close("AD A", 12, &ad_a, &a, 1e-10, 1.0),
+        assert_close("AD B", 12, &ad_b, &b, 1e-10, 1.0),
+    ];
+    println!(
+        "forward AD: worst scaled error f {:e}, A {:e}, B {:e}",
+        worst[0], worst[1], worst[2]
+    );
+    let (ja, jb) = forward_ad::jacobians(&point.x, &point.u, point.model.params());
+    assert_eq!((ja, jb), (ad_a, ad_b));
+}
+
+#[test]
+fn handwritten_model_matches_generated_dynamics() {
+    let point = OperatingPoint::new();
+    let f = point.model.dynamics(&point.x, &point.u);
+    let hand = reference::dynamics(&point.x, &point.u, point.model.params());
+    assert_close("hand-written f", 12, &hand, &f, 1e-12, 1.0);
+}
+
+#[test]
+fn finite_differences_match_generated_jacobians() {
+    let point = OperatingPoint::new();
+    let (a, b) = point.model.jacobians(&point.x, &point.u);
+    let (fd_a, fd_b) = finite_difference::jacobians(&point.model, &point.x, &point.u);
+    let worst = [
+        assert_close("FD A", 12, &fd_a, &a, 1e-5, 1.0),
+        assert_close("FD B", 12, &fd_b, &b, 1e-5, 1.0),
+    ];
+    println!(
+        "finite differences: worst scaled error A {:e}, B {:e}",
+        worst[0], worst[1]
+    );
+}
