@@ -8,18 +8,17 @@ functions"): names, docs, labels and units of every function, input and
 output, and the derivation each function exports.
 """
 
-import argparse
 import inspect
-import os
 import sys
-import tempfile
 
 import casadi as ca
 
+import artifacts
 import forces
 import frames
 import models
 import momentum
+from artifacts import check_files, write_files
 from ir import FunctionSpec, InputSpec, OutputSpec, dumps, lower_function, model_ir
 from params import (
     EULER_LABELS,
@@ -40,7 +39,6 @@ from params import (
     param_units,
 )
 
-FIX_HINT = "run `make generate`"
 BODY_AXES = ("x_b", "y_b", "z_b")
 
 
@@ -290,67 +288,21 @@ def render():
     return files
 
 
-def _json_files(directory):
-    return sorted(name for name in os.listdir(directory) if name.endswith(".json"))
+SUFFIXES = (".json",)
 
 
 def write(directory, log=print):
     """Write every IR file into `directory`, only files whose text changed; remove stale `.json` files."""
-    os.makedirs(directory, exist_ok=True)
-    files = render()
-    for name in _json_files(directory):
-        if name not in files:
-            os.remove(os.path.join(directory, name))
-            log(f"removed {os.path.join(directory, name)}")
-    for name, text in files.items():
-        path = os.path.join(directory, name)
-        data = text.encode("utf-8")
-        if os.path.exists(path):
-            with open(path, "rb") as existing:
-                if existing.read() == data:
-                    continue
-        with open(path, "wb") as out:
-            out.write(data)
-        log(f"wrote {path}")
+    write_files(directory, render(), SUFFIXES, log)
 
 
 def check(directory):
     """Messages for every IR file in `directory` that differs from a fresh export; empty when up to date."""
-    problems = []
-    with tempfile.TemporaryDirectory() as fresh_dir:
-        write(fresh_dir, log=lambda _message: None)
-        fresh = _json_files(fresh_dir)
-        present = _json_files(directory) if os.path.isdir(directory) else []
-        for name in sorted(set(fresh) | set(present)):
-            path = os.path.join(directory, name)
-            if name not in present:
-                problems.append(f"{path} is missing: {FIX_HINT}")
-            elif name not in fresh:
-                problems.append(f"{path} is not written by the derivation: {FIX_HINT} (it removes stale files)")
-            else:
-                with open(path, "rb") as a, open(os.path.join(fresh_dir, name), "rb") as b:
-                    if a.read() != b.read():
-                        problems.append(f"{path} is not up to date: {FIX_HINT}")
-    return problems
+    return check_files(directory, render, SUFFIXES)
 
 
 def main(argv=None):
-    parser = argparse.ArgumentParser(description="Export the CasADi derivation to the dronegen IR.")
-    mode = parser.add_mutually_exclusive_group(required=True)
-    mode.add_argument("--out", metavar="DIR", help="write the IR files into DIR")
-    mode.add_argument("--check", metavar="DIR", help="fail unless the IR files in DIR are up to date")
-    args = parser.parse_args(argv)
-    if args.out is not None:
-        write(os.path.normpath(args.out))
-        return 0
-    directory = os.path.normpath(args.check)
-    problems = check(directory)
-    for problem in problems:
-        print(problem, file=sys.stderr)
-    if problems:
-        return 1
-    print(f"{directory}: IR files are up to date")
-    return 0
+    return artifacts.main("Export the CasADi derivation to the dronegen IR.", "IR files", write, check, argv)
 
 
 if __name__ == "__main__":

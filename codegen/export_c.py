@@ -10,19 +10,19 @@ so the C and the generated Rust run the same algorithm. Only the names change:
 `dynamics` becomes the C symbol `quadrotor_dynamics`, and so on.
 """
 
-import argparse
 import os
 import sys
 import tempfile
 
 import casadi as ca
 
+import artifacts
 import export
+from artifacts import check_files, write_files
 from ir import build_casadi_function
 
 MODEL = "quadrotor"
 FILES = (f"{MODEL}.c", f"{MODEL}.h")
-FIX_HINT = export.FIX_HINT
 
 # Plain C99 over doubles, no DLL export macros, no `main`, no MEX: a static
 # library that `crates/bench/build.rs` compiles with the `cc` crate.
@@ -70,67 +70,23 @@ def render():
     return files
 
 
-def _c_files(directory):
-    return sorted(name for name in os.listdir(directory) if name.endswith((".c", ".h")))
+SUFFIXES = (".c", ".h")
 
 
 def write(directory, log=print):
     """Write the C files into `directory`, only those whose text changed; remove stale `.c`/`.h` files."""
-    os.makedirs(directory, exist_ok=True)
-    files = render()
-    for name in _c_files(directory):
-        if name not in files:
-            os.remove(os.path.join(directory, name))
-            log(f"removed {os.path.join(directory, name)}")
-    for name, text in files.items():
-        path = os.path.join(directory, name)
-        data = text.encode("utf-8")
-        if os.path.exists(path):
-            with open(path, "rb") as existing:
-                if existing.read() == data:
-                    continue
-        with open(path, "wb") as out:
-            out.write(data)
-        log(f"wrote {path}")
+    write_files(directory, render(), SUFFIXES, log)
 
 
 def check(directory):
     """Messages for every C file in `directory` that differs from a fresh export; empty when up to date."""
-    problems = []
-    with tempfile.TemporaryDirectory() as fresh_dir:
-        write(fresh_dir, log=lambda _message: None)
-        fresh = _c_files(fresh_dir)
-        present = _c_files(directory) if os.path.isdir(directory) else []
-        for name in sorted(set(fresh) | set(present)):
-            path = os.path.join(directory, name)
-            if name not in present:
-                problems.append(f"{path} is missing: {FIX_HINT}")
-            elif name not in fresh:
-                problems.append(f"{path} is not written by the derivation: {FIX_HINT} (it removes stale files)")
-            else:
-                with open(path, "rb") as a, open(os.path.join(fresh_dir, name), "rb") as b:
-                    if a.read() != b.read():
-                        problems.append(f"{path} is not up to date: {FIX_HINT}")
-    return problems
+    return check_files(directory, render, SUFFIXES)
 
 
 def main(argv=None):
-    parser = argparse.ArgumentParser(description="Export the quadrotor's CasADi functions as CasADi's own C code.")
-    mode = parser.add_mutually_exclusive_group(required=True)
-    mode.add_argument("--out", metavar="DIR", help="write the C files into DIR")
-    mode.add_argument("--check", metavar="DIR", help="fail unless the C files in DIR are up to date")
-    args = parser.parse_args(argv)
-    if args.out is not None:
-        write(os.path.normpath(args.out))
-        return 0
-    directory = os.path.normpath(args.check)
-    problems = check(directory)
-    for problem in problems:
-        print(problem, file=sys.stderr)
-    if problems:
-        return 1
-    print(f"{directory}: CasADi C files are up to date")
-    return 0
+    return artifacts.main(
+        "Export the quadrotor's CasADi functions as CasADi's own C code.", "CasADi C files", write, check, argv
+    )
 
 
 if __name__ == "__main__":
