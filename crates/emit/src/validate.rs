@@ -88,14 +88,13 @@ pub fn validate(ir: &Ir) -> Result<(), EmitError> {
             || format!("function {position}, name"),
             &function.name,
         )?;
-        if !names.insert(function.name.as_str()) {
-            return Err(EmitError::DuplicateName {
-                file: file.to_owned(),
-                location: format!("function {position}"),
-                what: "function name".to_owned(),
-                name: function.name.clone(),
-            });
-        }
+        insert_unique(
+            &mut names,
+            function.name.as_str(),
+            file,
+            || format!("function {position}"),
+            "function name",
+        )?;
         validate_function(file, function)?;
     }
     Ok(())
@@ -119,26 +118,24 @@ fn check_inputs(file: &str, function: &Function) -> Result<(), EmitError> {
             || format!("function `{name}`, input {position}, name"),
             &input.name,
         )?;
-        if !input_names.insert(input.name.as_str()) {
-            return Err(EmitError::DuplicateName {
-                file: file.to_owned(),
-                location: format!("function `{name}`, input {position}"),
-                what: "input name".to_owned(),
-                name: input.name.clone(),
-            });
-        }
+        insert_unique(
+            &mut input_names,
+            input.name.as_str(),
+            file,
+            || format!("function `{name}`, input {position}"),
+            "input name",
+        )?;
         check_input_shape(file, name, input)?;
         for (index, label) in input.labels.iter().enumerate() {
             let location = || format!("function `{name}`, input `{}`, label {index}", input.name);
             check_identifier(file, location, label)?;
-            if !labels.insert(label.as_str()) {
-                return Err(EmitError::DuplicateName {
-                    file: file.to_owned(),
-                    location: location(),
-                    what: "label (labels are unique across all inputs of a function)".to_owned(),
-                    name: label.clone(),
-                });
-            }
+            insert_unique(
+                &mut labels,
+                label.as_str(),
+                file,
+                location,
+                "label (labels are unique across all inputs of a function)",
+            )?;
         }
     }
     Ok(())
@@ -258,14 +255,13 @@ fn check_outputs(file: &str, function: &Function) -> Result<(), EmitError> {
             || format!("function `{name}`, output {position}, name"),
             &output.name,
         )?;
-        if !output_names.insert(output.name.as_str()) {
-            return Err(EmitError::DuplicateName {
-                file: file.to_owned(),
-                location: format!("function `{name}`, output {position}"),
-                what: "output name".to_owned(),
-                name: output.name.clone(),
-            });
-        }
+        insert_unique(
+            &mut output_names,
+            output.name.as_str(),
+            file,
+            || format!("function `{name}`, output {position}"),
+            "output name",
+        )?;
         check_output_shape(file, name, output)?;
         check_nonzeros(file, function, output)?;
     }
@@ -415,4 +411,24 @@ fn check_op_counts(file: &str, function: &Function) -> Result<(), EmitError> {
         }));
     }
     Ok(())
+}
+
+/// Records `name` in `seen`; [`EmitError::DuplicateName`] if it was there already.
+fn insert_unique<'a>(
+    seen: &mut BTreeSet<&'a str>,
+    name: &'a str,
+    file: &str,
+    location: impl FnOnce() -> String,
+    what: &str,
+) -> Result<(), EmitError> {
+    if seen.insert(name) {
+        Ok(())
+    } else {
+        Err(EmitError::DuplicateName {
+            file: file.to_owned(),
+            location: location(),
+            what: what.to_owned(),
+            name: name.to_owned(),
+        })
+    }
 }
