@@ -6,8 +6,9 @@
 use std::path::{Path, PathBuf};
 use std::{env, fs, process};
 
-/// The models `src/lib.rs` includes; each must have `ir/MODEL.json`.
-const MODELS: [&str; 3] = ["blocks", "quadrotor", "rigid_body"];
+/// The models `src/lib.rs` includes; each must have `ir/MODEL.json`. Every
+/// other `ir/*.json` is emitted too, ready for a new `generated_module!`.
+const INCLUDED_MODELS: [&str; 3] = ["blocks", "quadrotor", "rigid_body"];
 
 fn main() {
     if let Err(message) = run() {
@@ -21,7 +22,16 @@ fn run() -> Result<(), String> {
     let out_dir = PathBuf::from(env::var_os("OUT_DIR").ok_or("OUT_DIR is not set")?);
     let ir_dir = Path::new(&manifest_dir).join("ir");
     println!("cargo:rerun-if-changed=ir");
-    for model in MODELS {
+    let mut models = ir_models(&ir_dir)?;
+    for model in INCLUDED_MODELS {
+        if !models.iter().any(|m| m == model) {
+            return Err(format!(
+                "generated/ir/{model}.json is missing (src/lib.rs includes it); run `make generate`"
+            ));
+        }
+    }
+    models.sort();
+    for model in &models {
         let file_name = format!("{model}.json");
         let path = ir_dir.join(&file_name);
         println!("cargo:rerun-if-changed=ir/{file_name}");
@@ -29,9 +39,9 @@ fn run() -> Result<(), String> {
         let json = fs::read_to_string(&path)
             .map_err(|e| format!("{display}: cannot read ({e}); run `make generate`"))?;
         let ir = dronegen_emit::parse(&json, &display).map_err(|e| e.to_string())?;
-        if ir.model != model {
+        if ir.model != *model {
             return Err(format!(
-                "{display}: declares model `{}`, expected `{model}`",
+                "{display}: declares model `{}`, expected `{model}` (the file name)",
                 ir.model
             ));
         }
@@ -47,4 +57,24 @@ fn run() -> Result<(), String> {
             .map_err(|e| format!("{}: cannot write ({e})", target.display()))?;
     }
     Ok(())
+}
+
+/// The model names of every `*.json` in the IR folder (file stem = model name).
+fn ir_models(ir_dir: &Path) -> Result<Vec<String>, String> {
+    let entries = fs::read_dir(ir_dir)
+        .map_err(|e| format!("generated/ir: cannot list ({e}); run `make generate`"))?;
+    let mut models = Vec::new();
+    for entry in entries {
+        let path = entry
+            .map_err(|e| format!("generated/ir: cannot list ({e})"))?
+            .path();
+        if path.extension().is_some_and(|ext| ext == "json") {
+            let stem = path
+                .file_stem()
+                .and_then(|s| s.to_str())
+                .ok_or_else(|| format!("{}: the file name is not valid UTF-8", path.display()))?;
+            models.push(stem.to_owned());
+        }
+    }
+    Ok(models)
 }
