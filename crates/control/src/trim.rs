@@ -114,6 +114,18 @@ pub enum TrimError {
         /// What the model rejected.
         source: InputError,
     },
+    /// The dynamics or their Jacobians overflowed to a non-finite value: the
+    /// flight condition is far outside the model's range.
+    #[error(
+        "trim: the dynamics are not finite at iteration {iteration} for V = [{}, {}, {}] m/s: the condition is outside the model's range",
+        velocity_ned[0], velocity_ned[1], velocity_ned[2]
+    )]
+    NotFinite {
+        /// The requested NED velocity, m/s.
+        velocity_ned: [f64; 3],
+        /// The iteration.
+        iteration: usize,
+    },
 }
 
 /// Hover trim from the closed form of MODEL.md: level, at rest at the origin,
@@ -227,6 +239,13 @@ pub fn steady_trim(
         Quadrotor::check(&x, &u.map(f64::abs))
             .map_err(|source| TrimError::Domain { iteration, source })?;
         let (f, a, b) = quad.dynamics_and_jacobians(&x, &u);
+        // NaN compares false with any tolerance: never let one pass as converged
+        if !f.iter().chain(&a).chain(&b).all(|v| v.is_finite()) {
+            return Err(TrimError::NotFinite {
+                velocity_ned: condition.velocity_ned,
+                iteration,
+            });
+        }
         let r = SVector::<f64, 6>::from_column_slice(&f[6..12]);
         Ok::<_, TrimError>((r, x, u, a, b, dphi, dtheta))
     };

@@ -130,6 +130,14 @@ fn infeasible_conditions_are_errors() {
     );
     let err = climb_trim(&q, f64::NAN, &TrimOptions::default()).unwrap_err();
     assert!(matches!(err, TrimError::InvalidCondition { .. }));
+    // finite but so large that the drag overflows: NaN residuals are not convergence
+    for w in [1e308, -1e308, 1e200] {
+        let err = climb_trim(&q, w, &TrimOptions::default()).unwrap_err();
+        assert!(
+            matches!(err, TrimError::NotFinite { .. }),
+            "w = {w}: {err:?}"
+        );
+    }
 }
 
 #[test]
