@@ -213,7 +213,15 @@ fn validate_rigid_body(
     positive("Jy", jy)?;
     positive("Jz", jz)?;
     // With Jx, Jy, Jz > 0, J is positive definite exactly when its x-z block is.
-    if jx * jz - jxz * jxz <= 0.0 {
+    // When both products overflow, `inf - inf` is NaN, which passes no `<=`
+    // test: decide with the scaled form `Jz - Jxz (Jxz / Jx)` (no overflow).
+    let det = jx * jz - jxz * jxz;
+    let positive_definite = if det.is_nan() {
+        jz - jxz * (jxz / jx) > 0.0
+    } else {
+        det > 0.0
+    };
+    if !positive_definite {
         return Err(ParamError::InertiaNotPositiveDefinite { jx, jz, jxz });
     }
     Ok(())
@@ -276,5 +284,33 @@ impl QuadrotorParams {
     pub fn torque_constant(&self) -> f64 {
         let d2 = self.d * self.d;
         self.rho * d2 * d2 * self.d * self.cq0
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn inertia_check_survives_overflowing_products() {
+        // Jx Jz and Jxz^2 both overflow to inf (inf - inf = NaN): singular J
+        let mut p = RigidBodyParams::default();
+        (p.jx, p.jz, p.jxz) = (1e200, 1e200, 1e200);
+        assert!(matches!(
+            p.validate(),
+            Err(ParamError::InertiaNotPositiveDefinite { .. })
+        ));
+        let mut q = QuadrotorParams::default();
+        (q.jx, q.jz, q.jxz) = (1e200, 1e200, 1e200);
+        assert!(matches!(
+            q.validate(),
+            Err(ParamError::InertiaNotPositiveDefinite { .. })
+        ));
+        // the same overflow with a positive definite J is accepted
+        (p.jx, p.jz, p.jxz) = (1e200, 1e200, 0.5e200);
+        assert_eq!(p.validate(), Ok(()));
+        // the boundary Jx Jz = Jxz^2 stays rejected
+        (p.jx, p.jz, p.jxz) = (0.01, 0.01, 0.01);
+        assert!(p.validate().is_err());
     }
 }
