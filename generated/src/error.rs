@@ -1,4 +1,8 @@
 //! Errors of the hand-written API: non-physical parameters and bad inputs.
+//!
+//! Numbers in messages go through [`Num`] (no 300-digit floats).
+
+use crate::display::Num;
 
 /// Non-physical or unknown parameters.
 #[derive(Clone, Copy, Debug, PartialEq, thiserror::Error)]
@@ -7,7 +11,7 @@ pub enum ParamError {
     #[error("unknown parameter name")]
     UnknownName,
     /// NaN or infinite.
-    #[error("parameter `{name}` is not finite ({value})")]
+    #[error("parameter `{name}` is not finite ({})", Num(*.value))]
     NotFinite {
         /// MODEL.md name of the parameter.
         name: &'static str,
@@ -15,7 +19,7 @@ pub enum ParamError {
         value: f64,
     },
     /// Must be strictly positive.
-    #[error("parameter `{name}` must be positive, got {value}")]
+    #[error("parameter `{name}` must be positive, got {}", Num(*.value))]
     NotPositive {
         /// MODEL.md name of the parameter.
         name: &'static str,
@@ -23,7 +27,7 @@ pub enum ParamError {
         value: f64,
     },
     /// Must not be negative.
-    #[error("parameter `{name}` must not be negative, got {value}")]
+    #[error("parameter `{name}` must not be negative, got {}", Num(*.value))]
     Negative {
         /// MODEL.md name of the parameter.
         name: &'static str,
@@ -31,7 +35,7 @@ pub enum ParamError {
         value: f64,
     },
     /// `Jx Jz <= Jxz^2`: the inertia matrix is not positive definite.
-    #[error("inertia is not positive definite: Jx*Jz = {} <= Jxz^2 = {}", .jx * .jz, .jxz * .jxz)]
+    #[error("inertia is not positive definite: Jx*Jz = {} <= Jxz^2 = {}", Num(.jx * .jz), Num(.jxz * .jxz))]
     InertiaNotPositiveDefinite {
         /// `Jx` (kg m^2).
         jx: f64,
@@ -41,7 +45,11 @@ pub enum ParamError {
         jxz: f64,
     },
     /// `l <= D`: neighbouring rotor discs overlap.
-    #[error("rotor discs overlap: side l = {l} m must exceed the diameter D = {d} m")]
+    #[error(
+        "rotor discs overlap: side l = {} m must exceed the diameter D = {} m",
+        Num(*.l),
+        Num(*.d)
+    )]
     RotorsOverlap {
         /// Side of the rotor square (m).
         l: f64,
@@ -54,7 +62,7 @@ pub enum ParamError {
 #[derive(Clone, Copy, Debug, PartialEq, thiserror::Error)]
 pub enum InputError {
     /// A state entry is NaN or infinite.
-    #[error("state x[{index}] ({label}) is not finite ({value})")]
+    #[error("state x[{index}] ({label}) is not finite ({})", Num(*.value))]
     StateNotFinite {
         /// Index in the state vector.
         index: usize,
@@ -64,7 +72,7 @@ pub enum InputError {
         value: f64,
     },
     /// An input entry is NaN or infinite.
-    #[error("input u[{index}] ({label}) is not finite ({value})")]
+    #[error("input u[{index}] ({label}) is not finite ({})", Num(*.value))]
     InputNotFinite {
         /// Index in the input vector.
         index: usize,
@@ -74,7 +82,7 @@ pub enum InputError {
         value: f64,
     },
     /// A rotor speed below zero (thrust goes with `n^2`, so this is not a reversed rotor).
-    #[error("rotor speed u[{index}] ({label}) is negative ({value} rev/s)")]
+    #[error("rotor speed u[{index}] ({label}) is negative ({} rev/s)", Num(*.value))]
     NegativeRotorSpeed {
         /// Index in the input vector.
         index: usize,
@@ -84,7 +92,10 @@ pub enum InputError {
         value: f64,
     },
     /// `cos(theta)` is (numerically) zero: the Euler kinematics are singular (gimbal lock).
-    #[error("singular attitude: theta = {theta} rad makes cos(theta) = 0 (gimbal lock)")]
+    #[error(
+        "singular attitude: theta = {} rad makes cos(theta) = 0 (gimbal lock)",
+        Num(*.theta)
+    )]
     SingularAttitude {
         /// The pitch angle (rad).
         theta: f64,

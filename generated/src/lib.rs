@@ -18,12 +18,14 @@
 #![forbid(unsafe_code)]
 #![warn(missing_docs)]
 
+pub mod display;
 pub mod error;
 pub mod labels;
 pub mod math;
 pub mod model;
 pub mod params;
 
+pub use display::{Num, NumList};
 pub use error::{InputError, ParamError};
 pub use labels::{rotor, state, wrench};
 pub use model::{DynamicsModel, HoverTrim, Quadrotor, RigidBody, SINGULAR_COS_THETA, hover_trim};

@@ -1,6 +1,6 @@
 //! The CLI's errors: each says what was wrong and where, on one line.
 
-use drone_dynamics::{InputError, ParamError};
+use drone_dynamics::{InputError, Num, ParamError};
 use dronegen_control::TrimError;
 use dronegen_sim::SimError;
 
@@ -57,7 +57,10 @@ pub enum CliError {
         source: InputError,
     },
     /// A result is not finite (input far out of range).
-    #[error("{command}: {what} is not finite ({value}); the input is out of the model's range")]
+    #[error(
+        "{command}: {what} is not finite ({}); the input is out of the model's range",
+        Num(*.value)
+    )]
     NotFinite {
         /// The subcommand.
         command: &'static str,

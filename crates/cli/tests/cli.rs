@@ -535,3 +535,51 @@ fn usage_errors_exit_2() {
     }
     assert!(dronegen(&["--help"]).status.success());
 }
+
+/// Huge and tiny numbers in error messages print with an exponent, not as
+/// hundreds of digits (Rust's `Display` for `f64` never uses one).
+#[test]
+fn errors_print_huge_and_tiny_numbers_readably() {
+    let cases: [(&[&str], &str); 7] = [
+        (
+            &["simulate", "--scenario", "step", "--duration", "1e300"],
+            "duration 1e300 s with step 0.001 s gives 1e303 steps",
+        ),
+        (
+            &["simulate", "--scenario", "step", "--dt", "1e-300"],
+            "step 1e-300 s",
+        ),
+        (
+            &["simulate", "--scenario", "step", "--dt", "-1e300"],
+            "got -1e300 s",
+        ),
+        (&["trim", "--w", "1e100"], "V = [0, 0, 1e100] m/s"),
+        (&["trim", "--param", "g=-1e300"], "got -1e300"),
+        (&["trim", "--param", "l=1e-300"], "side l = 1e-300 m"),
+        (&["trim", "--param", "Jxz=1e200"], "Jxz^2 = inf"),
+    ];
+    for (args, needle) in cases {
+        assert_error(args, &[needle]);
+        let out = dronegen(args);
+        let stderr = String::from_utf8_lossy(&out.stderr);
+        assert!(stderr.len() < 300, "dronegen {args:?}: {stderr}");
+    }
+}
+
+/// Jx Jz and Jxz^2 both overflow: `inf - inf` is NaN, which once passed the
+/// `<= 0` positive-definiteness test and let a singular inertia through.
+#[test]
+fn overflowing_singular_inertia_is_rejected() {
+    assert_error(
+        &[
+            "trim",
+            "--param",
+            "Jx=1e200",
+            "--param",
+            "Jz=1e200",
+            "--param",
+            "Jxz=1e200",
+        ],
+        &["inertia is not positive definite"],
+    );
+}

@@ -7,13 +7,14 @@
 //! (Higham 2005), on dynamic matrices because the augmented size `N + M` cannot
 //! be a const generic expression on stable Rust.
 
+use drone_dynamics::Num;
 use nalgebra::{DMatrix, SMatrix};
 
 /// Why a matrix exponential or a discretization could not be computed.
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
 pub enum DiscretizeError {
     /// The sample time is zero, negative or not finite.
-    #[error("sample time must be positive and finite, got {dt} s")]
+    #[error("sample time must be positive and finite, got {} s", Num(*.dt))]
     InvalidSampleTime {
         /// The rejected sample time, s.
         dt: f64,
@@ -27,7 +28,7 @@ pub enum DiscretizeError {
         cols: usize,
     },
     /// An entry of the matrix is NaN or infinite.
-    #[error("matrix exponential: entry ({row}, {col}) is not finite ({value})")]
+    #[error("matrix exponential: entry ({row}, {col}) is not finite ({})", Num(*.value))]
     NotFinite {
         /// Row of the entry.
         row: usize,

@@ -19,7 +19,7 @@ use crate::discretize::{DiscretizeError, discretize_zoh};
 use crate::riccati::{DareOptions, Lqr, RiccatiError, dlqr};
 use crate::trim::{Trim, hover_trim};
 use core::f64::consts::PI;
-use drone_dynamics::{InputError, Quadrotor, rotor, state};
+use drone_dynamics::{InputError, Num, Quadrotor, rotor, state};
 use nalgebra::{SMatrix, SVector};
 
 /// Diagonal LQR weights: `Q = diag(state)`, `R = diag(input)`.
@@ -74,13 +74,16 @@ pub struct HoverReference {
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
 pub enum ControllerError {
     /// The controller rate is zero, negative or not finite.
-    #[error("controller rate must be positive and finite, got {rate} Hz")]
+    #[error("controller rate must be positive and finite, got {} Hz", Num(*.rate))]
     InvalidRate {
         /// The rate, Hz.
         rate: f64,
     },
     /// A weight is negative (state), not positive (input) or not finite.
-    #[error("LQR weight for {label} must be {requirement} and finite, got {value}")]
+    #[error(
+        "LQR weight for {label} must be {requirement} and finite, got {}",
+        Num(*.value)
+    )]
     InvalidWeight {
         /// State or input label.
         label: &'static str,

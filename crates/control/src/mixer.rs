@@ -14,7 +14,7 @@
 //! [`drone_dynamics::rotor`]. The mixer inverts `G` once; a command is feasible
 //! when every squared speed it needs is non-negative.
 
-use drone_dynamics::{QuadrotorParams, rotor};
+use drone_dynamics::{Num, NumList, QuadrotorParams, rotor};
 use nalgebra::{Matrix4, Vector4};
 
 /// Why a mixer could not be built or a command not be mixed.
@@ -32,7 +32,7 @@ pub enum MixerError {
         kq: f64,
     },
     /// A component of the command is NaN or infinite.
-    #[error("mixer: command {name} is not finite ({value})")]
+    #[error("mixer: command {name} is not finite ({})", Num(*.value))]
     NotFinite {
         /// `"T"`, `"L"`, `"M"` or `"N"`.
         name: &'static str,
@@ -42,8 +42,10 @@ pub enum MixerError {
     /// The command needs a negative squared speed on a rotor: no rotor speeds
     /// produce it.
     #[error(
-        "mixer: infeasible command T = {thrust} N, [L, M, N] = [{}, {}, {}] N m: rotor {label} would need n^2 = {squared_speed} (rev/s)^2 < 0",
-        moments[0], moments[1], moments[2]
+        "mixer: infeasible command T = {} N, [L, M, N] = {} N m: rotor {label} would need n^2 = {} (rev/s)^2 < 0",
+        Num(*.thrust),
+        NumList(.moments),
+        Num(*.squared_speed)
     )]
     Infeasible {
         /// Zero-based rotor index.

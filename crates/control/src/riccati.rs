@@ -16,6 +16,7 @@
 //! relative residual of the DARE must be below a tolerance, and `A - BK` must be
 //! Schur stable. The iteration runs on dynamic matrices; the API is static.
 
+use drone_dynamics::Num;
 use nalgebra::{DMatrix, SMatrix};
 
 /// Settings of [`dlqr`].
@@ -100,7 +101,10 @@ pub enum RiccatiError {
     },
     /// The closed loop `A - BK` is not Schur stable: `(A, B)` is not
     /// stabilizable or `(A, Q)` not detectable.
-    #[error("LQR closed loop is not stable: spectral radius of A - BK is {spectral_radius}")]
+    #[error(
+        "LQR closed loop is not stable: spectral radius of A - BK is {}",
+        Num(*.spectral_radius)
+    )]
     Unstable {
         /// Spectral radius of `A - BK`.
         spectral_radius: f64,

@@ -17,7 +17,7 @@
 //! ([`climb_trim`]) is the case `V^E = [0, 0, w]`: level attitude, four equal
 //! rotor speeds.
 
-use drone_dynamics::{InputError, Quadrotor, rotor, state};
+use drone_dynamics::{InputError, Num, NumList, Quadrotor, rotor, state};
 use nalgebra::{Matrix3, SMatrix, SVector, Vector3};
 
 /// A trimmed flight condition: state and input with (up to the tolerance)
@@ -65,7 +65,7 @@ impl Default for TrimOptions {
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
 pub enum TrimError {
     /// A component of the flight condition is NaN or infinite.
-    #[error("trim: flight condition {name} is not finite ({value})")]
+    #[error("trim: flight condition {name} is not finite ({})", Num(*.value))]
     InvalidCondition {
         /// Which component.
         name: &'static str,
@@ -74,8 +74,8 @@ pub enum TrimError {
     },
     /// The Newton iteration did not reach the tolerance.
     #[error(
-        "trim: no steady flight at V = [{}, {}, {}] m/s found: Newton stopped after {iterations} iterations with residual {residual:.3e} (the condition may be beyond the airframe, e.g. |V| >= 1/Kc)",
-        velocity_ned[0], velocity_ned[1], velocity_ned[2]
+        "trim: no steady flight at V = {} m/s found: Newton stopped after {iterations} iterations with residual {residual:.3e} (the condition may be beyond the airframe, e.g. |V| >= 1/Kc)",
+        NumList(.velocity_ned)
     )]
     NotConverged {
         /// The requested velocity, NED, m/s.
@@ -93,8 +93,9 @@ pub enum TrimError {
     },
     /// The equations are solved only with a negative rotor speed: infeasible.
     #[error(
-        "trim: infeasible, steady flight at V = [{}, {}, {}] m/s needs rotor {label} at {value} rev/s < 0",
-        velocity_ned[0], velocity_ned[1], velocity_ned[2]
+        "trim: infeasible, steady flight at V = {} m/s needs rotor {label} at {} rev/s < 0",
+        NumList(.velocity_ned),
+        Num(*.value)
     )]
     NegativeRotorSpeed {
         /// The requested velocity, NED, m/s.
@@ -117,8 +118,8 @@ pub enum TrimError {
     /// The dynamics or their Jacobians overflowed to a non-finite value: the
     /// flight condition is far outside the model's range.
     #[error(
-        "trim: the dynamics are not finite at iteration {iteration} for V = [{}, {}, {}] m/s: the condition is outside the model's range",
-        velocity_ned[0], velocity_ned[1], velocity_ned[2]
+        "trim: the dynamics are not finite at iteration {iteration} for V = {} m/s: the condition is outside the model's range",
+        NumList(.velocity_ned)
     )]
     NotFinite {
         /// The requested NED velocity, m/s.

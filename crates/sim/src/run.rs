@@ -3,7 +3,7 @@
 use crate::integrate::rk4_step;
 use crate::scenario::Scenario;
 use core::f64::consts::PI;
-use drone_dynamics::{InputError, Quadrotor, state};
+use drone_dynamics::{InputError, Num, Quadrotor, state};
 use dronegen_control::{ControllerError, HoverLqr, HoverReference, LqrWeights, wrap_angle};
 
 /// Settings of a closed-loop run.
@@ -41,7 +41,7 @@ pub enum SimError {
     #[error("simulate: {0}")]
     Controller(#[from] ControllerError),
     /// The state left the model's domain (diverged, gimbal lock).
-    #[error("simulate: at t = {t} s the run left the model's domain: {source}")]
+    #[error("simulate: at t = {} s the run left the model's domain: {source}", Num(*.t))]
     Diverged {
         /// Simulated time, s.
         t: f64,
@@ -200,33 +200,37 @@ pub const MAX_SAMPLES: f64 = 1e6;
 /// Number of integration steps, and steps per controller period.
 fn step_counts(config: &SimConfig, rate: f64) -> Result<(usize, usize), SimError> {
     let SimConfig { duration, dt, .. } = *config;
+    let (duration_s, dt_s, rate_hz) = (Num(duration), Num(dt), Num(rate));
     if !(dt.is_finite() && dt > 0.0) {
         return Err(SimError::InvalidConfig(format!(
-            "time step must be positive and finite, got {dt} s"
+            "time step must be positive and finite, got {dt_s} s"
         )));
     }
     if !(duration.is_finite() && duration > 0.0) {
         return Err(SimError::InvalidConfig(format!(
-            "duration must be positive and finite, got {duration} s"
+            "duration must be positive and finite, got {duration_s} s"
         )));
     }
     let steps = (duration / dt).round();
     if !(1.0..=MAX_STEPS).contains(&steps) {
         return Err(SimError::InvalidConfig(format!(
-            "duration {duration} s with step {dt} s gives {steps} steps (allowed 1 to {MAX_STEPS:e})"
+            "duration {duration_s} s with step {dt_s} s gives {} steps (allowed 1 to {MAX_STEPS:e})",
+            Num(steps)
         )));
     }
     let period = 1.0 / rate;
     let per_control = (period / dt).round();
     if per_control < 1.0 || (per_control * dt - period).abs() > 1e-9 * period {
         return Err(SimError::InvalidConfig(format!(
-            "controller period 1/{rate} Hz = {period} s must be a whole multiple of the time step {dt} s"
+            "controller period 1/{rate_hz} Hz = {} s must be a whole multiple of the time step {dt_s} s",
+            Num(period)
         )));
     }
     let samples = steps / per_control;
     if samples > MAX_SAMPLES {
         return Err(SimError::InvalidConfig(format!(
-            "duration {duration} s at {rate} Hz would record {samples} samples (at most {MAX_SAMPLES:e}); shorten the run"
+            "duration {duration_s} s at {rate_hz} Hz would record {} samples (at most {MAX_SAMPLES:e}); shorten the run",
+            Num(samples)
         )));
     }
     // both checked above to lie in 1..=MAX_STEPS
