@@ -44,6 +44,15 @@ impl Default for DareOptions {
 /// Why the Riccati equation has no acceptable solution.
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
 pub enum RiccatiError {
+    /// A tolerance of the [`DareOptions`] is NaN or negative (a NaN one would
+    /// let any iterate and any residual pass).
+    #[error("Riccati option {name} must be a non-negative number, got {}", Num(*.value))]
+    InvalidOption {
+        /// `"tolerance"` or `"residual_tolerance"`.
+        name: &'static str,
+        /// The rejected value.
+        value: f64,
+    },
     /// A weight matrix has a NaN or infinite entry, or is not symmetric.
     #[error("LQR weight {which} is not finite and symmetric")]
     WeightNotSymmetric {
@@ -230,6 +239,14 @@ pub fn dlqr<const N: usize, const M: usize>(
     r: &SMatrix<f64, M, M>,
     options: &DareOptions,
 ) -> Result<Lqr<N, M>, RiccatiError> {
+    for (name, value) in [
+        ("tolerance", options.tolerance),
+        ("residual_tolerance", options.residual_tolerance),
+    ] {
+        if value.is_nan() || value < 0.0 {
+            return Err(RiccatiError::InvalidOption { name, value });
+        }
+    }
     let (a, b, q, r) = (to_dyn(a), to_dyn(b), to_dyn(q), to_dyn(r));
     if !is_finite(&a) {
         return Err(RiccatiError::ModelNotFinite { which: "A" });

@@ -72,6 +72,13 @@ pub enum TrimError {
         /// Its value.
         value: f64,
     },
+    /// The tolerance of the [`TrimOptions`] is NaN or negative (a NaN one
+    /// would let any residual pass as converged).
+    #[error("trim: tolerance must be a non-negative number, got {}", Num(*.tolerance))]
+    InvalidTolerance {
+        /// The rejected tolerance.
+        tolerance: f64,
+    },
     /// The Newton iteration did not reach the tolerance.
     #[error(
         "trim: no steady flight at V = {} m/s found: Newton stopped after {iterations} iterations with residual {residual:.3e} (the condition may be beyond the airframe, e.g. |V| >= 1/Kc)",
@@ -216,6 +223,11 @@ pub fn steady_trim(
         return Err(TrimError::InvalidCondition {
             name: "yaw",
             value: condition.yaw,
+        });
+    }
+    if options.tolerance.is_nan() || options.tolerance < 0.0 {
+        return Err(TrimError::InvalidTolerance {
+            tolerance: options.tolerance,
         });
     }
     let v_ned = Vector3::from(condition.velocity_ned);

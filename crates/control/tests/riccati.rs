@@ -59,3 +59,26 @@ fn coupled_three_state_system() {
     let lqr = dlqr(&a, &b, &q, &r, &DareOptions::default()).unwrap();
     assert!(relative_residual(&a, &b, &q, &r, &lqr.cost) < 1e-12);
 }
+
+/// NaN tolerances once passed every `<=`/`>` test: the residual check was
+/// skipped and any iterate accepted.
+#[test]
+fn nan_or_negative_tolerances_are_rejected() {
+    use dronegen_control::RiccatiError;
+    let a = SMatrix::<f64, 2, 2>::new(1.0, 0.1, 0.0, 1.0);
+    let b = SMatrix::<f64, 2, 1>::new(0.005, 0.1);
+    let q = SMatrix::<f64, 2, 2>::identity();
+    let r = SMatrix::<f64, 1, 1>::identity();
+    for (tolerance, residual_tolerance) in [(f64::NAN, 1e-9), (1e-14, f64::NAN), (-1.0, 1e-9)] {
+        let options = DareOptions {
+            tolerance,
+            residual_tolerance,
+            ..DareOptions::default()
+        };
+        assert!(matches!(
+            dlqr(&a, &b, &q, &r, &options),
+            Err(RiccatiError::InvalidOption { .. })
+        ));
+    }
+    assert!(dlqr(&a, &b, &q, &r, &DareOptions::default()).is_ok());
+}

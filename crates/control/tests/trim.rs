@@ -169,3 +169,20 @@ fn a_solution_with_reversed_rotors_is_infeasible() {
     }
     assert!(err.to_string().contains("rotor n1"), "{err}");
 }
+
+/// A NaN tolerance once made `norm > tolerance` false at once: the hover
+/// speeds came back as the "trim" of any condition.
+#[test]
+fn a_nan_or_negative_tolerance_is_rejected() {
+    let q = quad(QuadrotorParams::default());
+    for tolerance in [f64::NAN, -1.0] {
+        let options = TrimOptions {
+            tolerance,
+            ..TrimOptions::default()
+        };
+        assert!(matches!(
+            climb_trim(&q, -5.0, &options),
+            Err(TrimError::InvalidTolerance { .. })
+        ));
+    }
+}
