@@ -30,8 +30,12 @@ fn range(panel: &Panel) -> (f64, f64) {
     if !(lo.is_finite() && hi.is_finite()) {
         return (-1.0, 1.0);
     }
-    let pad = ((hi - lo) * 0.05).max(1e-3 * hi.abs().max(1.0));
-    (lo - pad, hi + pad)
+    // `hi - lo` and the padded ends may overflow for extreme data, and plotters
+    // loops forever on an infinite range: pad without overflow, then keep the
+    // span finite (what lies beyond is clipped)
+    let pad = (hi * 0.05 - lo * 0.05).max(1e-3 * hi.abs().max(1.0));
+    let limit = f64::MAX / 4.0;
+    ((lo - pad).max(-limit), (hi + pad).min(limit))
 }
 
 fn panels(trajectory: &Trajectory) -> [Panel; 3] {

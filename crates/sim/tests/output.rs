@@ -120,3 +120,59 @@ fn svg_plot_has_three_panels() {
     let err = plot_svg(&t, "/nonexistent-dir/x.svg").unwrap_err();
     assert!(err.to_string().contains("/nonexistent-dir/x.svg"), "{err}");
 }
+
+/// Plot ranges of extreme (finite) data: `hi - lo` overflows to infinity.
+#[test]
+fn plot_of_extreme_or_constant_data_is_drawn() {
+    use dronegen_control::HoverReference;
+    use dronegen_sim::{Sample, Trajectory};
+    let dir = env!("CARGO_TARGET_TMPDIR");
+    let cases: [(&str, Vec<Sample>); 4] = [
+        (
+            "extreme",
+            vec![
+                Sample {
+                    t: 0.0,
+                    x: [-f64::MAX; 12],
+                    u: [f64::MAX; 4],
+                },
+                Sample {
+                    t: 1.0,
+                    x: [f64::MAX; 12],
+                    u: [0.0; 4],
+                },
+            ],
+        ),
+        (
+            "constant",
+            vec![
+                Sample {
+                    t: 0.0,
+                    x: [3.0; 12],
+                    u: [1e-300; 4]
+                };
+                3
+            ],
+        ),
+        (
+            "single",
+            vec![Sample {
+                t: 0.0,
+                x: [0.0; 12],
+                u: [0.0; 4],
+            }],
+        ),
+        ("empty", vec![]),
+    ];
+    for (name, samples) in cases {
+        let trajectory = Trajectory {
+            reference: HoverReference::default(),
+            samples,
+        };
+        let path = format!("{dir}/plot-{name}.svg");
+        let drawn = std::panic::catch_unwind(|| plot_svg(&trajectory, &path));
+        assert!(drawn.is_ok(), "{name}: plot_svg panicked");
+        drawn.unwrap().unwrap_or_else(|e| panic!("{name}: {e}"));
+        assert!(std::fs::read_to_string(&path).unwrap().contains("<svg"));
+    }
+}
