@@ -39,6 +39,26 @@ pub enum MixerError {
         /// The value.
         value: f64,
     },
+    /// The squared speeds of a finite command overflow (the command is far
+    /// beyond any airframe).
+    #[error(
+        "mixer: command T = {} N, [L, M, N] = {} N m is out of range: rotor {label} would need n^2 = {} (rev/s)^2",
+        Num(*.thrust),
+        NumList(.moments),
+        Num(*.squared_speed)
+    )]
+    OutOfRange {
+        /// Zero-based rotor index.
+        index: usize,
+        /// Rotor label, `"n1"` .. `"n4"`.
+        label: &'static str,
+        /// The non-finite squared speed, (rev/s)^2.
+        squared_speed: f64,
+        /// Commanded total thrust, N.
+        thrust: f64,
+        /// Commanded body moments `[L, M, N]`, N m.
+        moments: [f64; 3],
+    },
     /// The command needs a negative squared speed on a rotor: no rotor speeds
     /// produce it.
     #[error(
@@ -128,6 +148,16 @@ impl Mixer {
             }
         }
         let squared = self.squared_speeds(thrust, moments);
+        // an overflow (inf, or inf - inf = NaN) passes no sign test below
+        if let Some(index) = squared.iter().position(|s| !s.is_finite()) {
+            return Err(MixerError::OutOfRange {
+                index,
+                label: rotor::LABELS[index],
+                squared_speed: squared[index],
+                thrust,
+                moments,
+            });
+        }
         // a command on the boundary (one rotor stopped) may come out a rounding
         // error below zero
         let scale = squared.iter().fold(0.0_f64, |m, s| m.max(s.abs()));

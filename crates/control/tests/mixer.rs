@@ -109,3 +109,25 @@ fn no_yaw_authority_without_rotor_torque() {
     };
     assert!(matches!(Mixer::new(&p), Err(MixerError::Singular { .. })));
 }
+
+/// Finite commands whose squared speeds overflow: `inf - inf` is NaN, which
+/// passed the `< 0` feasibility test and came out as a stopped rotor.
+#[test]
+fn commands_whose_speeds_overflow_are_errors() {
+    let mixer = Mixer::new(&QuadrotorParams::default()).unwrap();
+    for (thrust, moments) in [
+        (1e308, [1e308, -1e308, 1e308]),
+        (f64::MAX, [0.0, 0.0, 0.0]),
+        (1e308, [-1e308, 1e308, -1e308]),
+    ] {
+        let squared = mixer.squared_speeds(thrust, moments);
+        assert!(squared.iter().any(|s| !s.is_finite()), "{squared:?}");
+        let result = mixer.rotor_speeds(thrust, moments);
+        assert!(
+            matches!(result, Err(MixerError::OutOfRange { .. })),
+            "T = {thrust:e}, moments {moments:?}: {result:?}"
+        );
+    }
+    let n = mixer.rotor_speeds(1e300, [0.0; 3]).unwrap();
+    assert!(n.iter().all(|v| v.is_finite() && *v > 0.0));
+}
