@@ -220,9 +220,12 @@ impl HoverLqr {
         core::array::from_fn(|i| self.trim.u[i] - du[i])
     }
 
-    /// The control law with each rotor speed clamped to `>= 0`, rev/s.
+    /// The control law with each rotor speed clamped to `>= 0`, rev/s. A NaN
+    /// command (NaN or overflowing state) stays NaN, for the model's checks to
+    /// reject, rather than becoming a stopped rotor (`NaN.max(0.0)` is `0`).
     #[must_use]
     pub fn control(&self, x: &[f64; 12], reference: &HoverReference) -> [f64; 4] {
-        self.command(x, reference).map(|n| n.max(0.0))
+        self.command(x, reference)
+            .map(|n| if n.is_nan() { n } else { n.max(0.0) })
     }
 }

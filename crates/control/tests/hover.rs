@@ -108,3 +108,24 @@ fn invalid_designs_are_errors() {
     let err = HoverLqr::new(&quad, &w, 100.0).unwrap_err();
     assert!(err.to_string().contains("theta"), "{err}");
 }
+
+/// `NaN.max(0.0)` is `0`: a NaN command once came out as four stopped rotors,
+/// which the model accepts, instead of a NaN the checks reject.
+#[test]
+fn a_nan_command_is_not_clamped_to_stopped_rotors() {
+    let (_, lqr) = controller();
+    let mut x = [0.0; 12];
+    x[3] = f64::NAN;
+    let u = lqr.control(&x, &HoverReference::default());
+    assert!(u.iter().all(|n| n.is_nan()), "{u:?}");
+    assert!(Quadrotor::check(&x, &u).is_err());
+    // an overflowing but finite state: K dx is inf - inf somewhere
+    let x = [
+        1e308, -1e308, 1e308, 0.0, 0.0, 0.0, 1e308, -1e308, 1e308, 0.0, 0.0, 0.0,
+    ];
+    let command = lqr.command(&x, &HoverReference::default());
+    let u = lqr.control(&x, &HoverReference::default());
+    for (c, n) in command.iter().zip(u) {
+        assert!(n.is_nan() == c.is_nan() && (c.is_nan() || n >= 0.0));
+    }
+}
