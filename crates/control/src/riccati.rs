@@ -188,6 +188,10 @@ pub fn dare_residual<const N: usize, const M: usize>(
 /// Spectral radius of a square matrix: from the real Schur form, or, should
 /// that not converge, [`spectral_radius_by_squaring`].
 fn spectral_radius(m: &DMatrix<f64>) -> f64 {
+    // NaN would vanish in the `f64::max` folds below and read as stable
+    if !is_finite(m) {
+        return f64::NAN;
+    }
     match nalgebra::Schur::try_new(m.clone(), 1e-15, 100_000) {
         Some(schur) => schur
             .complex_eigenvalues()
@@ -405,5 +409,16 @@ mod tests {
         assert!((spectral_radius(&r) - 0.9).abs() < 1e-12);
         assert!((spectral_radius_by_squaring(&r) - 0.9).abs() < 1e-5);
         assert_eq!(spectral_radius_by_squaring(&DMatrix::zeros(3, 3)), 0.0);
+    }
+
+    /// `f64::max` skips NaN: a non-finite closed loop must not fold to a
+    /// spectral radius below 1 (that is "stable").
+    #[test]
+    fn spectral_radius_of_a_non_finite_matrix_is_not_below_one() {
+        for bad in [f64::NAN, f64::INFINITY] {
+            let m = DMatrix::from_row_slice(2, 2, &[0.5, bad, 0.0, 0.5]);
+            let rho = spectral_radius(&m);
+            assert!(rho.is_nan() || rho >= 1.0, "{bad}: {rho}");
+        }
     }
 }
