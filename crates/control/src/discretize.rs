@@ -37,6 +37,13 @@ pub enum DiscretizeError {
         /// The entry.
         value: f64,
     },
+    /// The exponential overflows: the 1-norm of the matrix, or an entry of
+    /// the result, is not finite.
+    #[error("matrix exponential overflows (1-norm of the matrix {})", Num(*.norm))]
+    Overflow {
+        /// 1-norm of the input matrix.
+        norm: f64,
+    },
     /// The Padé denominator could not be factorized (does not happen for finite
     /// input after scaling; reported rather than assumed).
     #[error("matrix exponential: singular Padé denominator (1-norm {norm:e})")]
@@ -98,6 +105,9 @@ pub fn expm(a: &DMatrix<f64>) -> Result<DMatrix<f64>, DiscretizeError> {
     }
     let n = rows;
     let norm = norm1(a);
+    if !norm.is_finite() {
+        return Err(DiscretizeError::Overflow { norm });
+    }
     let squarings = if norm > THETA13 {
         // at most ~1100 for finite input, so the cast cannot overflow
         (norm / THETA13).log2().ceil().max(0.0) as u32
@@ -127,6 +137,9 @@ pub fn expm(a: &DMatrix<f64>) -> Result<DMatrix<f64>, DiscretizeError> {
         .ok_or(DiscretizeError::SingularPade { norm })?;
     for _ in 0..squarings {
         e = &e * &e;
+    }
+    if !e.iter().all(|v| v.is_finite()) {
+        return Err(DiscretizeError::Overflow { norm });
     }
     Ok(e)
 }
@@ -175,5 +188,18 @@ mod tests {
             expm(&a),
             Err(DiscretizeError::NotFinite { row: 1, col: 0, .. })
         ));
+    }
+
+    /// A finite matrix whose 1-norm overflows once made the squaring count
+    /// `inf as u32` = `u32::MAX`: a scaling by 2 and four billion squarings.
+    #[test]
+    fn expm_of_an_overflowing_norm_is_an_error_not_a_hang() {
+        let a = DMatrix::from_row_slice(2, 2, &[1e308, 0.0, 1e308, 0.0]);
+        assert!(matches!(expm(&a), Err(DiscretizeError::Overflow { .. })));
+        // finite norm, but e^A overflows
+        let a = DMatrix::from_row_slice(1, 1, &[1000.0]);
+        assert!(matches!(expm(&a), Err(DiscretizeError::Overflow { .. })));
+        let e = expm(&DMatrix::from_row_slice(1, 1, &[-1000.0])).unwrap();
+        assert_eq!(e[(0, 0)], 0.0);
     }
 }
