@@ -56,6 +56,16 @@ pub enum ParamError {
         /// Propeller diameter (m).
         d: f64,
     },
+    /// Each value is in range, but together they put the hover rotor speed
+    /// `sqrt(m g / (4 rho D^4 CT0))` beyond `f64` (overflow or underflow).
+    #[error(
+        "parameters out of range: the hover rotor speed sqrt(m g / (4 rho D^4 CT0)) = {} rev/s is not a positive finite number",
+        Num(*.rotor_speed)
+    )]
+    HoverOutOfRange {
+        /// The hover rotor speed the parameters give (rev/s).
+        rotor_speed: f64,
+    },
 }
 
 /// A state or input vector the checked evaluation APIs refuse.

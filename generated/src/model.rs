@@ -246,7 +246,7 @@ pub fn hover_trim(params: &QuadrotorParams) -> Result<HoverTrim, ParamError> {
 }
 
 fn hover_trim_unchecked(params: &QuadrotorParams) -> HoverTrim {
-    let rotor_speed = math::sqrt(params.m * params.g / (4.0 * params.thrust_constant()));
+    let rotor_speed = params.hover_rotor_speed();
     HoverTrim {
         x: [0.0; state::LEN],
         u: [rotor_speed; rotor::COUNT],

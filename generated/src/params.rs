@@ -239,7 +239,8 @@ impl RigidBodyParams {
 impl QuadrotorParams {
     /// Checks that the parameters are physical: all finite; `m`, `g`, `l`, `D`,
     /// `rho`, `CT0` positive; `J` positive definite; `Jp`, `CQ0`, `Kc` not
-    /// negative; `l > D` (otherwise neighbouring rotor discs overlap).
+    /// negative; `l > D` (otherwise neighbouring rotor discs overlap); and a
+    /// hover rotor speed that is a positive finite `f64`.
     pub fn validate(&self) -> Result<(), ParamError> {
         self.check_finite()?;
         validate_rigid_body(self.m, self.g, self.jx, self.jy, self.jz, self.jxz)?;
@@ -256,7 +257,17 @@ impl QuadrotorParams {
                 d: self.d,
             });
         }
+        let rotor_speed = self.hover_rotor_speed();
+        if !(rotor_speed.is_finite() && rotor_speed > 0.0) {
+            return Err(ParamError::HoverOutOfRange { rotor_speed });
+        }
         Ok(())
+    }
+
+    /// Hover rotor speed `n_h = sqrt(m g / (4 rho D^4 CT0))` (rev/s) of MODEL.md.
+    #[must_use]
+    pub fn hover_rotor_speed(&self) -> f64 {
+        crate::math::sqrt(self.m * self.g / (4.0 * self.thrust_constant()))
     }
 
     /// The rigid-body part of this airframe: mass, gravity and inertia.

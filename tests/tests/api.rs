@@ -199,6 +199,24 @@ fn non_physical_parameters_are_rejected() {
         with("D", 0.33).validate(),
         Err(ParamError::RotorsOverlap { .. })
     ));
+    // Each value is in range, but the hover speed sqrt(m g / (4 rho D^4 CT0))
+    // overflows (tiny CT0, huge m) or underflows to 0 (m g below the smallest
+    // subnormal): rejected, never a trim with infinite or zero rotor speeds.
+    let tiny_weight = QuadrotorParams {
+        m: 5e-324,
+        g: 0.1,
+        ..QuadrotorParams::default()
+    };
+    for params in [with("CT0", 1e-310), with("m", 1e308), tiny_weight] {
+        assert!(
+            matches!(params.validate(), Err(ParamError::HoverOutOfRange { .. })),
+            "{params:?}: {:?}",
+            params.validate()
+        );
+        assert!(hover_trim(&params).is_err());
+        assert!(Quadrotor::new(params).is_err());
+    }
+    assert_eq!(with("CT0", 1e-300).validate(), Ok(()));
     // CT1, CT2, CQ1, CQ2 may have either sign.
     for name in ["CT1", "CT2", "CQ1", "CQ2"] {
         assert_eq!(with(name, -0.1).validate(), Ok(()), "{name}");
