@@ -50,23 +50,12 @@ fn print(values: &[f64]) {
 /// Deterministic inputs in [0.5, 1.5): positive, away from the singular
 /// points of the usual functions.
 fn inputs_for(function: &dronegen_emit::ir::Function, seed: u64) -> Vec<Vec<f64>> {
-    let mut state = seed.wrapping_mul(0x9e37_79b9_7f4a_7c15) | 1;
-    function
-        .inputs
-        .iter()
-        .map(|input| {
-            input
-                .labels
-                .iter()
-                .map(|_| {
-                    state ^= state << 13;
-                    state ^= state >> 7;
-                    state ^= state << 17;
-                    0.5 + (state >> 11) as f64 / (1u64 << 53) as f64
-                })
-                .collect()
-        })
-        .collect()
+    common::uniform_inputs(
+        function,
+        seed.wrapping_mul(0x9e37_79b9_7f4a_7c15) | 1,
+        0.5,
+        1.0,
+    )
 }
 
 /// A `main.rs` that includes the emitted module and prints every output of

@@ -4,6 +4,7 @@
 //! parts and each Jacobian output with a finite difference of the function
 //! it differentiates. The emitter itself knows none of these names: only
 //! this test reads the README's tables.
+mod common;
 
 use std::path::Path;
 
@@ -113,24 +114,12 @@ fn blocks_have_the_documented_functions() {
 /// A point with every entry in [0.2, 0.8]: generic, away from zero and from
 /// the singularities of `tan` and `1/cos`.
 fn point(ir: &Ir, function: &str) -> Vec<Vec<f64>> {
-    let mut state: u64 = 0x1234_5678_9abc_def1;
-    ir.function(function)
-        .unwrap()
-        .inputs
-        .iter()
-        .map(|input| {
-            input
-                .labels
-                .iter()
-                .map(|_| {
-                    state ^= state << 13;
-                    state ^= state >> 7;
-                    state ^= state << 17;
-                    0.2 + 0.6 * ((state >> 11) as f64 / (1u64 << 53) as f64)
-                })
-                .collect()
-        })
-        .collect()
+    common::uniform_inputs(
+        ir.function(function).unwrap(),
+        0x1234_5678_9abc_def1,
+        0.2,
+        0.6,
+    )
 }
 
 fn eval(ir: &Ir, function: &str, inputs: &[Vec<f64>]) -> Vec<Vec<f64>> {

@@ -42,3 +42,29 @@ pub fn function(value: &mut Value, index: usize) -> &mut Value {
 pub fn instruction(value: &mut Value, index: usize, id: usize) -> &mut Value {
     &mut value["functions"][index]["instructions"][id]
 }
+
+/// Deterministic xorshift inputs for every component of every input of
+/// `function`, uniform in `[low, low + width)`, from the generator state `state`.
+pub fn uniform_inputs(
+    function: &dronegen_emit::ir::Function,
+    mut state: u64,
+    low: f64,
+    width: f64,
+) -> Vec<Vec<f64>> {
+    function
+        .inputs
+        .iter()
+        .map(|input| {
+            input
+                .labels
+                .iter()
+                .map(|_| {
+                    state ^= state << 13;
+                    state ^= state >> 7;
+                    state ^= state << 17;
+                    low + width * ((state >> 11) as f64 / (1u64 << 53) as f64)
+                })
+                .collect()
+        })
+        .collect()
+}
