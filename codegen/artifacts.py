@@ -5,6 +5,7 @@
 
 import argparse
 import os
+import subprocess
 import sys
 import tempfile
 
@@ -38,6 +39,36 @@ def write_files(directory, files, suffixes, log=print):
         log(f"wrote {path}")
 
 
+REPO = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+
+
+class InvalidArtifact(Exception):
+    """The Rust parser rejected a file the derivation wrote; the message is its error."""
+
+
+def rust_check(files):
+    """Run the IR's one validator, the Rust parser (`dronegen-ir-check`), on `{name: text}`.
+
+    Raises `InvalidArtifact` with the parser's messages when it rejects any file.
+    The files are written to a temporary folder, so nothing is left behind.
+    """
+    cargo = os.environ.get("CARGO", "cargo")
+    with tempfile.TemporaryDirectory() as folder:
+        paths = []
+        for name, text in sorted(files.items()):
+            path = os.path.join(folder, name)
+            with open(path, "wb") as out:
+                out.write(text.encode("utf-8"))
+            paths.append(path)
+        result = subprocess.run(
+            [cargo, "run", "--quiet", "-p", "dronegen-emit", "--bin", "dronegen-ir-check", "--", *paths],
+            cwd=REPO, capture_output=True, text=True,
+        )
+    if result.returncode != 0:
+        message = (result.stderr or result.stdout).strip().replace(folder + os.sep, "")
+        raise InvalidArtifact(message)
+
+
 def check_files(directory, render, suffixes):
     """Messages for every file in `directory` that differs from a fresh `render()`; empty when up to date.
 
@@ -69,11 +100,15 @@ def main(description, what, write, check, argv=None):
     mode.add_argument("--out", metavar="DIR", help=f"write the {what} into DIR")
     mode.add_argument("--check", metavar="DIR", help=f"fail unless the {what} in DIR are up to date")
     args = parser.parse_args(argv)
-    if args.out is not None:
-        write(os.path.normpath(args.out))
-        return 0
-    directory = os.path.normpath(args.check)
-    problems = check(directory)
+    try:
+        if args.out is not None:
+            write(os.path.normpath(args.out))
+            return 0
+        directory = os.path.normpath(args.check)
+        problems = check(directory)
+    except InvalidArtifact as error:
+        print(f"error: the derivation wrote an invalid file: {error}", file=sys.stderr)
+        return 1
     for problem in problems:
         print(problem, file=sys.stderr)
     if problems:

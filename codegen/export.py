@@ -18,25 +18,22 @@ import forces
 import frames
 import models
 import momentum
-from artifacts import check_files, write_files
-from ir import FunctionSpec, InputSpec, OutputSpec, dumps, lower_function, model_ir
+from artifacts import check_files, rust_check, write_files
+from ir import Constant, FunctionSpec, InputSpec, ModelSpec, OutputSpec, dumps, model_ir
 from params import (
-    EULER_LABELS,
-    EULER_UNITS,
-    QUADROTOR_PARAM_NAMES,
+    BLOCK_PARAMETERS,
+    EULER,
+    MASS_GRAVITY,
+    QUADROTOR_PARAMETERS,
+    RATES,
     RATES_LABELS,
-    RATES_UNITS,
-    RIGID_BODY_INPUT_LABELS,
-    RIGID_BODY_INPUT_UNITS,
-    RIGID_BODY_PARAM_NAMES,
-    ROTOR_SPEED_LABELS,
-    ROTOR_SPEED_UNITS,
+    RIGID_BODY_PARAMETERS,
+    ROTOR_SPEEDS,
+    STATE,
     STATE_LABELS,
-    STATE_UNITS,
-    VELOCITY_BODY_LABELS,
-    VELOCITY_UNITS,
+    VELOCITY_BODY,
+    WRENCH,
     QuadrotorParams,
-    param_units,
 )
 
 BODY_AXES = ("x_b", "y_b", "z_b")
@@ -47,73 +44,13 @@ def doc_lines(function):
     return inspect.cleandoc(function.__doc__).splitlines()
 
 
-def _vector_doc(text, labels):
-    return f"{text} `[{', '.join(labels)}]`"
-
-
-# Inputs -------------------------------------------------------------------
-
-STATE = InputSpec(
-    "x",
-    _vector_doc("state", STATE_LABELS)
-    + ": NED position (m), Z-Y-X Euler angles (rad), body velocity (m/s), body rates (rad/s)",
-    STATE_LABELS,
-    STATE_UNITS,
-)
-FORCE_MOMENT = InputSpec(
-    "u",
-    _vector_doc("body-axis force", RIGID_BODY_INPUT_LABELS[:3])
-    + " (N) and moment "
-    + _vector_doc("", RIGID_BODY_INPUT_LABELS[3:]).strip()
-    + " (N m) from propulsion and controls, gravity excluded",
-    RIGID_BODY_INPUT_LABELS,
-    RIGID_BODY_INPUT_UNITS,
-)
-RIGID_BODY_PARAMS = InputSpec(
-    "params",
-    _vector_doc("parameters", RIGID_BODY_PARAM_NAMES)
-    + ": mass (kg), gravity (m/s^2), moments and product of inertia (kg m^2)",
-    RIGID_BODY_PARAM_NAMES,
-    param_units(RIGID_BODY_PARAM_NAMES),
-)
-_ROTOR_SPEEDS_DOC = (
-    _vector_doc("rotor speeds", ROTOR_SPEED_LABELS)
-    + " (rev/s, non-negative): 1 front-right, 2 rear-right, 3 rear-left, 4 front-left;"
-    " 1 and 3 turn clockwise seen from above"
-)
-ROTOR_SPEEDS_U = InputSpec("u", _ROTOR_SPEEDS_DOC, ROTOR_SPEED_LABELS, ROTOR_SPEED_UNITS)
-ROTOR_SPEEDS = InputSpec("rotor_speeds", _ROTOR_SPEEDS_DOC, ROTOR_SPEED_LABELS, ROTOR_SPEED_UNITS)
-QUADROTOR_PARAMS = InputSpec(
-    "params",
-    _vector_doc("airframe parameters", QUADROTOR_PARAM_NAMES)
-    + ": mass, gravity, inertia, rotor inertia, rotor square side, propeller diameter,"
-    " air density, thrust and torque coefficients, drag constant (MODEL.md table)",
-    QUADROTOR_PARAM_NAMES,
-    param_units(QUADROTOR_PARAM_NAMES),
-)
-EULER = InputSpec(
-    "euler", _vector_doc("Z-Y-X Euler angles", EULER_LABELS) + " (rad): roll, pitch, yaw",
-    EULER_LABELS, EULER_UNITS,
-)
-VELOCITY_BODY = InputSpec(
-    "velocity_body", _vector_doc("body-axis velocity `V^b` =", VELOCITY_BODY_LABELS) + " (m/s)",
-    VELOCITY_BODY_LABELS, VELOCITY_UNITS,
-)
-RATES = InputSpec(
-    "rates", _vector_doc("body rates `omega` =", RATES_LABELS) + " (rad/s)",
-    RATES_LABELS, RATES_UNITS,
-)
-MASS_GRAVITY = InputSpec(
-    "mass_gravity", "`[m, g]`: mass (kg) and gravitational acceleration (m/s^2)",
-    ("m", "g"), ("kg", "m/s^2"),
-)
-
-
 # Models -------------------------------------------------------------------
 
-def _model_functions(dynamics, inputs, n_inputs):
+def _model_functions(dynamics, input_vector, parameters):
     """`dynamics`, `jacobians`, `dynamics_and_jacobians` of one model (README tables)."""
-    input_labels = inputs[1].labels
+    inputs = [InputSpec("x", STATE), InputSpec("u", input_vector), InputSpec("params", parameters)]
+    input_labels = input_vector.labels
+    n_inputs = len(input_labels)
     xdot = OutputSpec(
         "xdot",
         "state derivative `x_dot`, same order as `x` (units of `x` per second)",
@@ -166,22 +103,18 @@ def _model_functions(dynamics, inputs, n_inputs):
 
 
 def rigid_body_model():
-    functions = _model_functions(
-        models.rigid_body_dynamics, [STATE, FORCE_MOMENT, RIGID_BODY_PARAMS], 6
-    )
+    functions = _model_functions(models.rigid_body_dynamics, WRENCH, RIGID_BODY_PARAMETERS)
     doc = [
         "Rigid-body flight dynamics of any aircraft, force and moment input (MODEL.md model `rigid_body`).",
         "",
         "Seed eq. 20-23 without aerodynamics: the input is the body-axis force and moment",
         "from propulsion and controls; the model adds gravity. NED earth frame, Z-Y-X Euler angles.",
     ]
-    return "rigid_body", doc, functions
+    return ModelSpec("rigid_body", doc, functions, [])
 
 
 def quadrotor_model():
-    functions = _model_functions(
-        models.quadrotor_dynamics, [STATE, ROTOR_SPEEDS_U, QUADROTOR_PARAMS], 4
-    )
+    functions = _model_functions(models.quadrotor_dynamics, ROTOR_SPEEDS, QUADROTOR_PARAMETERS)
     hover = [
         "",
         "At hover (`V = 0`, `omega = 0`, `phi = theta = 0`, `psi = 0`,",
@@ -198,7 +131,19 @@ def quadrotor_model():
         "rotors' angular momentum. Rotors on the corners of a square of side `l`:",
         "1 front-right, 2 rear-right, 3 rear-left, 4 front-left; spin `s = [+1, -1, +1, -1]` about `z_b`.",
     ]
-    return "quadrotor", doc, functions
+    constants = [
+        Constant(
+            "position",
+            "Rotor position `(x, y)` in body axes, in units of `l/2`: front-right, rear-right, rear-left, front-left.",
+            ROTOR_SPEEDS, ("x", "y"), forces.ROTOR_CORNERS,
+        ),
+        Constant(
+            "spin",
+            "Spin direction `s_i`: rotor `i` spins about `s_i * z_b` (1 and 3 clockwise seen from above).",
+            ROTOR_SPEEDS, ("s",), tuple((s,) for s in forces.ROTOR_SPIN),
+        ),
+    ]
+    return ModelSpec("quadrotor", doc, functions, constants)
 
 
 def blocks_model():
@@ -208,42 +153,45 @@ def blocks_model():
     def vector(name, doc, labels):
         return OutputSpec(name, doc, labels, None)
 
+    ROTOR_SPEEDS_IN = InputSpec("rotor_speeds", ROTOR_SPEEDS)
+    PARAMS_IN = InputSpec("params", BLOCK_PARAMETERS)
+
     functions = [
         FunctionSpec(
-            "rotation_earth_to_body", doc_lines(frames.rotation_earth_to_body), [EULER],
+            "rotation_earth_to_body", doc_lines(frames.rotation_earth_to_body), [InputSpec("euler", EULER)],
             [OutputSpec("R", "`R_E^b` (-): rows body axes, columns NED earth axes", BODY_AXES, ("north", "east", "down"))],
             lambda euler: [frames.rotation_earth_to_body(euler)],
         ),
         FunctionSpec(
-            "euler_rate_matrix", doc_lines(frames.euler_rate_matrix), [EULER],
+            "euler_rate_matrix", doc_lines(frames.euler_rate_matrix), [InputSpec("euler", EULER)],
             [OutputSpec("H", "`H(Theta)` (-): `[p, q, r] = H * [phi_dot, theta_dot, psi_dot]`",
                         RATES_LABELS, ("phi_dot", "theta_dot", "psi_dot"))],
             lambda euler: [frames.euler_rate_matrix(euler)],
         ),
         FunctionSpec(
-            "euler_rate_matrix_inverse", doc_lines(frames.euler_rate_matrix_inverse), [EULER],
+            "euler_rate_matrix_inverse", doc_lines(frames.euler_rate_matrix_inverse), [InputSpec("euler", EULER)],
             [OutputSpec("H_inv", "`H(Theta)^-1` (-): `[phi_dot, theta_dot, psi_dot] = H_inv * [p, q, r]`",
                         ("phi_dot", "theta_dot", "psi_dot"), RATES_LABELS)],
             lambda euler: [frames.euler_rate_matrix_inverse(euler)],
         ),
         FunctionSpec(
-            "gravity_body", doc_lines(forces.gravity_body), [EULER, MASS_GRAVITY],
+            "gravity_body", doc_lines(forces.gravity_body), [InputSpec("euler", EULER), InputSpec("mass_gravity", MASS_GRAVITY)],
             [vector("F_g", "gravity force `F_g^b` in body axes (N)", BODY_AXES)],
             lambda euler, mg: [forces.gravity_body(euler, mg[0], mg[1])],
         ),
         FunctionSpec(
-            "velocity_ned", doc_lines(frames.velocity_ned), [EULER, VELOCITY_BODY],
+            "velocity_ned", doc_lines(frames.velocity_ned), [InputSpec("euler", EULER), InputSpec("velocity_body", VELOCITY_BODY)],
             [vector("V_E", "velocity `V^E` in NED earth axes (m/s), the position rate", ("V_N", "V_E", "V_D"))],
             lambda euler, v: [frames.velocity_ned(euler, v)],
         ),
         FunctionSpec(
-            "drag_force", doc_lines(forces.drag_force), [VELOCITY_BODY, ROTOR_SPEEDS, QUADROTOR_PARAMS],
+            "drag_force", doc_lines(forces.drag_force), [InputSpec("velocity_body", VELOCITY_BODY), ROTOR_SPEEDS_IN, PARAMS_IN],
             [vector("F_A", "lumped drag force `F_A^b` in body axes (N)", BODY_AXES)],
             lambda v, n, params: [forces.drag_force(v, n, P(params))],
         ),
         FunctionSpec(
             "rotor_thrust_torque", doc_lines(forces.rotor_thrust_torque),
-            [ROTOR_SPEEDS, VELOCITY_BODY, QUADROTOR_PARAMS],
+            [ROTOR_SPEEDS_IN, InputSpec("velocity_body", VELOCITY_BODY), PARAMS_IN],
             [
                 vector("T", "thrust of each rotor along `-z_b` (N)", ("T1", "T2", "T3", "T4")),
                 vector("Q", "torque of each rotor about its spin axis (N m)", ("Q1", "Q2", "Q3", "Q4")),
@@ -252,7 +200,7 @@ def blocks_model():
         ),
         FunctionSpec(
             "rotor_forces_moments", doc_lines(forces.rotor_forces_moments),
-            [ROTOR_SPEEDS, VELOCITY_BODY, QUADROTOR_PARAMS],
+            [ROTOR_SPEEDS_IN, InputSpec("velocity_body", VELOCITY_BODY), PARAMS_IN],
             [
                 vector("F_T", "total rotor force `F_T` in body axes (N)", BODY_AXES),
                 vector("moments", "rotor moment `[L, M, N]` about the body axes (N m)", ("L", "M", "N")),
@@ -261,7 +209,7 @@ def blocks_model():
         ),
         FunctionSpec(
             "angular_momentum", doc_lines(momentum.angular_momentum_total),
-            [RATES, ROTOR_SPEEDS, QUADROTOR_PARAMS],
+            [InputSpec("rates", RATES), ROTOR_SPEEDS_IN, PARAMS_IN],
             [vector("H_total", "total angular momentum `J*omega + h_r` in body axes (kg m^2/s)", BODY_AXES)],
             lambda w, n, params: [momentum.angular_momentum_total(w, n, P(params))],
         ),
@@ -272,7 +220,7 @@ def blocks_model():
         "Rotations and Euler-rate kinematics, gravity in body axes, NED velocity, lumped drag,",
         "rotor thrust and torque, rotor forces and moments, total angular momentum.",
     ]
-    return "blocks", doc, functions
+    return ModelSpec("blocks", doc, functions, [])
 
 
 MODELS = (rigid_body_model, quadrotor_model, blocks_model)
@@ -282,23 +230,29 @@ def render():
     """`{file name: JSON text}` of every IR file."""
     files = {}
     for make_model in MODELS:
-        model, doc, specs = make_model()
-        functions = [lower_function(spec) for spec in specs]
-        files[f"{model}.json"] = dumps(model_ir(model, doc, functions))
+        spec = make_model()
+        files[f"{spec.name}.json"] = dumps(model_ir(spec))
     return files
 
 
 SUFFIXES = (".json",)
 
 
+def validated_render():
+    """`render()`, after the Rust parser (the IR's one validator) accepted every file."""
+    files = render()
+    rust_check(files)
+    return files
+
+
 def write(directory, log=print):
     """Write every IR file into `directory`, only files whose text changed; remove stale `.json` files."""
-    write_files(directory, render(), SUFFIXES, log)
+    write_files(directory, validated_render(), SUFFIXES, log)
 
 
 def check(directory):
     """Messages for every IR file in `directory` that differs from a fresh export; empty when up to date."""
-    return check_files(directory, render, SUFFIXES)
+    return check_files(directory, validated_render, SUFFIXES)
 
 
 def main(argv=None):

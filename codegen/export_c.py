@@ -46,9 +46,9 @@ HEADER = (
 
 def casadi_functions():
     """The quadrotor's `dynamics`, `jacobians`, `dynamics_and_jacobians` as `casadi.Function`s named `quadrotor_*`."""
-    model, _doc, specs = export.quadrotor_model()
-    assert model == MODEL, model
-    return [build_casadi_function(spec._replace(name=f"{model}_{spec.name}")) for spec in specs]
+    model = export.quadrotor_model()
+    assert model.name == MODEL, model.name
+    return [build_casadi_function(spec._replace(name=f"{MODEL}_{spec.name}")) for spec in model.functions]
 
 
 def render():

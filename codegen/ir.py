@@ -1,78 +1,69 @@
-"""Lowering of CasADi SX functions to the dronegen IR, format v1.
+"""Lowering of CasADi SX functions to the dronegen IR, format v2.
 
 The format is specified in `generated/ir/README.md`; this module knows
 nothing of drones. `lower_function` builds a `casadi.Function` from a
 `FunctionSpec`, walks its SX instruction list into SSA form and returns the
-FUNCTION object of the IR; `check_function` validates one such object;
-`dumps` serializes a whole file deterministically.
+FUNCTION object of the IR; `model_ir` assembles a file with its vectors and
+constant tables; `dumps` serializes it deterministically. The IR's rules are
+checked by the Rust parser (`artifacts.rust_check`), not here: this module
+checks only what is specific to CasADi.
 """
 
 import json
 import math
-import re
 import struct
 from collections import Counter, namedtuple
 
 import casadi as ca
 
 FORMAT = "dronegen-ir"
-VERSION = 1
-GENERATOR = "dronegen-codegen 0.1.0"
+VERSION = 2
+GENERATOR = "dronegen-codegen 0.2.0"
 
-# README "Operations": op name -> arity. `input` and `const` are the leaves.
-ARITY = {
-    "input": 0, "const": 0,
-    "add": 2, "sub": 2, "mul": 2, "div": 2,
-    "neg": 1, "sq": 1, "twice": 1, "inv": 1, "sqrt": 1,
-    "exp": 1, "log": 1,
-    "sin": 1, "cos": 1, "tan": 1,
-    "asin": 1, "acos": 1, "atan": 1,
-    "sinh": 1, "cosh": 1, "tanh": 1,
-    "fabs": 1, "sign": 1, "floor": 1, "ceil": 1,
-    "pow": 2, "constpow": 2, "atan2": 2,
-    "fmin": 2, "fmax": 2, "copysign": 2, "hypot": 2,
-}
-
-RUST_KEYWORDS = frozenset(
-    """as async await break const continue crate dyn else enum extern false fn for
-    gen if impl in let loop match mod move mut pub ref return self Self static
-    struct super trait true type unsafe use where while abstract become box do
-    final macro override priv try typeof unsized virtual yield""".split()
-)
-_IDENTIFIER = re.compile(r"^[A-Za-z_][A-Za-z0-9_]*$")
-
-InputSpec = namedtuple("InputSpec", "name doc labels units")
+# A named vector of the model (README "VECTOR"): `kind` is "per_call" or
+# "parameter"; `entry_docs` has one line per label; `defaults` (parameters
+# only, else None) one number per label.
+Vector = namedtuple("Vector", "name doc kind labels units entry_docs defaults")
+# A constant table attached to a vector (README "CONSTANT"): one row per entry
+# of `vector`, `len(col_labels)` columns; `rows` is a tuple of tuples.
+Constant = namedtuple("Constant", "name doc vector col_labels rows")
 OutputSpec = namedtuple("OutputSpec", "name doc row_labels col_labels")
 # `build(*symbols)` returns one SX expression per output, in `outputs` order.
 FunctionSpec = namedtuple("FunctionSpec", "name doc inputs outputs build")
+# One IR file: the model's name, doc lines, functions and constant tables.
+ModelSpec = namedtuple("ModelSpec", "name doc functions constants")
+
+
+class InputSpec(namedtuple("InputSpec", "name vector")):
+    """A function argument: a name and the `Vector` it carries."""
+
+    @property
+    def labels(self):
+        return self.vector.labels
+
+    @property
+    def units(self):
+        return self.vector.units
 
 
 class IRError(Exception):
-    """An expression or IR object that format v1 cannot represent or that is malformed."""
+    """An expression that the IR cannot represent, or CasADi output this exporter does not expect.
+
+    The IR's own rules (names, SSA order, shapes, op names and arities) are
+    checked by the Rust parser, the one validator (`artifacts.rust_check`).
+    """
 
 
 def _casadi_op_names():
-    """CasADi op code -> IR op name, from the `casadi.OP_*` attributes.
-
-    Aliases (two names for one code) resolve to the name in `ARITY` if there
-    is one, else to the alphabetically first, so the choice is deterministic.
-    """
-    by_code = {}
-    for attr in sorted(dir(ca)):
-        if attr.startswith("OP_") and isinstance(getattr(ca, attr), int):
-            by_code.setdefault(getattr(ca, attr), []).append(attr[3:].lower())
+    """CasADi op code -> IR op name: the `casadi.OP_*` name, lower case, without `OP_`."""
     return {
-        code: min(names, key=lambda name: (name not in ARITY, name))
-        for code, names in by_code.items()
+        getattr(ca, attr): attr[3:].lower()
+        for attr in sorted(dir(ca))
+        if attr.startswith("OP_") and isinstance(getattr(ca, attr), int)
     }
 
 
 OP_NAMES = _casadi_op_names()
-
-
-def is_identifier(name):
-    """A valid Rust identifier that is not a keyword."""
-    return bool(_IDENTIFIER.match(name)) and name != "_" and name not in RUST_KEYWORDS
 
 
 def float_bits(value):
@@ -155,11 +146,8 @@ def walk_instructions(function):
         elif code == ca.OP_CONST:
             instruction = const_instruction(function.instruction_constant(k))
         else:
-            op = OP_NAMES.get(code, f"<op code {code}>")
-            if op not in ARITY or ARITY[op] == 0:
-                raise IRError(f"function '{name}', CasADi instruction {k}: operation '{op}' is not in IR format v1")
-            if len(args) != ARITY[op]:
-                raise IRError(f"function '{name}', CasADi instruction {k}: '{op}' has {len(args)} operands, expected {ARITY[op]}")
+            # Unknown names and wrong arities are the Rust parser's to reject, by name.
+            op = OP_NAMES.get(code, f"op_code_{code}")
             instruction = {"op": op, "args": [read(k, slot) for slot in args]}
         if len(res) != 1:
             raise IRError(f"function '{name}', CasADi instruction {k}: writes {len(res)} slots")
@@ -175,7 +163,7 @@ def op_counts(instructions):
 
 
 def lower_function(spec):
-    """The IR FUNCTION object of `spec` (README "FUNCTION"), validated."""
+    """The IR FUNCTION object of `spec` (README "FUNCTION")."""
     function = build_casadi_function(spec)
     instructions, output_values = walk_instructions(function)
     outputs = []
@@ -198,103 +186,62 @@ def lower_function(spec):
     ir_function = {
         "name": spec.name,
         "doc": list(spec.doc),
-        "inputs": [
-            {"name": inp.name, "doc": inp.doc, "labels": list(inp.labels), "units": list(inp.units)}
-            for inp in spec.inputs
-        ],
+        "inputs": [{"name": inp.name, "vector": inp.vector.name} for inp in spec.inputs],
         "outputs": outputs,
         "instructions": instructions,
         "op_counts": op_counts(instructions),
     }
-    check_function(ir_function)
     return ir_function
 
 
-def check_function(fn):
-    """Raise `IRError` unless `fn` is a valid FUNCTION object of format v1 (README rules)."""
-    where = f"function '{fn.get('name')}'"
-    if not is_identifier(fn["name"]):
-        raise IRError(f"{where}: name is not a Rust identifier")
-    if not fn["outputs"]:
-        raise IRError(f"{where}: no outputs")
-    labels_seen = set()
-    input_sizes = []
-    for inp in fn["inputs"]:
-        if not is_identifier(inp["name"]):
-            raise IRError(f"{where}: input name '{inp['name']}' is not a Rust identifier")
-        if not inp["labels"] or len(inp["labels"]) != len(inp["units"]):
-            raise IRError(f"{where}, input '{inp['name']}': labels and units must be non-empty and of equal length")
-        for label in inp["labels"]:
-            if not is_identifier(label) or label in labels_seen:
-                raise IRError(f"{where}, input '{inp['name']}': label '{label}' is not a unique Rust identifier")
-            labels_seen.add(label)
-        input_sizes.append(len(inp["labels"]))
-    if len({inp["name"] for inp in fn["inputs"]}) != len(fn["inputs"]):
-        raise IRError(f"{where}: input names are not unique")
-    if len({out["name"] for out in fn["outputs"]}) != len(fn["outputs"]):
-        raise IRError(f"{where}: output names are not unique")
-
-    instructions = fn["instructions"]
-    for index, ins in enumerate(instructions):
-        op = ins["op"]
-        at = f"{where}, instruction {index}"
-        if op not in ARITY:
-            raise IRError(f"{at}: unknown op '{op}'")
-        if op == "input":
-            if not (0 <= ins["input"] < len(input_sizes) and 0 <= ins["index"] < input_sizes[ins["input"]]):
-                raise IRError(f"{at}: input ({ins['input']}, {ins['index']}) out of range")
-        elif op == "const":
-            if not re.fullmatch(r"[0-9a-f]{16}", ins["bits"]):
-                raise IRError(f"{at}: bits must be 16 lower-case hex digits")
-            value = struct.unpack(">d", bytes.fromhex(ins["bits"]))[0]
-            expected = value if math.isfinite(value) else None
-            if ins["value"] != expected or (expected is not None and float_bits(ins["value"]) != ins["bits"]):
-                raise IRError(f"{at}: value {ins['value']} disagrees with bits {ins['bits']}")
-        else:
-            if len(ins["args"]) != ARITY[op]:
-                raise IRError(f"{at}: '{op}' takes {ARITY[op]} operands, has {len(ins['args'])}")
-            if any(not (0 <= arg < index) for arg in ins["args"]):
-                raise IRError(f"{at}: operand {ins['args']} is not an earlier value")
-            if op == "constpow" and instructions[ins["args"][1]]["op"] != "const":
-                raise IRError(f"{at}: constpow exponent is not a const")
-
-    for out in fn["outputs"]:
-        at = f"{where}, output '{out['name']}'"
-        if not is_identifier(out["name"]):
-            raise IRError(f"{at}: name is not a Rust identifier")
-        if out["rows"] < 1 or out["cols"] < 1:
-            raise IRError(f"{at}: empty shape")
-        for key, size in (("row_labels", out["rows"]), ("col_labels", out["cols"])):
-            if key in out and len(out[key]) != size:
-                raise IRError(f"{at}: {key} has {len(out[key])} entries, expected {size}")
-        positions = [(nz["col"], nz["row"]) for nz in out["nonzeros"]]
-        if positions != sorted(set(positions)):
-            raise IRError(f"{at}: non-zeros not strictly column-major")
-        for nz in out["nonzeros"]:
-            if not (0 <= nz["row"] < out["rows"] and 0 <= nz["col"] < out["cols"]):
-                raise IRError(f"{at}: non-zero ({nz['row']}, {nz['col']}) out of shape")
-            if not (0 <= nz["value"] < len(instructions)):
-                raise IRError(f"{at}: non-zero value {nz['value']} is not a value id")
-
-    if fn["op_counts"] != op_counts(instructions):
-        raise IRError(f"{where}: op_counts do not match the instructions")
+def vector_object(vector):
+    """The README VECTOR object of `vector`."""
+    entry = {
+        "name": vector.name,
+        "doc": vector.doc,
+        "kind": vector.kind,
+        "labels": list(vector.labels),
+        "units": list(vector.units),
+        "entry_docs": list(vector.entry_docs),
+    }
+    if vector.defaults is not None:
+        entry["defaults"] = [float(v) for v in vector.defaults]
+    return entry
 
 
-def model_ir(model, doc, functions):
-    """The top-level IR object of one file, keys in README order."""
-    names = [fn["name"] for fn in functions]
-    if len(set(names)) != len(names):
-        raise IRError(f"model '{model}': function names are not unique")
-    if not is_identifier(model):
-        raise IRError(f"model '{model}': not a Rust identifier")
+def constant_object(constant):
+    """The README CONSTANT object of `constant`."""
+    return {
+        "name": constant.name,
+        "doc": constant.doc,
+        "vector": constant.vector.name,
+        "col_labels": list(constant.col_labels),
+        "values": [[float(v) for v in row] for row in constant.rows],
+    }
+
+
+def model_vectors(spec):
+    """The vectors of a model's inputs and constants, in order of first use; one object per name."""
+    vectors = {}
+    used = [inp.vector for fn in spec.functions for inp in fn.inputs] + [c.vector for c in spec.constants]
+    for vector in used:
+        if vectors.setdefault(vector.name, vector) != vector:
+            raise IRError(f"model '{spec.name}': two different vectors are called '{vector.name}'")
+    return list(vectors.values())
+
+
+def model_ir(spec):
+    """The top-level IR object of the model `spec` (a `ModelSpec`), keys in README order."""
     return {
         "format": FORMAT,
         "version": VERSION,
         "generator": GENERATOR,
         "casadi_version": ca.__version__,
-        "model": model,
-        "doc": list(doc),
-        "functions": functions,
+        "model": spec.name,
+        "doc": list(spec.doc),
+        "vectors": [vector_object(v) for v in model_vectors(spec)],
+        "constants": [constant_object(c) for c in spec.constants],
+        "functions": [lower_function(fn) for fn in spec.functions],
     }
 
 

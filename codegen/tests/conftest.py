@@ -21,8 +21,8 @@ import ir  # noqa: E402
 def _specs():
     specs = {}
     for make_model in export.MODELS:
-        model, _doc, functions = make_model()
-        specs[model] = {spec.name: spec for spec in functions}
+        model = make_model()
+        specs[model.name] = {spec.name: spec for spec in model.functions}
     return specs
 
 
@@ -38,10 +38,18 @@ def ir_files():
     return {name: json.loads(text) for name, text in export.render().items()}
 
 
+def resolved_inputs(data, fn):
+    """The inputs of IR function `fn` of file `data`, each with its vector's fields inlined."""
+    vectors = {v["name"]: v for v in data["vectors"]}
+    return [dict(vectors[inp["vector"]], name=inp["name"], vector=inp["vector"]) for inp in fn["inputs"]]
+
+
 def ir_function(model, name):
-    for fn in ir_files()[f"{model}.json"]["functions"]:
+    """IR function `name` of `model`, its inputs resolved to their vectors (labels, units, ...)."""
+    data = ir_files()[f"{model}.json"]
+    for fn in data["functions"]:
         if fn["name"] == name:
-            return fn
+            return dict(fn, inputs=resolved_inputs(data, fn))
     raise KeyError(f"{model}.{name}")
 
 

@@ -1,11 +1,10 @@
-"""The IR files: README format v1, valid SSA, determinism, freshness, and the
-exporter's slot mapping checked by evaluating the IR itself."""
+"""The IR files: format v2 as the Rust parser (the one validator) reads it,
+the function tables, determinism, freshness, and the exporter's slot mapping
+checked by evaluating the IR itself."""
 
 import math
 import os
-import re
 import shutil
-import struct
 import subprocess
 import sys
 
@@ -13,20 +12,17 @@ import casadi as ca
 import numpy as np
 import pytest
 
+import artifacts
 import export
 import ir
 import ir_interpreter
-from conftest import CODEGEN, casadi_function, evaluate, ir_files, ir_function, param_vector, random_airframe, random_state
+from conftest import (
+    CODEGEN, DEFAULT_AIRFRAME, casadi_function, evaluate, ir_files, ir_function, param_vector, random_airframe, random_state,
+    resolved_inputs,
+)
 
 REPO = os.path.dirname(CODEGEN)
 COMMITTED = os.path.join(REPO, "generated", "ir")
-README_OPS = {
-    "input": 0, "const": 0, "add": 2, "sub": 2, "mul": 2, "div": 2, "neg": 1, "sq": 1,
-    "twice": 1, "inv": 1, "sqrt": 1, "exp": 1, "log": 1, "sin": 1, "cos": 1, "tan": 1,
-    "asin": 1, "acos": 1, "atan": 1, "sinh": 1, "cosh": 1, "tanh": 1, "fabs": 1, "sign": 1,
-    "floor": 1, "ceil": 1, "pow": 2, "constpow": 2, "atan2": 2, "fmin": 2, "fmax": 2,
-    "copysign": 2, "hypot": 2,
-}
 STATE = ["p_n", "p_e", "p_d", "phi", "theta", "psi", "u", "v", "w", "p", "q", "r"]
 QUAD_PARAMS = ["m", "g", "Jx", "Jy", "Jz", "Jxz", "Jp", "l", "D", "rho",
                "CT0", "CT1", "CT2", "CQ0", "CQ1", "CQ2", "Kc"]
@@ -65,27 +61,42 @@ EXPECTED = {
 def all_functions():
     for file_name, data in sorted(ir_files().items()):
         for fn in data["functions"]:
-            yield data["model"], fn
+            yield data["model"], dict(fn, inputs=resolved_inputs(data, fn))
+
+
+def vector(name, labels, kind="per_call"):
+    """A small test vector: unit `-`, the label as its doc."""
+    defaults = tuple(1.0 for _ in labels) if kind == "parameter" else None
+    return ir.Vector(name, name, kind, tuple(labels), ("-",) * len(labels), tuple(labels), defaults)
+
+
+def model_text(name, *specs):
+    """The IR file text of a test model made of `specs`."""
+    return ir.dumps(ir.model_ir(ir.ModelSpec(name, [name], list(specs), [])))
 
 
 def test_file_set_and_function_tables():
     assert sorted(ir_files()) == ["blocks.json", "quadrotor.json", "rigid_body.json"]
     for model, table in EXPECTED.items():
         data = ir_files()[f"{model}.json"]
-        assert list(data) == ["format", "version", "generator", "casadi_version", "model", "doc", "functions"]
-        assert (data["format"], data["version"], data["model"]) == ("dronegen-ir", 1, model)
+        assert list(data) == [
+            "format", "version", "generator", "casadi_version", "model", "doc", "vectors", "constants", "functions",
+        ]
+        assert (data["format"], data["version"], data["model"]) == ("dronegen-ir", 2, model)
         assert data["casadi_version"] == ca.__version__
         assert [fn["name"] for fn in data["functions"]] == list(table)
         for fn in data["functions"]:
             inputs, outputs = table[fn["name"]]
-            assert [(i["name"], len(i["labels"])) for i in fn["inputs"]] == inputs
+            assert [(i["name"], len(i["labels"])) for i in resolved_inputs(data, fn)] == inputs
             assert [(o["name"], o["rows"], o["cols"]) for o in fn["outputs"]] == outputs
 
 
 def test_labels_and_units():
     for model in ("rigid_body", "quadrotor"):
-        for fn in ir_files()[f"{model}.json"]["functions"]:
-            x, u, params = fn["inputs"]
+        data = ir_files()[f"{model}.json"]
+        for fn in data["functions"]:
+            x, u, params = resolved_inputs(data, fn)
+            assert (x["kind"], u["kind"], params["kind"]) == ("per_call", "per_call", "parameter")
             assert x["labels"] == STATE
             assert x["units"] == ["m"] * 3 + ["rad"] * 3 + ["m/s"] * 3 + ["rad/s"] * 3
             for out in fn["outputs"]:
@@ -106,58 +117,33 @@ def test_labels_and_units():
     assert quad["inputs"][2]["units"] == (
         ["kg", "m/s^2"] + ["kg m^2"] * 5 + ["m", "m", "kg/m^3"] + ["-"] * 6 + ["s/m"]
     )
-    blocks = {fn["name"]: fn for fn in ir_files()["blocks.json"]["functions"]}
+    assert quad["inputs"][2]["defaults"] == [DEFAULT_AIRFRAME[name] for name in QUAD_PARAMS]
+    blocks = {fn["name"]: ir_function("blocks", fn["name"]) for fn in ir_files()["blocks.json"]["functions"]}
+    assert all(inp["kind"] == "per_call" for fn in blocks.values() for inp in fn["inputs"])
     assert blocks["gravity_body"]["inputs"][0]["labels"] == ["phi", "theta", "psi"]
     assert blocks["gravity_body"]["inputs"][1]["labels"] == ["m", "g"]
     assert blocks["velocity_ned"]["inputs"][1]["labels"] == ["u", "v", "w"]
     assert blocks["angular_momentum"]["inputs"][0]["labels"] == ["p", "q", "r"]
 
 
-IDENT = re.compile(r"^[A-Za-z_][A-Za-z0-9_]*$")
-RUST_KEYWORDS = {"as", "fn", "let", "mut", "ref", "self", "Self", "type", "use", "mod", "in", "do", "box", "move"}
+def test_the_rust_parser_accepts_every_file():
+    """The one validator (`dronegen-ir-check`, the emitter's parser) reads every file the derivation writes."""
+    artifacts.rust_check(export.render())
 
 
-@pytest.mark.parametrize("model,fn", list(all_functions()), ids=lambda v: v if isinstance(v, str) else v["name"])
-def test_valid_ssa_and_readme_rules(model, fn):
-    """An independent reading of the README rules (not `ir.check_function`)."""
-    assert list(fn) == ["name", "doc", "inputs", "outputs", "instructions", "op_counts"]
-    assert fn["doc"] and all(isinstance(line, str) for line in fn["doc"])
-    labels = [label for inp in fn["inputs"] for label in inp["labels"]]
-    assert len(labels) == len(set(labels))
-    for name in labels + [fn["name"]] + [i["name"] for i in fn["inputs"]] + [o["name"] for o in fn["outputs"]]:
-        assert IDENT.match(name) and name not in RUST_KEYWORDS, name
-    for inp in fn["inputs"]:
-        assert list(inp) == ["name", "doc", "labels", "units"]
-        assert len(inp["units"]) == len(inp["labels"]) >= 1 and "\n" not in inp["doc"]
-    n = len(fn["instructions"])
-    for index, ins in enumerate(fn["instructions"]):
-        op = ins["op"]
-        assert op in README_OPS, op
-        if op == "input":
-            assert list(ins) == ["op", "input", "index"]
-            assert ins["index"] < len(fn["inputs"][ins["input"]]["labels"])
-        elif op == "const":
-            assert list(ins) == ["op", "value", "bits"]
-            assert re.fullmatch(r"[0-9a-f]{16}", ins["bits"])
-            value = struct.unpack(">d", bytes.fromhex(ins["bits"]))[0]
-            assert ins["value"] == value and math.isfinite(value)
-        else:
-            assert list(ins) == ["op", "args"]
-            assert len(ins["args"]) == README_OPS[op]
-            assert all(0 <= a < index for a in ins["args"])
-    counted = {}
-    for ins in fn["instructions"]:
-        if ins["op"] not in ("input", "const"):
-            counted[ins["op"]] = counted.get(ins["op"], 0) + 1
-    assert fn["op_counts"] == {"total": sum(counted.values()), "by_op": dict(sorted(counted.items()))}
-    assert list(fn["op_counts"]["by_op"]) == sorted(fn["op_counts"]["by_op"])
-    for out in fn["outputs"]:
-        assert list(out)[:4] == ["name", "doc", "rows", "cols"] and list(out)[-1] == "nonzeros"
-        keys = [(nz["col"], nz["row"]) for nz in out["nonzeros"]]
-        assert keys == sorted(set(keys))
-        for nz in out["nonzeros"]:
-            assert list(nz) == ["row", "col", "value"]
-            assert 0 <= nz["row"] < out["rows"] and 0 <= nz["col"] < out["cols"] and 0 <= nz["value"] < n
+def test_the_rust_parser_names_what_is_wrong():
+    files = export.render()
+    broken = files["blocks.json"].replace('"version": 2', '"version": 7', 1)
+    with pytest.raises(artifacts.InvalidArtifact, match="blocks.json: unsupported IR version 7"):
+        artifacts.rust_check({"blocks.json": broken})
+
+
+def test_constant_tables_of_the_rotors():
+    data = ir_files()["quadrotor.json"]
+    tables = {c["name"]: c for c in data["constants"]}
+    assert tables["position"]["vector"] == "rotor"
+    assert tables["position"]["values"] == [[1.0, 1.0], [-1.0, 1.0], [-1.0, -1.0], [1.0, -1.0]]
+    assert tables["spin"]["values"] == [[1.0], [-1.0], [1.0], [-1.0]]
 
 
 def random_inputs(fn, rng):
@@ -195,7 +181,7 @@ def test_ir_evaluates_like_casadi(model, fn, rng):
 def test_readme_example_lowers_to_the_readme_instructions():
     spec = ir.FunctionSpec(
         "example", ["README example"],
-        [ir.InputSpec("x", "x", ("a", "b"), ("-", "-"))],
+        [ir.InputSpec("x", vector("x", ("a", "b")))],
         [ir.OutputSpec("y", "y", None, None)],
         lambda x: [ca.vertcat(ca.sin(x[0]) * x[1], 2 * x[0], 3)],
     )
@@ -217,7 +203,7 @@ def test_output_may_be_an_input_and_slots_are_reused():
     """An output that is an input value, and CasADi's in-place slot reuse (`sq` writing its own operand's slot)."""
     spec = ir.FunctionSpec(
         "reuse", ["slots"],
-        [ir.InputSpec("x", "x", ("a", "b"), ("-", "-")), ir.InputSpec("y", "y", ("c",), ("-",))],
+        [ir.InputSpec("x", vector("x", ("a", "b"))), ir.InputSpec("y", vector("y", ("c",)))],
         [ir.OutputSpec("J", "J", None, None)],
         lambda x, y: [ca.jacobian(ca.vertcat(x[0] * y, ca.sin(x[1]) ** 2 + x[1] * y), x)],
     )
@@ -238,18 +224,20 @@ def test_exact_zeros_leave_the_sparsity_pattern():
 
 
 def test_unsupported_operation_is_rejected_by_name():
+    """CasADi's name goes into the IR as it is; the Rust parser rejects it, naming it."""
     spec = ir.FunctionSpec(
-        "bad", ["bad"], [ir.InputSpec("x", "x", ("a",), ("-",))], [ir.OutputSpec("y", "y", None, None)],
+        "bad", ["bad"], [ir.InputSpec("x", vector("x", ("a",)))], [ir.OutputSpec("y", "y", None, None)],
         lambda x: [ca.erf(x)],
     )
-    with pytest.raises(ir.IRError, match="'erf' is not in IR format v1"):
-        ir.lower_function(spec)
+    assert [i["op"] for i in ir.lower_function(spec)["instructions"]] == ["input", "erf"]
+    with pytest.raises(artifacts.InvalidArtifact, match="function `bad`, instruction 1: unknown op `erf`"):
+        artifacts.rust_check({"bad.json": model_text("bad", spec)})
 
 
 def test_free_variables_are_rejected():
     free = ca.SX.sym("free")
     spec = ir.FunctionSpec(
-        "leaky", ["leaky"], [ir.InputSpec("x", "x", ("a",), ("-",))], [ir.OutputSpec("y", "y", None, None)],
+        "leaky", ["leaky"], [ir.InputSpec("x", vector("x", ("a",)))], [ir.OutputSpec("y", "y", None, None)],
         lambda x: [x * free],
     )
     with pytest.raises(ir.IRError, match="free"):
@@ -257,26 +245,16 @@ def test_free_variables_are_rejected():
 
 
 def test_op_names_come_from_casadi():
-    for name in README_OPS:
-        if name not in ("input", "const"):
-            assert ir.OP_NAMES[getattr(ca, "OP_" + name.upper())] == name
+    for name in ("add", "sub", "mul", "div", "neg", "sq", "twice", "inv", "sin", "cos", "tan", "constpow"):
+        assert ir.OP_NAMES[getattr(ca, "OP_" + name.upper())] == name
     assert ir.OP_NAMES[ca.OP_OUTPUT] == "output"
 
 
-def test_check_function_catches_broken_ssa():
-    fn = ir.lower_function(
-        ir.FunctionSpec(
-            "ok", ["ok"], [ir.InputSpec("x", "x", ("a",), ("-",))], [ir.OutputSpec("y", "y", None, None)],
-            lambda x: [ca.sin(x) * x],
-        )
-    )
-    broken = dict(fn, instructions=[dict(i) for i in fn["instructions"]])
-    broken["instructions"][-1] = {"op": "mul", "args": [len(broken["instructions"]) - 1, 0]}
-    with pytest.raises(ir.IRError, match="earlier value"):
-        ir.check_function(broken)
-    wrong_bits = dict(fn, instructions=fn["instructions"] + [{"op": "const", "value": 1.0, "bits": "4000000000000000"}])
-    with pytest.raises(ir.IRError, match="disagrees"):
-        ir.check_function(wrong_bits)
+def test_two_vectors_with_one_name_are_an_error():
+    first = ir.FunctionSpec("f", ["f"], [ir.InputSpec("x", vector("v", ("a",)))], [ir.OutputSpec("y", "y", None, None)], lambda x: [x])
+    second = first._replace(name="g", inputs=[ir.InputSpec("x", vector("v", ("b",)))])
+    with pytest.raises(ir.IRError, match="two different vectors are called 'v'"):
+        ir.model_ir(ir.ModelSpec("m", ["m"], [first, second], []))
 
 
 def test_dynamics_and_jacobians_share_intermediates():
@@ -318,7 +296,7 @@ def test_check_reports_stale_missing_and_extra_files(tmp_path):
     export.write(str(target))
     assert export.check(str(target)) == []
     quad = target / "quadrotor.json"
-    quad.write_bytes(quad.read_bytes().replace(b'"version": 1', b'"version": 1 '))
+    quad.write_bytes(quad.read_bytes().replace(b'"version": 2', b'"version": 2 '))
     (target / "blocks.json").unlink()
     (target / "old.json").write_text("{}\n")
     problems = export.check(str(target))

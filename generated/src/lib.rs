@@ -1,66 +1,51 @@
 //! Quadrotor and rigid-body flight dynamics, generated from a symbolic
-//! derivation (`codegen/`, CasADi) of MODEL.md: the state derivative `f` and
-//! the Jacobians `A = df/dx`, `B = df/du` as flat, allocation-free `f64`
-//! functions.
+//! derivation (`codegen/`, CasADi) of the model specified in `docs/model.md`:
+//! the state derivative `f` and the Jacobians `A = df/dx`, `B = df/du` as
+//! flat, allocation-free `f64` functions.
 //!
-//! - [`quadrotor`], [`rigid_body`], [`blocks`]: the generated functions over
-//!   fixed-size arrays (matrices flat, column-major, like nalgebra's storage).
-//!   They compute only structural non-zeros, never allocate, panic or use
-//!   `unsafe`.
+//! - [`quadrotor`], [`rigid_body`], [`blocks`]: generated, one module per
+//!   IR file (`generated/ir/*.json`). Each holds the functions over
+//!   fixed-size arrays (matrices flat, column-major, like nalgebra's storage;
+//!   only structural non-zeros computed; no allocation, panic or `unsafe`),
+//!   and the typed layer the IR's metadata implies: a module per vector with
+//!   index constants, labels and units ([`state`], [`rotor`], [`wrench`]),
+//!   the parameter structs ([`QuadrotorParams`], [`RigidBodyParams`], with
+//!   `Default` = the derivation's default airframe) and shape constants.
 //! - [`Quadrotor`], [`RigidBody`]: validated parameters plus the generated
-//!   functions; what controllers hold. [`QuadrotorParams`] and
-//!   [`RigidBodyParams`] name the parameters; `Default` is MODEL.md's airframe.
-//! - [`state`], [`rotor`], [`wrench`]: index constants and labels.
+//!   functions; what controllers hold.
+//! - Hand-written: parameter validation (the physical rules), derived
+//!   constants ([`QuadrotorParams::hover_rotor_speed`]), the model types.
 //!
 //! `#![no_std]` with `default-features = false, features = ["libm"]`.
+//! nalgebra is re-exported ([`nalgebra`]) so users need not match its version.
 
 #![cfg_attr(not(feature = "std"), no_std)]
 #![forbid(unsafe_code)]
 #![warn(missing_docs)]
 
+pub use nalgebra;
+
 pub mod display;
 pub mod error;
-pub mod labels;
 pub mod math;
 pub mod model;
 pub mod params;
 
 pub use display::{Num, NumList};
 pub use error::{InputError, ParamError};
-pub use labels::{rotor, state, wrench};
 pub use model::{DynamicsModel, HoverTrim, Quadrotor, RigidBody, SINGULAR_COS_THETA, hover_trim};
-pub use params::{ParameterSet, QuadrotorParams, RigidBodyParams};
+pub use params::ParameterSet;
 
-/// Includes one generated module; lint allowances stay inside it.
-macro_rules! generated_module {
-    ($(#[$doc:meta])* $name:ident, $file:literal) => {
-        $(#[$doc])*
-        #[allow(clippy::all, clippy::pedantic, unused, non_snake_case, missing_docs)]
-        #[rustfmt::skip]
-        pub mod $name {
-            include!(concat!(env!("OUT_DIR"), "/", $file));
-        }
-    };
-}
+// One module per `generated/ir/*.json`, written by build.rs.
+include!(concat!(env!("OUT_DIR"), "/models.rs"));
 
-generated_module! {
-    /// Generated from `generated/ir/quadrotor.json`: the quadrotor's `f`, `A`, `B`.
-    ///
-    /// `x` is the state (see [`crate::state`]), `u = [n1, n2, n3, n4]` in rev/s,
-    /// `params` the 17 values of [`crate::QuadrotorParams`] in MODEL.md order.
-    quadrotor, "quadrotor.rs"
-}
+pub use quadrotor::{QuadrotorParams, state};
+pub use rigid_body::{RigidBodyParams, wrench};
 
-generated_module! {
-    /// Generated from `generated/ir/rigid_body.json`: the rigid body's `f`, `A`, `B`.
-    ///
-    /// `x` is the state (see [`crate::state`]), `u = [X, Y, Z, L, M, N]`, `params`
-    /// the 6 values of [`crate::RigidBodyParams`].
-    rigid_body, "rigid_body.rs"
-}
-
-generated_module! {
-    /// Generated from `generated/ir/blocks.json`: MODEL.md's building blocks
-    /// (rotations, gravity, NED velocity, drag, rotor forces, angular momentum).
-    blocks, "blocks.rs"
+/// The quadrotor input `u = [n1, n2, n3, n4]`: rotor speeds in rev/s, each
+/// `>= 0`; [`quadrotor::rotor`] with the name `COUNT` for its length.
+pub mod rotor {
+    pub use crate::quadrotor::rotor::*;
+    /// Number of rotors (`LEN`).
+    pub const COUNT: usize = LEN;
 }

@@ -7,9 +7,8 @@
 use nalgebra::{SMatrix, SVector};
 
 use crate::error::{InputError, ParamError};
-use crate::labels::{rotor, state, wrench};
-use crate::params::{ParameterSet, QuadrotorParams, RigidBodyParams};
-use crate::{math, quadrotor, rigid_body};
+use crate::params::ParameterSet;
+use crate::{QuadrotorParams, RigidBodyParams, math, quadrotor, rigid_body, rotor, state};
 
 /// Below this `|cos(theta)|` the checked APIs report gimbal lock.
 pub const SINGULAR_COS_THETA: f64 = 1e-9;
@@ -63,8 +62,8 @@ fn check_finite_input(u: &[f64], labels: &[&'static str]) -> Result<(), InputErr
 macro_rules! model_type {
     (
         $(#[$doc:meta])*
-        $name:ident, $params:ty, $module:ident, nu = $nu:literal, nb = $nb:literal,
-        labels = $labels:expr, check_input = $check_input:expr
+        $name:ident, $params:ty, $module:ident, input = $input:ident,
+        check_input = $check_input:expr
     ) => {
         $(#[$doc])*
         #[derive(Clone, Copy, Debug, PartialEq)]
@@ -75,7 +74,7 @@ macro_rules! model_type {
 
         impl $name {
             /// Number of inputs.
-            pub const INPUTS: usize = $nu;
+            pub const INPUTS: usize = { $module::$input::LEN };
 
             /// Validates the parameters once; every evaluation after that is unchecked.
             pub fn new(params: $params) -> Result<Self, ParamError> {
@@ -98,7 +97,7 @@ macro_rules! model_type {
             /// State derivative `x_dot = f(x, u)`, in state order.
             #[inline]
             #[must_use]
-            pub fn dynamics(&self, x: &[f64; state::LEN], u: &[f64; $nu]) -> [f64; state::LEN] {
+            pub fn dynamics(&self, x: &[f64; state::LEN], u: &[f64; { $module::$input::LEN }]) -> [f64; state::LEN] {
                 $module::dynamics(x, u, &self.values)
             }
 
@@ -106,7 +105,7 @@ macro_rules! model_type {
             /// `A[row + 12*col]`.
             #[inline]
             #[must_use]
-            pub fn jacobians(&self, x: &[f64; state::LEN], u: &[f64; $nu]) -> ([f64; 144], [f64; $nb]) {
+            pub fn jacobians(&self, x: &[f64; state::LEN], u: &[f64; { $module::$input::LEN }]) -> ([f64; $module::JACOBIANS_A_LEN], [f64; $module::JACOBIANS_B_LEN]) {
                 $module::jacobians(x, u, &self.values)
             }
 
@@ -116,17 +115,17 @@ macro_rules! model_type {
             pub fn dynamics_and_jacobians(
                 &self,
                 x: &[f64; state::LEN],
-                u: &[f64; $nu],
-            ) -> ([f64; state::LEN], [f64; 144], [f64; $nb]) {
+                u: &[f64; { $module::$input::LEN }],
+            ) -> ([f64; state::LEN], [f64; $module::JACOBIANS_A_LEN], [f64; $module::JACOBIANS_B_LEN]) {
                 $module::dynamics_and_jacobians(x, u, &self.values)
             }
 
             /// Checks `x` and `u`: finite values, a non-singular attitude
             /// (`|cos(theta)| >= SINGULAR_COS_THETA`) and the model's input rules.
-            pub fn check(x: &[f64; state::LEN], u: &[f64; $nu]) -> Result<(), InputError> {
+            pub fn check(x: &[f64; state::LEN], u: &[f64; { $module::$input::LEN }]) -> Result<(), InputError> {
                 check_state(x)?;
-                check_finite_input(u, &$labels)?;
-                let check_input: fn(&[f64; $nu]) -> Result<(), InputError> = $check_input;
+                check_finite_input(u, &$module::$input::LABELS)?;
+                let check_input: fn(&[f64; { $module::$input::LEN }]) -> Result<(), InputError> = $check_input;
                 check_input(u)
             }
 
@@ -134,7 +133,7 @@ macro_rules! model_type {
             pub fn checked_dynamics(
                 &self,
                 x: &[f64; state::LEN],
-                u: &[f64; $nu],
+                u: &[f64; { $module::$input::LEN }],
             ) -> Result<[f64; state::LEN], InputError> {
                 Self::check(x, u)?;
                 Ok(self.dynamics(x, u))
@@ -144,8 +143,8 @@ macro_rules! model_type {
             pub fn checked_jacobians(
                 &self,
                 x: &[f64; state::LEN],
-                u: &[f64; $nu],
-            ) -> Result<([f64; 144], [f64; $nb]), InputError> {
+                u: &[f64; { $module::$input::LEN }],
+            ) -> Result<([f64; $module::JACOBIANS_A_LEN], [f64; $module::JACOBIANS_B_LEN]), InputError> {
                 Self::check(x, u)?;
                 Ok(self.jacobians(x, u))
             }
@@ -154,8 +153,8 @@ macro_rules! model_type {
             pub fn checked_dynamics_and_jacobians(
                 &self,
                 x: &[f64; state::LEN],
-                u: &[f64; $nu],
-            ) -> Result<([f64; state::LEN], [f64; 144], [f64; $nb]), InputError> {
+                u: &[f64; { $module::$input::LEN }],
+            ) -> Result<([f64; state::LEN], [f64; $module::JACOBIANS_A_LEN], [f64; $module::JACOBIANS_B_LEN]), InputError> {
                 Self::check(x, u)?;
                 Ok(self.dynamics_and_jacobians(x, u))
             }
@@ -165,7 +164,7 @@ macro_rules! model_type {
             pub fn dynamics_vector(
                 &self,
                 x: &SVector<f64, { state::LEN }>,
-                u: &SVector<f64, $nu>,
+                u: &SVector<f64, { $module::$input::LEN }>,
             ) -> SVector<f64, { state::LEN }> {
                 SVector::from(self.dynamics(&(*x).into(), &(*u).into()))
             }
@@ -175,8 +174,8 @@ macro_rules! model_type {
             pub fn jacobian_matrices(
                 &self,
                 x: &SVector<f64, { state::LEN }>,
-                u: &SVector<f64, $nu>,
-            ) -> (SMatrix<f64, { state::LEN }, { state::LEN }>, SMatrix<f64, { state::LEN }, $nu>) {
+                u: &SVector<f64, { $module::$input::LEN }>,
+            ) -> (SMatrix<f64, { state::LEN }, { state::LEN }>, SMatrix<f64, { state::LEN }, { $module::$input::LEN }>) {
                 let (a, b) = self.jacobians(&(*x).into(), &(*u).into());
                 // Both sides are column-major, so the flat arrays are the storage.
                 (SMatrix::from_column_slice(&a), SMatrix::from_column_slice(&b))
@@ -185,7 +184,7 @@ macro_rules! model_type {
 
         impl DynamicsModel for $name {
             type Params = $params;
-            const INPUTS: usize = $nu;
+            const INPUTS: usize = { $module::$input::LEN };
 
             fn new(params: $params) -> Result<Self, ParamError> {
                 Self::new(params)
@@ -213,16 +212,16 @@ fn check_rotor_speeds(u: &[f64; rotor::COUNT]) -> Result<(), InputError> {
 }
 
 model_type! {
-    /// The `quadrotor` model (MODEL.md): four rotors, input `u = [n1, n2, n3, n4]` in rev/s.
-    Quadrotor, QuadrotorParams, quadrotor, nu = 4, nb = 48,
-    labels = rotor::LABELS, check_input = check_rotor_speeds
+    /// The `quadrotor` model (docs/model.md): four rotors, input `u = [n1, n2, n3, n4]` in rev/s.
+    Quadrotor, QuadrotorParams, quadrotor, input = rotor,
+    check_input = check_rotor_speeds
 }
 
 model_type! {
-    /// The `rigid_body` model (MODEL.md): any aircraft, input `u = [X, Y, Z, L, M, N]`,
+    /// The `rigid_body` model (docs/model.md): any aircraft, input `u = [X, Y, Z, L, M, N]`,
     /// body-axis force (N) and moment (N m), gravity added by the model.
-    RigidBody, RigidBodyParams, rigid_body, nu = 6, nb = 72,
-    labels = wrench::LABELS, check_input = |_| Ok(())
+    RigidBody, RigidBodyParams, rigid_body, input = wrench,
+    check_input = |_| Ok(())
 }
 
 /// A hover equilibrium of the quadrotor: level, at rest, all rotors at one speed.

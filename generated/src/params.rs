@@ -1,13 +1,17 @@
-//! Named parameter sets of the two models, their defaults and validation.
+//! What is hand-written about the parameter sets: the physical rules that
+//! validate them, derived constants, and the [`ParameterSet`] trait. The
+//! structs themselves (named fields, `Default`, `to_array`, `from_array`,
+//! `get`, `set`, `NAMES`, `UNITS`) are generated from the IR.
 
 use crate::error::ParamError;
+use crate::{QuadrotorParams, RigidBodyParams};
 
 /// What every model's parameter set offers, for code generic over models
 /// (command lines, parameter files, sweeps).
 pub trait ParameterSet: Copy + Default + PartialEq + core::fmt::Debug {
     /// The model the parameters belong to (`quadrotor`, `rigid_body`).
     const MODEL: &'static str;
-    /// Parameter names as in MODEL.md, in array order.
+    /// Parameter names, in array order.
     const NAMES: &'static [&'static str];
     /// SI unit of each parameter, in array order.
     const UNITS: &'static [&'static str];
@@ -19,164 +23,38 @@ pub trait ParameterSet: Copy + Default + PartialEq + core::fmt::Debug {
     fn validate(&self) -> Result<(), ParamError>;
 }
 
-/// Defines a parameter struct with named fields, `Default` (MODEL.md's default
-/// airframe), and conversion to and from the IR's parameter array.
+/// Implements [`ParameterSet`] for a generated parameter struct that has an
+/// inherent `validate`.
 macro_rules! parameter_set {
-    (
-        $(#[$doc:meta])*
-        $name:ident [$len:literal] model $model:literal {
-            $( $(#[$field_doc:meta])* $field:ident : $label:literal [$unit:literal] = $default:expr ),* $(,)?
-        }
-    ) => {
-        $(#[$doc])*
-        #[derive(Clone, Copy, Debug, PartialEq)]
-        pub struct $name {
-            $( $(#[$field_doc])* pub $field: f64, )*
-        }
-
-        impl Default for $name {
-            /// MODEL.md's default airframe.
-            fn default() -> Self {
-                Self { $( $field: $default, )* }
-            }
-        }
-
-        impl $name {
-            /// Length of the parameter array the generated functions take.
-            pub const LEN: usize = $len;
-            /// Parameter names as in MODEL.md, in array order.
-            pub const NAMES: [&'static str; $len] = [$( $label ),*];
-            /// SI unit of each parameter, in array order (`-` for dimensionless).
-            pub const UNITS: [&'static str; $len] = [$( $unit ),*];
-
-            /// The parameter array, in MODEL.md order, as the generated functions take it.
-            #[inline]
-            #[must_use]
-            pub const fn to_array(&self) -> [f64; $len] {
-                [$( self.$field ),*]
-            }
-
-            /// Named parameters from an array in MODEL.md order (not validated).
-            #[inline]
-            #[must_use]
-            pub const fn from_array(values: &[f64; $len]) -> Self {
-                let [$( $field ),*] = *values;
-                Self { $( $field ),* }
-            }
-
-            /// Position of the parameter called `name` (MODEL.md spelling) in the array.
-            #[must_use]
-            pub fn index_of(name: &str) -> Option<usize> {
-                Self::NAMES.iter().position(|candidate| *candidate == name)
-            }
-
-            /// Value of the parameter called `name`, if there is one.
-            #[must_use]
-            pub fn get(&self, name: &str) -> Option<f64> {
-                Self::index_of(name).map(|index| self.to_array()[index])
-            }
-
-            /// Sets the parameter called `name`; [`ParamError::UnknownName`] if
-            /// there is none. The value is not validated here: call `validate`.
-            pub fn set(&mut self, name: &str, value: f64) -> Result<(), ParamError> {
-                let index = Self::index_of(name).ok_or(ParamError::UnknownName)?;
-                let mut values = self.to_array();
-                values[index] = value;
-                *self = Self::from_array(&values);
-                Ok(())
-            }
-
-            /// Checks that every value is finite, before the physical checks.
-            fn check_finite(&self) -> Result<(), ParamError> {
-                for (name, value) in Self::NAMES.iter().zip(self.to_array()) {
-                    if !value.is_finite() {
-                        return Err(ParamError::NotFinite { name, value });
-                    }
-                }
-                Ok(())
-            }
-        }
-
+    ($name:ty, $model:literal) => {
         impl ParameterSet for $name {
             const MODEL: &'static str = $model;
-            const NAMES: &'static [&'static str] = &Self::NAMES;
-            const UNITS: &'static [&'static str] = &Self::UNITS;
+            const NAMES: &'static [&'static str] = &<$name>::NAMES;
+            const UNITS: &'static [&'static str] = &<$name>::UNITS;
 
             fn get(&self, name: &str) -> Option<f64> {
-                Self::get(self, name)
+                <$name>::get(self, name)
             }
 
             fn set(&mut self, name: &str, value: f64) -> Result<(), ParamError> {
-                Self::set(self, name, value)
+                <$name>::set(self, name, value)
             }
 
             fn validate(&self) -> Result<(), ParamError> {
-                Self::validate(self)
+                <$name>::validate(self)
             }
         }
     };
 }
 
-parameter_set! {
-    /// Parameters of the `rigid_body` model: `params = [m, g, Jx, Jy, Jz, Jxz]`.
-    ///
-    /// The defaults are those of MODEL.md's default quadrotor airframe.
-    RigidBodyParams [6] model "rigid_body" {
-        /// Mass `m` (kg).
-        m: "m" ["kg"] = 1.2,
-        /// Gravity `g` (m/s^2), acting along +z of NED.
-        g: "g" ["m/s^2"] = 9.81,
-        /// Moment of inertia about body x, `Jx` (kg m^2).
-        jx: "Jx" ["kg m^2"] = 0.0123,
-        /// Moment of inertia about body y, `Jy` (kg m^2).
-        jy: "Jy" ["kg m^2"] = 0.0123,
-        /// Moment of inertia about body z, `Jz` (kg m^2).
-        jz: "Jz" ["kg m^2"] = 0.0224,
-        /// Product of inertia `Jxz` (kg m^2); `J = [[Jx, 0, -Jxz], [0, Jy, 0], [-Jxz, 0, Jz]]`.
-        jxz: "Jxz" ["kg m^2"] = 0.0,
-    }
-}
+parameter_set!(RigidBodyParams, "rigid_body");
+parameter_set!(QuadrotorParams, "quadrotor");
 
-parameter_set! {
-    /// Parameters of the `quadrotor` model, in MODEL.md order:
-    /// `params = [m, g, Jx, Jy, Jz, Jxz, Jp, l, D, rho, CT0, CT1, CT2, CQ0, CQ1, CQ2, Kc]`.
-    ///
-    /// `Default` is MODEL.md's default airframe (1.2 kg, 10-inch propellers).
-    QuadrotorParams [17] model "quadrotor" {
-        /// Mass `m` (kg).
-        m: "m" ["kg"] = 1.2,
-        /// Gravity `g` (m/s^2), acting along +z of NED.
-        g: "g" ["m/s^2"] = 9.81,
-        /// Moment of inertia about body x, `Jx` (kg m^2), rotors included as mass.
-        jx: "Jx" ["kg m^2"] = 0.0123,
-        /// Moment of inertia about body y, `Jy` (kg m^2).
-        jy: "Jy" ["kg m^2"] = 0.0123,
-        /// Moment of inertia about body z, `Jz` (kg m^2).
-        jz: "Jz" ["kg m^2"] = 0.0224,
-        /// Product of inertia `Jxz` (kg m^2).
-        jxz: "Jxz" ["kg m^2"] = 0.0,
-        /// Spin inertia of one rotor (propeller and motor bell), `Jp` (kg m^2).
-        jp: "Jp" ["kg m^2"] = 6.0e-5,
-        /// Side of the rotor square, `l` (m); rotors sit at `(±l/2, ±l/2, 0)`.
-        l: "l" ["m"] = 0.32,
-        /// Propeller diameter `D` (m).
-        d: "D" ["m"] = 0.254,
-        /// Air density `rho` (kg/m^3).
-        rho: "rho" ["kg/m^3"] = 1.225,
-        /// Static thrust coefficient `CT0` of `C_T(J) = CT0 + CT1 J + CT2 J^2`.
-        ct0: "CT0" ["-"] = 0.11,
-        /// Linear thrust coefficient `CT1` (usually negative: thrust drops with inflow).
-        ct1: "CT1" ["-"] = 0.0,
-        /// Quadratic thrust coefficient `CT2`.
-        ct2: "CT2" ["-"] = 0.0,
-        /// Static torque coefficient `CQ0` of `C_Q(J) = CQ0 + CQ1 J + CQ2 J^2`.
-        cq0: "CQ0" ["-"] = 0.0072,
-        /// Linear torque coefficient `CQ1`.
-        cq1: "CQ1" ["-"] = 0.0,
-        /// Quadratic torque coefficient `CQ2`.
-        cq2: "CQ2" ["-"] = 0.0,
-        /// Lumped drag constant `Kc` (s/m) of `F_A = -rho CT0 D^4 sum(n_i^2) Kc V^b`.
-        kc: "Kc" ["s/m"] = 0.22,
+/// `Err(NotFinite)` for the first parameter that is NaN or infinite.
+fn check_finite(first_non_finite: Option<(&'static str, f64)>) -> Result<(), ParamError> {
+    match first_non_finite {
+        Some((name, value)) => Err(ParamError::NotFinite { name, value }),
+        None => Ok(()),
     }
 }
 
@@ -231,7 +109,7 @@ impl RigidBodyParams {
     /// Checks that the parameters are physical: all finite, `m`, `g` positive,
     /// `J` positive definite (`Jx, Jy, Jz > 0`, `Jx Jz > Jxz^2`).
     pub fn validate(&self) -> Result<(), ParamError> {
-        self.check_finite()?;
+        check_finite(self.first_non_finite())?;
         validate_rigid_body(self.m, self.g, self.jx, self.jy, self.jz, self.jxz)
     }
 }
@@ -242,7 +120,7 @@ impl QuadrotorParams {
     /// negative; `l > D` (otherwise neighbouring rotor discs overlap); and a
     /// hover rotor speed that is a positive finite `f64`.
     pub fn validate(&self) -> Result<(), ParamError> {
-        self.check_finite()?;
+        check_finite(self.first_non_finite())?;
         validate_rigid_body(self.m, self.g, self.jx, self.jy, self.jz, self.jxz)?;
         non_negative("Jp", self.jp)?;
         positive("l", self.l)?;

@@ -14,7 +14,7 @@ use std::fs;
 use std::panic::{self, AssertUnwindSafe};
 use std::path::{Path, PathBuf};
 
-use dronegen_emit::EmitError;
+use dronegen_emit::ErrorKind;
 
 /// The committed IR files.
 const IR_DIR: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../generated/ir");
@@ -51,8 +51,8 @@ fn snapshot_body(ir: &dronegen_emit::Ir, function: &str) -> String {
     let rust = dronegen_emit::emit_function(ir, function).unwrap_or_else(|e| panic!("{e}"));
     format!(
         "# `{model}::{function}`\n\nFrom `{file}`.\n\n## Listing\n\n```text\n{listing}\n```\n\n## Rust\n\n```rust\n{rust}\n```\n",
-        model = ir.model,
-        file = ir.file,
+        model = ir.model(),
+        file = ir.file(),
         listing = listing.trim_end(),
         rust = rust.trim_end(),
     )
@@ -69,9 +69,9 @@ fn generated_functions() {
     let mut mismatched = Vec::new();
     for path in ir_files() {
         let ir = parse(&path);
-        for function in &ir.functions {
-            let name = format!("{}__{}", ir.model, function.name);
-            let body = snapshot_body(&ir, &function.name);
+        for function in ir.functions() {
+            let name = format!("{}__{}", ir.model(), function.name());
+            let body = snapshot_body(&ir, function.name());
             let outcome = panic::catch_unwind(AssertUnwindSafe(|| {
                 settings.bind(|| insta::assert_snapshot!(name.as_str(), body));
             }));
@@ -95,9 +95,9 @@ fn no_orphaned_snapshots() {
         .iter()
         .flat_map(|path| {
             let ir = parse(path);
-            ir.functions
+            ir.functions()
                 .iter()
-                .map(move |f| format!("{}__{}.snap", ir.model, f.name))
+                .map(|f| format!("{}__{}.snap", ir.model(), f.name()))
                 .collect::<Vec<_>>()
         })
         .collect();
@@ -142,7 +142,7 @@ fn broken_quadrotor(
 fn first_binary(function: &str) -> usize {
     let ir = parse(&Path::new(IR_DIR).join("quadrotor.json"));
     let f = ir.function(function).expect("function exists");
-    f.instructions
+    f.instructions()
         .iter()
         .position(|i| i.args().len() == 2)
         .expect("a binary instruction")
@@ -155,7 +155,7 @@ fn malformed_ir_errors_name_file_function_instruction() {
     let index = first_binary("jacobians");
     let json = broken_quadrotor("jacobians", index, |i| i["op"] = "frobnicate".into());
     let err = dronegen_emit::parse(&json, file).expect_err("unknown op must be rejected");
-    assert!(matches!(err, EmitError::UnknownOp { .. }), "{err:?}");
+    assert_eq!(err.kind(), ErrorKind::UnknownOp, "{err:?}");
     let message = err.to_string();
     for part in [
         file,
@@ -173,10 +173,8 @@ fn malformed_ir_errors_name_file_function_instruction() {
     let json = broken_quadrotor("dynamics", index, |i| i["args"][1] = (index as u64).into());
     let err = dronegen_emit::parse(&json, file)
         .expect_err("an operand not defined before use must be rejected");
-    assert!(
-        matches!(err, EmitError::UndefinedOperand { operand, .. } if operand == index),
-        "{err:?}"
-    );
+    assert_eq!(err.kind(), ErrorKind::Undefined, "{err:?}");
+    assert_eq!(err.location().instruction, Some(index), "{err:?}");
     let message = err.to_string();
     for part in [
         file,
@@ -193,15 +191,7 @@ fn malformed_ir_errors_name_file_function_instruction() {
     let json = broken_quadrotor("dynamics", index, |i| i["args"][0] = 1_000_000_u64.into());
     let err =
         dronegen_emit::parse(&json, file).expect_err("an operand out of range must be rejected");
-    assert!(
-        matches!(
-            err,
-            EmitError::UndefinedOperand {
-                operand: 1_000_000,
-                ..
-            }
-        ),
-        "{err:?}"
-    );
+    assert_eq!(err.kind(), ErrorKind::Undefined, "{err:?}");
+    assert!(err.message().contains("operand 1000000"), "{err:?}");
     assert!(err.to_string().contains(&format!("instruction {index}")));
 }

@@ -1,377 +1,199 @@
-//! [`EmitError`]: everything that can be wrong with an IR file or its
-//! emission, each message naming the file and, where it applies, the
-//! function and the instruction, input or output.
+//! [`EmitError`]: one location (file, function, instruction or other item)
+//! plus a kind and a message, for everything that can be wrong with an IR
+//! file or its emission.
 
-use thiserror::Error;
+use std::fmt;
 
-/// An error reading, validating, emitting or evaluating an IR.
-///
-/// `file` is the display name given to [`crate::parse`] (e.g.
-/// `generated/ir/quadrotor.json`); `instruction` and `nonzero` are 0-based
-/// indices into the function's `instructions` and the output's `nonzeros`.
-#[derive(Debug, Error)]
+/// What went wrong, for code that matches on it; the message says the rest.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 #[non_exhaustive]
-pub enum EmitError {
+pub enum ErrorKind {
     /// The text is not JSON, or not JSON of the IR's shape.
-    #[error("{file}: line {line}, column {column}: {message}")]
-    Json {
-        /// The file.
-        file: String,
-        /// 1-based line of the problem.
-        line: usize,
-        /// 1-based column of the problem.
-        column: usize,
-        /// What serde_json reported, without its position.
-        message: String,
-    },
-
+    Json,
     /// `format` is not `"dronegen-ir"`.
-    #[error("{file}: unsupported format {found} (expected \"dronegen-ir\")")]
-    UnsupportedFormat {
-        /// The file.
-        file: String,
-        /// The `format` value found, as JSON (`missing` if absent).
-        found: String,
-    },
-
-    /// `version` is not 1.
-    #[error("{file}: unsupported IR version {found} (this emitter reads version 1)")]
-    UnsupportedVersion {
-        /// The file.
-        file: String,
-        /// The `version` value found, as JSON (`missing` if absent).
-        found: String,
-    },
-
+    UnsupportedFormat,
+    /// `version` is not the one this emitter reads.
+    UnsupportedVersion,
     /// An op name this emitter does not know.
-    #[error("{file}: function `{function}`, instruction {instruction}: unknown op `{op}`")]
-    UnknownOp {
-        /// The file.
-        file: String,
-        /// The function.
-        function: String,
-        /// The instruction index.
-        instruction: usize,
-        /// The unknown name.
-        op: String,
-    },
-
+    UnknownOp,
     /// An instruction lacks a field its op needs, or has one it does not take.
-    #[error("{file}: function `{function}`, instruction {instruction}: {message}")]
-    MalformedInstruction {
-        /// The file.
-        file: String,
-        /// The function.
-        function: String,
-        /// The instruction index.
-        instruction: usize,
-        /// What is wrong.
-        message: String,
-    },
-
+    MalformedInstruction,
     /// An op with the wrong number of operands.
-    #[error(
-        "{file}: function `{function}`, instruction {instruction}: op `{op}` takes {expected} operand(s), got {found}"
-    )]
-    Arity {
-        /// The file.
-        file: String,
-        /// The function.
-        function: String,
-        /// The instruction index.
-        instruction: usize,
-        /// The op name.
-        op: String,
-        /// The op's arity.
-        expected: usize,
-        /// The number of operands given.
-        found: usize,
-    },
-
-    /// An operand that does not refer to an earlier instruction.
-    #[error(
-        "{file}: function `{function}`, instruction {instruction}: operand {operand} is not defined before use"
-    )]
-    UndefinedOperand {
-        /// The file.
-        file: String,
-        /// The function.
-        function: String,
-        /// The instruction index.
-        instruction: usize,
-        /// The operand value id.
-        operand: usize,
-    },
-
-    /// An `input` instruction naming an input the function does not have.
-    #[error(
-        "{file}: function `{function}`, instruction {instruction}: input {input} is out of range (the function has {inputs} input(s))"
-    )]
-    InputOutOfRange {
-        /// The file.
-        file: String,
-        /// The function.
-        function: String,
-        /// The instruction index.
-        instruction: usize,
-        /// The input number given.
-        input: usize,
-        /// The number of inputs.
-        inputs: usize,
-    },
-
-    /// An `input` instruction reading past the end of its input.
-    #[error(
-        "{file}: function `{function}`, instruction {instruction}: index {index} of input `{input}` is out of range (it has {len} entries)"
-    )]
-    InputIndexOutOfRange {
-        /// The file.
-        file: String,
-        /// The function.
-        function: String,
-        /// The instruction index.
-        instruction: usize,
-        /// The input's name.
-        input: String,
-        /// The entry index given.
-        index: usize,
-        /// The input's length.
-        len: usize,
-    },
-
-    /// A `const` whose `bits` are not 16 lower-case hex digits.
-    #[error(
-        "{file}: function `{function}`, instruction {instruction}: const bits `{bits}` are not 16 lower-case hex digits"
-    )]
-    MalformedBits {
-        /// The file.
-        file: String,
-        /// The function.
-        function: String,
-        /// The instruction index.
-        instruction: usize,
-        /// The text found.
-        bits: String,
-    },
-
-    /// A `const` whose `value` is not the number its `bits` spell.
-    #[error(
-        "{file}: function `{function}`, instruction {instruction}: const value {} does not match bits {bits:016x} ({})",
-        json_number(*value),
-        meaning(*bits)
-    )]
-    ConstMismatch {
-        /// The file.
-        file: String,
-        /// The function.
-        function: String,
-        /// The instruction index.
-        instruction: usize,
-        /// The `bits`.
-        bits: u64,
-        /// The `value` (`None` for JSON `null` or absent).
-        value: Option<f64>,
-    },
-
-    /// A non-zero whose value id is not an instruction of the function.
-    #[error(
-        "{file}: function `{function}`, output `{output}`, nonzero {nonzero}: value {value} is not defined (the function has {instructions} instruction(s))"
-    )]
-    UndefinedOutputValue {
-        /// The file.
-        file: String,
-        /// The function.
-        function: String,
-        /// The output.
-        output: String,
-        /// The non-zero's index.
-        nonzero: usize,
-        /// The value id given.
-        value: usize,
-        /// The number of instructions.
-        instructions: usize,
-    },
-
-    /// A non-zero outside the output's shape.
-    #[error(
-        "{file}: function `{function}`, output `{output}`, nonzero {nonzero}: ({row}, {col}) is outside the {rows}x{cols} shape"
-    )]
-    NonzeroOutOfShape {
-        /// The file.
-        file: String,
-        /// The function.
-        function: String,
-        /// The output.
-        output: String,
-        /// The non-zero's index.
-        nonzero: usize,
-        /// Its row.
-        row: usize,
-        /// Its column.
-        col: usize,
-        /// The output's rows.
-        rows: usize,
-        /// The output's columns.
-        cols: usize,
-    },
-
-    /// A non-zero that comes before its predecessor in column-major order.
-    #[error(
-        "{file}: function `{function}`, output `{output}`, nonzero {nonzero}: ({row}, {col}) follows ({previous_row}, {previous_col}); non-zeros must be sorted column-major, by (col, row)"
-    )]
-    NonzeroNotSorted {
-        /// The file.
-        file: String,
-        /// The function.
-        function: String,
-        /// The output.
-        output: String,
-        /// The non-zero's index.
-        nonzero: usize,
-        /// Its row.
-        row: usize,
-        /// Its column.
-        col: usize,
-        /// The previous non-zero's row.
-        previous_row: usize,
-        /// The previous non-zero's column.
-        previous_col: usize,
-    },
-
-    /// A non-zero listed twice.
-    #[error(
-        "{file}: function `{function}`, output `{output}`, nonzero {nonzero}: ({row}, {col}) is listed twice"
-    )]
-    NonzeroDuplicate {
-        /// The file.
-        file: String,
-        /// The function.
-        function: String,
-        /// The output.
-        output: String,
-        /// The non-zero's index.
-        nonzero: usize,
-        /// Its row.
-        row: usize,
-        /// Its column.
-        col: usize,
-    },
-
-    /// A name or label that is not a plain Rust identifier, or is a keyword,
-    /// or would clash with the names the emitter generates.
-    #[error("{file}: {location}: `{name}` is not usable as a Rust identifier: {reason}")]
-    InvalidIdentifier {
-        /// The file.
-        file: String,
-        /// Where the name is, e.g. ``function `dynamics`, input `x`, label 3``.
-        location: String,
-        /// The name.
-        name: String,
-        /// Why it is not usable.
-        reason: String,
-    },
-
+    Arity,
+    /// An operand, an output value or an input entry that refers to nothing.
+    Undefined,
+    /// A constant whose `bits` are malformed or disagree with its `value`,
+    /// a non-finite default or table value, or a `constpow` exponent that is
+    /// not a constant.
+    Constant,
+    /// A non-zero outside its output's shape, out of column-major order, or
+    /// listed twice.
+    Nonzero,
+    /// A name or label that is not usable as a Rust identifier.
+    InvalidIdentifier,
     /// A name or label used twice where it must be unique.
-    #[error("{file}: {location}: duplicate {what} `{name}`")]
-    DuplicateName {
-        /// The file.
-        file: String,
-        /// Where the second one is, e.g. ``function `dynamics`, input 2``.
-        location: String,
-        /// What kind of name (`function name`, `input name`, `label`, ...).
-        what: String,
-        /// The name.
-        name: String,
-    },
-
-    /// A function without outputs, or an input without entries.
-    #[error("{file}: {location}: {message}")]
-    Empty {
-        /// The file.
-        file: String,
-        /// Where, e.g. ``function `dynamics`, input `x` ``.
-        location: String,
-        /// What is empty.
-        message: String,
-    },
-
-    /// Lengths that must agree but do not (labels and units, labels and
-    /// shape), or a shape that is zero or too large.
-    #[error("{file}: {location}: {message}")]
-    Shape {
-        /// The file.
-        file: String,
-        /// Where, e.g. ``function `jacobians`, output `A` ``.
-        location: String,
-        /// What disagrees.
-        message: String,
-    },
-
+    DuplicateName,
+    /// Lengths that must agree but do not, an empty vector or output list, or
+    /// a shape that is zero or too large.
+    Shape,
     /// `op_counts` does not match the instruction list.
-    #[error("{file}: function `{function}`: op_counts: {message}")]
-    OpCounts {
-        /// The file.
-        file: String,
-        /// The function.
-        function: String,
-        /// What disagrees.
-        message: String,
-    },
-
+    OpCounts,
+    /// A vector that is declared wrongly or that an input names but the file
+    /// does not declare.
+    Vector,
     /// [`crate::emit_function`] or [`crate::listing`] asked for a function
     /// the file does not have.
-    #[error("{file}: no function `{function}` (the file has: {available})")]
-    UnknownFunction {
-        /// The file.
-        file: String,
-        /// The name asked for.
-        function: String,
-        /// The names there are, comma separated.
-        available: String,
-    },
-
-    /// [`crate::EmitOptions::math_path`] is not a Rust path.
-    #[error("math path `{path}` is not a Rust path: {message}")]
-    MathPath {
-        /// The path given.
-        path: String,
-        /// What syn reported.
-        message: String,
-    },
-
-    /// The emitted tokens did not parse as a Rust file (a bug in the
-    /// emitter); `tokens` holds them unformatted for inspection.
-    #[error("{file}: emitted code does not parse as Rust: {message}")]
-    Format {
-        /// The file.
-        file: String,
-        /// What syn reported.
-        message: String,
-        /// The unformatted tokens.
-        tokens: String,
-    },
-
+    UnknownFunction,
+    /// An [`crate::EmitOptions`] path that is not a Rust path.
+    Options,
+    /// The emitted tokens did not parse as Rust (a bug in the emitter).
+    Format,
     /// [`crate::evaluate`] was given inputs that do not fit the function.
-    #[error("function `{function}`: {message}")]
-    Evaluate {
-        /// The function.
-        function: String,
-        /// What does not fit.
-        message: String,
-    },
+    Evaluate,
 }
 
-/// A `value` as the IR would spell it.
-fn json_number(value: Option<f64>) -> String {
-    value.map_or_else(|| "null".to_owned(), |v| format!("{v:?}"))
+/// Where an error is: the file, and within it the function and the
+/// instruction, or another item (`output `A`, nonzero 3`, `vector `state``,
+/// `line 4, column 3`).
+#[derive(Clone, Debug, Default, PartialEq, Eq)]
+pub struct Location {
+    /// Display name of the file (e.g. `generated/ir/quadrotor.json`).
+    pub file: String,
+    /// The function, if the error is inside one.
+    pub function: Option<String>,
+    /// The 0-based instruction index, if the error is at an instruction.
+    pub instruction: Option<usize>,
+    /// Any other item, written as it reads in the message.
+    pub item: Option<String>,
 }
 
-/// What a `bits` pattern means for its `value`.
-fn meaning(bits: u64) -> String {
-    let number = f64::from_bits(bits);
-    if number.is_finite() {
-        format!("the bits are {number:?}")
-    } else {
-        format!("the bits are {number:?}, so the value must be null")
+impl Location {
+    /// The file as a whole.
+    #[must_use]
+    pub fn file(file: &str) -> Self {
+        Location {
+            file: file.to_owned(),
+            ..Location::default()
+        }
+    }
+
+    /// This location, inside function `function`.
+    #[must_use]
+    pub fn function(mut self, function: &str) -> Self {
+        self.function = Some(function.to_owned());
+        self
+    }
+
+    /// This location, at instruction `instruction`.
+    #[must_use]
+    pub fn instruction(mut self, instruction: usize) -> Self {
+        self.instruction = Some(instruction);
+        self
+    }
+
+    /// This location, at `item` (after any item it already names:
+    /// `output `A``, then `nonzero 3`).
+    #[must_use]
+    pub fn item(mut self, item: impl Into<String>) -> Self {
+        let item = item.into();
+        self.item = Some(match self.item.take() {
+            Some(outer) => format!("{outer}, {item}"),
+            None => item,
+        });
+        self
     }
 }
+
+impl fmt::Display for Location {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        // An IR built in memory has no file name: the location starts at the function.
+        f.write_str(&self.file)?;
+        let mut separator = if self.file.is_empty() { "" } else { ": " };
+        if let Some(function) = &self.function {
+            write!(f, "{separator}function `{function}`")?;
+            separator = ", ";
+        }
+        if let Some(instruction) = self.instruction {
+            write!(f, "{separator}instruction {instruction}")?;
+            separator = ", ";
+        }
+        if let Some(item) = &self.item {
+            write!(f, "{separator}{item}")?;
+        }
+        Ok(())
+    }
+}
+
+/// An error reading, validating, emitting or evaluating an IR: where, what
+/// kind, and a message saying what was wrong.
+///
+/// Displays as `FILE: function `F`, instruction N: MESSAGE`.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct EmitError(Box<Inner>);
+
+/// Boxed, so that a `Result` with an [`EmitError`] stays one pointer wide.
+#[derive(Clone, Debug, PartialEq, Eq)]
+struct Inner {
+    location: Location,
+    kind: ErrorKind,
+    message: String,
+    tokens: Option<String>,
+}
+
+impl EmitError {
+    /// An error of `kind` at `location`.
+    #[must_use]
+    pub fn new(location: Location, kind: ErrorKind, message: impl Into<String>) -> Self {
+        EmitError(Box::new(Inner {
+            location,
+            kind,
+            message: message.into(),
+            tokens: None,
+        }))
+    }
+
+    /// An [`ErrorKind::Format`] error carrying the unformatted tokens.
+    #[must_use]
+    pub(crate) fn format(file: &str, message: impl Into<String>, tokens: String) -> Self {
+        let mut error = EmitError::new(Location::file(file), ErrorKind::Format, message);
+        error.0.tokens = Some(tokens);
+        error
+    }
+
+    /// Where the error is.
+    #[must_use]
+    pub fn location(&self) -> &Location {
+        &self.0.location
+    }
+
+    /// What kind of error it is.
+    #[must_use]
+    pub fn kind(&self) -> ErrorKind {
+        self.0.kind
+    }
+
+    /// What was wrong, without the location.
+    #[must_use]
+    pub fn message(&self) -> &str {
+        &self.0.message
+    }
+
+    /// For [`ErrorKind::Format`]: the emitted tokens, unformatted.
+    #[must_use]
+    pub fn tokens(&self) -> Option<&str> {
+        self.0.tokens.as_deref()
+    }
+}
+
+impl fmt::Display for EmitError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        let location = self.0.location.to_string();
+        if location.is_empty() {
+            f.write_str(&self.0.message)
+        } else {
+            write!(f, "{location}: {}", self.0.message)
+        }
+    }
+}
+
+impl std::error::Error for EmitError {}

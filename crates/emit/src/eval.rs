@@ -2,14 +2,9 @@
 //! lowering as the emitted Rust, so tests can check the emitted code's numbers
 //! without compiling it.
 
-use crate::error::EmitError;
+use crate::error::{EmitError, ErrorKind, Location};
 use crate::ir::{Function, Op};
 use crate::lower::{self, BinOp, Lowered};
-use crate::validate::validate_function;
-
-/// The display name used in validation errors of [`evaluate`], which sees a
-/// function but not its file.
-const EVALUATOR: &str = "<reference evaluator>";
 
 /// Evaluates `function` at `inputs` (one slice per input, each of the
 /// input's length) and returns each output dense, column-major
@@ -22,37 +17,37 @@ const EVALUATOR: &str = "<reference evaluator>";
 ///
 /// # Errors
 ///
-/// [`EmitError::Evaluate`] when the number or the lengths of `inputs` do not
-/// fit, or any validation error of the function itself.
+/// [`ErrorKind::Evaluate`] when the number or the lengths of `inputs` do not
+/// fit the function.
 pub fn evaluate(function: &Function, inputs: &[&[f64]]) -> Result<Vec<Vec<f64>>, EmitError> {
-    validate_function(EVALUATOR, function)?;
+    let error = |message: String| {
+        EmitError::new(
+            Location::default().function(&function.name),
+            ErrorKind::Evaluate,
+            message,
+        )
+    };
     if inputs.len() != function.inputs.len() {
-        return Err(EmitError::Evaluate {
-            function: function.name.clone(),
-            message: format!(
-                "expected {} input(s), got {}",
-                function.inputs.len(),
-                inputs.len()
-            ),
-        });
+        return Err(error(format!(
+            "expected {} input(s), got {}",
+            function.inputs.len(),
+            inputs.len()
+        )));
     }
     for (input, values) in function.inputs.iter().zip(inputs) {
-        if values.len() != input.labels.len() {
-            return Err(EmitError::Evaluate {
-                function: function.name.clone(),
-                message: format!(
-                    "input `{}` has {} entries, got {}",
-                    input.name,
-                    input.labels.len(),
-                    values.len()
-                ),
-            });
+        if values.len() != input.len() {
+            return Err(error(format!(
+                "input `{}` has {} entries, got {}",
+                input.name,
+                input.len(),
+                values.len()
+            )));
         }
     }
     let lowered = lower::lower(function);
     let mut values: Vec<f64> = Vec::with_capacity(lowered.len());
     for form in &lowered {
-        // Validation guarantees every operand is earlier; NaN is unreachable.
+        // A validated function reads only earlier values; NaN is unreachable.
         let at = |id: usize| values.get(id).copied().unwrap_or(f64::NAN);
         let value = match *form {
             Lowered::Input { input, index } => inputs
@@ -86,7 +81,7 @@ pub fn evaluate(function: &Function, inputs: &[&[f64]]) -> Result<Vec<Vec<f64>>,
         .outputs
         .iter()
         .map(|output| {
-            let mut dense = vec![0.0; output.len().unwrap_or(0)];
+            let mut dense = vec![0.0; output.len()];
             for nonzero in &output.nonzeros {
                 let flat = nonzero.row + nonzero.col * output.rows;
                 if let Some(entry) = dense.get_mut(flat) {

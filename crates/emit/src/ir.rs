@@ -1,51 +1,96 @@
-//! The IR, format version 1, as Rust types (see `generated/ir/README.md`).
+//! The IR, format version 2, as Rust types (see `generated/ir/README.md`).
 //!
-//! These types mirror the JSON one to one and (de)serialise with serde; every
-//! struct rejects unknown fields. [`crate::parse`] reads them with errors that
-//! name the file, the function and the instruction; deserialising them
-//! directly with serde works too, with plainer errors and no validation.
+//! [`crate::parse`] is the only way to get an [`Ir`]: it reads the JSON,
+//! checks every rule of the README, and returns these types with private
+//! fields, so an [`Ir`] in hand is a valid one. Emission, listings and the
+//! evaluator take it without checking again.
 
 use std::collections::BTreeMap;
 use std::fmt;
 
-use serde::{Deserialize, Serialize};
+use serde::Deserialize;
 
-/// The value of [`Ir::format`] in every IR file.
+/// The value of `format` in every IR file.
 pub const FORMAT: &str = "dronegen-ir";
 
-/// The only format version this crate reads and writes.
-pub const VERSION: u64 = 1;
+/// The only format version this crate reads.
+pub const VERSION: u64 = 2;
 
 /// The most entries (`rows * cols`) an output may have: each becomes an
 /// element of an array literal in the emitted code.
 pub const MAX_OUTPUT_LEN: usize = 1 << 20;
 
-/// One IR file: a model and its functions.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
+/// One validated IR file: a model, its vectors and constant tables, and its
+/// functions.
+#[derive(Clone, Debug, PartialEq)]
 pub struct Ir {
-    /// Always [`FORMAT`].
-    pub format: String,
-    /// The format version; [`VERSION`] is the only one accepted.
-    pub version: u64,
-    /// Name and version of the program that wrote the file.
-    pub generator: String,
-    /// CasADi version used by the derivation (informational).
-    pub casadi_version: String,
-    /// The model name, a snake-case Rust identifier.
-    pub model: String,
-    /// Doc lines of the model.
-    pub doc: Vec<String>,
-    /// The exported functions, in file order.
-    pub functions: Vec<Function>,
-    /// Display name of the file this IR was read from (e.g.
-    /// `generated/ir/quadrotor.json`), used in error messages and in the
-    /// header of the emitted file. Not part of the JSON.
-    #[serde(skip)]
-    pub file: String,
+    pub(crate) file: String,
+    pub(crate) generator: String,
+    pub(crate) casadi_version: String,
+    pub(crate) model: String,
+    pub(crate) doc: Vec<String>,
+    pub(crate) vectors: Vec<Vector>,
+    pub(crate) constants: Vec<Constant>,
+    pub(crate) functions: Vec<Function>,
 }
 
 impl Ir {
+    /// Display name of the file this IR was read from (e.g.
+    /// `generated/ir/quadrotor.json`), used in errors and in the header of
+    /// the emitted file.
+    #[must_use]
+    pub fn file(&self) -> &str {
+        &self.file
+    }
+
+    /// Name and version of the program that wrote the file.
+    #[must_use]
+    pub fn generator(&self) -> &str {
+        &self.generator
+    }
+
+    /// CasADi version used by the derivation (informational).
+    #[must_use]
+    pub fn casadi_version(&self) -> &str {
+        &self.casadi_version
+    }
+
+    /// The model name, a snake-case Rust identifier.
+    #[must_use]
+    pub fn model(&self) -> &str {
+        &self.model
+    }
+
+    /// Doc lines of the model.
+    #[must_use]
+    pub fn doc(&self) -> &[String] {
+        &self.doc
+    }
+
+    /// The model's named vectors, in file order.
+    #[must_use]
+    pub fn vectors(&self) -> &[Vector] {
+        &self.vectors
+    }
+
+    /// The vector called `name`, if any.
+    #[must_use]
+    pub fn vector(&self, name: &str) -> Option<&Vector> {
+        self.vectors.iter().find(|v| v.name == name)
+    }
+
+    /// The constant tables, in file order.
+    #[must_use]
+    pub fn constants(&self) -> &[Constant] {
+        &self.constants
+    }
+
+    /// The exported functions, in file order.
+    #[must_use]
+    pub fn functions(&self) -> &[Function] {
+        &self.functions
+    }
+
     /// The function named `name`, if any.
     #[must_use]
     pub fn function(&self, name: &str) -> Option<&Function> {
@@ -53,78 +98,300 @@ impl Ir {
     }
 }
 
-/// One exported function: inputs, outputs and the algorithm in SSA form.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct Function {
-    /// A Rust identifier, unique within the file.
-    pub name: String,
-    /// Doc lines (plain text, may contain Markdown).
-    pub doc: Vec<String>,
-    /// The arguments, in order.
-    pub inputs: Vec<Input>,
-    /// The results, in order (at least one).
-    pub outputs: Vec<Output>,
-    /// The algorithm: instruction `i` defines SSA value `i`.
-    pub instructions: Vec<Instruction>,
-    /// Number of instructions of each op, `input` and `const` excluded.
-    pub op_counts: OpCounts,
+/// Whether a vector changes on every call or is fixed for a model value.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Deserialize)]
+pub enum VectorKind {
+    /// Passed on every call (states, inputs).
+    #[serde(rename = "per_call")]
+    PerCall,
+    /// Fixed for the life of a model value (parameters): work that depends
+    /// only on parameters can be done once.
+    #[serde(rename = "parameter")]
+    Parameter,
 }
 
-/// A dense input vector.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct Input {
-    /// A Rust identifier, unique among the function's inputs.
-    pub name: String,
+impl VectorKind {
+    /// The IR spelling, `per_call` or `parameter`.
+    #[must_use]
+    pub const fn name(self) -> &'static str {
+        match self {
+            VectorKind::PerCall => "per_call",
+            VectorKind::Parameter => "parameter",
+        }
+    }
+}
+
+/// A named vector of the model: the labels, units and docs of its entries,
+/// and for parameters their defaults.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Vector {
+    pub(crate) name: String,
+    pub(crate) doc: String,
+    pub(crate) kind: VectorKind,
+    pub(crate) labels: Vec<String>,
+    pub(crate) units: Vec<String>,
+    pub(crate) entry_docs: Vec<String>,
+    pub(crate) defaults: Option<Vec<f64>>,
+}
+
+impl Vector {
+    /// A snake-case Rust identifier, unique within the file.
+    #[must_use]
+    pub fn name(&self) -> &str {
+        &self.name
+    }
+
     /// One line of documentation.
-    pub doc: String,
-    /// One label per entry, each a Rust identifier, unique across all
-    /// inputs of the function.
-    pub labels: Vec<String>,
+    #[must_use]
+    pub fn doc(&self) -> &str {
+        &self.doc
+    }
+
+    /// Per call or parameter.
+    #[must_use]
+    pub fn kind(&self) -> VectorKind {
+        self.kind
+    }
+
+    /// One label per entry, each a Rust identifier.
+    #[must_use]
+    pub fn labels(&self) -> &[String] {
+        &self.labels
+    }
+
+    /// Number of entries (at least 1).
+    #[must_use]
+    pub fn len(&self) -> usize {
+        self.labels.len()
+    }
+
+    /// Never true for a valid vector.
+    #[must_use]
+    pub fn is_empty(&self) -> bool {
+        self.labels.is_empty()
+    }
+
     /// One SI unit string per entry (`"-"` for dimensionless).
-    pub units: Vec<String>,
+    #[must_use]
+    pub fn units(&self) -> &[String] {
+        &self.units
+    }
+
+    /// One line of documentation per entry.
+    #[must_use]
+    pub fn entry_docs(&self) -> &[String] {
+        &self.entry_docs
+    }
+
+    /// The default of each entry: present exactly for parameter vectors.
+    #[must_use]
+    pub fn defaults(&self) -> Option<&[f64]> {
+        self.defaults.as_deref()
+    }
+}
+
+/// A constant table with one row per entry of a vector.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Constant {
+    pub(crate) name: String,
+    pub(crate) doc: String,
+    pub(crate) vector: String,
+    pub(crate) col_labels: Vec<String>,
+    pub(crate) values: Vec<Vec<f64>>,
+}
+
+impl Constant {
+    /// A snake-case Rust identifier, unique within its vector.
+    #[must_use]
+    pub fn name(&self) -> &str {
+        &self.name
+    }
+
+    /// One line of documentation.
+    #[must_use]
+    pub fn doc(&self) -> &str {
+        &self.doc
+    }
+
+    /// The vector whose entries the rows belong to.
+    #[must_use]
+    pub fn vector(&self) -> &str {
+        &self.vector
+    }
+
+    /// One label per column (at least one).
+    #[must_use]
+    pub fn col_labels(&self) -> &[String] {
+        &self.col_labels
+    }
+
+    /// The values, row by row (one row per vector entry), all finite.
+    #[must_use]
+    pub fn values(&self) -> &[Vec<f64>] {
+        &self.values
+    }
+}
+
+/// One exported function: inputs, outputs and the algorithm in SSA form.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Function {
+    pub(crate) name: String,
+    pub(crate) doc: Vec<String>,
+    pub(crate) inputs: Vec<Input>,
+    pub(crate) outputs: Vec<Output>,
+    pub(crate) instructions: Vec<Instruction>,
+    pub(crate) op_counts: OpCounts,
+}
+
+impl Function {
+    /// A Rust identifier, unique within the file.
+    #[must_use]
+    pub fn name(&self) -> &str {
+        &self.name
+    }
+
+    /// Doc lines (plain text, may contain Markdown).
+    #[must_use]
+    pub fn doc(&self) -> &[String] {
+        &self.doc
+    }
+
+    /// The arguments, in order.
+    #[must_use]
+    pub fn inputs(&self) -> &[Input] {
+        &self.inputs
+    }
+
+    /// The results, in order (at least one).
+    #[must_use]
+    pub fn outputs(&self) -> &[Output] {
+        &self.outputs
+    }
+
+    /// The algorithm: instruction `i` defines SSA value `i`; operands are
+    /// earlier values.
+    #[must_use]
+    pub fn instructions(&self) -> &[Instruction] {
+        &self.instructions
+    }
+
+    /// Number of instructions of each op, `input` and `const` excluded.
+    #[must_use]
+    pub fn op_counts(&self) -> &OpCounts {
+        &self.op_counts
+    }
+}
+
+/// A function argument: a name and the vector it carries.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Input {
+    pub(crate) name: String,
+    pub(crate) vector: Vector,
+}
+
+impl Input {
+    /// A Rust identifier, unique among the function's inputs.
+    #[must_use]
+    pub fn name(&self) -> &str {
+        &self.name
+    }
+
+    /// The vector the argument carries.
+    #[must_use]
+    pub fn vector(&self) -> &Vector {
+        &self.vector
+    }
+
+    /// The vector's labels.
+    #[must_use]
+    pub fn labels(&self) -> &[String] {
+        &self.vector.labels
+    }
+
+    /// The vector's length.
+    #[must_use]
+    pub fn len(&self) -> usize {
+        self.vector.len()
+    }
+
+    /// Never true for a valid input.
+    #[must_use]
+    pub fn is_empty(&self) -> bool {
+        self.vector.is_empty()
+    }
 }
 
 /// A matrix output, stored column-major, of which only the structural
 /// non-zeros are computed.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
+#[derive(Clone, Debug, PartialEq)]
 pub struct Output {
-    /// A Rust identifier (may be upper case), unique among the outputs.
-    pub name: String,
-    /// One line of documentation.
-    pub doc: String,
-    /// Number of rows, at least 1.
-    pub rows: usize,
-    /// Number of columns, at least 1 (1 for a column vector).
-    pub cols: usize,
-    /// Optional labels of the rows (`rows` of them).
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub row_labels: Option<Vec<String>>,
-    /// Optional labels of the columns (`cols` of them).
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub col_labels: Option<Vec<String>>,
-    /// The structural non-zeros, sorted by `(col, row)`, no duplicates.
-    pub nonzeros: Vec<Nonzero>,
+    pub(crate) name: String,
+    pub(crate) doc: String,
+    pub(crate) rows: usize,
+    pub(crate) cols: usize,
+    pub(crate) row_labels: Option<Vec<String>>,
+    pub(crate) col_labels: Option<Vec<String>>,
+    pub(crate) nonzeros: Vec<Nonzero>,
 }
 
 impl Output {
-    /// Number of entries, `rows * cols`, or `None` on overflow.
+    /// A Rust identifier (may be upper case), unique among the outputs.
     #[must_use]
-    pub fn len(&self) -> Option<usize> {
-        self.rows.checked_mul(self.cols)
+    pub fn name(&self) -> &str {
+        &self.name
     }
 
-    /// Whether the output has no entries (never, in a valid IR).
+    /// One line of documentation.
+    #[must_use]
+    pub fn doc(&self) -> &str {
+        &self.doc
+    }
+
+    /// Number of rows, at least 1.
+    #[must_use]
+    pub fn rows(&self) -> usize {
+        self.rows
+    }
+
+    /// Number of columns, at least 1 (1 for a column vector).
+    #[must_use]
+    pub fn cols(&self) -> usize {
+        self.cols
+    }
+
+    /// Number of entries, `rows * cols` (validation keeps it in range).
+    #[must_use]
+    pub fn len(&self) -> usize {
+        self.rows.saturating_mul(self.cols)
+    }
+
+    /// Never true for a valid output.
     #[must_use]
     pub fn is_empty(&self) -> bool {
-        self.len() == Some(0)
+        self.len() == 0
+    }
+
+    /// Labels of the rows, if the IR gives them.
+    #[must_use]
+    pub fn row_labels(&self) -> Option<&[String]> {
+        self.row_labels.as_deref()
+    }
+
+    /// Labels of the columns, if the IR gives them.
+    #[must_use]
+    pub fn col_labels(&self) -> Option<&[String]> {
+        self.col_labels.as_deref()
+    }
+
+    /// The structural non-zeros, sorted by `(col, row)`, no duplicates.
+    #[must_use]
+    pub fn nonzeros(&self) -> &[Nonzero] {
+        &self.nonzeros
     }
 }
 
 /// One structural non-zero of an output.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Nonzero {
     /// Row, `< rows`.
@@ -136,7 +403,7 @@ pub struct Nonzero {
 }
 
 /// Instruction counts of a function, `input` and `const` excluded.
-#[derive(Clone, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[derive(Clone, Debug, Default, PartialEq, Eq, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct OpCounts {
     /// Sum of [`OpCounts::by_op`].
@@ -150,8 +417,7 @@ pub struct OpCounts {
 /// In JSON: `{"op": "input", "input": 0, "index": 4}`,
 /// `{"op": "const", "value": 0.5, "bits": "3fe0000000000000"}` or
 /// `{"op": "cos", "args": [1]}`.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(try_from = "RawInstruction", into = "RawInstruction")]
+#[derive(Clone, Debug, PartialEq)]
 pub enum Instruction {
     /// Entry `index` of input number `input`.
     Input {
@@ -160,11 +426,8 @@ pub enum Instruction {
         /// Index into that input's entries.
         index: usize,
     },
-    /// A constant; `bits` is authoritative.
+    /// A constant (its `value` agreed with its `bits`).
     Const {
-        /// The number for human readers; `None` (JSON `null`) when the
-        /// constant is not finite.
-        value: Option<f64>,
         /// The IEEE-754 binary64 bit pattern.
         bits: u64,
     },
@@ -203,11 +466,10 @@ macro_rules! ops {
         /// An operation with operands: every IR op except `input` and `const`.
         ///
         /// Names are CasADi's operation names, lower case, without `OP_`.
-        #[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash, Serialize, Deserialize)]
+        #[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash)]
         pub enum Op {
             $(
                 $(#[$doc])*
-                #[serde(rename = $name)]
                 $variant,
             )*
         }
@@ -339,7 +601,7 @@ pub fn parse_bits(text: &str) -> Option<u64> {
 /// An instruction exactly as it is spelled in JSON, before the op name is
 /// checked. [`crate::parse`] reads this form so that its errors can name the
 /// function and the instruction.
-#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Debug, Default, PartialEq, Deserialize)]
 #[serde(deny_unknown_fields, expecting = "an instruction object")]
 pub(crate) struct RawInstruction {
     pub(crate) op: String,
@@ -373,6 +635,7 @@ pub(crate) enum RawError {
     UnknownOp(String),
     Malformed(String),
     Bits(String),
+    Mismatch { value: Option<f64>, bits: u64 },
 }
 
 impl fmt::Display for RawError {
@@ -382,6 +645,21 @@ impl fmt::Display for RawError {
             RawError::Malformed(message) => f.write_str(message),
             RawError::Bits(bits) => {
                 write!(f, "const bits `{bits}` are not 16 lower-case hex digits")
+            }
+            RawError::Mismatch { value, bits } => {
+                let number = f64::from_bits(*bits);
+                let value = value.map_or_else(|| "null".to_owned(), |v| format!("{v:?}"));
+                if number.is_finite() {
+                    write!(
+                        f,
+                        "const value {value} does not match bits {bits:016x} (the bits are {number:?})"
+                    )
+                } else {
+                    write!(
+                        f,
+                        "const value {value} does not match bits {bits:016x} (the bits are {number:?}, so the value must be null)"
+                    )
+                }
             }
         }
     }
@@ -432,7 +710,10 @@ impl RawInstruction {
                 let value = self.value.ok_or_else(|| missing("value"))?;
                 let text = self.bits.as_deref().ok_or_else(|| missing("bits"))?;
                 let bits = parse_bits(text).ok_or_else(|| RawError::Bits(text.to_owned()))?;
-                Ok(Instruction::Const { value, bits })
+                if !const_agrees(value, bits) {
+                    return Err(RawError::Mismatch { value, bits });
+                }
+                Ok(Instruction::Const { bits })
             }
             name => {
                 let op = Op::from_name(name).ok_or_else(|| RawError::UnknownOp(name.to_owned()))?;
@@ -448,49 +729,56 @@ impl RawInstruction {
     }
 }
 
-impl TryFrom<RawInstruction> for Instruction {
-    type Error = String;
-
-    fn try_from(raw: RawInstruction) -> Result<Self, Self::Error> {
-        raw.into_instruction().map_err(|e| e.to_string())
+/// Whether a `const`'s `value` is the number its `bits` spell (`null` for
+/// a non-finite one).
+fn const_agrees(value: Option<f64>, bits: u64) -> bool {
+    let number = f64::from_bits(bits);
+    match value {
+        Some(v) => number.is_finite() && v.to_bits() == bits,
+        None => !number.is_finite(),
     }
 }
 
-impl From<Instruction> for RawInstruction {
-    fn from(instruction: Instruction) -> Self {
-        match instruction {
-            Instruction::Input { input, index } => RawInstruction {
-                op: "input".to_owned(),
-                input: Some(input),
-                index: Some(index),
-                ..RawInstruction::default()
-            },
-            Instruction::Const { value, bits } => RawInstruction {
-                op: "const".to_owned(),
-                value: Some(value),
-                bits: Some(format_bits(bits)),
-                ..RawInstruction::default()
-            },
-            Instruction::Apply { op, args } => RawInstruction {
-                op: op.name().to_owned(),
-                args: Some(args),
-                ..RawInstruction::default()
-            },
-        }
-    }
-}
-
-/// [`Ir`] as spelled in JSON, instructions unchecked; see [`RawInstruction`].
+/// [`Ir`] as spelled in JSON, before validation.
 #[derive(Deserialize)]
 #[serde(deny_unknown_fields, expecting = "an IR object")]
 pub(crate) struct RawIr {
+    #[allow(dead_code, reason = "checked before the whole file is read")]
     pub(crate) format: String,
+    #[allow(dead_code, reason = "checked before the whole file is read")]
     pub(crate) version: u64,
     pub(crate) generator: String,
     pub(crate) casadi_version: String,
     pub(crate) model: String,
     pub(crate) doc: Vec<String>,
+    pub(crate) vectors: Vec<RawVector>,
+    pub(crate) constants: Vec<RawConstant>,
     pub(crate) functions: Vec<RawFunction>,
+}
+
+/// [`Vector`] as spelled in JSON.
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields, expecting = "a vector object")]
+pub(crate) struct RawVector {
+    pub(crate) name: String,
+    pub(crate) doc: String,
+    pub(crate) kind: VectorKind,
+    pub(crate) labels: Vec<String>,
+    pub(crate) units: Vec<String>,
+    pub(crate) entry_docs: Vec<String>,
+    #[serde(default)]
+    pub(crate) defaults: Option<Vec<f64>>,
+}
+
+/// [`Constant`] as spelled in JSON.
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields, expecting = "a constant object")]
+pub(crate) struct RawConstant {
+    pub(crate) name: String,
+    pub(crate) doc: String,
+    pub(crate) vector: String,
+    pub(crate) col_labels: Vec<String>,
+    pub(crate) values: Vec<Vec<f64>>,
 }
 
 /// [`Function`] as spelled in JSON, instructions unchecked.
@@ -499,8 +787,31 @@ pub(crate) struct RawIr {
 pub(crate) struct RawFunction {
     pub(crate) name: String,
     pub(crate) doc: Vec<String>,
-    pub(crate) inputs: Vec<Input>,
-    pub(crate) outputs: Vec<Output>,
+    pub(crate) inputs: Vec<RawInput>,
+    pub(crate) outputs: Vec<RawOutput>,
     pub(crate) instructions: Vec<RawInstruction>,
     pub(crate) op_counts: OpCounts,
+}
+
+/// [`Input`] as spelled in JSON: the vector by name.
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields, expecting = "an input object")]
+pub(crate) struct RawInput {
+    pub(crate) name: String,
+    pub(crate) vector: String,
+}
+
+/// [`Output`] as spelled in JSON.
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields, expecting = "an output object")]
+pub(crate) struct RawOutput {
+    pub(crate) name: String,
+    pub(crate) doc: String,
+    pub(crate) rows: usize,
+    pub(crate) cols: usize,
+    #[serde(default)]
+    pub(crate) row_labels: Option<Vec<String>>,
+    #[serde(default)]
+    pub(crate) col_labels: Option<Vec<String>>,
+    pub(crate) nonzeros: Vec<Nonzero>,
 }

@@ -1,20 +1,26 @@
-//! `dronegen-emit`: reads the dronegen IR (format version 1, described in
+//! `dronegen-emit`: reads the dronegen IR (format version 2, described in
 //! `generated/ir/README.md`), validates it, and emits Rust.
 //!
-//! The IR is a model with functions, each an SSA instruction list over dense
-//! `f64` input vectors with column-major matrix outputs. The emitter knows
-//! nothing of what the model means: it writes one flat, allocation-free
-//! `pub fn` per IR function over fixed-size arrays, calling a configurable
-//! `math` module for transcendental functions, and a `#[cfg(test)]` module
-//! proving every float literal round-trips bit for bit.
+//! The IR is a model with named vectors (labels, units, entry docs, and for
+//! parameters their defaults), constant tables, and functions, each an SSA
+//! instruction list over those vectors with column-major matrix outputs. The
+//! emitter knows nothing of what the model means: it writes the typed layer
+//! the metadata implies (index constants, labels, units, parameter structs,
+//! shape constants), one flat, allocation-free `pub fn` per IR function over
+//! fixed-size arrays, calling a configurable `math` module for
+//! transcendental functions, and a `#[cfg(test)]` module proving every float
+//! literal round-trips bit for bit.
 //!
 //! ```
 //! let json = r#"{
-//!   "format": "dronegen-ir", "version": 1, "generator": "example",
+//!   "format": "dronegen-ir", "version": 2, "generator": "example",
 //!   "casadi_version": "3.8.2", "model": "example", "doc": ["An example."],
+//!   "vectors": [{"name": "input", "doc": "the input", "kind": "per_call",
+//!                "labels": ["a"], "units": ["m"], "entry_docs": ["The length."]}],
+//!   "constants": [],
 //!   "functions": [{
 //!     "name": "double", "doc": ["Twice x."],
-//!     "inputs": [{"name": "x", "doc": "input", "labels": ["a"], "units": ["m"]}],
+//!     "inputs": [{"name": "x", "vector": "input"}],
 //!     "outputs": [{"name": "y", "doc": "output", "rows": 1, "cols": 1,
 //!                  "nonzeros": [{"row": 0, "col": 0, "value": 1}]}],
 //!     "instructions": [{"op": "input", "input": 0, "index": 0},
@@ -26,14 +32,16 @@
 //! let code = dronegen_emit::emit(&ir)?;
 //! assert!(code.contains("pub fn double(x: &[f64; 1]) -> [f64; 1]"));
 //! assert!(code.contains("let t1: f64 = 2.0 * t0;"));
+//! assert!(code.contains("pub const A: usize = 0;"));
 //! assert_eq!(dronegen_emit::listing(&ir, "double")?.lines().nth(4), Some("t1 = twice(a)"));
 //! # Ok::<(), dronegen_emit::EmitError>(())
 //! ```
 //!
 //! A build script parses each IR file with [`parse`], emits it with
-//! [`emit_with`] and writes it with [`write_if_changed`] into `OUT_DIR`; the
-//! crate `include!`s it inside a hand-written `mod`. The emitted file has no
-//! inner attributes, only items.
+//! [`emit_with`] and writes it with [`write_if_changed`] into `OUT_DIR`,
+//! beside the [`module_index`] that includes them all; the crate
+//! `include!`s the index. The emitted files have no inner attributes, only
+//! items.
 
 #![warn(missing_docs)]
 #![forbid(unsafe_code)]
@@ -46,19 +54,19 @@ mod listing;
 mod literal;
 mod lower;
 mod rust;
+mod typed;
 mod validate;
 
 use std::io;
 use std::path::Path;
 
 use proc_macro2::TokenStream;
+use quote::{format_ident, quote};
 
-pub use error::EmitError;
+pub use error::{EmitError, ErrorKind, Location};
 pub use eval::evaluate;
 pub use ir::Ir;
-pub use validate::validate;
-
-use crate::validate::display_file;
+pub use typed::{UnknownParameterError, parameter_struct_name};
 
 /// How [`emit_with`] writes a file.
 #[derive(Clone, Debug, PartialEq, Eq)]
@@ -72,6 +80,9 @@ pub struct EmitOptions {
     /// line not starting with `//` gets `// ` put in front. Empty for none.
     /// Default: one line naming the IR file and `make generate`.
     pub header: String,
+    /// The error the parameter structs' `set` returns for an unknown name;
+    /// without one, `set` is not generated (`get_mut` is).
+    pub unknown_parameter: Option<UnknownParameterError>,
 }
 
 /// The default [`EmitOptions::header`], before `{file}` and `{model}` are
@@ -84,22 +95,25 @@ impl Default for EmitOptions {
         EmitOptions {
             math_path: "crate::math".to_owned(),
             header: DEFAULT_HEADER.to_owned(),
+            unknown_parameter: None,
         }
     }
 }
 
-/// Parses an IR file and validates it.
+/// Parses an IR file and checks every rule of the format: the only way to
+/// get an [`Ir`], so every [`Ir`] is valid and nothing downstream checks
+/// again.
 ///
-/// `file` is a display name such as `generated/ir/quadrotor.json`: it is
-/// stored in [`Ir::file`] and names the file in errors and in the header of
-/// the emitted code.
+/// `file` is a display name such as `generated/ir/quadrotor.json`: it names
+/// the file in errors and in the header of the emitted code.
 ///
 /// # Errors
 ///
-/// [`EmitError::Json`] (with line and column) for text that is not JSON of
-/// the IR's shape, [`EmitError::UnsupportedFormat`] /
-/// [`EmitError::UnsupportedVersion`] for another format, and any error of
-/// [`validate`].
+/// An [`EmitError`] naming the file and, where it applies, the function and
+/// the instruction (or output, vector, line and column), of kind
+/// [`ErrorKind::Json`] for text that is not JSON of the IR's shape,
+/// [`ErrorKind::UnsupportedFormat`] / [`ErrorKind::UnsupportedVersion`] for
+/// another format, or the kind of the broken rule.
 pub fn parse(json: &str, file: &str) -> Result<Ir, EmitError> {
     // Format and version first, so that a file of another version is
     // reported as such rather than as an unknown field.
@@ -111,48 +125,29 @@ pub fn parse(json: &str, file: &str) -> Result<Ir, EmitError> {
             .map_or_else(|| "missing".to_owned(), ToString::to_string)
     };
     if header.get("format").and_then(serde_json::Value::as_str) != Some(ir::FORMAT) {
-        return Err(EmitError::UnsupportedFormat {
-            file: file.to_owned(),
-            found: found("format"),
-        });
+        return Err(EmitError::new(
+            Location::file(file),
+            ErrorKind::UnsupportedFormat,
+            format!(
+                "unsupported format {} (expected \"{}\")",
+                found("format"),
+                ir::FORMAT
+            ),
+        ));
     }
     if header.get("version").and_then(serde_json::Value::as_u64) != Some(ir::VERSION) {
-        return Err(EmitError::UnsupportedVersion {
-            file: file.to_owned(),
-            found: found("version"),
-        });
+        return Err(EmitError::new(
+            Location::file(file),
+            ErrorKind::UnsupportedVersion,
+            format!(
+                "unsupported IR version {} (this emitter reads version {})",
+                found("version"),
+                ir::VERSION
+            ),
+        ));
     }
     let raw: ir::RawIr = serde_json::from_str(json).map_err(|e| json_error(file, &e))?;
-    let mut functions = Vec::with_capacity(raw.functions.len());
-    for function in raw.functions {
-        let mut instructions = Vec::with_capacity(function.instructions.len());
-        for (index, instruction) in function.instructions.into_iter().enumerate() {
-            let instruction = instruction
-                .into_instruction()
-                .map_err(|e| raw_error(file, &function.name, index, e))?;
-            instructions.push(instruction);
-        }
-        functions.push(ir::Function {
-            name: function.name,
-            doc: function.doc,
-            inputs: function.inputs,
-            outputs: function.outputs,
-            instructions,
-            op_counts: function.op_counts,
-        });
-    }
-    let ir = Ir {
-        format: raw.format,
-        version: raw.version,
-        generator: raw.generator,
-        casadi_version: raw.casadi_version,
-        model: raw.model,
-        doc: raw.doc,
-        functions,
-        file: file.to_owned(),
-    };
-    validate(&ir)?;
-    Ok(ir)
+    validate::validate(raw, file)
 }
 
 fn json_error(file: &str, error: &serde_json::Error) -> EmitError {
@@ -160,65 +155,56 @@ fn json_error(file: &str, error: &serde_json::Error) -> EmitError {
     let text = error.to_string();
     let suffix = format!(" at line {line} column {column}");
     let message = text.strip_suffix(&suffix).unwrap_or(&text).to_owned();
-    EmitError::Json {
-        file: file.to_owned(),
-        line,
-        column,
+    EmitError::new(
+        Location::file(file).item(format!("line {line}, column {column}")),
+        ErrorKind::Json,
         message,
-    }
-}
-
-fn raw_error(file: &str, function: &str, instruction: usize, error: ir::RawError) -> EmitError {
-    let (file, function) = (file.to_owned(), function.to_owned());
-    match error {
-        ir::RawError::UnknownOp(op) => EmitError::UnknownOp {
-            file,
-            function,
-            instruction,
-            op,
-        },
-        ir::RawError::Malformed(message) => EmitError::MalformedInstruction {
-            file,
-            function,
-            instruction,
-            message,
-        },
-        ir::RawError::Bits(bits) => EmitError::MalformedBits {
-            file,
-            function,
-            instruction,
-            bits,
-        },
-    }
+    )
 }
 
 /// Emits the whole module file for `ir` with [`EmitOptions::default`].
 ///
 /// # Errors
 ///
-/// Any error of [`validate`], or of [`emit_with`].
+/// Any error of [`emit_with`].
 pub fn emit(ir: &Ir) -> Result<String, EmitError> {
     emit_with(ir, &EmitOptions::default())
 }
 
-/// Emits the whole module file for `ir`: the header, the model's doc as
-/// comments, one `pub fn` per function in file order and a `#[cfg(test)]`
-/// module checking the float literals; formatted with prettyplease. The same
-/// IR and options always give the same text.
+/// Emits the whole module file for `ir`: the header, the typed layer (a
+/// module per vector with index constants, labels, units and constant
+/// tables; a struct per parameter vector; shape constants), one `pub fn` per
+/// function in file order, and a `#[cfg(test)]` module checking the float
+/// literals; formatted with prettyplease. The same IR and options always give
+/// the same text. The file has no inner attributes, only items: include it
+/// inside a `mod` (see [`module_index`]).
 ///
 /// # Errors
 ///
-/// Any error of [`validate`]; [`EmitError::MathPath`] for a math path that
-/// is not a Rust path; [`EmitError::InvalidIdentifier`] for an input named
-/// like the emitter's locals (`t0`, `t1`, ...); [`EmitError::Format`] if the
-/// emitted tokens do not parse (an emitter bug).
+/// [`ErrorKind::Options`] for a math path or error path that does not parse;
+/// [`ErrorKind::InvalidIdentifier`] for an input named like the emitter's
+/// locals (`t0`, `t1`, ...); [`ErrorKind::Format`] if the emitted tokens do
+/// not parse (an emitter bug).
 pub fn emit_with(ir: &Ir, options: &EmitOptions) -> Result<String, EmitError> {
-    validate(ir)?;
-    let file = display_file(ir);
+    let file = ir.file();
     let mut emitter = rust::Emitter::new(file, &options.math_path)?;
     let mut tokens = TokenStream::new();
-    for function in &ir.functions {
+    let mut literals = Vec::new();
+    tokens.extend(typed::typed_layer(
+        ir,
+        options.unknown_parameter.as_ref(),
+        &mut typed::Literals {
+            file,
+            bits: &mut literals,
+        },
+    )?);
+    for function in ir.functions() {
         tokens.extend(emitter.function(function)?);
+    }
+    for bits in literals {
+        if !emitter.literals.contains(&bits) {
+            emitter.literals.push(bits);
+        }
     }
     tokens.extend(emitter.literal_test()?);
     let code = rust::format_file(file, tokens)?;
@@ -227,28 +213,49 @@ pub fn emit_with(ir: &Ir, options: &EmitOptions) -> Result<String, EmitError> {
     let header = options
         .header
         .replace("{file}", file)
-        .replace("{model}", &ir.model);
+        .replace("{model}", ir.model());
     for line in header.lines() {
         push_comment(&mut text, line);
-    }
-    let model_doc: Vec<String> = ir
-        .doc
-        .iter()
-        .flat_map(|line| rust::split_lines(line))
-        .collect();
-    if !model_doc.is_empty() {
-        if !text.is_empty() {
-            text.push_str("//\n");
-        }
-        push_comment(&mut text, &format!("Model `{}`:", ir.model));
-        for line in &model_doc {
-            push_comment(&mut text, line);
-        }
     }
     if !text.is_empty() {
         text.push('\n');
     }
     text.push_str(&code);
+    Ok(text)
+}
+
+/// The Rust items that pull the emitted files of `irs` into a crate, for a
+/// build script to write next to them in `OUT_DIR`: one `pub mod MODEL` per
+/// IR, documented with the model's doc lines, including `OUT_DIR/MODEL.rs`.
+/// Sorted by model name.
+///
+/// # Errors
+///
+/// [`ErrorKind::Format`] if the emitted tokens do not parse (an emitter bug).
+pub fn module_index(irs: &[&Ir]) -> Result<String, EmitError> {
+    let mut sorted: Vec<&&Ir> = irs.iter().collect();
+    sorted.sort_by_key(|ir| ir.model());
+    let mut tokens = TokenStream::new();
+    for ir in sorted {
+        let module = format_ident!("{}", ir.model());
+        let mut doc = ir.doc().to_vec();
+        doc.push(String::new());
+        doc.push(format!(
+            "Generated from `{}` by `dronegen-emit`.",
+            ir.file()
+        ));
+        let doc = rust::doc_attrs(&doc);
+        let path = format!("/{}.rs", ir.model());
+        tokens.extend(quote! {
+            #doc
+            pub mod #module {
+                include!(concat!(env!("OUT_DIR"), #path));
+            }
+        });
+    }
+    let mut text =
+        String::from("// @generated by dronegen-emit: one module per IR file; do not edit.\n\n");
+    text.push_str(&rust::format_file("<module index>", tokens)?);
     Ok(text)
 }
 
@@ -265,17 +272,17 @@ fn push_comment(text: &mut String, line: &str) {
 }
 
 fn find_function<'a>(ir: &'a Ir, function: &str) -> Result<&'a ir::Function, EmitError> {
-    ir.function(function)
-        .ok_or_else(|| EmitError::UnknownFunction {
-            file: display_file(ir).to_owned(),
-            function: function.to_owned(),
-            available: ir
-                .functions
-                .iter()
-                .map(|f| f.name.as_str())
-                .collect::<Vec<_>>()
-                .join(", "),
-        })
+    ir.function(function).ok_or_else(|| {
+        let available: Vec<&str> = ir.functions().iter().map(ir::Function::name).collect();
+        EmitError::new(
+            Location::file(ir.file()),
+            ErrorKind::UnknownFunction,
+            format!(
+                "no function `{function}` (the file has: {})",
+                available.join(", ")
+            ),
+        )
+    })
 }
 
 /// Emits one function of `ir`, formatted, without header or literal test
@@ -283,19 +290,18 @@ fn find_function<'a>(ir: &'a Ir, function: &str) -> Result<&'a ir::Function, Emi
 ///
 /// # Errors
 ///
-/// [`EmitError::UnknownFunction`] if `ir` has no function `function`, and
-/// any error of [`validate`] or [`emit_with`].
+/// [`ErrorKind::UnknownFunction`] if `ir` has no function `function`, and
+/// any error of [`emit_with`].
 pub fn emit_function(ir: &Ir, function: &str) -> Result<String, EmitError> {
-    validate(ir)?;
     let found = find_function(ir, function)?;
-    let file = display_file(ir);
+    let file = ir.file();
     let mut emitter = rust::Emitter::new(file, &EmitOptions::default().math_path)?;
     let tokens = emitter.function(found)?;
     rust::format_file(file, tokens)
 }
 
-/// The symbolic listing of one function of `ir`, for review: its doc, its
-/// inputs with their labels, one line per non-input instruction (inputs
+/// The instruction listing of one function of `ir`, for debugging: its doc,
+/// its inputs with their labels, one line per non-input instruction (inputs
 /// written by label, other values as `t{id}`, `+ - * /` infix, the rest as
 /// calls, constants in shortest round-trip form, values no output needs
 /// marked `# unused`), each structural non-zero of each output, and the op
@@ -319,10 +325,8 @@ pub fn emit_function(ir: &Ir, function: &str) -> Result<String, EmitError> {
 ///
 /// # Errors
 ///
-/// [`EmitError::UnknownFunction`] if `ir` has no function `function`, and
-/// any error of [`validate`].
+/// [`ErrorKind::UnknownFunction`] if `ir` has no function `function`.
 pub fn listing(ir: &Ir, function: &str) -> Result<String, EmitError> {
-    validate(ir)?;
     let found = find_function(ir, function)?;
     Ok(listing::function_listing(ir, found))
 }

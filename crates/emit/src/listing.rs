@@ -15,7 +15,7 @@ fn operand(function: &Function, id: usize) -> String {
         Some(Instruction::Input { input, index }) => function
             .inputs
             .get(*input)
-            .and_then(|input| input.labels.get(*index))
+            .and_then(|input| input.labels().get(*index))
             .cloned()
             .unwrap_or_else(|| format!("t{id}")),
         _ => format!("t{id}"),
@@ -24,7 +24,7 @@ fn operand(function: &Function, id: usize) -> String {
 
 fn output_value(function: &Function, id: usize) -> String {
     match function.instructions.get(id) {
-        Some(Instruction::Const { bits, .. }) => literal::shortest(f64::from_bits(*bits)),
+        Some(Instruction::Const { bits }) => literal::shortest(f64::from_bits(*bits)),
         _ => operand(function, id),
     }
 }
@@ -33,7 +33,7 @@ fn output_value(function: &Function, id: usize) -> String {
 fn rhs(function: &Function, instruction: &Instruction) -> Option<String> {
     let (op, args) = match instruction {
         Instruction::Input { .. } => return None,
-        Instruction::Const { bits, .. } => return Some(literal::shortest(f64::from_bits(*bits))),
+        Instruction::Const { bits } => return Some(literal::shortest(f64::from_bits(*bits))),
         Instruction::Apply { op, args } => (*op, args),
     };
     let args: Vec<String> = args.iter().map(|&id| operand(function, id)).collect();
@@ -93,8 +93,8 @@ pub(crate) fn function_listing(ir: &Ir, function: &Function) -> String {
             text,
             "  {}[{}]: {}",
             input.name,
-            input.labels.len(),
-            input.labels.join(" ")
+            input.len(),
+            input.labels().join(" ")
         );
     }
     let live = lower::ir_liveness(function);

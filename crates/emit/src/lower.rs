@@ -64,7 +64,7 @@ impl Lowered {
 /// The constant exponent of a `constpow`, if operand `b` is a `const`.
 fn const_exponent(function: &Function, b: usize) -> Option<f64> {
     match function.instructions.get(b) {
-        Some(Instruction::Const { bits, .. }) => Some(f64::from_bits(*bits)),
+        Some(Instruction::Const { bits }) => Some(f64::from_bits(*bits)),
         _ => None,
     }
 }
@@ -79,7 +79,7 @@ pub(crate) fn lower_instruction(function: &Function, instruction: &Instruction) 
                 index: *index,
             };
         }
-        Instruction::Const { bits, .. } => return Lowered::Const(*bits),
+        Instruction::Const { bits } => return Lowered::Const(*bits),
         Instruction::Apply { op, args } => (*op, args),
     };
     let a = args.first().copied().unwrap_or(0);

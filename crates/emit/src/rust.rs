@@ -7,11 +7,24 @@ use std::fmt::Write as _;
 use proc_macro2::{Ident, Literal, TokenStream};
 use quote::{format_ident, quote};
 
-use crate::error::EmitError;
+use crate::error::{EmitError, ErrorKind, Location};
 use crate::ir::{Function, Input, Output};
 use crate::literal;
 use crate::lower::{self, BinOp, Lowered};
 use crate::validate::is_snake_case;
+
+/// `#[doc = " line"]` attributes, one per line (an empty line stays empty).
+pub(crate) fn doc_attrs(lines: &[String]) -> TokenStream {
+    let attrs = lines.iter().flat_map(|line| split_lines(line)).map(|line| {
+        let line = if line.is_empty() {
+            line
+        } else {
+            format!(" {line}")
+        };
+        quote!(#[doc = #line])
+    });
+    quote!(#(#attrs)*)
+}
 
 /// Name of the generated test module that checks every float literal.
 const LITERAL_TEST_MODULE: &str = "literal_round_trip";
@@ -21,16 +34,19 @@ const LITERAL_TEST_MODULE: &str = "literal_round_trip";
 pub(crate) struct Emitter<'a> {
     file: &'a str,
     math: syn::Path,
-    literals: Vec<u64>,
+    pub(crate) literals: Vec<u64>,
     seen: BTreeSet<u64>,
 }
 
 impl<'a> Emitter<'a> {
     /// `math_path` is where `sin`, `cos`, ... live, e.g. `crate::math`.
     pub(crate) fn new(file: &'a str, math_path: &str) -> Result<Self, EmitError> {
-        let math = syn::parse_str::<syn::Path>(math_path).map_err(|e| EmitError::MathPath {
-            path: math_path.to_owned(),
-            message: e.to_string(),
+        let math = syn::parse_str::<syn::Path>(math_path).map_err(|e| {
+            EmitError::new(
+                Location::file(file),
+                ErrorKind::Options,
+                format!("math path `{math_path}` is not a Rust path: {e}"),
+            )
         })?;
         Ok(Emitter {
             file,
@@ -40,12 +56,13 @@ impl<'a> Emitter<'a> {
         })
     }
 
-    fn ident(&self, location: impl FnOnce() -> String, name: &str) -> Result<Ident, EmitError> {
-        syn::parse_str::<Ident>(name).map_err(|e| EmitError::InvalidIdentifier {
-            file: self.file.to_owned(),
-            location: location(),
-            name: name.to_owned(),
-            reason: e.to_string(),
+    fn ident(&self, location: impl FnOnce() -> Location, name: &str) -> Result<Ident, EmitError> {
+        syn::parse_str::<Ident>(name).map_err(|e| {
+            EmitError::new(
+                location(),
+                ErrorKind::InvalidIdentifier,
+                format!("`{name}` is not usable as a Rust identifier: {e}"),
+            )
         })
     }
 
@@ -57,10 +74,12 @@ impl<'a> Emitter<'a> {
     }
 
     fn tokens(&self, text: &str) -> Result<TokenStream, EmitError> {
-        text.parse::<TokenStream>().map_err(|e| EmitError::Format {
-            file: self.file.to_owned(),
-            message: format!("cannot lex `{text}`: {e}"),
-            tokens: text.to_owned(),
+        text.parse::<TokenStream>().map_err(|e| {
+            EmitError::format(
+                self.file,
+                format!("cannot lex `{text}`: {e}"),
+                text.to_owned(),
+            )
         })
     }
 
@@ -71,15 +90,20 @@ impl<'a> Emitter<'a> {
             .iter()
             .enumerate()
             .map(|(position, input)| {
-                let location = || format!("function `{}`, input {position}, name", function.name);
+                let location = || {
+                    Location::file(self.file)
+                        .function(&function.name)
+                        .item(format!("input {position}, name"))
+                };
                 if is_local_name(&input.name) {
-                    return Err(EmitError::InvalidIdentifier {
-                        file: self.file.to_owned(),
-                        location: location(),
-                        name: input.name.clone(),
-                        reason: "it clashes with the emitter's local names `t0`, `t1`, ..."
-                            .to_owned(),
-                    });
+                    return Err(EmitError::new(
+                        location(),
+                        ErrorKind::InvalidIdentifier,
+                        format!(
+                            "`{}` clashes with the emitter's local names `t0`, `t1`, ...",
+                            input.name
+                        ),
+                    ));
                 }
                 self.ident(location, &input.name)
             })
@@ -92,7 +116,7 @@ impl<'a> Emitter<'a> {
         let live = lower::liveness(function, &lowered);
         let used = lower::used_inputs(function, &lowered, &live);
         let name = self.ident(
-            || format!("function `{}`, name", function.name),
+            || Location::file(self.file).function(&function.name),
             &function.name,
         )?;
         let parameters = self.parameters(function)?;
@@ -119,7 +143,7 @@ impl<'a> Emitter<'a> {
             .iter()
             .zip(&function.inputs)
             .map(|(param, input)| {
-                let len = Literal::usize_unsuffixed(input.labels.len());
+                let len = Literal::usize_unsuffixed(input.len());
                 quote!(#param: &[f64; #len])
             });
         let unused = parameters
@@ -140,7 +164,7 @@ impl<'a> Emitter<'a> {
             .outputs
             .iter()
             .map(|output| {
-                let len = Literal::usize_unsuffixed(output.len().unwrap_or(0));
+                let len = Literal::usize_unsuffixed(output.len());
                 quote!([f64; #len])
             })
             .collect();
@@ -170,10 +194,12 @@ impl<'a> Emitter<'a> {
         let math = &self.math;
         Ok(match *form {
             Lowered::Input { input, index } => {
-                let param = parameters.get(input).ok_or_else(|| EmitError::Format {
-                    file: self.file.to_owned(),
-                    message: format!("input {input} has no parameter"),
-                    tokens: String::new(),
+                let param = parameters.get(input).ok_or_else(|| {
+                    EmitError::format(
+                        self.file,
+                        format!("input {input} has no parameter"),
+                        String::new(),
+                    )
                 })?;
                 let index = Literal::usize_unsuffixed(index);
                 quote!(#param[#index])
@@ -270,7 +296,7 @@ fn is_local_name(name: &str) -> bool {
 /// The array literal of one output: `t{id}` at structural non-zeros,
 /// `0.0` elsewhere, column-major.
 fn output_array(output: &Output) -> TokenStream {
-    let len = output.len().unwrap_or(0);
+    let len = output.len();
     let mut entries: Vec<Option<usize>> = vec![None; len];
     for nonzero in &output.nonzeros {
         let flat = nonzero.row + nonzero.col * output.rows;
@@ -339,20 +365,20 @@ fn input_doc(lines: &mut Vec<String>, input: &Input, used: bool) {
     } else {
         " (not used by this function)"
     };
-    let len = input.labels.len();
+    let len = input.len();
     lines.push(format!(
         "- `{}`: {}; {len} entr{}{unused}:",
         input.name,
-        one_line(&input.doc),
+        one_line(&input.vector.doc),
         if len == 1 { "y" } else { "ies" },
     ));
-    for (index, (label, unit)) in input.labels.iter().zip(&input.units).enumerate() {
+    for (index, (label, unit)) in input.labels().iter().zip(&input.vector.units).enumerate() {
         lines.push(format!("  - {index}: `{label}` ({})", one_line(unit)));
     }
 }
 
 fn output_doc(lines: &mut Vec<String>, output: &Output) {
-    let len = output.len().unwrap_or(0);
+    let len = output.len();
     let nonzeros = output.nonzeros.len();
     lines.push(format!(
         "- `{}`: {}; {}x{}, column-major, flat index = `row + col*rows` (`[f64; {len}]`); \
@@ -406,11 +432,8 @@ fn one_line(text: &str) -> String {
 
 /// Formats tokens as a Rust file; on failure the error carries the tokens.
 pub(crate) fn format_file(file: &str, tokens: TokenStream) -> Result<String, EmitError> {
-    let parsed = syn::parse2::<syn::File>(tokens.clone()).map_err(|e| EmitError::Format {
-        file: file.to_owned(),
-        message: e.to_string(),
-        tokens: tokens.to_string(),
-    })?;
+    let parsed = syn::parse2::<syn::File>(tokens.clone())
+        .map_err(|e| EmitError::format(file, e.to_string(), tokens.to_string()))?;
     // Item by item, so that items are separated by a blank line, as rustfmt
     // would leave them (prettyplease puts none).
     let items: Vec<String> = parsed
@@ -434,13 +457,11 @@ mod tests {
     #[test]
     fn unparsable_tokens_are_a_format_error_carrying_them() {
         let tokens = quote!(pub fn broken() -> -> {});
-        match format_file("x.json", tokens) {
-            Err(EmitError::Format { file, tokens, .. }) => {
-                assert_eq!(file, "x.json");
-                assert!(tokens.contains("pub fn broken"), "{tokens}");
-            }
-            other => panic!("expected a format error, got {other:?}"),
-        }
+        let error = format_file("x.json", tokens).unwrap_err();
+        assert_eq!(error.kind(), ErrorKind::Format);
+        assert_eq!(error.location().file, "x.json");
+        let tokens = error.tokens().unwrap_or_default();
+        assert!(tokens.contains("pub fn broken"), "{tokens}");
     }
 
     #[test]

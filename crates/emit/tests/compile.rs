@@ -40,7 +40,10 @@ mod math {
     pub fn copysign(x: f64, y: f64) -> f64 { x.copysign(y) }
     pub fn hypot(x: f64, y: f64) -> f64 { x.hypot(y) }
 }
+"#;
 
+/// The driver's output: one line of bit patterns per output.
+const PRINT: &str = r#"
 fn print(values: &[f64]) {
     let bits: Vec<String> = values.iter().map(|v| format!("{:016x}", v.to_bits())).collect();
     println!("{}", bits.join(" "));
@@ -62,11 +65,11 @@ fn inputs_for(function: &dronegen_emit::ir::Function, seed: u64) -> Vec<Vec<f64>
 /// every function at the inputs of [`inputs_for`], as bit patterns.
 fn driver(ir: &Ir, module_file: &Path) -> String {
     let mut main = format!(
-        "#![forbid(unsafe_code)]\n{MATH}\nmod {} {{ include!({:?}); }}\n\nfn main() {{\n",
-        ir.model,
+        "#![forbid(unsafe_code)]\n{MATH}{PRINT}\n#[allow(dead_code, reason = \"the driver calls the functions only; the library build checks the rest\")]\nmod {} {{ include!({:?}); }}\n\nfn main() {{\n",
+        ir.model(),
         module_file.display().to_string()
     );
-    for (seed, function) in ir.functions.iter().enumerate() {
+    for (seed, function) in ir.functions().iter().enumerate() {
         let args: Vec<String> = inputs_for(function, seed as u64)
             .iter()
             .map(|values| {
@@ -80,14 +83,14 @@ fn driver(ir: &Ir, module_file: &Path) -> String {
         let _ = writeln!(
             main,
             "    let r = {}::{}({});",
-            ir.model,
-            function.name,
+            ir.model(),
+            function.name(),
             args.join(", ")
         );
-        if function.outputs.len() == 1 {
+        if function.outputs().len() == 1 {
             main.push_str("    print(&r);\n");
         } else {
-            for index in 0..function.outputs.len() {
+            for index in 0..function.outputs().len() {
                 let _ = writeln!(main, "    print(&r.{index});");
             }
         }
@@ -113,13 +116,56 @@ fn run(command: &mut Command, what: &str) -> String {
     String::from_utf8_lossy(&output.stdout).into_owned()
 }
 
-/// Emits `ir`, compiles it twice (program and tests), runs both, and
-/// compares the program's numbers with the evaluator's.
+/// The clippy driver next to `rustc`, if this toolchain has one.
+fn clippy_driver() -> Option<PathBuf> {
+    let output = Command::new(rustc())
+        .args(["--print", "sysroot"])
+        .output()
+        .ok()?;
+    let sysroot = String::from_utf8(output.stdout).ok()?;
+    let driver = Path::new(sysroot.trim()).join("bin").join("clippy-driver");
+    driver.exists().then_some(driver)
+}
+
+/// Compiles the emitted module as the public module of a library, with
+/// `-D warnings` (so every generated item is checked, used or not), and
+/// lints it with clippy's default set where the toolchain has clippy.
+fn check_library(ir: &Ir, dir: &Path, code: &str) {
+    let lib = dir.join("lib.rs");
+    std::fs::write(
+        &lib,
+        format!(
+            "#![forbid(unsafe_code)]\n{MATH}\npub mod {} {{\n{code}\n}}\n",
+            ir.model()
+        ),
+    )
+    .unwrap();
+    let mut compilers = vec![(PathBuf::from(rustc()), "rustc")];
+    if let Some(clippy) = clippy_driver() {
+        compilers.push((clippy, "clippy"));
+    }
+    for (compiler, what) in compilers {
+        run(
+            Command::new(&compiler)
+                .args(["--edition", "2024", "--crate-type", "lib", "-D", "warnings"])
+                .arg("--out-dir")
+                .arg(dir.join(format!("lib-{what}")))
+                .arg(&lib),
+            &format!("{what} on the library of {}", ir.model()),
+        );
+    }
+}
+
+/// Emits `ir`, compiles it as a library (rustc and clippy, `-D warnings`)
+/// and twice as a program (program and tests), runs both, and compares the
+/// program's numbers with the evaluator's.
 fn check(ir: &Ir) {
-    let dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join(format!("compile-{}", ir.model));
+    let dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join(format!("compile-{}", ir.model()));
     std::fs::create_dir_all(&dir).unwrap();
-    let module = dir.join(format!("{}.rs", ir.model));
-    std::fs::write(&module, dronegen_emit::emit(ir).unwrap()).unwrap();
+    let module = dir.join(format!("{}.rs", ir.model()));
+    let code = dronegen_emit::emit(ir).unwrap();
+    std::fs::write(&module, &code).unwrap();
+    check_library(ir, &dir, &code);
     let main = dir.join("main.rs");
     std::fs::write(&main, driver(ir, &module)).unwrap();
 
@@ -137,7 +183,7 @@ fn check(ir: &Ir) {
             ])
             .arg(&program)
             .arg(&main),
-        &format!("compiling {}", ir.model),
+        &format!("compiling {}", ir.model()),
     );
     let tests = dir.join("tests");
     run(
@@ -154,7 +200,7 @@ fn check(ir: &Ir) {
             ])
             .arg(&tests)
             .arg(&main),
-        &format!("compiling the tests of {}", ir.model),
+        &format!("compiling the tests of {}", ir.model()),
     );
     let report = run(&mut Command::new(&tests), "the literal test");
     assert!(
@@ -167,11 +213,11 @@ fn check(ir: &Ir) {
 
     let stdout = run(&mut Command::new(&program), "the program");
     let mut lines = stdout.lines();
-    for (seed, function) in ir.functions.iter().enumerate() {
+    for (seed, function) in ir.functions().iter().enumerate() {
         let inputs = inputs_for(function, seed as u64);
         let slices: Vec<&[f64]> = inputs.iter().map(Vec::as_slice).collect();
         let expected = dronegen_emit::evaluate(function, &slices).unwrap();
-        for (output, values) in function.outputs.iter().zip(expected) {
+        for (output, values) in function.outputs().iter().zip(expected) {
             let line = lines.next().unwrap_or_default();
             let want: Vec<String> = values
                 .iter()
@@ -181,9 +227,9 @@ fn check(ir: &Ir) {
                 line,
                 want.join(" "),
                 "{}::{} output `{}`: compiled code and evaluator differ",
-                ir.model,
-                function.name,
-                output.name
+                ir.model(),
+                function.name(),
+                output.name()
             );
         }
     }

@@ -66,7 +66,9 @@ fn emitted_file_has_header_items_and_no_inner_attributes() {
         assert!(matches!(function.vis, syn::Visibility::Public(_)));
         assert!(function.sig.unsafety.is_none());
     }
-    // The literal check is a test module, and the only other item.
+    // The typed layer: a module per vector, a struct per parameter vector
+    // (with `Default` and its inherent impl), shape constants per output and
+    // an op count per function; then the literal check, a test module.
     let modules: Vec<String> = file
         .items
         .iter()
@@ -75,8 +77,32 @@ fn emitted_file_has_header_items_and_no_inner_attributes() {
             _ => None,
         })
         .collect();
-    assert_eq!(modules, ["literal_round_trip"]);
-    assert_eq!(file.items.len(), 3);
+    assert_eq!(
+        modules,
+        [
+            "argument",
+            "positive",
+            "inertia",
+            "third",
+            "literal_round_trip"
+        ]
+    );
+    let structs: Vec<String> = file
+        .items
+        .iter()
+        .filter_map(|item| match item {
+            syn::Item::Struct(item) => Some(item.ident.to_string()),
+            _ => None,
+        })
+        .collect();
+    assert_eq!(structs, ["ExampleInertia"]);
+    let constants = file
+        .items
+        .iter()
+        .filter(|item| matches!(item, syn::Item::Const(_)))
+        .count();
+    assert_eq!(constants, (1 + 4) + (1 + 2 * 4));
+    assert_eq!(file.items.len(), 5 + 1 + 2 + constants + 2);
 }
 
 #[test]
@@ -218,6 +244,7 @@ fn options_set_the_math_path_and_the_header() {
     let options = EmitOptions {
         math_path: "super::libm_shim".to_owned(),
         header: "// first line for {model}\nsecond line from {file}".to_owned(),
+        unknown_parameter: None,
     };
     let code = dronegen_emit::emit_with(&example_ir(), &options).unwrap();
     let mut lines = code.lines();
@@ -230,10 +257,8 @@ fn options_set_the_math_path_and_the_header() {
         header: String::new(),
         ..EmitOptions::default()
     };
-    let mut ir = example_ir();
-    ir.doc.clear();
-    let code = dronegen_emit::emit_with(&ir, &bare).unwrap();
-    assert!(code.starts_with("/// f(x)"), "{code}");
+    let code = dronegen_emit::emit_with(&example_ir(), &bare).unwrap();
+    assert!(code.starts_with("/// Vector `argument`"), "{code}");
 }
 
 #[test]
@@ -241,8 +266,11 @@ fn literal_test_lists_every_emitted_constant_once() {
     let code = dronegen_emit::emit(&example_ir()).unwrap();
     let tail = code.split_once("mod literal_round_trip {").unwrap().1;
     assert!(code.contains("#[cfg(test)]\nmod literal_round_trip {"));
-    assert!(tail.contains("const LITERALS: [(f64, u64); 5] = ["));
+    assert!(tail.contains("const LITERALS: [(f64, u64); 8] = ["));
     for case in [
+        "(1.0, 0x3ff0_0000_0000_0000),",
+        "(0.5, 0x3fe0_0000_0000_0000),",
+        "(0.25, 0x3fd0_0000_0000_0000),",
         "(3.0, 0x4008_0000_0000_0000),",
         "(0.1, 0x3fb9_9999_9999_999a),",
         "(-0.0, 0x8000_0000_0000_0000),",
@@ -258,7 +286,6 @@ fn literal_test_lists_every_emitted_constant_once() {
 
 #[test]
 fn special_constants_are_exact() {
-    let mut ir = example_ir();
     let cases: [(u64, &str); 7] = [
         (f64::NAN.to_bits(), "f64::NAN"),
         (
@@ -276,10 +303,13 @@ fn special_constants_are_exact() {
     ];
     for (bits, expected) in cases {
         let number = f64::from_bits(bits);
-        ir.functions[0].instructions[5] = dronegen_emit::ir::Instruction::Const {
-            value: number.is_finite().then_some(number),
-            bits,
-        };
+        let ir = common::edited_ir(|v| {
+            v["functions"][0]["instructions"][5] = serde_json::json!({
+                "op": "const",
+                "value": number.is_finite().then_some(number),
+                "bits": format!("{bits:016x}"),
+            });
+        });
         let code = dronegen_emit::emit(&ir).unwrap();
         let line = format!("let t5: f64 = {expected};");
         assert!(code.contains(&line), "missing `{line}` in:\n{code}");
@@ -331,22 +361,8 @@ ops: total 3: mul 1, sin 1, twice 1
 }
 
 #[test]
-fn serde_round_trip_of_the_ir() {
-    let ir = example_ir();
-    let json = serde_json::to_string_pretty(&ir).unwrap();
-    let again = dronegen_emit::parse(&json, FILE).unwrap();
-    assert_eq!(again, ir);
-    // The instruction forms are spelled as in the README.
-    assert!(json.contains("\"op\": \"input\",\n"));
-    assert!(json.contains("\"bits\": \"8000000000000000\""));
-    let direct: dronegen_emit::Ir = serde_json::from_str(EXAMPLE).unwrap();
-    assert_eq!(direct.functions, ir.functions);
-}
-
-#[test]
 fn non_snake_case_names_get_a_scoped_allow() {
-    let mut ir = example_ir();
-    ir.functions[0].inputs[0].name = "X".to_owned();
+    let ir = common::edited_ir(|v| v["functions"][0]["inputs"][0]["name"] = "X".into());
     let code = dronegen_emit::emit_function(&ir, "readme").unwrap();
     assert!(
         code.contains("#[must_use]\n#[allow(non_snake_case)]\npub fn readme(X: &[f64; 2])"),

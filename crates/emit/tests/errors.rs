@@ -5,7 +5,7 @@
 mod common;
 
 use common::{FILE, broken, function, instruction};
-use dronegen_emit::{EmitError, EmitOptions};
+use dronegen_emit::{EmitOptions, ErrorKind};
 use serde_json::{Value, json};
 
 /// An edit that breaks the fixture.
@@ -26,17 +26,7 @@ fn assert_names(message: &str, parts: &[&str]) {
 fn json_syntax_error_has_line_and_column() {
     let text = "{\n  \"format\": \"dronegen-ir\",\n  \"version\": 1,\n  oops\n}";
     let error = dronegen_emit::parse(text, FILE).unwrap_err();
-    assert!(
-        matches!(
-            error,
-            EmitError::Json {
-                line: 4,
-                column: 3,
-                ..
-            }
-        ),
-        "{error:?}"
-    );
+    assert!(error.kind() == ErrorKind::Json, "{error:?}");
     assert_eq!(
         error.to_string(),
         "example.json: line 4, column 3: key must be a string"
@@ -63,24 +53,21 @@ fn json_of_another_shape_is_rejected() {
 #[test]
 fn json_shape_error_names_the_unknown_field() {
     let (message, error) = broken(|v| function(v, 0)["extra"] = json!(1));
-    assert!(matches!(error, EmitError::Json { .. }), "{error:?}");
+    assert!(error.kind() == ErrorKind::Json, "{error:?}");
     assert_names(&message, &["unknown field `extra`", "line "]);
 }
 
 #[test]
 fn unknown_instruction_field_is_rejected() {
     let (message, error) = broken(|v| instruction(v, 0, 1)["comment"] = json!("hi"));
-    assert!(matches!(error, EmitError::Json { .. }), "{error:?}");
+    assert!(error.kind() == ErrorKind::Json, "{error:?}");
     assert_names(&message, &["unknown field `comment`"]);
 }
 
 #[test]
 fn unsupported_format() {
     let (message, error) = broken(|v| v["format"] = json!("casadi"));
-    assert!(
-        matches!(error, EmitError::UnsupportedFormat { .. }),
-        "{error:?}"
-    );
+    assert!(error.kind() == ErrorKind::UnsupportedFormat, "{error:?}");
     assert_eq!(
         message,
         "example.json: unsupported format \"casadi\" (expected \"dronegen-ir\")"
@@ -88,39 +75,28 @@ fn unsupported_format() {
     let (_, error) = broken(|v| {
         v.as_object_mut().map(|o| o.remove("format"));
     });
-    assert!(matches!(error, EmitError::UnsupportedFormat { ref found, .. } if found == "missing"));
+    assert_eq!(error.kind(), ErrorKind::UnsupportedFormat);
+    assert!(error.message().contains("missing"), "{error:?}");
 }
 
 #[test]
 fn unsupported_version_is_reported_before_the_shape() {
-    // A version-2 file may have other fields: the version is what is wrong.
+    // A version-3 file may have other fields: the version is what is wrong.
     let (message, error) = broken(|v| {
-        v["version"] = json!(2);
+        v["version"] = json!(3);
         v["new_field"] = json!(true);
     });
-    assert!(
-        matches!(error, EmitError::UnsupportedVersion { .. }),
-        "{error:?}"
-    );
+    assert!(error.kind() == ErrorKind::UnsupportedVersion, "{error:?}");
     assert_eq!(
         message,
-        "example.json: unsupported IR version 2 (this emitter reads version 1)"
+        "example.json: unsupported IR version 3 (this emitter reads version 2)"
     );
 }
 
 #[test]
 fn unknown_op_is_rejected_by_name() {
     let (message, error) = broken(|v| instruction(v, 1, 17)["op"] = json!("erf"));
-    assert!(
-        matches!(
-            error,
-            EmitError::UnknownOp {
-                instruction: 17,
-                ..
-            }
-        ),
-        "{error:?}"
-    );
+    assert!(error.kind() == ErrorKind::UnknownOp, "{error:?}");
     assert_eq!(
         message,
         "example.json: function `all_ops`, instruction 17: unknown op `erf`"
@@ -140,10 +116,7 @@ fn malformed_instructions() {
             .as_object_mut()
             .map(|o| o.remove("index"));
     });
-    assert!(matches!(
-        error,
-        EmitError::MalformedInstruction { instruction: 0, .. }
-    ));
+    assert!(error.kind() == ErrorKind::MalformedInstruction);
     assert_names(
         &message,
         &["function `readme`", "instruction 0", "needs field `index`"],
@@ -172,15 +145,7 @@ fn malformed_instructions() {
 #[test]
 fn wrong_arity() {
     let (message, error) = broken(|v| instruction(v, 0, 1)["args"] = json!([0, 0]));
-    assert!(matches!(
-        error,
-        EmitError::Arity {
-            instruction: 1,
-            expected: 1,
-            found: 2,
-            ..
-        }
-    ));
+    assert!(error.kind() == ErrorKind::Arity);
     assert_eq!(
         message,
         "example.json: function `readme`, instruction 1: op `sin` takes 1 operand(s), got 2"
@@ -199,14 +164,7 @@ fn wrong_arity() {
 #[test]
 fn undefined_operand() {
     let (message, error) = broken(|v| instruction(v, 0, 3)["args"] = json!([1, 20]));
-    assert!(matches!(
-        error,
-        EmitError::UndefinedOperand {
-            instruction: 3,
-            operand: 20,
-            ..
-        }
-    ));
+    assert!(error.kind() == ErrorKind::Undefined);
     assert_eq!(
         message,
         "example.json: function `readme`, instruction 3: operand 20 is not defined before use"
@@ -219,13 +177,7 @@ fn undefined_operand() {
 #[test]
 fn input_out_of_range() {
     let (message, error) = broken(|v| instruction(v, 1, 36)["input"] = json!(3));
-    assert!(matches!(
-        error,
-        EmitError::InputOutOfRange {
-            instruction: 36,
-            ..
-        }
-    ));
+    assert!(error.kind() == ErrorKind::Undefined);
     assert_eq!(
         message,
         "example.json: function `all_ops`, instruction 36: input 3 is out of range (the function has 3 input(s))"
@@ -235,14 +187,7 @@ fn input_out_of_range() {
 #[test]
 fn input_index_out_of_range() {
     let (message, error) = broken(|v| instruction(v, 0, 2)["index"] = json!(2));
-    assert!(matches!(
-        error,
-        EmitError::InputIndexOutOfRange {
-            index: 2,
-            len: 2,
-            ..
-        }
-    ));
+    assert!(error.kind() == ErrorKind::Undefined);
     assert_eq!(
         message,
         "example.json: function `readme`, instruction 2: index 2 of input `x` is out of range (it has 2 entries)"
@@ -259,10 +204,7 @@ fn malformed_bits() {
         "400800000000000A",
     ] {
         let (message, error) = broken(|v| instruction(v, 0, 5)["bits"] = json!(bits));
-        assert!(
-            matches!(error, EmitError::MalformedBits { instruction: 5, .. }),
-            "{bits}"
-        );
+        assert!(error.kind() == ErrorKind::Constant, "{bits}");
         assert_eq!(
             message,
             format!(
@@ -275,10 +217,7 @@ fn malformed_bits() {
 #[test]
 fn const_bits_and_value_must_agree() {
     let (message, error) = broken(|v| instruction(v, 0, 5)["value"] = json!(3.5));
-    assert!(matches!(
-        error,
-        EmitError::ConstMismatch { instruction: 5, .. }
-    ));
+    assert!(error.kind() == ErrorKind::Constant);
     assert_eq!(
         message,
         "example.json: function `readme`, instruction 5: const value 3.5 does not match bits 4008000000000000 (the bits are 3.0)"
@@ -314,14 +253,7 @@ fn const_bits_and_value_must_agree() {
 fn output_value_must_be_defined() {
     let (message, error) =
         broken(|v| function(v, 0)["outputs"][0]["nonzeros"][1]["value"] = json!(6));
-    assert!(matches!(
-        error,
-        EmitError::UndefinedOutputValue {
-            nonzero: 1,
-            value: 6,
-            ..
-        }
-    ));
+    assert!(error.kind() == ErrorKind::Undefined);
     assert_eq!(
         message,
         "example.json: function `readme`, output `y`, nonzero 1: value 6 is not defined (the function has 6 instruction(s))"
@@ -332,14 +264,7 @@ fn output_value_must_be_defined() {
 fn nonzero_outside_the_shape() {
     let (message, error) =
         broken(|v| function(v, 0)["outputs"][0]["nonzeros"][2]["row"] = json!(3));
-    assert!(matches!(
-        error,
-        EmitError::NonzeroOutOfShape {
-            nonzero: 2,
-            row: 3,
-            ..
-        }
-    ));
+    assert!(error.kind() == ErrorKind::Nonzero);
     assert_eq!(
         message,
         "example.json: function `readme`, output `y`, nonzero 2: (3, 0) is outside the 3x1 shape"
@@ -363,10 +288,7 @@ fn nonzeros_must_be_sorted_column_major() {
         nonzeros[0]["row"] = json!(1);
         nonzeros[1]["row"] = json!(0);
     });
-    assert!(
-        matches!(error, EmitError::NonzeroNotSorted { nonzero: 1, .. }),
-        "{error:?}"
-    );
+    assert!(error.kind() == ErrorKind::Nonzero, "{error:?}");
     assert_eq!(
         message,
         "example.json: function `readme`, output `y`, nonzero 1: (0, 0) follows (1, 0); non-zeros must be sorted column-major, by (col, row)"
@@ -389,15 +311,7 @@ fn nonzeros_must_be_sorted_column_major() {
 fn nonzeros_must_not_repeat() {
     let (message, error) =
         broken(|v| function(v, 0)["outputs"][0]["nonzeros"][1]["row"] = json!(0));
-    assert!(matches!(
-        error,
-        EmitError::NonzeroDuplicate {
-            nonzero: 1,
-            row: 0,
-            col: 0,
-            ..
-        }
-    ));
+    assert!(error.kind() == ErrorKind::Nonzero);
     assert_eq!(
         message,
         "example.json: function `readme`, output `y`, nonzero 1: (0, 0) is listed twice"
@@ -428,27 +342,43 @@ fn names_and_labels_must_be_identifiers() {
             &["function `readme`, input 0, name", "`x-y`"],
         ),
         (
+            "vector",
+            |v| v["vectors"][0]["name"] = json!("Argument"),
+            &["vector 0, name", "`Argument`", "snake case"],
+        ),
+        (
+            "row label",
+            |v| function(v, 1)["outputs"][1]["row_labels"][1] = json!("2nd"),
+            &["function `all_ops`", "output `v`, row_labels 1", "`2nd`"],
+        ),
+        (
+            "column label of a table",
+            |v| v["constants"][0]["col_labels"][1] = json!("y y"),
+            &["constant 0 (`corner`)", "column label 1", "`y y`"],
+        ),
+        (
+            "parameter field",
+            |v| v["vectors"][2]["labels"][0] = json!("Type"),
+            &["vector `inertia`, label 0", "`type`", "keyword"],
+        ),
+        (
             "output",
             |v| function(v, 0)["outputs"][0]["name"] = json!("1y"),
             &["function `readme`, output 0, name", "`1y`", "must start"],
         ),
         (
             "label",
-            |v| function(v, 1)["inputs"][2]["labels"][0] = json!("type"),
-            &[
-                "function `all_ops`, input `w`, label 0",
-                "`type`",
-                "keyword",
-            ],
+            |v| v["vectors"][3]["labels"][0] = json!("type"),
+            &["vector `third`, label 0", "`type`", "keyword"],
         ),
         (
             "empty label",
-            |v| function(v, 0)["inputs"][0]["labels"][1] = json!(""),
-            &["input `x`, label 1", "empty"],
+            |v| v["vectors"][0]["labels"][1] = json!(""),
+            &["vector `argument`, label 1", "empty"],
         ),
         (
             "non-ascii",
-            |v| function(v, 0)["inputs"][0]["labels"][0] = json!("α"),
+            |v| v["vectors"][0]["labels"][0] = json!("α"),
             &["label 0", "`α`"],
         ),
         (
@@ -460,7 +390,7 @@ fn names_and_labels_must_be_identifiers() {
     for (what, edit, parts) in cases {
         let (message, error) = broken(edit);
         assert!(
-            matches!(error, EmitError::InvalidIdentifier { .. }),
+            error.kind() == ErrorKind::InvalidIdentifier,
             "{what}: {error:?}"
         );
         assert_names(&message, parts);
@@ -487,14 +417,34 @@ fn names_and_labels_must_be_unique() {
         ),
         (
             "label across inputs",
-            |v| function(v, 1)["inputs"][2]["labels"][0] = json!("p"),
-            "example.json: function `all_ops`, input `w`, label 0: duplicate label (labels are unique across all inputs of a function) `p`",
+            |v| v["vectors"][3]["labels"][0] = json!("p"),
+            "example.json: function `all_ops`, input `w` (vector `third`): duplicate label (labels are unique across all inputs of a function) `p`",
+        ),
+        (
+            "label within a vector",
+            |v| v["vectors"][0]["labels"][1] = json!("a"),
+            "example.json: vector `argument`, label 1: duplicate label `a`",
+        ),
+        (
+            "index constant",
+            |v| v["vectors"][0]["labels"][1] = json!("A"),
+            "example.json: vector `argument`, label 1: label `A` gives the index constant `A`, which another label or a generated item already takes",
+        ),
+        (
+            "vector",
+            |v| v["vectors"][1]["name"] = json!("argument"),
+            "example.json: vector 1: duplicate vector name `argument`",
+        ),
+        (
+            "table",
+            |v| v["constants"][1]["name"] = json!("corner"),
+            "example.json: constant 1 (`corner`): `CORNER` is already an item of vector `positive`'s module",
         ),
     ];
     for (what, edit, expected) in cases {
         let (message, error) = broken(edit);
         assert!(
-            matches!(error, EmitError::DuplicateName { .. }),
+            error.kind() == ErrorKind::DuplicateName,
             "{what}: {error:?}"
         );
         assert_eq!(&message, expected, "{what}");
@@ -504,31 +454,50 @@ fn names_and_labels_must_be_unique() {
 #[test]
 fn empty_inputs_and_outputs() {
     let (message, error) = broken(|v| function(v, 0)["outputs"] = json!([]));
-    assert!(matches!(error, EmitError::Empty { .. }));
+    assert!(error.kind() == ErrorKind::Shape);
     assert_eq!(
         message,
         "example.json: function `readme`: the function has no outputs (at least one is needed)"
     );
     let (message, error) = broken(|v| {
-        let input = &mut function(v, 1)["inputs"][1];
-        input["labels"] = json!([]);
-        input["units"] = json!([]);
+        let vector = &mut v["vectors"][2];
+        vector["labels"] = json!([]);
+        vector["units"] = json!([]);
+        vector["entry_docs"] = json!([]);
+        vector["defaults"] = json!([]);
     });
-    assert!(matches!(error, EmitError::Empty { .. }));
+    assert!(error.kind() == ErrorKind::Shape);
     assert_eq!(
         message,
-        "example.json: function `all_ops`, input `unused`: the input has no labels, so no entries (at least one is needed)"
+        "example.json: vector `inertia`: the vector has no labels, so no entries (at least one is needed)"
     );
 }
 
 #[test]
 fn shapes_must_agree() {
-    let (message, error) = broken(|v| function(v, 0)["inputs"][0]["units"] = json!(["rad"]));
-    assert!(matches!(error, EmitError::Shape { .. }));
+    let (message, error) = broken(|v| v["vectors"][0]["units"] = json!(["rad"]));
+    assert!(error.kind() == ErrorKind::Shape);
     assert_eq!(
         message,
-        "example.json: function `readme`, input `x`: 2 labels but 1 units (one unit per label)"
+        "example.json: vector `argument`: 2 labels but 1 units (one per label)"
     );
+    let (message, _) = broken(|v| v["vectors"][0]["entry_docs"] = json!([]));
+    assert_names(
+        &message,
+        &["vector `argument`", "2 labels but 0 entry_docs"],
+    );
+    let (message, _) = broken(|v| v["vectors"][2]["defaults"] = json!([1.0, 2.0]));
+    assert_names(&message, &["vector `inertia`", "1 labels but 2 defaults"]);
+    let (message, _) = broken(|v| v["constants"][0]["values"] = json!([[1.0, 2.0]]));
+    assert_names(
+        &message,
+        &[
+            "constant 0 (`corner`)",
+            "1 rows, vector `positive` has 2 entries",
+        ],
+    );
+    let (message, _) = broken(|v| v["constants"][0]["values"][1] = json!([1.0]));
+    assert_names(&message, &["row 1", "1 values, the table has 2 columns"]);
     let (message, _) = broken(|v| function(v, 1)["outputs"][0]["col_labels"] = json!(["c0"]));
     assert_names(
         &message,
@@ -570,25 +539,73 @@ fn op_counts_must_match_the_instructions() {
     ];
     for (edit, detail) in cases {
         let (message, error) = broken(edit);
-        assert!(matches!(error, EmitError::OpCounts { .. }), "{error:?}");
+        assert!(error.kind() == ErrorKind::OpCounts, "{error:?}");
         assert_eq!(
             message,
-            format!("example.json: function `readme`: op_counts: {detail}")
+            format!("example.json: function `readme`, op_counts: {detail}")
         );
     }
 }
 
 #[test]
 fn input_named_like_a_local_is_rejected_at_emission() {
-    let mut ir = common::example_ir();
-    ir.functions[0].inputs[0].name = "t3".to_owned();
     // A valid IR by the README...
-    dronegen_emit::validate(&ir).unwrap();
+    let mut value = common::example_value();
+    function(&mut value, 0)["inputs"][0]["name"] = json!("t3");
+    let text = serde_json::to_string(&value).unwrap();
+    let ir = dronegen_emit::parse(&text, FILE).unwrap();
     // ...that the emitter cannot write without shadowing.
     let message = dronegen_emit::emit(&ir).unwrap_err().to_string();
     assert_eq!(
         message,
-        "example.json: function `readme`, input 0, name: `t3` is not usable as a Rust identifier: it clashes with the emitter's local names `t0`, `t1`, ..."
+        "example.json: function `readme`, input 0, name: `t3` clashes with the emitter's local names `t0`, `t1`, ..."
+    );
+}
+
+#[test]
+fn vectors_are_declared_and_typed() {
+    let (message, error) = broken(|v| function(v, 0)["inputs"][0]["vector"] = json!("nope"));
+    assert_eq!(error.kind(), ErrorKind::Vector);
+    assert_eq!(
+        message,
+        "example.json: function `readme`, input 0: no vector `nope` (the file declares: `argument`, `positive`, `inertia`, `third`)"
+    );
+    let (message, error) = broken(|v| {
+        v["vectors"][2]
+            .as_object_mut()
+            .map(|o| o.remove("defaults"));
+    });
+    assert_eq!(error.kind(), ErrorKind::Vector);
+    assert_names(&message, &["vector `inertia`", "needs `defaults`"]);
+    let (message, _) = broken(|v| v["vectors"][0]["defaults"] = json!([1.0, 2.0]));
+    assert_names(
+        &message,
+        &["vector `argument`", "per_call vector has no `defaults`"],
+    );
+    let (message, error) = broken(|v| v["vectors"][0]["kind"] = json!("sometimes"));
+    assert_eq!(error.kind(), ErrorKind::Json);
+    assert_names(&message, &["unknown variant `sometimes`"]);
+    let (message, _) = broken(|v| v["constants"][0]["vector"] = json!("missing"));
+    assert_names(&message, &["constant 0 (`corner`)", "no vector `missing`"]);
+}
+
+#[test]
+fn constpow_exponent_must_be_a_constant() {
+    let ir = common::example_ir();
+    let all_ops = ir.function("all_ops").unwrap();
+    let constpow = all_ops
+        .instructions()
+        .iter()
+        .position(|i| i.op_name() == "constpow")
+        .expect("the fixture has a constpow");
+    let base = all_ops.instructions()[constpow].args()[0];
+    let (message, error) = broken(|v| instruction(v, 1, constpow)["args"] = json!([base, base]));
+    assert_eq!(error.kind(), ErrorKind::Constant);
+    assert_eq!(
+        message,
+        format!(
+            "example.json: function `all_ops`, instruction {constpow}: the exponent of `constpow` must be a `const`"
+        )
     );
 }
 
@@ -599,7 +616,7 @@ fn unknown_function() {
         dronegen_emit::emit_function(&ir, "nope").unwrap_err(),
         dronegen_emit::listing(&ir, "nope").unwrap_err(),
     ] {
-        assert!(matches!(error, EmitError::UnknownFunction { .. }));
+        assert!(error.kind() == ErrorKind::UnknownFunction);
         assert_eq!(
             error.to_string(),
             "example.json: no function `nope` (the file has: readme, all_ops)"
@@ -615,33 +632,12 @@ fn bad_math_path() {
         ..EmitOptions::default()
     };
     let error = dronegen_emit::emit_with(&ir, &options).unwrap_err();
-    assert!(matches!(error, EmitError::MathPath { .. }), "{error:?}");
+    assert!(error.kind() == ErrorKind::Options, "{error:?}");
     assert!(
         error
             .to_string()
-            .starts_with("math path `crate::math::` is not a Rust path")
-    );
-}
-
-#[test]
-fn emission_validates_an_ir_built_in_memory() {
-    let mut ir = common::example_ir();
-    ir.functions[1].instructions[5] = dronegen_emit::ir::Instruction::Apply {
-        op: dronegen_emit::ir::Op::Add,
-        args: vec![0, 99],
-    };
-    let message = dronegen_emit::emit(&ir).unwrap_err().to_string();
-    assert_eq!(
-        message,
-        "example.json: function `all_ops`, instruction 5: operand 99 is not defined before use"
-    );
-    ir.file.clear();
-    let message = dronegen_emit::listing(&ir, "all_ops")
-        .unwrap_err()
-        .to_string();
-    assert!(
-        message.starts_with("<ir>: function `all_ops`, instruction 5"),
-        "{message}"
+            .starts_with("example.json: math path `crate::math::` is not a Rust path"),
+        "{error}"
     );
 }
 
@@ -650,7 +646,7 @@ fn evaluate_rejects_inputs_that_do_not_fit() {
     let ir = common::example_ir();
     let readme = ir.function("readme").unwrap();
     let error = dronegen_emit::evaluate(readme, &[]).unwrap_err();
-    assert!(matches!(error, EmitError::Evaluate { .. }));
+    assert!(error.kind() == ErrorKind::Evaluate);
     assert_eq!(
         error.to_string(),
         "function `readme`: expected 1 input(s), got 0"

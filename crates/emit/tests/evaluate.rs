@@ -73,14 +73,14 @@ fn every_op_computes_its_meaning() {
 
 #[test]
 fn sign_follows_casadi() {
-    let ir = example_ir();
-    let mut function = ir.function("all_ops").unwrap().clone();
     // Output v[0] := sign(-x[0]) (instruction 26 is `sign(t9)`, t9 = -p).
-    function.outputs[1].nonzeros[0].value = 26;
+    let ir =
+        common::edited_ir(|v| v["functions"][1]["outputs"][1]["nonzeros"][0]["value"] = 26.into());
+    let function = ir.function("all_ops").unwrap();
     for (p, want) in [(2.0, -1.0), (-3.0, 1.0), (0.0, -0.0), (-0.0, 0.0)] {
-        let outputs = dronegen_emit::evaluate(&function, &[&[p, 1.0], &[0.0], &[0.0]]).unwrap();
+        let outputs = dronegen_emit::evaluate(function, &[&[p, 1.0], &[0.0], &[0.0]]).unwrap();
         assert_eq!(outputs[1][0].to_bits(), f64::to_bits(want), "sign(-{p})");
     }
-    let outputs = dronegen_emit::evaluate(&function, &[&[f64::NAN, 1.0], &[0.0], &[0.0]]).unwrap();
+    let outputs = dronegen_emit::evaluate(function, &[&[f64::NAN, 1.0], &[0.0], &[0.0]]).unwrap();
     assert!(outputs[1][0].is_nan());
 }

@@ -54,12 +54,12 @@ fn edge_values_everywhere_give_results_or_errors() {
                 }
                 Ok(ir) => {
                     dronegen_emit::emit(&ir).unwrap();
-                    for function in &ir.functions {
-                        dronegen_emit::listing(&ir, &function.name).unwrap();
+                    for function in ir.functions() {
+                        dronegen_emit::listing(&ir, function.name()).unwrap();
                         let inputs: Vec<Vec<f64>> = function
-                            .inputs
+                            .inputs()
                             .iter()
-                            .map(|i| vec![0.5; i.labels.len()])
+                            .map(|i| vec![0.5; i.len()])
                             .collect();
                         let slices: Vec<&[f64]> = inputs.iter().map(Vec::as_slice).collect();
                         dronegen_emit::evaluate(function, &slices).unwrap();

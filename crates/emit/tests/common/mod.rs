@@ -21,6 +21,14 @@ pub fn example_ir() -> dronegen_emit::Ir {
     dronegen_emit::parse(EXAMPLE, FILE).expect("the fixture is a valid IR")
 }
 
+/// The fixture parsed after `edit`, which must leave it valid.
+pub fn edited_ir(edit: impl FnOnce(&mut Value)) -> dronegen_emit::Ir {
+    let mut value = example_value();
+    edit(&mut value);
+    let text = serde_json::to_string_pretty(&value).expect("serialisable");
+    dronegen_emit::parse(&text, FILE).unwrap_or_else(|e| panic!("the edit broke the fixture: {e}"))
+}
+
 /// Parses the fixture after `edit`, expecting an error; returns its message
 /// and the error.
 pub fn broken(edit: impl FnOnce(&mut Value)) -> (String, dronegen_emit::EmitError) {
@@ -52,11 +60,11 @@ pub fn uniform_inputs(
     width: f64,
 ) -> Vec<Vec<f64>> {
     function
-        .inputs
+        .inputs()
         .iter()
         .map(|input| {
             input
-                .labels
+                .labels()
                 .iter()
                 .map(|_| {
                     state ^= state << 13;

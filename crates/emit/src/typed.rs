@@ -1,0 +1,385 @@
+//! The typed layer: what follows from the IR's metadata, generated so that
+//! no hand-written code restates it.
+//!
+//! Per vector, a module with its length, one index constant per entry, its
+//! labels, units and entry docs, and the constant tables attached to it.
+//! Per parameter vector, a struct with one named field per entry, `Default`
+//! (the derivation's defaults), conversion to and from the array the
+//! functions take, and access by name. Per function output, its shape.
+
+use proc_macro2::{Literal, TokenStream};
+use quote::{format_ident, quote};
+
+use crate::error::EmitError;
+use crate::ir::{Constant, Function, Ir, Vector, VectorKind};
+use crate::literal;
+use crate::rust::doc_attrs;
+
+/// The error the generated `set` returns for an unknown parameter name.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct UnknownParameterError {
+    /// The error type, as the generated code sees it (`crate::ParamError`).
+    pub error_type: String,
+    /// An expression of that type (`crate::ParamError::UnknownName`).
+    pub value: String,
+}
+
+/// `rigid_body` -> `RigidBody`.
+pub(crate) fn camel_case(name: &str) -> String {
+    name.split('_')
+        .filter(|part| !part.is_empty())
+        .map(|part| {
+            let mut chars = part.chars();
+            chars.next().map_or_else(String::new, |first| {
+                first.to_ascii_uppercase().to_string() + chars.as_str()
+            })
+        })
+        .collect()
+}
+
+/// The name of the struct generated for parameter vector `vector` of `ir`:
+/// the model's and the vector's names in camel case (`QuadrotorParams`).
+#[must_use]
+pub fn parameter_struct_name(ir: &Ir, vector: &Vector) -> String {
+    camel_case(ir.model()) + &camel_case(vector.name())
+}
+
+/// Float literals of the typed layer, for the literal round-trip test.
+pub(crate) struct Literals<'a> {
+    pub(crate) file: &'a str,
+    pub(crate) bits: &'a mut Vec<u64>,
+}
+
+impl Literals<'_> {
+    fn float(&mut self, value: f64) -> Result<TokenStream, EmitError> {
+        let bits = value.to_bits();
+        if !self.bits.contains(&bits) {
+            self.bits.push(bits);
+        }
+        lex(self.file, &literal::rust_expr(bits))
+    }
+}
+
+fn lex(file: &str, text: &str) -> Result<TokenStream, EmitError> {
+    text.parse::<TokenStream>()
+        .map_err(|e| EmitError::format(file, format!("cannot lex `{text}`: {e}"), text.to_owned()))
+}
+
+/// Every item of the typed layer of `ir`.
+pub(crate) fn typed_layer(
+    ir: &Ir,
+    unknown: Option<&UnknownParameterError>,
+    literals: &mut Literals<'_>,
+) -> Result<TokenStream, EmitError> {
+    let mut tokens = TokenStream::new();
+    for vector in ir.vectors() {
+        let tables: Vec<&Constant> = ir
+            .constants()
+            .iter()
+            .filter(|c| c.vector() == vector.name())
+            .collect();
+        tokens.extend(vector_module(vector, &tables, literals)?);
+    }
+    for vector in ir.vectors() {
+        if vector.kind() == VectorKind::Parameter {
+            tokens.extend(parameter_struct(ir, vector, unknown, literals)?);
+        }
+    }
+    for function in ir.functions() {
+        tokens.extend(shape_constants(function));
+    }
+    Ok(tokens)
+}
+
+fn vector_module(
+    vector: &Vector,
+    tables: &[&Constant],
+    literals: &mut Literals<'_>,
+) -> Result<TokenStream, EmitError> {
+    let module = format_ident!("{}", vector.name());
+    let len = Literal::usize_unsuffixed(vector.len());
+    let kind = match vector.kind() {
+        VectorKind::PerCall => "passed on every call",
+        VectorKind::Parameter => "fixed for a model value (parameters)",
+    };
+    let module_doc = doc_attrs(&[
+        format!("Vector `{}`: {}.", vector.name(), vector.doc()),
+        String::new(),
+        format!(
+            "{} entr{}, {kind}; `LABELS[i]` names entry `i`.",
+            vector.len(),
+            if vector.len() == 1 { "y" } else { "ies" }
+        ),
+    ]);
+    let indices = vector
+        .labels()
+        .iter()
+        .zip(vector.entry_docs())
+        .enumerate()
+        .map(|(index, (label, doc))| {
+            let constant = format_ident!("{}", label.to_ascii_uppercase());
+            let index = Literal::usize_unsuffixed(index);
+            let doc = doc_attrs(&[format!("`{label}`: {doc}")]);
+            quote!(#doc pub const #constant: usize = #index;)
+        });
+    let labels = vector.labels().iter().map(String::as_str);
+    let units = vector.units().iter().map(String::as_str);
+    let docs = vector.entry_docs().iter().map(String::as_str);
+    let mut table_items = Vec::with_capacity(tables.len());
+    for table in tables {
+        table_items.push(constant_table(table, literals)?);
+    }
+    let defaults = match vector.defaults() {
+        Some(values) => {
+            let values = values
+                .iter()
+                .map(|&v| literals.float(v))
+                .collect::<Result<Vec<_>, _>>()?;
+            quote! {
+                /// The derivation's default of each entry, in order.
+                pub const DEFAULTS: [f64; LEN] = [#(#values),*];
+            }
+        }
+        None => quote!(),
+    };
+    Ok(quote! {
+        #module_doc
+        pub mod #module {
+            /// Number of entries.
+            pub const LEN: usize = #len;
+            #(#indices)*
+            /// Labels of the entries, in order (as in the IR and docs/model.md).
+            pub const LABELS: [&str; LEN] = [#(#labels),*];
+            /// SI unit of each entry, in order (`-` for dimensionless).
+            pub const UNITS: [&str; LEN] = [#(#units),*];
+            /// One line describing each entry, in order.
+            pub const DOCS: [&str; LEN] = [#(#docs),*];
+            #defaults
+            #(#table_items)*
+        }
+    })
+}
+
+fn constant_table(table: &Constant, literals: &mut Literals<'_>) -> Result<TokenStream, EmitError> {
+    let name = format_ident!("{}", table.name().to_ascii_uppercase());
+    let columns = table.col_labels();
+    let columns_doc = columns
+        .iter()
+        .map(|label| format!("`{label}`"))
+        .collect::<Vec<_>>()
+        .join(", ");
+    let mut rows = Vec::with_capacity(table.values().len());
+    for row in table.values() {
+        let values = row
+            .iter()
+            .map(|&v| literals.float(v))
+            .collect::<Result<Vec<_>, _>>()?;
+        rows.push(values);
+    }
+    if let [_single] = columns {
+        let doc = doc_attrs(&[table.doc().to_owned()]);
+        let values = rows.into_iter().flatten();
+        Ok(quote!(#doc pub const #name: [f64; LEN] = [#(#values),*];))
+    } else {
+        let doc = doc_attrs(&[
+            table.doc().to_owned(),
+            String::new(),
+            format!("One row per entry; columns {columns_doc}."),
+        ]);
+        let cols = Literal::usize_unsuffixed(columns.len());
+        let rows = rows.into_iter().map(|row| quote!([#(#row),*]));
+        Ok(quote!(#doc pub const #name: [[f64; #cols]; LEN] = [#(#rows),*];))
+    }
+}
+
+fn parameter_struct(
+    ir: &Ir,
+    vector: &Vector,
+    unknown: Option<&UnknownParameterError>,
+    literals: &mut Literals<'_>,
+) -> Result<TokenStream, EmitError> {
+    let name = format_ident!("{}", parameter_struct_name(ir, vector));
+    let module = format_ident!("{}", vector.name());
+    let fields: Vec<_> = vector
+        .labels()
+        .iter()
+        .map(|label| format_ident!("{}", label.to_ascii_lowercase()))
+        .collect();
+    let field_docs = vector
+        .entry_docs()
+        .iter()
+        .zip(vector.labels())
+        .map(|(doc, label)| doc_attrs(&[format!("`{label}`: {doc}")]));
+    let defaults = vector
+        .defaults()
+        .unwrap_or_default()
+        .iter()
+        .map(|&v| literals.float(v))
+        .collect::<Result<Vec<_>, _>>()?;
+    let labels: Vec<&str> = vector.labels().iter().map(String::as_str).collect();
+    let list = labels.join(", ");
+    let struct_doc = doc_attrs(&[
+        format!(
+            "Parameters of model `{}` (vector `{}`), in array order `[{list}]`.",
+            ir.model(),
+            vector.name()
+        ),
+        String::new(),
+        vector.doc().to_owned(),
+        String::new(),
+        "`Default` is the derivation's default of each parameter.".to_owned(),
+    ]);
+    let set = match unknown {
+        Some(error) => {
+            let error_type: syn::Type = syn::parse_str(&error.error_type).map_err(|e| {
+                EmitError::new(
+                    crate::Location::file(ir.file()),
+                    crate::ErrorKind::Options,
+                    format!(
+                        "unknown-parameter error type `{}` is not a Rust type: {e}",
+                        error.error_type
+                    ),
+                )
+            })?;
+            let value: syn::Expr = syn::parse_str(&error.value).map_err(|e| {
+                EmitError::new(
+                    crate::Location::file(ir.file()),
+                    crate::ErrorKind::Options,
+                    format!(
+                        "unknown-parameter error value `{}` is not a Rust expression: {e}",
+                        error.value
+                    ),
+                )
+            })?;
+            quote! {
+                /// Sets the parameter called `name`; an error if there is none. The
+                /// value is not checked here.
+                ///
+                /// # Errors
+                ///
+                #[doc = concat!(" `", stringify!(#value), "` for a name not in `NAMES`.")]
+                pub fn set(&mut self, name: &str, value: f64) -> Result<(), #error_type> {
+                    let slot = self.get_mut(name).ok_or(#value)?;
+                    *slot = value;
+                    Ok(())
+                }
+            }
+        }
+        None => quote!(),
+    };
+    let indices = labels
+        .iter()
+        .map(|label| format_ident!("{}", label.to_ascii_uppercase()));
+    Ok(quote! {
+        #struct_doc
+        #[derive(Clone, Copy, Debug, PartialEq)]
+        pub struct #name {
+            #(#field_docs pub #fields: f64,)*
+        }
+
+        impl Default for #name {
+            fn default() -> Self {
+                Self { #(#fields: #defaults,)* }
+            }
+        }
+
+        impl #name {
+            /// Length of the parameter array the generated functions take.
+            pub const LEN: usize = #module::LEN;
+            /// Parameter names, in array order.
+            pub const NAMES: [&'static str; #module::LEN] = #module::LABELS;
+            /// SI unit of each parameter, in array order (`-` for dimensionless).
+            pub const UNITS: [&'static str; #module::LEN] = #module::UNITS;
+
+            /// The parameter array, in order, as the generated functions take it.
+            #[inline]
+            #[must_use]
+            pub const fn to_array(&self) -> [f64; #module::LEN] {
+                [#(self.#fields),*]
+            }
+
+            /// Named parameters from an array in order (not checked).
+            #[inline]
+            #[must_use]
+            pub const fn from_array(values: &[f64; #module::LEN]) -> Self {
+                let [#(#fields),*] = *values;
+                Self { #(#fields),* }
+            }
+
+            /// Position of the parameter called `name` in the array.
+            #[must_use]
+            pub fn index_of(name: &str) -> Option<usize> {
+                Self::NAMES.iter().position(|candidate| *candidate == name)
+            }
+
+            /// Value of the parameter called `name`, if there is one.
+            #[must_use]
+            pub fn get(&self, name: &str) -> Option<f64> {
+                Self::index_of(name).map(|index| self.to_array()[index])
+            }
+
+            /// The field of the parameter called `name`, if there is one.
+            pub fn get_mut(&mut self, name: &str) -> Option<&mut f64> {
+                match Self::index_of(name)? {
+                    #(#module::#indices => Some(&mut self.#fields),)*
+                    _ => None,
+                }
+            }
+
+            #set
+
+            /// The first parameter, in array order, that is NaN or infinite, with its value.
+            #[must_use]
+            pub fn first_non_finite(&self) -> Option<(&'static str, f64)> {
+                Self::NAMES
+                    .iter()
+                    .zip(self.to_array())
+                    .find(|(_, value)| !value.is_finite())
+                    .map(|(name, value)| (*name, value))
+            }
+        }
+    })
+}
+
+/// `ROWS`, `COLS`, `LEN` and `NONZEROS` of each output of `function`, and its
+/// operation count, as constants named `FUNCTION_OUTPUT_*`.
+fn shape_constants(function: &Function) -> TokenStream {
+    let prefix = function.name().to_ascii_uppercase();
+    let mut tokens = TokenStream::new();
+    let ops = format_ident!("{prefix}_OPS");
+    let total = Literal::usize_unsuffixed(function.op_counts().total);
+    let ops_doc = doc_attrs(&[format!(
+        "Operations of [`{}`] as derived (`input` and `const` excluded).",
+        function.name()
+    )]);
+    tokens.extend(quote!(#ops_doc pub const #ops: usize = #total;));
+    for output in function.outputs() {
+        let base = format!("{prefix}_{}", output.name().to_ascii_uppercase());
+        let link = format!("output `{}` of [`{}`]", output.name(), function.name());
+        for (suffix, value, what) in [
+            ("ROWS", output.rows(), "Rows"),
+            ("COLS", output.cols(), "Columns"),
+            ("LEN", output.len(), "Entries (`ROWS * COLS`, column-major)"),
+            ("NONZEROS", output.nonzeros().len(), "Structural non-zeros"),
+        ] {
+            let name = format_ident!("{base}_{suffix}");
+            let value = Literal::usize_unsuffixed(value);
+            let doc = doc_attrs(&[format!("{what} of {link}.")]);
+            tokens.extend(quote!(#doc pub const #name: usize = #value;));
+        }
+    }
+    tokens
+}
+
+#[cfg(test)]
+mod tests {
+    use super::camel_case;
+
+    #[test]
+    fn camel_case_joins_snake_parts() {
+        assert_eq!(camel_case("rigid_body"), "RigidBody");
+        assert_eq!(camel_case("params"), "Params");
+        assert_eq!(camel_case("quadrotor_quat"), "QuadrotorQuat");
+        assert_eq!(camel_case("_x__y"), "XY");
+    }
+}
