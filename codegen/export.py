@@ -40,6 +40,10 @@ from params import (
 )
 
 BODY_AXES = ("x_b", "y_b", "z_b")
+VELOCITY_NED_LABELS = ("V_N", "V_E", "V_D")
+# Rows of the allocation matrix: total thrust along -z_b, then the body moments.
+WRENCH_LABELS = ("T", "L", "M", "N")
+SQUARED_SPEED_LABELS = tuple(f"{n}_sq" for n in ROTOR_SPEED_LABELS)
 
 
 def doc_lines(function):
@@ -102,6 +106,10 @@ VELOCITY_BODY = InputSpec(
 RATES = InputSpec(
     "rates", _vector_doc("body rates `omega` =", RATES_LABELS) + " (rad/s)",
     RATES_LABELS, RATES_UNITS,
+)
+VELOCITY_NED = InputSpec(
+    "velocity_ned", _vector_doc("ground velocity `V^E` in NED earth axes =", VELOCITY_NED_LABELS) + " (m/s)",
+    VELOCITY_NED_LABELS, VELOCITY_UNITS,
 )
 MASS_GRAVITY = InputSpec(
     "mass_gravity", "`[m, g]`: mass (kg) and gravitational acceleration (m/s^2)",
@@ -233,8 +241,19 @@ def blocks_model():
         ),
         FunctionSpec(
             "velocity_ned", doc_lines(frames.velocity_ned), [EULER, VELOCITY_BODY],
-            [vector("V_E", "velocity `V^E` in NED earth axes (m/s), the position rate", ("V_N", "V_E", "V_D"))],
+            [vector("V_E", "velocity `V^E` in NED earth axes (m/s), the position rate", VELOCITY_NED_LABELS)],
             lambda euler, v: [frames.velocity_ned(euler, v)],
+        ),
+        FunctionSpec(
+            "velocity_body",
+            [*doc_lines(frames.velocity_body), "", *doc_lines(frames.velocity_body_tilt_derivatives)],
+            [EULER, VELOCITY_NED],
+            [
+                vector("V_b", "body-axis velocity `V^b = [u, v, w]` (m/s)", VELOCITY_BODY_LABELS),
+                OutputSpec("dV_b", "`[dV^b/dphi, dV^b/dtheta]` (m/s per rad): rows `u, v, w`, columns roll, pitch",
+                           VELOCITY_BODY_LABELS, ("phi", "theta")),
+            ],
+            lambda euler, v: [frames.velocity_body(euler, v), frames.velocity_body_tilt_derivatives(euler, v)],
         ),
         FunctionSpec(
             "drag_force", doc_lines(forces.drag_force), [VELOCITY_BODY, ROTOR_SPEEDS, QUADROTOR_PARAMS],
@@ -260,6 +279,12 @@ def blocks_model():
             lambda n, v, params: list(forces.rotor_forces_moments(n, v, P(params))),
         ),
         FunctionSpec(
+            "allocation_matrix", doc_lines(forces.allocation_matrix), [QUADROTOR_PARAMS],
+            [OutputSpec("G", "allocation matrix: `[T, L, M, N] = G * [n1^2, n2^2, n3^2, n4^2]`"
+                        " (N and N m per (rev/s)^2), zero inflow", WRENCH_LABELS, SQUARED_SPEED_LABELS)],
+            lambda params: [forces.allocation_matrix(P(params))],
+        ),
+        FunctionSpec(
             "angular_momentum", doc_lines(momentum.angular_momentum_total),
             [RATES, ROTOR_SPEEDS, QUADROTOR_PARAMS],
             [vector("H_total", "total angular momentum `J*omega + h_r` in body axes (kg m^2/s)", BODY_AXES)],
@@ -269,8 +294,9 @@ def blocks_model():
     doc = [
         "Building blocks of the derivation, each on its own (MODEL.md \"Building blocks the derivation exposes\").",
         "",
-        "Rotations and Euler-rate kinematics, gravity in body axes, NED velocity, lumped drag,",
-        "rotor thrust and torque, rotor forces and moments, total angular momentum.",
+        "Rotations and Euler-rate kinematics, gravity in body axes, NED velocity, body velocity",
+        "from NED with its derivatives by roll and pitch, lumped drag, rotor thrust and torque,",
+        "rotor forces and moments, the static allocation matrix, total angular momentum.",
     ]
     return "blocks", doc, functions
 

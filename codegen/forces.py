@@ -95,3 +95,26 @@ def drag_force(velocity_body, rotor_speeds, P):
     """
     n_squared = sum(n**2 for n in ca.vertsplit(rotor_speeds))
     return -P.rho * P.CT0 * P.D**4 * n_squared * P.Kc * velocity_body
+
+
+def allocation_matrix(P):
+    """Static allocation matrix `G`: `[T, L, M, N] = G * [n1^2, n2^2, n3^2, n4^2]` at zero inflow (seed propeller model, MODEL.md "Model `quadrotor`").
+
+    `T = T1 + T2 + T3 + T4` is the total thrust along `-z_b` (`F_T = [0, 0, -T]`),
+    `[L, M, N]` the rotor moment of `rotor_forces_moments`. At rest (`V^b = 0`, so
+    `V_a = 0`) the rotor model is `T_i = k*n_i^2`, `Q_i = kq*n_i^2` with
+    `k = rho*D^4*CT0`, `kq = rho*D^5*CQ0`; the wrench is linear in the squared
+    speeds and `G` is its Jacobian with respect to them:
+    `G = [[k, k, k, k], (l/2)*k*[-1, -1, 1, 1], (l/2)*k*[1, -1, -1, 1], kq*[-1, 1, -1, 1]]`
+    for the MODEL.md layout and spins.
+    """
+    squared_speeds = ca.SX.sym("n_squared", 4)
+    force, moments = rotor_forces_moments(ca.sqrt(squared_speeds), ca.SX.zeros(3, 1), P)
+    wrench = ca.vertcat(-force[2], moments)
+    G = ca.jacobian(wrench, squared_speeds)
+    if ca.depends_on(G, squared_speeds):
+        raise ValueError(
+            "allocation_matrix: the rotor wrench at zero inflow is not linear in the squared"
+            " rotor speeds, so no static allocation matrix exists for this rotor model"
+        )
+    return G

@@ -101,3 +101,25 @@ def velocity_ned(euler, velocity_body):
     earth); `V^b = [u, v, w]` is the body-axis velocity.
     """
     return ca.mtimes(rotation_body_to_earth(euler), velocity_body)
+
+
+def velocity_body(euler, velocity_ned):
+    """Body-axis velocity from the NED ground velocity `V^b = R_E^b * V^E` (seed eq. 16 and 17, inverted).
+
+    `R_E^b = R_x(phi) * R_y(theta) * R_z(psi)`: the inverse of `velocity_ned`
+    (`R_b^E = (R_E^b)^T`). A trim for steady flight at a given `V^E` and heading
+    `psi` sets the state's `[u, v, w]` with it.
+    """
+    return ca.mtimes(rotation_earth_to_body(euler), velocity_ned)
+
+
+def velocity_body_tilt_derivatives(euler, velocity_ned):
+    """Derivatives of `V^b = R_E^b(phi, theta, psi) * V^E` by roll and pitch, `[dV^b/dphi, dV^b/dtheta]` (3x2).
+
+    `dV^b/dphi = R_x'(phi) * R_y(theta) * R_z(psi) * V^E` and
+    `dV^b/dtheta = R_x(phi) * R_y'(theta) * R_z(psi) * V^E` (seed eq. 16 and 17
+    differentiated), at fixed `V^E` and `psi`: the chain-rule column a Newton
+    trim over `(phi, theta)` adds to `d(x_dot)/d(phi, theta)`.
+    """
+    angles = euler[0:2]
+    return ca.jacobian(velocity_body(euler, velocity_ned), angles)
