@@ -28,7 +28,7 @@ pub mod params;
 pub use display::{Num, NumList};
 pub use error::{InputError, ParamError};
 pub use labels::{rotor, state, wrench};
-pub use model::{DynamicsModel, HoverTrim, Quadrotor, RigidBody, SINGULAR_COS_THETA, hover_trim};
+pub use model::{DynamicsModel, Quadrotor, RigidBody, SINGULAR_COS_THETA, Trim};
 pub use params::{ParameterSet, QuadrotorParams, RigidBodyParams};
 
 /// Includes one generated module; lint allowances stay inside it.

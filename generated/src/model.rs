@@ -225,39 +225,43 @@ model_type! {
     labels = wrench::LABELS, check_input = |_| Ok(())
 }
 
-/// A hover equilibrium of the quadrotor: level, at rest, all rotors at one speed.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct HoverTrim {
-    /// Trim state: origin, level, `psi = 0`, at rest.
-    pub x: [f64; state::LEN],
-    /// Trim input: every rotor at `rotor_speed`.
-    pub u: [f64; rotor::COUNT],
-    /// `n_h = sqrt(m g / (4 rho D^4 CT0))` (rev/s).
-    pub rotor_speed: f64,
-}
-
-/// The closed-form hover trim of MODEL.md, after validating `params`.
+/// A trimmed flight condition of the quadrotor: state and input with (up to
+/// `residual`) zero velocity and rate derivatives.
 ///
-/// At rest the inflow `V_a` is zero, so only `CT0` matters:
-/// `n_h = sqrt(m g / (4 rho D^4 CT0))`.
-pub fn hover_trim(params: &QuadrotorParams) -> Result<HoverTrim, ParamError> {
-    params.validate()?;
-    Ok(hover_trim_unchecked(params))
-}
-
-fn hover_trim_unchecked(params: &QuadrotorParams) -> HoverTrim {
-    let rotor_speed = params.hover_rotor_speed();
-    HoverTrim {
-        x: [0.0; state::LEN],
-        u: [rotor_speed; rotor::COUNT],
-        rotor_speed,
-    }
+/// [`Quadrotor::hover_trim`] gives hover in closed form; `dronegen_control`'s
+/// Newton trims (steady climb, descent, level flight) return the same type.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Trim {
+    /// Trim state; the position is the origin.
+    pub x: [f64; state::LEN],
+    /// Trim input: rotor speeds, rev/s.
+    pub u: [f64; rotor::COUNT],
+    /// Newton iterations used (0 for the closed form).
+    pub iterations: usize,
+    /// Largest absolute velocity or rate derivative left at `(x, u)`
+    /// (`x_dot[u..=r]`), m/s^2 or rad/s^2.
+    pub residual: f64,
 }
 
 impl Quadrotor {
-    /// The closed-form hover trim of these (already validated) parameters.
+    /// The closed-form hover trim of MODEL.md: level, at rest at the origin,
+    /// heading 0, every rotor at `n_h = sqrt(m g / (4 rho D^4 CT0))` (at rest
+    /// the inflow is zero, so only `CT0` matters). The parameters were
+    /// validated by [`Quadrotor::new`], so `n_h` is finite and positive.
+    /// `residual` is measured on the generated dynamics at that point.
     #[must_use]
-    pub fn hover_trim(&self) -> HoverTrim {
-        hover_trim_unchecked(&self.params)
+    pub fn hover_trim(&self) -> Trim {
+        let x = [0.0; state::LEN];
+        let u = [self.params.hover_rotor_speed(); rotor::COUNT];
+        let xdot = self.dynamics(&x, &u);
+        let residual = xdot[state::U..]
+            .iter()
+            .fold(0.0, |worst: f64, v| worst.max(math::fabs(*v)));
+        Trim {
+            x,
+            u,
+            iterations: 0,
+            residual,
+        }
     }
 }

@@ -2,8 +2,8 @@
 //! conversions and validation; the checked evaluation functions.
 
 use drone_dynamics::{
-    InputError, ParamError, Quadrotor, QuadrotorParams, RigidBody, RigidBodyParams, hover_trim,
-    rotor, state, wrench,
+    InputError, ParamError, Quadrotor, QuadrotorParams, RigidBody, RigidBodyParams, rotor, state,
+    wrench,
 };
 use dronegen_tests::{Airframe, MassProperties, SplitMix64, rotors, sampling};
 
@@ -213,7 +213,6 @@ fn non_physical_parameters_are_rejected() {
             "{params:?}: {:?}",
             params.validate()
         );
-        assert!(hover_trim(&params).is_err());
         assert!(Quadrotor::new(params).is_err());
     }
     assert_eq!(with("CT0", 1e-300).validate(), Ok(()));
@@ -221,7 +220,7 @@ fn non_physical_parameters_are_rejected() {
     for name in ["CT1", "CT2", "CQ1", "CQ2"] {
         assert_eq!(with(name, -0.1).validate(), Ok(()), "{name}");
     }
-    assert!(hover_trim(&with("m", -1.0)).is_err());
+    assert!(Quadrotor::new(with("m", -1.0)).is_err());
 
     // The rigid body: same rules for m, g and J.
     let r = RigidBodyParams {

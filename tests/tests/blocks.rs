@@ -4,7 +4,7 @@
 use drone_dynamics::blocks;
 use dronegen_tests::compare::entry_relative_error;
 use dronegen_tests::{SplitMix64, frames, rotors, sampling};
-use nalgebra::{Matrix3, Vector3, Vector4};
+use nalgebra::{Matrix3, Matrix4, Vector3, Vector4};
 
 const SAMPLES: usize = 1000;
 
@@ -44,6 +44,28 @@ impl Worst {
 
 fn matrix(m: &Matrix3<f64>) -> Vec<f64> {
     m.as_slice().to_vec() // column-major, like the generated output
+}
+
+/// `dR_x/dphi = [[0, 0, 0], [0, -s, c], [0, -c, -s]]`, by hand.
+#[rustfmt::skip]
+fn rot_x_derivative(phi: f64) -> Matrix3<f64> {
+    let (s, c) = phi.sin_cos();
+    Matrix3::new(
+        0.0, 0.0, 0.0,
+        0.0, -s, c,
+        0.0, -c, -s,
+    )
+}
+
+/// `dR_y/dtheta = [[-s, 0, -c], [0, 0, 0], [c, 0, -s]]`, by hand.
+#[rustfmt::skip]
+fn rot_y_derivative(theta: f64) -> Matrix3<f64> {
+    let (s, c) = theta.sin_cos();
+    Matrix3::new(
+        -s, 0.0, -c,
+        0.0, 0.0, 0.0,
+        c, 0.0, -s,
+    )
 }
 
 #[test]
@@ -97,6 +119,28 @@ fn blocks_match_reference() {
             frames::velocity_ned(&e, &v).as_slice(),
             &point,
         );
+        // the NED velocity of this sample read as V^E: V^b = R_E^b V^E and its
+        // derivatives by roll and pitch, product rule on R_x R_y R_z
+        let (v_b, dv_b) = blocks::velocity_body(&euler, &velocity);
+        let (r_x, r_y, r_z) = (
+            frames::rot_x(euler[0]),
+            frames::rot_y(euler[1]),
+            frames::rot_z(euler[2]),
+        );
+        worst.check(
+            "velocity_body (V_b)",
+            &v_b,
+            (frames::rotation_earth_to_body(&e) * v).as_slice(),
+            &point,
+        );
+        let dv_phi = rot_x_derivative(euler[0]) * r_y * r_z * v;
+        let dv_theta = r_x * rot_y_derivative(euler[1]) * r_z * v;
+        worst.check(
+            "velocity_body (dV_b)",
+            &dv_b,
+            &[dv_phi.as_slice(), dv_theta.as_slice()].concat(),
+            &point,
+        );
         worst.check(
             "drag_force",
             &blocks::drag_force(&velocity, &n, &params),
@@ -129,6 +173,28 @@ fn blocks_match_reference() {
             "rotor_forces_moments (L M N)",
             &moment,
             moment_ref.as_slice(),
+            &point,
+        );
+        // at rest the reference wrench is G [n1^2 .. n4^2]: T = -F_T[z], then L, M, N
+        let g = Matrix4::from_column_slice(&blocks::allocation_matrix(&params));
+        let (force_rest, moment_rest) =
+            rotors::rotor_forces_moments(&nv, &Vector3::zeros(), &airframe);
+        let wrench_rest = Vector4::new(
+            -force_rest[2],
+            moment_rest[0],
+            moment_rest[1],
+            moment_rest[2],
+        );
+        worst.check(
+            "allocation_matrix (T)",
+            &[(g * nv.component_mul(&nv))[0]],
+            &[wrench_rest[0]],
+            &point,
+        );
+        worst.check(
+            "allocation_matrix (L M N)",
+            &(g * nv.component_mul(&nv)).as_slice()[1..],
+            &wrench_rest.as_slice()[1..],
             &point,
         );
         worst.check(

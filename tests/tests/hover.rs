@@ -2,7 +2,7 @@
 //! the trim is an equilibrium at any position and yaw, and `A`, `B` there
 //! have the entries written out by hand, everything else zero.
 
-use drone_dynamics::{Quadrotor, QuadrotorParams, hover_trim, quadrotor};
+use drone_dynamics::{Quadrotor, QuadrotorParams, quadrotor};
 use dronegen_tests::frames::rotation_body_to_earth;
 use dronegen_tests::{Airframe, SplitMix64, sampling};
 use nalgebra::{Matrix3, SMatrix, Vector3};
@@ -24,19 +24,24 @@ fn trim_speed_is_closed_form() {
     airframes.extend((0..200).map(|_| sampling::airframe(&mut rng)));
     for airframe in &airframes {
         let expected = airframe.hover_rotor_speed();
-        let trim = hover_trim(&QuadrotorParams::from_array(&airframe.to_array()))
-            .expect("valid parameters");
+        let model = model_of(airframe);
+        let trim = model.hover_trim();
+        let n_h = trim.u[0];
         assert!(
-            (trim.rotor_speed - expected).abs() <= 1e-14 * expected,
-            "{} vs {expected}",
-            trim.rotor_speed
+            (n_h - expected).abs() <= 1e-14 * expected,
+            "{n_h} vs {expected}"
         );
-        assert_eq!(trim.u, [trim.rotor_speed; 4]);
+        assert_eq!(trim.u, [n_h; 4]);
         assert_eq!(
             trim.x, [0.0; 12],
             "trim state is the origin, level, psi = 0, at rest"
         );
-        assert_eq!(model_of(airframe).hover_trim(), trim);
+        // closed form: no iterations; the residual is that of the dynamics there
+        assert_eq!(trim.iterations, 0);
+        let xdot = model.dynamics(&trim.x, &trim.u);
+        let residual = xdot[6..12].iter().fold(0.0_f64, |m, v| m.max(v.abs()));
+        assert_eq!(trim.residual, residual);
+        assert!(trim.residual < EQUILIBRIUM_TOLERANCE);
     }
 }
 
@@ -166,7 +171,7 @@ fn hover_linearization_of_default_airframe() {
     let trim = model.hover_trim();
     let (a, _) = model.jacobians(&trim.x, &trim.u);
     let drag = -p.body.g * p.kc;
-    let inflow = 4.0 * p.rho * p.d.powi(3) * p.ct[1] * trim.rotor_speed / p.body.m;
+    let inflow = 4.0 * p.rho * p.d.powi(3) * p.ct[1] * trim.u[0] / p.body.m;
     assert!(inflow < 0.0, "CT1 < 0 damps");
     assert!(
         (a[8 + 8 * 12] - (drag + inflow)).abs() < 1e-12,

@@ -17,7 +17,7 @@
 
 use crate::discretize::{DiscretizeError, discretize_zoh};
 use crate::riccati::{DareOptions, Lqr, RiccatiError, dlqr};
-use crate::trim::{Trim, hover_trim};
+use crate::trim::Trim;
 use core::f64::consts::PI;
 use drone_dynamics::{InputError, Num, Quadrotor, rotor, state};
 use nalgebra::{SMatrix, SVector};
@@ -143,7 +143,7 @@ impl HoverLqr {
                 });
             }
         }
-        let trim = hover_trim(quad);
+        let trim = quad.hover_trim();
         let (a, b) = quad.checked_jacobians(&trim.x, &trim.u)?;
         let a = SMatrix::<f64, 12, 12>::from_column_slice(&a);
         let b = SMatrix::<f64, 12, 4>::from_column_slice(&b);

@@ -1,8 +1,9 @@
 //! What a controller needs beyond the generated `f`, `A` and `B` of
 //! [`drone_dynamics`]:
 //!
-//! - [`trim`]: hover trim in closed form and a Newton trim for steady
-//!   climb, descent and level flight on the generated dynamics;
+//! - [`trim`]: a Newton trim for steady climb, descent and level flight on
+//!   the generated dynamics (hover in closed form is
+//!   [`drone_dynamics::Quadrotor::hover_trim`]; both return [`Trim`]);
 //! - [`mixer`]: total thrust and body moments to rotor speeds;
 //! - [`discretize`]: zero-order-hold discretization (matrix exponential);
 //! - [`riccati`]: discrete LQR from the discrete algebraic Riccati equation;
@@ -19,4 +20,4 @@ pub use discretize::{DiscretizeError, discretize_zoh, expm};
 pub use hover::{ControllerError, HoverLqr, HoverReference, LqrWeights, wrap_angle};
 pub use mixer::{Mixer, MixerError};
 pub use riccati::{DareOptions, Lqr, RiccatiError, dare_residual, dlqr};
-pub use trim::{SteadyFlight, Trim, TrimError, TrimOptions, climb_trim, hover_trim, steady_trim};
+pub use trim::{SteadyFlight, Trim, TrimError, TrimOptions, climb_trim, steady_trim};

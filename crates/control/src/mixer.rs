@@ -10,11 +10,14 @@
 //! M = sum  x_i k n_i^2     N = sum -s_i kq n_i^2
 //! ```
 //!
-//! with the rotor positions `(x_i, y_i)` and spins `s_i` of
-//! [`drone_dynamics::rotor`]. The mixer inverts `G` once; a command is feasible
-//! when every squared speed it needs is non-negative.
+//! with the rotor positions `(x_i, y_i)` and spins `s_i`. `G` is not written
+//! here: it comes from the derivation, as the Jacobian of its rotor wrench with
+//! respect to the squared speeds at zero inflow
+//! ([`drone_dynamics::blocks::allocation_matrix`]), so a change of rotor layout
+//! or thrust model reaches the mixer. The mixer inverts `G` once; a command is
+//! feasible when every squared speed it needs is non-negative.
 
-use drone_dynamics::{Num, NumList, QuadrotorParams, rotor};
+use drone_dynamics::{Num, NumList, QuadrotorParams, blocks, rotor};
 use nalgebra::{Matrix4, Vector4};
 
 /// Why a mixer could not be built or a command not be mixed.
@@ -91,26 +94,19 @@ pub struct Mixer {
 const COMMAND_NAMES: [&str; 4] = ["T", "L", "M", "N"];
 
 impl Mixer {
-    /// Builds the allocation matrix from the rotor layout and the static
-    /// coefficients of `params` (assumed validated, e.g. those of a
-    /// [`drone_dynamics::Quadrotor`]).
+    /// Builds the allocation matrix of `params` (assumed validated, e.g.
+    /// those of a [`drone_dynamics::Quadrotor`]) with the generated
+    /// [`blocks::allocation_matrix`].
     pub fn new(params: &QuadrotorParams) -> Result<Self, MixerError> {
-        let k = params.thrust_constant();
-        let kq = params.torque_constant();
-        let half = params.l / 2.0;
-        let allocation = Matrix4::from_fn(|row, i| {
-            let [x, y] = rotor::POSITION[i];
-            match row {
-                0 => k,
-                1 => -y * half * k,
-                2 => x * half * k,
-                _ => -rotor::SPIN[i] * kq,
-            }
-        });
+        // both sides are column-major
+        let allocation = Matrix4::from_column_slice(&blocks::allocation_matrix(&params.to_array()));
         let inverse = allocation
             .try_inverse()
             .filter(|inv| inv.iter().all(|v| v.is_finite()))
-            .ok_or(MixerError::Singular { k, kq })?;
+            .ok_or_else(|| MixerError::Singular {
+                k: params.thrust_constant(),
+                kq: params.torque_constant(),
+            })?;
         Ok(Self {
             allocation,
             inverse,

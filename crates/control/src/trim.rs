@@ -1,13 +1,15 @@
 //! Trim: inputs and states of steady flight.
 //!
 //! Hover has a closed form (MODEL.md: `n_h = sqrt(m g / (4 rho D^4 CT0))`,
-//! [`hover_trim`]). Steady rectilinear flight at another velocity does not once
-//! the rotor coefficients depend on the inflow (`CT1 != 0`) or the drag acts,
-//! so [`steady_trim`] solves it with Newton's method on the generated dynamics
-//! and Jacobians:
+//! [`Quadrotor::hover_trim`]). Steady rectilinear flight at another velocity
+//! does not once the rotor coefficients depend on the inflow (`CT1 != 0`) or
+//! the drag acts, so [`steady_trim`] solves it with Newton's method on the
+//! generated dynamics and Jacobians:
 //!
 //! - given: the earth-frame (NED) velocity `V^E` and the yaw `psi`; rates are
-//!   zero and the body velocity is `V^b = R_E^b(phi, theta, psi) V^E`;
+//!   zero and the body velocity is `V^b = R_E^b(phi, theta, psi) V^E`, with its
+//!   derivatives by roll and pitch from the generated
+//!   [`drone_dynamics::blocks::velocity_body`];
 //! - unknowns: roll `phi`, pitch `theta` and the four rotor speeds;
 //! - equations: `u_dot = v_dot = w_dot = p_dot = q_dot = r_dot = 0`
 //!   (the position moves at `V^E`, the angles stay since the rates are zero).
@@ -16,23 +18,13 @@
 //! B[6..12, :]]`, from the generated `A` and `B`. A vertical climb or descent
 //! ([`climb_trim`]) is the case `V^E = [0, 0, w]`: level attitude, four equal
 //! rotor speeds.
+//!
+//! [`Trim`] is [`drone_dynamics::Trim`], the one result type of every trim.
 
-use drone_dynamics::{InputError, Num, NumList, Quadrotor, rotor, state};
-use nalgebra::{Matrix3, SMatrix, SVector, Vector3};
+use drone_dynamics::{InputError, Num, NumList, Quadrotor, blocks, rotor, state};
+use nalgebra::{SMatrix, SVector, Vector3};
 
-/// A trimmed flight condition: state and input with (up to the tolerance)
-/// zero velocity and rate derivatives.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Trim {
-    /// State, position at the origin.
-    pub x: [f64; 12],
-    /// Rotor speeds, rev/s.
-    pub u: [f64; 4],
-    /// Newton iterations used (0 for the closed form).
-    pub iterations: usize,
-    /// Largest absolute velocity or rate derivative left, m/s^2 or rad/s^2.
-    pub residual: f64,
-}
+pub use drone_dynamics::Trim;
 
 /// A steady rectilinear flight condition.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -136,20 +128,6 @@ pub enum TrimError {
     },
 }
 
-/// Hover trim from the closed form of MODEL.md: level, at rest at the origin,
-/// heading 0, all rotors at `n_h`.
-#[must_use]
-pub fn hover_trim(quad: &Quadrotor) -> Trim {
-    let hover = quad.hover_trim();
-    let f = quad.dynamics(&hover.x, &hover.u);
-    Trim {
-        x: hover.x,
-        u: hover.u,
-        iterations: 0,
-        residual: max_abs(&f[6..12]),
-    }
-}
-
 /// Steady vertical flight at body (= earth, since level) down velocity `w`,
 /// m/s: `w < 0` climbs, `w > 0` descends. See [`steady_trim`].
 pub fn climb_trim(quad: &Quadrotor, w: f64, options: &TrimOptions) -> Result<Trim, TrimError> {
@@ -161,46 +139,6 @@ pub fn climb_trim(quad: &Quadrotor, w: f64, options: &TrimOptions) -> Result<Tri
         },
         options,
     )
-}
-
-fn max_abs(v: &[f64]) -> f64 {
-    v.iter().fold(0.0, |m, x| m.max(x.abs()))
-}
-
-/// Frame rotations `R_x(phi)`, `R_y(theta)`, `R_z(psi)` of MODEL.md and their
-/// derivatives.
-fn rx(phi: f64) -> (Matrix3<f64>, Matrix3<f64>) {
-    let (s, c) = phi.sin_cos();
-    (
-        Matrix3::new(1.0, 0.0, 0.0, 0.0, c, s, 0.0, -s, c),
-        Matrix3::new(0.0, 0.0, 0.0, 0.0, -s, c, 0.0, -c, -s),
-    )
-}
-
-fn ry(theta: f64) -> (Matrix3<f64>, Matrix3<f64>) {
-    let (s, c) = theta.sin_cos();
-    (
-        Matrix3::new(c, 0.0, -s, 0.0, 1.0, 0.0, s, 0.0, c),
-        Matrix3::new(-s, 0.0, -c, 0.0, 0.0, 0.0, c, 0.0, -s),
-    )
-}
-
-fn rz(psi: f64) -> Matrix3<f64> {
-    let (s, c) = psi.sin_cos();
-    Matrix3::new(c, s, 0.0, -s, c, 0.0, 0.0, 0.0, 1.0)
-}
-
-/// `V^b = R_E^b V^E` and its derivatives by roll and pitch.
-fn body_velocity(
-    phi: f64,
-    theta: f64,
-    psi: f64,
-    v_ned: &Vector3<f64>,
-) -> (Vector3<f64>, Vector3<f64>, Vector3<f64>) {
-    let (rx, drx) = rx(phi);
-    let (ry, dry) = ry(theta);
-    let vz = rz(psi) * v_ned;
-    (rx * ry * vz, drx * ry * vz, rx * dry * vz)
 }
 
 /// Trim for steady rectilinear flight by Newton's method on the generated
@@ -230,20 +168,23 @@ pub fn steady_trim(
             tolerance: options.tolerance,
         });
     }
-    let v_ned = Vector3::from(condition.velocity_ned);
+    let v_ned = condition.velocity_ned;
     let psi = condition.yaw;
     let hover = quad.hover_trim();
 
     // unknowns z = [phi, theta, n1, n2, n3, n4]
     let mut z = SVector::<f64, 6>::new(0.0, 0.0, hover.u[0], hover.u[1], hover.u[2], hover.u[3]);
     let point = |z: &SVector<f64, 6>| {
-        let (vb, dvb_phi, dvb_theta) = body_velocity(z[0], z[1], psi, &v_ned);
+        // V^b = R_E^b V^E and [dV^b/dphi, dV^b/dtheta] (3x2, column-major)
+        let (vb, dvb) = blocks::velocity_body(&[z[0], z[1], psi], &v_ned);
         let mut x = [0.0; 12];
         x[state::PHI] = z[0];
         x[state::THETA] = z[1];
         x[state::PSI] = psi;
-        x[state::U..=state::W].copy_from_slice(vb.as_slice());
+        x[state::U..=state::W].copy_from_slice(&vb);
         let u = [z[2], z[3], z[4], z[5]];
+        let dvb_phi = Vector3::from_column_slice(&dvb[0..3]);
+        let dvb_theta = Vector3::from_column_slice(&dvb[3..6]);
         (x, u, dvb_phi, dvb_theta)
     };
     let residual_at = |z: &SVector<f64, 6>, iteration: usize| {

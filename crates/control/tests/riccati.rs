@@ -1,7 +1,7 @@
 //! The DARE solution checked against its equation, written out here.
 
 use drone_dynamics::Quadrotor;
-use dronegen_control::{DareOptions, discretize_zoh, dlqr, hover_trim};
+use dronegen_control::{DareOptions, discretize_zoh, dlqr};
 use nalgebra::{SMatrix, SVector};
 
 /// `|A'XA - X - A'XB (R + B'XB)^-1 B'XA + Q|_F / |X|_F`
@@ -20,7 +20,7 @@ fn relative_residual<const N: usize, const M: usize>(
 #[test]
 fn hover_lqr_satisfies_the_dare() {
     let quad = Quadrotor::new(Default::default()).unwrap();
-    let trim = hover_trim(&quad);
+    let trim = quad.hover_trim();
     let (a, b) = quad.jacobians(&trim.x, &trim.u);
     let a = SMatrix::<f64, 12, 12>::from_column_slice(&a);
     let b = SMatrix::<f64, 12, 4>::from_column_slice(&b);

@@ -1,7 +1,7 @@
 //! Trims against MODEL.md's hover formula and hand-derived steady-flight formulas.
 
 use drone_dynamics::{Quadrotor, QuadrotorParams};
-use dronegen_control::{SteadyFlight, TrimError, TrimOptions, climb_trim, hover_trim, steady_trim};
+use dronegen_control::{SteadyFlight, TrimError, TrimOptions, climb_trim, steady_trim};
 
 fn quad(p: QuadrotorParams) -> Quadrotor {
     Quadrotor::new(p).unwrap()
@@ -21,7 +21,7 @@ fn max_residual(q: &Quadrotor, x: &[f64; 12], u: &[f64; 4]) -> f64 {
 #[test]
 fn hover_matches_the_closed_form() {
     let p = QuadrotorParams::default();
-    let t = hover_trim(&quad(p));
+    let t = quad(p).hover_trim();
     let n_h = (p.m * p.g / (4.0 * k(&p))).sqrt();
     for n in t.u {
         assert!((n - n_h).abs() < 1e-12 * n_h);

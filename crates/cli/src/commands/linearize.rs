@@ -38,7 +38,7 @@ fn linearize(model: Model, params: &ParamArgs) -> Result<Linearization, CliError
                 input_labels: &rotor::LABELS,
                 description: format!(
                     "quadrotor at hover: level, at rest, psi = 0, every rotor at n_h = {} rev/s",
-                    format_number(trim.rotor_speed)
+                    format_number(quad.params().hover_rotor_speed())
                 ),
             })
         }

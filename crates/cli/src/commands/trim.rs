@@ -6,7 +6,7 @@ use crate::error::CliError;
 use crate::input::{parse_number, parse_vector};
 use crate::params_source::load_model;
 use drone_dynamics::Quadrotor;
-use dronegen_control::{SteadyFlight, TrimOptions, hover_trim, steady_trim};
+use dronegen_control::{SteadyFlight, TrimOptions, steady_trim};
 use serde_json::json;
 use std::io::Write;
 
@@ -31,7 +31,7 @@ pub fn run(
     };
     let yaw = yaw.map(|y| parse_number("--yaw", y)).transpose()?;
     let trim = match (velocity_ned, yaw) {
-        (None, None) => hover_trim(&quad),
+        (None, None) => quad.hover_trim(),
         (v, yaw) => steady_trim(
             &quad,
             &SteadyFlight {
