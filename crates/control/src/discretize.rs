@@ -3,12 +3,15 @@
 //! With the input held constant over a step `dt`, the exact discrete model of
 //! `dx/dt = A x + B u` is `x[k+1] = Ad x[k] + Bd u[k]` where
 //! `[[Ad, Bd], [0, I]] = expm([[A, B], [0, 0]] * dt)` (Van Loan). The exponential
-//! is computed by scaling and squaring with the degree-13 Padé approximant
-//! (Higham 2005), on dynamic matrices because the augmented size `N + M` cannot
-//! be a const generic expression on stable Rust.
+//! is nalgebra's [`Matrix::exp`](nalgebra::Matrix::exp) (scaling and squaring
+//! with a Padé approximant of degree 3 to 13 chosen from the norms of powers of
+//! the matrix, Al-Mohy and Higham 2009), with the input and overflow checks of
+//! [`expm`] around it. The augmented matrix is dynamic because its size
+//! `N + M` cannot be a const generic expression on stable Rust.
 
 use drone_dynamics::Num;
-use nalgebra::{DMatrix, SMatrix};
+use nalgebra::allocator::Allocator;
+use nalgebra::{DMatrix, DefaultAllocator, DimMin, DimMinimum, OMatrix, SMatrix};
 
 /// Why a matrix exponential or a discretization could not be computed.
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
@@ -44,50 +47,30 @@ pub enum DiscretizeError {
         /// 1-norm of the input matrix.
         norm: f64,
     },
-    /// The Padé denominator could not be factorized (does not happen for finite
-    /// input after scaling; reported rather than assumed).
-    #[error("matrix exponential: singular Padé denominator (1-norm {norm:e})")]
-    SingularPade {
-        /// 1-norm of the input matrix.
-        norm: f64,
-    },
 }
 
-/// Padé 13 numerator coefficients `b_0 .. b_13` (Higham 2005, table 2.3).
-const PADE13: [f64; 14] = [
-    64_764_752_532_480_000.0,
-    32_382_376_266_240_000.0,
-    7_771_770_303_897_600.0,
-    1_187_353_796_428_800.0,
-    129_060_195_264_000.0,
-    10_559_470_521_600.0,
-    670_442_572_800.0,
-    33_522_128_640.0,
-    1_323_241_920.0,
-    40_840_800.0,
-    960_960.0,
-    16_380.0,
-    182.0,
-    1.0,
-];
+/// Largest 1-norm handed to nalgebra's `exp` unscaled. nalgebra picks its
+/// Padé degree and squaring count from norms of powers of the matrix (up to
+/// the 19th power before it scales); above about `2^53` those overflow, and
+/// its result turns NaN (`e^(-1e100 I)` comes out NaN, not 0). Below `2^32`
+/// every such power stays finite, and no realistic `A dt` comes near it.
+const UNSCALED_NORM_LIMIT: f64 = 4_294_967_296.0; // 2^32
 
-/// Largest 1-norm for which the degree-13 Padé approximant is accurate to
-/// double precision without scaling (Higham 2005, table 2.3).
-const THETA13: f64 = 5.371_920_351_148_152;
-
-/// Matrix 1-norm: the largest absolute column sum.
-fn norm1(a: &DMatrix<f64>) -> f64 {
-    a.column_iter()
-        .map(|c| c.iter().map(|v| v.abs()).sum::<f64>())
-        .fold(0.0, f64::max)
-}
-
-/// The matrix exponential `e^A` of a square matrix.
+/// The matrix exponential `e^A` of a square matrix: nalgebra's
+/// [`Matrix::exp`](nalgebra::Matrix::exp), for static and dynamic sizes.
 ///
-/// Scaling and squaring with the degree-13 Padé approximant: `A` is scaled by
-/// `2^-s` so that its 1-norm is at most 5.37, the approximant
-/// `(V - U)^-1 (V + U)` is formed, and the result squared `s` times.
-pub fn expm(a: &DMatrix<f64>) -> Result<DMatrix<f64>, DiscretizeError> {
+/// Around it: non-square and non-finite input are errors, as is a non-finite
+/// 1-norm or result ([`DiscretizeError::Overflow`]). A matrix whose 1-norm
+/// exceeds `2^32` is first halved `s` times and the exponential squared `s`
+/// times (`e^A = (e^(A/2^s))^(2^s)`), so that nalgebra's norm estimates stay
+/// finite. (nalgebra solves its Padé quotient with `unwrap`; the denominator
+/// is non-singular for the matrix it scales, which is why the former
+/// `SingularPade` error is gone.)
+pub fn expm<D>(a: &OMatrix<f64, D, D>) -> Result<OMatrix<f64, D, D>, DiscretizeError>
+where
+    D: DimMin<D, Output = D>,
+    DefaultAllocator: Allocator<D, D> + Allocator<D> + Allocator<DimMinimum<D, D>>,
+{
     let (rows, cols) = a.shape();
     if rows != cols {
         return Err(DiscretizeError::NotSquare { rows, cols });
@@ -103,39 +86,18 @@ pub fn expm(a: &DMatrix<f64>) -> Result<DMatrix<f64>, DiscretizeError> {
             }
         }
     }
-    let n = rows;
-    let norm = norm1(a);
+    let norm = a.one_norm(); // largest absolute column sum
     if !norm.is_finite() {
         return Err(DiscretizeError::Overflow { norm });
     }
-    let squarings = if norm > THETA13 {
-        // at most ~1100 for finite input, so the cast cannot overflow
-        (norm / THETA13).log2().ceil().max(0.0) as u32
+    // at most ~990 for a finite norm, so the cast and the power are exact
+    let halvings = if norm > UNSCALED_NORM_LIMIT {
+        (norm / UNSCALED_NORM_LIMIT).log2().ceil() as i32
     } else {
         0
     };
-    let a = a * 0.5_f64.powi(squarings as i32);
-    let b = &PADE13;
-    let ident = DMatrix::<f64>::identity(n, n);
-    let a2 = &a * &a;
-    let a4 = &a2 * &a2;
-    let a6 = &a4 * &a2;
-    let u_inner = &a6 * (&a6 * b[13] + &a4 * b[11] + &a2 * b[9])
-        + &a6 * b[7]
-        + &a4 * b[5]
-        + &a2 * b[3]
-        + &ident * b[1];
-    let u = &a * u_inner;
-    let v = &a6 * (&a6 * b[12] + &a4 * b[10] + &a2 * b[8])
-        + &a6 * b[6]
-        + &a4 * b[4]
-        + &a2 * b[2]
-        + &ident * b[0];
-    let mut e = (&v - &u)
-        .lu()
-        .solve(&(&v + &u))
-        .ok_or(DiscretizeError::SingularPade { norm })?;
-    for _ in 0..squarings {
+    let mut e = (a * 0.5_f64.powi(halvings)).exp();
+    for _ in 0..halvings {
         e = &e * &e;
     }
     if !e.iter().all(|v| v.is_finite()) {
@@ -190,8 +152,8 @@ mod tests {
         ));
     }
 
-    /// A finite matrix whose 1-norm overflows once made the squaring count
-    /// `inf as u32` = `u32::MAX`: a scaling by 2 and four billion squarings.
+    /// A finite matrix whose 1-norm overflows is rejected before any scaling
+    /// (it once made the squaring count `inf as u32` = `u32::MAX`: a hang).
     #[test]
     fn expm_of_an_overflowing_norm_is_an_error_not_a_hang() {
         let a = DMatrix::from_row_slice(2, 2, &[1e308, 0.0, 1e308, 0.0]);
@@ -201,5 +163,38 @@ mod tests {
         assert!(matches!(expm(&a), Err(DiscretizeError::Overflow { .. })));
         let e = expm(&DMatrix::from_row_slice(1, 1, &[-1000.0])).unwrap();
         assert_eq!(e[(0, 0)], 0.0);
+    }
+
+    /// Below the scaling limit `expm` is nalgebra's `exp`, bit for bit, on
+    /// static and dynamic matrices alike.
+    #[test]
+    fn expm_is_nalgebras_exp() {
+        let a = nalgebra::Matrix3::new(0.1, -2.0, 0.3, 1.5, -0.4, 0.0, 0.2, 0.7, -3.0);
+        assert_eq!(expm(&a).unwrap(), a.exp());
+        let d = DMatrix::from_column_slice(3, 3, a.as_slice());
+        assert_eq!(expm(&d).unwrap(), d.exp());
+    }
+
+    /// nalgebra alone returns NaN for `e^(-1e100 I)` (its norms of powers of
+    /// the matrix overflow); halving first gives the true 0, and a huge
+    /// nilpotent part the true overflow.
+    #[test]
+    fn expm_of_a_finite_matrix_beyond_the_scaling_limit() {
+        let a = DMatrix::<f64>::from_diagonal_element(2, 2, -1e100);
+        assert!(
+            a.exp().iter().any(|v| v.is_nan()),
+            "nalgebra was fixed: drop the halving"
+        );
+        assert_eq!(expm(&a).unwrap(), DMatrix::zeros(2, 2));
+        // e^A = I + A + A^2/2 with A^2 = 1e400: an overflow, reported
+        let a = DMatrix::from_row_slice(3, 3, &[0.0, 1e200, 0.0, 0.0, 0.0, 1e200, 0.0, 0.0, 0.0]);
+        assert!(matches!(expm(&a), Err(DiscretizeError::Overflow { .. })));
+        // just above the limit the halving must not cost accuracy: a rotation
+        let w = 2.0 * UNSCALED_NORM_LIMIT;
+        let (s, c) = w.sin_cos();
+        let e = expm(&DMatrix::from_row_slice(2, 2, &[0.0, -w, w, 0.0])).unwrap();
+        let expected = DMatrix::from_row_slice(2, 2, &[c, -s, s, c]);
+        // squaring amplifies the rounding of w itself (|w| ulp ~ 1e-6)
+        assert!((e - expected).amax() < 1e-5);
     }
 }

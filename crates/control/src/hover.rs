@@ -19,7 +19,7 @@ use crate::discretize::{DiscretizeError, discretize_zoh};
 use crate::riccati::{DareOptions, Lqr, RiccatiError, dlqr};
 use crate::trim::Trim;
 use core::f64::consts::PI;
-use drone_dynamics::{InputError, Num, Quadrotor, rotor, state};
+use drone_dynamics::{InputError, Num, Quadrotor, blocks, rotor, state};
 use nalgebra::{SMatrix, SVector};
 
 /// Diagonal LQR weights: `Q = diag(state)`, `R = diag(input)`.
@@ -204,9 +204,11 @@ impl HoverLqr {
         let mut dx: [f64; 12] = core::array::from_fn(|i| x[i] - self.trim.x[i]);
         let en = x[state::P_N] - reference.position[0];
         let ee = x[state::P_E] - reference.position[1];
-        let (s, c) = reference.yaw.sin_cos();
-        dx[state::P_N] = c * en + s * ee;
-        dx[state::P_E] = -s * en + c * ee;
+        // R_z(psi_ref) is R_E^b at zero roll and pitch; its horizontal 2x2
+        // block (column-major) turns the north/east error into the heading frame
+        let r = blocks::rotation_earth_to_body(&[0.0, 0.0, reference.yaw]);
+        dx[state::P_N] = r[0] * en + r[3] * ee;
+        dx[state::P_E] = r[1] * en + r[4] * ee;
         dx[state::P_D] = x[state::P_D] - reference.position[2];
         dx[state::PSI] = wrap_angle(x[state::PSI] - reference.yaw);
         dx
