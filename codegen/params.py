@@ -30,6 +30,7 @@ EULER_LABELS = ("phi", "theta", "psi")
 EULER_UNITS = ("rad", "rad", "rad")
 VELOCITY_BODY_LABELS = ("u", "v", "w")
 VELOCITY_UNITS = ("m/s", "m/s", "m/s")
+VELOCITY_NED_LABELS = ("V_N", "V_E", "V_D")
 RATES_LABELS = ("p", "q", "r")
 RATES_UNITS = ("rad/s", "rad/s", "rad/s")
 
@@ -213,6 +214,11 @@ EULER = Vector(
 VELOCITY_BODY = Vector(
     "velocity_body", _vector_doc("body-axis velocity `V^b` =", VELOCITY_BODY_LABELS) + " (m/s)",
     "per_call", VELOCITY_BODY_LABELS, VELOCITY_UNITS, VELOCITY_BODY_DOCS, None,
+)
+VELOCITY_NED = Vector(
+    "velocity_ned", _vector_doc("ground velocity `V^E` in NED earth axes =", VELOCITY_NED_LABELS) + " (m/s)",
+    "per_call", VELOCITY_NED_LABELS, VELOCITY_UNITS,
+    ("North velocity (m/s).", "East velocity (m/s).", "Down velocity (m/s), positive descending."), None,
 )
 RATES = Vector(
     "rates", _vector_doc("body rates `omega` =", RATES_LABELS) + " (rad/s)",

@@ -33,7 +33,7 @@ pub mod params;
 
 pub use display::{Num, NumList};
 pub use error::{InputError, ParamError};
-pub use model::{DynamicsModel, HoverTrim, Quadrotor, RigidBody, SINGULAR_COS_THETA, hover_trim};
+pub use model::{DynamicsModel, Quadrotor, RigidBody, SINGULAR_COS_THETA, Trim};
 pub use params::ParameterSet;
 
 // One module per `generated/ir/*.json`, written by build.rs.

@@ -90,9 +90,11 @@ fn blocks_have_the_documented_functions() {
             "euler_rate_matrix_inverse",
             "gravity_body",
             "velocity_ned",
+            "velocity_body",
             "drag_force",
             "rotor_thrust_torque",
             "rotor_forces_moments",
+            "allocation_matrix",
             "angular_momentum",
         ]
     );
@@ -106,7 +108,7 @@ fn blocks_have_the_documented_functions() {
         "gravity_body(euler:&[f64;3],mass_gravity:&[f64;2])->[f64;3]"
     );
     assert_eq!(
-        signatures[6],
+        signatures[7],
         "rotor_thrust_torque(rotor_speeds:&[f64;4],velocity_body:&[f64;3],params:&[f64;17])->([f64;4],[f64;4])"
     );
 }
