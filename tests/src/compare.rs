@@ -1,4 +1,7 @@
-//! Error measures for comparing generated values with reference values.
+//! Error measures for comparing generated values with reference values, and
+//! the one failure message of a disagreement with the oracle.
+
+use crate::oracle;
 
 /// Relative error of `actual` against `expected`, measured against the
 /// largest entry of each block of `block` consecutive entries of `expected`
@@ -32,6 +35,30 @@ pub fn entry_relative_error(actual: &[f64], expected: &[f64], floor: f64) -> f64
         .fold(0.0, |w: f64, v| if v.is_nan() || v > w { v } else { w })
 }
 
+/// Fails unless `error <= tolerance` (a NaN error fails), with a message
+/// that says what disagrees with which oracle file and what to update:
+/// `what` names the generated quantity, `source` the oracle file that
+/// computed the expectation (one of the `SOURCE` constants of
+/// [`oracle`]), `context` the point and the values.
+#[track_caller]
+pub fn assert_agrees_with_oracle(
+    what: &str,
+    source: &str,
+    error: f64,
+    tolerance: f64,
+    context: impl FnOnce() -> String,
+) {
+    assert!(
+        error <= tolerance,
+        "generated {what} disagrees with the independent oracle {source}: \
+         error {error:e} > {tolerance:e}\n{}\n\
+         If the derivation changed on purpose, update the oracle ({}, here {source}) \
+         and the Python tests' reference codegen/tests/reference.py.",
+        context(),
+        oracle::SOURCE,
+    );
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -44,5 +71,20 @@ mod tests {
         assert!(block_relative_error(&a, &e, 4, 1e-300) <= 1e-3);
         assert!(entry_relative_error(&[f64::NAN], &[1.0], 1.0).is_nan());
         assert!(block_relative_error(&[f64::NAN], &[1.0], 1, 1.0).is_nan());
+    }
+
+    #[test]
+    fn disagreement_names_the_files_to_update() {
+        let source = oracle::frames::SOURCE;
+        let failure = std::panic::catch_unwind(|| {
+            assert_agrees_with_oracle("R_E^b", source, f64::NAN, 1e-12, || "at x".into());
+        })
+        .expect_err("NaN fails");
+        let message = failure
+            .downcast_ref::<String>()
+            .expect("a formatted message");
+        assert!(message.contains("tests/src/oracle/frames.rs"), "{message}");
+        assert!(message.contains("codegen/tests/reference.py"), "{message}");
+        assert_agrees_with_oracle("R_E^b", source, 1e-13, 1e-12, String::new);
     }
 }

@@ -1,11 +1,14 @@
 //! Independent reference for the dronegen workspace tests.
 //!
-//! A hand-written nalgebra implementation of the equations of `MODEL.md`
+//! The [`oracle`]: a hand-written model of the equations of `MODEL.md`
 //! (frames, rotor forces, the `rigid_body` and `quadrotor` models), written
 //! straight from the formulas and independent of the generated code and of
-//! CasADi, plus the small tools the integration tests need: a deterministic
+//! CasADi, generic over its [`Scalar`] so that the same model gives values
+//! (`f64`) and exact derivatives ([`Dual`] numbers, [`forward_ad`]). Plus the
+//! small tools the integration tests and benchmarks need: a deterministic
 //! random number generator, samplers for valid states and parameter sets,
-//! central finite differences and error measures.
+//! finite differences, error measures with the oracle's failure message, and
+//! counts and structure read from the IR ([`ir`]).
 //!
 //! Conventions are those of `MODEL.md`: SI units, NED earth frame, body axes
 //! x forward / y right / z down, Z-Y-X Euler angles, rotor speeds in rev/s,
@@ -13,13 +16,15 @@
 #![warn(missing_docs)]
 
 pub mod compare;
+pub mod dual;
 pub mod finite_difference;
-pub mod frames;
-pub mod models;
-pub mod params;
+pub mod forward_ad;
+pub mod ir;
+pub mod oracle;
 pub mod rng;
-pub mod rotors;
 pub mod sampling;
+pub mod scalar;
 
-pub use params::{Airframe, MassProperties};
+pub use dual::Dual;
 pub use rng::SplitMix64;
+pub use scalar::Scalar;

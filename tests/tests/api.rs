@@ -5,14 +5,29 @@ use drone_dynamics::{
     InputError, ParamError, Quadrotor, QuadrotorParams, RigidBody, RigidBodyParams, hover_trim,
     rotor, state, wrench,
 };
-use dronegen_tests::{Airframe, MassProperties, SplitMix64, rotors, sampling};
+use dronegen_tests::oracle::rotors;
+use dronegen_tests::{SplitMix64, ir, sampling};
 
 #[test]
 fn names_are_model_md_order() {
-    assert_eq!(QuadrotorParams::NAMES, Airframe::NAMES);
-    assert_eq!(RigidBodyParams::NAMES, MassProperties::NAMES);
-    assert_eq!(QuadrotorParams::LEN, 17);
-    assert_eq!(RigidBodyParams::LEN, 6);
+    // The parameter names and their order are the derivation's: the labels
+    // of the `params` input in the IR.
+    for (model, names) in [
+        ("quadrotor", &QuadrotorParams::NAMES[..]),
+        ("rigid_body", &RigidBodyParams::NAMES[..]),
+    ] {
+        let ir = ir::load(model);
+        assert_eq!(
+            names,
+            ir::input_labels(&ir, "dynamics", "params"),
+            "{model}"
+        );
+    }
+    assert_eq!(
+        RigidBodyParams::NAMES,
+        QuadrotorParams::NAMES[..RigidBodyParams::LEN],
+        "the quadrotor's parameters start with the rigid body's"
+    );
     assert_eq!(
         state::LABELS,
         [
@@ -72,13 +87,11 @@ fn named_fields_follow_names() {
 
 #[test]
 fn defaults_are_model_md_airframe_and_valid() {
+    // The values themselves are checked against MODEL.md's table in
+    // `named_fields_follow_names`.
     assert_eq!(
-        QuadrotorParams::default().to_array(),
-        Airframe::model_md_default().to_array()
-    );
-    assert_eq!(
-        RigidBodyParams::default().to_array(),
-        Airframe::model_md_default().body.to_array()
+        RigidBodyParams::default().to_array()[..],
+        QuadrotorParams::default().to_array()[..RigidBodyParams::LEN]
     );
     assert_eq!(
         QuadrotorParams::default().rigid_body(),
@@ -94,13 +107,14 @@ fn defaults_are_model_md_airframe_and_valid() {
 fn array_round_trip() {
     let mut rng = SplitMix64::new(0xa91_0001);
     for _ in 0..100 {
-        let a: [f64; 17] = core::array::from_fn(|_| rng.symmetric(10.0));
+        let a: [f64; QuadrotorParams::LEN] = core::array::from_fn(|_| rng.symmetric(10.0));
         assert_eq!(QuadrotorParams::from_array(&a).to_array(), a);
-        let b: [f64; 6] = core::array::from_fn(|_| rng.symmetric(10.0));
+        let b: [f64; RigidBodyParams::LEN] = core::array::from_fn(|_| rng.symmetric(10.0));
         assert_eq!(RigidBodyParams::from_array(&b).to_array(), b);
     }
     let p = QuadrotorParams::from_array(&core::array::from_fn(|i| i as f64));
-    assert_eq!(p.rigid_body().to_array(), [0.0, 1.0, 2.0, 3.0, 4.0, 5.0]);
+    let first: [f64; RigidBodyParams::LEN] = core::array::from_fn(|i| i as f64);
+    assert_eq!(p.rigid_body().to_array(), first);
     let model = Quadrotor::new(QuadrotorParams::default()).expect("valid");
     assert_eq!(model.params(), &QuadrotorParams::default());
 }
@@ -110,16 +124,10 @@ fn sampled_airframes_are_valid() {
     let mut rng = SplitMix64::new(0xa91_0002);
     for _ in 0..1000 {
         let p = sampling::airframe(&mut rng);
-        assert_eq!(
-            QuadrotorParams::from_array(&p.to_array()).validate(),
-            Ok(()),
-            "{p:?}"
-        );
-        assert_eq!(
-            RigidBodyParams::from_array(&p.body.to_array()).validate(),
-            Ok(()),
-            "{p:?}"
-        );
+        assert_eq!(p.validate(), Ok(()), "{p:?}");
+        assert_eq!(p.rigid_body().validate(), Ok(()), "{p:?}");
+        let body = sampling::mass_properties(&mut rng);
+        assert_eq!(body.validate(), Ok(()), "{body:?}");
     }
 }
 

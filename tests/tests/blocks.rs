@@ -1,10 +1,12 @@
 //! The generated building blocks (`drone_dynamics::blocks`) against the
-//! reference, at random points.
+//! independent oracle, at random points.
 
 use drone_dynamics::blocks;
-use dronegen_tests::compare::entry_relative_error;
-use dronegen_tests::{SplitMix64, frames, rotors, sampling};
-use nalgebra::{Matrix3, Vector3, Vector4};
+use dronegen_tests::compare::{assert_agrees_with_oracle, entry_relative_error};
+use dronegen_tests::oracle::vector::column_major;
+use dronegen_tests::oracle::{Airframe, frames, rotors};
+use dronegen_tests::{SplitMix64, sampling};
+use nalgebra::Matrix3;
 
 const SAMPLES: usize = 1000;
 
@@ -22,19 +24,19 @@ fn error(got: &[f64], expected: &[f64]) -> f64 {
 struct Worst(Vec<(&'static str, f64)>);
 
 impl Worst {
+    /// `source`: the oracle file that computed `expected`.
     fn check(
         &mut self,
         name: &'static str,
+        source: &str,
         got: &[f64],
         expected: &[f64],
         point: &dyn Fn() -> String,
     ) {
         let err = error(got, expected);
-        assert!(
-            err <= TOLERANCE,
-            "{name}: error {err:e}\n got      {got:?}\n expected {expected:?}\n at {}",
-            point()
-        );
+        assert_agrees_with_oracle(&format!("blocks::{name}"), source, err, TOLERANCE, || {
+            format!(" got      {got:?}\n expected {expected:?}\n at {}", point())
+        });
         match self.0.iter_mut().find(|(n, _)| *n == name) {
             Some((_, w)) => *w = w.max(err),
             None => self.0.push((name, err)),
@@ -42,99 +44,101 @@ impl Worst {
     }
 }
 
-fn matrix(m: &Matrix3<f64>) -> Vec<f64> {
-    m.as_slice().to_vec() // column-major, like the generated output
-}
-
 #[test]
 fn blocks_match_reference() {
     let mut rng = SplitMix64::new(0xb10c_0001);
     let mut worst = Worst(Vec::new());
     for _ in 0..SAMPLES {
-        let airframe = sampling::airframe(&mut rng);
-        let params = airframe.to_array();
+        let generated_params = sampling::airframe(&mut rng);
+        let params = generated_params.to_array();
+        let airframe = Airframe::from(&generated_params);
         let x = sampling::state(&mut rng);
-        let n = sampling::rotor_speeds(&mut rng, &airframe);
+        let n = sampling::rotor_speeds(&mut rng, &generated_params);
         let euler = [x[3], x[4], x[5]];
         let velocity = [x[6], x[7], x[8]];
         let rates = [x[9], x[10], x[11]];
-        let (e, v, w, nv) = (
-            Vector3::from(euler),
-            Vector3::from(velocity),
-            Vector3::from(rates),
-            Vector4::from(n),
-        );
-        let mass_gravity = [airframe.body.m, airframe.body.g];
+        let (m, g) = (airframe.body.m, airframe.body.g);
         let point = || format!("x = {x:?}, n = {n:?}, params = {params:?}");
 
         worst.check(
             "rotation_earth_to_body",
+            frames::SOURCE,
             &blocks::rotation_earth_to_body(&euler),
-            &matrix(&frames::rotation_earth_to_body(&e)),
+            &column_major(&frames::rotation_earth_to_body(&euler)),
             &point,
         );
         worst.check(
             "euler_rate_matrix",
+            frames::SOURCE,
             &blocks::euler_rate_matrix(&euler),
-            &matrix(&frames::euler_rate_matrix(&e)),
+            &column_major(&frames::euler_rate_matrix(&euler)),
             &point,
         );
         worst.check(
             "euler_rate_matrix_inverse",
+            frames::SOURCE,
             &blocks::euler_rate_matrix_inverse(&euler),
-            &matrix(&frames::euler_rate_matrix_inverse(&e)),
+            &column_major(&frames::euler_rate_matrix_inverse(&euler)),
             &point,
         );
         worst.check(
             "gravity_body",
-            &blocks::gravity_body(&euler, &mass_gravity),
-            frames::gravity_body(&e, airframe.body.m, airframe.body.g).as_slice(),
+            frames::SOURCE,
+            &blocks::gravity_body(&euler, &[m, g]),
+            &frames::gravity_body(&euler, m, g),
             &point,
         );
         worst.check(
             "velocity_ned",
+            frames::SOURCE,
             &blocks::velocity_ned(&euler, &velocity),
-            frames::velocity_ned(&e, &v).as_slice(),
+            &frames::velocity_ned(&euler, &velocity),
             &point,
         );
         worst.check(
             "drag_force",
+            rotors::SOURCE,
             &blocks::drag_force(&velocity, &n, &params),
-            rotors::drag_force(&v, &nv, &airframe).as_slice(),
+            &rotors::drag_force(&velocity, &n, &airframe),
             &point,
         );
         let (thrust, torque) = blocks::rotor_thrust_torque(&n, &velocity, &params);
-        let (thrust_ref, torque_ref) = rotors::rotor_thrust_torque(&nv, &v, &airframe);
+        let (thrust_ref, torque_ref) = rotors::rotor_thrust_torque(&n, &velocity, &airframe);
         worst.check(
             "rotor_thrust_torque (T)",
+            rotors::SOURCE,
             &thrust,
-            thrust_ref.as_slice(),
+            &thrust_ref,
             &point,
         );
         worst.check(
             "rotor_thrust_torque (Q)",
+            rotors::SOURCE,
             &torque,
-            torque_ref.as_slice(),
+            &torque_ref,
             &point,
         );
         let (force, moment) = blocks::rotor_forces_moments(&n, &velocity, &params);
-        let (force_ref, moment_ref) = rotors::rotor_forces_moments(&nv, &v, &airframe);
+        let (force_ref, moment_ref) = rotors::rotor_forces_moments(&n, &velocity, &airframe);
         worst.check(
             "rotor_forces_moments (F_T)",
+            rotors::SOURCE,
             &force,
-            force_ref.as_slice(),
+            &force_ref,
             &point,
         );
         worst.check(
             "rotor_forces_moments (L M N)",
+            rotors::SOURCE,
             &moment,
-            moment_ref.as_slice(),
+            &moment_ref,
             &point,
         );
         worst.check(
             "angular_momentum",
+            rotors::SOURCE,
             &blocks::angular_momentum(&rates, &n, &params),
-            rotors::angular_momentum(&w, &nv, &airframe).as_slice(),
+            &rotors::angular_momentum(&rates, &n, &airframe),
             &point,
         );
     }

@@ -1,13 +1,11 @@
-//! The generated `f` of both models against the independent nalgebra
-//! reference of `MODEL.md` (`dronegen_tests::models`), at random states,
-//! inputs and parameter sets, through the raw generated functions and the
-//! model types.
+//! The generated `f` of both models against the independent oracle of
+//! `MODEL.md` (`dronegen_tests::oracle`), at random states, inputs and
+//! parameter sets, through the raw generated functions and the model types.
 
-use drone_dynamics::{
-    Quadrotor, QuadrotorParams, RigidBody, RigidBodyParams, quadrotor, rigid_body,
-};
-use dronegen_tests::compare::block_relative_error;
-use dronegen_tests::{Airframe, SplitMix64, models, sampling};
+use drone_dynamics::{Quadrotor, QuadrotorParams, RigidBody, quadrotor, rigid_body};
+use dronegen_tests::compare::{assert_agrees_with_oracle, block_relative_error};
+use dronegen_tests::oracle::{self, Airframe, MassProperties};
+use dronegen_tests::{SplitMix64, sampling};
 
 /// Random points per model; each draws a new parameter set.
 const SAMPLES: usize = 2000;
@@ -29,15 +27,22 @@ fn quadrotor_dynamics_matches_reference() {
         let x = sampling::state(&mut rng);
         let u = sampling::rotor_speeds(&mut rng, &airframe);
         let got = quadrotor::dynamics(&x, &u, &params);
-        let expected = models::quadrotor_dynamics(&x, &u, &params);
+        let expected = oracle::quadrotor::dynamics(&x, &u, &Airframe::from(&airframe));
         let err = block_relative_error(&got, &expected, 3, FLOOR);
-        assert!(
-            err <= TOLERANCE,
-            "sample {k}: error {err:e}\n x = {x:?}\n u = {u:?}\n params = {params:?}\n got      {got:?}\n expected {expected:?}"
+        assert_agrees_with_oracle(
+            "quadrotor dynamics",
+            oracle::quadrotor::SOURCE,
+            err,
+            TOLERANCE,
+            || {
+                format!(
+                    "sample {k}\n x = {x:?}\n u = {u:?}\n params = {params:?}\n got      {got:?}\n expected {expected:?}"
+                )
+            },
         );
         worst = worst.max(err);
 
-        let model = Quadrotor::new(QuadrotorParams::from_array(&params))
+        let model = Quadrotor::new(airframe)
             .unwrap_or_else(|e| panic!("sample {k}: sampled parameters rejected: {e}"));
         assert_eq!(
             model.dynamics(&x, &u),
@@ -58,15 +63,22 @@ fn rigid_body_dynamics_matches_reference() {
         let x = sampling::state(&mut rng);
         let u = sampling::wrench(&mut rng, &body);
         let got = rigid_body::dynamics(&x, &u, &params);
-        let expected = models::rigid_body_dynamics(&x, &u, &params);
+        let expected = oracle::rigid_body::dynamics(&x, &u, &MassProperties::from(&body));
         let err = block_relative_error(&got, &expected, 3, FLOOR);
-        assert!(
-            err <= TOLERANCE,
-            "sample {k}: error {err:e}\n x = {x:?}\n u = {u:?}\n params = {params:?}\n got      {got:?}\n expected {expected:?}"
+        assert_agrees_with_oracle(
+            "rigid_body dynamics",
+            oracle::rigid_body::SOURCE,
+            err,
+            TOLERANCE,
+            || {
+                format!(
+                    "sample {k}\n x = {x:?}\n u = {u:?}\n params = {params:?}\n got      {got:?}\n expected {expected:?}"
+                )
+            },
         );
         worst = worst.max(err);
 
-        let model = RigidBody::new(RigidBodyParams::from_array(&params))
+        let model = RigidBody::new(body)
             .unwrap_or_else(|e| panic!("sample {k}: sampled parameters rejected: {e}"));
         assert_eq!(
             model.dynamics(&x, &u),
@@ -83,7 +95,7 @@ fn rigid_body_dynamics_matches_reference() {
 #[test]
 fn quadrotor_dynamics_edge_points() {
     let mut rng = SplitMix64::new(0xd1_0003);
-    let mut cases: Vec<(Airframe, [f64; 12], [f64; 4])> = Vec::new();
+    let mut cases: Vec<(QuadrotorParams, [f64; 12], [f64; 4])> = Vec::new();
     let base = sampling::airframe(&mut rng);
     let x = sampling::state(&mut rng);
     cases.push((base, x, [0.0; 4]));
@@ -98,18 +110,25 @@ fn quadrotor_dynamics_edge_points() {
     ideal.kc = 0.0;
     cases.push((ideal, x, [30.0, 60.0, 90.0, 120.0]));
     let mut coupled = base;
-    coupled.body.jxz = 0.999 * (coupled.body.jx * coupled.body.jz).sqrt();
+    coupled.jxz = 0.999 * (coupled.jx * coupled.jz).sqrt();
     cases.push((coupled, x, [30.0, 60.0, 90.0, 120.0]));
-    cases.push((Airframe::model_md_default(), x, [72.0, 73.0, 71.0, 72.5]));
+    cases.push((QuadrotorParams::default(), x, [72.0, 73.0, 71.0, 72.5]));
 
     for (k, (airframe, x, u)) in cases.iter().enumerate() {
         let params = airframe.to_array();
         let got = quadrotor::dynamics(x, u, &params);
-        let expected = models::quadrotor_dynamics(x, u, &params);
+        let expected = oracle::quadrotor::dynamics(x, u, &Airframe::from(airframe));
         let err = block_relative_error(&got, &expected, 3, FLOOR);
-        assert!(
-            err <= TOLERANCE,
-            "case {k}: error {err:e}\n x = {x:?}\n u = {u:?}\n params = {params:?}\n got      {got:?}\n expected {expected:?}"
+        assert_agrees_with_oracle(
+            "quadrotor dynamics",
+            oracle::quadrotor::SOURCE,
+            err,
+            TOLERANCE,
+            || {
+                format!(
+                    "case {k}\n x = {x:?}\n u = {u:?}\n params = {params:?}\n got      {got:?}\n expected {expected:?}"
+                )
+            },
         );
     }
 }

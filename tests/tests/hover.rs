@@ -1,31 +1,40 @@
 //! Hover trim and the hover linearization of `MODEL.md`, "Linearization":
-//! the trim is an equilibrium at any position and yaw, and `A`, `B` there
-//! have the entries written out by hand, everything else zero.
+//! the trim is an equilibrium at any position and yaw; `A`, `B` there are
+//! the oracle's (whole matrices, zeros included) and have the entries that
+//! `MODEL.md` writes out in closed form.
 
 use drone_dynamics::{Quadrotor, QuadrotorParams, hover_trim, quadrotor};
-use dronegen_tests::frames::rotation_body_to_earth;
-use dronegen_tests::{Airframe, SplitMix64, sampling};
-use nalgebra::{Matrix3, SMatrix, Vector3};
+use dronegen_tests::compare::assert_agrees_with_oracle;
+use dronegen_tests::oracle::vector::{inverse, mat_vec};
+use dronegen_tests::oracle::{self, Airframe};
+use dronegen_tests::{SplitMix64, sampling};
+use nalgebra::SMatrix;
 
 /// Largest `|x_dot|` entry at a trim.
 const EQUILIBRIUM_TOLERANCE: f64 = 1e-12;
 
-/// Relative tolerance of the hand-computed `A`, `B` entries.
+/// Relative tolerance of the `A`, `B` entries, against the largest entry of
+/// their row in the expected `[A B]`.
 const ENTRY_TOLERANCE: f64 = 1e-12;
 
-fn model_of(airframe: &Airframe) -> Quadrotor {
-    Quadrotor::new(QuadrotorParams::from_array(&airframe.to_array())).expect("valid parameters")
+fn model_of(params: &QuadrotorParams) -> Quadrotor {
+    Quadrotor::new(*params).expect("valid parameters")
+}
+
+/// The default airframe and `count` random ones.
+fn airframes(rng: &mut SplitMix64, count: usize) -> Vec<QuadrotorParams> {
+    let mut airframes = vec![QuadrotorParams::default()];
+    airframes.extend((0..count).map(|_| sampling::airframe(rng)));
+    airframes
 }
 
 #[test]
 fn trim_speed_is_closed_form() {
     let mut rng = SplitMix64::new(0x40_0001);
-    let mut airframes = vec![Airframe::model_md_default()];
-    airframes.extend((0..200).map(|_| sampling::airframe(&mut rng)));
-    for airframe in &airframes {
-        let expected = airframe.hover_rotor_speed();
-        let trim = hover_trim(&QuadrotorParams::from_array(&airframe.to_array()))
-            .expect("valid parameters");
+    for params in &airframes(&mut rng, 200) {
+        // n_h = sqrt(m*g / (4*rho*D^4*CT0)).
+        let expected = Airframe::from(params).hover_rotor_speed();
+        let trim = hover_trim(params).expect("valid parameters");
         assert!(
             (trim.rotor_speed - expected).abs() <= 1e-14 * expected,
             "{} vs {expected}",
@@ -36,18 +45,16 @@ fn trim_speed_is_closed_form() {
             trim.x, [0.0; 12],
             "trim state is the origin, level, psi = 0, at rest"
         );
-        assert_eq!(model_of(airframe).hover_trim(), trim);
+        assert_eq!(model_of(params).hover_trim(), trim);
     }
 }
 
 #[test]
 fn trim_is_equilibrium_at_any_yaw_and_position() {
     let mut rng = SplitMix64::new(0x40_0002);
-    let mut airframes = vec![Airframe::model_md_default()];
-    airframes.extend((0..500).map(|_| sampling::airframe(&mut rng)));
     let mut worst = 0.0_f64;
-    for airframe in &airframes {
-        let model = model_of(airframe);
+    for params in &airframes(&mut rng, 500) {
+        let model = model_of(params);
         let trim = model.hover_trim();
         for _ in 0..4 {
             let mut x = trim.x;
@@ -60,7 +67,7 @@ fn trim_is_equilibrium_at_any_yaw_and_position() {
             assert!(
                 size < EQUILIBRIUM_TOLERANCE,
                 "|x_dot| = {size:e} at hover\n x = {x:?}\n params = {:?}",
-                airframe.to_array()
+                params.to_array()
             );
             worst = worst.max(size);
         }
@@ -68,12 +75,17 @@ fn trim_is_equilibrium_at_any_yaw_and_position() {
     eprintln!("hover trim: worst |x_dot| entry {worst:.2e}");
 }
 
-/// `A` and `B` at hover, written out from `MODEL.md` "Linearization" (with
-/// the position block rotated by `psi`, which is `I` at `psi = 0`).
-fn hover_linearization_by_hand(
-    p: &Airframe,
-    psi: f64,
-) -> (SMatrix<f64, 12, 12>, SMatrix<f64, 12, 4>) {
+/// An entry of `A` or `B`.
+#[derive(Clone, Copy, Debug)]
+enum Entry {
+    A(usize, usize),
+    B(usize, usize),
+}
+
+/// The entries of `A` and `B` at hover that `MODEL.md` "Linearization"
+/// writes in closed form, with the position block rotated by `psi` (`I` at
+/// `psi = 0`). The rest of both matrices is the oracle's to state.
+fn hover_closed_form(p: &Airframe, psi: f64) -> Vec<(Entry, f64)> {
     let (m, g) = (p.body.m, p.body.g);
     let n_h = p.hover_rotor_speed();
     let k = p.rho * p.d.powi(4) * p.ct[0];
@@ -81,92 +93,126 @@ fn hover_linearization_by_hand(
     let d = 4.0 * k * n_h * n_h * p.kc / m;
     assert!((d - g * p.kc).abs() <= 1e-12 * d.max(1e-300), "d = g Kc");
 
-    let mut a = SMatrix::<f64, 12, 12>::zeros();
-    let r_be = rotation_body_to_earth(&Vector3::new(0.0, 0.0, psi));
-    a.fixed_view_mut::<3, 3>(0, 6).copy_from(&r_be);
-    a.fixed_view_mut::<3, 3>(3, 9)
-        .copy_from(&Matrix3::identity());
-    a[(6, 4)] = -g;
-    a[(7, 3)] = g;
-    for i in 6..9 {
-        a[(i, i)] = -d;
+    let mut entries = Vec::new();
+    // Position from velocity: R_b^E at level attitude, a yaw rotation.
+    let (s, c) = psi.sin_cos();
+    let yaw = [[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]];
+    // Drag, -d*I, and on top of it the inflow term of A[8,8].
+    let inflow = 4.0 * p.rho * p.d.powi(3) * p.ct[1] * n_h / m;
+    for (i, yaw_row) in yaw.iter().enumerate() {
+        for (j, &yaw_entry) in yaw_row.iter().enumerate() {
+            let identity = if i == j { 1.0 } else { 0.0 };
+            entries.push((Entry::A(i, 6 + j), yaw_entry));
+            // Angles from rates.
+            entries.push((Entry::A(3 + i, 9 + j), identity));
+            let drag = -d * identity + if (i, j) == (2, 2) { inflow } else { 0.0 };
+            entries.push((Entry::A(6 + i, 6 + j), drag));
+        }
     }
-    a[(8, 8)] += 4.0 * p.rho * p.d.powi(3) * p.ct[1] * n_h / m;
+    // Gravity seen in tilted body axes.
+    entries.push((Entry::A(6, 4), -g));
+    entries.push((Entry::A(7, 3), g));
 
-    // d[L, M, N]/dn_i from L = (l/2)(-T1 - T2 + T3 + T4),
+    // B[9..12, i] = J^-1 d[L, M, N]/dn_i from L = (l/2)(-T1 - T2 + T3 + T4),
     // M = (l/2)(T1 - T2 - T3 + T4), N = -Q1 + Q2 - Q3 + Q4 with
     // dT_i/dn_i = 2 k n_h, dQ_i/dn_i = 2 k_q n_h at hover.
     let l_sign = [-1.0, -1.0, 1.0, 1.0];
     let m_sign = [1.0, -1.0, -1.0, 1.0];
     let n_sign = [-1.0, 1.0, -1.0, 1.0];
-    let j_inv = p.body.inertia().try_inverse().expect("J positive definite");
-    let mut b = SMatrix::<f64, 12, 4>::zeros();
+    let j_inv = inverse(&p.body.inertia()).expect("J positive definite");
     for i in 0..4 {
-        b[(8, i)] = -2.0 * k * n_h / m;
-        let dmoment = Vector3::new(
+        entries.push((Entry::B(8, i), -2.0 * k * n_h / m));
+        let dmoment = [
             p.l / 2.0 * l_sign[i] * 2.0 * k * n_h,
             p.l / 2.0 * m_sign[i] * 2.0 * k * n_h,
             n_sign[i] * 2.0 * k_q * n_h,
-        );
-        b.fixed_view_mut::<3, 1>(9, i).copy_from(&(j_inv * dmoment));
+        ];
+        let domega = mat_vec(&j_inv, &dmoment);
+        for (row, value) in domega.into_iter().enumerate() {
+            entries.push((Entry::B(9 + row, i), value));
+        }
     }
-    (a, b)
+    entries
 }
 
-/// Compares generated `A`, `B` at hover with the hand-written ones: entries
-/// relative to the largest entry of their row in the expected `[A B]`; the
-/// hand-written zeros must be zero to round-off of that row.
-fn check_hover(p: &Airframe, psi: f64, position: [f64; 3]) -> f64 {
-    let model = model_of(p);
-    let trim = model.hover_trim();
+/// Compares the generated `A`, `B` at a hover trim moved to `position` and
+/// yawed by `psi` with the oracle's (every entry) and with the closed-form
+/// entries of `MODEL.md`, each relative to the largest entry of its row in
+/// the oracle's `[A B]`. Returns the worst error.
+fn check_hover(params: &QuadrotorParams, psi: f64, position: [f64; 3]) -> f64 {
+    let p = Airframe::from(params);
+    let trim = model_of(params).hover_trim();
     let mut x = trim.x;
     x[..3].copy_from_slice(&position);
     x[5] = psi;
-    let (a_flat, b_flat) = quadrotor::jacobians(&x, &trim.u, &p.to_array());
+    let (a_flat, b_flat) = quadrotor::jacobians(&x, &trim.u, &params.to_array());
     let a = SMatrix::<f64, 12, 12>::from_column_slice(&a_flat);
     let b = SMatrix::<f64, 12, 4>::from_column_slice(&b_flat);
-    let (a_hand, b_hand) = hover_linearization_by_hand(p, psi);
+    let (_, a_oracle, b_oracle) = oracle::quadrotor::linearization(&x, &trim.u, &p);
+    let scale = |i: usize| {
+        a_oracle
+            .row(i)
+            .amax()
+            .max(b_oracle.row(i).amax())
+            .max(1e-300)
+    };
+    let context = |what: &str, got: f64, expected: f64| {
+        format!(
+            "hover {what} = {got:e}, expected {expected:e} (psi = {psi}, params = {:?})",
+            params.to_array()
+        )
+    };
     let mut worst = 0.0_f64;
     for i in 0..12 {
-        let scale = a_hand.row(i).amax().max(b_hand.row(i).amax()).max(1e-300);
-        for j in 0..12 {
-            let err = (a[(i, j)] - a_hand[(i, j)]).abs() / scale;
-            assert!(
-                err <= ENTRY_TOLERANCE,
-                "hover A[{i},{j}] = {:e}, by hand {:e} (psi = {psi}, params = {:?})",
-                a[(i, j)],
-                a_hand[(i, j)],
-                p.to_array()
+        for j in 0..16 {
+            let (what, got, expected) = if j < 12 {
+                (format!("A[{i},{j}]"), a[(i, j)], a_oracle[(i, j)])
+            } else {
+                (
+                    format!("B[{i},{}]", j - 12),
+                    b[(i, j - 12)],
+                    b_oracle[(i, j - 12)],
+                )
+            };
+            let err = (got - expected).abs() / scale(i);
+            assert_agrees_with_oracle(
+                "hover linearization",
+                oracle::quadrotor::SOURCE,
+                err,
+                ENTRY_TOLERANCE,
+                || context(&what, got, expected),
             );
             worst = worst.max(err);
         }
-        for j in 0..4 {
-            let err = (b[(i, j)] - b_hand[(i, j)]).abs() / scale;
-            assert!(
-                err <= ENTRY_TOLERANCE,
-                "hover B[{i},{j}] = {:e}, by hand {:e} (psi = {psi}, params = {:?})",
-                b[(i, j)],
-                b_hand[(i, j)],
-                p.to_array()
-            );
-            worst = worst.max(err);
-        }
+    }
+    for (entry, expected) in hover_closed_form(&p, psi) {
+        let (i, got) = match entry {
+            Entry::A(i, j) => (i, a[(i, j)]),
+            Entry::B(i, j) => (i, b[(i, j)]),
+        };
+        let err = (got - expected).abs() / scale(i);
+        assert!(
+            err <= ENTRY_TOLERANCE,
+            "{} (MODEL.md closed form)",
+            context(&format!("{entry:?}"), got, expected)
+        );
+        worst = worst.max(err);
     }
     worst
 }
 
 #[test]
 fn hover_linearization_of_default_airframe() {
-    let mut p = Airframe::model_md_default();
+    let mut p = QuadrotorParams::default();
     check_hover(&p, 0.0, [0.0; 3]);
     // With CT1 != 0 the inflow term of A[8,8] appears.
-    p.ct[1] = -0.08;
+    p.ct1 = -0.08;
     check_hover(&p, 0.0, [0.0; 3]);
     let model = model_of(&p);
     let trim = model.hover_trim();
     let (a, _) = model.jacobians(&trim.x, &trim.u);
-    let drag = -p.body.g * p.kc;
-    let inflow = 4.0 * p.rho * p.d.powi(3) * p.ct[1] * trim.rotor_speed / p.body.m;
+    let drag = -p.g * p.kc;
+    let inflow = 4.0 * p.rho * p.d.powi(3) * p.ct1 * trim.rotor_speed / p.m;
     assert!(inflow < 0.0, "CT1 < 0 damps");
     assert!(
         (a[8 + 8 * 12] - (drag + inflow)).abs() < 1e-12,
@@ -207,5 +253,5 @@ fn hover_linearization_of_random_airframes() {
         worst = worst.max(check_hover(&p, 0.0, [0.0; 3]));
         worst = worst.max(check_hover(&p, psi, position));
     }
-    eprintln!("hover A, B: worst error against the hand-written entries {worst:.2e}");
+    eprintln!("hover A, B: worst error against the oracle and the closed form {worst:.2e}");
 }

@@ -1,11 +1,14 @@
 //! The generated Jacobians `A = df/dx`, `B = df/du` of both models against
-//! central finite differences of the generated `f`; the combined function
-//! against the separate ones; the column-major layout of the flat arrays.
+//! central finite differences of the generated `f` and against the
+//! oracle's own derivatives (forward-mode AD); the combined function against
+//! the separate ones; the column-major layout of the flat arrays.
 
 use drone_dynamics::{
     Quadrotor, QuadrotorParams, RigidBody, RigidBodyParams, quadrotor, rigid_body,
 };
+use dronegen_tests::compare::assert_agrees_with_oracle;
 use dronegen_tests::finite_difference::{central_difference, five_point_difference, step};
+use dronegen_tests::oracle::{self, Airframe, MassProperties};
 use dronegen_tests::{SplitMix64, sampling};
 use nalgebra::{SMatrix, SVector};
 
@@ -221,6 +224,85 @@ fn rigid_body_jacobians_match_finite_differences() {
     );
 }
 
+/// Largest error of the generated `[A B]` against the oracle's, relative to
+/// the largest entry of each row of the oracle's `[A B]` (one row is one
+/// `x_dot` entry, so its derivatives share a unit per unit of `x`, `u`), and
+/// the entry `(i, j)` (`j >= 12`: column `j - 12` of `B`).
+fn row_relative_error<const C: usize>(
+    a: &[f64; 144],
+    b: &[f64],
+    oracle_a: &SMatrix<f64, 12, 12>,
+    oracle_b: &SMatrix<f64, 12, C>,
+) -> (f64, usize, usize) {
+    let scales = row_scales(oracle_a, oracle_b);
+    let mut worst = (0.0_f64, 0, 0);
+    for i in 0..12 {
+        let entries = (0..12)
+            .map(|j| (a[i + 12 * j], oracle_a[(i, j)]))
+            .chain((0..C).map(|k| (b[i + 12 * k], oracle_b[(i, k)])));
+        for (j, (got, expected)) in entries.enumerate() {
+            let err = (got - expected).abs() / scales[i].max(1e-300);
+            if err.is_nan() || err > worst.0 {
+                worst = (err, i, j);
+            }
+        }
+    }
+    worst
+}
+
+/// Largest error of the generated `A`, `B` against the oracle's forward-mode
+/// derivatives, relative to the largest entry of each row: both are exact up
+/// to rounding, so this is as tight as the `f` comparison.
+const ORACLE_TOLERANCE: f64 = 1e-10;
+
+#[test]
+fn quadrotor_jacobians_match_oracle() {
+    let mut rng = SplitMix64::new(0x1ac_0005);
+    let mut worst = 0.0_f64;
+    for k in 0..SAMPLES {
+        let params = sampling::airframe(&mut rng);
+        let x = sampling::state(&mut rng);
+        let u = sampling::rotor_speeds(&mut rng, &params);
+        let (a, b) = quadrotor::jacobians(&x, &u, &params.to_array());
+        let (_, oracle_a, oracle_b) =
+            oracle::quadrotor::linearization(&x, &u, &Airframe::from(&params));
+        let (err, i, j) = row_relative_error(&a, &b, &oracle_a, &oracle_b);
+        assert_agrees_with_oracle(
+            "quadrotor jacobians",
+            oracle::quadrotor::SOURCE,
+            err,
+            ORACLE_TOLERANCE,
+            || format!("sample {k}, [A B][{i},{j}]\n x = {x:?}\n u = {u:?}\n params = {params:?}"),
+        );
+        worst = worst.max(err);
+    }
+    eprintln!("quadrotor jacobians vs oracle AD: worst row-relative error {worst:.2e}");
+}
+
+#[test]
+fn rigid_body_jacobians_match_oracle() {
+    let mut rng = SplitMix64::new(0x1ac_0006);
+    let mut worst = 0.0_f64;
+    for k in 0..SAMPLES {
+        let params = sampling::mass_properties(&mut rng);
+        let x = sampling::state(&mut rng);
+        let u = sampling::wrench(&mut rng, &params);
+        let (a, b) = rigid_body::jacobians(&x, &u, &params.to_array());
+        let (_, oracle_a, oracle_b) =
+            oracle::rigid_body::linearization(&x, &u, &MassProperties::from(&params));
+        let (err, i, j) = row_relative_error(&a, &b, &oracle_a, &oracle_b);
+        assert_agrees_with_oracle(
+            "rigid_body jacobians",
+            oracle::rigid_body::SOURCE,
+            err,
+            ORACLE_TOLERANCE,
+            || format!("sample {k}, [A B][{i},{j}]\n x = {x:?}\n u = {u:?}\n params = {params:?}"),
+        );
+        worst = worst.max(err);
+    }
+    eprintln!("rigid_body jacobians vs oracle AD: worst row-relative error {worst:.2e}");
+}
+
 /// Largest `|a - b| / max(|b|, tiny)` over two equally long slices, and
 /// whether they are identical bit for bit.
 fn combined_error(a: &[f64], b: &[f64]) -> (f64, bool) {
@@ -300,6 +382,7 @@ fn combined_function_equals_separate_ones() {
 #[allow(clippy::identity_op, clippy::erasing_op)] // `row + col * 12` written out
 fn flat_jacobians_are_column_major() {
     let model = Quadrotor::new(QuadrotorParams::default()).expect("defaults are valid");
+    let g = model.params().g;
     let trim = model.hover_trim();
     let (a, b) = model.jacobians(&trim.x, &trim.u);
     // Row p_n_dot, column u: d(p_n_dot)/du = 1 at level attitude; the
@@ -308,7 +391,7 @@ fn flat_jacobians_are_column_major() {
     assert_eq!(a[6 + 0 * 12], 0.0, "A[6,0] must be at flat index 6 + 0*12");
     // Row u_dot, column theta: -g; row theta_dot, column u: 0.
     assert!(
-        (a[6 + 4 * 12] + 9.81).abs() < 1e-12,
+        (a[6 + 4 * 12] + g).abs() < 1e-12,
         "A[6,4] = -g at flat index 6 + 4*12"
     );
     assert_eq!(a[4 + 6 * 12], 0.0);
@@ -323,7 +406,7 @@ fn flat_jacobians_are_column_major() {
     let mut rng = SplitMix64::new(0x1ac_0004);
     for _ in 0..20 {
         let x = sampling::state(&mut rng);
-        let u = sampling::rotor_speeds(&mut rng, &dronegen_tests::Airframe::model_md_default());
+        let u = sampling::rotor_speeds(&mut rng, &QuadrotorParams::default());
         let (a, b) = model.jacobians(&x, &u);
         let (am, bm) = model.jacobian_matrices(&SVector::from(x), &SVector::from(u));
         for row in 0..12 {
@@ -351,7 +434,7 @@ fn flat_jacobians_are_column_major() {
     let rigid = RigidBody::new(RigidBodyParams::default()).expect("defaults are valid");
     for _ in 0..20 {
         let x = sampling::state(&mut rng);
-        let w = sampling::wrench(&mut rng, &dronegen_tests::Airframe::model_md_default().body);
+        let w = sampling::wrench(&mut rng, &RigidBodyParams::default());
         let (a, b) = rigid.jacobians(&x, &w);
         let (am, bm) = rigid.jacobian_matrices(&SVector::from(x), &SVector::from(w));
         for row in 0..12 {
@@ -379,7 +462,12 @@ fn flat_jacobians_are_column_major() {
     // d(p_dot)/dL = 1/Jx (Jxz = 0) at flat index 9 + 3*12, and the
     // transposed position 3 + 9*12 would be out of range of a 12 x 6 matrix.
     let (_, b) = rigid.jacobians(&[0.0; 12], &[0.0; 6]);
-    assert!((b[6 + 0 * 12] - 1.0 / 1.2).abs() < 1e-15);
-    assert!((b[9 + 3 * 12] - 1.0 / 0.0123).abs() < 1e-12);
+    let body = rigid.params();
+    assert_eq!(
+        body.jxz, 0.0,
+        "the default airframe has no product of inertia"
+    );
+    assert!((b[6 + 0 * 12] - 1.0 / body.m).abs() < 1e-15);
+    assert!((b[9 + 3 * 12] - 1.0 / body.jx).abs() < 1e-12);
     assert_eq!(b[3 + 0 * 12], 0.0);
 }

@@ -1,47 +1,25 @@
 //! `A` and `B` by central differences of the generated `f`: 2 * (12 + 4)
-//! evaluations, the baseline a Jacobian generator has to beat.
+//! evaluations, the baseline a Jacobian generator has to beat. The
+//! differences are the workspace's one implementation,
+//! [`dronegen_tests::finite_difference::central_difference`].
 
 use drone_dynamics::Quadrotor;
+use dronegen_tests::finite_difference::central_difference;
 
 /// `cbrt(f64::EPSILON)`: the step that balances truncation (`h^2`) and
-/// rounding (`eps / h`) errors of a central difference.
+/// rounding (`eps / h`) errors of a central difference (relative to
+/// `max(1, |x_j|)`).
 pub const RELATIVE_STEP: f64 = 6.055_454_452_393_343e-6;
-
-/// Step for a variable at `value`: relative, but at least [`RELATIVE_STEP`].
-#[inline]
-fn step(value: f64) -> f64 {
-    RELATIVE_STEP * value.abs().max(1.0)
-}
-
-/// Central difference of `f` along the variable `variable` of `point`, as a column.
-#[inline]
-fn central_column<const N: usize>(
-    point: &[f64; N],
-    variable: usize,
-    f: impl Fn(&[f64; N]) -> [f64; 12],
-) -> [f64; 12] {
-    let h = step(point[variable]);
-    let (mut plus, mut minus) = (*point, *point);
-    plus[variable] += h;
-    minus[variable] -= h;
-    // The steps actually taken, after rounding of `point +- h`.
-    let width = plus[variable] - minus[variable];
-    let (f_plus, f_minus) = (f(&plus), f(&minus));
-    std::array::from_fn(|row| (f_plus[row] - f_minus[row]) / width)
-}
 
 /// `(A, B)` of `model.dynamics` at `(x, u)`, dense column-major (`A[row + 12 * col]`).
 #[must_use]
 pub fn jacobians(model: &Quadrotor, x: &[f64; 12], u: &[f64; 4]) -> ([f64; 144], [f64; 48]) {
-    let mut a = [0.0; 144];
-    let mut b = [0.0; 48];
-    for (col, column) in a.chunks_exact_mut(12).enumerate() {
-        column.copy_from_slice(&central_column(x, col, |x| model.dynamics(x, u)));
-    }
-    for (col, column) in b.chunks_exact_mut(12).enumerate() {
-        column.copy_from_slice(&central_column(u, col, |u| model.dynamics(x, u)));
-    }
-    (a, b)
+    let a = central_difference(|x| model.dynamics(x, u), x, RELATIVE_STEP);
+    let b = central_difference(|u| model.dynamics(x, u), u, RELATIVE_STEP);
+    let (mut a_flat, mut b_flat) = ([0.0; 144], [0.0; 48]);
+    a_flat.copy_from_slice(a.as_slice());
+    b_flat.copy_from_slice(b.as_slice());
+    (a_flat, b_flat)
 }
 
 #[cfg(test)]

@@ -1,14 +1,13 @@
 //! `A` and `B` by forward-mode AD: one evaluation of the hand-written
-//! [`reference::dynamics`] on [`Dual`] numbers seeded with the 12 states and
-//! the 4 rotor speeds.
+//! [`reference::dynamics`](crate::reference::dynamics) (the oracle) on
+//! [`Dual`](crate::Dual) numbers seeded with the 12 states and the 4 rotor
+//! speeds ([`dronegen_tests::oracle::quadrotor::linearization`]).
 
 use drone_dynamics::QuadrotorParams;
-
-use crate::dual::Dual;
-use crate::reference;
+use dronegen_tests::oracle::{Airframe, quadrotor};
 
 /// Seeded variables: 12 states, then 4 inputs.
-pub const VARIABLES: usize = 12 + 4;
+pub const VARIABLES: usize = quadrotor::VARIABLES;
 
 /// `(x_dot, A, B)`, `A` and `B` dense column-major (`A[row + 12 * col]`).
 #[must_use]
@@ -17,20 +16,11 @@ pub fn dynamics_and_jacobians(
     u: &[f64; 4],
     params: &QuadrotorParams,
 ) -> ([f64; 12], [f64; 144], [f64; 48]) {
-    let xd: [Dual<VARIABLES>; 12] = std::array::from_fn(|i| Dual::variable(x[i], i));
-    let ud: [Dual<VARIABLES>; 4] = std::array::from_fn(|j| Dual::variable(u[j], 12 + j));
-    let f = reference::dynamics(&xd, &ud, params);
-    let mut a = [0.0; 144];
-    let mut b = [0.0; 48];
-    for (row, entry) in f.iter().enumerate() {
-        for col in 0..12 {
-            a[row + 12 * col] = entry.grad[col];
-        }
-        for col in 0..4 {
-            b[row + 12 * col] = entry.grad[12 + col];
-        }
-    }
-    (f.map(|entry| entry.value), a, b)
+    let (xdot, a, b) = quadrotor::linearization(x, u, &Airframe::from(params));
+    let (mut a_flat, mut b_flat) = ([0.0; 144], [0.0; 48]);
+    a_flat.copy_from_slice(a.as_slice());
+    b_flat.copy_from_slice(b.as_slice());
+    (xdot.into(), a_flat, b_flat)
 }
 
 /// `(A, B)`, dense column-major.

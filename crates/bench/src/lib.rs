@@ -11,7 +11,8 @@
 //!   cheapest way to get `A` and `B` without a derivation.
 //! - [`forward_ad`]: forward-mode automatic differentiation with [`dual`]
 //!   numbers through [`reference`](mod@reference), a hand-written `f` of MODEL.md that shares
-//!   no code with the derivation.
+//!   no code with the derivation: the workspace tests' independent oracle
+//!   (`dronegen_tests::oracle`).
 //!
 //! [`operating_point`] is the flight condition every benchmark evaluates at.
 //! `tests/anchors_agree.rs` checks that each anchor computes the generated
@@ -28,7 +29,7 @@
 #[allow(unsafe_code)]
 pub mod casadi;
 pub mod casadi_quadrotor;
-pub mod dual;
+pub use dronegen_tests::dual;
 pub mod finite_difference;
 pub mod forward_ad;
 pub mod operating_point;
@@ -37,6 +38,6 @@ pub mod sparsity;
 
 pub use casadi::CasadiError;
 pub use casadi_quadrotor::CasadiQuadrotor;
-pub use dual::{Dual, Scalar};
+pub use dronegen_tests::{Dual, Scalar};
 pub use operating_point::OperatingPoint;
 pub use sparsity::Sparsity;

@@ -3,11 +3,13 @@
 //!
 //! Tolerances, per entry, against the generated Rust `g`: CasADi's C runs the
 //! same algorithm, `|c - g| <= 1e-12 |g|`; forward AD through the hand-written
-//! model differs by rounding only, `|ad - g| <= 1e-10 max(|g|, 1)`; central
+//! model (the workspace's independent oracle) differs by rounding only, `|ad - g| <= 1e-10 max(|g|, 1)`; central
 //! differences have truncation error, `|fd - g| <= 1e-5 max(|g|, 1)`.
 
 use drone_dynamics::quadrotor;
 use dronegen_bench::{CasadiQuadrotor, OperatingPoint, finite_difference, forward_ad, reference};
+use dronegen_tests::compare::assert_agrees_with_oracle;
+use dronegen_tests::{ir, oracle};
 
 /// Largest `|actual - expected| / max(|expected|, floor)` over the entries;
 /// fails naming the entry when it exceeds `tolerance`.
@@ -32,6 +34,37 @@ fn assert_close(
         worst = worst.max(error);
     }
     worst
+}
+
+/// [`assert_close`] for a value of the independent oracle (`oracle`) against
+/// the generated `expected`: a failure names the oracle file to update.
+fn assert_close_to_oracle(
+    what: &str,
+    rows: usize,
+    oracle: &[f64],
+    generated: &[f64],
+    tolerance: f64,
+    floor: f64,
+) -> f64 {
+    assert_eq!(oracle.len(), generated.len(), "{what}: lengths");
+    let mut worst = (0.0_f64, 0);
+    for (k, (&a, &e)) in oracle.iter().zip(generated).enumerate() {
+        let error = (a - e).abs() / e.abs().max(floor);
+        if error.is_nan() || error > worst.0 {
+            worst = (error, k);
+        }
+    }
+    let (error, k) = worst;
+    assert_agrees_with_oracle(what, oracle::quadrotor::SOURCE, error, tolerance, || {
+        format!(
+            "at the benchmark's operating point, entry [{}, {}]: oracle {:e} vs generated {:e}",
+            k % rows,
+            k / rows,
+            oracle[k],
+            generated[k]
+        )
+    });
+    error
 }
 
 /// Strictly relative, and exact where the generated value is 0.
@@ -67,17 +100,27 @@ fn casadi_c_matches_generated_rust() {
     worst = worst.max(assert_relative("B of f_A_B", 12, &cb, &b2, 1e-12));
     println!("CasADi C: worst relative error {worst:e}");
 
-    // CasADi's patterns are the IR's: every entry outside them is 0 in the
-    // generated Rust, and those inside are structurally non-zero here.
+    // CasADi's patterns are the IR's (generated/ir/quadrotor.json): every
+    // entry outside them is 0 in the generated Rust, and those inside are
+    // structurally non-zero here.
+    let ir = ir::load("quadrotor");
+    let ir_a = ir::nonzero_positions(&ir, "jacobians", "A");
+    let ir_b = ir::nonzero_positions(&ir, "jacobians", "B");
     assert_eq!(
-        (casadi.a_pattern().nnz(), casadi.b_pattern().nnz()),
-        (60, 24)
+        casadi.a_pattern().positions().collect::<Vec<_>>(),
+        ir_a,
+        "A: CasADi's C and the IR have different non-zeros; run `make generate`"
+    );
+    assert_eq!(
+        casadi.b_pattern().positions().collect::<Vec<_>>(),
+        ir_b,
+        "B: CasADi's C and the IR have different non-zeros; run `make generate`"
     );
     for (row, col) in casadi.a_pattern().positions() {
         assert_ne!(a[row + 12 * col], 0.0, "A[{row}, {col}] is structural");
     }
     let (a_nz, b_nz) = casadi.jacobian_nonzeros(x, u).unwrap();
-    assert_eq!(a_nz.len() + b_nz.len(), 84);
+    assert_eq!(a_nz.len() + b_nz.len(), ir_a.len() + ir_b.len());
 }
 
 #[test]
@@ -88,9 +131,9 @@ fn forward_ad_of_the_handwritten_model_matches_generated_jacobians() {
     let (ad_f, ad_a, ad_b) =
         forward_ad::dynamics_and_jacobians(&point.x, &point.u, point.model.params());
     let worst = [
-        assert_close("AD f", 12, &ad_f, &f, 1e-10, 1.0),
-        assert_close("AD A", 12, &ad_a, &a, 1e-10, 1.0),
-        assert_close("AD B", 12, &ad_b, &b, 1e-10, 1.0),
+        assert_close_to_oracle("f (forward AD)", 12, &ad_f, &f, 1e-10, 1.0),
+        assert_close_to_oracle("A (forward AD)", 12, &ad_a, &a, 1e-10, 1.0),
+        assert_close_to_oracle("B (forward AD)", 12, &ad_b, &b, 1e-10, 1.0),
     ];
     println!(
         "forward AD: worst scaled error f {:e}, A {:e}, B {:e}",
@@ -105,7 +148,7 @@ fn handwritten_model_matches_generated_dynamics() {
     let point = OperatingPoint::new();
     let f = point.model.dynamics(&point.x, &point.u);
     let hand = reference::dynamics(&point.x, &point.u, point.model.params());
-    assert_close("hand-written f", 12, &hand, &f, 1e-12, 1.0);
+    assert_close_to_oracle("f (hand-written)", 12, &hand, &f, 1e-12, 1.0);
 }
 
 #[test]

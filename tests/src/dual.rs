@@ -1,48 +1,14 @@
-//! Forward-mode dual numbers with a fixed-width gradient, and the [`Scalar`]
-//! trait that lets [`reference`](mod@crate::reference) run on `f64` or on [`Dual`].
+//! Forward-mode dual numbers with a fixed-width gradient: the [`Scalar`] on
+//! which the [`oracle`](crate::oracle) computes its own derivatives.
 //!
 //! `Dual<N>` carries a value and its derivatives with respect to `N` seeded
 //! variables, so one evaluation of `f` gives all of its `N` directional
 //! derivatives (vector forward mode). Operations with a plain `f64`
 //! (parameters, constants) skip the gradient of the constant.
 
-use std::ops::{Add, Div, Mul, Neg, Sub};
+use core::ops::{Add, Div, Mul, Neg, Sub};
 
-/// What the hand-written model needs of a number.
-pub trait Scalar:
-    Copy
-    + Add<Output = Self>
-    + Sub<Output = Self>
-    + Mul<Output = Self>
-    + Div<Output = Self>
-    + Neg<Output = Self>
-    + Add<f64, Output = Self>
-    + Sub<f64, Output = Self>
-    + Mul<f64, Output = Self>
-    + Div<f64, Output = Self>
-{
-    /// Sine.
-    #[must_use]
-    fn sin(self) -> Self;
-    /// Cosine.
-    #[must_use]
-    fn cos(self) -> Self;
-    /// Tangent.
-    #[must_use]
-    fn tan(self) -> Self;
-}
-
-impl Scalar for f64 {
-    fn sin(self) -> Self {
-        f64::sin(self)
-    }
-    fn cos(self) -> Self {
-        f64::cos(self)
-    }
-    fn tan(self) -> Self {
-        f64::tan(self)
-    }
-}
+use crate::scalar::Scalar;
 
 /// A value and its gradient with respect to `N` variables.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -194,6 +160,10 @@ impl<const N: usize> Div<f64> for Dual<N> {
 
 impl<const N: usize> Scalar for Dual<N> {
     #[inline]
+    fn from_f64(value: f64) -> Self {
+        Self::constant(value)
+    }
+    #[inline]
     fn sin(self) -> Self {
         self.chain(self.value.sin(), self.value.cos())
     }
@@ -205,6 +175,11 @@ impl<const N: usize> Scalar for Dual<N> {
     fn tan(self) -> Self {
         let tan = self.value.tan();
         self.chain(tan, 1.0 + tan * tan)
+    }
+    #[inline]
+    fn sqrt(self) -> Self {
+        let root = self.value.sqrt();
+        self.chain(root, 0.5 / root)
     }
 }
 
@@ -241,6 +216,8 @@ mod tests {
         check(dx.sin(), x.sin(), [x.cos(), 0.0]);
         check(dx.cos(), x.cos(), [-x.sin(), 0.0]);
         check(dx.tan(), x.tan(), [1.0 / (x.cos() * x.cos()), 0.0]);
+        check(dx.sqrt(), x.sqrt(), [0.5 / x.sqrt(), 0.0]);
         check(Dual::constant(5.0), 5.0, [0.0, 0.0]);
+        check(Dual::from_f64(5.0), 5.0, [0.0, 0.0]);
     }
 }
