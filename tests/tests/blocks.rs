@@ -3,6 +3,7 @@
 
 use drone_dynamics::blocks;
 use dronegen_tests::compare::{assert_agrees_with_oracle, entry_relative_error};
+use dronegen_tests::oracle::frames::Attitude;
 use dronegen_tests::oracle::vector::column_major;
 use dronegen_tests::oracle::{Airframe, frames, rotors};
 use dronegen_tests::{SplitMix64, sampling};
@@ -85,14 +86,14 @@ fn blocks_match_reference() {
             "gravity_body",
             frames::SOURCE,
             &blocks::gravity_body(&euler, &[m, g]),
-            &frames::gravity_body(&euler, m, g),
+            &frames::gravity_body(&Attitude::new(&euler), m, g),
             &point,
         );
         worst.check(
             "velocity_ned",
             frames::SOURCE,
             &blocks::velocity_ned(&euler, &velocity),
-            &frames::velocity_ned(&euler, &velocity),
+            &frames::velocity_ned(&Attitude::new(&euler), &velocity),
             &point,
         );
         worst.check(

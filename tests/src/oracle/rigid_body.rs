@@ -6,9 +6,9 @@
 
 use nalgebra::{SMatrix, SVector};
 
-use super::frames::{euler_rate_matrix_inverse, rotation_earth_to_body};
+use super::frames::{Attitude, euler_rate_matrix_inverse, gravity_body, velocity_ned};
 use super::params::MassProperties;
-use super::vector::{Vec3, add, cross, inverse, mat_vec, sub, transpose, zero};
+use super::vector::{Vec3, add, cross, inverse, mat_vec, sub, zero};
 use crate::dual::Dual;
 use crate::forward_ad::linearize;
 use crate::scalar::Scalar;
@@ -42,11 +42,10 @@ pub fn equations_of_motion<S: Scalar>(
     let j = body.inertia();
     let j_inv = inverse(&j).expect("inertia matrix must be invertible");
 
-    let r_eb = rotation_earth_to_body(&euler);
-    let position_dot = mat_vec(&transpose(&r_eb), &velocity);
+    let attitude = Attitude::new(&euler);
+    let position_dot = velocity_ned(&attitude, &velocity);
     let euler_dot = mat_vec(&euler_rate_matrix_inverse(&euler), &omega);
-    // F_g^b = R_E^b * [0, 0, m*g]: the last column of R_E^b times the weight.
-    let gravity = r_eb.map(|row| row[2] * (body.m * body.g));
+    let gravity = gravity_body(&attitude, body.m, body.g);
     let velocity_dot = sub(
         &add(force, &gravity).map(|f| f / body.m),
         &cross(&omega, &velocity),

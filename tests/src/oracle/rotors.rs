@@ -4,7 +4,7 @@
 use core::f64::consts::PI;
 
 use super::params::Airframe;
-use super::vector::{Vec3, add, cross, mat_vec, scale, zero};
+use super::vector::{Vec3, add, mat_vec, scale};
 use crate::scalar::Scalar;
 
 /// This file, for failure messages.
@@ -50,9 +50,9 @@ pub fn rotor_thrust_torque<S: Scalar>(
 }
 
 /// Total rotor force `F_T` (N) and moment `[L, M, N]` (N m) on the airframe,
-/// body axes. Each rotor pushes along `-z_b` with `T_i` at its hub, so it adds
-/// `r_i x [0, 0, -T_i]` to the moment; its drag torque reacts on the airframe
-/// as `-s_i*Q_i` about `z_b`.
+/// body axes. Each rotor pushes along `-z_b` with `T_i` at its hub
+/// `r_i = [x_i, y_i, 0]`, so it adds `r_i x [0, 0, -T_i] = [-y_i T_i, x_i T_i, 0]`
+/// to the moment; its drag torque reacts on the airframe as `-s_i*Q_i` about `z_b`.
 #[must_use]
 pub fn rotor_forces_moments<S: Scalar>(
     n: &[S; 4],
@@ -60,15 +60,16 @@ pub fn rotor_forces_moments<S: Scalar>(
     p: &Airframe,
 ) -> (Vec3<S>, Vec3<S>) {
     let (thrust, torque) = rotor_thrust_torque(n, velocity_body, p);
-    let (mut force, mut moment) = (zero(), zero());
+    let o = S::from_f64(0.0);
+    let (mut total_thrust, mut moment) = (o, [o; 3]);
     for i in 0..4 {
-        let (o, t) = (S::from_f64(0.0), thrust[i]);
-        let f_i = [o, o, -t];
-        force = add(&force, &f_i);
-        moment = add(&moment, &cross(&rotor_position(i, p), &f_i));
-        moment = add(&moment, &[o, o, -(torque[i] * SPIN[i])]);
+        let [x_i, y_i, _] = rotor_position(i, p);
+        total_thrust = total_thrust + thrust[i];
+        moment[0] = moment[0] - thrust[i] * y_i;
+        moment[1] = moment[1] + thrust[i] * x_i;
+        moment[2] = moment[2] - torque[i] * SPIN[i];
     }
-    (force, moment)
+    ([o, o, -total_thrust], moment)
 }
 
 /// Drag `F_A = -rho*CT0*D^4*(n1^2 + n2^2 + n3^2 + n4^2)*Kc*V^b` (N), seed eq. 18.
@@ -82,12 +83,9 @@ pub fn drag_force<S: Scalar>(velocity_body: &Vec3<S>, n: &[S; 4], p: &Airframe) 
 /// Rotor angular momentum `h_r = sum_i Jp * 2*pi*n_i * s_i * z_b` (kg m^2/s).
 #[must_use]
 pub fn rotor_angular_momentum<S: Scalar>(n: &[S; 4], p: &Airframe) -> Vec3<S> {
-    let mut h = zero();
-    for i in 0..4 {
-        let o = S::from_f64(0.0);
-        h = add(&h, &[o, o, n[i] * (p.jp * 2.0 * PI * SPIN[i])]);
-    }
-    h
+    let o = S::from_f64(0.0);
+    let spin_sum = (0..4).fold(o, |sum, i| sum + n[i] * SPIN[i]);
+    [o, o, spin_sum * (p.jp * 2.0 * PI)]
 }
 
 /// Total angular momentum `H_total = J*omega + h_r` (kg m^2/s), a vector.

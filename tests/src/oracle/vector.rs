@@ -1,10 +1,9 @@
 //! Three-vectors and 3x3 matrices as plain arrays: `[S; 3]` and `[[S; 3]; 3]`,
 //! a matrix stored row by row, as `MODEL.md` writes its matrices.
 //!
-//! The functions that mix `f64` constants (inertia, rotor positions) with
-//! [`Scalar`] values are generic over the constant's type `A`, so one
-//! function serves `f64` with `f64`, a dual number with `f64` and a dual
-//! number with a dual number.
+//! [`mat_vec`] is generic over the matrix's entry type `A`, so that one
+//! function multiplies a matrix of constants (the inertia) or of [`Scalar`]
+//! values (a rotation) with a vector of [`Scalar`] values.
 
 use core::ops::Mul;
 
@@ -22,12 +21,6 @@ pub fn zero<S: Scalar>() -> Vec3<S> {
     [S::from_f64(0.0); 3]
 }
 
-/// A matrix of constants as a matrix of `S`.
-#[must_use]
-pub fn matrix<S: Scalar>(m: &Mat3<f64>) -> Mat3<S> {
-    m.map(|row| row.map(S::from_f64))
-}
-
 /// `a + b`.
 #[must_use]
 pub fn add<S: Scalar>(a: &Vec3<S>, b: &Vec3<S>) -> Vec3<S> {
@@ -42,17 +35,17 @@ pub fn sub<S: Scalar>(a: &Vec3<S>, b: &Vec3<S>) -> Vec3<S> {
 
 /// `v * k`.
 #[must_use]
-pub fn scale<A: Copy, S: Scalar + Mul<A, Output = S>>(v: &Vec3<S>, k: A) -> Vec3<S> {
+pub fn scale<S: Scalar>(v: &Vec3<S>, k: S) -> Vec3<S> {
     [v[0] * k, v[1] * k, v[2] * k]
 }
 
 /// The cross product `a x b`.
 #[must_use]
-pub fn cross<A: Copy, S: Scalar + Mul<A, Output = S>>(a: &Vec3<A>, b: &Vec3<S>) -> Vec3<S> {
+pub fn cross<S: Scalar>(a: &Vec3<S>, b: &Vec3<S>) -> Vec3<S> {
     [
-        b[2] * a[1] - b[1] * a[2],
-        b[0] * a[2] - b[2] * a[0],
-        b[1] * a[0] - b[0] * a[1],
+        a[1] * b[2] - a[2] * b[1],
+        a[2] * b[0] - a[0] * b[2],
+        a[0] * b[1] - a[1] * b[0],
     ]
 }
 
