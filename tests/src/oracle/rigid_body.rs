@@ -53,14 +53,8 @@ pub fn equations_of_motion<S: Scalar>(
     let momentum = add(&mat_vec(&j, &omega), rotor_momentum);
     let rates_dot = mat_vec(&j_inv, &sub(moment, &cross(&omega, &momentum)));
 
-    let mut xdot = x.map(|_| S::from_f64(0.0));
-    for (k, block) in [position_dot, euler_dot, velocity_dot, rates_dot]
-        .iter()
-        .enumerate()
-    {
-        xdot[3 * k..3 * k + 3].copy_from_slice(block);
-    }
-    xdot
+    let blocks = [position_dot, euler_dot, velocity_dot, rates_dot];
+    core::array::from_fn(|k| blocks[k / 3][k % 3])
 }
 
 /// `x_dot` of the `rigid_body` model, input `u = [X, Y, Z, L, M, N]` (N, N m).
