@@ -1,10 +1,13 @@
 //! The generated building blocks (`drone_dynamics::blocks`) against the
-//! reference, at random points.
+//! independent oracle, at random points.
 
 use drone_dynamics::blocks;
-use dronegen_tests::compare::entry_relative_error;
-use dronegen_tests::{SplitMix64, frames, rotors, sampling};
-use nalgebra::{Matrix3, Matrix4, Vector3, Vector4};
+use dronegen_tests::compare::{assert_agrees_with_oracle, entry_relative_error};
+use dronegen_tests::oracle::frames::Attitude;
+use dronegen_tests::oracle::vector::column_major;
+use dronegen_tests::oracle::{Airframe, frames, rotors};
+use dronegen_tests::{Dual, SplitMix64, sampling};
+use nalgebra::Matrix3;
 
 const SAMPLES: usize = 1000;
 
@@ -22,19 +25,19 @@ fn error(got: &[f64], expected: &[f64]) -> f64 {
 struct Worst(Vec<(&'static str, f64)>);
 
 impl Worst {
+    /// `source`: the oracle file that computed `expected`.
     fn check(
         &mut self,
         name: &'static str,
+        source: &str,
         got: &[f64],
         expected: &[f64],
         point: &dyn Fn() -> String,
     ) {
         let err = error(got, expected);
-        assert!(
-            err <= TOLERANCE,
-            "{name}: error {err:e}\n got      {got:?}\n expected {expected:?}\n at {}",
-            point()
-        );
+        assert_agrees_with_oracle(&format!("blocks::{name}"), source, err, TOLERANCE, || {
+            format!(" got      {got:?}\n expected {expected:?}\n at {}", point())
+        });
         match self.0.iter_mut().find(|(n, _)| *n == name) {
             Some((_, w)) => *w = w.max(err),
             None => self.0.push((name, err)),
@@ -42,165 +45,153 @@ impl Worst {
     }
 }
 
-fn matrix(m: &Matrix3<f64>) -> Vec<f64> {
-    m.as_slice().to_vec() // column-major, like the generated output
-}
-
-/// `dR_x/dphi = [[0, 0, 0], [0, -s, c], [0, -c, -s]]`, by hand.
-#[rustfmt::skip]
-fn rot_x_derivative(phi: f64) -> Matrix3<f64> {
-    let (s, c) = phi.sin_cos();
-    Matrix3::new(
-        0.0, 0.0, 0.0,
-        0.0, -s, c,
-        0.0, -c, -s,
-    )
-}
-
-/// `dR_y/dtheta = [[-s, 0, -c], [0, 0, 0], [c, 0, -s]]`, by hand.
-#[rustfmt::skip]
-fn rot_y_derivative(theta: f64) -> Matrix3<f64> {
-    let (s, c) = theta.sin_cos();
-    Matrix3::new(
-        -s, 0.0, -c,
-        0.0, 0.0, 0.0,
-        c, 0.0, -s,
-    )
-}
-
 #[test]
 fn blocks_match_reference() {
     let mut rng = SplitMix64::new(0xb10c_0001);
     let mut worst = Worst(Vec::new());
     for _ in 0..SAMPLES {
-        let airframe = sampling::airframe(&mut rng);
-        let params = airframe.to_array();
+        let generated_params = sampling::airframe(&mut rng);
+        let params = generated_params.to_array();
+        let airframe = Airframe::from(&generated_params);
         let x = sampling::state(&mut rng);
-        let n = sampling::rotor_speeds(&mut rng, &airframe);
+        let n = sampling::rotor_speeds(&mut rng, &generated_params);
         let euler = [x[3], x[4], x[5]];
         let velocity = [x[6], x[7], x[8]];
         let rates = [x[9], x[10], x[11]];
-        let (e, v, w, nv) = (
-            Vector3::from(euler),
-            Vector3::from(velocity),
-            Vector3::from(rates),
-            Vector4::from(n),
-        );
-        let mass_gravity = [airframe.body.m, airframe.body.g];
+        let (m, g) = (airframe.body.m, airframe.body.g);
         let point = || format!("x = {x:?}, n = {n:?}, params = {params:?}");
 
         worst.check(
             "rotation_earth_to_body",
+            frames::SOURCE,
             &blocks::rotation_earth_to_body(&euler),
-            &matrix(&frames::rotation_earth_to_body(&e)),
+            &column_major(&frames::rotation_earth_to_body(&euler)),
             &point,
         );
         worst.check(
             "euler_rate_matrix",
+            frames::SOURCE,
             &blocks::euler_rate_matrix(&euler),
-            &matrix(&frames::euler_rate_matrix(&e)),
+            &column_major(&frames::euler_rate_matrix(&euler)),
             &point,
         );
         worst.check(
             "euler_rate_matrix_inverse",
+            frames::SOURCE,
             &blocks::euler_rate_matrix_inverse(&euler),
-            &matrix(&frames::euler_rate_matrix_inverse(&e)),
+            &column_major(&frames::euler_rate_matrix_inverse(&euler)),
             &point,
         );
         worst.check(
             "gravity_body",
-            &blocks::gravity_body(&euler, &mass_gravity),
-            frames::gravity_body(&e, airframe.body.m, airframe.body.g).as_slice(),
+            frames::SOURCE,
+            &blocks::gravity_body(&euler, &[m, g]),
+            &frames::gravity_body(&Attitude::new(&euler), m, g),
             &point,
         );
         worst.check(
             "velocity_ned",
+            frames::SOURCE,
             &blocks::velocity_ned(&euler, &velocity),
-            frames::velocity_ned(&e, &v).as_slice(),
+            &frames::velocity_ned(&Attitude::new(&euler), &velocity),
             &point,
         );
-        // the NED velocity of this sample read as V^E: V^b = R_E^b V^E and its
-        // derivatives by roll and pitch, product rule on R_x R_y R_z
+        // The NED velocity of this sample read as V^E: V^b = R_E^b V^E, and its
+        // derivatives by roll and pitch by forward AD through the oracle.
         let (v_b, dv_b) = blocks::velocity_body(&euler, &velocity);
-        let (r_x, r_y, r_z) = (
-            frames::rot_x(euler[0]),
-            frames::rot_y(euler[1]),
-            frames::rot_z(euler[2]),
-        );
         worst.check(
             "velocity_body (V_b)",
+            frames::SOURCE,
             &v_b,
-            (frames::rotation_earth_to_body(&e) * v).as_slice(),
+            &Attitude::new(&euler).earth_to_body(&velocity),
             &point,
         );
-        let dv_phi = rot_x_derivative(euler[0]) * r_y * r_z * v;
-        let dv_theta = r_x * rot_y_derivative(euler[1]) * r_z * v;
+        let tilted = [
+            Dual::<2>::variable(euler[0], 0),
+            Dual::<2>::variable(euler[1], 1),
+            Dual::<2>::constant(euler[2]),
+        ];
+        let v_dual = Attitude::new(&tilted).earth_to_body(&velocity.map(Dual::<2>::constant));
+        let dv_ref: Vec<f64> = (0..2)
+            .flat_map(|angle| v_dual.iter().map(move |v| v.grad[angle]))
+            .collect();
         worst.check(
             "velocity_body (dV_b)",
+            frames::SOURCE,
             &dv_b,
-            &[dv_phi.as_slice(), dv_theta.as_slice()].concat(),
+            &dv_ref,
             &point,
         );
         worst.check(
             "drag_force",
+            rotors::SOURCE,
             &blocks::drag_force(&velocity, &n, &params),
-            rotors::drag_force(&v, &nv, &airframe).as_slice(),
+            &rotors::drag_force(&velocity, &n, &airframe),
             &point,
         );
         let (thrust, torque) = blocks::rotor_thrust_torque(&n, &velocity, &params);
-        let (thrust_ref, torque_ref) = rotors::rotor_thrust_torque(&nv, &v, &airframe);
+        let (thrust_ref, torque_ref) = rotors::rotor_thrust_torque(&n, &velocity, &airframe);
         worst.check(
             "rotor_thrust_torque (T)",
+            rotors::SOURCE,
             &thrust,
-            thrust_ref.as_slice(),
+            &thrust_ref,
             &point,
         );
         worst.check(
             "rotor_thrust_torque (Q)",
+            rotors::SOURCE,
             &torque,
-            torque_ref.as_slice(),
+            &torque_ref,
             &point,
         );
         let (force, moment) = blocks::rotor_forces_moments(&n, &velocity, &params);
-        let (force_ref, moment_ref) = rotors::rotor_forces_moments(&nv, &v, &airframe);
+        let (force_ref, moment_ref) = rotors::rotor_forces_moments(&n, &velocity, &airframe);
         worst.check(
             "rotor_forces_moments (F_T)",
+            rotors::SOURCE,
             &force,
-            force_ref.as_slice(),
+            &force_ref,
             &point,
         );
         worst.check(
             "rotor_forces_moments (L M N)",
+            rotors::SOURCE,
             &moment,
-            moment_ref.as_slice(),
+            &moment_ref,
             &point,
         );
-        // at rest the reference wrench is G [n1^2 .. n4^2]: T = -F_T[z], then L, M, N
-        let g = Matrix4::from_column_slice(&blocks::allocation_matrix(&params));
-        let (force_rest, moment_rest) =
-            rotors::rotor_forces_moments(&nv, &Vector3::zeros(), &airframe);
-        let wrench_rest = Vector4::new(
+        // At rest the oracle's wrench is G [n1^2 .. n4^2]: T = -F_T[z], then L, M, N.
+        let g = blocks::allocation_matrix(&params);
+        let (force_rest, moment_rest) = rotors::rotor_forces_moments(&n, &[0.0; 3], &airframe);
+        let wrench_rest = [
             -force_rest[2],
             moment_rest[0],
             moment_rest[1],
             moment_rest[2],
-        );
+        ];
+        let wrench: Vec<f64> = (0..4)
+            .map(|row| (0..4).map(|col| g[row + 4 * col] * n[col] * n[col]).sum())
+            .collect();
         worst.check(
             "allocation_matrix (T)",
-            &[(g * nv.component_mul(&nv))[0]],
-            &[wrench_rest[0]],
+            rotors::SOURCE,
+            &wrench[..1],
+            &wrench_rest[..1],
             &point,
         );
         worst.check(
             "allocation_matrix (L M N)",
-            &(g * nv.component_mul(&nv)).as_slice()[1..],
-            &wrench_rest.as_slice()[1..],
+            rotors::SOURCE,
+            &wrench[1..],
+            &wrench_rest[1..],
             &point,
         );
         worst.check(
             "angular_momentum",
+            rotors::SOURCE,
             &blocks::angular_momentum(&rates, &n, &params),
-            rotors::angular_momentum(&w, &nv, &airframe).as_slice(),
+            &rotors::angular_momentum(&rates, &n, &airframe),
             &point,
         );
     }
