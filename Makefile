@@ -29,6 +29,7 @@ venv: $(VENV)/.installed
 generate: venv
 	$(PY) codegen/export.py --out generated/ir
 	$(PY) codegen/export_c.py --out crates/bench/casadi
+	$(PY) codegen/export_wrenfold.py --out crates/bench/wrenfold
 
 build:
 	$(CARGO) build --release -p dronegen-cli
@@ -64,6 +65,7 @@ test-python: venv
 check-ir: venv
 	$(PY) codegen/export.py --check generated/ir
 	$(PY) codegen/export_c.py --check crates/bench/casadi
+	$(PY) codegen/export_wrenfold.py --check crates/bench/wrenfold
 
 # Speed is measured here, never in tests: one criterion run, anchors side by side.
 bench:

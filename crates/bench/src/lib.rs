@@ -34,6 +34,7 @@ pub mod forward_ad;
 pub mod operating_point;
 pub mod reference;
 pub mod sparsity;
+pub mod wrenfold_quadrotor;
 
 pub use casadi::CasadiError;
 pub use casadi_quadrotor::CasadiQuadrotor;

@@ -1,5 +1,10 @@
-//! The flight condition every benchmark and agreement test evaluates at: not
+//! The flight conditions every benchmark and agreement test evaluates at: not
 //! hover, so that no term of `f`, `A` or `B` is trivially zero.
+//!
+//! [`OperatingPoint`] is one named condition; [`Ring`] is [`RING_LEN`] of them,
+//! varied, that the benchmarks cycle through so that no anchor is timed on
+//! one state over and over (a branch predictor or a cache of the last result
+//! would flatter it), each anchor on the same sequence.
 
 use drone_dynamics::{Quadrotor, QuadrotorParams, state};
 
@@ -67,9 +72,144 @@ impl Default for OperatingPoint {
     }
 }
 
+/// Number of operating points in a [`Ring`]: a power of two, so that cycling is a mask.
+pub const RING_LEN: usize = 64;
+
+/// [`RING_LEN`] states and rotor speeds, the same on every construction:
+/// [`STATE`] and [`ROTOR_SPEEDS`] first, then pseudo-random points of a
+/// fixed seed, each drawn uniformly from
+///
+/// - position within 50 m of the origin, `phi` and `theta` within ±0.6 rad
+///   (about 34 deg, well away from the gimbal lock at ±pi/2), any `psi`;
+/// - `u` within ±6, `v` within ±3, `w` within ±2 m/s;
+/// - `p`, `q` within ±2, `r` within ±1 rad/s;
+/// - each rotor independently 60 to 85 rev/s (hover is about 72.4).
+///
+/// [`Ring::advance`] hands them out in order, wrapping around.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Ring {
+    states: [[f64; state::LEN]; RING_LEN],
+    inputs: [[f64; 4]; RING_LEN],
+    next: usize,
+}
+
+/// Half-widths of the state's box around 0 (see [`Ring`]).
+const STATE_SPREAD: [f64; state::LEN] = [
+    50.0,
+    50.0,
+    50.0,
+    0.6,
+    0.6,
+    core::f64::consts::PI,
+    6.0,
+    3.0,
+    2.0,
+    2.0,
+    2.0,
+    1.0,
+];
+
+/// Rotor speeds of the ring, rev/s.
+const ROTOR_SPEED_RANGE: (f64, f64) = (60.0, 85.0);
+
+/// splitmix64: a fixed, well-mixed sequence without a dependency.
+struct SplitMix64(u64);
+
+impl SplitMix64 {
+    fn next_u64(&mut self) -> u64 {
+        self.0 = self.0.wrapping_add(0x9e37_79b9_7f4a_7c15);
+        let mut z = self.0;
+        z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
+        z ^ (z >> 31)
+    }
+
+    /// Uniform in `[0, 1)`, from the top 53 bits.
+    fn unit(&mut self) -> f64 {
+        #[allow(
+            clippy::cast_precision_loss,
+            reason = "a 53-bit integer is exact in an f64"
+        )]
+        let top = (self.next_u64() >> 11) as f64;
+        top / (1u64 << 53) as f64
+    }
+
+    /// Uniform in `[low, high)`.
+    fn uniform(&mut self, low: f64, high: f64) -> f64 {
+        low + (high - low) * self.unit()
+    }
+}
+
+impl Ring {
+    /// The ring (the same points on every call).
+    #[must_use]
+    pub fn new() -> Self {
+        let mut random = SplitMix64(0x5eed_d20e_9e11_0001);
+        let mut states = [[0.0; state::LEN]; RING_LEN];
+        let mut inputs = [[0.0; 4]; RING_LEN];
+        states[0] = STATE;
+        inputs[0] = ROTOR_SPEEDS;
+        for (x, u) in states.iter_mut().zip(&mut inputs).skip(1) {
+            *x = STATE_SPREAD.map(|spread| random.uniform(-spread, spread));
+            *u = [(); 4].map(|()| random.uniform(ROTOR_SPEED_RANGE.0, ROTOR_SPEED_RANGE.1));
+        }
+        Self {
+            states,
+            inputs,
+            next: 0,
+        }
+    }
+
+    /// Every point, in ring order.
+    pub fn points(&self) -> impl Iterator<Item = (&[f64; state::LEN], &[f64; 4])> {
+        self.states.iter().zip(&self.inputs)
+    }
+
+    /// The next point, then the one after it on the next call, wrapping around.
+    #[inline(always)]
+    pub fn advance(&mut self) -> (&[f64; state::LEN], &[f64; 4]) {
+        let k = self.next;
+        self.next = (k + 1) % RING_LEN;
+        (&self.states[k], &self.inputs[k])
+    }
+}
+
+impl Default for Ring {
+    fn default() -> Self {
+        Self::new()
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn ring_points_are_valid_distinct_and_cycle() {
+        let point = OperatingPoint::new();
+        let mut ring = Ring::new();
+        assert_eq!(ring, Ring::new(), "deterministic");
+        let points: Vec<_> = ring.points().map(|(x, u)| (*x, *u)).collect();
+        assert_eq!(points.len(), RING_LEN);
+        assert_eq!(points[0], (STATE, ROTOR_SPEEDS));
+        for (k, (x, u)) in points.iter().enumerate() {
+            assert!(Quadrotor::check(x, u).is_ok(), "point {k}: {x:?} {u:?}");
+            assert!(x[4].cos() > 0.8, "point {k} is near gimbal lock");
+            let xdot = point.model.dynamics(x, u);
+            assert!(xdot.iter().all(|v| v.is_finite()), "point {k}: {xdot:?}");
+            assert!(
+                points[..k]
+                    .iter()
+                    .all(|other| other.0 != *x && other.1 != *u)
+            );
+        }
+        for lap in 0..2 {
+            for (k, expected) in points.iter().enumerate() {
+                let (x, u) = ring.advance();
+                assert_eq!((x, u), (&expected.0, &expected.1), "lap {lap}, point {k}");
+            }
+        }
+    }
 
     #[test]
     fn is_valid_and_far_from_hover() {
