@@ -1,8 +1,8 @@
 # dronegen: the front door.
 #   make            regenerate the IR, build, print the hover linearization, run hover-recovery
 #   make test       every check CI runs (format, lints, Rust and Python tests, IR freshness, no_std build, docs)
-#   make generate   re-derive the model (CasADi) into generated/ir/*.json and crates/bench/casadi/*.{c,h}
-#   make bench      criterion benchmarks of the generated code against its anchors (CasADi C, AD, finite differences)
+#   make generate   re-derive the model (CasADi) into generated/ir/*.json and crates/bench/casadi/*.{c,h}, crates/bench/wrenfold/*.rs
+#   make bench      criterion benchmarks of the generated code against its anchors (CasADi C, wrenfold, AD, finite differences), one table
 
 SHELL := /bin/bash
 .SHELLFLAGS := -eu -o pipefail -c
@@ -67,9 +67,12 @@ check-ir: venv
 	$(PY) codegen/export_c.py --check crates/bench/casadi
 	$(PY) codegen/export_wrenfold.py --check crates/bench/wrenfold
 
-# Speed is measured here, never in tests: one criterion run, anchors side by side.
+# Speed is measured here, never in tests: one criterion run, anchors side by side,
+# then one table of the medians. Shorter runs: make bench BENCH_ARGS="--warm-up-time 1 --measurement-time 2"
+BENCH_ARGS ?=
 bench:
-	$(CARGO) bench -p dronegen-bench
+	$(CARGO) bench -p dronegen-bench --bench anchors -- $(BENCH_ARGS)
+	$(CARGO) run --quiet -p dronegen-bench --bin bench_table
 
 clean:
 	$(CARGO) clean

@@ -6,27 +6,55 @@
 //! - `casadi_c`: CasADi's C code (`-O3`) through FFI, writing only the 60 + 24
 //!   structural non-zeros of `A` and `B` into buffers it is handed, as CasADi
 //!   does (the Rust returns all 144 + 48 entries, zeros included);
+//! - `wrenfold`: wrenfold's generated Rust of MODEL.md, returning all entries
+//!   like the generated Rust (`dynamics` and the fused `dynamics_and_jacobians`;
+//!   it has no function for `A` and `B` alone);
 //! - `handwritten`: `f` written by hand from MODEL.md, on `f64`;
 //! - `finite_diff`: central differences, 2 * (12 + 4) calls of the generated `f`;
 //! - `forward_ad`: one evaluation of the hand-written `f` on 16-wide dual numbers.
 //!
-//! Inputs pass through `black_box`, the model too, so that no parameter is
+//! Every call takes the next state and rotor speeds of a [`Ring`] of 64
+//! varied operating points, the same sequence for every anchor, so that no
+//! anchor is timed on one input over and over. Inputs pass through
+//! `black_box`, the model and parameters too, so that nothing is
 //! constant-folded into the inlined generated code. Outputs are kept alive by
-//! `black_box(&out)`, which takes their address without copying them: CasADi's
-//! C writes into buffers it is handed, the Rust returns arrays by value, and
-//! neither should pay for moving a 1.6 kB result around.
+//! `black_box(&out)`, which takes their address without copying them:
+//! CasADi's C writes into buffers it is handed, the Rust returns arrays by
+//! value, and neither should pay for moving a 1.6 kB result around.
+//!
+//! `make bench` runs this, then `bench_table` (`src/bin/bench_table.rs`)
+//! prints the medians side by side.
 
 use std::hint::black_box;
 use std::time::Duration;
 
-use criterion::{Criterion, criterion_group, criterion_main};
+use criterion::measurement::WallTime;
+use criterion::{BenchmarkGroup, Criterion, criterion_group, criterion_main};
 use drone_dynamics::quadrotor;
-use dronegen_bench::{CasadiQuadrotor, OperatingPoint, finite_difference, forward_ad, reference};
+use dronegen_bench::operating_point::Ring;
+use dronegen_bench::{
+    CasadiQuadrotor, OperatingPoint, finite_difference, forward_ad, reference, wrenfold_quadrotor,
+};
 
 /// Keeps `out` observable without moving it.
 #[inline(always)]
 fn consume<T>(out: T) {
     black_box(&out);
+}
+
+/// Benchmarks `call` as `name`, on the next point of a fresh [`Ring`] at every iteration.
+fn on_ring(
+    group: &mut BenchmarkGroup<'_, WallTime>,
+    name: &str,
+    mut call: impl FnMut(&[f64; 12], &[f64; 4]),
+) {
+    let mut ring = Ring::new();
+    group.bench_function(name, |b| {
+        b.iter(|| {
+            let (x, u) = ring.advance();
+            call(black_box(x), black_box(u));
+        });
+    });
 }
 
 fn casadi(point: &OperatingPoint) -> CasadiQuadrotor {
@@ -37,37 +65,22 @@ fn dynamics(c: &mut Criterion) {
     let point = OperatingPoint::new();
     let params = point.param_array();
     let mut casadi = casadi(&point);
-    let (x, u, model) = (&point.x, &point.u, &point.model);
+    let model = &point.model;
     let mut group = c.benchmark_group("f");
-    group.bench_function("rust_raw", |b| {
-        b.iter(|| {
-            consume(quadrotor::dynamics(
-                black_box(x),
-                black_box(u),
-                black_box(&params),
-            ))
-        });
+    on_ring(&mut group, "rust_raw", |x, u| {
+        consume(quadrotor::dynamics(x, u, black_box(&params)));
     });
-    group.bench_function("rust_model", |b| {
-        b.iter(|| consume(black_box(model).dynamics(black_box(x), black_box(u))));
+    on_ring(&mut group, "rust_model", |x, u| {
+        consume(black_box(model).dynamics(x, u));
     });
-    group.bench_function("casadi_c", |b| {
-        b.iter(|| {
-            consume(
-                casadi
-                    .dynamics(black_box(x), black_box(u))
-                    .expect("CasADi C call"),
-            )
-        });
+    on_ring(&mut group, "casadi_c", |x, u| {
+        consume(casadi.dynamics(x, u).expect("CasADi C call"));
     });
-    group.bench_function("handwritten", |b| {
-        b.iter(|| {
-            consume(reference::dynamics(
-                black_box(x),
-                black_box(u),
-                black_box(model).params(),
-            ))
-        });
+    on_ring(&mut group, "wrenfold", |x, u| {
+        consume(wrenfold_quadrotor::dynamics(x, u, black_box(&params)));
+    });
+    on_ring(&mut group, "handwritten", |x, u| {
+        consume(reference::dynamics(x, u, black_box(model).params()));
     });
     group.finish();
 }
@@ -76,46 +89,22 @@ fn jacobians(c: &mut Criterion) {
     let point = OperatingPoint::new();
     let params = point.param_array();
     let mut casadi = casadi(&point);
-    let (x, u, model) = (&point.x, &point.u, &point.model);
+    let model = &point.model;
     let mut group = c.benchmark_group("A_B");
-    group.bench_function("rust_raw", |b| {
-        b.iter(|| {
-            consume(quadrotor::jacobians(
-                black_box(x),
-                black_box(u),
-                black_box(&params),
-            ))
-        });
+    on_ring(&mut group, "rust_raw", |x, u| {
+        consume(quadrotor::jacobians(x, u, black_box(&params)));
     });
-    group.bench_function("rust_model", |b| {
-        b.iter(|| consume(black_box(model).jacobians(black_box(x), black_box(u))));
+    on_ring(&mut group, "rust_model", |x, u| {
+        consume(black_box(model).jacobians(x, u));
     });
-    group.bench_function("casadi_c", |b| {
-        b.iter(|| {
-            consume(
-                casadi
-                    .jacobian_nonzeros(black_box(x), black_box(u))
-                    .expect("CasADi C call"),
-            )
-        });
+    on_ring(&mut group, "casadi_c", |x, u| {
+        consume(casadi.jacobian_nonzeros(x, u).expect("CasADi C call"));
     });
-    group.bench_function("finite_diff", |b| {
-        b.iter(|| {
-            consume(finite_difference::jacobians(
-                black_box(model),
-                black_box(x),
-                black_box(u),
-            ))
-        });
+    on_ring(&mut group, "finite_diff", |x, u| {
+        consume(finite_difference::jacobians(black_box(model), x, u));
     });
-    group.bench_function("forward_ad", |b| {
-        b.iter(|| {
-            consume(forward_ad::jacobians(
-                black_box(x),
-                black_box(u),
-                black_box(model).params(),
-            ))
-        });
+    on_ring(&mut group, "forward_ad", |x, u| {
+        consume(forward_ad::jacobians(x, u, black_box(model).params()));
     });
     group.finish();
 }
@@ -124,37 +113,34 @@ fn dynamics_and_jacobians(c: &mut Criterion) {
     let point = OperatingPoint::new();
     let params = point.param_array();
     let mut casadi = casadi(&point);
-    let (x, u, model) = (&point.x, &point.u, &point.model);
+    let model = &point.model;
     let mut group = c.benchmark_group("f_A_B");
-    group.bench_function("rust_raw", |b| {
-        b.iter(|| {
-            consume(quadrotor::dynamics_and_jacobians(
-                black_box(x),
-                black_box(u),
-                black_box(&params),
-            ))
-        });
+    on_ring(&mut group, "rust_raw", |x, u| {
+        consume(quadrotor::dynamics_and_jacobians(x, u, black_box(&params)));
     });
-    group.bench_function("rust_model", |b| {
-        b.iter(|| consume(black_box(model).dynamics_and_jacobians(black_box(x), black_box(u))));
+    on_ring(&mut group, "rust_model", |x, u| {
+        consume(black_box(model).dynamics_and_jacobians(x, u));
     });
-    group.bench_function("casadi_c", |b| {
-        b.iter(|| {
-            consume(
-                casadi
-                    .dynamics_and_jacobian_nonzeros(black_box(x), black_box(u))
-                    .expect("CasADi C call"),
-            );
-        });
+    on_ring(&mut group, "casadi_c", |x, u| {
+        consume(
+            casadi
+                .dynamics_and_jacobian_nonzeros(x, u)
+                .expect("CasADi C call"),
+        );
     });
-    group.bench_function("forward_ad", |b| {
-        b.iter(|| {
-            consume(forward_ad::dynamics_and_jacobians(
-                black_box(x),
-                black_box(u),
-                black_box(model).params(),
-            ))
-        });
+    on_ring(&mut group, "wrenfold", |x, u| {
+        consume(wrenfold_quadrotor::dynamics_and_jacobians(
+            x,
+            u,
+            black_box(&params),
+        ));
+    });
+    on_ring(&mut group, "forward_ad", |x, u| {
+        consume(forward_ad::dynamics_and_jacobians(
+            x,
+            u,
+            black_box(model).params(),
+        ));
     });
     group.finish();
 }

@@ -2,20 +2,27 @@
 //!
 //! `make bench` (`cargo bench -p dronegen-bench`) times the generated Rust
 //! side by side with what it should be measured against, in one criterion run
-//! (`benches/anchors.rs`), one group per quantity (`f`, `A_B`, `f_A_B`):
+//! (`benches/anchors.rs`), one group per quantity (`f`, `A_B`, `f_A_B`), then
+//! prints the medians as one table (`src/bin/bench_table.rs`):
 //!
 //! - [`casadi`]: CasADi's own C code of the same functions
 //!   (`casadi/quadrotor.c`, written by `codegen/export_c.py`), compiled with
 //!   `-O3` and called through its C calling convention ([`CasadiQuadrotor`]).
+//! - [`wrenfold_quadrotor`]: wrenfold's generated Rust of the same model,
+//!   written in wrenfold's Python API from MODEL.md by
+//!   `codegen/export_wrenfold.py`, independently of the CasADi derivation
+//!   (`wrenfold/quadrotor.rs`).
 //! - [`finite_difference`]: central differences of the generated `f`, the
 //!   cheapest way to get `A` and `B` without a derivation.
 //! - [`forward_ad`]: forward-mode automatic differentiation with [`dual`]
 //!   numbers through [`reference`](mod@reference), a hand-written `f` of MODEL.md that shares
 //!   no code with the derivation.
 //!
-//! [`operating_point`] is the flight condition every benchmark evaluates at.
-//! `tests/anchors_agree.rs` checks that each anchor computes the generated
-//! code's numbers, so a benchmark cannot silently compare different things.
+//! [`operating_point`] holds the flight conditions: one named point, and the
+//! ring of 64 varied points every benchmark cycles through.
+//! `tests/anchors_agree.rs` and `tests/wrenfold_agrees.rs` check that each
+//! anchor computes the generated code's numbers, so a benchmark cannot
+//! silently compare different things.
 //!
 //! The only `unsafe` of the workspace outside generated code is the FFI in
 //! [`casadi`], each block with its reason.

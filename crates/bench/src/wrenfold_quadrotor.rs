@@ -96,14 +96,14 @@ pub fn dynamics_and_jacobians(
     u: &[f64; NU],
     params: &[f64; NP],
 ) -> ([f64; NX], [f64; NX * NX], [f64; NX * NU]) {
-    let (mut xdot, mut a, mut b) = ([0.0; NX], [0.0; NX * NX], [0.0; NX * NU]);
+    let mut out = ([0.0; NX], [0.0; NX * NX], [0.0; NX * NU]);
     generated::dynamics_and_jacobians(
         &Column::new(x),
         &Column::new(u),
         &Column::new(params),
-        &mut ColumnMajorMut::<NX, 1, NX>::new(&mut xdot),
-        &mut ColumnMajorMut::<NX, NX, { NX * NX }>::new(&mut a),
-        &mut ColumnMajorMut::<NX, NU, { NX * NU }>::new(&mut b),
+        &mut ColumnMajorMut::<NX, 1, NX>::new(&mut out.0),
+        &mut ColumnMajorMut::<NX, NX, { NX * NX }>::new(&mut out.1),
+        &mut ColumnMajorMut::<NX, NU, { NX * NU }>::new(&mut out.2),
     );
-    (xdot, a, b)
+    out
 }

@@ -1,0 +1,197 @@
+//! Prints the last `cargo bench -p dronegen-bench` run as one Markdown table:
+//! a row per function (`f`, `A_B`, `f_A_B`), a column per implementation,
+//! each cell the median time per call and its ratio to CasADi's C in the
+//! same run. `make bench` runs it after the benchmarks.
+//!
+//! ```text
+//! bench_table [CRITERION_DIR]
+//! ```
+//!
+//! Reads criterion's `<CRITERION_DIR>/<group>/<bench>/new/estimates.json`.
+//! `CRITERION_DIR` defaults to where criterion writes: `$CRITERION_HOME`,
+//! else `$CARGO_TARGET_DIR/criterion`, else the workspace's `target/criterion`.
+//! A benchmark without results prints `-`.
+
+use std::env;
+use std::fmt::Write as _;
+use std::fs;
+use std::io;
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+
+use serde_json::Value;
+
+/// Rows: criterion group, label.
+const FUNCTIONS: [(&str, &str); 3] = [("f", "`f`"), ("A_B", "`A_B`"), ("f_A_B", "`f_A_B`")];
+
+/// Columns: benchmark name in `benches/anchors.rs`, label.
+const IMPLEMENTATIONS: [(&str, &str); 5] = [
+    ("rust_model", "ours (`Quadrotor`)"),
+    ("casadi_c", "CasADi C"),
+    ("wrenfold", "wrenfold"),
+    ("forward_ad", "forward AD"),
+    ("finite_diff", "finite differences"),
+];
+
+/// The column every ratio divides by.
+const BASELINE: &str = "casadi_c";
+
+/// Where criterion writes, in its own order of preference.
+fn default_criterion_dir() -> PathBuf {
+    if let Some(home) = env::var_os("CRITERION_HOME") {
+        return PathBuf::from(home);
+    }
+    if let Some(target) = env::var_os("CARGO_TARGET_DIR") {
+        return PathBuf::from(target).join("criterion");
+    }
+    // crates/bench -> the workspace root.
+    let manifest = Path::new(env!("CARGO_MANIFEST_DIR"));
+    manifest
+        .ancestors()
+        .nth(2)
+        .unwrap_or(manifest)
+        .join("target/criterion")
+}
+
+/// The median in ns of one benchmark; `Ok(None)` when it has no results.
+fn median_ns(criterion: &Path, group: &str, bench: &str) -> Result<Option<f64>, String> {
+    let path = criterion
+        .join(group)
+        .join(bench)
+        .join("new")
+        .join("estimates.json");
+    let text = match fs::read_to_string(&path) {
+        Ok(text) => text,
+        Err(error) if error.kind() == io::ErrorKind::NotFound => return Ok(None),
+        Err(error) => return Err(format!("{}: {error}", path.display())),
+    };
+    let estimates: Value =
+        serde_json::from_str(&text).map_err(|error| format!("{}: {error}", path.display()))?;
+    estimates["median"]["point_estimate"]
+        .as_f64()
+        .filter(|ns| ns.is_finite() && *ns > 0.0)
+        .map(Some)
+        .ok_or_else(|| format!("{}: no positive median.point_estimate (ns)", path.display()))
+}
+
+/// `12.3 ns` below 100 ns, `1234 ns` above.
+fn format_ns(ns: f64) -> String {
+    if ns < 100.0 {
+        format!("{ns:.1} ns")
+    } else {
+        format!("{ns:.0} ns")
+    }
+}
+
+fn cell(ns: Option<f64>, baseline: Option<f64>) -> String {
+    match (ns, baseline) {
+        (None, _) => "-".to_owned(),
+        (Some(ns), None) => format_ns(ns),
+        (Some(ns), Some(base)) => format!("{} ({:.2}x)", format_ns(ns), ns / base),
+    }
+}
+
+/// The table, or an error naming the unreadable file; `Ok(None)` when no benchmark has results.
+fn table(criterion: &Path) -> Result<Option<String>, String> {
+    let mut out = String::new();
+    let mut found = false;
+    let header: Vec<&str> = IMPLEMENTATIONS.iter().map(|&(_, label)| label).collect();
+    let _ = writeln!(out, "| function | {} |", header.join(" | "));
+    let _ = writeln!(out, "|---|{}", "---:|".repeat(IMPLEMENTATIONS.len()));
+    for (group, label) in FUNCTIONS {
+        let baseline = median_ns(criterion, group, BASELINE)?;
+        let mut cells = Vec::with_capacity(IMPLEMENTATIONS.len());
+        for (bench, _) in IMPLEMENTATIONS {
+            let ns = median_ns(criterion, group, bench)?;
+            found |= ns.is_some();
+            cells.push(cell(ns, baseline));
+        }
+        let _ = writeln!(out, "| {label} | {} |", cells.join(" | "));
+    }
+    let _ = writeln!(
+        out,
+        "\nmedian time per call (states cycling through a 64-point ring); \
+         in parentheses, the ratio to CasADi's C of the same run"
+    );
+    Ok(found.then_some(out))
+}
+
+fn main() -> ExitCode {
+    let criterion = env::args_os()
+        .nth(1)
+        .map_or_else(default_criterion_dir, PathBuf::from);
+    match table(&criterion) {
+        Ok(Some(table)) => {
+            print!("{table}");
+            ExitCode::SUCCESS
+        }
+        Ok(None) => {
+            eprintln!(
+                "bench_table: no benchmark results under {}: run `make bench` (or `cargo bench -p dronegen-bench`) first",
+                criterion.display()
+            );
+            ExitCode::FAILURE
+        }
+        Err(error) => {
+            eprintln!("bench_table: {error}");
+            ExitCode::FAILURE
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A criterion folder with `f/casadi_c` at 200 ns, `f/wrenfold` at 150 ns
+    /// and `A_B/rust_model` at 1234.4 ns (no baseline in that row); one per
+    /// test (`name`), as tests run in parallel.
+    fn fake_criterion_dir(name: &str) -> PathBuf {
+        let dir = env::temp_dir().join(format!("bench_table_{name}_{}", std::process::id()));
+        for (group, bench, ns) in [
+            ("f", "casadi_c", 200.0),
+            ("f", "wrenfold", 150.0),
+            ("A_B", "rust_model", 1234.4),
+        ] {
+            let new = dir.join(group).join(bench).join("new");
+            fs::create_dir_all(&new).unwrap();
+            let json = format!(
+                r#"{{"mean":{{"point_estimate":1.0}},"median":{{"point_estimate":{ns},"standard_error":0.1}}}}"#
+            );
+            fs::write(new.join("estimates.json"), json).unwrap();
+        }
+        dir
+    }
+
+    #[test]
+    fn cells_give_the_median_and_the_ratio_to_casadi() {
+        let dir = fake_criterion_dir("cells");
+        let table = table(&dir).unwrap().unwrap();
+        fs::remove_dir_all(&dir).unwrap();
+        let rows: Vec<&str> = table.lines().collect();
+        assert_eq!(
+            rows[2],
+            "| `f` | - | 200 ns (1.00x) | 150 ns (0.75x) | - | - |"
+        );
+        assert_eq!(rows[3], "| `A_B` | 1234 ns | - | - | - | - |");
+        assert_eq!(rows[4], "| `f_A_B` | - | - | - | - | - |");
+    }
+
+    #[test]
+    fn no_results_and_malformed_files_are_reported() {
+        let empty = env::temp_dir().join("bench_table_test_does_not_exist");
+        assert_eq!(table(&empty), Ok(None));
+        let dir = fake_criterion_dir("malformed");
+        let path = dir.join("f/wrenfold/new/estimates.json");
+        fs::write(&path, r#"{"median": {}}"#).unwrap();
+        let error = table(&dir).unwrap_err();
+        fs::remove_dir_all(&dir).unwrap();
+        assert!(error.contains("f/wrenfold/new/estimates.json"), "{error}");
+    }
+
+    #[test]
+    fn small_times_keep_a_decimal() {
+        assert_eq!(format_ns(47.94), "47.9 ns");
+        assert_eq!(format_ns(103.4), "103 ns");
+    }
+}
