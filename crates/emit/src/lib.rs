@@ -45,6 +45,8 @@ mod eval;
 mod listing;
 mod literal;
 mod lower;
+#[doc(hidden)]
+pub mod opt;
 mod rust;
 mod validate;
 

@@ -1,0 +1,200 @@
+//! Building programs node by node with hash-consing, and removing dead
+//! values. Every pass rebuilds its program through a [`Builder`], so
+//! identical nodes are merged everywhere and node order stays the order in
+//! which a pass visits the old nodes (deterministic: a `BTreeMap`, never a
+//! hash map's iteration order).
+
+use std::collections::BTreeMap;
+
+use super::program::{Id, Node, Program};
+
+/// A program under construction: appends a node unless an identical one
+/// exists (after putting the operands of `+` and `*` in id order, which is
+/// exact: IEEE addition and multiplication commute).
+#[derive(Debug, Default)]
+pub(crate) struct Builder {
+    nodes: Vec<Node>,
+    interned: BTreeMap<Node, Id>,
+}
+
+impl Builder {
+    pub(crate) fn new() -> Builder {
+        Builder::default()
+    }
+
+    /// The node `id` (a `Const(NaN)` stand-in for an id that does not
+    /// exist, which a pass never asks for).
+    pub(crate) fn node(&self, id: Id) -> Node {
+        self.nodes
+            .get(id)
+            .copied()
+            .unwrap_or(Node::constant(f64::NAN))
+    }
+
+    /// The constant value of node `id`, if it is a constant.
+    pub(crate) fn constant_of(&self, id: Id) -> Option<f64> {
+        self.nodes.get(id).and_then(Node::as_const)
+    }
+
+    /// The id of `node`, appended if new. Operands must be existing ids.
+    pub(crate) fn intern(&mut self, node: Node) -> Id {
+        let node = canonical(node);
+        debug_assert!(
+            node.operands().into_iter().all(|a| a < self.nodes.len()),
+            "operand of {node:?} not yet built"
+        );
+        if let Some(&id) = self.interned.get(&node) {
+            return id;
+        }
+        let id = self.nodes.len();
+        self.nodes.push(node);
+        self.interned.insert(node, id);
+        id
+    }
+
+    /// The id of the constant `value` (by bits: `0.0` and `-0.0` differ).
+    pub(crate) fn constant(&mut self, value: f64) -> Id {
+        self.intern(Node::constant(value))
+    }
+
+    /// The program of the nodes built, with these outputs and inputs, dead
+    /// values removed.
+    pub(crate) fn finish(
+        self,
+        outputs: Vec<Vec<Id>>,
+        inputs: Vec<super::program::InputKind>,
+    ) -> Program {
+        prune(Program {
+            nodes: self.nodes,
+            outputs,
+            inputs,
+        })
+    }
+}
+
+/// `Add` and `Mul` with the smaller id first.
+fn canonical(node: Node) -> Node {
+    match node {
+        Node::Add(a, b) if b < a => Node::Add(b, a),
+        Node::Mul(a, b) if b < a => Node::Mul(b, a),
+        _ => node,
+    }
+}
+
+/// `program` without the nodes no output needs, in the same order.
+#[must_use]
+pub fn prune(program: Program) -> Program {
+    let live = program.live();
+    let mut new_id = vec![usize::MAX; program.nodes.len()];
+    let mut nodes = Vec::with_capacity(program.nodes.len());
+    for (id, node) in program.nodes.iter().enumerate() {
+        if live.get(id).copied().unwrap_or(false) {
+            let node = node.map_operands(|a| new_id.get(a).copied().unwrap_or(usize::MAX));
+            if let Some(slot) = new_id.get_mut(id) {
+                *slot = nodes.len();
+            }
+            nodes.push(node);
+        }
+    }
+    let outputs = program
+        .outputs
+        .iter()
+        .map(|entries| {
+            entries
+                .iter()
+                .map(|&id| new_id.get(id).copied().unwrap_or(usize::MAX))
+                .collect()
+        })
+        .collect();
+    Program {
+        nodes,
+        outputs,
+        inputs: program.inputs,
+    }
+}
+
+/// Rebuilds `program` through a [`Builder`], node by node in order:
+/// `rewrite(builder, old_id, node)` receives each node's old id and the node
+/// with its operands already renumbered, and returns the id standing for it. Outputs follow; dead
+/// values are removed.
+pub(crate) fn rebuild(
+    program: &Program,
+    mut rewrite: impl FnMut(&mut Builder, Id, Node) -> Id,
+) -> Program {
+    let mut builder = Builder::new();
+    let mut new_id: Vec<Id> = Vec::with_capacity(program.nodes.len());
+    // Stands for ids that do not exist (never, in a checked program).
+    let mut missing: Option<Id> = None;
+    let mut lookup = |builder: &mut Builder, new_id: &[Id], id: Id| match new_id.get(id) {
+        Some(&new) => new,
+        None => *missing.get_or_insert_with(|| builder.constant(f64::NAN)),
+    };
+    for (old, node) in program.nodes.iter().enumerate() {
+        let mut operands = [0; 2];
+        for (slot, operand) in operands.iter_mut().zip(node.operands()) {
+            *slot = lookup(&mut builder, &new_id, operand);
+        }
+        let mut next = operands.into_iter();
+        let node = node.map_operands(|_| next.next().unwrap_or(0));
+        let id = rewrite(&mut builder, old, node);
+        new_id.push(id);
+    }
+    let outputs: Vec<Vec<Id>> = program
+        .outputs
+        .iter()
+        .map(|entries| {
+            entries
+                .iter()
+                .map(|&id| lookup(&mut builder, &new_id, id))
+                .collect()
+        })
+        .collect();
+    builder.finish(outputs, program.inputs.clone())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::opt::program::InputKind;
+
+    #[test]
+    fn identical_nodes_merge_and_sums_commute() {
+        let mut b = Builder::new();
+        let x = b.intern(Node::Input { input: 0, index: 0 });
+        let y = b.intern(Node::Input { input: 0, index: 1 });
+        assert_eq!(b.intern(Node::Input { input: 0, index: 0 }), x);
+        let s = b.intern(Node::Add(y, x));
+        assert_eq!(b.intern(Node::Add(x, y)), s);
+        assert_eq!(b.node(s), Node::Add(x, y));
+        let m = b.intern(Node::Mul(y, x));
+        assert_eq!(b.intern(Node::Mul(x, y)), m);
+        // Not commutative: kept apart.
+        assert_ne!(b.intern(Node::Sub(x, y)), b.intern(Node::Sub(y, x)));
+        assert_ne!(b.constant(0.0), b.constant(-0.0));
+        assert_eq!(b.constant(0.5), b.constant(0.5));
+    }
+
+    #[test]
+    fn prune_keeps_order_and_drops_dead_values() {
+        let p = Program {
+            nodes: vec![
+                Node::Input { input: 0, index: 0 },
+                Node::Sin(0),
+                Node::Cos(0),
+                Node::Mul(0, 2),
+            ],
+            outputs: vec![vec![3, 0]],
+            inputs: vec![InputKind::PerCall(1)],
+        };
+        let pruned = prune(p);
+        assert_eq!(
+            pruned.nodes,
+            [
+                Node::Input { input: 0, index: 0 },
+                Node::Cos(0),
+                Node::Mul(0, 1)
+            ]
+        );
+        assert_eq!(pruned.outputs, [vec![2, 0]]);
+    }
+}

@@ -1,0 +1,123 @@
+//! Divisions: `a / d` becomes `a * (1 / d)` when the reciprocal `1 / d` is
+//! computed once for several uses (`d` divides more than once, or `1 / d`
+//! is needed anyway) or once per model (`d` depends only on parameters and
+//! constants: hoisting moves `1 / d` into the prepare step; a constant `d`
+//! folds to a constant reciprocal).
+//!
+//! This changes rounding: `fl(a * fl(1 / d))` instead of `fl(a / d)`,
+//! within `2u + u^2` of the exact quotient (`u = 2^-53`), so within 3 ulp
+//! of the division it replaces, as long as `1 / d` is a normal number
+//! (`2^-1022 <= |1 / d|`, roughly `|d| <= 2^1022`, and `1 / d` finite). For a
+//! subnormal or infinite reciprocal the product can be far off or infinite
+//! (`1e-310 / 1e-310` is `1`, `1e-310 * (1 / 1e-310)` is `inf`): the bound of
+//! [`super::enclose`] says nothing downstream of such a division.
+
+use super::builder::rebuild;
+use super::cleanup::simplify;
+use super::program::{Node, Program};
+
+/// Rewrites the divisions of `program` whose divisor is shared or fixed per
+/// model as products with one reciprocal per divisor.
+#[must_use]
+pub fn reciprocals(program: &Program) -> Program {
+    let live = program.live();
+    let fixed = program.parameter_only();
+    // Per divisor: live divisions by it, and whether its reciprocal exists.
+    let mut divisions = vec![0usize; program.nodes.len()];
+    let mut has_reciprocal = vec![false; program.nodes.len()];
+    for (node, _) in program.nodes.iter().zip(&live).filter(|(_, live)| **live) {
+        match *node {
+            Node::Div(_, d) => {
+                if let Some(count) = divisions.get_mut(d) {
+                    *count += 1;
+                }
+            }
+            Node::Recip(d) => {
+                if let Some(flag) = has_reciprocal.get_mut(d) {
+                    *flag = true;
+                }
+            }
+            _ => {}
+        }
+    }
+    let rewritten = rebuild(program, |b, old, node| {
+        let Node::Div(a, d) = node else {
+            return simplify(b, node);
+        };
+        let Some(Node::Div(_, old_d)) = program.nodes.get(old) else {
+            return simplify(b, node);
+        };
+        let uses = divisions.get(*old_d).copied().unwrap_or(0)
+            + usize::from(has_reciprocal.get(*old_d).copied().unwrap_or(false));
+        if uses >= 2 || fixed.get(*old_d).copied().unwrap_or(false) {
+            let reciprocal = simplify(b, Node::Recip(d));
+            simplify(b, Node::Mul(a, reciprocal))
+        } else {
+            simplify(b, node)
+        }
+    });
+    debug_assert_eq!(rewritten.check(), Ok(()));
+    rewritten
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::opt::program::InputKind;
+
+    const X: Node = Node::Input { input: 0, index: 0 };
+    const Y: Node = Node::Input { input: 0, index: 1 };
+    const P: Node = Node::Input { input: 1, index: 0 };
+
+    fn program(nodes: Vec<Node>, outputs: Vec<usize>) -> Program {
+        Program {
+            nodes,
+            outputs: vec![outputs],
+            inputs: vec![InputKind::PerCall(2), InputKind::Parameter(1)],
+        }
+    }
+
+    #[test]
+    fn a_shared_divisor_gets_one_reciprocal() {
+        let p = program(
+            vec![X, Y, Node::Div(0, 1), Node::Div(1, 1), Node::Sin(0)],
+            vec![2, 3],
+        );
+        assert_eq!(
+            reciprocals(&p).nodes,
+            [X, Y, Node::Recip(1), Node::Mul(0, 2), Node::Mul(1, 2)]
+        );
+    }
+
+    #[test]
+    fn a_divisor_whose_reciprocal_exists_uses_it() {
+        let p = program(vec![X, Y, Node::Recip(1), Node::Div(0, 1)], vec![2, 3]);
+        assert_eq!(
+            reciprocals(&p).nodes,
+            [X, Y, Node::Recip(1), Node::Mul(0, 2)]
+        );
+    }
+
+    #[test]
+    fn a_single_per_call_divisor_stays_a_division() {
+        let p = program(vec![X, Y, Node::Div(0, 1)], vec![2]);
+        assert_eq!(reciprocals(&p).nodes, p.nodes);
+        // A dead second division does not count.
+        let p = program(vec![X, Y, Node::Div(0, 1), Node::Div(1, 1)], vec![2]);
+        assert_eq!(reciprocals(&p).nodes, [X, Y, Node::Div(0, 1)]);
+    }
+
+    #[test]
+    fn parameter_and_constant_divisors_become_reciprocals() {
+        let p = program(vec![X, P, Node::Div(0, 1)], vec![2]);
+        assert_eq!(
+            reciprocals(&p).nodes,
+            [X, P, Node::Recip(1), Node::Mul(0, 2)]
+        );
+        let p = program(vec![X, Node::constant(3.0), Node::Div(0, 1)], vec![2]);
+        assert_eq!(
+            reciprocals(&p).nodes,
+            [X, Node::constant(1.0 / 3.0), Node::Mul(0, 1)]
+        );
+    }
+}

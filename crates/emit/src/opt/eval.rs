@@ -1,0 +1,174 @@
+//! The reference evaluator of a [`Program`], with the printer's semantics
+//! and the transcendental functions of `std` (the crate's evaluator uses the
+//! same ones).
+
+use crate::ir::Op;
+
+use super::program::{Id, Node, Program};
+
+/// Evaluates `program` at `inputs` (one slice per input) and returns, per
+/// output, the value of each structural non-zero.
+///
+/// Never panics: a missing input or entry reads as NaN, and so does an
+/// operand that is not an earlier node (which [`Program::check`] rules out).
+#[must_use]
+pub fn eval(program: &Program, inputs: &[&[f64]]) -> Vec<Vec<f64>> {
+    let values = eval_nodes(program, inputs);
+    program
+        .outputs
+        .iter()
+        .map(|entries| {
+            entries
+                .iter()
+                .map(|&id| values.get(id).copied().unwrap_or(f64::NAN))
+                .collect()
+        })
+        .collect()
+}
+
+/// The value of every node of `program` at `inputs`, in node order.
+#[must_use]
+pub fn eval_nodes(program: &Program, inputs: &[&[f64]]) -> Vec<f64> {
+    let mut values: Vec<f64> = Vec::with_capacity(program.nodes.len());
+    for node in &program.nodes {
+        let value = match *node {
+            Node::Input { input, index } => inputs
+                .get(input)
+                .and_then(|values| values.get(index))
+                .copied()
+                .unwrap_or(f64::NAN),
+            _ => apply(node, |id| values.get(id).copied().unwrap_or(f64::NAN)),
+        };
+        values.push(value);
+    }
+    values
+}
+
+/// The value of `node` given its operands' values by `at`; NaN for an
+/// input (which has no operands to compute it from).
+pub(crate) fn apply(node: &Node, at: impl Fn(Id) -> f64) -> f64 {
+    match *node {
+        Node::Input { .. } => f64::NAN,
+        Node::Const(bits) => f64::from_bits(bits),
+        Node::Add(a, b) => at(a) + at(b),
+        Node::Sub(a, b) => at(a) - at(b),
+        Node::Mul(a, b) => at(a) * at(b),
+        Node::Div(a, b) => at(a) / at(b),
+        Node::Neg(a) => -at(a),
+        Node::Recip(a) => 1.0 / at(a),
+        Node::Sin(a) => at(a).sin(),
+        Node::Cos(a) => at(a).cos(),
+        Node::Call1(op, a) => unary(op, at(a)),
+        Node::Call2(op, a, b) => binary(op, at(a), at(b)),
+        Node::Sign(a) => sign(at(a)),
+    }
+}
+
+/// CasADi's sign: `-1` or `1`, and the argument itself for a zero or NaN.
+pub(crate) fn sign(a: f64) -> f64 {
+    if a > 0.0 {
+        1.0
+    } else if a < 0.0 {
+        -1.0
+    } else {
+        a
+    }
+}
+
+/// A one-argument `math` function; NaN for an op that is not one.
+pub(crate) fn unary(op: Op, a: f64) -> f64 {
+    match op {
+        Op::Sqrt => a.sqrt(),
+        Op::Exp => a.exp(),
+        Op::Log => a.ln(),
+        Op::Sin => a.sin(),
+        Op::Cos => a.cos(),
+        Op::Tan => a.tan(),
+        Op::Asin => a.asin(),
+        Op::Acos => a.acos(),
+        Op::Atan => a.atan(),
+        Op::Sinh => a.sinh(),
+        Op::Cosh => a.cosh(),
+        Op::Tanh => a.tanh(),
+        Op::Fabs => a.abs(),
+        Op::Floor => a.floor(),
+        Op::Ceil => a.ceil(),
+        _ => f64::NAN,
+    }
+}
+
+/// A two-argument `math` function; NaN for an op that is not one.
+pub(crate) fn binary(op: Op, a: f64, b: f64) -> f64 {
+    match op {
+        Op::Pow => a.powf(b),
+        Op::Atan2 => a.atan2(b),
+        Op::Fmin => a.min(b),
+        Op::Fmax => a.max(b),
+        Op::Copysign => a.copysign(b),
+        Op::Hypot => a.hypot(b),
+        _ => f64::NAN,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::opt::program::InputKind;
+
+    #[test]
+    fn every_node_kind_has_the_printers_meaning() {
+        let p = Program {
+            nodes: vec![
+                Node::Input { input: 0, index: 0 },
+                Node::Input { input: 0, index: 1 },
+                Node::Add(0, 1),
+                Node::Sub(0, 1),
+                Node::Mul(0, 1),
+                Node::Div(0, 1),
+                Node::Neg(0),
+                Node::Recip(1),
+                Node::Sin(0),
+                Node::Cos(0),
+                Node::Call1(Op::Sqrt, 1),
+                Node::Call2(Op::Atan2, 0, 1),
+                Node::Sign(6),
+                Node::Sign(0),
+                Node::constant(-0.0),
+                Node::Sign(14),
+            ],
+            outputs: vec![(2..16).collect()],
+            inputs: vec![InputKind::PerCall(2)],
+        };
+        let (a, b) = (0.75_f64, 4.0_f64);
+        let out = eval(&p, &[&[a, b]]);
+        let want = [
+            a + b,
+            a - b,
+            a * b,
+            a / b,
+            -a,
+            0.25,
+            a.sin(),
+            a.cos(),
+            2.0,
+            a.atan2(b),
+            -1.0,
+            1.0,
+            -0.0,
+            -0.0,
+        ];
+        let got: Vec<u64> = out[0].iter().map(|v| v.to_bits()).collect();
+        let want: Vec<u64> = want.iter().map(|v| v.to_bits()).collect();
+        assert_eq!(got, want);
+    }
+
+    #[test]
+    fn missing_inputs_and_forward_operands_read_as_nan() {
+        let p = Program {
+            nodes: vec![Node::Input { input: 3, index: 0 }, Node::Neg(5)],
+            outputs: vec![vec![0, 1, 9]],
+            inputs: vec![],
+        };
+        assert!(eval(&p, &[]).iter().flatten().all(|v| v.is_nan()));
+    }
+}

@@ -1,0 +1,213 @@
+//! From an IR function to a [`Program`], computing exactly what the printer
+//! computes today (`crate::lower`): `sq` is `a * a`, `twice` is `2.0 * a`,
+//! `inv` is `1.0 / a`, a `constpow` with exponent 2, 3, 4 or -1 is `a * a`,
+//! `a * a * a`, `(a * a) * (a * a)` or `1.0 / a`, any other `constpow` is
+//! `pow`. Nothing is merged or removed: that is the clean-up's work.
+
+use crate::ir::{Function, Instruction, Op};
+
+use super::program::{Id, InputKind, Node, Program};
+
+/// Lowers `function`; input `i` is a parameter (fixed per model) when
+/// `parameter_inputs[i]` is `true`, per call otherwise (also when the slice
+/// is shorter).
+///
+/// The function is assumed valid (operands earlier, arities right, as
+/// [`crate::validate`] checks); an operand that is not an earlier value reads
+/// as a NaN constant rather than panicking, so the result always passes
+/// [`Program::check`] when the inputs exist.
+#[must_use]
+pub fn from_function(function: &Function, parameter_inputs: &[bool]) -> Program {
+    let inputs = function
+        .inputs
+        .iter()
+        .enumerate()
+        .map(|(i, input)| {
+            if parameter_inputs.get(i).copied().unwrap_or(false) {
+                InputKind::Parameter(input.labels.len())
+            } else {
+                InputKind::PerCall(input.labels.len())
+            }
+        })
+        .collect();
+    let mut lowering = Lowering {
+        nodes: Vec::with_capacity(function.instructions.len()),
+        ids: Vec::with_capacity(function.instructions.len()),
+        nan: None,
+    };
+    for instruction in &function.instructions {
+        let id = lowering.instruction(function, instruction);
+        lowering.ids.push(id);
+    }
+    let outputs = function
+        .outputs
+        .iter()
+        .map(|output| {
+            output
+                .nonzeros
+                .iter()
+                .map(|nonzero| lowering.value(nonzero.value))
+                .collect()
+        })
+        .collect();
+    Program {
+        nodes: lowering.nodes,
+        outputs,
+        inputs,
+    }
+}
+
+struct Lowering {
+    nodes: Vec<Node>,
+    /// The node of each IR value so far.
+    ids: Vec<Id>,
+    /// The NaN constant standing for operands that do not exist.
+    nan: Option<Id>,
+}
+
+impl Lowering {
+    fn push(&mut self, node: Node) -> Id {
+        self.nodes.push(node);
+        self.nodes.len() - 1
+    }
+
+    /// The node of IR value `value`.
+    fn value(&mut self, value: usize) -> Id {
+        match self.ids.get(value) {
+            Some(&id) => id,
+            None => match self.nan {
+                Some(id) => id,
+                None => {
+                    let id = self.push(Node::constant(f64::NAN));
+                    self.nan = Some(id);
+                    id
+                }
+            },
+        }
+    }
+
+    fn instruction(&mut self, function: &Function, instruction: &Instruction) -> Id {
+        let (op, args) = match instruction {
+            Instruction::Input { input, index } => {
+                return self.push(Node::Input {
+                    input: *input,
+                    index: *index,
+                });
+            }
+            Instruction::Const { bits, .. } => return self.push(Node::Const(*bits)),
+            Instruction::Apply { op, args } => (*op, args),
+        };
+        let first = args.first().copied().unwrap_or(usize::MAX);
+        let second = args.get(1).copied().unwrap_or(usize::MAX);
+        let a = self.value(first);
+        let node = match op {
+            Op::Add => Node::Add(a, self.value(second)),
+            Op::Sub => Node::Sub(a, self.value(second)),
+            Op::Mul => Node::Mul(a, self.value(second)),
+            Op::Div => Node::Div(a, self.value(second)),
+            Op::Neg => Node::Neg(a),
+            Op::Sq => Node::Mul(a, a),
+            Op::Twice => {
+                let two = self.push(Node::constant(2.0));
+                Node::Mul(two, a)
+            }
+            Op::Inv => Node::Recip(a),
+            Op::Sign => Node::Sign(a),
+            Op::Sin => Node::Sin(a),
+            Op::Cos => Node::Cos(a),
+            Op::Constpow => {
+                let exponent = match function.instructions.get(second) {
+                    Some(Instruction::Const { bits, .. }) => Some(f64::from_bits(*bits)),
+                    _ => None,
+                };
+                match exponent {
+                    Some(2.0) => Node::Mul(a, a),
+                    Some(3.0) => {
+                        let square = self.push(Node::Mul(a, a));
+                        Node::Mul(square, a)
+                    }
+                    Some(4.0) => {
+                        let square = self.push(Node::Mul(a, a));
+                        Node::Mul(square, square)
+                    }
+                    Some(-1.0) => Node::Recip(a),
+                    _ => Node::Call2(Op::Pow, a, self.value(second)),
+                }
+            }
+            Op::Sqrt
+            | Op::Exp
+            | Op::Log
+            | Op::Tan
+            | Op::Asin
+            | Op::Acos
+            | Op::Atan
+            | Op::Sinh
+            | Op::Cosh
+            | Op::Tanh
+            | Op::Fabs
+            | Op::Floor
+            | Op::Ceil => Node::Call1(op, a),
+            Op::Pow | Op::Atan2 | Op::Fmin | Op::Fmax | Op::Copysign | Op::Hypot => {
+                Node::Call2(op, a, self.value(second))
+            }
+        };
+        self.push(node)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::opt::eval::eval;
+
+    const EXAMPLE: &str = include_str!("../../tests/fixtures/example.json");
+
+    /// The crate's evaluator (which shares its lowering with the printer)
+    /// and the Program agree bit for bit on every function of the fixture,
+    /// which uses every op, at generic points and at awkward ones.
+    #[test]
+    fn lowering_evaluates_like_the_printer_bit_for_bit() {
+        let ir = crate::parse(EXAMPLE, "example.json").expect("the fixture is valid");
+        for function in &ir.functions {
+            let program = from_function(function, &[false, true, false]);
+            assert_eq!(program.check(), Ok(()), "{}", function.name);
+            for fill in [0.37, -1.25, 0.0, -0.0, 2.0, 1e-310, 3.0e300] {
+                let inputs: Vec<Vec<f64>> = function
+                    .inputs
+                    .iter()
+                    .enumerate()
+                    .map(|(i, input)| {
+                        (0..input.labels.len())
+                            .map(|k| fill * (1.0 + 0.25 * (i + k) as f64))
+                            .collect()
+                    })
+                    .collect();
+                let slices: Vec<&[f64]> = inputs.iter().map(Vec::as_slice).collect();
+                let dense = crate::evaluate(function, &slices).expect("evaluates");
+                let ours = eval(&program, &slices);
+                for (o, output) in function.outputs.iter().enumerate() {
+                    for (k, nonzero) in output.nonzeros.iter().enumerate() {
+                        let want = dense[o][nonzero.row + nonzero.col * output.rows];
+                        let got = ours[o][k];
+                        assert!(
+                            want.to_bits() == got.to_bits() || (want.is_nan() && got.is_nan()),
+                            "{} output {o} entry {k} at {fill}: {got} vs {want}",
+                            function.name
+                        );
+                    }
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn lowering_keeps_every_instruction_and_marks_parameters() {
+        let ir = crate::parse(EXAMPLE, "example.json").expect("the fixture is valid");
+        let function = &ir.functions[0];
+        let program = from_function(function, &[true]);
+        assert!(program.nodes.len() >= function.instructions.len());
+        assert!(program.inputs[0].is_parameter());
+        let program = from_function(function, &[]);
+        assert!(!program.inputs[0].is_parameter());
+    }
+}

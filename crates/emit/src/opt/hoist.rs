@@ -1,0 +1,289 @@
+//! Parameter hoisting: a program splits into a prepare part, run once per
+//! model on the parameter inputs, and a per-call part reading the prepared
+//! values. Nothing is recomputed differently, so composing the two gives the
+//! unsplit program's bits.
+//!
+//! A value is prepared when it is not a constant, depends on no per-call
+//! input (only on parameters and constants), and a per-call value or an
+//! output reads it. A parameter entry read by per-call code is itself a
+//! prepared value (a copy): per-call code then reads no parameter input at
+//! all, so a model type holding only the prepared vector has everything the
+//! per-call functions need, and the per-call signature is
+//! `(per-call inputs..., prepared)`. Constants stay literals in the per-call
+//! code (a literal is cheaper than a load).
+
+use super::builder::Builder;
+use super::eval::eval;
+use super::program::{Id, InputKind, Node, Program};
+
+/// A program split into the work done once per model and the work done per
+/// call.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Split {
+    /// Inputs: the parameter inputs of the unsplit program, in order
+    /// (`parameter_inputs` names them). One output: the prepared values.
+    pub prepare: Program,
+    /// Inputs: the unsplit program's inputs (its parameter inputs are read
+    /// by no node), then one more, the prepared values, as
+    /// [`InputKind::Parameter`]`(prepared_len)`. Outputs: the unsplit
+    /// program's.
+    pub per_call: Program,
+    /// The number of prepared values (possibly zero).
+    pub prepared_len: usize,
+    /// For each input of `prepare`, the index of that input in the unsplit
+    /// program (and in `per_call`).
+    pub parameter_inputs: Vec<usize>,
+}
+
+impl Split {
+    /// The index of the prepared input in [`Split::per_call`].
+    #[must_use]
+    pub fn prepared_input(&self) -> usize {
+        self.per_call.inputs.len().saturating_sub(1)
+    }
+
+    /// Runs `prepare` on the parameter inputs among `inputs` (the unsplit
+    /// program's inputs), then `per_call`; the outputs, as [`eval`] gives
+    /// them for the unsplit program.
+    #[must_use]
+    pub fn eval(&self, inputs: &[&[f64]]) -> Vec<Vec<f64>> {
+        let parameters: Vec<&[f64]> = self
+            .parameter_inputs
+            .iter()
+            .map(|&i| inputs.get(i).copied().unwrap_or(&[]))
+            .collect();
+        let prepared = self.prepare_values(&parameters);
+        let mut all: Vec<&[f64]> = inputs.to_vec();
+        all.resize(self.prepared_input(), &[]);
+        all.push(&prepared);
+        eval(&self.per_call, &all)
+    }
+
+    /// The prepared values for these parameter inputs (one slice per
+    /// `prepare` input).
+    #[must_use]
+    pub fn prepare_values(&self, parameters: &[&[f64]]) -> Vec<f64> {
+        eval(&self.prepare, parameters)
+            .into_iter()
+            .next()
+            .unwrap_or_default()
+    }
+}
+
+/// Splits `program` into its prepare and per-call parts.
+#[must_use]
+pub fn split(program: &Program) -> Split {
+    let live = program.live();
+    let fixed = program.parameter_only();
+    let is = |flags: &[bool], id: Id| flags.get(id).copied().unwrap_or(false);
+
+    // Prepared: fixed, not a constant, read by a per-call value or an output.
+    let mut prepared = vec![false; program.nodes.len()];
+    for (id, node) in program.nodes.iter().enumerate() {
+        if is(&live, id) && !is(&fixed, id) {
+            for operand in node.operands() {
+                if let Some(flag) = prepared.get_mut(operand) {
+                    *flag = true;
+                }
+            }
+        }
+    }
+    for &id in program.outputs.iter().flatten() {
+        if let Some(flag) = prepared.get_mut(id) {
+            *flag = true;
+        }
+    }
+    for (id, flag) in prepared.iter_mut().enumerate() {
+        let constant = matches!(program.nodes.get(id), Some(Node::Const(_)));
+        *flag = *flag && is(&fixed, id) && !constant;
+    }
+
+    let parameter_inputs: Vec<usize> = program
+        .inputs
+        .iter()
+        .enumerate()
+        .filter(|(_, kind)| kind.is_parameter())
+        .map(|(i, _)| i)
+        .collect();
+
+    // The prepare part: every live fixed value, inputs renumbered.
+    let mut prepare = Builder::new();
+    let mut in_prepare: Vec<Option<Id>> = vec![None; program.nodes.len()];
+    let mut prepared_ids = Vec::new();
+    for (id, node) in program.nodes.iter().enumerate() {
+        if !(is(&live, id) && is(&fixed, id)) {
+            continue;
+        }
+        let node = match *node {
+            Node::Input { input, index } => Node::Input {
+                input: parameter_inputs
+                    .iter()
+                    .position(|&p| p == input)
+                    .unwrap_or(usize::MAX),
+                index,
+            },
+            _ => node.map_operands(|a| in_prepare.get(a).copied().flatten().unwrap_or(usize::MAX)),
+        };
+        let new = prepare.intern(node);
+        if let Some(slot) = in_prepare.get_mut(id) {
+            *slot = Some(new);
+        }
+        if is(&prepared, id) {
+            prepared_ids.push(new);
+        }
+    }
+    let prepared_len = prepared_ids.len();
+    let prepare_inputs: Vec<InputKind> = parameter_inputs
+        .iter()
+        .filter_map(|&i| program.inputs.get(i).copied())
+        .collect();
+    let prepare = prepare.finish(vec![prepared_ids], prepare_inputs);
+
+    // The per-call part: every live value that is not fixed, prepared
+    // values read from the new last input.
+    let prepared_input = program.inputs.len();
+    let mut per_call = Builder::new();
+    let mut in_per_call: Vec<Id> = vec![usize::MAX; program.nodes.len()];
+    let mut next_prepared = 0;
+    for (id, node) in program.nodes.iter().enumerate() {
+        if !is(&live, id) {
+            continue;
+        }
+        let new = if is(&prepared, id) {
+            next_prepared += 1;
+            per_call.intern(Node::Input {
+                input: prepared_input,
+                index: next_prepared - 1,
+            })
+        } else if let Node::Const(bits) = *node {
+            per_call.intern(Node::Const(bits))
+        } else if is(&fixed, id) {
+            // Needed only by the prepare part.
+            continue;
+        } else {
+            per_call
+                .intern(node.map_operands(|a| in_per_call.get(a).copied().unwrap_or(usize::MAX)))
+        };
+        if let Some(slot) = in_per_call.get_mut(id) {
+            *slot = new;
+        }
+    }
+    let outputs = program
+        .outputs
+        .iter()
+        .map(|entries| {
+            entries
+                .iter()
+                .map(|&id| in_per_call.get(id).copied().unwrap_or(usize::MAX))
+                .collect()
+        })
+        .collect();
+    let mut inputs = program.inputs.clone();
+    inputs.push(InputKind::Parameter(prepared_len));
+    let per_call = per_call.finish(outputs, inputs);
+    debug_assert_eq!(prepare.check(), Ok(()));
+    debug_assert_eq!(per_call.check(), Ok(()));
+    Split {
+        prepare,
+        per_call,
+        prepared_len,
+        parameter_inputs,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const X: Node = Node::Input { input: 0, index: 0 };
+    const M: Node = Node::Input { input: 1, index: 0 };
+    const G: Node = Node::Input { input: 1, index: 1 };
+
+    /// `x * (m * g) + m` and `2 * g`, `3`: x per call, (m, g) parameters.
+    fn example() -> Program {
+        Program {
+            nodes: vec![
+                X,
+                M,
+                G,
+                Node::Mul(1, 2),
+                Node::Mul(0, 3),
+                Node::Add(4, 1),
+                Node::constant(2.0),
+                Node::Mul(6, 2),
+                Node::constant(3.0),
+                Node::Sin(7),
+            ],
+            outputs: vec![vec![5, 7, 8]],
+            inputs: vec![InputKind::PerCall(1), InputKind::Parameter(2)],
+        }
+    }
+
+    #[test]
+    fn parameter_only_work_moves_into_prepare() {
+        let split = split(&example());
+        let prepared = |index| Node::Input { input: 2, index };
+        // m, m*g and 2*g are prepared; x, the products with x, 3 stay.
+        assert_eq!(split.prepared_len, 3);
+        assert_eq!(split.parameter_inputs, [1]);
+        assert_eq!(
+            split.prepare.nodes,
+            [
+                Node::Input { input: 0, index: 0 },
+                Node::Input { input: 0, index: 1 },
+                Node::Mul(0, 1),
+                Node::constant(2.0),
+                Node::Mul(1, 3)
+            ]
+        );
+        assert_eq!(split.prepare.outputs, [vec![0, 2, 4]]);
+        assert_eq!(
+            split.per_call.nodes,
+            [
+                X,
+                prepared(0),
+                prepared(1),
+                Node::Mul(0, 2),
+                Node::Add(1, 3),
+                prepared(2),
+                Node::constant(3.0)
+            ]
+        );
+        assert_eq!(split.per_call.outputs, [vec![4, 5, 6]]);
+        assert_eq!(
+            split.per_call.inputs,
+            [
+                InputKind::PerCall(1),
+                InputKind::Parameter(2),
+                InputKind::Parameter(3)
+            ]
+        );
+        assert_eq!(split.prepared_input(), 2);
+    }
+
+    #[test]
+    fn composing_the_parts_gives_the_unsplit_bits() {
+        let program = example();
+        let split = split(&program);
+        for (x, m, g) in [(0.3, 1.5, 9.81), (-0.0, 0.0, -0.0), (1e300, 1e300, 7.0)] {
+            let inputs: [&[f64]; 2] = [&[x], &[m, g]];
+            let want = eval(&program, &inputs);
+            let got = split.eval(&inputs);
+            let bits = |v: &Vec<Vec<f64>>| -> Vec<u64> {
+                v.iter().flatten().map(|x| x.to_bits()).collect()
+            };
+            assert_eq!(bits(&got), bits(&want));
+        }
+    }
+
+    #[test]
+    fn without_parameters_nothing_is_prepared() {
+        let mut program = example();
+        program.inputs[1] = InputKind::PerCall(2);
+        let split = split(&program);
+        assert_eq!(split.prepared_len, 0);
+        assert_eq!(split.prepare.outputs, [Vec::<Id>::new()]);
+        assert!(split.prepare.nodes.is_empty());
+        assert_eq!(split.per_call.nodes.len(), program.nodes.len() - 1);
+    }
+}

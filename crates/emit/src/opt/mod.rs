@@ -1,0 +1,197 @@
+//! The optimizing middle end: passes over an SSA [`Program`] between the
+//! IR and the printer, self-contained (its own node type, its own reference
+//! evaluator), so the printer can adopt it without the rest of the crate
+//! changing.
+//!
+//! ```text
+//! ir::Function --from_function--> Program --optimize--> Split { prepare, per_call }
+//! ```
+//!
+//! - [`from_function`] lowers an IR function exactly as the printer computes
+//!   it today (`sq` as `a * a`, `twice` as `2.0 * a`, ...): the unoptimized
+//!   program evaluates ([`eval`]) bit for bit like the emitted code.
+//! - [`cleanup`]: constant folding, exact identities (`a - (-b)`, `-(-a)`,
+//!   `a * 1`, `a * -1`, `(-a) * (-b)`, `a + (-b)`, ...), exact divisions
+//!   by powers of two as products, hash-consing (`+`, `*` commuted into one
+//!   order), dead values removed. Exact.
+//! - [`tan_to_sin_cos`]: `tan(a)` as `sin(a) / cos(a)`; [`sin_cos_pairs`]
+//!   tells the printer which sines and cosines share an argument.
+//! - [`reciprocals`]: divisions by a shared or per-model divisor as products
+//!   with one reciprocal.
+//! - [`split`]: parameter hoisting into a [`Split`], whose prepare part runs
+//!   once per model and whose per-call part reads the prepared values.
+//!   Exact.
+//! - [`optimize`]: all of them to a fixed point, then the split.
+//!
+//! Every pass keeps the invariants of [`Program::check`] (operands strictly
+//! earlier, ...; debug builds assert it) and is deterministic: node order is
+//! the order of the old nodes, merging uses a `BTreeMap`, no hash map's
+//! iteration order leaks out.
+//!
+//! # Accuracy
+//!
+//! With [`Options::exact`] (no reciprocals, no `tan` rewrite) the optimized
+//! split computes exactly the unoptimized program's bits, NaN for NaN (the
+//! sign and payload of a NaN are unspecified in Rust; `copysign(a, NaN)`
+//! therefore is too). With the default options each division and each `tan`
+//! may change rounding within a local budget (a division `4u`, that is
+//! within 3 ulp of the reference quotient, while `1 / d` is a normal number;
+//! a `tan` `10u`, within 8 ulp, with `u = 2^-53`), and downstream values
+//! deviate by at most what interval arithmetic on the unoptimized program
+//! propagates from those sites: [`enclose`] computes that bound, and the
+//! property tests check the optimized values against it. Its module doc
+//! states the budgets, their derivation and the rule for NaN and infinity.
+//!
+//! # Property tests
+//!
+//! `cargo test -p dronegen-emit` runs the equivalence properties on 256
+//! random programs each (proptest's default). The long campaign is
+//! proptest's own switch:
+//!
+//! ```text
+//! PROPTEST_CASES=100000 cargo test -p dronegen-emit --release opt::
+//! ```
+
+mod builder;
+mod cleanup;
+mod counts;
+mod divisions;
+mod enclose;
+mod eval;
+mod from_ir;
+mod hoist;
+mod program;
+mod trig;
+
+#[cfg(test)]
+mod equivalence;
+
+pub use builder::prune;
+pub use cleanup::cleanup;
+pub use counts::Counts;
+pub use divisions::reciprocals;
+pub use enclose::{Budget, DIVISION_BUDGET, Enclosure, TANGENT_BUDGET, UNIT_ROUNDOFF, enclose};
+pub use eval::{eval, eval_nodes};
+pub use from_ir::from_function;
+pub use hoist::{Split, split};
+pub use program::{
+    BINARY_CALLS, Id, InputKind, Node, Operands, Program, ProgramError, UNARY_CALLS,
+};
+pub use trig::{SinCosPair, sin_cos_pairs, tan_to_sin_cos};
+
+/// Which rounding-changing passes [`optimize`] runs (the exact ones always
+/// run).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Options {
+    /// Divisions by shared or per-model divisors as products with one
+    /// reciprocal ([`reciprocals`]).
+    pub reciprocals: bool,
+    /// `tan(a)` as `sin(a) / cos(a)` ([`tan_to_sin_cos`]).
+    pub tan_to_sin_cos: bool,
+}
+
+impl Options {
+    /// Only the exact passes: the split computes the program's bits.
+    #[must_use]
+    pub const fn exact() -> Options {
+        Options {
+            reciprocals: false,
+            tan_to_sin_cos: false,
+        }
+    }
+}
+
+impl Default for Options {
+    /// Every pass.
+    fn default() -> Options {
+        Options {
+            reciprocals: true,
+            tan_to_sin_cos: true,
+        }
+    }
+}
+
+/// At most this many rounds of the passes; they reach their fixed point in
+/// two or three.
+const MAX_ROUNDS: usize = 16;
+
+/// Runs the passes on `program` to a fixed point and splits the result. The
+/// same program and options always give the same split.
+#[must_use]
+pub fn optimize(program: &Program, options: &Options) -> Split {
+    let mut current = cleanup(program);
+    for _ in 0..MAX_ROUNDS {
+        let mut next = current.clone();
+        if options.tan_to_sin_cos {
+            next = tan_to_sin_cos(&next);
+        }
+        if options.reciprocals {
+            next = reciprocals(&next);
+        }
+        next = cleanup(&next);
+        if next == current {
+            break;
+        }
+        current = next;
+    }
+    split(&current)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::ir::Op;
+
+    const X: Node = Node::Input { input: 0, index: 0 };
+    const M: Node = Node::Input { input: 1, index: 0 };
+
+    /// `tan(x) / m + x / cos(x)` and `x / 2`, m a parameter.
+    fn example() -> Program {
+        Program {
+            nodes: vec![
+                X,
+                M,
+                Node::Call1(Op::Tan, 0),
+                Node::Div(2, 1),
+                Node::Cos(0),
+                Node::Div(0, 4),
+                Node::Add(3, 5),
+                Node::constant(2.0),
+                Node::Div(0, 7),
+            ],
+            outputs: vec![vec![6, 8]],
+            inputs: vec![InputKind::PerCall(1), InputKind::Parameter(1)],
+        }
+    }
+
+    #[test]
+    fn the_pipeline_leaves_no_division_and_no_tangent() {
+        let split = optimize(&example(), &Options::default());
+        let counts = Counts::of(&split.per_call);
+        assert_eq!(counts.get("div"), 0, "{counts}");
+        assert_eq!(counts.get("tan"), 0, "{counts}");
+        assert_eq!((counts.get("sin"), counts.get("cos")), (1, 1), "{counts}");
+        // 1 / m is prepared; 1 / cos(x) serves tan and x / cos(x).
+        assert_eq!(split.prepared_len, 1);
+        assert_eq!(Counts::of(&split.prepare).to_string(), "total 1: recip 1");
+        assert_eq!(sin_cos_pairs(&split.per_call).len(), 1);
+    }
+
+    #[test]
+    fn exact_options_keep_divisions_and_tangents() {
+        let split = optimize(&example(), &Options::exact());
+        let counts = Counts::of(&split.per_call);
+        assert_eq!(counts.get("div"), 2, "{counts}");
+        assert_eq!(counts.get("tan"), 1, "{counts}");
+        // x / 2 is x * 0.5 either way.
+        assert_eq!(counts.get("mul"), 1, "{counts}");
+    }
+
+    #[test]
+    fn optimizing_is_deterministic_and_idempotent() {
+        let once = optimize(&example(), &Options::default());
+        assert_eq!(once, optimize(&example(), &Options::default()));
+        let again = optimize(&once.per_call, &Options::default());
+        assert_eq!(again.per_call.nodes.len(), once.per_call.nodes.len());
+    }
+}

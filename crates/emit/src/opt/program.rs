@@ -1,0 +1,445 @@
+//! The optimizer's SSA: a flat list of nodes over `f64`, each reading only
+//! earlier nodes, and the outputs as lists of node ids.
+
+use std::fmt;
+
+use crate::ir::Op;
+
+/// A node id: the index of a node in [`Program::nodes`].
+pub type Id = usize;
+
+/// One SSA value. Operands are ids of strictly earlier nodes.
+///
+/// The arithmetic is the printer's: `Add` is `a + b`, `Recip` is `1.0 / a`,
+/// `Sign` is CasADi's sign (`-1`, `1`, or `a` itself for a zero or NaN),
+/// `Call1`/`Call2` are the `math` functions of the op's name (`Call2(Op::Pow,
+/// ..)` for `pow` and for a `constpow` that is not a small integer power).
+/// Sine and cosine have their own nodes so that a pair on one argument is
+/// visible ([`super::sin_cos_pairs`]); `Call1` never holds `Op::Sin` or
+/// `Op::Cos` in a well-formed program ([`Program::check`]).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash)]
+pub enum Node {
+    /// Entry `index` of function input `input`.
+    Input {
+        /// Index into [`Program::inputs`].
+        input: usize,
+        /// Index into that input's entries.
+        index: usize,
+    },
+    /// A constant, by its IEEE-754 bits.
+    Const(u64),
+    /// `a + b`
+    Add(Id, Id),
+    /// `a - b`
+    Sub(Id, Id),
+    /// `a * b`
+    Mul(Id, Id),
+    /// `a / b`
+    Div(Id, Id),
+    /// `-a`
+    Neg(Id),
+    /// `1.0 / a`
+    Recip(Id),
+    /// `sin(a)`
+    Sin(Id),
+    /// `cos(a)`
+    Cos(Id),
+    /// A one-argument `math` function: one of [`UNARY_CALLS`].
+    Call1(Op, Id),
+    /// A two-argument `math` function: one of [`BINARY_CALLS`].
+    Call2(Op, Id, Id),
+    /// `-1`, `1`, or `a` itself for a zero or NaN.
+    Sign(Id),
+}
+
+/// The ops a [`Node::Call1`] may hold.
+pub const UNARY_CALLS: &[Op] = &[
+    Op::Sqrt,
+    Op::Exp,
+    Op::Log,
+    Op::Tan,
+    Op::Asin,
+    Op::Acos,
+    Op::Atan,
+    Op::Sinh,
+    Op::Cosh,
+    Op::Tanh,
+    Op::Fabs,
+    Op::Floor,
+    Op::Ceil,
+];
+
+/// The ops a [`Node::Call2`] may hold.
+pub const BINARY_CALLS: &[Op] = &[
+    Op::Pow,
+    Op::Atan2,
+    Op::Fmin,
+    Op::Fmax,
+    Op::Copysign,
+    Op::Hypot,
+];
+
+impl Node {
+    /// A constant node holding `value`.
+    #[must_use]
+    pub fn constant(value: f64) -> Node {
+        Node::Const(value.to_bits())
+    }
+
+    /// The operands, in order (none, one or two).
+    #[must_use]
+    pub fn operands(&self) -> Operands {
+        match *self {
+            Node::Input { .. } | Node::Const(_) => Operands([0, 0], 0),
+            Node::Neg(a)
+            | Node::Recip(a)
+            | Node::Sin(a)
+            | Node::Cos(a)
+            | Node::Call1(_, a)
+            | Node::Sign(a) => Operands([a, 0], 1),
+            Node::Add(a, b)
+            | Node::Sub(a, b)
+            | Node::Mul(a, b)
+            | Node::Div(a, b)
+            | Node::Call2(_, a, b) => Operands([a, b], 2),
+        }
+    }
+
+    /// The same node with every operand `a` replaced by `map(a)`.
+    #[must_use]
+    pub fn map_operands(self, mut map: impl FnMut(Id) -> Id) -> Node {
+        match self {
+            Node::Input { .. } | Node::Const(_) => self,
+            Node::Add(a, b) => Node::Add(map(a), map(b)),
+            Node::Sub(a, b) => Node::Sub(map(a), map(b)),
+            Node::Mul(a, b) => Node::Mul(map(a), map(b)),
+            Node::Div(a, b) => Node::Div(map(a), map(b)),
+            Node::Neg(a) => Node::Neg(map(a)),
+            Node::Recip(a) => Node::Recip(map(a)),
+            Node::Sin(a) => Node::Sin(map(a)),
+            Node::Cos(a) => Node::Cos(map(a)),
+            Node::Call1(op, a) => Node::Call1(op, map(a)),
+            Node::Call2(op, a, b) => {
+                let a = map(a);
+                Node::Call2(op, a, map(b))
+            }
+            Node::Sign(a) => Node::Sign(map(a)),
+        }
+    }
+
+    /// The constant's value, for a `Const`.
+    #[must_use]
+    pub fn as_const(&self) -> Option<f64> {
+        match *self {
+            Node::Const(bits) => Some(f64::from_bits(bits)),
+            _ => None,
+        }
+    }
+
+    /// The name counted in [`super::Counts`]: `add`, `sub`, `mul`, `div`,
+    /// `neg`, `recip`, `sin`, `cos`, `sign`, the op's name for a call, and
+    /// `input` / `const` for the leaves (which are not counted).
+    #[must_use]
+    pub fn name(&self) -> &'static str {
+        match self {
+            Node::Input { .. } => "input",
+            Node::Const(_) => "const",
+            Node::Add(..) => "add",
+            Node::Sub(..) => "sub",
+            Node::Mul(..) => "mul",
+            Node::Div(..) => "div",
+            Node::Neg(_) => "neg",
+            Node::Recip(_) => "recip",
+            Node::Sin(_) => "sin",
+            Node::Cos(_) => "cos",
+            Node::Call1(op, _) | Node::Call2(op, ..) => op.name(),
+            Node::Sign(_) => "sign",
+        }
+    }
+}
+
+/// Up to two operand ids; iterate with `.into_iter()`.
+#[derive(Clone, Copy, Debug)]
+pub struct Operands([Id; 2], usize);
+
+impl IntoIterator for Operands {
+    type Item = Id;
+    type IntoIter = std::iter::Take<std::array::IntoIter<Id, 2>>;
+
+    fn into_iter(self) -> Self::IntoIter {
+        self.0.into_iter().take(self.1)
+    }
+}
+
+/// What a function input is, with its number of entries.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash)]
+pub enum InputKind {
+    /// Changes from call to call (a state, a control).
+    PerCall(usize),
+    /// Fixed per model (the parameters): work on it alone can be hoisted.
+    Parameter(usize),
+}
+
+impl InputKind {
+    /// The number of entries.
+    #[must_use]
+    pub fn len(self) -> usize {
+        match self {
+            InputKind::PerCall(len) | InputKind::Parameter(len) => len,
+        }
+    }
+
+    /// Whether the input has no entries.
+    #[must_use]
+    pub fn is_empty(self) -> bool {
+        self.len() == 0
+    }
+
+    /// Whether the input is fixed per model.
+    #[must_use]
+    pub fn is_parameter(self) -> bool {
+        matches!(self, InputKind::Parameter(_))
+    }
+}
+
+/// A function as the optimizer sees it.
+#[derive(Clone, Debug, Default, PartialEq, Eq)]
+pub struct Program {
+    /// The values, each reading only earlier ones.
+    pub nodes: Vec<Node>,
+    /// Per output, per structural non-zero (in IR order), the node holding it.
+    pub outputs: Vec<Vec<Id>>,
+    /// Per function input, what it is and its length.
+    pub inputs: Vec<InputKind>,
+}
+
+/// Why a [`Program`] is not well formed.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub enum ProgramError {
+    /// Node `node` reads `operand`, which is not an earlier node.
+    ForwardOperand {
+        /// The reading node.
+        node: Id,
+        /// The operand it names.
+        operand: Id,
+    },
+    /// Node `node` reads an input or an entry that does not exist.
+    BadInput {
+        /// The reading node.
+        node: Id,
+    },
+    /// Node `node` is a call of an op of the wrong kind.
+    BadCall {
+        /// The call node.
+        node: Id,
+    },
+    /// Entry `entry` of output `output` names a node that does not exist.
+    BadOutput {
+        /// The output.
+        output: usize,
+        /// The entry.
+        entry: usize,
+    },
+}
+
+impl fmt::Display for ProgramError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            ProgramError::ForwardOperand { node, operand } => {
+                write!(f, "node {node} reads node {operand}, which is not earlier")
+            }
+            ProgramError::BadInput { node } => {
+                write!(f, "node {node} reads an input entry that does not exist")
+            }
+            ProgramError::BadCall { node } => {
+                write!(f, "node {node} calls an op of the wrong kind")
+            }
+            ProgramError::BadOutput { output, entry } => {
+                write!(f, "output {output} entry {entry} names no node")
+            }
+        }
+    }
+}
+
+impl std::error::Error for ProgramError {}
+
+impl Program {
+    /// Checks the invariants every pass keeps: operands strictly earlier,
+    /// inputs and entries that exist, calls of the right kind (`Call1` of
+    /// [`UNARY_CALLS`], `Call2` of [`BINARY_CALLS`]), outputs naming nodes.
+    ///
+    /// # Errors
+    ///
+    /// The first violation found, in node order, then output order.
+    pub fn check(&self) -> Result<(), ProgramError> {
+        for (node, value) in self.nodes.iter().enumerate() {
+            for operand in value.operands() {
+                if operand >= node {
+                    return Err(ProgramError::ForwardOperand { node, operand });
+                }
+            }
+            match *value {
+                Node::Input { input, index }
+                    if self
+                        .inputs
+                        .get(input)
+                        .is_none_or(|kind| index >= kind.len()) =>
+                {
+                    return Err(ProgramError::BadInput { node });
+                }
+                Node::Call1(op, _) if !UNARY_CALLS.contains(&op) => {
+                    return Err(ProgramError::BadCall { node });
+                }
+                Node::Call2(op, ..) if !BINARY_CALLS.contains(&op) => {
+                    return Err(ProgramError::BadCall { node });
+                }
+                _ => {}
+            }
+        }
+        for (output, entries) in self.outputs.iter().enumerate() {
+            for (entry, &id) in entries.iter().enumerate() {
+                if id >= self.nodes.len() {
+                    return Err(ProgramError::BadOutput { output, entry });
+                }
+            }
+        }
+        Ok(())
+    }
+
+    /// Which nodes some output needs.
+    #[must_use]
+    pub fn live(&self) -> Vec<bool> {
+        let mut live = vec![false; self.nodes.len()];
+        for &id in self.outputs.iter().flatten() {
+            if let Some(flag) = live.get_mut(id) {
+                *flag = true;
+            }
+        }
+        // Operands come strictly earlier, so one backward sweep suffices.
+        for id in (0..self.nodes.len()).rev() {
+            if !live.get(id).copied().unwrap_or(false) {
+                continue;
+            }
+            if let Some(node) = self.nodes.get(id) {
+                for operand in node.operands() {
+                    if let Some(flag) = live.get_mut(operand) {
+                        *flag = true;
+                    }
+                }
+            }
+        }
+        live
+    }
+
+    /// Which nodes depend on no [`InputKind::PerCall`] input (constants
+    /// included): their values are fixed per model.
+    #[must_use]
+    pub fn parameter_only(&self) -> Vec<bool> {
+        let mut fixed: Vec<bool> = Vec::with_capacity(self.nodes.len());
+        for node in &self.nodes {
+            let value = match *node {
+                Node::Input { input, .. } => self
+                    .inputs
+                    .get(input)
+                    .is_some_and(|kind| kind.is_parameter()),
+                Node::Const(_) => true,
+                _ => node
+                    .operands()
+                    .into_iter()
+                    .all(|operand| fixed.get(operand).copied().unwrap_or(false)),
+            };
+            fixed.push(value);
+        }
+        fixed
+    }
+
+    /// How many live nodes use each node as an operand (a node using one
+    /// value twice counts twice); outputs are not counted.
+    #[must_use]
+    pub fn use_counts(&self) -> Vec<usize> {
+        let live = self.live();
+        let mut uses = vec![0; self.nodes.len()];
+        for (node, _) in self.nodes.iter().zip(&live).filter(|(_, live)| **live) {
+            for operand in node.operands() {
+                if let Some(count) = uses.get_mut(operand) {
+                    *count += 1;
+                }
+            }
+        }
+        uses
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn program(nodes: Vec<Node>, outputs: Vec<Vec<Id>>) -> Program {
+        Program {
+            nodes,
+            outputs,
+            inputs: vec![InputKind::PerCall(2), InputKind::Parameter(1)],
+        }
+    }
+
+    #[test]
+    fn check_names_the_first_violation() {
+        let x = Node::Input { input: 0, index: 0 };
+        assert_eq!(
+            program(vec![x, Node::Neg(0)], vec![vec![1]]).check(),
+            Ok(())
+        );
+        assert_eq!(
+            program(vec![x, Node::Add(0, 1)], vec![]).check(),
+            Err(ProgramError::ForwardOperand {
+                node: 1,
+                operand: 1
+            })
+        );
+        assert_eq!(
+            program(vec![Node::Input { input: 0, index: 2 }], vec![]).check(),
+            Err(ProgramError::BadInput { node: 0 })
+        );
+        assert_eq!(
+            program(vec![Node::Input { input: 2, index: 0 }], vec![]).check(),
+            Err(ProgramError::BadInput { node: 0 })
+        );
+        assert_eq!(
+            program(vec![x, Node::Call1(Op::Sin, 0)], vec![]).check(),
+            Err(ProgramError::BadCall { node: 1 })
+        );
+        assert_eq!(
+            program(vec![x, Node::Call2(Op::Add, 0, 0)], vec![]).check(),
+            Err(ProgramError::BadCall { node: 1 })
+        );
+        assert_eq!(
+            program(vec![x], vec![vec![0], vec![0, 1]]).check(),
+            Err(ProgramError::BadOutput {
+                output: 1,
+                entry: 1
+            })
+        );
+    }
+
+    #[test]
+    fn liveness_parameter_dependence_and_uses() {
+        let p = program(
+            vec![
+                Node::Input { input: 0, index: 0 },
+                Node::Input { input: 1, index: 0 },
+                Node::constant(2.0),
+                Node::Mul(1, 2),
+                Node::Add(0, 3),
+                Node::Sin(0),
+                Node::Mul(3, 3),
+            ],
+            vec![vec![4, 6]],
+        );
+        assert_eq!(p.live(), [true, true, true, true, true, false, true]);
+        assert_eq!(
+            p.parameter_only(),
+            [false, true, true, true, false, false, true]
+        );
+        assert_eq!(p.use_counts(), [1, 1, 1, 3, 0, 0, 0]);
+    }
+}

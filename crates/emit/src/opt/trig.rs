@@ -1,0 +1,133 @@
+//! Trigonometry: `tan(a)` becomes `sin(a) / cos(a)`, so that an angle needs
+//! only its sine and cosine (the division pass may then make it
+//! `sin(a) * (1 / cos(a))` when `1 / cos(a)` is needed anyway), and the
+//! query [`sin_cos_pairs`] tells the printer which sines and cosines share
+//! an argument, to compute both with one `sin_cos` call.
+//!
+//! The rewrite changes rounding: with `sin` and `cos` within 1 ulp of the
+//! exact values (as `std`'s and `libm`'s are), `sin(a) / cos(a)` is within
+//! `~7u` of the exact tangent (`u = 2^-53`), so within 8 ulp of the `tan`
+//! it replaces, relatively; near a pole `tan` is ill-conditioned either way.
+
+use crate::ir::Op;
+
+use super::builder::rebuild;
+use super::cleanup::simplify;
+use super::program::{Id, Node, Program};
+
+/// `program` with every `tan(a)` written as `sin(a) / cos(a)`.
+#[must_use]
+pub fn tan_to_sin_cos(program: &Program) -> Program {
+    let rewritten = rebuild(program, |b, _, node| match node {
+        Node::Call1(Op::Tan, a) => {
+            let sin = simplify(b, Node::Sin(a));
+            let cos = simplify(b, Node::Cos(a));
+            simplify(b, Node::Div(sin, cos))
+        }
+        _ => simplify(b, node),
+    });
+    debug_assert_eq!(rewritten.check(), Ok(()));
+    rewritten
+}
+
+/// A sine and a cosine of one argument, which one `sin_cos` call computes.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord)]
+pub struct SinCosPair {
+    /// The argument both read.
+    pub argument: Id,
+    /// The `Sin` node.
+    pub sin: Id,
+    /// The `Cos` node.
+    pub cos: Id,
+}
+
+impl SinCosPair {
+    /// Where the pair can be computed: the earlier of its two nodes (both
+    /// read only `argument`, which is earlier still).
+    #[must_use]
+    pub fn first(&self) -> Id {
+        self.sin.min(self.cos)
+    }
+}
+
+/// The live `Sin` and `Cos` nodes of `program` that share an argument, in
+/// the order of their arguments. After clean-up there is at most one `Sin`
+/// and one `Cos` per argument; should there be more, the first of each
+/// pairs up.
+#[must_use]
+pub fn sin_cos_pairs(program: &Program) -> Vec<SinCosPair> {
+    let live = program.live();
+    let mut sin: Vec<Option<Id>> = vec![None; program.nodes.len()];
+    let mut cos: Vec<Option<Id>> = vec![None; program.nodes.len()];
+    for (id, node) in program.nodes.iter().enumerate() {
+        if !live.get(id).copied().unwrap_or(false) {
+            continue;
+        }
+        let slot = match *node {
+            Node::Sin(a) => sin.get_mut(a),
+            Node::Cos(a) => cos.get_mut(a),
+            _ => None,
+        };
+        if let Some(slot) = slot {
+            slot.get_or_insert(id);
+        }
+    }
+    sin.iter()
+        .zip(&cos)
+        .enumerate()
+        .filter_map(|(argument, pair)| match pair {
+            (Some(sin), Some(cos)) => Some(SinCosPair {
+                argument,
+                sin: *sin,
+                cos: *cos,
+            }),
+            _ => None,
+        })
+        .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::opt::program::InputKind;
+
+    const X: Node = Node::Input { input: 0, index: 0 };
+    const Y: Node = Node::Input { input: 0, index: 1 };
+
+    #[test]
+    fn tan_reuses_the_sine_and_cosine_of_its_angle() {
+        let p = Program {
+            nodes: vec![X, Node::Sin(0), Node::Cos(0), Node::Call1(Op::Tan, 0)],
+            outputs: vec![vec![1, 2, 3]],
+            inputs: vec![InputKind::PerCall(1)],
+        };
+        let q = tan_to_sin_cos(&p);
+        assert_eq!(q.nodes, [X, Node::Sin(0), Node::Cos(0), Node::Div(1, 2)]);
+        assert_eq!(
+            sin_cos_pairs(&q),
+            [SinCosPair {
+                argument: 0,
+                sin: 1,
+                cos: 2
+            }]
+        );
+    }
+
+    #[test]
+    fn pairs_need_both_halves_alive() {
+        let p = Program {
+            nodes: vec![X, Y, Node::Cos(1), Node::Sin(0), Node::Sin(1), Node::Cos(0)],
+            outputs: vec![vec![2, 3, 4]],
+            inputs: vec![InputKind::PerCall(2)],
+        };
+        assert_eq!(
+            sin_cos_pairs(&p),
+            [SinCosPair {
+                argument: 1,
+                sin: 4,
+                cos: 2
+            }]
+        );
+        assert_eq!(sin_cos_pairs(&p)[0].first(), 2);
+    }
+}
