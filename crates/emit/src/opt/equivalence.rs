@@ -80,7 +80,7 @@ struct Recipe {
 }
 
 fn recipe() -> impl Strategy<Value = Recipe> {
-    (0u8..20, any::<u32>(), any::<u32>(), any::<u8>()).prop_map(|(kind, a, b, c)| Recipe {
+    (0u8..21, any::<u32>(), any::<u32>(), any::<u8>()).prop_map(|(kind, a, b, c)| Recipe {
         kind,
         a,
         b,
@@ -220,6 +220,11 @@ fn build(inputs: &[(bool, usize)], recipes: &[Recipe], outputs: &[Vec<u32>]) -> 
                 let d = push(Node::Mul(y, tiny));
                 push(Node::Div(x, d));
                 push(Node::Div(y, d));
+            }
+            19 => {
+                // A negated product, to fold into a factor.
+                let product = push(Node::Mul(x, y));
+                push(Node::Neg(product));
             }
             _ => {
                 // The same divisor twice.
@@ -404,6 +409,7 @@ proptest! {
         check_within(&program, &unsplit(prune(program.clone())), &pools, &exact)?;
         check_within(&program, &split(&program), &pools, &exact)?;
         let tan = Budget { division: 0.0, tangent: TANGENT_BUDGET };
+        check_within(&program, &unsplit(negations_into_factors(&program)), &pools, &exact)?;
         check_within(&program, &unsplit(tan_to_sin_cos(&program)), &pools, &tan)?;
         let div = Budget { division: DIVISION_BUDGET, tangent: 0.0 };
         check_within(&program, &unsplit(reciprocals(&program)), &pools, &div)?;

@@ -18,6 +18,8 @@
 //!   tells the printer which sines and cosines share an argument.
 //! - [`reciprocals`]: divisions by a shared or per-model divisor as products
 //!   with one reciprocal.
+//! - [`negations_into_factors`]: `-(a * b)` as `(-a) * b` for a constant
+//!   or per-model `a`, so the negation folds or is prepared. Exact.
 //! - [`split`]: parameter hoisting into a [`Split`], whose prepare part runs
 //!   once per model and whose per-call part reads the prepared values.
 //!   Exact.
@@ -60,6 +62,7 @@ mod enclose;
 mod eval;
 mod from_ir;
 mod hoist;
+mod negations;
 mod program;
 mod trig;
 
@@ -74,6 +77,7 @@ pub use enclose::{Budget, DIVISION_BUDGET, Enclosure, TANGENT_BUDGET, UNIT_ROUND
 pub use eval::{eval, eval_nodes};
 pub use from_ir::from_function;
 pub use hoist::{Split, split};
+pub use negations::negations_into_factors;
 pub use program::{
     BINARY_CALLS, Id, InputKind, Node, Operands, Program, ProgramError, UNARY_CALLS,
 };
@@ -128,6 +132,7 @@ pub fn optimize(program: &Program, options: &Options) -> Split {
         if options.reciprocals {
             next = reciprocals(&next);
         }
+        next = negations_into_factors(&next);
         next = cleanup(&next);
         if next == current {
             break;
