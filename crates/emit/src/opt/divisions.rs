@@ -2,7 +2,8 @@
 //! computed once for several uses (`d` divides more than once, or `1 / d`
 //! is needed anyway) or once per model (`d` depends only on parameters and
 //! constants: hoisting moves `1 / d` into the prepare step; a constant `d`
-//! folds to a constant reciprocal).
+//! folds to a constant reciprocal, unless that reciprocal is not a normal
+//! number, when the division stays).
 //!
 //! This changes rounding: `fl(a * fl(1 / d))` instead of `fl(a / d)`,
 //! within `2u + u^2` of the exact quotient (`u = 2^-53`), so within 3 ulp
@@ -49,7 +50,13 @@ pub fn reciprocals(program: &Program) -> Program {
         };
         let uses = divisions.get(*old_d).copied().unwrap_or(0)
             + usize::from(has_reciprocal.get(*old_d).copied().unwrap_or(false));
-        if uses >= 2 || fixed.get(*old_d).copied().unwrap_or(false) {
+        // A constant divisor is known: keep the division where its
+        // reciprocal is not a normal number (the product could be far off).
+        let reciprocal_ok = match program.nodes.get(*old_d) {
+            Some(Node::Const(bits)) => (1.0 / f64::from_bits(*bits)).is_normal(),
+            _ => true,
+        };
+        if reciprocal_ok && (uses >= 2 || fixed.get(*old_d).copied().unwrap_or(false)) {
             let reciprocal = simplify(b, Node::Recip(d));
             simplify(b, Node::Mul(a, reciprocal))
         } else {
@@ -119,5 +126,10 @@ mod tests {
             reciprocals(&p).nodes,
             [X, Node::constant(1.0 / 3.0), Node::Mul(0, 1)]
         );
+        // Unless the reciprocal of the constant is not a normal number.
+        for k in [1e-310, 0.0, f64::INFINITY, 1e308, f64::NAN] {
+            let p = program(vec![X, Node::constant(k), Node::Div(0, 1)], vec![2]);
+            assert_eq!(reciprocals(&p).nodes, p.nodes, "x / {k}");
+        }
     }
 }

@@ -444,3 +444,42 @@ fn the_generator_covers_every_node_kind() {
     }
     assert!(merged * 10 > nodes, "{merged} of {nodes} removed");
 }
+
+/// The bound is no blanket: with every pass, most outputs that are not
+/// exact have a finite, narrow enclosure that the check can fail.
+#[test]
+fn the_bound_is_mostly_narrow() {
+    use proptest::strategy::ValueTree;
+    use proptest::test_runner::TestRunner;
+    let mut runner = TestRunner::deterministic();
+    let budget = Budget::of(&Options::default());
+    let (mut exact, mut narrow, mut wide) = (0, 0, 0);
+    for _ in 0..500 {
+        let (Ok(p), Ok(pools)) = (
+            program().new_tree(&mut runner),
+            points().new_tree(&mut runner),
+        ) else {
+            continue;
+        };
+        let (p, pools) = (p.current(), pools.current());
+        for pool in &pools {
+            let inputs = inputs_at(&p, pool);
+            let slices: Vec<&[f64]> = inputs.iter().map(Vec::as_slice).collect();
+            for e in enclose(&p, &slices, &budget).iter().flatten() {
+                match *e {
+                    Enclosure::Exact(_) => exact += 1,
+                    Enclosure::Range { lo, hi, nan: false }
+                        if lo.is_finite()
+                            && hi.is_finite()
+                            && hi - lo <= 1e-9 * lo.abs().max(hi.abs()).max(1e-300) =>
+                    {
+                        narrow += 1;
+                    }
+                    Enclosure::Range { .. } => wide += 1,
+                }
+            }
+        }
+    }
+    eprintln!("exact {exact}, narrow {narrow}, wide or NaN {wide}");
+    assert!(narrow > wide, "exact {exact}, narrow {narrow}, wide {wide}");
+}

@@ -35,23 +35,44 @@
 //! With [`Options::exact`] (no reciprocals, no `tan` rewrite) the optimized
 //! split computes exactly the unoptimized program's bits, NaN for NaN (the
 //! sign and payload of a NaN are unspecified in Rust; `copysign(a, NaN)`
-//! therefore is too). With the default options each division and each `tan`
-//! may change rounding within a local budget (a division `4u`, that is
-//! within 3 ulp of the reference quotient, while `1 / d` is a normal number;
-//! a `tan` `10u`, within 8 ulp, with `u = 2^-53`), and downstream values
-//! deviate by at most what interval arithmetic on the unoptimized program
-//! propagates from those sites: [`enclose`] computes that bound, and the
-//! property tests check the optimized values against it. Its module doc
-//! states the budgets, their derivation and the rule for NaN and infinity.
+//! therefore is too).
+//!
+//! With the default options two kinds of sites change rounding, locally,
+//! relative to the exact value of the site (`u = 2^-53`, one ulp of `x` is
+//! between `u|x|` and `2u|x|`):
+//!
+//! - a division `a / d` computed as `a * (1 / d)`: within `2u + u^2` of the
+//!   exact quotient, `3u + O(u^2)` of the reference `fl(a / d)`, so under 3
+//!   ulp; the bound grants [`DIVISION_BUDGET`] `= 4u` (at most 4 ulp). Only
+//!   while `1 / d` is a normal number: for a divisor below `2^-1021` or
+//!   above `2^1021` in magnitude the bound says nothing downstream (and a
+//!   constant divisor of that kind stays a division);
+//! - a `tan(a)` computed as `sin(a) / cos(a)` or `sin(a) * (1 / cos(a))`:
+//!   with `sin`, `cos`, `tan` within 1 ulp of exact (glibc's, musl's,
+//!   `libm`'s), within `~6u` of the exact tangent, `~8u` of the reference;
+//!   granted [`TANGENT_BUDGET`] `= 10u` (at most 10 ulp).
+//!
+//! Downstream values deviate by at most what interval arithmetic on the
+//! unoptimized program propagates from those sites (a relative bound per
+//! output cannot exist: `a / d - c` with `c` close to `a / d` turns a 1-ulp
+//! change into any relative error). [`enclose`] computes that bound per
+//! output at given inputs; the property tests and the quadrotor test check
+//! the optimized values against it. Where the reference value is NaN, or
+//! where an interval rule cannot exclude it (a divisor interval holding
+//! zero, `0 * inf`, ...), the optimized value may be NaN; elsewhere it must
+//! not be. Infinite values are interval ends like any other. Its module doc
+//! has the rules.
 //!
 //! # Property tests
 //!
-//! `cargo test -p dronegen-emit` runs the equivalence properties on 256
-//! random programs each (proptest's default). The long campaign is
-//! proptest's own switch:
+//! `cargo test -p dronegen-emit` runs each property on 256 random cases
+//! (proptest's default): the equivalence properties here
+//! (`opt::equivalence`) and the no-panic properties of
+//! `tests/opt_robustness.rs`. The long campaign is proptest's own switch:
 //!
 //! ```text
-//! PROPTEST_CASES=100000 cargo test -p dronegen-emit --release opt::
+//! PROPTEST_CASES=100000 cargo test -p dronegen-emit --lib opt::equivalence
+//! PROPTEST_CASES=100000 cargo test -p dronegen-emit --test opt_robustness
 //! ```
 
 mod builder;
