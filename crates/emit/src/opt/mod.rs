@@ -74,6 +74,10 @@
 //! PROPTEST_CASES=100000 cargo test -p dronegen-emit --lib opt::equivalence
 //! PROPTEST_CASES=100000 cargo test -p dronegen-emit --test opt_robustness
 //! ```
+//!
+//! On the 2-core development machine (test profile, `opt-level = 1`) the
+//! first takes about 20-30 s, the second about 6.5 minutes (most of it
+//! emitting the mutated files that stay valid).
 
 mod builder;
 mod cleanup;
