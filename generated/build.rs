@@ -27,6 +27,7 @@ fn run() -> Result<(), String> {
             error_type: "crate::ParamError".to_owned(),
             value: "crate::ParamError::UnknownName".to_owned(),
         }),
+        optimization: dronegen_emit::Optimization::Full,
     };
     let mut irs = Vec::new();
     for file_name in ir_files(&ir_dir)? {

@@ -79,6 +79,22 @@ math_functions! {
     hypot(x, y) => hypot;
 }
 
+/// Sine and cosine of `x` (radians), computed together.
+#[cfg(feature = "std")]
+#[inline]
+#[must_use]
+pub fn sin_cos(x: f64) -> (f64, f64) {
+    x.sin_cos()
+}
+
+/// Sine and cosine of `x` (radians), computed together.
+#[cfg(all(not(feature = "std"), feature = "libm"))]
+#[inline]
+#[must_use]
+pub fn sin_cos(x: f64) -> (f64, f64) {
+    libm::sincos(x)
+}
+
 /// Sign of `x`: `-1`, `0` or `1`; NaN for NaN.
 #[inline]
 #[must_use]

@@ -70,16 +70,29 @@ macro_rules! model_type {
         pub struct $name {
             params: $params,
             values: [f64; <$params>::LEN],
+            // The parameter-only work of each function, done once by `new`.
+            dynamics: [f64; $module::DYNAMICS_PREPARED_LEN],
+            jacobians: [f64; $module::JACOBIANS_PREPARED_LEN],
+            dynamics_and_jacobians: [f64; $module::DYNAMICS_AND_JACOBIANS_PREPARED_LEN],
         }
 
         impl $name {
             /// Number of inputs.
             pub const INPUTS: usize = { $module::$input::LEN };
 
-            /// Validates the parameters once; every evaluation after that is unchecked.
+            /// Validates the parameters once and does the parameter-only work of
+            /// every function (the generated `prepare_*`); every evaluation after
+            /// that is unchecked and does only the per-call work.
             pub fn new(params: $params) -> Result<Self, ParamError> {
                 params.validate()?;
-                Ok(Self { params, values: params.to_array() })
+                let values = params.to_array();
+                Ok(Self {
+                    params,
+                    values,
+                    dynamics: $module::prepare_dynamics(&values),
+                    jacobians: $module::prepare_jacobians(&values),
+                    dynamics_and_jacobians: $module::prepare_dynamics_and_jacobians(&values),
+                })
             }
 
             /// The validated parameters.
@@ -98,7 +111,7 @@ macro_rules! model_type {
             #[inline]
             #[must_use]
             pub fn dynamics(&self, x: &[f64; state::LEN], u: &[f64; { $module::$input::LEN }]) -> [f64; state::LEN] {
-                $module::dynamics(x, u, &self.values)
+                $module::dynamics_prepared(x, u, &self.dynamics)
             }
 
             /// `(A, B)` with `A = df/dx` (12x12) and `B = df/du` (12xNU), flat column-major:
@@ -106,7 +119,7 @@ macro_rules! model_type {
             #[inline]
             #[must_use]
             pub fn jacobians(&self, x: &[f64; state::LEN], u: &[f64; { $module::$input::LEN }]) -> ([f64; $module::JACOBIANS_A_LEN], [f64; $module::JACOBIANS_B_LEN]) {
-                $module::jacobians(x, u, &self.values)
+                $module::jacobians_prepared(x, u, &self.jacobians)
             }
 
             /// `(f, A, B)` in one pass that shares intermediate terms.
@@ -117,7 +130,7 @@ macro_rules! model_type {
                 x: &[f64; state::LEN],
                 u: &[f64; { $module::$input::LEN }],
             ) -> ([f64; state::LEN], [f64; $module::JACOBIANS_A_LEN], [f64; $module::JACOBIANS_B_LEN]) {
-                $module::dynamics_and_jacobians(x, u, &self.values)
+                $module::dynamics_and_jacobians_prepared(x, u, &self.dynamics_and_jacobians)
             }
 
             /// Checks `x` and `u`: finite values, a non-singular attitude

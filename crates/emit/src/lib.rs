@@ -31,7 +31,7 @@
 //! let ir = dronegen_emit::parse(json, "example.json")?;
 //! let code = dronegen_emit::emit(&ir)?;
 //! assert!(code.contains("pub fn double(x: &[f64; 1]) -> [f64; 1]"));
-//! assert!(code.contains("let t1: f64 = 2.0 * t0;"));
+//! assert!(code.contains("let t2: f64 = t0 * 2.0;"), "{code}");
 //! assert!(code.contains("pub const A: usize = 0;"));
 //! assert_eq!(dronegen_emit::listing(&ir, "double")?.lines().nth(4), Some("t1 = twice(a)"));
 //! # Ok::<(), dronegen_emit::EmitError>(())
@@ -68,6 +68,7 @@ use quote::{format_ident, quote};
 pub use error::{EmitError, ErrorKind, Location};
 pub use eval::evaluate;
 pub use ir::Ir;
+pub use rust::Optimization;
 pub use typed::{UnknownParameterError, parameter_struct_name};
 
 /// How [`emit_with`] writes a file.
@@ -85,6 +86,8 @@ pub struct EmitOptions {
     /// The error the parameter structs' `set` returns for an unknown name;
     /// without one, `set` is not generated (`get_mut` is).
     pub unknown_parameter: Option<UnknownParameterError>,
+    /// How much of the optimizing middle end runs. Default: all of it.
+    pub optimization: Optimization,
 }
 
 /// The default [`EmitOptions::header`], before `{file}` and `{model}` are
@@ -98,6 +101,7 @@ impl Default for EmitOptions {
             math_path: "crate::math".to_owned(),
             header: DEFAULT_HEADER.to_owned(),
             unknown_parameter: None,
+            optimization: Optimization::default(),
         }
     }
 }
@@ -201,7 +205,7 @@ pub fn emit_with(ir: &Ir, options: &EmitOptions) -> Result<String, EmitError> {
         },
     )?);
     for function in ir.functions() {
-        tokens.extend(emitter.function(function)?);
+        tokens.extend(emitter.function(function, options.optimization)?);
     }
     for bits in literals {
         if !emitter.literals.contains(&bits) {
@@ -295,10 +299,23 @@ fn find_function<'a>(ir: &'a Ir, function: &str) -> Result<&'a ir::Function, Emi
 /// [`ErrorKind::UnknownFunction`] if `ir` has no function `function`, and
 /// any error of [`emit_with`].
 pub fn emit_function(ir: &Ir, function: &str) -> Result<String, EmitError> {
+    emit_function_with(ir, function, &EmitOptions::default())
+}
+
+/// [`emit_function`] with `options`' math path and optimization.
+///
+/// # Errors
+///
+/// As [`emit_function`].
+pub fn emit_function_with(
+    ir: &Ir,
+    function: &str,
+    options: &EmitOptions,
+) -> Result<String, EmitError> {
     let found = find_function(ir, function)?;
     let file = ir.file();
-    let mut emitter = rust::Emitter::new(file, &EmitOptions::default().math_path)?;
-    let tokens = emitter.function(found)?;
+    let mut emitter = rust::Emitter::new(file, &options.math_path)?;
+    let tokens = emitter.function(found, options.optimization)?;
     rust::format_file(file, tokens)
 }
 

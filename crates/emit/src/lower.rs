@@ -1,6 +1,6 @@
-//! Lowering of IR instructions to the small set of forms the emitted Rust
-//! uses, shared by the emitter and the reference evaluator so that both
-//! compute the same thing, and liveness (which values an output needs).
+//! Lowering of IR instructions to the small set of forms the reference
+//! evaluator computes (the same arithmetic as `opt::from_function`, which
+//! the printer starts from), and liveness (which values an output needs).
 
 use crate::ir::{Function, Instruction, Op};
 
@@ -40,25 +40,6 @@ pub(crate) enum Lowered {
     Call1(Op, usize),
     /// `math::NAME(a, b)`, `NAME` the op's name (`pow` for `constpow`).
     Call2(Op, usize, usize),
-}
-
-impl Lowered {
-    /// The value ids this form reads.
-    pub(crate) fn operands(&self) -> impl Iterator<Item = usize> {
-        let (first, second) = match *self {
-            Lowered::Input { .. } | Lowered::Const(_) => (None, None),
-            Lowered::Neg(a)
-            | Lowered::Square(a)
-            | Lowered::Cube(a)
-            | Lowered::Fourth(a)
-            | Lowered::Twice(a)
-            | Lowered::Recip(a)
-            | Lowered::Sign(a)
-            | Lowered::Call1(_, a) => (Some(a), None),
-            Lowered::Binary(_, a, b) | Lowered::Call2(_, a, b) => (Some(a), Some(b)),
-        };
-        first.into_iter().chain(second)
-    }
 }
 
 /// The constant exponent of a `constpow`, if operand `b` is a `const`.
@@ -132,14 +113,6 @@ pub(crate) fn lower(function: &Function) -> Vec<Lowered> {
         .collect()
 }
 
-/// Which values some output needs, through the lowered forms (so that the
-/// exponent of a `constpow` written as a product is not live).
-pub(crate) fn liveness(function: &Function, lowered: &[Lowered]) -> Vec<bool> {
-    live_values(function, |id| {
-        lowered.get(id).into_iter().flat_map(Lowered::operands)
-    })
-}
-
 /// Which values some output needs, through the IR's own operands.
 pub(crate) fn ir_liveness(function: &Function) -> Vec<bool> {
     live_values(function, |id| {
@@ -176,17 +149,4 @@ fn live_values<I: Iterator<Item = usize>>(
         }
     }
     live
-}
-
-/// Which inputs a live `input` instruction reads.
-pub(crate) fn used_inputs(function: &Function, lowered: &[Lowered], live: &[bool]) -> Vec<bool> {
-    let mut used = vec![false; function.inputs.len()];
-    for (form, &is_live) in lowered.iter().zip(live) {
-        if let (Lowered::Input { input, .. }, true) = (form, is_live) {
-            if let Some(flag) = used.get_mut(*input) {
-                *flag = true;
-            }
-        }
-    }
-    used
 }

@@ -8,9 +8,9 @@ use proc_macro2::{Ident, Literal, TokenStream};
 use quote::{format_ident, quote};
 
 use crate::error::{EmitError, ErrorKind, Location};
-use crate::ir::{Function, Input, Output};
+use crate::ir::{Function, Input, Output, VectorKind};
 use crate::literal;
-use crate::lower::{self, BinOp, Lowered};
+use crate::opt::{self, Node, Program};
 use crate::validate::is_snake_case;
 
 /// `#[doc = " line"]` attributes, one per line (an empty line stays empty).
@@ -95,12 +95,12 @@ impl<'a> Emitter<'a> {
                         .function(&function.name)
                         .item(format!("input {position}, name"))
                 };
-                if is_local_name(&input.name) {
+                if is_local_name(&input.name) || input.name == PREPARED {
                     return Err(EmitError::new(
                         location(),
                         ErrorKind::InvalidIdentifier,
                         format!(
-                            "`{}` clashes with the emitter's local names `t0`, `t1`, ...",
+                            "`{}` clashes with the emitter's local names `t0`, `t1`, ..., `prepared`",
                             input.name
                         ),
                     ));
@@ -110,70 +110,190 @@ impl<'a> Emitter<'a> {
             .collect()
     }
 
-    /// One `pub fn` item, with its doc comment.
-    pub(crate) fn function(&mut self, function: &Function) -> Result<TokenStream, EmitError> {
-        let lowered = lower::lower(function);
-        let live = lower::liveness(function, &lowered);
-        let used = lower::used_inputs(function, &lowered, &live);
+    /// The items of one IR function. With parameter inputs (vectors of kind
+    /// `parameter`) and optimization on: `prepare_F` (the parameter-only
+    /// values, computed once per model), `F_prepared` (the per-call part,
+    /// reading them), `F` (both: the stateless convenience) and
+    /// `F_PREPARED_LEN`. Otherwise one `pub fn F`.
+    pub(crate) fn function(
+        &mut self,
+        function: &Function,
+        optimization: Optimization,
+    ) -> Result<TokenStream, EmitError> {
         let name = self.ident(
             || Location::file(self.file).function(&function.name),
             &function.name,
         )?;
-        let parameters = self.parameters(function)?;
-
-        let docs = function_doc(function, &used).into_iter().map(|line| {
-            let line = if line.is_empty() {
-                line
-            } else {
-                format!(" {line}")
-            };
-            quote!(#[doc = #line])
-        });
-        let allow_case = if is_snake_case(&function.name)
-            && function
-                .inputs
-                .iter()
-                .all(|input| is_snake_case(&input.name))
-        {
-            quote!()
-        } else {
-            quote!(#[allow(non_snake_case)])
-        };
-        let signature = parameters
+        let mut names = self.parameters(function)?;
+        names.push(format_ident!("{}", PREPARED));
+        let is_parameter: Vec<bool> = function
+            .inputs
             .iter()
-            .zip(&function.inputs)
-            .map(|(param, input)| {
-                let len = Literal::usize_unsuffixed(input.len());
-                quote!(#param: &[f64; #len])
-            });
-        let unused = parameters
-            .iter()
-            .zip(&used)
-            .filter(|(_, used)| !**used)
-            .map(|(param, _)| quote!(let _ = #param;));
-        let mut statements = Vec::new();
-        for (id, form) in lowered.iter().enumerate() {
-            if live.get(id).copied().unwrap_or(false) {
-                let local = format_ident!("t{}", id);
-                let value = self.expression(form, &parameters)?;
-                statements.push(quote!(let #local: f64 = #value;));
+            .map(|input| input.vector.kind == VectorKind::Parameter)
+            .collect();
+        let program = opt::from_function(function, &is_parameter);
+        let derived = total_ops_line(function);
+        let options = match optimization {
+            Optimization::None => {
+                let body = self.body(&program, &names)?;
+                let docs = function_doc(function, &body.used, &[derived]);
+                let all: Vec<usize> = (0..function.inputs.len()).collect();
+                return Ok(self.item(function, &name, &docs, &all, None, &body));
             }
+            Optimization::Exact => opt::Options::exact(),
+            Optimization::Full => opt::Options::default(),
+        };
+        let split = opt::optimize(&program, &options);
+        let per_call = opt::Counts::of(&split.per_call);
+        let body = self.body(&split.per_call, &names)?;
+        let per_call_inputs: Vec<usize> = (0..function.inputs.len())
+            .filter(|&i| !split.parameter_inputs.contains(&i))
+            .collect();
+        if split.parameter_inputs.is_empty() {
+            let ops = [derived, format!("Per call, optimized: {per_call}.")];
+            let docs = function_doc(function, &body.used, &ops);
+            return Ok(self.item(function, &name, &docs, &per_call_inputs, None, &body));
         }
-        let arrays: Vec<TokenStream> = function.outputs.iter().map(output_array).collect();
-        let types: Vec<TokenStream> = function
-            .outputs
+
+        // The prepare step: the parameter inputs in, the prepared values out.
+        let prepare_names: Vec<Ident> = split
+            .parameter_inputs
             .iter()
-            .map(|output| {
-                let len = Literal::usize_unsuffixed(output.len());
-                quote!([f64; #len])
+            .filter_map(|&i| names.get(i).cloned())
+            .collect();
+        let prepare_body = self.body(&split.prepare, &prepare_names)?;
+        let prepare_counts = opt::Counts::of(&split.prepare);
+        let upper = function.name.to_ascii_uppercase();
+        let len_name = format_ident!("{upper}_PREPARED_LEN");
+        let prepare_name = format_ident!("prepare_{}", function.name);
+        let prepared_name = format_ident!("{}_prepared", function.name);
+        let len = Literal::usize_unsuffixed(split.prepared_len);
+        let parameter_args: Vec<TokenStream> = split
+            .parameter_inputs
+            .iter()
+            .filter_map(|&i| {
+                let input = function.inputs.get(i)?;
+                let arg = names.get(i)?;
+                let size = Literal::usize_unsuffixed(input.len());
+                Some(quote!(#arg: &[f64; #size]))
             })
             .collect();
-        let (result_type, result) = match (types.as_slice(), arrays.as_slice()) {
-            ([single_type], [single]) => (single_type.clone(), single.clone()),
-            _ => (quote!((#(#types),*)), quote!((#(#arrays),*))),
+        let parameter_names: Vec<&Ident> = split
+            .parameter_inputs
+            .iter()
+            .filter_map(|&i| names.get(i))
+            .collect();
+        let call_names: Vec<&Ident> = per_call_inputs
+            .iter()
+            .filter_map(|&i| names.get(i))
+            .collect();
+
+        let len_doc = doc_attrs(&[format!(
+            "Number of parameter-only values of [`{}`], computed once by [`{prepare_name}`].",
+            function.name
+        )]);
+        let prepare_doc = doc_attrs(&[
+            format!(
+                "The parameter-only work of [`{}`]: {} value(s) that [`{prepared_name}`] reads, computed once per model.",
+                function.name, split.prepared_len
+            ),
+            String::new(),
+            format!("Operations: {prepare_counts}."),
+        ]);
+        let unused_prepare = prepare_body.unused(&prepare_names);
+        let prepare_statements = &prepare_body.statements;
+        let prepare_values = prepare_body.outputs.first().cloned().unwrap_or_default();
+        let allow_case = allow_case(function);
+        let prepare_item = quote! {
+            #len_doc
+            pub const #len_name: usize = #len;
+
+            #prepare_doc
+            #[inline]
+            #[must_use]
+            #allow_case
+            pub fn #prepare_name(#(#parameter_args),*) -> [f64; #len_name] {
+                #(#unused_prepare)*
+                #(#prepare_statements)*
+                [#(#prepare_values),*]
+            }
         };
+
+        let per_call_docs = vec![
+            format!(
+                "[`{}`] with its parameter-only work done: `{PREPARED}` is [`{prepare_name}`] of the parameters.",
+                function.name
+            ),
+            String::new(),
+            format!("Per call, optimized: {per_call}."),
+        ];
+        let per_call_item = self.item(
+            function,
+            &prepared_name,
+            &per_call_docs,
+            &per_call_inputs,
+            Some(&len_name),
+            &body,
+        );
+        let ops = [
+            derived,
+            format!(
+                "Per call, optimized: {per_call}; prepared once ([`{prepare_name}`]): {} value(s), {prepare_counts}.",
+                split.prepared_len
+            ),
+        ];
+        let docs = doc_attrs(&function_doc(function, &[], &ops));
+        let signature = signature(
+            function,
+            &names,
+            &(0..function.inputs.len()).collect::<Vec<_>>(),
+            None,
+        );
+        let result_type = result_type(function);
         Ok(quote! {
-            #(#docs)*
+            #prepare_item
+
+            #per_call_item
+
+            #docs
+            #[inline]
+            #[must_use]
+            #allow_case
+            pub fn #name(#(#signature),*) -> #result_type {
+                #prepared_name(#(#call_names,)* &#prepare_name(#(#parameter_names),*))
+            }
+        })
+    }
+
+    /// One `pub fn` over the inputs `inputs` (indices into the function's
+    /// inputs) and, with `prepared`, the prepared values.
+    fn item(
+        &self,
+        function: &Function,
+        name: &Ident,
+        docs: &[String],
+        inputs: &[usize],
+        prepared: Option<&Ident>,
+        body: &Body,
+    ) -> TokenStream {
+        let names = &body.names;
+        let docs = doc_attrs(docs);
+        let allow_case = allow_case(function);
+        let signature = signature(function, names, inputs, prepared);
+        let mut unused_inputs: Vec<usize> = inputs.to_vec();
+        if prepared.is_some() {
+            unused_inputs.push(function.inputs.len());
+        }
+        let unused = unused_inputs
+            .iter()
+            .filter(|&&i| !body.used.get(i).copied().unwrap_or(false))
+            .filter_map(|&i| names.get(i))
+            .map(|arg| quote!(let _ = #arg;));
+        let statements = &body.statements;
+        let result = results(function, &body.outputs);
+        let result_type = result_type(function);
+        quote! {
+            #docs
             #[inline]
             #[must_use]
             #allow_case
@@ -182,77 +302,141 @@ impl<'a> Emitter<'a> {
                 #(#statements)*
                 #result
             }
-        })
+        }
     }
 
-    fn expression(
-        &mut self,
-        form: &Lowered,
-        parameters: &[Ident],
-    ) -> Result<TokenStream, EmitError> {
-        let t = |id: usize| format_ident!("t{}", id);
-        let math = &self.math;
-        Ok(match *form {
-            Lowered::Input { input, index } => {
-                let param = parameters.get(input).ok_or_else(|| {
-                    EmitError::format(
-                        self.file,
-                        format!("input {input} has no parameter"),
-                        String::new(),
-                    )
-                })?;
-                let index = Literal::usize_unsuffixed(index);
-                quote!(#param[#index])
-            }
-            Lowered::Const(bits) => return self.float(bits),
-            Lowered::Binary(op, a, b) => {
-                let (a, b) = (t(a), t(b));
-                match op {
-                    BinOp::Add => quote!(#a + #b),
-                    BinOp::Sub => quote!(#a - #b),
-                    BinOp::Mul => quote!(#a * #b),
-                    BinOp::Div => quote!(#a / #b),
+    /// The statements of `program`'s live nodes, input `i` read from
+    /// `names[i]`; a sine and a cosine of one argument as one `sin_cos`.
+    fn body(&mut self, program: &Program, names: &[Ident]) -> Result<Body, EmitError> {
+        let live = program.live();
+        let pairs = opt::sin_cos_pairs(program);
+        let mut used = vec![false; names.len()];
+        let mut statements = Vec::new();
+        // Constants are written where they are used, as literals; a negative
+        // one in parentheses, so that `a - -1.0` reads `a - (-1.0)`.
+        let mut literals: Vec<Option<(TokenStream, bool)>> = vec![None; program.nodes.len()];
+        for (id, node) in program.nodes.iter().enumerate() {
+            if let (Node::Const(bits), true) = (node, live.get(id).copied().unwrap_or(false)) {
+                let literal = self.float(*bits)?;
+                let negative = literal.to_string().starts_with('-');
+                if let Some(slot) = literals.get_mut(id) {
+                    *slot = Some((literal, negative));
                 }
             }
-            Lowered::Neg(a) => {
-                let a = t(a);
-                quote!(-#a)
+        }
+        let math = self.math.clone();
+        // `v`: a value where it stands alone (an argument, an array element);
+        // `t`: an operand of an operator, a negative literal in parentheses.
+        let v = |id: usize| -> TokenStream {
+            match literals.get(id) {
+                Some(Some((literal, _))) => literal.clone(),
+                _ => {
+                    let local = format_ident!("t{}", id);
+                    quote!(#local)
+                }
             }
-            Lowered::Square(a) => {
-                let a = t(a);
-                quote!(#a * #a)
+        };
+        let t = |id: usize| -> TokenStream {
+            match literals.get(id) {
+                Some(Some((literal, true))) => quote!((#literal)),
+                _ => v(id),
             }
-            Lowered::Cube(a) => {
-                let a = t(a);
-                quote!(#a * #a * #a)
+        };
+        for (id, node) in program.nodes.iter().enumerate() {
+            if !live.get(id).copied().unwrap_or(false) {
+                continue;
             }
-            Lowered::Fourth(a) => {
-                let a = t(a);
-                quote!((#a * #a) * (#a * #a))
+            if matches!(node, Node::Const(_)) {
+                continue;
             }
-            Lowered::Twice(a) => {
-                let a = t(a);
-                quote!(2.0 * #a)
+            if let Some(pair) = pairs.iter().find(|p| p.sin == id || p.cos == id) {
+                if pair.first() == id {
+                    let (s, c) = (
+                        format_ident!("t{}", pair.sin),
+                        format_ident!("t{}", pair.cos),
+                    );
+                    let a = v(pair.argument);
+                    statements.push(quote!(let (#s, #c): (f64, f64) = #math::sin_cos(#a);));
+                }
+                continue;
             }
-            Lowered::Recip(a) => {
-                let a = t(a);
-                quote!(1.0 / #a)
-            }
-            Lowered::Sign(a) => {
-                // CasADi's sign: a zero keeps its sign, NaN falls through as NaN.
-                let a = t(a);
-                quote!(if #a > 0.0 { 1.0 } else if #a < 0.0 { -1.0 } else { #a })
-            }
-            Lowered::Call1(op, a) => {
-                let function = format_ident!("{}", op.name());
-                let a = t(a);
-                quote!(#math::#function(#a))
-            }
-            Lowered::Call2(op, a, b) => {
-                let function = format_ident!("{}", op.name());
-                let (a, b) = (t(a), t(b));
-                quote!(#math::#function(#a, #b))
-            }
+            let local = format_ident!("t{}", id);
+            let value = match *node {
+                Node::Input { input, index } => {
+                    let name = names.get(input).ok_or_else(|| {
+                        EmitError::format(
+                            self.file,
+                            format!("input {input} has no name"),
+                            String::new(),
+                        )
+                    })?;
+                    if let Some(flag) = used.get_mut(input) {
+                        *flag = true;
+                    }
+                    let index = Literal::usize_unsuffixed(index);
+                    quote!(#name[#index])
+                }
+                Node::Const(_) => continue,
+                Node::Add(a, b) => {
+                    let (a, b) = (t(a), t(b));
+                    quote!(#a + #b)
+                }
+                Node::Sub(a, b) => {
+                    let (a, b) = (t(a), t(b));
+                    quote!(#a - #b)
+                }
+                Node::Mul(a, b) => {
+                    let (a, b) = (t(a), t(b));
+                    quote!(#a * #b)
+                }
+                Node::Div(a, b) => {
+                    let (a, b) = (t(a), t(b));
+                    quote!(#a / #b)
+                }
+                Node::Neg(a) => {
+                    let a = t(a);
+                    quote!(-#a)
+                }
+                Node::Recip(a) => {
+                    let a = t(a);
+                    quote!(1.0 / #a)
+                }
+                Node::Sin(a) => {
+                    let a = v(a);
+                    quote!(#math::sin(#a))
+                }
+                Node::Cos(a) => {
+                    let a = v(a);
+                    quote!(#math::cos(#a))
+                }
+                Node::Sign(a) => {
+                    // CasADi's sign: a zero keeps its sign, NaN falls through as NaN.
+                    let (a, bare) = (t(a), v(a));
+                    quote!(if #a > 0.0 { 1.0 } else if #a < 0.0 { -1.0 } else { #bare })
+                }
+                Node::Call1(op, a) => {
+                    let function = format_ident!("{}", op.name());
+                    let a = v(a);
+                    quote!(#math::#function(#a))
+                }
+                Node::Call2(op, a, b) => {
+                    let function = format_ident!("{}", op.name());
+                    let (a, b) = (v(a), v(b));
+                    quote!(#math::#function(#a, #b))
+                }
+            };
+            statements.push(quote!(let #local: f64 = #value;));
+        }
+        let outputs = program
+            .outputs
+            .iter()
+            .map(|ids| ids.iter().map(|&id| v(id)).collect())
+            .collect();
+        Ok(Body {
+            names: names.to_vec(),
+            used,
+            statements,
+            outputs,
         })
     }
 
@@ -293,22 +477,125 @@ fn is_local_name(name: &str) -> bool {
         .is_some_and(|digits| !digits.is_empty() && digits.bytes().all(|b| b.is_ascii_digit()))
 }
 
-/// The array literal of one output: `t{id}` at structural non-zeros,
+/// The name of the prepared-values argument of `F_prepared`.
+const PREPARED: &str = "prepared";
+
+/// How much of the middle end [`crate::emit_with`] runs.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
+pub enum Optimization {
+    /// The IR's instructions as they are (dead values dropped): the emitted
+    /// code computes exactly what [`crate::evaluate`] computes.
+    None,
+    /// The exact passes only (clean-up, hoisting): the same bits as
+    /// [`crate::evaluate`], less work per call.
+    Exact,
+    /// Every pass, reciprocals and `tan` as `sin / cos` included: a few ulp
+    /// from [`crate::evaluate`] (see the `opt` module's accuracy notes).
+    #[default]
+    Full,
+}
+
+/// The printed statements of a program and what they read.
+struct Body {
+    names: Vec<Ident>,
+    used: Vec<bool>,
+    statements: Vec<TokenStream>,
+    /// Per output, per structural non-zero: the expression holding it.
+    outputs: Vec<Vec<TokenStream>>,
+}
+
+impl Body {
+    /// `let _ = name;` for each of `names` no statement reads.
+    fn unused(&self, names: &[Ident]) -> Vec<TokenStream> {
+        names
+            .iter()
+            .enumerate()
+            .filter(|(i, _)| !self.used.get(*i).copied().unwrap_or(false))
+            .map(|(_, arg)| quote!(let _ = #arg;))
+            .collect()
+    }
+}
+
+/// `#[allow(non_snake_case)]` where a function or input name needs it.
+fn allow_case(function: &Function) -> TokenStream {
+    if is_snake_case(&function.name)
+        && function
+            .inputs
+            .iter()
+            .all(|input| is_snake_case(&input.name))
+    {
+        quote!()
+    } else {
+        quote!(#[allow(non_snake_case)])
+    }
+}
+
+/// The arguments: the function's inputs `inputs`, then, with `prepared`,
+/// the prepared values (an array of length `prepared`).
+fn signature(
+    function: &Function,
+    names: &[Ident],
+    inputs: &[usize],
+    prepared: Option<&Ident>,
+) -> Vec<TokenStream> {
+    let mut arguments: Vec<TokenStream> = inputs
+        .iter()
+        .filter_map(|&i| {
+            let input = function.inputs.get(i)?;
+            let name = names.get(i)?;
+            let len = Literal::usize_unsuffixed(input.len());
+            Some(quote!(#name: &[f64; #len]))
+        })
+        .collect();
+    if let Some(len) = prepared {
+        let name = format_ident!("{}", PREPARED);
+        arguments.push(quote!(#name: &[f64; #len]));
+    }
+    arguments
+}
+
+/// `[f64; N]`, or a tuple of them for several outputs.
+fn result_type(function: &Function) -> TokenStream {
+    let types: Vec<TokenStream> = function
+        .outputs
+        .iter()
+        .map(|output| {
+            let len = Literal::usize_unsuffixed(output.len());
+            quote!([f64; #len])
+        })
+        .collect();
+    match types.as_slice() {
+        [single] => single.clone(),
+        _ => quote!((#(#types),*)),
+    }
+}
+
+/// The returned arrays, `values[o][k]` holding non-zero `k` of output `o`.
+fn results(function: &Function, values: &[Vec<TokenStream>]) -> TokenStream {
+    let arrays: Vec<TokenStream> = function
+        .outputs
+        .iter()
+        .zip(values)
+        .map(|(output, values)| output_array(output, values))
+        .collect();
+    match arrays.as_slice() {
+        [single] => single.clone(),
+        _ => quote!((#(#arrays),*)),
+    }
+}
+
+/// The array literal of one output: `values[k]` at structural non-zero `k`,
 /// `0.0` elsewhere, column-major.
-fn output_array(output: &Output) -> TokenStream {
-    let len = output.len();
-    let mut entries: Vec<Option<usize>> = vec![None; len];
-    for nonzero in &output.nonzeros {
+fn output_array(output: &Output, values: &[TokenStream]) -> TokenStream {
+    let mut entries: Vec<Option<&TokenStream>> = vec![None; output.len()];
+    for (nonzero, value) in output.nonzeros.iter().zip(values) {
         let flat = nonzero.row + nonzero.col * output.rows;
         if let Some(entry) = entries.get_mut(flat) {
-            *entry = Some(nonzero.value);
+            *entry = Some(value);
         }
     }
     let entries = entries.into_iter().map(|entry| match entry {
-        Some(id) => {
-            let local = format_ident!("t{}", id);
-            quote!(#local)
-        }
+        Some(value) => value.clone(),
         None => quote!(0.0),
     });
     quote!([#(#entries),*])
@@ -316,7 +603,7 @@ fn output_array(output: &Output) -> TokenStream {
 
 /// The doc comment of a function, line by line, in SymForce's shape: what it
 /// computes, its inputs, its outputs, its operation count.
-pub(crate) fn function_doc(function: &Function, used: &[bool]) -> Vec<String> {
+pub(crate) fn function_doc(function: &Function, used: &[bool], ops: &[String]) -> Vec<String> {
     let mut lines: Vec<String> = function
         .doc
         .iter()
@@ -330,8 +617,9 @@ pub(crate) fn function_doc(function: &Function, used: &[bool]) -> Vec<String> {
     if function.inputs.is_empty() {
         lines.push("None.".to_owned());
     }
-    for (input, used) in function.inputs.iter().zip(used) {
-        input_doc(&mut lines, input, *used);
+    for (index, input) in function.inputs.iter().enumerate() {
+        // Without a record of what is read (`used` empty), every input counts as used.
+        input_doc(&mut lines, input, used.get(index).copied().unwrap_or(true));
     }
     lines.push(String::new());
     lines.push("# Outputs".to_owned());
@@ -345,7 +633,7 @@ pub(crate) fn function_doc(function: &Function, used: &[bool]) -> Vec<String> {
         output_doc(&mut lines, output);
     }
     lines.push(String::new());
-    lines.push(total_ops_line(function));
+    lines.extend(ops.iter().cloned());
     lines
 }
 

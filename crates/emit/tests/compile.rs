@@ -12,7 +12,9 @@ use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
-use dronegen_emit::Ir;
+use dronegen_emit::ir::VectorKind;
+use dronegen_emit::opt;
+use dronegen_emit::{EmitOptions, Ir, Optimization};
 
 /// A `math` module with the libm names over `std`.
 const MATH: &str = r#"
@@ -39,6 +41,7 @@ mod math {
     pub fn fmax(x: f64, y: f64) -> f64 { x.max(y) }
     pub fn copysign(x: f64, y: f64) -> f64 { x.copysign(y) }
     pub fn hypot(x: f64, y: f64) -> f64 { x.hypot(y) }
+    pub fn sin_cos(x: f64) -> (f64, f64) { x.sin_cos() }
 }
 "#;
 
@@ -156,16 +159,64 @@ fn check_library(ir: &Ir, dir: &Path, code: &str) {
     }
 }
 
-/// Emits `ir`, compiles it as a library (rustc and clippy, `-D warnings`)
-/// and twice as a program (program and tests), runs both, and compares the
-/// program's numbers with the evaluator's.
+/// What the emitted code must compute, bit for bit: the reference
+/// evaluator's numbers without optimization, the optimized split's with it.
+fn expected(
+    function: &dronegen_emit::ir::Function,
+    optimization: Optimization,
+    inputs: &[&[f64]],
+) -> Vec<Vec<f64>> {
+    let options = match optimization {
+        Optimization::None => return dronegen_emit::evaluate(function, inputs).unwrap(),
+        Optimization::Exact => opt::Options::exact(),
+        Optimization::Full => opt::Options::default(),
+    };
+    let parameters: Vec<bool> = function
+        .inputs()
+        .iter()
+        .map(|input| input.vector().kind() == VectorKind::Parameter)
+        .collect();
+    let program = opt::from_function(function, &parameters);
+    let values = opt::optimize(&program, &options).eval(inputs);
+    // The split gives each output's structural non-zeros; the program prints dense arrays.
+    function
+        .outputs()
+        .iter()
+        .zip(values)
+        .map(|(output, values)| {
+            let mut dense = vec![0.0; output.len()];
+            for (nonzero, value) in output.nonzeros().iter().zip(values) {
+                dense[nonzero.row + nonzero.col * output.rows()] = value;
+            }
+            dense
+        })
+        .collect()
+}
+
+/// Emits `ir` unoptimized and fully optimized; for each, compiles it twice
+/// as a program (program and tests), runs both, and compares the program's
+/// numbers with [`expected`]. The optimized code (what the crate ships) is
+/// also compiled as a library with rustc and clippy, `-D warnings`.
 fn check(ir: &Ir) {
-    let dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join(format!("compile-{}", ir.model()));
+    for optimization in [Optimization::None, Optimization::Full] {
+        check_with(ir, optimization);
+    }
+}
+
+fn check_with(ir: &Ir, optimization: Optimization) {
+    let dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR"))
+        .join(format!("compile-{}-{optimization:?}", ir.model()));
     std::fs::create_dir_all(&dir).unwrap();
     let module = dir.join(format!("{}.rs", ir.model()));
-    let code = dronegen_emit::emit(ir).unwrap();
+    let options = EmitOptions {
+        optimization,
+        ..EmitOptions::default()
+    };
+    let code = dronegen_emit::emit_with(ir, &options).unwrap();
     std::fs::write(&module, &code).unwrap();
-    check_library(ir, &dir, &code);
+    if optimization == Optimization::Full {
+        check_library(ir, &dir, &code);
+    }
     let main = dir.join("main.rs");
     std::fs::write(&main, driver(ir, &module)).unwrap();
 
@@ -205,9 +256,7 @@ fn check(ir: &Ir) {
     let report = run(&mut Command::new(&tests), "the literal test");
     assert!(
         report.contains("every_literal_round_trips_bit_for_bit ... ok")
-            || !dronegen_emit::emit(ir)
-                .unwrap()
-                .contains("literal_round_trip"),
+            || !code.contains("literal_round_trip"),
         "{report}"
     );
 
@@ -216,7 +265,7 @@ fn check(ir: &Ir) {
     for (seed, function) in ir.functions().iter().enumerate() {
         let inputs = inputs_for(function, seed as u64);
         let slices: Vec<&[f64]> = inputs.iter().map(Vec::as_slice).collect();
-        let expected = dronegen_emit::evaluate(function, &slices).unwrap();
+        let expected = expected(function, optimization, &slices);
         for (output, values) in function.outputs().iter().zip(expected) {
             let line = lines.next().unwrap_or_default();
             let want: Vec<String> = values
@@ -226,7 +275,7 @@ fn check(ir: &Ir) {
             assert_eq!(
                 line,
                 want.join(" "),
-                "{}::{} output `{}`: compiled code and evaluator differ",
+                "{}::{} output `{}` ({optimization:?}): compiled code and evaluator differ",
                 ir.model(),
                 function.name(),
                 output.name()

@@ -5,8 +5,26 @@
 mod common;
 
 use common::{EXAMPLE, FILE, example_ir};
-use dronegen_emit::EmitOptions;
+use dronegen_emit::{EmitOptions, Optimization};
 use quote::ToTokens;
+
+/// The options that print the IR's instructions as they are.
+fn unoptimized() -> EmitOptions {
+    EmitOptions {
+        optimization: Optimization::None,
+        ..EmitOptions::default()
+    }
+}
+
+/// The whole file, unoptimized.
+fn emit_plain(ir: &dronegen_emit::Ir) -> String {
+    dronegen_emit::emit_with(ir, &unoptimized()).unwrap()
+}
+
+/// One function, unoptimized.
+fn function_plain(ir: &dronegen_emit::Ir, name: &str) -> String {
+    dronegen_emit::emit_function_with(ir, name, &unoptimized()).unwrap()
+}
 
 fn parsed(code: &str) -> syn::File {
     syn::parse_file(code).expect("emitted code parses as Rust")
@@ -24,7 +42,7 @@ fn functions(file: &syn::File) -> Vec<&syn::ItemFn> {
 
 #[test]
 fn emitted_file_has_header_items_and_no_inner_attributes() {
-    let code = dronegen_emit::emit(&example_ir()).unwrap();
+    let code = emit_plain(&example_ir());
     let first = code.lines().next().unwrap();
     assert_eq!(
         first,
@@ -107,7 +125,7 @@ fn emitted_file_has_header_items_and_no_inner_attributes() {
 
 #[test]
 fn readme_example_emits_as_expected() {
-    let code = dronegen_emit::emit_function(&example_ir(), "readme").unwrap();
+    let code = function_plain(&example_ir(), "readme");
     let body = code.split_once("-> [f64; 3] {\n").unwrap().1;
     assert_eq!(
         body,
@@ -115,9 +133,8 @@ fn readme_example_emits_as_expected() {
     let t1: f64 = crate::math::sin(t0);
     let t2: f64 = x[1];
     let t3: f64 = t1 * t2;
-    let t4: f64 = 2.0 * t0;
-    let t5: f64 = 3.0;
-    [t3, t4, t5]
+    let t5: f64 = 2.0 * t0;
+    [t3, t5, 3.0]
 }
 "
     );
@@ -140,50 +157,45 @@ fn readme_example_emits_as_expected() {
 
 #[test]
 fn every_op_is_lowered_as_documented() {
-    let code = dronegen_emit::emit_function(&example_ir(), "all_ops").unwrap();
+    let code = function_plain(&example_ir(), "all_ops");
     for line in [
         "let _ = unused;",
-        "let t2: f64 = 0.1;",
-        "let t3: f64 = -0.0;",
         "let t5: f64 = t0 + t1;",
         "let t6: f64 = t0 - t1;",
-        "let t7: f64 = t0 * t2;",
+        "let t7: f64 = t0 * 0.1;",
         "let t8: f64 = t0 / t1;",
         "let t9: f64 = -t0;",
         "let t10: f64 = t0 * t0;",
-        "let t11: f64 = 2.0 * t0;",
-        "let t12: f64 = 1.0 / t0;",
-        "let t13: f64 = crate::math::sqrt(t0);",
-        "let t14: f64 = crate::math::exp(t2);",
-        "let t15: f64 = crate::math::log(t0);",
-        "let t16: f64 = crate::math::sin(t0);",
-        "let t17: f64 = crate::math::cos(t0);",
-        "let t18: f64 = crate::math::tan(t2);",
-        "let t19: f64 = crate::math::asin(t2);",
-        "let t20: f64 = crate::math::acos(t2);",
-        "let t21: f64 = crate::math::atan(t0);",
-        "let t22: f64 = crate::math::sinh(t2);",
-        "let t23: f64 = crate::math::cosh(t2);",
-        "let t24: f64 = crate::math::tanh(t0);",
-        "let t25: f64 = crate::math::fabs(t9);",
-        "let t26: f64 = if t9 > 0.0 { 1.0 } else if t9 < 0.0 { -1.0 } else { t9 };",
-        "let t27: f64 = crate::math::floor(t0);",
-        "let t28: f64 = crate::math::ceil(t0);",
-        "let t29: f64 = crate::math::pow(t0, t1);",
-        "let t30: f64 = t0 * t0;",
-        "let t31: f64 = crate::math::atan2(t0, t1);",
-        "let t32: f64 = crate::math::fmin(t0, t1);",
-        "let t33: f64 = crate::math::fmax(t0, t1);",
-        "let t34: f64 = crate::math::copysign(t0, t9);",
-        "let t35: f64 = 2.5;",
-        "let t36: f64 = w[0];",
-        "let t37: f64 = crate::math::pow(t0, t35);",
-        "let t38: f64 = crate::math::hypot(t0, t36);",
-        "let t40: f64 = if t3 > 0.0 { 1.0 } else if t3 < 0.0 { -1.0 } else { t3 };",
-        "let t41: f64 = -1.0;",
-        "let t42: f64 = 1.0 / t1;",
-        "let t43: f64 = 3.0;",
-        "let t44: f64 = t0 * t0 * t0;",
+        "let t12: f64 = 2.0 * t0;",
+        "let t13: f64 = 1.0 / t0;",
+        "let t14: f64 = crate::math::sqrt(t0);",
+        "let t15: f64 = crate::math::exp(0.1);",
+        "let t16: f64 = crate::math::log(t0);",
+        "let (t17, t18): (f64, f64) = crate::math::sin_cos(t0);",
+        "let t19: f64 = crate::math::tan(0.1);",
+        "let t20: f64 = crate::math::asin(0.1);",
+        "let t21: f64 = crate::math::acos(0.1);",
+        "let t22: f64 = crate::math::atan(t0);",
+        "let t23: f64 = crate::math::sinh(0.1);",
+        "let t24: f64 = crate::math::cosh(0.1);",
+        "let t25: f64 = crate::math::tanh(t0);",
+        "let t26: f64 = crate::math::fabs(t9);",
+        "let t27: f64 = if t9 > 0.0 { 1.0 } else if t9 < 0.0 { -1.0 } else { t9 };",
+        "let t28: f64 = crate::math::floor(t0);",
+        "let t29: f64 = crate::math::ceil(t0);",
+        "let t30: f64 = crate::math::pow(t0, t1);",
+        "let t31: f64 = t0 * t0;",
+        "let t32: f64 = crate::math::atan2(t0, t1);",
+        "let t33: f64 = crate::math::fmin(t0, t1);",
+        "let t34: f64 = crate::math::fmax(t0, t1);",
+        "let t35: f64 = crate::math::copysign(t0, t9);",
+        "let t37: f64 = w[0];",
+        "let t38: f64 = crate::math::pow(t0, 2.5);",
+        "let t39: f64 = crate::math::hypot(t0, t37);",
+        "let t41: f64 = if (-0.0) > 0.0 { 1.0 } else if (-0.0) < 0.0 { -1.0 } else { -0.0 };",
+        "let t43: f64 = 1.0 / t1;",
+        "let t45: f64 = t0 * t0;",
+        "let t46: f64 = t45 * t0;",
     ] {
         assert!(
             code.lines().any(|l| l.trim() == line),
@@ -192,7 +204,8 @@ fn every_op_is_lowered_as_documented() {
     }
     // Dead values are skipped: the exponent 2.0 of `constpow` written as a
     // product, `sin(-0.0)` and `-0.0 * -0.0` that no output reads.
-    for dead in ["let t4:", "let t39:", "let t45:"] {
+    // Constants are written where they are used, never bound.
+    for dead in ["let t4:", "let t40:", "let t47:", "let t2:", "let t36:"] {
         assert!(!code.contains(dead), "dead `{dead}` emitted:\n{code}");
     }
     // The matrix is flat column-major with zeros in the empty last column;
@@ -216,10 +229,11 @@ fn every_op_is_lowered_as_documented() {
         .collect();
     assert_eq!(arrays[0].len(), 40);
     assert_eq!(arrays[0][0], "t5");
-    assert_eq!(arrays[0][30], "t37");
-    assert_eq!(arrays[0][35], "t43");
+    assert_eq!(arrays[0][30], "t38");
+    assert_eq!(arrays[0][33], "- 1.0");
+    assert_eq!(arrays[0][35], "3.0");
     assert!(arrays[0][36..].iter().all(|e| e == "0.0"));
-    assert_eq!(arrays[1], ["t44", "0.0", "t1"]);
+    assert_eq!(arrays[1], ["t46", "0.0", "t1"]);
     // No method calls (`x.sin()`), no `powf`, no `mut`, no `unsafe`.
     for banned in [
         ".sin(", "powf", "mut ", "unsafe", "unwrap", "panic", "vec!", "Vec",
@@ -245,6 +259,7 @@ fn options_set_the_math_path_and_the_header() {
         math_path: "super::libm_shim".to_owned(),
         header: "// first line for {model}\nsecond line from {file}".to_owned(),
         unknown_parameter: None,
+        optimization: dronegen_emit::Optimization::Full,
     };
     let code = dronegen_emit::emit_with(&example_ir(), &options).unwrap();
     let mut lines = code.lines();
@@ -263,10 +278,13 @@ fn options_set_the_math_path_and_the_header() {
 
 #[test]
 fn literal_test_lists_every_emitted_constant_once() {
-    let code = dronegen_emit::emit(&example_ir()).unwrap();
+    let code = emit_plain(&example_ir());
     let tail = code.split_once("mod literal_round_trip {").unwrap().1;
     assert!(code.contains("#[cfg(test)]\nmod literal_round_trip {"));
-    assert!(tail.contains("const LITERALS: [(f64, u64); 8] = ["));
+    assert!(
+        tail.contains("const LITERALS: [(f64, u64); 9] = ["),
+        "{tail}"
+    );
     for case in [
         "(1.0, 0x3ff0_0000_0000_0000),",
         "(0.5, 0x3fe0_0000_0000_0000),",
@@ -276,11 +294,13 @@ fn literal_test_lists_every_emitted_constant_once() {
         "(-0.0, 0x8000_0000_0000_0000),",
         "(2.5, 0x4004_0000_0000_0000),",
         "(-1.0, 0xbff0_0000_0000_0000),",
+        // `twice(a)` is `2.0 * a`
+        "(2.0, 0x4000_0000_0000_0000),",
     ] {
         assert!(tail.contains(case), "missing `{case}` in:\n{tail}");
     }
-    // The dead exponent 2.0 is not emitted, so not tested.
-    assert!(!tail.contains("0x4000_0000_0000_0000"));
+    // Each literal once, although `2.0` is also the dead exponent of a `constpow`.
+    assert_eq!(tail.matches("0x4000_0000_0000_0000").count(), 1);
     assert!(tail.contains("fn every_literal_round_trips_bit_for_bit()"));
 }
 
@@ -310,8 +330,8 @@ fn special_constants_are_exact() {
                 "bits": format!("{bits:016x}"),
             });
         });
-        let code = dronegen_emit::emit(&ir).unwrap();
-        let line = format!("let t5: f64 = {expected};");
+        let code = emit_plain(&ir);
+        let line = format!("[t3, t5, {expected}]");
         assert!(code.contains(&line), "missing `{line}` in:\n{code}");
         let listing = dronegen_emit::listing(&ir, "readme").unwrap();
         assert!(

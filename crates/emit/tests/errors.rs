@@ -558,8 +558,14 @@ fn input_named_like_a_local_is_rejected_at_emission() {
     let message = dronegen_emit::emit(&ir).unwrap_err().to_string();
     assert_eq!(
         message,
-        "example.json: function `readme`, input 0, name: `t3` clashes with the emitter's local names `t0`, `t1`, ..."
+        "example.json: function `readme`, input 0, name: `t3` clashes with the emitter's local names `t0`, `t1`, ..., `prepared`"
     );
+    // `prepared` names the prepared values of the per-call functions.
+    let mut value = common::example_value();
+    function(&mut value, 1)["inputs"][2]["name"] = json!("prepared");
+    let ir = dronegen_emit::parse(&serde_json::to_string(&value).unwrap(), FILE).unwrap();
+    let message = dronegen_emit::emit(&ir).unwrap_err().to_string();
+    assert!(message.contains("`prepared` clashes"), "{message}");
 }
 
 #[test]

@@ -52,8 +52,25 @@ fn rigid_body_and_quadrotor_have_the_documented_signatures() {
             continue;
         };
         let args = format!("x:&[f64;12],u:&[f64;{u}],params:&[f64;{params}]");
+        let all = signatures(&ir);
+        // Each function's parameter-only work has its prepare step and per-call part.
+        for function in ["dynamics", "jacobians", "dynamics_and_jacobians"] {
+            let upper = function.to_ascii_uppercase();
+            assert!(
+                all.contains(&format!(
+                    "prepare_{function}(params:&[f64;{params}])->[f64;{upper}_PREPARED_LEN]"
+                )),
+                "{all:?}"
+            );
+            assert!(all.iter().any(|s| s.starts_with(&format!("{function}_prepared(x:&[f64;12],u:&[f64;{u}],prepared:&[f64;{upper}_PREPARED_LEN])->"))), "{all:?}");
+        }
+        let stateless: Vec<String> = all
+            .iter()
+            .filter(|s| !s.starts_with("prepare_") && !s.contains("_prepared("))
+            .cloned()
+            .collect();
         assert_eq!(
-            signatures(&ir),
+            stateless,
             [
                 format!("dynamics({args})->[f64;12]"),
                 format!("jacobians({args})->([f64;144],[f64;{b}])"),
