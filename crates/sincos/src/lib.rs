@@ -6,8 +6,8 @@
 //! assert!((s - 0.25_f64.sin()).abs() <= f64::EPSILON * s);
 //! assert!((c - 0.25_f64.cos()).abs() <= f64::EPSILON * c);
 //!
-//! // Many angles at once, branch-free (vectorisable) except for the rare
-//! // lanes beyond FAST_PATH_BOUND; bit for bit the same as `sin_cos`.
+//! // Many angles at once, branch-free (vectorisable) but for the rare lanes
+//! // beyond FAST_PATH_BOUND; bit for bit what `sin_cos` gives.
 //! let angles = [0.1, -2.0, 3.0, 1.0e300];
 //! let (s, c) = dronegen_sincos::sin_cos_lanes(&angles);
 //! assert_eq!(s[1].to_bits(), dronegen_sincos::sin(-2.0).to_bits());
@@ -17,86 +17,93 @@
 //! # Contract
 //!
 //! - Every finite `x`: within 2 ulp of `std`'s `f64::sin` / `f64::cos`.
-//!   Measured (tests/accuracy.rs, 5.3 million points against glibc 2.41's
-//!   `sin`/`cos`, see the crate README): max **1 ulp** for `sin`, **1 ulp**
-//!   for `cos`.
+//!   Measured (`tests/accuracy.rs`, 10 million points against glibc 2.36's
+//!   `sin`/`cos`; the crate README has the table): max **1 ulp** for `sin`
+//!   and **1 ulp** for `cos`, and 1 ulp from correctly rounded references at
+//!   150 hard and random points. (There glibc itself is 8 ulp off, for
+//!   `cos(6381956970095103 * 2^797)`; this crate is correctly rounded.)
 //! - `x` NaN or infinite: NaN, both.
-//! - `|x| < 2^-27`: `sin` returns `x` itself (so `sin(-0.0)` is `-0.0`), `cos`
-//!   returns `1.0` (both are the correctly rounded values there).
-//! - The same results, bit for bit, with or without target features
-//!   (`fma`, `avx2`, ...), on `std` and `no_std`: the code is plain `f64`
-//!   multiplications and additions, which Rust never contracts into FMAs, on
-//!   any target with IEEE double arithmetic (not x87 extended precision).
+//! - Tiny `x` (`|x| < 2^-27`, subnormals included): `sin` returns `x` itself,
+//!   so `sin(-0.0)` is `-0.0`; `cos` returns `1.0`: the correctly rounded
+//!   values.
+//! - The same results, bit for bit, with or without target features (`fma`,
+//!   `avx2`, `avx512f`), in debug and release, on `std` and `no_std`: the code
+//!   is plain `f64` multiplications and additions, which Rust never contracts
+//!   into FMAs (on targets with IEEE double arithmetic, so not x87).
 //!   [`sin_cos_lanes`] equals [`sin_cos`] lane by lane, and [`sin`] / [`cos`]
-//!   are [`sin_cos`]'s halves, bit for bit.
+//!   are [`sin_cos`]'s halves, bit for bit. `tests/reproducible.rs` pins a
+//!   checksum of 300 000 results.
 //!
 //! # Algorithm
 //!
-//! For `|x| <= FAST_PATH_BOUND` (`2^21 = 2 097 152`; attitude angles are
+//! For `|x| <= FAST_PATH_BOUND` (`2^17 = 131 072`; attitude angles are
 //! within a few times pi):
 //!
-//! 1. **Quadrant.** `k` = `x * 2/pi` rounded to the nearest integer (adding
-//!    and subtracting `1.5 * 2^52`, which also leaves `k mod 4` in the low
-//!    bits of the sum), so `|k| < 2^21`.
-//! 2. **Cody-Waite reduction** `r = x - k * pi/2`, with `pi/2` split into three
-//!    parts `C1 + C2 + C3` of 32 significant bits each, so that every `k * Ci`
-//!    is exact, plus a tail `C3T` (a full double: `pi/2` to about 149 bits).
-//!    `x - k C1` is exact; `- k C2` and `- k C3` are error-free sums (Knuth's
-//!    TwoSum) whose rounding errors are carried, with `- k C3T`, in a low
-//!    word: `r = hi + lo` as a double-double. The closest any double in range
-//!    comes to a multiple of pi/2 is `2^-60.5` (at `x = 29 pi/2`, found by
-//!    scanning every `k`, `tools/gen_constants.py`); the reduction error
-//!    there is below `2^-80` relative to `r`. Larger `|x|` would need more
-//!    bits of `pi/2` than this split's products keep exact; the fallback
-//!    takes them.
+//! 1. **Quadrant.** `k` = `x * 2/pi` rounded to the nearest integer, by adding
+//!    and subtracting `1.5 * 2^52` (which leaves `k mod 4` in the low bits of
+//!    the sum); `|k| < 2^17`.
+//! 2. **Cody-Waite reduction** `r = x - k pi/2` with `pi/2` split into three
+//!    parts: `C1` and `C2` of 35 significant bits each (at most `53 - 17`
+//!    and `52 - 17`), so that `k C1` and `k C2` are exact, and `C3`, a full
+//!    double (`pi/2` to 130 bits). `x - k
+//!    C1` is exact; `hi = (x - k C1) - k C2` is rounded and its error
+//!    recovered exactly (Fast2Sum: when `|x - k C1| < |k C2|` the difference
+//!    is itself exact, as `C2` has a bit less than `53 - 17`); `lo` is that
+//!    error minus `k C3`, so `r = hi + lo`. The closest a double in range
+//!    comes to a multiple of pi/2 is `2^-60.5` (at `x = 29 pi/2`; every `k`
+//!    scanned by `tools/gen_constants.py`); the reduction error is below
+//!    `2^-60` relative to `r` everywhere. Beyond `2^17` the split's products
+//!    would stop being exact or its 130 bits would not suffice: the fallback
+//!    takes over.
 //! 3. **Polynomials** on `|r| <= 0.7854` (`pi/4` plus room for `k` rounded
-//!    the other way at a half-integer): `sin r = r + r z S(z)` and
-//!    `cos r = 1 - z/2 + z^2 K(z)`, `z = r^2`, with `S`, `K` of degree 5,
-//!    near-minimax for relative error (Remez, coefficients rounded to `f64`
-//!    one at a time and the rest refitted): `2^-57.9` for `sin`, `2^-63.9`
-//!    for `cos`. Evaluated by Estrin's scheme; `lo` enters as
-//!    `lo * cos(hi)` and `-lo * sin(hi)` to first order, and `1 - z/2` is
+//!    the other way at a half-integer): `sin r = r - r z NS(z)` and
+//!    `cos r = 1 - z/2 + z^2 K(z)`, `z = r^2`, with `NS`, `K` of degree 5,
+//!    near-minimax for the relative error (Remez, coefficients rounded to
+//!    `f64` one at a time, the rest refitted after each): `2^-57.9` for
+//!    `sin`, `2^-63.9` for `cos`. Estrin's scheme, the low and high halves
+//!    scaled separately (shorter dependency chains); `lo` enters as
+//!    `lo cos(hi)` and `-lo sin(hi)` to first order, and `1 - z/2` is
 //!    summed with its rounding error recovered.
-//! 4. **Quadrant fix-up** by bit operations: swap `sin`/`cos` for odd `k`,
-//!    flip signs by `k mod 4`.
+//! 4. **Quadrant fix-up** by bit operations: `sin` and `cos` swapped for odd
+//!    `k`, signs flipped by `k mod 4`.
 //!
-//! Beyond the bound, and for NaN and infinities, [`libm::sincos`] (musl's
-//! Payne-Hanek reduction, correct for every double).
+//! Beyond the bound, and for NaN and infinities: [`libm::sincos`] (musl's
+//! Payne-Hanek reduction, good for every double).
 //!
 //! The constants come from `tools/gen_constants.py` (mpmath); rerunning it
-//! prints them and the error bounds above.
+//! prints them and the error bounds above (`tools/gen_constants.out`).
 
 #![no_std]
 #![forbid(unsafe_code)]
 
 use core::f64::consts::FRAC_2_PI;
 
-/// Largest `|x|` computed by the fast path; beyond it (and for NaN and
-/// infinities) the functions call `libm`. `2^21`: there `|k| < 2^21` and
-/// every `k * C1`, `k * C2`, `k * C3` of the reduction is exact.
-pub const FAST_PATH_BOUND: f64 = 2_097_152.0;
+/// Largest `|x|` computed by the fast path (`2^17`); beyond it, and for NaN
+/// and infinities, the functions call `libm`. Up to here `|k| < 2^17`, so
+/// `k C1` and `k C2` of the reduction are exact and `pi/2` to 130 bits
+/// leaves `r` accurate to `2^-60` relative even at the doubles closest to a
+/// multiple of pi/2.
+pub const FAST_PATH_BOUND: f64 = 131_072.0;
 
 /// `1.5 * 2^52`: `(y + ROUND) - ROUND` is `y` rounded to the nearest integer
 /// (ties to even) for `|y| < 2^51`, and the low bits of `y + ROUND` are that
 /// integer's two's complement.
 const ROUND: f64 = 6_755_399_441_055_744.0;
 
-/// Below this `|x|`, `sin x` rounds to `x` and `cos x` to `1`.
-const TINY: f64 = 1.0 / 134_217_728.0; // 2^-27
+// pi/2 = C1 + C2 + C3 (to 2^-130): C1 and C2 have 35 significant bits, C3 is
+// a full double.
+const C1: f64 = 1.570_796_326_792_333_3;
+const C2: f64 = 2.563_344_151_583_955_8e-12;
+const C3: f64 = 1.056_299_906_698_742_8e-23;
 
-// pi/2 = C1 + C2 + C3 + C3T; C1, C2, C3 have 32 significant bits each.
-const C1: f64 = 1.570_796_326_734_125_6;
-const C2: f64 = 6.077_100_506_303_966e-11;
-const C3: f64 = 2.022_266_248_711_166_5e-21;
-const C3T: f64 = 8.478_427_660_368_9e-32;
-
-// sin r = r + r z (S0 + S1 z + ... + S5 z^5), z = r^2, |r| <= 0.7854.
-const S0: f64 = -0.166_666_666_666_666_3;
-const S1: f64 = 0.008_333_333_333_321_84;
-const S2: f64 = -0.000_198_412_698_293_585_28;
-const S3: f64 = 2.755_731_353_851_423_4e-6;
-const S4: f64 = -2.505_073_438_925_754_3e-8;
-const S5: f64 = 1.589_543_328_934_518_7e-10;
+// sin r = r - r z (NS0 + NS1 z + ... + NS5 z^5), z = r^2, |r| <= 0.7854
+// (NSi = -Si, tools/gen_constants.py's sin coefficients negated).
+const NS0: f64 = 0.166_666_666_666_666_3;
+const NS1: f64 = -0.008_333_333_333_321_84;
+const NS2: f64 = 0.000_198_412_698_293_585_28;
+const NS3: f64 = -2.755_731_353_851_423_4e-6;
+const NS4: f64 = 2.505_073_438_925_754_3e-8;
+const NS5: f64 = -1.589_543_328_934_518_7e-10;
 
 // cos r = 1 - z/2 + z^2 (K0 + K1 z + ... + K5 z^5).
 const K0: f64 = 0.041_666_666_666_666_595;
@@ -105,15 +112,6 @@ const K2: f64 = 2.480_158_728_900_208e-5;
 const K3: f64 = -2.755_731_421_703_886e-7;
 const K4: f64 = 2.087_570_539_602_921e-9;
 const K5: f64 = -1.135_874_923_993_678_7e-11;
-
-/// `a + b = s + e` exactly (Knuth's TwoSum, no precondition).
-#[inline(always)]
-fn two_sum(a: f64, b: f64) -> (f64, f64) {
-    let s = a + b;
-    let bb = s - a;
-    let e = (a - (s - bb)) + (b - bb);
-    (s, e)
-}
 
 /// The fast path for any `x`: correct for `|x| <= FAST_PATH_BOUND`, some
 /// value (no panic) otherwise. Straight-line code, so that a loop over lanes
@@ -125,23 +123,29 @@ fn fast(x: f64) -> (f64, f64) {
     let k = shifted - ROUND;
     let q = shifted.to_bits(); // low two bits: k mod 4
 
-    // 2. r = x - k pi/2 = hi + lo
-    let t1 = x - k * C1;
-    let (s2, e2) = two_sum(t1, -(k * C2));
-    let (s3, e3) = two_sum(s2, -(k * C3));
-    let tail = (e2 + e3) - k * C3T;
-    let hi = s3 + tail;
-    let lo = tail - (hi - s3);
+    // 2. r = x - k pi/2 = hi - nlo
+    let t1 = x - k * C1; // exact
+    let p2 = k * C2; // exact
+    let hi = t1 - p2;
+    let nlo = k * C3 - ((t1 - hi) - p2); // (t1 - hi) - p2: exact (Fast2Sum)
 
-    // 3. polynomials
+    // 3. polynomials: sin r = hi - (hi z NS(z) + nlo cos hi),
+    //    cos r = 1 - z/2 + z^2 K(z) + nlo sin hi, to first order in nlo.
+    //    Written so that x = -0.0 gives -0.0: hi is -0.0, nlo and the
+    //    correction +0.0, and -0.0 - +0.0 = -0.0.
     let z = hi * hi;
     let z2 = z * z;
     let hz = 0.5 * z;
     let w = 1.0 - hz;
-    let ps = (S0 + z * S1) + z2 * ((S2 + z * S3) + z2 * (S4 + z * S5));
-    let pc = (K0 + z * K1) + z2 * ((K2 + z * K3) + z2 * (K4 + z * K5));
-    let sin_r = hi + (hi * z * ps + lo * w);
-    let cos_r = w + (((1.0 - w) - hz) + (z2 * pc - hi * lo));
+    let z4 = z2 * z2;
+    let hz3 = hi * z;
+    let hz5 = hz3 * z2;
+    let ps_lo = NS0 + z * NS1;
+    let ps_hi = (NS2 + z * NS3) + z2 * (NS4 + z * NS5);
+    let pc_lo = K0 + z * K1;
+    let pc_hi = (K2 + z * K3) + z2 * (K4 + z * K5);
+    let sin_r = hi - ((hz3 * ps_lo + nlo * w) + hz5 * ps_hi);
+    let cos_r = w + ((((1.0 - w) - hz) + hi * nlo) + (z2 * pc_lo + z4 * pc_hi));
 
     // 4. quadrant fix-up: sin x = (sin r, cos r, -sin r, -cos r)[k mod 4],
     //    cos x = (cos r, -sin r, -cos r, sin r)[k mod 4]
@@ -149,10 +153,7 @@ fn fast(x: f64) -> (f64, f64) {
     let (sb, cb) = (sin_r.to_bits(), cos_r.to_bits());
     let sin_bits = ((sb & !swap) | (cb & swap)) ^ ((q & 2) << 62);
     let cos_bits = ((cb & !swap) | (sb & swap)) ^ ((q.wrapping_add(1) & 2) << 62);
-    let (sin_x, cos_x) = (f64::from_bits(sin_bits), f64::from_bits(cos_bits));
-
-    let tiny = x.abs() < TINY;
-    (if tiny { x } else { sin_x }, if tiny { 1.0 } else { cos_x })
+    (f64::from_bits(sin_bits), f64::from_bits(cos_bits))
 }
 
 /// Whether `x` needs the fallback: `|x| > FAST_PATH_BOUND`, infinite or NaN.

@@ -110,8 +110,8 @@ fn multiples_of_half_pi_and_neighbours() {
 #[test]
 fn quadrant_boundaries_and_neighbours() {
     let mut w = Worst::new("(k + 1/2) pi/2 and neighbours");
-    for k in -200_000..200_000 {
-        // nearest (2k + 1) pi/4, from the pi/2 split halved (exact)
+    for k in -83_000..83_000 {
+        // nearest (2k + 1) pi/4 (halving is exact), all below FAST_PATH_BOUND
         let x = 0.5 * nearest_multiple_of_half_pi(2 * k + 1);
         let mut y = x;
         for _ in 0..3 {
