@@ -1,13 +1,19 @@
-//! The crate's `sin_cos` against std's and libm's, on 1024 arguments uniform
-//! in [-pi, pi] (seeded, precomputed), as attitude angles vary call to call.
+//! The crate's `sin_cos` against std's and libm's, on arguments uniform in
+//! [-pi, pi] (seeded, precomputed), as attitude angles vary call to call.
 //!
-//! - `call/*`: one call per iteration, cycling through the arguments (the
-//!   argument through `black_box`, so nothing is constant-folded): the time
-//!   of one call where its result is needed at once, as in generated code.
-//! - `array/*`: all 1024 arguments per iteration, into output arrays, time per
-//!   element (criterion's throughput): what a batch of states costs; here the
-//!   compiler may vectorise what it inlines. `lanes_1024` is one
-//!   `sin_cos_lanes::<1024>` call, `lanes_8` 128 calls of `sin_cos_lanes::<8>`.
+//! - `call_1024/*`: one call per iteration, cycling through 1024 arguments
+//!   (through `black_box`, so nothing is constant-folded): the time of one
+//!   call whose result is needed, as in generated code.
+//! - `call_65536/*`: the same over 65 536 arguments. Branchy implementations
+//!   (glibc's, libm's: they branch on the size of `x`) look faster on 1024
+//!   arguments cycled, because the branch predictor learns a pattern that
+//!   repeats every 1024 calls; 65 536 are too many to learn, as for states
+//!   that really vary. This crate's fast path has no data-dependent branch.
+//! - `array/*`: the 1024 arguments per iteration, into output arrays, time
+//!   per element (criterion's throughput): what a batch of states costs; the
+//!   compiler may vectorise what it inlines. `ours_lanes_1024` is one
+//!   `sin_cos_lanes::<1024>` call, `ours_lanes_8` 128 calls of
+//!   `sin_cos_lanes::<8>`.
 //!
 //! `cargo bench -p dronegen-sincos`
 
@@ -21,17 +27,18 @@ use dronegen_sincos::{sin_cos, sin_cos_lanes};
 
 const N: usize = 1024;
 
-fn arguments() -> [f64; N] {
+/// `len` arguments uniform in [-pi, pi] (xorshift64).
+fn arguments(len: usize) -> Vec<f64> {
     let mut state = 0x2545_f491_4f6c_dd1d_u64;
-    let mut xs = [0.0; N];
-    for x in &mut xs {
-        state ^= state << 13;
-        state ^= state >> 7;
-        state ^= state << 17;
-        let unit = (state >> 11) as f64 / (1u64 << 53) as f64;
-        *x = std::f64::consts::PI * (2.0 * unit - 1.0);
-    }
-    xs
+    (0..len)
+        .map(|_| {
+            state ^= state << 13;
+            state ^= state >> 7;
+            state ^= state << 17;
+            let unit = (state >> 11) as f64 / (1u64 << 53) as f64;
+            std::f64::consts::PI * (2.0 * unit - 1.0)
+        })
+        .collect()
 }
 
 fn std_sin_cos(x: f64) -> (f64, f64) {
@@ -46,9 +53,10 @@ fn libm_sin_and_cos(x: f64) -> (f64, f64) {
     (libm::sin(x), libm::cos(x))
 }
 
-fn call(c: &mut Criterion) {
-    let xs = arguments();
-    let mut group = c.benchmark_group("call");
+fn call(c: &mut Criterion, len: usize) {
+    assert!(len.is_power_of_two());
+    let xs = arguments(len);
+    let mut group = c.benchmark_group(format!("call_{len}"));
     configure(&mut group);
     // Each closure below names its function directly (no fn pointer), so it
     // is inlined as it would be in generated code.
@@ -57,7 +65,7 @@ fn call(c: &mut Criterion) {
             group.bench_function($name, |b| {
                 let mut i = 0;
                 b.iter(|| {
-                    i = (i + 1) & (N - 1);
+                    i = (i + 1) & (len - 1);
                     black_box($f(black_box(xs[i])))
                 });
             });
@@ -66,12 +74,21 @@ fn call(c: &mut Criterion) {
     one_call!("std_sin_cos", std_sin_cos);
     one_call!("std_sin+cos", std_sin_and_cos);
     one_call!("libm_sin+cos", libm_sin_and_cos);
+    one_call!("libm_sincos", libm::sincos);
     one_call!("ours_sin_cos", sin_cos);
     group.finish();
 }
 
+fn call_1024(c: &mut Criterion) {
+    call(c, 1024);
+}
+
+fn call_65536(c: &mut Criterion) {
+    call(c, 65_536);
+}
+
 fn array(c: &mut Criterion) {
-    let xs = arguments();
+    let xs: [f64; N] = arguments(N).try_into().expect("N arguments");
     let mut group = c.benchmark_group("array");
     configure(&mut group);
     group.throughput(Throughput::Elements(N as u64));
@@ -93,6 +110,7 @@ fn array(c: &mut Criterion) {
     over_array!("std_sin_cos", std_sin_cos);
     over_array!("std_sin+cos", std_sin_and_cos);
     over_array!("libm_sin+cos", libm_sin_and_cos);
+    over_array!("libm_sincos", libm::sincos);
     over_array!("ours_sin_cos", sin_cos);
     group.bench_function("ours_lanes_1024", |b| {
         b.iter(|| {
@@ -125,5 +143,5 @@ fn configure(group: &mut BenchmarkGroup<'_, WallTime>) {
     group.measurement_time(Duration::from_secs(3));
 }
 
-criterion_group!(benches, call, array);
+criterion_group!(benches, call_1024, call_65536, array);
 criterion_main!(benches);

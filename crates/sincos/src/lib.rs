@@ -45,16 +45,16 @@
 //! 2. **Cody-Waite reduction** `r = x - k pi/2` with `pi/2` split into three
 //!    parts: `C1` and `C2` of 35 significant bits each (at most `53 - 17`
 //!    and `52 - 17`), so that `k C1` and `k C2` are exact, and `C3`, a full
-//!    double (`pi/2` to 130 bits). `x - k
-//!    C1` is exact; `hi = (x - k C1) - k C2` is rounded and its error
-//!    recovered exactly (Fast2Sum: when `|x - k C1| < |k C2|` the difference
-//!    is itself exact, as `C2` has a bit less than `53 - 17`); `lo` is that
-//!    error minus `k C3`, so `r = hi + lo`. The closest a double in range
-//!    comes to a multiple of pi/2 is `2^-60.5` (at `x = 29 pi/2`; every `k`
-//!    scanned by `tools/gen_constants.py`); the reduction error is below
-//!    `2^-60` relative to `r` everywhere. Beyond `2^17` the split's products
-//!    would stop being exact or its 130 bits would not suffice: the fallback
-//!    takes over.
+//!    double: `pi/2` to 130 bits. `x - k C1` is exact; `hi = (x - k C1) -
+//!    k C2` is rounded and its error recovered exactly by Fast2Sum (valid
+//!    even when `|x - k C1| < |k C2|`, because then the difference is exact:
+//!    that is what `C2`'s one bit less buys); `lo` is that error minus
+//!    `k C3`, and `r = hi + lo`. The closest a double in range comes to a
+//!    multiple of pi/2 is `2^-60.5` (at `x = 29 pi/2`; every `k` scanned by
+//!    `tools/gen_constants.py`), and the reduction error stays below `2^-60`
+//!    relative to `r` everywhere. Beyond `2^17` the products would stop
+//!    being exact or the 130 bits would not suffice: the fallback takes
+//!    over.
 //! 3. **Polynomials** on `|r| <= 0.7854` (`pi/4` plus room for `k` rounded
 //!    the other way at a half-integer): `sin r = r - r z NS(z)` and
 //!    `cos r = 1 - z/2 + z^2 K(z)`, `z = r^2`, with `NS`, `K` of degree 5,
@@ -123,7 +123,7 @@ fn fast(x: f64) -> (f64, f64) {
     let k = shifted - ROUND;
     let q = shifted.to_bits(); // low two bits: k mod 4
 
-    // 2. r = x - k pi/2 = hi - nlo
+    // 2. r = x - k pi/2 = hi + lo, kept as nlo = -lo
     let t1 = x - k * C1; // exact
     let p2 = k * C2; // exact
     let hi = t1 - p2;
@@ -157,9 +157,12 @@ fn fast(x: f64) -> (f64, f64) {
 }
 
 /// Whether `x` needs the fallback: `|x| > FAST_PATH_BOUND`, infinite or NaN.
+/// (`|x|` by masking the sign bit, which needs nothing newer than Rust 1.85's
+/// `core`.)
 #[inline(always)]
 fn needs_fallback(x: f64) -> bool {
-    x.is_nan() | (x.abs() > FAST_PATH_BOUND)
+    let magnitude = f64::from_bits(x.to_bits() & !(1 << 63));
+    magnitude.is_nan() | (magnitude > FAST_PATH_BOUND)
 }
 
 #[cold]
