@@ -12,9 +12,9 @@ PYTHON ?= python3
 VENV := .venv
 PY := $(VENV)/bin/python
 CARGO ?= cargo
-OUT := target/dronegen
+OUT ?= $(or $(CARGO_TARGET_DIR),target)/dronegen
 
-.PHONY: all venv generate build demo test test-rust test-python check-ir lint nostd docs bench clean
+.PHONY: all venv generate build demo test test-rust test-python check-ir lint nostd docs bench bench-sincos clean
 
 all: generate build demo
 
@@ -31,15 +31,18 @@ generate: venv
 	$(PY) codegen/export_c.py --out crates/bench/casadi
 	$(PY) codegen/export_wrenfold.py --out crates/bench/wrenfold
 
+# The CLI through cargo, so that CARGO_TARGET_DIR (wherever the build lands) is respected.
+DRONEGEN := $(CARGO) run --release --quiet -p dronegen-cli --
+
 build:
 	$(CARGO) build --release -p dronegen-cli
 
 demo: build
 	mkdir -p $(OUT)
 	@echo "== hover linearization of the default airframe =="
-	./target/release/dronegen linearize quadrotor
+	$(DRONEGEN) linearize quadrotor
 	@echo "== closed-loop hover-recovery =="
-	./target/release/dronegen simulate --scenario hover-recovery --duration 10 \
+	$(DRONEGEN) simulate --scenario hover-recovery --duration 10 \
 		--out $(OUT)/hover-recovery.csv --plot $(OUT)/hover-recovery.svg
 	@echo "wrote $(OUT)/hover-recovery.csv and $(OUT)/hover-recovery.svg"
 
@@ -73,6 +76,10 @@ BENCH_ARGS ?=
 bench:
 	$(CARGO) bench -p dronegen-bench --bench anchors -- $(BENCH_ARGS)
 	$(CARGO) run --quiet -p dronegen-bench --bin bench_table
+
+# The sine/cosine pair of crates/sincos against std's and libm's.
+bench-sincos:
+	$(CARGO) bench -p dronegen-bench --bench sincos -- $(BENCH_ARGS)
 
 clean:
 	$(CARGO) clean

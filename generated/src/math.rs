@@ -79,20 +79,22 @@ math_functions! {
     hypot(x, y) => hypot;
 }
 
-/// Sine and cosine of `x` (radians), computed together.
-#[cfg(feature = "std")]
+/// Sine and cosine of `x` (radians), computed together: `dronegen-sincos`
+/// (range reduction and minimax polynomials, within 1 ulp of std's, `libm`
+/// beyond `|x| > 2^17`), the same bits on `std` and `no_std` builds.
 #[inline]
 #[must_use]
 pub fn sin_cos(x: f64) -> (f64, f64) {
-    x.sin_cos()
+    dronegen_sincos::sin_cos(x)
 }
 
-/// Sine and cosine of `x` (radians), computed together.
-#[cfg(all(not(feature = "std"), feature = "libm"))]
+/// [`sin_cos`] of each lane of `x`, branch-free over the lanes (vectorised),
+/// bit for bit [`sin_cos`] of each: what the generated code calls for the
+/// attitude angles.
 #[inline]
 #[must_use]
-pub fn sin_cos(x: f64) -> (f64, f64) {
-    libm::sincos(x)
+pub fn sin_cos_lanes<const N: usize>(x: &[f64; N]) -> ([f64; N], [f64; N]) {
+    dronegen_sincos::sin_cos_lanes(x)
 }
 
 /// Sign of `x`: `-1`, `0` or `1`; NaN for NaN.

@@ -10,7 +10,7 @@ use quote::{format_ident, quote};
 use crate::error::{EmitError, ErrorKind, Location};
 use crate::ir::{Function, Input, Output, VectorKind};
 use crate::literal;
-use crate::opt::{self, Node, Program};
+use crate::opt::{self, Id, Node, Program};
 use crate::validate::is_snake_case;
 
 /// `#[doc = " line"]` attributes, one per line (an empty line stays empty).
@@ -342,8 +342,51 @@ impl<'a> Emitter<'a> {
                 _ => v(id),
             }
         };
-        for (id, node) in program.nodes.iter().enumerate() {
+        // The inputs are read first; then the sines and cosines of inputs
+        // (attitude angles), all in one call over lanes; then the rest in order.
+        let batch = trig_batch(program, &live);
+        let mut order: Vec<usize> = (0..program.nodes.len())
+            .filter(|&id| matches!(program.nodes.get(id), Some(Node::Input { .. })))
+            .collect();
+        let inputs_end = order.len();
+        order.extend(
+            (0..program.nodes.len())
+                .filter(|&id| !matches!(program.nodes.get(id), Some(Node::Input { .. }))),
+        );
+        for (position, &id) in order.iter().enumerate() {
+            let Some(node) = program.nodes.get(id) else {
+                continue;
+            };
+            if position == inputs_end && batch.len() > 1 {
+                let lanes = |pick: fn(&BatchLane) -> Option<Id>| -> Vec<TokenStream> {
+                    batch
+                        .iter()
+                        .map(|lane| match pick(lane) {
+                            Some(id) => {
+                                let local = format_ident!("t{}", id);
+                                quote!(#local)
+                            }
+                            None => quote!(_),
+                        })
+                        .collect()
+                };
+                let (sines, cosines) = (lanes(|l| l.sin), lanes(|l| l.cos));
+                let arguments: Vec<TokenStream> =
+                    batch.iter().map(|lane| v(lane.argument)).collect();
+                let n = Literal::usize_unsuffixed(batch.len());
+                statements.push(quote! {
+                    let ([#(#sines),*], [#(#cosines),*]): ([f64; #n], [f64; #n]) =
+                        #math::sin_cos_lanes(&[#(#arguments),*]);
+                });
+            }
             if !live.get(id).copied().unwrap_or(false) {
+                continue;
+            }
+            if batch.len() > 1
+                && batch
+                    .iter()
+                    .any(|lane| lane.sin == Some(id) || lane.cos == Some(id))
+            {
                 continue;
             }
             if matches!(node, Node::Const(_)) {
@@ -493,6 +536,49 @@ pub enum Optimization {
     /// from [`crate::evaluate`] (see the `opt` module's accuracy notes).
     #[default]
     Full,
+}
+
+/// One lane of the batched sine/cosine call: an input the program takes
+/// the sine or cosine (or both) of.
+struct BatchLane {
+    argument: Id,
+    sin: Option<Id>,
+    cos: Option<Id>,
+}
+
+/// The live sines and cosines whose argument is an input, one lane per
+/// input, in the order of the inputs' nodes.
+fn trig_batch(program: &Program, live: &[bool]) -> Vec<BatchLane> {
+    let mut lanes: Vec<BatchLane> = Vec::new();
+    for (id, node) in program.nodes.iter().enumerate() {
+        if !live.get(id).copied().unwrap_or(false) {
+            continue;
+        }
+        let (argument, is_sin) = match *node {
+            Node::Sin(a) => (a, true),
+            Node::Cos(a) => (a, false),
+            _ => continue,
+        };
+        if !matches!(program.nodes.get(argument), Some(Node::Input { .. })) {
+            continue;
+        }
+        let lane = match lanes.iter().position(|l| l.argument == argument) {
+            Some(index) => &mut lanes[index],
+            None => {
+                lanes.push(BatchLane {
+                    argument,
+                    sin: None,
+                    cos: None,
+                });
+                let last = lanes.len() - 1;
+                &mut lanes[last]
+            }
+        };
+        let slot = if is_sin { &mut lane.sin } else { &mut lane.cos };
+        slot.get_or_insert(id);
+    }
+    lanes.sort_by_key(|lane| lane.argument);
+    lanes
 }
 
 /// The printed statements of a program and what they read.

@@ -42,6 +42,9 @@ mod math {
     pub fn copysign(x: f64, y: f64) -> f64 { x.copysign(y) }
     pub fn hypot(x: f64, y: f64) -> f64 { x.hypot(y) }
     pub fn sin_cos(x: f64) -> (f64, f64) { x.sin_cos() }
+    pub fn sin_cos_lanes<const N: usize>(x: &[f64; N]) -> ([f64; N], [f64; N]) {
+        (x.map(f64::sin), x.map(f64::cos))
+    }
 }
 "#;
 

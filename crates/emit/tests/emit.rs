@@ -130,8 +130,8 @@ fn readme_example_emits_as_expected() {
     assert_eq!(
         body,
         "    let t0: f64 = x[0];
-    let t1: f64 = crate::math::sin(t0);
     let t2: f64 = x[1];
+    let t1: f64 = crate::math::sin(t0);
     let t3: f64 = t1 * t2;
     let t5: f64 = 2.0 * t0;
     [t3, t5, 3.0]
