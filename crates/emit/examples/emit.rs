@@ -1,11 +1,17 @@
-//! Prints the emitted Rust (or, with `--listing FUNCTION`, a listing) of an IR file.
+//! Prints the emitted Rust of an IR file; with `--listing FUNCTION` the
+//! instruction listing of one function (its SSA, for debugging the emitter),
+//! with `--symbolic FUNCTION` its symbolic view (what the snapshots hold).
+//!
+//! ```text
+//! cargo run -p dronegen-emit --example emit -- generated/ir/quadrotor.json --listing dynamics
+//! ```
 
 use std::process::ExitCode;
 
 fn main() -> ExitCode {
     let args: Vec<String> = std::env::args().skip(1).collect();
     let Some(path) = args.first() else {
-        eprintln!("usage: emit IR.json [--listing FUNCTION]");
+        eprintln!("usage: emit IR.json [--listing FUNCTION | --symbolic FUNCTION]");
         return ExitCode::from(2);
     };
     let result = std::fs::read_to_string(path)
@@ -15,6 +21,10 @@ fn main() -> ExitCode {
             Some("--listing") => {
                 let function = args.get(2).map_or("", String::as_str);
                 dronegen_emit::listing(&ir, function).map_err(|e| e.to_string())
+            }
+            Some("--symbolic") => {
+                let function = args.get(2).map_or("", String::as_str);
+                dronegen_emit::symbolic(&ir, function).map_err(|e| e.to_string())
             }
             _ => dronegen_emit::emit(&ir).map_err(|e| e.to_string()),
         });

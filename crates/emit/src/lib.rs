@@ -34,6 +34,7 @@
 //! assert!(code.contains("let t1: f64 = 2.0 * t0;"));
 //! assert!(code.contains("pub const A: usize = 0;"));
 //! assert_eq!(dronegen_emit::listing(&ir, "double")?.lines().nth(4), Some("t1 = twice(a)"));
+//! assert!(dronegen_emit::symbolic(&ir, "double")?.contains("\ny[0] = 2*a\n"));
 //! # Ok::<(), dronegen_emit::EmitError>(())
 //! ```
 //!
@@ -56,6 +57,7 @@ mod lower;
 #[doc(hidden)]
 pub mod opt;
 mod rust;
+mod symbolic;
 mod typed;
 mod validate;
 
@@ -331,6 +333,44 @@ pub fn emit_function(ir: &Ir, function: &str) -> Result<String, EmitError> {
 pub fn listing(ir: &Ir, function: &str) -> Result<String, EmitError> {
     let found = find_function(ir, function)?;
     Ok(listing::function_listing(ir, found))
+}
+
+/// The symbolic view of one function of `ir`, the review surface of a model
+/// edit: the function's name, the first line of its doc, its inputs with
+/// their labels (parameter vectors marked), the op counts (as derived, and
+/// per call and once per model after the optimizing middle end [`opt`]),
+/// then every structural non-zero of every output on its own line,
+/// column by column, labelled by row and column (`xdot[w]`, `A[q, p]`;
+/// indices where the output has no labels), as an infix expression in the
+/// inputs' labels with the fewest parentheses that keep the tree. A
+/// subexpression of more than one operation used twice or more in an entry is
+/// bound once to a name local to the entry, listed under it; names are
+/// numbered in order of first appearance, so an entry's text depends only on
+/// its own expression and a model edit changes exactly the entries it
+/// touches.
+///
+/// ```text
+/// example::f
+///   Doc line.
+/// inputs:
+///   x: a b
+///   k (parameter): m
+/// ops as derived: total 5: add 1, cos 1, mul 2, sin 1
+/// ops per call, optimized: total 5: add 1, cos 1, mul 2, sin 1
+/// ops once per model, optimized: total 0; prepared values: 1
+///
+/// y (2x1, 2 non-zeros, column by column): the output
+/// y[a] = (s1 + b)*s1
+///   where s1 = sin(a)*cos(b)
+/// y[b] = m
+/// ```
+///
+/// # Errors
+///
+/// [`ErrorKind::UnknownFunction`] if `ir` has no function `function`.
+pub fn symbolic(ir: &Ir, function: &str) -> Result<String, EmitError> {
+    let found = find_function(ir, function)?;
+    Ok(symbolic::function_view(ir, found))
 }
 
 /// Writes `contents` to `path` unless the file already holds exactly that,
