@@ -2,6 +2,7 @@
 #   make            regenerate the IR, build, print the hover linearization, run hover-recovery
 #   make test       every check CI runs (format, lints, Rust and Python tests, IR freshness, no_std build, docs)
 #   make generate   re-derive the model (CasADi) into generated/ir/*.json and crates/bench/casadi/*.{c,h}, crates/bench/wrenfold/*.rs
+#   make snapshots  after a model edit: re-derive if stale, accept the snapshots (symbolic view, generated Rust), print what moved
 #   make bench      criterion benchmarks of the generated code against its anchors (CasADi C, wrenfold, AD, finite differences), one table
 
 SHELL := /bin/bash
@@ -14,7 +15,7 @@ PY := $(VENV)/bin/python
 CARGO ?= cargo
 OUT := target/dronegen
 
-.PHONY: all venv generate build demo test test-rust test-python check-ir lint nostd docs bench clean
+.PHONY: all venv generate snapshots build demo test test-rust test-python check-ir lint nostd docs bench clean
 
 all: generate build demo
 
@@ -30,6 +31,16 @@ generate: venv
 	$(PY) codegen/export.py --out generated/ir
 	$(PY) codegen/export_c.py --out crates/bench/casadi
 	$(PY) codegen/export_wrenfold.py --out crates/bench/wrenfold
+
+# Accept the snapshots after a model edit, without cargo-insta: re-derive when
+# the committed IR is stale, then run only the snapshot tests, so that a numeric
+# cross-check failing after a deliberate edit does not stop them; then show
+# which snapshots moved (review them with `git diff -- tests/tests/snapshots`).
+snapshots: venv
+	$(PY) codegen/export.py --check generated/ir || $(MAKE) generate
+	INSTA_UPDATE=always $(CARGO) test -p dronegen-tests --test symbolic --test snapshots
+	@git diff --stat -- tests/tests/snapshots
+	@git ls-files --others --exclude-standard -- tests/tests/snapshots | sed 's/^/ new: /'
 
 build:
 	$(CARGO) build --release -p dronegen-cli

@@ -1,122 +1,44 @@
-//! insta snapshots of every generated function: the symbolic listing
-//! (`dronegen_emit::listing`) and the emitted Rust
-//! (`dronegen_emit::emit_function`), one Markdown snapshot per function, named
-//! `MODEL__FUNCTION`, in `tests/tests/snapshots/`.
+//! insta snapshots of the emitted Rust of every generated function
+//! (`dronegen_emit::emit_function`), one per function, named
+//! `rust__MODEL__FUNCTION`, in `tests/tests/snapshots/` (the symbolic view,
+//! the review surface of a model edit, has its own: `symbolic.rs`). The
+//! instruction listing, for debugging the emitter, is not snapshotted:
+//! `cargo run -p dronegen-emit --example emit -- generated/ir/MODEL.json --listing FUNCTION`.
 //!
-//! These are the review surface of a model edit. After changing the IR,
-//! accept the new snapshots with
-//! `INSTA_UPDATE=always cargo test -p dronegen-tests --test snapshots`
-//! (or `cargo insta test -p dronegen-tests --review`), then read the diff. With
-//! `CI=true` a mismatch fails and nothing is written.
+//! Accept new snapshots with `make snapshots`; with `CI=true` a mismatch
+//! fails and nothing is written.
 
-use std::collections::BTreeSet;
+mod common;
+
 use std::fs;
-use std::panic::{self, AssertUnwindSafe};
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
+use common::IR_DIR;
 use dronegen_emit::ErrorKind;
 
-/// The committed IR files.
-const IR_DIR: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../generated/ir");
+/// The family of these snapshots: their files' prefix.
+const FAMILY: &str = "rust";
 
-/// Where the snapshots live (insta's default, next to this file).
-const SNAPSHOT_DIR: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/snapshots");
-
-/// `generated/ir/*.json`, sorted by name.
-fn ir_files() -> Vec<PathBuf> {
-    let mut files: Vec<PathBuf> = fs::read_dir(IR_DIR)
-        .unwrap_or_else(|e| panic!("{IR_DIR}: {e}"))
-        .map(|entry| entry.expect("readable directory entry").path())
-        .filter(|path| path.extension().is_some_and(|ext| ext == "json"))
-        .collect();
-    files.sort();
-    assert!(!files.is_empty(), "no IR files in {IR_DIR}");
-    files
-}
-
-/// The display name of an IR file, as the build step uses it.
-fn display_name(path: &Path) -> String {
-    let name = path.file_name().expect("file name").to_string_lossy();
-    format!("generated/ir/{name}")
-}
-
-fn parse(path: &Path) -> dronegen_emit::Ir {
-    let json = fs::read_to_string(path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
-    dronegen_emit::parse(&json, &display_name(path)).unwrap_or_else(|e| panic!("{e}"))
-}
-
-/// The snapshot body of one function: listing and Rust, as Markdown.
-fn snapshot_body(ir: &dronegen_emit::Ir, function: &str) -> String {
-    let listing = dronegen_emit::listing(ir, function).unwrap_or_else(|e| panic!("{e}"));
+fn body(ir: &dronegen_emit::Ir, function: &str) -> String {
     let rust = dronegen_emit::emit_function(ir, function).unwrap_or_else(|e| panic!("{e}"));
     format!(
-        "# `{model}::{function}`\n\nFrom `{file}`.\n\n## Listing\n\n```text\n{listing}\n```\n\n## Rust\n\n```rust\n{rust}\n```\n",
+        "# `{model}::{function}`\n\nFrom `{file}`.\n\n```rust\n{rust}\n```\n",
         model = ir.model(),
         file = ir.file(),
-        listing = listing.trim_end(),
         rust = rust.trim_end(),
     )
 }
 
 #[test]
 fn generated_functions() {
-    let mut settings = insta::Settings::clone_current();
-    settings.set_omit_expression(true);
-    settings.set_prepend_module_to_snapshot(false);
-    settings.set_snapshot_path(SNAPSHOT_DIR);
-    // Every function is compared even after a mismatch (as `insta::glob!`
-    // does), so one run lists all the snapshots a model edit changed.
-    let mut mismatched = Vec::new();
-    for path in ir_files() {
-        let ir = parse(&path);
-        for function in ir.functions() {
-            let name = format!("{}__{}", ir.model(), function.name());
-            let body = snapshot_body(&ir, function.name());
-            let outcome = panic::catch_unwind(AssertUnwindSafe(|| {
-                settings.bind(|| insta::assert_snapshot!(name.as_str(), body));
-            }));
-            if outcome.is_err() {
-                mismatched.push(name);
-            }
-        }
-    }
-    assert!(
-        mismatched.is_empty(),
-        "snapshots differ: {}\nreview the diffs above; accept with `INSTA_UPDATE=always cargo test -p dronegen-tests --test snapshots`",
-        mismatched.join(", ")
-    );
+    common::assert_snapshots(FAMILY, body, |name, body| {
+        insta::assert_snapshot!(name, body);
+    });
 }
 
-/// Every committed snapshot belongs to a function that exists, so removing
-/// or renaming a function cannot leave a stale snapshot behind.
 #[test]
 fn no_orphaned_snapshots() {
-    let expected: BTreeSet<String> = ir_files()
-        .iter()
-        .flat_map(|path| {
-            let ir = parse(path);
-            ir.functions()
-                .iter()
-                .map(|f| format!("{}__{}.snap", ir.model(), f.name()))
-                .collect::<Vec<_>>()
-        })
-        .collect();
-    let Ok(entries) = fs::read_dir(SNAPSHOT_DIR) else {
-        return; // nothing committed yet: `generated_functions` reports each one
-    };
-    for entry in entries {
-        let name = entry
-            .expect("readable directory entry")
-            .file_name()
-            .to_string_lossy()
-            .into_owned();
-        if name.ends_with(".snap") {
-            assert!(
-                expected.contains(&name),
-                "tests/tests/snapshots/{name} belongs to no function of generated/ir/*.json: delete it"
-            );
-        }
-    }
+    common::assert_no_orphans(FAMILY);
 }
 
 /// The quadrotor IR as JSON, with `edit` applied to instruction `index` of
@@ -140,7 +62,7 @@ fn broken_quadrotor(
 
 /// Index of the first instruction of `function` with two operands.
 fn first_binary(function: &str) -> usize {
-    let ir = parse(&Path::new(IR_DIR).join("quadrotor.json"));
+    let ir = common::parse(&Path::new(IR_DIR).join("quadrotor.json"));
     let f = ir.function(function).expect("function exists");
     f.instructions()
         .iter()
