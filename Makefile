@@ -36,8 +36,9 @@ generate: venv
 # the committed IR is stale, then run only the snapshot tests, so that a numeric
 # cross-check failing after a deliberate edit does not stop them; then show
 # which snapshots moved (review them with `git diff -- tests/tests/snapshots`).
+# The venv is ready by then, so the inner make takes it as it is (`-o`).
 snapshots: venv
-	$(PY) codegen/export.py --check generated/ir || $(MAKE) generate
+	$(PY) codegen/export.py --check generated/ir || $(MAKE) -o $(VENV)/.installed generate
 	INSTA_UPDATE=always $(CARGO) test -p dronegen-tests --test symbolic --test snapshots
 	@git diff --stat -- tests/tests/snapshots
 	@git ls-files --others --exclude-standard -- tests/tests/snapshots | sed 's/^/ new: /'

@@ -338,16 +338,18 @@ pub fn listing(ir: &Ir, function: &str) -> Result<String, EmitError> {
 /// The symbolic view of one function of `ir`, the review surface of a model
 /// edit: the function's name, the first line of its doc, its inputs with
 /// their labels (parameter vectors marked), the op counts (as derived, and
-/// per call and once per model after the optimizing middle end [`opt`]),
-/// then every structural non-zero of every output on its own line,
-/// column by column, labelled by row and column (`xdot[w]`, `A[q, p]`;
-/// indices where the output has no labels), as an infix expression in the
-/// inputs' labels with the fewest parentheses that keep the tree. A
-/// subexpression of more than one operation used twice or more in an entry is
-/// bound once to a name local to the entry, listed under it; names are
-/// numbered in order of first appearance, so an entry's text depends only on
-/// its own expression and a model edit changes exactly the entries it
-/// touches.
+/// per call and once per model after the optimizing middle end), then every
+/// structural non-zero of every output on its own line, column by column,
+/// labelled by row and column (`xdot[w]`, `A[q, p]`; indices where the
+/// output has no labels), as an infix expression in the inputs' labels with
+/// the fewest parentheses that keep the tree.
+///
+/// A subexpression of four or more operations that an entry uses twice or
+/// more is defined once, on an indented line under the entry, and named
+/// there by a short hash of its own structure (`sc54`); definitions are
+/// listed in order of first appearance. An entry's text therefore depends
+/// only on its own expression, and a model edit changes exactly the entries
+/// it touches, without renaming anything else.
 ///
 /// ```text
 /// example::f
@@ -355,14 +357,14 @@ pub fn listing(ir: &Ir, function: &str) -> Result<String, EmitError> {
 /// inputs:
 ///   x: a b
 ///   k (parameter): m
-/// ops as derived: total 5: add 1, cos 1, mul 2, sin 1
-/// ops per call, optimized: total 5: add 1, cos 1, mul 2, sin 1
-/// ops once per model, optimized: total 0; prepared values: 1
+/// ops as derived: total 6: cos 1, div 1, mul 2, sin 1, sub 1
+/// ops per call, optimized: total 6: cos 1, mul 3, sin 1, sub 1
+/// ops once per model, optimized: total 1: recip 1; prepared values: 2
 ///
 /// y (2x1, 2 non-zeros, column by column): the output
-/// y[a] = (s1 + b)*s1
-///   where s1 = sin(a)*cos(b)
-/// y[b] = m
+/// y[first] = (sc54 - b)*sc54
+///     sc54 = sin(a)*cos(b)/m
+/// y[second] = m
 /// ```
 ///
 /// # Errors

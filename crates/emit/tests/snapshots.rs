@@ -1,4 +1,4 @@
-//! Snapshots of the fixture's listing and emitted Rust: the review surface
+//! Snapshots of the fixture's listing, symbolic view and emitted Rust: the review surface
 //! of a change to the emitter. `cargo insta review` accepts a change; with
 //! `CI=true` a mismatch fails.
 
@@ -18,6 +18,15 @@ fn listings() {
     for function in ["readme", "all_ops"] {
         let listing = dronegen_emit::listing(&ir, function).unwrap();
         settings().bind(|| insta::assert_snapshot!(format!("listing_{function}"), listing));
+    }
+}
+
+#[test]
+fn symbolic_views() {
+    let ir = example_ir();
+    for function in ["readme", "all_ops"] {
+        let view = dronegen_emit::symbolic(&ir, function).unwrap();
+        settings().bind(|| insta::assert_snapshot!(format!("symbolic_{function}"), view));
     }
 }
 
