@@ -26,6 +26,10 @@ fn op(name: &'static str, args: &[E]) -> E {
     E::Op(name, args.to_vec())
 }
 
+fn unary(name: &'static str, a: &E) -> E {
+    E::Op(name, vec![a.clone()])
+}
+
 fn add(a: &E, b: &E) -> E {
     op("add", &[a.clone(), b.clone()])
 }
@@ -134,7 +138,7 @@ fn toy(edited: bool) -> dronegen_emit::Ir {
     let [n1, n2] = [0, 1].map(|i| E::In(1, i));
     let [m, k, c] = [0, 1, 2].map(|i| E::In(2, i));
     let thrust = |n: &E| {
-        let polynomial = add(&op("sq", &[n.clone()]), &mul(&mul(&c, n), &w));
+        let polynomial = add(&unary("sq", n), &mul(&mul(&c, n), &w));
         let polynomial = if edited {
             add(
                 &polynomial,
@@ -146,8 +150,8 @@ fn toy(edited: bool) -> dronegen_emit::Ir {
         mul(&k, &polynomial)
     };
     // d thrust / d n: the edit's term does not depend on n.
-    let slope = |n: &E| mul(&k, &add(&op("twice", &[n.clone()]), &mul(&c, &w)));
-    let rotation = mul(&op("cos", &[phi.clone()]), &op("sin", &[phi.clone()]));
+    let slope = |n: &E| mul(&k, &add(&unary("twice", n), &mul(&c, &w)));
+    let rotation = mul(&unary("cos", &phi), &unary("sin", &phi));
     let attitude = add(&mul(&u, &v), &rotation);
     let lever = sub(&thrust(&n1), &thrust(&n2));
     let xdot = vec![
@@ -164,7 +168,7 @@ fn toy(edited: bool) -> dronegen_emit::Ir {
         (
             3,
             0,
-            mul(&mul(&attitude, &attitude), &op("neg", &[attitude.clone()])),
+            mul(&mul(&attitude, &attitude), &unary("neg", &attitude)),
         ),
     ];
     let a = vec![
@@ -173,11 +177,11 @@ fn toy(edited: bool) -> dronegen_emit::Ir {
             2,
             0,
             add(
-                &mul(&op("twice", &[lever.clone()]), &slope(&n1)),
+                &mul(&unary("twice", &lever), &slope(&n1)),
                 &div(&slope(&n1), &m),
             ),
         ),
-        (3, 0, op("neg", &[n1.clone()])),
+        (3, 0, unary("neg", &n1)),
         (1, 1, div(&slope(&n2), &m)),
         (
             2,
@@ -185,7 +189,7 @@ fn toy(edited: bool) -> dronegen_emit::Ir {
             op(
                 "neg",
                 &[add(
-                    &mul(&op("twice", &[lever.clone()]), &slope(&n2)),
+                    &mul(&unary("twice", &lever), &slope(&n2)),
                     &div(&slope(&n2), &m),
                 )],
             ),
