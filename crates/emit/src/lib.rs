@@ -43,6 +43,10 @@
 //! beside the [`module_index`] that includes them all; the crate
 //! `include!`s the index. The emitted files have no inner attributes, only
 //! items.
+//!
+//! For review and debugging: [`symbolic`] writes each output entry of a
+//! function as an expression in the inputs' labels (the snapshots a model
+//! edit is reviewed by), [`listing`] its SSA instruction by instruction.
 
 #![warn(missing_docs)]
 #![forbid(unsafe_code)]

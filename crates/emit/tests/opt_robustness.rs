@@ -1,7 +1,7 @@
 //! No input makes the library panic, property-tested: arbitrary bytes, and
 //! the committed `blocks.json` with numbers, op names, indices, strings and
 //! array elements mutated, go through `parse` and, when accepted, through
-//! `emit`, `emit_function`, `listing`, `evaluate` and the optimizer
+//! `emit`, `emit_function`, `listing`, `symbolic`, `evaluate` and the optimizer
 //! (`opt::from_function`, `optimize`, evaluation, the bound). Errors are
 //! fine; panics are not.
 //!
@@ -214,6 +214,7 @@ fn exercise(text: &str) -> bool {
     for function in ir.functions() {
         let _ = dronegen_emit::emit_function(&ir, function.name());
         let _ = dronegen_emit::listing(&ir, function.name());
+        let _ = dronegen_emit::symbolic(&ir, function.name());
         let inputs: Vec<Vec<f64>> = function
             .inputs()
             .iter()

@@ -183,7 +183,7 @@ fn combined_functions_agree_with_their_parts_and_jacobians_with_finite_differenc
 }
 
 #[test]
-fn real_files_emit_deterministically() {
+fn real_files_emit_and_view_deterministically() {
     for model in ["rigid_body", "quadrotor", "blocks"] {
         let Some(ir) = load(model) else {
             continue;
@@ -191,5 +191,15 @@ fn real_files_emit_deterministically() {
         let first = dronegen_emit::emit(&ir).unwrap();
         let again = load(model).map(|ir| dronegen_emit::emit(&ir).unwrap());
         assert_eq!(Some(first), again, "{model}");
+        for function in ir.functions() {
+            let view =
+                |ir: &dronegen_emit::Ir| dronegen_emit::symbolic(ir, function.name()).unwrap();
+            let first = view(&ir);
+            assert_eq!(
+                Some(&first),
+                load(model).map(|ir| view(&ir)).as_ref(),
+                "{model}"
+            );
+        }
     }
 }

@@ -1,6 +1,6 @@
 //! No input makes the library panic: every number of the fixture, replaced
 //! in turn by values at the edges, gives either a valid IR (which then
-//! emits, lists and evaluates) or an error.
+//! emits, lists, prints symbolically and evaluates) or an error.
 
 mod common;
 
@@ -56,6 +56,7 @@ fn edge_values_everywhere_give_results_or_errors() {
                     dronegen_emit::emit(&ir).unwrap();
                     for function in ir.functions() {
                         dronegen_emit::listing(&ir, function.name()).unwrap();
+                        dronegen_emit::symbolic(&ir, function.name()).unwrap();
                         let inputs: Vec<Vec<f64>> = function
                             .inputs()
                             .iter()
