@@ -41,8 +41,8 @@ pub enum ErrorKind {
     /// A vector that is declared wrongly or that an input names but the file
     /// does not declare.
     Vector,
-    /// [`crate::emit_function`], [`crate::listing`] or [`crate::symbolic`] asked for a function
-    /// the file does not have.
+    /// [`crate::emit_function`], [`crate::listing`] or [`crate::symbolic`]
+    /// asked for a function the file does not have.
     UnknownFunction,
     /// An [`crate::EmitOptions`] path that is not a Rust path.
     Options,
