@@ -1,5 +1,6 @@
-//! The symbolic listing of a function: its SSA with inputs written by label,
-//! for snapshot review of a model edit.
+//! The instruction listing of a function: its SSA with inputs written by
+//! label, for debugging the emitter (a model edit is reviewed in the
+//! symbolic view, `crate::symbolic`).
 
 use std::fmt::Write as _;
 
