@@ -34,6 +34,7 @@
 //! assert!(code.contains("let t2: f64 = t0 * 2.0;"), "{code}");
 //! assert!(code.contains("pub const A: usize = 0;"));
 //! assert_eq!(dronegen_emit::listing(&ir, "double")?.lines().nth(4), Some("t1 = twice(a)"));
+//! assert!(dronegen_emit::symbolic(&ir, "double")?.contains("\ny[0] = 2*a\n"));
 //! # Ok::<(), dronegen_emit::EmitError>(())
 //! ```
 //!
@@ -42,6 +43,10 @@
 //! beside the [`module_index`] that includes them all; the crate
 //! `include!`s the index. The emitted files have no inner attributes, only
 //! items.
+//!
+//! For review and debugging: [`symbolic`] writes each output entry of a
+//! function as an expression in the inputs' labels (the snapshots a model
+//! edit is reviewed by), [`listing`] its SSA instruction by instruction.
 
 #![warn(missing_docs)]
 #![forbid(unsafe_code)]
@@ -56,6 +61,7 @@ mod lower;
 #[doc(hidden)]
 pub mod opt;
 mod rust;
+mod symbolic;
 mod typed;
 mod validate;
 
@@ -348,6 +354,46 @@ pub fn emit_function_with(
 pub fn listing(ir: &Ir, function: &str) -> Result<String, EmitError> {
     let found = find_function(ir, function)?;
     Ok(listing::function_listing(ir, found))
+}
+
+/// The symbolic view of one function of `ir`, the review surface of a model
+/// edit: the function's name, the first line of its doc, its inputs with
+/// their labels (parameter vectors marked), the op counts (as derived, and
+/// per call and once per model after the optimizing middle end), then every
+/// structural non-zero of every output on its own line, column by column,
+/// labelled by row and column (`xdot[w]`, `A[q, p]`; indices where the
+/// output has no labels), as an infix expression in the inputs' labels with
+/// the fewest parentheses that keep the tree.
+///
+/// A subexpression of four or more operations that an entry uses twice or
+/// more is defined once, on an indented line under the entry, and named
+/// there by a short hash of its own structure (`sc54`); definitions are
+/// listed in order of first appearance. An entry's text therefore depends
+/// only on its own expression, and a model edit changes exactly the entries
+/// it touches, without renaming anything else.
+///
+/// ```text
+/// example::f
+///   Doc line.
+/// inputs:
+///   x: a b
+///   k (parameter): m
+/// ops as derived: total 6: cos 1, div 1, mul 2, sin 1, sub 1
+/// ops per call, optimized: total 6: cos 1, mul 3, sin 1, sub 1
+/// ops once per model, optimized: total 1: recip 1; prepared values: 2
+///
+/// y (2x1, 2 non-zeros, column by column): the output
+/// y[first] = (sc54 - b)*sc54
+///     sc54 = sin(a)*cos(b)/m
+/// y[second] = m
+/// ```
+///
+/// # Errors
+///
+/// [`ErrorKind::UnknownFunction`] if `ir` has no function `function`.
+pub fn symbolic(ir: &Ir, function: &str) -> Result<String, EmitError> {
+    let found = find_function(ir, function)?;
+    Ok(symbolic::function_view(ir, found))
 }
 
 /// Writes `contents` to `path` unless the file already holds exactly that,
