@@ -3,7 +3,7 @@
     python codegen/export.py --out generated/ir     # write (make generate)
     python codegen/export.py --check generated/ir   # fail if stale (make test)
 
-Defines the three files of `generated/ir/README.md` ("The files and their
+Defines the files of `generated/ir/README.md` ("The files and their
 functions"): names, docs, labels and units of every function, input and
 output, and the derivation each function exports.
 """
@@ -23,15 +23,18 @@ from ir import Constant, FunctionSpec, InputSpec, ModelSpec, OutputSpec, dumps, 
 from params import (
     BLOCK_PARAMETERS,
     EULER,
+    EULER_LABELS,
     MASS_GRAVITY,
     QUADROTOR_PARAMETERS,
+    QUAT_STATE,
+    QUATERNION,
+    QUATERNION_LABELS,
     RATES,
     RATES_LABELS,
     RIGID_BODY_PARAMETERS,
     ROTOR_SPEED_LABELS,
     ROTOR_SPEEDS,
     STATE,
-    STATE_LABELS,
     VELOCITY_BODY,
     VELOCITY_BODY_LABELS,
     VELOCITY_NED,
@@ -53,25 +56,31 @@ def doc_lines(function):
 
 # Models -------------------------------------------------------------------
 
-def _model_functions(dynamics, input_vector, parameters):
-    """`dynamics`, `jacobians`, `dynamics_and_jacobians` of one model (README tables)."""
-    inputs = [InputSpec("x", STATE), InputSpec("u", input_vector), InputSpec("params", parameters)]
+def _model_functions(dynamics, state, input_vector, parameters, valid_where):
+    """`dynamics`, `jacobians`, `dynamics_and_jacobians` of one model (README tables).
+
+    `state` is the model's state vector; `valid_where` completes the Jacobians'
+    doc line "so valid ..., not only at hover".
+    """
+    inputs = [InputSpec("x", state), InputSpec("u", input_vector), InputSpec("params", parameters)]
+    state_labels = state.labels
+    n_states = len(state_labels)
     input_labels = input_vector.labels
     n_inputs = len(input_labels)
     xdot = OutputSpec(
         "xdot",
         "state derivative `x_dot`, same order as `x` (units of `x` per second)",
-        STATE_LABELS, None,
+        state_labels, None,
     )
     A = OutputSpec(
         "A",
-        "Jacobian `A = d(x_dot)/dx` (12x12): entry (i, j) is `d xdot_i / d x_j`",
-        STATE_LABELS, STATE_LABELS,
+        f"Jacobian `A = d(x_dot)/dx` ({n_states}x{n_states}): entry (i, j) is `d xdot_i / d x_j`",
+        state_labels, state_labels,
     )
     B = OutputSpec(
         "B",
-        f"Jacobian `B = d(x_dot)/du` (12x{n_inputs}): entry (i, j) is `d xdot_i / d u_j`",
-        STATE_LABELS, input_labels,
+        f"Jacobian `B = d(x_dot)/du` ({n_states}x{n_inputs}): entry (i, j) is `d xdot_i / d u_j`",
+        state_labels, input_labels,
     )
 
     def build_dynamics(x, u, params):
@@ -85,10 +94,10 @@ def _model_functions(dynamics, input_vector, parameters):
         return [xdot_expr, *models.linearization(xdot_expr, x, u)]
 
     jacobian_doc = [
-        f"Jacobians `A = d(x_dot)/dx` (12x12) and `B = d(x_dot)/du` (12x{n_inputs}) of `dynamics`"
+        f"Jacobians `A = d(x_dot)/dx` ({n_states}x{n_states}) and `B = d(x_dot)/du` ({n_states}x{n_inputs}) of `dynamics`"
         " (seed \"Linearization\", MODEL.md \"Linearization\").",
         "",
-        "Symbolic in `(x, u, params)`, so valid at any point where `cos(theta) != 0`, not only",
+        f"Symbolic in `(x, u, params)`, so valid {valid_where}, not only",
         "at hover; only structural non-zeros are listed.",
     ]
     return [
@@ -109,8 +118,27 @@ def _model_functions(dynamics, input_vector, parameters):
     ]
 
 
+EULER_VALIDITY = "at any point where `cos(theta) != 0`"
+
+
+def _rotor_constants():
+    """The rotor layout tables of the quadrotor models (MODEL.md rotor layout, `forces.ROTOR_*`)."""
+    return [
+        Constant(
+            "position",
+            "Rotor position `(x, y)` in body axes, in units of `l/2`: front-right, rear-right, rear-left, front-left.",
+            ROTOR_SPEEDS, ("x", "y"), forces.ROTOR_CORNERS,
+        ),
+        Constant(
+            "spin",
+            "Spin direction `s_i`: rotor `i` spins about `s_i * z_b` (1 and 3 clockwise seen from above).",
+            ROTOR_SPEEDS, ("s",), tuple((s,) for s in forces.ROTOR_SPIN),
+        ),
+    ]
+
+
 def rigid_body_model():
-    functions = _model_functions(models.rigid_body_dynamics, WRENCH, RIGID_BODY_PARAMETERS)
+    functions = _model_functions(models.rigid_body_dynamics, STATE, WRENCH, RIGID_BODY_PARAMETERS, EULER_VALIDITY)
     doc = [
         "Rigid-body flight dynamics of any aircraft, force and moment input (MODEL.md model `rigid_body`).",
         "",
@@ -121,7 +149,7 @@ def rigid_body_model():
 
 
 def quadrotor_model():
-    functions = _model_functions(models.quadrotor_dynamics, ROTOR_SPEEDS, QUADROTOR_PARAMETERS)
+    functions = _model_functions(models.quadrotor_dynamics, STATE, ROTOR_SPEEDS, QUADROTOR_PARAMETERS, EULER_VALIDITY)
     hover = [
         "",
         "At hover (`V = 0`, `omega = 0`, `phi = theta = 0`, `psi = 0`,",
@@ -138,19 +166,46 @@ def quadrotor_model():
         "rotors' angular momentum. Rotors on the corners of a square of side `l`:",
         "1 front-right, 2 rear-right, 3 rear-left, 4 front-left; spin `s = [+1, -1, +1, -1]` about `z_b`.",
     ]
-    constants = [
-        Constant(
-            "position",
-            "Rotor position `(x, y)` in body axes, in units of `l/2`: front-right, rear-right, rear-left, front-left.",
-            ROTOR_SPEEDS, ("x", "y"), forces.ROTOR_CORNERS,
+    return ModelSpec("quadrotor", doc, functions, _rotor_constants())
+
+
+def quadrotor_quat_model():
+    functions = _model_functions(
+        models.quadrotor_quat_dynamics, QUAT_STATE, ROTOR_SPEEDS, QUADROTOR_PARAMETERS,
+        "at any attitude (a quaternion has no gimbal lock)",
+    )
+    hover = [
+        "",
+        "At hover (`V = 0`, `omega = 0`, `q = [1, 0, 0, 0]`, `n_i = n_h = sqrt(m*g/(4*rho*D^4*CT0))`),",
+        "with `k = rho*D^4*CT0`: `A[0..3, 7..10] = I`, `A[4..7, 10..13] = I/2`,",
+        "`A[7,5] = -2*g`, `A[8,4] = +2*g`, `A[7..10, 7..10] = -g*Kc*I` plus",
+        "`A[9,9] += 4*rho*D^3*CT1*n_h/m`; `B[9, i] = -2*k*n_h/m`, `B[10..13, i] = J^-1 * d[L, M, N]/dn_i`;",
+        "everything else 0.",
+    ]
+    functions[1] = functions[1]._replace(doc=functions[1].doc + hover)
+    functions += [
+        FunctionSpec(
+            "euler_to_quaternion", doc_lines(frames.euler_to_quaternion), [InputSpec("euler", EULER)],
+            [OutputSpec("quaternion", "unit quaternion `[q_w, q_x, q_y, q_z]` (-) rotating body vectors into NED",
+                        QUATERNION_LABELS, None)],
+            lambda euler: [frames.euler_to_quaternion(euler)],
         ),
-        Constant(
-            "spin",
-            "Spin direction `s_i`: rotor `i` spins about `s_i * z_b` (1 and 3 clockwise seen from above).",
-            ROTOR_SPEEDS, ("s",), tuple((s,) for s in forces.ROTOR_SPIN),
+        FunctionSpec(
+            "quaternion_to_euler", doc_lines(frames.quaternion_to_euler), [InputSpec("quaternion", QUATERNION)],
+            [OutputSpec("euler", "Z-Y-X Euler angles `[phi, theta, psi]` (rad): roll, pitch, yaw",
+                        EULER_LABELS, None)],
+            lambda quat: [frames.quaternion_to_euler(quat)],
         ),
     ]
-    return ModelSpec("quadrotor", doc, functions, constants)
+    doc = [
+        "Quadrotor flight dynamics with a quaternion attitude, rotor-speed input"
+        " (MODEL.md \"Quaternion variant `quadrotor_quat`\").",
+        "",
+        "The forces, moments, parameters and input of `quadrotor`; the attitude is the unit quaternion",
+        "`[q_w, q_x, q_y, q_z]` rotating body vectors into NED, so no attitude is singular.",
+        "Conversions to and from Z-Y-X Euler angles.",
+    ]
+    return ModelSpec("quadrotor_quat", doc, functions, _rotor_constants())
 
 
 def blocks_model():
@@ -248,7 +303,7 @@ def blocks_model():
     return ModelSpec("blocks", doc, functions, [])
 
 
-MODELS = (rigid_body_model, quadrotor_model, blocks_model)
+MODELS = (rigid_body_model, quadrotor_model, quadrotor_quat_model, blocks_model)
 
 
 def render():

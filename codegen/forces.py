@@ -8,7 +8,7 @@ are in rev/s. All functions take and return CasADi SX expressions.
 
 import casadi as ca
 
-from frames import rotation_earth_to_body
+from frames import rotation_earth_to_body, rotation_earth_to_body_quaternion
 
 # MODEL.md rotor layout: rotor i sits at `(x_i, y_i, 0) = (l/2) * ROTOR_CORNERS[i]`
 # (1 front-right, 2 rear-right, 3 rear-left, 4 front-left) and spins about
@@ -24,8 +24,21 @@ def gravity_body(euler, m, g):
     points down, so gravity is `+m*g` along `z_E` (MODEL.md errata 3: the seed
     flips all three signs). Independent of the yaw `psi`.
     """
-    gravity_earth = ca.vertcat(0, 0, m * g)
-    return ca.mtimes(rotation_earth_to_body(euler), gravity_earth)
+    return ca.mtimes(rotation_earth_to_body(euler), gravity_earth(m, g))
+
+
+def gravity_earth(m, g):
+    """Gravity in NED earth axes `F_g^E = [0, 0, m*g]` (N): down is `+z_E` (MODEL.md errata 3)."""
+    return ca.vertcat(0, 0, m * g)
+
+
+def gravity_body_quaternion(quat, m, g):
+    """Gravity in body axes `F_g^b = R_E^b(q) * F_g^E` of the quaternion model (MODEL.md "Quaternion variant").
+
+    `F_g^b = m*g*[2*(q_x*q_z - q_w*q_y), 2*(q_y*q_z + q_w*q_x), 1 - 2*(q_x^2 + q_y^2)]`,
+    the bottom row of `R_b^E(q)` times `m*g`.
+    """
+    return ca.mtimes(rotation_earth_to_body_quaternion(quat), gravity_earth(m, g))
 
 
 def inflow_speed(velocity_body):

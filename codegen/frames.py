@@ -123,3 +123,107 @@ def velocity_body_tilt_derivatives(euler, velocity_ned):
     """
     angles = euler[0:2]
     return ca.jacobian(velocity_body(euler, velocity_ned), angles)
+
+
+# Quaternion attitude (MODEL.md "Quaternion variant `quadrotor_quat`") ----------
+#
+# `quat = [q_w, q_x, q_y, q_z]`, scalar first, unit norm, Hamilton product;
+# it rotates body vectors into the earth frame: `[0, v^E] = quat (x) [0, v^b] (x) quat*`.
+
+
+def quaternion_product(a, b):
+    """Hamilton product `a (x) b = [a_w*b_w - a_v.b_v, a_w*b_v + b_w*a_v + a_v x b_v]` of `[w, x, y, z]` quaternions."""
+    a_w, a_v = a[0], a[1:4]
+    b_w, b_v = b[0], b[1:4]
+    return ca.vertcat(a_w * b_w - ca.dot(a_v, b_v), a_w * b_v + b_w * a_v + ca.cross(a_v, b_v))
+
+
+def rotation_body_to_earth_quaternion(quat):
+    """Rotation matrix `R_b^E(q)` from body axes to NED earth axes of the unit quaternion `q = [q_w, q_x, q_y, q_z]`.
+
+    `[0, R_b^E v] = q (x) [0, v] (x) q*`:
+    `R_b^E = [[1 - 2*(q_y^2 + q_z^2), 2*(q_x*q_y - q_w*q_z), 2*(q_x*q_z + q_w*q_y)],
+    [2*(q_x*q_y + q_w*q_z), 1 - 2*(q_x^2 + q_z^2), 2*(q_y*q_z - q_w*q_x)],
+    [2*(q_x*q_z - q_w*q_y), 2*(q_y*q_z + q_w*q_x), 1 - 2*(q_x^2 + q_y^2)]]`
+    (the form that assumes `|q| = 1`).
+    """
+    q_w, q_x, q_y, q_z = ca.vertsplit(quat)
+    return ca.blockcat(
+        [
+            [1 - 2 * (q_y**2 + q_z**2), 2 * (q_x * q_y - q_w * q_z), 2 * (q_x * q_z + q_w * q_y)],
+            [2 * (q_x * q_y + q_w * q_z), 1 - 2 * (q_x**2 + q_z**2), 2 * (q_y * q_z - q_w * q_x)],
+            [2 * (q_x * q_z - q_w * q_y), 2 * (q_y * q_z + q_w * q_x), 1 - 2 * (q_x**2 + q_y**2)],
+        ]
+    )
+
+
+def rotation_earth_to_body_quaternion(quat):
+    """Rotation matrix `R_E^b(q) = R_b^E(q)^T` from NED earth axes to body axes."""
+    return rotation_body_to_earth_quaternion(quat).T
+
+
+def quaternion_rates(quat, rates):
+    """Quaternion kinematics `q_dot = 0.5 * q (x) [0, omega]`, `omega = [p, q, r]` the body rates.
+
+    `q_w_dot = 0.5*(-q_x*p - q_y*q - q_z*r)`, `q_x_dot = 0.5*(q_w*p + q_y*r - q_z*q)`,
+    `q_y_dot = 0.5*(q_w*q - q_x*r + q_z*p)`, `q_z_dot = 0.5*(q_w*r + q_x*q - q_y*p)`;
+    defined at every attitude (no gimbal lock), and `q . q_dot = 0`, so `|q|` is
+    constant along exact solutions.
+    """
+    return 0.5 * quaternion_product(quat, ca.vertcat(0, rates))
+
+
+def velocity_ned_quaternion(quat, velocity_body):
+    """Ground velocity in NED earth axes `V^E = R_b^E(q) * V^b`: the position rate `pE_dot` of the quaternion model."""
+    return ca.mtimes(rotation_body_to_earth_quaternion(quat), velocity_body)
+
+
+def euler_to_quaternion(euler):
+    """Unit quaternion `[q_w, q_x, q_y, q_z]` of the Z-Y-X Euler angles `Theta = [phi, theta, psi]`.
+
+    With half-angle cosines and sines `c_phi = cos(phi/2)`, `s_phi = sin(phi/2)`, ...:
+    `q_w = c_phi*c_th*c_psi + s_phi*s_th*s_psi`, `q_x = s_phi*c_th*c_psi - c_phi*s_th*s_psi`,
+    `q_y = c_phi*s_th*c_psi + s_phi*c_th*s_psi`, `q_z = c_phi*c_th*s_psi - s_phi*s_th*c_psi`,
+    so that `R_b^E(q) = R_b^E(Theta)`. Defined for every angle, `theta = +-pi/2`
+    included; `q` and `-q` are the same rotation, and this one has `q_w >= 0`
+    when `|phi|, |theta|, |psi| <= pi/2`.
+    """
+    half = [0.5 * angle for angle in ca.vertsplit(euler)]
+    (c_phi, c_th, c_psi) = (ca.cos(a) for a in half)
+    (s_phi, s_th, s_psi) = (ca.sin(a) for a in half)
+    return ca.vertcat(
+        c_phi * c_th * c_psi + s_phi * s_th * s_psi,
+        s_phi * c_th * c_psi - c_phi * s_th * s_psi,
+        c_phi * s_th * c_psi + s_phi * c_th * s_psi,
+        c_phi * c_th * s_psi - s_phi * s_th * c_psi,
+    )
+
+
+def quaternion_to_euler(quat):
+    """Z-Y-X Euler angles `[phi, theta, psi]` (rad) of the quaternion `q = [q_w, q_x, q_y, q_z]`.
+
+    Read off `R_b^E(q)`, whose bottom row is `[-s_th, s_phi*c_th, c_phi*c_th]`
+    and whose first column is `c_th*[c_psi, s_psi, -s_th/c_th]`, written
+    homogeneous in `q` (`|q|^2` in place of 1):
+    `phi = atan2(2*(q_w*q_x + q_y*q_z), q_w^2 - q_x^2 - q_y^2 + q_z^2)`,
+    `theta = atan2(2*(q_w*q_y - q_x*q_z), hypot(2*(q_w*q_x + q_y*q_z), q_w^2 - q_x^2 - q_y^2 + q_z^2))`,
+    `psi = atan2(2*(q_w*q_z + q_x*q_y), q_w^2 + q_x^2 - q_y^2 - q_z^2)`.
+    `phi, psi` in `[-pi, pi]`, `theta` in `[-pi/2, pi/2]`. Any non-zero `q` gives the
+    angles of `q/|q|` (atan2 ignores a common positive scale), and `theta` is the
+    atan2 of `sin(theta)` and `|cos(theta)|`, not `asin(sin(theta))`: accurate to
+    rounding near `+-pi/2`, where `asin` loses half the digits, and no clamp to
+    `[-1, 1]` is needed. At gimbal lock (`theta = +-pi/2`) only `phi - psi`
+    (`+pi/2`) or `phi + psi` (`-pi/2`) is defined, and near it the rounding error
+    of `phi` and `psi` grows like `1e-16/|cos(theta)|`.
+    """
+    q_w, q_x, q_y, q_z = ca.vertsplit(quat)
+    sin_phi_cos_th = 2 * (q_w * q_x + q_y * q_z)
+    cos_phi_cos_th = q_w**2 - q_x**2 - q_y**2 + q_z**2
+    sin_th = 2 * (q_w * q_y - q_x * q_z)
+    sin_psi_cos_th = 2 * (q_w * q_z + q_x * q_y)
+    cos_psi_cos_th = q_w**2 + q_x**2 - q_y**2 - q_z**2
+    return ca.vertcat(
+        ca.atan2(sin_phi_cos_th, cos_phi_cos_th),
+        ca.atan2(sin_th, ca.hypot(sin_phi_cos_th, cos_phi_cos_th)),
+        ca.atan2(sin_psi_cos_th, cos_psi_cos_th),
+    )

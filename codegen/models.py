@@ -1,15 +1,18 @@
 """Full equations of motion and their linearization: seed sections "Full
 Equations of Motion" (eq. 20-23) and "Linearization", MODEL.md models
-`rigid_body` and `quadrotor`.
+`rigid_body`, `quadrotor` and `quadrotor_quat`.
 
 State `x = [p_n, p_e, p_d, phi, theta, psi, u, v, w, p, q, r]` in that order
-(MODEL.md errata 9: the seed stacks `x_dot` in another order).
+(MODEL.md errata 9: the seed stacks `x_dot` in another order); the quaternion
+model has `[p_n, p_e, p_d, q_w, q_x, q_y, q_z, u, v, w, p, q, r]`.
 """
+
+from collections import namedtuple
 
 import casadi as ca
 
-from forces import drag_force, gravity_body, rotor_forces_moments
-from frames import euler_rates, velocity_ned
+from forces import drag_force, gravity_body, gravity_body_quaternion, rotor_forces_moments
+from frames import euler_rates, quaternion_rates, velocity_ned, velocity_ned_quaternion
 from momentum import (
     inertia_matrix,
     inertia_matrix_inverse,
@@ -20,9 +23,22 @@ from momentum import (
 from params import QuadrotorParams, RigidBodyParams
 
 
+# An attitude representation: the NED velocity `R_b^E * V^b`, gravity in body
+# axes and the attitude kinematics, each a function of the orientation (Euler
+# angles or a quaternion) and of `V^b`, `(m, g)` or the body rates.
+Attitude = namedtuple("Attitude", "velocity_ned gravity_body kinematics")
+EULER_ATTITUDE = Attitude(velocity_ned, gravity_body, euler_rates)
+QUATERNION_ATTITUDE = Attitude(velocity_ned_quaternion, gravity_body_quaternion, quaternion_rates)
+
+
 def split_state(x):
     """Split the 12-state into position `pE`, Euler angles `Theta`, body velocity `V^b`, body rates `omega`."""
     return ca.vertsplit(x, [0, 3, 6, 9, 12])
+
+
+def split_quaternion_state(x):
+    """Split the 13-state of `quadrotor_quat` into `pE`, the quaternion `q`, `V^b`, `omega`."""
+    return ca.vertsplit(x, [0, 3, 7, 10, 13])
 
 
 def rigid_body_dynamics(x, u, params):
@@ -65,14 +81,40 @@ def quadrotor_dynamics(x, u, params):
     """
     P = QuadrotorParams(*ca.vertsplit(params))
     _position, euler, velocity, rates = split_state(x)
+    return quadrotor_equations(EULER_ATTITUDE, euler, velocity, rates, u, P)
+
+
+def quadrotor_quat_dynamics(x, u, params):
+    """Quadrotor equations of motion with a quaternion attitude `x_dot = f(x, u, params)` (MODEL.md "Quaternion variant `quadrotor_quat`").
+
+    State `x = [p_n, p_e, p_d, q_w, q_x, q_y, q_z, u, v, w, p, q, r]`, `q = [q_w, q_x, q_y, q_z]`
+    the unit quaternion rotating body vectors into NED; input and parameters as in `quadrotor`.
+    `pE_dot = R_b^E(q) * V^b`; `q_dot = 0.5 * q (x) [0, omega]`;
+    `V_dot = (F_T + F_g^b + F_A)/m - omega x V^b` with `F_g^b = R_E^b(q) * [0, 0, m*g]`;
+    `omega_dot = J^-1*([L, M, N] - omega x (J*omega + h_r))`: the forces, moments and
+    momentum balance of `quadrotor`, and no gimbal lock.
+    """
+    P = QuadrotorParams(*ca.vertsplit(params))
+    _position, quat, velocity, rates = split_quaternion_state(x)
+    return quadrotor_equations(QUATERNION_ATTITUDE, quat, velocity, rates, u, P)
+
+
+def quadrotor_equations(attitude, orientation, velocity, rates, u, P):
+    """`x_dot` of a quadrotor whose attitude `orientation` is represented as `attitude` says (seed eq. 20-23, problem 2).
+
+    `[pE_dot, orientation_dot, V_dot, omega_dot]` with `pE_dot = R_b^E * V^b`,
+    `V_dot = (F_T + F_g^b + F_A)/m - omega x V^b`,
+    `omega_dot = J^-1*([L, M, N] - omega x (J*omega + h_r))`: the rotor wrench,
+    gravity, drag and rotor momentum are the same blocks for every attitude representation.
+    """
     rotor_force, moments = rotor_forces_moments(u, velocity, P)
-    total_force = rotor_force + gravity_body(euler, P.m, P.g) + drag_force(velocity, u, P)
+    total_force = rotor_force + attitude.gravity_body(orientation, P.m, P.g) + drag_force(velocity, u, P)
     J = inertia_matrix(P.Jx, P.Jy, P.Jz, P.Jxz)
     J_inv = inertia_matrix_inverse(P.Jx, P.Jy, P.Jz, P.Jxz)
     h_r = rotor_angular_momentum(u, P.Jp)
     return ca.vertcat(
-        velocity_ned(euler, velocity),
-        euler_rates(euler, rates),
+        attitude.velocity_ned(orientation, velocity),
+        attitude.kinematics(orientation, rates),
         translational_dynamics(velocity, rates, total_force, P.m),
         rotational_dynamics(rates, moments, J, J_inv, h_r),
     )

@@ -160,6 +160,22 @@ EULER_DOCS = ("Roll angle `phi` (rad).", "Pitch angle `theta` (rad).", "Yaw angl
 VELOCITY_BODY_DOCS = STATE_DOCS[6:9]
 RATES_DOCS = STATE_DOCS[9:12]
 
+# Model `quadrotor_quat` (docs/model.md "Quaternion model `quadrotor_quat`"): the attitude as a
+# unit quaternion `[q_w, q_x, q_y, q_z]` in place of the Euler angles, scalar
+# first, rotating body vectors into NED; position, velocity and rates as in
+# the 12-state models.
+QUATERNION_LABELS = ("q_w", "q_x", "q_y", "q_z")
+QUATERNION_UNITS = ("-", "-", "-", "-")
+QUATERNION_DOCS = (
+    "Quaternion scalar part `q_w` (-), `cos(angle/2)` of the body-to-NED rotation; `|q| = 1`.",
+    "Quaternion vector part `q_x` (-), `sin(angle/2)` times the x component of the rotation axis.",
+    "Quaternion vector part `q_y` (-), `sin(angle/2)` times the y component of the rotation axis.",
+    "Quaternion vector part `q_z` (-), `sin(angle/2)` times the z component of the rotation axis.",
+)
+QUAT_STATE_LABELS = STATE_LABELS[0:3] + QUATERNION_LABELS + STATE_LABELS[6:12]
+QUAT_STATE_UNITS = STATE_UNITS[0:3] + QUATERNION_UNITS + STATE_UNITS[6:12]
+QUAT_STATE_DOCS = STATE_DOCS[0:3] + QUATERNION_DOCS + STATE_DOCS[6:12]
+
 
 def _vector_doc(text, labels):
     return f"{text} `[{', '.join(labels)}]`"
@@ -227,6 +243,20 @@ RATES = Vector(
 MASS_GRAVITY = Vector(
     "mass_gravity", "`[m, g]`: mass (kg) and gravitational acceleration (m/s^2)",
     "per_call", ("m", "g"), ("kg", "m/s^2"), (PARAM_DOCS["m"], PARAM_DOCS["g"]), None,
+)
+QUAT_STATE = Vector(
+    "state",
+    _vector_doc("state", QUAT_STATE_LABELS)
+    + ": NED position (m), unit quaternion rotating body vectors into NED (-),"
+    " body velocity (m/s), body rates (rad/s)",
+    "per_call", QUAT_STATE_LABELS, QUAT_STATE_UNITS, QUAT_STATE_DOCS, None,
+)
+QUATERNION = Vector(
+    "quaternion",
+    _vector_doc("attitude quaternion", QUATERNION_LABELS)
+    + " (-): scalar first, Hamilton product, rotating body vectors into NED"
+    " (`[0, v^E] = q (x) [0, v^b] (x) q*`)",
+    "per_call", QUATERNION_LABELS, QUATERNION_UNITS, QUATERNION_DOCS, None,
 )
 # The building blocks are stateless functions: every input is passed per call.
 BLOCK_PARAMETERS = QUADROTOR_PARAMETERS._replace(kind="per_call", defaults=None)

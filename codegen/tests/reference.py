@@ -3,7 +3,8 @@
 Written from MODEL.md in a different shape on purpose: the rotation from the
 seed's expanded matrix, `H^-1` by a linear solve, `J^-1` by a linear solve,
 thrust with the advance ratio `J = V_a/(n*D)` not multiplied out, moments as
-cross products `r_i x F_i` over the rotor positions.
+cross products `r_i x F_i` over the rotor positions; for the quaternion model,
+quaternion products where the derivation writes out matrices.
 """
 
 import numpy as np
@@ -125,3 +126,93 @@ def central_difference(f, z, h):
         e[j] = h[j]
         columns.append((f(z + e) - f(z - e)) / (2 * h[j]))
     return np.stack(columns, axis=1)
+
+
+# The quaternion model (MODEL.md "Quaternion variant `quadrotor_quat`"), written
+# with quaternion products where the derivation writes out matrices: the
+# rotation as `q (x) [0, v] (x) q*`, the kinematics as a 4x4 matrix of the rates,
+# the conversion from Euler angles as a product of three elementary quaternions.
+
+def quaternion_multiply(a, b):
+    """Hamilton product of `[w, x, y, z]` quaternions, from the 4x4 left-multiplication matrix of `a`."""
+    w, x, y, z = a
+    left = np.array([
+        [w, -x, -y, -z],
+        [x, w, -z, y],
+        [y, z, w, -x],
+        [z, -y, x, w],
+    ])
+    return left @ np.asarray(b)
+
+
+def quaternion_conjugate(q):
+    return np.array([q[0], -q[1], -q[2], -q[3]])
+
+
+def rotate_body_to_earth(q, v):
+    """`v^E` from `[0, v^E] = q (x) [0, v^b] (x) q*` (unit `q`)."""
+    pure = np.concatenate([np.zeros(1, dtype=np.asarray(v).dtype), v])
+    return quaternion_multiply(quaternion_multiply(q, pure), quaternion_conjugate(q))[1:]
+
+
+def rotation_body_to_earth_quat(q):
+    """`R_b^E(q)`, column by column: the images of the body axes.
+
+    MODEL.md writes the diagonal as `1 - 2*(...)`, which uses `|q| = 1`; off
+    the unit sphere (where the Jacobian's quaternion columns differentiate it)
+    that matrix is the sandwich product plus `(1 - |q|^2) * I`, so the same
+    extension is taken here.
+    """
+    sandwich = np.stack([rotate_body_to_earth(q, e) for e in np.eye(3)], axis=1)
+    return sandwich + (1.0 - np.dot(q, q)) * np.eye(3)
+
+
+def quaternion_rate_matrix(omega):
+    """`Omega(omega)` with `q_dot = 0.5 * Omega(omega) * q` (right multiplication by `[0, omega]`)."""
+    p, q, r = omega
+    return np.array([
+        [0.0, -p, -q, -r],
+        [p, 0.0, r, -q],
+        [q, -r, 0.0, p],
+        [r, q, -p, 0.0],
+    ], dtype=np.asarray(omega).dtype)
+
+
+def axis_quaternion(axis, angle):
+    """The quaternion of a rotation by `angle` about the unit `axis` (an active rotation)."""
+    return np.concatenate([[np.cos(angle / 2)], np.sin(angle / 2) * np.asarray(axis, float)])
+
+
+def euler_to_quaternion(phi, theta, psi):
+    """Z-Y-X: `R_b^E = Rot_z(psi) Rot_y(theta) Rot_x(phi)` (active rotations), so `q = q_z (x) q_y (x) q_x`."""
+    return quaternion_multiply(
+        quaternion_multiply(axis_quaternion([0, 0, 1], psi), axis_quaternion([0, 1, 0], theta)),
+        axis_quaternion([1, 0, 0], phi),
+    )
+
+
+def quaternion_to_euler(q):
+    """Z-Y-X angles read off `R_b^E(q) = R_E^b(Theta)^T` with numpy's `arcsin`/`arctan2`."""
+    q = np.asarray(q) / np.linalg.norm(q)
+    R = np.stack([rotate_body_to_earth(q, e) for e in np.eye(3)], axis=1)
+    return np.array([
+        np.arctan2(R[2, 1], R[2, 2]),
+        np.arcsin(np.clip(-R[2, 0], -1.0, 1.0)),
+        np.arctan2(R[1, 0], R[0, 0]),
+    ])
+
+
+def quadrotor_quat_xdot(x, n, a):
+    """MODEL.md quaternion variant: the quadrotor's forces and moments, attitude from `q`."""
+    q, V, omega = x[3:7], x[7:10], x[10:13]
+    R_bE = rotation_body_to_earth_quat(q)
+    F_T, moment = rotor_forces_moments(n, V[2], a)
+    J = inertia(a["Jx"], a["Jy"], a["Jz"], a["Jxz"])
+    F = F_T + drag(V, n, a) + R_bE.T @ np.array([0.0, 0.0, a["m"] * a["g"]])
+    h_r = rotor_momentum(n, a)
+    return np.concatenate([
+        R_bE @ V,
+        0.5 * quaternion_rate_matrix(omega) @ q,
+        F / a["m"] - np.cross(omega, V),
+        np.linalg.solve(J, moment - np.cross(omega, J @ omega + h_r)),
+    ])

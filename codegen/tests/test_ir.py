@@ -24,6 +24,7 @@ from conftest import (
 REPO = os.path.dirname(CODEGEN)
 COMMITTED = os.path.join(REPO, "generated", "ir")
 STATE = ["p_n", "p_e", "p_d", "phi", "theta", "psi", "u", "v", "w", "p", "q", "r"]
+QUAT_STATE = ["p_n", "p_e", "p_d", "q_w", "q_x", "q_y", "q_z", "u", "v", "w", "p", "q", "r"]
 QUAD_PARAMS = ["m", "g", "Jx", "Jy", "Jz", "Jxz", "Jp", "l", "D", "rho",
                "CT0", "CT1", "CT2", "CQ0", "CQ1", "CQ2", "Kc"]
 # README "The files and their functions": (inputs with lengths, outputs with shapes).
@@ -43,6 +44,18 @@ EXPECTED = {
             ("jacobians", [("A", 12, 12), ("B", 12, 4)]),
             ("dynamics_and_jacobians", [("xdot", 12, 1), ("A", 12, 12), ("B", 12, 4)]),
         ]
+    },
+    "quadrotor_quat": {
+        **{
+            name: ([("x", 13), ("u", 4), ("params", 17)], outs)
+            for name, outs in [
+                ("dynamics", [("xdot", 13, 1)]),
+                ("jacobians", [("A", 13, 13), ("B", 13, 4)]),
+                ("dynamics_and_jacobians", [("xdot", 13, 1), ("A", 13, 13), ("B", 13, 4)]),
+            ]
+        },
+        "euler_to_quaternion": ([("euler", 3)], [("quaternion", 4, 1)]),
+        "quaternion_to_euler": ([("quaternion", 4)], [("euler", 3, 1)]),
     },
     "blocks": {
         "rotation_earth_to_body": ([("euler", 3)], [("R", 3, 3)]),
@@ -78,7 +91,7 @@ def model_text(name, *specs):
 
 
 def test_file_set_and_function_tables():
-    assert sorted(ir_files()) == ["blocks.json", "quadrotor.json", "rigid_body.json"]
+    assert sorted(ir_files()) == ["blocks.json", "quadrotor.json", "quadrotor_quat.json", "rigid_body.json"]
     for model, table in EXPECTED.items():
         data = ir_files()[f"{model}.json"]
         assert list(data) == [
@@ -107,6 +120,19 @@ def test_labels_and_units():
                     assert out["col_labels"] == STATE
                 if out["name"] == "B":
                     assert out["col_labels"] == u["labels"]
+    quat = ir_files()["quadrotor_quat.json"]
+    for fn in quat["functions"][:3]:
+        x, u, params = resolved_inputs(quat, fn)
+        assert (x["kind"], u["kind"], params["kind"]) == ("per_call", "per_call", "parameter")
+        assert x["labels"] == QUAT_STATE
+        assert x["units"] == ["m"] * 3 + ["-"] * 4 + ["m/s"] * 3 + ["rad/s"] * 3
+        assert u["labels"] == ["n1", "n2", "n3", "n4"] and params["labels"] == QUAD_PARAMS
+        assert params["defaults"] == [DEFAULT_AIRFRAME[name] for name in QUAD_PARAMS]
+        for out in fn["outputs"]:
+            assert out["row_labels"] == QUAT_STATE
+    (to_quat,) = [fn for fn in quat["functions"] if fn["name"] == "euler_to_quaternion"]
+    assert resolved_inputs(quat, to_quat)[0]["labels"] == ["phi", "theta", "psi"]
+    assert to_quat["outputs"][0]["row_labels"] == ["q_w", "q_x", "q_y", "q_z"]
     rb = ir_function("rigid_body", "dynamics")
     assert rb["inputs"][1]["labels"] == ["X", "Y", "Z", "L", "M", "N"]
     assert rb["inputs"][1]["units"] == ["N"] * 3 + ["N m"] * 3
@@ -151,8 +177,16 @@ def test_constant_tables_of_the_rotors():
 def random_inputs(fn, rng):
     """Random valid input vectors for an IR function, by input name."""
     a = random_airframe(rng)
+    def state():
+        x = random_state(rng)
+        if len(fn["inputs"][0]["labels"]) == 13:
+            q = rng.normal(size=4)
+            return np.concatenate([x[0:3], q / np.linalg.norm(q), x[6:12]])
+        return x
+
     make = {
-        "x": lambda: random_state(rng),
+        "x": state,
+        "quaternion": lambda: rng.normal(size=4),
         "params": lambda: param_vector(a) if len(fn["inputs"][-1]["labels"]) == 17 else param_vector(a)[:6],
         "euler": lambda: rng.uniform(-1.2, 1.2, 3),
         "velocity_body": lambda: rng.normal(0, 3, 3),
@@ -261,7 +295,7 @@ def test_two_vectors_with_one_name_are_an_error():
 
 
 def test_dynamics_and_jacobians_share_intermediates():
-    for model in ("rigid_body", "quadrotor"):
+    for model in ("rigid_body", "quadrotor", "quadrotor_quat"):
         total = {fn["name"]: fn["op_counts"]["total"] for fn in ir_files()[f"{model}.json"]["functions"]}
         assert total["dynamics_and_jacobians"] < total["dynamics"] + total["jacobians"]
         assert total["dynamics_and_jacobians"] >= max(total["dynamics"], total["jacobians"])
@@ -280,7 +314,7 @@ def test_export_is_deterministic_across_processes(tmp_path):
     assert run_exporter("--out", str(first), env=dict(env, PYTHONHASHSEED="1")).returncode == 0
     assert run_exporter("--out", str(second), env=dict(env, PYTHONHASHSEED="2")).returncode == 0
     names = sorted(os.listdir(first))
-    assert names == sorted(os.listdir(second)) == ["blocks.json", "quadrotor.json", "rigid_body.json"]
+    assert names == sorted(os.listdir(second)) == ["blocks.json", "quadrotor.json", "quadrotor_quat.json", "rigid_body.json"]
     for name in names:
         data = (first / name).read_bytes()
         assert data == (second / name).read_bytes(), name
