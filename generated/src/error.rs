@@ -110,4 +110,15 @@ pub enum InputError {
         /// The pitch angle (rad).
         theta: f64,
     },
+    /// The attitude quaternion `[q_w, q_x, q_y, q_z]` of a quaternion state is not
+    /// of unit norm (beyond [`QUATERNION_NORM_TOLERANCE`](crate::QUATERNION_NORM_TOLERANCE)).
+    #[error(
+        "attitude quaternion [q_w, q_x, q_y, q_z] has norm {}, not 1 within {}: divide it by its norm",
+        Num(*.norm),
+        Num(crate::QUATERNION_NORM_TOLERANCE)
+    )]
+    QuaternionNotUnit {
+        /// The norm `|q|`.
+        norm: f64,
+    },
 }

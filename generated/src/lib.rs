@@ -3,7 +3,7 @@
 //! the state derivative `f` and the Jacobians `A = df/dx`, `B = df/du` as
 //! flat, allocation-free `f64` functions.
 //!
-//! - [`quadrotor`], [`rigid_body`], [`blocks`]: generated, one module per
+//! - [`quadrotor`], [`quadrotor_quat`], [`rigid_body`], [`blocks`]: generated, one module per
 //!   IR file (`generated/ir/*.json`). Each holds the functions over
 //!   fixed-size arrays (matrices flat, column-major, like nalgebra's storage;
 //!   only structural non-zeros computed; no allocation, panic or `unsafe`),
@@ -11,8 +11,12 @@
 //!   index constants, labels and units ([`state`], [`rotor`], [`wrench`]),
 //!   the parameter structs ([`QuadrotorParams`], [`RigidBodyParams`], with
 //!   `Default` = the derivation's default airframe) and shape constants.
-//! - [`Quadrotor`], [`RigidBody`]: validated parameters plus the generated
-//!   functions; what controllers hold.
+//! - [`Quadrotor`], [`QuadrotorQuat`], [`RigidBody`]: validated parameters
+//!   plus the generated functions; what controllers hold. [`QuadrotorQuat`]
+//!   takes the quadrotor's parameters ([`QuadrotorParams`]); its state (13)
+//!   has a unit quaternion in place of the Euler angles, indexed by
+//!   [`quadrotor_quat::state`], and [`euler_to_quaternion`],
+//!   [`quaternion_to_euler`] convert between the two attitudes.
 //! - Hand-written: parameter validation (the physical rules), derived
 //!   constants ([`QuadrotorParams::hover_rotor_speed`]), the model types.
 //!
@@ -33,13 +37,17 @@ pub mod params;
 
 pub use display::{Num, NumList};
 pub use error::{InputError, ParamError};
-pub use model::{DynamicsModel, Quadrotor, RigidBody, SINGULAR_COS_THETA, Trim};
+pub use model::{
+    DynamicsModel, QUATERNION_NORM_TOLERANCE, Quadrotor, QuadrotorQuat, RigidBody,
+    SINGULAR_COS_THETA, Trim,
+};
 pub use params::ParameterSet;
 
 // One module per `generated/ir/*.json`, written by build.rs.
 include!(concat!(env!("OUT_DIR"), "/models.rs"));
 
 pub use quadrotor::{QuadrotorParams, state};
+pub use quadrotor_quat::{euler_to_quaternion, quaternion_to_euler};
 pub use rigid_body::{RigidBodyParams, wrench};
 
 /// The quadrotor input `u = [n1, n2, n3, n4]`: rotor speeds in rev/s, each

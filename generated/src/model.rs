@@ -8,7 +8,9 @@ use nalgebra::{SMatrix, SVector};
 
 use crate::error::{InputError, ParamError};
 use crate::params::ParameterSet;
-use crate::{QuadrotorParams, RigidBodyParams, math, quadrotor, rigid_body, rotor, state};
+use crate::{
+    QuadrotorParams, RigidBodyParams, math, quadrotor, quadrotor_quat, rigid_body, rotor, state,
+};
 
 /// Below this `|cos(theta)|` the checked APIs report gimbal lock.
 pub const SINGULAR_COS_THETA: f64 = 1e-9;
@@ -26,20 +28,50 @@ pub trait DynamicsModel: Sized {
     fn params(&self) -> &Self::Params;
 }
 
-/// Checks a state for finite values and a defined Euler kinematics.
-fn check_state(x: &[f64; state::LEN]) -> Result<(), InputError> {
-    for (index, &value) in x.iter().enumerate() {
+/// Largest `| |q| - 1 |` the checked APIs of [`QuadrotorQuat`] accept for the
+/// attitude quaternion `q = x[3..7]`.
+///
+/// The model's rotation `R_b^E(q)` is written for `|q| = 1`; off the unit
+/// sphere it is off by `(|q|^2 - 1) (R - I)`, so this bound keeps every force,
+/// moment and position rate within about `4e-6` of its unit-quaternion value:
+/// far below what any parameter is known to. An integrator that renormalises
+/// after each step stays within a few `1e-16`; the stages inside a step drift by
+/// `(h |omega|)^2 / 8` and are evaluated unchecked. A quaternion typed by hand
+/// needs about 7 significant digits (or normalising first).
+pub const QUATERNION_NORM_TOLERANCE: f64 = 1e-6;
+
+/// Checks the entries of a state for finite values.
+fn check_finite_state(x: &[f64], labels: &[&'static str]) -> Result<(), InputError> {
+    for (index, (&value, &label)) in x.iter().zip(labels).enumerate() {
         if !value.is_finite() {
             return Err(InputError::StateNotFinite {
                 index,
-                label: state::LABELS[index],
+                label,
                 value,
             });
         }
     }
+    Ok(())
+}
+
+/// Checks an Euler-angle state for finite values and a defined Euler kinematics.
+fn check_euler_state(x: &[f64; state::LEN]) -> Result<(), InputError> {
+    check_finite_state(x, &state::LABELS)?;
     let theta = x[state::THETA];
     if math::fabs(math::cos(theta)) < SINGULAR_COS_THETA {
         return Err(InputError::SingularAttitude { theta });
+    }
+    Ok(())
+}
+
+/// Checks a quaternion state for finite values and a unit quaternion
+/// (within [`QUATERNION_NORM_TOLERANCE`]).
+fn check_quaternion_state(x: &[f64; quadrotor_quat::state::LEN]) -> Result<(), InputError> {
+    use quadrotor_quat::state::{LABELS, Q_W, Q_Z};
+    check_finite_state(x, &LABELS)?;
+    let norm = math::sqrt(x[Q_W..=Q_Z].iter().map(|v| v * v).sum());
+    if !(math::fabs(norm - 1.0) <= QUATERNION_NORM_TOLERANCE) {
+        return Err(InputError::QuaternionNotUnit { norm });
     }
     Ok(())
 }
@@ -58,11 +90,13 @@ fn check_finite_input(u: &[f64], labels: &[&'static str]) -> Result<(), InputErr
     Ok(())
 }
 
-/// The parts shared by both model types; `$check_input` adds model-specific input checks.
+/// The parts shared by the model types; `$check_state` and `$check_input` are the
+/// model's own state and input checks.
 macro_rules! model_type {
     (
         $(#[$doc:meta])*
         $name:ident, $params:ty, $module:ident, input = $input:ident,
+        check_state = $check_state:expr,
         check_input = $check_input:expr
     ) => {
         $(#[$doc])*
@@ -97,15 +131,15 @@ macro_rules! model_type {
             /// State derivative `x_dot = f(x, u)`, in state order.
             #[inline]
             #[must_use]
-            pub fn dynamics(&self, x: &[f64; state::LEN], u: &[f64; { $module::$input::LEN }]) -> [f64; state::LEN] {
+            pub fn dynamics(&self, x: &[f64; $module::state::LEN], u: &[f64; { $module::$input::LEN }]) -> [f64; $module::state::LEN] {
                 $module::dynamics(x, u, &self.values)
             }
 
-            /// `(A, B)` with `A = df/dx` (12x12) and `B = df/du` (12xNU), flat column-major:
-            /// `A[row + 12*col]`.
+            /// `(A, B)` with `A = df/dx` (NX x NX) and `B = df/du` (NX x NU), flat
+            /// column-major: `A[row + NX*col]`.
             #[inline]
             #[must_use]
-            pub fn jacobians(&self, x: &[f64; state::LEN], u: &[f64; { $module::$input::LEN }]) -> ([f64; $module::JACOBIANS_A_LEN], [f64; $module::JACOBIANS_B_LEN]) {
+            pub fn jacobians(&self, x: &[f64; $module::state::LEN], u: &[f64; { $module::$input::LEN }]) -> ([f64; $module::JACOBIANS_A_LEN], [f64; $module::JACOBIANS_B_LEN]) {
                 $module::jacobians(x, u, &self.values)
             }
 
@@ -114,15 +148,16 @@ macro_rules! model_type {
             #[must_use]
             pub fn dynamics_and_jacobians(
                 &self,
-                x: &[f64; state::LEN],
+                x: &[f64; $module::state::LEN],
                 u: &[f64; { $module::$input::LEN }],
-            ) -> ([f64; state::LEN], [f64; $module::JACOBIANS_A_LEN], [f64; $module::JACOBIANS_B_LEN]) {
+            ) -> ([f64; $module::state::LEN], [f64; $module::JACOBIANS_A_LEN], [f64; $module::JACOBIANS_B_LEN]) {
                 $module::dynamics_and_jacobians(x, u, &self.values)
             }
 
-            /// Checks `x` and `u`: finite values, a non-singular attitude
-            /// (`|cos(theta)| >= SINGULAR_COS_THETA`) and the model's input rules.
-            pub fn check(x: &[f64; state::LEN], u: &[f64; { $module::$input::LEN }]) -> Result<(), InputError> {
+            /// Checks `x` and `u`: finite values and the model's state and input
+            /// rules (see the type's documentation).
+            pub fn check(x: &[f64; $module::state::LEN], u: &[f64; { $module::$input::LEN }]) -> Result<(), InputError> {
+                let check_state: fn(&[f64; $module::state::LEN]) -> Result<(), InputError> = $check_state;
                 check_state(x)?;
                 check_finite_input(u, &$module::$input::LABELS)?;
                 let check_input: fn(&[f64; { $module::$input::LEN }]) -> Result<(), InputError> = $check_input;
@@ -132,9 +167,9 @@ macro_rules! model_type {
             /// [`Self::dynamics`] after [`Self::check`].
             pub fn checked_dynamics(
                 &self,
-                x: &[f64; state::LEN],
+                x: &[f64; $module::state::LEN],
                 u: &[f64; { $module::$input::LEN }],
-            ) -> Result<[f64; state::LEN], InputError> {
+            ) -> Result<[f64; $module::state::LEN], InputError> {
                 Self::check(x, u)?;
                 Ok(self.dynamics(x, u))
             }
@@ -142,7 +177,7 @@ macro_rules! model_type {
             /// [`Self::jacobians`] after [`Self::check`].
             pub fn checked_jacobians(
                 &self,
-                x: &[f64; state::LEN],
+                x: &[f64; $module::state::LEN],
                 u: &[f64; { $module::$input::LEN }],
             ) -> Result<([f64; $module::JACOBIANS_A_LEN], [f64; $module::JACOBIANS_B_LEN]), InputError> {
                 Self::check(x, u)?;
@@ -152,9 +187,9 @@ macro_rules! model_type {
             /// [`Self::dynamics_and_jacobians`] after [`Self::check`].
             pub fn checked_dynamics_and_jacobians(
                 &self,
-                x: &[f64; state::LEN],
+                x: &[f64; $module::state::LEN],
                 u: &[f64; { $module::$input::LEN }],
-            ) -> Result<([f64; state::LEN], [f64; $module::JACOBIANS_A_LEN], [f64; $module::JACOBIANS_B_LEN]), InputError> {
+            ) -> Result<([f64; $module::state::LEN], [f64; $module::JACOBIANS_A_LEN], [f64; $module::JACOBIANS_B_LEN]), InputError> {
                 Self::check(x, u)?;
                 Ok(self.dynamics_and_jacobians(x, u))
             }
@@ -163,9 +198,9 @@ macro_rules! model_type {
             #[must_use]
             pub fn dynamics_vector(
                 &self,
-                x: &SVector<f64, { state::LEN }>,
+                x: &SVector<f64, { $module::state::LEN }>,
                 u: &SVector<f64, { $module::$input::LEN }>,
-            ) -> SVector<f64, { state::LEN }> {
+            ) -> SVector<f64, { $module::state::LEN }> {
                 SVector::from(self.dynamics(&(*x).into(), &(*u).into()))
             }
 
@@ -173,9 +208,9 @@ macro_rules! model_type {
             #[must_use]
             pub fn jacobian_matrices(
                 &self,
-                x: &SVector<f64, { state::LEN }>,
+                x: &SVector<f64, { $module::state::LEN }>,
                 u: &SVector<f64, { $module::$input::LEN }>,
-            ) -> (SMatrix<f64, { state::LEN }, { state::LEN }>, SMatrix<f64, { state::LEN }, { $module::$input::LEN }>) {
+            ) -> (SMatrix<f64, { $module::state::LEN }, { $module::state::LEN }>, SMatrix<f64, { $module::state::LEN }, { $module::$input::LEN }>) {
                 let (a, b) = self.jacobians(&(*x).into(), &(*u).into());
                 // Both sides are column-major, so the flat arrays are the storage.
                 (SMatrix::from_column_slice(&a), SMatrix::from_column_slice(&b))
@@ -213,14 +248,35 @@ fn check_rotor_speeds(u: &[f64; rotor::COUNT]) -> Result<(), InputError> {
 
 model_type! {
     /// The `quadrotor` model (docs/model.md): four rotors, input `u = [n1, n2, n3, n4]` in rev/s.
+    ///
+    /// [`Self::check`] refuses non-finite values, gimbal lock
+    /// (`|cos(theta)| < SINGULAR_COS_THETA`) and negative rotor speeds.
     Quadrotor, QuadrotorParams, quadrotor, input = rotor,
+    check_state = check_euler_state,
+    check_input = check_rotor_speeds
+}
+
+model_type! {
+    /// The `quadrotor_quat` model (docs/model.md): the forces, moments, parameters and
+    /// input of [`Quadrotor`], the attitude as a unit quaternion, so no attitude is
+    /// singular. State (13) `[p_n, p_e, p_d, q_w, q_x, q_y, q_z, u, v, w, p, q, r]`,
+    /// indices in [`quadrotor_quat::state`].
+    ///
+    /// [`Self::check`] refuses non-finite values, a quaternion whose norm is
+    /// more than [`QUATERNION_NORM_TOLERANCE`] from 1 and negative rotor speeds.
+    QuadrotorQuat, QuadrotorParams, quadrotor_quat, input = rotor,
+    check_state = check_quaternion_state,
     check_input = check_rotor_speeds
 }
 
 model_type! {
     /// The `rigid_body` model (docs/model.md): any aircraft, input `u = [X, Y, Z, L, M, N]`,
     /// body-axis force (N) and moment (N m), gravity added by the model.
+    ///
+    /// [`Self::check`] refuses non-finite values and gimbal lock
+    /// (`|cos(theta)| < SINGULAR_COS_THETA`).
     RigidBody, RigidBodyParams, rigid_body, input = wrench,
+    check_state = check_euler_state,
     check_input = |_| Ok(())
 }
 
