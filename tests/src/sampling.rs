@@ -1,5 +1,5 @@
 //! Random valid points for the cross-checks: states away from gimbal lock,
-//! rotor speeds, wrenches and physically valid parameter sets, drawn as the
+//! quaternion states at any attitude, rotor speeds, wrenches and physically valid parameter sets, drawn as the
 //! generated crate's named parameter structs.
 
 use crate::oracle::Airframe;
@@ -28,6 +28,33 @@ pub fn state(rng: &mut SplitMix64) -> [f64; 12] {
         rng.symmetric(5.0),
         rng.symmetric(5.0),
     ]
+}
+
+/// A random unit quaternion `[q_w, q_x, q_y, q_z]`, any attitude (gimbal lock
+/// of the Euler angles included): four entries in `[-1, 1]`, drawn again
+/// until their norm is in `[0.1, 1]` (so the direction is uniform), then
+/// normalised.
+pub fn unit_quaternion(rng: &mut SplitMix64) -> [f64; 4] {
+    loop {
+        let q: [f64; 4] = core::array::from_fn(|_| rng.symmetric(1.0));
+        let norm = q.iter().map(|v| v * v).sum::<f64>().sqrt();
+        if (0.1..=1.0).contains(&norm) {
+            return q.map(|v| v / norm);
+        }
+    }
+}
+
+/// A random state of the quaternion model
+/// `[p_n, p_e, p_d, q_w, q_x, q_y, q_z, u, v, w, p, q, r]`: position,
+/// velocity and rates as in [`state`], any attitude ([`unit_quaternion`]).
+pub fn quaternion_state(rng: &mut SplitMix64) -> [f64; 13] {
+    let x = state(rng);
+    let q = unit_quaternion(rng);
+    core::array::from_fn(|i| match i {
+        0..3 => x[i],
+        3..7 => q[i - 3],
+        _ => x[i - 1],
+    })
 }
 
 /// Random rotor speeds in `[0, 2*n_h)` for the airframe `p` (rev/s), with

@@ -5,7 +5,10 @@ use std::alloc::{GlobalAlloc, Layout, System};
 use std::hint::black_box;
 use std::sync::atomic::{AtomicUsize, Ordering};
 
-use drone_dynamics::{Quadrotor, QuadrotorParams, RigidBody, RigidBodyParams, blocks};
+use drone_dynamics::{
+    Quadrotor, QuadrotorParams, QuadrotorQuat, RigidBody, RigidBodyParams, blocks,
+    euler_to_quaternion, quaternion_to_euler,
+};
 
 /// Counts every allocation and reallocation, then defers to `System`.
 struct CountingAllocator;
@@ -63,6 +66,11 @@ fn evaluation_does_not_allocate() {
     let euler = [0.1, -0.2, 0.3];
     let v = [1.5, -0.5, 0.2];
     let rates = [0.3, -0.1, 0.05];
+    let quat = QuadrotorQuat::new(QuadrotorParams::default()).expect("valid");
+    let q = euler_to_quaternion(&euler);
+    let xq = [
+        1.0, -2.0, -3.0, q[0], q[1], q[2], q[3], 1.5, -0.5, 0.2, 0.3, -0.1, 0.05,
+    ];
 
     let count = allocations_during(|| {
         for _ in 0..10 {
@@ -71,6 +79,14 @@ fn evaluation_does_not_allocate() {
             black_box(quad.dynamics_and_jacobians(black_box(&x), black_box(&n)));
             black_box(quad.checked_dynamics(black_box(&x), black_box(&n)).ok());
             black_box(quad.hover_trim());
+            black_box(quat.dynamics(black_box(&xq), black_box(&n)));
+            black_box(quat.jacobians(black_box(&xq), black_box(&n)));
+            black_box(
+                quat.checked_dynamics_and_jacobians(black_box(&xq), black_box(&n))
+                    .ok(),
+            );
+            black_box(euler_to_quaternion(black_box(&euler)));
+            black_box(quaternion_to_euler(black_box(&q)));
             black_box(rigid.dynamics(black_box(&x), black_box(&w)));
             black_box(rigid.jacobians(black_box(&x), black_box(&w)));
             black_box(rigid.dynamics_and_jacobians(black_box(&x), black_box(&w)));

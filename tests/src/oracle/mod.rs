@@ -17,7 +17,8 @@
 //! - [`frames`]: rotations, Euler-rate kinematics, gravity, NED velocity;
 //! - [`rotors`]: thrust and torque, rotor forces and moments, drag, angular momentum;
 //! - [`rigid_body`]: the equations of motion and the `rigid_body` model;
-//! - [`quadrotor`]: the `quadrotor` model.
+//! - [`quadrotor`]: the `quadrotor` model;
+//! - [`quaternion`]: the quaternion attitude and the `quadrotor_quat` model.
 //!
 //! If the derivation changes on purpose, this module changes with it (and
 //! so does the Python tests' own reference, `codegen/tests/reference.py`).
@@ -25,6 +26,7 @@
 pub mod frames;
 pub mod params;
 pub mod quadrotor;
+pub mod quaternion;
 pub mod rigid_body;
 pub mod rotors;
 pub mod vector;

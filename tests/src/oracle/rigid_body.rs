@@ -39,22 +39,45 @@ pub fn equations_of_motion<S: Scalar>(
 ) -> [S; 12] {
     let [_, _, _, phi, theta, psi, u, v, w, p, q, r] = *x;
     let (euler, velocity, omega) = ([phi, theta, psi], [u, v, w], [p, q, r]);
-    let j = body.inertia();
-    let j_inv = inverse(&j).expect("inertia matrix must be invertible");
 
     let attitude = Attitude::new(&euler);
     let position_dot = velocity_ned(&attitude, &velocity);
     let euler_dot = mat_vec(&euler_rate_matrix_inverse(&euler), &omega);
     let gravity = gravity_body(&attitude, body.m, body.g);
-    let velocity_dot = sub(
-        &add(force, &gravity).map(|f| f / body.m),
-        &cross(&omega, &velocity),
+    let (velocity_dot, rates_dot) = momentum_balance(
+        &velocity,
+        &omega,
+        &add(force, &gravity),
+        moment,
+        rotor_momentum,
+        body,
     );
-    let momentum = add(&mat_vec(&j, &omega), rotor_momentum);
-    let rates_dot = mat_vec(&j_inv, &sub(moment, &cross(&omega, &momentum)));
 
     let blocks = [position_dot, euler_dot, velocity_dot, rates_dot];
     core::array::from_fn(|k| blocks[k / 3][k % 3])
+}
+
+/// The momentum balance in body axes, whatever the attitude representation,
+/// given the total external force `F` (gravity included):
+/// `V_dot = F/m - omega x V^b`, `omega_dot = J^-1 * ([L, M, N] - omega x (J*omega + h_r))`.
+///
+/// # Panics
+/// If `J` is singular (the tests only draw positive definite `J`).
+#[must_use]
+pub fn momentum_balance<S: Scalar>(
+    velocity: &Vec3<S>,
+    omega: &Vec3<S>,
+    force: &Vec3<S>,
+    moment: &Vec3<S>,
+    rotor_momentum: &Vec3<S>,
+    body: &MassProperties,
+) -> (Vec3<S>, Vec3<S>) {
+    let j = body.inertia();
+    let j_inv = inverse(&j).expect("inertia matrix must be invertible");
+    let velocity_dot = sub(&force.map(|f| f / body.m), &cross(omega, velocity));
+    let momentum = add(&mat_vec(&j, omega), rotor_momentum);
+    let rates_dot = mat_vec(&j_inv, &sub(moment, &cross(omega, &momentum)));
+    (velocity_dot, rates_dot)
 }
 
 /// `x_dot` of the `rigid_body` model, input `u = [X, Y, Z, L, M, N]` (N, N m).
