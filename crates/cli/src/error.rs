@@ -8,8 +8,18 @@ use dronegen_sim::SimError;
 #[derive(Debug, thiserror::Error)]
 pub enum CliError {
     /// MODEL is not a model name.
-    #[error("unknown model `{0}` (expected quadrotor or rigid_body)")]
+    #[error("unknown model `{0}` (expected quadrotor, quadrotor_quat or rigid_body)")]
     UnknownModel(String),
+    /// A model the subcommand does not offer (yet).
+    #[error("{command} does not support model `{model}` (supported: {supported})")]
+    UnsupportedModel {
+        /// The subcommand.
+        command: &'static str,
+        /// The model.
+        model: &'static str,
+        /// The models it supports.
+        supported: &'static str,
+    },
     /// A parameter name the model does not have.
     #[error("{origin}: unknown {model} parameter `{name}` (known: {known})")]
     UnknownParam {

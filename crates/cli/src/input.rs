@@ -7,15 +7,18 @@ use crate::error::CliError;
 pub enum Model {
     /// Four rotors, rotor-speed input.
     Quadrotor,
+    /// The quadrotor with a unit-quaternion attitude (13 states).
+    QuadrotorQuat,
     /// Any aircraft, force and moment input.
     RigidBody,
 }
 
 impl Model {
-    /// Parses `quadrotor` or `rigid_body`.
+    /// Parses `quadrotor`, `quadrotor_quat` or `rigid_body`.
     pub fn parse(name: &str) -> Result<Self, CliError> {
         match name {
             "quadrotor" => Ok(Model::Quadrotor),
+            "quadrotor_quat" => Ok(Model::QuadrotorQuat),
             "rigid_body" => Ok(Model::RigidBody),
             _ => Err(CliError::UnknownModel(name.to_string())),
         }
@@ -25,6 +28,7 @@ impl Model {
     pub fn name(self) -> &'static str {
         match self {
             Model::Quadrotor => "quadrotor",
+            Model::QuadrotorQuat => "quadrotor_quat",
             Model::RigidBody => "rigid_body",
         }
     }

@@ -39,12 +39,14 @@ pub struct ParamArgs {
 enum Command {
     /// Evaluate xdot = f(x, u) and the Jacobians A = df/dx, B = df/du as JSON.
     Eval {
-        /// `quadrotor` or `rigid_body`.
+        /// `quadrotor`, `quadrotor_quat` or `rigid_body`.
         model: String,
-        /// The 12 state values p_n,p_e,p_d,phi,theta,psi,u,v,w,p,q,r (SI, rad).
-        #[arg(long, value_name = "V0,...,V11", allow_hyphen_values = true)]
+        /// The state values (SI, rad): 12, p_n,p_e,p_d,phi,theta,psi,u,v,w,p,q,r;
+        /// for quadrotor_quat 13, p_n,p_e,p_d,q_w,q_x,q_y,q_z,u,v,w,p,q,r with
+        /// a unit quaternion (an error names the tolerance).
+        #[arg(long, value_name = "V0,...", allow_hyphen_values = true)]
         x: String,
-        /// The inputs: n1..n4 in rev/s (quadrotor) or X,Y,Z,L,M,N (rigid_body).
+        /// The inputs: n1..n4 in rev/s (quadrotor, quadrotor_quat) or X,Y,Z,L,M,N (rigid_body).
         #[arg(long, value_name = "V0,...", allow_hyphen_values = true)]
         u: String,
         #[command(flatten)]
@@ -83,7 +85,7 @@ enum Command {
     },
     /// Print the parameters (defaults, or as modified) as TOML for --params.
     Params {
-        /// `quadrotor` (default) or `rigid_body`.
+        /// `quadrotor` (default), `quadrotor_quat` (the same airframe) or `rigid_body`.
         model: Option<String>,
         #[command(flatten)]
         params: ParamArgs,

@@ -1,6 +1,8 @@
 //! The built `dronegen` binary against the libraries and independent checks.
 
-use drone_dynamics::{Quadrotor, QuadrotorParams, RigidBody, RigidBodyParams};
+use drone_dynamics::{
+    Quadrotor, QuadrotorParams, QuadrotorQuat, RigidBody, RigidBodyParams, euler_to_quaternion,
+};
 use dronegen_control::{TrimOptions, climb_trim};
 use serde_json::Value;
 use std::process::{Command, Output};
@@ -95,6 +97,96 @@ fn eval_quadrotor_matches_the_library_and_finite_differences() {
             );
         }
     }
+}
+
+/// `X` with its attitude converted: the same physical state for `quadrotor_quat`.
+fn quaternion_state() -> [f64; 13] {
+    let q = euler_to_quaternion(&[X[3], X[4], X[5]]);
+    core::array::from_fn(|i| match i {
+        0..3 => X[i],
+        3..7 => q[i - 3],
+        _ => X[i - 1],
+    })
+}
+
+#[test]
+fn eval_quadrotor_quat_matches_the_library_and_the_euler_model() {
+    let u = [70.0, 72.5, 68.0, 71.0];
+    let xq = quaternion_state();
+    let v = json(&[
+        "eval",
+        "quadrotor_quat",
+        "--x",
+        &csv(&xq),
+        "--u",
+        &csv(&u),
+        "--param",
+        "Kc=0.1",
+    ]);
+    assert_eq!(v["model"], "quadrotor_quat");
+    let params = QuadrotorParams {
+        kc: 0.1,
+        ..QuadrotorParams::default()
+    };
+    let quat = QuadrotorQuat::new(params).unwrap();
+    let (f, a, b) = quat.dynamics_and_jacobians(&xq, &u);
+    assert_eq!(vector(&v["xdot"]), f.to_vec());
+    let (am, bm) = (matrix(&v["A"]), matrix(&v["B"]));
+    assert_eq!(
+        (am.len(), am[0].len(), bm.len(), bm[0].len()),
+        (13, 13, 13, 4)
+    );
+    for i in 0..13 {
+        for j in 0..13 {
+            // row-major: A[i][j] = d xdot_i / d x_j, checked by a central difference
+            assert_eq!(am[i][j], a[j * 13 + i]);
+            let h = 1e-6;
+            let (mut xp, mut xm) = (xq, xq);
+            xp[j] += h;
+            xm[j] -= h;
+            let fd = (quat.dynamics(&xp, &u)[i] - quat.dynamics(&xm, &u)[i]) / (2.0 * h);
+            assert!(
+                (am[i][j] - fd).abs() < 1e-5 * (1.0 + fd.abs()),
+                "A[{i}][{j}]"
+            );
+        }
+        for j in 0..4 {
+            assert_eq!(bm[i][j], b[j * 13 + i]);
+        }
+    }
+    // the Euler model's command line at the same physical state: same body-frame
+    // derivatives and position rate
+    let euler = json(&[
+        "eval",
+        "quadrotor",
+        "--x",
+        &csv(&X),
+        "--u",
+        &csv(&u),
+        "--param",
+        "Kc=0.1",
+    ]);
+    let (fe, fq) = (vector(&euler["xdot"]), vector(&v["xdot"]));
+    for (e, q) in fe[..3]
+        .iter()
+        .chain(&fe[6..])
+        .zip(fq[..3].iter().chain(&fq[7..]))
+    {
+        assert!((e - q).abs() < 1e-12 * (1.0 + e.abs()), "{fe:?} vs {fq:?}");
+    }
+}
+
+#[test]
+fn params_of_quadrotor_quat_are_the_quadrotors() {
+    let quat = ok(&["params", "quadrotor_quat", "--param", "m=2"]);
+    let quad = ok(&["params", "quadrotor", "--param", "m=2"]);
+    assert!(quat.starts_with("# quadrotor_quat parameters"), "{quat}");
+    let (tq, te): (toml::Table, toml::Table) = (
+        toml::from_str(&quat).unwrap(),
+        toml::from_str(&quad).unwrap(),
+    );
+    assert_eq!(tq, te);
+    assert_eq!(tq["m"].as_float(), Some(2.0));
 }
 
 #[test]
@@ -363,6 +455,13 @@ fn bad_input_is_one_error_line_and_exit_2() {
     let unknown_toml = tmp("unknown.toml");
     std::fs::write(&unknown_toml, "m = 1.5\nmass = 2\n").unwrap();
     let missing = tmp("does-not-exist.toml");
+    let level = csv(&[
+        0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0,
+    ]);
+    let off_unit = csv(&[
+        0.0, 0.0, 0.0, 0.9239, 0.0, 0.3827, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0,
+    ]);
+    let not_finite_q = "0,0,0,1,NaN,0,0,0,0,0,0,0,0";
     let mut gimbal = [0.0; 12];
     gimbal[4] = std::f64::consts::FRAC_PI_2;
     let gimbal = csv(&gimbal);
@@ -370,7 +469,7 @@ fn bad_input_is_one_error_line_and_exit_2() {
         // unknown model
         (
             vec!["eval", "hexacopter", "--x", &x0, "--u", hover],
-            vec!["unknown model `hexacopter`"],
+            vec!["unknown model `hexacopter`", "quadrotor_quat"],
         ),
         (vec!["linearize", "plane"], vec!["unknown model `plane`"]),
         (vec!["params", "plane"], vec!["unknown model `plane`"]),
@@ -399,6 +498,48 @@ fn bad_input_is_one_error_line_and_exit_2() {
         (
             vec!["eval", "rigid_body", "--x", &x0, "--u", hover],
             vec!["--u", "6", "got 4"],
+        ),
+        (
+            vec!["eval", "quadrotor_quat", "--x", &x0, "--u", hover],
+            vec!["--x", "13", "q_w", "got 12"],
+        ),
+        (
+            vec!["eval", "quadrotor_quat", "--x", &level, "--u", "72,72,72"],
+            vec!["--u", "quadrotor_quat input", "4", "got 3"],
+        ),
+        (
+            vec!["eval", "quadrotor", "--x", &level, "--u", hover],
+            vec!["--x", "12", "got 13"],
+        ),
+        // a quaternion far from unit norm, or not finite
+        (
+            vec!["eval", "quadrotor_quat", "--x", &off_unit, "--u", hover],
+            vec![
+                "eval:",
+                "quaternion",
+                "norm 1.0000",
+                "1e-6",
+                "divide it by its norm",
+            ],
+        ),
+        (
+            vec!["eval", "quadrotor_quat", "--x", not_finite_q, "--u", hover],
+            vec!["q_x", "not finite"],
+        ),
+        (
+            vec![
+                "eval",
+                "quadrotor_quat",
+                "--x",
+                &level,
+                "--u",
+                "72,72,-1,72",
+            ],
+            vec!["n3", "negative"],
+        ),
+        (
+            vec!["linearize", "quadrotor_quat"],
+            vec!["linearize does not support model `quadrotor_quat`"],
         ),
         // not a number
         (

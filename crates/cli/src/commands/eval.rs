@@ -5,9 +5,56 @@ use crate::ParamArgs;
 use crate::error::CliError;
 use crate::input::{Model, parse_vector};
 use crate::params_source::load_model;
-use drone_dynamics::{Quadrotor, RigidBody, rotor, state, wrench};
+use drone_dynamics::{
+    DynamicsModel, InputError, Quadrotor, QuadrotorQuat, RigidBody, quadrotor_quat, rotor, state,
+    wrench,
+};
 use serde_json::json;
 use std::io::Write;
+
+/// A model's checked `(xdot, A, B)` at `(x, u)`, matrices flat, column-major.
+type Checked<M, const NX: usize, const NU: usize, const NA: usize, const NB: usize> =
+    fn(&M, &[f64; NX], &[f64; NU]) -> Result<([f64; NX], [f64; NA], [f64; NB]), InputError>;
+
+/// `xdot`, `A`, `B` (flat, column-major) and the sizes of one evaluation.
+struct Evaluation {
+    xdot: Vec<f64>,
+    a: Vec<f64>,
+    b: Vec<f64>,
+    states: usize,
+    inputs: usize,
+}
+
+/// Parses `x` and `u` against the model's labels, loads the model and
+/// evaluates it with its checked API: the same steps for every model.
+fn evaluate<
+    M: DynamicsModel,
+    const NX: usize,
+    const NU: usize,
+    const NA: usize,
+    const NB: usize,
+>(
+    model: Model,
+    (x, u): (&str, &str),
+    params: &ParamArgs,
+    (state_labels, input_labels): (&[&str; NX], &[&str; NU]),
+    checked: Checked<M, NX, NU, NA, NB>,
+) -> Result<Evaluation, CliError> {
+    let x = parse_vector("--x", x, "the state", state_labels)?;
+    let u = parse_vector("--u", u, &format!("{} input", model.name()), input_labels)?;
+    let loaded = load_model::<M>(params)?;
+    let (xdot, a, b) = checked(&loaded, &x, &u).map_err(|source| CliError::Input {
+        command: "eval",
+        source,
+    })?;
+    Ok(Evaluation {
+        xdot: xdot.to_vec(),
+        a: a.to_vec(),
+        b: b.to_vec(),
+        states: NX,
+        inputs: NU,
+    })
+}
 
 /// Runs the subcommand.
 pub fn run(
@@ -18,35 +65,40 @@ pub fn run(
     out: &mut dyn Write,
 ) -> Result<(), CliError> {
     let model = Model::parse(model)?;
-    let x = parse_vector("--x", x, "the state", &state::LABELS)?;
-    let input = |source| CliError::Input {
-        command: "eval",
-        source,
-    };
-    let (xdot, a, b, nu) = match model {
-        Model::Quadrotor => {
-            let u = parse_vector("--u", u, "quadrotor input", &rotor::LABELS)?;
-            let quad = load_model::<Quadrotor>(params)?;
-            let (f, a, b) = quad.checked_dynamics_and_jacobians(&x, &u).map_err(input)?;
-            (f, a, b.to_vec(), rotor::COUNT)
-        }
-        Model::RigidBody => {
-            let u = parse_vector("--u", u, "rigid_body input", &wrench::LABELS)?;
-            let body = load_model::<RigidBody>(params)?;
-            let (f, a, b) = body.checked_dynamics_and_jacobians(&x, &u).map_err(input)?;
-            (f, a, b.to_vec(), wrench::LEN)
-        }
-    };
-    ensure_finite("eval", "xdot", &xdot)?;
-    ensure_finite("eval", "A (column-major)", &a)?;
-    ensure_finite("eval", "B (column-major)", &b)?;
+    let vectors = (x, u);
+    let e = match model {
+        Model::Quadrotor => evaluate(
+            model,
+            vectors,
+            params,
+            (&state::LABELS, &rotor::LABELS),
+            Quadrotor::checked_dynamics_and_jacobians,
+        ),
+        Model::QuadrotorQuat => evaluate(
+            model,
+            vectors,
+            params,
+            (&quadrotor_quat::state::LABELS, &rotor::LABELS),
+            QuadrotorQuat::checked_dynamics_and_jacobians,
+        ),
+        Model::RigidBody => evaluate(
+            model,
+            vectors,
+            params,
+            (&state::LABELS, &wrench::LABELS),
+            RigidBody::checked_dynamics_and_jacobians,
+        ),
+    }?;
+    ensure_finite("eval", "xdot", &e.xdot)?;
+    ensure_finite("eval", "A (column-major)", &e.a)?;
+    ensure_finite("eval", "B (column-major)", &e.b)?;
     print_json(
         out,
         &[
             ("model", json!(model.name())),
-            ("xdot", json!(xdot)),
-            ("A", json!(row_major(&a, state::LEN, state::LEN))),
-            ("B", json!(row_major(&b, state::LEN, nu))),
+            ("xdot", json!(e.xdot)),
+            ("A", json!(row_major(&e.a, e.states, e.states))),
+            ("B", json!(row_major(&e.b, e.states, e.inputs))),
         ],
     )
 }

@@ -26,6 +26,11 @@ fn linearize(model: Model, params: &ParamArgs) -> Result<Linearization, CliError
         source,
     };
     match model {
+        Model::QuadrotorQuat => Err(CliError::UnsupportedModel {
+            command: "linearize",
+            model: model.name(),
+            supported: "quadrotor, rigid_body",
+        }),
         Model::Quadrotor => {
             let quad = load_model::<Quadrotor>(params)?;
             let trim = quad.hover_trim();

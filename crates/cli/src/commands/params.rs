@@ -7,11 +7,11 @@ use crate::params_source::load;
 use drone_dynamics::{ParameterSet, QuadrotorParams, RigidBodyParams};
 use std::io::Write;
 
-/// TOML of a parameter set, with the unit of each value as a comment.
-fn to_toml<P: ParameterSet>(params: &P) -> String {
+/// TOML of a parameter set of `model`, with the unit of each value as a comment.
+fn to_toml<P: ParameterSet>(model: Model, params: &P) -> String {
     let mut text = format!(
         "# {} parameters (MODEL.md names, SI units); use with --params FILE\n",
-        P::MODEL
+        model.name()
     );
     let name_width = P::NAMES.iter().map(|n| n.len()).max().unwrap_or(0);
     // Debug formatting of f64 is the shortest text that reads back to the same
@@ -32,9 +32,13 @@ fn to_toml<P: ParameterSet>(params: &P) -> String {
 
 /// Runs the subcommand.
 pub fn run(model: &str, params: &ParamArgs, out: &mut dyn Write) -> Result<(), CliError> {
-    let text = match Model::parse(model)? {
-        Model::Quadrotor => to_toml(&load::<QuadrotorParams>(params)?),
-        Model::RigidBody => to_toml(&load::<RigidBodyParams>(params)?),
+    let model = Model::parse(model)?;
+    let text = match model {
+        // the quaternion model flies the quadrotor's airframe
+        Model::Quadrotor | Model::QuadrotorQuat => {
+            to_toml(model, &load::<QuadrotorParams>(params)?)
+        }
+        Model::RigidBody => to_toml(model, &load::<RigidBodyParams>(params)?),
     };
     out.write_all(text.as_bytes()).map_err(CliError::Stdout)
 }
