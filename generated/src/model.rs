@@ -70,7 +70,8 @@ fn check_quaternion_state(x: &[f64; quadrotor_quat::state::LEN]) -> Result<(), I
     use quadrotor_quat::state::{LABELS, Q_W, Q_Z};
     check_finite_state(x, &LABELS)?;
     let norm = math::sqrt(x[Q_W..=Q_Z].iter().map(|v| v * v).sum());
-    if !(math::fabs(norm - 1.0) <= QUATERNION_NORM_TOLERANCE) {
+    // The entries are finite, so the norm is a number (infinite on overflow).
+    if math::fabs(norm - 1.0) > QUATERNION_NORM_TOLERANCE {
         return Err(InputError::QuaternionNotUnit { norm });
     }
     Ok(())
