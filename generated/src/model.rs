@@ -32,9 +32,9 @@ pub trait DynamicsModel: Sized {
 /// attitude quaternion `q = x[3..7]`.
 ///
 /// The model's rotation `R_b^E(q)` is written for `|q| = 1`; off the unit
-/// sphere it is off by `(|q|^2 - 1) (R - I)`, so this bound keeps every force,
-/// moment and position rate within about `4e-6` of its unit-quaternion value:
-/// far below what any parameter is known to. An integrator that renormalises
+/// sphere it is off by `(|q|^2 - 1) (R - I)`, so this bound keeps gravity in
+/// body axes and the position rate within about `4e-6` (relative) of their
+/// values at `q / |q|`: far below what any parameter is known to. An integrator that renormalises
 /// after each step stays within a few `1e-16`; the stages inside a step drift by
 /// `(h |omega|)^2 / 8` and are evaluated unchecked. A quaternion typed by hand
 /// needs about 7 significant digits (or normalising first).
