@@ -9,7 +9,7 @@
 //! - given: the earth-frame (NED) velocity `V^E` and the yaw `psi`; rates are
 //!   zero and the body velocity is `V^b = R_E^b(phi, theta, psi) V^E`, with its
 //!   derivatives by roll and pitch from the generated
-//!   [`drone_dynamics::blocks::velocity_body`];
+//!   [`drone_dynamics::blocks::velocity_body()`];
 //! - unknowns: roll `phi`, pitch `theta` and the four rotor speeds;
 //! - equations: `u_dot = v_dot = w_dot = p_dot = q_dot = r_dot = 0`
 //!   (the position moves at `V^E`, the angles stay since the rates are zero).

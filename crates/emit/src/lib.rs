@@ -58,7 +58,6 @@ mod eval;
 mod listing;
 mod literal;
 mod lower;
-#[doc(hidden)]
 pub mod opt;
 mod rust;
 mod symbolic;

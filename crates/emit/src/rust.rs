@@ -189,12 +189,12 @@ impl<'a> Emitter<'a> {
             .collect();
 
         let len_doc = doc_attrs(&[format!(
-            "Number of parameter-only values of [`{}`], computed once by [`{prepare_name}`].",
+            "Number of parameter-only values of [`{}()`], computed once by [`{prepare_name}()`].",
             function.name
         )]);
         let prepare_doc = doc_attrs(&[
             format!(
-                "The parameter-only work of [`{}`]: {} value(s) that [`{prepared_name}`] reads, computed once per model.",
+                "The parameter-only work of [`{}()`]: {} value(s) that [`{prepared_name}()`] reads, computed once per model.",
                 function.name, split.prepared_len
             ),
             String::new(),
@@ -221,7 +221,7 @@ impl<'a> Emitter<'a> {
 
         let per_call_docs = vec![
             format!(
-                "[`{}`] with its parameter-only work done: `{PREPARED}` is [`{prepare_name}`] of the parameters.",
+                "[`{}()`] with its parameter-only work done: `{PREPARED}` is [`{prepare_name}()`] of the parameters.",
                 function.name
             ),
             String::new(),
@@ -238,7 +238,7 @@ impl<'a> Emitter<'a> {
         let ops = [
             derived,
             format!(
-                "Per call, optimized: {per_call}; prepared once ([`{prepare_name}`]): {} value(s), {prepare_counts}.",
+                "Per call, optimized: {per_call}; prepared once ([`{prepare_name}()`]): {} value(s), {prepare_counts}.",
                 split.prepared_len
             ),
         ];

@@ -349,13 +349,13 @@ fn shape_constants(function: &Function) -> TokenStream {
     let ops = format_ident!("{prefix}_OPS");
     let total = Literal::usize_unsuffixed(function.op_counts().total);
     let ops_doc = doc_attrs(&[format!(
-        "Operations of [`{}`] as derived (`input` and `const` excluded).",
+        "Operations of [`{}()`] as derived (`input` and `const` excluded).",
         function.name()
     )]);
     tokens.extend(quote!(#ops_doc pub const #ops: usize = #total;));
     for output in function.outputs() {
         let base = format!("{prefix}_{}", output.name().to_ascii_uppercase());
-        let link = format!("output `{}` of [`{}`]", output.name(), function.name());
+        let link = format!("output `{}` of [`{}()`]", output.name(), function.name());
         for (suffix, value, what) in [
             ("ROWS", output.rows(), "Rows"),
             ("COLS", output.cols(), "Columns"),

@@ -13,7 +13,7 @@ use super::program::{Id, InputKind, Node, Program};
 /// is shorter).
 ///
 /// The function is assumed valid (operands earlier, arities right, as
-/// [`crate::validate`] checks); an operand that is not an earlier value reads
+/// the parser checks); an operand that is not an earlier value reads
 /// as a NaN constant rather than panicking, so the result always passes
 /// [`Program::check`] when the inputs exist.
 #[must_use]
