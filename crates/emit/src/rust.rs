@@ -1,7 +1,7 @@
 //! Rust emission: one `pub fn` per IR function, built with `quote!`,
 //! formatted with prettyplease.
 
-use std::collections::BTreeSet;
+use std::collections::{BTreeMap, BTreeSet};
 use std::fmt::Write as _;
 
 use proc_macro2::{Ident, Literal, TokenStream};
@@ -95,12 +95,19 @@ impl<'a> Emitter<'a> {
                         .function(&function.name)
                         .item(format!("input {position}, name"))
                 };
-                if is_local_name(&input.name) || input.name == PREPARED {
+                let entry = function.inputs.iter().find_map(|other| {
+                    other
+                        .labels()
+                        .iter()
+                        .map(|label| entry_name(&other.name, label))
+                        .find(|local| *local == input.name)
+                });
+                if is_local_name(&input.name) || input.name == PREPARED || entry.is_some() {
                     return Err(EmitError::new(
                         location(),
                         ErrorKind::InvalidIdentifier,
                         format!(
-                            "`{}` clashes with the emitter's local names `t0`, `t1`, ..., `prepared`",
+                            "`{}` clashes with the emitter's local names (`t_` or `c_` and hex digits, `INPUT_LABEL`, `prepared`)",
                             input.name
                         ),
                     ));
@@ -133,9 +140,11 @@ impl<'a> Emitter<'a> {
             .collect();
         let program = opt::from_function(function, &is_parameter);
         let derived = total_ops_line(function);
+        let mut entries = input_entries(function);
+        entries.push(Vec::new());
         let options = match optimization {
             Optimization::None => {
-                let body = self.body(&program, &names)?;
+                let body = self.body(&program, &names, &entries)?;
                 let docs = function_doc(function, &body.used, &[derived]);
                 let all: Vec<usize> = (0..function.inputs.len()).collect();
                 return Ok(self.item(function, &name, &docs, &all, None, &body));
@@ -145,7 +154,32 @@ impl<'a> Emitter<'a> {
         };
         let split = opt::optimize(&program, &options);
         let per_call = opt::Counts::of(&split.per_call);
-        let body = self.body(&split.per_call, &names)?;
+        // The prepared values are named by what they compute, like any other value.
+        let prepare_entries: Vec<Vec<Entry>> = split
+            .parameter_inputs
+            .iter()
+            .filter_map(|&i| entries.get(i).cloned())
+            .collect();
+        let prepare_hashes = node_hashes(&split.prepare, &prepare_entries);
+        if let Some(prepared) = entries.last_mut() {
+            *prepared = split
+                .prepare
+                .outputs
+                .first()
+                .map(|ids| {
+                    ids.iter()
+                        .map(|&id| {
+                            let hash = prepare_hashes.get(id).copied().unwrap_or(0);
+                            Entry {
+                                name: format!("c_{:06x}", hash >> 40),
+                                hash,
+                            }
+                        })
+                        .collect()
+                })
+                .unwrap_or_default();
+        }
+        let body = self.body(&split.per_call, &names, &entries)?;
         let per_call_inputs: Vec<usize> = (0..function.inputs.len())
             .filter(|&i| !split.parameter_inputs.contains(&i))
             .collect();
@@ -161,7 +195,7 @@ impl<'a> Emitter<'a> {
             .iter()
             .filter_map(|&i| names.get(i).cloned())
             .collect();
-        let prepare_body = self.body(&split.prepare, &prepare_names)?;
+        let prepare_body = self.body(&split.prepare, &prepare_names, &prepare_entries)?;
         let prepare_counts = opt::Counts::of(&split.prepare);
         let upper = function.name.to_ascii_uppercase();
         let len_name = format_ident!("{upper}_PREPARED_LEN");
@@ -307,8 +341,20 @@ impl<'a> Emitter<'a> {
 
     /// The statements of `program`'s live nodes, input `i` read from
     /// `names[i]`; a sine and a cosine of one argument as one `sin_cos`.
-    fn body(&mut self, program: &Program, names: &[Ident]) -> Result<Body, EmitError> {
+    fn body(
+        &mut self,
+        program: &Program,
+        names: &[Ident],
+        entries: &[Vec<Entry>],
+    ) -> Result<Body, EmitError> {
         let live = program.live();
+        let locals = local_names(program, entries, &live);
+        let local = |id: usize| -> Ident {
+            locals
+                .get(id)
+                .cloned()
+                .unwrap_or_else(|| format_ident!("t{}", id))
+        };
         let pairs = opt::sin_cos_pairs(program);
         let mut used = vec![false; names.len()];
         let mut statements = Vec::new();
@@ -331,8 +377,8 @@ impl<'a> Emitter<'a> {
             match literals.get(id) {
                 Some(Some((literal, _))) => literal.clone(),
                 _ => {
-                    let local = format_ident!("t{}", id);
-                    quote!(#local)
+                    let name = local(id);
+                    quote!(#name)
                 }
             }
         };
@@ -363,8 +409,8 @@ impl<'a> Emitter<'a> {
                         .iter()
                         .map(|lane| match pick(lane) {
                             Some(id) => {
-                                let local = format_ident!("t{}", id);
-                                quote!(#local)
+                                let name = local(id);
+                                quote!(#name)
                             }
                             None => quote!(_),
                         })
@@ -394,16 +440,13 @@ impl<'a> Emitter<'a> {
             }
             if let Some(pair) = pairs.iter().find(|p| p.sin == id || p.cos == id) {
                 if pair.first() == id {
-                    let (s, c) = (
-                        format_ident!("t{}", pair.sin),
-                        format_ident!("t{}", pair.cos),
-                    );
+                    let (s, c) = (local(pair.sin), local(pair.cos));
                     let a = v(pair.argument);
                     statements.push(quote!(let (#s, #c): (f64, f64) = #math::sin_cos(#a);));
                 }
                 continue;
             }
-            let local = format_ident!("t{}", id);
+            let name = local(id);
             let value = match *node {
                 Node::Input { input, index } => {
                     let name = names.get(input).ok_or_else(|| {
@@ -468,7 +511,7 @@ impl<'a> Emitter<'a> {
                     quote!(#math::#function(#a, #b))
                 }
             };
-            statements.push(quote!(let #local: f64 = #value;));
+            statements.push(quote!(let #name: f64 = #value;));
         }
         let outputs = program
             .outputs
@@ -514,10 +557,126 @@ impl<'a> Emitter<'a> {
     }
 }
 
-/// Whether `name` has the shape of the emitter's locals, `t` and digits.
+/// Whether `name` has the shape of the emitter's value locals, `t_` or `c_`
+/// and hex digits.
 fn is_local_name(name: &str) -> bool {
-    name.strip_prefix('t')
-        .is_some_and(|digits| !digits.is_empty() && digits.bytes().all(|b| b.is_ascii_digit()))
+    ["t_", "c_"].iter().any(|prefix| {
+        name.strip_prefix(prefix).is_some_and(|rest| {
+            let digits = rest.split('_').next().unwrap_or_default();
+            !digits.is_empty() && digits.bytes().all(|b| b.is_ascii_hexdigit())
+        })
+    })
+}
+
+/// An entry of a program input: the local it is read into, and the hash
+/// that names the values computed from it.
+#[derive(Clone, Debug)]
+struct Entry {
+    name: String,
+    hash: u64,
+}
+
+/// The local an input entry is read into: `x_theta`, `params_jx` (snake
+/// case: rustc's lint applies to locals; a clash is resolved by `_2`).
+fn entry_name(input: &str, label: &str) -> String {
+    format!("{input}_{}", label.to_ascii_lowercase())
+}
+
+/// FNV-1a over `bytes`, continuing from `state`.
+fn fnv(mut state: u64, bytes: &[u8]) -> u64 {
+    for &byte in bytes {
+        state ^= u64::from(byte);
+        state = state.wrapping_mul(0x0000_0100_0000_01b3);
+    }
+    state
+}
+
+const FNV_OFFSET: u64 = 0xcbf2_9ce4_8422_2325;
+
+/// The entries of the function's inputs: read into `INPUT_LABEL` (`x_theta`),
+/// hashed by that name.
+fn input_entries(function: &Function) -> Vec<Vec<Entry>> {
+    function
+        .inputs
+        .iter()
+        .map(|input| {
+            input
+                .labels()
+                .iter()
+                .map(|label| {
+                    let name = entry_name(&input.name, label);
+                    Entry {
+                        hash: fnv(FNV_OFFSET, name.as_bytes()),
+                        name,
+                    }
+                })
+                .collect()
+        })
+        .collect()
+}
+
+/// A hash of each node's expression: of its kind and its operands' hashes,
+/// inputs by their entries' hashes, constants by their bits. Equal
+/// expressions hash alike wherever they stand, so a name made from the hash
+/// survives edits elsewhere in the model.
+fn node_hashes(program: &Program, entries: &[Vec<Entry>]) -> Vec<u64> {
+    let mut hashes: Vec<u64> = Vec::with_capacity(program.nodes.len());
+    for node in &program.nodes {
+        let operand = |id: usize| hashes.get(id).copied().unwrap_or(0).to_le_bytes();
+        let hash = match *node {
+            Node::Input { input, index } => {
+                entries.get(input).and_then(|e| e.get(index)).map_or_else(
+                    || fnv(FNV_OFFSET, format!("input {input} {index}").as_bytes()),
+                    |e| e.hash,
+                )
+            }
+            Node::Const(bits) => fnv(fnv(FNV_OFFSET, b"const"), &bits.to_le_bytes()),
+            _ => {
+                let mut state = fnv(FNV_OFFSET, node.name().as_bytes());
+                if let Node::Call1(op, _) | Node::Call2(op, _, _) = node {
+                    state = fnv(state, op.name().as_bytes());
+                }
+                for id in node.operands() {
+                    state = fnv(state, &operand(id));
+                }
+                state
+            }
+        };
+        hashes.push(hash);
+    }
+    hashes
+}
+
+/// The local name of each live node: an input entry by its entry's name,
+/// any other value `t_` and six hex digits of its expression's hash (a second
+/// value with the same digits gets `_2`, and so on, in node order).
+fn local_names(program: &Program, entries: &[Vec<Entry>], live: &[bool]) -> Vec<Ident> {
+    let hashes = node_hashes(program, entries);
+    let mut taken: BTreeMap<String, usize> = BTreeMap::new();
+    program
+        .nodes
+        .iter()
+        .enumerate()
+        .map(|(id, node)| {
+            let base = match *node {
+                Node::Input { input, index } => entries
+                    .get(input)
+                    .and_then(|e| e.get(index))
+                    .map_or_else(|| format!("in{input}_{index}"), |e| e.name.clone()),
+                _ => format!("t_{:06x}", hashes.get(id).copied().unwrap_or(0) >> 40),
+            };
+            if !live.get(id).copied().unwrap_or(false) {
+                return format_ident!("{}", base);
+            }
+            let count = taken.entry(base.clone()).or_insert(0);
+            *count += 1;
+            if *count == 1 {
+                format_ident!("{}", base)
+            } else {
+                format_ident!("{}_{}", base, *count)
+            }
+        })
+        .collect()
 }
 
 /// The name of the prepared-values argument of `F_prepared`.
@@ -840,10 +999,12 @@ mod tests {
 
     #[test]
     fn local_names_are_recognised() {
-        assert!(is_local_name("t0"));
-        assert!(is_local_name("t123"));
-        assert!(!is_local_name("t"));
+        assert!(is_local_name("t_0a12ff"));
+        assert!(is_local_name("c_123abc"));
+        assert!(is_local_name("t_0a12ff_2"));
+        assert!(!is_local_name("t_"));
         assert!(!is_local_name("theta"));
-        assert!(!is_local_name("t1a"));
+        assert!(!is_local_name("t_x"));
+        assert!(!is_local_name("t1"));
     }
 }

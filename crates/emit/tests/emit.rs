@@ -129,12 +129,12 @@ fn readme_example_emits_as_expected() {
     let body = code.split_once("-> [f64; 3] {\n").unwrap().1;
     assert_eq!(
         body,
-        "    let t0: f64 = x[0];
-    let t2: f64 = x[1];
-    let t1: f64 = crate::math::sin(t0);
-    let t3: f64 = t1 * t2;
-    let t5: f64 = 2.0 * t0;
-    [t3, t5, 3.0]
+        "    let x_a: f64 = x[0];
+    let x_b: f64 = x[1];
+    let t_848535: f64 = crate::math::sin(x_a);
+    let t_6d7455: f64 = t_848535 * x_b;
+    let t_cbb129: f64 = 2.0 * x_a;
+    [t_6d7455, t_cbb129, 3.0]
 }
 "
     );
@@ -160,42 +160,43 @@ fn every_op_is_lowered_as_documented() {
     let code = function_plain(&example_ir(), "all_ops");
     for line in [
         "let _ = unused;",
-        "let t5: f64 = t0 + t1;",
-        "let t6: f64 = t0 - t1;",
-        "let t7: f64 = t0 * 0.1;",
-        "let t8: f64 = t0 / t1;",
-        "let t9: f64 = -t0;",
-        "let t10: f64 = t0 * t0;",
-        "let t12: f64 = 2.0 * t0;",
-        "let t13: f64 = 1.0 / t0;",
-        "let t14: f64 = crate::math::sqrt(t0);",
-        "let t15: f64 = crate::math::exp(0.1);",
-        "let t16: f64 = crate::math::log(t0);",
-        "let (t17, t18): (f64, f64) = crate::math::sin_cos(t0);",
-        "let t19: f64 = crate::math::tan(0.1);",
-        "let t20: f64 = crate::math::asin(0.1);",
-        "let t21: f64 = crate::math::acos(0.1);",
-        "let t22: f64 = crate::math::atan(t0);",
-        "let t23: f64 = crate::math::sinh(0.1);",
-        "let t24: f64 = crate::math::cosh(0.1);",
-        "let t25: f64 = crate::math::tanh(t0);",
-        "let t26: f64 = crate::math::fabs(t9);",
-        "let t27: f64 = if t9 > 0.0 { 1.0 } else if t9 < 0.0 { -1.0 } else { t9 };",
-        "let t28: f64 = crate::math::floor(t0);",
-        "let t29: f64 = crate::math::ceil(t0);",
-        "let t30: f64 = crate::math::pow(t0, t1);",
-        "let t31: f64 = t0 * t0;",
-        "let t32: f64 = crate::math::atan2(t0, t1);",
-        "let t33: f64 = crate::math::fmin(t0, t1);",
-        "let t34: f64 = crate::math::fmax(t0, t1);",
-        "let t35: f64 = crate::math::copysign(t0, t9);",
-        "let t37: f64 = w[0];",
-        "let t38: f64 = crate::math::pow(t0, 2.5);",
-        "let t39: f64 = crate::math::hypot(t0, t37);",
-        "let t41: f64 = if (-0.0) > 0.0 { 1.0 } else if (-0.0) < 0.0 { -1.0 } else { -0.0 };",
-        "let t43: f64 = 1.0 / t1;",
-        "let t45: f64 = t0 * t0;",
-        "let t46: f64 = t45 * t0;",
+        "let x_p: f64 = x[0];",
+        "let t_190c37: f64 = x_p + x_q;",
+        "let t_60f7c7: f64 = x_p - x_q;",
+        "let t_04d32a: f64 = x_p * 0.1;",
+        "let t_d3e2f7: f64 = x_p / x_q;",
+        "let t_01cd37: f64 = -x_p;",
+        "let t_3e1939: f64 = x_p * x_p;",
+        "let t_9b2514: f64 = 2.0 * x_p;",
+        "let t_cb18fa: f64 = 1.0 / x_p;",
+        "let t_dbd9a5: f64 = crate::math::sqrt(x_p);",
+        "let t_b0405e: f64 = crate::math::exp(0.1);",
+        "let t_6cdd93: f64 = crate::math::log(x_p);",
+        "let (t_6108a2, t_2df85e): (f64, f64) = crate::math::sin_cos(x_p);",
+        "let t_f0db59: f64 = crate::math::tan(0.1);",
+        "let t_b034b8: f64 = crate::math::asin(0.1);",
+        "let t_f7db11: f64 = crate::math::acos(0.1);",
+        "let t_93500e: f64 = crate::math::atan(x_p);",
+        "let t_dde075: f64 = crate::math::sinh(0.1);",
+        "let t_c7fe41: f64 = crate::math::cosh(0.1);",
+        "let t_fadd1d: f64 = crate::math::tanh(x_p);",
+        "let t_ef5d57: f64 = crate::math::fabs(t_01cd37);",
+        "let t_65ab1c: f64 = if t_01cd37 > 0.0 {",
+        "let t_5bb8fd: f64 = crate::math::floor(x_p);",
+        "let t_d3830d: f64 = crate::math::ceil(x_p);",
+        "let t_f0237c: f64 = crate::math::pow(x_p, x_q);",
+        "let t_3e1939_2: f64 = x_p * x_p;",
+        "let t_0bbef5: f64 = crate::math::atan2(x_p, x_q);",
+        "let t_db55ba: f64 = crate::math::fmin(x_p, x_q);",
+        "let t_133142: f64 = crate::math::fmax(x_p, x_q);",
+        "let t_bf57cd: f64 = crate::math::copysign(x_p, t_01cd37);",
+        "let w_r: f64 = w[0];",
+        "let t_1c6736: f64 = crate::math::pow(x_p, 2.5);",
+        "let t_b31174: f64 = crate::math::hypot(x_p, w_r);",
+        "let t_952ae2: f64 = if (-0.0) > 0.0 {",
+        "let t_8c4f95: f64 = 1.0 / x_q;",
+        "let t_3e1939_3: f64 = x_p * x_p;",
+        "let t_04f1fa: f64 = t_3e1939_3 * x_p;",
     ] {
         assert!(
             code.lines().any(|l| l.trim() == line),
@@ -204,8 +205,14 @@ fn every_op_is_lowered_as_documented() {
     }
     // Dead values are skipped: the exponent 2.0 of `constpow` written as a
     // product, `sin(-0.0)` and `-0.0 * -0.0` that no output reads.
-    // Constants are written where they are used, never bound.
-    for dead in ["let t4:", "let t40:", "let t47:", "let t2:", "let t36:"] {
+    // Constants are written where they are used, never bound; the dead
+    // `sin(-0.0)` and `-0.0 * -0.0` are not written at all.
+    for dead in [
+        ": f64 = 0.1;",
+        ": f64 = 2.0;",
+        "sin(-0.0)",
+        "(-0.0) * (-0.0)",
+    ] {
         assert!(!code.contains(dead), "dead `{dead}` emitted:\n{code}");
     }
     // The matrix is flat column-major with zeros in the empty last column;
@@ -228,12 +235,12 @@ fn every_op_is_lowered_as_documented() {
         })
         .collect();
     assert_eq!(arrays[0].len(), 40);
-    assert_eq!(arrays[0][0], "t5");
-    assert_eq!(arrays[0][30], "t38");
+    assert_eq!(arrays[0][0], "t_190c37");
+    assert_eq!(arrays[0][30], "t_1c6736");
     assert_eq!(arrays[0][33], "- 1.0");
     assert_eq!(arrays[0][35], "3.0");
     assert!(arrays[0][36..].iter().all(|e| e == "0.0"));
-    assert_eq!(arrays[1], ["t46", "0.0", "t1"]);
+    assert_eq!(arrays[1], ["t_04f1fa", "0.0", "x_q"]);
     // No method calls (`x.sin()`), no `powf`, no `mut`, no `unsafe`.
     for banned in [
         ".sin(", "powf", "mut ", "unsafe", "unwrap", "panic", "vec!", "Vec",
@@ -265,7 +272,10 @@ fn options_set_the_math_path_and_the_header() {
     let mut lines = code.lines();
     assert_eq!(lines.next(), Some("// first line for example"));
     assert_eq!(lines.next(), Some("// second line from example.json"));
-    assert!(code.contains("let t1: f64 = super::libm_shim::sin(t0);"));
+    assert!(
+        code.contains("let t_848535: f64 = super::libm_shim::sin(x_a);"),
+        "{code}"
+    );
     assert!(!code.contains("crate::math"));
 
     let bare = EmitOptions {
@@ -331,7 +341,7 @@ fn special_constants_are_exact() {
             });
         });
         let code = emit_plain(&ir);
-        let line = format!("[t3, t5, {expected}]");
+        let line = format!("[t_6d7455, t_cbb129, {expected}]");
         assert!(code.contains(&line), "missing `{line}` in:\n{code}");
         let listing = dronegen_emit::listing(&ir, "readme").unwrap();
         assert!(

@@ -551,14 +551,14 @@ fn op_counts_must_match_the_instructions() {
 fn input_named_like_a_local_is_rejected_at_emission() {
     // A valid IR by the README...
     let mut value = common::example_value();
-    function(&mut value, 0)["inputs"][0]["name"] = json!("t3");
+    function(&mut value, 0)["inputs"][0]["name"] = json!("t_00ab12");
     let text = serde_json::to_string(&value).unwrap();
     let ir = dronegen_emit::parse(&text, FILE).unwrap();
     // ...that the emitter cannot write without shadowing.
     let message = dronegen_emit::emit(&ir).unwrap_err().to_string();
     assert_eq!(
         message,
-        "example.json: function `readme`, input 0, name: `t3` clashes with the emitter's local names `t0`, `t1`, ..., `prepared`"
+        "example.json: function `readme`, input 0, name: `t_00ab12` clashes with the emitter's local names (`t_` or `c_` and hex digits, `INPUT_LABEL`, `prepared`)"
     );
     // `prepared` names the prepared values of the per-call functions.
     let mut value = common::example_value();
@@ -566,6 +566,12 @@ fn input_named_like_a_local_is_rejected_at_emission() {
     let ir = dronegen_emit::parse(&serde_json::to_string(&value).unwrap(), FILE).unwrap();
     let message = dronegen_emit::emit(&ir).unwrap_err().to_string();
     assert!(message.contains("`prepared` clashes"), "{message}");
+    // So does the local an input entry is read into, `INPUT_LABEL`.
+    let mut value = common::example_value();
+    function(&mut value, 1)["inputs"][2]["name"] = json!("x_q");
+    let ir = dronegen_emit::parse(&serde_json::to_string(&value).unwrap(), FILE).unwrap();
+    let message = dronegen_emit::emit(&ir).unwrap_err().to_string();
+    assert!(message.contains("`x_q` clashes"), "{message}");
 }
 
 #[test]
