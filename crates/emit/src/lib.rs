@@ -58,7 +58,6 @@ pub mod ir;
 mod eval;
 mod listing;
 mod literal;
-mod lower;
 pub mod opt;
 mod rust;
 mod symbolic;

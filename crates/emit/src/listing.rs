@@ -6,7 +6,6 @@ use std::fmt::Write as _;
 
 use crate::ir::{Function, Instruction, Ir, Op, Output};
 use crate::literal;
-use crate::lower;
 use crate::rust::split_lines;
 
 /// How an operand or an output entry is written: an input by its label, a
@@ -98,7 +97,7 @@ pub(crate) fn function_listing(ir: &Ir, function: &Function) -> String {
             input.labels().join(" ")
         );
     }
-    let live = lower::ir_liveness(function);
+    let live = ir_liveness(function);
     for (id, instruction) in function.instructions.iter().enumerate() {
         if let Some(rhs) = rhs(function, instruction) {
             let dead = if live.get(id).copied().unwrap_or(false) {
@@ -140,4 +139,34 @@ pub(crate) fn function_listing(ir: &Ir, function: &Function) -> String {
     }
     text.push('\n');
     text
+}
+
+/// Which instructions some output needs, through the IR's own operands (a
+/// `constpow`'s exponent included, although the printer writes small powers
+/// as products).
+fn ir_liveness(function: &Function) -> Vec<bool> {
+    let mut live = vec![false; function.instructions.len()];
+    for output in &function.outputs {
+        for nonzero in &output.nonzeros {
+            if let Some(flag) = live.get_mut(nonzero.value) {
+                *flag = true;
+            }
+        }
+    }
+    // Operands come strictly earlier, so one backward sweep suffices.
+    for id in (0..live.len()).rev() {
+        if !live.get(id).copied().unwrap_or(false) {
+            continue;
+        }
+        let operands = function
+            .instructions
+            .get(id)
+            .map_or(&[][..], Instruction::args);
+        for &operand in operands {
+            if let Some(flag) = live.get_mut(operand) {
+                *flag = true;
+            }
+        }
+    }
+    live
 }

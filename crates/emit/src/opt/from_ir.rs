@@ -1,5 +1,5 @@
 //! From an IR function to a [`Program`], computing exactly what the printer
-//! computes today (`crate::lower`): `sq` is `a * a`, `twice` is `2.0 * a`,
+//! computes: `sq` is `a * a`, `twice` is `2.0 * a`,
 //! `inv` is `1.0 / a`, a `constpow` with exponent 2, 3, 4 or -1 is `a * a`,
 //! `a * a * a`, `(a * a) * (a * a)` or `1.0 / a`, any other `constpow` is
 //! `pow`. Nothing is merged or removed: that is the clean-up's work.
