@@ -95,7 +95,7 @@ def _model_functions(dynamics, state, input_vector, parameters, valid_where):
 
     jacobian_doc = [
         f"Jacobians `A = d(x_dot)/dx` ({n_states}x{n_states}) and `B = d(x_dot)/du` ({n_states}x{n_inputs}) of `dynamics`"
-        " (seed \"Linearization\", MODEL.md \"Linearization\").",
+        " (seed \"Linearization\", docs/model.md \"Linearization\").",
         "",
         f"Symbolic in `(x, u, params)`, so valid {valid_where}, not only",
         "at hover; only structural non-zeros are listed.",
@@ -122,7 +122,7 @@ EULER_VALIDITY = "at any point where `cos(theta) != 0`"
 
 
 def _rotor_constants():
-    """The rotor layout tables of the quadrotor models (MODEL.md rotor layout, `forces.ROTOR_*`)."""
+    """The rotor layout tables of the quadrotor models (docs/model.md rotor layout, `forces.ROTOR_*`)."""
     return [
         Constant(
             "position",
@@ -140,7 +140,7 @@ def _rotor_constants():
 def rigid_body_model():
     functions = _model_functions(models.rigid_body_dynamics, STATE, WRENCH, RIGID_BODY_PARAMETERS, EULER_VALIDITY)
     doc = [
-        "Rigid-body flight dynamics of any aircraft, force and moment input (MODEL.md model `rigid_body`).",
+        "Rigid-body flight dynamics of any aircraft, force and moment input (docs/model.md model `rigid_body`).",
         "",
         "Seed eq. 20-23 without aerodynamics: the input is the body-axis force and moment",
         "from propulsion and controls; the model adds gravity. NED earth frame, Z-Y-X Euler angles.",
@@ -160,7 +160,7 @@ def quadrotor_model():
     ]
     functions[1] = functions[1]._replace(doc=functions[1].doc + hover)
     doc = [
-        "Quadrotor flight dynamics, rotor-speed input (MODEL.md model `quadrotor`).",
+        "Quadrotor flight dynamics, rotor-speed input (docs/model.md model `quadrotor`).",
         "",
         "Seed eq. 20-23 with rotor thrust and torque, lumped drag, gravity and the",
         "rotors' angular momentum. Rotors on the corners of a square of side `l`:",
@@ -199,7 +199,7 @@ def quadrotor_quat_model():
     ]
     doc = [
         "Quadrotor flight dynamics with a quaternion attitude, rotor-speed input"
-        " (MODEL.md \"Quaternion variant `quadrotor_quat`\").",
+        " (docs/model.md \"Quaternion variant `quadrotor_quat`\").",
         "",
         "The forces, moments, parameters and input of `quadrotor`; the attitude is the unit quaternion",
         "`[q_w, q_x, q_y, q_z]` rotating body vectors into NED, so no attitude is singular.",
@@ -294,7 +294,7 @@ def blocks_model():
         ),
     ]
     doc = [
-        "Building blocks of the derivation, each on its own (MODEL.md \"Building blocks the derivation exposes\").",
+        "Building blocks of the derivation, each on its own (docs/model.md \"Building blocks the derivation exposes\").",
         "",
         "Rotations and Euler-rate kinematics, gravity in body axes, NED velocity, body velocity",
         "from NED with its derivatives by roll and pitch, lumped drag, rotor thrust and torque,",

@@ -1,5 +1,5 @@
 """Forces and moments: seed sections "Model Gravity" (eq. 15) and "Aerodynamic
-Forces and Moments" (eq. 18, 19 and the propeller model), MODEL.md "Model
+Forces and Moments" (eq. 18, 19 and the propeller model), docs/model.md "Model
 `quadrotor`".
 
 Parameters come as a `params.QuadrotorParams` of SX scalars; rotor speeds `n_i`
@@ -10,7 +10,7 @@ import casadi as ca
 
 from frames import rotation_earth_to_body, rotation_earth_to_body_quaternion
 
-# MODEL.md rotor layout: rotor i sits at `(x_i, y_i, 0) = (l/2) * ROTOR_CORNERS[i]`
+# docs/model.md rotor layout: rotor i sits at `(x_i, y_i, 0) = (l/2) * ROTOR_CORNERS[i]`
 # (1 front-right, 2 rear-right, 3 rear-left, 4 front-left) and spins about
 # `ROTOR_SPIN[i] * z_b` (seed sign pattern `n1 - n2 + n3 - n4`).
 ROTOR_CORNERS = ((+1, +1), (-1, +1), (-1, -1), (+1, -1))
@@ -21,19 +21,19 @@ def gravity_body(euler, m, g):
     """Gravity in body axes `F_g^b = R_E^b * F_g^E` with `F_g^E = [0, 0, m*g]` (seed eq. 15).
 
     `F_g^b = m*g*[-sin(theta), cos(theta)*sin(phi), cos(theta)*cos(phi)]`: NED
-    points down, so gravity is `+m*g` along `z_E` (MODEL.md errata 3: the seed
+    points down, so gravity is `+m*g` along `z_E` (docs/model.md errata 3: the seed
     flips all three signs). Independent of the yaw `psi`.
     """
     return ca.mtimes(rotation_earth_to_body(euler), gravity_earth(m, g))
 
 
 def gravity_earth(m, g):
-    """Gravity in NED earth axes `F_g^E = [0, 0, m*g]` (N): down is `+z_E` (MODEL.md errata 3)."""
+    """Gravity in NED earth axes `F_g^E = [0, 0, m*g]` (N): down is `+z_E` (docs/model.md errata 3)."""
     return ca.vertcat(0, 0, m * g)
 
 
 def gravity_body_quaternion(quat, m, g):
-    """Gravity in body axes `F_g^b = R_E^b(q) * F_g^E` of the quaternion model (MODEL.md "Quaternion variant").
+    """Gravity in body axes `F_g^b = R_E^b(q) * F_g^E` of the quaternion model (docs/model.md "Quaternion variant").
 
     `F_g^b = m*g*[2*(q_x*q_z - q_w*q_y), 2*(q_y*q_z + q_w*q_x), 1 - 2*(q_x^2 + q_y^2)]`,
     the bottom row of `R_b^E(q)` times `m*g`.
@@ -111,7 +111,7 @@ def drag_force(velocity_body, rotor_speeds, P):
 
 
 def allocation_matrix(P):
-    """Static allocation matrix `G`: `[T, L, M, N] = G * [n1^2, n2^2, n3^2, n4^2]` at zero inflow (seed propeller model, MODEL.md "Model `quadrotor`").
+    """Static allocation matrix `G`: `[T, L, M, N] = G * [n1^2, n2^2, n3^2, n4^2]` at zero inflow (seed propeller model, docs/model.md "Model `quadrotor`").
 
     `T = T1 + T2 + T3 + T4` is the total thrust along `-z_b` (`F_T = [0, 0, -T]`),
     `[L, M, N]` the rotor moment of `rotor_forces_moments`. At rest (`V^b = 0`, so
@@ -119,7 +119,7 @@ def allocation_matrix(P):
     `k = rho*D^4*CT0`, `kq = rho*D^5*CQ0`; the wrench is linear in the squared
     speeds and `G` is its Jacobian with respect to them:
     `G = [[k, k, k, k], (l/2)*k*[-1, -1, 1, 1], (l/2)*k*[1, -1, -1, 1], kq*[-1, 1, -1, 1]]`
-    for the MODEL.md layout and spins.
+    for the docs/model.md layout and spins.
     """
     squared_speeds = ca.SX.sym("n_squared", 4)
     force, moments = rotor_forces_moments(ca.sqrt(squared_speeds), ca.SX.zeros(3, 1), P)

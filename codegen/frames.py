@@ -1,5 +1,5 @@
 """Frames and rotations: seed sections "Rotational Kinematics" and
-"Translational Kinematics" (seed eq. 1, 10-17), MODEL.md "Frames and rotations".
+"Translational Kinematics" (seed eq. 1, 10-17), docs/model.md "Frames and rotations".
 
 Earth frame E is North-East-Down, body frame b is x forward, y right, z down;
 Euler angles are Z-Y-X (yaw `psi`, pitch `theta`, roll `phi`). All functions
@@ -72,7 +72,7 @@ def euler_rate_matrix_inverse(euler):
 
     `H^-1 = [[1, sin(phi)*tan(theta), cos(phi)*tan(theta)], [0, cos(phi), -sin(phi)], [0, sin(phi)/cos(theta), cos(phi)/cos(theta)]]`;
     defined only where `cos(theta) != 0` (at `theta = +-pi/2` roll and yaw rates
-    are not separately defined: gimbal lock, MODEL.md errata 8).
+    are not separately defined: gimbal lock, docs/model.md errata 8).
     """
     phi, theta, _psi = ca.vertsplit(euler)
     c_phi, s_phi = ca.cos(phi), ca.sin(phi)
@@ -125,7 +125,7 @@ def velocity_body_tilt_derivatives(euler, velocity_ned):
     return ca.jacobian(velocity_body(euler, velocity_ned), angles)
 
 
-# Quaternion attitude (MODEL.md "Quaternion variant `quadrotor_quat`") ----------
+# Quaternion attitude (docs/model.md "Quaternion variant `quadrotor_quat`") ----------
 #
 # `quat = [q_w, q_x, q_y, q_z]`, scalar first, unit norm, Hamilton product;
 # it rotates body vectors into the earth frame: `[0, v^E] = quat (x) [0, v^b] (x) quat*`.

@@ -1,9 +1,9 @@
 """Full equations of motion and their linearization: seed sections "Full
-Equations of Motion" (eq. 20-23) and "Linearization", MODEL.md models
+Equations of Motion" (eq. 20-23) and "Linearization", docs/model.md models
 `rigid_body`, `quadrotor` and `quadrotor_quat`.
 
 State `x = [p_n, p_e, p_d, phi, theta, psi, u, v, w, p, q, r]` in that order
-(MODEL.md errata 9: the seed stacks `x_dot` in another order); the quaternion
+(docs/model.md errata 9: the seed stacks `x_dot` in another order); the quaternion
 model has `[p_n, p_e, p_d, q_w, q_x, q_y, q_z, u, v, w, p, q, r]`.
 """
 
@@ -85,7 +85,7 @@ def quadrotor_dynamics(x, u, params):
 
 
 def quadrotor_quat_dynamics(x, u, params):
-    """Quadrotor equations of motion with a quaternion attitude `x_dot = f(x, u, params)` (MODEL.md "Quaternion variant `quadrotor_quat`").
+    """Quadrotor equations of motion with a quaternion attitude `x_dot = f(x, u, params)` (docs/model.md "Quaternion variant `quadrotor_quat`").
 
     State `x = [p_n, p_e, p_d, q_w, q_x, q_y, q_z, u, v, w, p, q, r]`, `q = [q_w, q_x, q_y, q_z]`
     the unit quaternion rotating body vectors into NED; input and parameters as in `quadrotor`.
@@ -121,7 +121,7 @@ def quadrotor_equations(attitude, orientation, velocity, rates, u, P):
 
 
 def linearization(xdot, x, u):
-    """Jacobians `A = d(x_dot)/dx` and `B = d(x_dot)/du` (seed "Linearization", MODEL.md "Linearization").
+    """Jacobians `A = d(x_dot)/dx` and `B = d(x_dot)/du` (seed "Linearization", docs/model.md "Linearization").
 
     Symbolic in `(x, u, params)`, so valid at any point where `cos(theta) != 0`,
     not only at hover; structural zeros stay out of the sparsity pattern.

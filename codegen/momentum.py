@@ -1,6 +1,6 @@
 """Momentum balance in the body frame: seed section "Translational and Angular
 Moment Balance in the Body Frame" (eq. 3-9, problems 1-2, "The Inertial
-Matrix"), MODEL.md equations of motion.
+Matrix"), docs/model.md equations of motion.
 
 All functions take and return CasADi SX expressions.
 """
@@ -20,7 +20,7 @@ def inertia_matrix(Jx, Jy, Jz, Jxz):
 def inertia_matrix_inverse(Jx, Jy, Jz, Jxz):
     """Inverse inertia `J^-1 = [[Jz/G, 0, Jxz/G], [0, 1/Jy, 0], [Jxz/G, 0, Jx/G]]`, `G = Jx*Jz - Jxz^2`.
 
-    Written out so that the structural zeros of `J` stay zeros (MODEL.md
+    Written out so that the structural zeros of `J` stay zeros (docs/model.md
     errata 2: the moments are scaled by `J^-1`).
     """
     G = Jx * Jz - Jxz**2
@@ -31,7 +31,7 @@ def rotor_angular_momentum(rotor_speeds, Jp):
     """Angular momentum of the four rotors `h_r = [0, 0, Jp*2*pi*(n1 - n2 + n3 - n4)]` (kg m^2/s).
 
     Rotor i spins at `2*pi*n_i` rad/s about `s_i * z_b`, `s = [+1, -1, +1, -1]`;
-    a vector along `z_b` (MODEL.md errata 1: the seed adds it as a scalar).
+    a vector along `z_b` (docs/model.md errata 1: the seed adds it as a scalar).
     """
     spin_sum = sum(s * n for s, n in zip(ROTOR_SPIN, ca.vertsplit(rotor_speeds)))
     return ca.vertcat(0, 0, 2 * math.pi * Jp * spin_sum)
@@ -41,7 +41,7 @@ def angular_momentum_total(rates, rotor_speeds, P):
     """Total angular momentum `H_total = J*omega + h_r` (kg m^2/s), body axes (seed problem 1).
 
     `J*omega` is the airframe's (seed eq. 4), `h_r = [0, 0, Jp*2*pi*(n1 - n2 + n3 - n4)]`
-    the rotors' spin momentum, a vector (MODEL.md errata 1).
+    the rotors' spin momentum, a vector (docs/model.md errata 1).
     """
     J = inertia_matrix(P.Jx, P.Jy, P.Jz, P.Jxz)
     return ca.mtimes(J, rates) + rotor_angular_momentum(rotor_speeds, P.Jp)

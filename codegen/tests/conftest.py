@@ -63,7 +63,7 @@ DEFAULT_AIRFRAME = {
     "Jp": 6.0e-5, "l": 0.32, "D": 0.254, "rho": 1.225,
     "CT0": 0.11, "CT1": 0.0, "CT2": 0.0, "CQ0": 0.0072, "CQ1": 0.0, "CQ2": 0.0, "Kc": 0.22,
 }
-# MODEL.md parameter order, written out here so that the tests do not take it from the code.
+# docs/model.md parameter order, written out here so that the tests do not take it from the code.
 QUADROTOR_PARAM_ORDER = (
     "m", "g", "Jx", "Jy", "Jz", "Jxz", "Jp", "l", "D", "rho",
     "CT0", "CT1", "CT2", "CQ0", "CQ1", "CQ2", "Kc",

@@ -1,6 +1,6 @@
-"""Hand-written numpy version of MODEL.md, independent of the CasADi derivation.
+"""Hand-written numpy version of docs/model.md, independent of the CasADi derivation.
 
-Written from MODEL.md in a different shape on purpose: the rotation from the
+Written from docs/model.md in a different shape on purpose: the rotation from the
 seed's expanded matrix, `H^-1` by a linear solve, `J^-1` by a linear solve,
 thrust with the advance ratio `J = V_a/(n*D)` not multiplied out, moments as
 cross products `r_i x F_i` over the rotor positions; for the quaternion model,
@@ -95,7 +95,7 @@ def _xdot(x, force, moment, a, h_r):
 
 
 def quadrotor_xdot(x, n, a):
-    """MODEL.md quadrotor equations of motion."""
+    """docs/model.md quadrotor equations of motion."""
     V = x[6:9]
     F_T, moment = rotor_forces_moments(n, V[2], a)
     return _xdot(x, F_T + drag(V, n, a), moment, a, rotor_momentum(n, a))
@@ -128,7 +128,7 @@ def central_difference(f, z, h):
     return np.stack(columns, axis=1)
 
 
-# The quaternion model (MODEL.md "Quaternion variant `quadrotor_quat`"), written
+# The quaternion model (docs/model.md "Quaternion variant `quadrotor_quat`"), written
 # with quaternion products where the derivation writes out matrices: the
 # rotation as `q (x) [0, v] (x) q*`, the kinematics as a 4x4 matrix of the rates,
 # the conversion from Euler angles as a product of three elementary quaternions.
@@ -158,7 +158,7 @@ def rotate_body_to_earth(q, v):
 def rotation_body_to_earth_quat(q):
     """`R_b^E(q)`, column by column: the images of the body axes.
 
-    MODEL.md writes the diagonal as `1 - 2*(...)`, which uses `|q| = 1`; off
+    docs/model.md writes the diagonal as `1 - 2*(...)`, which uses `|q| = 1`; off
     the unit sphere (where the Jacobian's quaternion columns differentiate it)
     that matrix is the sandwich product plus `(1 - |q|^2) * I`, so the same
     extension is taken here.
@@ -203,7 +203,7 @@ def quaternion_to_euler(q):
 
 
 def quadrotor_quat_xdot(x, n, a):
-    """MODEL.md quaternion variant: the quadrotor's forces and moments, attitude from `q`."""
+    """docs/model.md quaternion variant: the quadrotor's forces and moments, attitude from `q`."""
     q, V, omega = x[3:7], x[7:10], x[10:13]
     R_bE = rotation_body_to_earth_quat(q)
     F_T, moment = rotor_forces_moments(n, V[2], a)

@@ -41,7 +41,7 @@ def test_velocity_body_derivatives_by_hand():
 
 
 def allocation_by_hand(a):
-    """MODEL.md at `V_a = 0`: `T_i = k n_i^2`, `Q_i = kq n_i^2`; rows T, L, M, N."""
+    """docs/model.md at `V_a = 0`: `T_i = k n_i^2`, `Q_i = kq n_i^2`; rows T, L, M, N."""
     k = a["rho"] * a["D"] ** 4 * a["CT0"]
     kq = a["rho"] * a["D"] ** 5 * a["CQ0"]
     half = a["l"] / 2

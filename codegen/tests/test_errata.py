@@ -1,4 +1,4 @@
-"""MODEL.md "Seed errata": the derivation must not reproduce the seed's errors."""
+"""docs/model.md "Seed errata": the derivation must not reproduce the seed's errors."""
 
 import math
 

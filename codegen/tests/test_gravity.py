@@ -1,4 +1,4 @@
-"""Gravity in body axes: MODEL.md errata 3 (sign) and 4 (the F-15 case)."""
+"""Gravity in body axes: docs/model.md errata 3 (sign) and 4 (the F-15 case)."""
 
 import math
 
@@ -7,7 +7,7 @@ import pytest
 
 from conftest import casadi_function, evaluate
 
-# MODEL.md errata 4: 82,000 lb at theta = 60 deg, phi = 45 deg, g = 9.81.
+# docs/model.md errata 4: 82,000 lb at theta = 60 deg, phi = 45 deg, g = 9.81.
 F15_MASS = 82000 * 0.45359237
 F15_GRAVITY_BODY = np.array([-315994.29, 129004.13, 129004.13])
 F15_INERTIA = [3.1e4, 2.1e5, 2.3e5, -9.0e2]  # any positive definite J; unused at zero rates

@@ -1,4 +1,4 @@
-"""Hover trim and the hover linearization of MODEL.md "Linearization"."""
+"""Hover trim and the hover linearization of docs/model.md "Linearization"."""
 
 import math
 
@@ -35,7 +35,7 @@ def test_hover_trim_residual(label, airframe):
 
 
 def expected_hover_linearization(a):
-    """A and B at hover with psi = 0, written from MODEL.md "Linearization" by hand."""
+    """A and B at hover with psi = 0, written from docs/model.md "Linearization" by hand."""
     m, g = a["m"], a["g"]
     n_h = hover_speed(a)
     k = a["rho"] * a["D"] ** 4 * a["CT0"]

@@ -87,7 +87,7 @@ def test_dynamics_and_jacobians_agree_with_the_separate_functions(model, rng):
 
 
 def test_rigid_body_structural_sparsity():
-    """Structural zeros that MODEL.md implies stay out of the pattern (no psi, position dependence)."""
+    """Structural zeros that docs/model.md implies stay out of the pattern (no psi, position dependence)."""
     jac = casadi_function("rigid_body", "jacobians")
     A = jac.sparsity_out(0)
     B = jac.sparsity_out(1)

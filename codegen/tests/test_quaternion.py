@@ -96,7 +96,7 @@ def test_quaternion_norm_is_constant_along_the_kinematics(rng):
 
 
 def test_hover_closed_form():
-    """The jacobians doc's hover entries, from MODEL.md's formulas (default airframe, CT1 != 0)."""
+    """The jacobians doc's hover entries, from docs/model.md's formulas (default airframe, CT1 != 0)."""
     a = dict(DEFAULT_AIRFRAME, CT1=-0.04, Jxz=0.002)
     k = a["rho"] * a["D"] ** 4 * a["CT0"]
     n_h = np.sqrt(a["m"] * a["g"] / (4 * k))

@@ -13,7 +13,7 @@ pub enum ParamError {
     /// NaN or infinite.
     #[error("parameter `{name}` is not finite ({})", Num(*.value))]
     NotFinite {
-        /// MODEL.md name of the parameter.
+        /// docs/model.md name of the parameter.
         name: &'static str,
         /// The offending value.
         value: f64,
@@ -21,7 +21,7 @@ pub enum ParamError {
     /// Must be strictly positive.
     #[error("parameter `{name}` must be positive, got {}", Num(*.value))]
     NotPositive {
-        /// MODEL.md name of the parameter.
+        /// docs/model.md name of the parameter.
         name: &'static str,
         /// The offending value.
         value: f64,
@@ -29,7 +29,7 @@ pub enum ParamError {
     /// Must not be negative.
     #[error("parameter `{name}` must not be negative, got {}", Num(*.value))]
     Negative {
-        /// MODEL.md name of the parameter.
+        /// docs/model.md name of the parameter.
         name: &'static str,
         /// The offending value.
         value: f64,

@@ -313,7 +313,7 @@ pub struct Trim {
 }
 
 impl Quadrotor {
-    /// The closed-form hover trim of MODEL.md: level, at rest at the origin,
+    /// The closed-form hover trim of docs/model.md: level, at rest at the origin,
     /// heading 0, every rotor at `n_h = sqrt(m g / (4 rho D^4 CT0))` (at rest
     /// the inflow is zero, so only `CT0` matters). The parameters were
     /// validated by [`Quadrotor::new`], so `n_h` is finite and positive.

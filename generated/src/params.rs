@@ -142,7 +142,7 @@ impl QuadrotorParams {
         Ok(())
     }
 
-    /// Hover rotor speed `n_h = sqrt(m g / (4 rho D^4 CT0))` (rev/s) of MODEL.md.
+    /// Hover rotor speed `n_h = sqrt(m g / (4 rho D^4 CT0))` (rev/s) of docs/model.md.
     #[must_use]
     pub fn hover_rotor_speed(&self) -> f64 {
         crate::math::sqrt(self.m * self.g / (4.0 * self.thrust_constant()))

@@ -1,6 +1,6 @@
 //! Independent reference for the dronegen workspace tests.
 //!
-//! The [`oracle`]: a hand-written model of the equations of `MODEL.md`
+//! The [`oracle`]: a hand-written model of the equations of `docs/model.md`
 //! (frames, rotor forces, the `rigid_body` and `quadrotor` models), written
 //! straight from the formulas and independent of the generated code and of
 //! CasADi, generic over its [`Scalar`] so that the same model gives values
@@ -10,7 +10,7 @@
 //! finite differences, error measures with the oracle's failure message, and
 //! counts and structure read from the IR ([`ir`]).
 //!
-//! Conventions are those of `MODEL.md`: SI units, NED earth frame, body axes
+//! Conventions are those of `docs/model.md`: SI units, NED earth frame, body axes
 //! x forward / y right / z down, Z-Y-X Euler angles, rotor speeds in rev/s,
 //! state `x = [p_n, p_e, p_d, phi, theta, psi, u, v, w, p, q, r]`.
 #![warn(missing_docs)]

@@ -57,7 +57,7 @@ fn names_are_model_md_order() {
 
 #[test]
 fn named_fields_follow_names() {
-    // Each field set through its name lands at its MODEL.md index.
+    // Each field set through its name lands at its docs/model.md index.
     for (i, name) in QuadrotorParams::NAMES.iter().enumerate() {
         let mut p = QuadrotorParams::default();
         p.set(name, 1000.0 + i as f64).expect("known name");
@@ -81,13 +81,13 @@ fn named_fields_follow_names() {
     assert_eq!(
         q.set("kc", 1.0),
         Err(ParamError::UnknownName),
-        "names are case-sensitive MODEL.md spellings"
+        "names are case-sensitive docs/model.md spellings"
     );
 }
 
 #[test]
 fn defaults_are_model_md_airframe_and_valid() {
-    // The values themselves are checked against MODEL.md's table in
+    // The values themselves are checked against docs/model.md's table in
     // `named_fields_follow_names`.
     assert_eq!(
         RigidBodyParams::default().to_array()[..],

@@ -1,5 +1,5 @@
 //! The generated `f` of both models against the independent oracle of
-//! `MODEL.md` (`dronegen_tests::oracle`), at random states, inputs and
+//! `docs/model.md` (`dronegen_tests::oracle`), at random states, inputs and
 //! parameter sets, through the raw generated functions and the model types.
 
 use drone_dynamics::{Quadrotor, QuadrotorParams, RigidBody, quadrotor, rigid_body};

@@ -1,7 +1,7 @@
-//! Hover trim and the hover linearization of `MODEL.md`, "Linearization":
+//! Hover trim and the hover linearization of `docs/model.md`, "Linearization":
 //! the trim is an equilibrium at any position and yaw; `A`, `B` there are
 //! the oracle's (whole matrices, zeros included) and have the entries that
-//! `MODEL.md` writes out in closed form.
+//! `docs/model.md` writes out in closed form.
 
 use drone_dynamics::{Quadrotor, QuadrotorParams, quadrotor};
 use dronegen_tests::compare::assert_agrees_with_oracle;
@@ -88,7 +88,7 @@ enum Entry {
     B(usize, usize),
 }
 
-/// The entries of `A` and `B` at hover that `MODEL.md` "Linearization"
+/// The entries of `A` and `B` at hover that `docs/model.md` "Linearization"
 /// writes in closed form, with the position block rotated by `psi` (`I` at
 /// `psi = 0`). The rest of both matrices is the oracle's to state.
 fn hover_closed_form(p: &Airframe, psi: f64) -> Vec<(Entry, f64)> {
@@ -143,7 +143,7 @@ fn hover_closed_form(p: &Airframe, psi: f64) -> Vec<(Entry, f64)> {
 
 /// Compares the generated `A`, `B` at a hover trim moved to `position` and
 /// yawed by `psi` with the oracle's (every entry) and with the closed-form
-/// entries of `MODEL.md`, each relative to the largest entry of its row in
+/// entries of `docs/model.md`, each relative to the largest entry of its row in
 /// the oracle's `[A B]`. Returns the worst error.
 fn check_hover(params: &QuadrotorParams, psi: f64, position: [f64; 3]) -> f64 {
     let p = Airframe::from(params);
@@ -199,7 +199,7 @@ fn check_hover(params: &QuadrotorParams, psi: f64, position: [f64; 3]) -> f64 {
         let err = (got - expected).abs() / scale(i);
         assert!(
             err <= ENTRY_TOLERANCE,
-            "{} (MODEL.md closed form)",
+            "{} (docs/model.md closed form)",
             context(&format!("{entry:?}"), got, expected)
         );
         worst = worst.max(err);

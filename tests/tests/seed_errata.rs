@@ -1,4 +1,4 @@
-//! Numbers from `MODEL.md` "Seed errata", checked on the generated code: the
+//! Numbers from `docs/model.md` "Seed errata", checked on the generated code: the
 //! values the seed got wrong, with the corrected ones from the errata.
 
 use drone_dynamics::{RigidBody, RigidBodyParams, blocks, rigid_body};
@@ -33,7 +33,7 @@ fn erratum_4_f15_gravity_in_body_axes() {
         for i in 0..3 {
             assert!(
                 to_printed_digits(fg[i], printed[i], 2),
-                "psi = {psi_deg} deg: F_g^b[{i}] = {} but MODEL.md prints {}",
+                "psi = {psi_deg} deg: F_g^b[{i}] = {} but docs/model.md prints {}",
                 fg[i],
                 printed[i]
             );
@@ -73,7 +73,7 @@ fn erratum_4_f15_rigid_body_dynamics() {
             // One more ulp-level rounding than the block (divide, multiply by m).
             assert!(
                 (force - printed[i]).abs() <= 0.005 + 1e-9 * printed[i].abs(),
-                "psi = {psi_deg} deg: m*V_dot[{i}] = {force} but MODEL.md prints {}",
+                "psi = {psi_deg} deg: m*V_dot[{i}] = {force} but docs/model.md prints {}",
                 printed[i]
             );
         }

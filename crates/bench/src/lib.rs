@@ -9,13 +9,13 @@
 //!   (`casadi/quadrotor.c`, written by `codegen/export_c.py`), compiled with
 //!   `-O3` and called through its C calling convention ([`CasadiQuadrotor`]).
 //! - [`wrenfold_quadrotor`]: wrenfold's generated Rust of the same model,
-//!   written in wrenfold's Python API from MODEL.md by
+//!   written in wrenfold's Python API from docs/model.md by
 //!   `codegen/export_wrenfold.py`, independently of the CasADi derivation
 //!   (`wrenfold/quadrotor.rs`).
 //! - [`finite_difference`]: central differences of the generated `f`, the
 //!   cheapest way to get `A` and `B` without a derivation.
 //! - [`forward_ad`]: forward-mode automatic differentiation with [`dual`]
-//!   numbers through [`reference`](mod@reference), a hand-written `f` of MODEL.md that shares
+//!   numbers through [`reference`](mod@reference), a hand-written `f` of docs/model.md that shares
 //!   no code with the derivation: the workspace tests' independent oracle
 //!   (`dronegen_tests::oracle`).
 //!

@@ -1,4 +1,4 @@
-//! The hand-written quadrotor `x_dot = f(x, u)` of MODEL.md for the
+//! The hand-written quadrotor `x_dot = f(x, u)` of docs/model.md for the
 //! benchmarks: the workspace's independent oracle
 //! ([`dronegen_tests::oracle::quadrotor`]), generic over the number type,
 //! on the generated crate's parameter struct.
@@ -11,7 +11,7 @@ use drone_dynamics::QuadrotorParams;
 use dronegen_tests::Scalar;
 use dronegen_tests::oracle::{Airframe, quadrotor};
 
-/// `x_dot = f(x, u)` of MODEL.md's model `quadrotor`.
+/// `x_dot = f(x, u)` of docs/model.md's model `quadrotor`.
 ///
 /// `x = [p_n, p_e, p_d, phi, theta, psi, u, v, w, p, q, r]`,
 /// `u = [n1, n2, n3, n4]` in rev/s; `x_dot` in state order.

@@ -1,5 +1,5 @@
 //! wrenfold's generated Rust of the quadrotor (`wrenfold/quadrotor.rs`,
-//! written by `codegen/export_wrenfold.py` from MODEL.md in wrenfold's
+//! written by `codegen/export_wrenfold.py` from docs/model.md in wrenfold's
 //! symbolic API, independently of the CasADi derivation), with the
 //! signatures of the raw generated functions of `drone_dynamics::quadrotor`.
 //!
@@ -74,7 +74,7 @@ impl<const ROWS: usize, const COLS: usize, const LEN: usize> OutputSpan2D<ROWS, 
 /// A column vector.
 type Column<'a, const LEN: usize> = ColumnMajor<'a, LEN, 1, LEN>;
 
-/// `x_dot = f(x, u)` for the parameters `params` (MODEL.md order).
+/// `x_dot = f(x, u)` for the parameters `params` (docs/model.md order).
 #[must_use]
 #[inline]
 pub fn dynamics(x: &[f64; NX], u: &[f64; NU], params: &[f64; NP]) -> [f64; NX] {

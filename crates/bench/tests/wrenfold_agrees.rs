@@ -1,5 +1,5 @@
 //! wrenfold's generated Rust (`crates/bench/wrenfold/quadrotor.rs`), derived
-//! from MODEL.md independently of the CasADi derivation, computes the
+//! from docs/model.md independently of the CasADi derivation, computes the
 //! generated `drone_dynamics::quadrotor` numbers: every point of the
 //! benchmark ring (tilted, moving, spinning, unequal rotor speeds) on two
 //! non-default airframes, with every parameter term live.

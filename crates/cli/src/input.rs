@@ -2,7 +2,7 @@
 
 use crate::error::CliError;
 
-/// The models of MODEL.md.
+/// The models of docs/model.md.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Model {
     /// Four rotors, rotor-speed input.
@@ -24,7 +24,7 @@ impl Model {
         }
     }
 
-    /// The name, as in MODEL.md.
+    /// The name, as in docs/model.md.
     pub fn name(self) -> &'static str {
         match self {
             Model::Quadrotor => "quadrotor",

@@ -27,10 +27,10 @@ struct Cli {
 /// Parameter sources shared by every subcommand.
 #[derive(Debug, Args)]
 pub struct ParamArgs {
-    /// TOML file of `name = value` parameters (MODEL.md names), applied first.
+    /// TOML file of `name = value` parameters (docs/model.md names), applied first.
     #[arg(long = "params", value_name = "FILE")]
     pub file: Option<String>,
-    /// Override one parameter (MODEL.md name), after the file; repeatable.
+    /// Override one parameter (docs/model.md name), after the file; repeatable.
     #[arg(long = "param", value_name = "NAME=VALUE")]
     pub overrides: Vec<String>,
 }

@@ -276,7 +276,7 @@ fn linearize_json_is_the_jacobian_at_the_equilibrium() {
             assert_eq!(bm[i][j], b[j * 12 + i]);
         }
     }
-    // MODEL.md's hover linearization: A[6][4] = -g, A[7][3] = +g, A[6][6] = -g Kc
+    // docs/model.md's hover linearization: A[6][4] = -g, A[7][3] = +g, A[6][6] = -g Kc
     let p = QuadrotorParams::default();
     assert!((am[6][4] + p.g).abs() < 1e-12 && (am[7][3] - p.g).abs() < 1e-12);
     assert!((am[6][6] + p.g * p.kc).abs() < 1e-12);

@@ -1,6 +1,6 @@
 //! The motor mixer: total thrust and body moments to rotor speeds.
 //!
-//! At zero axial inflow (`V_a = 0`, hover) the rotor model of MODEL.md is
+//! At zero axial inflow (`V_a = 0`, hover) the rotor model of docs/model.md is
 //! `T_i = k n_i^2` and `Q_i = kq n_i^2` with `k = rho D^4 CT0` and
 //! `kq = rho D^5 CQ0`. Collecting `[T, L, M, N]` over the four rotors gives a
 //! linear map of the squared speeds, the allocation matrix `G`:

@@ -1,6 +1,6 @@
 //! Trim: inputs and states of steady flight.
 //!
-//! Hover has a closed form (MODEL.md: `n_h = sqrt(m g / (4 rho D^4 CT0))`,
+//! Hover has a closed form (docs/model.md: `n_h = sqrt(m g / (4 rho D^4 CT0))`,
 //! [`Quadrotor::hover_trim`]). Steady rectilinear flight at another velocity
 //! does not once the rotor coefficients depend on the inflow (`CT1 != 0`) or
 //! the drag acts, so [`steady_trim`] solves it with Newton's method on the

@@ -1,9 +1,9 @@
-//! The mixer against the rotor model of MODEL.md, written out here by hand.
+//! The mixer against the rotor model of docs/model.md, written out here by hand.
 
 use drone_dynamics::{Quadrotor, QuadrotorParams};
 use dronegen_control::{Mixer, MixerError};
 
-/// MODEL.md at `V_a = 0`: thrust, then `[L, M, N]` of rotor speeds `n`.
+/// docs/model.md at `V_a = 0`: thrust, then `[L, M, N]` of rotor speeds `n`.
 fn forward(p: &QuadrotorParams, n: [f64; 4]) -> (f64, [f64; 3]) {
     let t = n.map(|n| p.rho * p.d.powi(4) * p.ct0 * n * n);
     let q = n.map(|n| p.rho * p.d.powi(5) * p.cq0 * n * n);

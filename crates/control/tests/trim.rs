@@ -1,4 +1,4 @@
-//! Trims against MODEL.md's hover formula and hand-derived steady-flight formulas.
+//! Trims against docs/model.md's hover formula and hand-derived steady-flight formulas.
 
 use drone_dynamics::{Quadrotor, QuadrotorParams};
 use dronegen_control::{SteadyFlight, TrimError, TrimOptions, climb_trim, steady_trim};

@@ -22,7 +22,7 @@ fn load() -> Option<Ir> {
 /// `x`, `u`, `params`: input 2 is fixed per model.
 const PARAMETERS: [bool; 3] = [false, false, true];
 
-/// The default airframe of MODEL.md, in `params` order.
+/// The default airframe of docs/model.md, in `params` order.
 const AIRFRAME: [f64; 17] = [
     1.2, 9.81, 0.0123, 0.0123, 0.0224, 0.0, 6.0e-5, 0.32, 0.254, 1.225, 0.11, 0.0, 0.0, 0.0072,
     0.0, 0.0, 0.22,

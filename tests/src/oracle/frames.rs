@@ -1,4 +1,4 @@
-//! Frames and rotations of `MODEL.md`, "Frames and rotations": elementary
+//! Frames and rotations of `docs/model.md`, "Frames and rotations": elementary
 //! frame rotations, the earth-to-body rotation, Euler-rate kinematics,
 //! gravity in body axes and the NED velocity.
 //!
@@ -97,7 +97,7 @@ pub fn euler_rate_matrix<S: Scalar>(euler: &Vec3<S>) -> Mat3<S> {
     [[i, o, -sth], [o, cphi, sphi * cth], [o, -sphi, cphi * cth]]
 }
 
-/// `H(Theta)^-1`, read off the `Theta_dot` formula of `MODEL.md`:
+/// `H(Theta)^-1`, read off the `Theta_dot` formula of `docs/model.md`:
 /// `[[1, s_phi*tan_th, c_phi*tan_th], [0, c_phi, -s_phi], [0, s_phi/c_th, c_phi/c_th]]`.
 /// Singular (infinite) at `cos(theta) = 0`.
 #[must_use]
@@ -148,7 +148,7 @@ mod tests {
 
     #[test]
     fn rotation_is_the_product_of_elementary_rotations() {
-        // MODEL.md's matrices, multiplied as nalgebra would.
+        // docs/model.md's matrices, multiplied as nalgebra would.
         let (phi, theta, psi) = (0.3_f64, -0.7_f64, 2.1_f64);
         let (sx, cx) = phi.sin_cos();
         let (sy, cy) = theta.sin_cos();
@@ -180,7 +180,7 @@ mod tests {
 
     #[test]
     fn gravity_closed_form() {
-        // MODEL.md: F_g^b = m*g*[-s_th, c_th*s_phi, c_th*c_phi].
+        // docs/model.md: F_g^b = m*g*[-s_th, c_th*s_phi, c_th*c_phi].
         let (phi, theta, psi) = (0.4_f64, -0.3_f64, 1.7_f64);
         let fg = gravity_body(&Attitude::new(&[phi, theta, psi]), 2.0, 9.81);
         let w = 2.0 * 9.81;

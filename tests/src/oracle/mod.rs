@@ -1,4 +1,4 @@
-//! The independent oracle: a hand-written model of `MODEL.md` in Rust.
+//! The independent oracle: a hand-written model of `docs/model.md` in Rust.
 //!
 //! Written straight from the equations of that page, sharing no code with
 //! the derivation (`codegen/`, CasADi), the IR or the generated crate, so

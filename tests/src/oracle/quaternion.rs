@@ -1,4 +1,4 @@
-//! The quaternion attitude of `MODEL.md`, "Quaternion variant
+//! The quaternion attitude of `docs/model.md`, "Quaternion variant
 //! `quadrotor_quat`", and the `quadrotor_quat` model on the quadrotor's
 //! forces, moments and momentum balance.
 //!
@@ -52,7 +52,7 @@ pub fn norm_squared<S: Scalar>(q: &Quat<S>) -> S {
 
 /// `R_b^E(q) * v`: the vector part of `q (x) [0, v] (x) q*`, plus `(1 - |q|^2) v`.
 ///
-/// The extra term is zero on the unit sphere; `MODEL.md` writes the diagonal
+/// The extra term is zero on the unit sphere; `docs/model.md` writes the diagonal
 /// of `R_b^E(q)` as `1 - 2*(...)`, which is the sandwich product plus
 /// `(1 - |q|^2) I`, so with it the Jacobian's quaternion columns are those of
 /// the specified matrix.

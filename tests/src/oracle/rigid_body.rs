@@ -1,4 +1,4 @@
-//! The rigid-body equations of motion (`MODEL.md`, seed eq. 20-23) and the
+//! The rigid-body equations of motion (`docs/model.md`, seed eq. 20-23) and the
 //! `rigid_body` model: force and moment input.
 //!
 //! State `x = [p_n, p_e, p_d, phi, theta, psi, u, v, w, p, q, r]`; `x_dot` in
@@ -120,7 +120,7 @@ mod tests {
 
     #[test]
     fn seed_erratum_2_roll_axis() {
-        // MODEL.md errata 2: p_dot = (Jz*L + Jxz*N)/G at omega = 0,
+        // docs/model.md errata 2: p_dot = (Jz*L + Jxz*N)/G at omega = 0,
         // with G = Jx*Jz - Jxz^2.
         let body = MassProperties {
             m: 1.0,

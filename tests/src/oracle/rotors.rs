@@ -1,5 +1,5 @@
 //! Rotor thrust and torque, rotor forces and moments, drag and rotor angular
-//! momentum of the `quadrotor` model (`MODEL.md`, "Model `quadrotor`").
+//! momentum of the `quadrotor` model (`docs/model.md`, "Model `quadrotor`").
 
 use core::f64::consts::PI;
 
@@ -108,7 +108,7 @@ mod tests {
 
     #[test]
     fn moments_match_model_md_sums() {
-        // MODEL.md writes the sums out: L = (l/2)(-T1-T2+T3+T4),
+        // docs/model.md writes the sums out: L = (l/2)(-T1-T2+T3+T4),
         // M = (l/2)(T1-T2-T3+T4), N = -Q1+Q2-Q3+Q4.
         let mut p = default_airframe();
         p.ct = [0.11, -0.05, 0.02];

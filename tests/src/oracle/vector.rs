@@ -1,5 +1,5 @@
 //! Three-vectors and 3x3 matrices as plain arrays: `[S; 3]` and `[[S; 3]; 3]`,
-//! a matrix stored row by row, as `MODEL.md` writes its matrices.
+//! a matrix stored row by row, as `docs/model.md` writes its matrices.
 //!
 //! [`mat_vec`] is generic over the matrix's entry type `A`, so that one
 //! function multiplies a matrix of constants (the inertia) or of [`Scalar`]

@@ -10,7 +10,7 @@ use std::io::Write;
 /// TOML of a parameter set of `model`, with the unit of each value as a comment.
 fn to_toml<P: ParameterSet>(model: Model, params: &P) -> String {
     let mut text = format!(
-        "# {} parameters (MODEL.md names, SI units); use with --params FILE\n",
+        "# {} parameters (docs/model.md names, SI units); use with --params FILE\n",
         model.name()
     );
     let name_width = P::NAMES.iter().map(|n| n.len()).max().unwrap_or(0);
