@@ -1,22 +1,30 @@
-//! CSV output: `t`, the 12 state labels, `n1..n4`; one row per sample.
+//! CSV output: `t`, the state labels (12 or 13), `n1..n4`; one row per sample.
 
 use crate::run::Trajectory;
-use drone_dynamics::{rotor, state};
+use crate::state::FlightState;
+use drone_dynamics::rotor;
 use std::io::{self, Write};
 
-/// The header row: `t`, the state labels, the rotor labels.
+/// The header row of an `N`-state run: `t`, the state labels, the rotor labels.
 #[must_use]
-pub fn csv_header() -> String {
+pub fn csv_header<const N: usize>() -> String
+where
+    [f64; N]: FlightState,
+{
     let mut columns = vec!["t"];
-    columns.extend(state::LABELS);
+    columns.extend(<[f64; N] as FlightState>::LABELS);
     columns.extend(rotor::LABELS);
     columns.join(",")
 }
 
-/// Writes the trajectory as CSV (SI units, angles in rad, rotor speeds in rev/s);
-/// numbers are written so that they read back bit for bit.
-pub fn write_csv<W: Write>(trajectory: &Trajectory, mut out: W) -> io::Result<()> {
-    writeln!(out, "{}", csv_header())?;
+/// Writes the trajectory as CSV (SI units, angles in rad, the quaternion as
+/// is, rotor speeds in rev/s); numbers are written so that they read back bit
+/// for bit.
+pub fn write_csv<const N: usize, W: Write>(trajectory: &Trajectory<N>, mut out: W) -> io::Result<()>
+where
+    [f64; N]: FlightState,
+{
+    writeln!(out, "{}", csv_header::<N>())?;
     for s in &trajectory.samples {
         write!(out, "{:?}", s.t)?;
         for v in s.x.iter().chain(s.u.iter()) {

@@ -1,6 +1,12 @@
 //! The SVG plot: position, attitude (degrees) and rotor speeds against time.
+//!
+//! The attitude panel shows the Euler angles (of the quaternion, for the
+//! 13-state), and for the quaternion state also the unwrapped
+//! [`flip_pitch`](crate::flip_pitch), which goes on past 90 deg where
+//! `theta` turns back and roll and yaw jump by 180 deg.
 
 use crate::run::{SimError, Trajectory};
+use crate::state::FlightState;
 use core::f64::consts::PI;
 use drone_dynamics::{rotor, state};
 use plotters::prelude::*;
@@ -38,11 +44,27 @@ fn range(panel: &Panel) -> (f64, f64) {
     ((lo - pad).max(-limit), (hi + pad).min(limit))
 }
 
-fn panels(trajectory: &Trajectory) -> [Panel; 3] {
-    let column = |f: &dyn Fn(&crate::run::Sample) -> f64| -> Vec<(f64, f64)> {
+fn panels<const N: usize>(trajectory: &Trajectory<N>) -> [Panel; 3]
+where
+    [f64; N]: FlightState,
+{
+    let column = |f: &dyn Fn(&crate::run::Sample<N>) -> f64| -> Vec<(f64, f64)> {
         trajectory.samples.iter().map(|s| (s.t, f(s))).collect()
     };
     let deg = 180.0 / PI;
+    let mut attitude: Vec<(&'static str, Vec<(f64, f64)>)> = (state::PHI..=state::PSI)
+        .map(|i| (state::LABELS[i], column(&|s| s.x.to_euler_state()[i] * deg)))
+        .collect();
+    if !<[f64; N] as FlightState>::GIMBAL_LOCK {
+        let pitch = trajectory.unwrapped_pitch();
+        let points = trajectory
+            .samples
+            .iter()
+            .zip(pitch)
+            .map(|(s, p)| (s.t, p * deg))
+            .collect();
+        attitude.push(("pitch (unwrapped)", points));
+    }
     [
         Panel {
             title: "position (NED)",
@@ -54,9 +76,7 @@ fn panels(trajectory: &Trajectory) -> [Panel; 3] {
         Panel {
             title: "attitude",
             y_label: "deg",
-            series: (state::PHI..=state::PSI)
-                .map(|i| (state::LABELS[i], column(&|s| s.x[i] * deg)))
-                .collect(),
+            series: attitude,
         },
         Panel {
             title: "rotor speeds",
@@ -69,7 +89,10 @@ fn panels(trajectory: &Trajectory) -> [Panel; 3] {
 }
 
 /// Draws the three panels of `trajectory` into the SVG file `path`.
-pub fn plot_svg(trajectory: &Trajectory, path: &str) -> Result<(), SimError> {
+pub fn plot_svg<const N: usize>(trajectory: &Trajectory<N>, path: &str) -> Result<(), SimError>
+where
+    [f64; N]: FlightState,
+{
     let fail = |e: &dyn std::fmt::Display| SimError::Plot {
         path: path.to_string(),
         message: e.to_string(),

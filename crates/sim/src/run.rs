@@ -1,9 +1,12 @@
 //! Closed-loop runs: the integrator, the controller at its own rate, the record.
 
-use crate::integrate::rk4_step;
+use crate::controller::Controller;
+use crate::flip::FlipManeuver;
+use crate::plant::Plant;
 use crate::scenario::Scenario;
+use crate::state::{FlightState, unwrapped_pitch};
 use core::f64::consts::PI;
-use drone_dynamics::{InputError, Num, Quadrotor, state};
+use drone_dynamics::{InputError, Num, Quadrotor, QuadrotorQuat, quadrotor_quat, rotor, state};
 use dronegen_control::{ControllerError, HoverLqr, HoverReference, LqrWeights, wrap_angle};
 
 /// Settings of a closed-loop run.
@@ -14,6 +17,8 @@ pub struct SimConfig {
     /// Integration step, s.
     pub dt: f64,
     /// Controller rate, Hz; its period must be a whole number of steps `dt`.
+    /// The built-in controllers are designed for it; a controller with a
+    /// [`Controller::design_rate`] is called at that rate instead.
     pub controller_rate: f64,
     /// LQR weights of the hover controller.
     pub weights: LqrWeights,
@@ -48,6 +53,24 @@ pub enum SimError {
         /// What the model rejected.
         source: InputError,
     },
+    /// The controller commanded rotor speeds the model refuses (negative or
+    /// not finite).
+    #[error("simulate: at t = {} s the controller commanded an input the model refuses: {source}", Num(*.t))]
+    Command {
+        /// Simulated time, s.
+        t: f64,
+        /// What the model rejected.
+        source: InputError,
+    },
+    /// The scenario passes `theta = 90 deg`, where the Euler-angle model is
+    /// singular.
+    #[error(
+        "simulate: the {scenario} scenario pitches through theta = 90 deg, where the Euler-angle model quadrotor is singular (gimbal lock): fly it with the quaternion model quadrotor_quat"
+    )]
+    SingularScenario {
+        /// The scenario.
+        scenario: Scenario,
+    },
     /// Writing an output file failed.
     #[error("simulate: cannot write {path}: {source}")]
     Io {
@@ -67,23 +90,25 @@ pub enum SimError {
 }
 
 /// One recorded instant: time, state and the rotor speeds applied from then on.
+/// `N` is the state size: 12 ([`drone_dynamics::state`]) or 13
+/// ([`drone_dynamics::quadrotor_quat::state`]).
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Sample {
+pub struct Sample<const N: usize = { state::LEN }> {
     /// Time, s.
     pub t: f64,
-    /// State, in the order of [`drone_dynamics::state`].
-    pub x: [f64; 12],
+    /// State, in the order of the model's state labels.
+    pub x: [f64; N],
     /// Rotor speeds held until the next sample, rev/s.
-    pub u: [f64; 4],
+    pub u: [f64; rotor::COUNT],
 }
 
 /// The record of a run: one sample per controller update, and the last state.
 #[derive(Clone, Debug, PartialEq)]
-pub struct Trajectory {
+pub struct Trajectory<const N: usize = { state::LEN }> {
     /// The hover point the controller held.
     pub reference: HoverReference,
     /// The samples, in time order; the first is the initial state.
-    pub samples: Vec<Sample>,
+    pub samples: Vec<Sample<N>>,
 }
 
 /// Progress of a run, reported at every tenth of it.
@@ -97,18 +122,33 @@ pub struct Progress {
     pub duration: f64,
 }
 
-impl Trajectory {
+impl<const N: usize> Trajectory<N> {
     /// The last sample (a trajectory always has at least the initial one).
     #[must_use]
-    pub fn last(&self) -> Option<&Sample> {
+    pub fn last(&self) -> Option<&Sample<N>> {
         self.samples.last()
     }
 
-    /// Attitude error of a sample, degrees: the largest of `|phi|`, `|theta|`
-    /// and the wrapped heading error.
+    /// Position error of a sample: distance to the reference point, m.
     #[must_use]
-    pub fn attitude_error_deg(&self, sample: &Sample) -> f64 {
-        let x = &sample.x;
+    pub fn position_error(&self, sample: &Sample<N>) -> f64 {
+        (0..3)
+            .map(|i| (sample.x[i] - self.reference.position[i]).powi(2))
+            .sum::<f64>()
+            .sqrt()
+    }
+}
+
+impl<const N: usize> Trajectory<N>
+where
+    [f64; N]: FlightState,
+{
+    /// Attitude error of a sample, degrees: the largest of `|phi|`, `|theta|`
+    /// and the wrapped heading error (Euler angles, converted from the
+    /// quaternion for the 13-state).
+    #[must_use]
+    pub fn attitude_error_deg(&self, sample: &Sample<N>) -> f64 {
+        let x = sample.x.to_euler_state();
         let psi = wrap_angle(x[state::PSI] - self.reference.yaw);
         [x[state::PHI], x[state::THETA], psi]
             .iter()
@@ -117,20 +157,11 @@ impl Trajectory {
             / PI
     }
 
-    /// Position error of a sample: distance to the reference point, m.
-    #[must_use]
-    pub fn position_error(&self, sample: &Sample) -> f64 {
-        (0..3)
-            .map(|i| (sample.x[i] - self.reference.position[i]).powi(2))
-            .sum::<f64>()
-            .sqrt()
-    }
-
     /// The first time after which every sample stays within `position` m and
     /// `attitude_deg` degrees of the reference; `None` if the last one does not.
     #[must_use]
     pub fn settling_time(&self, position: f64, attitude_deg: f64) -> Option<f64> {
-        let within = |s: &Sample| {
+        let within = |s: &Sample<N>| {
             self.position_error(s) <= position && self.attitude_error_deg(s) <= attitude_deg
         };
         let mut settled = None;
@@ -142,38 +173,82 @@ impl Trajectory {
         }
         settled
     }
+
+    /// [`crate::flip_pitch`] at every sample, unwrapped: past 90 deg
+    /// through a flip, about 360 deg after one (rad).
+    #[must_use]
+    pub fn unwrapped_pitch(&self) -> Vec<f64> {
+        unwrapped_pitch(self.samples.iter().map(|s| s.x))
+    }
 }
 
-/// Runs `controller` on `quad` from `x0` towards `reference`: RK4 steps of
-/// `config.dt`, the control recomputed every controller period and held in
-/// between (zero-order hold). `progress` is called at each tenth of the run.
-pub fn simulate(
-    quad: &Quadrotor,
-    controller: &HoverLqr,
-    x0: &[f64; 12],
+impl Trajectory<{ quadrotor_quat::state::LEN }> {
+    /// The largest `| |q| - 1 |` of the attitude quaternion over the samples
+    /// (NaN if a norm is NaN); within [`crate::QUATERNION_NORM_BOUND`] for a
+    /// run of [`simulate`].
+    #[must_use]
+    pub fn max_quaternion_norm_error(&self) -> f64 {
+        use quadrotor_quat::state::{Q_W, Q_Z};
+        self.samples
+            .iter()
+            .map(|s| (s.x[Q_W..=Q_Z].iter().map(|v| v * v).sum::<f64>().sqrt() - 1.0).abs())
+            .fold(
+                0.0,
+                |worst: f64, e| if e.is_nan() { e } else { worst.max(e) },
+            )
+    }
+}
+
+/// The model's refusal at time `t`, as the controller's fault (a bad command)
+/// or the run's (the state left the domain).
+fn refused(t: f64, source: InputError) -> SimError {
+    match source {
+        InputError::InputNotFinite { .. } | InputError::NegativeRotorSpeed { .. } => {
+            SimError::Command { t, source }
+        }
+        _ => SimError::Diverged { t, source },
+    }
+}
+
+/// Runs `controller` on `plant` from `x0` towards `reference`: steps of
+/// `config.dt` ([`Plant::step`]: RK4, the quaternion renormalised), the
+/// command recomputed every controller period and held in between
+/// (zero-order hold). The period is that of the controller's
+/// [`Controller::design_rate`], else of `config.controller_rate`. `progress`
+/// is called at each tenth of the run.
+///
+/// `N` is the state size: `Quadrotor` flies the 12-state, `QuadrotorQuat`
+/// the 13-state; the controller reads the same layout.
+pub fn simulate<const N: usize, P, C>(
+    plant: &P,
+    controller: &mut C,
+    x0: &[f64; N],
     reference: &HoverReference,
     config: &SimConfig,
     progress: &mut dyn FnMut(Progress),
-) -> Result<Trajectory, SimError> {
-    let (steps, per_control) = step_counts(config, controller.rate())?;
-    Quadrotor::check(x0, &controller.trim().u)
-        .map_err(|source| SimError::Diverged { t: 0.0, source })?;
+) -> Result<Trajectory<N>, SimError>
+where
+    P: Plant<N> + ?Sized,
+    C: Controller<N> + ?Sized,
+{
+    let rate = controller.design_rate().unwrap_or(config.controller_rate);
+    let (steps, per_control) = step_counts(config, rate)?;
     let dt = config.dt;
     let duration = steps as f64 * dt;
     let mut samples = Vec::with_capacity(steps / per_control + 2);
     let mut x = *x0;
-    let mut u = controller.control(&x, reference);
+    let mut u = controller.command(0.0, &x, reference);
+    plant.check(&x, &u).map_err(|source| refused(0.0, source))?;
     samples.push(Sample { t: 0.0, x, u });
     let mut next_report = 1;
     for k in 1..=steps {
-        x = rk4_step(quad, &x, &u, dt).map_err(|source| SimError::Diverged {
-            t: k as f64 * dt,
-            source,
-        })?;
         let t = k as f64 * dt;
+        x = plant
+            .step(&x, &u, dt)
+            .map_err(|source| refused(t, source))?;
         if k % per_control == 0 || k == steps {
             if k % per_control == 0 {
-                u = controller.control(&x, reference);
+                u = controller.command(t, &x, reference);
             }
             samples.push(Sample { t, x, u });
         }
@@ -218,6 +293,11 @@ fn step_counts(config: &SimConfig, rate: f64) -> Result<(usize, usize), SimError
             Num(steps)
         )));
     }
+    if !(rate.is_finite() && rate > 0.0) {
+        return Err(SimError::InvalidConfig(format!(
+            "controller rate must be positive and finite, got {rate_hz} Hz"
+        )));
+    }
     let period = 1.0 / rate;
     let per_control = (period / dt).round();
     if per_control < 1.0 || (per_control * dt - period).abs() > 1e-9 * period {
@@ -237,20 +317,84 @@ fn step_counts(config: &SimConfig, rate: f64) -> Result<(usize, usize), SimError
     Ok((steps as usize, per_control as usize))
 }
 
-/// Designs the hover controller for `quad` from `config` and runs `scenario`.
+/// Refuses a scenario the state layout cannot fly (the flip on Euler angles).
+fn ensure_flyable<const N: usize>(scenario: Scenario) -> Result<(), SimError>
+where
+    [f64; N]: FlightState,
+{
+    if scenario.passes_gimbal_lock() && <[f64; N] as FlightState>::GIMBAL_LOCK {
+        return Err(SimError::SingularScenario { scenario });
+    }
+    Ok(())
+}
+
+/// Runs `scenario` with a controller of one's own: its initial state (in the
+/// plant's layout, [`FlightState::from_euler_state`]) and hover reference,
+/// through [`simulate`]; the result goes to [`crate::write_csv`] and
+/// [`crate::plot_svg`] like that of a built-in run. The flip on the 12-state
+/// is [`SimError::SingularScenario`].
+pub fn run_scenario_with<const N: usize, P, C>(
+    plant: &P,
+    controller: &mut C,
+    scenario: Scenario,
+    config: &SimConfig,
+    progress: &mut dyn FnMut(Progress),
+) -> Result<Trajectory<N>, SimError>
+where
+    P: Plant<N> + ?Sized,
+    C: Controller<N> + ?Sized,
+    [f64; N]: FlightState,
+{
+    ensure_flyable::<N>(scenario)?;
+    let x0 = <[f64; N] as FlightState>::from_euler_state(&scenario.initial_state());
+    simulate(
+        plant,
+        controller,
+        &x0,
+        &scenario.reference(),
+        config,
+        progress,
+    )
+}
+
+/// Designs the hover LQR for `quad` from `config` and runs `scenario` on the
+/// Euler-angle model. The flip is [`SimError::SingularScenario`]: fly it with
+/// [`run_scenario_quaternion`].
 pub fn run_scenario(
     quad: &Quadrotor,
     scenario: Scenario,
     config: &SimConfig,
     progress: &mut dyn FnMut(Progress),
 ) -> Result<Trajectory, SimError> {
-    let controller = HoverLqr::new(quad, &config.weights, config.controller_rate)?;
-    simulate(
-        quad,
-        &controller,
-        &scenario.initial_state(),
-        &scenario.reference(),
-        config,
-        progress,
-    )
+    ensure_flyable::<{ state::LEN }>(scenario)?;
+    let mut controller = HoverLqr::new(quad, &config.weights, config.controller_rate)?;
+    run_scenario_with(quad, &mut controller, scenario, config, progress)
+}
+
+/// Runs `scenario` on the quaternion model `quat` with the built-in
+/// controller: the hover LQR, designed on the Euler-angle model `design`
+/// (normally the same airframe: `Quadrotor::new(*quat.params())`; another one
+/// flies a model mismatch) and fed the quaternion state converted to Euler
+/// angles; for the flip, [`FlipManeuver`] around it.
+pub fn run_scenario_quaternion(
+    quat: &QuadrotorQuat,
+    design: &Quadrotor,
+    scenario: Scenario,
+    config: &SimConfig,
+    progress: &mut dyn FnMut(Progress),
+) -> Result<Trajectory<{ quadrotor_quat::state::LEN }>, SimError> {
+    let lqr = HoverLqr::new(design, &config.weights, config.controller_rate)?;
+    match scenario {
+        Scenario::Flip => run_scenario_with(
+            quat,
+            &mut FlipManeuver::new(lqr),
+            scenario,
+            config,
+            progress,
+        ),
+        Scenario::HoverRecovery | Scenario::Step => {
+            let mut lqr = lqr;
+            run_scenario_with(quat, &mut lqr, scenario, config, progress)
+        }
+    }
 }

@@ -6,7 +6,7 @@ use core::str::FromStr;
 use drone_dynamics::state;
 use dronegen_control::HoverReference;
 
-/// A simulation scenario, by name (`hover-recovery`, `step`).
+/// A simulation scenario, by name (`hover-recovery`, `step`, `flip`).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub enum Scenario {
     /// Start at the origin tilted (roll 20 deg, pitch 10 deg) and tumbling
@@ -16,13 +16,17 @@ pub enum Scenario {
     /// Start in hover at the origin; the reference steps to 1 m north and 1 m
     /// up (`p_n = 1`, `p_d = -1`), heading 0.
     Step,
+    /// Start in hover at the origin; a scripted backflip through
+    /// `theta = 90 deg` and upside down ([`crate::flip`]), then the hover LQR
+    /// back to the origin. Only the quaternion model can fly it.
+    Flip,
 }
 
 impl Scenario {
     /// All scenarios, in the order of [`Scenario::NAMES`].
-    pub const ALL: [Scenario; 2] = [Scenario::HoverRecovery, Scenario::Step];
+    pub const ALL: [Scenario; 3] = [Scenario::HoverRecovery, Scenario::Step, Scenario::Flip];
     /// Their names, as the CLI spells them.
-    pub const NAMES: [&'static str; 2] = ["hover-recovery", "step"];
+    pub const NAMES: [&'static str; 3] = ["hover-recovery", "step", "flip"];
 
     /// The name, as the CLI spells it.
     #[must_use]
@@ -30,7 +34,15 @@ impl Scenario {
         match self {
             Scenario::HoverRecovery => Self::NAMES[0],
             Scenario::Step => Self::NAMES[1],
+            Scenario::Flip => Self::NAMES[2],
         }
+    }
+
+    /// `true` when the scenario pitches through `theta = +-90 deg`, where the
+    /// Euler-angle model is singular.
+    #[must_use]
+    pub fn passes_gimbal_lock(self) -> bool {
+        self == Scenario::Flip
     }
 
     /// The scenario called `name`, if any.
@@ -39,7 +51,8 @@ impl Scenario {
         Self::ALL.into_iter().find(|s| s.name() == name)
     }
 
-    /// The initial state.
+    /// The initial state, as the Euler-angle 12-state (the quaternion model
+    /// converts it, [`crate::FlightState::from_euler_state`]).
     #[must_use]
     pub fn initial_state(self) -> [f64; 12] {
         let mut x = [0.0; 12];
@@ -57,7 +70,7 @@ impl Scenario {
     #[must_use]
     pub fn reference(self) -> HoverReference {
         match self {
-            Scenario::HoverRecovery => HoverReference::default(),
+            Scenario::HoverRecovery | Scenario::Flip => HoverReference::default(),
             Scenario::Step => HoverReference {
                 position: [1.0, 0.0, -1.0],
                 yaw: 0.0,
@@ -74,7 +87,7 @@ impl fmt::Display for Scenario {
 
 /// A name that is no scenario.
 #[derive(Clone, Debug, PartialEq, Eq, thiserror::Error)]
-#[error("unknown scenario `{0}` (expected one of: hover-recovery, step)")]
+#[error("unknown scenario `{0}` (expected one of: hover-recovery, step, flip)")]
 pub struct UnknownScenario(pub String);
 
 impl FromStr for Scenario {

@@ -1,7 +1,8 @@
-//! RK4 against a closed-form trajectory of the model, and its order.
+//! RK4 against closed-form trajectories of the models, its order, and the
+//! quaternion's renormalisation.
 
-use drone_dynamics::{InputError, Quadrotor, QuadrotorParams};
-use dronegen_sim::rk4_step;
+use drone_dynamics::{InputError, Quadrotor, QuadrotorParams, QuadrotorQuat};
+use dronegen_sim::{QUATERNION_NORM_BOUND, rk4_step, rk4_step_quaternion};
 
 /// Level, no rates, hover rotor speeds: thrust balances gravity and the drag
 /// `-k sum(n^2) Kc V / m = -g Kc V` is linear, so `V(t) = V0 e^(-g Kc t)` and,
@@ -65,5 +66,59 @@ fn leaving_the_domain_is_an_error() {
     assert!(matches!(
         rk4_step(&quad, &[0.0; 12], &[70.0, -1.0, 70.0, 70.0], 1e-3),
         Err(InputError::NegativeRotorSpeed { index: 1, .. })
+    ));
+}
+
+fn norm_error(x: &[f64; 13]) -> f64 {
+    (x[3..7].iter().map(|v| v * v).sum::<f64>().sqrt() - 1.0).abs()
+}
+
+/// Hover thrust and a pure pitch rate `q0`: no moment, so the rate stays and
+/// the attitude is `[cos(q0 t / 2), 0, sin(q0 t / 2), 0]`, around and around.
+/// Each step lands within the norm bound; the stages in between are off the
+/// unit sphere by far more than the checked API's tolerance at this step.
+#[test]
+fn quaternion_step_follows_a_constant_rotation_and_stays_unit() {
+    let quat = QuadrotorQuat::new(QuadrotorParams::default()).unwrap();
+    let n = quat.params().hover_rotor_speed();
+    let q0 = 20.0;
+    let dt = 2e-3; // (dt q0)^2 / 8 = 2e-4 off the sphere inside a step
+    let mut x = [0.0; 13];
+    x[3] = 1.0;
+    x[11] = q0;
+    let (mut worst_norm, mut worst_attitude) = (0.0_f64, 0.0_f64);
+    for k in 1..=1000 {
+        x = rk4_step_quaternion(&quat, &x, &[n; 4], dt).unwrap();
+        worst_norm = worst_norm.max(norm_error(&x));
+        let half = q0 * k as f64 * dt / 2.0;
+        let exact = [half.cos(), 0.0, half.sin(), 0.0];
+        for (a, b) in x[3..7].iter().zip(exact) {
+            worst_attitude = worst_attitude.max((a - b).abs());
+        }
+    }
+    assert!(worst_norm <= QUATERNION_NORM_BOUND, "{worst_norm:e}");
+    // 2 s at 20 rad/s is more than six turns; RK4's phase error stays small
+    assert!(worst_attitude < 1e-7, "{worst_attitude:e}");
+    assert_eq!(x[11], q0, "no moment: the rate is kept exactly");
+}
+
+#[test]
+fn quaternion_step_checks_its_state() {
+    let quat = QuadrotorQuat::new(QuadrotorParams::default()).unwrap();
+    let mut x = [0.0; 13];
+    x[3] = 1.0 + 1e-3;
+    assert!(matches!(
+        rk4_step_quaternion(&quat, &x, &[70.0; 4], 1e-3),
+        Err(InputError::QuaternionNotUnit { .. })
+    ));
+    x[3] = 1.0;
+    assert!(matches!(
+        rk4_step_quaternion(&quat, &x, &[70.0, 70.0, -1.0, 70.0], 1e-3),
+        Err(InputError::NegativeRotorSpeed { index: 2, .. })
+    ));
+    x[9] = 1e300; // w: the step overflows
+    assert!(matches!(
+        rk4_step_quaternion(&quat, &x, &[70.0; 4], 1.0),
+        Err(InputError::StateNotFinite { .. })
     ));
 }

@@ -85,7 +85,7 @@ fn csv_has_the_header_and_one_row_per_controller_update() {
         lines.next().unwrap(),
         "t,p_n,p_e,p_d,phi,theta,psi,u,v,w,p,q,r,n1,n2,n3,n4"
     );
-    assert_eq!(csv_header().split(',').count(), 17);
+    assert_eq!(csv_header::<12>().split(',').count(), 17);
     let rows: Vec<Vec<f64>> = lines
         .map(|l| l.split(',').map(|v| v.parse().unwrap()).collect())
         .collect();

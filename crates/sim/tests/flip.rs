@@ -1,0 +1,254 @@
+//! The `flip` scenario on the quaternion model: through theta = 90 deg,
+//! upside down, around once and back to hover, finite and of unit norm
+//! throughout; refused on the Euler-angle model.
+
+use core::f64::consts::{FRAC_PI_2, PI};
+use drone_dynamics::{Quadrotor, QuadrotorParams, QuadrotorQuat, state};
+use dronegen_control::{HoverLqr, HoverReference, LqrWeights};
+use dronegen_sim::{
+    Controller, FlightState, FlipManeuver, FlipSchedule, QUATERNION_NORM_BOUND, Scenario,
+    SimConfig, SimError, Trajectory, run_scenario, run_scenario_quaternion, run_scenario_with,
+};
+
+fn models(p: QuadrotorParams) -> (QuadrotorQuat, Quadrotor) {
+    (QuadrotorQuat::new(p).unwrap(), Quadrotor::new(p).unwrap())
+}
+
+fn flip(p: QuadrotorParams, config: &SimConfig) -> Trajectory<13> {
+    let (quat, quad) = models(p);
+    run_scenario_quaternion(&quat, &quad, Scenario::Flip, config, &mut |_| {}).unwrap()
+}
+
+fn schedule(p: QuadrotorParams, rate: f64) -> FlipSchedule {
+    let quad = Quadrotor::new(p).unwrap();
+    *FlipManeuver::new(HoverLqr::new(&quad, &LqrWeights::default(), rate).unwrap()).schedule()
+}
+
+/// Checks one flip run and returns (max unwrapped pitch, pitch at the end of
+/// the script), degrees.
+fn check_flip(name: &str, p: QuadrotorParams, config: &SimConfig) -> (f64, f64) {
+    let t = flip(p, config);
+    let s = schedule(p, config.controller_rate);
+    for sample in &t.samples {
+        assert!(
+            sample.x.iter().chain(&sample.u).all(|v| v.is_finite()),
+            "{name}: not finite at t = {}: {sample:?}",
+            sample.t
+        );
+        QuadrotorQuat::check(&sample.x, &sample.u).expect("every sample passes the checked API");
+    }
+    let norm = t.max_quaternion_norm_error();
+    assert!(
+        norm <= QUATERNION_NORM_BOUND,
+        "{name}: | |q| - 1 | = {norm:e} beyond the bound"
+    );
+    let pitch = t.unwrapped_pitch();
+    let max = pitch.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+    assert!(max > FRAC_PI_2, "{name}: pitch never passed 90 deg");
+    // past 90 deg and on: at some sample the vehicle is upside down, the body
+    // z axis pointing up (R33 = cos(pitch) at zero roll)
+    let inverted = pitch.iter().any(|p| (p - PI).abs() < 10f64.to_radians());
+    assert!(inverted, "{name}: never upside down");
+    // the Euler pitch of the quaternion came near the singular 90 deg itself
+    // (samples are 5 ms apart, about 6 deg at the peak rate)
+    let theta_max = t
+        .samples
+        .iter()
+        .map(|s| s.x.to_euler_state()[state::THETA])
+        .fold(f64::NEG_INFINITY, f64::max);
+    assert!(theta_max > 80f64.to_radians(), "{name}: theta {theta_max}");
+    let end = t
+        .samples
+        .iter()
+        .position(|sample| (sample.t - s.end).abs() < 1e-9)
+        .expect("a sample at the end of the script");
+    let last = t.last().unwrap();
+    let (pos, att) = (t.position_error(last), t.attitude_error_deg(last));
+    eprintln!(
+        "{name}: max pitch {:.2} deg, {:.3} deg when the script ends at {:.3} s; | |q| - 1 | <= {norm:.1e}; final position error {pos:.1e} m, attitude {att:.1e} deg; rotors {:.1}..{:.1} rev/s",
+        max.to_degrees(),
+        pitch[end].to_degrees(),
+        s.end,
+        s.mean_speed - s.differential,
+        s.mean_speed + s.differential,
+    );
+    assert!(pos < 0.05 && att < 0.5, "{name}: not recovered");
+    (max.to_degrees(), pitch[end].to_degrees())
+}
+
+#[test]
+fn flip_passes_90_degrees_turns_over_and_recovers() {
+    let config = SimConfig {
+        duration: 6.0,
+        ..SimConfig::default()
+    };
+    let (max, at_end) = check_flip("default airframe", QuadrotorParams::default(), &config);
+    // without inflow dependence (CT1 = 0) the scripted turn is exact:
+    // alpha T^2 = 2 pi at the end of the script
+    assert!((at_end - 360.0).abs() < 1e-6, "{at_end}");
+    assert!(
+        max < 362.0,
+        "the recovery overshoots by {} deg",
+        max - 360.0
+    );
+}
+
+#[test]
+fn flip_at_another_rate_and_mass() {
+    let heavy = QuadrotorParams {
+        m: 2.0,
+        ..QuadrotorParams::default()
+    };
+    let config = SimConfig {
+        duration: 6.0,
+        controller_rate: 250.0,
+        ..SimConfig::default()
+    };
+    let (_, at_end) = check_flip("2 kg at 250 Hz", heavy, &config);
+    assert!((at_end - 360.0).abs() < 1e-6, "{at_end}");
+    // an inflow-dependent propeller turns a little off one turn, and the LQR
+    // takes up the rest
+    let inflow = QuadrotorParams {
+        ct1: -0.05,
+        ..QuadrotorParams::default()
+    };
+    check_flip(
+        "CT1 = -0.05",
+        inflow,
+        &SimConfig {
+            duration: 6.0,
+            ..SimConfig::default()
+        },
+    );
+}
+
+/// The schedule against MODEL.md's hover `B`: a rotor's pitch acceleration
+/// is `b_M = l k n_h / Jy`, so `+-dn` on front and rear gives `4 b_M dn`, and
+/// one turn in `2 T` needs `alpha = 2 pi / T^2`.
+#[test]
+fn schedule_is_one_turn_by_the_closed_form() {
+    for (m, rate) in [(1.2, 200.0), (2.0, 250.0), (1.2, 30.0)] {
+        let p = QuadrotorParams {
+            m,
+            ..QuadrotorParams::default()
+        };
+        let s = schedule(p, rate);
+        let k = p.rho * p.d.powi(4) * p.ct0;
+        let n_h = (p.m * p.g / (4.0 * k)).sqrt();
+        let half = s.pitch_down - s.pitch_up;
+        assert!((s.end - s.pitch_down - half).abs() < 1e-12);
+        let alpha = 2.0 * PI / (half * half);
+        assert!((s.pitch_acceleration - alpha).abs() < 1e-9 * alpha);
+        let dn = alpha * p.jy / (4.0 * p.l * k * n_h);
+        assert!(
+            (s.differential - dn).abs() < 1e-9 * dn,
+            "{} vs {dn}",
+            s.differential
+        );
+        assert!((s.mean_speed - n_h).abs() < 1e-12 * n_h);
+        assert!((s.boost_speed - 2f64.sqrt() * n_h).abs() < 1e-12 * n_h);
+        // every boundary is a whole number of controller periods
+        for b in [s.start, s.pitch_up, s.pitch_down, s.end] {
+            let periods = b * rate;
+            assert!(
+                (periods - periods.round()).abs() < 1e-9,
+                "{b} s at {rate} Hz"
+            );
+        }
+        // the half turn takes about 0.3 s, rounded to periods
+        assert!((half - 0.3).abs() <= 0.5 / rate + 1e-12);
+    }
+}
+
+#[test]
+fn the_euler_model_cannot_fly_the_flip() {
+    let quad = Quadrotor::new(QuadrotorParams::default()).unwrap();
+    let err = run_scenario(&quad, Scenario::Flip, &SimConfig::default(), &mut |_| {}).unwrap_err();
+    assert!(
+        matches!(
+            err,
+            SimError::SingularScenario {
+                scenario: Scenario::Flip
+            }
+        ),
+        "{err}"
+    );
+    let text = err.to_string();
+    assert!(
+        text.contains("theta = 90 deg") && text.contains("quadrotor_quat"),
+        "{text}"
+    );
+
+    // nor with a controller of one's own: refused before the run
+    struct Hold;
+    impl Controller<12> for Hold {
+        fn command(&mut self, _: f64, _: &[f64; 12], _: &HoverReference) -> [f64; 4] {
+            [72.0; 4]
+        }
+    }
+    let err = run_scenario_with(
+        &quad,
+        &mut Hold,
+        Scenario::Flip,
+        &SimConfig::default(),
+        &mut |_| {},
+    )
+    .unwrap_err();
+    assert!(matches!(err, SimError::SingularScenario { .. }), "{err}");
+    assert!(Scenario::Flip.passes_gimbal_lock());
+    assert!(!Scenario::Step.passes_gimbal_lock() && !Scenario::HoverRecovery.passes_gimbal_lock());
+    assert_eq!(Scenario::Flip.initial_state(), [0.0; 12]);
+    assert_eq!("flip".parse::<Scenario>().unwrap(), Scenario::Flip);
+}
+
+/// `flip_pitch` against the attitudes it names: theta at zero roll, and past
+/// 90 deg where the Z-Y-X angles of the same attitude are (180, 180 - p, 180) deg.
+#[test]
+fn flip_pitch_is_continuous_through_the_vertical() {
+    use dronegen_sim::{flip_pitch, unwrapped_pitch};
+    for deg in [-80.0_f64, -10.0, 0.0, 45.0, 89.0] {
+        let mut x = [0.0; 12];
+        x[state::THETA] = deg.to_radians();
+        assert!((flip_pitch(&x).to_degrees() - deg).abs() < 1e-12);
+    }
+    let over = |p: f64| {
+        let mut x = [0.0; 12];
+        x[state::PHI] = PI;
+        x[state::THETA] = (180.0 - p).to_radians();
+        x[state::PSI] = PI;
+        x
+    };
+    assert!((flip_pitch(&over(120.0)).to_degrees() - 120.0).abs() < 1e-9);
+    // a full turn in 10 deg steps, each attitude through the quaternion
+    let states: Vec<[f64; 13]> = (0..=36)
+        .map(|k| {
+            let p = f64::from(k) * 10.0;
+            let mut x = [0.0; 12];
+            if p <= 90.0 || p >= 270.0 {
+                x[state::THETA] = p.to_radians();
+            } else {
+                x = over(p);
+            }
+            <[f64; 13]>::from_euler_state(&x)
+        })
+        .collect();
+    let pitch = unwrapped_pitch(states);
+    for (k, p) in pitch.iter().enumerate() {
+        assert!((p.to_degrees() - 10.0 * k as f64).abs() < 1e-9, "{k}: {p}");
+    }
+}
+
+#[test]
+fn the_flip_plot_shows_the_unwrapped_pitch() {
+    let config = SimConfig {
+        duration: 2.0,
+        ..SimConfig::default()
+    };
+    let t = flip(QuadrotorParams::default(), &config);
+    let path = format!("{}/flip.svg", env!("CARGO_TARGET_TMPDIR"));
+    dronegen_sim::plot_svg(&t, &path).unwrap();
+    let svg = std::fs::read_to_string(&path).unwrap();
+    for needle in ["attitude", "theta", "pitch (unwrapped)", "rotor speeds"] {
+        assert!(svg.contains(needle), "{needle}");
+    }
+}
