@@ -72,12 +72,35 @@ enum Command {
         #[command(flatten)]
         params: ParamArgs,
     },
-    /// A and B at the model's equilibrium: hover (quadrotor) or at rest with
-    /// u = [0, 0, -m g, 0, 0, 0] (rigid_body); a table, or JSON with --json.
+    /// A and B at a trim point: hover (default), steady flight (--velocity,
+    /// --climb, --yaw; Newton), or at rest with u = [0, 0, -m g, 0, 0, 0]
+    /// (rigid_body); with --dt also the discrete Ad, Bd (zero-order hold); a
+    /// table, or JSON with --json.
     Linearize {
-        /// `quadrotor` or `rigid_body`.
+        /// `quadrotor`, `quadrotor_quat` (A 13x13, the trim converted to a
+        /// quaternion) or `rigid_body`.
         model: String,
-        /// Print JSON {"model", "x", "u", "A", "B"} instead of tables.
+        /// Trim in steady rectilinear flight at this NED velocity, m/s.
+        #[arg(
+            long,
+            value_name = "VN,VE,VD",
+            allow_hyphen_values = true,
+            conflicts_with = "climb"
+        )]
+        velocity: Option<String>,
+        /// Trim in a steady vertical climb at this rate, m/s (positive up,
+        /// negative descends: the state's w is -RATE).
+        #[arg(long, value_name = "RATE", allow_hyphen_values = true)]
+        climb: Option<String>,
+        /// Heading of the trim, rad (steady-flight trim; default 0).
+        #[arg(long, value_name = "RAD", allow_hyphen_values = true)]
+        yaw: Option<String>,
+        /// Also print the discrete Ad, Bd of a zero-order hold over this
+        /// sample time, s (in addition to A and B).
+        #[arg(long, value_name = "DT", allow_hyphen_values = true)]
+        dt: Option<String>,
+        /// Print JSON {"model", "trim", "x", "u", "A", "B"} (with --dt also
+        /// "dt", "Ad", "Bd") instead of tables.
         #[arg(long)]
         json: bool,
         #[command(flatten)]
@@ -92,9 +115,14 @@ enum Command {
     },
     /// Simulate a scenario with the hover LQR in the loop; CSV and SVG output.
     Simulate {
-        /// `hover-recovery` or `step`.
+        /// `hover-recovery`, `step` or `flip` (a backflip through theta = 90
+        /// deg: quadrotor_quat only).
         #[arg(long, value_name = "NAME")]
         scenario: String,
+        /// `quadrotor` (Euler angles, 12 states) or `quadrotor_quat` (unit
+        /// quaternion, 13 states, renormalised after every step).
+        #[arg(long, value_name = "MODEL", default_value = "quadrotor")]
+        model: String,
         /// Simulated time, s.
         #[arg(
             long,
@@ -103,7 +131,7 @@ enum Command {
             allow_hyphen_values = true
         )]
         duration: String,
-        /// Write the trajectory as CSV (t, the 12 states, n1..n4) to this file.
+        /// Write the trajectory as CSV (t, the 12 or 13 states, n1..n4) to this file.
         #[arg(long, value_name = "FILE.csv")]
         out: Option<String>,
         /// Draw position, attitude and rotor speeds as SVG into this file.
@@ -155,14 +183,30 @@ fn run(cli: Cli, out: &mut dyn Write) -> Result<(), error::CliError> {
         ),
         Command::Linearize {
             model,
+            velocity,
+            climb,
+            yaw,
+            dt,
             json,
             params,
-        } => commands::linearize::run(&model, json, &params, out),
+        } => commands::linearize::run(
+            &commands::linearize::Options {
+                model: &model,
+                velocity: velocity.as_deref(),
+                climb: climb.as_deref(),
+                yaw: yaw.as_deref(),
+                dt: dt.as_deref(),
+                json,
+            },
+            &params,
+            out,
+        ),
         Command::Params { model, params } => {
             commands::params::run(model.as_deref().unwrap_or("quadrotor"), &params, out)
         }
         Command::Simulate {
             scenario,
+            model,
             duration,
             out: csv,
             plot,
@@ -173,6 +217,7 @@ fn run(cli: Cli, out: &mut dyn Write) -> Result<(), error::CliError> {
         } => commands::simulate::run(
             &commands::simulate::Options {
                 scenario: &scenario,
+                model: &model,
                 duration: &duration,
                 csv: csv.as_deref(),
                 plot: plot.as_deref(),

@@ -94,7 +94,12 @@ pub fn load<P: ParameterSet>(args: &ParamArgs) -> Result<P, CliError> {
 
 /// The model built from [`load`]ed parameters.
 pub fn load_model<M: DynamicsModel>(args: &ParamArgs) -> Result<M, CliError> {
-    let params = load::<M::Params>(args)?;
+    build_model(load::<M::Params>(args)?)
+}
+
+/// The model built from parameters already [`load`]ed (one airframe for two
+/// models: `quadrotor` and `quadrotor_quat`).
+pub fn build_model<M: DynamicsModel>(params: M::Params) -> Result<M, CliError> {
     M::new(params).map_err(|source| CliError::InvalidParams {
         model: <M::Params as ParameterSet>::MODEL,
         origin: "validated".to_string(),

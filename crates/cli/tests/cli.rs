@@ -538,8 +538,8 @@ fn bad_input_is_one_error_line_and_exit_2() {
             vec!["n3", "negative"],
         ),
         (
-            vec!["linearize", "quadrotor_quat"],
-            vec!["linearize does not support model `quadrotor_quat`"],
+            vec!["simulate", "--scenario", "step", "--model", "rigid_body"],
+            vec!["simulate does not support model `rigid_body`"],
         ),
         // not a number
         (

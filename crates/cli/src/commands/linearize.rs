@@ -1,106 +1,376 @@
-//! `dronegen linearize MODEL [--json]`: `A`, `B` at the model's equilibrium.
+//! `dronegen linearize MODEL [--velocity VN,VE,VD | --climb RATE] [--yaw RAD]
+//! [--dt DT] [--json]`: `A`, `B` at a trim point, and with `--dt` the discrete
+//! `Ad`, `Bd` as well.
+//!
+//! The trim point: hover in closed form by default; with `--velocity`,
+//! `--climb` or `--yaw`, the Newton trim of `dronegen_control::steady_trim`
+//! (`--climb RATE` is the vertical flight of `climb_trim`,
+//! `V^E = [0, 0, -RATE]`). `quadrotor_quat` is trimmed on the Euler-angle
+//! model of the same airframe and its state converted with the generated
+//! `euler_to_quaternion`; `rigid_body` has no trim solver and is linearized
+//! at rest.
+//!
+//! The discrete forms are built in [`discrete_forms`], one [`Discrete`] each:
+//! today the zero-order hold of the continuous `(A, B)`.
 
 use super::{ensure_finite, print_json, row_major};
 use crate::ParamArgs;
 use crate::error::CliError;
-use crate::input::Model;
-use crate::params_source::load_model;
+use crate::input::{Model, parse_number, parse_vector};
+use crate::params_source::{build_model, load};
 use crate::table::{format_number, matrix_table};
-use drone_dynamics::{Quadrotor, RigidBody, rotor, state, wrench};
+use drone_dynamics::nalgebra::SMatrix;
+use drone_dynamics::{
+    InputError, Num, NumList, Quadrotor, QuadrotorParams, QuadrotorQuat, RigidBody,
+    RigidBodyParams, quadrotor_quat, rotor, state, wrench,
+};
+use dronegen_control::{SteadyFlight, Trim, TrimOptions, discretize_zoh, steady_trim};
+use dronegen_sim::FlightState;
 use serde_json::json;
 use std::io::Write;
 
-/// The equilibrium and its Jacobians (flat, column-major), with input labels.
-struct Linearization {
-    x: [f64; 12],
+/// The subcommand's options, as typed.
+pub struct Options<'a> {
+    /// Model name.
+    pub model: &'a str,
+    /// `--velocity VN,VE,VD`, m/s (NED).
+    pub velocity: Option<&'a str>,
+    /// `--climb RATE`, m/s (positive up).
+    pub climb: Option<&'a str>,
+    /// `--yaw RAD`.
+    pub yaw: Option<&'a str>,
+    /// `--dt DT`, s.
+    pub dt: Option<&'a str>,
+    /// JSON instead of tables.
+    pub json: bool,
+}
+
+/// A trim point: the condition (`hover`, `steady` or `rest`, with the
+/// flight velocity and heading), `x`, `u`, and how well the solver met it.
+struct TrimPoint {
+    condition: &'static str,
+    velocity_ned: [f64; 3],
+    yaw: f64,
+    x: Vec<f64>,
     u: Vec<f64>,
-    a: [f64; 144],
-    b: Vec<f64>,
-    input_labels: &'static [&'static str],
+    iterations: usize,
+    residual: f64,
     description: String,
 }
 
-fn linearize(model: Model, params: &ParamArgs) -> Result<Linearization, CliError> {
-    let input = |source| CliError::Input {
+/// One discrete-time model `dx[k+1] = Ad dx[k] + Bd du[k]` about the trim:
+/// its JSON keys and table titles, matrices flat, column-major.
+struct Discrete {
+    a_key: &'static str,
+    b_key: &'static str,
+    a_title: String,
+    b_title: String,
+    a: Vec<f64>,
+    b: Vec<f64>,
+}
+
+/// The trim point with its continuous Jacobians (flat, column-major) and
+/// the discrete forms asked for.
+struct Linearization {
+    trim: TrimPoint,
+    state_labels: &'static [&'static str],
+    input_labels: &'static [&'static str],
+    a: Vec<f64>,
+    b: Vec<f64>,
+    discrete: Vec<Discrete>,
+}
+
+fn input_error(source: InputError) -> CliError {
+    CliError::Input {
         command: "linearize",
         source,
+    }
+}
+
+/// The zero-order hold of `(A, B)` (flat, column-major) over `dt`.
+fn zoh<const N: usize, const M: usize>(
+    a: &[f64],
+    b: &[f64],
+    dt: f64,
+) -> Result<Discrete, CliError> {
+    let (ad, bd) = discretize_zoh(
+        &SMatrix::<f64, N, N>::from_column_slice(a),
+        &SMatrix::<f64, N, M>::from_column_slice(b),
+        dt,
+    )
+    .map_err(|e| CliError::BadValue {
+        origin: "--dt".to_string(),
+        message: e.to_string(),
+    })?;
+    let dt = format_number(dt);
+    Ok(Discrete {
+        a_key: "Ad",
+        b_key: "Bd",
+        a_title: format!("Ad = e^(A dt), zero-order hold, dt = {dt} s"),
+        b_title: format!("Bd = int_0^dt e^(A s) ds B, zero-order hold, dt = {dt} s"),
+        a: ad.as_slice().to_vec(),
+        b: bd.as_slice().to_vec(),
+    })
+}
+
+/// The discrete forms of an `N`-state, `M`-input model at `dt` (none without
+/// `--dt`): the zero-order hold of the continuous `(A, B)`. A second form,
+/// such as the RK4 step's exact Jacobians `F = d x_next/dx`,
+/// `G = d x_next/du`, is one more [`Discrete`] pushed here, its matrices
+/// passed in by the model's branch of [`linearize`] the way `a` and `b` are.
+fn discrete_forms<const N: usize, const M: usize>(
+    a: &[f64],
+    b: &[f64],
+    dt: Option<f64>,
+) -> Result<Vec<Discrete>, CliError> {
+    let Some(dt) = dt else {
+        return Ok(Vec::new());
     };
+    Ok(vec![zoh::<N, M>(a, b, dt)?])
+}
+
+/// The quadrotor trim point of `flight` (hover without one) on the
+/// Euler-angle model, with `x` in the layout of `model`.
+fn quadrotor_trim(
+    model: Model,
+    quad: &Quadrotor,
+    flight: Option<SteadyFlight>,
+) -> Result<(Trim, TrimPoint), CliError> {
+    let trim = match flight {
+        Some(flight) => steady_trim(quad, &flight, &TrimOptions::default())?,
+        None => quad.hover_trim(),
+    };
+    let x = match model {
+        Model::QuadrotorQuat => {
+            <[f64; quadrotor_quat::state::LEN]>::from_euler_state(&trim.x).to_vec()
+        }
+        Model::Quadrotor | Model::RigidBody => trim.x.to_vec(),
+    };
+    let description = match flight {
+        Some(flight) => format!(
+            "{} in steady flight at V = {} m/s (NED), psi = {} rad: phi = {} rad, theta = {} rad, rotors [{}] rev/s (Newton: {} iterations, residual {:.1e})",
+            model.name(),
+            NumList(&flight.velocity_ned),
+            Num(flight.yaw),
+            format_number(trim.x[state::PHI]),
+            format_number(trim.x[state::THETA]),
+            trim.u.map(format_number).join(", "),
+            trim.iterations,
+            trim.residual,
+        ),
+        None => format!(
+            "{} at hover: level, at rest, psi = 0, every rotor at n_h = {} rev/s",
+            model.name(),
+            format_number(quad.params().hover_rotor_speed())
+        ),
+    };
+    let point = TrimPoint {
+        condition: if flight.is_some() { "steady" } else { "hover" },
+        velocity_ned: flight.map_or([0.0; 3], |f| f.velocity_ned),
+        yaw: flight.map_or(0.0, |f| f.yaw),
+        x,
+        u: trim.u.to_vec(),
+        iterations: trim.iterations,
+        residual: trim.residual,
+        description,
+    };
+    Ok((trim, point))
+}
+
+fn linearize(
+    model: Model,
+    flight: Option<SteadyFlight>,
+    dt: Option<f64>,
+    params: &ParamArgs,
+) -> Result<Linearization, CliError> {
     match model {
-        Model::QuadrotorQuat => Err(CliError::UnsupportedModel {
-            command: "linearize",
-            model: model.name(),
-            supported: "quadrotor, rigid_body",
-        }),
         Model::Quadrotor => {
-            let quad = load_model::<Quadrotor>(params)?;
-            let trim = quad.hover_trim();
-            let (a, b) = quad.checked_jacobians(&trim.x, &trim.u).map_err(input)?;
+            let quad = build_model::<Quadrotor>(load::<QuadrotorParams>(params)?)?;
+            let (trim, point) = quadrotor_trim(model, &quad, flight)?;
+            let (a, b) = quad
+                .checked_jacobians(&trim.x, &trim.u)
+                .map_err(input_error)?;
             Ok(Linearization {
-                x: trim.x,
-                u: trim.u.to_vec(),
-                a,
-                b: b.to_vec(),
+                trim: point,
+                state_labels: &state::LABELS,
                 input_labels: &rotor::LABELS,
-                description: format!(
-                    "quadrotor at hover: level, at rest, psi = 0, every rotor at n_h = {} rev/s",
-                    format_number(quad.params().hover_rotor_speed())
-                ),
+                discrete: discrete_forms::<{ state::LEN }, { rotor::COUNT }>(&a, &b, dt)?,
+                a: a.to_vec(),
+                b: b.to_vec(),
+            })
+        }
+        Model::QuadrotorQuat => {
+            // one airframe, validated once, for both attitude representations
+            let airframe = load::<QuadrotorParams>(params)?;
+            let quad = build_model::<Quadrotor>(airframe)?;
+            let quat = build_model::<QuadrotorQuat>(airframe)?;
+            let (trim, point) = quadrotor_trim(model, &quad, flight)?;
+            let x = <[f64; quadrotor_quat::state::LEN]>::from_euler_state(&trim.x);
+            let (a, b) = quat.checked_jacobians(&x, &trim.u).map_err(input_error)?;
+            Ok(Linearization {
+                trim: point,
+                state_labels: &quadrotor_quat::state::LABELS,
+                input_labels: &rotor::LABELS,
+                discrete: discrete_forms::<{ quadrotor_quat::state::LEN }, { rotor::COUNT }>(
+                    &a, &b, dt,
+                )?,
+                a: a.to_vec(),
+                b: b.to_vec(),
             })
         }
         Model::RigidBody => {
-            let body = load_model::<RigidBody>(params)?;
+            let body = build_model::<RigidBody>(load::<RigidBodyParams>(params)?)?;
             let p = body.params();
-            let x = [0.0; 12];
-            let mut u = [0.0; 6];
+            let x = [0.0; state::LEN];
+            let mut u = [0.0; wrench::LEN];
             u[wrench::Z] = -p.m * p.g;
-            let (a, b) = body.checked_jacobians(&x, &u).map_err(input)?;
+            let (xdot, a, b) = body
+                .checked_dynamics_and_jacobians(&x, &u)
+                .map_err(input_error)?;
             Ok(Linearization {
-                x,
-                u: u.to_vec(),
-                a,
-                b: b.to_vec(),
+                trim: TrimPoint {
+                    condition: "rest",
+                    velocity_ned: [0.0; 3],
+                    yaw: 0.0,
+                    x: x.to_vec(),
+                    u: u.to_vec(),
+                    iterations: 0,
+                    residual: xdot[state::U..]
+                        .iter()
+                        .fold(0.0, |worst: f64, v| worst.max(v.abs())),
+                    description: format!(
+                        "rigid_body at rest: level, psi = 0, u = [0, 0, -m g, 0, 0, 0] with -m g = {} N",
+                        format_number(u[wrench::Z])
+                    ),
+                },
+                state_labels: &state::LABELS,
                 input_labels: &wrench::LABELS,
-                description: format!(
-                    "rigid_body at rest: level, psi = 0, u = [0, 0, -m g, 0, 0, 0] with -m g = {} N",
-                    format_number(u[wrench::Z])
-                ),
+                discrete: discrete_forms::<{ state::LEN }, { wrench::LEN }>(&a, &b, dt)?,
+                a: a.to_vec(),
+                b: b.to_vec(),
             })
         }
     }
 }
 
+/// The steady flight of the flags (`None`: hover); `rigid_body` takes none.
+fn flight(model: Model, options: &Options<'_>) -> Result<Option<SteadyFlight>, CliError> {
+    let velocity = match (options.velocity, options.climb) {
+        (Some(v), _) => Some(parse_vector(
+            "--velocity",
+            v,
+            "the NED velocity",
+            &["v_n", "v_e", "v_d"],
+        )?),
+        (None, Some(rate)) => Some([0.0, 0.0, -parse_number("--climb", rate)?]),
+        (None, None) => None,
+    };
+    let yaw = options.yaw.map(|y| parse_number("--yaw", y)).transpose()?;
+    if model == Model::RigidBody {
+        let flag = [
+            ("--velocity", options.velocity),
+            ("--climb", options.climb),
+            ("--yaw", options.yaw),
+        ]
+        .into_iter()
+        .find_map(|(flag, value)| value.map(|_| flag));
+        if let Some(flag) = flag {
+            return Err(CliError::BadValue {
+                origin: flag.to_string(),
+                message: "rigid_body has no trim solver and is linearized at rest; flight conditions are for quadrotor and quadrotor_quat".to_string(),
+            });
+        }
+        return Ok(None);
+    }
+    Ok(match (velocity, yaw) {
+        (None, None) => None,
+        (velocity, yaw) => Some(SteadyFlight {
+            velocity_ned: velocity.unwrap_or([0.0; 3]),
+            yaw: yaw.unwrap_or(0.0),
+        }),
+    })
+}
+
+/// `--dt`: a positive, finite sample time.
+fn sample_time(dt: Option<&str>) -> Result<Option<f64>, CliError> {
+    let Some(text) = dt else {
+        return Ok(None);
+    };
+    let dt = parse_number("--dt", text)?;
+    if !(dt.is_finite() && dt > 0.0) {
+        return Err(CliError::BadValue {
+            origin: "--dt".to_string(),
+            message: format!(
+                "the sample time must be positive and finite, got {} s",
+                Num(dt)
+            ),
+        });
+    }
+    Ok(Some(dt))
+}
+
+/// The `trim` object of the JSON output.
+fn trim_json(trim: &TrimPoint) -> serde_json::Value {
+    json!({
+        "condition": trim.condition,
+        "velocity_ned": trim.velocity_ned,
+        "yaw": trim.yaw,
+        "iterations": trim.iterations,
+        "residual": trim.residual,
+    })
+}
+
 /// Runs the subcommand.
-pub fn run(
-    model: &str,
-    json: bool,
-    params: &ParamArgs,
-    out: &mut dyn Write,
-) -> Result<(), CliError> {
-    let model = Model::parse(model)?;
-    let lin = linearize(model, params)?;
+pub fn run(options: &Options<'_>, params: &ParamArgs, out: &mut dyn Write) -> Result<(), CliError> {
+    let model = Model::parse(options.model)?;
+    let dt = sample_time(options.dt)?;
+    let flight = flight(model, options)?;
+    let lin = linearize(model, flight, dt, params)?;
     ensure_finite("linearize", "A (column-major)", &lin.a)?;
     ensure_finite("linearize", "B (column-major)", &lin.b)?;
-    let nu = lin.input_labels.len();
-    let a = row_major(&lin.a, state::LEN, state::LEN);
-    let b = row_major(&lin.b, state::LEN, nu);
-    if json {
-        return print_json(
-            out,
-            &[
-                ("model", json!(model.name())),
-                ("x", json!(lin.x)),
-                ("u", json!(lin.u)),
-                ("A", json!(a)),
-                ("B", json!(b)),
-            ],
-        );
+    for d in &lin.discrete {
+        ensure_finite("linearize", &format!("{} (column-major)", d.a_key), &d.a)?;
+        ensure_finite("linearize", &format!("{} (column-major)", d.b_key), &d.b)?;
     }
-    let rows: Vec<String> = state::LABELS.iter().map(|l| format!("{l}_dot")).collect();
-    let text = format!(
+    let (nx, nu) = (lin.state_labels.len(), lin.input_labels.len());
+    if options.json {
+        let mut fields = vec![
+            ("model", json!(model.name())),
+            ("trim", trim_json(&lin.trim)),
+            ("x", json!(lin.trim.x)),
+            ("u", json!(lin.trim.u)),
+            ("A", json!(row_major(&lin.a, nx, nx))),
+            ("B", json!(row_major(&lin.b, nx, nu))),
+        ];
+        if let Some(dt) = dt {
+            fields.push(("dt", json!(dt)));
+        }
+        for d in &lin.discrete {
+            fields.push((d.a_key, json!(row_major(&d.a, nx, nx))));
+            fields.push((d.b_key, json!(row_major(&d.b, nx, nu))));
+        }
+        return print_json(out, &fields);
+    }
+    let rows: Vec<String> = lin
+        .state_labels
+        .iter()
+        .map(|l| format!("{l}_dot"))
+        .collect();
+    let mut text = format!(
         "{}\n\nA = d(xdot)/dx\n{}\nB = d(xdot)/du\n{}",
-        lin.description,
-        matrix_table(&rows, &state::LABELS, &a),
-        matrix_table(&rows, lin.input_labels, &b),
+        lin.trim.description,
+        matrix_table(&rows, lin.state_labels, &row_major(&lin.a, nx, nx)),
+        matrix_table(&rows, lin.input_labels, &row_major(&lin.b, nx, nu)),
     );
+    let next: Vec<String> = lin.state_labels.iter().map(|l| format!("{l}+")).collect();
+    for d in &lin.discrete {
+        text.push_str(&format!(
+            "\n{}\n{}\n{}\n{}",
+            d.a_title,
+            matrix_table(&next, lin.state_labels, &row_major(&d.a, nx, nx)),
+            d.b_title,
+            matrix_table(&next, lin.input_labels, &row_major(&d.b, nx, nu)),
+        ));
+    }
     out.write_all(text.as_bytes()).map_err(CliError::Stdout)
 }

@@ -1,11 +1,20 @@
-//! `dronegen simulate --scenario NAME ...`: a closed-loop run, CSV and SVG.
+//! `dronegen simulate --scenario NAME [--model MODEL] ...`: a closed-loop run,
+//! CSV and SVG.
+//!
+//! `--model quadrotor` (default) flies the Euler-angle model, `quadrotor_quat`
+//! the quaternion model (RK4, the quaternion renormalised after every step);
+//! the hover LQR is designed on the Euler model of the same airframe either
+//! way. The `flip` scenario needs the quaternion model.
 
 use crate::ParamArgs;
 use crate::error::CliError;
-use crate::input::parse_number;
-use crate::params_source::load_model;
-use drone_dynamics::Quadrotor;
-use dronegen_sim::{Progress, Scenario, SimConfig, SimError, plot_svg, run_scenario, write_csv};
+use crate::input::{Model, parse_number};
+use crate::params_source::{build_model, load, load_model};
+use drone_dynamics::{Quadrotor, QuadrotorParams, QuadrotorQuat};
+use dronegen_sim::{
+    FlightState, Progress, Scenario, SimConfig, SimError, Trajectory, plot_svg, run_scenario,
+    run_scenario_quaternion, write_csv,
+};
 use std::io::{BufWriter, Write};
 
 /// Runs of at least this many integration steps report progress on stderr.
@@ -15,6 +24,8 @@ pub const PROGRESS_MIN_STEPS: f64 = 20_000.0;
 pub struct Options<'a> {
     /// Scenario name.
     pub scenario: &'a str,
+    /// Model name.
+    pub model: &'a str,
     /// Simulated time, s.
     pub duration: &'a str,
     /// CSV output file.
@@ -29,7 +40,10 @@ pub struct Options<'a> {
     pub quiet: bool,
 }
 
-fn write_csv_file(path: &str, trajectory: &dronegen_sim::Trajectory) -> Result<(), CliError> {
+fn write_csv_file<const N: usize>(path: &str, trajectory: &Trajectory<N>) -> Result<(), CliError>
+where
+    [f64; N]: FlightState,
+{
     let io = |source| {
         CliError::Sim(SimError::Io {
             path: path.to_string(),
@@ -38,6 +52,47 @@ fn write_csv_file(path: &str, trajectory: &dronegen_sim::Trajectory) -> Result<(
     };
     let file = std::fs::File::create(path).map_err(io)?;
     write_csv(trajectory, BufWriter::new(file)).map_err(io)
+}
+
+/// Writes the files and the summary of a finished run; `extra` is appended
+/// to the summary line.
+fn report<const N: usize>(
+    scenario: Scenario,
+    trajectory: &Trajectory<N>,
+    extra: &str,
+    options: &Options<'_>,
+    out: &mut dyn Write,
+) -> Result<(), CliError>
+where
+    [f64; N]: FlightState,
+{
+    if let Some(path) = options.csv {
+        write_csv_file(path, trajectory)?;
+    }
+    if let Some(path) = options.plot {
+        plot_svg(trajectory, path)?;
+    }
+    let Some(last) = trajectory.last() else {
+        return Ok(());
+    };
+    let settled = match trajectory.settling_time(0.05, 0.5) {
+        Some(t) => format!("{t:.3} s"),
+        None => "not yet".to_string(),
+    };
+    writeln!(
+        out,
+        "{scenario}: t = {:.3} s, final position error {:.3e} m, attitude error {:.3e} deg, within 5 cm and 0.5 deg from {settled}{extra}",
+        last.t,
+        trajectory.position_error(last),
+        trajectory.attitude_error_deg(last),
+    )
+    .map_err(CliError::Stdout)?;
+    for (what, path) in [("csv", options.csv), ("plot", options.plot)] {
+        if let Some(path) = path {
+            writeln!(out, "{what}: {path}").map_err(CliError::Stdout)?;
+        }
+    }
+    Ok(())
 }
 
 /// Runs the subcommand; a summary goes to `out`, progress to stderr.
@@ -50,13 +105,13 @@ pub fn run(options: &Options<'_>, params: &ParamArgs, out: &mut dyn Write) -> Re
                 origin: "--scenario".to_string(),
                 message: e.to_string(),
             })?;
+    let model = Model::parse(options.model)?;
     let config = SimConfig {
         duration: parse_number("--duration", options.duration)?,
         dt: parse_number("--dt", options.dt)?,
         controller_rate: parse_number("--rate", options.rate)?,
         ..SimConfig::default()
     };
-    let quad = load_model::<Quadrotor>(params)?;
     let show = !options.quiet && config.duration / config.dt >= PROGRESS_MIN_STEPS;
     let mut progress = |p: Progress| {
         if show {
@@ -68,32 +123,33 @@ pub fn run(options: &Options<'_>, params: &ParamArgs, out: &mut dyn Write) -> Re
             );
         }
     };
-    let trajectory = run_scenario(&quad, scenario, &config, &mut progress)?;
-    if let Some(path) = options.csv {
-        write_csv_file(path, &trajectory)?;
-    }
-    if let Some(path) = options.plot {
-        plot_svg(&trajectory, path)?;
-    }
-    let Some(last) = trajectory.last() else {
-        return Ok(());
-    };
-    let settled = match trajectory.settling_time(0.05, 0.5) {
-        Some(t) => format!("{t:.3} s"),
-        None => "not yet".to_string(),
-    };
-    writeln!(
-        out,
-        "{scenario}: t = {:.3} s, final position error {:.3e} m, attitude error {:.3e} deg, within 5 cm and 0.5 deg from {settled}",
-        last.t,
-        trajectory.position_error(last),
-        trajectory.attitude_error_deg(last),
-    )
-    .map_err(CliError::Stdout)?;
-    for (what, path) in [("csv", options.csv), ("plot", options.plot)] {
-        if let Some(path) = path {
-            writeln!(out, "{what}: {path}").map_err(CliError::Stdout)?;
+    match model {
+        Model::Quadrotor => {
+            let quad = load_model::<Quadrotor>(params)?;
+            let trajectory = run_scenario(&quad, scenario, &config, &mut progress)?;
+            report(scenario, &trajectory, "", options, out)
         }
+        Model::QuadrotorQuat => {
+            let airframe = load::<QuadrotorParams>(params)?;
+            let quat = build_model::<QuadrotorQuat>(airframe)?;
+            let design = build_model::<Quadrotor>(airframe)?;
+            let trajectory =
+                run_scenario_quaternion(&quat, &design, scenario, &config, &mut progress)?;
+            let max_pitch = trajectory
+                .unwrapped_pitch()
+                .into_iter()
+                .fold(f64::NEG_INFINITY, f64::max);
+            let extra = format!(
+                "; max pitch {:.1} deg (unwrapped), | |q| - 1 | <= {:.1e}",
+                max_pitch.to_degrees(),
+                trajectory.max_quaternion_norm_error()
+            );
+            report(scenario, &trajectory, &extra, options, out)
+        }
+        Model::RigidBody => Err(CliError::UnsupportedModel {
+            command: "simulate",
+            model: model.name(),
+            supported: "quadrotor, quadrotor_quat",
+        }),
     }
-    Ok(())
 }
