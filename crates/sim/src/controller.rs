@@ -6,6 +6,40 @@
 //! implements it for both state layouts; a user's controller implements it
 //! for the layout it reads and runs in the same scenarios, with the same CSV
 //! and plot ([`run_scenario_with`](crate::run_scenario_with)).
+//!
+//! ```
+//! use drone_dynamics::{Quadrotor, QuadrotorParams, state};
+//! use dronegen_control::HoverReference;
+//! use dronegen_sim::{Controller, Scenario, SimConfig, plot_svg, run_scenario_with, write_csv};
+//!
+//! /// Altitude hold: the four rotors alike, PD on the height error.
+//! struct AltitudePd {
+//!     hover_speed: f64, // rev/s
+//! }
+//!
+//! impl Controller<12> for AltitudePd {
+//!     fn command(&mut self, _t: f64, x: &[f64; 12], reference: &HoverReference) -> [f64; 4] {
+//!         let too_low = x[state::P_D] - reference.position[2]; // m (NED: down is +)
+//!         let climb_rate = -x[state::W]; // m/s, level
+//!         let thrust = 1.0 + 1.5 * too_low - 1.0 * climb_rate; // in hover thrusts
+//!         [self.hover_speed * thrust.max(0.0).sqrt(); 4]
+//!     }
+//! }
+//!
+//! # fn main() -> Result<(), Box<dyn std::error::Error>> {
+//! let quad = Quadrotor::new(QuadrotorParams::default())?;
+//! let mut pd = AltitudePd { hover_speed: quad.params().hover_rotor_speed() };
+//! let run = run_scenario_with(&quad, &mut pd, Scenario::Step, &SimConfig::default(), &mut |_| {})?;
+//! let last = run.last().unwrap();
+//! assert!((last.x[state::P_D] + 1.0).abs() < 0.01); // 1 m up, as the step asks
+//! # let dir = std::env::temp_dir();
+//! # let (csv, svg) = (dir.join("dronegen-pd.csv"), dir.join("dronegen-pd.svg"));
+//! # let (csv, svg) = (csv.to_str().unwrap(), svg.to_str().unwrap());
+//! write_csv(&run, std::fs::File::create(csv)?)?;
+//! plot_svg(&run, svg)?;
+//! # Ok(())
+//! # }
+//! ```
 
 use crate::state::FlightState;
 use drone_dynamics::rotor;
