@@ -113,7 +113,9 @@ enum Command {
         #[command(flatten)]
         params: ParamArgs,
     },
-    /// Simulate a scenario with the hover LQR in the loop; CSV and SVG output.
+    /// Simulate a scenario with the hover LQR in the loop (for the flip: a
+    /// scripted backflip, then the LQR), on the Euler or the quaternion
+    /// model; CSV and SVG output.
     Simulate {
         /// `hover-recovery`, `step` or `flip` (a backflip through theta = 90
         /// deg: quadrotor_quat only).
