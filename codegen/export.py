@@ -14,6 +14,7 @@ import sys
 import casadi as ca
 
 import artifacts
+import discrete
 import forces
 import frames
 import models
@@ -32,6 +33,7 @@ from params import (
     ROTOR_SPEEDS,
     STATE,
     STATE_LABELS,
+    TIME_STEP,
     VELOCITY_BODY,
     VELOCITY_BODY_LABELS,
     VELOCITY_NED,
@@ -109,6 +111,51 @@ def _model_functions(dynamics, input_vector, parameters):
     ]
 
 
+def _step_functions(dynamics, state, input_vector, parameters):
+    """`step` and `step_and_jacobians` of one model (README tables): one RK4 step of `dynamics`."""
+    inputs = [
+        InputSpec("x", state), InputSpec("u", input_vector), InputSpec("params", parameters),
+        InputSpec("dt", TIME_STEP),
+    ]
+    n_states, n_inputs = len(state.labels), len(input_vector.labels)
+    x_next = OutputSpec(
+        "x_next",
+        "state after one RK4 step of length `dt`, same order and units as `x`",
+        state.labels, None,
+    )
+    F = OutputSpec(
+        "F",
+        f"Jacobian `F = d(x_next)/dx` ({n_states}x{n_states}): entry (i, j) is `d x_next_i / d x_j`",
+        state.labels, state.labels,
+    )
+    G = OutputSpec(
+        "G",
+        f"Jacobian `G = d(x_next)/du` ({n_states}x{n_inputs}): entry (i, j) is `d x_next_i / d u_j`",
+        state.labels, input_vector.labels,
+    )
+
+    def build_step(x, u, params, dt):
+        return [discrete.rk4_step(dynamics, x, u, params, dt)]
+
+    def build_all(x, u, params, dt):
+        x_next_expr = discrete.rk4_step(dynamics, x, u, params, dt)
+        return [x_next_expr, *discrete.step_jacobians(x_next_expr, x, u)]
+
+    return [
+        FunctionSpec("step", doc_lines(discrete.rk4_step), inputs, [x_next], build_step),
+        FunctionSpec(
+            "step_and_jacobians",
+            [
+                "`x_next` of `step` with its Jacobians `F = d(x_next)/dx` and `G = d(x_next)/du`,",
+                "common intermediates computed once.",
+                "",
+                *doc_lines(discrete.step_jacobians),
+            ],
+            inputs, [x_next, F, G], build_all,
+        ),
+    ]
+
+
 def rigid_body_model():
     functions = _model_functions(models.rigid_body_dynamics, WRENCH, RIGID_BODY_PARAMETERS)
     doc = [
@@ -122,6 +169,7 @@ def rigid_body_model():
 
 def quadrotor_model():
     functions = _model_functions(models.quadrotor_dynamics, ROTOR_SPEEDS, QUADROTOR_PARAMETERS)
+    functions += _step_functions(models.quadrotor_dynamics, STATE, ROTOR_SPEEDS, QUADROTOR_PARAMETERS)
     hover = [
         "",
         "At hover (`V = 0`, `omega = 0`, `phi = theta = 0`, `psi = 0`,",

@@ -45,7 +45,7 @@ HEADER = (
 
 
 def casadi_functions():
-    """The quadrotor's `dynamics`, `jacobians`, `dynamics_and_jacobians` as `casadi.Function`s named `quadrotor_*`."""
+    """Every function of the quadrotor IR (`dynamics`, ..., `step_and_jacobians`) as a `casadi.Function` named `quadrotor_*`."""
     model = export.quadrotor_model()
     assert model.name == MODEL, model.name
     return [build_casadi_function(spec._replace(name=f"{MODEL}_{spec.name}")) for spec in model.functions]

@@ -228,6 +228,11 @@ MASS_GRAVITY = Vector(
     "mass_gravity", "`[m, g]`: mass (kg) and gravitational acceleration (m/s^2)",
     "per_call", ("m", "g"), ("kg", "m/s^2"), (PARAM_DOCS["m"], PARAM_DOCS["g"]), None,
 )
+# The step length of the discrete-time functions (codegen/discrete.py): passed per call.
+TIME_STEP = Vector(
+    "time_step", "`[dt]`: length of one integration step (s), finite and positive",
+    "per_call", ("dt",), ("s",), ("Step length `dt` (s), finite and positive.",), None,
+)
 # The building blocks are stateless functions: every input is passed per call.
 BLOCK_PARAMETERS = QUADROTOR_PARAMETERS._replace(kind="per_call", defaults=None)
 

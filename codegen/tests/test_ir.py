@@ -43,6 +43,12 @@ EXPECTED = {
             ("jacobians", [("A", 12, 12), ("B", 12, 4)]),
             ("dynamics_and_jacobians", [("xdot", 12, 1), ("A", 12, 12), ("B", 12, 4)]),
         ]
+    } | {
+        name: ([("x", 12), ("u", 4), ("params", 17), ("dt", 1)], outs)
+        for name, outs in [
+            ("step", [("x_next", 12, 1)]),
+            ("step_and_jacobians", [("x_next", 12, 1), ("F", 12, 12), ("G", 12, 4)]),
+        ]
     },
     "blocks": {
         "rotation_earth_to_body": ([("euler", 3)], [("R", 3, 3)]),
@@ -97,15 +103,20 @@ def test_labels_and_units():
     for model in ("rigid_body", "quadrotor"):
         data = ir_files()[f"{model}.json"]
         for fn in data["functions"]:
-            x, u, params = resolved_inputs(data, fn)
+            x, u, params, *step = resolved_inputs(data, fn)
             assert (x["kind"], u["kind"], params["kind"]) == ("per_call", "per_call", "parameter")
+            if fn["name"].startswith("step"):
+                [dt] = step
+                assert (dt["kind"], dt["labels"], dt["units"]) == ("per_call", ["dt"], ["s"])
+            else:
+                assert step == []
             assert x["labels"] == STATE
             assert x["units"] == ["m"] * 3 + ["rad"] * 3 + ["m/s"] * 3 + ["rad/s"] * 3
             for out in fn["outputs"]:
                 assert out["row_labels"] == STATE
-                if out["name"] == "A":
+                if out["name"] in ("A", "F"):
                     assert out["col_labels"] == STATE
-                if out["name"] == "B":
+                if out["name"] in ("B", "G"):
                     assert out["col_labels"] == u["labels"]
     rb = ir_function("rigid_body", "dynamics")
     assert rb["inputs"][1]["labels"] == ["X", "Y", "Z", "L", "M", "N"]
@@ -151,9 +162,11 @@ def test_constant_tables_of_the_rotors():
 def random_inputs(fn, rng):
     """Random valid input vectors for an IR function, by input name."""
     a = random_airframe(rng)
+    params_input = next((inp for inp in fn["inputs"] if inp["name"] == "params"), None)
     make = {
         "x": lambda: random_state(rng),
-        "params": lambda: param_vector(a) if len(fn["inputs"][-1]["labels"]) == 17 else param_vector(a)[:6],
+        "params": lambda: param_vector(a) if len(params_input["labels"]) == 17 else param_vector(a)[:6],
+        "dt": lambda: [rng.uniform(1e-4, 0.05)],
         "euler": lambda: rng.uniform(-1.2, 1.2, 3),
         "velocity_body": lambda: rng.normal(0, 3, 3),
         "velocity_ned": lambda: rng.normal(0, 3, 3),

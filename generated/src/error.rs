@@ -68,7 +68,7 @@ pub enum ParamError {
     },
 }
 
-/// A state or input vector the checked evaluation APIs refuse.
+/// A state, input or step length the checked evaluation APIs refuse.
 #[derive(Clone, Copy, Debug, PartialEq, thiserror::Error)]
 pub enum InputError {
     /// A state entry is NaN or infinite.
@@ -109,5 +109,17 @@ pub enum InputError {
     SingularAttitude {
         /// The pitch angle (rad).
         theta: f64,
+    },
+    /// The step length `dt` of a discrete step is NaN or infinite.
+    #[error("step length dt = {} s is not finite", Num(*.dt))]
+    StepLengthNotFinite {
+        /// The offending step length (s).
+        dt: f64,
+    },
+    /// The step length `dt` of a discrete step is zero or negative.
+    #[error("step length dt = {} s must be positive", Num(*.dt))]
+    StepLengthNotPositive {
+        /// The offending step length (s).
+        dt: f64,
     },
 }

@@ -12,7 +12,10 @@
 //!   the parameter structs ([`QuadrotorParams`], [`RigidBodyParams`], with
 //!   `Default` = the derivation's default airframe) and shape constants.
 //! - [`Quadrotor`], [`RigidBody`]: validated parameters plus the generated
-//!   functions; what controllers hold.
+//!   functions; what controllers hold. Each has a discrete-time RK4 step with
+//!   its exact Jacobians `F = d x_next / dx`, `G = d x_next / du`
+//!   ([`Quadrotor::step_and_jacobians`], the [`DiscreteModel`] trait),
+//!   composed from the generated functions by the chain rule ([`discrete`]).
 //! - Hand-written: parameter validation (the physical rules), derived
 //!   constants ([`QuadrotorParams::hover_rotor_speed`]), the model types.
 //!
@@ -25,16 +28,19 @@
 
 pub use nalgebra;
 
+pub mod discrete;
 pub mod display;
 pub mod error;
 pub mod math;
 pub mod model;
 pub mod params;
+pub mod step;
 
 pub use display::{Num, NumList};
 pub use error::{InputError, ParamError};
 pub use model::{DynamicsModel, Quadrotor, RigidBody, SINGULAR_COS_THETA, Trim};
 pub use params::ParameterSet;
+pub use step::{DiscreteModel, check_step_length};
 
 // One module per `generated/ir/*.json`, written by build.rs.
 include!(concat!(env!("OUT_DIR"), "/models.rs"));

@@ -72,6 +72,42 @@ int quadrotor_dynamics_and_jacobians_work_bytes(casadi_int *sz_arg, casadi_int* 
 #define quadrotor_dynamics_and_jacobians_SZ_RES 3
 #define quadrotor_dynamics_and_jacobians_SZ_IW 0
 #define quadrotor_dynamics_and_jacobians_SZ_W 0
+int quadrotor_step(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem);
+int quadrotor_step_checkout(void);
+void quadrotor_step_release(int mem);
+void quadrotor_step_incref(void);
+void quadrotor_step_decref(void);
+casadi_int quadrotor_step_n_in(void);
+casadi_int quadrotor_step_n_out(void);
+casadi_real quadrotor_step_default_in(casadi_int i);
+const char* quadrotor_step_name_in(casadi_int i);
+const char* quadrotor_step_name_out(casadi_int i);
+const casadi_int* quadrotor_step_sparsity_in(casadi_int i);
+const casadi_int* quadrotor_step_sparsity_out(casadi_int i);
+int quadrotor_step_work(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w);
+int quadrotor_step_work_bytes(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w);
+#define quadrotor_step_SZ_ARG 4
+#define quadrotor_step_SZ_RES 1
+#define quadrotor_step_SZ_IW 0
+#define quadrotor_step_SZ_W 0
+int quadrotor_step_and_jacobians(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem);
+int quadrotor_step_and_jacobians_checkout(void);
+void quadrotor_step_and_jacobians_release(int mem);
+void quadrotor_step_and_jacobians_incref(void);
+void quadrotor_step_and_jacobians_decref(void);
+casadi_int quadrotor_step_and_jacobians_n_in(void);
+casadi_int quadrotor_step_and_jacobians_n_out(void);
+casadi_real quadrotor_step_and_jacobians_default_in(casadi_int i);
+const char* quadrotor_step_and_jacobians_name_in(casadi_int i);
+const char* quadrotor_step_and_jacobians_name_out(casadi_int i);
+const casadi_int* quadrotor_step_and_jacobians_sparsity_in(casadi_int i);
+const casadi_int* quadrotor_step_and_jacobians_sparsity_out(casadi_int i);
+int quadrotor_step_and_jacobians_work(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w);
+int quadrotor_step_and_jacobians_work_bytes(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w);
+#define quadrotor_step_and_jacobians_SZ_ARG 4
+#define quadrotor_step_and_jacobians_SZ_RES 3
+#define quadrotor_step_and_jacobians_SZ_IW 0
+#define quadrotor_step_and_jacobians_SZ_W 0
 void quadrotor_casadi_version(int* major, int* minor, int* patch);
 int quadrotor_casadi_int_size(void);
 int quadrotor_casadi_real_size(void);

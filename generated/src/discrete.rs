@@ -1,0 +1,141 @@
+//! One classical Runge-Kutta (RK4) step of `x_dot = f(x, u)` with its exact
+//! Jacobians, composed at run time from `f` and its stage Jacobians by the
+//! chain rule (docs/model.md "Discrete step"). Generic over the model: it
+//! needs only `(f, A, B)` at a point, so every model with a generated
+//! `dynamics_and_jacobians` has a step.
+//!
+//! With the input held over the step and `h = dt`:
+//!
+//! ```text
+//! k1 = f(x),  k2 = f(x + h/2 k1),  k3 = f(x + h/2 k2),  k4 = f(x + h k3)
+//! x_next = x + h/6 (k1 + 2 k2 + 2 k3 + k4)
+//! ```
+//!
+//! Stage `i` is evaluated at `X_i = x + c_i k_{i-1}` (`c = 0, h/2, h/2, h`),
+//! so its derivatives are `dk_i/dx = A_i (I + c_i dk_{i-1}/dx)` and
+//! `dk_i/du = A_i c_i dk_{i-1}/du + B_i`, with `A_i`, `B_i` the model's
+//! Jacobians at `(X_i, u)`; then `F = I + h/6 (dk1/dx + 2 dk2/dx + 2 dk3/dx
+//! + dk4/dx)` and `G = h/6 (dk1/du + 2 dk2/du + 2 dk3/du + dk4/du)`. The
+//! result is exact to rounding: the derivative of the computed step, not an
+//! approximation of it.
+//!
+//! Matrices are flat and column-major like the generated functions' (`A[row
+//! + N * col]`); their lengths are const parameters that the compiler infers
+//! from the arrays and checks against `N` when it compiles a call.
+
+/// `out += a * (c s)`: `a` is `N x N`, `s` and `out` are `N x (S / N)`.
+///
+/// A column of `s` that is entirely zero adds nothing and is skipped: exact,
+/// and a model's Jacobian has whole zero columns (the quadrotor's `f` does
+/// not depend on the position) that its tangents inherit. The test is per
+/// column, so the multiply-adds of a column stay one unrolled vector loop.
+#[inline]
+fn add_scaled_product<const N: usize, const NN: usize, const S: usize>(
+    out: &mut [f64; S],
+    a: &[f64; NN],
+    c: f64,
+    s: &[f64; S],
+) {
+    for (out_col, s_col) in out.chunks_exact_mut(N).zip(s.chunks_exact(N)) {
+        if s_col.iter().all(|&v| v == 0.0) {
+            continue;
+        }
+        for (a_col, &s_kj) in a.chunks_exact(N).zip(s_col) {
+            let cs = c * s_kj;
+            for (o, &a_ik) in out_col.iter_mut().zip(a_col) {
+                *o += a_ik * cs;
+            }
+        }
+    }
+}
+
+/// `acc += w * m`, entrywise.
+#[inline]
+fn accumulate<const L: usize>(acc: &mut [f64; L], w: f64, m: &[f64; L]) {
+    for (a, &v) in acc.iter_mut().zip(m) {
+        *a += w * v;
+    }
+}
+
+/// `x + c * k`.
+#[inline]
+fn offset<const N: usize>(x: &[f64; N], c: f64, k: &[f64; N]) -> [f64; N] {
+    core::array::from_fn(|i| x[i] + c * k[i])
+}
+
+/// `x + dt/6 (k1 + 2 k2 + 2 k3 + k4)`.
+#[inline]
+fn combine<const N: usize>(x: &[f64; N], dt: f64, k: [&[f64; N]; 4]) -> [f64; N] {
+    let sixth = dt / 6.0;
+    core::array::from_fn(|i| x[i] + sixth * (k[0][i] + 2.0 * k[1][i] + 2.0 * k[2][i] + k[3][i]))
+}
+
+/// One RK4 step of `x_dot = f(x)` (the input fixed inside `f`) of length `dt`.
+///
+/// The same operations in the same order as `crates/sim`'s integrator and
+/// as [`rk4_step_and_jacobians`]'s `x_next`, so all three return the same
+/// bits over the same `x_dot`.
+#[inline]
+#[must_use]
+pub fn rk4_step<const N: usize>(
+    f: impl Fn(&[f64; N]) -> [f64; N],
+    x: &[f64; N],
+    dt: f64,
+) -> [f64; N] {
+    let half = dt / 2.0;
+    let k1 = f(x);
+    let k2 = f(&offset(x, half, &k1));
+    let k3 = f(&offset(x, half, &k2));
+    let k4 = f(&offset(x, dt, &k3));
+    combine(x, dt, [&k1, &k2, &k3, &k4])
+}
+
+/// One RK4 step of `x_dot = f(x)` of length `dt` and its Jacobians
+/// `(x_next, F, G)`: `F = d x_next / dx` (`N x N`, `NN = N * N` entries) and
+/// `G = d x_next / du` (`N x NU`, `NG = N * NU` entries), flat column-major.
+///
+/// `f_jacobians(x)` is the model at a fixed input: `(x_dot, A, B)` with
+/// `A = d x_dot / dx` (`N x N`) and `B = d x_dot / du` (`N x NU`), flat
+/// column-major, as the generated `dynamics_and_jacobians` returns them. It
+/// is called four times; the chain rule through the stages costs at most
+/// `3 N^2 (N + NU)` multiply-adds on top. `x_next` is bit for bit
+/// [`rk4_step`]'s over the `x_dot` of `f_jacobians`.
+#[must_use]
+pub fn rk4_step_and_jacobians<const N: usize, const NN: usize, const NG: usize>(
+    f_jacobians: impl Fn(&[f64; N]) -> ([f64; N], [f64; NN], [f64; NG]),
+    x: &[f64; N],
+    dt: f64,
+) -> ([f64; N], [f64; NN], [f64; NG]) {
+    const {
+        assert!(NN == N * N, "A and F are N x N");
+        assert!(N > 0 && NG % N == 0, "B and G are N x NU");
+    };
+    let half = dt / 2.0;
+    let sixth = dt / 6.0;
+    // Stage 1 at x itself: dk1/dx = A1, dk1/du = B1.
+    let (k1, mut dk_dx, mut dk_du) = f_jacobians(x);
+    // F and G accumulate dt/6 * w_i * dk_i, with w = [1, 2, 2, 1]; F from the identity.
+    let mut f = [0.0; NN];
+    for diagonal in f.iter_mut().step_by(N + 1) {
+        *diagonal = 1.0;
+    }
+    let mut g = [0.0; NG];
+    accumulate(&mut f, sixth, &dk_dx);
+    accumulate(&mut g, sixth, &dk_du);
+    let mut k = [k1; 4];
+    for (stage, (c, weight)) in [(half, 2.0), (half, 2.0), (dt, 1.0)]
+        .into_iter()
+        .enumerate()
+    {
+        let (k_next, a, b) = f_jacobians(&offset(x, c, &k[stage]));
+        // dk/dx = A (I + c dk_prev/dx) and dk/du = B + A (c dk_prev/du).
+        let previous_dx = core::mem::replace(&mut dk_dx, a);
+        add_scaled_product::<N, NN, NN>(&mut dk_dx, &a, c, &previous_dx);
+        let previous_du = core::mem::replace(&mut dk_du, b);
+        add_scaled_product::<N, NN, NG>(&mut dk_du, &a, c, &previous_du);
+        accumulate(&mut f, sixth * weight, &dk_dx);
+        accumulate(&mut g, sixth * weight, &dk_du);
+        k[stage + 1] = k_next;
+    }
+    (combine(x, dt, [&k[0], &k[1], &k[2], &k[3]]), f, g)
+}
