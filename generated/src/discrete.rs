@@ -14,14 +14,19 @@
 //! Stage `i` is evaluated at `X_i = x + c_i k_{i-1}` (`c = 0, h/2, h/2, h`),
 //! so its derivatives are `dk_i/dx = A_i (I + c_i dk_{i-1}/dx)` and
 //! `dk_i/du = A_i c_i dk_{i-1}/du + B_i`, with `A_i`, `B_i` the model's
-//! Jacobians at `(X_i, u)`; then `F = I + h/6 (dk1/dx + 2 dk2/dx + 2 dk3/dx
-//! + dk4/dx)` and `G = h/6 (dk1/du + 2 dk2/du + 2 dk3/du + dk4/du)`. The
-//! result is exact to rounding: the derivative of the computed step, not an
-//! approximation of it.
+//! Jacobians at `(X_i, u)`; then
 //!
-//! Matrices are flat and column-major like the generated functions' (`A[row
-//! + N * col]`); their lengths are const parameters that the compiler infers
-//! from the arrays and checks against `N` when it compiles a call.
+//! ```text
+//! F = I + h/6 (dk1/dx + 2 dk2/dx + 2 dk3/dx + dk4/dx)
+//! G =     h/6 (dk1/du + 2 dk2/du + 2 dk3/du + dk4/du)
+//! ```
+//!
+//! The result is exact to rounding: the derivative of the computed step, not
+//! an approximation of it.
+//!
+//! Matrices are flat and column-major like the generated functions'
+//! (`A[row + N * col]`); their lengths are const parameters that the compiler
+//! infers from the arrays and checks against `N` when it compiles a call.
 
 /// `out += a * (c s)`: `a` is `N x N`, `s` and `out` are `N x (S / N)`.
 ///
@@ -138,4 +143,64 @@ pub fn rk4_step_and_jacobians<const N: usize, const NN: usize, const NG: usize>(
         k[stage + 1] = k_next;
     }
     (combine(x, dt, [&k[0], &k[1], &k[2], &k[3]]), f, g)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// `x_dot = A x + B u` with `A = [[0, 1], [-4, -0.5]]`, `B = [0, 2]`: RK4
+    /// is the degree-4 Taylor polynomial of `exp(h A)`, so `F = I + hA +
+    /// (hA)^2/2 + (hA)^3/6 + (hA)^4/24` and `G = h (I + hA/2 + (hA)^2/6 +
+    /// (hA)^3/24) B`, written out here with plain 2x2 products.
+    #[test]
+    fn linear_system_gives_the_taylor_polynomial() {
+        let a = [0.0, -4.0, 1.0, -0.5]; // column-major
+        let b = [0.0, 2.0];
+        let u = 0.3;
+        let f = |x: &[f64; 2]| {
+            let xdot = [
+                a[0] * x[0] + a[2] * x[1] + b[0] * u,
+                a[1] * x[0] + a[3] * x[1] + b[1] * u,
+            ];
+            (xdot, a, b)
+        };
+        let h = 0.1;
+        let mul = |p: &[f64; 4], q: &[f64; 4]| {
+            [
+                p[0] * q[0] + p[2] * q[1],
+                p[1] * q[0] + p[3] * q[1],
+                p[0] * q[2] + p[2] * q[3],
+                p[1] * q[2] + p[3] * q[3],
+            ]
+        };
+        let ha = a.map(|v| h * v);
+        let ha2 = mul(&ha, &ha);
+        let ha3 = mul(&ha2, &ha);
+        let ha4 = mul(&ha3, &ha);
+        let eye = [1.0, 0.0, 0.0, 1.0];
+        let expected_f: [f64; 4] =
+            core::array::from_fn(|i| eye[i] + ha[i] + ha2[i] / 2.0 + ha3[i] / 6.0 + ha4[i] / 24.0);
+        let series: [f64; 4] =
+            core::array::from_fn(|i| eye[i] + ha[i] / 2.0 + ha2[i] / 6.0 + ha3[i] / 24.0);
+        let expected_g = [
+            h * (series[0] * b[0] + series[2] * b[1]),
+            h * (series[1] * b[0] + series[3] * b[1]),
+        ];
+        let x = [0.7, -1.1];
+        let (x_next, big_f, big_g) = rk4_step_and_jacobians(f, &x, h);
+        for (got, want) in big_f
+            .iter()
+            .zip(&expected_f)
+            .chain(big_g.iter().zip(&expected_g))
+        {
+            assert!((got - want).abs() < 1e-15, "{big_f:?} {big_g:?}");
+        }
+        // The step of a linear system is linear: x_next = F x + G u.
+        for i in 0..2 {
+            let linear = big_f[i] * x[0] + big_f[i + 2] * x[1] + big_g[i] * u;
+            assert!((x_next[i] - linear).abs() < 1e-15, "{x_next:?}");
+        }
+        assert_eq!(rk4_step(|x| f(x).0, &x, h), x_next);
+    }
 }

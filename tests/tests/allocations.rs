@@ -71,6 +71,13 @@ fn evaluation_does_not_allocate() {
             black_box(quad.dynamics_and_jacobians(black_box(&x), black_box(&n)));
             black_box(quad.checked_dynamics(black_box(&x), black_box(&n)).ok());
             black_box(quad.hover_trim());
+            black_box(quad.step(black_box(&x), black_box(&n), black_box(0.01)));
+            black_box(quad.step_and_jacobians(black_box(&x), black_box(&n), black_box(0.01)));
+            black_box(
+                quad.checked_step_and_jacobians(black_box(&x), black_box(&n), 0.01)
+                    .ok(),
+            );
+            black_box(rigid.step_and_jacobians(black_box(&x), black_box(&w), black_box(0.01)));
             black_box(rigid.dynamics(black_box(&x), black_box(&w)));
             black_box(rigid.jacobians(black_box(&x), black_box(&w)));
             black_box(rigid.dynamics_and_jacobians(black_box(&x), black_box(&w)));

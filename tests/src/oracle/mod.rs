@@ -17,11 +17,14 @@
 //! - [`frames`]: rotations, Euler-rate kinematics, gravity, NED velocity;
 //! - [`rotors`]: thrust and torque, rotor forces and moments, drag, angular momentum;
 //! - [`rigid_body`]: the equations of motion and the `rigid_body` model;
-//! - [`quadrotor`]: the `quadrotor` model.
+//! - [`quadrotor`]: the `quadrotor` model;
+//! - [`discrete`]: one RK4 step of either model, whose Jacobians `F`, `G`
+//!   come from the same forward-mode AD.
 //!
 //! If the derivation changes on purpose, this module changes with it (and
 //! so does the Python tests' own reference, `codegen/tests/reference.py`).
 
+pub mod discrete;
 pub mod frames;
 pub mod params;
 pub mod quadrotor;

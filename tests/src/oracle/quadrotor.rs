@@ -3,6 +3,7 @@
 
 use nalgebra::{SMatrix, SVector};
 
+use super::discrete::rk4_step;
 use super::params::Airframe;
 use super::rigid_body::equations_of_motion;
 use super::rotors::{drag_force, rotor_angular_momentum, rotor_forces_moments};
@@ -38,6 +39,24 @@ pub fn linearization(
 ) -> (SVector<f64, 12>, SMatrix<f64, 12, 12>, SMatrix<f64, 12, 4>) {
     linearize(
         |x: &[Dual<VARIABLES>; 12], n: &[Dual<VARIABLES>; 4]| dynamics(x, n, p),
+        x,
+        n,
+    )
+}
+
+/// `(x_next, F, G)` of one RK4 step of [`dynamics`] of length `dt` (s), the
+/// input held, by forward-mode AD through the step ([`rk4_step`]).
+#[must_use]
+pub fn step_linearization(
+    x: &[f64; 12],
+    n: &[f64; 4],
+    p: &Airframe,
+    dt: f64,
+) -> (SVector<f64, 12>, SMatrix<f64, 12, 12>, SMatrix<f64, 12, 4>) {
+    linearize(
+        |x: &[Dual<VARIABLES>; 12], n: &[Dual<VARIABLES>; 4]| {
+            rk4_step(|z| dynamics(z, n, p), x, dt)
+        },
         x,
         n,
     )

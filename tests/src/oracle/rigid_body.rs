@@ -6,6 +6,7 @@
 
 use nalgebra::{SMatrix, SVector};
 
+use super::discrete::rk4_step;
 use super::frames::{Attitude, euler_rate_matrix_inverse, gravity_body, velocity_ned};
 use super::params::MassProperties;
 use super::vector::{Vec3, add, cross, inverse, mat_vec, sub, zero};
@@ -76,6 +77,24 @@ pub fn linearization(
 ) -> (SVector<f64, 12>, SMatrix<f64, 12, 12>, SMatrix<f64, 12, 6>) {
     linearize(
         |x: &[Dual<VARIABLES>; 12], u: &[Dual<VARIABLES>; 6]| dynamics(x, u, body),
+        x,
+        u,
+    )
+}
+
+/// `(x_next, F, G)` of one RK4 step of [`dynamics`] of length `dt` (s), the
+/// input held, by forward-mode AD through the step ([`rk4_step`]).
+#[must_use]
+pub fn step_linearization(
+    x: &[f64; 12],
+    u: &[f64; 6],
+    body: &MassProperties,
+    dt: f64,
+) -> (SVector<f64, 12>, SMatrix<f64, 12, 12>, SMatrix<f64, 12, 6>) {
+    linearize(
+        |x: &[Dual<VARIABLES>; 12], u: &[Dual<VARIABLES>; 6]| {
+            rk4_step(|z| dynamics(z, u, body), x, dt)
+        },
         x,
         u,
     )
