@@ -50,20 +50,39 @@ pub fn parse_vector<const N: usize>(
     what: &str,
     labels: &[&str; N],
 ) -> Result<[f64; N], CliError> {
+    parse_array(flag, text, what, labels)
+}
+
+/// Parses `v0,v1,...` given to `flag` into `T`, an array of exactly
+/// `labels.len()` numbers (for code generic over models, whose arrays are
+/// associated types).
+pub fn parse_array<T: for<'a> TryFrom<&'a [f64]>>(
+    flag: &str,
+    text: &str,
+    what: &str,
+    labels: &[&str],
+) -> Result<T, CliError> {
     let items: Vec<&str> = text.split(',').collect();
-    if items.len() != N {
-        return Err(CliError::BadValue {
-            origin: flag.to_string(),
-            message: format!(
-                "{what} expects {N} comma-separated values ({}), got {}",
-                labels.join(", "),
-                items.len()
-            ),
-        });
+    let wrong_length = || CliError::BadValue {
+        origin: flag.to_string(),
+        message: format!(
+            "{what} expects {} comma-separated values ({}), got {}",
+            labels.len(),
+            labels.join(", "),
+            items.len()
+        ),
+    };
+    if items.len() != labels.len() {
+        return Err(wrong_length());
     }
-    let mut values = [0.0; N];
+    let mut values = Vec::with_capacity(items.len());
     for (i, item) in items.iter().enumerate() {
-        values[i] = parse_number(&format!("{flag} value {i} ({})", labels[i]), item)?;
+        values.push(parse_number(
+            &format!("{flag} value {i} ({})", labels[i]),
+            item,
+        )?);
     }
-    Ok(values)
+    // `labels` has the array's length, so this converts; if a model's labels
+    // ever disagreed with its array, the message would still be the length's.
+    T::try_from(values.as_slice()).map_err(|_| wrong_length())
 }

@@ -1,4 +1,4 @@
-//! `dronegen`: evaluate, trim, linearize and simulate the generated drone models.
+//! `dronegen`: evaluate, step, trim, linearize and simulate the generated drone models.
 //!
 //! The interface is the stable contract of DESIGN.md ("The CLI contract").
 //! Every failure prints one line `error: ...` to stderr and exits with status 2
@@ -16,7 +16,8 @@ use std::io::Write;
 use std::process::ExitCode;
 
 /// Drone flight dynamics generated from a symbolic derivation: evaluate f, A
-/// and B, trim, linearize, print parameters, simulate the hover LQR.
+/// and B, one RK4 step with its Jacobians, trim, linearize, print parameters,
+/// simulate the hover LQR.
 #[derive(Debug, Parser)]
 #[command(name = "dronegen", version, about)]
 struct Cli {
@@ -47,6 +48,23 @@ enum Command {
         /// The inputs: n1..n4 in rev/s (quadrotor) or X,Y,Z,L,M,N (rigid_body).
         #[arg(long, value_name = "V0,...", allow_hyphen_values = true)]
         u: String,
+        #[command(flatten)]
+        params: ParamArgs,
+    },
+    /// One RK4 step of length --dt with the input held: x_next and its
+    /// Jacobians F = d x_next / dx, G = d x_next / du as JSON.
+    Step {
+        /// `quadrotor` or `rigid_body`.
+        model: String,
+        /// The 12 state values p_n,p_e,p_d,phi,theta,psi,u,v,w,p,q,r (SI, rad).
+        #[arg(long, value_name = "V0,...,V11", allow_hyphen_values = true)]
+        x: String,
+        /// The inputs, held over the step: n1..n4 in rev/s (quadrotor) or X,Y,Z,L,M,N (rigid_body).
+        #[arg(long, value_name = "V0,...", allow_hyphen_values = true)]
+        u: String,
+        /// Step length, s (finite, positive).
+        #[arg(long, value_name = "S", allow_hyphen_values = true)]
+        dt: String,
         #[command(flatten)]
         params: ParamArgs,
     },
@@ -139,6 +157,22 @@ fn run(cli: Cli, out: &mut dyn Write) -> Result<(), error::CliError> {
             u,
             params,
         } => commands::eval::run(&model, &x, &u, &params, out),
+        Command::Step {
+            model,
+            x,
+            u,
+            dt,
+            params,
+        } => commands::step::run(
+            &commands::step::Options {
+                model: &model,
+                x: &x,
+                u: &u,
+                dt: &dt,
+            },
+            &params,
+            out,
+        ),
         Command::Trim {
             w,
             velocity,

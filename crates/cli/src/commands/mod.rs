@@ -4,6 +4,7 @@ pub mod eval;
 pub mod linearize;
 pub mod params;
 pub mod simulate;
+pub mod step;
 pub mod trim;
 
 use crate::error::CliError;
