@@ -1,5 +1,6 @@
 //! The generated quadrotor functions against their anchors, one criterion
-//! group per quantity: `f`, `A_B` (both Jacobians), `f_A_B` (all three).
+//! group per quantity: `f`, `A_B` (both Jacobians), `f_A_B` (all three),
+//! and the RK4 step: `step` (`x_next`, `F`, `G`), `step_x` (`x_next`), see [`step`].
 //!
 //! - `rust_raw`: `drone_dynamics::quadrotor::*` over `&[f64; N]`;
 //! - `rust_model`: the same through `Quadrotor`'s methods;
@@ -33,7 +34,8 @@ use criterion::{BenchmarkGroup, Criterion, criterion_group, criterion_main};
 use drone_dynamics::quadrotor;
 use dronegen_bench::operating_point::Ring;
 use dronegen_bench::{
-    CasadiQuadrotor, OperatingPoint, finite_difference, forward_ad, reference, wrenfold_quadrotor,
+    CasadiQuadrotor, CasadiStep, OperatingPoint, finite_difference, forward_ad, reference,
+    wrenfold_quadrotor,
 };
 
 /// Keeps `out` observable without moving it.
@@ -145,6 +147,85 @@ fn dynamics_and_jacobians(c: &mut Criterion) {
     group.finish();
 }
 
+/// Step length of the `step` group (s): a typical control period.
+const STEP_DT: f64 = 0.01;
+
+/// One RK4 step of length [`STEP_DT`] with its Jacobians `F = d x_next / dx`,
+/// `G = d x_next / du` (group `step`), and the step alone (group `step_x`):
+///
+/// - `rust_model`: `Quadrotor::step_and_jacobians`, the generated
+///   `dynamics_and_jacobians` at the four stages and the chain rule at run
+///   time (the one the model types call); `Quadrotor::step` in `step_x`;
+/// - `rust_derived`: `quadrotor::step_and_jacobians_prepared`, the step and
+///   its Jacobians derived in CasADi and emitted as one function (its
+///   parameter work prepared once, as the model types do);
+///   `quadrotor::step_prepared` in `step_x`;
+/// - `casadi_c`: CasADi's C of that derivation, writing only the 102 + 48
+///   structural non-zeros of `F` and `G`;
+/// - `finite_diff`: RK4 over the generated `f`, `F` and `G` by central
+///   differences of the step: 1 + 2 * (12 + 4) steps, four `f` each;
+/// - `forward_ad`: forward AD through the oracle's RK4 step, four
+///   evaluations of the hand-written `f` on 16-wide duals.
+fn step(c: &mut Criterion) {
+    let point = OperatingPoint::new();
+    let params = point.param_array();
+    let prepared_step = quadrotor::prepare_step(&params);
+    let prepared_jacobians = quadrotor::prepare_step_and_jacobians(&params);
+    let mut casadi = CasadiStep::new(point.model.params()).expect("CasADi C metadata");
+    let model = &point.model;
+    let mut group = c.benchmark_group("step");
+    on_ring(&mut group, "rust_model", |x, u| {
+        consume(black_box(model).step_and_jacobians(x, u, black_box(STEP_DT)));
+    });
+    on_ring(&mut group, "rust_derived", |x, u| {
+        let dt = [black_box(STEP_DT)];
+        consume(quadrotor::step_and_jacobians_prepared(
+            x,
+            u,
+            &dt,
+            black_box(&prepared_jacobians),
+        ));
+    });
+    on_ring(&mut group, "casadi_c", |x, u| {
+        consume(
+            casadi
+                .step_and_jacobian_nonzeros(x, u, black_box(STEP_DT))
+                .expect("CasADi C call"),
+        );
+    });
+    on_ring(&mut group, "finite_diff", |x, u| {
+        consume(finite_difference::step_jacobians(
+            black_box(model),
+            x,
+            u,
+            black_box(STEP_DT),
+        ));
+    });
+    on_ring(&mut group, "forward_ad", |x, u| {
+        consume(forward_ad::step_and_jacobians(
+            x,
+            u,
+            black_box(model).params(),
+            black_box(STEP_DT),
+        ));
+    });
+    group.finish();
+    let mut group = c.benchmark_group("step_x");
+    on_ring(&mut group, "rust_model", |x, u| {
+        consume(black_box(model).step(x, u, black_box(STEP_DT)));
+    });
+    on_ring(&mut group, "rust_derived", |x, u| {
+        let dt = [black_box(STEP_DT)];
+        consume(quadrotor::step_prepared(
+            x,
+            u,
+            &dt,
+            black_box(&prepared_step),
+        ));
+    });
+    group.finish();
+}
+
 fn config() -> Criterion {
     // Sub-microsecond functions: short windows still give millions of
     // iterations, and the whole run stays near a minute on 2 cores.
@@ -156,6 +237,6 @@ fn config() -> Criterion {
 criterion_group! {
     name = anchors;
     config = config();
-    targets = dynamics, jacobians, dynamics_and_jacobians
+    targets = dynamics, jacobians, dynamics_and_jacobians, step
 }
 criterion_main!(anchors);

@@ -120,6 +120,11 @@ entry_points! {
     QUADROTOR_DYNAMICS_AND_JACOBIANS = "quadrotor_dynamics_and_jacobians"
 }
 
+entry_points! {
+    /// `quadrotor_step_and_jacobians(x, u, params, dt[1]) -> (x_next, F, G)`, sparse.
+    QUADROTOR_STEP_AND_JACOBIANS = "quadrotor_step_and_jacobians"
+}
+
 unsafe extern "C" {
     /// `sizeof(casadi_int)` the C file was compiled with.
     safe fn quadrotor_casadi_int_size() -> c_int;

@@ -19,6 +19,13 @@
 //!   no code with the derivation: the workspace tests' independent oracle
 //!   (`dronegen_tests::oracle`).
 //!
+//! The RK4 step with its Jacobians `F`, `G` (group `step`) is timed against
+//! the same kinds of anchor: CasADi's C of the CasADi-derived step
+//! ([`CasadiStep`]), the generated Rust of that derivation, central
+//! differences of the step over the generated `f`
+//! ([`finite_difference::step_jacobians`]) and forward AD through the
+//! oracle's step ([`forward_ad::step_and_jacobians`]).
+//!
 //! [`operating_point`] holds the flight conditions: one named point, and the
 //! ring of 64 varied points every benchmark cycles through.
 //! `tests/anchors_agree.rs` and `tests/wrenfold_agrees.rs` check that each
@@ -36,6 +43,7 @@
 #[allow(unsafe_code)]
 pub mod casadi;
 pub mod casadi_quadrotor;
+pub mod casadi_step;
 pub use dronegen_tests::dual;
 pub mod finite_difference;
 pub mod forward_ad;
@@ -46,6 +54,7 @@ pub mod wrenfold_quadrotor;
 
 pub use casadi::CasadiError;
 pub use casadi_quadrotor::CasadiQuadrotor;
+pub use casadi_step::CasadiStep;
 pub use dronegen_tests::{Dual, Scalar};
 pub use operating_point::OperatingPoint;
 pub use sparsity::Sparsity;

@@ -1,5 +1,6 @@
 //! Prints the last `cargo bench -p dronegen-bench` run as one Markdown table:
-//! a row per function (`f`, `A_B`, `f_A_B`), a column per implementation,
+//! a row per function (`f`, `A_B`, `f_A_B`, the RK4 step with and without
+//! its Jacobians), a column per implementation,
 //! each cell the median time per call and its ratio to CasADi's C in the
 //! same run. `make bench` runs it after the benchmarks.
 //!
@@ -22,11 +23,18 @@ use std::process::ExitCode;
 use serde_json::Value;
 
 /// Rows: criterion group, label.
-const FUNCTIONS: [(&str, &str); 3] = [("f", "`f`"), ("A_B", "`A_B`"), ("f_A_B", "`f_A_B`")];
+const FUNCTIONS: [(&str, &str); 5] = [
+    ("f", "`f`"),
+    ("A_B", "`A_B`"),
+    ("f_A_B", "`f_A_B`"),
+    ("step", "RK4 `step` + `F`, `G`"),
+    ("step_x", "RK4 `step`"),
+];
 
 /// Columns: benchmark name in `benches/anchors.rs`, label.
-const IMPLEMENTATIONS: [(&str, &str); 5] = [
+const IMPLEMENTATIONS: [(&str, &str); 6] = [
     ("rust_model", "ours (`Quadrotor`)"),
+    ("rust_derived", "ours, step derived in CasADi"),
     ("casadi_c", "CasADi C"),
     ("wrenfold", "wrenfold"),
     ("forward_ad", "forward AD"),
@@ -171,10 +179,10 @@ mod tests {
         let rows: Vec<&str> = table.lines().collect();
         assert_eq!(
             rows[2],
-            "| `f` | - | 200 ns (1.00x) | 150 ns (0.75x) | - | - |"
+            "| `f` | - | - | 200 ns (1.00x) | 150 ns (0.75x) | - | - |"
         );
-        assert_eq!(rows[3], "| `A_B` | 1234 ns | - | - | - | - |");
-        assert_eq!(rows[4], "| `f_A_B` | - | - | - | - | - |");
+        assert_eq!(rows[3], "| `A_B` | 1234 ns | - | - | - | - | - |");
+        assert_eq!(rows[4], "| `f_A_B` | - | - | - | - | - | - |");
     }
 
     #[test]
