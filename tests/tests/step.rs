@@ -475,3 +475,32 @@ fn bad_states_and_inputs_are_errors_with_a_good_step_length() {
         Err(InputError::StepLengthNotPositive { .. })
     ));
 }
+
+/// The README's example, compiled: an EKF's covariance prediction with the
+/// step's `F` keeps the covariance symmetric and grows the position
+/// uncertainty through the velocity's.
+#[test]
+fn ekf_covariance_prediction_as_in_the_readme() {
+    use drone_dynamics::ParamError;
+    use drone_dynamics::nalgebra::SMatrix;
+
+    fn predict_covariance(
+        p: &SMatrix<f64, 12, 12>,
+        q: &SMatrix<f64, 12, 12>,
+    ) -> Result<SMatrix<f64, 12, 12>, ParamError> {
+        let model = Quadrotor::new(QuadrotorParams::default())?;
+        let trim = model.hover_trim();
+        let (_x_next, f, _g) =
+            model.step_and_jacobian_matrices(&trim.x.into(), &trim.u.into(), 0.01);
+        Ok(f * p * f.transpose() + q)
+    }
+
+    let p = SMatrix::<f64, 12, 12>::identity();
+    let q = SMatrix::<f64, 12, 12>::identity() * 1e-6;
+    let predicted = predict_covariance(&p, &q).expect("valid defaults");
+    assert!((predicted - predicted.transpose()).amax() < 1e-15);
+    // p_n picks up about dt^2 of u's unit variance (F[p_n, u] is dt less
+    // the drag's dt^2 g Kc / 2): 1 + 1e-4 within 10 %, plus Q.
+    let var_pn = predicted[(state::P_N, state::P_N)];
+    assert!((var_pn - 1.0 - 1e-6 - 1e-4).abs() < 1e-5, "{var_pn}");
+}
