@@ -19,7 +19,8 @@ fn load() -> Option<Ir> {
     Some(dronegen_emit::parse(&json, "generated/ir/quadrotor.json").expect("the IR is valid"))
 }
 
-/// `x`, `u`, `params`: input 2 is fixed per model.
+/// `x`, `u`, `params` (and `dt` for the step functions): input 2 is fixed
+/// per model, the others are per call (an input past the list is per call).
 const PARAMETERS: [bool; 3] = [false, false, true];
 
 /// The default airframe of MODEL.md, in `params` order.
@@ -43,8 +44,9 @@ impl Xorshift {
 /// Varied points: attitudes within +-1.4 rad of level (away from the
 /// pitch singularity of Euler angles), speeds, rates, rotor speeds, and
 /// airframes around the default (with a product of inertia and thrust
-/// coefficients that are not zero).
-fn points(count: usize) -> Vec<[Vec<f64>; 3]> {
+/// coefficients that are not zero), and a step length `dt` of 1 to 20 ms
+/// for the functions that take one ([`inputs_of`]).
+fn points(count: usize) -> Vec<[Vec<f64>; 4]> {
     let mut rng = Xorshift(0x9e37_79b9_7f4a_7c15);
     (0..count)
         .map(|_| {
@@ -71,8 +73,21 @@ fn points(count: usize) -> Vec<[Vec<f64>; 3]> {
             params[12] = rng.uniform(-0.1, 0.1);
             params[14] = rng.uniform(-0.01, 0.01);
             params[15] = rng.uniform(-0.01, 0.01);
-            [x, u, params]
+            let dt = vec![rng.uniform(1e-3, 0.02)];
+            [x, u, params, dt]
         })
+        .collect()
+}
+
+/// The inputs of `function` at `point`: `x`, `u`, `params`, then `dt` if it takes one.
+fn inputs_of<'a>(
+    function: &dronegen_emit::ir::Function,
+    point: &'a [Vec<f64>; 4],
+) -> Vec<&'a [f64]> {
+    point
+        .iter()
+        .take(function.inputs().len())
+        .map(Vec::as_slice)
         .collect()
 }
 
@@ -187,6 +202,22 @@ fn quadrotor_operation_counts_before_and_after() {
         // Optimizing is deterministic.
         assert_eq!(opt::optimize(&program, &Options::default()), report.split);
     }
+    // The RK4 step composed in CasADi (IR op counts 807 and 9628): four
+    // stages, so four times the trigonometry of `dynamics`, as upper bounds.
+    for (name, per_call_total, recip) in [("step", 793, 4), ("step_and_jacobians", 9500, 8)] {
+        let (_, report) = report(&ir, name);
+        print(&report);
+        let per_call = Counts::of(&report.split.per_call);
+        assert_eq!(
+            (per_call.get("tan"), per_call.get("div")),
+            (0, 0),
+            "{name}: {per_call}"
+        );
+        assert!(per_call.get("recip") <= recip, "{name}: {per_call}");
+        assert_eq!(sin_cos_pairs(&report.split.per_call).len(), 12, "{name}");
+        assert!(per_call.total <= per_call_total, "{name}: {per_call}");
+        assert!(report.split.prepared_len <= 23, "{name}");
+    }
 }
 
 #[test]
@@ -197,7 +228,7 @@ fn quadrotor_lowering_is_the_printers_arithmetic_bit_for_bit() {
     for function in ir.functions() {
         let program = from_function(function, &PARAMETERS);
         for point in points(20) {
-            let slices: Vec<&[f64]> = point.iter().map(Vec::as_slice).collect();
+            let slices = inputs_of(function, &point);
             let dense = dronegen_emit::evaluate(function, &slices).expect("evaluates");
             let ours = opt::eval(&program, &slices);
             for (o, output) in function.outputs().iter().enumerate() {
@@ -223,7 +254,7 @@ fn quadrotor_optimized_split_is_within_the_bound() {
         let budget = Budget::of(&options);
         let (mut worst_ulps, mut worst_relative) = (0u64, 0f64);
         for point in points(500) {
-            let slices: Vec<&[f64]> = point.iter().map(Vec::as_slice).collect();
+            let slices = inputs_of(function, &point);
             let reference = opt::eval(&program, &slices);
             // Exact passes: every bit.
             assert_eq!(exact.eval(&slices), reference, "{}", function.name());
