@@ -73,10 +73,10 @@ pub trait DiscreteModel: DynamicsModel {
 
 /// The step methods and the [`DiscreteModel`] impl of a model type made by
 /// `model_type!` (its `dynamics`, `dynamics_and_jacobians` and `check`), whose
-/// generated module is `$module` with the state vector `state` and the input
+/// generated module is `$module` with the state vector `$state` and the input
 /// vector `$input`.
 macro_rules! discrete_step {
-    ($name:ident, $module:ident, input = $input:ident) => {
+    ($name:ident, $module:ident, state = $state:ident, input = $input:ident) => {
         impl $name {
             /// One classical RK4 step of length `dt` (s) with the input `u`
             /// held: `x_next = x + dt/6 (k1 + 2 k2 + 2 k3 + k4)` over
@@ -86,10 +86,10 @@ macro_rules! discrete_step {
             #[must_use]
             pub fn step(
                 &self,
-                x: &[f64; $module::state::LEN],
+                x: &[f64; $module::$state::LEN],
                 u: &[f64; $module::$input::LEN],
                 dt: f64,
-            ) -> [f64; $module::state::LEN] {
+            ) -> [f64; $module::$state::LEN] {
                 discrete::rk4_step(|x| self.dynamics(x, u), x, dt)
             }
 
@@ -101,13 +101,13 @@ macro_rules! discrete_step {
             #[must_use]
             pub fn step_and_jacobians(
                 &self,
-                x: &[f64; $module::state::LEN],
+                x: &[f64; $module::$state::LEN],
                 u: &[f64; $module::$input::LEN],
                 dt: f64,
             ) -> (
-                [f64; $module::state::LEN],
-                [f64; $module::state::LEN * $module::state::LEN],
-                [f64; $module::state::LEN * $module::$input::LEN],
+                [f64; $module::$state::LEN],
+                [f64; $module::$state::LEN * $module::$state::LEN],
+                [f64; $module::$state::LEN * $module::$input::LEN],
             ) {
                 discrete::rk4_step_and_jacobians(|x| self.dynamics_and_jacobians(x, u), x, dt)
             }
@@ -115,7 +115,7 @@ macro_rules! discrete_step {
             /// Checks a step's arguments: `dt` finite and positive
             /// ([`check_step_length`]), then `x` and `u` as [`Self::check`] does.
             pub fn check_step(
-                x: &[f64; $module::state::LEN],
+                x: &[f64; $module::$state::LEN],
                 u: &[f64; $module::$input::LEN],
                 dt: f64,
             ) -> Result<(), InputError> {
@@ -126,10 +126,10 @@ macro_rules! discrete_step {
             /// [`Self::step`] after [`Self::check_step`].
             pub fn checked_step(
                 &self,
-                x: &[f64; $module::state::LEN],
+                x: &[f64; $module::$state::LEN],
                 u: &[f64; $module::$input::LEN],
                 dt: f64,
-            ) -> Result<[f64; $module::state::LEN], InputError> {
+            ) -> Result<[f64; $module::$state::LEN], InputError> {
                 Self::check_step(x, u, dt)?;
                 Ok(self.step(x, u, dt))
             }
@@ -138,14 +138,14 @@ macro_rules! discrete_step {
             #[allow(clippy::type_complexity)] // the triple is the API: x_next, F, G
             pub fn checked_step_and_jacobians(
                 &self,
-                x: &[f64; $module::state::LEN],
+                x: &[f64; $module::$state::LEN],
                 u: &[f64; $module::$input::LEN],
                 dt: f64,
             ) -> Result<
                 (
-                    [f64; $module::state::LEN],
-                    [f64; $module::state::LEN * $module::state::LEN],
-                    [f64; $module::state::LEN * $module::$input::LEN],
+                    [f64; $module::$state::LEN],
+                    [f64; $module::$state::LEN * $module::$state::LEN],
+                    [f64; $module::$state::LEN * $module::$input::LEN],
                 ),
                 InputError,
             > {
@@ -158,13 +158,13 @@ macro_rules! discrete_step {
             #[allow(clippy::type_complexity)] // the triple is the API: x_next, F, G
             pub fn step_and_jacobian_matrices(
                 &self,
-                x: &SVector<f64, { $module::state::LEN }>,
+                x: &SVector<f64, { $module::$state::LEN }>,
                 u: &SVector<f64, { $module::$input::LEN }>,
                 dt: f64,
             ) -> (
-                SVector<f64, { $module::state::LEN }>,
-                SMatrix<f64, { $module::state::LEN }, { $module::state::LEN }>,
-                SMatrix<f64, { $module::state::LEN }, { $module::$input::LEN }>,
+                SVector<f64, { $module::$state::LEN }>,
+                SMatrix<f64, { $module::$state::LEN }, { $module::$state::LEN }>,
+                SMatrix<f64, { $module::$state::LEN }, { $module::$input::LEN }>,
             ) {
                 let (x_next, f, g) = self.step_and_jacobians(&(*x).into(), &(*u).into(), dt);
                 // Both sides are column-major, so the flat arrays are the storage.
@@ -177,11 +177,11 @@ macro_rules! discrete_step {
         }
 
         impl DiscreteModel for $name {
-            type State = [f64; $module::state::LEN];
+            type State = [f64; $module::$state::LEN];
             type Input = [f64; $module::$input::LEN];
-            type StateJacobian = [f64; $module::state::LEN * $module::state::LEN];
-            type InputJacobian = [f64; $module::state::LEN * $module::$input::LEN];
-            const STATE_LABELS: &'static [&'static str] = &$module::state::LABELS;
+            type StateJacobian = [f64; $module::$state::LEN * $module::$state::LEN];
+            type InputJacobian = [f64; $module::$state::LEN * $module::$input::LEN];
+            const STATE_LABELS: &'static [&'static str] = &$module::$state::LABELS;
             const INPUT_LABELS: &'static [&'static str] = &$module::$input::LABELS;
 
             fn step(&self, x: &Self::State, u: &Self::Input, dt: f64) -> Self::State {
@@ -219,5 +219,5 @@ macro_rules! discrete_step {
 }
 
 // One line per model type.
-discrete_step!(Quadrotor, quadrotor, input = rotor);
-discrete_step!(RigidBody, rigid_body, input = wrench);
+discrete_step!(Quadrotor, quadrotor, state = state, input = rotor);
+discrete_step!(RigidBody, rigid_body, state = state, input = wrench);
