@@ -7,9 +7,14 @@
 //! by the chain rule through the four stages ([`crate::discrete`]). The
 //! derivation also exports the same step derived in CasADi
 //! (`quadrotor::step`, `quadrotor::step_and_jacobians`); both are exact to
-//! rounding, and the composition is the faster one (docs/performance.md), so
-//! it is what the methods call. A model gets its step from one line at the end
-//! of this file.
+//! rounding (they agree to 1e-12 per column, `tests/tests/step.rs`), and the
+//! composition is about twice as fast (`crates/bench`, groups `step` and
+//! `step_x`; docs/performance.md): the derived function is one straight line
+//! of about 9500 scalar operations, larger than the instruction cache, where
+//! the composition runs the small fused `dynamics_and_jacobians` four times
+//! and the chain rule as dense column operations the compiler vectorizes.
+//! So the composition is what the methods call, and a model gets its step
+//! from one line at the end of this file.
 
 use nalgebra::{SMatrix, SVector};
 
@@ -62,7 +67,10 @@ pub trait DiscreteModel: DynamicsModel {
         dt: f64,
     ) -> Result<Self::State, InputError>;
     /// [`DiscreteModel::step_and_jacobians`] after checking `dt`, `x` and `u`.
-    #[allow(clippy::type_complexity)] // the triple is the API: x_next, F, G
+    #[allow(
+        clippy::type_complexity,
+        reason = "the triple is the API: x_next, F, G"
+    )]
     fn checked_step_and_jacobians(
         &self,
         x: &Self::State,
@@ -135,7 +143,6 @@ macro_rules! discrete_step {
             }
 
             /// [`Self::step_and_jacobians`] after [`Self::check_step`].
-            #[allow(clippy::type_complexity)] // the triple is the API: x_next, F, G
             pub fn checked_step_and_jacobians(
                 &self,
                 x: &[f64; $module::$state::LEN],
@@ -155,7 +162,6 @@ macro_rules! discrete_step {
 
             /// [`Self::step_and_jacobians`] on nalgebra vectors: `(x_next, F, G)`.
             #[must_use]
-            #[allow(clippy::type_complexity)] // the triple is the API: x_next, F, G
             pub fn step_and_jacobian_matrices(
                 &self,
                 x: &SVector<f64, { $module::$state::LEN }>,
