@@ -17,6 +17,11 @@
 //!   has a unit quaternion in place of the Euler angles, indexed by
 //!   [`quadrotor_quat::state`], and [`euler_to_quaternion`],
 //!   [`quaternion_to_euler`] convert between the two attitudes.
+//! - [`Quadrotor`], [`RigidBody`]: validated parameters plus the generated
+//!   functions; what controllers hold. Each has a discrete-time RK4 step with
+//!   its exact Jacobians `F = d x_next / dx`, `G = d x_next / du`
+//!   ([`Quadrotor::step_and_jacobians`], the [`DiscreteModel`] trait),
+//!   composed from the generated functions by the chain rule ([`discrete`]).
 //! - Hand-written: parameter validation (the physical rules), derived
 //!   constants ([`QuadrotorParams::hover_rotor_speed`]), the model types.
 //!
@@ -29,11 +34,13 @@
 
 pub use nalgebra;
 
+pub mod discrete;
 pub mod display;
 pub mod error;
 pub mod math;
 pub mod model;
 pub mod params;
+pub mod step;
 
 pub use display::{Num, NumList};
 pub use error::{InputError, ParamError};
@@ -42,6 +49,7 @@ pub use model::{
     SINGULAR_COS_THETA, Trim,
 };
 pub use params::ParameterSet;
+pub use step::{DiscreteModel, check_step_length};
 
 // One module per `generated/ir/*.json`, written by build.rs.
 include!(concat!(env!("OUT_DIR"), "/models.rs"));

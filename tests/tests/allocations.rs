@@ -87,6 +87,13 @@ fn evaluation_does_not_allocate() {
             );
             black_box(euler_to_quaternion(black_box(&euler)));
             black_box(quaternion_to_euler(black_box(&q)));
+            black_box(quad.step(black_box(&x), black_box(&n), black_box(0.01)));
+            black_box(quad.step_and_jacobians(black_box(&x), black_box(&n), black_box(0.01)));
+            black_box(
+                quad.checked_step_and_jacobians(black_box(&x), black_box(&n), 0.01)
+                    .ok(),
+            );
+            black_box(rigid.step_and_jacobians(black_box(&x), black_box(&w), black_box(0.01)));
             black_box(rigid.dynamics(black_box(&x), black_box(&w)));
             black_box(rigid.jacobians(black_box(&x), black_box(&w)));
             black_box(rigid.dynamics_and_jacobians(black_box(&x), black_box(&w)));

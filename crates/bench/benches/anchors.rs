@@ -1,15 +1,16 @@
 //! The generated quadrotor functions against their anchors, one criterion
-//! group per quantity: `f`, `A_B` (both Jacobians), `f_A_B` (all three).
+//! group per quantity: `f`, `A_B` (both Jacobians), `f_A_B` (all three),
+//! and the RK4 step: `step` (`x_next`, `F`, `G`), `step_x` (`x_next`), see [`step`].
 //!
 //! - `rust_raw`: `drone_dynamics::quadrotor::*` over `&[f64; N]`;
 //! - `rust_model`: the same through `Quadrotor`'s methods;
 //! - `casadi_c`: CasADi's C code (`-O3`) through FFI, writing only the 60 + 24
 //!   structural non-zeros of `A` and `B` into buffers it is handed, as CasADi
 //!   does (the Rust returns all 144 + 48 entries, zeros included);
-//! - `wrenfold`: wrenfold's generated Rust of docs/model.md, returning all entries
+//! - `wrenfold`: wrenfold's generated Rust of MODEL.md, returning all entries
 //!   like the generated Rust (`dynamics` and the fused `dynamics_and_jacobians`;
 //!   it has no function for `A` and `B` alone);
-//! - `handwritten`: `f` written by hand from docs/model.md, on `f64`;
+//! - `handwritten`: `f` written by hand from MODEL.md, on `f64`;
 //! - `finite_diff`: central differences, 2 * (12 + 4) calls of the generated `f`;
 //! - `forward_ad`: one evaluation of the hand-written `f` on 16-wide dual numbers.
 //!
@@ -145,6 +146,52 @@ fn dynamics_and_jacobians(c: &mut Criterion) {
     group.finish();
 }
 
+/// Step length of the `step` group (s): a typical control period.
+const STEP_DT: f64 = 0.01;
+
+/// One RK4 step of length [`STEP_DT`] with its Jacobians `F = d x_next / dx`,
+/// `G = d x_next / du` (group `step`), and the step alone (group `step_x`):
+///
+/// - `rust_model`: `Quadrotor::step_and_jacobians`, the generated
+///   `dynamics_and_jacobians` at the four stages and the chain rule at run
+///   time (the one the model types call); `Quadrotor::step` in `step_x`;
+/// (The step derived in CasADi and emitted as one function was measured
+/// too, about twice as slow: docs/performance.md.)
+/// - `finite_diff`: RK4 over the generated `f`, `F` and `G` by central
+///   differences of the step: 1 + 2 * (12 + 4) steps, four `f` each;
+/// - `forward_ad`: forward AD through the oracle's RK4 step, four
+///   evaluations of the hand-written `f` on 16-wide duals.
+fn step(c: &mut Criterion) {
+    let point = OperatingPoint::new();
+    let model = &point.model;
+    let mut group = c.benchmark_group("step");
+    on_ring(&mut group, "rust_model", |x, u| {
+        consume(black_box(model).step_and_jacobians(x, u, black_box(STEP_DT)));
+    });
+    on_ring(&mut group, "finite_diff", |x, u| {
+        consume(finite_difference::step_jacobians(
+            black_box(model),
+            x,
+            u,
+            black_box(STEP_DT),
+        ));
+    });
+    on_ring(&mut group, "forward_ad", |x, u| {
+        consume(forward_ad::step_and_jacobians(
+            x,
+            u,
+            black_box(model).params(),
+            black_box(STEP_DT),
+        ));
+    });
+    group.finish();
+    let mut group = c.benchmark_group("step_x");
+    on_ring(&mut group, "rust_model", |x, u| {
+        consume(black_box(model).step(x, u, black_box(STEP_DT)));
+    });
+    group.finish();
+}
+
 fn config() -> Criterion {
     // Sub-microsecond functions: short windows still give millions of
     // iterations, and the whole run stays near a minute on 2 cores.
@@ -156,6 +203,6 @@ fn config() -> Criterion {
 criterion_group! {
     name = anchors;
     config = config();
-    targets = dynamics, jacobians, dynamics_and_jacobians
+    targets = dynamics, jacobians, dynamics_and_jacobians, step
 }
 criterion_main!(anchors);

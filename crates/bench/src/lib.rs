@@ -19,6 +19,11 @@
 //!   no code with the derivation: the workspace tests' independent oracle
 //!   (`dronegen_tests::oracle`).
 //!
+//! The RK4 step with its Jacobians `F`, `G` (group `step`) is timed against
+//! central differences of the step over the generated `f`
+//! ([`finite_difference::step_jacobians`]) and forward AD through the
+//! oracle's step ([`forward_ad::step_and_jacobians`]).
+//!
 //! [`operating_point`] holds the flight conditions: one named point, and the
 //! ring of 64 varied points every benchmark cycles through.
 //! `tests/anchors_agree.rs` and `tests/wrenfold_agrees.rs` check that each
