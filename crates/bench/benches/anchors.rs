@@ -155,12 +155,13 @@ const STEP_DT: f64 = 0.01;
 /// - `rust_model`: `Quadrotor::step_and_jacobians`, the generated
 ///   `dynamics_and_jacobians` at the four stages and the chain rule at run
 ///   time (the one the model types call); `Quadrotor::step` in `step_x`;
-/// (The step derived in CasADi and emitted as one function was measured
-/// too, about twice as slow: docs/performance.md.)
 /// - `finite_diff`: RK4 over the generated `f`, `F` and `G` by central
 ///   differences of the step: 1 + 2 * (12 + 4) steps, four `f` each;
 /// - `forward_ad`: forward AD through the oracle's RK4 step, four
 ///   evaluations of the hand-written `f` on 16-wide duals.
+///
+/// (The step derived in CasADi and emitted as one function was measured
+/// too, about twice as slow: docs/performance.md.)
 fn step(c: &mut Criterion) {
     let point = OperatingPoint::new();
     let model = &point.model;
