@@ -7,7 +7,9 @@
 //! emitter knows nothing of what the model means: it writes the typed layer
 //! the metadata implies (index constants, labels, units, parameter structs,
 //! shape constants), one flat, allocation-free `pub fn` per IR function over
-//! fixed-size arrays, calling a configurable `math` module for
+//! fixed-size arrays (for a function with parameter inputs: a prepare step
+//! for the parameter-only work, the per-call part, and its lane-wise
+//! variant for many calls at once), calling a configurable `math` module for
 //! transcendental functions, and a `#[cfg(test)]` module proving every float
 //! literal round-trips bit for bit.
 //!
@@ -50,6 +52,7 @@ pub mod error;
 pub mod ir;
 
 mod eval;
+mod lanes;
 mod listing;
 mod literal;
 mod lower;

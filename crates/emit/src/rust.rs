@@ -9,6 +9,7 @@ use quote::{format_ident, quote};
 
 use crate::error::{EmitError, ErrorKind, Location};
 use crate::ir::{Function, Input, Output, VectorKind};
+use crate::lanes;
 use crate::literal;
 use crate::opt::{self, Id, Node, Program};
 use crate::validate::is_snake_case;
@@ -95,13 +96,14 @@ impl<'a> Emitter<'a> {
                         .function(&function.name)
                         .item(format!("input {position}, name"))
                 };
-                if is_local_name(&input.name) || input.name == PREPARED {
+                if is_local_name(&input.name) || RESERVED.contains(&input.name.as_str()) {
                     return Err(EmitError::new(
                         location(),
                         ErrorKind::InvalidIdentifier,
                         format!(
-                            "`{}` clashes with the emitter's local names `t0`, `t1`, ..., `prepared`",
-                            input.name
+                            "`{}` clashes with the emitter's local names `t0`, `t1`, ..., {}",
+                            input.name,
+                            RESERVED.map(|name| format!("`{name}`")).join(", ")
                         ),
                     ));
                 }
@@ -113,7 +115,8 @@ impl<'a> Emitter<'a> {
     /// The items of one IR function. With parameter inputs (vectors of kind
     /// `parameter`) and optimization on: `prepare_F` (the parameter-only
     /// values, computed once per model), `F_prepared` (the per-call part,
-    /// reading them), `F` (both: the stateless convenience) and
+    /// reading them), `F_lanes` (`F_prepared` for `N` calls at once, see
+    /// [`crate::lanes`]), `F` (the stateless convenience) and
     /// `F_PREPARED_LEN`. Otherwise one `pub fn F`.
     pub(crate) fn function(
         &mut self,
@@ -235,6 +238,17 @@ impl<'a> Emitter<'a> {
             Some(&len_name),
             &body,
         );
+        let lanes_item = self.lanes_item(
+            function,
+            &lanes::PerCall {
+                program: &split.per_call,
+                names: &names,
+                inputs: &per_call_inputs,
+                prepared_input: split.prepared_input(),
+                prepared_len: &len_name,
+                per_call_name: &prepared_name,
+            },
+        )?;
         let ops = [
             derived,
             format!(
@@ -254,6 +268,8 @@ impl<'a> Emitter<'a> {
             #prepare_item
 
             #per_call_item
+
+            #lanes_item
 
             #docs
             #[inline]
@@ -312,36 +328,11 @@ impl<'a> Emitter<'a> {
         let pairs = opt::sin_cos_pairs(program);
         let mut used = vec![false; names.len()];
         let mut statements = Vec::new();
-        // Constants are written where they are used, as literals; a negative
-        // one in parentheses, so that `a - -1.0` reads `a - (-1.0)`.
-        let mut literals: Vec<Option<(TokenStream, bool)>> = vec![None; program.nodes.len()];
-        for (id, node) in program.nodes.iter().enumerate() {
-            if let (Node::Const(bits), true) = (node, live.get(id).copied().unwrap_or(false)) {
-                let literal = self.float(*bits)?;
-                let negative = literal.to_string().starts_with('-');
-                if let Some(slot) = literals.get_mut(id) {
-                    *slot = Some((literal, negative));
-                }
-            }
-        }
-        let math = self.math.clone();
-        // `v`: a value where it stands alone (an argument, an array element);
-        // `t`: an operand of an operator, a negative literal in parentheses.
-        let v = |id: usize| -> TokenStream {
-            match literals.get(id) {
-                Some(Some((literal, _))) => literal.clone(),
-                _ => {
-                    let local = format_ident!("t{}", id);
-                    quote!(#local)
-                }
-            }
-        };
-        let t = |id: usize| -> TokenStream {
-            match literals.get(id) {
-                Some(Some((literal, true))) => quote!((#literal)),
-                _ => v(id),
-            }
-        };
+        let operands = Operands::new(self.literals_of(program, &live)?, |id| {
+            let local = format_ident!("t{}", id);
+            quote!(#local)
+        });
+        let (v, t) = (|id| operands.value(id), |id| operands.operand(id));
         // The inputs are read first; then the sines and cosines of inputs
         // (attitude angles), all in one call over lanes; then the rest in order.
         let batch = trig_batch(program, &live);
@@ -374,6 +365,7 @@ impl<'a> Emitter<'a> {
                 let arguments: Vec<TokenStream> =
                     batch.iter().map(|lane| v(lane.argument)).collect();
                 let n = Literal::usize_unsuffixed(batch.len());
+                let math = &self.math;
                 statements.push(quote! {
                     let ([#(#sines),*], [#(#cosines),*]): ([f64; #n], [f64; #n]) =
                         #math::sin_cos_lanes(&[#(#arguments),*]);
@@ -399,6 +391,7 @@ impl<'a> Emitter<'a> {
                         format_ident!("t{}", pair.cos),
                     );
                     let a = v(pair.argument);
+                    let math = &self.math;
                     statements.push(quote!(let (#s, #c): (f64, f64) = #math::sin_cos(#a);));
                 }
                 continue;
@@ -406,67 +399,17 @@ impl<'a> Emitter<'a> {
             let local = format_ident!("t{}", id);
             let value = match *node {
                 Node::Input { input, index } => {
-                    let name = names.get(input).ok_or_else(|| {
-                        EmitError::format(
-                            self.file,
-                            format!("input {input} has no name"),
-                            String::new(),
-                        )
-                    })?;
+                    let name = self.input_name(names, input)?;
                     if let Some(flag) = used.get_mut(input) {
                         *flag = true;
                     }
                     let index = Literal::usize_unsuffixed(index);
                     quote!(#name[#index])
                 }
-                Node::Const(_) => continue,
-                Node::Add(a, b) => {
-                    let (a, b) = (t(a), t(b));
-                    quote!(#a + #b)
-                }
-                Node::Sub(a, b) => {
-                    let (a, b) = (t(a), t(b));
-                    quote!(#a - #b)
-                }
-                Node::Mul(a, b) => {
-                    let (a, b) = (t(a), t(b));
-                    quote!(#a * #b)
-                }
-                Node::Div(a, b) => {
-                    let (a, b) = (t(a), t(b));
-                    quote!(#a / #b)
-                }
-                Node::Neg(a) => {
-                    let a = t(a);
-                    quote!(-#a)
-                }
-                Node::Recip(a) => {
-                    let a = t(a);
-                    quote!(1.0 / #a)
-                }
-                Node::Sin(a) => {
-                    let a = v(a);
-                    quote!(#math::sin(#a))
-                }
-                Node::Cos(a) => {
-                    let a = v(a);
-                    quote!(#math::cos(#a))
-                }
-                Node::Sign(a) => {
-                    // CasADi's sign: a zero keeps its sign, NaN falls through as NaN.
-                    let (a, bare) = (t(a), v(a));
-                    quote!(if #a > 0.0 { 1.0 } else if #a < 0.0 { -1.0 } else { #bare })
-                }
-                Node::Call1(op, a) => {
-                    let function = format_ident!("{}", op.name());
-                    let a = v(a);
-                    quote!(#math::#function(#a))
-                }
-                Node::Call2(op, a, b) => {
-                    let function = format_ident!("{}", op.name());
-                    let (a, b) = (v(a), v(b));
-                    quote!(#math::#function(#a, #b))
-                }
+                _ => match node_value(*node, &self.math, v, t) {
+                    Some(value) => value,
+                    None => continue,
+                },
             };
             statements.push(quote!(let #local: f64 = #value;));
         }
@@ -481,6 +424,46 @@ impl<'a> Emitter<'a> {
             statements,
             outputs,
         })
+    }
+
+    /// The name of input `input` among `names`.
+    pub(crate) fn input_name<'n>(
+        &self,
+        names: &'n [Ident],
+        input: usize,
+    ) -> Result<&'n Ident, EmitError> {
+        names.get(input).ok_or_else(|| {
+            EmitError::format(
+                self.file,
+                format!("input {input} has no name"),
+                String::new(),
+            )
+        })
+    }
+
+    /// The literal of each live constant of `program` (`None` elsewhere),
+    /// each remembered for the literal test, with whether it is negative.
+    pub(crate) fn literals_of(
+        &mut self,
+        program: &Program,
+        live: &[bool],
+    ) -> Result<Vec<Option<(TokenStream, bool)>>, EmitError> {
+        let mut literals: Vec<Option<(TokenStream, bool)>> = vec![None; program.nodes.len()];
+        for (id, node) in program.nodes.iter().enumerate() {
+            if let (Node::Const(bits), true) = (node, live.get(id).copied().unwrap_or(false)) {
+                let literal = self.float(*bits)?;
+                let negative = literal.to_string().starts_with('-');
+                if let Some(slot) = literals.get_mut(id) {
+                    *slot = Some((literal, negative));
+                }
+            }
+        }
+        Ok(literals)
+    }
+
+    /// The path of the `math` module.
+    pub(crate) fn math(&self) -> &syn::Path {
+        &self.math
     }
 
     /// A `#[cfg(test)]` module asserting that every float literal emitted so
@@ -523,6 +506,10 @@ fn is_local_name(name: &str) -> bool {
 /// The name of the prepared-values argument of `F_prepared`.
 const PREPARED: &str = "prepared";
 
+/// The names the emitted functions use besides `t0`, `t1`, ...: no input
+/// may have one of them.
+const RESERVED: [&str; 4] = [PREPARED, lanes::LANE, lanes::OUT, lanes::LANES];
+
 /// How much of the middle end [`crate::emit_with`] runs.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
 pub enum Optimization {
@@ -540,15 +527,15 @@ pub enum Optimization {
 
 /// One lane of the batched sine/cosine call: an input the program takes
 /// the sine or cosine (or both) of.
-struct BatchLane {
-    argument: Id,
-    sin: Option<Id>,
-    cos: Option<Id>,
+pub(crate) struct BatchLane {
+    pub(crate) argument: Id,
+    pub(crate) sin: Option<Id>,
+    pub(crate) cos: Option<Id>,
 }
 
 /// The live sines and cosines whose argument is an input, one lane per
 /// input, in the order of the inputs' nodes.
-fn trig_batch(program: &Program, live: &[bool]) -> Vec<BatchLane> {
+pub(crate) fn trig_batch(program: &Program, live: &[bool]) -> Vec<BatchLane> {
     let mut lanes: Vec<BatchLane> = Vec::new();
     for (id, node) in program.nodes.iter().enumerate() {
         if !live.get(id).copied().unwrap_or(false) {
@@ -581,6 +568,100 @@ fn trig_batch(program: &Program, live: &[bool]) -> Vec<BatchLane> {
     lanes
 }
 
+/// How a program's values are written where they are read: constants as
+/// literals (written where they are used, so that `a - -1.0` reads
+/// `a - (-1.0)`), every other value by `local(id)`.
+pub(crate) struct Operands<F> {
+    literals: Vec<Option<(TokenStream, bool)>>,
+    local: F,
+}
+
+impl<F: Fn(Id) -> TokenStream> Operands<F> {
+    /// `literals` from [`Emitter::literals_of`]; `local` writes a non-constant value.
+    pub(crate) fn new(literals: Vec<Option<(TokenStream, bool)>>, local: F) -> Self {
+        Operands { literals, local }
+    }
+
+    /// A value where it stands alone (an argument, an array element).
+    pub(crate) fn value(&self, id: Id) -> TokenStream {
+        match self.literals.get(id) {
+            Some(Some((literal, _))) => literal.clone(),
+            _ => (self.local)(id),
+        }
+    }
+
+    /// An operand of an operator: a negative literal in parentheses.
+    pub(crate) fn operand(&self, id: Id) -> TokenStream {
+        match self.literals.get(id) {
+            Some(Some((literal, true))) => quote!((#literal)),
+            _ => self.value(id),
+        }
+    }
+}
+
+/// The expression computing `node` from its operands (`v` writes an operand
+/// standing alone, `t` an operand of an operator); `None` for an input or
+/// a constant, which have no expression of their own. The one place that
+/// says which Rust operation each node is, for the per-call functions and
+/// their lane-wise variants alike.
+pub(crate) fn node_value(
+    node: Node,
+    math: &syn::Path,
+    v: impl Fn(Id) -> TokenStream,
+    t: impl Fn(Id) -> TokenStream,
+) -> Option<TokenStream> {
+    Some(match node {
+        Node::Input { .. } | Node::Const(_) => return None,
+        Node::Add(a, b) => {
+            let (a, b) = (t(a), t(b));
+            quote!(#a + #b)
+        }
+        Node::Sub(a, b) => {
+            let (a, b) = (t(a), t(b));
+            quote!(#a - #b)
+        }
+        Node::Mul(a, b) => {
+            let (a, b) = (t(a), t(b));
+            quote!(#a * #b)
+        }
+        Node::Div(a, b) => {
+            let (a, b) = (t(a), t(b));
+            quote!(#a / #b)
+        }
+        Node::Neg(a) => {
+            let a = t(a);
+            quote!(-#a)
+        }
+        Node::Recip(a) => {
+            let a = t(a);
+            quote!(1.0 / #a)
+        }
+        Node::Sin(a) => {
+            let a = v(a);
+            quote!(#math::sin(#a))
+        }
+        Node::Cos(a) => {
+            let a = v(a);
+            quote!(#math::cos(#a))
+        }
+        Node::Sign(a) => {
+            // CasADi's sign: a zero keeps its sign, NaN falls through as NaN.
+            let (a, bare) = (t(a), v(a));
+            quote!(if #a > 0.0 { 1.0 } else if #a < 0.0 { -1.0 } else { #bare })
+        }
+        Node::Call1(op, a) => {
+            let function = format_ident!("{}", op.name());
+            let a = v(a);
+            quote!(#math::#function(#a))
+        }
+        Node::Call2(op, a, b) => {
+            let function = format_ident!("{}", op.name());
+            let (a, b) = (v(a), v(b));
+            quote!(#math::#function(#a, #b))
+        }
+    })
+}
+
 /// The printed statements of a program and what they read.
 struct Body {
     names: Vec<Ident>,
@@ -603,7 +684,7 @@ impl Body {
 }
 
 /// `#[allow(non_snake_case)]` where a function or input name needs it.
-fn allow_case(function: &Function) -> TokenStream {
+pub(crate) fn allow_case(function: &Function) -> TokenStream {
     if is_snake_case(&function.name)
         && function
             .inputs
@@ -672,7 +753,7 @@ fn results(function: &Function, values: &[Vec<TokenStream>]) -> TokenStream {
 
 /// The array literal of one output: `values[k]` at structural non-zero `k`,
 /// `0.0` elsewhere, column-major.
-fn output_array(output: &Output, values: &[TokenStream]) -> TokenStream {
+pub(crate) fn output_array(output: &Output, values: &[TokenStream]) -> TokenStream {
     let mut entries: Vec<Option<&TokenStream>> = vec![None; output.len()];
     for (nonzero, value) in output.nonzeros.iter().zip(values) {
         let flat = nonzero.row + nonzero.col * output.rows;

@@ -1,7 +1,8 @@
 //! The emitted code compiles warning-free with `rustc -D warnings`, its
 //! literal test passes, and it computes exactly (bit for bit) what the
 //! reference evaluator computes: both use the same lowering and, here, the
-//! same `std` functions.
+//! same `std` functions. The lane-wise variants (`F_lanes`) compute, lane
+//! by lane, the bits of the same evaluator.
 //!
 //! Runs for the fixture and for each of the real IR files present in
 //! `generated/ir/`.
@@ -67,9 +68,95 @@ fn inputs_for(function: &dronegen_emit::ir::Function, seed: u64) -> Vec<Vec<f64>
     )
 }
 
+/// The lanes each emitted `F_lanes` is called with: not a power of two.
+const LANES: usize = 3;
+
+/// The inputs of lane `lane` of a call of `F_lanes`: per-call inputs of
+/// their own, the parameters of lane 0 (the lanes share the prepared values).
+fn lane_inputs(function: &dronegen_emit::ir::Function, seed: u64, lane: usize) -> Vec<Vec<f64>> {
+    let lane_seed = |lane: usize| seed.wrapping_add(1000 * (lane as u64 + 1));
+    let first = inputs_for(function, lane_seed(0));
+    inputs_for(function, lane_seed(lane))
+        .into_iter()
+        .zip(first)
+        .zip(function.inputs())
+        .map(|((own, first), input)| {
+            if input.vector().kind() == VectorKind::Parameter {
+                first
+            } else {
+                own
+            }
+        })
+        .collect()
+}
+
+/// An array expression of `values`, bit for bit.
+fn array_literal(values: &[f64]) -> String {
+    let entries: Vec<String> = values
+        .iter()
+        .map(|v| format!("f64::from_bits({:#x})", v.to_bits()))
+        .collect();
+    format!("[{}]", entries.join(", "))
+}
+
+/// Whether `code` has the lane-wise variant of `function`.
+fn has_lanes(code: &str, function: &dronegen_emit::ir::Function) -> bool {
+    code.contains(&format!("pub fn {}_lanes<", function.name()))
+}
+
+/// The driver lines calling `F_lanes::<LANES>` at the inputs of
+/// [`lane_inputs`] and printing every output of every lane.
+fn lanes_call(model: &str, function: &dronegen_emit::ir::Function, seed: u64) -> String {
+    let name = function.name();
+    let lanes: Vec<Vec<Vec<f64>>> = (0..LANES)
+        .map(|lane| lane_inputs(function, seed, lane))
+        .collect();
+    let mut per_call = Vec::new();
+    let mut parameters = Vec::new();
+    for (position, input) in function.inputs().iter().enumerate() {
+        if input.vector().kind() == VectorKind::Parameter {
+            parameters.push(format!("&{}", array_literal(&lanes[0][position])));
+        } else {
+            let rows: Vec<String> = lanes.iter().map(|l| array_literal(&l[position])).collect();
+            per_call.push(format!("&[{}]", rows.join(", ")));
+        }
+    }
+    let mut text = format!(
+        "    let prepared = {model}::prepare_{name}({});\n",
+        parameters.join(", ")
+    );
+    let mut outs = Vec::new();
+    for (index, output) in function.outputs().iter().enumerate() {
+        let _ = writeln!(
+            text,
+            "    let mut out{index} = [[0.0; {}]; {LANES}];",
+            output.len()
+        );
+        outs.push(format!("&mut out{index}"));
+    }
+    let out = if outs.len() == 1 {
+        outs.remove(0)
+    } else {
+        format!("({})", outs.join(", "))
+    };
+    let _ = writeln!(
+        text,
+        "    {model}::{name}_lanes::<{LANES}>({}, &prepared, {out});",
+        per_call.join(", ")
+    );
+    let _ = writeln!(text, "    for lane in 0..{LANES} {{");
+    for index in 0..function.outputs().len() {
+        let _ = writeln!(text, "        print(&out{index}[lane]);");
+    }
+    text.push_str("    }\n");
+    text
+}
+
 /// A `main.rs` that includes the emitted module and prints every output of
-/// every function at the inputs of [`inputs_for`], as bit patterns.
-fn driver(ir: &Ir, module_file: &Path) -> String {
+/// every function at the inputs of [`inputs_for`], as bit patterns; then,
+/// for every function with a lane-wise variant, every output of every lane
+/// at the inputs of [`lane_inputs`].
+fn driver(ir: &Ir, module_file: &Path, code: &str) -> String {
     let mut main = format!(
         "#![forbid(unsafe_code)]\n{MATH}{PRINT}\n#[allow(dead_code, reason = \"the driver calls the functions only; the library build checks the rest\")]\nmod {} {{ include!({:?}); }}\n\nfn main() {{\n",
         ir.model(),
@@ -99,6 +186,11 @@ fn driver(ir: &Ir, module_file: &Path) -> String {
             for index in 0..function.outputs().len() {
                 let _ = writeln!(main, "    print(&r.{index});");
             }
+        }
+    }
+    for (seed, function) in ir.functions().iter().enumerate() {
+        if has_lanes(code, function) {
+            main.push_str(&lanes_call(ir.model(), function, seed as u64));
         }
     }
     main.push_str("}\n");
@@ -221,7 +313,7 @@ fn check_with(ir: &Ir, optimization: Optimization) {
         check_library(ir, &dir, &code);
     }
     let main = dir.join("main.rs");
-    std::fs::write(&main, driver(ir, &module)).unwrap();
+    std::fs::write(&main, driver(ir, &module, &code)).unwrap();
 
     let program = dir.join("program");
     run(
@@ -283,6 +375,31 @@ fn check_with(ir: &Ir, optimization: Optimization) {
                 function.name(),
                 output.name()
             );
+        }
+    }
+    for (seed, function) in ir.functions().iter().enumerate() {
+        if !has_lanes(&code, function) {
+            continue;
+        }
+        for lane in 0..LANES {
+            let inputs = lane_inputs(function, seed as u64, lane);
+            let slices: Vec<&[f64]> = inputs.iter().map(Vec::as_slice).collect();
+            let expected = expected(function, optimization, &slices);
+            for (output, values) in function.outputs().iter().zip(expected) {
+                let line = lines.next().unwrap_or_default();
+                let want: Vec<String> = values
+                    .iter()
+                    .map(|v| format!("{:016x}", v.to_bits()))
+                    .collect();
+                assert_eq!(
+                    line,
+                    want.join(" "),
+                    "{}::{}_lanes lane {lane} output `{}` ({optimization:?}): compiled code and evaluator differ",
+                    ir.model(),
+                    function.name(),
+                    output.name()
+                );
+            }
         }
     }
     assert_eq!(lines.next(), None);

@@ -558,7 +558,7 @@ fn input_named_like_a_local_is_rejected_at_emission() {
     let message = dronegen_emit::emit(&ir).unwrap_err().to_string();
     assert_eq!(
         message,
-        "example.json: function `readme`, input 0, name: `t3` clashes with the emitter's local names `t0`, `t1`, ..., `prepared`"
+        "example.json: function `readme`, input 0, name: `t3` clashes with the emitter's local names `t0`, `t1`, ..., `prepared`, `lane`, `out`, `N`"
     );
     // `prepared` names the prepared values of the per-call functions.
     let mut value = common::example_value();

@@ -63,10 +63,17 @@ fn rigid_body_and_quadrotor_have_the_documented_signatures() {
                 "{all:?}"
             );
             assert!(all.iter().any(|s| s.starts_with(&format!("{function}_prepared(x:&[f64;12],u:&[f64;{u}],prepared:&[f64;{upper}_PREPARED_LEN])->"))), "{all:?}");
+            // ... and its lane-wise variant, N calls at once, writing into `out`.
+            assert!(all.iter().any(|s| s.starts_with(&format!("{function}_lanes(x:&[[f64;12];N],u:&[[f64;{u}];N],prepared:&[f64;{upper}_PREPARED_LEN],out:"))), "{all:?}");
         }
+        assert!(all.contains(&format!(
+            "dynamics_lanes(x:&[[f64;12];N],u:&[[f64;{u}];N],prepared:&[f64;DYNAMICS_PREPARED_LEN],out:&mut[[f64;12];N])"
+        )));
         let stateless: Vec<String> = all
             .iter()
-            .filter(|s| !s.starts_with("prepare_") && !s.contains("_prepared("))
+            .filter(|s| {
+                !s.starts_with("prepare_") && !s.contains("_prepared(") && !s.contains("_lanes(")
+            })
             .cloned()
             .collect();
         assert_eq!(

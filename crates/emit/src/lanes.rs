@@ -1,0 +1,288 @@
+//! The lane-wise variant of a per-call function: `F_lanes::<N>` evaluates
+//! `F_prepared` for `N` calls at once (sampling controllers roll out
+//! thousands of states), from one set of prepared values.
+//!
+//! The layout is the one that measured fastest (`docs/performance.md`):
+//! the calls' inputs as the caller holds them, an array of `N` input
+//! vectors (`x: &[[f64; 12]; N]`), the results written into an array of `N`
+//! output vectors (`out: &mut [[f64; 12]; N]`: returning it by value costs
+//! a zeroed copy per call), and the body one loop over the lanes whose
+//! iteration is the per-call code, which the compiler vectorises across the
+//! lanes, one vector operation per scalar one. The sines and cosines that
+//! the per-call code takes with one `sin_cos_lanes` call over its input
+//! angles are taken before the loop, one `sin_cos_lanes` call over the `N`
+//! lanes per angle; the prepared values are read once, before the loop.
+//!
+//! Each lane runs the per-call code's operations, on the same values, in
+//! the same order, so each lane's result is bit for bit what `F_prepared`
+//! returns for that call, given a `sin_cos_lanes` that computes every lane
+//! as `sin_cos` does (the contract of `dronegen-sincos`).
+
+use proc_macro2::{Ident, Literal, TokenStream};
+use quote::{format_ident, quote};
+
+use crate::error::EmitError;
+use crate::ir::Function;
+use crate::opt::{self, Id, Node, Program};
+use crate::rust::{Emitter, Operands, allow_case, doc_attrs, node_value, output_array, trig_batch};
+
+/// The loop variable over the lanes.
+pub(crate) const LANE: &str = "lane";
+/// The output argument.
+pub(crate) const OUT: &str = "out";
+/// The number of lanes, the const generic parameter.
+pub(crate) const LANES: &str = "N";
+
+/// What the lane-wise function is made of: the per-call program and how
+/// the per-call function reads it.
+pub(crate) struct PerCall<'a> {
+    /// The per-call part of the split.
+    pub(crate) program: &'a Program,
+    /// Input `i` of `program` is named `names[i]` (the last is `prepared`).
+    pub(crate) names: &'a [Ident],
+    /// The indices of the per-call inputs, in signature order.
+    pub(crate) inputs: &'a [usize],
+    /// The index of the prepared values among `program`'s inputs.
+    pub(crate) prepared_input: usize,
+    /// The length constant of the prepared values.
+    pub(crate) prepared_len: &'a Ident,
+    /// The per-call function (`F_prepared`), for the docs.
+    pub(crate) per_call_name: &'a Ident,
+}
+
+impl Emitter<'_> {
+    /// `F_lanes::<N>(inputs as arrays of N, prepared, out)`: the per-call
+    /// function of `function` on `N` calls at once.
+    pub(crate) fn lanes_item(
+        &mut self,
+        function: &Function,
+        per_call: &PerCall<'_>,
+    ) -> Result<TokenStream, EmitError> {
+        let program = per_call.program;
+        let names = per_call.names;
+        let live = program.live();
+        let is_live = |id: Id| live.get(id).copied().unwrap_or(false);
+        // The per-call code takes the sines and cosines of its input angles
+        // in one `sin_cos_lanes` call when there are several of them (and
+        // `sin_cos`, `sin`, `cos` otherwise): those, and only those, are
+        // taken over the lanes here, so each lane calls what it calls.
+        let batch = trig_batch(program, &live);
+        let batched: Vec<bool> = {
+            let mut flags = vec![false; program.nodes.len()];
+            if batch.len() > 1 {
+                for id in batch.iter().flat_map(|lane| [lane.sin, lane.cos]).flatten() {
+                    if let Some(flag) = flags.get_mut(id) {
+                        *flag = true;
+                    }
+                }
+            }
+            flags
+        };
+        let is_batched = |id: Id| batched.get(id).copied().unwrap_or(false);
+        let pairs = opt::sin_cos_pairs(program);
+
+        // What the loop reads: operands of its statements, and the outputs.
+        let mut read = vec![false; program.nodes.len()];
+        for (id, node) in program.nodes.iter().enumerate() {
+            if is_live(id) && !is_batched(id) {
+                for operand in node.operands() {
+                    if let Some(flag) = read.get_mut(operand) {
+                        *flag = true;
+                    }
+                }
+            }
+        }
+        for &id in program.outputs.iter().flatten() {
+            if let Some(flag) = read.get_mut(id) {
+                *flag = true;
+            }
+        }
+
+        let lane = format_ident!("{}", LANE);
+        let out = format_ident!("{}", OUT);
+        let lanes = format_ident!("{}", LANES);
+        let math = self.math().clone();
+        let operands = Operands::new(self.literals_of(program, &live)?, |id| {
+            let local = format_ident!("t{}", id);
+            if is_batched(id) {
+                quote!(#local[#lane])
+            } else {
+                quote!(#local)
+            }
+        });
+        let (v, t) = (|id| operands.value(id), |id| operands.operand(id));
+
+        let mut used = vec![false; names.len()];
+        // Input `input`, entry `index`, in lane `lane`.
+        let mut input_read = |input: usize, index: usize| -> Result<TokenStream, EmitError> {
+            let name = self.input_name(names, input)?;
+            if let Some(flag) = used.get_mut(input) {
+                *flag = true;
+            }
+            let index = Literal::usize_unsuffixed(index);
+            Ok(if input == per_call.prepared_input {
+                quote!(#name[#index])
+            } else {
+                quote!(#name[#lane][#index])
+            })
+        };
+
+        let mut before = Vec::new();
+        let mut inputs = Vec::new();
+        let mut statements = Vec::new();
+        for (id, node) in program.nodes.iter().enumerate() {
+            let Node::Input { input, index } = *node else {
+                continue;
+            };
+            if !read.get(id).copied().unwrap_or(false) {
+                continue;
+            }
+            let local = format_ident!("t{}", id);
+            let value = input_read(input, index)?;
+            let statement = quote!(let #local: f64 = #value;);
+            if input == per_call.prepared_input {
+                before.push(statement);
+            } else {
+                inputs.push(statement);
+            }
+        }
+        if batch.len() > 1 {
+            for angle in &batch {
+                let pick = |id: Option<Id>| match id {
+                    Some(id) => {
+                        let local = format_ident!("t{}", id);
+                        quote!(#local)
+                    }
+                    None => quote!(_),
+                };
+                let (sin, cos) = (pick(angle.sin), pick(angle.cos));
+                let Some(&Node::Input { input, index }) = program.nodes.get(angle.argument) else {
+                    continue;
+                };
+                let argument = input_read(input, index)?;
+                before.push(quote! {
+                    let (#sin, #cos): ([f64; #lanes], [f64; #lanes]) =
+                        #math::sin_cos_lanes(&::core::array::from_fn(|#lane| #argument));
+                });
+            }
+        }
+        for (id, node) in program.nodes.iter().enumerate() {
+            if !is_live(id) || is_batched(id) || matches!(node, Node::Input { .. }) {
+                continue;
+            }
+            if let Some(pair) = pairs.iter().find(|p| p.sin == id || p.cos == id) {
+                if pair.first() == id {
+                    let (s, c) = (
+                        format_ident!("t{}", pair.sin),
+                        format_ident!("t{}", pair.cos),
+                    );
+                    let a = v(pair.argument);
+                    statements.push(quote!(let (#s, #c): (f64, f64) = #math::sin_cos(#a);));
+                }
+                continue;
+            }
+            if let Some(value) = node_value(*node, &math, v, t) {
+                let local = format_ident!("t{}", id);
+                statements.push(quote!(let #local: f64 = #value;));
+            }
+        }
+        let writes: Vec<TokenStream> = function
+            .outputs
+            .iter()
+            .zip(&program.outputs)
+            .enumerate()
+            .map(|(position, (output, ids))| {
+                let values: Vec<TokenStream> = ids.iter().map(|&id| v(id)).collect();
+                let array = output_array(output, &values);
+                if function.outputs.len() == 1 {
+                    quote!(#out[#lane] = #array;)
+                } else {
+                    let position = Literal::usize_unsuffixed(position);
+                    quote!(#out.#position[#lane] = #array;)
+                }
+            })
+            .collect();
+
+        let mut arguments: Vec<TokenStream> = per_call
+            .inputs
+            .iter()
+            .filter_map(|&i| {
+                let input = function.inputs.get(i)?;
+                let name = names.get(i)?;
+                let len = Literal::usize_unsuffixed(input.len());
+                Some(quote!(#name: &[[f64; #len]; #lanes]))
+            })
+            .collect();
+        let prepared = self.input_name(names, per_call.prepared_input)?;
+        let prepared_len = per_call.prepared_len;
+        arguments.push(quote!(#prepared: &[f64; #prepared_len]));
+        let out_types: Vec<TokenStream> = function
+            .outputs
+            .iter()
+            .map(|output| {
+                let len = Literal::usize_unsuffixed(output.len());
+                quote!(&mut [[f64; #len]; #lanes])
+            })
+            .collect();
+        // One destination per output, as the per-call function returns one
+        // array per output; a tuple of three makes clippy's type complexity fire.
+        let (out_argument, allow_complexity) = match out_types.as_slice() {
+            [single] => (quote!(#out: #single), quote!()),
+            _ => (
+                quote!(#out: (#(#out_types),*)),
+                quote!(#[allow(
+                    clippy::type_complexity,
+                    reason = "one destination per output, as the per-call function returns them"
+                )]),
+            ),
+        };
+        arguments.push(out_argument);
+        let mut unused_inputs: Vec<usize> = per_call.inputs.to_vec();
+        unused_inputs.push(per_call.prepared_input);
+        let unused = unused_inputs
+            .iter()
+            .filter(|&&i| !used.get(i).copied().unwrap_or(false))
+            .filter_map(|&i| names.get(i))
+            .map(|arg| quote!(let _ = #arg;));
+
+        let name = format_ident!("{}_lanes", function.name);
+        let per_call_name = per_call.per_call_name;
+        let counts = opt::Counts::of(program);
+        let what = if let [_, _, ..] = function.outputs.as_slice() {
+            let names: Vec<String> = function
+                .outputs
+                .iter()
+                .enumerate()
+                .map(|(i, output)| format!("`{OUT}.{i}[k]` its `{}`", output.name))
+                .collect();
+            names.join(", ")
+        } else {
+            format!("`{OUT}[k]` its result")
+        };
+        let docs = doc_attrs(&[
+            format!(
+                "[`{per_call_name}`] for `{LANES}` calls at once: lane `k` (entry `k` of each input) is one call, {what}, bit for bit what [`{per_call_name}`] returns for it."
+            ),
+            String::new(),
+            "The loop over the lanes is the per-call code, which the compiler vectorises across the lanes; the sines and cosines of input angles come from one `sin_cos_lanes` call per angle over the lanes.".to_owned(),
+            String::new(),
+            format!("Per lane, optimized: {counts}."),
+        ]);
+        let allow_case = allow_case(function);
+        Ok(quote! {
+            #docs
+            #[inline]
+            #allow_case
+            #allow_complexity
+            pub fn #name<const #lanes: usize>(#(#arguments),*) {
+                #(#unused)*
+                #(#before)*
+                for #lane in 0..#lanes {
+                    #(#inputs)*
+                    #(#statements)*
+                    #(#writes)*
+                }
+            }
+        })
+    }
+}
