@@ -111,3 +111,18 @@ pub enum InputError {
         theta: f64,
     },
 }
+
+/// The slices of a batch call (`dynamics_batch`) differ in length: there
+/// must be one input and one output per state.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, thiserror::Error)]
+#[error(
+    "batch lengths differ: {states} states, {inputs} inputs, {outputs} outputs (one input and one output per state)"
+)]
+pub struct BatchLengthError {
+    /// Length of the state slice.
+    pub states: usize,
+    /// Length of the input slice.
+    pub inputs: usize,
+    /// Length of the output slice.
+    pub outputs: usize,
+}

@@ -12,7 +12,9 @@
 //!   the parameter structs ([`QuadrotorParams`], [`RigidBodyParams`], with
 //!   `Default` = the derivation's default airframe) and shape constants.
 //! - [`Quadrotor`], [`RigidBody`]: validated parameters plus the generated
-//!   functions; what controllers hold.
+//!   functions; what controllers hold. `dynamics_batch` evaluates many
+//!   states at once (sampling controllers), [`BATCH_LANES`] at a time
+//!   through the generated `dynamics_lanes`, bit for bit `dynamics` of each.
 //! - Hand-written: parameter validation (the physical rules), derived
 //!   constants ([`QuadrotorParams::hover_rotor_speed`]), the model types.
 //!
@@ -32,8 +34,8 @@ pub mod model;
 pub mod params;
 
 pub use display::{Num, NumList};
-pub use error::{InputError, ParamError};
-pub use model::{DynamicsModel, Quadrotor, RigidBody, SINGULAR_COS_THETA, Trim};
+pub use error::{BatchLengthError, InputError, ParamError};
+pub use model::{BATCH_LANES, DynamicsModel, Quadrotor, RigidBody, SINGULAR_COS_THETA, Trim};
 pub use params::ParameterSet;
 
 // One module per `generated/ir/*.json`, written by build.rs.

@@ -10,6 +10,9 @@ use crate::error::{InputError, ParamError};
 use crate::params::ParameterSet;
 use crate::{QuadrotorParams, RigidBodyParams, math, quadrotor, rigid_body, rotor, state};
 
+mod batch;
+pub use batch::BATCH_LANES;
+
 /// Below this `|cos(theta)|` the checked APIs report gimbal lock.
 pub const SINGULAR_COS_THETA: f64 = 1e-9;
 
