@@ -22,6 +22,12 @@
 //! CasADi's C writes into buffers it is handed, the Rust returns arrays by
 //! value, and neither should pay for moving a 1.6 kB result around.
 //!
+//! The `batch` group times `f` over the [`BATCH_LEN`] states of a [`Batch`]
+//! per iteration (the table divides by it): `rust_batch`,
+//! `Quadrotor::dynamics_batch` on the slices; `rust_model`,
+//! `Quadrotor::dynamics` once per state; `casadi_c`, CasADi's C once per
+//! state; all three writing into the same output slice.
+//!
 //! `make bench` runs this, then `bench_table` (`src/bin/bench_table.rs`)
 //! prints the medians side by side.
 
@@ -29,9 +35,9 @@ use std::hint::black_box;
 use std::time::Duration;
 
 use criterion::measurement::WallTime;
-use criterion::{BenchmarkGroup, Criterion, criterion_group, criterion_main};
+use criterion::{BenchmarkGroup, Criterion, Throughput, criterion_group, criterion_main};
 use drone_dynamics::quadrotor;
-use dronegen_bench::operating_point::Ring;
+use dronegen_bench::operating_point::{BATCH_LEN, Batch, Ring};
 use dronegen_bench::{
     CasadiQuadrotor, OperatingPoint, finite_difference, forward_ad, reference, wrenfold_quadrotor,
 };
@@ -145,6 +151,45 @@ fn dynamics_and_jacobians(c: &mut Criterion) {
     group.finish();
 }
 
+fn batch(c: &mut Criterion) {
+    let point = OperatingPoint::new();
+    let mut casadi = casadi(&point);
+    let model = &point.model;
+    let batch = Batch::new();
+    let (states, inputs) = (&batch.states, &batch.inputs);
+    let mut out = vec![[0.0; 12]; BATCH_LEN];
+    let mut group = c.benchmark_group("batch");
+    group.throughput(Throughput::Elements(BATCH_LEN as u64));
+    group.bench_function("rust_batch", |b| {
+        b.iter(|| {
+            black_box(model)
+                .dynamics_batch(black_box(states), black_box(inputs), &mut out)
+                .expect("one input and one output per state");
+            consume(&mut out);
+        });
+    });
+    group.bench_function("rust_model", |b| {
+        b.iter(|| {
+            let model = black_box(model);
+            for ((x, u), out) in states.iter().zip(inputs).zip(&mut out) {
+                *out = model.dynamics(black_box(x), black_box(u));
+            }
+            consume(&mut out);
+        });
+    });
+    group.bench_function("casadi_c", |b| {
+        b.iter(|| {
+            for ((x, u), out) in states.iter().zip(inputs).zip(&mut out) {
+                *out = casadi
+                    .dynamics(black_box(x), black_box(u))
+                    .expect("CasADi C call");
+            }
+            consume(&mut out);
+        });
+    });
+    group.finish();
+}
+
 fn config() -> Criterion {
     // Sub-microsecond functions: short windows still give millions of
     // iterations, and the whole run stays near a minute on 2 cores.
@@ -156,6 +201,6 @@ fn config() -> Criterion {
 criterion_group! {
     name = anchors;
     config = config();
-    targets = dynamics, jacobians, dynamics_and_jacobians
+    targets = dynamics, jacobians, dynamics_and_jacobians, batch
 }
 criterion_main!(anchors);

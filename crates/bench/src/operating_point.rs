@@ -4,7 +4,9 @@
 //! [`OperatingPoint`] is one named condition; [`Ring`] is [`RING_LEN`] of them,
 //! varied, that the benchmarks cycle through so that no anchor is timed on
 //! one state over and over (a branch predictor or a cache of the last result
-//! would flatter it), each anchor on the same sequence.
+//! would flatter it), each anchor on the same sequence. [`Batch`] is
+//! [`BATCH_LEN`] points of the same distribution, the states a batch
+//! evaluation (a sampling controller's rollouts) takes at once.
 
 use drone_dynamics::{Quadrotor, QuadrotorParams, state};
 
@@ -140,6 +142,13 @@ impl SplitMix64 {
     }
 }
 
+/// A state and rotor speeds drawn from the box of [`Ring`].
+fn random_point(random: &mut SplitMix64) -> ([f64; state::LEN], [f64; 4]) {
+    let x = STATE_SPREAD.map(|spread| random.uniform(-spread, spread));
+    let u = [(); 4].map(|()| random.uniform(ROTOR_SPEED_RANGE.0, ROTOR_SPEED_RANGE.1));
+    (x, u)
+}
+
 impl Ring {
     /// The ring (the same points on every call).
     #[must_use]
@@ -150,8 +159,7 @@ impl Ring {
         states[0] = STATE;
         inputs[0] = ROTOR_SPEEDS;
         for (x, u) in states.iter_mut().zip(&mut inputs).skip(1) {
-            *x = STATE_SPREAD.map(|spread| random.uniform(-spread, spread));
-            *u = [(); 4].map(|()| random.uniform(ROTOR_SPEED_RANGE.0, ROTOR_SPEED_RANGE.1));
+            (*x, *u) = random_point(&mut random);
         }
         Self {
             states,
@@ -175,6 +183,36 @@ impl Ring {
 }
 
 impl Default for Ring {
+    fn default() -> Self {
+        Self::new()
+    }
+}
+
+/// Number of points of a [`Batch`]: the states of one batch evaluation.
+pub const BATCH_LEN: usize = 1024;
+
+/// [`BATCH_LEN`] states and rotor speeds of [`Ring`]'s distribution (another
+/// seed), the same on every construction, as the slices a batch evaluation
+/// takes.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Batch {
+    /// The states.
+    pub states: Vec<[f64; state::LEN]>,
+    /// The rotor speeds, one per state.
+    pub inputs: Vec<[f64; 4]>,
+}
+
+impl Batch {
+    /// The batch (the same points on every call).
+    #[must_use]
+    pub fn new() -> Self {
+        let mut random = SplitMix64(0x5eed_d20e_ba7c_0001);
+        let (states, inputs) = (0..BATCH_LEN).map(|_| random_point(&mut random)).unzip();
+        Self { states, inputs }
+    }
+}
+
+impl Default for Batch {
     fn default() -> Self {
         Self::new()
     }
@@ -209,6 +247,26 @@ mod tests {
                 assert_eq!((x, u), (&expected.0, &expected.1), "lap {lap}, point {k}");
             }
         }
+    }
+
+    #[test]
+    fn batch_points_are_valid_and_distinct() {
+        let point = OperatingPoint::new();
+        let batch = Batch::new();
+        assert_eq!(batch, Batch::new(), "deterministic");
+        assert_eq!(
+            (batch.states.len(), batch.inputs.len()),
+            (BATCH_LEN, BATCH_LEN)
+        );
+        for (k, (x, u)) in batch.states.iter().zip(&batch.inputs).enumerate() {
+            assert!(Quadrotor::check(x, u).is_ok(), "point {k}: {x:?} {u:?}");
+            let xdot = point.model.dynamics(x, u);
+            assert!(xdot.iter().all(|v| v.is_finite()), "point {k}: {xdot:?}");
+        }
+        let mut sorted: Vec<u64> = batch.states.iter().map(|x| x[5].to_bits()).collect();
+        sorted.sort_unstable();
+        sorted.dedup();
+        assert_eq!(sorted.len(), BATCH_LEN, "every yaw angle differs");
     }
 
     #[test]

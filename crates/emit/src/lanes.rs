@@ -2,16 +2,33 @@
 //! `F_prepared` for `N` calls at once (sampling controllers roll out
 //! thousands of states), from one set of prepared values.
 //!
-//! The layout is the one that measured fastest (`docs/performance.md`):
-//! the calls' inputs as the caller holds them, an array of `N` input
-//! vectors (`x: &[[f64; 12]; N]`), the results written into an array of `N`
-//! output vectors (`out: &mut [[f64; 12]; N]`: returning it by value costs
-//! a zeroed copy per call), and the body one loop over the lanes whose
+//! The layout is the one that measured fastest: the calls' inputs as the
+//! caller holds them, an array of `N` input vectors (`x: &[[f64; 12]; N]`),
+//! the results written into an array of `N` output vectors
+//! (`out: &mut [[f64; 12]; N]`), and the body one loop over the lanes whose
 //! iteration is the per-call code, which the compiler vectorises across the
 //! lanes, one vector operation per scalar one. The sines and cosines that
 //! the per-call code takes with one `sin_cos_lanes` call over its input
 //! angles are taken before the loop, one `sin_cos_lanes` call over the `N`
 //! lanes per angle; the prepared values are read once, before the loop.
+//!
+//! Measured on the quadrotor's `dynamics` (1024 states, best of 500
+//! rounds, ns per state, x86-64 baseline (SSE2) / `-C target-cpu=x86-64-v3`
+//! (AVX2); CasADi's C once per state: 60 / 58, `dynamics_prepared` once per
+//! state: 36 / 35):
+//!
+//! | layout | N = 4 | 8 | 16 | 32 |
+//! |---|---:|---:|---:|---:|
+//! | this one | 31.7 / 23.5 | 27.6 / 18.3 | **25.7 / 16.5** | 26.6 / 16.3 |
+//! | the same, returning the array of results | | 34.5 / 25.6 | 30.1 / 20.6 | 28.6 / 19.5 |
+//! | structure of arrays (`x: &[[f64; N]; 12]`), transposed by the caller | 37.2 / 16.0 | 31.5 / 21.6 | 37.7 / 25.7 | |
+//! | structure of arrays, every value a `[f64; N]` (`core::array::from_fn`) | 30.8 / 26.0 | 34.1 / 32.5 | | |
+//! | `wide::f64x4` values | 29.0 / 17.6 | | | |
+//!
+//! The sines and cosines of the three angles alone take 17.9 / 12.5 ns of
+//! it. `wide` does not beat the loop the compiler vectorises (whose
+//! assembly has one `mulpd` per scalar product), so the code stays plain
+//! arrays of `f64`, no dependency, `no_std`.
 //!
 //! Each lane runs the per-call code's operations, on the same values, in
 //! the same order, so each lane's result is bit for bit what `F_prepared`
@@ -264,7 +281,12 @@ impl Emitter<'_> {
                 "[`{per_call_name}`] for `{LANES}` calls at once: lane `k` (entry `k` of each input) is one call, {what}, bit for bit what [`{per_call_name}`] returns for it."
             ),
             String::new(),
-            "The loop over the lanes is the per-call code, which the compiler vectorises across the lanes; the sines and cosines of input angles come from one `sin_cos_lanes` call per angle over the lanes.".to_owned(),
+            if batch.len() > 1 {
+                "The loop over the lanes is the per-call code, which the compiler vectorises across the lanes; the sines and cosines of input angles come from one `sin_cos_lanes` call per angle over the lanes."
+            } else {
+                "The loop over the lanes is the per-call code, which the compiler vectorises across the lanes."
+            }
+            .to_owned(),
             String::new(),
             format!("Per lane, optimized: {counts}."),
         ]);

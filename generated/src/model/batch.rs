@@ -15,9 +15,10 @@ use super::{Quadrotor, RigidBody};
 use crate::error::BatchLengthError;
 use crate::{quadrotor, rigid_body, state};
 
-/// States per chunk of the batch methods: 16 measured fastest (on x86-64,
-/// baseline SSE2 and `x86-64-v3` alike; `docs/performance.md`), against 4
-/// and 8 (more overhead per state) and 32 (no faster).
+/// States per chunk of the batch methods: 16 measured fastest on x86-64,
+/// baseline (SSE2) and `x86-64-v3` (AVX2) alike: 4 and 8 leave more
+/// overhead per state, 32 and 64 are no faster (`dronegen-emit`'s `lanes`
+/// module has the numbers).
 pub const BATCH_LANES: usize = 16;
 
 /// `Ok` when a batch call has one input and one output per state.

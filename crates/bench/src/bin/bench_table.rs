@@ -1,7 +1,10 @@
 //! Prints the last `cargo bench -p dronegen-bench` run as one Markdown table:
 //! a row per function (`f`, `A_B`, `f_A_B`), a column per implementation,
 //! each cell the median time per call and its ratio to CasADi's C in the
-//! same run. `make bench` runs it after the benchmarks.
+//! same run; then one row for `f` over a batch of states (`batch` group):
+//! the median time per state of `dynamics_batch`, of `dynamics` and of
+//! CasADi's C once per state, and the batch's throughput relative to
+//! CasADi's C. `make bench` runs it after the benchmarks.
 //!
 //! ```text
 //! bench_table [CRITERION_DIR]
@@ -19,6 +22,7 @@ use std::io;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
+use dronegen_bench::operating_point::BATCH_LEN;
 use serde_json::Value;
 
 /// Rows: criterion group, label.
@@ -35,6 +39,14 @@ const IMPLEMENTATIONS: [(&str, &str); 5] = [
 
 /// The column every ratio divides by.
 const BASELINE: &str = "casadi_c";
+
+/// The batch row: criterion group and its columns (benchmark name, label).
+const BATCH_GROUP: &str = "batch";
+const BATCH_IMPLEMENTATIONS: [(&str, &str); 3] = [
+    ("rust_batch", "ours (`dynamics_batch`)"),
+    ("rust_model", "ours (`dynamics`, once per state)"),
+    ("casadi_c", "CasADi C (once per state)"),
+];
 
 /// Where criterion writes, in its own order of preference.
 fn default_criterion_dir() -> PathBuf {
@@ -113,7 +125,56 @@ fn table(criterion: &Path) -> Result<Option<String>, String> {
         "\nmedian time per call (states cycling through a 64-point ring); \
          in parentheses, the ratio to CasADi's C of the same run"
     );
+    found |= batch_table(criterion, &mut out)?;
     Ok(found.then_some(out))
+}
+
+/// The batch row, appended to `out`; whether it had any result.
+fn batch_table(criterion: &Path, out: &mut String) -> Result<bool, String> {
+    #[allow(
+        clippy::cast_precision_loss,
+        reason = "BATCH_LEN is a small integer, exact in an f64"
+    )]
+    let states = BATCH_LEN as f64;
+    let per_state = |bench: &str| -> Result<Option<f64>, String> {
+        Ok(median_ns(criterion, BATCH_GROUP, bench)?.map(|ns| ns / states))
+    };
+    let baseline = per_state(BASELINE)?;
+    let mut cells = Vec::with_capacity(BATCH_IMPLEMENTATIONS.len());
+    let mut found = false;
+    for (bench, _) in BATCH_IMPLEMENTATIONS {
+        let ns = per_state(bench)?;
+        found |= ns.is_some();
+        cells.push(cell(ns, baseline));
+    }
+    if !found {
+        return Ok(false);
+    }
+    let speedup = match (per_state(BATCH_IMPLEMENTATIONS[0].0)?, baseline) {
+        (Some(ns), Some(base)) => format!("{:.2}x", base / ns),
+        _ => "-".to_owned(),
+    };
+    let header: Vec<&str> = BATCH_IMPLEMENTATIONS
+        .iter()
+        .map(|&(_, label)| label)
+        .collect();
+    let _ = writeln!(
+        out,
+        "\n| `f` over {BATCH_LEN} states | {} | batch throughput / CasADi C |",
+        header.join(" | ")
+    );
+    let _ = writeln!(
+        out,
+        "|---|{}---:|",
+        "---:|".repeat(BATCH_IMPLEMENTATIONS.len())
+    );
+    let _ = writeln!(out, "| per state | {} | {speedup} |", cells.join(" | "));
+    let _ = writeln!(
+        out,
+        "\nmedian time per state over one batch of {BATCH_LEN} varied states; \
+         in parentheses, the ratio to CasADi's C of the same run"
+    );
+    Ok(true)
 }
 
 fn main() -> ExitCode {
@@ -175,6 +236,33 @@ mod tests {
         );
         assert_eq!(rows[3], "| `A_B` | 1234 ns | - | - | - | - |");
         assert_eq!(rows[4], "| `f_A_B` | - | - | - | - | - |");
+    }
+
+    #[test]
+    fn the_batch_row_is_per_state_with_the_throughput_ratio() {
+        let dir = fake_criterion_dir("batch");
+        #[allow(clippy::cast_precision_loss, reason = "a small integer")]
+        let states = BATCH_LEN as f64;
+        for (bench, per_state) in [("rust_batch", 20.0), ("casadi_c", 60.0)] {
+            let new = dir.join("batch").join(bench).join("new");
+            fs::create_dir_all(&new).unwrap();
+            let ns = per_state * states;
+            fs::write(
+                new.join("estimates.json"),
+                format!(r#"{{"median":{{"point_estimate":{ns}}}}}"#),
+            )
+            .unwrap();
+        }
+        let table = table(&dir).unwrap().unwrap();
+        fs::remove_dir_all(&dir).unwrap();
+        let row = table
+            .lines()
+            .find(|line| line.starts_with("| per state |"))
+            .unwrap();
+        assert_eq!(
+            row,
+            "| per state | 20.0 ns (0.33x) | - | 60.0 ns (1.00x) | 3.00x |"
+        );
     }
 
     #[test]
