@@ -72,6 +72,9 @@ check-ir: venv
 
 # Speed is measured here, never in tests: one criterion run, anchors side by side,
 # then one table of the medians. Shorter runs: make bench BENCH_ARGS="--warm-up-time 1 --measurement-time 2"
+# The batch row vectorises 2 wide on the x86-64 baseline (SSE2), 4 wide with AVX2; to measure that
+# (CasADi's C then gets the same -march):
+#   CARGO_TARGET_DIR=target/x86-64-v3 RUSTFLAGS="-C target-cpu=x86-64-v3" make bench
 BENCH_ARGS ?=
 bench:
 	$(CARGO) bench -p dronegen-bench --bench anchors -- $(BENCH_ARGS)
