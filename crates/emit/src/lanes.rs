@@ -173,10 +173,7 @@ impl Emitter<'_> {
                     None => quote!(_),
                 };
                 let (sin, cos) = (pick(angle.sin), pick(angle.cos));
-                let Some(&Node::Input { input, index }) = program.nodes.get(angle.argument) else {
-                    continue;
-                };
-                let argument = input_read(input, index)?;
+                let argument = input_read(angle.input, angle.index)?;
                 before.push(quote! {
                     let (#sin, #cos): ([f64; #lanes], [f64; #lanes]) =
                         #math::sin_cos_lanes(&::core::array::from_fn(|#lane| #argument));

@@ -529,6 +529,9 @@ pub enum Optimization {
 /// the sine or cosine (or both) of.
 pub(crate) struct BatchLane {
     pub(crate) argument: Id,
+    /// The argument is entry `index` of input `input`.
+    pub(crate) input: usize,
+    pub(crate) index: usize,
     pub(crate) sin: Option<Id>,
     pub(crate) cos: Option<Id>,
 }
@@ -546,14 +549,16 @@ pub(crate) fn trig_batch(program: &Program, live: &[bool]) -> Vec<BatchLane> {
             Node::Cos(a) => (a, false),
             _ => continue,
         };
-        if !matches!(program.nodes.get(argument), Some(Node::Input { .. })) {
+        let Some(&Node::Input { input, index }) = program.nodes.get(argument) else {
             continue;
-        }
+        };
         let lane = match lanes.iter().position(|l| l.argument == argument) {
-            Some(index) => &mut lanes[index],
+            Some(position) => &mut lanes[position],
             None => {
                 lanes.push(BatchLane {
                     argument,
+                    input,
+                    index,
                     sin: None,
                     cos: None,
                 });
