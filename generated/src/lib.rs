@@ -22,6 +22,9 @@
 //!   its exact Jacobians `F = d x_next / dx`, `G = d x_next / du`
 //!   ([`Quadrotor::step_and_jacobians`], the [`DiscreteModel`] trait),
 //!   composed from the generated functions by the chain rule ([`discrete`]).
+//!   functions; what controllers hold. `dynamics_batch` evaluates many
+//!   states at once (sampling controllers), [`BATCH_LANES`] at a time
+//!   through the generated `dynamics_lanes`, bit for bit `dynamics` of each.
 //! - Hand-written: parameter validation (the physical rules), derived
 //!   constants ([`QuadrotorParams::hover_rotor_speed`]), the model types.
 //!
@@ -43,9 +46,9 @@ pub mod params;
 pub mod step;
 
 pub use display::{Num, NumList};
-pub use error::{InputError, ParamError};
+pub use error::{BatchLengthError, InputError, ParamError};
 pub use model::{
-    DynamicsModel, QUATERNION_NORM_TOLERANCE, Quadrotor, QuadrotorQuat, RigidBody,
+    BATCH_LANES, DynamicsModel, QUATERNION_NORM_TOLERANCE, Quadrotor, QuadrotorQuat, RigidBody,
     SINGULAR_COS_THETA, Trim,
 };
 pub use params::ParameterSet;
