@@ -133,6 +133,36 @@ macro_rules! model_type {
                 $module::dynamics_and_jacobians_prepared(x, u, &self.dynamics_and_jacobians)
             }
 
+            /// [`Self::jacobians`] into caller-owned arrays, writing only the
+            /// structural non-zeros: zero `a` and `b` once (`[0.0; N]`), then
+            /// call this as often as needed; the entries it never writes stay
+            /// zero. Cheaper than [`Self::jacobians`], which writes every entry.
+            #[inline]
+            pub fn jacobians_into(
+                &self,
+                x: &[f64; state::LEN],
+                u: &[f64; { $module::$input::LEN }],
+                a: &mut [f64; $module::JACOBIANS_A_LEN],
+                b: &mut [f64; $module::JACOBIANS_B_LEN],
+            ) {
+                $module::jacobians_prepared_into(x, u, &self.jacobians, a, b);
+            }
+
+            /// [`Self::dynamics_and_jacobians`] into caller-owned arrays, writing
+            /// only the structural non-zeros of `a` and `b` (zero them once; see
+            /// [`Self::jacobians_into`]) and every entry of `f`.
+            #[inline]
+            pub fn dynamics_and_jacobians_into(
+                &self,
+                x: &[f64; state::LEN],
+                u: &[f64; { $module::$input::LEN }],
+                f: &mut [f64; state::LEN],
+                a: &mut [f64; $module::JACOBIANS_A_LEN],
+                b: &mut [f64; $module::JACOBIANS_B_LEN],
+            ) {
+                $module::dynamics_and_jacobians_prepared_into(x, u, &self.dynamics_and_jacobians, f, a, b);
+            }
+
             /// Checks `x` and `u`: finite values, a non-singular attitude
             /// (`|cos(theta)| >= SINGULAR_COS_THETA`) and the model's input rules.
             pub fn check(x: &[f64; state::LEN], u: &[f64; { $module::$input::LEN }]) -> Result<(), InputError> {

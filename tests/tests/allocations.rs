@@ -69,6 +69,10 @@ fn evaluation_does_not_allocate() {
             black_box(quad.dynamics(black_box(&x), black_box(&n)));
             black_box(quad.jacobians(black_box(&x), black_box(&n)));
             black_box(quad.dynamics_and_jacobians(black_box(&x), black_box(&n)));
+            let (mut f, mut a, mut b) = ([0.0; 12], [0.0; 144], [0.0; 48]);
+            quad.jacobians_into(black_box(&x), black_box(&n), &mut a, &mut b);
+            quad.dynamics_and_jacobians_into(black_box(&x), black_box(&n), &mut f, &mut a, &mut b);
+            black_box((&f, &a, &b));
             black_box(quad.checked_dynamics(black_box(&x), black_box(&n)).ok());
             black_box(quad.hover_trim());
             black_box(rigid.dynamics(black_box(&x), black_box(&w)));

@@ -471,3 +471,85 @@ fn flat_jacobians_are_column_major() {
     assert!((b[9 + 3 * 12] - 1.0 / body.jx).abs() < 1e-12);
     assert_eq!(b[3 + 0 * 12], 0.0);
 }
+
+/// What the `_into` methods must leave where the IR has no structural
+/// non-zero: the arrays are filled with it before the call.
+const UNTOUCHED: f64 = -7.5;
+
+/// `jacobians_into` and `dynamics_and_jacobians_into` of both model types
+/// write exactly the structural non-zeros of the IR (the positions come from
+/// the IR, not from the generated code), with the bits of the array-returning
+/// methods, and leave every other entry as the caller left it.
+#[test]
+fn into_methods_write_the_structural_nonzeros_only() {
+    fn check<const NB: usize>(
+        model: &str,
+        returned: ([f64; 12], [f64; 144], [f64; NB]),
+        separate: ([f64; 144], [f64; NB]),
+        into: impl Fn(&mut [f64; 12], &mut [f64; 144], &mut [f64; NB]),
+        into_separate: impl Fn(&mut [f64; 144], &mut [f64; NB]),
+    ) {
+        let ir = dronegen_tests::ir::load(model);
+        let expect = |name: &str, output: &str, rows: usize, dense: &[f64]| -> Vec<f64> {
+            let mut want = vec![UNTOUCHED; dense.len()];
+            for (row, col) in dronegen_tests::ir::nonzero_positions(&ir, name, output) {
+                want[row + rows * col] = dense[row + rows * col];
+            }
+            want
+        };
+        let bits = |values: &[f64]| -> Vec<u64> { values.iter().map(|v| v.to_bits()).collect() };
+        let (mut f, mut a, mut b) = ([UNTOUCHED; 12], [UNTOUCHED; 144], [UNTOUCHED; NB]);
+        into(&mut f, &mut a, &mut b);
+        let name = "dynamics_and_jacobians";
+        assert_eq!(bits(&f), bits(&returned.0), "{model}::{name}_into f");
+        assert_eq!(
+            bits(&a),
+            bits(&expect(name, "A", 12, &returned.1)),
+            "{model}::{name}_into A"
+        );
+        assert_eq!(
+            bits(&b),
+            bits(&expect(name, "B", 12, &returned.2)),
+            "{model}::{name}_into B"
+        );
+        let (mut a, mut b) = ([UNTOUCHED; 144], [UNTOUCHED; NB]);
+        into_separate(&mut a, &mut b);
+        let name = "jacobians";
+        assert_eq!(
+            bits(&a),
+            bits(&expect(name, "A", 12, &separate.0)),
+            "{model}::{name}_into A"
+        );
+        assert_eq!(
+            bits(&b),
+            bits(&expect(name, "B", 12, &separate.1)),
+            "{model}::{name}_into B"
+        );
+    }
+    let mut rng = SplitMix64::new(0x1a70_0000_0000_0001);
+    for _ in 0..20 {
+        let params = sampling::airframe(&mut rng);
+        let model = Quadrotor::new(params).expect("sampled airframes are valid");
+        let (x, u) = (
+            sampling::state(&mut rng),
+            sampling::rotor_speeds(&mut rng, &params),
+        );
+        check(
+            "quadrotor",
+            model.dynamics_and_jacobians(&x, &u),
+            model.jacobians(&x, &u),
+            |f, a, b| model.dynamics_and_jacobians_into(&x, &u, f, a, b),
+            |a, b| model.jacobians_into(&x, &u, a, b),
+        );
+        let body = sampling::mass_properties(&mut rng);
+        let rigid = RigidBody::new(body).expect("sampled mass properties are valid");
+        let (x, w) = (sampling::state(&mut rng), sampling::wrench(&mut rng, &body));
+        check(
+            "rigid_body",
+            rigid.dynamics_and_jacobians(&x, &w),
+            rigid.jacobians(&x, &w),
+            |f, a, b| rigid.dynamics_and_jacobians_into(&x, &w, f, a, b),
+            |a, b| rigid.jacobians_into(&x, &w, a, b),
+        );
+    }
+}

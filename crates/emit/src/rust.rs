@@ -138,7 +138,9 @@ impl<'a> Emitter<'a> {
                 let body = self.body(&program, &names)?;
                 let docs = function_doc(function, &body.used, &[derived]);
                 let all: Vec<usize> = (0..function.inputs.len()).collect();
-                return Ok(self.item(function, &name, &docs, &all, None, &body));
+                let item = self.item(function, &name, &docs, &all, None, &body);
+                let into = self.item_into(function, &name, &all, None, &body)?;
+                return Ok(quote!(#item #into));
             }
             Optimization::Exact => opt::Options::exact(),
             Optimization::Full => opt::Options::default(),
@@ -152,7 +154,9 @@ impl<'a> Emitter<'a> {
         if split.parameter_inputs.is_empty() {
             let ops = [derived, format!("Per call, optimized: {per_call}.")];
             let docs = function_doc(function, &body.used, &ops);
-            return Ok(self.item(function, &name, &docs, &per_call_inputs, None, &body));
+            let item = self.item(function, &name, &docs, &per_call_inputs, None, &body);
+            let into = self.item_into(function, &name, &per_call_inputs, None, &body)?;
+            return Ok(quote!(#item #into));
         }
 
         // The prepare step: the parameter inputs in, the prepared values out.
@@ -250,6 +254,22 @@ impl<'a> Emitter<'a> {
             None,
         );
         let result_type = result_type(function);
+        let per_call_into = self.item_into(
+            function,
+            &prepared_name,
+            &per_call_inputs,
+            Some(&len_name),
+            &body,
+        )?;
+        let stateless_into = self.stateless_into(
+            function,
+            &name,
+            &names,
+            &prepared_name,
+            &prepare_name,
+            &call_names,
+            &parameter_names,
+        )?;
         Ok(quote! {
             #prepare_item
 
@@ -261,6 +281,150 @@ impl<'a> Emitter<'a> {
             #allow_case
             pub fn #name(#(#signature),*) -> #result_type {
                 #prepared_name(#(#call_names,)* &#prepare_name(#(#parameter_names),*))
+            }
+
+            #per_call_into
+
+            #stateless_into
+        })
+    }
+
+    /// The output arguments of an `_into` function: `name: &mut [f64; N]`
+    /// per output, named as the outputs, checked against the input names.
+    fn output_arguments(
+        &self,
+        function: &Function,
+    ) -> Result<Vec<(Ident, TokenStream)>, EmitError> {
+        function
+            .outputs
+            .iter()
+            .enumerate()
+            .map(|(position, output)| {
+                let location = || {
+                    Location::file(self.file)
+                        .function(&function.name)
+                        .item(format!("output {position}, name"))
+                };
+                let clashes = function
+                    .inputs
+                    .iter()
+                    .any(|input| input.name == output.name)
+                    || is_local_name(&output.name)
+                    || output.name == PREPARED;
+                if clashes {
+                    return Err(EmitError::new(
+                        location(),
+                        ErrorKind::InvalidIdentifier,
+                        format!(
+                            "output `{}` clashes with an input name or the emitter's local names \
+                             (`t0`, `t1`, ..., `prepared`), as an argument of `{}_into`",
+                            output.name, function.name
+                        ),
+                    ));
+                }
+                let ident = self.ident(location, &output.name)?;
+                let len = Literal::usize_unsuffixed(output.len());
+                let argument = quote!(#ident: &mut [f64; #len]);
+                Ok((ident, argument))
+            })
+            .collect()
+    }
+
+    /// `F_into`, beside a function `F` (or `F_prepared_into` beside
+    /// `F_prepared`) whose outputs have structural zeros: the same values,
+    /// written into caller-owned arrays, structural non-zeros only (the
+    /// zeros are the caller's, written once); nothing for a function whose
+    /// outputs are dense.
+    fn item_into(
+        &self,
+        function: &Function,
+        name: &Ident,
+        inputs: &[usize],
+        prepared: Option<&Ident>,
+        body: &Body,
+    ) -> Result<TokenStream, EmitError> {
+        if !has_structural_zeros(function) {
+            return Ok(quote!());
+        }
+        let outputs = self.output_arguments(function)?;
+        let names = &body.names;
+        let into_name = format_ident!("{}_into", name);
+        let docs = doc_attrs(&into_doc(function, name));
+        let allow_case = allow_case_into(function);
+        let mut signature = signature(function, names, inputs, prepared);
+        signature.extend(outputs.iter().map(|(_, argument)| argument.clone()));
+        let mut unused_inputs: Vec<usize> = inputs.to_vec();
+        if prepared.is_some() {
+            unused_inputs.push(function.inputs.len());
+        }
+        let unused = unused_inputs
+            .iter()
+            .filter(|&&i| !body.used.get(i).copied().unwrap_or(false))
+            .filter_map(|&i| names.get(i))
+            .map(|arg| quote!(let _ = #arg;));
+        let statements = &body.statements;
+        let stores = function
+            .outputs
+            .iter()
+            .zip(&body.outputs)
+            .zip(&outputs)
+            .flat_map(|((output, values), (array, _))| {
+                output
+                    .nonzeros
+                    .iter()
+                    .zip(values)
+                    .map(move |(nonzero, value)| {
+                        let flat =
+                            Literal::usize_unsuffixed(nonzero.row + nonzero.col * output.rows);
+                        quote!(#array[#flat] = #value;)
+                    })
+            });
+        Ok(quote! {
+            #docs
+            #[inline]
+            #allow_case
+            pub fn #into_name(#(#signature),*) {
+                #(#unused)*
+                #(#statements)*
+                #(#stores)*
+            }
+        })
+    }
+
+    /// `F_into` of a split function: `F_prepared_into` after `prepare_F`.
+    #[allow(clippy::too_many_arguments)]
+    fn stateless_into(
+        &self,
+        function: &Function,
+        name: &Ident,
+        names: &[Ident],
+        prepared_name: &Ident,
+        prepare_name: &Ident,
+        call_names: &[&Ident],
+        parameter_names: &[&Ident],
+    ) -> Result<TokenStream, EmitError> {
+        if !has_structural_zeros(function) {
+            return Ok(quote!());
+        }
+        let outputs = self.output_arguments(function)?;
+        let into_name = format_ident!("{}_into", name);
+        let prepared_into = format_ident!("{}_into", prepared_name);
+        let docs = doc_attrs(&into_doc(function, name));
+        let allow_case = allow_case_into(function);
+        let mut signature = signature(
+            function,
+            names,
+            &(0..function.inputs.len()).collect::<Vec<_>>(),
+            None,
+        );
+        signature.extend(outputs.iter().map(|(_, argument)| argument.clone()));
+        let arrays = outputs.iter().map(|(array, _)| array);
+        Ok(quote! {
+            #docs
+            #[inline]
+            #allow_case
+            pub fn #into_name(#(#signature),*) {
+                #prepared_into(#(#call_names,)* &#prepare_name(#(#parameter_names),*), #(#arrays),*);
             }
         })
     }
@@ -638,6 +802,52 @@ fn signature(
         arguments.push(quote!(#name: &[f64; #len]));
     }
     arguments
+}
+
+/// Whether some output of `function` has fewer structural non-zeros than
+/// entries.
+fn has_structural_zeros(function: &Function) -> bool {
+    function
+        .outputs
+        .iter()
+        .any(|output| output.nonzeros.len() < output.len())
+}
+
+/// `#[allow(non_snake_case)]` where a name of an `_into` function (input
+/// and output names included) needs it.
+fn allow_case_into(function: &Function) -> TokenStream {
+    if function
+        .outputs
+        .iter()
+        .all(|output| is_snake_case(&output.name))
+    {
+        allow_case(function)
+    } else {
+        quote!(#[allow(non_snake_case)])
+    }
+}
+
+/// The doc comment of `F_into` beside `F` (or `F_prepared`).
+fn into_doc(function: &Function, name: &Ident) -> Vec<String> {
+    let outputs: Vec<String> = function
+        .outputs
+        .iter()
+        .map(|output| {
+            format!(
+                "`{}` ({} of {} entries)",
+                output.name,
+                output.nonzeros.len(),
+                output.len()
+            )
+        })
+        .collect();
+    vec![format!(
+        "[`{name}`] into caller-owned arrays: writes only the structural non-zeros of {}, \
+             at the flat column-major indices [`{name}`] returns them at; every other entry \
+             is left as it was (a structural zero: zero the arrays once, then call this as \
+             often as needed).",
+        outputs.join(", ")
+    )]
 }
 
 /// `[f64; N]`, or a tuple of them for several outputs.

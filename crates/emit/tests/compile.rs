@@ -56,6 +56,19 @@ fn print(values: &[f64]) {
 }
 "#;
 
+/// What `F_into` must leave at the entries that are not structural
+/// non-zeros: the value the driver fills its arrays with.
+const UNTOUCHED: u64 = 0xc01e_0000_0000_0000; // -7.5
+
+/// Whether the emitter writes an `F_into` beside `F`: some output has
+/// structural zeros.
+fn has_structural_zeros(function: &dronegen_emit::ir::Function) -> bool {
+    function
+        .outputs()
+        .iter()
+        .any(|output| output.nonzeros().len() < output.len())
+}
+
 /// Deterministic inputs in [0.5, 1.5): positive, away from the singular
 /// points of the usual functions.
 fn inputs_for(function: &dronegen_emit::ir::Function, seed: u64) -> Vec<Vec<f64>> {
@@ -98,6 +111,30 @@ fn driver(ir: &Ir, module_file: &Path) -> String {
         } else {
             for index in 0..function.outputs().len() {
                 let _ = writeln!(main, "    print(&r.{index});");
+            }
+        }
+        if has_structural_zeros(function) {
+            // `F_into` into arrays holding a marker: it must write the
+            // non-zeros and leave every other entry alone.
+            let mut arrays = Vec::new();
+            for (index, output) in function.outputs().iter().enumerate() {
+                let _ = writeln!(
+                    main,
+                    "    let mut o{index} = [f64::from_bits({UNTOUCHED:#x}); {}];",
+                    output.len()
+                );
+                arrays.push(format!("&mut o{index}"));
+            }
+            let _ = writeln!(
+                main,
+                "    {}::{}_into({}, {});",
+                ir.model(),
+                function.name(),
+                args.join(", "),
+                arrays.join(", ")
+            );
+            for index in 0..function.outputs().len() {
+                let _ = writeln!(main, "    print(&o{index});");
             }
         }
     }
@@ -268,8 +305,24 @@ fn check_with(ir: &Ir, optimization: Optimization) {
     for (seed, function) in ir.functions().iter().enumerate() {
         let inputs = inputs_for(function, seed as u64);
         let slices: Vec<&[f64]> = inputs.iter().map(Vec::as_slice).collect();
-        let expected = expected(function, optimization, &slices);
-        for (output, values) in function.outputs().iter().zip(expected) {
+        let dense = expected(function, optimization, &slices);
+        let mut expected: Vec<(Vec<f64>, &str)> = dense
+            .iter()
+            .cloned()
+            .zip(function.outputs().iter().map(|o| o.name()))
+            .collect();
+        if has_structural_zeros(function) {
+            // `F_into`: the same non-zeros, the marker elsewhere.
+            for (output, values) in function.outputs().iter().zip(&dense) {
+                let mut into = vec![f64::from_bits(UNTOUCHED); output.len()];
+                for nonzero in output.nonzeros() {
+                    let flat = nonzero.row + nonzero.col * output.rows();
+                    into[flat] = values[flat];
+                }
+                expected.push((into, "(F_into)"));
+            }
+        }
+        for (values, output) in expected {
             let line = lines.next().unwrap_or_default();
             let want: Vec<String> = values
                 .iter()
@@ -281,7 +334,7 @@ fn check_with(ir: &Ir, optimization: Optimization) {
                 "{}::{} output `{}` ({optimization:?}): compiled code and evaluator differ",
                 ir.model(),
                 function.name(),
-                output.name()
+                output
             );
         }
     }

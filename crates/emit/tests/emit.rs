@@ -58,7 +58,9 @@ fn emitted_file_has_header_items_and_no_inner_attributes() {
         .iter()
         .map(|f| f.sig.ident.to_string())
         .collect();
-    assert_eq!(names, ["readme", "all_ops"]);
+    // `all_ops` has structural zeros, so `all_ops_into` writes its non-zeros
+    // into caller-owned arrays; `readme`'s output is dense.
+    assert_eq!(names, ["readme", "all_ops", "all_ops_into"]);
     for signature in [
         "pub fn readme(x: &[f64; 2]) -> [f64; 3] {",
         "pub fn all_ops(x: &[f64; 2], unused: &[f64; 1], w: &[f64; 1]) -> ([f64; 40], [f64; 3]) {",
@@ -75,12 +77,13 @@ fn emitted_file_has_header_items_and_no_inner_attributes() {
             .filter(|a| !a.path().is_ident("doc"))
             .map(|a| a.to_token_stream().to_string())
             .collect();
-        assert_eq!(
-            attrs,
-            ["# [inline]", "# [must_use]"],
-            "{}",
-            function.sig.ident
-        );
+        // `_into` returns nothing; the fixture's output `M` is upper case.
+        let want: &[&str] = if function.sig.ident.to_string().ends_with("_into") {
+            &["# [inline]", "# [allow (non_snake_case)]"]
+        } else {
+            &["# [inline]", "# [must_use]"]
+        };
+        assert_eq!(attrs, want, "{}", function.sig.ident);
         assert!(matches!(function.vis, syn::Visibility::Public(_)));
         assert!(function.sig.unsafety.is_none());
     }
@@ -120,7 +123,7 @@ fn emitted_file_has_header_items_and_no_inner_attributes() {
         .filter(|item| matches!(item, syn::Item::Const(_)))
         .count();
     assert_eq!(constants, (1 + 4) + (1 + 2 * 4));
-    assert_eq!(file.items.len(), 5 + 1 + 2 + constants + 2);
+    assert_eq!(file.items.len(), 5 + 1 + 2 + constants + 3);
 }
 
 #[test]
@@ -234,11 +237,15 @@ fn every_op_is_lowered_as_documented() {
     assert_eq!(arrays[0][35], "3.0");
     assert!(arrays[0][36..].iter().all(|e| e == "0.0"));
     assert_eq!(arrays[1], ["t46", "0.0", "t1"]);
-    // No method calls (`x.sin()`), no `powf`, no `mut`, no `unsafe`.
+    // No method calls (`x.sin()`), no `powf`, no `mut` but the output
+    // arrays of `_into`, no `unsafe`.
     for banned in [
-        ".sin(", "powf", "mut ", "unsafe", "unwrap", "panic", "vec!", "Vec",
+        ".sin(", "powf", "let mut", "unsafe", "unwrap", "panic", "vec!", "Vec",
     ] {
         assert!(!code.contains(banned), "`{banned}` in:\n{code}");
+    }
+    for line in code.lines().filter(|line| line.contains("mut ")) {
+        assert!(line.contains(": &mut [f64; "), "`mut` in `{line}`");
     }
 }
 

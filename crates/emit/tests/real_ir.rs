@@ -64,9 +64,34 @@ fn rigid_body_and_quadrotor_have_the_documented_signatures() {
             );
             assert!(all.iter().any(|s| s.starts_with(&format!("{function}_prepared(x:&[f64;12],u:&[f64;{u}],prepared:&[f64;{upper}_PREPARED_LEN])->"))), "{all:?}");
         }
+        // The Jacobians have structural zeros: `_into` variants write only
+        // the non-zeros into caller-owned arrays; `dynamics` is dense.
+        for function in ["jacobians", "dynamics_and_jacobians"] {
+            let upper = function.to_ascii_uppercase();
+            let xdot = if function == "jacobians" {
+                ""
+            } else {
+                "xdot:&mut[f64;12],"
+            };
+            let outputs = format!("{xdot}A:&mut[f64;144],B:&mut[f64;{b}]");
+            for signature in [
+                format!(
+                    "{function}_prepared_into(x:&[f64;12],u:&[f64;{u}],prepared:&[f64;{upper}_PREPARED_LEN],{outputs})"
+                ),
+                format!("{function}_into({args},{outputs})"),
+            ] {
+                assert!(all.contains(&signature), "{signature} not in {all:?}");
+            }
+        }
+        assert!(
+            !all.iter().any(|s| s.starts_with("dynamics_into")),
+            "{all:?}"
+        );
         let stateless: Vec<String> = all
             .iter()
-            .filter(|s| !s.starts_with("prepare_") && !s.contains("_prepared("))
+            .filter(|s| {
+                !s.starts_with("prepare_") && !s.contains("_prepared(") && !s.contains("_into(")
+            })
             .cloned()
             .collect();
         assert_eq!(
@@ -115,7 +140,10 @@ fn blocks_have_the_documented_functions() {
             "angular_momentum",
         ]
     );
-    let signatures = signatures(&ir);
+    let signatures: Vec<String> = signatures(&ir)
+        .into_iter()
+        .filter(|s| !s.contains("_into("))
+        .collect();
     assert_eq!(
         signatures[0],
         "rotation_earth_to_body(euler:&[f64;3])->[f64;9]"
