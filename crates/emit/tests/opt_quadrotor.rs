@@ -99,6 +99,7 @@ fn report(ir: &Ir, name: &str) -> (Program, Report) {
     let trig = opt::cleanup(&opt::tan_to_sin_cos(&cleaned));
     let divisions = opt::cleanup(&opt::reciprocals(&trig));
     let negations = opt::cleanup(&opt::negations_into_factors(&divisions));
+    let products = opt::cleanup(&opt::reassociate_products(&negations));
     let split = opt::optimize(&program, &Options::default());
     let exact = opt::optimize(&program, &Options::exact());
     let stages = vec![
@@ -107,6 +108,7 @@ fn report(ir: &Ir, name: &str) -> (Program, Report) {
         ("+ tan as sin/cos", Counts::of(&trig)),
         ("+ reciprocals", Counts::of(&divisions)),
         ("+ negations into factors", Counts::of(&negations)),
+        ("+ products reassociated", Counts::of(&products)),
         ("exact passes, per call", Counts::of(&exact.per_call)),
         ("all passes, per call", Counts::of(&split.per_call)),
         ("all passes, prepare", Counts::of(&split.prepare)),
@@ -160,9 +162,9 @@ fn quadrotor_operation_counts_before_and_after() {
     // values), so a regression of the optimizer fails and an IR edit that
     // saves work does not.
     for (name, per_call_total, prepared) in [
-        ("dynamics", 186, 23),
-        ("jacobians", 344, 25),
-        ("dynamics_and_jacobians", 460, 25),
+        ("dynamics", 179, 22),
+        ("jacobians", 317, 30),
+        ("dynamics_and_jacobians", 443, 31),
     ] {
         let (program, report) = report(&ir, name);
         print(&report);

@@ -22,6 +22,22 @@
 //!   of the exact tangent, which is within `2u` of the reference: the budget
 //!   is [`TANGENT_BUDGET`] `= 10u` (with margin for the `u^2` terms).
 //!
+//! - a product (the reassociation pass's regrouped products, which may
+//!   span several multiplications of the reference, and the divisions and
+//!   tangents that became products): each multiplication of a product
+//!   tree of `n` factors is one of its `n - 1` roundings whatever the
+//!   order, so a reassociated tree is within `(n - 1) u` of the exact
+//!   product like the reference; [`PRODUCT_BUDGET`] `= 3u` per
+//!   multiplication (and per division and tangent, on top of their own
+//!   budgets) covers the difference and the inward rounding of the
+//!   interval corners (`2u` would just do). Only while no partial product
+//!   can overflow or underflow, whatever the order: every partial product
+//!   of the factors below a multiplication (through multiplications,
+//!   divisions and tangents, shared or not) is between the products of
+//!   `min(1, |f|)` and of `max(1, |f|)` over its factors `f`, and those
+//!   must be normal numbers (an exact zero counts as 1: it makes any
+//!   product an exact zero); otherwise "anything".
+//!
 //! Each site also gets an absolute slack of a few `2^-1074` for results in
 //! the subnormal range, where relative error bounds do not hold.
 //!
@@ -62,6 +78,16 @@ pub const DIVISION_BUDGET: f64 = 4.0;
 /// The relative budget of a tangent site, in units of [`UNIT_ROUNDOFF`].
 pub const TANGENT_BUDGET: f64 = 10.0;
 
+/// The relative budget of a multiplication (and, on top of their own, of
+/// a division and a tangent) when products may be reassociated, in units of
+/// [`UNIT_ROUNDOFF`].
+pub const PRODUCT_BUDGET: f64 = 3.0;
+
+/// The magnitudes every partial product of a reassociated product must
+/// stay within: `[2^-1020, 2^1020]`, normal numbers with room for the
+/// rounding of the products.
+const PARTIAL_PRODUCTS: (f64, f64) = (8.900_295_434_028_806e-308, 1.123_558_209_288_947_4e307);
+
 /// The relative widening of a library function evaluated on an interval:
 /// 2 ulp, that is at most `4u`.
 const LIBRARY_WIDENING: f64 = 4.0;
@@ -82,6 +108,10 @@ pub struct Budget {
     /// Relative budget of each `tan`, in units of `u`; zero: as the
     /// reference.
     pub tangent: f64,
+    /// Relative budget of each multiplication (and of each division and
+    /// tangent on top of theirs), in units of `u`, with the factor range
+    /// checked; zero: products are computed in the reference's order.
+    pub product: f64,
 }
 
 impl Budget {
@@ -89,6 +119,7 @@ impl Budget {
     pub const EXACT: Budget = Budget {
         division: 0.0,
         tangent: 0.0,
+        product: 0.0,
     };
 
     /// The budgets [`super::optimize`] with these options needs.
@@ -102,6 +133,11 @@ impl Budget {
             },
             tangent: if options.tan_to_sin_cos {
                 TANGENT_BUDGET
+            } else {
+                0.0
+            },
+            product: if options.reassociate {
+                PRODUCT_BUDGET
             } else {
                 0.0
             },
@@ -175,6 +211,7 @@ impl Enclosure {
 #[must_use]
 pub fn enclose(program: &Program, inputs: &[&[f64]], budget: &Budget) -> Vec<Vec<Enclosure>> {
     let mut enclosures: Vec<Enclosure> = Vec::with_capacity(program.nodes.len());
+    let mut growths: Vec<Growth> = Vec::with_capacity(program.nodes.len());
     for node in &program.nodes {
         let at = |id: usize| {
             enclosures
@@ -182,6 +219,9 @@ pub fn enclose(program: &Program, inputs: &[&[f64]], budget: &Budget) -> Vec<Vec
                 .copied()
                 .unwrap_or(Enclosure::Exact(f64::NAN))
         };
+        let growth = Growth::of(node, &at, |id| {
+            growths.get(id).copied().unwrap_or(Growth::UNBOUNDED)
+        });
         let enclosure = match *node {
             Node::Input { input, index } => Enclosure::Exact(
                 inputs
@@ -190,9 +230,13 @@ pub fn enclose(program: &Program, inputs: &[&[f64]], budget: &Budget) -> Vec<Vec
                     .copied()
                     .unwrap_or(f64::NAN),
             ),
+            _ if budget.product > 0.0 && growth.product && !growth.is_bounded() => {
+                Enclosure::ANYTHING
+            }
             _ => node_enclosure(node, &at, budget),
         };
         enclosures.push(enclosure);
+        growths.push(growth);
     }
     program
         .outputs
@@ -218,7 +262,27 @@ fn node_enclosure(node: &Node, at: &impl Fn(usize) -> Enclosure, budget: &Budget
     };
     let all_exact = node.operands().into_iter().all(|id| exact(id).is_some());
     let value = || apply(node, |id| exact(id).unwrap_or(f64::NAN));
+    let product = budget.product > 0.0;
     match *node {
+        Node::Mul(a, b) if product => {
+            if let (Some(x), Some(y)) = (exact(a), exact(b)) {
+                // A product with an exact zero is that zero in any order.
+                if x == 0.0 || y == 0.0 {
+                    return Enclosure::Exact(x * y);
+                }
+            }
+            return at(a)
+                .range()
+                .mul(at(b).range())
+                .widen(budget.product)
+                .into();
+        }
+        Node::Div(a, d) if product => {
+            return division_site(at(a), at(d), budget.division + budget.product);
+        }
+        Node::Call1(Op::Tan, a) if product && budget.tangent > 0.0 => {
+            return tan_range(at(a).range(), budget.tangent + budget.product).into();
+        }
         Node::Div(a, d) if budget.division > 0.0 => {
             return division_site(at(a), at(d), budget.division);
         }
@@ -253,6 +317,127 @@ fn node_enclosure(node: &Node, at: &impl Fn(usize) -> Enclosure, budget: &Budget
         Node::Sign(a) => r(a).monotone(sign, 0.0).into(),
         Node::Call1(op, a) => unary_range(op, r(a)).into(),
         Node::Call2(op, a, b) => binary_range(op, r(a), r(b)).into(),
+    }
+}
+
+/// Bounds on the partial products below a product node: any product of
+/// some of its factors (the values below it through multiplications,
+/// divisions as products with the reciprocal, tangents as `sin * (1 / cos)`)
+/// has a magnitude in `[down, up]`, or is an exact zero.
+#[derive(Clone, Copy, Debug, PartialEq)]
+struct Growth {
+    down: f64,
+    up: f64,
+    /// Whether the node is a product (a multiplication, division or
+    /// tangent): one the reassociation may regroup.
+    product: bool,
+}
+
+impl Growth {
+    /// No bound.
+    const UNBOUNDED: Growth = Growth {
+        down: 0.0,
+        up: f64::INFINITY,
+        product: false,
+    };
+
+    /// A value used as one factor: `min(1, |v|)` and `max(1, |v|)` over its
+    /// enclosure; an exact zero is 1 (it makes any product an exact zero, or
+    /// NaN with an infinity, which `up` then excludes).
+    fn of_factor(e: Enclosure) -> Growth {
+        let r = e.range();
+        if r.is_empty() || (r.lo == 0.0 && r.hi == 0.0) {
+            return Growth {
+                down: 1.0,
+                up: 1.0,
+                product: false,
+            };
+        }
+        let large = r.lo.abs().max(r.hi.abs());
+        let small = if r.has_zero() {
+            0.0
+        } else {
+            r.lo.abs().min(r.hi.abs())
+        };
+        Growth {
+            down: small.min(1.0),
+            up: large.max(1.0),
+            product: false,
+        }
+    }
+
+    fn times(self, other: Growth) -> Growth {
+        Growth {
+            down: self.down * other.down,
+            up: self.up * other.up,
+            product: true,
+        }
+    }
+
+    /// The bounds of `node`: of its factors for a product, of itself as
+    /// one factor otherwise.
+    fn of(node: &Node, at: &impl Fn(usize) -> Enclosure, grow: impl Fn(usize) -> Growth) -> Growth {
+        let factor = |id: usize| {
+            let g = grow(id);
+            if g.product {
+                g
+            } else {
+                Growth::of_factor(at(id))
+            }
+        };
+        match *node {
+            Node::Mul(a, b) => factor(a).times(factor(b)),
+            Node::Div(a, d) => {
+                // a * (1 / d), with 1 / d bounded by the magnitudes of d.
+                let r = at(d).range();
+                let reciprocal = if r.is_empty() || r.has_zero() {
+                    Growth::UNBOUNDED
+                } else {
+                    let large = r.lo.abs().max(r.hi.abs());
+                    let small = r.lo.abs().min(r.hi.abs());
+                    Growth {
+                        down: (1.0 / large).min(1.0),
+                        up: (1.0 / small).max(1.0),
+                        product: false,
+                    }
+                };
+                factor(a).times(reciprocal)
+            }
+            Node::Call1(Op::Tan, a) => {
+                // sin(a) * (1 / cos(a)): |sin| >= |tan| / (1 + |tan|) and
+                // 1 / |cos| <= 1 + |tan|, over the tangents of the argument.
+                let t = tan_range(at(a).range(), 0.0);
+                if t.is_empty() || t.nan || !(t.lo.is_finite() && t.hi.is_finite()) {
+                    return Growth {
+                        product: true,
+                        ..Growth::UNBOUNDED
+                    };
+                }
+                let large = t.lo.abs().max(t.hi.abs());
+                let small = if t.has_zero() {
+                    0.0
+                } else {
+                    t.lo.abs().min(t.hi.abs())
+                };
+                let exact_zero = t.lo == 0.0 && t.hi == 0.0;
+                Growth {
+                    down: if exact_zero {
+                        1.0
+                    } else {
+                        (small / (1.0 + large)).min(1.0)
+                    },
+                    up: 1.0 + large,
+                    product: true,
+                }
+            }
+            _ => Growth::UNBOUNDED,
+        }
+    }
+
+    /// Whether every partial product is a normal number (or an exact zero).
+    fn is_bounded(&self) -> bool {
+        let (small, large) = PARTIAL_PRODUCTS;
+        self.down >= small && self.up <= large
     }
 }
 
@@ -665,9 +850,16 @@ mod tests {
         enclose(&p, &[&[x, y]], budget)[0][0]
     }
 
-    const FULL: Budget = Budget {
+    /// Divisions and tangents, products in the reference's order.
+    const SITES: Budget = Budget {
         division: DIVISION_BUDGET,
         tangent: TANGENT_BUDGET,
+        product: 0.0,
+    };
+
+    const FULL: Budget = Budget {
+        product: PRODUCT_BUDGET,
+        ..SITES
     };
 
     #[test]
@@ -689,7 +881,7 @@ mod tests {
     #[test]
     fn a_division_site_admits_the_reciprocal_product_and_little_more() {
         let (x, y) = (0.3, 0.7);
-        let e = one(vec![X, Y, Node::Div(0, 1)], x, y, &FULL);
+        let e = one(vec![X, Y, Node::Div(0, 1)], x, y, &SITES);
         assert!(e.contains(x / y));
         assert!(e.contains(x * (1.0 / y)));
         let Enclosure::Range { lo, hi, nan } = e else {
@@ -702,31 +894,31 @@ mod tests {
             vec![X, Y, Node::Div(0, 1), Node::Mul(2, 1), Node::Sub(3, 0)],
             x,
             y,
-            &FULL,
+            &SITES,
         );
         assert!(e.contains(x / y * y - x));
         assert!(e.contains(x * (1.0 / y) * y - x));
         // Subnormal divisors: anything.
-        let e = one(vec![X, Y, Node::Div(0, 1)], 1e-310, 1e-310, &FULL);
+        let e = one(vec![X, Y, Node::Div(0, 1)], 1e-310, 1e-310, &SITES);
         assert_eq!(e, Enclosure::ANYTHING);
         // Exact zero: exact.
-        let e = one(vec![X, Y, Node::Div(0, 1)], 1.0, -0.0, &FULL);
+        let e = one(vec![X, Y, Node::Div(0, 1)], 1.0, -0.0, &SITES);
         assert_eq!(e, Enclosure::Exact(f64::NEG_INFINITY));
     }
 
     /// Found by the property tests: widening an infinite end gave NaN.
     #[test]
     fn infinite_ends_stay_infinite() {
-        let e = one(vec![X, Y, Node::Div(0, 1)], f64::INFINITY, 2.0, &FULL);
+        let e = one(vec![X, Y, Node::Div(0, 1)], f64::INFINITY, 2.0, &SITES);
         assert!(e.contains(f64::INFINITY) && !e.contains(f64::NAN), "{e:?}");
         let e = one(
             vec![X, Y, Node::Div(0, 0), Node::Call2(Op::Hypot, 2, 1)],
             2.5,
             f64::INFINITY,
-            &FULL,
+            &SITES,
         );
         assert!(e.contains(f64::INFINITY), "{e:?}");
-        let e = one(vec![X, Y, Node::Div(0, 1)], f64::MAX, 0.5, &FULL);
+        let e = one(vec![X, Y, Node::Div(0, 1)], f64::MAX, 0.5, &SITES);
         assert!(e.contains(f64::INFINITY) && e.contains(f64::MAX), "{e:?}");
     }
 
@@ -746,6 +938,57 @@ mod tests {
             assert!(e.contains(x.sin() / x.cos()), "{x}");
             assert!(e.contains(x.sin() * (1.0 / x.cos())), "{x}");
         }
+    }
+
+    #[test]
+    fn a_product_site_admits_any_order_of_its_factors() {
+        const P: Node = Node::Input { input: 1, index: 0 };
+        const Q: Node = Node::Input { input: 1, index: 1 };
+        let three = |nodes: Vec<Node>, x: f64, p: f64, q: f64| {
+            let out = nodes.len() - 1;
+            let program = Program {
+                nodes,
+                outputs: vec![vec![out]],
+                inputs: vec![InputKind::PerCall(1), InputKind::Parameter(2)],
+            };
+            enclose(&program, &[&[x], &[p, q]], &FULL)[0][0]
+        };
+        // (x * p) * q, reassociated as x * (p * q) and (x * q) * p.
+        let chain = vec![X, P, Q, Node::Mul(0, 1), Node::Mul(3, 2)];
+        let mut worst = 0.0_f64;
+        for (x, p, q) in [(0.3, 1.1, 7.0), (-2.5, 1e-3, 3.3), (1e200, 1e-250, 1e100)] {
+            let e = three(chain.clone(), x, p, q);
+            for value in [(x * p) * q, x * (p * q), (x * q) * p] {
+                assert!(e.contains(value), "{value:e} outside {e:?}");
+            }
+            let Enclosure::Range { lo, hi, nan: false } = e else {
+                panic!("{e:?}")
+            };
+            worst = worst.max((hi - lo) / ((x * p) * q).abs());
+        }
+        // Narrow: 3u each way per multiplication, and a step outwards at
+        // each end of each.
+        assert!(worst < 24.0 * UNIT_ROUNDOFF, "{worst:e}");
+        // A partial product could overflow (x * q = inf) or underflow:
+        // anything.
+        assert_eq!(
+            three(chain.clone(), 1e300, 1e-300, 1e300),
+            Enclosure::ANYTHING
+        );
+        assert_eq!(
+            three(chain.clone(), 1e-300, 1e300, 1e-300),
+            Enclosure::ANYTHING
+        );
+        assert_eq!(three(chain.clone(), 1e-310, 1.0, 1.0), Enclosure::ANYTHING);
+        // An exact zero factor: an exact zero, whatever the order.
+        assert_eq!(three(chain, -0.0, 2.0, 3.0), Enclosure::Exact(-0.0));
+        // Without the budget, the product is exact.
+        let p = Program {
+            nodes: vec![X, Y, Node::Mul(0, 1)],
+            outputs: vec![vec![2]],
+            inputs: vec![InputKind::PerCall(2)],
+        };
+        assert!(enclose(&p, &[&[0.3, 0.7]], &SITES)[0][0].is_exact());
     }
 
     #[test]

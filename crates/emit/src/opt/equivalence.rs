@@ -348,14 +348,15 @@ fn check_within(
                 );
                 prop_assert!(
                     bound.contains(*value),
-                    "output {}[{}] at {:?}: optimized {:e}, reference {:e}, bound {:?}\n{:#?}",
+                    "output {}[{}] at {:?}: optimized {:e}, reference {:e}, bound {:?}\n{:?}\n{:?}",
                     o,
                     k,
                     inputs,
                     value,
                     want,
                     bound,
-                    split.per_call
+                    program.nodes,
+                    split.per_call.nodes
                 );
                 exact += usize::from(bound.is_exact());
             }
@@ -408,11 +409,13 @@ proptest! {
         check_within(&program, &unsplit(cleanup(&program)), &pools, &exact)?;
         check_within(&program, &unsplit(prune(program.clone())), &pools, &exact)?;
         check_within(&program, &split(&program), &pools, &exact)?;
-        let tan = Budget { division: 0.0, tangent: TANGENT_BUDGET };
+        let tan = Budget { tangent: TANGENT_BUDGET, ..exact };
         check_within(&program, &unsplit(negations_into_factors(&program)), &pools, &exact)?;
         check_within(&program, &unsplit(tan_to_sin_cos(&program)), &pools, &tan)?;
-        let div = Budget { division: DIVISION_BUDGET, tangent: 0.0 };
+        let div = Budget { division: DIVISION_BUDGET, ..exact };
         check_within(&program, &unsplit(reciprocals(&program)), &pools, &div)?;
+        let products = Budget { product: PRODUCT_BUDGET, ..exact };
+        check_within(&program, &unsplit(reassociate_products(&program)), &pools, &products)?;
     }
 }
 

@@ -20,10 +20,16 @@
 //!   with one reciprocal.
 //! - [`negations_into_factors`]: `-(a * b)` as `(-a) * b` for a constant
 //!   or per-model `a`, so the negation folds or is prepared. Exact.
+//! - [`reassociate_products`]: the per-model factors of a product tree
+//!   multiplied together once per model (`(k * s) * c` as `s * (k * c)`),
+//!   per-call factors shared with one per-model product multiplied by it
+//!   first. Once, after the others, so that every tree's leaves are values
+//!   of the program it started from.
 //! - [`split`]: parameter hoisting into a [`Split`], whose prepare part runs
 //!   once per model and whose per-call part reads the prepared values.
 //!   Exact.
-//! - [`optimize`]: all of them to a fixed point, then the split.
+//! - [`optimize`]: all of them to a fixed point, the reassociation, the
+//!   clean-up again, then the split.
 //!
 //! Every pass keeps the invariants of [`Program::check`] (operands strictly
 //! earlier, ...; debug builds assert it) and is deterministic: node order is
@@ -32,12 +38,13 @@
 //!
 //! # Accuracy
 //!
-//! With [`Options::exact`] (no reciprocals, no `tan` rewrite) the optimized
+//! With [`Options::exact`] (no reciprocals, no `tan` rewrite, no
+//! reassociation) the optimized
 //! split computes exactly the unoptimized program's bits, NaN for NaN (the
 //! sign and payload of a NaN are unspecified in Rust; `copysign(a, NaN)`
 //! therefore is too).
 //!
-//! With the default options two kinds of sites change rounding, locally,
+//! With the default options three kinds of sites change rounding, locally,
 //! relative to the exact value of the site (`u = 2^-53`, one ulp of `x` is
 //! between `u|x|` and `2u|x|`):
 //!
@@ -50,7 +57,13 @@
 //! - a `tan(a)` computed as `sin(a) / cos(a)` or `sin(a) * (1 / cos(a))`:
 //!   with `sin`, `cos`, `tan` within 1 ulp of exact (glibc's, musl's,
 //!   `libm`'s), within `~6u` of the exact tangent, `~8u` of the reference;
-//!   granted [`TANGENT_BUDGET`] `= 10u` (at most 10 ulp).
+//!   granted [`TANGENT_BUDGET`] `= 10u` (at most 10 ulp);
+//! - a product of `n` factors regrouped: `n - 1` roundings in either order,
+//!   so within `2 (n - 1) u` of the reference; granted [`PRODUCT_BUDGET`]
+//!   `= 3u` per multiplication of the reference (on top of the budgets of
+//!   divisions and tangents, which become products too). Only while no
+//!   partial product, in any order, can overflow or underflow (the bound
+//!   bounds them by the factors' magnitudes).
 //!
 //! Downstream values deviate by at most what interval arithmetic on the
 //! unoptimized program propagates from those sites (a relative bound per
@@ -89,6 +102,7 @@ mod from_ir;
 mod hoist;
 mod negations;
 mod program;
+mod reassociate;
 mod trig;
 
 #[cfg(test)]
@@ -98,7 +112,9 @@ pub use builder::prune;
 pub use cleanup::cleanup;
 pub use counts::Counts;
 pub use divisions::reciprocals;
-pub use enclose::{Budget, DIVISION_BUDGET, Enclosure, TANGENT_BUDGET, UNIT_ROUNDOFF, enclose};
+pub use enclose::{
+    Budget, DIVISION_BUDGET, Enclosure, PRODUCT_BUDGET, TANGENT_BUDGET, UNIT_ROUNDOFF, enclose,
+};
 pub use eval::{eval, eval_nodes};
 pub use from_ir::from_function;
 pub use hoist::{Split, split};
@@ -106,6 +122,7 @@ pub use negations::negations_into_factors;
 pub use program::{
     BINARY_CALLS, Id, InputKind, Node, Operands, Program, ProgramError, UNARY_CALLS,
 };
+pub use reassociate::{MAX_FACTORS, reassociate_products};
 pub use trig::{SinCosPair, sin_cos_pairs, tan_to_sin_cos};
 
 /// Which rounding-changing passes [`optimize`] runs (the exact ones always
@@ -117,6 +134,9 @@ pub struct Options {
     pub reciprocals: bool,
     /// `tan(a)` as `sin(a) / cos(a)` ([`tan_to_sin_cos`]).
     pub tan_to_sin_cos: bool,
+    /// The per-model factors of a product multiplied together once per
+    /// model ([`reassociate_products`]).
+    pub reassociate: bool,
 }
 
 impl Options {
@@ -126,6 +146,7 @@ impl Options {
         Options {
             reciprocals: false,
             tan_to_sin_cos: false,
+            reassociate: false,
         }
     }
 }
@@ -136,6 +157,7 @@ impl Default for Options {
         Options {
             reciprocals: true,
             tan_to_sin_cos: true,
+            reassociate: true,
         }
     }
 }
@@ -163,6 +185,11 @@ pub fn optimize(program: &Program, options: &Options) -> Split {
             break;
         }
         current = next;
+    }
+    if options.reassociate {
+        current = cleanup(&negations_into_factors(&cleanup(&reassociate_products(
+            &current,
+        ))));
     }
     split(&current)
 }
