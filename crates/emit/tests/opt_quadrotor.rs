@@ -162,9 +162,9 @@ fn quadrotor_operation_counts_before_and_after() {
     // values), so a regression of the optimizer fails and an IR edit that
     // saves work does not.
     for (name, per_call_total, prepared) in [
-        ("dynamics", 179, 22),
-        ("jacobians", 317, 30),
-        ("dynamics_and_jacobians", 443, 31),
+        ("dynamics", 185, 22),
+        ("jacobians", 316, 34),
+        ("dynamics_and_jacobians", 441, 42),
     ] {
         let (program, report) = report(&ir, name);
         print(&report);

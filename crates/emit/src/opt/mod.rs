@@ -20,11 +20,10 @@
 //!   with one reciprocal.
 //! - [`negations_into_factors`]: `-(a * b)` as `(-a) * b` for a constant
 //!   or per-model `a`, so the negation folds or is prepared. Exact.
-//! - [`reassociate_products`]: the per-model factors of a product tree
-//!   multiplied together once per model (`(k * s) * c` as `s * (k * c)`),
-//!   per-call factors shared with one per-model product multiplied by it
-//!   first. Once, after the others, so that every tree's leaves are values
-//!   of the program it started from.
+//! - [`reassociate_products`]: a per-call value scaled by several per-model
+//!   factors scaled once by their product (`(k * s) * c` as `s * (k * c)`,
+//!   `-(a * x)` as `x * (-a)`), in a form that depends on the expression
+//!   alone. Once, after the others.
 //! - [`split`]: parameter hoisting into a [`Split`], whose prepare part runs
 //!   once per model and whose per-call part reads the prepared values.
 //!   Exact.

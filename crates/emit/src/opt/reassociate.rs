@@ -1,20 +1,25 @@
-//! Reassociation of products: the factors fixed per model of a product
-//! tree are multiplied together, once per model, instead of one by one per
-//! call. `(k * sum) * Kc` becomes `sum * (k * Kc)`, `c * (p * x)` with `c`,
-//! `p` per model becomes `x * (c * p)`, and `-(a * x)` with `a` per model
-//! becomes `x * (-a)`; hoisting then prepares `k * Kc`, `c * p`, `-a`.
+//! Reassociation of products: a per-call value scaled by several per-model
+//! factors is scaled once, by their product, which hoisting prepares.
+//! `(k * s) * Kc` becomes `s * (k * Kc)`, `c * (p * x)` with `c`, `p` per
+//! model becomes `x * (c * p)`, `-(a * x)` becomes `x * (-a)`.
 //!
-//! A product tree is a per-call `*` or `-` node with the `*` and `-` nodes
-//! below it that nothing else reads (and, where it costs no multiplication,
-//! a shared product of one per-call factor and per-model ones, so that
-//! `u * (n1 * c1)` and `v * (n1 * c1)` both see `n1`). Its leaves are the
-//! per-call factors and the per-model ones (parameters, prepared values,
-//! constants). A tree is rewritten only when that saves work: with `f`
-//! per-model leaves, `f - 1` multiplications go (and the negations). The
-//! per-call leaves keep their order, but the one the most rewritten trees
-//! share with the same per-model product is multiplied by it first, so
-//! that `n1 * (c1 * c2)` is computed once for `u * n1 * c1 * c2` and
-//! `v * n1 * c1 * c2`.
+//! A *scaled* value is a per-call product (`*` or unary `-`) with exactly
+//! one per-call factor: below it, through `*` and `-`, one per-call leaf
+//! `x` and per-model leaves (parameters, values of parameters only,
+//! constants) `p1, ..., pk`. Every scaled value becomes `x * P` with
+//! `P = ±p1 * ... * pk`, the `p`s in a canonical order (by the shape of
+//! the expression each computes, [`shapes`]), whether or not the products
+//! in between are shared: the form depends on the expression alone, not
+//! on what else the function computes, so two functions computing the
+//! same product (`dynamics` and `dynamics_and_jacobians`) compute it the
+//! same way. It never costs a multiplication: one per call for the value,
+//! none for the products in between that nothing else reads; with `k >= 2`
+//! factors, or a negation, it saves them.
+//!
+//! Products of two or more per-call factors are left as they are: how to
+//! group those (and which per-model factor to put with which) depends on
+//! what is shared, so that two functions would compute the same product
+//! with different roundings, visible where they cancel.
 //!
 //! This changes rounding: a product of `n` factors is rounded `n - 1` times
 //! whatever the order, each time by at most `u = 2^-53` relative, so the
@@ -22,264 +27,161 @@
 //! product, like the reference, and within `2 (n - 1) u` of the reference:
 //! [`super::PRODUCT_BUDGET`] per multiplication of the reference covers it,
 //! as long as no partial product overflows or underflows, which the bound
-//! ([`super::enclose`]) checks by the magnitudes of the factors. Trees have
-//! at most [`MAX_FACTORS`] leaves, so that the magnitudes bound every
-//! partial product.
-
-use std::collections::BTreeMap;
+//! ([`super::enclose`]) checks by the magnitudes of the factors.
 
 use super::builder::rebuild;
 use super::cleanup::simplify;
 use super::program::{Id, Node, Program};
 
-/// The most leaves a rewritten product tree has.
+/// The most per-model factors gathered into one product: a scaled value
+/// deeper than that keeps its lower part as its per-call factor.
 pub const MAX_FACTORS: usize = 8;
 
-/// The leaves of a product tree: a sign, the per-model leaves, the
-/// per-call leaves (old ids, in the tree's left-to-right order), and the
-/// per-call product nodes the rewrite replaces (the top and the single-use
-/// ones below it).
-#[derive(Clone, Debug, Default, PartialEq, Eq)]
-struct Tree {
-    negative: bool,
+/// The leaves of a scaled value: its per-call factor, its per-model
+/// factors (old ids, in canonical order) and the sign.
+#[derive(Clone, Debug, PartialEq, Eq)]
+struct Scaled {
+    varying: Id,
     fixed: Vec<Id>,
-    varying: Vec<Id>,
-    replaced: Vec<Id>,
+    negative: bool,
 }
 
-impl Tree {
-    fn len(&self) -> usize {
-        self.fixed.len() + self.varying.len()
-    }
-
-    /// Per-call multiplications and negations after the rewrite: the
-    /// per-call leaves multiplied together, then by one per-model product
-    /// (or negated, without one).
-    fn cost(&self) -> usize {
-        self.varying.len().saturating_sub(1) + usize::from(!self.fixed.is_empty() || self.negative)
-    }
-}
-
-/// What the pass knows of the program it rewrites.
-struct Facts {
-    fixed: Vec<bool>,
-    /// Uses by live nodes, plus one per output entry.
-    uses: Vec<usize>,
-}
-
-impl Facts {
-    fn of(program: &Program) -> Facts {
-        let mut uses = program.use_counts();
-        for &id in program.outputs.iter().flatten() {
-            if let Some(count) = uses.get_mut(id) {
-                *count += 1;
+/// How many per-call leaves each node has below it through per-call `*`
+/// and `-` (0 for a value of parameters only, 2 meaning two or more).
+fn per_call_leaves(program: &Program) -> Vec<u8> {
+    let fixed = program.parameter_only();
+    let mut counts: Vec<u8> = Vec::with_capacity(program.nodes.len());
+    for (id, node) in program.nodes.iter().enumerate() {
+        let of = |id: Id| counts.get(id).copied().unwrap_or(2);
+        let count = if fixed.get(id).copied().unwrap_or(false) {
+            0
+        } else {
+            match *node {
+                Node::Mul(a, b) => (of(a) + of(b)).min(2),
+                Node::Neg(a) => of(a),
+                _ => 1,
             }
-        }
-        Facts {
-            fixed: program.parameter_only(),
-            uses,
-        }
+        };
+        counts.push(count);
     }
-
-    fn is_fixed(&self, id: Id) -> bool {
-        self.fixed.get(id).copied().unwrap_or(false)
-    }
-
-    fn single_use(&self, id: Id) -> bool {
-        self.uses.get(id) == Some(&1)
-    }
+    counts
 }
 
-/// How deep below its top a tree is followed (which bounds the recursion
-/// on any program): deeper nodes are leaves.
-const MAX_DEPTH: usize = 2 * MAX_FACTORS;
-
-/// The tree at `id`: below the top, through single-use per-call products,
-/// and, with `shared`, through shared ones with one per-call leaf.
-fn tree(program: &Program, facts: &Facts, id: Id, shared: bool) -> Tree {
-    let mut out = Tree::default();
-    collect(program, facts, id, 0, shared, &mut out);
-    out
-}
-
-fn collect(program: &Program, facts: &Facts, id: Id, depth: usize, shared: bool, out: &mut Tree) {
-    let node = program.nodes.get(id);
-    if facts.is_fixed(id) {
-        out.fixed.push(id);
-        return;
-    }
-    let own = depth == 0 || facts.single_use(id);
-    // Past MAX_FACTORS leaves the tree is not rewritten: no need to look on.
-    let descend = is_product(node)
-        && depth < MAX_DEPTH
-        && out.len() <= MAX_FACTORS
-        && (own || (shared && scaled(program, facts, id)));
-    if descend && own {
-        out.replaced.push(id);
-    }
-    match node {
-        Some(&Node::Mul(a, b)) if descend => {
-            collect(program, facts, a, depth + 1, shared, out);
-            collect(program, facts, b, depth + 1, shared, out);
-        }
-        Some(&Node::Neg(a)) if descend => {
-            out.negative = !out.negative;
-            collect(program, facts, a, depth + 1, shared, out);
-        }
-        _ => out.varying.push(id),
-    }
-}
-
-/// Whether `node` is a per-call product node (`*` or `-`).
-fn is_product(node: Option<&Node>) -> bool {
-    matches!(node, Some(Node::Mul(..) | Node::Neg(_)))
-}
-
-/// Whether the product tree at `id` (not followed through shared nodes)
-/// has exactly one per-call leaf and some per-model ones.
-fn scaled(program: &Program, facts: &Facts, id: Id) -> bool {
-    let own = tree(program, facts, id, false);
-    own.varying.len() == 1 && !own.fixed.is_empty()
-}
-
-/// The rewrite of the tree at `id`, if it costs no more than the tree
-/// does, and whether it saves work by itself (otherwise it pays only if
-/// another tree shares its first product).
-fn plan(program: &Program, facts: &Facts, id: Id) -> Option<(Tree, bool)> {
-    if facts.is_fixed(id) || !is_product(program.nodes.get(id)) {
+/// The leaves of the scaled value `id`, if it is one and rewriting it saves
+/// work or gives it its canonical form.
+fn scaled(program: &Program, leaves: &[u8], shape: &[u64], id: Id) -> Option<Scaled> {
+    let is_scaled_product = |id: Id| {
+        leaves.get(id) == Some(&1)
+            && matches!(program.nodes.get(id), Some(Node::Mul(..) | Node::Neg(_)))
+    };
+    if !is_scaled_product(id) {
         return None;
     }
-    let own = tree(program, facts, id, false);
-    let with_shared = tree(program, facts, id, true);
-    let best = if with_shared.cost() <= own.cost() {
-        with_shared
-    } else {
-        own
+    // Down the chain of scaled products to the per-call factor (a loop: the
+    // chain may be long).
+    let mut out = Scaled {
+        varying: id,
+        fixed: Vec::new(),
+        negative: false,
     };
-    let before = best.replaced.len();
-    let after = best.cost();
-    let worth_a_look =
-        after < before || (after == before && best.varying.len() >= 2 && !best.fixed.is_empty());
-    (worth_a_look && best.len() <= MAX_FACTORS).then_some((best, after < before))
+    let mut at = id;
+    while is_scaled_product(at) && out.fixed.len() < MAX_FACTORS {
+        match program.nodes.get(at) {
+            Some(&Node::Mul(a, b)) => {
+                let (factor, rest) = if leaves.get(a) == Some(&0) {
+                    (a, b)
+                } else {
+                    (b, a)
+                };
+                out.fixed.push(factor);
+                at = rest;
+            }
+            Some(&Node::Neg(a)) => {
+                out.negative = !out.negative;
+                at = a;
+            }
+            _ => break,
+        }
+    }
+    out.varying = at;
+    out.fixed
+        .sort_by_key(|&factor| (shape.get(factor).copied(), factor));
+    // `x * p` as it is; `x * p1 * p2`, `-(x * p)`: one multiplication, and
+    // the canonical order.
+    let rewrite = out.fixed.len() >= 2 || (out.negative && !out.fixed.is_empty());
+    rewrite.then_some(out)
 }
 
-/// `program` with its product trees reassociated (see the module doc).
+/// A hash of the expression each node computes, the same for the same
+/// expression in any program (operands of `+` and `*` in either order):
+/// what orders the per-model factors of a product.
+fn shapes(program: &Program) -> Vec<u64> {
+    let mut shapes: Vec<u64> = Vec::with_capacity(program.nodes.len());
+    for node in &program.nodes {
+        let of = |id: Id| shapes.get(id).copied().unwrap_or(0);
+        let (tag, parts): (u64, Vec<u64>) = match *node {
+            Node::Input { input, index } => (1, vec![input as u64, index as u64]),
+            Node::Const(bits) => (2, vec![bits]),
+            Node::Add(a, b) => (3, vec![of(a).min(of(b)), of(a).max(of(b))]),
+            Node::Sub(a, b) => (4, vec![of(a), of(b)]),
+            Node::Mul(a, b) => (5, vec![of(a).min(of(b)), of(a).max(of(b))]),
+            Node::Div(a, b) => (6, vec![of(a), of(b)]),
+            Node::Neg(a) => (7, vec![of(a)]),
+            Node::Recip(a) => (8, vec![of(a)]),
+            Node::Sin(a) => (9, vec![of(a)]),
+            Node::Cos(a) => (10, vec![of(a)]),
+            Node::Sign(a) => (11, vec![of(a)]),
+            Node::Call1(op, a) => (12, vec![hash_name(op.name()), of(a)]),
+            Node::Call2(op, a, b) => (13, vec![hash_name(op.name()), of(a), of(b)]),
+        };
+        shapes.push(mix(tag, &parts));
+    }
+    shapes
+}
+
+/// FNV-1a over the tag and the parts' bytes.
+fn mix(tag: u64, parts: &[u64]) -> u64 {
+    let mut hash: u64 = 0xcbf2_9ce4_8422_2325;
+    for word in std::iter::once(tag).chain(parts.iter().copied()) {
+        for byte in word.to_le_bytes() {
+            hash ^= u64::from(byte);
+            hash = hash.wrapping_mul(0x0100_0000_01b3);
+        }
+    }
+    hash
+}
+
+fn hash_name(name: &str) -> u64 {
+    mix(0, &name.bytes().map(u64::from).collect::<Vec<_>>())
+}
+
+/// `program` with every scaled value `x * p1 * ... * pk` as `x * P` (see
+/// the module doc).
 #[must_use]
 pub fn reassociate_products(program: &Program) -> Program {
-    let facts = Facts::of(program);
-    let live = program.live();
-    // The trees to rewrite, from the last node down, so that a tree under
-    // a rewritten one is part of it and not rewritten on its own.
-    let mut plans: Vec<Option<Tree>> = vec![None; program.nodes.len()];
-    let mut inside = vec![false; program.nodes.len()];
-    let mut pays_alone = vec![false; program.nodes.len()];
-    for id in (0..program.nodes.len()).rev() {
-        if !live.get(id).copied().unwrap_or(false) || inside.get(id).copied().unwrap_or(true) {
-            continue;
-        }
-        let Some((plan, saves)) = plan(program, &facts, id) else {
-            continue;
-        };
-        for &node in &plan.replaced {
-            if let Some(flag) = inside.get_mut(node) {
-                *flag = true;
-            }
-        }
-        if let Some(slot) = plans.get_mut(id) {
-            *slot = Some(plan);
-        }
-        if let Some(flag) = pays_alone.get_mut(id) {
-            *flag = saves;
-        }
-    }
-    // How many rewritten trees pair each per-call leaf with each per-model
-    // product, to multiply the most shared pair first.
-    let key = |plan: &Tree| {
-        let mut fixed = plan.fixed.clone();
-        fixed.sort_unstable();
-        (fixed, plan.negative)
-    };
-    let mut pairs: BTreeMap<((Vec<Id>, bool), Id), usize> = BTreeMap::new();
-    for plan in plans.iter().flatten() {
-        if plan.fixed.is_empty() && !plan.negative {
-            continue;
-        }
-        let mut leaves = plan.varying.clone();
-        leaves.sort_unstable();
-        leaves.dedup();
-        for leaf in leaves {
-            *pairs.entry((key(plan), leaf)).or_insert(0) += 1;
-        }
-    }
-    // A tree that saves nothing by itself is rewritten only if another one
-    // shares its first product.
-    for (id, slot) in plans.iter_mut().enumerate() {
-        let shared = slot.as_ref().is_some_and(|plan| {
-            plan.varying.iter().any(|&leaf| {
-                pairs
-                    .get(&(key(plan), leaf))
-                    .is_some_and(|&count| count >= 2)
-            })
-        });
-        if !pays_alone.get(id).copied().unwrap_or(false) && !shared {
-            *slot = None;
-        }
-    }
+    let leaves = per_call_leaves(program);
+    let shape = shapes(program);
     let mut new_of: Vec<Id> = Vec::with_capacity(program.nodes.len());
     let rewritten = rebuild(program, |b, old, node| {
-        let id = match plans.get(old).cloned().flatten() {
+        let id = match scaled(program, &leaves, &shape, old) {
             Some(plan) => {
                 let new = |id: Id| new_of.get(id).copied().unwrap_or(usize::MAX);
-                let mut fixed: Vec<Id> = plan.fixed.iter().map(|&f| new(f)).collect();
-                fixed.sort_unstable();
                 let mut factor: Option<Id> = None;
-                for f in fixed {
+                for &f in &plan.fixed {
+                    let f = new(f);
                     factor = Some(match factor {
                         None => f,
                         Some(p) => simplify(b, Node::Mul(p, f)),
                     });
                 }
-                if plan.negative {
-                    factor = Some(match factor {
-                        Some(p) => simplify(b, Node::Neg(p)),
-                        None => b.constant(-1.0),
-                    });
-                }
-                // The per-call leaf most often paired with this product,
-                // if another tree pairs it too.
-                let plan_key = key(&plan);
-                let shared = |leaf: Id| pairs.get(&(plan_key.clone(), leaf)).copied().unwrap_or(0);
-                let partner = plan
-                    .varying
-                    .iter()
-                    .enumerate()
-                    .filter(|(_, leaf)| shared(**leaf) >= 2)
-                    .max_by_key(|(position, leaf)| (shared(**leaf), *position))
-                    .map(|(position, _)| position);
-                let mut value: Option<Id> = None;
-                let mut paired = None;
-                if let (Some(position), Some(p)) = (partner, factor) {
-                    if let Some(&leaf) = plan.varying.get(position) {
-                        value = Some(simplify(b, Node::Mul(new(leaf), p)));
-                        factor = None;
-                        paired = Some(position);
+                match factor {
+                    Some(mut p) => {
+                        if plan.negative {
+                            p = simplify(b, Node::Neg(p));
+                        }
+                        simplify(b, Node::Mul(new(plan.varying), p))
                     }
-                }
-                for (position, &leaf) in plan.varying.iter().enumerate() {
-                    if Some(position) == paired {
-                        continue;
-                    }
-                    let leaf = new(leaf);
-                    value = Some(match value {
-                        None => leaf,
-                        Some(v) => simplify(b, Node::Mul(v, leaf)),
-                    });
-                }
-                match (value, factor) {
-                    (Some(v), Some(p)) => simplify(b, Node::Mul(v, p)),
-                    (Some(v), None) => v,
-                    (None, Some(p)) => p,
-                    (None, None) => simplify(b, node),
+                    None => simplify(b, node),
                 }
             }
             None => simplify(b, node),
@@ -317,22 +219,23 @@ mod tests {
         }
     }
 
+    const PRODUCTS: Budget = Budget {
+        product: PRODUCT_BUDGET,
+        ..Budget::EXACT
+    };
+
     /// Reassociated, cleaned and split: the per-call and prepare counts,
     /// after checking the values against the bound at a few points.
     fn counts(p: &Program) -> (Counts, Counts) {
         let q = cleanup(&reassociate_products(p));
         assert_eq!(q.check(), Ok(()));
-        let budget = Budget {
-            product: PRODUCT_BUDGET,
-            ..Budget::EXACT
-        };
         for (xs, ps) in [
             ([0.3, -1.7, 2.5], [1.1, 9.81, -0.02]),
             ([1e10, 3e-7, -4.0], [6e-5, 0.254, 1.225]),
         ] {
             let inputs: [&[f64]; 2] = [&xs, &ps];
             let got = eval(&q, &inputs);
-            for (value, bound) in got[0].iter().zip(&enclose(p, &inputs, &budget)[0]) {
+            for (value, bound) in got[0].iter().zip(&enclose(p, &inputs, &PRODUCTS)[0]) {
                 assert!(bound.contains(*value), "{value:e} outside {bound:?}");
             }
         }
@@ -367,19 +270,12 @@ mod tests {
 
     #[test]
     fn negations_go_into_the_per_model_product() {
-        // -(a * x) * y -> (x * y) * (-a)
+        // -(a * x) -> x * (-a)
         let (per_call, prepare) = counts(&program(
-            vec![
-                x(0),
-                x(1),
-                p(0),
-                Node::Mul(2, 0),
-                Node::Neg(3),
-                Node::Mul(4, 1),
-            ],
-            vec![5],
+            vec![x(0), p(0), Node::Mul(1, 0), Node::Neg(2)],
+            vec![3],
         ));
-        assert_eq!(per_call.to_string(), "total 2: mul 2");
+        assert_eq!(per_call.to_string(), "total 1: mul 1");
         assert_eq!(prepare.to_string(), "total 1: neg 1");
         // -(x * y): nothing per model, the negation stays.
         let (per_call, _) = counts(&program(
@@ -390,34 +286,39 @@ mod tests {
     }
 
     #[test]
-    fn a_per_call_factor_shared_with_a_per_model_product_is_multiplied_first() {
-        // (u * (n * c1)) * c2 and (v * (n * c1)) * c2: five multiplications
-        // per call, then n * (c1 * c2) once and u * that, v * that.
-        let nodes = vec![
-            x(0),
-            x(1),
-            x(2),
-            p(0),
-            p(1),
-            Node::Mul(2, 3),
-            Node::Mul(0, 5),
-            Node::Mul(6, 4),
-            Node::Mul(1, 5),
-            Node::Mul(8, 4),
-        ];
-        let before = Counts::of(&split(&program(nodes.clone(), vec![7, 9])).per_call);
-        assert_eq!(before.get("mul"), 5);
-        let (per_call, prepare) = counts(&program(nodes, vec![7, 9]));
-        assert_eq!(per_call.to_string(), "total 3: mul 3");
-        assert_eq!(prepare.to_string(), "total 1: mul 1");
+    fn the_form_does_not_depend_on_what_is_shared() {
+        // (x * p0) * p1 with x * p0 also an output, and alone: the same
+        // x * (p0 * p1) either way, so the same bits.
+        let alone = program(
+            vec![x(0), p(0), p(1), Node::Mul(0, 1), Node::Mul(3, 2)],
+            vec![4],
+        );
+        let shared = program(
+            vec![x(0), p(0), p(1), Node::Mul(0, 1), Node::Mul(3, 2)],
+            vec![4, 3],
+        );
+        let (a, b) = (reassociate_products(&alone), reassociate_products(&shared));
+        let inputs: [&[f64]; 2] = [&[0.3, 0.0, 0.0], &[1.1, 9.81, 0.0]];
+        assert_eq!(
+            eval(&a, &inputs)[0][0].to_bits(),
+            eval(&b, &inputs)[0][0].to_bits()
+        );
+        // The per-model factors in the order of their shapes, not of their
+        // ids: p1 * (p0 * x) and p0 * (p1 * x) are the same node.
+        let swapped = program(
+            vec![x(0), p(0), p(1), Node::Mul(0, 2), Node::Mul(3, 1)],
+            vec![4],
+        );
+        let c = reassociate_products(&swapped);
+        assert_eq!(a.nodes, c.nodes);
     }
 
     #[test]
-    fn products_that_save_nothing_are_left_alone() {
-        // x * y * z: per call only; (x * p) used twice: shared as it is.
+    fn products_of_several_per_call_factors_are_left_alone() {
+        // x * y * p: two per-call factors; (x * p) used twice stays shared.
         for (nodes, outputs) in [
             (
-                vec![x(0), x(1), x(2), Node::Mul(0, 1), Node::Mul(3, 2)],
+                vec![x(0), x(1), p(0), Node::Mul(0, 1), Node::Mul(3, 2)],
                 vec![4],
             ),
             (
@@ -431,10 +332,9 @@ mod tests {
     }
 
     #[test]
-    fn deep_products_are_followed_a_bounded_depth() {
-        // x * p0 * p1 * p0 * p1 ... (100 000 factors): no stack overflow, the
-        // values within the bound; trees of more than MAX_FACTORS leaves
-        // are left alone, the last few are folded.
+    fn long_chains_are_walked_without_recursion() {
+        // x * p0 * p1 * p0 * p1 ... (100 000 factors): no stack overflow,
+        // the values within the bound, fewer multiplications.
         let mut nodes = vec![x(0), p(0), p(1), Node::Mul(0, 1)];
         for k in 0..100_000 {
             let last = nodes.len() - 1;
@@ -442,15 +342,11 @@ mod tests {
         }
         let last = nodes.len() - 1;
         let p = program(nodes, vec![last]);
-        let q = reassociate_products(&p);
+        let q = cleanup(&reassociate_products(&p));
         assert_eq!(q.check(), Ok(()));
-        assert!(Counts::of(&q).total <= Counts::of(&p).total);
+        assert!(Counts::of(&split(&q).per_call).total < Counts::of(&p).total / 4);
         let inputs: [&[f64]; 2] = [&[0.7, 0.0, 0.0], &[1.000_001, 0.999_999, 0.0]];
-        let budget = Budget {
-            product: PRODUCT_BUDGET,
-            ..Budget::EXACT
-        };
-        let bound = enclose(&p, &inputs, &budget)[0][0];
+        let bound = enclose(&p, &inputs, &PRODUCTS)[0][0];
         assert!(bound.contains(eval(&q, &inputs)[0][0]), "{bound:?}");
     }
 }
