@@ -171,7 +171,14 @@ impl<'a> Emitter<'a> {
         let len_name = format_ident!("{upper}_PREPARED_LEN");
         let prepare_name = format_ident!("prepare_{}", function.name);
         let prepared_name = format_ident!("{}_prepared", function.name);
-        let len = Literal::usize_unsuffixed(split.prepared_len);
+        // With structural zeros, the prepared values end with a zero that the
+        // array-returning per-call function stores at them: a value the
+        // compiler cannot see is zero, so it does not merge those stores
+        // into a `memset` call (one in the middle of the per-call code,
+        // around which every live register is spilled).
+        let prepared_zero = has_structural_zeros(function).then_some(split.prepared_len);
+        let len =
+            Literal::usize_unsuffixed(split.prepared_len + usize::from(prepared_zero.is_some()));
         let parameter_args: Vec<TokenStream> = split
             .parameter_inputs
             .iter()
@@ -196,9 +203,14 @@ impl<'a> Emitter<'a> {
             "Number of parameter-only values of [`{}`], computed once by [`{prepare_name}`].",
             function.name
         )]);
+        let zero_note = if prepared_zero.is_some() {
+            ", then a zero (what the structural zeros of the returned arrays are stored from)"
+        } else {
+            ""
+        };
         let prepare_doc = doc_attrs(&[
             format!(
-                "The parameter-only work of [`{}`]: {} value(s) that [`{prepared_name}`] reads, computed once per model.",
+                "The parameter-only work of [`{}`]: {} value(s) that [`{prepared_name}`] reads, computed once per model{zero_note}.",
                 function.name, split.prepared_len
             ),
             String::new(),
@@ -206,7 +218,10 @@ impl<'a> Emitter<'a> {
         ]);
         let unused_prepare = prepare_body.unused(&prepare_names);
         let prepare_statements = &prepare_body.statements;
-        let prepare_values = prepare_body.outputs.first().cloned().unwrap_or_default();
+        let mut prepare_values = prepare_body.outputs.first().cloned().unwrap_or_default();
+        if prepared_zero.is_some() {
+            prepare_values.push(quote!(0.0));
+        }
         let allow_case = allow_case(function);
         let prepare_item = quote! {
             #len_doc
@@ -236,7 +251,7 @@ impl<'a> Emitter<'a> {
             &prepared_name,
             &per_call_docs,
             &per_call_inputs,
-            Some(&len_name),
+            Some((&len_name, prepared_zero)),
             &body,
         );
         let ops = [
@@ -437,12 +452,14 @@ impl<'a> Emitter<'a> {
         name: &Ident,
         docs: &[String],
         inputs: &[usize],
-        prepared: Option<&Ident>,
+        prepared: Option<(&Ident, Option<usize>)>,
         body: &Body,
     ) -> TokenStream {
         let names = &body.names;
         let docs = doc_attrs(docs);
         let allow_case = allow_case(function);
+        let zero = prepared.and_then(|(_, zero)| zero);
+        let prepared = prepared.map(|(len, _)| len);
         let signature = signature(function, names, inputs, prepared);
         let mut unused_inputs: Vec<usize> = inputs.to_vec();
         if prepared.is_some() {
@@ -450,11 +467,24 @@ impl<'a> Emitter<'a> {
         }
         let unused = unused_inputs
             .iter()
-            .filter(|&&i| !body.used.get(i).copied().unwrap_or(false))
+            .filter(|&&i| {
+                let read_for_zero = zero.is_some() && i == function.inputs.len();
+                !body.used.get(i).copied().unwrap_or(false) && !read_for_zero
+            })
             .filter_map(|&i| names.get(i))
             .map(|arg| quote!(let _ = #arg;));
         let statements = &body.statements;
-        let result = results(function, &body.outputs);
+        // The structural zeros: a literal, or the prepared zero (see
+        // `prepared_zero`).
+        let (zero_statement, zero_value) = match (zero, names.get(function.inputs.len())) {
+            (Some(index), Some(prepared)) => {
+                let local = format_ident!("t{}", body.fresh_local);
+                let index = Literal::usize_unsuffixed(index);
+                (quote!(let #local: f64 = #prepared[#index];), quote!(#local))
+            }
+            _ => (quote!(), quote!(0.0)),
+        };
+        let result = results(function, &body.outputs, &zero_value);
         let result_type = result_type(function);
         quote! {
             #docs
@@ -464,6 +494,7 @@ impl<'a> Emitter<'a> {
             pub fn #name(#(#signature),*) -> #result_type {
                 #(#unused)*
                 #(#statements)*
+                #zero_statement
                 #result
             }
         }
@@ -644,6 +675,7 @@ impl<'a> Emitter<'a> {
             used,
             statements,
             outputs,
+            fresh_local: program.nodes.len(),
         })
     }
 
@@ -696,8 +728,9 @@ pub enum Optimization {
     /// The exact passes only (clean-up, hoisting): the same bits as
     /// [`crate::evaluate`], less work per call.
     Exact,
-    /// Every pass, reciprocals and `tan` as `sin / cos` included: a few ulp
-    /// from [`crate::evaluate`] (see the `opt` module's accuracy notes).
+    /// Every pass, reciprocals, `tan` as `sin / cos` and regrouped products
+    /// included: a few ulp from [`crate::evaluate`] (see the `opt` module's
+    /// accuracy notes).
     #[default]
     Full,
 }
@@ -752,6 +785,8 @@ struct Body {
     statements: Vec<TokenStream>,
     /// Per output, per structural non-zero: the expression holding it.
     outputs: Vec<Vec<TokenStream>>,
+    /// A local name `t{fresh_local}` no statement uses.
+    fresh_local: usize,
 }
 
 impl Body {
@@ -867,12 +902,12 @@ fn result_type(function: &Function) -> TokenStream {
 }
 
 /// The returned arrays, `values[o][k]` holding non-zero `k` of output `o`.
-fn results(function: &Function, values: &[Vec<TokenStream>]) -> TokenStream {
+fn results(function: &Function, values: &[Vec<TokenStream>], zero: &TokenStream) -> TokenStream {
     let arrays: Vec<TokenStream> = function
         .outputs
         .iter()
         .zip(values)
-        .map(|(output, values)| output_array(output, values))
+        .map(|(output, values)| output_array(output, values, zero))
         .collect();
     match arrays.as_slice() {
         [single] => single.clone(),
@@ -881,8 +916,8 @@ fn results(function: &Function, values: &[Vec<TokenStream>]) -> TokenStream {
 }
 
 /// The array literal of one output: `values[k]` at structural non-zero `k`,
-/// `0.0` elsewhere, column-major.
-fn output_array(output: &Output, values: &[TokenStream]) -> TokenStream {
+/// `zero` elsewhere, column-major.
+fn output_array(output: &Output, values: &[TokenStream], zero: &TokenStream) -> TokenStream {
     let mut entries: Vec<Option<&TokenStream>> = vec![None; output.len()];
     for (nonzero, value) in output.nonzeros.iter().zip(values) {
         let flat = nonzero.row + nonzero.col * output.rows;
@@ -892,7 +927,7 @@ fn output_array(output: &Output, values: &[TokenStream]) -> TokenStream {
     }
     let entries = entries.into_iter().map(|entry| match entry {
         Some(value) => value.clone(),
-        None => quote!(0.0),
+        None => zero.clone(),
     });
     quote!([#(#entries),*])
 }
