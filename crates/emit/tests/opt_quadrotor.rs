@@ -100,6 +100,7 @@ fn report(ir: &Ir, name: &str) -> (Program, Report) {
     let divisions = opt::cleanup(&opt::reciprocals(&trig));
     let negations = opt::cleanup(&opt::negations_into_factors(&divisions));
     let products = opt::cleanup(&opt::reassociate_products(&negations));
+    let factors = opt::cleanup(&opt::reassociate_products(&opt::common_factors(&products)));
     let split = opt::optimize(&program, &Options::default());
     let exact = opt::optimize(&program, &Options::exact());
     let stages = vec![
@@ -109,6 +110,7 @@ fn report(ir: &Ir, name: &str) -> (Program, Report) {
         ("+ reciprocals", Counts::of(&divisions)),
         ("+ negations into factors", Counts::of(&negations)),
         ("+ products reassociated", Counts::of(&products)),
+        ("+ common factors", Counts::of(&factors)),
         ("exact passes, per call", Counts::of(&exact.per_call)),
         ("all passes, per call", Counts::of(&split.per_call)),
         ("all passes, prepare", Counts::of(&split.prepare)),
@@ -162,9 +164,9 @@ fn quadrotor_operation_counts_before_and_after() {
     // values), so a regression of the optimizer fails and an IR edit that
     // saves work does not.
     for (name, per_call_total, prepared) in [
-        ("dynamics", 185, 22),
-        ("jacobians", 316, 34),
-        ("dynamics_and_jacobians", 441, 42),
+        ("dynamics", 180, 22),
+        ("jacobians", 287, 35),
+        ("dynamics_and_jacobians", 405, 43),
     ] {
         let (program, report) = report(&ir, name);
         print(&report);

@@ -3,8 +3,9 @@
 //! whatever any admissible optimization of the program computes there.
 //!
 //! Admissible: exact rewrites anywhere (clean-up, hoisting: same bits, a NaN
-//! possibly another NaN), and at two kinds of sites a local change of
-//! rounding within a per-site budget, relative to the site's exact value:
+//! possibly another NaN), and at four kinds of sites a local change of
+//! rounding within a per-site budget, relative to the site's exact value
+//! (or, for sums, to the magnitudes of their operands):
 //!
 //! - a division `a / d` (the division pass's `a * (1 / d)`): the reference
 //!   `fl(a / d)` is within `u` of the exact quotient and `fl(a * fl(1 / d))`
@@ -37,6 +38,15 @@
 //!   `min(1, |f|)` and of `max(1, |f|)` over its factors `f`, and those
 //!   must be normal numbers (an exact zero counts as 1: it makes any
 //!   product an exact zero); otherwise "anything".
+//! - a sum (the common-factor pass's regrouped sums, up to 8 terms of up to
+//!   8 factors): in any order within `(8 - 1) u` of the sum of the terms'
+//!   magnitudes, the products within `(8 - 1) u` of themselves, so the two
+//!   evaluations differ by at most `2 (8 + 8) u` times the sum of the
+//!   terms' magnitudes: [`SUM_BUDGET`] `= 32u` times the sum of the
+//!   operands' magnitudes per addition and subtraction of the reference,
+//!   absolutely (each term is an operand of one of them, so the budgets of
+//!   a sum's additions add up to at least that). Only while those sums stay
+//!   below `2^1000` (no regrouping overflows); otherwise "anything".
 //!
 //! Each site also gets an absolute slack of a few `2^-1074` for results in
 //! the subnormal range, where relative error bounds do not hold.
@@ -83,6 +93,15 @@ pub const TANGENT_BUDGET: f64 = 10.0;
 /// [`UNIT_ROUNDOFF`].
 pub const PRODUCT_BUDGET: f64 = 3.0;
 
+/// The relative budget of a sum whose terms may be regrouped, in units of
+/// [`UNIT_ROUNDOFF`] times the sum of its operands' magnitudes:
+/// `2 (MAX_TERMS + MAX_FACTORS)` (see [`super::common_factors`]).
+pub const SUM_BUDGET: f64 = 32.0;
+
+/// Above this sum of operand magnitudes (`2^1000`), a regrouped sum or its
+/// products with a shared factor might overflow: the bound says nothing.
+const SUM_SCALE_MAX: f64 = 1.071_508_607_186_267_3e301;
+
 /// The magnitudes every partial product of a reassociated product must
 /// stay within: `[2^-1020, 2^1020]`, normal numbers with room for the
 /// rounding of the products.
@@ -112,6 +131,10 @@ pub struct Budget {
     /// tangent on top of theirs), in units of `u`, with the factor range
     /// checked; zero: products are computed in the reference's order.
     pub product: f64,
+    /// Budget of each addition and subtraction, in units of `u` times the
+    /// sum of its operands' magnitudes; zero: sums are computed in the
+    /// reference's order.
+    pub sum: f64,
 }
 
 impl Budget {
@@ -120,6 +143,7 @@ impl Budget {
         division: 0.0,
         tangent: 0.0,
         product: 0.0,
+        sum: 0.0,
     };
 
     /// The budgets [`super::optimize`] with these options needs.
@@ -136,8 +160,14 @@ impl Budget {
             } else {
                 0.0
             },
-            product: if options.reassociate {
+            // Taking a factor out of a sum regroups products too.
+            product: if options.reassociate || options.common_factors {
                 PRODUCT_BUDGET
+            } else {
+                0.0
+            },
+            sum: if options.common_factors {
+                SUM_BUDGET
             } else {
                 0.0
             },
@@ -264,6 +294,9 @@ fn node_enclosure(node: &Node, at: &impl Fn(usize) -> Enclosure, budget: &Budget
     let value = || apply(node, |id| exact(id).unwrap_or(f64::NAN));
     let product = budget.product > 0.0;
     match *node {
+        Node::Add(a, b) | Node::Sub(a, b) if budget.sum > 0.0 => {
+            return sum_site(node, at(a).range(), at(b).range(), budget.sum);
+        }
         Node::Mul(a, b) if product => {
             if let (Some(x), Some(y)) = (exact(a), exact(b)) {
                 // A product with an exact zero is that zero in any order.
@@ -322,8 +355,8 @@ fn node_enclosure(node: &Node, at: &impl Fn(usize) -> Enclosure, budget: &Budget
 
 /// Bounds on the partial products below a product node: any product of
 /// some of its factors (the values below it through multiplications,
-/// divisions as products with the reciprocal, tangents as `sin * (1 / cos)`)
-/// has a magnitude in `[down, up]`, or is an exact zero.
+/// negations, divisions as products with the reciprocal, tangents as
+/// `sin * (1 / cos)`) has a magnitude in `[down, up]`, or is an exact zero.
 #[derive(Clone, Copy, Debug, PartialEq)]
 struct Growth {
     down: f64,
@@ -387,6 +420,8 @@ impl Growth {
         };
         match *node {
             Node::Mul(a, b) => factor(a).times(factor(b)),
+            // The reassociation looks through negations.
+            Node::Neg(a) => grow(a),
             Node::Div(a, d) => {
                 // a * (1 / d), with 1 / d bounded by the magnitudes of d.
                 let r = at(d).range();
@@ -439,6 +474,39 @@ impl Growth {
         let (small, large) = PARTIAL_PRODUCTS;
         self.down >= small && self.up <= large
     }
+}
+
+/// A sum whose terms may be summed in another order and share factors:
+/// the interval sum, widened by `units` of `u` times the sum of the
+/// operands' magnitudes; anything where those could overflow.
+fn sum_site(node: &Node, a: Range, b: Range, units: f64) -> Enclosure {
+    let b = if matches!(node, Node::Sub(..)) {
+        b.neg()
+    } else {
+        b
+    };
+    let magnitude = |r: Range| {
+        if r.is_empty() {
+            0.0
+        } else {
+            r.lo.abs().max(r.hi.abs())
+        }
+    };
+    let scale = magnitude(a) + magnitude(b);
+    if !(scale <= SUM_SCALE_MAX) {
+        return Enclosure::ANYTHING;
+    }
+    if a.is_empty() || b.is_empty() {
+        return Range::NAN_ONLY.into();
+    }
+    let slack = units * UNIT_ROUNDOFF * scale + ABSOLUTE_SLACK;
+    let r = a.add(b);
+    Range {
+        lo: next_down(r.lo - slack),
+        hi: next_up(r.hi + slack),
+        nan: r.nan,
+    }
+    .into()
 }
 
 /// A division that may be computed as `a * (1 / d)`.
@@ -850,11 +918,12 @@ mod tests {
         enclose(&p, &[&[x, y]], budget)[0][0]
     }
 
-    /// Divisions and tangents, products in the reference's order.
+    /// Divisions and tangents, products and sums in the reference's order.
     const SITES: Budget = Budget {
         division: DIVISION_BUDGET,
         tangent: TANGENT_BUDGET,
         product: 0.0,
+        sum: 0.0,
     };
 
     const FULL: Budget = Budget {

@@ -416,6 +416,8 @@ proptest! {
         check_within(&program, &unsplit(reciprocals(&program)), &pools, &div)?;
         let products = Budget { product: PRODUCT_BUDGET, ..exact };
         check_within(&program, &unsplit(reassociate_products(&program)), &pools, &products)?;
+        let sums = Budget { sum: SUM_BUDGET, ..products };
+        check_within(&program, &unsplit(common_factors(&program)), &pools, &sums)?;
     }
 }
 

@@ -24,11 +24,14 @@
 //!   factors scaled once by their product (`(k * s) * c` as `s * (k * c)`,
 //!   `-(a * x)` as `x * (-a)`), in a form that depends on the expression
 //!   alone. Once, after the others.
+//! - [`common_factors`]: a per-call factor shared by terms of a sum taken
+//!   out (`p + s*t*q + c*t*r` as `p + t*(s*q + c*r)`), sweep after sweep
+//!   while that saves work, the products reassociated again after each.
 //! - [`split`]: parameter hoisting into a [`Split`], whose prepare part runs
 //!   once per model and whose per-call part reads the prepared values.
 //!   Exact.
-//! - [`optimize`]: all of them to a fixed point, the reassociation, the
-//!   clean-up again, then the split.
+//! - [`optimize`]: the first ones to a fixed point, then the reassociation,
+//!   the common factors, then the split.
 //!
 //! Every pass keeps the invariants of [`Program::check`] (operands strictly
 //! earlier, ...; debug builds assert it) and is deterministic: node order is
@@ -38,12 +41,12 @@
 //! # Accuracy
 //!
 //! With [`Options::exact`] (no reciprocals, no `tan` rewrite, no
-//! reassociation) the optimized
+//! reassociation, no common factors) the optimized
 //! split computes exactly the unoptimized program's bits, NaN for NaN (the
 //! sign and payload of a NaN are unspecified in Rust; `copysign(a, NaN)`
 //! therefore is too).
 //!
-//! With the default options three kinds of sites change rounding, locally,
+//! With the default options four kinds of sites change rounding, locally,
 //! relative to the exact value of the site (`u = 2^-53`, one ulp of `x` is
 //! between `u|x|` and `2u|x|`):
 //!
@@ -62,7 +65,13 @@
 //!   `= 3u` per multiplication of the reference (on top of the budgets of
 //!   divisions and tangents, which become products too). Only while no
 //!   partial product, in any order, can overflow or underflow (the bound
-//!   bounds them by the factors' magnitudes).
+//!   bounds them by the factors' magnitudes);
+//! - a sum whose terms are regrouped around a common factor: up to
+//!   [`MAX_TERMS`] terms of up to 8 factors, within `2 (8 + 8) u` times the
+//!   sum of its terms' magnitudes of the reference; granted [`SUM_BUDGET`]
+//!   `= 32u` times the sum of the operands' magnitudes per addition of the
+//!   reference (an absolute bound: where the terms cancel, no relative
+//!   one holds). Only below `2^1000`.
 //!
 //! Downstream values deviate by at most what interval arithmetic on the
 //! unoptimized program propagates from those sites (a relative bound per
@@ -97,6 +106,7 @@ mod counts;
 mod divisions;
 mod enclose;
 mod eval;
+mod factor;
 mod from_ir;
 mod hoist;
 mod negations;
@@ -112,9 +122,11 @@ pub use cleanup::cleanup;
 pub use counts::Counts;
 pub use divisions::reciprocals;
 pub use enclose::{
-    Budget, DIVISION_BUDGET, Enclosure, PRODUCT_BUDGET, TANGENT_BUDGET, UNIT_ROUNDOFF, enclose,
+    Budget, DIVISION_BUDGET, Enclosure, PRODUCT_BUDGET, SUM_BUDGET, TANGENT_BUDGET, UNIT_ROUNDOFF,
+    enclose,
 };
 pub use eval::{eval, eval_nodes};
+pub use factor::{MAX_TERMS, common_factors};
 pub use from_ir::from_function;
 pub use hoist::{Split, split};
 pub use negations::negations_into_factors;
@@ -136,6 +148,9 @@ pub struct Options {
     /// The per-model factors of a product multiplied together once per
     /// model ([`reassociate_products`]).
     pub reassociate: bool,
+    /// Per-call factors shared by terms of a sum taken out of them
+    /// ([`common_factors`]).
+    pub common_factors: bool,
 }
 
 impl Options {
@@ -146,6 +161,7 @@ impl Options {
             reciprocals: false,
             tan_to_sin_cos: false,
             reassociate: false,
+            common_factors: false,
         }
     }
 }
@@ -157,6 +173,7 @@ impl Default for Options {
             reciprocals: true,
             tan_to_sin_cos: true,
             reassociate: true,
+            common_factors: true,
         }
     }
 }
@@ -189,6 +206,20 @@ pub fn optimize(program: &Program, options: &Options) -> Split {
         current = cleanup(&negations_into_factors(&cleanup(&reassociate_products(
             &current,
         ))));
+    }
+    if options.common_factors {
+        // Taking factors out leaves new scaled products, whose canonical
+        // form may share factors again.
+        for _ in 0..MAX_ROUNDS {
+            let mut next = common_factors(&current);
+            if options.reassociate {
+                next = cleanup(&reassociate_products(&next));
+            }
+            if next == current {
+                break;
+            }
+            current = next;
+        }
     }
     split(&current)
 }

@@ -1,0 +1,437 @@
+//! Common factors of sums: `a*t*x + b*t*y - c` becomes `t*(a*x + b*y) - c`
+//! when `t` is a per-call factor of two or more terms, one multiplication
+//! less for each term past the first (the kinematics' `p + s*tan*q +
+//! c*tan*r` becomes `p + tan*(s*q + c*r)`, and `s*q + c*r` is then shared
+//! with `(s*q + c*r) / cos`).
+//!
+//! A sum is an `+` or `-` node with the `+` and `-` nodes below it that
+//! nothing else reads, up to [`MAX_TERMS`] terms; a term is a product of
+//! up to [`MAX_FACTORS`] factors through the `*` and unary `-` below it
+//! that nothing else reads. The factor shared by the most terms is taken
+//! out (the first of those in node order on a tie); the pass runs until no
+//! sum has one. Only per-call factors: taking out a per-model factor
+//! (`p*x + p*y` as `p*(x + y)`) saves as much on paper and was slower in
+//! the generated dynamics, measured.
+//!
+//! This changes rounding: the terms are summed in another order, and the
+//! products of the terms that share the factor are rounded differently. A
+//! sum of `T` terms is within `(T - 1) u` of the magnitudes of its terms
+//! in any order, a product of `K` factors within `(K - 1) u` of itself, so
+//! the rewritten sum is within `2 (T + K) u` times the sum of the terms'
+//! magnitudes of the reference: [`super::SUM_BUDGET`] per addition of the
+//! reference, relative to the sum of its operands' magnitudes, covers it.
+
+use super::builder::{Builder, rebuild};
+use super::cleanup::simplify;
+use super::program::{Id, Node, Program};
+
+/// The most terms of a sum that is rewritten.
+pub const MAX_TERMS: usize = 8;
+
+/// The most factors of a term.
+pub const MAX_FACTORS: usize = 8;
+
+/// One term of a sum: its sign and factors (old ids, in order).
+#[derive(Clone, Debug, PartialEq, Eq)]
+struct Term {
+    negative: bool,
+    factors: Vec<Id>,
+}
+
+/// What the pass knows of the program it rewrites.
+struct Facts {
+    fixed: Vec<bool>,
+    /// Uses by live nodes, plus one per output entry.
+    uses: Vec<usize>,
+}
+
+impl Facts {
+    fn of(program: &Program) -> Facts {
+        let mut uses = program.use_counts();
+        for &id in program.outputs.iter().flatten() {
+            if let Some(count) = uses.get_mut(id) {
+                *count += 1;
+            }
+        }
+        Facts {
+            fixed: program.parameter_only(),
+            uses,
+        }
+    }
+
+    fn single_use(&self, id: Id) -> bool {
+        self.uses.get(id) == Some(&1)
+    }
+
+    fn is_fixed(&self, id: Id) -> bool {
+        self.fixed.get(id).copied().unwrap_or(false)
+    }
+}
+
+/// The terms of the sum at `id` and its `+`/`-` nodes, or `None` past
+/// [`MAX_TERMS`].
+fn sum(program: &Program, facts: &Facts, id: Id) -> Option<(Vec<Term>, Vec<Id>)> {
+    let mut terms = Vec::new();
+    let mut nodes = Vec::new();
+    // Depth first, left to right, with an explicit stack: (node, negated).
+    let mut stack = vec![(id, false, true)];
+    while let Some((at, negative, top)) = stack.pop() {
+        let inner = top || facts.single_use(at);
+        match program.nodes.get(at) {
+            Some(&Node::Add(a, b)) if inner && !facts.is_fixed(at) => {
+                // A sum of T terms has T - 1 additions: stop early on long ones.
+                if nodes.len() >= MAX_TERMS {
+                    return None;
+                }
+                nodes.push(at);
+                stack.push((b, negative, false));
+                stack.push((a, negative, false));
+            }
+            Some(&Node::Sub(a, b)) if inner && !facts.is_fixed(at) => {
+                if nodes.len() >= MAX_TERMS {
+                    return None;
+                }
+                nodes.push(at);
+                stack.push((b, !negative, false));
+                stack.push((a, negative, false));
+            }
+            _ => {
+                terms.push(term(program, facts, at, negative));
+                if terms.len() > MAX_TERMS {
+                    return None;
+                }
+            }
+        }
+    }
+    Some((terms, nodes))
+}
+
+/// The factors of the term `id` (negated if `negative`): through single-use
+/// per-call `*` and `-`, up to [`MAX_FACTORS`].
+fn term(program: &Program, facts: &Facts, id: Id, negative: bool) -> Term {
+    let mut out = Term {
+        negative,
+        factors: Vec::new(),
+    };
+    // The term's own product even if something else reads it too (it stays
+    // for that; whether the sweep pays is checked on the whole program),
+    // the products below it only if nothing else reads them.
+    let mut stack = vec![(id, true)];
+    while let Some((at, top)) = stack.pop() {
+        let room = out.factors.len() + stack.len() < MAX_FACTORS;
+        let inner = (top || facts.single_use(at)) && !facts.is_fixed(at) && room;
+        match program.nodes.get(at) {
+            Some(&Node::Mul(a, b)) if inner => {
+                stack.push((b, false));
+                stack.push((a, false));
+            }
+            Some(&Node::Neg(a)) if inner => {
+                out.negative = !out.negative;
+                stack.push((a, false));
+            }
+            _ => out.factors.push(at),
+        }
+    }
+    out
+}
+
+/// The per-call factor most terms of two or more factors share (two at
+/// least) and how many share it.
+fn common_factor(facts: &Facts, terms: &[Term]) -> Option<(Id, usize)> {
+    let mut candidates: Vec<Id> = terms
+        .iter()
+        .flat_map(|t| t.factors.iter().copied())
+        .filter(|&f| !facts.is_fixed(f))
+        .collect();
+    candidates.sort_unstable();
+    candidates.dedup();
+    let mut best: Option<(Id, usize)> = None;
+    for candidate in candidates {
+        // Terms that are the factor alone gain nothing from it.
+        let count = terms
+            .iter()
+            .filter(|t| t.factors.len() >= 2 && t.factors.contains(&candidate))
+            .count();
+        if count >= 2 && best.is_none_or(|(_, most)| count > most) {
+            best = Some((candidate, count));
+        }
+    }
+    best
+}
+
+/// The product of `factors` (new ids), left to right, or `None` for none.
+fn product(b: &mut Builder, factors: impl IntoIterator<Item = Id>) -> Option<Id> {
+    let mut value = None;
+    for f in factors {
+        value = Some(match value {
+            None => f,
+            Some(v) => simplify(b, Node::Mul(v, f)),
+        });
+    }
+    value
+}
+
+/// `a ± b` for signed values, keeping the sign of `a`.
+fn combine(b: &mut Builder, (negative, a): (bool, Id), (other, c): (bool, Id)) -> (bool, Id) {
+    let node = if negative == other {
+        Node::Add(a, c)
+    } else {
+        Node::Sub(a, c)
+    };
+    (negative, simplify(b, node))
+}
+
+/// The signed sum of `values`, left to right.
+fn signed_sum(b: &mut Builder, values: Vec<(bool, Id)>) -> Option<(bool, Id)> {
+    let mut values = values.into_iter();
+    let first = values.next()?;
+    Some(values.fold(first, |acc, value| combine(b, acc, value)))
+}
+
+/// One sweep: every sum with a shared per-call factor, rewritten.
+fn sweep(program: &Program) -> Program {
+    let facts = Facts::of(program);
+    let live = program.live();
+    let mut plans: Vec<Option<(Vec<Term>, Id)>> = vec![None; program.nodes.len()];
+    let mut inside = vec![false; program.nodes.len()];
+    for id in (0..program.nodes.len()).rev() {
+        let candidate = live.get(id).copied().unwrap_or(false)
+            && !inside.get(id).copied().unwrap_or(true)
+            && !facts.is_fixed(id)
+            && matches!(program.nodes.get(id), Some(Node::Add(..) | Node::Sub(..)));
+        if !candidate {
+            continue;
+        }
+        let Some((terms, nodes)) = sum(program, &facts, id) else {
+            continue;
+        };
+        let Some((factor, _)) = common_factor(&facts, &terms) else {
+            continue;
+        };
+        for node in nodes {
+            if let Some(flag) = inside.get_mut(node) {
+                *flag = true;
+            }
+        }
+        if let Some(slot) = plans.get_mut(id) {
+            *slot = Some((terms, factor));
+        }
+    }
+    let mut new_of: Vec<Id> = Vec::with_capacity(program.nodes.len());
+    let rewritten = rebuild(program, |b, old, node| {
+        let id = match plans.get(old).cloned().flatten() {
+            Some((terms, factor)) => {
+                let new = |id: Id| new_of.get(id).copied().unwrap_or(usize::MAX);
+                let one = b.constant(1.0);
+                let (mut with, mut without) = (Vec::new(), Vec::new());
+                for t in &terms {
+                    let position = t.factors.iter().position(|&f| f == factor);
+                    let rest = t
+                        .factors
+                        .iter()
+                        .enumerate()
+                        .filter(|&(k, _)| Some(k) != position)
+                        .map(|(_, &f)| new(f));
+                    let value = product(b, rest).unwrap_or(one);
+                    if position.is_some() {
+                        with.push((t.negative, value));
+                    } else {
+                        without.push((t.negative, value));
+                    }
+                }
+                match signed_sum(b, with) {
+                    Some((negative, inner)) => {
+                        let shared = simplify(b, Node::Mul(inner, new(factor)));
+                        without.push((negative, shared));
+                        match signed_sum(b, without) {
+                            Some((true, value)) => simplify(b, Node::Neg(value)),
+                            Some((false, value)) => value,
+                            None => simplify(b, node),
+                        }
+                    }
+                    None => simplify(b, node),
+                }
+            }
+            None => simplify(b, node),
+        };
+        new_of.push(id);
+        id
+    });
+    debug_assert_eq!(rewritten.check(), Ok(()));
+    rewritten
+}
+
+/// `program` with the shared per-call factors of its sums taken out, sweep
+/// after sweep while that saves per-call work (at most [`MAX_SWEEPS`]).
+#[must_use]
+pub fn common_factors(program: &Program) -> Program {
+    let per_call = |p: &Program| super::Counts::of(&super::split(p).per_call).total;
+    let mut current = program.clone();
+    let mut cost = per_call(&current);
+    for _ in 0..MAX_SWEEPS {
+        let next = super::cleanup(&sweep(&current));
+        let next_cost = per_call(&next);
+        // A term's product that something else reads stays: a sweep that
+        // takes a factor out of such terms may cost more than it saves.
+        if next_cost >= cost {
+            break;
+        }
+        (current, cost) = (next, next_cost);
+    }
+    current
+}
+
+/// The most sweeps of [`common_factors`]; two or three reach the fixed point.
+const MAX_SWEEPS: usize = 8;
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::opt::cleanup;
+    use crate::opt::counts::Counts;
+    use crate::opt::enclose::{Budget, PRODUCT_BUDGET, SUM_BUDGET, enclose};
+    use crate::opt::eval::eval;
+    use crate::opt::program::InputKind;
+
+    fn x(index: usize) -> Node {
+        Node::Input { input: 0, index }
+    }
+
+    const P: Node = Node::Input { input: 1, index: 0 };
+
+    fn program(nodes: Vec<Node>, outputs: Vec<Id>) -> Program {
+        Program {
+            nodes,
+            outputs: vec![outputs],
+            inputs: vec![InputKind::PerCall(5), InputKind::Parameter(1)],
+        }
+    }
+
+    /// The rewritten program's counts, after checking its values against
+    /// the bound at a few points.
+    fn rewritten(p: &Program) -> Counts {
+        let q = common_factors(p);
+        assert_eq!(q.check(), Ok(()));
+        let budget = Budget {
+            product: PRODUCT_BUDGET,
+            sum: SUM_BUDGET,
+            ..Budget::EXACT
+        };
+        for xs in [
+            [0.3, -1.7, 2.5, 0.9, -4.0],
+            [1e10, 3e-7, -4.0, 1.0, 1.0 + 1e-15],
+        ] {
+            let inputs: [&[f64]; 2] = [&xs, &[0.75]];
+            for (value, bound) in eval(&q, &inputs)[0]
+                .iter()
+                .zip(&enclose(p, &inputs, &budget)[0])
+            {
+                assert!(bound.contains(*value), "{value:e} outside {bound:?}");
+            }
+        }
+        Counts::of(&q)
+    }
+
+    #[test]
+    fn a_factor_shared_by_terms_is_taken_out() {
+        // p + (s * t) * q + (c * t) * r -> p + t * (s * q + c * r)
+        let nodes = vec![
+            x(0),
+            x(1),
+            x(2),
+            x(3),
+            x(4),
+            Node::Mul(1, 2),
+            Node::Mul(5, 3),
+            Node::Add(0, 6),
+            Node::Mul(4, 2),
+            Node::Mul(8, 0),
+            Node::Add(7, 9),
+        ];
+        let before = program(nodes, vec![10]);
+        assert_eq!(Counts::of(&before).to_string(), "total 6: add 2, mul 4");
+        assert_eq!(rewritten(&before).to_string(), "total 5: add 2, mul 3");
+        // Signs: t * a - (b * t) -> t * (a - b); -(a * t) - b * t -> -(t * (a + b)).
+        let difference = program(
+            vec![
+                x(0),
+                x(1),
+                x(2),
+                Node::Mul(2, 0),
+                Node::Mul(1, 2),
+                Node::Sub(3, 4),
+            ],
+            vec![5],
+        );
+        assert_eq!(rewritten(&difference).to_string(), "total 2: mul 1, sub 1");
+        let negated = program(
+            vec![
+                x(0),
+                x(1),
+                x(2),
+                Node::Mul(0, 2),
+                Node::Neg(3),
+                Node::Mul(1, 2),
+                Node::Sub(4, 5),
+            ],
+            vec![6],
+        );
+        assert_eq!(
+            rewritten(&negated).to_string(),
+            "total 3: add 1, mul 1, neg 1"
+        );
+    }
+
+    #[test]
+    fn per_model_factors_shared_values_and_lone_factors_stay() {
+        // p * x + p * y: a per-model factor; t * a + t * b with t * a used
+        // twice: no saving; t + a * t: nothing to save.
+        for (nodes, outputs) in [
+            (
+                vec![
+                    x(0),
+                    x(1),
+                    P,
+                    Node::Mul(2, 0),
+                    Node::Mul(2, 1),
+                    Node::Add(3, 4),
+                ],
+                vec![5],
+            ),
+            (
+                vec![
+                    x(0),
+                    x(1),
+                    x(2),
+                    Node::Mul(2, 0),
+                    Node::Mul(2, 1),
+                    Node::Add(3, 4),
+                ],
+                vec![5, 3],
+            ),
+            (vec![x(0), x(1), Node::Mul(1, 0), Node::Add(0, 2)], vec![3]),
+        ] {
+            let p = cleanup(&program(nodes, outputs));
+            assert_eq!(common_factors(&p), p);
+        }
+    }
+
+    #[test]
+    fn long_sums_are_left_alone_quickly() {
+        // (((x0 * x1 + x0 * x1) + x0 * x1) + ...): 100 000 terms, no stack
+        // overflow and no quadratic walk; past MAX_TERMS nothing changes
+        // but the last few terms.
+        let mut nodes = vec![x(0), x(1), Node::Mul(0, 1), Node::Mul(1, 0)];
+        let mut last = 2;
+        for _ in 0..100_000 {
+            nodes.push(Node::Mul(0, 1));
+            let term = nodes.len() - 1;
+            nodes.push(Node::Add(last, term));
+            last = nodes.len() - 1;
+        }
+        let p = cleanup(&program(nodes, vec![last]));
+        let q = common_factors(&p);
+        assert_eq!(q.check(), Ok(()));
+        assert!(Counts::of(&q).total <= Counts::of(&p).total);
+    }
+}
