@@ -207,7 +207,7 @@ impl Emitter<'_> {
             .enumerate()
             .map(|(position, (output, ids))| {
                 let values: Vec<TokenStream> = ids.iter().map(|&id| v(id)).collect();
-                let array = output_array(output, &values);
+                let array = output_array(output, &values, &quote!(0.0));
                 if function.outputs.len() == 1 {
                     quote!(#out[#lane] = #array;)
                 } else {
@@ -275,7 +275,7 @@ impl Emitter<'_> {
         };
         let docs = doc_attrs(&[
             format!(
-                "[`{per_call_name}`] for `{LANES}` calls at once: lane `k` (entry `k` of each input) is one call, {what}, bit for bit what [`{per_call_name}`] returns for it."
+                "[`{per_call_name}()`] for `{LANES}` calls at once: lane `k` (entry `k` of each input) is one call, {what}, bit for bit what [`{per_call_name}()`] returns for it."
             ),
             String::new(),
             if batch.len() > 1 {

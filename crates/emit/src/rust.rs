@@ -153,7 +153,9 @@ impl<'a> Emitter<'a> {
                 let body = self.body(&program, &names, &entries)?;
                 let docs = function_doc(function, &body.used, &[derived]);
                 let all: Vec<usize> = (0..function.inputs.len()).collect();
-                return Ok(self.item(function, &name, &docs, &all, None, &body));
+                let item = self.item(function, &name, &docs, &all, None, &body);
+                let into = self.item_into(function, &name, &all, None, &body)?;
+                return Ok(quote!(#item #into));
             }
             Optimization::Exact => opt::Options::exact(),
             Optimization::Full => opt::Options::default(),
@@ -192,7 +194,9 @@ impl<'a> Emitter<'a> {
         if split.parameter_inputs.is_empty() {
             let ops = [derived, format!("Per call, optimized: {per_call}.")];
             let docs = function_doc(function, &body.used, &ops);
-            return Ok(self.item(function, &name, &docs, &per_call_inputs, None, &body));
+            let item = self.item(function, &name, &docs, &per_call_inputs, None, &body);
+            let into = self.item_into(function, &name, &per_call_inputs, None, &body)?;
+            return Ok(quote!(#item #into));
         }
 
         // The prepare step: the parameter inputs in, the prepared values out.
@@ -207,7 +211,14 @@ impl<'a> Emitter<'a> {
         let len_name = format_ident!("{upper}_PREPARED_LEN");
         let prepare_name = format_ident!("prepare_{}", function.name);
         let prepared_name = format_ident!("{}_prepared", function.name);
-        let len = Literal::usize_unsuffixed(split.prepared_len);
+        // With structural zeros, the prepared values end with a zero that the
+        // array-returning per-call function stores at them: a value the
+        // compiler cannot see is zero, so it does not merge those stores
+        // into a `memset` call (one in the middle of the per-call code,
+        // around which every live register is spilled).
+        let prepared_zero = has_structural_zeros(function).then_some(split.prepared_len);
+        let len =
+            Literal::usize_unsuffixed(split.prepared_len + usize::from(prepared_zero.is_some()));
         let parameter_args: Vec<TokenStream> = split
             .parameter_inputs
             .iter()
@@ -232,9 +243,14 @@ impl<'a> Emitter<'a> {
             "Number of parameter-only values of [`{}()`], computed once by [`{prepare_name}()`].",
             function.name
         )]);
+        let zero_note = if prepared_zero.is_some() {
+            ", then a zero (what the structural zeros of the returned arrays are stored from)"
+        } else {
+            ""
+        };
         let prepare_doc = doc_attrs(&[
             format!(
-                "The parameter-only work of [`{}()`]: {} value(s) that [`{prepared_name}()`] reads, computed once per model.",
+                "The parameter-only work of [`{}()`]: {} value(s) that [`{prepared_name}()`] reads, computed once per model{zero_note}.",
                 function.name, split.prepared_len
             ),
             String::new(),
@@ -242,7 +258,10 @@ impl<'a> Emitter<'a> {
         ]);
         let unused_prepare = prepare_body.unused(&prepare_names);
         let prepare_statements = &prepare_body.statements;
-        let prepare_values = prepare_body.outputs.first().cloned().unwrap_or_default();
+        let mut prepare_values = prepare_body.outputs.first().cloned().unwrap_or_default();
+        if prepared_zero.is_some() {
+            prepare_values.push(quote!(0.0));
+        }
         let allow_case = allow_case(function);
         let prepare_item = quote! {
             #len_doc
@@ -272,7 +291,7 @@ impl<'a> Emitter<'a> {
             &prepared_name,
             &per_call_docs,
             &per_call_inputs,
-            Some(&len_name),
+            Some((&len_name, prepared_zero)),
             &body,
         );
         let lanes_item = self.lanes_item(
@@ -301,6 +320,22 @@ impl<'a> Emitter<'a> {
             None,
         );
         let result_type = result_type(function);
+        let per_call_into = self.item_into(
+            function,
+            &prepared_name,
+            &per_call_inputs,
+            Some(&len_name),
+            &body,
+        )?;
+        let stateless_into = self.stateless_into(
+            function,
+            &name,
+            &names,
+            &prepared_name,
+            &prepare_name,
+            &call_names,
+            &parameter_names,
+        )?;
         Ok(quote! {
             #prepare_item
 
@@ -315,6 +350,150 @@ impl<'a> Emitter<'a> {
             pub fn #name(#(#signature),*) -> #result_type {
                 #prepared_name(#(#call_names,)* &#prepare_name(#(#parameter_names),*))
             }
+
+            #per_call_into
+
+            #stateless_into
+        })
+    }
+
+    /// The output arguments of an `_into` function: `name: &mut [f64; N]`
+    /// per output, named as the outputs, checked against the input names.
+    fn output_arguments(
+        &self,
+        function: &Function,
+    ) -> Result<Vec<(Ident, TokenStream)>, EmitError> {
+        function
+            .outputs
+            .iter()
+            .enumerate()
+            .map(|(position, output)| {
+                let location = || {
+                    Location::file(self.file)
+                        .function(&function.name)
+                        .item(format!("output {position}, name"))
+                };
+                let clashes = function
+                    .inputs
+                    .iter()
+                    .any(|input| input.name == output.name)
+                    || is_local_name(&output.name)
+                    || output.name == PREPARED;
+                if clashes {
+                    return Err(EmitError::new(
+                        location(),
+                        ErrorKind::InvalidIdentifier,
+                        format!(
+                            "output `{}` clashes with an input name or the emitter's local names \
+                             (`t0`, `t1`, ..., `prepared`), as an argument of `{}_into`",
+                            output.name, function.name
+                        ),
+                    ));
+                }
+                let ident = self.ident(location, &output.name)?;
+                let len = Literal::usize_unsuffixed(output.len());
+                let argument = quote!(#ident: &mut [f64; #len]);
+                Ok((ident, argument))
+            })
+            .collect()
+    }
+
+    /// `F_into`, beside a function `F` (or `F_prepared_into` beside
+    /// `F_prepared`) whose outputs have structural zeros: the same values,
+    /// written into caller-owned arrays, structural non-zeros only (the
+    /// zeros are the caller's, written once); nothing for a function whose
+    /// outputs are dense.
+    fn item_into(
+        &self,
+        function: &Function,
+        name: &Ident,
+        inputs: &[usize],
+        prepared: Option<&Ident>,
+        body: &Body,
+    ) -> Result<TokenStream, EmitError> {
+        if !has_structural_zeros(function) {
+            return Ok(quote!());
+        }
+        let outputs = self.output_arguments(function)?;
+        let names = &body.names;
+        let into_name = format_ident!("{}_into", name);
+        let docs = doc_attrs(&into_doc(function, name));
+        let allow_case = allow_case_into(function);
+        let mut signature = signature(function, names, inputs, prepared);
+        signature.extend(outputs.iter().map(|(_, argument)| argument.clone()));
+        let mut unused_inputs: Vec<usize> = inputs.to_vec();
+        if prepared.is_some() {
+            unused_inputs.push(function.inputs.len());
+        }
+        let unused = unused_inputs
+            .iter()
+            .filter(|&&i| !body.used.get(i).copied().unwrap_or(false))
+            .filter_map(|&i| names.get(i))
+            .map(|arg| quote!(let _ = #arg;));
+        let statements = &body.statements;
+        let stores = function
+            .outputs
+            .iter()
+            .zip(&body.outputs)
+            .zip(&outputs)
+            .flat_map(|((output, values), (array, _))| {
+                output
+                    .nonzeros
+                    .iter()
+                    .zip(values)
+                    .map(move |(nonzero, value)| {
+                        let flat =
+                            Literal::usize_unsuffixed(nonzero.row + nonzero.col * output.rows);
+                        quote!(#array[#flat] = #value;)
+                    })
+            });
+        Ok(quote! {
+            #docs
+            #[inline]
+            #allow_case
+            pub fn #into_name(#(#signature),*) {
+                #(#unused)*
+                #(#statements)*
+                #(#stores)*
+            }
+        })
+    }
+
+    /// `F_into` of a split function: `F_prepared_into` after `prepare_F`.
+    #[allow(clippy::too_many_arguments)]
+    fn stateless_into(
+        &self,
+        function: &Function,
+        name: &Ident,
+        names: &[Ident],
+        prepared_name: &Ident,
+        prepare_name: &Ident,
+        call_names: &[&Ident],
+        parameter_names: &[&Ident],
+    ) -> Result<TokenStream, EmitError> {
+        if !has_structural_zeros(function) {
+            return Ok(quote!());
+        }
+        let outputs = self.output_arguments(function)?;
+        let into_name = format_ident!("{}_into", name);
+        let prepared_into = format_ident!("{}_into", prepared_name);
+        let docs = doc_attrs(&into_doc(function, name));
+        let allow_case = allow_case_into(function);
+        let mut signature = signature(
+            function,
+            names,
+            &(0..function.inputs.len()).collect::<Vec<_>>(),
+            None,
+        );
+        signature.extend(outputs.iter().map(|(_, argument)| argument.clone()));
+        let arrays = outputs.iter().map(|(array, _)| array);
+        Ok(quote! {
+            #docs
+            #[inline]
+            #allow_case
+            pub fn #into_name(#(#signature),*) {
+                #prepared_into(#(#call_names,)* &#prepare_name(#(#parameter_names),*), #(#arrays),*);
+            }
         })
     }
 
@@ -326,12 +505,14 @@ impl<'a> Emitter<'a> {
         name: &Ident,
         docs: &[String],
         inputs: &[usize],
-        prepared: Option<&Ident>,
+        prepared: Option<(&Ident, Option<usize>)>,
         body: &Body,
     ) -> TokenStream {
         let names = &body.names;
         let docs = doc_attrs(docs);
         let allow_case = allow_case(function);
+        let zero = prepared.and_then(|(_, zero)| zero);
+        let prepared = prepared.map(|(len, _)| len);
         let signature = signature(function, names, inputs, prepared);
         let mut unused_inputs: Vec<usize> = inputs.to_vec();
         if prepared.is_some() {
@@ -339,11 +520,24 @@ impl<'a> Emitter<'a> {
         }
         let unused = unused_inputs
             .iter()
-            .filter(|&&i| !body.used.get(i).copied().unwrap_or(false))
+            .filter(|&&i| {
+                let read_for_zero = zero.is_some() && i == function.inputs.len();
+                !body.used.get(i).copied().unwrap_or(false) && !read_for_zero
+            })
             .filter_map(|&i| names.get(i))
             .map(|arg| quote!(let _ = #arg;));
         let statements = &body.statements;
-        let result = results(function, &body.outputs);
+        // The structural zeros: a literal, or the prepared zero (see
+        // `prepared_zero`).
+        let (zero_statement, zero_value) = match (zero, names.get(function.inputs.len())) {
+            (Some(index), Some(prepared)) => {
+                let local = format_ident!("t{}", body.fresh_local);
+                let index = Literal::usize_unsuffixed(index);
+                (quote!(let #local: f64 = #prepared[#index];), quote!(#local))
+            }
+            _ => (quote!(), quote!(0.0)),
+        };
+        let result = results(function, &body.outputs, &zero_value);
         let result_type = result_type(function);
         quote! {
             #docs
@@ -353,6 +547,7 @@ impl<'a> Emitter<'a> {
             pub fn #name(#(#signature),*) -> #result_type {
                 #(#unused)*
                 #(#statements)*
+                #zero_statement
                 #result
             }
         }
@@ -469,6 +664,7 @@ impl<'a> Emitter<'a> {
             used,
             statements,
             outputs,
+            fresh_local: program.nodes.len(),
         })
     }
 
@@ -681,8 +877,9 @@ pub enum Optimization {
     /// The exact passes only (clean-up, hoisting): the same bits as
     /// [`crate::evaluate`], less work per call.
     Exact,
-    /// Every pass, reciprocals and `tan` as `sin / cos` included: a few ulp
-    /// from [`crate::evaluate`] (see the `opt` module's accuracy notes).
+    /// Every pass, reciprocals, `tan` as `sin / cos` and regrouped products
+    /// included: a few ulp from [`crate::evaluate`] (see the `opt` module's
+    /// accuracy notes).
     #[default]
     Full,
 }
@@ -836,6 +1033,8 @@ struct Body {
     statements: Vec<TokenStream>,
     /// Per output, per structural non-zero: the expression holding it.
     outputs: Vec<Vec<TokenStream>>,
+    /// A local name `t{fresh_local}` no statement uses.
+    fresh_local: usize,
 }
 
 impl Body {
@@ -888,6 +1087,52 @@ fn signature(
     arguments
 }
 
+/// Whether some output of `function` has fewer structural non-zeros than
+/// entries.
+fn has_structural_zeros(function: &Function) -> bool {
+    function
+        .outputs
+        .iter()
+        .any(|output| output.nonzeros.len() < output.len())
+}
+
+/// `#[allow(non_snake_case)]` where a name of an `_into` function (input
+/// and output names included) needs it.
+fn allow_case_into(function: &Function) -> TokenStream {
+    if function
+        .outputs
+        .iter()
+        .all(|output| is_snake_case(&output.name))
+    {
+        allow_case(function)
+    } else {
+        quote!(#[allow(non_snake_case)])
+    }
+}
+
+/// The doc comment of `F_into` beside `F` (or `F_prepared`).
+fn into_doc(function: &Function, name: &Ident) -> Vec<String> {
+    let outputs: Vec<String> = function
+        .outputs
+        .iter()
+        .map(|output| {
+            format!(
+                "`{}` ({} of {} entries)",
+                output.name,
+                output.nonzeros.len(),
+                output.len()
+            )
+        })
+        .collect();
+    vec![format!(
+        "[`{name}()`] into caller-owned arrays: writes only the structural non-zeros of {}, \
+             at the flat column-major indices [`{name}()`] returns them at; every other entry \
+             is left as it was (a structural zero: zero the arrays once, then call this as \
+             often as needed).",
+        outputs.join(", ")
+    )]
+}
+
 /// `[f64; N]`, or a tuple of them for several outputs.
 fn result_type(function: &Function) -> TokenStream {
     let types: Vec<TokenStream> = function
@@ -905,12 +1150,12 @@ fn result_type(function: &Function) -> TokenStream {
 }
 
 /// The returned arrays, `values[o][k]` holding non-zero `k` of output `o`.
-fn results(function: &Function, values: &[Vec<TokenStream>]) -> TokenStream {
+fn results(function: &Function, values: &[Vec<TokenStream>], zero: &TokenStream) -> TokenStream {
     let arrays: Vec<TokenStream> = function
         .outputs
         .iter()
         .zip(values)
-        .map(|(output, values)| output_array(output, values))
+        .map(|(output, values)| output_array(output, values, zero))
         .collect();
     match arrays.as_slice() {
         [single] => single.clone(),
@@ -919,8 +1164,12 @@ fn results(function: &Function, values: &[Vec<TokenStream>]) -> TokenStream {
 }
 
 /// The array literal of one output: `values[k]` at structural non-zero `k`,
-/// `0.0` elsewhere, column-major.
-pub(crate) fn output_array(output: &Output, values: &[TokenStream]) -> TokenStream {
+/// `zero` elsewhere, column-major.
+pub(crate) fn output_array(
+    output: &Output,
+    values: &[TokenStream],
+    zero: &TokenStream,
+) -> TokenStream {
     let mut entries: Vec<Option<&TokenStream>> = vec![None; output.len()];
     for (nonzero, value) in output.nonzeros.iter().zip(values) {
         let flat = nonzero.row + nonzero.col * output.rows;
@@ -930,7 +1179,7 @@ pub(crate) fn output_array(output: &Output, values: &[TokenStream]) -> TokenStre
     }
     let entries = entries.into_iter().map(|entry| match entry {
         Some(value) => value.clone(),
-        None => quote!(0.0),
+        None => zero.clone(),
     });
     quote!([#(#entries),*])
 }

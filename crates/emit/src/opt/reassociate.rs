@@ -1,0 +1,352 @@
+//! Reassociation of products: a per-call value scaled by several per-model
+//! factors is scaled once, by their product, which hoisting prepares.
+//! `(k * s) * Kc` becomes `s * (k * Kc)`, `c * (p * x)` with `c`, `p` per
+//! model becomes `x * (c * p)`, `-(a * x)` becomes `x * (-a)`.
+//!
+//! A *scaled* value is a per-call product (`*` or unary `-`) with exactly
+//! one per-call factor: below it, through `*` and `-`, one per-call leaf
+//! `x` and per-model leaves (parameters, values of parameters only,
+//! constants) `p1, ..., pk`. Every scaled value becomes `x * P` with
+//! `P = ±p1 * ... * pk`, the `p`s in a canonical order (by the shape of
+//! the expression each computes, [`shapes`]), whether or not the products
+//! in between are shared: the form depends on the expression alone, not
+//! on what else the function computes, so two functions computing the
+//! same product (`dynamics` and `dynamics_and_jacobians`) compute it the
+//! same way. It never costs a multiplication: one per call for the value,
+//! none for the products in between that nothing else reads; with `k >= 2`
+//! factors, or a negation, it saves them.
+//!
+//! Products of two or more per-call factors are left as they are: how to
+//! group those (and which per-model factor to put with which) depends on
+//! what is shared, so that two functions would compute the same product
+//! with different roundings, visible where they cancel.
+//!
+//! This changes rounding: a product of `n` factors is rounded `n - 1` times
+//! whatever the order, each time by at most `u = 2^-53` relative, so the
+//! reassociated product is within `(n - 1) u + O(u^2)` of the exact
+//! product, like the reference, and within `2 (n - 1) u` of the reference:
+//! [`super::PRODUCT_BUDGET`] per multiplication of the reference covers it,
+//! as long as no partial product overflows or underflows, which the bound
+//! ([`super::enclose`]) checks by the magnitudes of the factors.
+
+use super::builder::rebuild;
+use super::cleanup::simplify;
+use super::program::{Id, Node, Program};
+
+/// The most per-model factors gathered into one product: a scaled value
+/// deeper than that keeps its lower part as its per-call factor.
+pub const MAX_FACTORS: usize = 8;
+
+/// The leaves of a scaled value: its per-call factor, its per-model
+/// factors (old ids, in canonical order) and the sign.
+#[derive(Clone, Debug, PartialEq, Eq)]
+struct Scaled {
+    varying: Id,
+    fixed: Vec<Id>,
+    negative: bool,
+}
+
+/// How many per-call leaves each node has below it through per-call `*`
+/// and `-` (0 for a value of parameters only, 2 meaning two or more).
+fn per_call_leaves(program: &Program) -> Vec<u8> {
+    let fixed = program.parameter_only();
+    let mut counts: Vec<u8> = Vec::with_capacity(program.nodes.len());
+    for (id, node) in program.nodes.iter().enumerate() {
+        let of = |id: Id| counts.get(id).copied().unwrap_or(2);
+        let count = if fixed.get(id).copied().unwrap_or(false) {
+            0
+        } else {
+            match *node {
+                Node::Mul(a, b) => (of(a) + of(b)).min(2),
+                Node::Neg(a) => of(a),
+                _ => 1,
+            }
+        };
+        counts.push(count);
+    }
+    counts
+}
+
+/// The leaves of the scaled value `id`, if it is one and rewriting it saves
+/// work or gives it its canonical form.
+fn scaled(program: &Program, leaves: &[u8], shape: &[u64], id: Id) -> Option<Scaled> {
+    let is_scaled_product = |id: Id| {
+        leaves.get(id) == Some(&1)
+            && matches!(program.nodes.get(id), Some(Node::Mul(..) | Node::Neg(_)))
+    };
+    if !is_scaled_product(id) {
+        return None;
+    }
+    // Down the chain of scaled products to the per-call factor (a loop: the
+    // chain may be long).
+    let mut out = Scaled {
+        varying: id,
+        fixed: Vec::new(),
+        negative: false,
+    };
+    let mut at = id;
+    while is_scaled_product(at) && out.fixed.len() < MAX_FACTORS {
+        match program.nodes.get(at) {
+            Some(&Node::Mul(a, b)) => {
+                let (factor, rest) = if leaves.get(a) == Some(&0) {
+                    (a, b)
+                } else {
+                    (b, a)
+                };
+                out.fixed.push(factor);
+                at = rest;
+            }
+            Some(&Node::Neg(a)) => {
+                out.negative = !out.negative;
+                at = a;
+            }
+            _ => break,
+        }
+    }
+    out.varying = at;
+    out.fixed
+        .sort_by_key(|&factor| (shape.get(factor).copied(), factor));
+    // `x * p` as it is; `x * p1 * p2`, `-(x * p)`: one multiplication, and
+    // the canonical order.
+    let rewrite = out.fixed.len() >= 2 || (out.negative && !out.fixed.is_empty());
+    rewrite.then_some(out)
+}
+
+/// A hash of the expression each node computes, the same for the same
+/// expression in any program (operands of `+` and `*` in either order):
+/// what orders the per-model factors of a product.
+fn shapes(program: &Program) -> Vec<u64> {
+    let mut shapes: Vec<u64> = Vec::with_capacity(program.nodes.len());
+    for node in &program.nodes {
+        let of = |id: Id| shapes.get(id).copied().unwrap_or(0);
+        let (tag, parts): (u64, Vec<u64>) = match *node {
+            Node::Input { input, index } => (1, vec![input as u64, index as u64]),
+            Node::Const(bits) => (2, vec![bits]),
+            Node::Add(a, b) => (3, vec![of(a).min(of(b)), of(a).max(of(b))]),
+            Node::Sub(a, b) => (4, vec![of(a), of(b)]),
+            Node::Mul(a, b) => (5, vec![of(a).min(of(b)), of(a).max(of(b))]),
+            Node::Div(a, b) => (6, vec![of(a), of(b)]),
+            Node::Neg(a) => (7, vec![of(a)]),
+            Node::Recip(a) => (8, vec![of(a)]),
+            Node::Sin(a) => (9, vec![of(a)]),
+            Node::Cos(a) => (10, vec![of(a)]),
+            Node::Sign(a) => (11, vec![of(a)]),
+            Node::Call1(op, a) => (12, vec![hash_name(op.name()), of(a)]),
+            Node::Call2(op, a, b) => (13, vec![hash_name(op.name()), of(a), of(b)]),
+        };
+        shapes.push(mix(tag, &parts));
+    }
+    shapes
+}
+
+/// FNV-1a over the tag and the parts' bytes.
+fn mix(tag: u64, parts: &[u64]) -> u64 {
+    let mut hash: u64 = 0xcbf2_9ce4_8422_2325;
+    for word in std::iter::once(tag).chain(parts.iter().copied()) {
+        for byte in word.to_le_bytes() {
+            hash ^= u64::from(byte);
+            hash = hash.wrapping_mul(0x0100_0000_01b3);
+        }
+    }
+    hash
+}
+
+fn hash_name(name: &str) -> u64 {
+    mix(0, &name.bytes().map(u64::from).collect::<Vec<_>>())
+}
+
+/// `program` with every scaled value `x * p1 * ... * pk` as `x * P` (see
+/// the module doc).
+#[must_use]
+pub fn reassociate_products(program: &Program) -> Program {
+    let leaves = per_call_leaves(program);
+    let shape = shapes(program);
+    let mut new_of: Vec<Id> = Vec::with_capacity(program.nodes.len());
+    let rewritten = rebuild(program, |b, old, node| {
+        let id = match scaled(program, &leaves, &shape, old) {
+            Some(plan) => {
+                let new = |id: Id| new_of.get(id).copied().unwrap_or(usize::MAX);
+                let mut factor: Option<Id> = None;
+                for &f in &plan.fixed {
+                    let f = new(f);
+                    factor = Some(match factor {
+                        None => f,
+                        Some(p) => simplify(b, Node::Mul(p, f)),
+                    });
+                }
+                match factor {
+                    Some(mut p) => {
+                        if plan.negative {
+                            p = simplify(b, Node::Neg(p));
+                        }
+                        simplify(b, Node::Mul(new(plan.varying), p))
+                    }
+                    None => simplify(b, node),
+                }
+            }
+            None => simplify(b, node),
+        };
+        new_of.push(id);
+        id
+    });
+    debug_assert_eq!(rewritten.check(), Ok(()));
+    rewritten
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::opt::enclose::{Budget, PRODUCT_BUDGET, enclose};
+    use crate::opt::eval::eval;
+    use crate::opt::hoist::split;
+    use crate::opt::program::InputKind;
+    use crate::opt::{Counts, cleanup};
+
+    /// Per-call inputs `x[0..3]`, parameters `p[0..3]`.
+    fn x(index: usize) -> Node {
+        Node::Input { input: 0, index }
+    }
+
+    fn p(index: usize) -> Node {
+        Node::Input { input: 1, index }
+    }
+
+    fn program(nodes: Vec<Node>, outputs: Vec<Id>) -> Program {
+        Program {
+            nodes,
+            outputs: vec![outputs],
+            inputs: vec![InputKind::PerCall(3), InputKind::Parameter(3)],
+        }
+    }
+
+    const PRODUCTS: Budget = Budget {
+        product: PRODUCT_BUDGET,
+        ..Budget::EXACT
+    };
+
+    /// Reassociated, cleaned and split: the per-call and prepare counts,
+    /// after checking the values against the bound at a few points.
+    fn counts(p: &Program) -> (Counts, Counts) {
+        let q = cleanup(&reassociate_products(p));
+        assert_eq!(q.check(), Ok(()));
+        for (xs, ps) in [
+            ([0.3, -1.7, 2.5], [1.1, 9.81, -0.02]),
+            ([1e10, 3e-7, -4.0], [6e-5, 0.254, 1.225]),
+        ] {
+            let inputs: [&[f64]; 2] = [&xs, &ps];
+            let got = eval(&q, &inputs);
+            for (value, bound) in got[0].iter().zip(&enclose(p, &inputs, &PRODUCTS)[0]) {
+                assert!(bound.contains(*value), "{value:e} outside {bound:?}");
+            }
+        }
+        let parts = split(&q);
+        (Counts::of(&parts.per_call), Counts::of(&parts.prepare))
+    }
+
+    #[test]
+    fn per_model_factors_are_multiplied_once_per_model() {
+        // (k * s) * c -> s * (k * c)
+        let (per_call, prepare) = counts(&program(
+            vec![x(0), p(0), p(1), Node::Mul(1, 0), Node::Mul(3, 2)],
+            vec![4],
+        ));
+        assert_eq!(per_call.to_string(), "total 1: mul 1");
+        assert_eq!(prepare.to_string(), "total 1: mul 1");
+        // c * (p * x) * 2 -> x * (2 c p), the constant folded into it.
+        let (per_call, _) = counts(&program(
+            vec![
+                x(0),
+                p(0),
+                p(1),
+                Node::Mul(2, 0),
+                Node::Mul(1, 3),
+                Node::constant(2.0),
+                Node::Mul(4, 5),
+            ],
+            vec![6],
+        ));
+        assert_eq!(per_call.to_string(), "total 1: mul 1");
+    }
+
+    #[test]
+    fn negations_go_into_the_per_model_product() {
+        // -(a * x) -> x * (-a)
+        let (per_call, prepare) = counts(&program(
+            vec![x(0), p(0), Node::Mul(1, 0), Node::Neg(2)],
+            vec![3],
+        ));
+        assert_eq!(per_call.to_string(), "total 1: mul 1");
+        assert_eq!(prepare.to_string(), "total 1: neg 1");
+        // -(x * y): nothing per model, the negation stays.
+        let (per_call, _) = counts(&program(
+            vec![x(0), x(1), Node::Mul(0, 1), Node::Neg(2)],
+            vec![3],
+        ));
+        assert_eq!(per_call.to_string(), "total 2: mul 1, neg 1");
+    }
+
+    #[test]
+    fn the_form_does_not_depend_on_what_is_shared() {
+        // (x * p0) * p1 with x * p0 also an output, and alone: the same
+        // x * (p0 * p1) either way, so the same bits.
+        let alone = program(
+            vec![x(0), p(0), p(1), Node::Mul(0, 1), Node::Mul(3, 2)],
+            vec![4],
+        );
+        let shared = program(
+            vec![x(0), p(0), p(1), Node::Mul(0, 1), Node::Mul(3, 2)],
+            vec![4, 3],
+        );
+        let (a, b) = (reassociate_products(&alone), reassociate_products(&shared));
+        let inputs: [&[f64]; 2] = [&[0.3, 0.0, 0.0], &[1.1, 9.81, 0.0]];
+        assert_eq!(
+            eval(&a, &inputs)[0][0].to_bits(),
+            eval(&b, &inputs)[0][0].to_bits()
+        );
+        // The per-model factors in the order of their shapes, not of their
+        // ids: p1 * (p0 * x) and p0 * (p1 * x) are the same node.
+        let swapped = program(
+            vec![x(0), p(0), p(1), Node::Mul(0, 2), Node::Mul(3, 1)],
+            vec![4],
+        );
+        let c = reassociate_products(&swapped);
+        assert_eq!(a.nodes, c.nodes);
+    }
+
+    #[test]
+    fn products_of_several_per_call_factors_are_left_alone() {
+        // x * y * p: two per-call factors; (x * p) used twice stays shared.
+        for (nodes, outputs) in [
+            (
+                vec![x(0), x(1), p(0), Node::Mul(0, 1), Node::Mul(3, 2)],
+                vec![4],
+            ),
+            (
+                vec![x(0), x(1), p(0), Node::Mul(0, 2), Node::Mul(3, 1)],
+                vec![3, 4],
+            ),
+        ] {
+            let p = program(nodes, outputs);
+            assert_eq!(reassociate_products(&p), cleanup(&p));
+        }
+    }
+
+    #[test]
+    fn long_chains_are_walked_without_recursion() {
+        // x * p0 * p1 * p0 * p1 ... (100 000 factors): no stack overflow,
+        // the values within the bound, fewer multiplications.
+        let mut nodes = vec![x(0), p(0), p(1), Node::Mul(0, 1)];
+        for k in 0..100_000 {
+            let last = nodes.len() - 1;
+            nodes.push(Node::Mul(last, 1 + k % 2));
+        }
+        let last = nodes.len() - 1;
+        let p = program(nodes, vec![last]);
+        let q = cleanup(&reassociate_products(&p));
+        assert_eq!(q.check(), Ok(()));
+        assert!(Counts::of(&split(&q).per_call).total < Counts::of(&p).total / 4);
+        let inputs: [&[f64]; 2] = [&[0.7, 0.0, 0.0], &[1.000_001, 0.999_999, 0.0]];
+        let bound = enclose(&p, &inputs, &PRODUCTS)[0][0];
+        assert!(bound.contains(eval(&q, &inputs)[0][0]), "{bound:?}");
+    }
+}
