@@ -540,3 +540,26 @@ fn bad_flight_input_is_one_error_line_and_exit_2() {
     assert_eq!(out.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&out.stderr).contains("cannot be used with"));
 }
+
+/// `linearize --dt` gives, beside the zero-order hold, the RK4 step's `F`
+/// and `G` at the trim point: the numbers `dronegen step` prints there.
+#[test]
+fn linearize_dt_has_the_rk4_step_jacobians_of_the_trim_point() {
+    for model in ["quadrotor", "quadrotor_quat"] {
+        let lin = json(&["linearize", model, "--velocity", "1.5,0,0", "--dt", "0.02", "--json"]);
+        let x = vector(&lin["x"])
+            .iter()
+            .map(|v| format!("{v:?}"))
+            .collect::<Vec<_>>()
+            .join(",");
+        let u = vector(&lin["u"])
+            .iter()
+            .map(|v| format!("{v:?}"))
+            .collect::<Vec<_>>()
+            .join(",");
+        let step = json(&["step", model, "--x", &x, "--u", &u, "--dt", "0.02"]);
+        assert_eq!(lin["F"], step["F"], "{model}");
+        assert_eq!(lin["G"], step["G"], "{model}");
+        assert!(lin["Ad"].is_array() && lin["Bd"].is_array(), "{model}");
+    }
+}

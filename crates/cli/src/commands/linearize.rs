@@ -114,19 +114,41 @@ fn zoh<const N: usize, const M: usize>(
 }
 
 /// The discrete forms of an `N`-state, `M`-input model at `dt` (none without
-/// `--dt`): the zero-order hold of the continuous `(A, B)`. A second form,
-/// such as the RK4 step's exact Jacobians `F = d x_next/dx`,
-/// `G = d x_next/du`, is one more [`Discrete`] pushed here, its matrices
-/// passed in by the model's branch of [`linearize`] the way `a` and `b` are.
+/// `--dt`): the zero-order hold of the continuous `(A, B)`, and the exact
+/// Jacobians `F = d x_next/dx`, `G = d x_next/du` of one RK4 step from the
+/// trim, which `step` computes (flat, column-major) with the model's own
+/// `checked_step_and_jacobians`.
 fn discrete_forms<const N: usize, const M: usize>(
     a: &[f64],
     b: &[f64],
     dt: Option<f64>,
+    step: impl FnOnce(f64) -> Result<(Vec<f64>, Vec<f64>), CliError>,
 ) -> Result<Vec<Discrete>, CliError> {
     let Some(dt) = dt else {
         return Ok(Vec::new());
     };
-    Ok(vec![zoh::<N, M>(a, b, dt)?])
+    let zoh = zoh::<N, M>(a, b, dt)?;
+    let (f, g) = step(dt)?;
+    let dt = format_number(dt);
+    Ok(vec![
+        zoh,
+        Discrete {
+            a_key: "F",
+            b_key: "G",
+            a_title: format!("F = d x_next / dx, one RK4 step, dt = {dt} s"),
+            b_title: format!("G = d x_next / du, one RK4 step, dt = {dt} s"),
+            a: f,
+            b: g,
+        },
+    ])
+}
+
+/// `(F, G)` of a model's checked RK4 step, as the discrete forms take them.
+fn rk4_jacobians<const NN: usize, const NG: usize>(
+    step: Result<(impl Sized, [f64; NN], [f64; NG]), InputError>,
+) -> Result<(Vec<f64>, Vec<f64>), CliError> {
+    let (_, f, g) = step.map_err(input_error)?;
+    Ok((f.to_vec(), g.to_vec()))
 }
 
 /// The quadrotor trim point of `flight` (hover without one) on the
@@ -194,7 +216,9 @@ fn linearize(
                 trim: point,
                 state_labels: &state::LABELS,
                 input_labels: &rotor::LABELS,
-                discrete: discrete_forms::<{ state::LEN }, { rotor::COUNT }>(&a, &b, dt)?,
+                discrete: discrete_forms::<{ state::LEN }, { rotor::COUNT }>(&a, &b, dt, |dt| {
+                    rk4_jacobians(quad.checked_step_and_jacobians(&trim.x, &trim.u, dt))
+                })?,
                 a: a.to_vec(),
                 b: b.to_vec(),
             })
@@ -212,7 +236,10 @@ fn linearize(
                 state_labels: &quadrotor_quat::state::LABELS,
                 input_labels: &rotor::LABELS,
                 discrete: discrete_forms::<{ quadrotor_quat::state::LEN }, { rotor::COUNT }>(
-                    &a, &b, dt,
+                    &a,
+                    &b,
+                    dt,
+                    |dt| rk4_jacobians(quat.checked_step_and_jacobians(&x, &trim.u, dt)),
                 )?,
                 a: a.to_vec(),
                 b: b.to_vec(),
@@ -245,7 +272,9 @@ fn linearize(
                 },
                 state_labels: &state::LABELS,
                 input_labels: &wrench::LABELS,
-                discrete: discrete_forms::<{ state::LEN }, { wrench::LEN }>(&a, &b, dt)?,
+                discrete: discrete_forms::<{ state::LEN }, { wrench::LEN }>(&a, &b, dt, |dt| {
+                    rk4_jacobians(body.checked_step_and_jacobians(&x, &u, dt))
+                })?,
                 a: a.to_vec(),
                 b: b.to_vec(),
             })
