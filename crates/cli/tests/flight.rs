@@ -546,7 +546,15 @@ fn bad_flight_input_is_one_error_line_and_exit_2() {
 #[test]
 fn linearize_dt_has_the_rk4_step_jacobians_of_the_trim_point() {
     for model in ["quadrotor", "quadrotor_quat"] {
-        let lin = json(&["linearize", model, "--velocity", "1.5,0,0", "--dt", "0.02", "--json"]);
+        let lin = json(&[
+            "linearize",
+            model,
+            "--velocity",
+            "1.5,0,0",
+            "--dt",
+            "0.02",
+            "--json",
+        ]);
         let x = vector(&lin["x"])
             .iter()
             .map(|v| format!("{v:?}"))
