@@ -5,37 +5,10 @@ use drone_dynamics::{
 };
 use dronegen_control::{TrimOptions, climb_trim};
 use serde_json::Value;
-use std::process::{Command, Output};
 
-fn dronegen(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_dronegen"))
-        .args(args)
-        .output()
-        .expect("the binary runs")
-}
+mod common;
 
-/// Runs a command that must succeed; returns its stdout.
-fn ok(args: &[&str]) -> String {
-    let out = dronegen(args);
-    assert!(
-        out.status.success(),
-        "dronegen {args:?} failed: {}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    String::from_utf8(out.stdout).unwrap()
-}
-
-fn json(args: &[&str]) -> Value {
-    serde_json::from_str(&ok(args)).expect("valid JSON")
-}
-
-fn vector(v: &Value) -> Vec<f64> {
-    v.as_array()
-        .unwrap()
-        .iter()
-        .map(|x| x.as_f64().unwrap())
-        .collect()
-}
+use common::{dronegen, json, ok, vector};
 
 fn matrix(v: &Value) -> Vec<Vec<f64>> {
     v.as_array().unwrap().iter().map(vector).collect()

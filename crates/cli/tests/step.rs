@@ -6,33 +6,10 @@
 
 use drone_dynamics::{Quadrotor, QuadrotorParams, RigidBody, RigidBodyParams};
 use serde_json::Value;
-use std::process::{Command, Output};
 
-fn dronegen(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_dronegen"))
-        .args(args)
-        .output()
-        .expect("the binary runs")
-}
+mod common;
 
-/// The JSON printed by a command that must succeed.
-fn json(args: &[&str]) -> Value {
-    let out = dronegen(args);
-    assert!(
-        out.status.success(),
-        "dronegen {args:?} failed: {}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    serde_json::from_slice(&out.stdout).expect("valid JSON")
-}
-
-fn vector(v: &Value) -> Vec<f64> {
-    v.as_array()
-        .expect("an array")
-        .iter()
-        .map(|x| x.as_f64().expect("a number"))
-        .collect()
-}
+use common::{dronegen, json, vector};
 
 fn matrix(v: &Value) -> Vec<Vec<f64>> {
     v.as_array().expect("an array").iter().map(vector).collect()
