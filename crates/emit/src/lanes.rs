@@ -65,6 +65,9 @@ pub(crate) struct PerCall<'a> {
     pub(crate) prepared_len: &'a Ident,
     /// The per-call function (`F_prepared`), for the docs.
     pub(crate) per_call_name: &'a Ident,
+    /// The local of each node, as the scalar functions name it (by its
+    /// expression), so that a model edit renames as little here as there.
+    pub(crate) locals: &'a [Ident],
 }
 
 impl Emitter<'_> {
@@ -77,6 +80,13 @@ impl Emitter<'_> {
     ) -> Result<TokenStream, EmitError> {
         let program = per_call.program;
         let names = per_call.names;
+        let local_of = |id: Id| -> Ident {
+            per_call
+                .locals
+                .get(id)
+                .cloned()
+                .unwrap_or_else(|| format_ident!("t_{}", id))
+        };
         let live = program.live();
         let is_live = |id: Id| live.get(id).copied().unwrap_or(false);
         // The per-call code takes the sines and cosines of its input angles
@@ -120,7 +130,7 @@ impl Emitter<'_> {
         let lanes = format_ident!("{}", LANES);
         let math = self.math().clone();
         let operands = Operands::new(self.literals_of(program, &live)?, |id| {
-            let local = format_ident!("t_{}", id);
+            let local = local_of(id);
             if is_batched(id) {
                 quote!(#local[#lane])
             } else {
@@ -154,7 +164,7 @@ impl Emitter<'_> {
             if !read.get(id).copied().unwrap_or(false) {
                 continue;
             }
-            let local = format_ident!("t_{}", id);
+            let local = local_of(id);
             let value = input_read(input, index)?;
             let statement = quote!(let #local: f64 = #value;);
             if input == per_call.prepared_input {
@@ -167,7 +177,7 @@ impl Emitter<'_> {
             for angle in &batch {
                 let pick = |id: Option<Id>| match id {
                     Some(id) => {
-                        let local = format_ident!("t_{}", id);
+                        let local = local_of(id);
                         quote!(#local)
                     }
                     None => quote!(_),
@@ -186,17 +196,14 @@ impl Emitter<'_> {
             }
             if let Some(pair) = pairs.iter().find(|p| p.sin == id || p.cos == id) {
                 if pair.first() == id {
-                    let (s, c) = (
-                        format_ident!("t_{}", pair.sin),
-                        format_ident!("t_{}", pair.cos),
-                    );
+                    let (s, c) = (local_of(pair.sin), local_of(pair.cos));
                     let a = v(pair.argument);
                     statements.push(quote!(let (#s, #c): (f64, f64) = #math::sin_cos(#a);));
                 }
                 continue;
             }
             if let Some(value) = node_value(*node, &math, v, t) {
-                let local = format_ident!("t_{}", id);
+                let local = local_of(id);
                 statements.push(quote!(let #local: f64 = #value;));
             }
         }

@@ -303,6 +303,7 @@ impl<'a> Emitter<'a> {
                 prepared_input: split.prepared_input(),
                 prepared_len: &len_name,
                 per_call_name: &prepared_name,
+                locals: &local_names(&split.per_call, &entries, &split.per_call.live()),
             },
         )?;
         let ops = [
