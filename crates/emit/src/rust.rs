@@ -431,23 +431,8 @@ impl<'a> Emitter<'a> {
             .filter(|&&i| !body.used.get(i).copied().unwrap_or(false))
             .filter_map(|&i| names.get(i))
             .map(|arg| quote!(let _ = #arg;));
-        let statements = &body.statements;
-        let stores = function
-            .outputs
-            .iter()
-            .zip(&body.outputs)
-            .zip(&outputs)
-            .flat_map(|((output, values), (array, _))| {
-                output
-                    .nonzeros
-                    .iter()
-                    .zip(values)
-                    .map(move |(nonzero, value)| {
-                        let flat =
-                            Literal::usize_unsuffixed(nonzero.row + nonzero.col * output.rows);
-                        quote!(#array[#flat] = #value;)
-                    })
-            });
+        let arrays: Vec<&Ident> = outputs.iter().map(|(array, _)| array).collect();
+        let statements = body.with_stores(&stores(function, &body.outputs, &arrays));
         Ok(quote! {
             #docs
             #[inline]
@@ -455,7 +440,6 @@ impl<'a> Emitter<'a> {
             pub fn #into_name(#(#signature),*) {
                 #(#unused)*
                 #(#statements)*
-                #(#stores)*
             }
         })
     }
@@ -573,6 +557,8 @@ impl<'a> Emitter<'a> {
         let pairs = opt::sin_cos_pairs(program);
         let mut used = vec![false; names.len()];
         let mut statements = Vec::new();
+        // The statement defining each node, for stores placed right after it.
+        let mut defined_at: Vec<Option<usize>> = vec![None; program.nodes.len()];
         let operands = Operands::new(self.literals_of(program, &live)?, |id| {
             let name = local(id);
             quote!(#name)
@@ -615,6 +601,13 @@ impl<'a> Emitter<'a> {
                     let ([#(#sines),*], [#(#cosines),*]): ([f64; #n], [f64; #n]) =
                         #math::sin_cos_lanes(&[#(#arguments),*]);
                 });
+                for lane in &batch {
+                    for id in [lane.sin, lane.cos].into_iter().flatten() {
+                        if let Some(slot) = defined_at.get_mut(id) {
+                            *slot = Some(statements.len() - 1);
+                        }
+                    }
+                }
             }
             if !live.get(id).copied().unwrap_or(false) {
                 continue;
@@ -635,6 +628,11 @@ impl<'a> Emitter<'a> {
                     let a = v(pair.argument);
                     let math = &self.math;
                     statements.push(quote!(let (#s, #c): (f64, f64) = #math::sin_cos(#a);));
+                    for id in [pair.sin, pair.cos] {
+                        if let Some(slot) = defined_at.get_mut(id) {
+                            *slot = Some(statements.len() - 1);
+                        }
+                    }
                 }
                 continue;
             }
@@ -654,7 +652,19 @@ impl<'a> Emitter<'a> {
                 },
             };
             statements.push(quote!(let #name: f64 = #value;));
+            if let Some(slot) = defined_at.get_mut(id) {
+                *slot = Some(statements.len() - 1);
+            }
         }
+        let placement = program
+            .outputs
+            .iter()
+            .map(|ids| {
+                ids.iter()
+                    .map(|&id| defined_at.get(id).copied().flatten())
+                    .collect()
+            })
+            .collect();
         let outputs = program
             .outputs
             .iter()
@@ -665,6 +675,7 @@ impl<'a> Emitter<'a> {
             used,
             statements,
             outputs,
+            placement,
             fresh_local: program.nodes.len(),
         })
     }
@@ -1034,11 +1045,36 @@ struct Body {
     statements: Vec<TokenStream>,
     /// Per output, per structural non-zero: the expression holding it.
     outputs: Vec<Vec<TokenStream>>,
+    /// Per output, per structural non-zero: the statement defining it
+    /// (`None` for a literal).
+    placement: Vec<Vec<Option<usize>>>,
     /// A local name `t{fresh_local}` no statement uses.
     fresh_local: usize,
 }
 
 impl Body {
+    /// The statements with `stores[o][k]` (the store of non-zero `k` of
+    /// output `o`) right after the statement defining its value, so that
+    /// the value need not stay live to the end; stores of literals first.
+    fn with_stores(&self, stores: &[Vec<TokenStream>]) -> Vec<TokenStream> {
+        let mut after: Vec<Vec<&TokenStream>> = vec![Vec::new(); self.statements.len()];
+        let mut first: Vec<&TokenStream> = Vec::new();
+        for (stores, placement) in stores.iter().zip(&self.placement) {
+            for (store, at) in stores.iter().zip(placement) {
+                match at.and_then(|at| after.get_mut(at)) {
+                    Some(slot) => slot.push(store),
+                    None => first.push(store),
+                }
+            }
+        }
+        let mut all: Vec<TokenStream> = first.into_iter().cloned().collect();
+        for (statement, stores) in self.statements.iter().zip(after) {
+            all.push(statement.clone());
+            all.extend(stores.into_iter().cloned());
+        }
+        all
+    }
+
     /// `let _ = name;` for each of `names` no statement reads.
     fn unused(&self, names: &[Ident]) -> Vec<TokenStream> {
         names
@@ -1148,6 +1184,32 @@ fn result_type(function: &Function) -> TokenStream {
         [single] => single.clone(),
         _ => quote!((#(#types),*)),
     }
+}
+
+/// `array[flat] = value;` per structural non-zero of each output, into
+/// `arrays[o]`.
+fn stores<A: quote::ToTokens>(
+    function: &Function,
+    values: &[Vec<TokenStream>],
+    arrays: &[&A],
+) -> Vec<Vec<TokenStream>> {
+    function
+        .outputs
+        .iter()
+        .zip(values)
+        .zip(arrays)
+        .map(|((output, values), array)| {
+            output
+                .nonzeros
+                .iter()
+                .zip(values)
+                .map(|(nonzero, value)| {
+                    let flat = Literal::usize_unsuffixed(nonzero.row + nonzero.col * output.rows);
+                    quote!(#array[#flat] = #value;)
+                })
+                .collect()
+        })
+        .collect()
 }
 
 /// The returned arrays, `values[o][k]` holding non-zero `k` of output `o`.

@@ -30,8 +30,10 @@
 //! - [`split`]: parameter hoisting into a [`Split`], whose prepare part runs
 //!   once per model and whose per-call part reads the prepared values.
 //!   Exact.
+//! - [`schedule`]: the per-call values in depth-first order over the
+//!   outputs, so that few values are live at a time. Exact.
 //! - [`optimize`]: the first ones to a fixed point, then the reassociation,
-//!   the common factors, then the split.
+//!   the common factors, then the split and the schedule.
 //!
 //! Every pass keeps the invariants of [`Program::check`] (operands strictly
 //! earlier, ...; debug builds assert it) and is deterministic: node order is
@@ -112,6 +114,7 @@ mod hoist;
 mod negations;
 mod program;
 mod reassociate;
+mod schedule;
 mod trig;
 
 #[cfg(test)]
@@ -134,6 +137,7 @@ pub use program::{
     BINARY_CALLS, Id, InputKind, Node, Operands, Program, ProgramError, UNARY_CALLS,
 };
 pub use reassociate::{MAX_FACTORS, reassociate_products};
+pub use schedule::schedule;
 pub use trig::{SinCosPair, sin_cos_pairs, tan_to_sin_cos};
 
 /// Which rounding-changing passes [`optimize`] runs (the exact ones always
@@ -221,7 +225,9 @@ pub fn optimize(program: &Program, options: &Options) -> Split {
             current = next;
         }
     }
-    split(&current)
+    let mut split = split(&current);
+    split.per_call = schedule(&split.per_call);
+    split
 }
 
 #[cfg(test)]

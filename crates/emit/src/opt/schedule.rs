@@ -1,0 +1,220 @@
+//! Scheduling: the per-call values reordered so that each output is
+//! computed close to where it is needed, which is the order the printer
+//! writes and, for a large straight-line function, the order the machine
+//! code keeps (LLVM's x86 backend schedules a basic block close to source
+//! order). Exact: the same nodes, renumbered.
+//!
+//! The order is a depth-first post-order over the outputs' entries, in
+//! output order, a node's larger operand subtree first (the Sethi-Ullman
+//! heuristic: the bigger subexpression is done while fewer of the other's
+//! values are live), in two sweeps: first every value that needs no sine
+//! or cosine, then the rest. The sines and cosines of the attitude angles
+//! are the longest dependency chain of a call (range reduction and a
+//! polynomial, about 60 cycles); the work that does not wait for them
+//! (rotor forces and moments, the angular-rate rows, most of `B`) then
+//! runs while they compute, instead of sitting after a hundred
+//! instructions that wait. The inputs come first, in their old order, and
+//! a sine and a cosine of one argument stay adjacent (the printer computes
+//! them in one call). With the `_into` functions, which store each entry
+//! right after computing it, this took `jacobians_into` from 56.8 to 54.4
+//! ns and `dynamics_and_jacobians_into` from 69.0 to 66.7 ns
+//! (docs/performance.md); the array-returning functions, which build their
+//! arrays at the end, did not change measurably.
+
+use super::program::{Id, Node, Program};
+
+/// `program` with its nodes in the order described in the module docs;
+/// dead nodes dropped (inputs kept). Evaluates to the same bits.
+#[must_use]
+pub fn schedule(program: &Program) -> Program {
+    let n = program.nodes.len();
+    // Subtree sizes (shared nodes counted per use: a heuristic only).
+    let mut size = vec![1usize; n];
+    for (id, node) in program.nodes.iter().enumerate() {
+        let below: usize = node
+            .operands()
+            .into_iter()
+            .map(|operand| size.get(operand).copied().unwrap_or(0))
+            .sum();
+        if let Some(slot) = size.get_mut(id) {
+            *slot = slot.saturating_add(below);
+        }
+    }
+    // The partner of each sine or cosine: the other one of the same argument.
+    let mut partner: Vec<Option<Id>> = vec![None; n];
+    let live = program.live();
+    let mut sines = std::collections::BTreeMap::new();
+    let mut cosines = std::collections::BTreeMap::new();
+    for (id, node) in program.nodes.iter().enumerate() {
+        if !live.get(id).copied().unwrap_or(false) {
+            continue;
+        }
+        match *node {
+            Node::Sin(a) => {
+                sines.entry(a).or_insert(id);
+            }
+            Node::Cos(a) => {
+                cosines.entry(a).or_insert(id);
+            }
+            _ => {}
+        }
+    }
+    for (argument, &sin) in &sines {
+        if let Some(&cos) = cosines.get(argument) {
+            if let Some(slot) = partner.get_mut(sin) {
+                *slot = Some(cos);
+            }
+            if let Some(slot) = partner.get_mut(cos) {
+                *slot = Some(sin);
+            }
+        }
+    }
+
+    let mut new_id: Vec<Option<Id>> = vec![None; n];
+    let mut order: Vec<Id> = Vec::with_capacity(n);
+    for (id, node) in program.nodes.iter().enumerate() {
+        if matches!(node, Node::Input { .. }) {
+            new_id[id] = Some(order.len());
+            order.push(id);
+        }
+    }
+    // Which values wait for a sine or cosine.
+    let mut after_trig = vec![false; n];
+    for (id, node) in program.nodes.iter().enumerate() {
+        let waits = matches!(node, Node::Sin(_) | Node::Cos(_))
+            || node
+                .operands()
+                .into_iter()
+                .any(|operand| after_trig.get(operand).copied().unwrap_or(false));
+        if let Some(slot) = after_trig.get_mut(id) {
+            *slot = waits;
+        }
+    }
+    // Iterative post-order (a deep chain must not overflow the stack):
+    // first every value that needs no sine or cosine, then the rest.
+    let mut stack: Vec<(Id, bool)> = Vec::new();
+    for trig_pass in [false, true] {
+        for &root in program.outputs.iter().flatten() {
+            stack.push((root, false));
+            while let Some((id, expanded)) = stack.pop() {
+                if new_id.get(id).copied().flatten().is_some() {
+                    continue;
+                }
+                let Some(node) = program.nodes.get(id) else {
+                    continue;
+                };
+                if expanded {
+                    if !trig_pass && after_trig.get(id).copied().unwrap_or(false) {
+                        continue;
+                    }
+                    new_id[id] = Some(order.len());
+                    order.push(id);
+                    if let Some(other) = partner.get(id).copied().flatten() {
+                        // The partner reads the same (already placed) argument.
+                        if new_id.get(other).copied().flatten().is_none() {
+                            new_id[other] = Some(order.len());
+                            order.push(other);
+                        }
+                    }
+                    continue;
+                }
+                stack.push((id, true));
+                let mut operands: Vec<Id> = node.operands().into_iter().collect();
+                // Larger subtree first: pushed last, so popped first.
+                operands.sort_by_key(|&operand| size.get(operand).copied().unwrap_or(0));
+                for operand in operands {
+                    if new_id.get(operand).copied().flatten().is_none() {
+                        stack.push((operand, false));
+                    }
+                }
+            }
+        }
+    }
+    let remap = |id: Id| new_id.get(id).copied().flatten().unwrap_or(id);
+    Program {
+        nodes: order
+            .iter()
+            .filter_map(|&id| program.nodes.get(id).map(|node| node.map_operands(remap)))
+            .collect(),
+        outputs: program
+            .outputs
+            .iter()
+            .map(|entries| entries.iter().map(|&id| remap(id)).collect())
+            .collect(),
+        inputs: program.inputs.clone(),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::opt::{InputKind, eval};
+
+    const X: Node = Node::Input { input: 0, index: 0 };
+    const Y: Node = Node::Input { input: 0, index: 1 };
+
+    #[test]
+    fn scheduling_keeps_the_values_and_the_invariants() {
+        // Outputs `[sin(x) * y, (x + y) * cos(x)]`, the second output's work
+        // first, and a dead negation.
+        let program = Program {
+            nodes: vec![
+                X,
+                Y,
+                Node::Add(0, 1),
+                Node::Cos(0),
+                Node::Mul(2, 3),
+                Node::Sin(0),
+                Node::Mul(5, 1),
+                Node::Neg(0),
+            ],
+            outputs: vec![vec![6, 4]],
+            inputs: vec![InputKind::PerCall(2)],
+        };
+        program.check().unwrap();
+        let scheduled = schedule(&program);
+        scheduled.check().unwrap();
+        for x in [0.5, -2.0, 3.0e10] {
+            let inputs: [&[f64]; 1] = [&[x, 0.25]];
+            let (a, b) = (eval(&program, &inputs), eval(&scheduled, &inputs));
+            assert_eq!(
+                a[0].iter().map(|v| v.to_bits()).collect::<Vec<_>>(),
+                b[0].iter().map(|v| v.to_bits()).collect::<Vec<_>>()
+            );
+        }
+        // Inputs first; the dead negation dropped; what needs no sine or
+        // cosine (x + y) before what does; sine and cosine adjacent; then
+        // the outputs' work in output order.
+        assert_eq!(
+            scheduled.nodes,
+            vec![
+                X,
+                Y,
+                Node::Add(0, 1),
+                Node::Sin(0),
+                Node::Cos(0),
+                Node::Mul(3, 1),
+                Node::Mul(2, 4),
+            ]
+        );
+        assert_eq!(scheduled.outputs, vec![vec![5, 6]]);
+    }
+
+    #[test]
+    fn scheduling_is_idempotent() {
+        let program = Program {
+            nodes: vec![
+                X,
+                Y,
+                Node::Add(0, 1),
+                Node::Mul(2, 2),
+                Node::Sub(3, 0),
+                Node::Mul(4, 1),
+            ],
+            outputs: vec![vec![5, 3]],
+            inputs: vec![InputKind::PerCall(2)],
+        };
+        let once = schedule(&program);
+        assert_eq!(schedule(&once), once);
+    }
+}
