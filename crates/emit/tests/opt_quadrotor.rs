@@ -266,3 +266,94 @@ fn quadrotor_optimized_split_is_within_the_bound() {
         );
     }
 }
+
+/// What each rounding-changing pass does to the numbers, added one after
+/// the other, at 500 varied points: the share of entries with the
+/// reference's bits, the 99th percentile and the largest difference in ulp
+/// of the entry (large where the entry cancels: an entry far below the
+/// terms it is summed from), and the largest difference in units of `u`
+/// times the largest entry of its output. Printed with `--nocapture`
+/// (docs/performance.md quotes it); asserted loosely, the bound is the
+/// claim.
+#[test]
+fn rounding_effect_of_each_pass() {
+    let Some(ir) = load() else {
+        return;
+    };
+    let exact = Options::exact();
+    let reciprocals = Options {
+        reciprocals: true,
+        ..exact
+    };
+    let tangents = Options {
+        tan_to_sin_cos: true,
+        ..reciprocals
+    };
+    let products = Options {
+        reassociate: true,
+        ..tangents
+    };
+    let stages = [
+        ("exact passes", exact),
+        ("+ reciprocals", reciprocals),
+        ("+ tan as sin/cos", tangents),
+        ("+ products reassociated", products),
+        ("+ common factors (all)", Options::default()),
+    ];
+    assert_eq!(
+        Options {
+            common_factors: true,
+            ..products
+        },
+        Options::default()
+    );
+    println!(
+        "  {:<24} {:<24} {:>10} {:>8} {:>8} {:>10}",
+        "function", "passes", "same bits", "p99 ulp", "max ulp", "max u*scale"
+    );
+    for function in ir.functions() {
+        let program = from_function(function, &PARAMETERS);
+        let points = points(500);
+        for (stage, options) in &stages {
+            let split = opt::optimize(&program, options);
+            let (mut differences, mut worst_scaled) = (Vec::new(), 0f64);
+            for point in &points {
+                let slices: Vec<&[f64]> = point.iter().map(Vec::as_slice).collect();
+                let reference = opt::eval(&program, &slices);
+                let optimized = split.eval(&slices);
+                for (values, wants) in optimized.iter().zip(&reference) {
+                    let scale = wants.iter().fold(0f64, |m, v| m.max(v.abs()));
+                    for (value, want) in values.iter().zip(wants) {
+                        differences.push(ulps(*value, *want));
+                        if scale > 0.0 {
+                            worst_scaled = worst_scaled.max((value - want).abs() / scale);
+                        }
+                    }
+                }
+            }
+            differences.sort_unstable();
+            let same = differences.iter().filter(|&&d| d == 0).count();
+            let p99 = differences[differences.len() * 99 / 100];
+            let max = differences.last().copied().unwrap_or(0);
+            let worst_scaled = worst_scaled / opt::UNIT_ROUNDOFF;
+            println!(
+                "  {:<24} {:<24} {:>9.1}% {:>8} {:>8} {:>10.2}",
+                function.name(),
+                stage,
+                100.0 * same as f64 / differences.len() as f64,
+                p99,
+                max,
+                worst_scaled
+            );
+            if *stage == "exact passes" {
+                assert_eq!(same, differences.len(), "{}", function.name());
+            }
+            assert!(p99 <= 16, "{} {stage}: {p99}", function.name());
+            assert!(
+                worst_scaled < 64.0,
+                "{} {stage}: {worst_scaled}",
+                function.name()
+            );
+        }
+    }
+}
