@@ -4,6 +4,9 @@
 //!
 //! - `rust_raw`: `drone_dynamics::quadrotor::*` over `&[f64; N]`;
 //! - `rust_model`: the same through `Quadrotor`'s methods;
+//! - `rust_model_into`: `Quadrotor::jacobians_into` and
+//!   `dynamics_and_jacobians_into`, writing only the structural non-zeros
+//!   into buffers zeroed once, like CasADi's C;
 //! - `casadi_c`: CasADi's C code (`-O3`) through FFI, writing only the 60 + 24
 //!   structural non-zeros of `A` and `B` into buffers it is handed, as CasADi
 //!   does (the Rust returns all 144 + 48 entries, zeros included);
@@ -104,6 +107,12 @@ fn jacobians(c: &mut Criterion) {
     on_ring(&mut group, "rust_model", |x, u| {
         consume(black_box(model).jacobians(x, u));
     });
+    // The structural non-zeros only, into buffers zeroed once, as CasADi.
+    let (mut a, mut b) = ([0.0; 144], [0.0; 48]);
+    on_ring(&mut group, "rust_model_into", |x, u| {
+        black_box(model).jacobians_into(x, u, &mut a, &mut b);
+        consume((&a, &b));
+    });
     on_ring(&mut group, "casadi_c", |x, u| {
         consume(casadi.jacobian_nonzeros(x, u).expect("CasADi C call"));
     });
@@ -127,6 +136,11 @@ fn dynamics_and_jacobians(c: &mut Criterion) {
     });
     on_ring(&mut group, "rust_model", |x, u| {
         consume(black_box(model).dynamics_and_jacobians(x, u));
+    });
+    let (mut f, mut a, mut b) = ([0.0; 12], [0.0; 144], [0.0; 48]);
+    on_ring(&mut group, "rust_model_into", |x, u| {
+        black_box(model).dynamics_and_jacobians_into(x, u, &mut f, &mut a, &mut b);
+        consume((&f, &a, &b));
     });
     on_ring(&mut group, "casadi_c", |x, u| {
         consume(

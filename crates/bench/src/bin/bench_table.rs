@@ -36,8 +36,9 @@ const FUNCTIONS: [(&str, &str); 5] = [
 ];
 
 /// Columns: benchmark name in `benches/anchors.rs`, label.
-const IMPLEMENTATIONS: [(&str, &str); 5] = [
+const IMPLEMENTATIONS: [(&str, &str); 6] = [
     ("rust_model", "ours (`Quadrotor`)"),
+    ("rust_model_into", "ours, `_into`"),
     ("casadi_c", "CasADi C"),
     ("wrenfold", "wrenfold"),
     ("forward_ad", "forward AD"),
@@ -239,10 +240,10 @@ mod tests {
         let rows: Vec<&str> = table.lines().collect();
         assert_eq!(
             rows[2],
-            "| `f` | - | 200 ns (1.00x) | 150 ns (0.75x) | - | - |"
+            "| `f` | - | - | 200 ns (1.00x) | 150 ns (0.75x) | - | - |"
         );
-        assert_eq!(rows[3], "| `A_B` | 1234 ns | - | - | - | - |");
-        assert_eq!(rows[4], "| `f_A_B` | - | - | - | - | - |");
+        assert_eq!(rows[3], "| `A_B` | 1234 ns | - | - | - | - | - |");
+        assert_eq!(rows[4], "| `f_A_B` | - | - | - | - | - | - |");
     }
 
     #[test]
