@@ -516,7 +516,7 @@ impl<'a> Emitter<'a> {
         // `prepared_zero`).
         let (zero_statement, zero_value) = match (zero, names.get(function.inputs.len())) {
             (Some(index), Some(prepared)) => {
-                let local = format_ident!("t{}", body.fresh_local);
+                let local = &body.zero_local;
                 let index = Literal::usize_unsuffixed(index);
                 (quote!(let #local: f64 = #prepared[#index];), quote!(#local))
             }
@@ -676,7 +676,7 @@ impl<'a> Emitter<'a> {
             statements,
             outputs,
             placement,
-            fresh_local: program.nodes.len(),
+            zero_local: zero_local(&locals),
         })
     }
 
@@ -873,6 +873,27 @@ fn local_names(program: &Program, entries: &[Vec<Entry>], live: &[bool]) -> Vec<
         .collect()
 }
 
+/// The local the prepared zero is read into: named like a prepared `0.0`
+/// (`c_` and its expression's hash), not by a position, so that it keeps
+/// its name when an edit adds or removes values; `_z`, `_z2`, ... after it
+/// should a local of `locals` have that name.
+fn zero_local(locals: &[Ident]) -> Ident {
+    let hash = fnv(fnv(FNV_OFFSET, b"const"), &0.0_f64.to_bits().to_le_bytes());
+    let base = format!("c_{:06x}", hash >> 40);
+    let taken = |name: &str| locals.iter().any(|local| local == name);
+    let mut name = base.clone();
+    let mut count = 1;
+    while taken(&name) {
+        name = if count == 1 {
+            format!("{base}_z")
+        } else {
+            format!("{base}_z{count}")
+        };
+        count += 1;
+    }
+    format_ident!("{}", name)
+}
+
 /// The name of the prepared-values argument of `F_prepared`.
 const PREPARED: &str = "prepared";
 
@@ -1048,8 +1069,8 @@ struct Body {
     /// Per output, per structural non-zero: the statement defining it
     /// (`None` for a literal).
     placement: Vec<Vec<Option<usize>>>,
-    /// A local name `t{fresh_local}` no statement uses.
-    fresh_local: usize,
+    /// A local name no statement uses, for the prepared zero.
+    zero_local: Ident,
 }
 
 impl Body {
@@ -1407,5 +1428,15 @@ mod tests {
         assert!(!is_local_name("theta"));
         assert!(!is_local_name("t_x"));
         assert!(!is_local_name("t1"));
+    }
+
+    #[test]
+    fn the_zero_local_avoids_the_other_locals() {
+        let zero = zero_local(&[]);
+        assert!(is_local_name(&zero.to_string()), "{zero}");
+        let second = zero_local(&[format_ident!("x_u"), zero.clone()]);
+        assert_eq!(second, format_ident!("{}_z", zero));
+        let third = zero_local(&[zero.clone(), second]);
+        assert_eq!(third, format_ident!("{}_z2", zero));
     }
 }
