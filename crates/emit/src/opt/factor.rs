@@ -9,7 +9,12 @@
 //! up to [`MAX_FACTORS`] factors through the `*` and unary `-` below it
 //! that nothing else reads. The factor shared by the most terms is taken
 //! out (the first of those in node order on a tie); the pass runs until no
-//! sum has one. Only per-call factors: taking out a per-model factor
+//! sum has one. The shared product stands where the first term that had
+//! the factor stood, and a positive term comes first (`t*(a - b) - c`, not
+//! `-(c - t*(a - b))`): the sum keeps its orientation, and no negation is
+//! left over to fold into a new per-model factor (which an edit of the
+//! sum then added to the prepared values). Only per-call factors: taking
+//! out a per-model factor
 //! (`p*x + p*y` as `p*(x + y)`) saves as much on paper and was slower in
 //! the generated dynamics, measured.
 //!
@@ -224,6 +229,9 @@ fn sweep(program: &Program) -> Program {
                 let new = |id: Id| new_of.get(id).copied().unwrap_or(usize::MAX);
                 let one = b.constant(1.0);
                 let (mut with, mut without) = (Vec::new(), Vec::new());
+                // Where the shared product goes among the other terms: where
+                // the first term that had the factor stood.
+                let mut at = None;
                 for t in &terms {
                     let position = t.factors.iter().position(|&f| f == factor);
                     let rest = t
@@ -234,6 +242,7 @@ fn sweep(program: &Program) -> Program {
                         .map(|(_, &f)| new(f));
                     let value = product(b, rest).unwrap_or(one);
                     if position.is_some() {
+                        at.get_or_insert(without.len());
                         with.push((t.negative, value));
                     } else {
                         without.push((t.negative, value));
@@ -242,7 +251,13 @@ fn sweep(program: &Program) -> Program {
                 match signed_sum(b, with) {
                     Some((negative, inner)) => {
                         let shared = simplify(b, Node::Mul(inner, new(factor)));
-                        without.push((negative, shared));
+                        without.insert(at.unwrap_or(0).min(without.len()), (negative, shared));
+                        // A positive term first, if there is one: `b - a`
+                        // rather than `-(a - b)`.
+                        if let Some(k) = without.iter().position(|&(negative, _)| !negative) {
+                            let first = without.remove(k);
+                            without.insert(0, first);
+                        }
                         match signed_sum(b, without) {
                             Some((true, value)) => simplify(b, Node::Neg(value)),
                             Some((false, value)) => value,
@@ -380,6 +395,22 @@ mod tests {
             rewritten(&negated).to_string(),
             "total 3: add 1, mul 1, neg 1"
         );
+        // The shared product stands where its first term stood, a positive
+        // term first: a*t - c - b*t -> t*(a - b) - c, not -(c - t*(a - b)).
+        let placed = program(
+            vec![
+                x(0),
+                x(1),
+                x(2),
+                x(3),
+                Node::Mul(0, 2),
+                Node::Sub(4, 3),
+                Node::Mul(1, 2),
+                Node::Sub(5, 6),
+            ],
+            vec![7],
+        );
+        assert_eq!(rewritten(&placed).to_string(), "total 3: mul 1, sub 2");
     }
 
     #[test]
