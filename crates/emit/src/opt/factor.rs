@@ -8,15 +8,15 @@
 //! nothing else reads, up to [`MAX_TERMS`] terms; a term is a product of
 //! up to [`MAX_FACTORS`] factors through the `*` and unary `-` below it
 //! that nothing else reads. The factor shared by the most terms is taken
-//! out (the first of those in node order on a tie); the pass runs until no
-//! sum has one. The shared product stands where the first term that had
-//! the factor stood, and a positive term comes first (`t*(a - b) - c`, not
-//! `-(c - t*(a - b))`): the sum keeps its orientation, and no negation is
-//! left over to fold into a new per-model factor (which an edit of the
+//! out (on a tie, the first by the shape of the expression it computes,
+//! not by node order, which an edit elsewhere shifts); the pass runs until
+//! no sum has one. The shared product stands where the first term that
+//! had the factor stood, and a positive term comes first (`t*(a - b) - c`,
+//! not `-(c - t*(a - b))`): the sum keeps its orientation, and no negation
+//! is left over to fold into a new per-model factor (which an edit of the
 //! sum then added to the prepared values). Only per-call factors: taking
-//! out a per-model factor
-//! (`p*x + p*y` as `p*(x + y)`) saves as much on paper and was slower in
-//! the generated dynamics, measured.
+//! out a per-model factor (`p*x + p*y` as `p*(x + y)`) saves as much on
+//! paper and was slower in the generated dynamics, measured.
 //!
 //! This changes rounding: the terms are summed in another order, and the
 //! products of the terms that share the factor are rounded differently. A
@@ -29,6 +29,7 @@
 use super::builder::{Builder, rebuild};
 use super::cleanup::simplify;
 use super::program::{Id, Node, Program};
+use super::reassociate::shapes;
 
 /// The most terms of a sum that is rewritten.
 pub const MAX_TERMS: usize = 8;
@@ -142,13 +143,16 @@ fn term(program: &Program, facts: &Facts, id: Id, negative: bool) -> Term {
 
 /// The per-call factor most terms of two or more factors share (two at
 /// least) and how many share it.
-fn common_factor(facts: &Facts, terms: &[Term]) -> Option<(Id, usize)> {
+fn common_factor(facts: &Facts, shape: &[u64], terms: &[Term]) -> Option<(Id, usize)> {
     let mut candidates: Vec<Id> = terms
         .iter()
         .flat_map(|t| t.factors.iter().copied())
         .filter(|&f| !facts.is_fixed(f))
         .collect();
-    candidates.sort_unstable();
+    // By the expression each computes, not by node order: which factor is
+    // taken out on a tie does not change when an edit elsewhere moves the
+    // nodes.
+    candidates.sort_unstable_by_key(|&f| (shape.get(f).copied(), f));
     candidates.dedup();
     let mut best: Option<(Id, usize)> = None;
     for candidate in candidates {
@@ -196,6 +200,7 @@ fn signed_sum(b: &mut Builder, values: Vec<(bool, Id)>) -> Option<(bool, Id)> {
 /// One sweep: every sum with a shared per-call factor, rewritten.
 fn sweep(program: &Program) -> Program {
     let facts = Facts::of(program);
+    let shape = shapes(program);
     let live = program.live();
     let mut plans: Vec<Option<(Vec<Term>, Id)>> = vec![None; program.nodes.len()];
     let mut inside = vec![false; program.nodes.len()];
@@ -210,7 +215,7 @@ fn sweep(program: &Program) -> Program {
         let Some((terms, nodes)) = sum(program, &facts, id) else {
             continue;
         };
-        let Some((factor, _)) = common_factor(&facts, &terms) else {
+        let Some((factor, _)) = common_factor(&facts, &shape, &terms) else {
             continue;
         };
         for node in nodes {

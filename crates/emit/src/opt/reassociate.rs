@@ -114,8 +114,9 @@ fn scaled(program: &Program, leaves: &[u8], shape: &[u64], id: Id) -> Option<Sca
 
 /// A hash of the expression each node computes, the same for the same
 /// expression in any program (operands of `+` and `*` in either order):
-/// what orders the per-model factors of a product.
-fn shapes(program: &Program) -> Vec<u64> {
+/// what orders the per-model factors of a product (and breaks a tie between
+/// common factors, [`super::common_factors`]).
+pub(crate) fn shapes(program: &Program) -> Vec<u64> {
     let mut shapes: Vec<u64> = Vec::with_capacity(program.nodes.len());
     for node in &program.nodes {
         let of = |id: Id| shapes.get(id).copied().unwrap_or(0);
