@@ -41,7 +41,9 @@ use quote::{format_ident, quote};
 use crate::error::EmitError;
 use crate::ir::Function;
 use crate::opt::{self, Id, Node, Program};
-use crate::rust::{Emitter, Operands, allow_case, doc_attrs, node_value, output_array, trig_batch};
+use crate::rust::{
+    Emitter, Operands, allow_case, destructure, doc_attrs, node_value, output_array, trig_batch,
+};
 
 /// The loop variable over the lanes.
 pub(crate) const LANE: &str = "lane";
@@ -140,6 +142,47 @@ impl Emitter<'_> {
         let (v, t) = (|id| operands.value(id), |id| operands.operand(id));
 
         let mut used = vec![false; names.len()];
+        let mut before = Vec::new();
+        let mut inputs = Vec::new();
+        let mut statements = Vec::new();
+        // Each input's entries, one destructuring statement per input: the
+        // prepared values before the loop, the others per lane.
+        for input in 0..program.inputs.len() {
+            let nodes: Vec<(Id, usize)> = program
+                .nodes
+                .iter()
+                .enumerate()
+                .filter(|&(id, _)| read.get(id).copied().unwrap_or(false))
+                .filter_map(|(id, node)| match *node {
+                    Node::Input { input: i, index } if i == input => Some((id, index)),
+                    _ => None,
+                })
+                .collect();
+            let name = self.input_name(names, input)?;
+            let source = if input == per_call.prepared_input {
+                quote!(*#name)
+            } else {
+                quote!(#name[#lane])
+            };
+            let len = program
+                .inputs
+                .get(input)
+                .filter(|_| input != per_call.prepared_input)
+                .map(|kind| kind.len());
+            let Some((read, copies)) = destructure(&nodes, len, local_of, &source) else {
+                continue;
+            };
+            if let Some(flag) = used.get_mut(input) {
+                *flag = true;
+            }
+            let target = if input == per_call.prepared_input {
+                &mut before
+            } else {
+                &mut inputs
+            };
+            target.push(read);
+            target.extend(copies);
+        }
         // Input `input`, entry `index`, in lane `lane`.
         let mut input_read = |input: usize, index: usize| -> Result<TokenStream, EmitError> {
             let name = self.input_name(names, input)?;
@@ -154,25 +197,6 @@ impl Emitter<'_> {
             })
         };
 
-        let mut before = Vec::new();
-        let mut inputs = Vec::new();
-        let mut statements = Vec::new();
-        for (id, node) in program.nodes.iter().enumerate() {
-            let Node::Input { input, index } = *node else {
-                continue;
-            };
-            if !read.get(id).copied().unwrap_or(false) {
-                continue;
-            }
-            let local = local_of(id);
-            let value = input_read(input, index)?;
-            let statement = quote!(let #local: f64 = #value;);
-            if input == per_call.prepared_input {
-                before.push(statement);
-            } else {
-                inputs.push(statement);
-            }
-        }
         if batch.len() > 1 {
             for angle in &batch {
                 let pick = |id: Option<Id>| match id {

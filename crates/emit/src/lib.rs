@@ -33,7 +33,7 @@
 //! let ir = dronegen_emit::parse(json, "example.json")?;
 //! let code = dronegen_emit::emit(&ir)?;
 //! assert!(code.contains("pub fn double(x: &[f64; 1]) -> [f64; 1]"));
-//! assert!(code.contains("let x_a: f64 = x[0];"), "{code}");
+//! assert!(code.contains("let [x_a] = *x;"), "{code}");
 //! assert!(code.contains("x_a * 2.0"), "{code}");
 //! assert!(code.contains("pub const A: usize = 0;"));
 //! assert_eq!(dronegen_emit::listing(&ir, "double")?.lines().nth(4), Some("t1 = twice(a)"));

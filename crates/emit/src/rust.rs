@@ -575,6 +575,38 @@ impl<'a> Emitter<'a> {
             (0..program.nodes.len())
                 .filter(|&id| !matches!(program.nodes.get(id), Some(Node::Input { .. }))),
         );
+        // The inputs, one destructuring statement each.
+        for input in 0..program.inputs.len() {
+            let nodes: Vec<(Id, usize)> = order[..inputs_end]
+                .iter()
+                .filter(|&&id| live.get(id).copied().unwrap_or(false))
+                .filter_map(|&id| match program.nodes.get(id) {
+                    Some(&Node::Input { input: i, index }) if i == input => Some((id, index)),
+                    _ => None,
+                })
+                .collect();
+            let name = self.input_name(names, input)?;
+            // The prepared values' array may hold one more entry than the
+            // program reads (the zero of `prepared_zero`).
+            let len = program
+                .inputs
+                .get(input)
+                .filter(|kind| !kind.is_parameter())
+                .map(|kind| kind.len());
+            let Some((read, copies)) = destructure(&nodes, len, local, &quote!(*#name)) else {
+                continue;
+            };
+            if let Some(flag) = used.get_mut(input) {
+                *flag = true;
+            }
+            statements.push(read);
+            statements.extend(copies);
+            for &(id, _) in &nodes {
+                if let Some(slot) = defined_at.get_mut(id) {
+                    *slot = Some(statements.len() - 1);
+                }
+            }
+        }
         for (position, &id) in order.iter().enumerate() {
             let Some(node) = program.nodes.get(id) else {
                 continue;
@@ -638,14 +670,8 @@ impl<'a> Emitter<'a> {
             }
             let name = local(id);
             let value = match *node {
-                Node::Input { input, index } => {
-                    let name = self.input_name(names, input)?;
-                    if let Some(flag) = used.get_mut(input) {
-                        *flag = true;
-                    }
-                    let index = Literal::usize_unsuffixed(index);
-                    quote!(#name[#index])
-                }
+                // Read above.
+                Node::Input { .. } => continue,
                 _ => match node_value(*node, &self.math, v, t) {
                     Some(value) => value,
                     None => continue,
@@ -749,6 +775,49 @@ impl<'a> Emitter<'a> {
             }
         })
     }
+}
+
+/// The reads of input `input`'s entries into locals, as one destructuring
+/// statement, `let [_, _, x_phi, x_theta, ..] = *x;` (`source` is what is
+/// destructured, `*x` there), one name per entry read: a value added to or removed from
+/// an input (a new prepared value) changes one line, not the index of every
+/// later read. `nodes` are the `(id, index)` of the input's nodes that are
+/// read, `local` names each; a second node of one entry gets a copy of the
+/// first; `len` is the array's length where known. `None` when none is read.
+pub(crate) fn destructure(
+    nodes: &[(Id, usize)],
+    len: Option<usize>,
+    local: impl Fn(Id) -> Ident,
+    source: &TokenStream,
+) -> Option<(TokenStream, Vec<TokenStream>)> {
+    let last = nodes.iter().map(|&(_, index)| index).max()?;
+    let mut slots: Vec<Option<Id>> = vec![None; last + 1];
+    let mut copies = Vec::new();
+    for &(id, index) in nodes {
+        match slots.get_mut(index) {
+            Some(slot @ None) => *slot = Some(id),
+            Some(Some(first)) => {
+                let (copy, first) = (local(id), local(*first));
+                copies.push(quote!(let #copy: f64 = #first;));
+            }
+            None => {}
+        }
+    }
+    let pattern = slots.iter().map(|slot| match slot {
+        Some(id) => {
+            let name = local(*id);
+            quote!(#name)
+        }
+        None => quote!(_),
+    });
+    // `..` for the entries after the last one read (`len`, the array's
+    // length, when it is known).
+    let rest = if len == Some(slots.len()) {
+        quote!()
+    } else {
+        quote!(..)
+    };
+    Some((quote!(let [#(#pattern,)* #rest] = #source;), copies))
 }
 
 /// Whether `name` has the shape of the emitter's value locals, `t_` or `c_`

@@ -132,8 +132,7 @@ fn readme_example_emits_as_expected() {
     let body = code.split_once("-> [f64; 3] {\n").unwrap().1;
     assert_eq!(
         body,
-        "    let x_a: f64 = x[0];
-    let x_b: f64 = x[1];
+        "    let [x_a, x_b] = *x;
     let t_848535: f64 = crate::math::sin(x_a);
     let t_6d7455: f64 = t_848535 * x_b;
     let t_cbb129: f64 = 2.0 * x_a;
@@ -163,7 +162,7 @@ fn every_op_is_lowered_as_documented() {
     let code = function_plain(&example_ir(), "all_ops");
     for line in [
         "let _ = unused;",
-        "let x_p: f64 = x[0];",
+        "let [x_p, x_q] = *x;",
         "let t_190c37: f64 = x_p + x_q;",
         "let t_60f7c7: f64 = x_p - x_q;",
         "let t_04d32a: f64 = x_p * 0.1;",
@@ -193,7 +192,7 @@ fn every_op_is_lowered_as_documented() {
         "let t_db55ba: f64 = crate::math::fmin(x_p, x_q);",
         "let t_133142: f64 = crate::math::fmax(x_p, x_q);",
         "let t_bf57cd: f64 = crate::math::copysign(x_p, t_01cd37);",
-        "let w_r: f64 = w[0];",
+        "let [w_r] = *w;",
         "let t_1c6736: f64 = crate::math::pow(x_p, 2.5);",
         "let t_b31174: f64 = crate::math::hypot(x_p, w_r);",
         "let t_952ae2: f64 = if (-0.0) > 0.0 {",
