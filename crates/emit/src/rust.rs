@@ -998,7 +998,7 @@ pub(crate) struct BatchLane {
 }
 
 /// The live sines and cosines whose argument is an input, one lane per
-/// input, in the order of the inputs' nodes.
+/// input, in the order of the inputs' entries.
 pub(crate) fn trig_batch(program: &Program, live: &[bool]) -> Vec<BatchLane> {
     let mut lanes: Vec<BatchLane> = Vec::new();
     for (id, node) in program.nodes.iter().enumerate() {
@@ -1030,7 +1030,11 @@ pub(crate) fn trig_batch(program: &Program, live: &[bool]) -> Vec<BatchLane> {
         let slot = if is_sin { &mut lane.sin } else { &mut lane.cos };
         slot.get_or_insert(id);
     }
-    lanes.sort_by_key(|lane| lane.argument);
+    // In the inputs' memory order (`phi, theta, psi` are `x[3..6]`): the
+    // argument array of `sin_cos_lanes` is then a copy of contiguous
+    // entries, which the compiler moves in whole registers (measured: 2 ns
+    // less per `dynamics` call than the order of first use).
+    lanes.sort_by_key(|lane| (lane.input, lane.index));
     lanes
 }
 

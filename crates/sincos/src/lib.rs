@@ -148,11 +148,14 @@ fn fast(x: f64) -> (f64, f64) {
     let cos_r = w + ((((1.0 - w) - hz) + hi * nlo) + (z2 * pc_lo + z4 * pc_hi));
 
     // 4. quadrant fix-up: sin x = (sin r, cos r, -sin r, -cos r)[k mod 4],
-    //    cos x = (cos r, -sin r, -cos r, sin r)[k mod 4]
+    //    cos x = (cos r, -sin r, -cos r, sin r)[k mod 4]; the swap for odd
+    //    k as `a ^ ((a ^ b) & swap)`, one operation fewer per value than
+    //    `(a & !swap) | (b & swap)`, the same bits.
     let swap = 0u64.wrapping_sub(q & 1);
     let (sb, cb) = (sin_r.to_bits(), cos_r.to_bits());
-    let sin_bits = ((sb & !swap) | (cb & swap)) ^ ((q & 2) << 62);
-    let cos_bits = ((cb & !swap) | (sb & swap)) ^ ((q.wrapping_add(1) & 2) << 62);
+    let exchanged = (sb ^ cb) & swap;
+    let sin_bits = (sb ^ exchanged) ^ ((q & 2) << 62);
+    let cos_bits = (cb ^ exchanged) ^ ((q.wrapping_add(1) & 2) << 62);
     (f64::from_bits(sin_bits), f64::from_bits(cos_bits))
 }
 
@@ -160,9 +163,14 @@ fn fast(x: f64) -> (f64, f64) {
 /// (`|x|` by masking the sign bit, which needs nothing newer than Rust 1.85's
 /// `core`.)
 #[inline(always)]
+#[allow(
+    clippy::neg_cmp_op_on_partial_ord,
+    reason = "one comparison that is true for NaN is the point"
+)]
 fn needs_fallback(x: f64) -> bool {
     let magnitude = f64::from_bits(x.to_bits() & !(1 << 63));
-    magnitude.is_nan() | (magnitude > FAST_PATH_BOUND)
+    // One comparison: false for NaN, so NaN needs the fallback too.
+    !(magnitude <= FAST_PATH_BOUND)
 }
 
 #[cold]
