@@ -35,7 +35,7 @@ pub fn schedule(program: &Program) -> Program {
             .operands()
             .into_iter()
             .map(|operand| size.get(operand).copied().unwrap_or(0))
-            .sum();
+            .fold(0, usize::saturating_add);
         if let Some(slot) = size.get_mut(id) {
             *slot = slot.saturating_add(below);
         }
@@ -94,6 +94,10 @@ pub fn schedule(program: &Program) -> Program {
     // first every value that needs no sine or cosine, then the rest.
     let mut stack: Vec<(Id, bool)> = Vec::new();
     for trig_pass in [false, true] {
+        // Nodes whose operands this sweep has already pushed: a value the
+        // first sweep leaves for the second is walked through once, not
+        // once per path to it (which could be exponentially many).
+        let mut seen = vec![false; n];
         for &root in program.outputs.iter().flatten() {
             stack.push((root, false));
             while let Some((id, expanded)) = stack.pop() {
@@ -118,6 +122,10 @@ pub fn schedule(program: &Program) -> Program {
                     }
                     continue;
                 }
+                if seen.get(id).copied().unwrap_or(true) {
+                    continue;
+                }
+                seen[id] = true;
                 stack.push((id, true));
                 let mut operands: Vec<Id> = node.operands().into_iter().collect();
                 // Larger subtree first: pushed last, so popped first.
@@ -198,6 +206,25 @@ mod tests {
             ]
         );
         assert_eq!(scheduled.outputs, vec![vec![5, 6]]);
+    }
+
+    #[test]
+    fn a_deep_shared_chain_waiting_for_a_sine_is_walked_once() {
+        // t_{k+1} = t_k * t_k from sin(x), 200 deep: 2^200 paths from the
+        // output to the sine, which the first sweep must not walk one by one.
+        let mut nodes = vec![X, Node::Sin(0)];
+        for k in 1..=200 {
+            nodes.push(Node::Mul(k, k));
+        }
+        let last = nodes.len() - 1;
+        let program = Program {
+            nodes,
+            outputs: vec![vec![last]],
+            inputs: vec![InputKind::PerCall(1)],
+        };
+        let scheduled = schedule(&program);
+        scheduled.check().unwrap();
+        assert_eq!(scheduled, program);
     }
 
     #[test]
