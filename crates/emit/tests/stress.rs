@@ -610,3 +610,31 @@ fn every_op_on_extreme_constants() {
     b.output(kept);
     exercise("extreme constants", &b, EVERYTHING);
 }
+
+#[test]
+fn deep_chains_of_constants_fold() {
+    // A chain that folds to one constant, another that overflows to
+    // infinity and then NaN, and a parameter-only chain (all prepared).
+    let mut b = Builder::default();
+    let x = b.vector(1, false);
+    let p = b.vector(1, true);
+    let (x, p) = (b.input(x, 0), b.input(p, 0));
+    let (mut c, mut big, mut q) = (b.constant(1.0), b.constant(1.5), p);
+    let two = b.constant(2.0);
+    for k in 0..scale(15_000) {
+        let other = b.constant((k % 7) as f64 + 0.5);
+        c = b.op(["add", "mul", "sub", "div"][k % 4], &[c, other]);
+        big = match k % 3 {
+            0 => b.op("mul", &[big, big]),
+            1 => b.op("sq", &[big]),
+            _ => b.op("add", &[big, big]),
+        };
+        q = match k % 4 {
+            3 => b.op("sin", &[q]),
+            r => b.op(["mul", "add", "div"][r], &[q, two]),
+        };
+    }
+    let y = b.op("mul", &[q, x]);
+    b.output(vec![c, big, q, y]);
+    exercise("constant chains", &b, EVERYTHING);
+}

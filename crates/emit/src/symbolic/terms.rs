@@ -221,19 +221,32 @@ impl<'a> Terms<'a> {
             .iter()
             .map(|&id| format!("{:016x}", self.hashes.get(id).copied().unwrap_or(0)))
             .collect();
+        // The fewest digits (at least NAME_DIGITS) that tell each hash from
+        // every other of the entry: the longest common prefix with another
+        // hash is with a neighbour in sorted order (comparing each with
+        // every other was quadratic in the names of an entry).
+        let mut sorted: Vec<&str> = digits.iter().map(String::as_str).collect();
+        sorted.sort_unstable();
+        sorted.dedup();
+        let lengths: HashMap<&str, usize> = sorted
+            .iter()
+            .enumerate()
+            .map(|(k, &own)| {
+                let before = k.checked_sub(1).and_then(|k| sorted.get(k));
+                let longest = before
+                    .into_iter()
+                    .chain(sorted.get(k + 1))
+                    .map(|other| common_prefix(own, other) + 1)
+                    .max()
+                    .unwrap_or(0);
+                (own, longest.clamp(NAME_DIGITS, own.len().max(NAME_DIGITS)))
+            })
+            .collect();
         let mut names = HashMap::new();
         let mut taken: HashSet<String> = HashSet::new();
         for (i, &id) in order.iter().enumerate() {
             let own = digits.get(i).map_or("", String::as_str);
-            // The fewest digits (at least NAME_DIGITS) that tell this hash
-            // from every other of the entry.
-            let length = digits
-                .iter()
-                .filter(|other| other.as_str() != own)
-                .map(|other| common_prefix(own, other) + 1)
-                .max()
-                .unwrap_or(0)
-                .clamp(NAME_DIGITS, own.len().max(NAME_DIGITS));
+            let length = lengths.get(own).copied().unwrap_or(NAME_DIGITS);
             let base = format!("{prefix}{}", own.get(..length).unwrap_or(own));
             let mut name = base.clone();
             let mut suffix = 2;
