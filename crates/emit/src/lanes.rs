@@ -42,7 +42,8 @@ use crate::error::EmitError;
 use crate::ir::Function;
 use crate::opt::{self, Id, Node, Program};
 use crate::rust::{
-    Emitter, Operands, allow_case, destructure, doc_attrs, node_value, output_array, trig_batch,
+    Emitter, Operands, allow_case, batched, destructure, doc_attrs, node_value, output_array,
+    pair_of, trig_batch,
 };
 
 /// The loop variable over the lanes.
@@ -96,19 +97,10 @@ impl Emitter<'_> {
         // `sin_cos`, `sin`, `cos` otherwise): those, and only those, are
         // taken over the lanes here, so each lane calls what it calls.
         let batch = trig_batch(program, &live);
-        let batched: Vec<bool> = {
-            let mut flags = vec![false; program.nodes.len()];
-            if batch.len() > 1 {
-                for id in batch.iter().flat_map(|lane| [lane.sin, lane.cos]).flatten() {
-                    if let Some(flag) = flags.get_mut(id) {
-                        *flag = true;
-                    }
-                }
-            }
-            flags
-        };
+        let batched = batched(&batch, program.nodes.len());
         let is_batched = |id: Id| batched.get(id).copied().unwrap_or(false);
         let pairs = opt::sin_cos_pairs(program);
+        let pair_of = pair_of(&pairs, program.nodes.len());
 
         // What the loop reads: operands of its statements, and the outputs.
         let mut read = vec![false; program.nodes.len()];
@@ -218,7 +210,12 @@ impl Emitter<'_> {
             if !is_live(id) || is_batched(id) || matches!(node, Node::Input { .. }) {
                 continue;
             }
-            if let Some(pair) = pairs.iter().find(|p| p.sin == id || p.cos == id) {
+            if let Some(pair) = pair_of
+                .get(id)
+                .copied()
+                .flatten()
+                .and_then(|k| pairs.get(k))
+            {
                 if pair.first() == id {
                     let (s, c) = (local_of(pair.sin), local_of(pair.cos));
                     let a = v(pair.argument);

@@ -555,6 +555,7 @@ impl<'a> Emitter<'a> {
                 .unwrap_or_else(|| format_ident!("t{}", id))
         };
         let pairs = opt::sin_cos_pairs(program);
+        let pair_of = pair_of(&pairs, program.nodes.len());
         let mut used = vec![false; names.len()];
         let mut statements = Vec::new();
         // The statement defining each node, for stores placed right after it.
@@ -567,6 +568,7 @@ impl<'a> Emitter<'a> {
         // The inputs are read first; then the sines and cosines of inputs
         // (attitude angles), all in one call over lanes; then the rest in order.
         let batch = trig_batch(program, &live);
+        let batched = batched(&batch, program.nodes.len());
         let mut order: Vec<usize> = (0..program.nodes.len())
             .filter(|&id| matches!(program.nodes.get(id), Some(Node::Input { .. })))
             .collect();
@@ -644,17 +646,18 @@ impl<'a> Emitter<'a> {
             if !live.get(id).copied().unwrap_or(false) {
                 continue;
             }
-            if batch.len() > 1
-                && batch
-                    .iter()
-                    .any(|lane| lane.sin == Some(id) || lane.cos == Some(id))
-            {
+            if batched.get(id).copied().unwrap_or(false) {
                 continue;
             }
             if matches!(node, Node::Const(_)) {
                 continue;
             }
-            if let Some(pair) = pairs.iter().find(|p| p.sin == id || p.cos == id) {
+            if let Some(pair) = pair_of
+                .get(id)
+                .copied()
+                .flatten()
+                .and_then(|k| pairs.get(k))
+            {
                 if pair.first() == id {
                     let (s, c) = (local(pair.sin), local(pair.cos));
                     let a = v(pair.argument);
@@ -1001,6 +1004,9 @@ pub(crate) struct BatchLane {
 /// input, in the order of the inputs' entries.
 pub(crate) fn trig_batch(program: &Program, live: &[bool]) -> Vec<BatchLane> {
     let mut lanes: Vec<BatchLane> = Vec::new();
+    // The lane of each argument so far (a search of the lanes per sine was
+    // quadratic in the number of angles).
+    let mut lane_of: BTreeMap<Id, usize> = BTreeMap::new();
     for (id, node) in program.nodes.iter().enumerate() {
         if !live.get(id).copied().unwrap_or(false) {
             continue;
@@ -1013,9 +1019,10 @@ pub(crate) fn trig_batch(program: &Program, live: &[bool]) -> Vec<BatchLane> {
         let Some(&Node::Input { input, index }) = program.nodes.get(argument) else {
             continue;
         };
-        let lane = match lanes.iter().position(|l| l.argument == argument) {
-            Some(position) => &mut lanes[position],
+        let lane = match lane_of.get(&argument) {
+            Some(&position) => &mut lanes[position],
             None => {
+                lane_of.insert(argument, lanes.len());
                 lanes.push(BatchLane {
                     argument,
                     input,
@@ -1036,6 +1043,35 @@ pub(crate) fn trig_batch(program: &Program, live: &[bool]) -> Vec<BatchLane> {
     // less per `dynamics` call than the order of first use).
     lanes.sort_by_key(|lane| (lane.input, lane.index));
     lanes
+}
+
+/// Whether each of `len` nodes is a sine or cosine of the batched call
+/// (only when the batch has several lanes, as [`Emitter::body`] writes it).
+pub(crate) fn batched(batch: &[BatchLane], len: usize) -> Vec<bool> {
+    let mut flags = vec![false; len];
+    if batch.len() > 1 {
+        for id in batch.iter().flat_map(|lane| [lane.sin, lane.cos]).flatten() {
+            if let Some(flag) = flags.get_mut(id) {
+                *flag = true;
+            }
+        }
+    }
+    flags
+}
+
+/// The index in `pairs` of the pair each of `len` nodes is the sine or
+/// cosine of, the first if several: looked up per node, where a search of
+/// the pairs was quadratic in the number of pairs.
+pub(crate) fn pair_of(pairs: &[opt::SinCosPair], len: usize) -> Vec<Option<usize>> {
+    let mut of = vec![None; len];
+    for (k, pair) in pairs.iter().enumerate() {
+        for id in [pair.sin, pair.cos] {
+            if let Some(slot) = of.get_mut(id) {
+                slot.get_or_insert(k);
+            }
+        }
+    }
+    of
 }
 
 /// How a program's values are written where they are read: constants as

@@ -516,6 +516,42 @@ fn many_outputs_reading_distinct_values() {
 }
 
 #[test]
+fn sines_and_cosines_of_many_inputs() {
+    let mut b = Builder::default();
+    let n = scale(10_000);
+    let x = b.vector(n, false);
+    let mut values = Vec::new();
+    for k in 0..n {
+        let xk = b.input(x, k);
+        let s = b.op("sin", &[xk]);
+        let c = b.op("cos", &[xk]);
+        let t = b.op("tan", &[xk]);
+        let u = b.op("mul", &[s, c]);
+        values.push(b.op("add", &[u, t]));
+    }
+    b.output(values);
+    exercise("sines and cosines of inputs", &b, EVERYTHING);
+}
+
+#[test]
+fn sines_and_cosines_of_many_values() {
+    let mut b = Builder::default();
+    let n = scale(5_000);
+    let x = b.vector(1, false);
+    let x = b.input(x, 0);
+    let mut values = Vec::new();
+    for k in 0..n {
+        let c = b.constant(1.0 + k as f64);
+        let a = b.op("mul", &[x, c]);
+        let s = b.op("sin", &[a]);
+        let c = b.op("cos", &[a]);
+        values.push(b.op("div", &[s, c]));
+    }
+    b.output(values);
+    exercise("sines and cosines of values", &b, EVERYTHING);
+}
+
+#[test]
 fn large_sparse_and_dense_matrices() {
     let mut b = Builder::default();
     let x = b.vector(2, false);
