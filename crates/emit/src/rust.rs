@@ -86,6 +86,18 @@ impl<'a> Emitter<'a> {
 
     /// The parameter names, checked against the emitter's local names.
     fn parameters(&self, function: &Function) -> Result<Vec<Ident>, EmitError> {
+        // The locals of every input's entries, once (computing them again
+        // for each input was quadratic in the number of inputs).
+        let entries: BTreeSet<String> = function
+            .inputs
+            .iter()
+            .flat_map(|other| {
+                other
+                    .labels()
+                    .iter()
+                    .map(|label| entry_name(&other.name, label))
+            })
+            .collect();
         function
             .inputs
             .iter()
@@ -96,16 +108,9 @@ impl<'a> Emitter<'a> {
                         .function(&function.name)
                         .item(format!("input {position}, name"))
                 };
-                let entry = function.inputs.iter().find_map(|other| {
-                    other
-                        .labels()
-                        .iter()
-                        .map(|label| entry_name(&other.name, label))
-                        .find(|local| *local == input.name)
-                });
                 if is_local_name(&input.name)
                     || RESERVED.contains(&input.name.as_str())
-                    || entry.is_some()
+                    || entries.contains(&input.name)
                 {
                     return Err(EmitError::new(
                         location(),

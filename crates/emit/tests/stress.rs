@@ -552,6 +552,25 @@ fn sines_and_cosines_of_many_values() {
 }
 
 #[test]
+fn many_input_vectors() {
+    let mut b = Builder::default();
+    let n = scale(1_500);
+    let mut sum = None;
+    for k in 0..n {
+        let v = b.vector(2, k % 2 == 1);
+        let (a, c) = (b.input(v, 0), b.input(v, 1));
+        let s = b.op("sin", &[a]);
+        let t = b.op("mul", &[s, c]);
+        sum = Some(match sum {
+            None => t,
+            Some(s) => b.op("add", &[s, t]),
+        });
+    }
+    b.output(vec![sum.unwrap_or(0)]);
+    exercise("many input vectors", &b, EVERYTHING);
+}
+
+#[test]
 fn large_sparse_and_dense_matrices() {
     let mut b = Builder::default();
     let x = b.vector(2, false);
