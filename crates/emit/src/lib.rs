@@ -216,9 +216,7 @@ pub fn emit_with(ir: &Ir, options: &EmitOptions) -> Result<String, EmitError> {
         tokens.extend(emitter.function(function, options.optimization)?);
     }
     for bits in literals {
-        if !emitter.literals.contains(&bits) {
-            emitter.literals.push(bits);
-        }
+        emitter.remember(bits);
     }
     tokens.extend(emitter.literal_test()?);
     let code = rust::format_file(file, tokens)?;

@@ -68,10 +68,16 @@ impl<'a> Emitter<'a> {
     }
 
     fn float(&mut self, bits: u64) -> Result<TokenStream, EmitError> {
+        self.remember(bits);
+        self.tokens(&literal::rust_expr(bits))
+    }
+
+    /// Adds `bits` to the literals of the round-trip test, unless it is
+    /// there already.
+    pub(crate) fn remember(&mut self, bits: u64) {
         if self.seen.insert(bits) {
             self.literals.push(bits);
         }
-        self.tokens(&literal::rust_expr(bits))
     }
 
     fn tokens(&self, text: &str) -> Result<TokenStream, EmitError> {

@@ -53,9 +53,9 @@ pub(crate) struct Literals<'a> {
 impl Literals<'_> {
     fn float(&mut self, value: f64) -> Result<TokenStream, EmitError> {
         let bits = value.to_bits();
-        if !self.bits.contains(&bits) {
-            self.bits.push(bits);
-        }
+        // Every use, in order: the caller keeps the first of each (a search
+        // here was quadratic in the number of distinct literals).
+        self.bits.push(bits);
         lex(self.file, &literal::rust_expr(bits))
     }
 }

@@ -571,6 +571,33 @@ fn many_input_vectors() {
 }
 
 #[test]
+fn long_vectors_with_distinct_defaults_and_tables() {
+    let mut b = Builder::default();
+    let n = scale(5_000);
+    let x = b.vector(n, false);
+    let p = b.vector(n, true);
+    let mut values = Vec::new();
+    for k in 0..n {
+        let (a, c) = (b.input(x, k), b.input(p, k));
+        let d = b.constant(k as f64 + 0.25);
+        let t = b.op("mul", &[a, c]);
+        values.push(b.op("add", &[t, d]));
+    }
+    b.output(values);
+    let mut value = b.json();
+    let defaults: Vec<f64> = (0..n).map(|k| 1.0 + k as f64 / 3.0).collect();
+    value["vectors"][1]["defaults"] = json!(defaults);
+    let rows: Vec<Vec<f64>> = (0..n).map(|k| vec![k as f64 / 7.0, -(k as f64)]).collect();
+    value["constants"] = json!([
+        {"name": "table", "doc": "A table.", "vector": "vector1",
+         "col_labels": ["a", "b"], "values": rows},
+        {"name": "column", "doc": "A column.", "vector": "vector0",
+         "col_labels": ["c"], "values": defaults.iter().map(|d| vec![d + 0.5]).collect::<Vec<_>>()},
+    ]);
+    exercise_value("distinct defaults and tables", &value, EVERYTHING);
+}
+
+#[test]
 fn large_sparse_and_dense_matrices() {
     let mut b = Builder::default();
     let x = b.vector(2, false);
