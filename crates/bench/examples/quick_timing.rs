@@ -1,4 +1,7 @@
-//! Throwaway: best-of-rounds timing, interleaved.
+//! Best-of-rounds timing of the `Quadrotor` methods against CasADi's C,
+//! interleaved in one process (300 rounds of 200 calls over the ring): the
+//! quick check while changing the emitter. Not a benchmark of record
+//! (`make bench` is).
 use dronegen_bench::{CasadiQuadrotor, OperatingPoint};
 use std::hint::black_box;
 use std::time::Instant;
