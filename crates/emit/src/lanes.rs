@@ -43,7 +43,7 @@ use crate::ir::Function;
 use crate::opt::{self, Id, Node, Program};
 use crate::rust::{
     Emitter, Operands, allow_case, batched, destructure, doc_attrs, node_value, output_array,
-    pair_of, trig_batch,
+    pair_of, reads_by_input, trig_batch,
 };
 
 /// The loop variable over the lanes.
@@ -139,17 +139,8 @@ impl Emitter<'_> {
         let mut statements = Vec::new();
         // Each input's entries, one destructuring statement per input: the
         // prepared values before the loop, the others per lane.
-        for input in 0..program.inputs.len() {
-            let nodes: Vec<(Id, usize)> = program
-                .nodes
-                .iter()
-                .enumerate()
-                .filter(|&(id, _)| read.get(id).copied().unwrap_or(false))
-                .filter_map(|(id, node)| match *node {
-                    Node::Input { input: i, index } if i == input => Some((id, index)),
-                    _ => None,
-                })
-                .collect();
+        let reads = reads_by_input(program, |id| read.get(id).copied().unwrap_or(false));
+        for (input, nodes) in reads.iter().enumerate() {
             let name = self.input_name(names, input)?;
             let source = if input == per_call.prepared_input {
                 quote!(*#name)
@@ -161,7 +152,7 @@ impl Emitter<'_> {
                 .get(input)
                 .filter(|_| input != per_call.prepared_input)
                 .map(|kind| kind.len());
-            let Some((read, copies)) = destructure(&nodes, len, local_of, &source) else {
+            let Some((read, copies)) = destructure(nodes, len, local_of, &source) else {
                 continue;
             };
             if let Some(flag) = used.get_mut(input) {

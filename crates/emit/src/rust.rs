@@ -589,15 +589,8 @@ impl<'a> Emitter<'a> {
                 .filter(|&id| !matches!(program.nodes.get(id), Some(Node::Input { .. }))),
         );
         // The inputs, one destructuring statement each.
-        for input in 0..program.inputs.len() {
-            let nodes: Vec<(Id, usize)> = order[..inputs_end]
-                .iter()
-                .filter(|&&id| live.get(id).copied().unwrap_or(false))
-                .filter_map(|&id| match program.nodes.get(id) {
-                    Some(&Node::Input { input: i, index }) if i == input => Some((id, index)),
-                    _ => None,
-                })
-                .collect();
+        let reads = reads_by_input(program, |id| live.get(id).copied().unwrap_or(false));
+        for (input, nodes) in reads.iter().enumerate() {
             let name = self.input_name(names, input)?;
             // The prepared values' array may hold one more entry than the
             // program reads (the zero of `prepared_zero`).
@@ -606,7 +599,7 @@ impl<'a> Emitter<'a> {
                 .get(input)
                 .filter(|kind| !kind.is_parameter())
                 .map(|kind| kind.len());
-            let Some((read, copies)) = destructure(&nodes, len, local, &quote!(*#name)) else {
+            let Some((read, copies)) = destructure(nodes, len, local, &quote!(*#name)) else {
                 continue;
             };
             if let Some(flag) = used.get_mut(input) {
@@ -614,7 +607,7 @@ impl<'a> Emitter<'a> {
             }
             statements.push(read);
             statements.extend(copies);
-            for &(id, _) in &nodes {
+            for &(id, _) in nodes {
                 if let Some(slot) = defined_at.get_mut(id) {
                     *slot = Some(statements.len() - 1);
                 }
@@ -789,6 +782,23 @@ impl<'a> Emitter<'a> {
             }
         })
     }
+}
+
+/// Per input of `program`, the `(id, index)` of its `Input` nodes that
+/// `is_read`, in node order: what [`destructure`] takes, in one sweep.
+pub(crate) fn reads_by_input(
+    program: &Program,
+    is_read: impl Fn(Id) -> bool,
+) -> Vec<Vec<(Id, usize)>> {
+    let mut reads: Vec<Vec<(Id, usize)>> = vec![Vec::new(); program.inputs.len()];
+    for (id, node) in program.nodes.iter().enumerate() {
+        if let Node::Input { input, index } = *node {
+            if let (true, Some(list)) = (is_read(id), reads.get_mut(input)) {
+                list.push((id, index));
+            }
+        }
+    }
+    reads
 }
 
 /// The reads of input `input`'s entries into locals, as one destructuring
