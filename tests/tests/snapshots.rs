@@ -21,12 +21,7 @@ const FAMILY: &str = "rust";
 
 fn body(ir: &dronegen_emit::Ir, function: &str) -> String {
     let rust = dronegen_emit::emit_function(ir, function).unwrap_or_else(|e| panic!("{e}"));
-    format!(
-        "# `{model}::{function}`\n\nFrom `{file}`.\n\n```rust\n{rust}\n```\n",
-        model = ir.model(),
-        file = ir.file(),
-        rust = rust.trim_end(),
-    )
+    common::page(ir, function, "rust", &rust)
 }
 
 #[test]

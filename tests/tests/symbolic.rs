@@ -15,12 +15,7 @@ const FAMILY: &str = "symbolic";
 
 fn body(ir: &dronegen_emit::Ir, function: &str) -> String {
     let view = dronegen_emit::symbolic(ir, function).unwrap_or_else(|e| panic!("{e}"));
-    format!(
-        "# `{model}::{function}`\n\nFrom `{file}`.\n\n```text\n{view}\n```\n",
-        model = ir.model(),
-        file = ir.file(),
-        view = view.trim_end(),
-    )
+    common::page(ir, function, "text", &view)
 }
 
 #[test]

@@ -48,6 +48,17 @@ pub fn parse(path: &Path) -> Ir {
         .unwrap_or_else(|e| panic!("{e}; run `make generate`"))
 }
 
+/// A snapshot's page: which function, from which IR file, then `text` in a
+/// code block of language `lang`.
+pub fn page(ir: &Ir, function: &str, lang: &str, text: &str) -> String {
+    format!(
+        "# `{model}::{function}`\n\nFrom `{file}`.\n\n```{lang}\n{text}\n```\n",
+        model = ir.model(),
+        file = ir.file(),
+        text = text.trim_end(),
+    )
+}
+
 /// Compares snapshot `FAMILY__MODEL__FUNCTION` with `body(ir, function)`
 /// for every function of every IR file, through `assert(name, body)`, the
 /// family's own `insta::assert_snapshot!` (so the snapshot's `source` names
