@@ -8,7 +8,7 @@ use serde_json::Value;
 
 mod common;
 
-use common::{dronegen, json, ok, vector};
+use common::{assert_error, dronegen, json, ok, vector};
 
 fn matrix(v: &Value) -> Vec<Vec<f64>> {
     v.as_array().unwrap().iter().map(vector).collect()
@@ -397,24 +397,6 @@ fn long_runs_show_progress_unless_quiet() {
     quiet.push("--quiet");
     let out = dronegen(&quiet);
     assert!(out.status.success() && out.stderr.is_empty());
-}
-
-/// A bad input: exit status 2, nothing on stdout, one line `error: ...` on stderr.
-fn assert_error(args: &[&str], needles: &[&str]) {
-    let out = dronegen(args);
-    let stderr = String::from_utf8_lossy(&out.stderr);
-    assert_eq!(out.status.code(), Some(2), "dronegen {args:?}: {stderr}");
-    assert!(out.stdout.is_empty(), "dronegen {args:?} printed to stdout");
-    let lines: Vec<&str> = stderr.lines().collect();
-    assert_eq!(lines.len(), 1, "dronegen {args:?}: not one line: {stderr}");
-    assert!(lines[0].starts_with("error: "), "{stderr}");
-    for needle in needles {
-        assert!(
-            lines[0].contains(needle),
-            "dronegen {args:?}: `{needle}` not in {stderr}"
-        );
-    }
-    assert!(!stderr.contains("panicked") && !stderr.contains("backtrace"));
 }
 
 #[test]

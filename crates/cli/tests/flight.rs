@@ -12,7 +12,7 @@ use serde_json::Value;
 
 mod common;
 
-use common::{dronegen, json, ok, vector};
+use common::{assert_error, dronegen, json, ok, vector};
 
 /// A row-major JSON matrix as a flat column-major vector (the generated
 /// functions' storage), checking its shape.
@@ -364,23 +364,6 @@ fn simulate_flies_the_flip_with_the_quaternion_model() {
         "{summary}"
     );
     assert!(!summary.contains("not yet"), "{summary}");
-}
-
-/// A bad input: exit status 2, nothing on stdout, one line `error: ...` on stderr.
-fn assert_error(args: &[&str], needles: &[&str]) {
-    let out = dronegen(args);
-    let stderr = String::from_utf8_lossy(&out.stderr);
-    assert_eq!(out.status.code(), Some(2), "dronegen {args:?}: {stderr}");
-    assert!(out.stdout.is_empty(), "dronegen {args:?} printed to stdout");
-    let lines: Vec<&str> = stderr.lines().collect();
-    assert_eq!(lines.len(), 1, "dronegen {args:?}: not one line: {stderr}");
-    assert!(lines[0].starts_with("error: "), "{stderr}");
-    for needle in needles {
-        assert!(
-            lines[0].contains(needle),
-            "dronegen {args:?}: `{needle}` not in {stderr}"
-        );
-    }
 }
 
 #[test]

@@ -9,7 +9,7 @@ use serde_json::Value;
 
 mod common;
 
-use common::{dronegen, json, vector};
+use common::{assert_error, dronegen, json, vector};
 
 fn matrix(v: &Value) -> Vec<Vec<f64>> {
     v.as_array().expect("an array").iter().map(vector).collect()
@@ -187,24 +187,6 @@ fn step_rigid_body_with_a_params_file_and_overrides() {
     }
     // A force along body x, held for dt, adds about dt/m to u.
     assert!((gm[6][0] - 1e-3 / 4.5).abs() < 1e-7, "{}", gm[6][0]);
-}
-
-/// `dronegen args` fails with exit 2 and one `error:` line containing every needle.
-fn assert_error(args: &[&str], needles: &[&str]) {
-    let out = dronegen(args);
-    let stderr = String::from_utf8_lossy(&out.stderr);
-    assert_eq!(out.status.code(), Some(2), "dronegen {args:?}: {stderr}");
-    assert!(out.stdout.is_empty(), "dronegen {args:?} printed to stdout");
-    let lines: Vec<&str> = stderr.lines().collect();
-    assert_eq!(lines.len(), 1, "dronegen {args:?}: not one line: {stderr}");
-    assert!(lines[0].starts_with("error: "), "{stderr}");
-    for needle in needles {
-        assert!(
-            lines[0].contains(needle),
-            "dronegen {args:?}: `{needle}` not in {stderr}"
-        );
-    }
-    assert!(!stderr.contains("panicked"));
 }
 
 #[test]

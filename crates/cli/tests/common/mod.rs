@@ -38,3 +38,22 @@ pub fn vector(v: &Value) -> Vec<f64> {
         .map(|x| x.as_f64().unwrap())
         .collect()
 }
+
+/// A bad input: exit status 2, nothing on stdout, one line `error: ...` on
+/// stderr containing every needle, and no panic.
+pub fn assert_error(args: &[&str], needles: &[&str]) {
+    let out = dronegen(args);
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "dronegen {args:?}: {stderr}");
+    assert!(out.stdout.is_empty(), "dronegen {args:?} printed to stdout");
+    let lines: Vec<&str> = stderr.lines().collect();
+    assert_eq!(lines.len(), 1, "dronegen {args:?}: not one line: {stderr}");
+    assert!(lines[0].starts_with("error: "), "{stderr}");
+    for needle in needles {
+        assert!(
+            lines[0].contains(needle),
+            "dronegen {args:?}: `{needle}` not in {stderr}"
+        );
+    }
+    assert!(!stderr.contains("panicked") && !stderr.contains("backtrace"));
+}
