@@ -22,6 +22,7 @@
 //! arrays at the end, did not change measurably.
 
 use super::program::{Id, Node, Program};
+use super::trig::sin_cos_pairs;
 
 /// `program` with its nodes in the order described in the module docs;
 /// dead nodes dropped (inputs kept). Evaluates to the same bits.
@@ -42,30 +43,10 @@ pub fn schedule(program: &Program) -> Program {
     }
     // The partner of each sine or cosine: the other one of the same argument.
     let mut partner: Vec<Option<Id>> = vec![None; n];
-    let live = program.live();
-    let mut sines = std::collections::BTreeMap::new();
-    let mut cosines = std::collections::BTreeMap::new();
-    for (id, node) in program.nodes.iter().enumerate() {
-        if !live.get(id).copied().unwrap_or(false) {
-            continue;
-        }
-        match *node {
-            Node::Sin(a) => {
-                sines.entry(a).or_insert(id);
-            }
-            Node::Cos(a) => {
-                cosines.entry(a).or_insert(id);
-            }
-            _ => {}
-        }
-    }
-    for (argument, &sin) in &sines {
-        if let Some(&cos) = cosines.get(argument) {
-            if let Some(slot) = partner.get_mut(sin) {
-                *slot = Some(cos);
-            }
-            if let Some(slot) = partner.get_mut(cos) {
-                *slot = Some(sin);
+    for pair in sin_cos_pairs(program) {
+        for (one, other) in [(pair.sin, pair.cos), (pair.cos, pair.sin)] {
+            if let Some(slot) = partner.get_mut(one) {
+                *slot = Some(other);
             }
         }
     }
