@@ -156,14 +156,23 @@ fn fast(x: f64) -> (f64, f64) {
     (f64::from_bits(sin_bits), f64::from_bits(cos_bits))
 }
 
-/// Step 3 of the crate docs: `(sin r, cos r)` for `r = hi - nlo`,
-/// `|r| <= 0.7854`, to first order in `nlo`.
+/// The parts of step 3 that do not involve `nlo`, for `|hi| <= 0.7854`.
+struct Series {
+    /// `1 - z/2`, `z = hi^2`.
+    w: f64,
+    /// `z/2`.
+    hz: f64,
+    /// `hi z NS0 + hi z NS1 z`: the low part of `sin hi - hi`, negated.
+    sin_lo: f64,
+    /// The rest of it, `hi z^3 (NS2 + ... + NS5 z^3)`.
+    sin_hi: f64,
+    /// `z^2 K(z)`: `cos hi - (1 - z/2)`.
+    cos_tail: f64,
+}
+
+/// [`Series`] of `hi`, by Estrin's scheme.
 #[inline(always)]
-fn polynomials(hi: f64, nlo: f64) -> (f64, f64) {
-    // 3. polynomials: sin r = hi - (hi z NS(z) + nlo cos hi),
-    //    cos r = 1 - z/2 + z^2 K(z) + nlo sin hi, to first order in nlo.
-    //    Written so that x = -0.0 gives -0.0: hi is -0.0, nlo and the
-    //    correction +0.0, and -0.0 - +0.0 = -0.0.
+fn series(hi: f64) -> Series {
     let z = hi * hi;
     let z2 = z * z;
     let hz = 0.5 * z;
@@ -175,8 +184,32 @@ fn polynomials(hi: f64, nlo: f64) -> (f64, f64) {
     let ps_hi = (NS2 + z * NS3) + z2 * (NS4 + z * NS5);
     let pc_lo = K0 + z * K1;
     let pc_hi = (K2 + z * K3) + z2 * (K4 + z * K5);
-    let sin_r = hi - ((hz3 * ps_lo + nlo * w) + hz5 * ps_hi);
-    let cos_r = w + ((((1.0 - w) - hz) + hi * nlo) + (z2 * pc_lo + z4 * pc_hi));
+    Series {
+        w,
+        hz,
+        sin_lo: hz3 * ps_lo,
+        sin_hi: hz5 * ps_hi,
+        cos_tail: z2 * pc_lo + z4 * pc_hi,
+    }
+}
+
+/// Step 3 of the crate docs: `(sin r, cos r)` for `r = hi - nlo`,
+/// `|r| <= 0.7854`, to first order in `nlo`.
+#[inline(always)]
+fn polynomials(hi: f64, nlo: f64) -> (f64, f64) {
+    // 3. polynomials: sin r = hi - (hi z NS(z) + nlo cos hi),
+    //    cos r = 1 - z/2 + z^2 K(z) + nlo sin hi, to first order in nlo.
+    //    Written so that x = -0.0 gives -0.0: hi is -0.0, nlo and the
+    //    correction +0.0, and -0.0 - +0.0 = -0.0.
+    let Series {
+        w,
+        hz,
+        sin_lo,
+        sin_hi,
+        cos_tail,
+    } = series(hi);
+    let sin_r = hi - ((sin_lo + nlo * w) + sin_hi);
+    let cos_r = w + ((((1.0 - w) - hz) + hi * nlo) + cos_tail);
     (sin_r, cos_r)
 }
 
@@ -185,9 +218,28 @@ fn polynomials(hi: f64, nlo: f64) -> (f64, f64) {
 /// quadrant is 0, exactly, `x = -0.0` included): the same bits, about half
 /// the operations and 28 fewer cycles of latency. Roll and pitch in flight
 /// are there.
+///
+/// [`polynomials`] with `nlo = +0` written out, three operations fewer and
+/// the same bits (the compiler may not fold `* 0.0` itself: it is not an
+/// identity for NaN, infinities or the sign of zero):
+/// - `sin`: `nlo * w` is `+0` (`w` is in `[0.69, 1]`); the `+ 0.0` stays,
+///   because it turns a `-0` correction into `+0`, which keeps
+///   `sin(-0.0) = -0.0`;
+/// - `cos`: `hi * nlo` is `±0`, and `A + ±0` is `A` for `A != 0`; for
+///   `A = ±0` it is a zero whose sign the next additions lose (`0 + P` is
+///   `P`, `w + ±0` is `w`): the term goes.
 #[inline(always)]
 fn small(x: f64) -> (f64, f64) {
-    polynomials(x, 0.0)
+    let Series {
+        w,
+        hz,
+        sin_lo,
+        sin_hi,
+        cos_tail,
+    } = series(x);
+    let sin_x = x - ((sin_lo + 0.0) + sin_hi);
+    let cos_x = w + (((1.0 - w) - hz) + cos_tail);
+    (sin_x, cos_x)
 }
 
 /// Whether [`small`] computes `x` (`|x| <= SMALL_BOUND`; false for NaN).
