@@ -100,7 +100,10 @@ fn report(ir: &Ir, name: &str) -> (Program, Report) {
     let divisions = opt::cleanup(&opt::reciprocals(&trig));
     let negations = opt::cleanup(&opt::negations_into_factors(&divisions));
     let products = opt::cleanup(&opt::reassociate_products(&negations));
-    let factors = opt::cleanup(&opt::reassociate_products(&opt::common_factors(&products)));
+    let distributed = opt::distribute_scales(&products);
+    let factors = opt::cleanup(&opt::reassociate_products(&opt::common_factors(
+        &distributed,
+    )));
     let split = opt::optimize(&program, &Options::default());
     let exact = opt::optimize(&program, &Options::exact());
     let stages = vec![
@@ -110,6 +113,7 @@ fn report(ir: &Ir, name: &str) -> (Program, Report) {
         ("+ reciprocals", Counts::of(&divisions)),
         ("+ negations into factors", Counts::of(&negations)),
         ("+ products reassociated", Counts::of(&products)),
+        ("+ scales distributed", Counts::of(&distributed)),
         ("+ common factors", Counts::of(&factors)),
         ("exact passes, per call", Counts::of(&exact.per_call)),
         ("all passes, per call", Counts::of(&split.per_call)),
@@ -164,9 +168,9 @@ fn quadrotor_operation_counts_before_and_after() {
     // values), so a regression of the optimizer fails and an IR edit that
     // saves work does not.
     for (name, per_call_total, prepared) in [
-        ("dynamics", 180, 22),
-        ("jacobians", 287, 35),
-        ("dynamics_and_jacobians", 405, 43),
+        ("dynamics", 166, 20),
+        ("jacobians", 279, 36),
+        ("dynamics_and_jacobians", 383, 44),
     ] {
         let (program, report) = report(&ir, name);
         print(&report);
@@ -348,7 +352,11 @@ fn rounding_effect_of_each_pass() {
             if *stage == "exact passes" {
                 assert_eq!(same, differences.len(), "{}", function.name());
             }
-            assert!(p99 <= 16, "{} {stage}: {p99}", function.name());
+            // Common factors (Horner form of the rotor polynomials, the
+            // per-model scales multiplied into their terms) regroup the sums
+            // that make the moments, which cancel: p99 24 ulp on `dynamics`,
+            // 10.6u of the entries' scale at most (docs/performance.md).
+            assert!(p99 <= 32, "{} {stage}: {p99}", function.name());
             assert!(
                 worst_scaled < 64.0,
                 "{} {stage}: {worst_scaled}",

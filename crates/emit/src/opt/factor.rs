@@ -37,11 +37,17 @@ pub const MAX_TERMS: usize = 8;
 /// The most factors of a term.
 pub const MAX_FACTORS: usize = 8;
 
-/// One term of a sum: its sign and factors (old ids, in order).
+/// One term of a sum: its sign and factors (old ids, in order), the node
+/// of its product, and whether anything but the sum reads that.
 #[derive(Clone, Debug, PartialEq, Eq)]
 struct Term {
     negative: bool,
     factors: Vec<Id>,
+    top: Id,
+    /// The sign the sum gives the term (`negative` also counts the
+    /// negations within it).
+    subtracted: bool,
+    shared: bool,
 }
 
 /// What the pass knows of the program it rewrites.
@@ -118,6 +124,9 @@ fn term(program: &Program, facts: &Facts, id: Id, negative: bool) -> Term {
     let mut out = Term {
         negative,
         factors: Vec::new(),
+        top: id,
+        subtracted: negative,
+        shared: !facts.single_use(id),
     };
     // The term's own product even if something else reads it too (it stays
     // for that; whether the sweep pays is checked on the whole program),
@@ -125,9 +134,14 @@ fn term(program: &Program, facts: &Facts, id: Id, negative: bool) -> Term {
     let mut stack = vec![(id, true)];
     while let Some((at, top)) = stack.pop() {
         let room = out.factors.len() + stack.len() < MAX_FACTORS;
-        let inner = (top || facts.single_use(at)) && !facts.is_fixed(at) && room;
+        let per_call = !facts.is_fixed(at) && room;
+        let inner = (top || facts.single_use(at)) && per_call;
         match program.nodes.get(at) {
-            Some(&Node::Mul(a, b)) if inner => {
+            // A square of a per-call value counts as its two factors even
+            // when other values read it too (the rotor speeds' `n * n` are
+            // in the drag as well): `a*n^2 + b*n*v` is then `n*(a*n + b*v)`,
+            // the Horner form, and the square stays for its other readers.
+            Some(&Node::Mul(a, b)) if inner || (per_call && a == b) => {
                 stack.push((b, false));
                 stack.push((a, false));
             }
@@ -139,6 +153,27 @@ fn term(program: &Program, facts: &Facts, id: Id, negative: bool) -> Term {
         }
     }
     out
+}
+
+/// Whether two of `terms` are the same product with opposite signs. Such a
+/// sum is left as it is: rebuilt from its terms it could read `x - x`,
+/// which is not `0` (NaN for an infinite `x`) and so stays, computed.
+fn cancelling(terms: &[Term]) -> bool {
+    let sorted: Vec<Vec<Id>> = terms
+        .iter()
+        .map(|t| {
+            let mut factors = t.factors.clone();
+            factors.sort_unstable();
+            factors
+        })
+        .collect();
+    terms.iter().enumerate().any(|(i, t)| {
+        terms
+            .iter()
+            .zip(&sorted)
+            .skip(i + 1)
+            .any(|(other, factors)| other.negative != t.negative && sorted.get(i) == Some(factors))
+    })
 }
 
 /// The per-call factor most terms of two or more factors share (two at
@@ -154,24 +189,51 @@ fn common_factor(facts: &Facts, shape: &[u64], terms: &[Term]) -> Option<(Id, us
     // nodes.
     candidates.sort_unstable_by_key(|&f| (shape.get(f).copied(), f));
     candidates.dedup();
-    let mut best: Option<(Id, usize)> = None;
+    // The most terms; on a tie, the most terms that nothing else reads
+    // (taking a factor out of a shared product keeps that product for its
+    // other readers: `a*n^2 - b*n*v + c*v^2` with `c*v^2` shared by four
+    // rotors becomes `n*(a*n - b*v) + c*v^2`, not `v*(c*v - b*n) + a*n^2`).
+    let mut best: Option<(Id, (usize, usize))> = None;
     for candidate in candidates {
         // Terms that are the factor alone gain nothing from it.
-        let count = terms
+        let with: Vec<&Term> = terms
             .iter()
             .filter(|t| t.factors.len() >= 2 && t.factors.contains(&candidate))
-            .count();
-        if count >= 2 && best.is_none_or(|(_, most)| count > most) {
-            best = Some((candidate, count));
+            .collect();
+        let score = (with.len(), with.iter().filter(|t| !t.shared).count());
+        if score.0 >= 2 && best.is_none_or(|(_, most)| score > most) {
+            best = Some((candidate, score));
         }
     }
-    best
+    best.map(|(id, (count, _))| (id, count))
 }
 
-/// The product of `factors` (new ids), left to right, or `None` for none.
+/// The product of `factors` (new ids), left to right, or `None` for none;
+/// a factor that occurs twice as its square, where the first stood (so
+/// that `a * n * n` reads the square `n * n` the other readers of `n^2`
+/// share, instead of two multiplications of its own).
 fn product(b: &mut Builder, factors: impl IntoIterator<Item = Id>) -> Option<Id> {
+    let mut factors: Vec<Option<Id>> = factors.into_iter().map(Some).collect();
+    for k in 0..factors.len() {
+        let Some(f) = factors.get(k).copied().flatten() else {
+            continue;
+        };
+        let twin = factors
+            .iter()
+            .skip(k + 1)
+            .position(|&other| other == Some(f));
+        if let Some(offset) = twin {
+            let square = simplify(b, Node::Mul(f, f));
+            if let Some(slot) = factors.get_mut(k) {
+                *slot = Some(square);
+            }
+            if let Some(slot) = factors.get_mut(k + 1 + offset) {
+                *slot = None;
+            }
+        }
+    }
     let mut value = None;
-    for f in factors {
+    for f in factors.into_iter().flatten() {
         value = Some(match value {
             None => f,
             Some(v) => simplify(b, Node::Mul(v, f)),
@@ -215,6 +277,9 @@ fn sweep(program: &Program) -> Program {
         let Some((terms, nodes)) = sum(program, &facts, id) else {
             continue;
         };
+        if cancelling(&terms) {
+            continue;
+        }
         let Some((factor, _)) = common_factor(&facts, &shape, &terms) else {
             continue;
         };
@@ -279,6 +344,179 @@ fn sweep(program: &Program) -> Program {
     });
     debug_assert_eq!(rewritten.check(), Ok(()));
     rewritten
+}
+
+/// One sweep of [`distribute_scales`]: every `s * sum` rewritten.
+fn distribute_sweep(program: &Program) -> Program {
+    let facts = Facts::of(program);
+    let live = program.live();
+    // At `s * sum`: the terms of the sum and the scale `s`.
+    let mut plans: Vec<Option<(Vec<Term>, Id)>> = vec![None; program.nodes.len()];
+    let mut inside = vec![false; program.nodes.len()];
+    for id in (0..program.nodes.len()).rev() {
+        let Some(&Node::Mul(a, b)) = program.nodes.get(id) else {
+            continue;
+        };
+        if !live.get(id).copied().unwrap_or(false)
+            || inside.get(id).copied().unwrap_or(true)
+            || facts.is_fixed(id)
+        {
+            continue;
+        }
+        let (scale, summed) = if facts.is_fixed(a) { (a, b) } else { (b, a) };
+        let is_sum = matches!(
+            program.nodes.get(summed),
+            Some(Node::Add(..) | Node::Sub(..))
+        );
+        if !facts.is_fixed(scale) || !is_sum || !facts.single_use(summed) {
+            continue;
+        }
+        let Some((terms, nodes)) = sum(program, &facts, summed) else {
+            continue;
+        };
+        // Every term absorbs the scale into a per-model factor (so no term
+        // gains a multiplication per call), and has room for it within the
+        // rounding budget (at most `MAX_FACTORS` factors then).
+        let absorbs = |t: &Term| {
+            t.factors.len() < MAX_FACTORS && t.factors.iter().any(|&f| facts.is_fixed(f))
+        };
+        if !terms.iter().all(absorbs) || cancelling(&terms) {
+            continue;
+        }
+        for node in nodes.into_iter().chain([summed]) {
+            if let Some(flag) = inside.get_mut(node) {
+                *flag = true;
+            }
+        }
+        if let Some(slot) = plans.get_mut(id) {
+            *slot = Some((terms, scale));
+        }
+    }
+    drop_costly_plans(&facts, &mut plans);
+    let mut new_of: Vec<Id> = Vec::with_capacity(program.nodes.len());
+    let rewritten = rebuild(program, |b, old, node| {
+        let id = match plans.get(old).cloned().flatten() {
+            Some((terms, scale)) => {
+                let new = |id: Id| new_of.get(id).copied().unwrap_or(usize::MAX);
+                let mut values = Vec::with_capacity(terms.len());
+                for t in &terms {
+                    // The scale joins a per-model factor of the term, in
+                    // place: the rest of the term's products stay as they
+                    // were (so `n * c` stays single-use, and the sweeps of
+                    // common_factors can still see `n` through it).
+                    let value = scaled(program, &facts, t.top, true, new(scale), &new, b)
+                        .unwrap_or_else(|| simplify(b, Node::Mul(new(scale), new(t.top))));
+                    values.push((t.subtracted, value));
+                }
+                match signed_sum(b, values) {
+                    Some((true, value)) => simplify(b, Node::Neg(value)),
+                    Some((false, value)) => value,
+                    None => simplify(b, node),
+                }
+            }
+            None => simplify(b, node),
+        };
+        new_of.push(id);
+        id
+    });
+    debug_assert_eq!(rewritten.check(), Ok(()));
+    rewritten
+}
+
+/// The term at `at` with `scale` (a new id) multiplied into one of its
+/// per-model factors, rebuilding only the products on the way to it
+/// (through the `*` and unary `-` that [`term`] looks through), or `None`
+/// when no per-model factor is reachable. The depth is bounded: each `*`
+/// passed holds a factor, each `-` is followed by a `*` or a factor
+/// (clean-up folds `-(-a)`).
+fn scaled(
+    program: &Program,
+    facts: &Facts,
+    at: Id,
+    top: bool,
+    scale: Id,
+    new: &dyn Fn(Id) -> Id,
+    b: &mut Builder,
+) -> Option<Id> {
+    if facts.is_fixed(at) {
+        return Some(simplify(b, Node::Mul(scale, new(at))));
+    }
+    if !(top || facts.single_use(at)) {
+        return None;
+    }
+    match program.nodes.get(at) {
+        Some(&Node::Mul(x, y)) => {
+            if let Some(x) = scaled(program, facts, x, false, scale, new, b) {
+                Some(simplify(b, Node::Mul(x, new(y))))
+            } else {
+                let y = scaled(program, facts, y, false, scale, new, b)?;
+                Some(simplify(b, Node::Mul(new(x), y)))
+            }
+        }
+        Some(&Node::Neg(x)) => {
+            let x = scaled(program, facts, x, false, scale, new, b)?;
+            Some(simplify(b, Node::Neg(x)))
+        }
+        _ => None,
+    }
+}
+
+/// Keeps the distributions that cost no multiplication: a term whose
+/// product something else reads keeps that product, and its scaled copy is
+/// one more, unless every reader of the product is a distributed sum with
+/// the same scale (the four rotor sums of `c*v^2`: `(s*c)*v^2` serves them
+/// all). Dropping one plan can spoil another's condition: to a fixed point.
+fn drop_costly_plans(facts: &Facts, plans: &mut [Option<(Vec<Term>, Id)>]) {
+    loop {
+        // Per shared term product and scale: how many kept plans' terms it is.
+        let mut readers: std::collections::BTreeMap<(Id, Id), usize> = Default::default();
+        for (terms, scale) in plans.iter().flatten() {
+            for t in terms.iter().filter(|t| t.shared) {
+                *readers.entry((t.top, *scale)).or_default() += 1;
+            }
+        }
+        let mut changed = false;
+        for slot in plans.iter_mut() {
+            let costly = slot.as_ref().is_some_and(|(terms, scale)| {
+                terms.iter().filter(|t| t.shared).any(|t| {
+                    let within = readers.get(&(t.top, *scale)).copied().unwrap_or(0);
+                    facts.uses.get(t.top).copied().unwrap_or(0) > within
+                })
+            });
+            if costly {
+                *slot = None;
+                changed = true;
+            }
+        }
+        if !changed {
+            return;
+        }
+    }
+}
+
+/// `program` with each per-model scale of a sum that only it reads
+/// multiplied into the sum's terms instead, `s * (a*x + b*y)` as
+/// `(s*a)*x + (s*b)*y` (every term must have a per-model factor to take
+/// `s`; the products `s*a` are prepared): the per-call multiplication by
+/// `s` goes. The rotor polynomials are such sums, `rho*D^4*(CT0*n^2 +
+/// CT1*n*V/D + CT2*(V/D)^2)`; with `s` inside, [`common_factors`] takes `n`
+/// out of the first two terms and `(s*CT1/D)*V` is shared by the four
+/// rotors. Kept only while it saves per-call work, like [`common_factors`].
+///
+/// This changes rounding like [`common_factors`]: each term's product has
+/// one factor more (at most [`MAX_FACTORS`]), the sum is rounded before
+/// the scaling no more; within `2 (T + K) u` of the terms' magnitudes,
+/// which [`super::SUM_BUDGET`] per addition of the reference covers.
+#[must_use]
+pub fn distribute_scales(program: &Program) -> Program {
+    let per_call = |p: &Program| super::Counts::of(&super::split(p).per_call).total;
+    let cost = per_call(program);
+    let next = super::cleanup(&distribute_sweep(program));
+    if per_call(&next) < cost {
+        next
+    } else {
+        program.clone()
+    }
 }
 
 /// `program` with the shared per-call factors of its sums taken out, sweep
@@ -449,6 +687,120 @@ mod tests {
         ] {
             let p = cleanup(&program(nodes, outputs));
             assert_eq!(common_factors(&p), p);
+        }
+    }
+
+    /// `distribute_scales` then `common_factors`, checked against the bound
+    /// at a few points like [`rewritten`]; the counts of the per-call part.
+    fn distributed(p: &Program) -> Counts {
+        let q = common_factors(&distribute_scales(p));
+        assert_eq!(q.check(), Ok(()));
+        let budget = Budget {
+            product: PRODUCT_BUDGET,
+            sum: SUM_BUDGET,
+            ..Budget::EXACT
+        };
+        for (xs, scale) in [
+            ([0.3, -1.7, 2.5, 0.9, -4.0], 0.75),
+            ([1e10, 3e-7, -4.0, 1.0, 1.0 + 1e-15], -3.0e5),
+        ] {
+            let inputs: [&[f64]; 2] = [&xs, &[scale]];
+            for (value, bound) in eval(&q, &inputs)[0]
+                .iter()
+                .zip(&enclose(p, &inputs, &budget)[0])
+            {
+                assert!(bound.contains(*value), "{value:e} outside {bound:?}");
+            }
+        }
+        Counts::of(&crate::opt::split(&q).per_call)
+    }
+
+    #[test]
+    fn a_scale_goes_into_the_terms_of_its_sum() {
+        // (P * P) * (P * x0 + x1 * (P * x2)): the scale P * P joins each
+        // term's per-model factor (prepared), the multiplication by it goes.
+        let nodes = vec![
+            x(0),
+            x(1),
+            x(2),
+            P,
+            Node::Mul(3, 3),
+            Node::Mul(3, 0),
+            Node::Mul(3, 2),
+            Node::Mul(1, 6),
+            Node::Add(5, 7),
+            Node::Mul(4, 8),
+        ];
+        let before = cleanup(&program(nodes, vec![9]));
+        let per_call = |p: &Program| Counts::of(&crate::opt::split(p).per_call).to_string();
+        assert_eq!(per_call(&before), "total 5: add 1, mul 4");
+        assert_eq!(distributed(&before).to_string(), "total 4: add 1, mul 3");
+    }
+
+    #[test]
+    fn a_scaled_quadratic_becomes_horner_form() {
+        // P * (P*n*n - (n*P)*v + P*v*v), n*n also an output (the rotor
+        // speeds' squares are in the drag too): n * (P*n - P*v) + P*v*v.
+        let nodes = vec![
+            x(0),             // 0 n
+            x(1),             // 1 v
+            P,                // 2
+            Node::Mul(0, 0),  // 3 n*n
+            Node::Mul(2, 3),  // 4 P*n*n
+            Node::Mul(0, 2),  // 5 n*P
+            Node::Mul(5, 1),  // 6 (n*P)*v
+            Node::Sub(4, 6),  // 7
+            Node::Mul(1, 1),  // 8 v*v
+            Node::Mul(2, 8),  // 9 P*v*v
+            Node::Add(7, 9),  // 10
+            Node::Mul(2, 10), // 11 P * (...)
+        ];
+        let before = cleanup(&program(nodes, vec![11, 3]));
+        let per_call = |p: &Program| Counts::of(&crate::opt::split(p).per_call).to_string();
+        // n*n, P*n*n, n*P, *v, -, v*v, P*v*v, +, P*(...)
+        assert_eq!(per_call(&before), "total 9: add 1, mul 7, sub 1");
+        // n*n, P*n, P*v, -, n*(...), v*v, P*v*v, +
+        assert_eq!(
+            distributed(&before).to_string(),
+            "total 8: add 1, mul 6, sub 1"
+        );
+    }
+
+    #[test]
+    fn scales_stay_where_a_term_is_read_elsewhere_or_terms_cancel() {
+        // P * (P*x0 + P*x1) with P*x1 also an output: scaling it would add a
+        // multiplication for the output's sake; P * (P*x0 - P*x0 + x1*P):
+        // rebuilt, the sum would compute `x - x`.
+        for (nodes, outputs) in [
+            (
+                vec![
+                    x(0),
+                    x(1),
+                    P,
+                    Node::Mul(2, 0),
+                    Node::Mul(2, 1),
+                    Node::Add(3, 4),
+                    Node::Mul(2, 5),
+                ],
+                vec![6, 4],
+            ),
+            (
+                vec![
+                    x(0),
+                    x(1),
+                    P,
+                    Node::Mul(2, 0),
+                    Node::Mul(0, 2),
+                    Node::Sub(3, 4),
+                    Node::Mul(1, 2),
+                    Node::Add(5, 6),
+                    Node::Mul(2, 7),
+                ],
+                vec![8],
+            ),
+        ] {
+            let p = cleanup(&program(nodes, outputs));
+            assert_eq!(distribute_scales(&p), p);
         }
     }
 

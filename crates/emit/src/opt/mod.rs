@@ -24,9 +24,15 @@
 //!   factors scaled once by their product (`(k * s) * c` as `s * (k * c)`,
 //!   `-(a * x)` as `x * (-a)`), in a form that depends on the expression
 //!   alone. Once, after the others.
+//! - [`distribute_scales`]: a per-model scale of a sum that only it reads
+//!   multiplied into the sum's terms (`s*(a*x + b*y)` as `(s*a)*x +
+//!   (s*b)*y`, the products `s*a` prepared), where that costs no term a
+//!   multiplication; before each sweep of the common factors.
 //! - [`common_factors`]: a per-call factor shared by terms of a sum taken
-//!   out (`p + s*t*q + c*t*r` as `p + t*(s*q + c*r)`), sweep after sweep
-//!   while that saves work, the products reassociated again after each.
+//!   out (`p + s*t*q + c*t*r` as `p + t*(s*q + c*r)`), seeing through the
+//!   squares of per-call values (`a*n^2 + b*n*v` as `n*(a*n + b*v)`, the
+//!   Horner form of the rotor polynomials), sweep after sweep while that
+//!   saves work, the products reassociated again after each.
 //! - [`split`]: parameter hoisting into a [`Split`], whose prepare part runs
 //!   once per model and whose per-call part reads the prepared values.
 //!   Exact.
@@ -129,7 +135,7 @@ pub use enclose::{
     enclose,
 };
 pub use eval::{eval, eval_nodes};
-pub use factor::{MAX_TERMS, common_factors};
+pub use factor::{MAX_TERMS, common_factors, distribute_scales};
 pub use from_ir::from_function;
 pub use hoist::{Split, split};
 pub use negations::negations_into_factors;
@@ -153,7 +159,8 @@ pub struct Options {
     /// model ([`reassociate_products`]).
     pub reassociate: bool,
     /// Per-call factors shared by terms of a sum taken out of them
-    /// ([`common_factors`]).
+    /// ([`common_factors`]), after per-model scales are distributed over
+    /// their sums ([`distribute_scales`]).
     pub common_factors: bool,
 }
 
@@ -215,7 +222,7 @@ pub fn optimize(program: &Program, options: &Options) -> Split {
         // Taking factors out leaves new scaled products, whose canonical
         // form may share factors again.
         for _ in 0..MAX_ROUNDS {
-            let mut next = common_factors(&current);
+            let mut next = common_factors(&distribute_scales(&current));
             if options.reassociate {
                 next = cleanup(&reassociate_products(&next));
             }
