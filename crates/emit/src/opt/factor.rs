@@ -565,28 +565,34 @@ mod tests {
         }
     }
 
-    /// The rewritten program's counts, after checking its values against
-    /// the bound at a few points.
-    fn rewritten(p: &Program) -> Counts {
-        let q = common_factors(p);
+    /// Checks `q`, a rewrite of `p`, and its values against `p`'s bound at
+    /// a few points (the parameter small and positive, then large and
+    /// negative).
+    fn assert_within_bound(p: &Program, q: &Program) {
         assert_eq!(q.check(), Ok(()));
         let budget = Budget {
             product: PRODUCT_BUDGET,
             sum: SUM_BUDGET,
             ..Budget::EXACT
         };
-        for xs in [
-            [0.3, -1.7, 2.5, 0.9, -4.0],
-            [1e10, 3e-7, -4.0, 1.0, 1.0 + 1e-15],
+        for (xs, parameter) in [
+            ([0.3, -1.7, 2.5, 0.9, -4.0], 0.75),
+            ([1e10, 3e-7, -4.0, 1.0, 1.0 + 1e-15], -3.0e5),
         ] {
-            let inputs: [&[f64]; 2] = [&xs, &[0.75]];
-            for (value, bound) in eval(&q, &inputs)[0]
+            let inputs: [&[f64]; 2] = [&xs, &[parameter]];
+            for (value, bound) in eval(q, &inputs)[0]
                 .iter()
                 .zip(&enclose(p, &inputs, &budget)[0])
             {
                 assert!(bound.contains(*value), "{value:e} outside {bound:?}");
             }
         }
+    }
+
+    /// The rewritten program's counts, after checking it.
+    fn rewritten(p: &Program) -> Counts {
+        let q = common_factors(p);
+        assert_within_bound(p, &q);
         Counts::of(&q)
     }
 
@@ -690,28 +696,11 @@ mod tests {
         }
     }
 
-    /// `distribute_scales` then `common_factors`, checked against the bound
-    /// at a few points like [`rewritten`]; the counts of the per-call part.
+    /// `distribute_scales` then `common_factors`, checked; the counts of
+    /// the per-call part.
     fn distributed(p: &Program) -> Counts {
         let q = common_factors(&distribute_scales(p));
-        assert_eq!(q.check(), Ok(()));
-        let budget = Budget {
-            product: PRODUCT_BUDGET,
-            sum: SUM_BUDGET,
-            ..Budget::EXACT
-        };
-        for (xs, scale) in [
-            ([0.3, -1.7, 2.5, 0.9, -4.0], 0.75),
-            ([1e10, 3e-7, -4.0, 1.0, 1.0 + 1e-15], -3.0e5),
-        ] {
-            let inputs: [&[f64]; 2] = [&xs, &[scale]];
-            for (value, bound) in eval(&q, &inputs)[0]
-                .iter()
-                .zip(&enclose(p, &inputs, &budget)[0])
-            {
-                assert!(bound.contains(*value), "{value:e} outside {bound:?}");
-            }
-        }
+        assert_within_bound(p, &q);
         Counts::of(&crate::opt::split(&q).per_call)
     }
 
