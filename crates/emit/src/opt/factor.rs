@@ -404,7 +404,8 @@ fn distribute_sweep(program: &Program) -> Program {
                     // place: the rest of the term's products stay as they
                     // were (so `n * c` stays single-use, and the sweeps of
                     // common_factors can still see `n` through it).
-                    let value = scaled(program, &facts, t.top, true, new(scale), &new, b)
+                    let depth = 2 * MAX_FACTORS + 2;
+                    let value = scaled(program, &facts, t.top, true, depth, new(scale), &new, b)
                         .unwrap_or_else(|| simplify(b, Node::Mul(new(scale), new(t.top))));
                     values.push((t.subtracted, value));
                 }
@@ -426,14 +427,21 @@ fn distribute_sweep(program: &Program) -> Program {
 /// The term at `at` with `scale` (a new id) multiplied into one of its
 /// per-model factors, rebuilding only the products on the way to it
 /// (through the `*` and unary `-` that [`term`] looks through), or `None`
-/// when no per-model factor is reachable. The depth is bounded: each `*`
-/// passed holds a factor, each `-` is followed by a `*` or a factor
-/// (clean-up folds `-(-a)`).
+/// when no per-model factor is reachable within `depth` more levels. [`term`]
+/// finds its factors within [`MAX_FACTORS`] products (and the negations
+/// between them, which clean-up keeps from doubling); the caller grants
+/// twice that, so the recursion stays shallow whatever the program (a
+/// 100,000-deep chain of products beside the per-model factor included).
+#[allow(
+    clippy::too_many_arguments,
+    reason = "the walk's state, passed down a short recursion"
+)]
 fn scaled(
     program: &Program,
     facts: &Facts,
     at: Id,
     top: bool,
+    depth: usize,
     scale: Id,
     new: &dyn Fn(Id) -> Id,
     b: &mut Builder,
@@ -441,20 +449,21 @@ fn scaled(
     if facts.is_fixed(at) {
         return Some(simplify(b, Node::Mul(scale, new(at))));
     }
-    if !(top || facts.single_use(at)) {
+    if !(top || facts.single_use(at)) || depth == 0 {
         return None;
     }
+    let below = depth - 1;
     match program.nodes.get(at) {
         Some(&Node::Mul(x, y)) => {
-            if let Some(x) = scaled(program, facts, x, false, scale, new, b) {
+            if let Some(x) = scaled(program, facts, x, false, below, scale, new, b) {
                 Some(simplify(b, Node::Mul(x, new(y))))
             } else {
-                let y = scaled(program, facts, y, false, scale, new, b)?;
+                let y = scaled(program, facts, y, false, below, scale, new, b)?;
                 Some(simplify(b, Node::Mul(new(x), y)))
             }
         }
         Some(&Node::Neg(x)) => {
-            let x = scaled(program, facts, x, false, scale, new, b)?;
+            let x = scaled(program, facts, x, false, below, scale, new, b)?;
             Some(simplify(b, Node::Neg(x)))
         }
         _ => None,
@@ -791,6 +800,31 @@ mod tests {
             let p = cleanup(&program(nodes, outputs));
             assert_eq!(distribute_scales(&p), p);
         }
+    }
+
+    #[test]
+    fn a_deep_product_beside_the_scale_is_no_deep_recursion() {
+        // P * (chain * P + x1 * P), chain = ((x0 * x1) * x1) * ... 200,000
+        // deep, each product read once: the walk to the per-model factor
+        // stays shallow, no stack overflow.
+        let mut nodes = vec![x(0), x(1), P];
+        let mut chain = 0;
+        for _ in 0..200_000 {
+            nodes.push(Node::Mul(chain, 1));
+            chain = nodes.len() - 1;
+        }
+        let n = nodes.len();
+        nodes.extend([
+            Node::Mul(chain, 2),
+            Node::Mul(1, 2),
+            Node::Add(n, n + 1),
+            Node::Mul(2, n + 2),
+        ]);
+        let p = program(nodes, vec![n + 3]);
+        let q = common_factors(&distribute_scales(&p));
+        assert_eq!(q.check(), Ok(()));
+        let counts = |p: &Program| Counts::of(&crate::opt::split(p).per_call).total;
+        assert!(counts(&q) <= counts(&p));
     }
 
     #[test]
