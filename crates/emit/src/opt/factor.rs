@@ -513,9 +513,9 @@ fn drop_costly_plans(facts: &Facts, plans: &mut [Option<(Vec<Term>, Id)>]) {
 /// rotors. Kept only while it saves per-call work, like [`common_factors`].
 ///
 /// This changes rounding like [`common_factors`]: each term's product has
-/// one factor more (at most [`MAX_FACTORS`]), the sum is rounded before
-/// the scaling no more; within `2 (T + K) u` of the terms' magnitudes,
-/// which [`super::SUM_BUDGET`] per addition of the reference covers.
+/// one factor more (at most 8), the sum is rounded before the scaling no
+/// more; within `2 (T + K) u` of the terms' magnitudes, which
+/// [`super::SUM_BUDGET`] per addition of the reference covers.
 #[must_use]
 pub fn distribute_scales(program: &Program) -> Program {
     let per_call = |p: &Program| super::Counts::of(&super::split(p).per_call).total;
