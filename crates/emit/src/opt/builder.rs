@@ -114,12 +114,14 @@ pub fn prune(program: Program) -> Program {
 }
 
 /// Rebuilds `program` through a [`Builder`], node by node in order:
-/// `rewrite(builder, old_id, node)` receives each node's old id and the node
-/// with its operands already renumbered, and returns the id standing for it. Outputs follow; dead
-/// values are removed.
+/// `rewrite(builder, old_id, node, new)` receives each node's old id, the
+/// node with its operands already renumbered and the new ids of the old
+/// nodes before it (`new[old_operand]`, for a pass that rewrites from the
+/// old program's structure), and returns the id standing for it. Outputs
+/// follow; dead values are removed.
 pub(crate) fn rebuild(
     program: &Program,
-    mut rewrite: impl FnMut(&mut Builder, Id, Node) -> Id,
+    mut rewrite: impl FnMut(&mut Builder, Id, Node, &[Id]) -> Id,
 ) -> Program {
     let mut builder = Builder::new();
     let mut new_id: Vec<Id> = Vec::with_capacity(program.nodes.len());
@@ -136,7 +138,7 @@ pub(crate) fn rebuild(
         }
         let mut next = operands.into_iter();
         let node = node.map_operands(|_| next.next().unwrap_or(0));
-        let id = rewrite(&mut builder, old, node);
+        let id = rewrite(&mut builder, old, node, &new_id);
         new_id.push(id);
     }
     let outputs: Vec<Vec<Id>> = program

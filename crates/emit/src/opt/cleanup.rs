@@ -27,7 +27,7 @@ use super::program::{Id, Node, Program};
 /// merged, dead values removed.
 #[must_use]
 pub fn cleanup(program: &Program) -> Program {
-    let cleaned = rebuild(program, |b, _, node| simplify(b, node));
+    let cleaned = rebuild(program, |b, _, node, _| simplify(b, node));
     debug_assert_eq!(cleaned.check(), Ok(()));
     cleaned
 }

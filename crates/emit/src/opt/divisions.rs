@@ -41,7 +41,7 @@ pub fn reciprocals(program: &Program) -> Program {
             _ => {}
         }
     }
-    let rewritten = rebuild(program, |b, old, node| {
+    let rewritten = rebuild(program, |b, old, node, _| {
         let Node::Div(a, d) = node else {
             return simplify(b, node);
         };

@@ -292,9 +292,8 @@ fn sweep(program: &Program) -> Program {
             *slot = Some((terms, factor));
         }
     }
-    let mut new_of: Vec<Id> = Vec::with_capacity(program.nodes.len());
-    let rewritten = rebuild(program, |b, old, node| {
-        let id = match plans.get(old).cloned().flatten() {
+    let rewritten = rebuild(program, |b, old, node, new_of| {
+        match plans.get(old).cloned().flatten() {
             Some((terms, factor)) => {
                 let new = |id: Id| new_of.get(id).copied().unwrap_or(usize::MAX);
                 let one = b.constant(1.0);
@@ -338,9 +337,7 @@ fn sweep(program: &Program) -> Program {
                 }
             }
             None => simplify(b, node),
-        };
-        new_of.push(id);
-        id
+        }
     });
     debug_assert_eq!(rewritten.check(), Ok(()));
     rewritten
@@ -393,9 +390,8 @@ fn distribute_sweep(program: &Program) -> Program {
         }
     }
     drop_costly_plans(&facts, &mut plans);
-    let mut new_of: Vec<Id> = Vec::with_capacity(program.nodes.len());
-    let rewritten = rebuild(program, |b, old, node| {
-        let id = match plans.get(old).cloned().flatten() {
+    let rewritten = rebuild(program, |b, old, node, new_of| {
+        match plans.get(old).cloned().flatten() {
             Some((terms, scale)) => {
                 let new = |id: Id| new_of.get(id).copied().unwrap_or(usize::MAX);
                 let mut values = Vec::with_capacity(terms.len());
@@ -416,9 +412,7 @@ fn distribute_sweep(program: &Program) -> Program {
                 }
             }
             None => simplify(b, node),
-        };
-        new_of.push(id);
-        id
+        }
     });
     debug_assert_eq!(rewritten.check(), Ok(()));
     rewritten

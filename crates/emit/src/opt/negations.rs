@@ -44,23 +44,18 @@ pub fn negations_into_factors(program: &Program) -> Program {
             None
         }
     };
-    let mut new_of: Vec<Id> = Vec::with_capacity(program.nodes.len());
-    let rewritten = rebuild(program, |b, old, node| {
-        let id = match factor(old) {
-            Some((negated, other)) => {
-                let new = |id: Id| new_of.get(id).copied();
-                match (new(negated), new(other)) {
-                    (Some(negated), Some(other)) => {
-                        let minus = simplify(b, Node::Neg(negated));
-                        simplify(b, Node::Mul(minus, other))
-                    }
-                    _ => simplify(b, node),
+    let rewritten = rebuild(program, |b, old, node, new_of| match factor(old) {
+        Some((negated, other)) => {
+            let new = |id: Id| new_of.get(id).copied();
+            match (new(negated), new(other)) {
+                (Some(negated), Some(other)) => {
+                    let minus = simplify(b, Node::Neg(negated));
+                    simplify(b, Node::Mul(minus, other))
                 }
+                _ => simplify(b, node),
             }
-            None => simplify(b, node),
-        };
-        new_of.push(id);
-        id
+        }
+        None => simplify(b, node),
     });
     debug_assert_eq!(rewritten.check(), Ok(()));
     rewritten

@@ -162,9 +162,8 @@ fn hash_name(name: &str) -> u64 {
 pub fn reassociate_products(program: &Program) -> Program {
     let leaves = per_call_leaves(program);
     let shape = shapes(program);
-    let mut new_of: Vec<Id> = Vec::with_capacity(program.nodes.len());
-    let rewritten = rebuild(program, |b, old, node| {
-        let id = match scaled(program, &leaves, &shape, old) {
+    let rewritten = rebuild(program, |b, old, node, new_of| {
+        match scaled(program, &leaves, &shape, old) {
             Some(plan) => {
                 let new = |id: Id| new_of.get(id).copied().unwrap_or(usize::MAX);
                 let mut factor: Option<Id> = None;
@@ -186,9 +185,7 @@ pub fn reassociate_products(program: &Program) -> Program {
                 }
             }
             None => simplify(b, node),
-        };
-        new_of.push(id);
-        id
+        }
     });
     debug_assert_eq!(rewritten.check(), Ok(()));
     rewritten

@@ -18,7 +18,7 @@ use super::program::{Id, Node, Program};
 /// `program` with every `tan(a)` written as `sin(a) / cos(a)`.
 #[must_use]
 pub fn tan_to_sin_cos(program: &Program) -> Program {
-    let rewritten = rebuild(program, |b, _, node| match node {
+    let rewritten = rebuild(program, |b, _, node, _| match node {
         Node::Call1(Op::Tan, a) => {
             let sin = simplify(b, Node::Sin(a));
             let cos = simplify(b, Node::Cos(a));
