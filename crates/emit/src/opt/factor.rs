@@ -497,6 +497,12 @@ fn drop_costly_plans(facts: &Facts, plans: &mut [Option<(Vec<Term>, Id)>]) {
     }
 }
 
+/// The operations `program` leaves per call once hoisted: what both passes
+/// of this module must lower to keep a rewrite.
+fn per_call_cost(program: &Program) -> usize {
+    super::Counts::of(&super::split(program).per_call).total
+}
+
 /// `program` with each per-model scale of a sum that only it reads
 /// multiplied into the sum's terms instead, `s * (a*x + b*y)` as
 /// `(s*a)*x + (s*b)*y` (every term must have a per-model factor to take
@@ -512,10 +518,9 @@ fn drop_costly_plans(facts: &Facts, plans: &mut [Option<(Vec<Term>, Id)>]) {
 /// [`super::SUM_BUDGET`] per addition of the reference covers.
 #[must_use]
 pub fn distribute_scales(program: &Program) -> Program {
-    let per_call = |p: &Program| super::Counts::of(&super::split(p).per_call).total;
-    let cost = per_call(program);
+    let cost = per_call_cost(program);
     let next = super::cleanup(&distribute_sweep(program));
-    if per_call(&next) < cost {
+    if per_call_cost(&next) < cost {
         next
     } else {
         program.clone()
@@ -526,12 +531,11 @@ pub fn distribute_scales(program: &Program) -> Program {
 /// after sweep while that saves per-call work (at most `MAX_SWEEPS`).
 #[must_use]
 pub fn common_factors(program: &Program) -> Program {
-    let per_call = |p: &Program| super::Counts::of(&super::split(p).per_call).total;
     let mut current = program.clone();
-    let mut cost = per_call(&current);
+    let mut cost = per_call_cost(&current);
     for _ in 0..MAX_SWEEPS {
         let next = super::cleanup(&sweep(&current));
-        let next_cost = per_call(&next);
+        let next_cost = per_call_cost(&next);
         // A term's product that something else reads stays: a sweep that
         // takes a factor out of such terms may cost more than it saves.
         if next_cost >= cost {
@@ -699,12 +703,17 @@ mod tests {
         }
     }
 
+    /// The counts of `p`'s per-call part, once hoisted.
+    fn per_call(p: &Program) -> Counts {
+        Counts::of(&crate::opt::split(p).per_call)
+    }
+
     /// `distribute_scales` then `common_factors`, checked; the counts of
     /// the per-call part.
     fn distributed(p: &Program) -> Counts {
         let q = common_factors(&distribute_scales(p));
         assert_within_bound(p, &q);
-        Counts::of(&crate::opt::split(&q).per_call)
+        per_call(&q)
     }
 
     #[test]
@@ -724,8 +733,7 @@ mod tests {
             Node::Mul(4, 8),
         ];
         let before = cleanup(&program(nodes, vec![9]));
-        let per_call = |p: &Program| Counts::of(&crate::opt::split(p).per_call).to_string();
-        assert_eq!(per_call(&before), "total 5: add 1, mul 4");
+        assert_eq!(per_call(&before).to_string(), "total 5: add 1, mul 4");
         assert_eq!(distributed(&before).to_string(), "total 4: add 1, mul 3");
     }
 
@@ -748,9 +756,11 @@ mod tests {
             Node::Mul(2, 10), // 11 P * (...)
         ];
         let before = cleanup(&program(nodes, vec![11, 3]));
-        let per_call = |p: &Program| Counts::of(&crate::opt::split(p).per_call).to_string();
         // n*n, P*n*n, n*P, *v, -, v*v, P*v*v, +, P*(...)
-        assert_eq!(per_call(&before), "total 9: add 1, mul 7, sub 1");
+        assert_eq!(
+            per_call(&before).to_string(),
+            "total 9: add 1, mul 7, sub 1"
+        );
         // n*n, P*n, P*v, -, n*(...), v*v, P*v*v, +
         assert_eq!(
             distributed(&before).to_string(),
@@ -817,8 +827,7 @@ mod tests {
         let p = program(nodes, vec![n + 3]);
         let q = common_factors(&distribute_scales(&p));
         assert_eq!(q.check(), Ok(()));
-        let counts = |p: &Program| Counts::of(&crate::opt::split(p).per_call).total;
-        assert!(counts(&q) <= counts(&p));
+        assert!(per_call(&q).total <= per_call(&p).total);
     }
 
     #[test]
