@@ -97,6 +97,15 @@ pub fn sin_cos_lanes<const N: usize>(x: &[f64; N]) -> ([f64; N], [f64; N]) {
     dronegen_sincos::sin_cos_lanes(x)
 }
 
+/// [`sin_cos_lanes`], always inlined into the caller (the same bits): what
+/// the generated Jacobian functions call, where the call's boundary costs
+/// more than the inlined code (`docs/performance.md`).
+#[inline(always)]
+#[must_use]
+pub fn sin_cos_lanes_inlined<const N: usize>(x: &[f64; N]) -> ([f64; N], [f64; N]) {
+    dronegen_sincos::sin_cos_lanes_inlined(x)
+}
+
 /// Sign of `x`: `-1`, `0` or `1`; NaN for NaN.
 #[inline]
 #[must_use]

@@ -83,8 +83,11 @@ pub use typed::{UnknownParameterError, parameter_struct_name};
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub struct EmitOptions {
     /// Path of the module providing `sqrt`, `sin`, `pow`, `atan2`, ... (the
-    /// libm names, `fn(f64) -> f64` or `fn(f64, f64) -> f64`), as the
-    /// generated code sees it. Default `crate::math`.
+    /// libm names, `fn(f64) -> f64` or `fn(f64, f64) -> f64`), and
+    /// `sin_cos(f64) -> (f64, f64)`, `sin_cos_lanes::<N>(&[f64; N]) ->
+    /// ([f64; N], [f64; N])` and `sin_cos_lanes_inlined` (the same, always
+    /// inlined: what functions with structural zeros call), as the generated
+    /// code sees it. Default `crate::math`.
     pub math_path: String,
     /// The text placed before the code, verbatim except that `{file}` and
     /// `{model}` are replaced by the IR's file and model names, and that a

@@ -161,7 +161,7 @@ impl<'a> Emitter<'a> {
         entries.push(Vec::new());
         let options = match optimization {
             Optimization::None => {
-                let body = self.body(&program, &names, &entries)?;
+                let body = self.body(&program, &names, &entries, Trig::for_function(function))?;
                 let docs = function_doc(function, &body.used, &[derived]);
                 let all: Vec<usize> = (0..function.inputs.len()).collect();
                 let item = self.item(function, &name, &docs, &all, None, &body);
@@ -198,7 +198,12 @@ impl<'a> Emitter<'a> {
                 })
                 .unwrap_or_default();
         }
-        let body = self.body(&split.per_call, &names, &entries)?;
+        let body = self.body(
+            &split.per_call,
+            &names,
+            &entries,
+            Trig::for_function(function),
+        )?;
         let per_call_inputs: Vec<usize> = (0..function.inputs.len())
             .filter(|&i| !split.parameter_inputs.contains(&i))
             .collect();
@@ -216,20 +221,14 @@ impl<'a> Emitter<'a> {
             .iter()
             .filter_map(|&i| names.get(i).cloned())
             .collect();
-        let prepare_body = self.body(&split.prepare, &prepare_names, &prepare_entries)?;
+        let prepare_body =
+            self.body(&split.prepare, &prepare_names, &prepare_entries, Trig::Call)?;
         let prepare_counts = opt::Counts::of(&split.prepare);
         let upper = function.name.to_ascii_uppercase();
         let len_name = format_ident!("{upper}_PREPARED_LEN");
         let prepare_name = format_ident!("prepare_{}", function.name);
         let prepared_name = format_ident!("{}_prepared", function.name);
-        // With structural zeros, the prepared values end with a zero that the
-        // array-returning per-call function stores at them: a value the
-        // compiler cannot see is zero, so it does not merge those stores
-        // into a `memset` call (one in the middle of the per-call code,
-        // around which every live register is spilled).
-        let prepared_zero = has_structural_zeros(function).then_some(split.prepared_len);
-        let len =
-            Literal::usize_unsuffixed(split.prepared_len + usize::from(prepared_zero.is_some()));
+        let len = Literal::usize_unsuffixed(split.prepared_len);
         let parameter_args: Vec<TokenStream> = split
             .parameter_inputs
             .iter()
@@ -254,14 +253,9 @@ impl<'a> Emitter<'a> {
             "Number of parameter-only values of [`{}()`], computed once by [`{prepare_name}()`].",
             function.name
         )]);
-        let zero_note = if prepared_zero.is_some() {
-            ", then a zero (what the structural zeros of the returned arrays are stored from)"
-        } else {
-            ""
-        };
         let prepare_doc = doc_attrs(&[
             format!(
-                "The parameter-only work of [`{}()`]: {} value(s) that [`{prepared_name}()`] reads, computed once per model{zero_note}.",
+                "The parameter-only work of [`{}()`]: {} value(s) that [`{prepared_name}()`] reads, computed once per model.",
                 function.name, split.prepared_len
             ),
             String::new(),
@@ -269,10 +263,7 @@ impl<'a> Emitter<'a> {
         ]);
         let unused_prepare = prepare_body.unused(&prepare_names);
         let prepare_statements = &prepare_body.statements;
-        let mut prepare_values = prepare_body.outputs.first().cloned().unwrap_or_default();
-        if prepared_zero.is_some() {
-            prepare_values.push(quote!(0.0));
-        }
+        let prepare_values = prepare_body.outputs.first().cloned().unwrap_or_default();
         let allow_case = allow_case(function);
         let prepare_item = quote! {
             #len_doc
@@ -302,7 +293,7 @@ impl<'a> Emitter<'a> {
             &prepared_name,
             &per_call_docs,
             &per_call_inputs,
-            Some((&len_name, prepared_zero)),
+            Some(&len_name),
             &body,
         );
         let lanes_item = self.lanes_item(
@@ -501,14 +492,12 @@ impl<'a> Emitter<'a> {
         name: &Ident,
         docs: &[String],
         inputs: &[usize],
-        prepared: Option<(&Ident, Option<usize>)>,
+        prepared: Option<&Ident>,
         body: &Body,
     ) -> TokenStream {
         let names = &body.names;
         let docs = doc_attrs(docs);
         let allow_case = allow_case(function);
-        let zero = prepared.and_then(|(_, zero)| zero);
-        let prepared = prepared.map(|(len, _)| len);
         let signature = signature(function, names, inputs, prepared);
         let mut unused_inputs: Vec<usize> = inputs.to_vec();
         if prepared.is_some() {
@@ -516,25 +505,53 @@ impl<'a> Emitter<'a> {
         }
         let unused = unused_inputs
             .iter()
-            .filter(|&&i| {
-                let read_for_zero = zero.is_some() && i == function.inputs.len();
-                !body.used.get(i).copied().unwrap_or(false) && !read_for_zero
-            })
+            .filter(|&&i| !body.used.get(i).copied().unwrap_or(false))
             .filter_map(|&i| names.get(i))
             .map(|arg| quote!(let _ = #arg;));
-        let statements = &body.statements;
-        // The structural zeros: a literal, or the prepared zero (see
-        // `prepared_zero`).
-        let (zero_statement, zero_value) = match (zero, names.get(function.inputs.len())) {
-            (Some(index), Some(prepared)) => {
-                let local = &body.zero_local;
-                let index = Literal::usize_unsuffixed(index);
-                (quote!(let #local: f64 = #prepared[#index];), quote!(#local))
-            }
-            _ => (quote!(), quote!(0.0)),
-        };
-        let result = results(function, &body.outputs, &zero_value);
         let result_type = result_type(function);
+        if !has_structural_zeros(function) {
+            let statements = &body.statements;
+            let result = results(function, &body.outputs, &quote!(0.0));
+            return quote! {
+                #docs
+                #[inline]
+                #[must_use]
+                #allow_case
+                pub fn #name(#(#signature),*) -> #result_type {
+                    #(#unused)*
+                    #(#statements)*
+                    #result
+                }
+            };
+        }
+        // With structural zeros: the result zeroed first (one `memset`, while
+        // hardly a value is live), each non-zero stored into it right after
+        // its statement, as the `_into` form does, so that no value stays
+        // live to the end; the compiler builds the local in the caller's
+        // return slot (a tuple local, assigned by field: separate locals per
+        // output were copied into it instead). See docs/performance.md.
+        let out = format_ident!("{}", lanes::OUT);
+        let zeros = function.outputs.iter().map(|output| {
+            let len = Literal::usize_unsuffixed(output.len());
+            quote!([0.0; #len])
+        });
+        let places: Vec<TokenStream> = if function.outputs.len() == 1 {
+            vec![quote!(#out)]
+        } else {
+            (0..function.outputs.len())
+                .map(|o| {
+                    let field = syn::Index::from(o);
+                    quote!(#out.#field)
+                })
+                .collect()
+        };
+        let zeroed = if function.outputs.len() == 1 {
+            quote!(#(#zeros)*)
+        } else {
+            quote!((#(#zeros),*))
+        };
+        let places: Vec<&TokenStream> = places.iter().collect();
+        let statements = body.with_stores(&stores(function, &body.outputs, &places));
         quote! {
             #docs
             #[inline]
@@ -542,9 +559,9 @@ impl<'a> Emitter<'a> {
             #allow_case
             pub fn #name(#(#signature),*) -> #result_type {
                 #(#unused)*
+                let mut #out: #result_type = #zeroed;
                 #(#statements)*
-                #zero_statement
-                #result
+                #out
             }
         }
     }
@@ -556,6 +573,7 @@ impl<'a> Emitter<'a> {
         program: &Program,
         names: &[Ident],
         entries: &[Vec<Entry>],
+        trig: Trig,
     ) -> Result<Body, EmitError> {
         let live = program.live();
         let locals = local_names(program, entries, &live);
@@ -592,8 +610,8 @@ impl<'a> Emitter<'a> {
         let reads = reads_by_input(program, |id| live.get(id).copied().unwrap_or(false));
         for (input, nodes) in reads.iter().enumerate() {
             let name = self.input_name(names, input)?;
-            // The prepared values' array may hold one more entry than the
-            // program reads (the zero of `prepared_zero`).
+            // The prepared values' array is read with `..`: the program
+            // need not read its last entries.
             let len = program
                 .inputs
                 .get(input)
@@ -635,9 +653,13 @@ impl<'a> Emitter<'a> {
                     batch.iter().map(|lane| v(lane.argument)).collect();
                 let n = Literal::usize_unsuffixed(batch.len());
                 let math = &self.math;
+                let function = match trig {
+                    Trig::Call => quote!(sin_cos_lanes),
+                    Trig::Inlined => quote!(sin_cos_lanes_inlined),
+                };
                 statements.push(quote! {
                     let ([#(#sines),*], [#(#cosines),*]): ([f64; #n], [f64; #n]) =
-                        #math::sin_cos_lanes(&[#(#arguments),*]);
+                        #math::#function(&[#(#arguments),*]);
                 });
                 for lane in &batch {
                     for id in [lane.sin, lane.cos].into_iter().flatten() {
@@ -709,7 +731,6 @@ impl<'a> Emitter<'a> {
             statements,
             outputs,
             placement,
-            zero_local: zero_local(&locals),
         })
     }
 
@@ -966,27 +987,6 @@ fn local_names(program: &Program, entries: &[Vec<Entry>], live: &[bool]) -> Vec<
         .collect()
 }
 
-/// The local the prepared zero is read into: named like a prepared `0.0`
-/// (`c_` and its expression's hash), not by a position, so that it keeps
-/// its name when an edit adds or removes values; `_z`, `_z2`, ... after it
-/// should a local of `locals` have that name.
-fn zero_local(locals: &[Ident]) -> Ident {
-    let hash = fnv(fnv(FNV_OFFSET, b"const"), &0.0_f64.to_bits().to_le_bytes());
-    let base = format!("c_{:06x}", hash >> 40);
-    let taken = |name: &str| locals.iter().any(|local| local == name);
-    let mut name = base.clone();
-    let mut count = 1;
-    while taken(&name) {
-        name = if count == 1 {
-            format!("{base}_z")
-        } else {
-            format!("{base}_z{count}")
-        };
-        count += 1;
-    }
-    format_ident!("{}", name)
-}
-
 /// The name of the prepared-values argument of `F_prepared`.
 const PREPARED: &str = "prepared";
 
@@ -1189,6 +1189,31 @@ pub(crate) fn node_value(
     })
 }
 
+/// How a function's sines and cosines of inputs, computed together over
+/// lanes, are called.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Trig {
+    /// `sin_cos_lanes`, which the compiler keeps a call: the smaller
+    /// functions (`dynamics`), measured faster so.
+    Call,
+    /// `sin_cos_lanes_inlined`: functions with structural zeros (the
+    /// Jacobians), whose code after the angles is long enough that the
+    /// call's boundary (no value kept in a register across it, none of the
+    /// work after it started before it returns) costs more than inlining
+    /// (docs/performance.md).
+    Inlined,
+}
+
+impl Trig {
+    fn for_function(function: &Function) -> Self {
+        if has_structural_zeros(function) {
+            Self::Inlined
+        } else {
+            Self::Call
+        }
+    }
+}
+
 /// The printed statements of a program and what they read.
 struct Body {
     names: Vec<Ident>,
@@ -1199,8 +1224,6 @@ struct Body {
     /// Per output, per structural non-zero: the statement defining it
     /// (`None` for a literal).
     placement: Vec<Vec<Option<usize>>>,
-    /// A local name no statement uses, for the prepared zero.
-    zero_local: Ident,
 }
 
 impl Body {
@@ -1558,15 +1581,5 @@ mod tests {
         assert!(!is_local_name("theta"));
         assert!(!is_local_name("t_x"));
         assert!(!is_local_name("t1"));
-    }
-
-    #[test]
-    fn the_zero_local_avoids_the_other_locals() {
-        let zero = zero_local(&[]);
-        assert!(is_local_name(&zero.to_string()), "{zero}");
-        let second = zero_local(&[format_ident!("x_u"), zero.clone()]);
-        assert_eq!(second, format_ident!("{}_z", zero));
-        let third = zero_local(&[zero.clone(), second]);
-        assert_eq!(third, format_ident!("{}_z2", zero));
     }
 }

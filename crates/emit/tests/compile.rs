@@ -46,6 +46,9 @@ mod math {
     pub fn sin_cos_lanes<const N: usize>(x: &[f64; N]) -> ([f64; N], [f64; N]) {
         (x.map(f64::sin), x.map(f64::cos))
     }
+    pub fn sin_cos_lanes_inlined<const N: usize>(x: &[f64; N]) -> ([f64; N], [f64; N]) {
+        sin_cos_lanes(x)
+    }
 }
 "#;
 

@@ -218,24 +218,11 @@ fn every_op_is_lowered_as_documented() {
         assert!(!code.contains(dead), "dead `{dead}` emitted:\n{code}");
     }
     // The matrix is flat column-major with zeros in the empty last column;
-    // the vector has a structural zero and an input.
+    // the vector has a structural zero and an input. The result is built in
+    // place: zeroed, then each non-zero stored once.
     let file = parsed(&code);
     let function = functions(&file)[0];
-    let Some(syn::Stmt::Expr(syn::Expr::Tuple(result), None)) = function.block.stmts.last() else {
-        panic!("result is not a tuple");
-    };
-    let arrays: Vec<Vec<String>> = result
-        .elems
-        .iter()
-        .map(|elem| match elem {
-            syn::Expr::Array(array) => array
-                .elems
-                .iter()
-                .map(|e| e.to_token_stream().to_string())
-                .collect(),
-            _ => panic!("not an array"),
-        })
-        .collect();
+    let arrays = built_in_place(function, &[40, 3]);
     assert_eq!(arrays[0].len(), 40);
     assert_eq!(arrays[0][0], "t_190c37");
     assert_eq!(arrays[0][30], "t_1c6736");
@@ -244,15 +231,69 @@ fn every_op_is_lowered_as_documented() {
     assert!(arrays[0][36..].iter().all(|e| e == "0.0"));
     assert_eq!(arrays[1], ["t_04f1fa", "0.0", "x_q"]);
     // No method calls (`x.sin()`), no `powf`, no `mut` but the output
-    // arrays of `_into`, no `unsafe`.
-    for banned in [
-        ".sin(", "powf", "let mut", "unsafe", "unwrap", "panic", "vec!", "Vec",
-    ] {
+    // arrays of `_into` and the result built in place, no `unsafe`.
+    for banned in [".sin(", "powf", "unsafe", "unwrap", "panic", "vec!", "Vec"] {
         assert!(!code.contains(banned), "`{banned}` in:\n{code}");
     }
     for line in code.lines().filter(|line| line.contains("mut ")) {
-        assert!(line.contains(": &mut [f64; "), "`mut` in `{line}`");
+        assert!(
+            line.contains(": &mut [f64; ") || line.trim_start().starts_with("let mut out: ("),
+            "`mut` in `{line}`"
+        );
     }
+}
+
+/// The arrays a function with structural zeros returns, read from its
+/// text: `let mut out: (..) = ([0.0; n0], ..);` first, `out.o[k] = value;`
+/// once per non-zero, `out` last; each entry's expression as text, `0.0`
+/// where nothing is stored.
+fn built_in_place(function: &syn::ItemFn, lens: &[usize]) -> Vec<Vec<String>> {
+    let text = |tokens: &dyn ToTokens| tokens.to_token_stream().to_string();
+    let statements = &function.block.stmts;
+    let zeroed = statements
+        .iter()
+        .find_map(|statement| match statement {
+            syn::Stmt::Local(local) if text(&local.pat).starts_with("mut out") => {
+                local.init.as_ref().map(|init| text(&init.expr))
+            }
+            _ => None,
+        })
+        .expect("a `let mut out` statement");
+    let zeros: Vec<String> = lens.iter().map(|n| format!("[0.0 ; {n}]")).collect();
+    assert_eq!(zeroed, format!("({})", zeros.join(" , ")));
+    let Some(syn::Stmt::Expr(last, None)) = statements.last() else {
+        panic!("no result expression");
+    };
+    assert_eq!(text(last), "out");
+    let mut arrays: Vec<Vec<Option<String>>> = lens.iter().map(|&n| vec![None; n]).collect();
+    for statement in statements {
+        let syn::Stmt::Expr(syn::Expr::Assign(assign), Some(_)) = statement else {
+            continue;
+        };
+        let syn::Expr::Index(index) = &*assign.left else {
+            panic!("assignment to `{}`", text(&assign.left));
+        };
+        let syn::Expr::Field(field) = &*index.expr else {
+            panic!("store into `{}`", text(&index.expr));
+        };
+        assert_eq!(text(&field.base), "out");
+        let syn::Member::Unnamed(output) = &field.member else {
+            panic!("field `{}`", text(&field.member));
+        };
+        let flat: usize = text(&index.index).parse().expect("a literal index");
+        let slot = &mut arrays[output.index as usize][flat];
+        assert!(slot.is_none(), "out.{}[{flat}] stored twice", output.index);
+        *slot = Some(text(&assign.right));
+    }
+    arrays
+        .into_iter()
+        .map(|array| {
+            array
+                .into_iter()
+                .map(|entry| entry.unwrap_or_else(|| "0.0".to_owned()))
+                .collect()
+        })
+        .collect()
 }
 
 #[test]

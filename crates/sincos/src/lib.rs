@@ -303,6 +303,38 @@ pub fn cos(x: f64) -> f64 {
     sin_cos(x).1
 }
 
+/// The body of [`sin_cos_lanes`] and [`sin_cos_lanes_inlined`], one text
+/// for both: a function both called would not do, because rustc inlines
+/// such a small wrapper into every caller, and the always-inlined body with
+/// it (measured: `dynamics` lost its call, and 1 ns).
+macro_rules! lanes_body {
+    ($x:ident) => {{
+        // Branch-free over the lanes; a lane past the fast path's bound (or
+        // NaN, or infinite) sends the whole call to the cold per-lane path,
+        // which keeps the hot loop free of fallback bookkeeping (1 ns per
+        // three-angle call, measured).
+        if $x.iter().fold(false, |any, &xi| any | needs_fallback(xi)) {
+            return lane_by_lane($x);
+        }
+        let mut sines = [0.0; N];
+        let mut cosines = [0.0; N];
+        // Two lanes (one SSE2 register) at a time: both small (roll and pitch,
+        // next to each other in a state) take the short path, which is the
+        // same bits; otherwise both the full one.
+        let chunks = $x
+            .chunks(2)
+            .zip(sines.chunks_mut(2))
+            .zip(cosines.chunks_mut(2));
+        for ((xs, ss), cs) in chunks {
+            let short = xs.iter().all(|&xi| is_small(xi));
+            for ((&xi, s), c) in xs.iter().zip(ss).zip(cs) {
+                (*s, *c) = if short { small(xi) } else { fast(xi) };
+            }
+        }
+        (sines, cosines)
+    }};
+}
+
 /// [`sin_cos`] of every lane: `(sines, cosines)`, each lane bit for bit what
 /// [`sin_cos`] returns for it.
 ///
@@ -324,29 +356,30 @@ pub fn cos(x: f64) -> f64 {
 #[inline]
 #[must_use]
 pub fn sin_cos_lanes<const N: usize>(x: &[f64; N]) -> ([f64; N], [f64; N]) {
-    // Branch-free over the lanes; a lane past the fast path's bound (or
-    // NaN, or infinite) sends the whole call to the cold per-lane path,
-    // which keeps the hot loop free of fallback bookkeeping (1 ns per
-    // three-angle call, measured).
-    if x.iter().fold(false, |any, &xi| any | needs_fallback(xi)) {
-        return lane_by_lane(x);
-    }
-    let mut sines = [0.0; N];
-    let mut cosines = [0.0; N];
-    // Two lanes (one SSE2 register) at a time: both small (roll and pitch,
-    // next to each other in a state) take the short path, which is the
-    // same bits; otherwise both the full one.
-    let chunks = x
-        .chunks(2)
-        .zip(sines.chunks_mut(2))
-        .zip(cosines.chunks_mut(2));
-    for ((xs, ss), cs) in chunks {
-        let short = xs.iter().all(|&xi| is_small(xi));
-        for ((&xi, s), c) in xs.iter().zip(ss).zip(cs) {
-            (*s, *c) = if short { small(xi) } else { fast(xi) };
-        }
-    }
-    (sines, cosines)
+    lanes_body!(x)
+}
+
+/// [`sin_cos_lanes`], always inlined into its caller: the same bits.
+///
+/// For a large caller, where the call's boundary costs more than it saves:
+/// every SSE register is caller-saved in the x86-64 calling conventions, so
+/// a caller keeps none of its values in registers across the call, and the
+/// work after the call cannot start on the processor before it returns.
+/// The generated Jacobian functions use it (`docs/performance.md` has the
+/// numbers); the generated `dynamics` keeps the call, which measured faster
+/// there.
+///
+/// ```
+/// let x = [0.5, -0.2, 2.5];
+/// assert_eq!(
+///     dronegen_sincos::sin_cos_lanes_inlined(&x),
+///     dronegen_sincos::sin_cos_lanes(&x)
+/// );
+/// ```
+#[inline(always)]
+#[must_use]
+pub fn sin_cos_lanes_inlined<const N: usize>(x: &[f64; N]) -> ([f64; N], [f64; N]) {
+    lanes_body!(x)
 }
 
 /// [`sin_cos`] of each lane, for a call with a lane that needs the fallback.

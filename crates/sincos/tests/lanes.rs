@@ -1,10 +1,10 @@
-//! `sin_cos_lanes` is `sin_cos` lane by lane, and `sin`, `cos` are its halves,
+//! `sin_cos_lanes` (and `sin_cos_lanes_inlined`) is `sin_cos` lane by lane, and `sin`, `cos` are its halves,
 //! bit for bit, whatever mixes of fast-path and fallback lanes.
 
 mod common;
 
 use common::{Rng, nearest_multiple_of_half_pi};
-use dronegen_sincos::{FAST_PATH_BOUND, cos, sin, sin_cos, sin_cos_lanes};
+use dronegen_sincos::{FAST_PATH_BOUND, cos, sin, sin_cos, sin_cos_lanes, sin_cos_lanes_inlined};
 
 /// Some of everything: ordinary angles, multiples of pi/2, tiny and huge
 /// arguments, zeros, NaN and infinities, the fast-path bound.
@@ -34,7 +34,15 @@ fn check_lanes<const N: usize>(rng: &mut Rng, rounds: usize) {
             }
         }
         let (s, c) = sin_cos_lanes(&x);
+        // The always-inlined form: the same bits in its caller's code.
+        let (si, ci) = sin_cos_lanes_inlined(&x);
         for i in 0..N {
+            assert_eq!(
+                (si[i].to_bits(), ci[i].to_bits()),
+                (s[i].to_bits(), c[i].to_bits()),
+                "N = {N}, lane {i}: inlined, at {:e}",
+                x[i]
+            );
             let (es, ec) = sin_cos(x[i]);
             assert_eq!(
                 s[i].to_bits(),
