@@ -98,8 +98,9 @@ pub fn sin_cos_lanes<const N: usize>(x: &[f64; N]) -> ([f64; N], [f64; N]) {
 }
 
 /// [`sin_cos_lanes`], always inlined into the caller (the same bits): what
-/// the generated Jacobian functions call, where the call's boundary costs
-/// more than the inlined code (`docs/performance.md`).
+/// the generated Jacobian functions and the lane-wise (batch) functions
+/// call, where the call's boundary costs more than the inlined code
+/// (`docs/performance.md`).
 #[inline(always)]
 #[must_use]
 pub fn sin_cos_lanes_inlined<const N: usize>(x: &[f64; N]) -> ([f64; N], [f64; N]) {

@@ -9,8 +9,10 @@
 //! iteration is the per-call code, which the compiler vectorises across the
 //! lanes, one vector operation per scalar one. The sines and cosines that
 //! the per-call code takes with one `sin_cos_lanes` call over its input
-//! angles are taken before the loop, one `sin_cos_lanes` call over the `N`
-//! lanes per angle; the prepared values are read once, before the loop.
+//! angles are taken before the loop, one `sin_cos_lanes_inlined` over the
+//! `N` lanes per angle (inlined: 20.8 -> 20.3 ns per state on the
+//! quadrotor's `dynamics`, three runs in one binary, against the call); the
+//! prepared values are read once, before the loop.
 //!
 //! Measured on the quadrotor's `dynamics` (1024 states, best of 500
 //! rounds, ns per state, x86-64 baseline (SSE2) / `-C target-cpu=x86-64-v3`
@@ -193,7 +195,7 @@ impl Emitter<'_> {
                 let argument = input_read(angle.input, angle.index)?;
                 before.push(quote! {
                     let (#sin, #cos): ([f64; #lanes], [f64; #lanes]) =
-                        #math::sin_cos_lanes(&::core::array::from_fn(|#lane| #argument));
+                        #math::sin_cos_lanes_inlined(&::core::array::from_fn(|#lane| #argument));
                 });
             }
         }
@@ -298,7 +300,7 @@ impl Emitter<'_> {
             ),
             String::new(),
             if batch.len() > 1 {
-                "The loop over the lanes is the per-call code, which the compiler vectorises across the lanes; the sines and cosines of input angles come from one `sin_cos_lanes` call per angle over the lanes."
+                "The loop over the lanes is the per-call code, which the compiler vectorises across the lanes; the sines and cosines of input angles come from one `sin_cos_lanes_inlined` per angle over the lanes."
             } else {
                 "The loop over the lanes is the per-call code, which the compiler vectorises across the lanes."
             }

@@ -86,7 +86,8 @@ pub struct EmitOptions {
     /// libm names, `fn(f64) -> f64` or `fn(f64, f64) -> f64`), and
     /// `sin_cos(f64) -> (f64, f64)`, `sin_cos_lanes::<N>(&[f64; N]) ->
     /// ([f64; N], [f64; N])` and `sin_cos_lanes_inlined` (the same, always
-    /// inlined: what functions with structural zeros call), as the generated
+    /// inlined: what functions with structural zeros and the lane-wise
+    /// functions call), as the generated
     /// code sees it. Default `crate::math`.
     pub math_path: String,
     /// The text placed before the code, verbatim except that `{file}` and

@@ -1189,8 +1189,9 @@ pub(crate) fn node_value(
     })
 }
 
-/// How a function's sines and cosines of inputs, computed together over
-/// lanes, are called.
+/// How a scalar function's sines and cosines of inputs, computed together
+/// over lanes, are called (the lane-wise functions always inline them, see
+/// [`crate::lanes`]).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 enum Trig {
     /// `sin_cos_lanes`, which the compiler keeps a call: the smaller

@@ -365,9 +365,9 @@ pub fn sin_cos_lanes<const N: usize>(x: &[f64; N]) -> ([f64; N], [f64; N]) {
 /// every SSE register is caller-saved in the x86-64 calling conventions, so
 /// a caller keeps none of its values in registers across the call, and the
 /// work after the call cannot start on the processor before it returns.
-/// The generated Jacobian functions use it (`docs/performance.md` has the
-/// numbers); the generated `dynamics` keeps the call, which measured faster
-/// there.
+/// The generated Jacobian and lane-wise functions use it
+/// (`docs/performance.md` has the numbers); the generated `dynamics` keeps
+/// the call, which measured faster there.
 ///
 /// ```
 /// let x = [0.5, -0.2, 2.5];

@@ -8,7 +8,7 @@
 //! chunk goes through `dynamics`, one state at a time. Every state's result
 //! is, bit for bit, what [`Quadrotor::dynamics`] (or
 //! [`RigidBody::dynamics`]) returns for it: the same operations on the same
-//! values, and the sines and cosines of the angles from `sin_cos_lanes`,
+//! values, and the sines and cosines of the angles from `sin_cos_lanes_inlined`,
 //! which is `sin_cos` lane by lane.
 
 use super::{Quadrotor, RigidBody};
