@@ -18,8 +18,9 @@
 //! them in one call). With the `_into` functions, which store each entry
 //! right after computing it, this took `jacobians_into` from 56.8 to 54.4
 //! ns and `dynamics_and_jacobians_into` from 69.0 to 66.7 ns
-//! (docs/performance.md); the array-returning functions, which build their
-//! arrays at the end, did not change measurably.
+//! (docs/performance.md); the array-returning functions, which then built
+//! their arrays at the end, did not change measurably (they now store each
+//! entry as they go too, into their zeroed result).
 
 use super::program::{Id, Node, Program};
 use super::trig::sin_cos_pairs;
