@@ -509,49 +509,42 @@ impl<'a> Emitter<'a> {
             .filter_map(|&i| names.get(i))
             .map(|arg| quote!(let _ = #arg;));
         let result_type = result_type(function);
-        if !has_structural_zeros(function) {
-            let statements = &body.statements;
-            let result = results(function, &body.outputs, &quote!(0.0));
-            return quote! {
-                #docs
-                #[inline]
-                #[must_use]
-                #allow_case
-                pub fn #name(#(#signature),*) -> #result_type {
-                    #(#unused)*
-                    #(#statements)*
-                    #result
-                }
-            };
-        }
-        // With structural zeros: the result zeroed first (one `memset`, while
-        // hardly a value is live), each non-zero stored into it right after
-        // its statement, as the `_into` form does, so that no value stays
-        // live to the end; the compiler builds the local in the caller's
-        // return slot (a tuple local, assigned by field: separate locals per
-        // output were copied into it instead). See docs/performance.md.
-        let out = format_ident!("{}", lanes::OUT);
-        let zeros = function.outputs.iter().map(|output| {
-            let len = Literal::usize_unsuffixed(output.len());
-            quote!([0.0; #len])
-        });
-        let places: Vec<TokenStream> = if function.outputs.len() == 1 {
-            vec![quote!(#out)]
-        } else {
-            (0..function.outputs.len())
-                .map(|o| {
-                    let field = syn::Index::from(o);
-                    quote!(#out.#field)
+        let (statements, result) = if has_structural_zeros(function) {
+            // The result zeroed first (one `memset`, while hardly a value is
+            // live), each non-zero stored into it right after its statement,
+            // as the `_into` form does, so that no value stays live to the
+            // end; the compiler builds the local in the caller's return slot
+            // (a tuple local, assigned by field: separate locals per output
+            // were copied into it instead). See docs/performance.md.
+            let out = format_ident!("{}", lanes::OUT);
+            let zeros: Vec<TokenStream> = function
+                .outputs
+                .iter()
+                .map(|output| {
+                    let len = Literal::usize_unsuffixed(output.len());
+                    quote!([0.0; #len])
                 })
-                .collect()
-        };
-        let zeroed = if function.outputs.len() == 1 {
-            quote!(#(#zeros)*)
+                .collect();
+            let (zeroed, places): (TokenStream, Vec<TokenStream>) = match zeros.as_slice() {
+                [single] => (single.clone(), vec![quote!(#out)]),
+                _ => (
+                    quote!((#(#zeros),*)),
+                    (0..zeros.len())
+                        .map(|o| {
+                            let field = syn::Index::from(o);
+                            quote!(#out.#field)
+                        })
+                        .collect(),
+                ),
+            };
+            let places: Vec<&TokenStream> = places.iter().collect();
+            let mut statements = vec![quote!(let mut #out: #result_type = #zeroed;)];
+            statements.extend(body.with_stores(&stores(function, &body.outputs, &places)));
+            (statements, quote!(#out))
         } else {
-            quote!((#(#zeros),*))
+            let result = results(function, &body.outputs);
+            (body.statements.clone(), result)
         };
-        let places: Vec<&TokenStream> = places.iter().collect();
-        let statements = body.with_stores(&stores(function, &body.outputs, &places));
         quote! {
             #docs
             #[inline]
@@ -559,9 +552,8 @@ impl<'a> Emitter<'a> {
             #allow_case
             pub fn #name(#(#signature),*) -> #result_type {
                 #(#unused)*
-                let mut #out: #result_type = #zeroed;
                 #(#statements)*
-                #out
+                #result
             }
         }
     }
@@ -1387,13 +1379,14 @@ fn stores<A: quote::ToTokens>(
         .collect()
 }
 
-/// The returned arrays, `values[o][k]` holding non-zero `k` of output `o`.
-fn results(function: &Function, values: &[Vec<TokenStream>], zero: &TokenStream) -> TokenStream {
+/// The returned arrays of a function without structural zeros,
+/// `values[o][k]` holding entry `k` of output `o`.
+fn results(function: &Function, values: &[Vec<TokenStream>]) -> TokenStream {
     let arrays: Vec<TokenStream> = function
         .outputs
         .iter()
         .zip(values)
-        .map(|(output, values)| output_array(output, values, zero))
+        .map(|(output, values)| output_array(output, values, &quote!(0.0)))
         .collect();
     match arrays.as_slice() {
         [single] => single.clone(),
