@@ -296,16 +296,19 @@ impl<'a> Emitter<'a> {
             Some(&len_name),
             &body,
         );
+        // The lane-wise form in its own order (`opt::schedule_for_lanes`):
+        // the same values, so the same names.
+        let lanes_program = opt::schedule_for_lanes(&split.per_call);
         let lanes_item = self.lanes_item(
             function,
             &lanes::PerCall {
-                program: &split.per_call,
+                program: &lanes_program,
                 names: &names,
                 inputs: &per_call_inputs,
                 prepared_input: split.prepared_input(),
                 prepared_len: &len_name,
                 per_call_name: &prepared_name,
-                locals: &local_names(&split.per_call, &entries, &split.per_call.live()),
+                locals: &local_names(&lanes_program, &entries, &lanes_program.live()),
             },
         )?;
         let ops = [

@@ -38,6 +38,8 @@
 //!   Exact.
 //! - [`schedule`]: the per-call values in depth-first order over the
 //!   outputs, so that few values are live at a time. Exact.
+//!   [`schedule_for_lanes`] is its one-sweep form, for the lane-wise
+//!   functions.
 //! - [`optimize`]: the first ones to a fixed point, then the reassociation,
 //!   the common factors, then the split and the schedule.
 //!
@@ -143,7 +145,7 @@ pub use program::{
     BINARY_CALLS, Id, InputKind, Node, Operands, Program, ProgramError, UNARY_CALLS,
 };
 pub use reassociate::{MAX_FACTORS, reassociate_products};
-pub use schedule::schedule;
+pub use schedule::{schedule, schedule_for_lanes};
 pub use trig::{SinCosPair, sin_cos_pairs, tan_to_sin_cos};
 
 /// Which rounding-changing passes [`optimize`] runs (the exact ones always

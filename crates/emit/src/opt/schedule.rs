@@ -29,6 +29,24 @@ use super::trig::sin_cos_pairs;
 /// dead nodes dropped (inputs kept). Evaluates to the same bits.
 #[must_use]
 pub fn schedule(program: &Program) -> Program {
+    depth_first(program, &[false, true])
+}
+
+/// [`schedule`] in one sweep, without putting the work that needs no sine
+/// or cosine first: for the lane-wise functions, which take the sines and
+/// cosines of their input angles for all lanes before their loop, so that
+/// inside it they wait for nothing and the split only keeps values live
+/// longer (on the quadrotor's `dynamics_lanes`, 20.3 -> 19.4 ns per state,
+/// three runs in one binary; the scalar functions measured slower so:
+/// `jacobians_into` 44.3 -> 46.7 ns). Evaluates to the same bits.
+#[must_use]
+pub fn schedule_for_lanes(program: &Program) -> Program {
+    depth_first(program, &[true])
+}
+
+/// The depth-first order, one sweep per entry of `sweeps`: a `false`
+/// sweep places only what needs no sine or cosine, a `true` one the rest.
+fn depth_first(program: &Program, sweeps: &[bool]) -> Program {
     let n = program.nodes.len();
     // Subtree sizes (shared nodes counted per use: a heuristic only).
     let mut size = vec![1usize; n];
@@ -75,7 +93,7 @@ pub fn schedule(program: &Program) -> Program {
     // Iterative post-order (a deep chain must not overflow the stack):
     // first every value that needs no sine or cosine, then the rest.
     let mut stack: Vec<(Id, bool)> = Vec::new();
-    for trig_pass in [false, true] {
+    for &trig_pass in sweeps {
         // Nodes whose operands this sweep has already pushed: a value the
         // first sweep leaves for the second is walked through once, not
         // once per path to it (which could be exponentially many).
@@ -207,6 +225,50 @@ mod tests {
         let scheduled = schedule(&program);
         scheduled.check().unwrap();
         assert_eq!(scheduled, program);
+    }
+
+    #[test]
+    fn the_lanes_schedule_is_one_sweep() {
+        // The program of the first test: in one sweep, the first output's
+        // work (the sine and `sin(x) * y`) comes before `x + y`.
+        let program = Program {
+            nodes: vec![
+                X,
+                Y,
+                Node::Add(0, 1),
+                Node::Cos(0),
+                Node::Mul(2, 3),
+                Node::Sin(0),
+                Node::Mul(5, 1),
+                Node::Neg(0),
+            ],
+            outputs: vec![vec![6, 4]],
+            inputs: vec![InputKind::PerCall(2)],
+        };
+        let scheduled = schedule_for_lanes(&program);
+        scheduled.check().unwrap();
+        assert_eq!(
+            scheduled.nodes,
+            vec![
+                X,
+                Y,
+                Node::Sin(0),
+                Node::Cos(0),
+                Node::Mul(2, 1),
+                Node::Add(0, 1),
+                Node::Mul(5, 3),
+            ]
+        );
+        assert_eq!(scheduled.outputs, vec![vec![4, 6]]);
+        for x in [0.5, -2.0, 3.0e10] {
+            let inputs: [&[f64]; 1] = [&[x, 0.25]];
+            let (a, b) = (eval(&program, &inputs), eval(&scheduled, &inputs));
+            assert_eq!(
+                a[0].iter().map(|v| v.to_bits()).collect::<Vec<_>>(),
+                b[0].iter().map(|v| v.to_bits()).collect::<Vec<_>>()
+            );
+        }
+        assert_eq!(schedule_for_lanes(&scheduled), scheduled);
     }
 
     #[test]
