@@ -15,7 +15,7 @@ PY := $(VENV)/bin/python
 CARGO ?= cargo
 OUT ?= $(or $(CARGO_TARGET_DIR),target)/dronegen
 
-.PHONY: all venv generate snapshots build demo test test-rust test-python check-ir lint nostd docs bench bench-sincos clean
+.PHONY: all venv generate snapshots build demo test test-rust test-python check-ir lint nostd docs bench bench-sincos figures clean
 
 all: generate build demo
 
@@ -81,6 +81,11 @@ check-ir: venv
 	$(PY) codegen/export.py --check generated/ir
 	$(PY) codegen/export_c.py --check crates/bench/casadi
 	$(PY) codegen/export_wrenfold.py --check crates/bench/wrenfold
+
+# The README's figure, drawn by the CLI (crates/cli/tests/flight.rs checks it is fresh).
+figures:
+	$(DRONEGEN) simulate --model quadrotor_quat --scenario flip --duration 4 \
+		--out $(OUT)/flip.csv --plot docs/flip.svg
 
 # Speed is measured here, never in tests: one criterion run, anchors side by side,
 # then one table of the medians. Shorter runs: make bench BENCH_ARGS="--warm-up-time 1 --measurement-time 2"

@@ -281,6 +281,34 @@ fn linearize_dt_is_the_zero_order_hold_of_a_and_b() {
     assert_eq!(cells[1 + 4], "1", "Ad[theta][theta] = 1 at hover");
 }
 
+/// `docs/flip.svg` (the README's figure) is what `make figures` draws
+/// today: the simulation and the plot are deterministic, so a change to
+/// either shows here, not as a stale picture.
+#[test]
+fn the_readme_flip_figure_is_fresh() {
+    let (csv_path, svg_path) = (tmp("readme_flip.csv"), tmp("readme_flip.svg"));
+    ok(&[
+        "simulate",
+        "--model",
+        "quadrotor_quat",
+        "--scenario",
+        "flip",
+        "--duration",
+        "4",
+        "--out",
+        &csv_path,
+        "--plot",
+        &svg_path,
+    ]);
+    let drawn = std::fs::read_to_string(&svg_path).expect("the plot was written");
+    let committed = concat!(env!("CARGO_MANIFEST_DIR"), "/../../docs/flip.svg");
+    let committed = std::fs::read_to_string(committed).expect("docs/flip.svg exists");
+    assert!(
+        drawn == committed,
+        "docs/flip.svg is stale: run `make figures` and commit it"
+    );
+}
+
 #[test]
 fn simulate_flies_the_flip_with_the_quaternion_model() {
     let (csv_path, svg_path) = (tmp("flip.csv"), tmp("flip.svg"));
