@@ -44,8 +44,8 @@ use crate::error::EmitError;
 use crate::ir::Function;
 use crate::opt::{self, Id, Node, Program};
 use crate::rust::{
-    Emitter, Operands, allow_case, batched, destructure, doc_attrs, node_value, output_array,
-    pair_of, reads_by_input, trig_batch,
+    Emitter, Operands, Pairs, allow_case, batched, destructure, doc_attrs, node_value,
+    output_array, reads_by_input, trig_batch,
 };
 
 /// The loop variable over the lanes.
@@ -101,8 +101,7 @@ impl Emitter<'_> {
         let batch = trig_batch(program, &live);
         let batched = batched(&batch, program.nodes.len());
         let is_batched = |id: Id| batched.get(id).copied().unwrap_or(false);
-        let pairs = opt::sin_cos_pairs(program);
-        let pair_of = pair_of(&pairs, program.nodes.len());
+        let pairs = Pairs::of(program);
 
         // What the loop reads: operands of its statements, and the outputs.
         let mut read = vec![false; program.nodes.len()];
@@ -203,12 +202,7 @@ impl Emitter<'_> {
             if !is_live(id) || is_batched(id) || matches!(node, Node::Input { .. }) {
                 continue;
             }
-            if let Some(pair) = pair_of
-                .get(id)
-                .copied()
-                .flatten()
-                .and_then(|k| pairs.get(k))
-            {
+            if let Some(pair) = pairs.at(id) {
                 if pair.first() == id {
                     let (s, c) = (local_of(pair.sin), local_of(pair.cos));
                     let a = v(pair.argument);

@@ -578,8 +578,7 @@ impl<'a> Emitter<'a> {
                 .cloned()
                 .unwrap_or_else(|| format_ident!("t{}", id))
         };
-        let pairs = opt::sin_cos_pairs(program);
-        let pair_of = pair_of(&pairs, program.nodes.len());
+        let pairs = Pairs::of(program);
         let mut used = vec![false; names.len()];
         let mut statements = Vec::new();
         // The statement defining each node, for stores placed right after it.
@@ -673,12 +672,7 @@ impl<'a> Emitter<'a> {
             if matches!(node, Node::Const(_)) {
                 continue;
             }
-            if let Some(pair) = pair_of
-                .get(id)
-                .copied()
-                .flatten()
-                .and_then(|k| pairs.get(k))
-            {
+            if let Some(pair) = pairs.at(id) {
                 if pair.first() == id {
                     let (s, c) = (local(pair.sin), local(pair.cos));
                     let a = v(pair.argument);
@@ -1075,19 +1069,37 @@ pub(crate) fn batched(batch: &[BatchLane], len: usize) -> Vec<bool> {
     flags
 }
 
-/// The index in `pairs` of the pair each of `len` nodes is the sine or
-/// cosine of, the first if several: looked up per node, where a search of
-/// the pairs was quadratic in the number of pairs.
-pub(crate) fn pair_of(pairs: &[opt::SinCosPair], len: usize) -> Vec<Option<usize>> {
-    let mut of = vec![None; len];
-    for (k, pair) in pairs.iter().enumerate() {
-        for id in [pair.sin, pair.cos] {
-            if let Some(slot) = of.get_mut(id) {
-                slot.get_or_insert(k);
+/// A program's sine/cosine pairs (`opt::sin_cos_pairs`), each node's looked
+/// up by id (where a search of the pairs was quadratic in their number).
+pub(crate) struct Pairs {
+    pairs: Vec<opt::SinCosPair>,
+    /// Per node: the index in `pairs` of the pair it is the sine or cosine
+    /// of, the first if several.
+    of: Vec<Option<usize>>,
+}
+
+impl Pairs {
+    pub(crate) fn of(program: &Program) -> Self {
+        let pairs = opt::sin_cos_pairs(program);
+        let mut of = vec![None; program.nodes.len()];
+        for (k, pair) in pairs.iter().enumerate() {
+            for id in [pair.sin, pair.cos] {
+                if let Some(slot) = of.get_mut(id) {
+                    slot.get_or_insert(k);
+                }
             }
         }
+        Self { pairs, of }
     }
-    of
+
+    /// The pair node `id` is the sine or cosine of.
+    pub(crate) fn at(&self, id: Id) -> Option<&opt::SinCosPair> {
+        self.of
+            .get(id)
+            .copied()
+            .flatten()
+            .and_then(|k| self.pairs.get(k))
+    }
 }
 
 /// How a program's values are written where they are read: constants as
