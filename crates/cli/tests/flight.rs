@@ -281,12 +281,9 @@ fn linearize_dt_is_the_zero_order_hold_of_a_and_b() {
     assert_eq!(cells[1 + 4], "1", "Ad[theta][theta] = 1 at hover");
 }
 
-/// `docs/flip.svg` (the README's figure) is what `make figures` draws
-/// today: the simulation and the plot are deterministic, so a change to
-/// either shows here, not as a stale picture.
-#[test]
-fn the_readme_flip_figure_is_fresh() {
-    let (csv_path, svg_path) = (tmp("readme_flip.csv"), tmp("readme_flip.svg"));
+/// `dronegen simulate` of the flip on the quaternion model for `duration`
+/// seconds, the CSV and the plot to the paths given: its summary line.
+fn simulate_flip(duration: &str, csv_path: &str, svg_path: &str) -> String {
     ok(&[
         "simulate",
         "--model",
@@ -294,12 +291,21 @@ fn the_readme_flip_figure_is_fresh() {
         "--scenario",
         "flip",
         "--duration",
-        "4",
+        duration,
         "--out",
-        &csv_path,
+        csv_path,
         "--plot",
-        &svg_path,
-    ]);
+        svg_path,
+    ])
+}
+
+/// `docs/flip.svg` (the README's figure) is what `make figures` draws
+/// today: the simulation and the plot are deterministic, so a change to
+/// either shows here, not as a stale picture.
+#[test]
+fn the_readme_flip_figure_is_fresh() {
+    let (csv_path, svg_path) = (tmp("readme_flip.csv"), tmp("readme_flip.svg"));
+    simulate_flip("4", &csv_path, &svg_path);
     let drawn = std::fs::read_to_string(&svg_path).expect("the plot was written");
     let committed = concat!(env!("CARGO_MANIFEST_DIR"), "/../../docs/flip.svg");
     let committed = std::fs::read_to_string(committed).expect("docs/flip.svg exists");
@@ -312,19 +318,7 @@ fn the_readme_flip_figure_is_fresh() {
 #[test]
 fn simulate_flies_the_flip_with_the_quaternion_model() {
     let (csv_path, svg_path) = (tmp("flip.csv"), tmp("flip.svg"));
-    let summary = ok(&[
-        "simulate",
-        "--model",
-        "quadrotor_quat",
-        "--scenario",
-        "flip",
-        "--duration",
-        "5",
-        "--out",
-        &csv_path,
-        "--plot",
-        &svg_path,
-    ]);
+    let summary = simulate_flip("5", &csv_path, &svg_path);
     assert!(summary.starts_with("flip: t = 5.000 s"), "{summary}");
     assert!(summary.contains("max pitch 36"), "{summary}");
     let text = std::fs::read_to_string(&csv_path).unwrap();

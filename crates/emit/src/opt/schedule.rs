@@ -161,11 +161,10 @@ mod tests {
     const X: Node = Node::Input { input: 0, index: 0 };
     const Y: Node = Node::Input { input: 0, index: 1 };
 
-    #[test]
-    fn scheduling_keeps_the_values_and_the_invariants() {
-        // Outputs `[sin(x) * y, (x + y) * cos(x)]`, the second output's work
-        // first, and a dead negation.
-        let program = Program {
+    /// Outputs `[sin(x) * y, (x + y) * cos(x)]`, the second output's work
+    /// first, and a dead negation.
+    fn sine_and_sum() -> Program {
+        Program {
             nodes: vec![
                 X,
                 Y,
@@ -178,18 +177,30 @@ mod tests {
             ],
             outputs: vec![vec![6, 4]],
             inputs: vec![InputKind::PerCall(2)],
-        };
+        }
+    }
+
+    /// `a` and `b` give the same bits at a few points.
+    fn assert_same_bits(a: &Program, b: &Program) {
+        for x in [0.5, -2.0, 3.0e10] {
+            let inputs: [&[f64]; 1] = [&[x, 0.25]];
+            let bits = |program: &Program| -> Vec<u64> {
+                eval(program, &inputs)[0]
+                    .iter()
+                    .map(|v| v.to_bits())
+                    .collect()
+            };
+            assert_eq!(bits(a), bits(b), "at x = {x}");
+        }
+    }
+
+    #[test]
+    fn scheduling_keeps_the_values_and_the_invariants() {
+        let program = sine_and_sum();
         program.check().unwrap();
         let scheduled = schedule(&program);
         scheduled.check().unwrap();
-        for x in [0.5, -2.0, 3.0e10] {
-            let inputs: [&[f64]; 1] = [&[x, 0.25]];
-            let (a, b) = (eval(&program, &inputs), eval(&scheduled, &inputs));
-            assert_eq!(
-                a[0].iter().map(|v| v.to_bits()).collect::<Vec<_>>(),
-                b[0].iter().map(|v| v.to_bits()).collect::<Vec<_>>()
-            );
-        }
+        assert_same_bits(&program, &scheduled);
         // Inputs first; the dead negation dropped; what needs no sine or
         // cosine (x + y) before what does; sine and cosine adjacent; then
         // the outputs' work in output order.
@@ -229,22 +240,9 @@ mod tests {
 
     #[test]
     fn the_lanes_schedule_is_one_sweep() {
-        // The program of the first test: in one sweep, the first output's
-        // work (the sine and `sin(x) * y`) comes before `x + y`.
-        let program = Program {
-            nodes: vec![
-                X,
-                Y,
-                Node::Add(0, 1),
-                Node::Cos(0),
-                Node::Mul(2, 3),
-                Node::Sin(0),
-                Node::Mul(5, 1),
-                Node::Neg(0),
-            ],
-            outputs: vec![vec![6, 4]],
-            inputs: vec![InputKind::PerCall(2)],
-        };
+        // In one sweep, the first output's work (the sine and `sin(x) * y`)
+        // comes before `x + y`.
+        let program = sine_and_sum();
         let scheduled = schedule_for_lanes(&program);
         scheduled.check().unwrap();
         assert_eq!(
@@ -260,14 +258,7 @@ mod tests {
             ]
         );
         assert_eq!(scheduled.outputs, vec![vec![4, 6]]);
-        for x in [0.5, -2.0, 3.0e10] {
-            let inputs: [&[f64]; 1] = [&[x, 0.25]];
-            let (a, b) = (eval(&program, &inputs), eval(&scheduled, &inputs));
-            assert_eq!(
-                a[0].iter().map(|v| v.to_bits()).collect::<Vec<_>>(),
-                b[0].iter().map(|v| v.to_bits()).collect::<Vec<_>>()
-            );
-        }
+        assert_same_bits(&program, &scheduled);
         assert_eq!(schedule_for_lanes(&scheduled), scheduled);
     }
 
