@@ -12,7 +12,9 @@
 //! angles are taken before the loop, one `sin_cos_lanes_inlined` over the
 //! `N` lanes per angle (inlined: 20.8 -> 20.3 ns per state on the
 //! quadrotor's `dynamics`, three runs in one binary, against the call); the
-//! prepared values are read once, before the loop.
+//! prepared values are read once, before the loop. The loop's statements
+//! are in the one-sweep depth-first order of `opt::schedule_for_lanes`
+//! (20.3 -> 19.4 ns per state against the scalar functions' order).
 //!
 //! Measured on the quadrotor's `dynamics` (1024 states, best of 500
 //! rounds, ns per state, x86-64 baseline (SSE2) / `-C target-cpu=x86-64-v3`
