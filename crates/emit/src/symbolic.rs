@@ -79,7 +79,8 @@ pub(crate) fn function_view(ir: &Ir, function: &Function) -> String {
 }
 
 /// The op counts as derived and, per call and once per model, after the
-/// optimizing middle end (what the printer will cost once it adopts it).
+/// optimizing middle end: what the generated `F_prepared` and `prepare_F`
+/// cost (the Rust printer runs the same `opt::optimize`).
 fn push_counts(text: &mut String, function: &Function) {
     let _ = writeln!(text, "ops as derived: {}", ir_counts(&function.op_counts));
     let parameters: Vec<bool> = function
