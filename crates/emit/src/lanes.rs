@@ -150,11 +150,7 @@ impl Emitter<'_> {
             } else {
                 quote!(#name[#lane])
             };
-            let len = program
-                .inputs
-                .get(input)
-                .filter(|_| input != per_call.prepared_input)
-                .map(|kind| kind.len());
+            let len = program.inputs.get(input).map(|kind| kind.len());
             let Some((read, copies)) = destructure(nodes, len, local_of, &source) else {
                 continue;
             };

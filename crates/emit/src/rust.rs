@@ -604,13 +604,7 @@ impl<'a> Emitter<'a> {
         let reads = reads_by_input(program, |id| live.get(id).copied().unwrap_or(false));
         for (input, nodes) in reads.iter().enumerate() {
             let name = self.input_name(names, input)?;
-            // The prepared values' array is read with `..`: the program
-            // need not read its last entries.
-            let len = program
-                .inputs
-                .get(input)
-                .filter(|kind| !kind.is_parameter())
-                .map(|kind| kind.len());
+            let len = program.inputs.get(input).map(|kind| kind.len());
             let Some((read, copies)) = destructure(nodes, len, local, &quote!(*#name)) else {
                 continue;
             };
