@@ -1200,8 +1200,8 @@ enum Trig {
     Call,
     /// `sin_cos_lanes_inlined`: functions with structural zeros (the
     /// Jacobians), whose code after the angles is long enough that the
-    /// call's boundary (no value kept in a register across it, none of the
-    /// work after it started before it returns) costs more than inlining
+    /// call's boundary (no value kept in a register across it, no work
+    /// scheduled by the compiler across it) costs more than inlining
     /// (docs/performance.md).
     Inlined,
 }

@@ -364,7 +364,7 @@ pub fn sin_cos_lanes<const N: usize>(x: &[f64; N]) -> ([f64; N], [f64; N]) {
 /// For a large caller, where the call's boundary costs more than it saves:
 /// every SSE register is caller-saved in the x86-64 calling conventions, so
 /// a caller keeps none of its values in registers across the call, and the
-/// work after the call cannot start on the processor before it returns.
+/// compiler cannot schedule the caller's work across it.
 /// The generated Jacobian and lane-wise functions use it
 /// (`docs/performance.md` has the numbers); the generated `dynamics` keeps
 /// the call, which measured faster there.
