@@ -20,10 +20,85 @@ FORMAT = "dronegen-ir"
 VERSION = 2
 GENERATOR = "dronegen-codegen 0.2.0"
 
-# A named vector of the model (README "VECTOR"): `kind` is "per_call" or
-# "parameter"; `entry_docs` has one line per label; `defaults` (parameters
-# only, else None) one number per label.
-Vector = namedtuple("Vector", "name doc kind labels units entry_docs defaults")
+# Constraints an entry's value obeys (README "VECTOR", `constraints`): the
+# generated parameter structs enforce them in `validate`.
+POSITIVE = "positive"
+NON_NEGATIVE = "non_negative"
+FREE = "free"
+CONSTRAINT_KINDS = (POSITIVE, NON_NEGATIVE, FREE)
+
+
+def between(low, high):
+    """The constraint `low <= value <= high`."""
+    return {"range": [float(low), float(high)]}
+
+
+def uniform(low, high):
+    """A sampling range: uniform in `[low, high]`."""
+    return {"uniform": [float(low), float(high)]}
+
+
+def log_uniform(low, high):
+    """A sampling range: uniform in `log(value)` over `[low, high]`, `0 < low`."""
+    return {"log_uniform": [float(low), float(high)]}
+
+
+class Entry(namedtuple("Entry", "label unit doc default constraint sample")):
+    """One entry of a vector, all its facts in one row (README "VECTOR").
+
+    `default` is the default value (parameters; None for entries passed per
+    call), `constraint` what a value must obey (`POSITIVE`, `NON_NEGATIVE`,
+    `FREE` or `between(low, high)`), `sample` the range that tests draw it
+    from (`uniform(low, high)` or `log_uniform(low, high)`).
+    """
+
+    def __new__(cls, label, unit, doc, *, constraint, sample, default=None):
+        where = f"entry '{label}'"
+        if constraint is None or not (constraint in CONSTRAINT_KINDS or _is_range(constraint, "range")):
+            raise IRError(
+                f"{where}: constraint {constraint!r} is not declared; give one of "
+                "POSITIVE, NON_NEGATIVE, FREE or between(low, high)"
+            )
+        if sample is None or not (_is_range(sample, "uniform") or _is_range(sample, "log_uniform")):
+            raise IRError(f"{where}: sampling range {sample!r} is not declared; give uniform(low, high) or log_uniform(low, high)")
+        return super().__new__(cls, label, unit, doc, default, constraint, sample)
+
+
+def _is_range(value, key):
+    return isinstance(value, dict) and list(value) == [key] and len(value[key]) == 2
+
+
+class Vector(namedtuple("Vector", "name doc kind entries")):
+    """A named vector of the model (README "VECTOR"): `kind` is "per_call" or
+    "parameter"; `entries` one `Entry` per component, in order."""
+
+    @property
+    def labels(self):
+        return tuple(e.label for e in self.entries)
+
+    @property
+    def units(self):
+        return tuple(e.unit for e in self.entries)
+
+    @property
+    def entry_docs(self):
+        return tuple(e.doc for e in self.entries)
+
+    @property
+    def defaults(self):
+        """The default of each entry for a parameter vector, else None."""
+        if self.kind != "parameter":
+            return None
+        return tuple(e.default for e in self.entries)
+
+    def entry(self, label):
+        """The entry called `label`."""
+        for e in self.entries:
+            if e.label == label:
+                return e
+        raise KeyError(f"vector '{self.name}' has no entry '{label}'")
+
+
 # A constant table attached to a vector (README "CONSTANT"): one row per entry
 # of `vector`, `len(col_labels)` columns; `rows` is a tuple of tuples.
 Constant = namedtuple("Constant", "name doc vector col_labels rows")
@@ -205,7 +280,12 @@ def vector_object(vector):
         "entry_docs": list(vector.entry_docs),
     }
     if vector.defaults is not None:
+        missing = [e.label for e in vector.entries if e.default is None]
+        if missing:
+            raise IRError(f"parameter vector '{vector.name}': no default for {', '.join(missing)}")
         entry["defaults"] = [float(v) for v in vector.defaults]
+    entry["constraints"] = [e.constraint for e in vector.entries]
+    entry["samples"] = [e.sample for e in vector.entries]
     return entry
 
 

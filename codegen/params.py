@@ -1,101 +1,155 @@
-"""Names, units, descriptions and default values of the states, inputs and parameters.
+"""The vectors of the model: states, inputs and parameters, one row per entry.
 
 The one place for the vectors of the model (docs/model.md "State" and
-"Parameters"): their order, their labels (which become identifiers in the
-generated code), their SI units, a one-line description of each entry and,
-for parameters, the default airframe. The IR carries all of it (`VECTORS`
-below), and the typed layer of the generated crate is generated from it.
+"Parameters"). Each entry is one `Entry` row with all its facts: its label
+(which becomes an identifier in the generated code), SI unit, one-line doc,
+default (parameters), the constraint its value obeys, and the range tests
+sample it from. The IR carries all of it, and the typed layer of the
+generated crate is generated from it (`validate` enforces the constraints).
 Every other module indexes these vectors through the names defined here.
+
+The sampling ranges of the parameters are chosen so that every point of
+their box is a valid airframe: `D <= 0.3 < 0.31 <= l` (no overlapping
+rotor discs) and `|Jxz| <= 9e-4 < 1e-3 <= Jx, Jz` (inertia positive
+definite), so tests draw each entry independently.
 """
 
+import math
 from collections import namedtuple
 
-from ir import Vector
+from ir import FREE, NON_NEGATIVE, POSITIVE, Entry, Vector, between, log_uniform, uniform
+
+# Body attitude sampled away from gimbal lock: |theta| <= pi/2 - 0.2, so
+# |cos(theta)| >= sin(0.2), about 0.2.
+_THETA_SAMPLE = math.pi / 2 - 0.2
 
 # docs/model.md "State": the order is fixed.
-STATE_LABELS = (
-    "p_n", "p_e", "p_d",
-    "phi", "theta", "psi",
-    "u", "v", "w",
-    "p", "q", "r",
+STATE_ENTRIES = (
+    Entry("p_n", "m", "North position (m), NED.", constraint=FREE, sample=uniform(-100, 100)),
+    Entry("p_e", "m", "East position (m), NED.", constraint=FREE, sample=uniform(-100, 100)),
+    Entry("p_d", "m", "Down position (m), NED: altitude is `-p_d`.", constraint=FREE, sample=uniform(-100, 100)),
+    Entry("phi", "rad", "Roll angle `phi` (rad).", constraint=FREE, sample=uniform(-math.pi, math.pi)),
+    Entry(
+        "theta", "rad", "Pitch angle `theta` (rad); the Euler kinematics are singular at `+-pi/2`.",
+        constraint=FREE, sample=uniform(-_THETA_SAMPLE, _THETA_SAMPLE),
+    ),
+    Entry("psi", "rad", "Yaw angle `psi` (rad).", constraint=FREE, sample=uniform(-math.pi, math.pi)),
+    Entry("u", "m/s", "Body x velocity `u` (m/s).", constraint=FREE, sample=uniform(-10, 10)),
+    Entry("v", "m/s", "Body y velocity `v` (m/s).", constraint=FREE, sample=uniform(-10, 10)),
+    Entry("w", "m/s", "Body z velocity `w` (m/s), positive down.", constraint=FREE, sample=uniform(-10, 10)),
+    Entry("p", "rad/s", "Roll rate `p` (rad/s).", constraint=FREE, sample=uniform(-5, 5)),
+    Entry("q", "rad/s", "Pitch rate `q` (rad/s).", constraint=FREE, sample=uniform(-5, 5)),
+    Entry("r", "rad/s", "Yaw rate `r` (rad/s).", constraint=FREE, sample=uniform(-5, 5)),
 )
-STATE_UNITS = (
-    "m", "m", "m",
-    "rad", "rad", "rad",
-    "m/s", "m/s", "m/s",
-    "rad/s", "rad/s", "rad/s",
+_STATE = {e.label: e for e in STATE_ENTRIES}
+
+
+def _rotor(index, corner, spin):
+    return Entry(
+        f"n{index}", "rev/s", f"Speed of rotor {index}, {corner}, {spin} seen from above (rev/s, >= 0).",
+        constraint=NON_NEGATIVE, sample=uniform(0, 150),
+    )
+
+
+ROTOR_SPEED_ENTRIES = (
+    _rotor(1, "front-right", "clockwise"),
+    _rotor(2, "rear-right", "counter-clockwise"),
+    _rotor(3, "rear-left", "clockwise"),
+    _rotor(4, "front-left", "counter-clockwise"),
 )
 
-EULER_LABELS = ("phi", "theta", "psi")
-EULER_UNITS = ("rad", "rad", "rad")
-VELOCITY_BODY_LABELS = ("u", "v", "w")
-VELOCITY_UNITS = ("m/s", "m/s", "m/s")
-VELOCITY_NED_LABELS = ("V_N", "V_E", "V_D")
-RATES_LABELS = ("p", "q", "r")
-RATES_UNITS = ("rad/s", "rad/s", "rad/s")
+# Model `rigid_body`: force and moment input.
+WRENCH_ENTRIES = (
+    Entry("X", "N", "Force along body x (N).", constraint=FREE, sample=uniform(-50, 50)),
+    Entry("Y", "N", "Force along body y (N).", constraint=FREE, sample=uniform(-50, 50)),
+    Entry("Z", "N", "Force along body z (N), positive down.", constraint=FREE, sample=uniform(-50, 50)),
+    Entry("L", "N m", "Rolling moment (N m).", constraint=FREE, sample=uniform(-5, 5)),
+    Entry("M", "N m", "Pitching moment (N m).", constraint=FREE, sample=uniform(-5, 5)),
+    Entry("N", "N m", "Yawing moment (N m).", constraint=FREE, sample=uniform(-5, 5)),
+)
 
-# Model `rigid_body`: force and moment input, six parameters.
-RIGID_BODY_INPUT_LABELS = ("X", "Y", "Z", "L", "M", "N")
-RIGID_BODY_INPUT_UNITS = ("N", "N", "N", "N m", "N m", "N m")
+# docs/model.md "Parameters": the table, in array order; `default` is the
+# column "default airframe".
+PARAMETER_ENTRIES = (
+    Entry("m", "kg", "Mass `m` (kg).", default=1.2, constraint=POSITIVE, sample=log_uniform(0.1, 100)),
+    Entry(
+        "g", "m/s^2", "Gravity `g` (m/s^2), acting along +z of NED.",
+        default=9.81, constraint=POSITIVE, sample=uniform(1, 25),
+    ),
+    Entry(
+        "Jx", "kg m^2", "Moment of inertia about body x, `Jx` (kg m^2), rotors included as mass.",
+        default=0.0123, constraint=POSITIVE, sample=log_uniform(1e-3, 1),
+    ),
+    Entry(
+        "Jy", "kg m^2", "Moment of inertia about body y, `Jy` (kg m^2).",
+        default=0.0123, constraint=POSITIVE, sample=log_uniform(1e-3, 1),
+    ),
+    Entry(
+        "Jz", "kg m^2", "Moment of inertia about body z, `Jz` (kg m^2).",
+        default=0.0224, constraint=POSITIVE, sample=log_uniform(1e-3, 1),
+    ),
+    Entry(
+        "Jxz", "kg m^2",
+        "Product of inertia `Jxz` (kg m^2); `J = [[Jx, 0, -Jxz], [0, Jy, 0], [-Jxz, 0, Jz]]`, positive definite.",
+        default=0.0, constraint=FREE, sample=uniform(-9e-4, 9e-4),
+    ),
+    Entry(
+        "Jp", "kg m^2", "Spin inertia of one rotor (propeller and motor bell), `Jp` (kg m^2).",
+        default=6.0e-5, constraint=NON_NEGATIVE, sample=uniform(0, 1e-3),
+    ),
+    Entry(
+        "l", "m", "Side of the rotor square, `l` (m); rotors sit at `(+-l/2, +-l/2, 0)`.",
+        default=0.32, constraint=POSITIVE, sample=uniform(0.31, 1.5),
+    ),
+    Entry("D", "m", "Propeller diameter `D` (m).", default=0.254, constraint=POSITIVE, sample=uniform(0.05, 0.3)),
+    Entry("rho", "kg/m^3", "Air density `rho` (kg/m^3).", default=1.225, constraint=POSITIVE, sample=uniform(0.3, 1.5)),
+    Entry(
+        "CT0", "-", "Static thrust coefficient `CT0` of `C_T(J) = CT0 + CT1 J + CT2 J^2`.",
+        default=0.11, constraint=POSITIVE, sample=uniform(0.05, 0.2),
+    ),
+    Entry(
+        "CT1", "-", "Linear thrust coefficient `CT1` (usually negative: thrust drops with inflow).",
+        default=0.0, constraint=FREE, sample=uniform(-0.2, 0.05),
+    ),
+    Entry("CT2", "-", "Quadratic thrust coefficient `CT2`.", default=0.0, constraint=FREE, sample=uniform(-0.2, 0.2)),
+    Entry(
+        "CQ0", "-", "Static torque coefficient `CQ0` of `C_Q(J) = CQ0 + CQ1 J + CQ2 J^2`.",
+        default=0.0072, constraint=NON_NEGATIVE, sample=uniform(0.001, 0.02),
+    ),
+    Entry("CQ1", "-", "Linear torque coefficient `CQ1`.", default=0.0, constraint=FREE, sample=uniform(-0.02, 0.02)),
+    Entry("CQ2", "-", "Quadratic torque coefficient `CQ2`.", default=0.0, constraint=FREE, sample=uniform(-0.02, 0.02)),
+    Entry(
+        "Kc", "s/m", "Lumped drag constant `Kc` (s/m) of `F_A = -rho CT0 D^4 sum(n_i^2) Kc V^b`.",
+        default=0.22, constraint=NON_NEGATIVE, sample=uniform(0, 0.5),
+    ),
+)
+_PARAMETER = {e.label: e for e in PARAMETER_ENTRIES}
+
+# The mass properties, the first six parameters: the `rigid_body` model's set.
 RIGID_BODY_PARAM_NAMES = ("m", "g", "Jx", "Jy", "Jz", "Jxz")
+QUADROTOR_PARAM_NAMES = tuple(e.label for e in PARAMETER_ENTRIES)
+assert QUADROTOR_PARAM_NAMES[: len(RIGID_BODY_PARAM_NAMES)] == RIGID_BODY_PARAM_NAMES
 
-# Model `quadrotor`: rotor-speed input, seventeen parameters.
-ROTOR_SPEED_LABELS = ("n1", "n2", "n3", "n4")
-ROTOR_SPEED_UNITS = ("rev/s", "rev/s", "rev/s", "rev/s")
-QUADROTOR_PARAM_NAMES = (
-    "m", "g", "Jx", "Jy", "Jz", "Jxz", "Jp", "l", "D", "rho",
-    "CT0", "CT1", "CT2", "CQ0", "CQ1", "CQ2", "Kc",
+# The default airframe, by name.
+DEFAULT_AIRFRAME = {e.label: e.default for e in PARAMETER_ENTRIES}
+
+# Model `quadrotor_quat` (docs/model.md "Quaternion model `quadrotor_quat`"): the attitude as a
+# unit quaternion `[q_w, q_x, q_y, q_z]` in place of the Euler angles, scalar
+# first, rotating body vectors into NED; position, velocity and rates as in
+# the 12-state models.
+QUATERNION_ENTRIES = tuple(
+    Entry(label, "-", doc, constraint=between(-1, 1), sample=uniform(-1, 1))
+    for label, doc in (
+        ("q_w", "Quaternion scalar part `q_w` (-), `cos(angle/2)` of the body-to-NED rotation; `|q| = 1`."),
+        ("q_x", "Quaternion vector part `q_x` (-), `sin(angle/2)` times the x component of the rotation axis."),
+        ("q_y", "Quaternion vector part `q_y` (-), `sin(angle/2)` times the y component of the rotation axis."),
+        ("q_z", "Quaternion vector part `q_z` (-), `sin(angle/2)` times the z component of the rotation axis."),
+    )
 )
-
-PARAM_UNITS = {
-    "m": "kg",
-    "g": "m/s^2",
-    "Jx": "kg m^2",
-    "Jy": "kg m^2",
-    "Jz": "kg m^2",
-    "Jxz": "kg m^2",
-    "Jp": "kg m^2",
-    "l": "m",
-    "D": "m",
-    "rho": "kg/m^3",
-    "CT0": "-",
-    "CT1": "-",
-    "CT2": "-",
-    "CQ0": "-",
-    "CQ1": "-",
-    "CQ2": "-",
-    "Kc": "s/m",
-}
-
-# docs/model.md parameter table, column "default airframe".
-DEFAULT_AIRFRAME = {
-    "m": 1.2,
-    "g": 9.81,
-    "Jx": 0.0123,
-    "Jy": 0.0123,
-    "Jz": 0.0224,
-    "Jxz": 0.0,
-    "Jp": 6.0e-5,
-    "l": 0.32,
-    "D": 0.254,
-    "rho": 1.225,
-    "CT0": 0.11,
-    "CT1": 0.0,
-    "CT2": 0.0,
-    "CQ0": 0.0072,
-    "CQ1": 0.0,
-    "CQ2": 0.0,
-    "Kc": 0.22,
-}
 
 # Named views of a parameter vector: `QuadrotorParams(*casadi.vertsplit(params))`.
 RigidBodyParams = namedtuple("RigidBodyParams", RIGID_BODY_PARAM_NAMES)
 QuadrotorParams = namedtuple("QuadrotorParams", QUADROTOR_PARAM_NAMES)
-
-
-def param_units(names):
-    """Units of the parameters `names`, in that order."""
-    return tuple(PARAM_UNITS[name] for name in names)
 
 
 def default_quadrotor_params():
@@ -103,162 +157,106 @@ def default_quadrotor_params():
     return [DEFAULT_AIRFRAME[name] for name in QUADROTOR_PARAM_NAMES]
 
 
-assert tuple(DEFAULT_AIRFRAME) == QUADROTOR_PARAM_NAMES
-assert set(PARAM_UNITS) == set(QUADROTOR_PARAM_NAMES)
-assert QUADROTOR_PARAM_NAMES[: len(RIGID_BODY_PARAM_NAMES)] == RIGID_BODY_PARAM_NAMES
+def _labels(entries):
+    return tuple(e.label for e in entries)
 
 
-# One line per entry: the doc comment of each generated index constant and field.
-STATE_DOCS = (
-    "North position (m), NED.",
-    "East position (m), NED.",
-    "Down position (m), NED: altitude is `-p_d`.",
-    "Roll angle `phi` (rad).",
-    "Pitch angle `theta` (rad); the Euler kinematics are singular at `+-pi/2`.",
-    "Yaw angle `psi` (rad).",
-    "Body x velocity `u` (m/s).",
-    "Body y velocity `v` (m/s).",
-    "Body z velocity `w` (m/s), positive down.",
-    "Roll rate `p` (rad/s).",
-    "Pitch rate `q` (rad/s).",
-    "Yaw rate `r` (rad/s).",
-)
-ROTOR_SPEED_DOCS = (
-    "Speed of rotor 1, front-right, clockwise seen from above (rev/s, >= 0).",
-    "Speed of rotor 2, rear-right, counter-clockwise seen from above (rev/s, >= 0).",
-    "Speed of rotor 3, rear-left, clockwise seen from above (rev/s, >= 0).",
-    "Speed of rotor 4, front-left, counter-clockwise seen from above (rev/s, >= 0).",
-)
-RIGID_BODY_INPUT_DOCS = (
-    "Force along body x (N).",
-    "Force along body y (N).",
-    "Force along body z (N), positive down.",
-    "Rolling moment (N m).",
-    "Pitching moment (N m).",
-    "Yawing moment (N m).",
-)
-PARAM_DOCS = {
-    "m": "Mass `m` (kg).",
-    "g": "Gravity `g` (m/s^2), acting along +z of NED.",
-    "Jx": "Moment of inertia about body x, `Jx` (kg m^2), rotors included as mass.",
-    "Jy": "Moment of inertia about body y, `Jy` (kg m^2).",
-    "Jz": "Moment of inertia about body z, `Jz` (kg m^2).",
-    "Jxz": "Product of inertia `Jxz` (kg m^2); `J = [[Jx, 0, -Jxz], [0, Jy, 0], [-Jxz, 0, Jz]]`, positive definite.",
-    "Jp": "Spin inertia of one rotor (propeller and motor bell), `Jp` (kg m^2).",
-    "l": "Side of the rotor square, `l` (m); rotors sit at `(+-l/2, +-l/2, 0)`.",
-    "D": "Propeller diameter `D` (m).",
-    "rho": "Air density `rho` (kg/m^3).",
-    "CT0": "Static thrust coefficient `CT0` of `C_T(J) = CT0 + CT1 J + CT2 J^2`.",
-    "CT1": "Linear thrust coefficient `CT1` (usually negative: thrust drops with inflow).",
-    "CT2": "Quadratic thrust coefficient `CT2`.",
-    "CQ0": "Static torque coefficient `CQ0` of `C_Q(J) = CQ0 + CQ1 J + CQ2 J^2`.",
-    "CQ1": "Linear torque coefficient `CQ1`.",
-    "CQ2": "Quadratic torque coefficient `CQ2`.",
-    "Kc": "Lumped drag constant `Kc` (s/m) of `F_A = -rho CT0 D^4 sum(n_i^2) Kc V^b`.",
-}
-EULER_DOCS = ("Roll angle `phi` (rad).", "Pitch angle `theta` (rad).", "Yaw angle `psi` (rad).")
-VELOCITY_BODY_DOCS = STATE_DOCS[6:9]
-RATES_DOCS = STATE_DOCS[9:12]
-
-# Model `quadrotor_quat` (docs/model.md "Quaternion model `quadrotor_quat`"): the attitude as a
-# unit quaternion `[q_w, q_x, q_y, q_z]` in place of the Euler angles, scalar
-# first, rotating body vectors into NED; position, velocity and rates as in
-# the 12-state models.
-QUATERNION_LABELS = ("q_w", "q_x", "q_y", "q_z")
-QUATERNION_UNITS = ("-", "-", "-", "-")
-QUATERNION_DOCS = (
-    "Quaternion scalar part `q_w` (-), `cos(angle/2)` of the body-to-NED rotation; `|q| = 1`.",
-    "Quaternion vector part `q_x` (-), `sin(angle/2)` times the x component of the rotation axis.",
-    "Quaternion vector part `q_y` (-), `sin(angle/2)` times the y component of the rotation axis.",
-    "Quaternion vector part `q_z` (-), `sin(angle/2)` times the z component of the rotation axis.",
-)
-QUAT_STATE_LABELS = STATE_LABELS[0:3] + QUATERNION_LABELS + STATE_LABELS[6:12]
-QUAT_STATE_UNITS = STATE_UNITS[0:3] + QUATERNION_UNITS + STATE_UNITS[6:12]
-QUAT_STATE_DOCS = STATE_DOCS[0:3] + QUATERNION_DOCS + STATE_DOCS[6:12]
+def _vector_doc(text, entries):
+    return f"{text} `[{', '.join(_labels(entries))}]`"
 
 
-def _vector_doc(text, labels):
-    return f"{text} `[{', '.join(labels)}]`"
+def _per_call(name, doc, entries):
+    return Vector(name, doc, "per_call", tuple(entries))
 
 
-def _parameters(names, doc):
-    return Vector(
-        "params", doc, "parameter", names, param_units(names),
-        tuple(PARAM_DOCS[name] for name in names), tuple(DEFAULT_AIRFRAME[name] for name in names),
-    )
+def _state_entries(*labels):
+    return tuple(_STATE[label] for label in labels)
 
 
 # The vectors of the models, as the IR declares them (`ir.Vector`). `kind` is
 # "per_call" for what changes on every call and "parameter" for what a model
 # value holds fixed (the generated code prepares parameter-only work once).
-STATE = Vector(
+STATE = _per_call(
     "state",
-    _vector_doc("state", STATE_LABELS)
+    _vector_doc("state", STATE_ENTRIES)
     + ": NED position (m), Z-Y-X Euler angles (rad), body velocity (m/s), body rates (rad/s)",
-    "per_call", STATE_LABELS, STATE_UNITS, STATE_DOCS, None,
+    STATE_ENTRIES,
 )
-ROTOR_SPEEDS = Vector(
+ROTOR_SPEEDS = _per_call(
     "rotor",
-    _vector_doc("rotor speeds", ROTOR_SPEED_LABELS)
+    _vector_doc("rotor speeds", ROTOR_SPEED_ENTRIES)
     + " (rev/s, non-negative): 1 front-right, 2 rear-right, 3 rear-left, 4 front-left;"
     " 1 and 3 turn clockwise seen from above",
-    "per_call", ROTOR_SPEED_LABELS, ROTOR_SPEED_UNITS, ROTOR_SPEED_DOCS, None,
+    ROTOR_SPEED_ENTRIES,
 )
-WRENCH = Vector(
+WRENCH = _per_call(
     "wrench",
-    _vector_doc("body-axis force", RIGID_BODY_INPUT_LABELS[:3])
+    _vector_doc("body-axis force", WRENCH_ENTRIES[:3])
     + " (N) and moment "
-    + _vector_doc("", RIGID_BODY_INPUT_LABELS[3:]).strip()
+    + _vector_doc("", WRENCH_ENTRIES[3:]).strip()
     + " (N m) from propulsion and controls, gravity excluded",
-    "per_call", RIGID_BODY_INPUT_LABELS, RIGID_BODY_INPUT_UNITS, RIGID_BODY_INPUT_DOCS, None,
+    WRENCH_ENTRIES,
 )
-QUADROTOR_PARAMETERS = _parameters(
-    QUADROTOR_PARAM_NAMES,
-    _vector_doc("airframe parameters", QUADROTOR_PARAM_NAMES)
+QUADROTOR_PARAMETERS = Vector(
+    "params",
+    _vector_doc("airframe parameters", PARAMETER_ENTRIES)
     + ": mass, gravity, inertia, rotor inertia, rotor square side, propeller diameter,"
     " air density, thrust and torque coefficients, drag constant (docs/model.md parameter table)",
+    "parameter", PARAMETER_ENTRIES,
 )
-RIGID_BODY_PARAMETERS = _parameters(
-    RIGID_BODY_PARAM_NAMES,
-    _vector_doc("parameters", RIGID_BODY_PARAM_NAMES)
+RIGID_BODY_PARAMETERS = Vector(
+    "params",
+    _vector_doc("parameters", PARAMETER_ENTRIES[: len(RIGID_BODY_PARAM_NAMES)])
     + ": mass (kg), gravity (m/s^2), moments and product of inertia (kg m^2)",
+    "parameter", tuple(_PARAMETER[name] for name in RIGID_BODY_PARAM_NAMES),
 )
-EULER = Vector(
-    "euler", _vector_doc("Z-Y-X Euler angles", EULER_LABELS) + " (rad): roll, pitch, yaw",
-    "per_call", EULER_LABELS, EULER_UNITS, EULER_DOCS, None,
+EULER = _per_call(
+    "euler", _vector_doc("Z-Y-X Euler angles", _state_entries("phi", "theta", "psi")) + " (rad): roll, pitch, yaw",
+    _state_entries("phi", "theta", "psi"),
 )
-VELOCITY_BODY = Vector(
-    "velocity_body", _vector_doc("body-axis velocity `V^b` =", VELOCITY_BODY_LABELS) + " (m/s)",
-    "per_call", VELOCITY_BODY_LABELS, VELOCITY_UNITS, VELOCITY_BODY_DOCS, None,
+VELOCITY_BODY = _per_call(
+    "velocity_body", _vector_doc("body-axis velocity `V^b` =", _state_entries("u", "v", "w")) + " (m/s)",
+    _state_entries("u", "v", "w"),
 )
-VELOCITY_NED = Vector(
-    "velocity_ned", _vector_doc("ground velocity `V^E` in NED earth axes =", VELOCITY_NED_LABELS) + " (m/s)",
-    "per_call", VELOCITY_NED_LABELS, VELOCITY_UNITS,
-    ("North velocity (m/s).", "East velocity (m/s).", "Down velocity (m/s), positive descending."), None,
+VELOCITY_NED_ENTRIES = (
+    Entry("V_N", "m/s", "North velocity (m/s).", constraint=FREE, sample=uniform(-10, 10)),
+    Entry("V_E", "m/s", "East velocity (m/s).", constraint=FREE, sample=uniform(-10, 10)),
+    Entry("V_D", "m/s", "Down velocity (m/s), positive descending.", constraint=FREE, sample=uniform(-10, 10)),
 )
-RATES = Vector(
-    "rates", _vector_doc("body rates `omega` =", RATES_LABELS) + " (rad/s)",
-    "per_call", RATES_LABELS, RATES_UNITS, RATES_DOCS, None,
+VELOCITY_NED = _per_call(
+    "velocity_ned", _vector_doc("ground velocity `V^E` in NED earth axes =", VELOCITY_NED_ENTRIES) + " (m/s)",
+    VELOCITY_NED_ENTRIES,
 )
-MASS_GRAVITY = Vector(
+RATES = _per_call(
+    "rates", _vector_doc("body rates `omega` =", _state_entries("p", "q", "r")) + " (rad/s)",
+    _state_entries("p", "q", "r"),
+)
+MASS_GRAVITY = _per_call(
     "mass_gravity", "`[m, g]`: mass (kg) and gravitational acceleration (m/s^2)",
-    "per_call", ("m", "g"), ("kg", "m/s^2"), (PARAM_DOCS["m"], PARAM_DOCS["g"]), None,
+    (_PARAMETER["m"], _PARAMETER["g"]),
 )
-QUAT_STATE = Vector(
+QUAT_STATE_ENTRIES = STATE_ENTRIES[0:3] + QUATERNION_ENTRIES + STATE_ENTRIES[6:12]
+QUAT_STATE = _per_call(
     "state",
-    _vector_doc("state", QUAT_STATE_LABELS)
+    _vector_doc("state", QUAT_STATE_ENTRIES)
     + ": NED position (m), unit quaternion rotating body vectors into NED (-),"
     " body velocity (m/s), body rates (rad/s)",
-    "per_call", QUAT_STATE_LABELS, QUAT_STATE_UNITS, QUAT_STATE_DOCS, None,
+    QUAT_STATE_ENTRIES,
 )
-QUATERNION = Vector(
+QUATERNION = _per_call(
     "quaternion",
-    _vector_doc("attitude quaternion", QUATERNION_LABELS)
+    _vector_doc("attitude quaternion", QUATERNION_ENTRIES)
     + " (-): scalar first, Hamilton product, rotating body vectors into NED"
     " (`[0, v^E] = q (x) [0, v^b] (x) q*`)",
-    "per_call", QUATERNION_LABELS, QUATERNION_UNITS, QUATERNION_DOCS, None,
+    QUATERNION_ENTRIES,
 )
 # The building blocks are stateless functions: every input is passed per call.
-BLOCK_PARAMETERS = QUADROTOR_PARAMETERS._replace(kind="per_call", defaults=None)
+BLOCK_PARAMETERS = QUADROTOR_PARAMETERS._replace(kind="per_call")
 
-assert set(PARAM_DOCS) == set(QUADROTOR_PARAM_NAMES)
+# Label tuples the derivation indexes by.
+EULER_LABELS = EULER.labels
+RATES_LABELS = RATES.labels
+ROTOR_SPEED_LABELS = ROTOR_SPEEDS.labels
+VELOCITY_BODY_LABELS = VELOCITY_BODY.labels
+VELOCITY_NED_LABELS = VELOCITY_NED.labels
+QUATERNION_LABELS = QUATERNION.labels

@@ -23,9 +23,11 @@ fn run() -> Result<(), String> {
     let options = dronegen_emit::EmitOptions {
         math_path: "crate::math".to_owned(),
         header: dronegen_emit::DEFAULT_HEADER.to_owned(),
-        unknown_parameter: Some(dronegen_emit::UnknownParameterError {
+        parameter_types: Some(dronegen_emit::ParameterTypes {
             error_type: "crate::ParamError".to_owned(),
-            value: "crate::ParamError::UnknownName".to_owned(),
+            unknown_name: "crate::ParamError::UnknownName".to_owned(),
+            constraint_type: "crate::Constraint".to_owned(),
+            sample_type: "crate::Sample".to_owned(),
         }),
         optimization: dronegen_emit::Optimization::Full,
     };

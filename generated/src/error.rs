@@ -34,6 +34,18 @@ pub enum ParamError {
         /// The offending value.
         value: f64,
     },
+    /// Outside its declared range.
+    #[error("parameter `{name}` must be in [{}, {}], got {}", Num(*.min), Num(*.max), Num(*.value))]
+    OutOfRange {
+        /// docs/model.md name of the parameter.
+        name: &'static str,
+        /// The offending value.
+        value: f64,
+        /// Smallest allowed value.
+        min: f64,
+        /// Largest allowed value.
+        max: f64,
+    },
     /// `Jx Jz <= Jxz^2`: the inertia matrix is not positive definite.
     #[error("inertia is not positive definite: Jx*Jz = {} <= Jxz^2 = {}", Num(.jx * .jz), Num(.jxz * .jxz))]
     InertiaNotPositiveDefinite {

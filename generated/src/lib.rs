@@ -39,6 +39,7 @@ pub use nalgebra;
 
 pub mod discrete;
 pub mod display;
+pub mod entries;
 pub mod error;
 pub mod math;
 pub mod model;
@@ -46,6 +47,7 @@ pub mod params;
 pub mod step;
 
 pub use display::{Num, NumList};
+pub use entries::{Constraint, Sample};
 pub use error::{BatchLengthError, InputError, ParamError};
 pub use model::{
     BATCH_LANES, DynamicsModel, QUATERNION_NORM_TOLERANCE, Quadrotor, QuadrotorQuat, RigidBody,

@@ -1,8 +1,11 @@
 //! What is hand-written about the parameter sets: the physical rules that
-//! validate them, derived constants, and the [`ParameterSet`] trait. The
-//! structs themselves (named fields, `Default`, `to_array`, `from_array`,
-//! `get`, `set`, `NAMES`, `UNITS`) are generated from the IR.
+//! relate several parameters, derived constants, and the [`ParameterSet`]
+//! trait. The structs themselves (named fields, `Default`, `to_array`,
+//! `from_array`, `get`, `set`, `NAMES`, `UNITS`, `CONSTRAINTS`, `SAMPLES`,
+//! and `check_entries`, which enforces each parameter's declared constraint)
+//! are generated from the IR.
 
+use crate::entries::{Constraint, Sample};
 use crate::error::ParamError;
 use crate::{QuadrotorParams, RigidBodyParams};
 
@@ -15,6 +18,10 @@ pub trait ParameterSet: Copy + Default + PartialEq + core::fmt::Debug {
     const NAMES: &'static [&'static str];
     /// SI unit of each parameter, in array order.
     const UNITS: &'static [&'static str];
+    /// What the value of each parameter must obey, in array order.
+    const CONSTRAINTS: &'static [Constraint];
+    /// The range tests and sweeps draw each parameter from, in array order.
+    const SAMPLES: &'static [Sample];
     /// Value of the parameter called `name`, if there is one.
     fn get(&self, name: &str) -> Option<f64>;
     /// Sets the parameter called `name` ([`ParamError::UnknownName`] if none).
@@ -31,6 +38,8 @@ macro_rules! parameter_set {
             const MODEL: &'static str = $model;
             const NAMES: &'static [&'static str] = &<$name>::NAMES;
             const UNITS: &'static [&'static str] = &<$name>::UNITS;
+            const CONSTRAINTS: &'static [Constraint] = &<$name>::CONSTRAINTS;
+            const SAMPLES: &'static [Sample] = &<$name>::SAMPLES;
 
             fn get(&self, name: &str) -> Option<f64> {
                 <$name>::get(self, name)
@@ -50,46 +59,9 @@ macro_rules! parameter_set {
 parameter_set!(RigidBodyParams, "rigid_body");
 parameter_set!(QuadrotorParams, "quadrotor");
 
-/// `Err(NotFinite)` for the first parameter that is NaN or infinite.
-fn check_finite(first_non_finite: Option<(&'static str, f64)>) -> Result<(), ParamError> {
-    match first_non_finite {
-        Some((name, value)) => Err(ParamError::NotFinite { name, value }),
-        None => Ok(()),
-    }
-}
-
-/// `Err(NotPositive)` unless `value > 0`.
-fn positive(name: &'static str, value: f64) -> Result<(), ParamError> {
-    if value > 0.0 {
-        Ok(())
-    } else {
-        Err(ParamError::NotPositive { name, value })
-    }
-}
-
-/// `Err(Negative)` unless `value >= 0`.
-fn non_negative(name: &'static str, value: f64) -> Result<(), ParamError> {
-    if value >= 0.0 {
-        Ok(())
-    } else {
-        Err(ParamError::Negative { name, value })
-    }
-}
-
-/// Mass, gravity and a positive definite inertia matrix: what both models need.
-fn validate_rigid_body(
-    m: f64,
-    g: f64,
-    jx: f64,
-    jy: f64,
-    jz: f64,
-    jxz: f64,
-) -> Result<(), ParamError> {
-    positive("m", m)?;
-    positive("g", g)?;
-    positive("Jx", jx)?;
-    positive("Jy", jy)?;
-    positive("Jz", jz)?;
+/// `J = [[Jx, 0, -Jxz], [0, Jy, 0], [-Jxz, 0, Jz]]` positive definite, given
+/// `Jx, Jy, Jz > 0` (checked on their own before).
+fn inertia_positive_definite(jx: f64, jz: f64, jxz: f64) -> Result<(), ParamError> {
     // With Jx, Jy, Jz > 0, J is positive definite exactly when its x-z block is.
     // When both products overflow, `inf - inf` is NaN, which passes no `<=`
     // test: decide with the scaled form `Jz - Jxz (Jxz / Jx)` (no overflow).
@@ -106,29 +78,33 @@ fn validate_rigid_body(
 }
 
 impl RigidBodyParams {
-    /// Checks that the parameters are physical: all finite, `m`, `g` positive,
-    /// `J` positive definite (`Jx, Jy, Jz > 0`, `Jx Jz > Jxz^2`).
+    /// Checks that the parameters are physical: each on its own as the
+    /// derivation declares it ([`Self::check_entries`]: finite, `m`, `g`,
+    /// `Jx`, `Jy`, `Jz` positive), then `J` positive definite
+    /// (`Jx Jz > Jxz^2`).
+    ///
+    /// # Errors
+    ///
+    /// The first rule broken, naming the parameters.
     pub fn validate(&self) -> Result<(), ParamError> {
-        check_finite(self.first_non_finite())?;
-        validate_rigid_body(self.m, self.g, self.jx, self.jy, self.jz, self.jxz)
+        self.check_entries()?;
+        inertia_positive_definite(self.jx, self.jz, self.jxz)
     }
 }
 
 impl QuadrotorParams {
-    /// Checks that the parameters are physical: all finite; `m`, `g`, `l`, `D`,
-    /// `rho`, `CT0` positive; `J` positive definite; `Jp`, `CQ0`, `Kc` not
-    /// negative; `l > D` (otherwise neighbouring rotor discs overlap); and a
-    /// hover rotor speed that is a positive finite `f64`.
+    /// Checks that the parameters are physical: each on its own as the
+    /// derivation declares it ([`Self::check_entries`], `CONSTRAINTS`), then
+    /// the rules that relate several: `J` positive definite; `l > D`
+    /// (otherwise neighbouring rotor discs overlap); and a hover rotor speed
+    /// that is a positive finite `f64`.
+    ///
+    /// # Errors
+    ///
+    /// The first rule broken, naming the parameters.
     pub fn validate(&self) -> Result<(), ParamError> {
-        check_finite(self.first_non_finite())?;
-        validate_rigid_body(self.m, self.g, self.jx, self.jy, self.jz, self.jxz)?;
-        non_negative("Jp", self.jp)?;
-        positive("l", self.l)?;
-        positive("D", self.d)?;
-        positive("rho", self.rho)?;
-        positive("CT0", self.ct0)?;
-        non_negative("CQ0", self.cq0)?;
-        non_negative("Kc", self.kc)?;
+        self.check_entries()?;
+        inertia_positive_definite(self.jx, self.jz, self.jxz)?;
         if self.l <= self.d {
             return Err(ParamError::RotorsOverlap {
                 l: self.l,

@@ -121,8 +121,57 @@ impl VectorKind {
     }
 }
 
+/// What the value of a vector entry must obey (the IR's `constraints`).
+#[derive(Clone, Copy, Debug, PartialEq, Deserialize)]
+#[serde(rename_all = "snake_case", deny_unknown_fields)]
+pub enum Constraint {
+    /// `value > 0`.
+    Positive,
+    /// `value >= 0`.
+    NonNegative,
+    /// Any finite value.
+    Free,
+    /// `min <= value <= max`.
+    Range([f64; 2]),
+}
+
+impl Constraint {
+    /// Whether `value` obeys the constraint (NaN obeys none but `Free`'s
+    /// finiteness is the caller's to check).
+    #[must_use]
+    pub fn admits(self, value: f64) -> bool {
+        match self {
+            Constraint::Positive => value > 0.0,
+            Constraint::NonNegative => value >= 0.0,
+            Constraint::Free => !value.is_nan(),
+            Constraint::Range([min, max]) => min <= value && value <= max,
+        }
+    }
+}
+
+/// The range tests and sweeps draw a vector entry from (the IR's `samples`).
+#[derive(Clone, Copy, Debug, PartialEq, Deserialize)]
+#[serde(rename_all = "snake_case", deny_unknown_fields)]
+pub enum Sample {
+    /// Uniform in `[min, max]`.
+    Uniform([f64; 2]),
+    /// Uniform in `log(value)` over `[min, max]`, `0 < min`.
+    LogUniform([f64; 2]),
+}
+
+impl Sample {
+    /// `[min, max]`.
+    #[must_use]
+    pub fn bounds(self) -> [f64; 2] {
+        match self {
+            Sample::Uniform(bounds) | Sample::LogUniform(bounds) => bounds,
+        }
+    }
+}
+
 /// A named vector of the model: the labels, units and docs of its entries,
-/// and for parameters their defaults.
+/// the constraint and sampling range of each, and for parameters their
+/// defaults.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Vector {
     pub(crate) name: String,
@@ -132,6 +181,8 @@ pub struct Vector {
     pub(crate) units: Vec<String>,
     pub(crate) entry_docs: Vec<String>,
     pub(crate) defaults: Option<Vec<f64>>,
+    pub(crate) constraints: Vec<Constraint>,
+    pub(crate) samples: Vec<Sample>,
 }
 
 impl Vector {
@@ -187,6 +238,18 @@ impl Vector {
     #[must_use]
     pub fn defaults(&self) -> Option<&[f64]> {
         self.defaults.as_deref()
+    }
+
+    /// The constraint of each entry.
+    #[must_use]
+    pub fn constraints(&self) -> &[Constraint] {
+        &self.constraints
+    }
+
+    /// The sampling range of each entry, inside its constraint.
+    #[must_use]
+    pub fn samples(&self) -> &[Sample] {
+        &self.samples
     }
 }
 
@@ -768,6 +831,8 @@ pub(crate) struct RawVector {
     pub(crate) entry_docs: Vec<String>,
     #[serde(default)]
     pub(crate) defaults: Option<Vec<f64>>,
+    pub(crate) constraints: Vec<Constraint>,
+    pub(crate) samples: Vec<Sample>,
 }
 
 /// [`Constant`] as spelled in JSON.

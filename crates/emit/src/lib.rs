@@ -18,7 +18,8 @@
 //!   "format": "dronegen-ir", "version": 2, "generator": "example",
 //!   "casadi_version": "3.8.2", "model": "example", "doc": ["An example."],
 //!   "vectors": [{"name": "input", "doc": "the input", "kind": "per_call",
-//!                "labels": ["a"], "units": ["m"], "entry_docs": ["The length."]}],
+//!                "labels": ["a"], "units": ["m"], "entry_docs": ["The length."],
+//!                "constraints": ["positive"], "samples": [{"uniform": [0.1, 10.0]}]}],
 //!   "constants": [],
 //!   "functions": [{
 //!     "name": "double", "doc": ["Twice x."],
@@ -77,7 +78,7 @@ pub use error::{EmitError, ErrorKind, Location};
 pub use eval::evaluate;
 pub use ir::Ir;
 pub use rust::Optimization;
-pub use typed::{UnknownParameterError, parameter_struct_name};
+pub use typed::{ParameterTypes, parameter_struct_name};
 
 /// How [`emit_with`] writes a file.
 #[derive(Clone, Debug, PartialEq, Eq)]
@@ -95,9 +96,10 @@ pub struct EmitOptions {
     /// line not starting with `//` gets `// ` put in front. Empty for none.
     /// Default: one line naming the IR file and `make generate`.
     pub header: String,
-    /// The error the parameter structs' `set` returns for an unknown name;
-    /// without one, `set` is not generated (`get_mut` is).
-    pub unknown_parameter: Option<UnknownParameterError>,
+    /// The hand-written types of the parameter API (error, constraint,
+    /// sampling range); without them, `set`, `check_entries`, `CONSTRAINTS`
+    /// and `SAMPLES` are not generated (`get_mut` is).
+    pub parameter_types: Option<ParameterTypes>,
     /// How much of the optimizing middle end runs. Default: all of it.
     pub optimization: Optimization,
 }
@@ -112,7 +114,7 @@ impl Default for EmitOptions {
         EmitOptions {
             math_path: "crate::math".to_owned(),
             header: DEFAULT_HEADER.to_owned(),
-            unknown_parameter: None,
+            parameter_types: None,
             optimization: Optimization::default(),
         }
     }
@@ -210,7 +212,7 @@ pub fn emit_with(ir: &Ir, options: &EmitOptions) -> Result<String, EmitError> {
     let mut literals = Vec::new();
     tokens.extend(typed::typed_layer(
         ir,
-        options.unknown_parameter.as_ref(),
+        options.parameter_types.as_ref(),
         &mut typed::Literals {
             file,
             bits: &mut literals,

@@ -11,17 +11,55 @@ use proc_macro2::{Literal, TokenStream};
 use quote::{format_ident, quote};
 
 use crate::error::EmitError;
-use crate::ir::{Constant, Function, Ir, Vector, VectorKind};
+use crate::ir::{Constant, Constraint, Function, Ir, Sample, Vector, VectorKind};
 use crate::literal;
 use crate::rust::doc_attrs;
 
-/// The error the generated `set` returns for an unknown parameter name.
+/// The hand-written types the generated parameter API names, as paths the
+/// generated code sees (`crate::ParamError`, ...).
 #[derive(Clone, Debug, PartialEq, Eq)]
-pub struct UnknownParameterError {
-    /// The error type, as the generated code sees it (`crate::ParamError`).
+pub struct ParameterTypes {
+    /// The error type of `set` and `check_entries` (`crate::ParamError`).
     pub error_type: String,
-    /// An expression of that type (`crate::ParamError::UnknownName`).
-    pub value: String,
+    /// The value `set` returns for an unknown name (`crate::ParamError::UnknownName`).
+    pub unknown_name: String,
+    /// The constraint type (`crate::Constraint`): an enum with the variants
+    /// `Positive`, `NonNegative`, `Free` and `Range { min: f64, max: f64 }`,
+    /// and a method `check(self, name: &'static str, value: f64) ->
+    /// Result<(), error_type>` that refuses a value that is not finite or
+    /// breaks the constraint.
+    pub constraint_type: String,
+    /// The sampling-range type (`crate::Sample`): an enum with the variants
+    /// `Uniform { min: f64, max: f64 }` and `LogUniform { min: f64, max: f64 }`.
+    pub sample_type: String,
+}
+
+/// [`ParameterTypes`] parsed into the generated code's syntax.
+struct ParsedTypes {
+    error_type: syn::Type,
+    unknown_name: syn::Expr,
+    constraint_type: syn::Path,
+    sample_type: syn::Path,
+}
+
+impl ParsedTypes {
+    fn parse(file: &str, types: &ParameterTypes) -> Result<Self, EmitError> {
+        fn parse<T: syn::parse::Parse>(file: &str, what: &str, text: &str) -> Result<T, EmitError> {
+            syn::parse_str(text).map_err(|e| {
+                EmitError::new(
+                    crate::Location::file(file),
+                    crate::ErrorKind::Options,
+                    format!("parameter {what} `{text}` does not parse: {e}"),
+                )
+            })
+        }
+        Ok(ParsedTypes {
+            error_type: parse(file, "error type", &types.error_type)?,
+            unknown_name: parse(file, "unknown-name value", &types.unknown_name)?,
+            constraint_type: parse(file, "constraint type", &types.constraint_type)?,
+            sample_type: parse(file, "sample type", &types.sample_type)?,
+        })
+    }
 }
 
 /// `rigid_body` -> `RigidBody`.
@@ -68,9 +106,12 @@ fn lex(file: &str, text: &str) -> Result<TokenStream, EmitError> {
 /// Every item of the typed layer of `ir`.
 pub(crate) fn typed_layer(
     ir: &Ir,
-    unknown: Option<&UnknownParameterError>,
+    types: Option<&ParameterTypes>,
     literals: &mut Literals<'_>,
 ) -> Result<TokenStream, EmitError> {
+    let types = types
+        .map(|t| ParsedTypes::parse(ir.file(), t))
+        .transpose()?;
     let mut tokens = TokenStream::new();
     for vector in ir.vectors() {
         let tables: Vec<&Constant> = ir
@@ -78,11 +119,11 @@ pub(crate) fn typed_layer(
             .iter()
             .filter(|c| c.vector() == vector.name())
             .collect();
-        tokens.extend(vector_module(vector, &tables, literals)?);
+        tokens.extend(vector_module(vector, &tables, types.as_ref(), literals)?);
     }
     for vector in ir.vectors() {
         if vector.kind() == VectorKind::Parameter {
-            tokens.extend(parameter_struct(ir, vector, unknown, literals)?);
+            tokens.extend(parameter_struct(ir, vector, types.as_ref(), literals)?);
         }
     }
     for function in ir.functions() {
@@ -94,6 +135,7 @@ pub(crate) fn typed_layer(
 fn vector_module(
     vector: &Vector,
     tables: &[&Constant],
+    types: Option<&ParsedTypes>,
     literals: &mut Literals<'_>,
 ) -> Result<TokenStream, EmitError> {
     let module = format_ident!("{}", vector.name());
@@ -142,6 +184,10 @@ fn vector_module(
         }
         None => quote!(),
     };
+    let entry_rules = match types {
+        Some(types) => entry_rules(vector, types, literals)?,
+        None => quote!(),
+    };
     Ok(quote! {
         #module_doc
         pub mod #module {
@@ -155,8 +201,47 @@ fn vector_module(
             /// One line describing each entry, in order.
             pub const DOCS: [&str; LEN] = [#(#docs),*];
             #defaults
+            #entry_rules
             #(#table_items)*
         }
+    })
+}
+
+/// `CONSTRAINTS` and `SAMPLES` of a vector's module, in the hand-written types.
+fn entry_rules(
+    vector: &Vector,
+    types: &ParsedTypes,
+    literals: &mut Literals<'_>,
+) -> Result<TokenStream, EmitError> {
+    let constraint_type = &types.constraint_type;
+    let sample_type = &types.sample_type;
+    let mut constraints = Vec::with_capacity(vector.len());
+    for constraint in vector.constraints() {
+        constraints.push(match *constraint {
+            Constraint::Positive => quote!(#constraint_type::Positive),
+            Constraint::NonNegative => quote!(#constraint_type::NonNegative),
+            Constraint::Free => quote!(#constraint_type::Free),
+            Constraint::Range([min, max]) => {
+                let (min, max) = (literals.float(min)?, literals.float(max)?);
+                quote!(#constraint_type::Range { min: #min, max: #max })
+            }
+        });
+    }
+    let mut samples = Vec::with_capacity(vector.len());
+    for sample in vector.samples() {
+        let [min, max] = sample.bounds();
+        let (min, max) = (literals.float(min)?, literals.float(max)?);
+        samples.push(match sample {
+            Sample::Uniform(_) => quote!(#sample_type::Uniform { min: #min, max: #max }),
+            Sample::LogUniform(_) => quote!(#sample_type::LogUniform { min: #min, max: #max }),
+        });
+    }
+    Ok(quote! {
+        /// What the value of each entry must obey, in order.
+        pub const CONSTRAINTS: [#constraint_type; LEN] = [#(#constraints),*];
+        /// The range tests and sweeps draw each entry from, in order; every
+        /// point of it obeys the entry's constraint.
+        pub const SAMPLES: [#sample_type; LEN] = [#(#samples),*];
     })
 }
 
@@ -195,7 +280,7 @@ fn constant_table(table: &Constant, literals: &mut Literals<'_>) -> Result<Token
 fn parameter_struct(
     ir: &Ir,
     vector: &Vector,
-    unknown: Option<&UnknownParameterError>,
+    types: Option<&ParsedTypes>,
     literals: &mut Literals<'_>,
 ) -> Result<TokenStream, EmitError> {
     let name = format_ident!("{}", parameter_struct_name(ir, vector));
@@ -229,42 +314,50 @@ fn parameter_struct(
         String::new(),
         "`Default` is the derivation's default of each parameter.".to_owned(),
     ]);
-    let set = match unknown {
-        Some(error) => {
-            let error_type: syn::Type = syn::parse_str(&error.error_type).map_err(|e| {
-                EmitError::new(
-                    crate::Location::file(ir.file()),
-                    crate::ErrorKind::Options,
-                    format!(
-                        "unknown-parameter error type `{}` is not a Rust type: {e}",
-                        error.error_type
-                    ),
-                )
-            })?;
-            let value: syn::Expr = syn::parse_str(&error.value).map_err(|e| {
-                EmitError::new(
-                    crate::Location::file(ir.file()),
-                    crate::ErrorKind::Options,
-                    format!(
-                        "unknown-parameter error value `{}` is not a Rust expression: {e}",
-                        error.value
-                    ),
-                )
-            })?;
-            quote! {
-                /// Sets the parameter called `name`; an error if there is none. The
-                /// value is not checked here.
-                ///
-                /// # Errors
-                ///
-                #[doc = concat!(" `", stringify!(#value), "` for a name not in `NAMES`.")]
-                pub fn set(&mut self, name: &str, value: f64) -> Result<(), #error_type> {
-                    let slot = self.get_mut(name).ok_or(#value)?;
-                    *slot = value;
-                    Ok(())
-                }
+    let checked = match types {
+        Some(ParsedTypes {
+            error_type,
+            unknown_name,
+            constraint_type,
+            sample_type,
+        }) => quote! {
+            /// What the value of each parameter must obey, in array order.
+            pub const CONSTRAINTS: [#constraint_type; #module::LEN] = #module::CONSTRAINTS;
+            /// The range tests and sweeps draw each parameter from, in array
+            /// order; every point of it obeys the constraint.
+            pub const SAMPLES: [#sample_type; #module::LEN] = #module::SAMPLES;
+
+            /// Sets the parameter called `name`; an error if there is none. The
+            /// value is not checked here.
+            ///
+            /// # Errors
+            ///
+            #[doc = concat!(" `", stringify!(#unknown_name), "` for a name not in `NAMES`.")]
+            pub fn set(&mut self, name: &str, value: f64) -> Result<(), #error_type> {
+                let slot = self.get_mut(name).ok_or(#unknown_name)?;
+                *slot = value;
+                Ok(())
             }
-        }
+
+            /// Checks each parameter on its own, in array order, against its
+            /// declared constraint (`CONSTRAINTS`): finite, and positive,
+            /// non-negative or in its range. Rules that relate several
+            /// parameters are the hand-written `validate`'s.
+            ///
+            /// # Errors
+            ///
+            /// The first parameter that is not finite or breaks its constraint.
+            pub fn check_entries(&self) -> Result<(), #error_type> {
+                for ((name, value), constraint) in Self::NAMES
+                    .into_iter()
+                    .zip(self.to_array())
+                    .zip(Self::CONSTRAINTS)
+                {
+                    constraint.check(name, value)?;
+                }
+                Ok(())
+            }
+        },
         None => quote!(),
     };
     let indices = labels
@@ -326,7 +419,7 @@ fn parameter_struct(
                 }
             }
 
-            #set
+            #checked
 
             /// The first parameter, in array order, that is NaN or infinite, with its value.
             #[must_use]

@@ -8,8 +8,8 @@ use std::collections::{BTreeMap, BTreeSet};
 
 use crate::error::{EmitError, ErrorKind, Location};
 use crate::ir::{
-    Constant, Function, Input, Instruction, Ir, MAX_OUTPUT_LEN, Op, OpCounts, Output, RawConstant,
-    RawError, RawFunction, RawIr, RawOutput, RawVector, Vector, VectorKind,
+    Constant, Constraint, Function, Input, Instruction, Ir, MAX_OUTPUT_LEN, Op, OpCounts, Output,
+    RawConstant, RawError, RawFunction, RawIr, RawOutput, RawVector, Sample, Vector, VectorKind,
 };
 
 /// Rust's strict and reserved keywords (edition 2024, so `gen` too): none
@@ -24,7 +24,15 @@ const KEYWORDS: &[&str] = &[
 
 /// Names the typed layer generates inside each vector's module, which no
 /// index constant or table may take.
-pub(crate) const VECTOR_MODULE_ITEMS: &[&str] = &["LEN", "LABELS", "UNITS", "DOCS", "DEFAULTS"];
+pub(crate) const VECTOR_MODULE_ITEMS: &[&str] = &[
+    "LEN",
+    "LABELS",
+    "UNITS",
+    "DOCS",
+    "DEFAULTS",
+    "CONSTRAINTS",
+    "SAMPLES",
+];
 
 /// Why `name` is not a plain (ASCII, non-raw) Rust identifier, if it is not.
 pub(crate) fn identifier_problem(name: &str) -> Option<&'static str> {
@@ -171,6 +179,8 @@ fn check_vector(check: &Checker<'_>, raw: RawVector) -> Result<Vector, EmitError
     for (what, found) in [
         ("units", raw.units.len()),
         ("entry_docs", raw.entry_docs.len()),
+        ("constraints", raw.constraints.len()),
+        ("samples", raw.samples.len()),
     ] {
         if found != len {
             return Err(shape_error(
@@ -238,6 +248,15 @@ fn check_vector(check: &Checker<'_>, raw: RawVector) -> Result<Vector, EmitError
         }
         _ => {}
     }
+    for (index, label) in raw.labels.iter().enumerate() {
+        let location = || at().item(format!("entry `{label}`"));
+        check_entry(
+            location,
+            raw.constraints[index],
+            raw.samples[index],
+            raw.defaults.as_ref().map(|d| d[index]),
+        )?;
+    }
     Ok(Vector {
         name: raw.name,
         doc: raw.doc,
@@ -246,7 +265,63 @@ fn check_vector(check: &Checker<'_>, raw: RawVector) -> Result<Vector, EmitError
         units: raw.units,
         entry_docs: raw.entry_docs,
         defaults: raw.defaults,
+        constraints: raw.constraints,
+        samples: raw.samples,
     })
+}
+
+/// An entry's constraint is well formed, its sampling range a finite,
+/// non-empty interval inside the constraint, and its default obeys it.
+fn check_entry(
+    location: impl Fn() -> Location,
+    constraint: Constraint,
+    sample: Sample,
+    default: Option<f64>,
+) -> Result<(), EmitError> {
+    let fail = |message: String| Err(EmitError::new(location(), ErrorKind::Vector, message));
+    if let Constraint::Range([min, max]) = constraint {
+        if !(min.is_finite() && max.is_finite() && min < max) {
+            return fail(format!(
+                "constraint range [{min}, {max}] is not a finite interval with min < max"
+            ));
+        }
+    }
+    let [low, high] = sample.bounds();
+    if !(low.is_finite() && high.is_finite() && low < high) {
+        return fail(format!(
+            "sampling range [{low}, {high}] is not a finite interval with min < max"
+        ));
+    }
+    if matches!(sample, Sample::LogUniform(_)) && low <= 0.0 {
+        return fail(format!(
+            "log_uniform sampling range [{low}, {high}] must start above 0"
+        ));
+    }
+    if !(constraint.admits(low) && constraint.admits(high)) {
+        return fail(format!(
+            "sampling range [{low}, {high}] leaves the constraint {}",
+            constraint_text(constraint)
+        ));
+    }
+    if let Some(value) = default {
+        if !(value.is_finite() && constraint.admits(value)) {
+            return fail(format!(
+                "default {value} breaks the constraint {}",
+                constraint_text(constraint)
+            ));
+        }
+    }
+    Ok(())
+}
+
+/// The IR spelling of a constraint, for messages.
+fn constraint_text(constraint: Constraint) -> String {
+    match constraint {
+        Constraint::Positive => "`positive`".to_owned(),
+        Constraint::NonNegative => "`non_negative`".to_owned(),
+        Constraint::Free => "`free`".to_owned(),
+        Constraint::Range([min, max]) => format!("`range` [{min}, {max}]"),
+    }
 }
 
 fn check_constants(

@@ -312,7 +312,7 @@ fn options_set_the_math_path_and_the_header() {
     let options = EmitOptions {
         math_path: "super::libm_shim".to_owned(),
         header: "// first line for {model}\nsecond line from {file}".to_owned(),
-        unknown_parameter: None,
+        parameter_types: None,
         optimization: dronegen_emit::Optimization::Full,
     };
     let code = dronegen_emit::emit_with(&example_ir(), &options).unwrap();

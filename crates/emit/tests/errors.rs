@@ -465,6 +465,8 @@ fn empty_inputs_and_outputs() {
         vector["units"] = json!([]);
         vector["entry_docs"] = json!([]);
         vector["defaults"] = json!([]);
+        vector["constraints"] = json!([]);
+        vector["samples"] = json!([]);
     });
     assert!(error.kind() == ErrorKind::Shape);
     assert_eq!(

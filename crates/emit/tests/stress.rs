@@ -80,6 +80,8 @@ impl Builder {
                     "labels": labels,
                     "units": vec!["-"; len],
                     "entry_docs": vec!["An entry."; len],
+                    "constraints": vec!["free"; len],
+                    "samples": vec![json!({"uniform": [-1.0, 1.0]}); len],
                 });
                 if parameter {
                     vector["defaults"] = json!(vec![0.75; len]);

@@ -101,6 +101,8 @@ fn model(outputs: &[Output]) -> dronegen_emit::Ir {
         let mut v = json!({
             "name": name, "doc": name, "kind": kind, "labels": labels,
             "units": vec!["-"; labels.len()], "entry_docs": labels,
+            "constraints": vec!["free"; labels.len()],
+            "samples": vec![json!({"uniform": [-1.0, 1.0]}); labels.len()],
         });
         if kind == "parameter" {
             v["defaults"] = json!(vec![1.0; labels.len()]);
@@ -357,7 +359,10 @@ fn program_ir(program: &Program, wrapped: Option<usize>) -> dronegen_emit::Ir {
         "model": "random", "doc": ["Random."],
         "vectors": [{"name": "state", "doc": "x", "kind": "per_call",
                      "labels": ["u", "v", "w", "phi"], "units": ["-", "-", "-", "-"],
-                     "entry_docs": ["u", "v", "w", "phi"]}],
+                     "entry_docs": ["u", "v", "w", "phi"],
+                     "constraints": ["free", "free", "free", "free"],
+                     "samples": [{"uniform": [-1.0, 1.0]}, {"uniform": [-1.0, 1.0]},
+                                 {"uniform": [-1.0, 1.0]}, {"uniform": [-1.0, 1.0]}]}],
         "constants": [],
         "functions": [{
             "name": "f", "doc": ["Random."],

@@ -34,9 +34,12 @@ fn ir(instructions: &[String], roots: &[usize]) -> Ir {
   "model": "m", "doc": ["A model."],
   "vectors": [
     {{"name": "x", "doc": "x", "kind": "per_call", "labels": ["a", "b", "c"],
-      "units": ["-", "-", "-"], "entry_docs": ["a", "b", "c"]}},
+      "units": ["-", "-", "-"], "entry_docs": ["a", "b", "c"],
+      "constraints": ["free", "free", "free"],
+      "samples": [{{"uniform": [-1.0, 1.0]}}, {{"uniform": [-1.0, 1.0]}}, {{"uniform": [-1.0, 1.0]}}]}},
     {{"name": "k", "doc": "k", "kind": "parameter", "labels": ["s1"],
-      "units": ["-"], "entry_docs": ["s1"], "defaults": [1.0]}}
+      "units": ["-"], "entry_docs": ["s1"], "defaults": [1.0],
+      "constraints": ["free"], "samples": [{{"uniform": [-1.0, 1.0]}}]}}
   ],
   "constants": [],
   "functions": [{{
