@@ -1,6 +1,6 @@
 # dronegen: the front door.
 #   make            regenerate the IR, build, print the hover linearization, run hover-recovery
-#   make test       every check CI runs (format, lints, Rust and Python tests, IR freshness, no_std build, docs)
+#   make test       every check CI runs (format, lints, Rust and Python tests, IR freshness, no_std build, docs), all to the end, then the list of what failed
 #   make generate   re-derive the model (CasADi) into generated/ir/*.json and crates/bench/casadi/*.{c,h}, crates/bench/wrenfold/*.rs
 #   make snapshots  after a model edit: re-derive if stale, accept the snapshots (symbolic view, generated Rust), print what moved
 #   make bench      criterion benchmarks of the generated code against its anchors (CasADi C, wrenfold, AD, finite differences), one table
@@ -58,29 +58,43 @@ demo: build
 		--out $(OUT)/hover-recovery.csv --plot $(OUT)/hover-recovery.svg
 	@echo "wrote $(OUT)/hover-recovery.csv and $(OUT)/hover-recovery.svg"
 
-test: lint test-rust nostd docs test-python check-ir
+# Every stage runs to the end, whatever failed before it (`make -k`; the Rust
+# tests with `--no-fail-fast`, pytest always runs all), each logged to
+# $(TEST_LOGS)/STAGE.log; then one list of what failed: the stages, the
+# cargo test targets, the Rust tests and the Python tests.
+TEST_STAGES := lint test-rust nostd docs test-python check-ir
+TEST_LOGS := $(OUT)/test-logs
+
+test: venv
+	@rm -rf $(TEST_LOGS) && mkdir -p $(TEST_LOGS)
+	@status=0; $(MAKE) -k --no-print-directory -o $(VENV)/.installed $(TEST_STAGES) || status=$$?; \
+	  $(PYTHON) tests/failures.py $(TEST_LOGS) $(TEST_STAGES); exit $$status
+
+# One stage: its commands' output to the terminal and to $(TEST_LOGS)/STAGE.log,
+# and STAGE.failed beside it when a command fails.
+logged = mkdir -p $(TEST_LOGS) && rm -f $(TEST_LOGS)/$(1).failed && \
+	{ { $(2); } 2>&1 | tee $(TEST_LOGS)/$(1).log || { touch $(TEST_LOGS)/$(1).failed; exit 1; }; }
 
 lint:
-	$(CARGO) fmt --all --check
-	$(CARGO) clippy --workspace --all-targets -- -D warnings
+	@$(call logged,lint,s=0; $(CARGO) fmt --all --check || s=1; $(CARGO) clippy --workspace --all-targets -- -D warnings || s=1; exit $$s)
 
 test-rust:
-	CI=true $(CARGO) test --workspace
+	@$(call logged,test-rust,CI=true $(CARGO) test --workspace --no-fail-fast)
 
 nostd:
-	$(CARGO) build -p drone-dynamics --no-default-features --features libm
+	@$(call logged,nostd,$(CARGO) build -p drone-dynamics --no-default-features --features libm)
 
 docs:
-	RUSTDOCFLAGS="-D warnings" $(CARGO) doc --workspace --no-deps
+	@$(call logged,docs,RUSTDOCFLAGS="-D warnings" $(CARGO) doc --workspace --no-deps)
 
 test-python: venv
-	$(PY) -m pytest -q codegen/tests
+	@$(call logged,test-python,$(PY) -m pytest -q -rf codegen/tests)
 
 # The committed IR (and CasADi's C of the benchmark anchor) must be what the derivation emits today.
 check-ir: venv
-	$(PY) codegen/export.py --check generated/ir
-	$(PY) codegen/export_c.py --check crates/bench/casadi
-	$(PY) codegen/export_wrenfold.py --check crates/bench/wrenfold
+	@$(call logged,check-ir,s=0; $(PY) codegen/export.py --check generated/ir || s=1; \
+	  $(PY) codegen/export_c.py --check crates/bench/casadi || s=1; \
+	  $(PY) codegen/export_wrenfold.py --check crates/bench/wrenfold || s=1; exit $$s)
 
 # The README's figure, drawn by the CLI (crates/cli/tests/flight.rs checks it is fresh).
 figures:

@@ -6,27 +6,51 @@
 //! - [`quadrotor`], [`quadrotor_quat`], [`rigid_body`], [`blocks`]: generated, one module per
 //!   IR file (`generated/ir/*.json`). Each holds the functions over
 //!   fixed-size arrays (matrices flat, column-major, like nalgebra's storage;
-//!   only structural non-zeros computed; no allocation, panic or `unsafe`),
-//!   and the typed layer the IR's metadata implies: a module per vector with
-//!   index constants, labels and units ([`state`], [`rotor`], [`wrench`]),
-//!   the parameter structs ([`QuadrotorParams`], [`RigidBodyParams`], with
-//!   `Default` = the derivation's default airframe) and shape constants.
+//!   only structural non-zeros computed; no allocation, panic or `unsafe`):
+//!   per function `F`, `prepare_F` (the parameter-only work), `F_prepared`
+//!   (the rest), `F_into` forms that write only the structural non-zeros,
+//!   and `F_lanes` (several calls at once). Beside them, the typed layer the
+//!   IR's metadata implies: a module per vector with its length, index
+//!   constants, `LABELS`, `UNITS`, `DOCS`, the declared `CONSTRAINTS` and
+//!   sampling ranges `SAMPLES` ([`state`], [`rotor`], [`wrench`]), the
+//!   parameter structs ([`QuadrotorParams`], [`RigidBodyParams`]: named
+//!   fields, `Default` = the derivation's default airframe, `NAMES`,
+//!   `to_array`/`from_array`, `get`/`set`, `check_entries`) and shape
+//!   constants per output (`JACOBIANS_A_LEN`, `DYNAMICS_OPS`, ...).
 //! - [`Quadrotor`], [`QuadrotorQuat`], [`RigidBody`]: validated parameters
 //!   plus the generated functions; what controllers hold. [`QuadrotorQuat`]
-//!   takes the quadrotor's parameters ([`QuadrotorParams`]); its state (13)
-//!   has a unit quaternion in place of the Euler angles, indexed by
+//!   takes the quadrotor's parameters ([`QuadrotorParams`]); its state has a
+//!   unit quaternion in place of the Euler angles, indexed by
 //!   [`quadrotor_quat::state`], and [`euler_to_quaternion`],
-//!   [`quaternion_to_euler`] convert between the two attitudes.
-//! - [`Quadrotor`], [`RigidBody`]: validated parameters plus the generated
-//!   functions; what controllers hold. Each has a discrete-time RK4 step with
-//!   its exact Jacobians `F = d x_next / dx`, `G = d x_next / du`
+//!   [`quaternion_to_euler`] convert between the two attitudes. Each model
+//!   type has a discrete-time RK4 step with its exact Jacobians
+//!   `F = d x_next / dx`, `G = d x_next / du`
 //!   ([`Quadrotor::step_and_jacobians`], the [`DiscreteModel`] trait),
-//!   composed from the generated functions by the chain rule ([`discrete`]).
-//!   functions; what controllers hold. `dynamics_batch` evaluates many
-//!   states at once (sampling controllers), [`BATCH_LANES`] at a time
-//!   through the generated `dynamics_lanes`, bit for bit `dynamics` of each.
-//! - Hand-written: parameter validation (the physical rules), derived
-//!   constants ([`QuadrotorParams::hover_rotor_speed`]), the model types.
+//!   composed from the generated functions by the chain rule ([`discrete`]),
+//!   and `dynamics_batch`, which evaluates many states at once,
+//!   [`BATCH_LANES`] at a time through the generated `dynamics_lanes`, bit
+//!   for bit `dynamics` of each.
+//! - Hand-written: the rules that relate several parameters
+//!   ([`QuadrotorParams::validate`]; each parameter's own constraint is
+//!   declared in the derivation and checked by the generated
+//!   `check_entries`), derived constants
+//!   ([`QuadrotorParams::hover_rotor_speed`]), the model types, the errors.
+//!
+//! ```
+//! use drone_dynamics::{ParamError, Quadrotor, QuadrotorParams, state};
+//!
+//! let model = Quadrotor::new(QuadrotorParams::default())?; // validates, prepares once
+//! let trim = model.hover_trim();
+//! let (f, a, _b) = model.dynamics_and_jacobians(&trim.x, &trim.u);
+//! assert!(f.iter().all(|v| v.abs() < 1e-12));
+//! // flat column-major: a[row + state::LEN * col] = d f[row] / d x[col]
+//! assert!(a[state::U + state::LEN * state::THETA] < 0.0); // pitching nose up slows u
+//!
+//! let mut heavy = QuadrotorParams::default();
+//! heavy.set("m", -1.0)?;
+//! assert!(matches!(heavy.validate(), Err(ParamError::NotPositive { name: "m", .. })));
+//! # Ok::<(), ParamError>(())
+//! ```
 //!
 //! `#![no_std]` with `default-features = false, features = ["libm"]`.
 //! nalgebra is re-exported ([`nalgebra`]) so users need not match its version.
