@@ -106,3 +106,78 @@ impl Sample {
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn constraints_name_the_parameter_and_the_rule() {
+        assert_eq!(Constraint::Positive.check("m", 1.0), Ok(()));
+        assert_eq!(
+            Constraint::Positive.check("m", 0.0),
+            Err(ParamError::NotPositive {
+                name: "m",
+                value: 0.0
+            })
+        );
+        assert_eq!(Constraint::NonNegative.check("Kc", 0.0), Ok(()));
+        assert_eq!(
+            Constraint::NonNegative.check("Kc", -0.1),
+            Err(ParamError::Negative {
+                name: "Kc",
+                value: -0.1
+            })
+        );
+        assert_eq!(Constraint::Free.check("CT1", -5.0), Ok(()));
+        assert!(matches!(
+            Constraint::Free.check("CT1", f64::NAN),
+            Err(ParamError::NotFinite { name: "CT1", .. })
+        ));
+        let unit = Constraint::Range {
+            min: -1.0,
+            max: 1.0,
+        };
+        assert_eq!(unit.check("q_w", 1.0), Ok(()));
+        assert_eq!(
+            unit.check("q_w", 1.5),
+            Err(ParamError::OutOfRange {
+                name: "q_w",
+                value: 1.5,
+                min: -1.0,
+                max: 1.0
+            })
+        );
+        assert!(matches!(
+            Constraint::Positive.check("m", f64::INFINITY),
+            Err(ParamError::NotFinite { name: "m", .. })
+        ));
+    }
+
+    #[test]
+    fn samples_map_the_unit_interval_onto_the_range() {
+        let linear = Sample::Uniform {
+            min: -2.0,
+            max: 6.0,
+        };
+        assert_eq!(
+            [linear.at(0.0), linear.at(0.5), linear.at(1.0)],
+            [-2.0, 2.0, 6.0]
+        );
+        let log = Sample::LogUniform {
+            min: 1e-3,
+            max: 10.0,
+        };
+        // the ends and the geometric mean sqrt(1e-3 * 10) = 0.1 in the middle,
+        // to the rounding of exp(ln(.))
+        for (t, expected) in [(0.0, 1e-3), (0.5, 0.1), (1.0, 10.0)] {
+            let value = log.at(t);
+            assert!(
+                (value - expected).abs() <= 4.0 * f64::EPSILON * expected,
+                "{value} at {t}"
+            );
+            assert!((1e-3..=10.0).contains(&value));
+        }
+        assert_eq!(log.bounds(), (1e-3, 10.0));
+    }
+}

@@ -604,6 +604,73 @@ fn vectors_are_declared_and_typed() {
 }
 
 #[test]
+fn every_entry_declares_a_constraint_and_a_sampling_range() {
+    let (message, error) = broken(|v| {
+        v["vectors"][2]
+            .as_object_mut()
+            .map(|o| o.remove("constraints"));
+    });
+    assert_eq!(error.kind(), ErrorKind::Json);
+    assert_names(&message, &["missing field `constraints`"]);
+    let (message, error) = broken(|v| v["vectors"][0]["samples"] = json!([]));
+    assert_eq!(error.kind(), ErrorKind::Shape);
+    assert_names(
+        &message,
+        &["vector `argument`", "2 labels but 0 samples (one per label)"],
+    );
+    let (message, error) = broken(|v| v["vectors"][0]["constraints"][1] = json!("small"));
+    assert_eq!(error.kind(), ErrorKind::Json);
+    assert_names(&message, &["unknown variant `small`"]);
+}
+
+#[test]
+fn constraints_and_samples_must_agree() {
+    let cases: [(Edit, &[&str]); 6] = [
+        (
+            |v| v["vectors"][2]["defaults"] = json!([5.0]),
+            &[
+                "vector `inertia`, entry `z`",
+                "default 5 breaks the constraint `range` [1, 4]",
+            ],
+        ),
+        (
+            |v| v["vectors"][2]["constraints"] = json!([{"range": [4.0, 1.0]}]),
+            &[
+                "entry `z`",
+                "constraint range [4, 1] is not a finite interval",
+            ],
+        ),
+        (
+            |v| v["vectors"][1]["samples"][0] = json!({"uniform": [-1.0, 2.0]}),
+            &[
+                "vector `positive`, entry `p`",
+                "sampling range [-1, 2] leaves the constraint `positive`",
+            ],
+        ),
+        (
+            |v| v["vectors"][3]["samples"][0] = json!({"uniform": [-0.5, 3.0]}),
+            &["entry `r`", "leaves the constraint `non_negative`"],
+        ),
+        (
+            |v| v["vectors"][0]["samples"][0] = json!({"log_uniform": [0.0, 1.0]}),
+            &[
+                "entry `a`",
+                "log_uniform sampling range [0, 1] must start above 0",
+            ],
+        ),
+        (
+            |v| v["vectors"][0]["samples"][1] = json!({"uniform": [1.0, 1.0]}),
+            &["entry `b`", "sampling range [1, 1] is not a finite interval"],
+        ),
+    ];
+    for (edit, parts) in cases {
+        let (message, error) = broken(edit);
+        assert_eq!(error.kind(), ErrorKind::Vector, "{message}");
+        assert_names(&message, parts);
+    }
+}
+
+#[test]
 fn constpow_exponent_must_be_a_constant() {
     let ir = common::example_ir();
     let all_ops = ir.function("all_ops").unwrap();
