@@ -616,7 +616,10 @@ fn every_entry_declares_a_constraint_and_a_sampling_range() {
     assert_eq!(error.kind(), ErrorKind::Shape);
     assert_names(
         &message,
-        &["vector `argument`", "2 labels but 0 samples (one per label)"],
+        &[
+            "vector `argument`",
+            "2 labels but 0 samples (one per label)",
+        ],
     );
     let (message, error) = broken(|v| v["vectors"][0]["constraints"][1] = json!("small"));
     assert_eq!(error.kind(), ErrorKind::Json);
@@ -660,7 +663,10 @@ fn constraints_and_samples_must_agree() {
         ),
         (
             |v| v["vectors"][0]["samples"][1] = json!({"uniform": [1.0, 1.0]}),
-            &["entry `b`", "sampling range [1, 1] is not a finite interval"],
+            &[
+                "entry `b`",
+                "sampling range [1, 1] is not a finite interval",
+            ],
         ),
     ];
     for (edit, parts) in cases {
