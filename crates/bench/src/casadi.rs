@@ -106,12 +106,12 @@ macro_rules! entry_points {
 }
 
 entry_points! {
-    /// `quadrotor_dynamics(x[12], u[4], params[17]) -> (xdot[12])`.
+    /// `quadrotor_dynamics(x, u, params) -> (xdot)`, dense.
     QUADROTOR_DYNAMICS = "quadrotor_dynamics"
 }
 
 entry_points! {
-    /// `quadrotor_jacobians(x[12], u[4], params[17]) -> (A[12x12], B[12x4])`, sparse.
+    /// `quadrotor_jacobians(x, u, params) -> (A, B)`, sparse.
     QUADROTOR_JACOBIANS = "quadrotor_jacobians"
 }
 
