@@ -6,7 +6,9 @@ as wrenfold's generated Rust: the second benchmark anchor of `crates/bench`
     python codegen/export_wrenfold.py --check crates/bench/wrenfold   # fail if stale (make test)
 
 Bench-only, and independent of the CasADi derivation on purpose: nothing here
-imports `frames`, `forces`, `models` or `params`. The equations are docs/model.md's
+imports `frames`, `forces`, `models` or `params`; only the interface (vector
+lengths, the parameter order) is read from the committed IR, the contract both
+sides are written against. The equations are docs/model.md's
 model `quadrotor`, transcribed into wrenfold's symbolic API, one function per
 sub-problem, so that wrenfold's simplifier, differentiator and CSE decide the
 algorithm. `crates/bench/tests/wrenfold_agrees.rs` checks that the result
@@ -22,6 +24,8 @@ entry written, zeros included):
   subexpressions of all three.
 """
 
+import json
+import os
 import sys
 from typing import Annotated
 
@@ -35,14 +39,21 @@ MODEL = "quadrotor"
 FILE = f"{MODEL}.rs"
 SUFFIXES = (".rs",)
 
-# docs/model.md "State, order fixed" and "Model `quadrotor`": the vectors' lengths
-# and the parameter order of `params`.
-N_STATE = 12
-N_INPUT = 4
-PARAMETERS = (
-    "m", "g", "Jx", "Jy", "Jz", "Jxz", "Jp", "l", "D", "rho",
-    "CT0", "CT1", "CT2", "CQ0", "CQ1", "CQ2", "Kc",
-)
+
+
+def _ir_vectors():
+    """The vectors of the committed IR `generated/ir/quadrotor.json` by name: the
+    interface (lengths, parameter order) this transcription shares with the
+    generated code, read from the contract rather than from the derivation."""
+    path = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "generated", "ir", f"{MODEL}.json")
+    with open(path, encoding="utf-8") as file:
+        return {vector["name"]: vector for vector in json.load(file)["vectors"]}
+
+
+_VECTORS = _ir_vectors()
+N_STATE = len(_VECTORS["state"]["labels"])
+N_INPUT = len(_VECTORS["rotor"]["labels"])
+PARAMETERS = tuple(_VECTORS["params"]["labels"])
 
 # wrenfold's argument types: column vectors `x`, `u`, `params`.
 State = Annotated[sym.MatrixExpr, wf.Shape(rows=N_STATE, cols=1)]
