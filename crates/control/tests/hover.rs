@@ -13,8 +13,7 @@ fn controller() -> (Quadrotor, HoverLqr) {
 #[test]
 fn at_the_reference_the_law_gives_the_trim() {
     let (quad, c) = controller();
-    let p = quad.params();
-    let n_h = (p.m * p.g / (4.0 * p.rho * p.d.powi(4) * p.ct0)).sqrt();
+    let trim = quad.hover_trim();
     let reference = HoverReference {
         position: [1.0, -2.0, -3.0],
         yaw: 0.4,
@@ -22,8 +21,11 @@ fn at_the_reference_the_law_gives_the_trim() {
     let mut x = [0.0; 12];
     x[..3].copy_from_slice(&reference.position);
     x[5] = 0.4 + 2.0 * PI; // the same heading, one turn later
-    for n in c.control(&x, &reference) {
-        assert!((n - n_h).abs() < 1e-9 * n_h);
+    for (n, n_h) in c.control(&x, &reference).iter().zip(trim.u) {
+        assert!(
+            (n - n_h).abs() <= 1e-9 * n_h,
+            "at the reference: {n} vs the hover trim's {n_h}"
+        );
     }
     assert!(c.lqr().spectral_radius < 1.0);
     assert!((c.sample_time() - 0.005).abs() < 1e-15);

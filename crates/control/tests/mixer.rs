@@ -1,21 +1,15 @@
-//! The mixer against the rotor model of docs/model.md, written out here by hand.
+//! The mixer against the generated rotor wrench (`blocks::rotor_forces_moments`
+//! at zero velocity) and the generated dynamics at rest. The allocation
+//! matrix's closed form is pinned in `tests/tests/spec/control.rs`.
 
-use drone_dynamics::{Quadrotor, QuadrotorParams};
+use drone_dynamics::{Quadrotor, QuadrotorParams, blocks, rotor, state};
 use dronegen_control::{Mixer, MixerError};
 
-/// docs/model.md at `V_a = 0`: thrust, then `[L, M, N]` of rotor speeds `n`.
-fn forward(p: &QuadrotorParams, n: [f64; 4]) -> (f64, [f64; 3]) {
-    let t = n.map(|n| p.rho * p.d.powi(4) * p.ct0 * n * n);
-    let q = n.map(|n| p.rho * p.d.powi(5) * p.cq0 * n * n);
-    let half = p.l / 2.0;
-    (
-        t[0] + t[1] + t[2] + t[3],
-        [
-            half * (-t[0] - t[1] + t[2] + t[3]),
-            half * (t[0] - t[1] - t[2] + t[3]),
-            -q[0] + q[1] - q[2] + q[3],
-        ],
-    )
+/// The generated rotor wrench at rest (`V_a = 0`): thrust `-F_T,z`, then
+/// `[L, M, N]` of rotor speeds `n`.
+fn forward(p: &QuadrotorParams, n: [f64; rotor::COUNT]) -> (f64, [f64; 3]) {
+    let (force, moments) = blocks::rotor_forces_moments(&n, &[0.0; 3], &p.to_array());
+    (-force[2], moments)
 }
 
 #[test]
@@ -34,17 +28,32 @@ fn mixer_inverts_the_forward_rotor_model() {
         for n in [[70.0, 75.0, 68.0, 73.0], [10.0, 0.0, 3.0, 120.0], [50.0; 4]] {
             let (thrust, moments) = forward(&p, n);
             let back = mixer.rotor_speeds(thrust, moments).unwrap();
-            // compare squares: near a stopped rotor the square root magnifies rounding
-            for i in 0..4 {
+            // compare squares, relative to the largest: near a stopped rotor
+            // the square root magnifies rounding
+            let largest = n.iter().fold(0.0_f64, |m, v| m.max(v * v));
+            for i in 0..rotor::COUNT {
                 assert!(
-                    (back[i] * back[i] - n[i] * n[i]).abs() < 1e-9 * 120.0 * 120.0,
-                    "{n:?} -> {back:?}"
+                    (back[i] * back[i] - n[i] * n[i]).abs() <= 1e-12 * largest,
+                    "{}: {n:?} -> {back:?}",
+                    rotor::LABELS[i]
                 );
             }
+            // the mixer's forward map is the generated wrench, to rounding of
+            // the sums (scale: the thrust, of which every moment is a part
+            // times l/2 or D CQ0/CT0)
             let (t2, m2) = mixer.wrench(&n);
-            assert!((t2 - thrust).abs() < 1e-12 * thrust.max(1.0));
+            assert!(
+                (t2 - thrust).abs() <= 1e-12 * thrust,
+                "{n:?}: mixer thrust {t2} vs generated {thrust}"
+            );
+            let scale = thrust * p.l.max(p.d);
             for j in 0..3 {
-                assert!((m2[j] - moments[j]).abs() < 1e-12);
+                assert!(
+                    (m2[j] - moments[j]).abs() <= 1e-12 * scale,
+                    "{n:?}: mixer moment {j} {} vs generated {}",
+                    m2[j],
+                    moments[j]
+                );
             }
         }
     }
@@ -52,17 +61,42 @@ fn mixer_inverts_the_forward_rotor_model() {
 
 #[test]
 fn mixer_agrees_with_the_generated_dynamics_at_rest() {
-    // level, at rest: w_dot = g - T/m and J omega_dot = [L, M, N] (Jxz = 0, omega = 0)
-    let p = QuadrotorParams::default();
+    // level, at rest, two sets of rotor speeds: the change of the
+    // accelerations is the change of the wrench through the mass and the
+    // inertia, m dw_dot = -dT and J d(omega_dot) = d[L, M, N], whatever
+    // else acts at rest (gravity, any force that does not depend on n)
+    let p = QuadrotorParams {
+        jxz: 1.5e-3,
+        ..QuadrotorParams::default()
+    };
     let quad = Quadrotor::new(p).unwrap();
     let mixer = Mixer::new(&p).unwrap();
-    let n = [71.0, 74.0, 69.5, 72.0];
-    let f = quad.dynamics(&[0.0; 12], &n);
-    let (thrust, [l, m, nn]) = mixer.wrench(&n);
-    assert!((f[8] - (p.g - thrust / p.m)).abs() < 1e-12);
-    assert!((f[9] * p.jx - l).abs() < 1e-12);
-    assert!((f[10] * p.jy - m).abs() < 1e-12);
-    assert!((f[11] * p.jz - nn).abs() < 1e-12);
+    let rest = [0.0; state::LEN];
+    let (n0, n1) = ([72.0; rotor::COUNT], [71.0, 74.0, 69.5, 72.0]);
+    let (f0, f1) = (quad.dynamics(&rest, &n0), quad.dynamics(&rest, &n1));
+    let ((t0, m0), (t1, m1)) = (mixer.wrench(&n0), mixer.wrench(&n1));
+    let dw = p.m * (f1[state::W] - f0[state::W]);
+    assert!(
+        (dw + (t1 - t0)).abs() <= 1e-12 * t0,
+        "m dw_dot = {dw} vs -dT = {}",
+        t0 - t1
+    );
+    // J d(omega_dot), J = [[Jx, 0, -Jxz], [0, Jy, 0], [-Jxz, 0, Jz]] (docs/model.md "Parameters")
+    let d: [f64; 3] = core::array::from_fn(|i| f1[state::P + i] - f0[state::P + i]);
+    let j_d = [
+        p.jx * d[0] - p.jxz * d[2],
+        p.jy * d[1],
+        -p.jxz * d[0] + p.jz * d[2],
+    ];
+    let scale = t0 * p.l;
+    for i in 0..3 {
+        let want = m1[i] - m0[i];
+        assert!(
+            (j_d[i] - want).abs() <= 1e-12 * scale,
+            "moment {i} at rest: J d(omega_dot) = {} vs the mixer's d[L, M, N] = {want}",
+            j_d[i]
+        );
+    }
 }
 
 #[test]

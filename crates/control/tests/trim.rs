@@ -1,57 +1,113 @@
-//! Trims against docs/model.md's hover formula and hand-derived steady-flight formulas.
+//! Trims checked on the generated dynamics they solve: at every trim the
+//! velocity and rate derivatives vanish and the position moves at the
+//! requested velocity; symmetric conditions give symmetric trims; infeasible
+//! ones are errors. The closed forms of docs/model.md that hold at the
+//! default airframe are pinned in `tests/tests/spec/control.rs`.
 
-use drone_dynamics::{Quadrotor, QuadrotorParams};
+use drone_dynamics::{Quadrotor, QuadrotorParams, rotor, state};
 use dronegen_control::{SteadyFlight, TrimError, TrimOptions, climb_trim, steady_trim};
 
 fn quad(p: QuadrotorParams) -> Quadrotor {
     Quadrotor::new(p).unwrap()
 }
 
-fn k(p: &QuadrotorParams) -> f64 {
-    p.rho * p.d.powi(4) * p.ct0
+/// Relative tolerance of a residual against the size of the terms it sums:
+/// every velocity derivative balances gravity `g` against the thrust, so `g`
+/// is their scale (the rate derivatives at a level trim are smaller still).
+const RESIDUAL: f64 = 1e-10;
+
+/// Checks that `(x, u)` is a steady flight at `velocity_ned`: the
+/// velocity and rate derivatives of the generated dynamics vanish (relative
+/// to `g`) and the position rate is the requested velocity.
+fn assert_steady(
+    q: &Quadrotor,
+    x: &[f64; state::LEN],
+    u: &[f64; rotor::COUNT],
+    velocity_ned: [f64; 3],
+    at: &str,
+) {
+    let g = q.params().g;
+    let f = q.dynamics(x, u);
+    for (i, v) in f.iter().enumerate().skip(state::U) {
+        assert!(
+            v.abs() <= RESIDUAL * g,
+            "{at}: d{}/dt = {v:e} at the trim, not 0 (tolerance {:e} = {RESIDUAL:e} g)",
+            state::LABELS[i],
+            RESIDUAL * g
+        );
+    }
+    let speed = velocity_ned.iter().fold(1.0_f64, |m, v| m.max(v.abs()));
+    for (i, want) in velocity_ned.iter().enumerate() {
+        assert!(
+            (f[state::P_N + i] - want).abs() <= 1e-12 * speed,
+            "{at}: d{}/dt = {} vs the requested {want}",
+            state::LABELS[state::P_N + i],
+            f[state::P_N + i]
+        );
+    }
 }
 
-/// Every derivative except the position's (which is the flight velocity).
-fn max_residual(q: &Quadrotor, x: &[f64; 12], u: &[f64; 4]) -> f64 {
-    q.dynamics(x, u)[3..]
-        .iter()
-        .fold(0.0, |m, v| m.max(v.abs()))
+fn assert_equal_speeds(u: &[f64; rotor::COUNT], at: &str) {
+    for (i, n) in u.iter().enumerate() {
+        assert!(
+            (n - u[0]).abs() <= 1e-9 * u[0].abs(),
+            "{at}: {} = {n} vs {} = {}",
+            rotor::LABELS[i],
+            rotor::LABELS[0],
+            u[0]
+        );
+    }
 }
 
 #[test]
-fn hover_matches_the_closed_form() {
-    let p = QuadrotorParams::default();
-    let t = quad(p).hover_trim();
-    let n_h = (p.m * p.g / (4.0 * k(&p))).sqrt();
-    for n in t.u {
-        assert!((n - n_h).abs() < 1e-12 * n_h);
-    }
-    assert_eq!(t.x, [0.0; 12]);
-    // and Newton at zero velocity agrees with it
-    let t2 = climb_trim(&quad(p), 0.0, &TrimOptions::default()).unwrap();
-    for n in t2.u {
-        assert!((n - n_h).abs() < 1e-12 * n_h);
+fn hover_is_an_equilibrium_and_newton_at_rest_finds_it() {
+    let q = quad(QuadrotorParams::default());
+    let t = q.hover_trim();
+    assert_eq!(t.x, [0.0; state::LEN]);
+    assert_steady(&q, &t.x, &t.u, [0.0; 3], "hover_trim");
+    assert!(t.residual <= RESIDUAL * q.params().g, "{}", t.residual);
+    assert_equal_speeds(&t.u, "hover_trim");
+    // Newton at zero velocity agrees with it
+    let t2 = climb_trim(&q, 0.0, &TrimOptions::default()).unwrap();
+    for (i, (n, h)) in t2.u.iter().zip(t.u).enumerate() {
+        assert!(
+            (n - h).abs() <= 1e-12 * h,
+            "{}: Newton {n} vs hover_trim {h}",
+            rotor::LABELS[i]
+        );
     }
 }
 
 #[test]
-fn vertical_climb_and_descent_without_inflow_dependence() {
-    // CT1 = 0: level, V = [0, 0, w]: 4 k n^2 (1 + Kc w) = m g
+fn vertical_climb_and_descent_are_level_with_equal_speeds() {
     for m in [1.2, 2.0] {
         let p = QuadrotorParams {
             m,
             ..QuadrotorParams::default()
         };
         let q = quad(p);
+        let hover = q.hover_trim().u[0];
         for w in [-3.0, -1.0, 0.5, 2.0] {
+            let at = format!("m = {m} kg, w = {w} m/s");
             let t = climb_trim(&q, w, &TrimOptions::default()).unwrap();
-            let n = (p.m * p.g / (4.0 * k(&p) * (1.0 + p.kc * w))).sqrt();
-            for ni in t.u {
-                assert!((ni - n).abs() < 1e-10 * n, "w = {w}: {ni} vs {n}");
-            }
-            assert!(t.x[3].abs() < 1e-12 && t.x[4].abs() < 1e-12);
-            assert!((t.x[8] - w).abs() < 1e-12);
-            assert!(max_residual(&q, &t.x, &t.u) < 1e-10);
+            assert_steady(&q, &t.x, &t.u, [0.0, 0.0, w], &at);
+            assert_equal_speeds(&t.u, &at);
+            assert!(
+                t.x[state::PHI].abs() < 1e-12 && t.x[state::THETA].abs() < 1e-12,
+                "{at}: not level: {:?}",
+                t.x
+            );
+            assert_eq!(
+                t.x[state::W],
+                w,
+                "{at}: body w is the climb rate when level"
+            );
+            // climbing against the drag needs more thrust than hover, descending less
+            assert!(
+                (t.u[0] - hover) * -w > 0.0,
+                "{at}: {} vs hover {hover}",
+                t.u[0]
+            );
         }
     }
 }
@@ -66,53 +122,62 @@ fn climb_with_inflow_dependent_thrust_solves_the_dynamics() {
     };
     let q = quad(p);
     for w in [-2.0, -0.5, 1.0] {
+        let at = format!("CT1 = {}, w = {w} m/s", p.ct1);
         let t = climb_trim(&q, w, &TrimOptions::default()).unwrap();
-        let f = q.dynamics(&t.x, &t.u);
-        assert!(max_residual(&q, &t.x, &t.u) < 1e-10, "{f:?}");
-        assert!((f[2] - w).abs() < 1e-12, "climbs at w");
-        // four equal speeds; and the thrust balance by hand:
-        // 4 rho D^4 (CT0 n^2 + CT1 n Va / D + CT2 (Va/D)^2) + 4 k n^2 Kc w = m g, Va = -w
-        let n = t.u[0];
-        for ni in t.u {
-            assert!((ni - n).abs() < 1e-9);
-        }
-        let va = -w;
-        let thrust = 4.0
-            * p.rho
-            * p.d.powi(4)
-            * (p.ct0 * n * n + p.ct1 * n * va / p.d + p.ct2 * (va / p.d).powi(2));
-        let drag = 4.0 * k(&p) * n * n * p.kc * w;
-        assert!((thrust + drag - p.m * p.g).abs() < 1e-9);
+        assert_steady(&q, &t.x, &t.u, [0.0, 0.0, w], &at);
+        assert_equal_speeds(&t.u, &at);
     }
 }
 
 #[test]
-fn level_forward_flight_matches_the_force_balance() {
-    // CT1 = 0: drag is Kc V times the thrust, so sin(theta) = -Kc V and
-    // total thrust m g / cos(theta), along the direction of flight
+fn level_forward_flight_tilts_into_the_velocity() {
     let p = QuadrotorParams::default();
     let q = quad(p);
     for (v, yaw) in [(2.0, 0.0), (3.0, 0.7)] {
+        let at = format!("V = {v} m/s at yaw {yaw}");
         let (s, c) = f64::sin_cos(yaw);
+        let velocity_ned = [v * c, v * s, 0.0];
         let t = steady_trim(
             &q,
+            &SteadyFlight { velocity_ned, yaw },
+            &TrimOptions::default(),
+        )
+        .unwrap();
+        assert_steady(&q, &t.x, &t.u, velocity_ned, &at);
+        assert_eq!(t.x[state::PSI], yaw, "{at}: heading");
+        // flying along the heading: nose down, no bank, symmetric left and right
+        assert!(
+            t.x[state::THETA] < 0.0,
+            "{at}: theta = {}",
+            t.x[state::THETA]
+        );
+        assert!(
+            t.x[state::PHI].abs() < 1e-10,
+            "{at}: phi = {}",
+            t.x[state::PHI]
+        );
+        assert!(
+            t.x[state::V].abs() <= 1e-12 * v,
+            "{at}: sideslip v = {}",
+            t.x[state::V]
+        );
+        // the same flight as seen from the other side of the heading
+        // (mirror y): the trim tilts by the same angle
+        let mirrored = steady_trim(
+            &q,
             &SteadyFlight {
-                velocity_ned: [v * c, v * s, 0.0],
-                yaw,
+                velocity_ned: [v * c, -v * s, 0.0],
+                yaw: -yaw,
             },
             &TrimOptions::default(),
         )
         .unwrap();
-        let theta = -(p.kc * v).asin();
-        assert!((t.x[4] - theta).abs() < 1e-10, "{} vs {theta}", t.x[4]);
-        assert!(t.x[3].abs() < 1e-10);
-        let n = (p.m * p.g / theta.cos() / (4.0 * k(&p))).sqrt();
-        for ni in t.u {
-            assert!((ni - n).abs() < 1e-9 * n);
-        }
-        assert!(max_residual(&q, &t.x, &t.u) < 1e-10);
-        let f = q.dynamics(&t.x, &t.u);
-        assert!((f[0] - v * c).abs() < 1e-10 && (f[1] - v * s).abs() < 1e-10);
+        assert!(
+            (mirrored.x[state::THETA] - t.x[state::THETA]).abs() <= 1e-12,
+            "{at}: theta {} vs mirrored {}",
+            t.x[state::THETA],
+            mirrored.x[state::THETA]
+        );
     }
 }
 
@@ -142,32 +207,37 @@ fn infeasible_conditions_are_errors() {
 
 #[test]
 fn a_solution_with_reversed_rotors_is_infeasible() {
-    // CT1 = -0.5 and climbing at 6 m/s > 1/Kc: k (1 + Kc w) < 0, so the thrust
-    // balance k(1 + Kc w) n^2 + rho D^3 CT1 (-w) n = m g / 4 has only negative roots
+    // CT1 = -0.5 and climbing at 6 m/s: the thrust balance has only negative roots
     let p = QuadrotorParams {
         ct1: -0.5,
         ..QuadrotorParams::default()
     };
-    let err = climb_trim(&quad(p), -6.0, &TrimOptions::default()).unwrap_err();
+    let q = quad(p);
+    let w = -6.0;
+    let err = climb_trim(&q, w, &TrimOptions::default()).unwrap_err();
     match &err {
         TrimError::NegativeRotorSpeed { label, value, .. } => {
-            assert_eq!(*label, "n1");
-            // the negative root, by the quadratic formula
-            let (w, kk) = (-6.0, k(&p) * (1.0 + p.kc * -6.0));
-            let c = p.rho * p.d.powi(3) * p.ct1 * -w;
-            let disc = c * c + 4.0 * kk * p.m * p.g / 4.0;
-            let roots = [
-                (-c + disc.sqrt()) / (2.0 * kk),
-                (-c - disc.sqrt()) / (2.0 * kk),
-            ];
-            assert!(
-                roots.iter().any(|r| (r - value).abs() < 1e-8),
-                "{value} vs {roots:?}"
+            assert_eq!(*label, rotor::LABELS[0]);
+            assert!(*value < 0.0, "{value}");
+            // the reported speed on every rotor is a steady climb of the
+            // generated dynamics: a root of the thrust balance, only negative
+            let mut x = [0.0; state::LEN];
+            x[state::W] = w;
+            assert_steady(
+                &q,
+                &x,
+                &[*value; rotor::COUNT],
+                [0.0, 0.0, w],
+                "reversed rotors",
             );
         }
         other => panic!("expected NegativeRotorSpeed, got {other:?}"),
     }
-    assert!(err.to_string().contains("rotor n1"), "{err}");
+    assert!(
+        err.to_string()
+            .contains(&format!("rotor {}", rotor::LABELS[0])),
+        "{err}"
+    );
 }
 
 /// A NaN tolerance once made `norm > tolerance` false at once: the hover
