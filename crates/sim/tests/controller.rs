@@ -2,12 +2,21 @@
 //! built-in scenarios with the same CSV and plot, on both state layouts; the
 //! hover LQR through the trait; commands the model refuses.
 
-use drone_dynamics::{Quadrotor, QuadrotorParams, QuadrotorQuat, rotor, state};
+use drone_dynamics::{Quadrotor, QuadrotorParams, QuadrotorQuat, quadrotor_quat, rotor, state};
 use dronegen_control::{HoverLqr, HoverReference};
 use dronegen_sim::{
     Controller, FlightState, Scenario, SimConfig, SimError, csv_header, plot_svg, run_scenario,
     run_scenario_quaternion, run_scenario_with, write_csv,
 };
+
+/// The CSV header of a run over `states`: time, the state labels, the rotor labels.
+fn header(states: &[&str]) -> String {
+    std::iter::once("t")
+        .chain(states.iter().copied())
+        .chain(rotor::LABELS)
+        .collect::<Vec<_>>()
+        .join(",")
+}
 
 /// Altitude hold by PD on the height error, all four rotors alike: the
 /// thrust, in units of the hover thrust `4 k n_h^2`, is
@@ -24,7 +33,12 @@ impl<const N: usize> Controller<N> for AltitudePd
 where
     [f64; N]: FlightState,
 {
-    fn command(&mut self, _t: f64, x: &[f64; N], reference: &HoverReference) -> [f64; 4] {
+    fn command(
+        &mut self,
+        _t: f64,
+        x: &[f64; N],
+        reference: &HoverReference,
+    ) -> [f64; rotor::COUNT] {
         self.calls += 1;
         let x = x.to_euler_state();
         let height_error = x[state::P_D] - reference.position[2]; // > 0: too low
@@ -87,9 +101,12 @@ fn a_users_pd_flies_the_step_scenario_on_both_models() {
     let mut lines = text.lines();
     assert_eq!(
         lines.next().unwrap(),
-        "t,p_n,p_e,p_d,q_w,q_x,q_y,q_z,u,v,w,p,q,r,n1,n2,n3,n4"
+        header(&quadrotor_quat::state::LABELS)
     );
-    assert_eq!(csv_header::<13>(), text.lines().next().unwrap());
+    assert_eq!(
+        csv_header::<{ quadrotor_quat::state::LEN }>(),
+        text.lines().next().unwrap()
+    );
     assert_eq!(lines.count(), quaternion.samples.len());
     let path = format!("{}/pd-step.svg", env!("CARGO_TARGET_TMPDIR"));
     plot_svg(&euler, &path).unwrap();
@@ -107,7 +124,7 @@ fn hover_lqr_through_the_trait_is_the_built_in_run() {
     };
     let built_in = run_scenario(&quad, Scenario::HoverRecovery, &config, &mut |_| {}).unwrap();
     let mut lqr = HoverLqr::new(&quad, &config.weights, config.controller_rate).unwrap();
-    assert_eq!(Controller::<12>::design_rate(&lqr), Some(200.0));
+    assert_eq!(Controller::<{ state::LEN }>::design_rate(&lqr), Some(200.0));
     let own = run_scenario_with(
         &quad,
         &mut lqr,
@@ -148,8 +165,13 @@ fn hover_lqr_on_the_quaternion_model_matches_the_euler_model() {
 #[test]
 fn a_refused_command_stops_the_run_with_its_time() {
     struct Reverse;
-    impl Controller<12> for Reverse {
-        fn command(&mut self, t: f64, _: &[f64; 12], _: &HoverReference) -> [f64; 4] {
+    impl Controller<{ state::LEN }> for Reverse {
+        fn command(
+            &mut self,
+            t: f64,
+            _: &[f64; state::LEN],
+            _: &HoverReference,
+        ) -> [f64; rotor::COUNT] {
             let n = if t < 0.1 { 72.0 } else { -1.0 };
             [n, 72.0, 72.0, 72.0]
         }

@@ -3,8 +3,11 @@
 //! throughout; refused on the Euler-angle model.
 
 use core::f64::consts::{FRAC_PI_2, PI};
-use drone_dynamics::{Quadrotor, QuadrotorParams, QuadrotorQuat, state};
+use drone_dynamics::{
+    Quadrotor, QuadrotorParams, QuadrotorQuat, blocks, quadrotor_quat, rotor, state,
+};
 use dronegen_control::{HoverLqr, HoverReference, LqrWeights};
+use dronegen_sim::flip::FLIP_BOOST_THRUST;
 use dronegen_sim::{
     Controller, FlightState, FlipManeuver, FlipSchedule, QUATERNION_NORM_BOUND, Scenario,
     SimConfig, SimError, Trajectory, run_scenario, run_scenario_quaternion, run_scenario_with,
@@ -122,31 +125,54 @@ fn flip_at_another_rate_and_mass() {
     );
 }
 
-/// The schedule against MODEL.md's hover `B`: a rotor's pitch acceleration
-/// is `b_M = l k n_h / Jy`, so `+-dn` on front and rear gives `4 b_M dn`, and
-/// one turn in `2 T` needs `alpha = 2 pi / T^2`.
+/// The schedule on the generated dynamics at hover: the differential on
+/// front and rear rotors gives the scheduled pitch acceleration, one turn in
+/// `2 T` (`alpha T^2 = 2 pi`); the mean speed is the hover trim's and the
+/// boost multiplies its thrust by `FLIP_BOOST_THRUST` (the generated rotor wrench at rest). The closed
+/// form `dn = alpha Jy / (4 l k n_h)` is pinned in tests/tests/spec/control.rs.
 #[test]
-fn schedule_is_one_turn_by_the_closed_form() {
+fn schedule_is_one_turn_on_the_generated_dynamics() {
     for (m, rate) in [(1.2, 200.0), (2.0, 250.0), (1.2, 30.0)] {
         let p = QuadrotorParams {
             m,
             ..QuadrotorParams::default()
         };
+        let at = format!("m = {m} kg at {rate} Hz");
+        let quad = Quadrotor::new(p).unwrap();
         let s = schedule(p, rate);
-        let k = p.rho * p.d.powi(4) * p.ct0;
-        let n_h = (p.m * p.g / (4.0 * k)).sqrt();
         let half = s.pitch_down - s.pitch_up;
-        assert!((s.end - s.pitch_down - half).abs() < 1e-12);
+        assert!((s.end - s.pitch_down - half).abs() < 1e-12, "{at}");
         let alpha = 2.0 * PI / (half * half);
-        assert!((s.pitch_acceleration - alpha).abs() < 1e-9 * alpha);
-        let dn = alpha * p.jy / (4.0 * p.l * k * n_h);
         assert!(
-            (s.differential - dn).abs() < 1e-9 * dn,
-            "{} vs {dn}",
-            s.differential
+            (s.pitch_acceleration - alpha).abs() <= 1e-9 * alpha,
+            "{at}: scheduled {} vs one turn's {alpha}",
+            s.pitch_acceleration
         );
-        assert!((s.mean_speed - n_h).abs() < 1e-12 * n_h);
-        assert!((s.boost_speed - 2f64.sqrt() * n_h).abs() < 1e-12 * n_h);
+        let hover = quad.hover_trim();
+        for (i, n) in hover.u.iter().enumerate() {
+            assert!(
+                (s.mean_speed - n).abs() <= 1e-12 * n,
+                "{at}: mean speed {} vs the hover trim's {} = {n}",
+                s.mean_speed,
+                rotor::LABELS[i]
+            );
+        }
+        // pitching up at hover: front rotors + dn, rear - dn
+        let u = rotor::POSITION.map(|r| s.mean_speed + r[0].signum() * s.differential);
+        let q_dot = quad.dynamics(&hover.x, &u)[state::Q];
+        assert!(
+            (q_dot - s.pitch_acceleration).abs() <= 1e-9 * s.pitch_acceleration,
+            "{at}: the differential gives q_dot = {q_dot} vs the scheduled {}",
+            s.pitch_acceleration
+        );
+        let thrust = |n: f64| {
+            -blocks::rotor_forces_moments(&[n; rotor::COUNT], &[0.0; 3], &p.to_array()).0[2]
+        };
+        let (boost, mean) = (thrust(s.boost_speed), thrust(s.mean_speed));
+        assert!(
+            (boost - FLIP_BOOST_THRUST * mean).abs() <= 1e-12 * boost,
+            "{at}: boost thrust {boost} N vs {FLIP_BOOST_THRUST} times the hover thrust {mean} N"
+        );
         // every boundary is a whole number of controller periods
         for b in [s.start, s.pitch_up, s.pitch_down, s.end] {
             let periods = b * rate;
@@ -181,9 +207,14 @@ fn the_euler_model_cannot_fly_the_flip() {
 
     // nor with a controller of one's own: refused before the run
     struct Hold;
-    impl Controller<12> for Hold {
-        fn command(&mut self, _: f64, _: &[f64; 12], _: &HoverReference) -> [f64; 4] {
-            [72.0; 4]
+    impl Controller<{ state::LEN }> for Hold {
+        fn command(
+            &mut self,
+            _: f64,
+            _: &[f64; state::LEN],
+            _: &HoverReference,
+        ) -> [f64; rotor::COUNT] {
+            [72.0; rotor::COUNT]
         }
     }
     let err = run_scenario_with(
@@ -197,7 +228,7 @@ fn the_euler_model_cannot_fly_the_flip() {
     assert!(matches!(err, SimError::SingularScenario { .. }), "{err}");
     assert!(Scenario::Flip.passes_gimbal_lock());
     assert!(!Scenario::Step.passes_gimbal_lock() && !Scenario::HoverRecovery.passes_gimbal_lock());
-    assert_eq!(Scenario::Flip.initial_state(), [0.0; 12]);
+    assert_eq!(Scenario::Flip.initial_state(), [0.0; state::LEN]);
     assert_eq!("flip".parse::<Scenario>().unwrap(), Scenario::Flip);
 }
 
@@ -207,12 +238,12 @@ fn the_euler_model_cannot_fly_the_flip() {
 fn flip_pitch_is_continuous_through_the_vertical() {
     use dronegen_sim::{flip_pitch, unwrapped_pitch};
     for deg in [-80.0_f64, -10.0, 0.0, 45.0, 89.0] {
-        let mut x = [0.0; 12];
+        let mut x = [0.0; state::LEN];
         x[state::THETA] = deg.to_radians();
         assert!((flip_pitch(&x).to_degrees() - deg).abs() < 1e-12);
     }
     let over = |p: f64| {
-        let mut x = [0.0; 12];
+        let mut x = [0.0; state::LEN];
         x[state::PHI] = PI;
         x[state::THETA] = (180.0 - p).to_radians();
         x[state::PSI] = PI;
@@ -220,16 +251,16 @@ fn flip_pitch_is_continuous_through_the_vertical() {
     };
     assert!((flip_pitch(&over(120.0)).to_degrees() - 120.0).abs() < 1e-9);
     // a full turn in 10 deg steps, each attitude through the quaternion
-    let states: Vec<[f64; 13]> = (0..=36)
+    let states: Vec<[f64; quadrotor_quat::state::LEN]> = (0..=36)
         .map(|k| {
             let p = f64::from(k) * 10.0;
-            let mut x = [0.0; 12];
+            let mut x = [0.0; state::LEN];
             if p <= 90.0 || p >= 270.0 {
                 x[state::THETA] = p.to_radians();
             } else {
                 x = over(p);
             }
-            <[f64; 13]>::from_euler_state(&x)
+            <[f64; quadrotor_quat::state::LEN]>::from_euler_state(&x)
         })
         .collect();
     let pitch = unwrapped_pitch(states);

@@ -1,76 +1,116 @@
-//! RK4 against closed-form trajectories of the models, its order, and the
-//! quaternion's renormalisation.
+//! RK4: its order on the generated dynamics, a small deviation from hover
+//! against the exponential of the model's own `A`, the quaternion's
+//! renormalisation. The closed-form drag decay of docs/model.md is pinned in
+//! `tests/tests/spec/control.rs`.
 
-use drone_dynamics::{InputError, Quadrotor, QuadrotorParams, QuadrotorQuat};
+use drone_dynamics::nalgebra::{SMatrix, SVector};
+use drone_dynamics::{
+    InputError, Quadrotor, QuadrotorParams, QuadrotorQuat, quadrotor_quat, rotor, state,
+};
+use dronegen_control::expm;
 use dronegen_sim::{QUATERNION_NORM_BOUND, rk4_step, rk4_step_quaternion};
+use quadrotor_quat::state as qs;
 
-/// Level, no rates, hover rotor speeds: thrust balances gravity and the drag
-/// `-k sum(n^2) Kc V / m = -g Kc V` is linear, so `V(t) = V0 e^(-g Kc t)` and,
-/// heading 0, `p(t) = V0 (1 - e^(-g Kc t)) / (g Kc)`.
-fn exact(p: &QuadrotorParams, v0: [f64; 3], t: f64) -> [f64; 6] {
-    let d = p.g * p.kc;
-    let e = (-d * t).exp();
-    [
-        v0[0] * (1.0 - e) / d,
-        v0[1] * (1.0 - e) / d,
-        v0[2] * (1.0 - e) / d,
-        v0[0] * e,
-        v0[1] * e,
-        v0[2] * e,
-    ]
-}
-
-fn run(quad: &Quadrotor, v0: [f64; 3], dt: f64, steps: usize) -> [f64; 12] {
-    let p = quad.params();
-    let n = (p.m * p.g / (4.0 * p.rho * p.d.powi(4) * p.ct0)).sqrt();
-    let mut x = [0.0; 12];
-    x[6..9].copy_from_slice(&v0);
+/// `steps` RK4 steps over `t` seconds from the hover trim with the body
+/// velocity moved by `dv`, at the hover rotor speeds.
+fn run(quad: &Quadrotor, dv: [f64; 3], t: f64, steps: u32) -> [f64; state::LEN] {
+    let trim = quad.hover_trim();
+    let mut x = trim.x;
+    for (i, d) in dv.iter().enumerate() {
+        x[state::U + i] += d;
+    }
     for _ in 0..steps {
-        x = rk4_step(quad, &x, &[n; 4], dt).unwrap();
+        x = rk4_step(quad, &x, &trim.u, t / f64::from(steps)).unwrap();
     }
     x
 }
 
+fn max_difference(a: &[f64], b: &[f64]) -> f64 {
+    a.iter().zip(b).fold(0.0, |m, (x, y)| m.max((x - y).abs()))
+}
+
 #[test]
-fn rk4_follows_the_drag_decay_with_fourth_order_error() {
-    let p = QuadrotorParams::default();
-    let quad = Quadrotor::new(p).unwrap();
-    let v0 = [2.0, -1.0, 0.5];
-    let t = 2.0;
-    let error = |steps: usize| {
-        let x = run(&quad, v0, t / steps as f64, steps);
-        let e = exact(&p, v0, t);
-        (0..3)
-            .map(|i| (x[i] - e[i]).abs().max((x[6 + i] - e[3 + i]).abs()))
-            .fold(0.0, f64::max)
-    };
-    let (coarse, fine) = (error(20), error(40));
-    assert!(fine < 1e-5, "{fine:e}");
-    let order = (coarse / fine).log2();
-    assert!((order - 4.0).abs() < 0.2, "observed order {order}");
-    assert!(error(2000) < 1e-12);
-    // the attitude and rates stay exactly level
-    let x = run(&quad, v0, 0.01, 200);
-    assert!(x[3..6].iter().chain(&x[9..12]).all(|v| v.abs() < 1e-12));
+fn rk4_converges_with_fourth_order() {
+    let quad = Quadrotor::new(QuadrotorParams::default()).unwrap();
+    let (v0, t) = ([2.0, -1.0, 0.5], 2.0);
+    // the error of step h is C h^4 + O(h^5): the differences between runs
+    // with h, h/2 and h/4 shrink by 2^4
+    let [coarse, medium, fine] = [20, 40, 80].map(|steps| run(&quad, v0, t, steps));
+    let order = (max_difference(&coarse, &medium) / max_difference(&medium, &fine)).log2();
+    assert!(
+        (order - 4.0).abs() < 0.2,
+        "observed order {order}, RK4's is 4"
+    );
+    // and at 2000 steps the solution is converged to rounding of the state's size
+    let (a, b) = (run(&quad, v0, t, 2000), run(&quad, v0, t, 4000));
+    let scale = a.iter().fold(0.0_f64, |m, v| m.max(v.abs()));
+    let difference = max_difference(&a, &b);
+    assert!(
+        difference <= 1e-12 * scale,
+        "2000 vs 4000 steps differ by {difference:e}, state scale {scale:e}"
+    );
+}
+
+/// A small velocity deviation from hover follows the linearization
+/// `dx(t) = e^(A t) dx(0)`, `A` the generated Jacobian at the trim: the
+/// drag decay at the model's own rates.
+#[test]
+fn a_small_deviation_from_hover_follows_the_models_own_a() {
+    let quad = Quadrotor::new(QuadrotorParams::default()).unwrap();
+    let trim = quad.hover_trim();
+    let (a, _) = quad.jacobians(&trim.x, &trim.u);
+    let a = SMatrix::<f64, { state::LEN }, { state::LEN }>::from_column_slice(&a);
+    let (dv, t) = ([2e-3, -1e-3, 5e-4], 2.0);
+    let mut dx0 = SVector::<f64, { state::LEN }>::zeros();
+    for (i, d) in dv.iter().enumerate() {
+        dx0[state::U + i] = *d;
+    }
+    let linear = expm(&(a * t)).unwrap() * dx0;
+    let x = run(&quad, dv, t, 400);
+    // second order in the deviation: relative to it, 1e-3 leaves room for
+    // terms quadratic in the velocity
+    let size = dx0.amax();
+    for i in 0..state::LEN {
+        let got = x[i] - trim.x[i];
+        assert!(
+            (got - linear[i]).abs() <= 1e-3 * size,
+            "d{} at t = {t} s: RK4 {got:e} vs e^(A t) dx0 {:e} (deviation {size:e})",
+            state::LABELS[i],
+            linear[i]
+        );
+    }
+    // the velocity modes are damped
+    let v: f64 = (state::U..=state::W)
+        .map(|i| x[i] * x[i])
+        .sum::<f64>()
+        .sqrt();
+    let v0: f64 = dv.iter().map(|d| d * d).sum::<f64>().sqrt();
+    assert!(v < v0, "|V| grew from {v0:e} to {v:e}");
 }
 
 #[test]
 fn leaving_the_domain_is_an_error() {
     let quad = Quadrotor::new(QuadrotorParams::default()).unwrap();
-    let mut x = [0.0; 12];
-    x[4] = core::f64::consts::FRAC_PI_2;
+    let mut x = [0.0; state::LEN];
+    x[state::THETA] = core::f64::consts::FRAC_PI_2;
     assert!(matches!(
-        rk4_step(&quad, &x, &[70.0; 4], 1e-3),
+        rk4_step(&quad, &x, &[70.0; rotor::COUNT], 1e-3),
         Err(InputError::SingularAttitude { .. })
     ));
     assert!(matches!(
-        rk4_step(&quad, &[0.0; 12], &[70.0, -1.0, 70.0, 70.0], 1e-3),
+        rk4_step(&quad, &[0.0; state::LEN], &[70.0, -1.0, 70.0, 70.0], 1e-3),
         Err(InputError::NegativeRotorSpeed { index: 1, .. })
     ));
 }
 
-fn norm_error(x: &[f64; 13]) -> f64 {
-    (x[3..7].iter().map(|v| v * v).sum::<f64>().sqrt() - 1.0).abs()
+fn norm_error(x: &[f64; qs::LEN]) -> f64 {
+    (x[qs::Q_W..=qs::Q_Z]
+        .iter()
+        .map(|v| v * v)
+        .sum::<f64>()
+        .sqrt()
+        - 1.0)
+        .abs()
 }
 
 /// Hover thrust and a pure pitch rate `q0`: no moment, so the rate stays and
@@ -83,42 +123,42 @@ fn quaternion_step_follows_a_constant_rotation_and_stays_unit() {
     let n = quat.params().hover_rotor_speed();
     let q0 = 20.0;
     let dt = 2e-3; // (dt q0)^2 / 8 = 2e-4 off the sphere inside a step
-    let mut x = [0.0; 13];
-    x[3] = 1.0;
-    x[11] = q0;
+    let mut x = [0.0; qs::LEN];
+    x[qs::Q_W] = 1.0;
+    x[qs::Q] = q0;
     let (mut worst_norm, mut worst_attitude) = (0.0_f64, 0.0_f64);
     for k in 1..=1000 {
-        x = rk4_step_quaternion(&quat, &x, &[n; 4], dt).unwrap();
+        x = rk4_step_quaternion(&quat, &x, &[n; rotor::COUNT], dt).unwrap();
         worst_norm = worst_norm.max(norm_error(&x));
         let half = q0 * k as f64 * dt / 2.0;
         let exact = [half.cos(), 0.0, half.sin(), 0.0];
-        for (a, b) in x[3..7].iter().zip(exact) {
+        for (a, b) in x[qs::Q_W..=qs::Q_Z].iter().zip(exact) {
             worst_attitude = worst_attitude.max((a - b).abs());
         }
     }
     assert!(worst_norm <= QUATERNION_NORM_BOUND, "{worst_norm:e}");
     // 2 s at 20 rad/s is more than six turns; RK4's phase error stays small
     assert!(worst_attitude < 1e-7, "{worst_attitude:e}");
-    assert_eq!(x[11], q0, "no moment: the rate is kept exactly");
+    assert_eq!(x[qs::Q], q0, "no moment: the rate is kept exactly");
 }
 
 #[test]
 fn quaternion_step_checks_its_state() {
     let quat = QuadrotorQuat::new(QuadrotorParams::default()).unwrap();
-    let mut x = [0.0; 13];
-    x[3] = 1.0 + 1e-3;
+    let mut x = [0.0; qs::LEN];
+    x[qs::Q_W] = 1.0 + 1e-3;
     assert!(matches!(
-        rk4_step_quaternion(&quat, &x, &[70.0; 4], 1e-3),
+        rk4_step_quaternion(&quat, &x, &[70.0; rotor::COUNT], 1e-3),
         Err(InputError::QuaternionNotUnit { .. })
     ));
-    x[3] = 1.0;
+    x[qs::Q_W] = 1.0;
     assert!(matches!(
         rk4_step_quaternion(&quat, &x, &[70.0, 70.0, -1.0, 70.0], 1e-3),
         Err(InputError::NegativeRotorSpeed { index: 2, .. })
     ));
-    x[9] = 1e300; // w: the step overflows
+    x[qs::W] = 1e300; // the step overflows
     assert!(matches!(
-        rk4_step_quaternion(&quat, &x, &[70.0; 4], 1.0),
+        rk4_step_quaternion(&quat, &x, &[70.0; rotor::COUNT], 1.0),
         Err(InputError::StateNotFinite { .. })
     ));
 }

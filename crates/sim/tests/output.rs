@@ -1,7 +1,16 @@
 //! Scenario names, run settings, progress, CSV and SVG output.
 
-use drone_dynamics::{Quadrotor, QuadrotorParams};
+use drone_dynamics::{Quadrotor, QuadrotorParams, rotor, state};
 use dronegen_sim::{Scenario, SimConfig, SimError, csv_header, plot_svg, run_scenario, write_csv};
+
+/// The CSV header of a run over `states`: time, the state labels, the rotor labels.
+fn header(states: &[&str]) -> String {
+    std::iter::once("t")
+        .chain(states.iter().copied())
+        .chain(rotor::LABELS)
+        .collect::<Vec<_>>()
+        .join(",")
+}
 
 fn quad() -> Quadrotor {
     Quadrotor::new(QuadrotorParams::default()).unwrap()
@@ -81,22 +90,20 @@ fn csv_has_the_header_and_one_row_per_controller_update() {
     write_csv(&t, &mut out).unwrap();
     let text = String::from_utf8(out).unwrap();
     let mut lines = text.lines();
-    assert_eq!(
-        lines.next().unwrap(),
-        "t,p_n,p_e,p_d,phi,theta,psi,u,v,w,p,q,r,n1,n2,n3,n4"
-    );
-    assert_eq!(csv_header::<12>().split(',').count(), 17);
+    assert_eq!(lines.next().unwrap(), header(&state::LABELS));
+    let columns = 1 + state::LEN + rotor::COUNT;
+    assert_eq!(csv_header::<{ state::LEN }>().split(',').count(), columns);
     let rows: Vec<Vec<f64>> = lines
         .map(|l| l.split(',').map(|v| v.parse().unwrap()).collect())
         .collect();
     // 0.5 s at 200 Hz: t = 0, 0.005, ..., 0.5
     assert_eq!(rows.len(), 101);
-    assert!(rows.iter().all(|r| r.len() == 17));
-    assert_eq!(rows[0][4], 20f64.to_radians());
+    assert!(rows.iter().all(|r| r.len() == columns));
+    assert_eq!(rows[0][1 + state::PHI], 20f64.to_radians());
     for (row, s) in rows.iter().zip(&t.samples) {
         assert_eq!(row[0], s.t);
-        assert_eq!(row[1..13], s.x);
-        assert_eq!(row[13..], s.u);
+        assert_eq!(row[1..=state::LEN], s.x);
+        assert_eq!(row[1 + state::LEN..], s.u);
     }
 }
 
@@ -133,13 +140,13 @@ fn plot_of_extreme_or_constant_data_is_drawn() {
             vec![
                 Sample {
                     t: 0.0,
-                    x: [-f64::MAX; 12],
-                    u: [f64::MAX; 4],
+                    x: [-f64::MAX; state::LEN],
+                    u: [f64::MAX; rotor::COUNT],
                 },
                 Sample {
                     t: 1.0,
-                    x: [f64::MAX; 12],
-                    u: [0.0; 4],
+                    x: [f64::MAX; state::LEN],
+                    u: [0.0; rotor::COUNT],
                 },
             ],
         ),
@@ -148,8 +155,8 @@ fn plot_of_extreme_or_constant_data_is_drawn() {
             vec![
                 Sample {
                     t: 0.0,
-                    x: [3.0; 12],
-                    u: [1e-300; 4]
+                    x: [3.0; state::LEN],
+                    u: [1e-300; rotor::COUNT]
                 };
                 3
             ],
@@ -158,8 +165,8 @@ fn plot_of_extreme_or_constant_data_is_drawn() {
             "single",
             vec![Sample {
                 t: 0.0,
-                x: [0.0; 12],
-                u: [0.0; 4],
+                x: [0.0; state::LEN],
+                u: [0.0; rotor::COUNT],
             }],
         ),
         ("empty", vec![]),
