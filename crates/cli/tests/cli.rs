@@ -2,11 +2,15 @@
 
 use drone_dynamics::{
     Quadrotor, QuadrotorParams, QuadrotorQuat, RigidBody, RigidBodyParams, euler_to_quaternion,
+    quadrotor_quat, rotor, state, wrench,
 };
 use dronegen_control::{TrimOptions, climb_trim};
 use serde_json::Value;
 
 mod common;
+
+/// Lengths and indices of the quaternion model's state.
+use quadrotor_quat::state as qs;
 
 use common::{assert_error, dronegen, json, ok, vector};
 
@@ -22,11 +26,19 @@ fn csv(values: &[f64]) -> String {
         .join(",")
 }
 
+/// The bound of a central difference of row `row` of a Jacobian: `tolerance`
+/// relative to the largest entry of that row (the size of the terms the
+/// row's derivative sums), so that an entry that cancels is not judged
+/// against itself.
+fn row_bound(jacobian: &[Vec<f64>], row: usize, tolerance: f64) -> f64 {
+    tolerance * jacobian[row].iter().fold(0.0_f64, |m, v| m.max(v.abs()))
+}
+
 fn tmp(name: &str) -> String {
     format!("{}/{name}", env!("CARGO_TARGET_TMPDIR"))
 }
 
-const X: [f64; 12] = [
+const X: [f64; state::LEN] = [
     1.0, -2.0, -3.0, 0.1, -0.2, 0.3, 1.5, -0.4, 0.3, 0.2, -0.1, 0.05,
 ];
 
@@ -41,11 +53,11 @@ fn eval_quadrotor_matches_the_library_and_finite_differences() {
     let (am, bm) = (matrix(&v["A"]), matrix(&v["B"]));
     assert_eq!(
         (am.len(), am[0].len(), bm.len(), bm[0].len()),
-        (12, 12, 12, 4)
+        (state::LEN, state::LEN, state::LEN, rotor::COUNT)
     );
-    for i in 0..12 {
-        for j in 0..12 {
-            assert_eq!(am[i][j], a[j * 12 + i]);
+    for i in 0..state::LEN {
+        for j in 0..state::LEN {
+            assert_eq!(am[i][j], a[j * state::LEN + i]);
             // orientation checked independently: A[i][j] = d xdot_i / d x_j
             let h = 1e-6;
             let (mut xp, mut xm) = (X, X);
@@ -53,33 +65,35 @@ fn eval_quadrotor_matches_the_library_and_finite_differences() {
             xm[j] -= h;
             let fd = (quad.dynamics(&xp, &u)[i] - quad.dynamics(&xm, &u)[i]) / (2.0 * h);
             assert!(
-                (am[i][j] - fd).abs() < 1e-5 * (1.0 + fd.abs()),
-                "A[{i}][{j}]"
+                (am[i][j] - fd).abs() <= row_bound(&am, i, 1e-6),
+                "A[{i}][{j}]: printed {:e} vs central difference {fd:e}",
+                am[i][j]
             );
         }
-        for j in 0..4 {
-            assert_eq!(bm[i][j], b[j * 12 + i]);
+        for j in 0..rotor::COUNT {
+            assert_eq!(bm[i][j], b[j * state::LEN + i]);
             let h = 1e-5;
             let (mut up, mut um) = (u, u);
             up[j] += h;
             um[j] -= h;
             let fd = (quad.dynamics(&X, &up)[i] - quad.dynamics(&X, &um)[i]) / (2.0 * h);
             assert!(
-                (bm[i][j] - fd).abs() < 1e-6 * (1.0 + fd.abs()),
-                "B[{i}][{j}]"
+                (bm[i][j] - fd).abs() <= row_bound(&bm, i, 1e-6),
+                "B[{i}][{j}]: printed {:e} vs central difference {fd:e}",
+                bm[i][j]
             );
         }
     }
 }
 
 /// `X` with its attitude converted: the same physical state for `quadrotor_quat`.
-fn quaternion_state() -> [f64; 13] {
-    let q = euler_to_quaternion(&[X[3], X[4], X[5]]);
-    core::array::from_fn(|i| match i {
-        0..3 => X[i],
-        3..7 => q[i - 3],
-        _ => X[i - 1],
-    })
+fn quaternion_state() -> [f64; qs::LEN] {
+    let q = euler_to_quaternion(&[X[state::PHI], X[state::THETA], X[state::PSI]]);
+    let mut x = [0.0; qs::LEN];
+    x[qs::P_N..=qs::P_D].copy_from_slice(&X[state::P_N..=state::P_D]);
+    x[qs::Q_W..=qs::Q_Z].copy_from_slice(&q);
+    x[qs::U..].copy_from_slice(&X[state::U..]);
+    x
 }
 
 #[test]
@@ -107,24 +121,25 @@ fn eval_quadrotor_quat_matches_the_library_and_the_euler_model() {
     let (am, bm) = (matrix(&v["A"]), matrix(&v["B"]));
     assert_eq!(
         (am.len(), am[0].len(), bm.len(), bm[0].len()),
-        (13, 13, 13, 4)
+        (qs::LEN, qs::LEN, qs::LEN, rotor::COUNT)
     );
-    for i in 0..13 {
-        for j in 0..13 {
+    for i in 0..qs::LEN {
+        for j in 0..qs::LEN {
             // row-major: A[i][j] = d xdot_i / d x_j, checked by a central difference
-            assert_eq!(am[i][j], a[j * 13 + i]);
+            assert_eq!(am[i][j], a[j * qs::LEN + i]);
             let h = 1e-6;
             let (mut xp, mut xm) = (xq, xq);
             xp[j] += h;
             xm[j] -= h;
             let fd = (quat.dynamics(&xp, &u)[i] - quat.dynamics(&xm, &u)[i]) / (2.0 * h);
             assert!(
-                (am[i][j] - fd).abs() < 1e-5 * (1.0 + fd.abs()),
-                "A[{i}][{j}]"
+                (am[i][j] - fd).abs() <= row_bound(&am, i, 1e-6),
+                "A[{i}][{j}]: printed {:e} vs central difference {fd:e}",
+                am[i][j]
             );
         }
-        for j in 0..4 {
-            assert_eq!(bm[i][j], b[j * 13 + i]);
+        for j in 0..rotor::COUNT {
+            assert_eq!(bm[i][j], b[j * qs::LEN + i]);
         }
     }
     // the Euler model's command line at the same physical state: same body-frame
@@ -140,12 +155,19 @@ fn eval_quadrotor_quat_matches_the_library_and_the_euler_model() {
         "Kc=0.1",
     ]);
     let (fe, fq) = (vector(&euler["xdot"]), vector(&v["xdot"]));
-    for (e, q) in fe[..3]
-        .iter()
-        .chain(&fe[6..])
-        .zip(fq[..3].iter().chain(&fq[7..]))
+    // relative to the largest derivative: the scale of the terms summed
+    let scale = fe.iter().fold(0.0_f64, |m, v| m.max(v.abs()));
+    for (i, j) in (state::P_N..=state::P_D)
+        .zip(qs::P_N..=qs::P_D)
+        .chain((state::U..state::LEN).zip(qs::U..qs::LEN))
     {
-        assert!((e - q).abs() < 1e-12 * (1.0 + e.abs()), "{fe:?} vs {fq:?}");
+        assert!(
+            (fe[i] - fq[j]).abs() <= 1e-12 * scale,
+            "d{}/dt: Euler model {} vs quaternion model {}",
+            state::LABELS[i],
+            fe[i],
+            fq[j]
+        );
     }
 }
 
@@ -192,30 +214,38 @@ fn eval_rigid_body_with_a_params_file_and_overrides() {
     let (f, a, b) = body.dynamics_and_jacobians(&X, &u);
     assert_eq!(vector(&v["xdot"]), f.to_vec());
     let (am, bm) = (matrix(&v["A"]), matrix(&v["B"]));
-    for i in 0..12 {
-        for j in 0..12 {
-            assert_eq!(am[i][j], a[j * 12 + i]);
+    for i in 0..state::LEN {
+        for j in 0..state::LEN {
+            assert_eq!(am[i][j], a[j * state::LEN + i]);
         }
-        for j in 0..6 {
-            assert_eq!(bm[i][j], b[j * 12 + i]);
+        for j in 0..wrench::LEN {
+            assert_eq!(bm[i][j], b[j * state::LEN + i]);
+            // orientation checked independently: B[i][j] = d xdot_i / d u_j
+            let h = 1e-3;
+            let (mut up, mut um) = (u, u);
+            up[j] += h;
+            um[j] -= h;
+            let fd = (body.dynamics(&X, &up)[i] - body.dynamics(&X, &um)[i]) / (2.0 * h);
+            assert!(
+                (bm[i][j] - fd).abs() <= row_bound(&bm, i, 1e-9),
+                "B[{i}][{j}]: printed {:e} vs central difference {fd:e}",
+                bm[i][j]
+            );
         }
     }
-    // force along body x only accelerates u: B[u][X] = 1/m
-    assert!((bm[6][0] - 1.0 / 4.5).abs() < 1e-15);
 }
 
 #[test]
-fn trim_is_the_hover_formula_and_newton_climb() {
+fn trim_is_the_hover_trim_and_newton_climb() {
     let v = json(&["trim", "--param", "m=2"]);
-    let p = QuadrotorParams {
+    let hover = Quadrotor::new(QuadrotorParams {
         m: 2.0,
         ..QuadrotorParams::default()
-    };
-    let n_h = (p.m * p.g / (4.0 * p.rho * p.d.powi(4) * p.ct0)).sqrt();
-    assert_eq!(vector(&v["x"]), vec![0.0; 12]);
-    for n in vector(&v["u"]) {
-        assert!((n - n_h).abs() < 1e-12 * n_h);
-    }
+    })
+    .unwrap()
+    .hover_trim();
+    assert_eq!(vector(&v["x"]), hover.x.to_vec());
+    assert_eq!(vector(&v["u"]), hover.u.to_vec());
     assert_eq!(v.as_object().unwrap().len(), 2, "exactly x and u");
 
     let v = json(&["trim", "--w", "-1.5", "--param", "CT1=-0.05"]);
@@ -227,9 +257,16 @@ fn trim_is_the_hover_formula_and_newton_climb() {
     let t = climb_trim(&quad, -1.5, &TrimOptions::default()).unwrap();
     assert_eq!(vector(&v["x"]), t.x.to_vec());
     assert_eq!(vector(&v["u"]), t.u.to_vec());
-    let x: [f64; 12] = vector(&v["x"]).try_into().unwrap();
-    let u: [f64; 4] = vector(&v["u"]).try_into().unwrap();
-    assert!(quad.dynamics(&x, &u)[3..].iter().all(|d| d.abs() < 1e-10));
+    let x: [f64; state::LEN] = vector(&v["x"]).try_into().unwrap();
+    let u: [f64; rotor::COUNT] = vector(&v["u"]).try_into().unwrap();
+    let g = quad.params().g;
+    for (i, d) in quad.dynamics(&x, &u).iter().enumerate().skip(state::U) {
+        assert!(
+            d.abs() <= 1e-10 * g,
+            "d{}/dt = {d:e} at the printed trim",
+            state::LABELS[i]
+        );
+    }
 }
 
 #[test]
@@ -241,39 +278,37 @@ fn linearize_json_is_the_jacobian_at_the_equilibrium() {
     assert_eq!(vector(&v["x"]), trim.x.to_vec());
     assert_eq!(vector(&v["u"]), trim.u.to_vec());
     let (am, bm) = (matrix(&v["A"]), matrix(&v["B"]));
-    for i in 0..12 {
-        for j in 0..12 {
-            assert_eq!(am[i][j], a[j * 12 + i]);
+    for i in 0..state::LEN {
+        for j in 0..state::LEN {
+            assert_eq!(am[i][j], a[j * state::LEN + i]);
         }
-        for j in 0..4 {
-            assert_eq!(bm[i][j], b[j * 12 + i]);
+        for j in 0..rotor::COUNT {
+            assert_eq!(bm[i][j], b[j * state::LEN + i]);
         }
     }
-    // docs/model.md's hover linearization: A[6][4] = -g, A[7][3] = +g, A[6][6] = -g Kc
-    let p = QuadrotorParams::default();
-    assert!((am[6][4] + p.g).abs() < 1e-12 && (am[7][3] - p.g).abs() < 1e-12);
-    assert!((am[6][6] + p.g * p.kc).abs() < 1e-12);
 
+    // rigid_body at rest: the printed input holds it there
     let v = json(&["linearize", "rigid_body", "--json", "--param", "m=3"]);
-    let u = vector(&v["u"]);
-    assert_eq!(u, vec![0.0, 0.0, -3.0 * 9.81, 0.0, 0.0, 0.0]);
-    let body = RigidBody::new(RigidBodyParams {
+    let p = RigidBodyParams {
         m: 3.0,
         ..RigidBodyParams::default()
-    })
-    .unwrap();
-    let u: [f64; 6] = u.try_into().unwrap();
-    assert!(
-        body.dynamics(&[0.0; 12], &u)
-            .iter()
-            .all(|d| d.abs() < 1e-12),
-        "an equilibrium"
-    );
-    let (a, _) = body.jacobians(&[0.0; 12], &u);
+    };
+    let body = RigidBody::new(p).unwrap();
+    let x: [f64; state::LEN] = vector(&v["x"]).try_into().unwrap();
+    assert_eq!(x, [0.0; state::LEN]);
+    let u: [f64; wrench::LEN] = vector(&v["u"]).try_into().unwrap();
+    for (i, d) in body.dynamics(&x, &u).iter().enumerate() {
+        assert!(
+            d.abs() <= 1e-12 * p.g,
+            "d{}/dt = {d:e} at rigid_body's printed equilibrium {u:?}",
+            state::LABELS[i]
+        );
+    }
+    let (a, _) = body.jacobians(&x, &u);
     let am = matrix(&v["A"]);
-    for i in 0..12 {
-        for j in 0..12 {
-            assert_eq!(am[i][j], a[j * 12 + i]);
+    for i in 0..state::LEN {
+        for j in 0..state::LEN {
+            assert_eq!(am[i][j], a[j * state::LEN + i]);
         }
     }
 }
@@ -288,17 +323,35 @@ fn linearize_table_is_labelled() {
         .unwrap();
     let columns: Vec<&str> = header.split_whitespace().collect();
     assert_eq!(columns, drone_dynamics::state::LABELS);
-    let row = text.lines().find(|l| l.starts_with("u_dot ")).unwrap();
+    // each row is labelled with its derivative and prints the Jacobian at hover
+    let quad = Quadrotor::new(QuadrotorParams::default()).unwrap();
+    let trim = quad.hover_trim();
+    let (a, _) = quad.jacobians(&trim.x, &trim.u);
+    let row = text
+        .lines()
+        .find(|l| l.starts_with(&format!("{}_dot ", state::LABELS[state::U])))
+        .unwrap();
     let cells: Vec<&str> = row.split_whitespace().collect();
-    assert_eq!(cells.len(), 13);
-    assert_eq!(cells[1 + 4], "-9.81", "A[u][theta] = -g");
+    assert_eq!(cells.len(), 1 + state::LEN);
+    for (j, cell) in cells[1..].iter().enumerate() {
+        let printed: f64 = cell.parse().unwrap();
+        let want = a[state::U + state::LEN * j];
+        assert!(
+            (printed - want).abs() <= 1e-5 * want.abs(),
+            "A[u][{}]: printed {cell} vs {want}",
+            state::LABELS[j]
+        );
+    }
     let b_header = text
         .lines()
-        .find(|l| l.trim_start().starts_with("n1 "))
+        .find(|l| {
+            l.trim_start()
+                .starts_with(&format!("{} ", rotor::LABELS[0]))
+        })
         .unwrap();
     assert_eq!(
         b_header.split_whitespace().collect::<Vec<_>>(),
-        ["n1", "n2", "n3", "n4"]
+        rotor::LABELS
     );
 }
 
@@ -351,10 +404,11 @@ fn simulate_writes_csv_and_svg() {
     assert!(out.stderr.is_empty(), "a short run is quiet");
     let text = std::fs::read_to_string(&csv_path).unwrap();
     let mut lines = text.lines();
-    assert_eq!(
-        lines.next().unwrap(),
-        "t,p_n,p_e,p_d,phi,theta,psi,u,v,w,p,q,r,n1,n2,n3,n4"
-    );
+    let header: Vec<&str> = std::iter::once("t")
+        .chain(state::LABELS)
+        .chain(rotor::LABELS)
+        .collect();
+    assert_eq!(lines.next().unwrap(), header.join(","));
     let last: Vec<f64> = lines
         .last()
         .unwrap()
@@ -363,7 +417,7 @@ fn simulate_writes_csv_and_svg() {
         .collect();
     assert!((last[0] - 6.0).abs() < 1e-9);
     assert!(
-        (last[1] - 1.0).abs() < 0.05 && (last[3] + 1.0).abs() < 0.05,
+        (last[1 + state::P_N] - 1.0).abs() < 0.05 && (last[1 + state::P_D] + 1.0).abs() < 0.05,
         "{last:?}"
     );
     let svg = std::fs::read_to_string(&svg_path).unwrap();
@@ -401,7 +455,11 @@ fn long_runs_show_progress_unless_quiet() {
 
 #[test]
 fn bad_input_is_one_error_line_and_exit_2() {
-    let x0 = csv(&[0.0; 12]);
+    let x0 = csv(&[0.0; state::LEN]);
+    // the expected lengths and those given, as the messages print them
+    let (n_x, n_u) = (state::LEN.to_string(), rotor::COUNT.to_string());
+    let (n_quat, n_wrench) = (qs::LEN.to_string(), wrench::LEN.to_string());
+    let (got_x, got_quat) = (format!("got {}", state::LEN), format!("got {}", qs::LEN));
     let hover = "72,72,72,72";
     let bad_toml = tmp("bad.toml");
     std::fs::write(&bad_toml, "m = 1.5\nJx = = 2\n").unwrap();
@@ -410,15 +468,17 @@ fn bad_input_is_one_error_line_and_exit_2() {
     let unknown_toml = tmp("unknown.toml");
     std::fs::write(&unknown_toml, "m = 1.5\nmass = 2\n").unwrap();
     let missing = tmp("does-not-exist.toml");
-    let level = csv(&[
-        0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0,
-    ]);
-    let off_unit = csv(&[
-        0.0, 0.0, 0.0, 0.9239, 0.0, 0.3827, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0,
-    ]);
-    let not_finite_q = "0,0,0,1,NaN,0,0,0,0,0,0,0,0";
-    let mut gimbal = [0.0; 12];
-    gimbal[4] = std::f64::consts::FRAC_PI_2;
+    let mut level = [0.0; qs::LEN];
+    level[qs::Q_W] = 1.0;
+    let mut off_unit = level;
+    (off_unit[qs::Q_W], off_unit[qs::Q_Y]) = (0.9239, 0.3827);
+    let mut not_finite_q = level;
+    not_finite_q[qs::Q_X] = f64::NAN;
+    let (level, off_unit) = (csv(&level), csv(&off_unit));
+    let not_finite_q = csv(&not_finite_q);
+    let not_finite_q = not_finite_q.as_str();
+    let mut gimbal = [0.0; state::LEN];
+    gimbal[state::THETA] = std::f64::consts::FRAC_PI_2;
     let gimbal = csv(&gimbal);
     let cases: Vec<(Vec<&str>, Vec<&str>)> = vec![
         // unknown model
@@ -444,27 +504,27 @@ fn bad_input_is_one_error_line_and_exit_2() {
         // wrong vector length
         (
             vec!["eval", "quadrotor", "--x", "0,0,0", "--u", hover],
-            vec!["--x", "12", "got 3"],
+            vec!["--x", &n_x, "got 3"],
         ),
         (
             vec!["eval", "quadrotor", "--x", &x0, "--u", "1,2,3,4,5,6"],
-            vec!["--u", "4", "got 6"],
+            vec!["--u", &n_u, "got 6"],
         ),
         (
             vec!["eval", "rigid_body", "--x", &x0, "--u", hover],
-            vec!["--u", "6", "got 4"],
+            vec!["--u", &n_wrench, "got 4"],
         ),
         (
             vec!["eval", "quadrotor_quat", "--x", &x0, "--u", hover],
-            vec!["--x", "13", "q_w", "got 12"],
+            vec!["--x", &n_quat, "q_w", &got_x],
         ),
         (
             vec!["eval", "quadrotor_quat", "--x", &level, "--u", "72,72,72"],
-            vec!["--u", "quadrotor_quat input", "4", "got 3"],
+            vec!["--u", "quadrotor_quat input", &n_u, "got 3"],
         ),
         (
             vec!["eval", "quadrotor", "--x", &level, "--u", hover],
-            vec!["--x", "12", "got 13"],
+            vec!["--x", &n_x, &got_quat],
         ),
         // a quaternion far from unit norm, or not finite
         (

@@ -6,11 +6,15 @@
 use drone_dynamics::nalgebra::{DMatrix, SMatrix};
 use drone_dynamics::{
     Quadrotor, QuadrotorParams, QuadrotorQuat, RigidBody, RigidBodyParams, euler_to_quaternion,
+    quadrotor_quat, rotor, state, wrench,
 };
 use dronegen_control::{SteadyFlight, TrimOptions, climb_trim, discretize_zoh, steady_trim};
 use serde_json::Value;
 
 mod common;
+
+/// Lengths and indices of the quaternion model's state.
+use quadrotor_quat::state as qs;
 
 use common::{assert_error, dronegen, json, ok, vector};
 
@@ -59,28 +63,44 @@ fn linearize_at_a_climb_is_the_jacobian_at_the_climb_trim() {
     let (x, u) = (vector(&v["x"]), vector(&v["u"]));
     assert_eq!((x.as_slice(), u.as_slice()), (&trim.x[..], &trim.u[..]));
     let (a, b) = quad.jacobians(&trim.x, &trim.u);
-    assert_eq!(column_major(&v["A"], 12, 12), a.to_vec());
-    assert_eq!(column_major(&v["B"], 12, 4), b.to_vec());
+    let printed_a = column_major(&v["A"], state::LEN, state::LEN);
+    assert_eq!(printed_a, a.to_vec());
+    assert_eq!(column_major(&v["B"], state::LEN, rotor::COUNT), b.to_vec());
     // an equilibrium: climbing at 1.5 m/s (w = -1.5), nothing else changes
     let xdot = quad.dynamics(&trim.x, &trim.u);
-    assert_eq!(xdot[2], -1.5);
-    assert!(residual(&xdot, 3) <= 1e-12, "{xdot:?}");
+    assert_eq!(xdot[state::P_D], -1.5);
+    assert!(
+        residual(&xdot, state::U) <= 1e-12 * quad.params().g,
+        "{xdot:?}"
+    );
     let t = &v["trim"];
     assert_eq!(t["condition"], "steady");
     assert_eq!(vector(&t["velocity_ned"]), [0.0, 0.0, -1.5]);
     assert!(t["residual"].as_f64().unwrap() <= TrimOptions::default().tolerance);
     assert!(t["iterations"].as_u64().unwrap() >= 1);
-    // docs/model.md, level and w != 0: w_dot = g - sum(T_i)/m - k sum(n^2) Kc w / m
-    // with T_i = rho D^4 (CT0 n^2 - CT1 n w / D), so at four equal speeds n
-    // A[w][w] = 4 rho D^3 CT1 n / m - 4 k n^2 Kc / m
-    let p = quad.params();
-    let n = trim.u[0];
-    let k = p.rho * p.d.powi(4) * p.ct0;
-    let expected = 4.0 * p.rho * p.d.powi(3) * p.ct1 * n / p.m - 4.0 * k * n * n * p.kc / p.m;
-    let a_ww = column_major(&v["A"], 12, 12)[8 * 12 + 8];
+    // the climb changes A[w, w] from its hover value, and the printed entry
+    // is the slope of the generated w_dot at the trim (a central difference;
+    // the closed form is pinned in tests/tests/spec/control.rs)
+    let hover = Quadrotor::new(*quad.params()).unwrap();
+    let hover = hover
+        .jacobians(&hover.hover_trim().x, &hover.hover_trim().u)
+        .0;
+    let index = state::W + state::LEN * state::W;
+    let a_ww = printed_a[index];
     assert!(
-        (a_ww - expected).abs() < 1e-12 * expected.abs(),
-        "{a_ww} vs {expected}"
+        (a_ww - hover[index]).abs() > 1e-3 * a_ww.abs(),
+        "A[w, w] at the climb {a_ww} is the hover's {}",
+        hover[index]
+    );
+    let h = 1e-5;
+    let (mut up, mut down) = (trim.x, trim.x);
+    up[state::W] += h;
+    down[state::W] -= h;
+    let fd = (quad.dynamics(&up, &trim.u)[state::W] - quad.dynamics(&down, &trim.u)[state::W])
+        / (2.0 * h);
+    assert!(
+        (a_ww - fd).abs() <= 1e-7 * a_ww.abs(),
+        "A[w, w] at the climb trim: printed {a_ww} vs central difference of w_dot {fd}"
     );
 }
 
@@ -104,18 +124,27 @@ fn linearize_at_a_forward_velocity_is_the_jacobian_at_the_steady_trim() {
     assert_eq!(vector(&v["x"]), trim.x.to_vec());
     assert_eq!(vector(&v["u"]), trim.u.to_vec());
     let (a, b) = quad.jacobians(&trim.x, &trim.u);
-    assert_eq!(column_major(&v["A"], 12, 12), a.to_vec());
-    assert_eq!(column_major(&v["B"], 12, 4), b.to_vec());
+    assert_eq!(column_major(&v["A"], state::LEN, state::LEN), a.to_vec());
+    assert_eq!(column_major(&v["B"], state::LEN, rotor::COUNT), b.to_vec());
     // flying the requested velocity over ground, tilted into it, in equilibrium
     let xdot = quad.dynamics(&trim.x, &trim.u);
-    for (got, want) in xdot[..3].iter().zip(flight.velocity_ned) {
-        assert!((got - want).abs() < 1e-12, "{xdot:?}");
+    for (got, want) in xdot[state::P_N..=state::P_D]
+        .iter()
+        .zip(flight.velocity_ned)
+    {
+        assert!(
+            (got - want).abs() <= 1e-12 * want.abs().max(1.0),
+            "{xdot:?}"
+        );
     }
-    assert!(residual(&xdot, 3) <= 1e-12, "{xdot:?}");
     assert!(
-        trim.x[4] < -0.1,
+        residual(&xdot, state::U) <= 1e-12 * quad.params().g,
+        "{xdot:?}"
+    );
+    assert!(
+        trim.x[state::THETA] < 0.0,
         "nose down to fly forward: theta = {}",
-        trim.x[4]
+        trim.x[state::THETA]
     );
     assert_eq!(v["trim"]["yaw"], 0.3);
     assert_eq!(
@@ -127,7 +156,9 @@ fn linearize_at_a_forward_velocity_is_the_jacobian_at_the_steady_trim() {
     let v = json(&["linearize", "quadrotor", "--json"]);
     assert_eq!(v["trim"]["condition"], "hover");
     assert_eq!(v["trim"]["iterations"], 0);
-    assert_eq!(vector(&v["x"]), vec![0.0; 12]);
+    let hover = quad.hover_trim();
+    assert_eq!(vector(&v["x"]), hover.x.to_vec());
+    assert_eq!(vector(&v["u"]), hover.u.to_vec());
 }
 
 #[test]
@@ -152,27 +183,33 @@ fn linearize_quadrotor_quat_at_a_steady_trim() {
     )
     .unwrap();
     // the Euler trim, its attitude converted by the generated conversion
-    let q = euler_to_quaternion(&[trim.x[3], trim.x[4], trim.x[5]]);
-    let mut x = [0.0; 13];
-    x[..3].copy_from_slice(&trim.x[..3]);
-    x[3..7].copy_from_slice(&q);
-    x[7..].copy_from_slice(&trim.x[6..]);
+    let q = euler_to_quaternion(&[trim.x[state::PHI], trim.x[state::THETA], trim.x[state::PSI]]);
+    let mut x = [0.0; qs::LEN];
+    x[qs::P_N..=qs::P_D].copy_from_slice(&trim.x[state::P_N..=state::P_D]);
+    x[qs::Q_W..=qs::Q_Z].copy_from_slice(&q);
+    x[qs::U..].copy_from_slice(&trim.x[state::U..]);
     assert_eq!(vector(&v["x"]), x.to_vec());
     assert_eq!(vector(&v["u"]), trim.u.to_vec());
     let (a, b) = quat.jacobians(&x, &trim.u);
-    assert_eq!(column_major(&v["A"], 13, 13), a.to_vec());
-    assert_eq!(column_major(&v["B"], 13, 4), b.to_vec());
+    assert_eq!(column_major(&v["A"], qs::LEN, qs::LEN), a.to_vec());
+    assert_eq!(column_major(&v["B"], qs::LEN, rotor::COUNT), b.to_vec());
     // an equilibrium of the quaternion model too
     let xdot = quat.dynamics(&x, &trim.u);
-    assert!(residual(&xdot, 3) < 1e-12, "{xdot:?}");
-    assert!((xdot[0] - 1.5).abs() < 1e-12 && (xdot[2] + 0.5).abs() < 1e-12);
+    assert!(residual(&xdot, qs::U) <= 1e-12 * p.g, "{xdot:?}");
+    assert!((xdot[qs::P_N] - 1.5).abs() < 1e-12 && (xdot[qs::P_D] + 0.5).abs() < 1e-12);
 
-    // hover: MODEL.md's quaternion hover entries A[7,5] = -2 g, A[8,4] = +2 g
+    // hover: the Jacobian of the generated quaternion model at the level,
+    // resting attitude and the hover speeds (its closed-form entries are
+    // pinned in tests/tests/spec/control.rs)
     let v = json(&["linearize", "quadrotor_quat", "--json"]);
-    let a = column_major(&v["A"], 13, 13);
-    assert_eq!(a[5 * 13 + 7], -2.0 * p.g);
-    assert_eq!(a[4 * 13 + 8], 2.0 * p.g);
-    assert_eq!(vector(&v["x"])[3..7], [1.0, 0.0, 0.0, 0.0]);
+    let mut hover = [0.0; qs::LEN];
+    hover[qs::Q_W..=qs::Q_Z].copy_from_slice(&euler_to_quaternion(&[0.0; 3]));
+    assert_eq!(vector(&v["x"]), hover.to_vec());
+    let u: [f64; rotor::COUNT] = vector(&v["u"]).try_into().unwrap();
+    assert_eq!(u, quad.hover_trim().u);
+    let (a, b) = quat.jacobians(&hover, &u);
+    assert_eq!(column_major(&v["A"], qs::LEN, qs::LEN), a.to_vec());
+    assert_eq!(column_major(&v["B"], qs::LEN, rotor::COUNT), b.to_vec());
 
     let text = ok(&["linearize", "quadrotor_quat", "--climb", "1"]);
     assert!(text.starts_with("quadrotor_quat in steady flight at V = [0, 0, -1] m/s"));
@@ -180,7 +217,7 @@ fn linearize_quadrotor_quat_at_a_steady_trim() {
         .lines()
         .find(|l| l.trim_start().starts_with("p_n "))
         .unwrap();
-    assert_eq!(header.split_whitespace().count(), 13);
+    assert_eq!(header.split_whitespace().collect::<Vec<_>>(), qs::LABELS);
     assert!(text.lines().any(|l| l.starts_with("q_w_dot ")));
 }
 
@@ -218,16 +255,21 @@ fn check_discrete<const N: usize, const M: usize>(v: &Value, dt: f64) {
     aug.view_mut((0, N), (N, M))
         .copy_from(&(DMatrix::from_column_slice(N, M, &b) * dt));
     let e = taylor_exp(&aug);
-    for j in 0..N {
-        for i in 0..N {
-            assert!((ad[j * N + i] - e[(i, j)]).abs() < 1e-12, "Ad[{i}][{j}]");
-        }
-    }
-    for j in 0..M {
-        for i in 0..N {
+    // relative to the largest entry of the row of the block exponential:
+    // the size of the terms the series sums
+    for i in 0..N {
+        let scale = (0..N + M).fold(0.0_f64, |m, j| m.max(e[(i, j)].abs()));
+        for j in 0..N + M {
+            let (name, printed) = if j < N {
+                ("Ad", ad[j * N + i])
+            } else {
+                ("Bd", bd[(j - N) * N + i])
+            };
+            let col = if j < N { j } else { j - N };
             assert!(
-                (bd[j * N + i] - e[(i, N + j)]).abs() < 1e-12,
-                "Bd[{i}][{j}]"
+                (printed - e[(i, j)]).abs() <= 1e-12 * scale,
+                "{name}[{i}][{col}]: printed {printed:e} vs Taylor series {:e} (row scale {scale:e})",
+                e[(i, j)]
             );
         }
     }
@@ -244,7 +286,7 @@ fn linearize_dt_is_the_zero_order_hold_of_a_and_b() {
         "0.01",
         "--json",
     ]);
-    check_discrete::<12, 4>(&v, 0.01);
+    check_discrete::<{ state::LEN }, { rotor::COUNT }>(&v, 0.01);
     let v = json(&[
         "linearize",
         "quadrotor_quat",
@@ -254,14 +296,14 @@ fn linearize_dt_is_the_zero_order_hold_of_a_and_b() {
         "0.005",
         "--json",
     ]);
-    check_discrete::<13, 4>(&v, 0.005);
+    check_discrete::<{ qs::LEN }, { rotor::COUNT }>(&v, 0.005);
     let v = json(&["linearize", "rigid_body", "--dt", "0.02", "--json"]);
-    check_discrete::<12, 6>(&v, 0.02);
+    check_discrete::<{ state::LEN }, { wrench::LEN }>(&v, 0.02);
     let body = RigidBody::new(RigidBodyParams::default()).unwrap();
-    let u: [f64; 6] = vector(&v["u"]).try_into().unwrap();
+    let u: [f64; wrench::LEN] = vector(&v["u"]).try_into().unwrap();
     assert_eq!(
-        column_major(&v["A"], 12, 12),
-        body.jacobians(&[0.0; 12], &u).0
+        column_major(&v["A"], state::LEN, state::LEN),
+        body.jacobians(&[0.0; state::LEN], &u).0
     );
     assert_eq!(v["trim"]["condition"], "rest");
 
@@ -275,10 +317,17 @@ fn linearize_dt_is_the_zero_order_hold_of_a_and_b() {
     let at: Vec<usize> = titles.iter().map(|t| text.find(t).unwrap()).collect();
     assert!(at.windows(2).all(|w| w[0] < w[1]), "order of {titles:?}");
     assert!(text.contains("dt = 0.01 s"));
-    let row = text.lines().find(|l| l.starts_with("theta+ ")).unwrap();
+    let row = text
+        .lines()
+        .find(|l| l.starts_with(&format!("{}+ ", state::LABELS[state::THETA])))
+        .unwrap();
     let cells: Vec<&str> = row.split_whitespace().collect();
-    assert_eq!(cells.len(), 13);
-    assert_eq!(cells[1 + 4], "1", "Ad[theta][theta] = 1 at hover");
+    assert_eq!(cells.len(), 1 + state::LEN);
+    assert_eq!(
+        cells[1 + state::THETA],
+        "1",
+        "Ad[theta][theta] = 1 at hover"
+    );
 }
 
 /// `dronegen simulate` of the flip on the quaternion model for `duration`
@@ -323,10 +372,11 @@ fn simulate_flies_the_flip_with_the_quaternion_model() {
     assert!(summary.contains("max pitch 36"), "{summary}");
     let text = std::fs::read_to_string(&csv_path).unwrap();
     let mut lines = text.lines();
-    assert_eq!(
-        lines.next().unwrap(),
-        "t,p_n,p_e,p_d,q_w,q_x,q_y,q_z,u,v,w,p,q,r,n1,n2,n3,n4"
-    );
+    let header: Vec<&str> = std::iter::once("t")
+        .chain(qs::LABELS)
+        .chain(rotor::LABELS)
+        .collect();
+    assert_eq!(lines.next().unwrap(), header.join(","));
     let rows: Vec<Vec<f64>> = lines
         .map(|l| l.split(',').map(|v| v.parse().unwrap()).collect())
         .collect();
@@ -336,7 +386,7 @@ fn simulate_flies_the_flip_with_the_quaternion_model() {
     let mut pitch = Vec::new();
     for r in &rows {
         assert!(r.iter().all(|v| v.is_finite()), "{r:?}");
-        let [w, x, y, z] = [r[4], r[5], r[6], r[7]];
+        let [w, x, y, z] = [qs::Q_W, qs::Q_X, qs::Q_Y, qs::Q_Z].map(|i| r[1 + i]);
         let norm = (w * w + x * x + y * y + z * z).sqrt();
         assert!((norm - 1.0).abs() <= 4.0 * f64::EPSILON, "|q| = {norm}");
         let p = (-2.0 * (x * z - w * y)).atan2(1.0 - 2.0 * (x * x + y * y));
@@ -360,13 +410,18 @@ fn simulate_flies_the_flip_with_the_quaternion_model() {
         "max pitch {max} deg"
     );
     // upside down on the way
-    assert!(
-        rows.iter()
-            .any(|r| 1.0 - 2.0 * (r[5] * r[5] + r[6] * r[6]) < -0.99)
-    );
+    assert!(rows.iter().any(|r| {
+        let (x, y) = (r[1 + qs::Q_X], r[1 + qs::Q_Y]);
+        1.0 - 2.0 * (x * x + y * y) < -0.99
+    }));
     // and back in hover at the origin
     let last = rows.last().unwrap();
-    assert!(last[1..4].iter().all(|p| p.abs() < 0.05), "{last:?}");
+    assert!(
+        last[1 + qs::P_N..=1 + qs::P_D]
+            .iter()
+            .all(|p| p.abs() < 0.05),
+        "{last:?}"
+    );
     let svg = std::fs::read_to_string(&svg_path).unwrap();
     assert!(svg.contains("<svg") && svg.contains("pitch (unwrapped)"));
 

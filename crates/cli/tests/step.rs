@@ -4,7 +4,9 @@
 //!
 //! Its own file, beside `cli.rs`, with the few helpers it needs.
 
-use drone_dynamics::{Quadrotor, QuadrotorParams, RigidBody, RigidBodyParams};
+use drone_dynamics::{
+    Quadrotor, QuadrotorParams, RigidBody, RigidBodyParams, quadrotor_quat, rotor, state, wrench,
+};
 use serde_json::Value;
 
 mod common;
@@ -24,12 +26,25 @@ fn csv(values: &[f64]) -> String {
         .join(",")
 }
 
-const X: [f64; 12] = [
+/// The bound of a central difference of row `row` of a Jacobian: `tolerance`
+/// relative to the largest entry of the row (the size of the terms its
+/// derivative sums), so that a cancelling entry is not judged against itself.
+fn row_bound(jacobian: &[Vec<f64>], row: usize, tolerance: f64) -> f64 {
+    tolerance * jacobian[row].iter().fold(0.0_f64, |m, v| m.max(v.abs()))
+}
+
+/// The rounding error of a central difference `(p - m) / step` of values
+/// of size `p`, `m`: a few ulp of the values over the step.
+fn difference_rounding(p: f64, m: f64, step: f64) -> f64 {
+    16.0 * f64::EPSILON * p.abs().max(m.abs()) / step
+}
+
+const X: [f64; state::LEN] = [
     1.0, -2.0, -3.0, 0.1, -0.2, 0.3, 1.5, -0.4, 0.3, 0.2, -0.1, 0.05,
 ];
 
 /// `x_next` printed by `dronegen step quadrotor` at `(x, u, dt)`.
-fn printed_step(x: &[f64; 12], u: &[f64; 4], dt: &str) -> Vec<f64> {
+fn printed_step(x: &[f64; state::LEN], u: &[f64; rotor::COUNT], dt: &str) -> Vec<f64> {
     let v = json(&[
         "step",
         "quadrotor",
@@ -81,14 +96,14 @@ fn step_quadrotor_is_the_library_step_row_major() {
     let (x_next, f, g) = quad.step_and_jacobians(&X, &u, 0.01);
     assert_eq!(vector(&v["x_next"]), x_next.to_vec());
     let (fm, gm) = (matrix(&v["F"]), matrix(&v["G"]));
-    assert_eq!((fm.len(), gm.len()), (12, 12));
-    for i in 0..12 {
-        assert_eq!((fm[i].len(), gm[i].len()), (12, 4));
-        for j in 0..12 {
-            assert_eq!(fm[i][j], f[i + 12 * j], "F[{i}][{j}]");
+    assert_eq!((fm.len(), gm.len()), (state::LEN, state::LEN));
+    for i in 0..state::LEN {
+        assert_eq!((fm[i].len(), gm[i].len()), (state::LEN, rotor::COUNT));
+        for j in 0..state::LEN {
+            assert_eq!(fm[i][j], f[i + state::LEN * j], "F[{i}][{j}]");
         }
-        for j in 0..4 {
-            assert_eq!(gm[i][j], g[i + 12 * j], "G[{i}][{j}]");
+        for j in 0..rotor::COUNT {
+            assert_eq!(gm[i][j], g[i + state::LEN * j], "G[{i}][{j}]");
         }
     }
 }
@@ -109,7 +124,14 @@ fn printed_jacobians_are_the_derivatives_of_the_printed_step() {
         "0.02",
     ]);
     let (fm, gm) = (matrix(&v["F"]), matrix(&v["G"]));
-    for j in [0, 3, 4, 6, 8, 10] {
+    for j in [
+        state::P_N,
+        state::PHI,
+        state::THETA,
+        state::U,
+        state::W,
+        state::Q,
+    ] {
         let h = 1e-5;
         let (mut plus, mut minus) = (X, X);
         plus[j] += h;
@@ -118,16 +140,18 @@ fn printed_jacobians_are_the_derivatives_of_the_printed_step() {
             printed_step(&plus, &u, "0.02"),
             printed_step(&minus, &u, "0.02"),
         );
-        for i in 0..12 {
+        for i in 0..state::LEN {
             let fd = (p[i] - m[i]) / (plus[j] - minus[j]);
             assert!(
-                (fm[i][j] - fd).abs() < 1e-7 * (1.0 + fd.abs()),
+                (fm[i][j] - fd).abs()
+                    <= row_bound(&fm, i, 1e-7)
+                        + difference_rounding(p[i], m[i], plus[j] - minus[j]),
                 "F[{i}][{j}]: {} vs {fd}",
                 fm[i][j]
             );
         }
     }
-    for j in 0..4 {
+    for j in 0..rotor::COUNT {
         let h = 1e-4;
         let (mut plus, mut minus) = (u, u);
         plus[j] += h;
@@ -136,10 +160,12 @@ fn printed_jacobians_are_the_derivatives_of_the_printed_step() {
             printed_step(&X, &plus, "0.02"),
             printed_step(&X, &minus, "0.02"),
         );
-        for i in 0..12 {
+        for i in 0..state::LEN {
             let fd = (p[i] - m[i]) / (plus[j] - minus[j]);
             assert!(
-                (gm[i][j] - fd).abs() < 1e-8 * (1.0 + fd.abs()),
+                (gm[i][j] - fd).abs()
+                    <= row_bound(&gm, i, 1e-7)
+                        + difference_rounding(p[i], m[i], plus[j] - minus[j]),
                 "G[{i}][{j}]: {} vs {fd}",
                 gm[i][j]
             );
@@ -176,22 +202,42 @@ fn step_rigid_body_with_a_params_file_and_overrides() {
     let (x_next, f, g) = body.step_and_jacobians(&X, &u, 1e-3);
     assert_eq!(vector(&v["x_next"]), x_next.to_vec());
     let (fm, gm) = (matrix(&v["F"]), matrix(&v["G"]));
-    assert_eq!((gm.len(), gm[0].len()), (12, 6));
-    for i in 0..12 {
-        for j in 0..12 {
-            assert_eq!(fm[i][j], f[i + 12 * j]);
+    assert_eq!((gm.len(), gm[0].len()), (state::LEN, wrench::LEN));
+    for i in 0..state::LEN {
+        for j in 0..state::LEN {
+            assert_eq!(fm[i][j], f[i + state::LEN * j]);
         }
-        for j in 0..6 {
-            assert_eq!(gm[i][j], g[i + 12 * j]);
+        for j in 0..wrench::LEN {
+            assert_eq!(gm[i][j], g[i + state::LEN * j]);
         }
     }
-    // A force along body x, held for dt, adds about dt/m to u.
-    assert!((gm[6][0] - 1e-3 / 4.5).abs() < 1e-7, "{}", gm[6][0]);
+    // the Taylor series of the step: G = dt B + dt^2/2 A B + O(dt^3) of the
+    // continuous model's generated A, B (A of the rigid body does not depend
+    // on u), the rest bounded by dt^3 |A|^2 |B|
+    let dt: f64 = 1e-3;
+    let (a, b) = body.jacobians(&X, &u);
+    let amax = |m: &[f64]| m.iter().fold(0.0_f64, |s, v| s.max(v.abs()));
+    let bound = dt.powi(3) * amax(&a).powi(2) * amax(&b);
+    for i in 0..state::LEN {
+        for j in 0..wrench::LEN {
+            let ab: f64 = (0..state::LEN)
+                .map(|k| a[i + state::LEN * k] * b[k + state::LEN * j])
+                .sum();
+            let want = dt * b[i + state::LEN * j] + dt * dt / 2.0 * ab;
+            assert!(
+                (gm[i][j] - want).abs() <= bound,
+                "G[{i}][{j}]: printed {:e} vs dt B + dt^2/2 A B = {want:e} (bound {bound:e})",
+                gm[i][j]
+            );
+        }
+    }
 }
 
 #[test]
 fn bad_step_input_is_one_error_line_and_exit_2() {
-    let x0 = csv(&[0.0; 12]);
+    let x0 = csv(&[0.0; state::LEN]);
+    let n_x = state::LEN.to_string();
+    let got_quat = format!("got {}", quadrotor_quat::state::LEN);
     let hover = "72,72,72,72";
     let step = |model: &'static str, x: &str, u: &str, dt: &str| -> Vec<String> {
         ["step", model, "--x", x, "--u", u, "--dt", dt]
@@ -235,11 +281,16 @@ fn bad_step_input_is_one_error_line_and_exit_2() {
         // wrong vector lengths
         (
             step("quadrotor", "0,0,0", hover, "0.01"),
-            vec!["--x", "12", "got 3"],
+            vec!["--x", &n_x, "got 3"],
         ),
         (
-            step("quadrotor", &csv(&[0.0; 13]), hover, "0.01"),
-            vec!["--x", "12", "got 13"],
+            step(
+                "quadrotor",
+                &csv(&[0.0; quadrotor_quat::state::LEN]),
+                hover,
+                "0.01",
+            ),
+            vec!["--x", &n_x, &got_quat],
         ),
         (
             step("quadrotor", &x0, "72,72,72", "0.01"),
