@@ -1,12 +1,13 @@
-//! The optimizer on the committed quadrotor IR, `params` (input 2) as the
-//! parameter input: operation counts per call before and after each pass
-//! (printed with `--nocapture`, asserted), and the optimized split within
-//! the stated bound of the unoptimized program at varied states, controls
-//! and airframes.
+//! The optimizer on the committed quadrotor IR, the inputs the IR declares
+//! parameters as the parameter input: operation counts per call as the
+//! emitter's passes are added (printed with `--nocapture`, asserted relative
+//! to the IR's own counts), and the optimized split within the stated bound
+//! of the unoptimized program at varied states, controls and airframes.
 
 use dronegen_emit::Ir;
+use dronegen_emit::ir::{Function, Sample, VectorKind};
 use dronegen_emit::opt::{
-    self, Budget, Counts, Options, Program, Split, enclose, from_function, sin_cos_pairs,
+    self, Budget, Counts, Node, Options, Program, Split, enclose, from_function, sin_cos_pairs,
 };
 
 const QUADROTOR: &str = concat!(
@@ -19,14 +20,29 @@ fn load() -> Option<Ir> {
     Some(dronegen_emit::parse(&json, "generated/ir/quadrotor.json").expect("the IR is valid"))
 }
 
-/// `x`, `u`, `params`: input 2 is fixed per model.
-const PARAMETERS: [bool; 3] = [false, false, true];
+/// Which inputs of `function` are fixed per model: those the IR declares
+/// parameter vectors.
+fn parameters(function: &Function) -> Vec<bool> {
+    function
+        .inputs()
+        .iter()
+        .map(|input| input.vector().kind() == VectorKind::Parameter)
+        .collect()
+}
 
-/// The default airframe of docs/model.md, in `params` order.
-const AIRFRAME: [f64; 17] = [
-    1.2, 9.81, 0.0123, 0.0123, 0.0224, 0.0, 6.0e-5, 0.32, 0.254, 1.225, 0.11, 0.0, 0.0, 0.0072,
-    0.0, 0.0, 0.22,
-];
+/// The default airframe: the defaults and sampling ranges the IR declares
+/// for the quadrotor's parameter vector.
+fn airframe(ir: &Ir) -> (Vec<f64>, Vec<Sample>) {
+    let function = ir.function("dynamics").expect("the function exists");
+    let params = function
+        .inputs()
+        .iter()
+        .map(|input| input.vector())
+        .find(|vector| vector.kind() == VectorKind::Parameter)
+        .expect("a parameter input");
+    let defaults = params.defaults().expect("parameters have defaults");
+    (defaults.to_vec(), params.samples().to_vec())
+}
 
 struct Xorshift(u64);
 
@@ -42,9 +58,12 @@ impl Xorshift {
 
 /// Varied points: attitudes within +-1.4 rad of level (away from the
 /// pitch singularity of Euler angles), speeds, rates, rotor speeds, and
-/// airframes around the default (with a product of inertia and thrust
-/// coefficients that are not zero).
-fn points(count: usize) -> Vec<[Vec<f64>; 3]> {
+/// airframes around the default: each parameter scaled by 0.8 to 1.25, and
+/// one whose default is 0 (a product of inertia, the inflow terms of the
+/// rotor polynomials) drawn from its declared sampling range, so that no
+/// term is zero.
+fn points(ir: &Ir, count: usize) -> Vec<[Vec<f64>; 3]> {
+    let (defaults, samples) = airframe(ir);
     let mut rng = Xorshift(0x9e37_79b9_7f4a_7c15);
     (0..count)
         .map(|_| {
@@ -62,15 +81,18 @@ fn points(count: usize) -> Vec<[Vec<f64>; 3]> {
                 x.push(rng.uniform(-6.0, 6.0));
             }
             let u: Vec<f64> = (0..4).map(|_| rng.uniform(20.0, 180.0)).collect();
-            let mut params: Vec<f64> = AIRFRAME
+            let params: Vec<f64> = defaults
                 .iter()
-                .map(|&p| p * rng.uniform(0.8, 1.25))
+                .zip(&samples)
+                .map(|(&p, sample)| {
+                    if p == 0.0 {
+                        let [low, high] = sample.bounds();
+                        rng.uniform(low, high)
+                    } else {
+                        p * rng.uniform(0.8, 1.25)
+                    }
+                })
                 .collect();
-            params[5] = rng.uniform(-0.001, 0.001);
-            params[11] = rng.uniform(-0.1, 0.0);
-            params[12] = rng.uniform(-0.1, 0.1);
-            params[14] = rng.uniform(-0.01, 0.01);
-            params[15] = rng.uniform(-0.01, 0.01);
             [x, u, params]
         })
         .collect()
@@ -92,33 +114,46 @@ struct Report {
     split: Split,
 }
 
+/// The rounding-changing passes of [`opt::optimize`], added one after the
+/// other to the exact ones (which always run): the emitter's own pipeline,
+/// in its own order, with more of it switched on at each stage.
+fn stages() -> [(&'static str, Options); 5] {
+    let exact = Options::exact();
+    let tangents = Options {
+        tan_to_sin_cos: true,
+        ..exact
+    };
+    let reciprocals = Options {
+        reciprocals: true,
+        ..tangents
+    };
+    let products = Options {
+        reassociate: true,
+        ..reciprocals
+    };
+    let all = Options {
+        common_factors: true,
+        ..products
+    };
+    assert_eq!(all, Options::default(), "every pass is in a stage");
+    [
+        ("exact passes", exact),
+        ("+ tan as sin/cos", tangents),
+        ("+ reciprocals", reciprocals),
+        ("+ products reassociated", products),
+        ("+ common factors (all)", all),
+    ]
+}
+
 fn report(ir: &Ir, name: &str) -> (Program, Report) {
     let function = ir.function(name).expect("the function exists");
-    let program = from_function(function, &PARAMETERS);
-    let cleaned = opt::cleanup(&program);
-    let trig = opt::cleanup(&opt::tan_to_sin_cos(&cleaned));
-    let divisions = opt::cleanup(&opt::reciprocals(&trig));
-    let negations = opt::cleanup(&opt::negations_into_factors(&divisions));
-    let products = opt::cleanup(&opt::reassociate_products(&negations));
-    let distributed = opt::distribute_scales(&products);
-    let factors = opt::cleanup(&opt::reassociate_products(&opt::common_factors(
-        &distributed,
-    )));
+    let program = from_function(function, &parameters(function));
     let split = opt::optimize(&program, &Options::default());
-    let exact = opt::optimize(&program, &Options::exact());
-    let stages = vec![
-        ("lowered", Counts::of(&program)),
-        ("clean-up", Counts::of(&cleaned)),
-        ("+ tan as sin/cos", Counts::of(&trig)),
-        ("+ reciprocals", Counts::of(&divisions)),
-        ("+ negations into factors", Counts::of(&negations)),
-        ("+ products reassociated", Counts::of(&products)),
-        ("+ scales distributed", Counts::of(&distributed)),
-        ("+ common factors", Counts::of(&factors)),
-        ("exact passes, per call", Counts::of(&exact.per_call)),
-        ("all passes, per call", Counts::of(&split.per_call)),
-        ("all passes, prepare", Counts::of(&split.prepare)),
-    ];
+    let mut stages = vec![("lowered", Counts::of(&program))];
+    for (stage, options) in stages_of(&program) {
+        stages.push((stage, options));
+    }
+    stages.push(("all passes, prepare", Counts::of(&split.prepare)));
     let report = Report {
         name: name.to_owned(),
         ir_total: function.op_counts().total,
@@ -128,6 +163,40 @@ fn report(ir: &Ir, name: &str) -> (Program, Report) {
     (program, report)
 }
 
+/// Per-call counts of `program` after each of [`stages`].
+fn stages_of(program: &Program) -> Vec<(&'static str, Counts)> {
+    stages()
+        .iter()
+        .map(|(stage, options)| {
+            (
+                *stage,
+                Counts::of(&opt::optimize(program, options).per_call),
+            )
+        })
+        .collect()
+}
+
+/// The distinct divisors of `program` and the distinct arguments of its
+/// sines, cosines and tangents, after clean-up (so that a value computed
+/// twice counts once).
+fn divisors_and_angles(program: &Program) -> (usize, usize) {
+    let cleaned = opt::cleanup(program);
+    let (mut divisors, mut angles) = (Vec::new(), Vec::new());
+    for node in &cleaned.nodes {
+        match *node {
+            Node::Div(_, d) | Node::Recip(d) => divisors.push(d),
+            Node::Sin(a) | Node::Cos(a) => angles.push(a),
+            Node::Call1(op, a) if op.name() == "tan" => angles.push(a),
+            _ => {}
+        }
+    }
+    for list in [&mut divisors, &mut angles] {
+        list.sort_unstable();
+        list.dedup();
+    }
+    (divisors.len(), angles.len())
+}
+
 fn print(report: &Report) {
     println!(
         "quadrotor::{} (IR op_counts total {}):",
@@ -135,7 +204,7 @@ fn print(report: &Report) {
     );
     println!(
         "  {:<24} {:>5} {:>4} {:>5} {:>4} {:>4} {:>4}",
-        "stage", "total", "div", "recip", "tan", "sin", "cos"
+        "stage (per call)", "total", "div", "recip", "tan", "sin", "cos"
     );
     for (stage, counts) in &report.stages {
         println!(
@@ -163,15 +232,14 @@ fn quadrotor_operation_counts_before_and_after() {
         eprintln!("{QUADROTOR} not present; skipped");
         return;
     };
-    // Per function, what the optimizer gave on the committed IR (IR op
-    // counts 201, 398, 524), as upper bounds (per-call total, prepared
-    // values), so a regression of the optimizer fails and an IR edit that
-    // saves work does not.
-    for (name, per_call_total, prepared) in [
-        ("dynamics", 166, 20),
-        ("jacobians", 279, 36),
-        ("dynamics_and_jacobians", 383, 44),
-    ] {
+    // Per function, bounds relative to the IR's own work, so that a model
+    // edit moves them with it: lowering adds nothing; the exact passes never
+    // add work; all passes save at least a tenth of what was derived
+    // (they save 17 to 30 % on the quadrotor) and never do worse than the
+    // exact ones; no division, no tangent per call; at most one reciprocal
+    // per distinct divisor; every sine shares its angle with a cosine.
+    for function in ir.functions() {
+        let name = function.name();
         let (program, report) = report(&ir, name);
         print(&report);
         let lowered = &report.stages[0].1;
@@ -179,19 +247,47 @@ fn quadrotor_operation_counts_before_and_after() {
             lowered.total, report.ir_total,
             "{name}: lowering adds no work"
         );
+        let exact = Counts::of(&opt::optimize(&program, &Options::exact()).per_call);
         let per_call = Counts::of(&report.split.per_call);
+        assert!(
+            exact.total <= report.ir_total,
+            "{name}: exact passes per call {} > IR total {}",
+            exact.total,
+            report.ir_total
+        );
+        assert!(
+            per_call.total <= exact.total,
+            "{name}: all passes per call {} > exact passes {}",
+            per_call.total,
+            exact.total
+        );
+        assert!(
+            10 * per_call.total <= 9 * report.ir_total,
+            "{name}: all passes per call {per_call} is more than 90 % of the IR's {}",
+            report.ir_total
+        );
         assert_eq!(per_call.get("tan"), 0, "{name}");
         assert_eq!(per_call.get("div"), 0, "{name}: {per_call}");
-        // 1 / cos(theta), and in the Jacobians 1 / cos(theta)^2.
-        assert!(per_call.get("recip") <= 2, "{name}: {per_call}");
+        let (divisors, angles) = divisors_and_angles(&program);
         assert!(
-            per_call.get("sin") <= 3 && per_call.get("cos") <= 3,
-            "{name}"
+            per_call.get("recip") <= divisors,
+            "{name}: {} reciprocals per call for {divisors} distinct divisors",
+            per_call.get("recip")
         );
-        assert_eq!(sin_cos_pairs(&report.split.per_call).len(), 3, "{name}");
-        assert!(per_call.total <= per_call_total, "{name}: {per_call}");
-        assert!(report.split.prepared_len <= prepared, "{name}");
-        assert!(report.split.prepared_len > 0, "{name}");
+        let pairs = sin_cos_pairs(&report.split.per_call).len();
+        assert!(
+            per_call.get("sin") == pairs && per_call.get("cos") == pairs && pairs <= angles,
+            "{name}: sin {}, cos {}, {pairs} sin/cos pairs, {angles} angles",
+            per_call.get("sin"),
+            per_call.get("cos")
+        );
+        assert!(report.split.prepared_len > 0, "{name}: nothing prepared");
+        assert!(
+            report.split.prepared_len <= Counts::of(&report.split.prepare).total,
+            "{name}: {} prepared values from {} operations",
+            report.split.prepared_len,
+            Counts::of(&report.split.prepare).total
+        );
         // Optimizing is deterministic.
         assert_eq!(opt::optimize(&program, &Options::default()), report.split);
     }
@@ -203,8 +299,8 @@ fn quadrotor_lowering_is_the_printers_arithmetic_bit_for_bit() {
         return;
     };
     for function in ir.functions() {
-        let program = from_function(function, &PARAMETERS);
-        for point in points(20) {
+        let program = from_function(function, &parameters(function));
+        for point in points(&ir, 20) {
             let slices: Vec<&[f64]> = point.iter().map(Vec::as_slice).collect();
             let dense = dronegen_emit::evaluate(function, &slices).expect("evaluates");
             let ours = opt::eval(&program, &slices);
@@ -224,13 +320,13 @@ fn quadrotor_optimized_split_is_within_the_bound() {
         return;
     };
     for function in ir.functions() {
-        let program = from_function(function, &PARAMETERS);
+        let program = from_function(function, &parameters(function));
         let exact = opt::optimize(&program, &Options::exact());
         let options = Options::default();
         let split = opt::optimize(&program, &options);
         let budget = Budget::of(&options);
         let (mut worst_ulps, mut worst_relative) = (0u64, 0f64);
-        for point in points(500) {
+        for point in points(&ir, 500) {
             let slices: Vec<&[f64]> = point.iter().map(Vec::as_slice).collect();
             let reference = opt::eval(&program, &slices);
             // Exact passes: every bit.
@@ -316,8 +412,8 @@ fn rounding_effect_of_each_pass() {
         "function", "passes", "same bits", "p99 ulp", "max ulp", "max u*scale"
     );
     for function in ir.functions() {
-        let program = from_function(function, &PARAMETERS);
-        let points = points(500);
+        let program = from_function(function, &parameters(function));
+        let points = points(&ir, 500);
         for (stage, options) in &stages {
             let split = opt::optimize(&program, options);
             let (mut differences, mut worst_scaled) = (Vec::new(), 0f64);
@@ -354,8 +450,8 @@ fn rounding_effect_of_each_pass() {
             }
             // Common factors (Horner form of the rotor polynomials, the
             // per-model scales multiplied into their terms) regroup the sums
-            // that make the moments, which cancel: p99 24 ulp on `dynamics`,
-            // 10.6u of the entries' scale at most (docs/performance.md).
+            // that make the moments, which cancel: p99 26 ulp on `dynamics`,
+            // 14.1u of the entries' scale at most.
             assert!(p99 <= 32, "{} {stage}: {p99}", function.name());
             assert!(
                 worst_scaled < 64.0,

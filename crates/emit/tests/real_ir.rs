@@ -46,12 +46,24 @@ fn signatures(ir: &Ir) -> Vec<String> {
 
 #[test]
 fn rigid_body_and_quadrotor_have_the_documented_signatures() {
-    for (model, u, params, b) in [("rigid_body", 6, 6, 72), ("quadrotor", 4, 17, 48)] {
+    for model in ["rigid_body", "quadrotor"] {
         let Some(ir) = load(model) else {
             eprintln!("generated/ir/{model}.json not present; skipped");
             continue;
         };
-        let args = format!("x:&[f64;12],u:&[f64;{u}],params:&[f64;{params}]");
+        // the lengths the IR declares for the inputs `x`, `u`, `params`
+        let dynamics = ir.function("dynamics").expect("a dynamics function");
+        let [x, u, params] = ["x", "u", "params"].map(|name| {
+            dynamics
+                .inputs()
+                .iter()
+                .find(|input| input.name() == name)
+                .unwrap_or_else(|| panic!("{model}::dynamics has no input `{name}`"))
+        });
+        let labels = x.labels().join(" ");
+        let (x, u, params) = (x.len(), u.len(), params.len());
+        let (a, b) = (x * x, x * u);
+        let args = format!("x:&[f64;{x}],u:&[f64;{u}],params:&[f64;{params}]");
         let all = signatures(&ir);
         // Each function's parameter-only work has its prepare step and per-call part.
         for function in ["dynamics", "jacobians", "dynamics_and_jacobians"] {
@@ -62,12 +74,12 @@ fn rigid_body_and_quadrotor_have_the_documented_signatures() {
                 )),
                 "{all:?}"
             );
-            assert!(all.iter().any(|s| s.starts_with(&format!("{function}_prepared(x:&[f64;12],u:&[f64;{u}],prepared:&[f64;{upper}_PREPARED_LEN])->"))), "{all:?}");
+            assert!(all.iter().any(|s| s.starts_with(&format!("{function}_prepared(x:&[f64;{x}],u:&[f64;{u}],prepared:&[f64;{upper}_PREPARED_LEN])->"))), "{all:?}");
             // ... and its lane-wise variant, N calls at once, writing into `out`.
-            assert!(all.iter().any(|s| s.starts_with(&format!("{function}_lanes(x:&[[f64;12];N],u:&[[f64;{u}];N],prepared:&[f64;{upper}_PREPARED_LEN],out:"))), "{all:?}");
+            assert!(all.iter().any(|s| s.starts_with(&format!("{function}_lanes(x:&[[f64;{x}];N],u:&[[f64;{u}];N],prepared:&[f64;{upper}_PREPARED_LEN],out:"))), "{all:?}");
         }
         assert!(all.contains(&format!(
-            "dynamics_lanes(x:&[[f64;12];N],u:&[[f64;{u}];N],prepared:&[f64;DYNAMICS_PREPARED_LEN],out:&mut[[f64;12];N])"
+            "dynamics_lanes(x:&[[f64;{x}];N],u:&[[f64;{u}];N],prepared:&[f64;DYNAMICS_PREPARED_LEN],out:&mut[[f64;{x}];N])"
         )));
         // The Jacobians have structural zeros: `_into` variants write only
         // the non-zeros into caller-owned arrays; `dynamics` is dense.
@@ -76,12 +88,12 @@ fn rigid_body_and_quadrotor_have_the_documented_signatures() {
             let xdot = if function == "jacobians" {
                 ""
             } else {
-                "xdot:&mut[f64;12],"
+                &format!("xdot:&mut[f64;{x}],")
             };
-            let outputs = format!("{xdot}A:&mut[f64;144],B:&mut[f64;{b}]");
+            let outputs = format!("{xdot}A:&mut[f64;{a}],B:&mut[f64;{b}]");
             for signature in [
                 format!(
-                    "{function}_prepared_into(x:&[f64;12],u:&[f64;{u}],prepared:&[f64;{upper}_PREPARED_LEN],{outputs})"
+                    "{function}_prepared_into(x:&[f64;{x}],u:&[f64;{u}],prepared:&[f64;{upper}_PREPARED_LEN],{outputs})"
                 ),
                 format!("{function}_into({args},{outputs})"),
             ] {
@@ -105,9 +117,9 @@ fn rigid_body_and_quadrotor_have_the_documented_signatures() {
         assert_eq!(
             stateless,
             [
-                format!("dynamics({args})->[f64;12]"),
-                format!("jacobians({args})->([f64;144],[f64;{b}])"),
-                format!("dynamics_and_jacobians({args})->([f64;12],[f64;144],[f64;{b}])"),
+                format!("dynamics({args})->[f64;{x}]"),
+                format!("jacobians({args})->([f64;{a}],[f64;{b}])"),
+                format!("dynamics_and_jacobians({args})->([f64;{x}],[f64;{a}],[f64;{b}])"),
             ],
             "{model}"
         );
@@ -119,7 +131,8 @@ fn rigid_body_and_quadrotor_have_the_documented_signatures() {
             let listing = dronegen_emit::listing(&ir, function.name()).unwrap();
             assert!(listing.starts_with(&format!("{model}::{}\n", function.name())));
             assert!(
-                listing.contains("\ninputs:\n  x[12]: p_n p_e p_d phi theta psi u v w p q r\n")
+                listing.contains(&format!("\ninputs:\n  x[{x}]: {labels}\n")),
+                "{listing}"
             );
         }
     }
@@ -160,9 +173,18 @@ fn blocks_have_the_documented_functions() {
         signatures[3],
         "gravity_body(euler:&[f64;3],mass_gravity:&[f64;2])->[f64;3]"
     );
+    let lengths = |function: &str| -> Vec<usize> {
+        let function = ir.function(function).expect("the function exists");
+        function.inputs().iter().map(|input| input.len()).collect()
+    };
+    let [n, v, params] = lengths("rotor_thrust_torque")[..] else {
+        panic!("rotor_thrust_torque takes rotor speeds, velocity and parameters");
+    };
     assert_eq!(
         signatures[7],
-        "rotor_thrust_torque(rotor_speeds:&[f64;4],velocity_body:&[f64;3],params:&[f64;17])->([f64;4],[f64;4])"
+        format!(
+            "rotor_thrust_torque(rotor_speeds:&[f64;{n}],velocity_body:&[f64;{v}],params:&[f64;{params}])->([f64;{n}],[f64;{n}])"
+        )
     );
 }
 
@@ -182,15 +204,23 @@ fn eval(ir: &Ir, function: &str, inputs: &[Vec<f64>]) -> Vec<Vec<f64>> {
     dronegen_emit::evaluate(ir.function(function).unwrap(), &slices).unwrap()
 }
 
-fn assert_close(got: &[f64], want: &[f64], tolerance: f64, what: &str) {
+/// Fails naming the entry unless every `got` is within `tolerance` of
+/// `want`, relative to `scale`: the size of the terms the entries are made
+/// of, so that an entry that cancels is not judged against itself.
+fn assert_close(got: &[f64], want: &[f64], tolerance: f64, scale: f64, what: &str) {
     assert_eq!(got.len(), want.len(), "{what}");
     for (index, (g, w)) in got.iter().zip(want).enumerate() {
-        let scale = w.abs().max(1.0);
         assert!(
             (g - w).abs() <= tolerance * scale,
-            "{what}[{index}]: got {g}, want {w}"
+            "{what}[{index}]: got {g:e}, want {w:e} (|difference| {:e} > {tolerance:e} x scale {scale:e})",
+            (g - w).abs()
         );
     }
+}
+
+/// The largest magnitude of `values`.
+fn largest(values: &[f64]) -> f64 {
+    values.iter().fold(0.0_f64, |m, v| m.max(v.abs()))
 }
 
 #[test]
@@ -203,9 +233,13 @@ fn combined_functions_agree_with_their_parts_and_jacobians_with_finite_differenc
         let f = eval(&ir, "dynamics", &at);
         let jacobians = eval(&ir, "jacobians", &at);
         let all = eval(&ir, "dynamics_and_jacobians", &at);
-        assert_close(&all[0], &f[0], 1e-14, &format!("{model} xdot"));
-        assert_close(&all[1], &jacobians[0], 1e-14, &format!("{model} A"));
-        assert_close(&all[2], &jacobians[1], 1e-14, &format!("{model} B"));
+        for (k, (part, what)) in [(&f[0], "xdot"), (&jacobians[0], "A"), (&jacobians[1], "B")]
+            .into_iter()
+            .enumerate()
+        {
+            let scale = largest(part);
+            assert_close(&all[k], part, 1e-14, scale, &format!("{model} {what}"));
+        }
 
         // Column j of A (B) is d f / d x_j (u_j), flat column-major.
         for (input, jacobian) in [(0, &jacobians[0]), (1, &jacobians[1])] {
@@ -224,10 +258,15 @@ fn combined_functions_agree_with_their_parts_and_jacobians_with_finite_differenc
                     .map(|(a, b)| (a - b) / (2.0 * h))
                     .collect();
                 let rows = f[0].len();
+                let exact = &jacobian[j * rows..(j + 1) * rows];
+                // the column's own size, and the rounding of the function
+                // values over the step
+                let scale = largest(exact).max(largest(&f[0]) * f64::EPSILON / h);
                 assert_close(
-                    &jacobian[j * rows..(j + 1) * rows],
+                    exact,
                     &column,
                     1e-6,
+                    scale,
                     &format!("{model} jacobian of input {input}, column {j}"),
                 );
             }
