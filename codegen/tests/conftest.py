@@ -1,8 +1,15 @@
 """Shared fixtures: the derivation's modules on `sys.path`, the exported
-functions as CasADi functions and as IR objects, random valid airframes."""
+functions as CasADi functions and as IR objects, and random inputs drawn
+from the sampling ranges that `params.py` declares for every vector entry.
+
+The tests take every count, name, default and sampling range from
+`params.py` (the one table of the model's vectors) or from the IR it
+writes; the only restatement of docs/model.md is `test_spec.py`.
+"""
 
 import functools
 import json
+import math
 import os
 import sys
 
@@ -15,6 +22,7 @@ sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 
 import export  # noqa: E402
 import ir  # noqa: E402
+import params  # noqa: E402
 
 
 @functools.lru_cache(maxsize=None)
@@ -44,8 +52,8 @@ def resolved_inputs(data, fn):
     return [dict(vectors[inp["vector"]], name=inp["name"], vector=inp["vector"]) for inp in fn["inputs"]]
 
 
-def ir_function(model, name):
-    """IR function `name` of `model`, its inputs resolved to their vectors (labels, units, ...)."""
+@functools.lru_cache(maxsize=None)
+def _ir_function(model, name):
     data = ir_files()[f"{model}.json"]
     for fn in data["functions"]:
         if fn["name"] == name:
@@ -53,56 +61,71 @@ def ir_function(model, name):
     raise KeyError(f"{model}.{name}")
 
 
+def ir_function(model, name):
+    """IR function `name` of `model`, its inputs resolved to their vectors (labels, units, samples, ...)."""
+    return _ir_function(model, name)
+
+
 def evaluate(function, *args):
     """Dense numpy outputs of a CasADi function."""
     return [np.array(out, dtype=float) for out in function.call([np.asarray(a, float) for a in args])]
 
 
-DEFAULT_AIRFRAME = {
-    "m": 1.2, "g": 9.81, "Jx": 0.0123, "Jy": 0.0123, "Jz": 0.0224, "Jxz": 0.0,
-    "Jp": 6.0e-5, "l": 0.32, "D": 0.254, "rho": 1.225,
-    "CT0": 0.11, "CT1": 0.0, "CT2": 0.0, "CQ0": 0.0072, "CQ1": 0.0, "CQ2": 0.0, "Kc": 0.22,
-}
-# docs/model.md parameter order, written out here so that the tests do not take it from the code.
-QUADROTOR_PARAM_ORDER = (
-    "m", "g", "Jx", "Jy", "Jz", "Jxz", "Jp", "l", "D", "rho",
-    "CT0", "CT1", "CT2", "CQ0", "CQ1", "CQ2", "Kc",
-)
+# Sampling --------------------------------------------------------------------
+
+def draw(sample, rng):
+    """One value from a sampling range of `params.py` or the IR (`{"uniform": [lo, hi]}` or `{"log_uniform": [lo, hi]}`)."""
+    ((kind, (low, high)),) = sample.items()
+    if kind == "uniform":
+        return rng.uniform(low, high)
+    if kind == "log_uniform":
+        return math.exp(rng.uniform(math.log(low), math.log(high)))
+    raise ValueError(f"unknown sampling range {sample!r}")
 
 
-def param_vector(airframe):
-    return np.array([airframe[name] for name in QUADROTOR_PARAM_ORDER])
+def random_vector(vector, rng):
+    """A value of the `ir.Vector` `vector`, each entry drawn from its own sampling range."""
+    return np.array([draw(entry.sample, rng) for entry in vector.entries])
 
 
 def random_airframe(rng):
-    """A valid airframe: J positive definite with Jxz != 0, l > D, nonzero CT1, CT2, CQ1, CQ2."""
-    Jx, Jy, Jz = rng.uniform(0.005, 0.05, 3)
-    return {
-        "m": rng.uniform(0.5, 3.0),
-        "g": rng.uniform(9.7, 9.9),
-        "Jx": Jx, "Jy": Jy, "Jz": Jz,
-        "Jxz": rng.uniform(-0.5, 0.5) * np.sqrt(Jx * Jz),
-        "Jp": rng.uniform(1e-5, 1e-4),
-        "l": rng.uniform(0.25, 0.5),
-        "D": rng.uniform(0.1, 0.24),
-        "rho": rng.uniform(1.0, 1.3),
-        "CT0": rng.uniform(0.08, 0.15),
-        "CT1": rng.uniform(-0.1, -0.01),
-        "CT2": rng.uniform(-0.1, 0.1),
-        "CQ0": rng.uniform(0.005, 0.01),
-        "CQ1": rng.uniform(-0.01, 0.01),
-        "CQ2": rng.uniform(-0.01, 0.01),
-        "Kc": rng.uniform(0.1, 0.3),
-    }
+    """A valid airframe by name: every parameter drawn from its range (the box is valid by construction, params.py)."""
+    return dict(zip(params.QUADROTOR_PARAMETERS.labels, random_vector(params.QUADROTOR_PARAMETERS, rng)))
+
+
+def param_vector(airframe, vector=params.QUADROTOR_PARAMETERS):
+    """The parameter vector `vector` (quadrotor by default) of an airframe given by name."""
+    return np.array([airframe[label] for label in vector.labels], dtype=float)
 
 
 def random_state(rng):
-    """A state away from gimbal lock (|theta| < 1.2 rad) with nonzero velocity and rates."""
-    x = rng.uniform(-1.0, 1.0, 12)
-    x[0:3] *= 10.0
-    x[3:6] *= np.array([1.2, 1.2, 3.0])
-    x[6:9] *= 3.0
-    x[9:12] *= 2.0
+    """A 12-state from the state's sampling ranges (|theta| kept away from gimbal lock there)."""
+    return random_vector(params.STATE, rng)
+
+
+def random_rotor_speeds(rng):
+    return random_vector(params.ROTOR_SPEEDS, rng)
+
+
+QUATERNION_SLICE = slice(
+    params.QUAT_STATE.labels.index(params.QUATERNION.labels[0]),
+    params.QUAT_STATE.labels.index(params.QUATERNION.labels[-1]) + 1,
+)
+
+
+def random_unit_quaternion(rng):
+    """A unit quaternion: the quaternion's sampling box, normalized (redrawn near zero)."""
+    while True:
+        q = random_vector(params.QUATERNION, rng)
+        norm = np.linalg.norm(q)
+        if norm > 0.1:
+            return q / norm
+
+
+def random_quat_state(rng):
+    """A 13-state of `quadrotor_quat` from its sampling ranges, the quaternion normalized."""
+    x = random_vector(params.QUAT_STATE, rng)
+    x[QUATERNION_SLICE] = random_unit_quaternion(rng)
     return x
 
 

@@ -1,28 +1,35 @@
 """The blocks control needs: the body velocity from NED with its derivatives by
-roll and pitch, and the static allocation matrix, against hand formulas."""
+roll and pitch against the reference and by hand, and the static allocation
+matrix against the full rotor model (its closed form is pinned in
+`test_spec.py`)."""
 
 import numpy as np
 import pytest
 
 import forces
+import params
 import reference
-from conftest import DEFAULT_AIRFRAME, casadi_function, evaluate, param_vector, random_airframe
+from agreement import EPS, TERM_ROUNDING, assert_matches_reference, extended, extended_jacobian, ir_function, term_scale
+from conftest import casadi_function, evaluate, param_vector, random_airframe, random_rotor_speeds, random_vector
 
 
 def test_velocity_body_is_the_rotated_ned_velocity(rng):
-    f = casadi_function("blocks", "velocity_body")
+    def body_velocity(tilt, psi, V_E):
+        return reference.rotation_earth_to_body(tilt[0], tilt[1], psi) @ V_E
+
     for _ in range(20):
-        phi, theta, psi = euler = rng.uniform(-3.0, 3.0, 3)
-        V_E = rng.normal(0.0, 5.0, 3)
-        V_b, dV_b = evaluate(f, euler, V_E)
-        R = reference.rotation_earth_to_body(phi, theta, psi)
-        np.testing.assert_allclose(V_b.ravel(), R @ V_E, rtol=0, atol=1e-13)
-        # complex step over (phi, theta) of the seed's expanded R_E^b
-        expected = reference.complex_step(
-            lambda tilt: reference.rotation_earth_to_body(tilt[0], tilt[1], psi) @ V_E, [phi, theta]
+        phi, theta, psi = euler = random_vector(params.EULER, rng)
+        V_E = random_vector(params.VELOCITY_NED, rng)
+        tilt = np.array([phi, theta])
+        assert_matches_reference(
+            "blocks", "velocity_body", [euler, V_E],
+            {
+                "V_b": extended(body_velocity, tilt, psi, V_E),
+                # complex step over (phi, theta) of the seed's expanded R_E^b
+                "dV_b": extended_jacobian(body_velocity, [tilt, psi, V_E], 0),
+            },
+            reference.rotation_earth_to_body,
         )
-        assert dV_b.shape == (3, 2)
-        np.testing.assert_allclose(dV_b, expected, rtol=0, atol=1e-13)
 
 
 def test_velocity_body_derivatives_by_hand():
@@ -40,26 +47,22 @@ def test_velocity_body_derivatives_by_hand():
     np.testing.assert_allclose(dV_b, [[0.0, -w], [w, 0.0], [0.0, 0.0]], atol=1e-15)
 
 
-def allocation_by_hand(a):
-    """docs/model.md at `V_a = 0`: `T_i = k n_i^2`, `Q_i = kq n_i^2`; rows T, L, M, N."""
-    k = a["rho"] * a["D"] ** 4 * a["CT0"]
-    kq = a["rho"] * a["D"] ** 5 * a["CQ0"]
-    half = a["l"] / 2
-    x, y = reference.ROTOR_POSITIONS.T
-    return np.vstack([np.full(4, k), -half * y * k, half * x * k, -reference.SPIN * kq])
-
-
 @pytest.mark.parametrize("seed", range(5))
-def test_allocation_matrix_is_the_static_rotor_model(seed):
+def test_allocation_matrix_is_the_rotor_model_at_rest(seed):
+    """The wrench of the full rotor model at rest is `G n^2`, whatever CT1, CT2, CQ1, CQ2."""
     rng = np.random.default_rng(seed)
-    a = DEFAULT_AIRFRAME if seed == 0 else random_airframe(rng)
-    (G,) = evaluate(casadi_function("blocks", "allocation_matrix"), param_vector(a))
-    np.testing.assert_allclose(G, allocation_by_hand(a), rtol=1e-14, atol=0)
-    # and the wrench of the full rotor model at rest is G n^2, whatever CT1, CT2, ...
+    a = dict(params.DEFAULT_AIRFRAME) if seed == 0 else random_airframe(rng)
+    p = param_vector(a, params.BLOCK_PARAMETERS)
+    (G,) = evaluate(casadi_function("blocks", "allocation_matrix"), p)
+    (S_G,) = term_scale(ir_function("blocks", "allocation_matrix"), p)
+    at_rest = np.zeros(len(params.VELOCITY_BODY.labels))
     for _ in range(5):
-        n = rng.uniform(0.0, 150.0, 4)
-        F_T, LMN = evaluate(casadi_function("blocks", "rotor_forces_moments"), n, np.zeros(3), param_vector(a))
-        np.testing.assert_allclose(G @ n**2, [-F_T[2, 0], *LMN.ravel()], rtol=1e-12, atol=1e-12)
+        n = random_rotor_speeds(rng)
+        F_T, LMN = evaluate(casadi_function("blocks", "rotor_forces_moments"), n, at_rest, p)
+        S_F, S_LMN = term_scale(ir_function("blocks", "rotor_forces_moments"), n, at_rest, p)
+        wrench = np.array([-F_T[2, 0], *LMN.ravel()])
+        allowed = TERM_ROUNDING * EPS * (np.abs(S_G) @ n**2 + np.array([S_F[2, 0], *S_LMN.ravel()]))
+        assert np.all(np.abs(G @ n**2 - wrench) <= allowed), (G @ n**2, wrench, allowed)
 
 
 def test_allocation_matrix_rejects_a_rotor_model_not_quadratic_at_rest(monkeypatch):
@@ -69,6 +72,6 @@ def test_allocation_matrix_rejects_a_rotor_model_not_quadratic_at_rest(monkeypat
 
     original = forces.rotor_thrust
     monkeypatch.setattr(forces, "rotor_thrust", lambda n, inflow, P: original(n, inflow, P) + P.CT1 * n)
-    P = QuadrotorParams(*ca.vertsplit(ca.SX.sym("p", 17)))
+    P = QuadrotorParams(*ca.vertsplit(ca.SX.sym("p", len(params.QUADROTOR_PARAMETERS.entries))))
     with pytest.raises(ValueError, match="not linear in the squared"):
         forces.allocation_matrix(P)

@@ -1,93 +1,98 @@
-"""Hover trim and the hover linearization of docs/model.md "Linearization"."""
+"""Properties of the hover equilibrium, found on the derivation itself.
+
+The closed forms of docs/model.md "Linearization" (`n_h`, the hover `A` and
+`B`) are pinned in `test_spec.py`; here the hover is found by Newton's
+method on the model's own `x_dot`, so these checks hold for any rotor and
+drag model that keeps the four rotors alike and the layout symmetric.
+"""
 
 import math
 
 import numpy as np
 import pytest
 
-from conftest import DEFAULT_AIRFRAME, casadi_function, evaluate, param_vector, random_airframe
+import params
+from agreement import EPS, TERM_ROUNDING, assert_agrees, assert_functions_agree, ir_function, term_scale
+from conftest import casadi_function, evaluate, param_vector, random_airframe, random_state
 
-SPIN = np.array([+1.0, -1.0, +1.0, -1.0])
-ROLL_ARM = np.array([-1.0, -1.0, +1.0, +1.0])   # -y_i / (l/2)
-PITCH_ARM = np.array([+1.0, -1.0, -1.0, +1.0])  # +x_i / (l/2)
-
-
-def hover_speed(a):
-    return math.sqrt(a["m"] * a["g"] / (4 * a["rho"] * a["D"] ** 4 * a["CT0"]))
+X = {label: i for i, label in enumerate(params.STATE.labels)}
+N_ROTORS = len(params.ROTOR_SPEEDS.labels)
+POSITION = [X[s] for s in ("p_n", "p_e", "p_d")]
+VELOCITY = [X[s] for s in params.VELOCITY_BODY.labels]
+RATES = [X[s] for s in params.RATES.labels]
 
 
 def airframes():
     rng = np.random.default_rng(7)
-    return [("default", DEFAULT_AIRFRAME)] + [(f"random{i}", random_airframe(rng)) for i in range(5)]
+    return [("default", dict(params.DEFAULT_AIRFRAME))] + [(f"random{i}", random_airframe(rng)) for i in range(5)]
+
+
+def level_at_rest(psi=0.0, position=(0.0, 0.0, 0.0)):
+    x = np.zeros(len(params.STATE.labels))
+    x[POSITION] = position
+    x[X["psi"]] = psi
+    return x
+
+
+def trim_speed(airframe):
+    """The equal rotor speed at which `w_dot = 0`, level and at rest: Newton's method on the derivation."""
+    f = casadi_function("quadrotor", "dynamics_and_jacobians")
+    p = param_vector(airframe)
+    n = params.ROTOR_SPEEDS.entry("n1").sample["uniform"][1]
+    for _ in range(200):
+        xdot, _A, B = evaluate(f, level_at_rest(), np.full(N_ROTORS, n), p)
+        step = xdot[X["w"], 0] / B[X["w"]].sum()
+        n -= step
+        if abs(step) <= 4 * EPS * n:
+            return n
+    raise AssertionError(f"no hover trim found for {airframe}")
 
 
 @pytest.mark.parametrize("label,airframe", airframes())
-def test_hover_trim_residual(label, airframe):
-    f = casadi_function("quadrotor", "dynamics")
+def test_hover_is_an_equilibrium_at_any_position_and_yaw(label, airframe):
+    n_h = trim_speed(airframe)
     rng = np.random.default_rng(3)
-    n_h = hover_speed(airframe)
     for psi in [0.0, 1.0, -2.5, math.pi]:
-        x = np.zeros(12)
-        x[0:3] = rng.uniform(-100, 100, 3)
-        x[5] = psi
-        (xdot,) = evaluate(f, x, np.full(4, n_h), param_vector(airframe))
-        assert np.max(np.abs(xdot)) < 1e-12, (label, psi, xdot.ravel())
-
-
-def expected_hover_linearization(a):
-    """A and B at hover with psi = 0, written from docs/model.md "Linearization" by hand."""
-    m, g = a["m"], a["g"]
-    n_h = hover_speed(a)
-    k = a["rho"] * a["D"] ** 4 * a["CT0"]
-    d = g * a["Kc"]
-    A = np.zeros((12, 12))
-    A[0:3, 6:9] = np.eye(3)
-    A[3:6, 9:12] = np.eye(3)
-    A[6, 4] = -g
-    A[7, 3] = +g
-    A[6:9, 6:9] = -d * np.eye(3)
-    A[8, 8] += 4 * a["rho"] * a["D"] ** 3 * a["CT1"] * n_h / m
-    B = np.zeros((12, 4))
-    B[8, :] = -2 * k * n_h / m
-    dT = 2 * k * n_h                                    # dT_i/dn_i
-    dQ = 2 * a["rho"] * a["D"] ** 5 * a["CQ0"] * n_h    # dQ_i/dn_i
-    dLMN = np.vstack([a["l"] / 2 * ROLL_ARM * dT, a["l"] / 2 * PITCH_ARM * dT, -SPIN * dQ])
-    J = np.array([[a["Jx"], 0, -a["Jxz"]], [0, a["Jy"], 0], [-a["Jxz"], 0, a["Jz"]]])
-    B[9:12, :] = np.linalg.inv(J) @ dLMN
-    return A, B
+        x = level_at_rest(psi, random_state(rng)[POSITION])
+        assert_agrees(
+            "quadrotor", "dynamics", [x, np.full(N_ROTORS, n_h), param_vector(airframe)],
+            {"xdot": np.zeros(len(x))}, f"{label}: equal rotor speeds that balance the weight are not an equilibrium",
+        )
 
 
 @pytest.mark.parametrize("label,airframe", airframes())
-def test_hover_linearization(label, airframe):
-    x = np.zeros(12)
-    x[0:3] = [3.0, -4.0, -10.0]
-    u = np.full(4, hover_speed(airframe))
-    A, B = evaluate(casadi_function("quadrotor", "jacobians"), x, u, param_vector(airframe))
-    A_ref, B_ref = expected_hover_linearization(airframe)
-    np.testing.assert_allclose(A, A_ref, rtol=1e-12, atol=1e-12)
-    np.testing.assert_allclose(B, B_ref, rtol=1e-12, atol=1e-12)
+def test_hover_jacobians_rotate_with_yaw_only_in_the_position_rows(label, airframe):
+    """At another yaw only `A[pE, V^b]` changes, to `R_b^E(psi)` times its value at `psi = 0`."""
+    u = np.full(N_ROTORS, trim_speed(airframe))
+    p = param_vector(airframe)
+    at_zero = level_at_rest(0.0, (3.0, -4.0, -10.0))
+    fn = ir_function("quadrotor", "jacobians")
+    A0, _B0 = evaluate(casadi_function("quadrotor", "jacobians"), at_zero, u, p)
+    S0, _ = term_scale(fn, at_zero, u, p)
+    others = [i for i in range(len(at_zero)) if i not in POSITION]
+    for psi in [0.7, -2.0]:
+        x = level_at_rest(psi, (3.0, -4.0, -10.0))
+        assert_functions_agree(
+            ("quadrotor", "jacobians", [x, u, p]), ("quadrotor", "jacobians", [at_zero, u, p]),
+            [("A", others, "A", others), ("B", slice(None), "B", slice(None))],
+            f"{label}: the hover Jacobians outside A[pE, :] depend on the yaw",
+        )
+        A, _B = evaluate(casadi_function("quadrotor", "jacobians"), x, u, p)
+        S, _ = term_scale(fn, x, u, p)
+        (R,) = evaluate(casadi_function("blocks", "rotation_earth_to_body"), [0.0, 0.0, psi])
+        rotated = R.T @ A0[np.ix_(POSITION, VELOCITY)]
+        allowed = TERM_ROUNDING * EPS * (S[np.ix_(POSITION, VELOCITY)] + np.abs(R.T) @ S0[np.ix_(POSITION, VELOCITY)])
+        difference = np.abs(A[np.ix_(POSITION, VELOCITY)] - rotated)
+        assert np.all(difference <= allowed), f"{label}: A[pE, V^b] at psi = {psi} is not R_b^E(psi) A[pE, V^b](0)"
 
 
-def test_hover_default_numbers():
-    """Spot values of the default airframe, by hand: n_h, the drag and the thrust column."""
-    a = DEFAULT_AIRFRAME
-    n_h = hover_speed(a)
-    assert n_h == pytest.approx(72.4375, abs=1e-4)
-    A, B = evaluate(
-        casadi_function("quadrotor", "jacobians"), np.zeros(12), np.full(4, n_h), param_vector(a)
-    )
-    assert A[6, 6] == pytest.approx(-9.81 * 0.22, rel=1e-12)
-    assert A[8, 8] == pytest.approx(-9.81 * 0.22, rel=1e-12)  # CT1 = 0: no inflow damping
-    assert B[8, 0] == pytest.approx(-2 * 9.81 / (4 * n_h), rel=1e-12)  # -2 k n_h / m = -g/(2 n_h)
-
-
-def test_hover_inflow_damping_needs_ct1():
-    a = dict(DEFAULT_AIRFRAME, CT1=-0.05)
-    n_h = hover_speed(a)
-    A, _B = evaluate(
-        casadi_function("quadrotor", "jacobians"), np.zeros(12), np.full(4, n_h), param_vector(a)
-    )
-    inflow = 4 * a["rho"] * a["D"] ** 3 * a["CT1"] * n_h / a["m"]
-    assert inflow < 0
-    assert A[8, 8] == pytest.approx(-a["g"] * a["Kc"] + inflow, rel=1e-12)
-    assert A[6, 6] == pytest.approx(-a["g"] * a["Kc"], rel=1e-12)
+@pytest.mark.parametrize("label,airframe", airframes())
+def test_hover_inputs_are_symmetric(label, airframe):
+    """Equal rotors: every rotor moves `w_dot` alike, and a common change of speed produces no moment."""
+    u = np.full(N_ROTORS, trim_speed(airframe))
+    args = [level_at_rest(), u, param_vector(airframe)]
+    _A, B = evaluate(casadi_function("quadrotor", "jacobians"), *args)
+    _SA, SB = term_scale(ir_function("quadrotor", "jacobians"), *args)
+    allowed = TERM_ROUNDING * EPS * SB
+    assert np.all(np.abs(B[X["w"]] - B[X["w"], 0]) <= allowed[X["w"]] + allowed[X["w"], 0]), B[X["w"]]
+    assert np.all(np.abs(B[RATES].sum(axis=1)) <= allowed[RATES].sum(axis=1)), B[RATES]

@@ -12,65 +12,68 @@ import casadi as ca
 import numpy as np
 import pytest
 
+import agreement
 import artifacts
 import export
 import ir
 import ir_interpreter
-from conftest import (
-    CODEGEN, DEFAULT_AIRFRAME, casadi_function, evaluate, ir_files, ir_function, param_vector, random_airframe, random_state,
-    resolved_inputs,
-)
+import params
+from conftest import CODEGEN, casadi_function, draw, evaluate, ir_files, ir_function, resolved_inputs
 
 REPO = os.path.dirname(CODEGEN)
 COMMITTED = os.path.join(REPO, "generated", "ir")
-STATE = ["p_n", "p_e", "p_d", "phi", "theta", "psi", "u", "v", "w", "p", "q", "r"]
-QUAT_STATE = ["p_n", "p_e", "p_d", "q_w", "q_x", "q_y", "q_z", "u", "v", "w", "p", "q", "r"]
-QUAD_PARAMS = ["m", "g", "Jx", "Jy", "Jz", "Jxz", "Jp", "l", "D", "rho",
-               "CT0", "CT1", "CT2", "CQ0", "CQ1", "CQ2", "Kc"]
+
+
+def n(vector):
+    return len(vector.entries)
+
+
+NX, NXQ, NP = n(params.STATE), n(params.QUAT_STATE), n(params.QUADROTOR_PARAMETERS)
+NU, NW = n(params.ROTOR_SPEEDS), n(params.WRENCH)
+
+
+def model_functions(nx, nu, np_):
+    """`dynamics`, `jacobians`, `dynamics_and_jacobians` of a model with these vector lengths."""
+    return {
+        name: ([("x", nx), ("u", nu), ("params", np_)], outs)
+        for name, outs in [
+            ("dynamics", [("xdot", nx, 1)]),
+            ("jacobians", [("A", nx, nx), ("B", nx, nu)]),
+            ("dynamics_and_jacobians", [("xdot", nx, 1), ("A", nx, nx), ("B", nx, nu)]),
+        ]
+    }
+
+
 # README "The files and their functions": (inputs with lengths, outputs with shapes).
+E, V, R = n(params.EULER), n(params.VELOCITY_BODY), n(params.RATES)
 EXPECTED = {
-    "rigid_body": {
-        name: ([("x", 12), ("u", 6), ("params", 6)], outs)
-        for name, outs in [
-            ("dynamics", [("xdot", 12, 1)]),
-            ("jacobians", [("A", 12, 12), ("B", 12, 6)]),
-            ("dynamics_and_jacobians", [("xdot", 12, 1), ("A", 12, 12), ("B", 12, 6)]),
-        ]
-    },
-    "quadrotor": {
-        name: ([("x", 12), ("u", 4), ("params", 17)], outs)
-        for name, outs in [
-            ("dynamics", [("xdot", 12, 1)]),
-            ("jacobians", [("A", 12, 12), ("B", 12, 4)]),
-            ("dynamics_and_jacobians", [("xdot", 12, 1), ("A", 12, 12), ("B", 12, 4)]),
-        ]
-    },
+    "rigid_body": model_functions(NX, NW, n(params.RIGID_BODY_PARAMETERS)),
+    "quadrotor": model_functions(NX, NU, NP),
     "quadrotor_quat": {
-        **{
-            name: ([("x", 13), ("u", 4), ("params", 17)], outs)
-            for name, outs in [
-                ("dynamics", [("xdot", 13, 1)]),
-                ("jacobians", [("A", 13, 13), ("B", 13, 4)]),
-                ("dynamics_and_jacobians", [("xdot", 13, 1), ("A", 13, 13), ("B", 13, 4)]),
-            ]
-        },
-        "euler_to_quaternion": ([("euler", 3)], [("quaternion", 4, 1)]),
-        "quaternion_to_euler": ([("quaternion", 4)], [("euler", 3, 1)]),
+        **model_functions(NXQ, NU, NP),
+        "euler_to_quaternion": ([("euler", E)], [("quaternion", n(params.QUATERNION), 1)]),
+        "quaternion_to_euler": ([("quaternion", n(params.QUATERNION))], [("euler", E, 1)]),
     },
     "blocks": {
-        "rotation_earth_to_body": ([("euler", 3)], [("R", 3, 3)]),
-        "euler_rate_matrix": ([("euler", 3)], [("H", 3, 3)]),
-        "euler_rate_matrix_inverse": ([("euler", 3)], [("H_inv", 3, 3)]),
-        "gravity_body": ([("euler", 3), ("mass_gravity", 2)], [("F_g", 3, 1)]),
-        "velocity_ned": ([("euler", 3), ("velocity_body", 3)], [("V_E", 3, 1)]),
-        "velocity_body": ([("euler", 3), ("velocity_ned", 3)], [("V_b", 3, 1), ("dV_b", 3, 2)]),
-        "drag_force": ([("velocity_body", 3), ("rotor_speeds", 4), ("params", 17)], [("F_A", 3, 1)]),
-        "rotor_thrust_torque": ([("rotor_speeds", 4), ("velocity_body", 3), ("params", 17)], [("T", 4, 1), ("Q", 4, 1)]),
-        "rotor_forces_moments": ([("rotor_speeds", 4), ("velocity_body", 3), ("params", 17)], [("F_T", 3, 1), ("moments", 3, 1)]),
-        "allocation_matrix": ([("params", 17)], [("G", 4, 4)]),
-        "angular_momentum": ([("rates", 3), ("rotor_speeds", 4), ("params", 17)], [("H_total", 3, 1)]),
+        "rotation_earth_to_body": ([("euler", E)], [("R", 3, 3)]),
+        "euler_rate_matrix": ([("euler", E)], [("H", R, E)]),
+        "euler_rate_matrix_inverse": ([("euler", E)], [("H_inv", E, R)]),
+        "gravity_body": ([("euler", E), ("mass_gravity", n(params.MASS_GRAVITY))], [("F_g", 3, 1)]),
+        "velocity_ned": ([("euler", E), ("velocity_body", V)], [("V_E", n(params.VELOCITY_NED), 1)]),
+        "velocity_body": ([("euler", E), ("velocity_ned", n(params.VELOCITY_NED))], [("V_b", V, 1), ("dV_b", V, 2)]),
+        "drag_force": ([("velocity_body", V), ("rotor_speeds", NU), ("params", NP)], [("F_A", 3, 1)]),
+        "rotor_thrust_torque": ([("rotor_speeds", NU), ("velocity_body", V), ("params", NP)], [("T", NU, 1), ("Q", NU, 1)]),
+        "rotor_forces_moments": ([("rotor_speeds", NU), ("velocity_body", V), ("params", NP)], [("F_T", 3, 1), ("moments", 3, 1)]),
+        "allocation_matrix": ([("params", NP)], [("G", 4, NU)]),
+        "angular_momentum": ([("rates", R), ("rotor_speeds", NU), ("params", NP)], [("H_total", 3, 1)]),
     },
 }
+# Every vector the IR may carry: params.py's, as `ir.vector_object` writes them.
+PARAMS_VECTORS = [
+    params.STATE, params.QUAT_STATE, params.ROTOR_SPEEDS, params.WRENCH, params.QUADROTOR_PARAMETERS,
+    params.RIGID_BODY_PARAMETERS, params.BLOCK_PARAMETERS, params.EULER, params.VELOCITY_BODY,
+    params.VELOCITY_NED, params.RATES, params.MASS_GRAVITY, params.QUATERNION,
+]
 
 
 def all_functions():
@@ -80,9 +83,12 @@ def all_functions():
 
 
 def vector(name, labels, kind="per_call"):
-    """A small test vector: unit `-`, the label as its doc."""
-    defaults = tuple(1.0 for _ in labels) if kind == "parameter" else None
-    return ir.Vector(name, name, kind, tuple(labels), ("-",) * len(labels), tuple(labels), defaults)
+    """A small test vector: unit `-`, the label as its doc, free, default 1 for a parameter."""
+    default = 1.0 if kind == "parameter" else None
+    entries = tuple(
+        ir.Entry(label, "-", label, default=default, constraint=ir.FREE, sample=ir.uniform(-1, 1)) for label in labels
+    )
+    return ir.Vector(name, name, kind, entries)
 
 
 def model_text(name, *specs):
@@ -106,52 +112,42 @@ def test_file_set_and_function_tables():
             assert [(o["name"], o["rows"], o["cols"]) for o in fn["outputs"]] == outputs
 
 
-def test_labels_and_units():
-    for model in ("rigid_body", "quadrotor"):
-        data = ir_files()[f"{model}.json"]
-        for fn in data["functions"]:
-            x, u, params = resolved_inputs(data, fn)
-            assert (x["kind"], u["kind"], params["kind"]) == ("per_call", "per_call", "parameter")
-            assert x["labels"] == STATE
-            assert x["units"] == ["m"] * 3 + ["rad"] * 3 + ["m/s"] * 3 + ["rad/s"] * 3
+def test_vectors_are_params_py():
+    """Every vector of every file is one of params.py's, with its labels, units, docs, defaults, constraints and samples."""
+    known = [ir.vector_object(v) for v in PARAMS_VECTORS]
+    for file_name, data in sorted(ir_files().items()):
+        for vec in data["vectors"]:
+            assert vec in known, f"{file_name}: vector {vec['name']} is not one of params.py's"
+
+
+def test_model_inputs_and_output_labels():
+    for model, state, u, p in [
+        ("rigid_body", params.STATE, params.WRENCH, params.RIGID_BODY_PARAMETERS),
+        ("quadrotor", params.STATE, params.ROTOR_SPEEDS, params.QUADROTOR_PARAMETERS),
+        ("quadrotor_quat", params.QUAT_STATE, params.ROTOR_SPEEDS, params.QUADROTOR_PARAMETERS),
+    ]:
+        for name in EXPECTED[model]:
+            fn = ir_function(model, name)
+            if name not in ("dynamics", "jacobians", "dynamics_and_jacobians"):
+                continue
+            assert [i["vector"] for i in fn["inputs"]] == [state.name, u.name, p.name]
+            for inp, vector in zip(fn["inputs"], (state, u, p)):
+                carried = {k: v for k, v in inp.items() if k != "vector"}
+                assert carried == dict(ir.vector_object(vector), name=inp["name"]), f"{model}.{name}: {inp['name']}"
+            assert [i["kind"] for i in fn["inputs"]] == ["per_call", "per_call", "parameter"]
             for out in fn["outputs"]:
-                assert out["row_labels"] == STATE
+                assert tuple(out["row_labels"]) == state.labels
                 if out["name"] == "A":
-                    assert out["col_labels"] == STATE
+                    assert tuple(out["col_labels"]) == state.labels
                 if out["name"] == "B":
-                    assert out["col_labels"] == u["labels"]
-    quat = ir_files()["quadrotor_quat.json"]
-    for fn in quat["functions"][:3]:
-        x, u, params = resolved_inputs(quat, fn)
-        assert (x["kind"], u["kind"], params["kind"]) == ("per_call", "per_call", "parameter")
-        assert x["labels"] == QUAT_STATE
-        assert x["units"] == ["m"] * 3 + ["-"] * 4 + ["m/s"] * 3 + ["rad/s"] * 3
-        assert u["labels"] == ["n1", "n2", "n3", "n4"] and params["labels"] == QUAD_PARAMS
-        assert params["defaults"] == [DEFAULT_AIRFRAME[name] for name in QUAD_PARAMS]
-        for out in fn["outputs"]:
-            assert out["row_labels"] == QUAT_STATE
-    (to_quat,) = [fn for fn in quat["functions"] if fn["name"] == "euler_to_quaternion"]
-    assert resolved_inputs(quat, to_quat)[0]["labels"] == ["phi", "theta", "psi"]
-    assert to_quat["outputs"][0]["row_labels"] == ["q_w", "q_x", "q_y", "q_z"]
-    rb = ir_function("rigid_body", "dynamics")
-    assert rb["inputs"][1]["labels"] == ["X", "Y", "Z", "L", "M", "N"]
-    assert rb["inputs"][1]["units"] == ["N"] * 3 + ["N m"] * 3
-    assert rb["inputs"][2]["labels"] == QUAD_PARAMS[:6]
-    assert rb["inputs"][2]["units"] == ["kg", "m/s^2"] + ["kg m^2"] * 4
-    quad = ir_function("quadrotor", "dynamics")
-    assert quad["inputs"][1]["labels"] == ["n1", "n2", "n3", "n4"]
-    assert quad["inputs"][1]["units"] == ["rev/s"] * 4
-    assert quad["inputs"][2]["labels"] == QUAD_PARAMS
-    assert quad["inputs"][2]["units"] == (
-        ["kg", "m/s^2"] + ["kg m^2"] * 5 + ["m", "m", "kg/m^3"] + ["-"] * 6 + ["s/m"]
-    )
-    assert quad["inputs"][2]["defaults"] == [DEFAULT_AIRFRAME[name] for name in QUAD_PARAMS]
+                    assert tuple(out["col_labels"]) == u.labels
+    to_quat = ir_function("quadrotor_quat", "euler_to_quaternion")
+    assert tuple(to_quat["inputs"][0]["labels"]) == params.EULER.labels
+    assert tuple(to_quat["outputs"][0]["row_labels"]) == params.QUATERNION.labels
     blocks = {fn["name"]: ir_function("blocks", fn["name"]) for fn in ir_files()["blocks.json"]["functions"]}
     assert all(inp["kind"] == "per_call" for fn in blocks.values() for inp in fn["inputs"])
-    assert blocks["gravity_body"]["inputs"][0]["labels"] == ["phi", "theta", "psi"]
-    assert blocks["gravity_body"]["inputs"][1]["labels"] == ["m", "g"]
-    assert blocks["velocity_ned"]["inputs"][1]["labels"] == ["u", "v", "w"]
-    assert blocks["angular_momentum"]["inputs"][0]["labels"] == ["p", "q", "r"]
+    assert tuple(blocks["gravity_body"]["inputs"][1]["labels"]) == params.MASS_GRAVITY.labels
+    assert tuple(blocks["drag_force"]["inputs"][2]["labels"]) == params.QUADROTOR_PARAMETERS.labels
 
 
 def test_the_rust_parser_accepts_every_file():
@@ -166,42 +162,9 @@ def test_the_rust_parser_names_what_is_wrong():
         artifacts.rust_check({"blocks.json": broken})
 
 
-def test_constant_tables_of_the_rotors():
-    data = ir_files()["quadrotor.json"]
-    tables = {c["name"]: c for c in data["constants"]}
-    assert tables["position"]["vector"] == "rotor"
-    assert tables["position"]["values"] == [[1.0, 1.0], [-1.0, 1.0], [-1.0, -1.0], [1.0, -1.0]]
-    assert tables["spin"]["values"] == [[1.0], [-1.0], [1.0], [-1.0]]
-
-
 def random_inputs(fn, rng):
-    """Random valid input vectors for an IR function, by input name."""
-    a = random_airframe(rng)
-    def state():
-        x = random_state(rng)
-        if len(fn["inputs"][0]["labels"]) == 13:
-            q = rng.normal(size=4)
-            return np.concatenate([x[0:3], q / np.linalg.norm(q), x[6:12]])
-        return x
-
-    make = {
-        "x": state,
-        "quaternion": lambda: rng.normal(size=4),
-        "params": lambda: param_vector(a) if len(fn["inputs"][-1]["labels"]) == 17 else param_vector(a)[:6],
-        "euler": lambda: rng.uniform(-1.2, 1.2, 3),
-        "velocity_body": lambda: rng.normal(0, 3, 3),
-        "velocity_ned": lambda: rng.normal(0, 3, 3),
-        "rates": lambda: rng.normal(0, 2, 3),
-        "rotor_speeds": lambda: rng.uniform(10, 150, 4),
-        "mass_gravity": lambda: [rng.uniform(0.5, 5), 9.81],
-    }
-    values = []
-    for inp in fn["inputs"]:
-        if inp["name"] == "u":
-            values.append(rng.uniform(10, 150, len(inp["labels"])))
-        else:
-            values.append(np.asarray(make[inp["name"]](), float))
-    return values
+    """Input vectors for an IR function, each entry drawn from the sampling range the IR declares for it."""
+    return [np.array([draw(sample, rng) for sample in inp["samples"]]) for inp in fn["inputs"]]
 
 
 @pytest.mark.parametrize("model,fn", list(all_functions()), ids=lambda v: v if isinstance(v, str) else v["name"])
@@ -211,8 +174,8 @@ def test_ir_evaluates_like_casadi(model, fn, rng):
         args = random_inputs(fn, rng)
         expected = evaluate(function, *args)
         got = ir_interpreter.run(fn, *args)
-        for e, g in zip(expected, got):
-            np.testing.assert_allclose(g, e, rtol=1e-13, atol=1e-13)
+        for out, e, g, scale in zip(fn["outputs"], expected, got, agreement.term_scale(fn, *args)):
+            assert not agreement.disagreements(out, g, e, scale), f"{model}.{fn['name']}: the IR evaluates unlike CasADi"
 
 
 def test_readme_example_lowers_to_the_readme_instructions():

@@ -1,57 +1,59 @@
 """The exported Jacobians against derivatives of the numpy reference model:
-central finite differences (loose, round-off limited) and complex steps
-(exact to round-off, so the tolerance is tight)."""
+complex steps in extended precision (exact to round-off, compared at the
+term scale) and central finite differences (a coarse, independent check of
+the complex-step machinery itself)."""
 
 import numpy as np
 import pytest
 
+import params
 import reference
-from conftest import casadi_function, evaluate, param_vector, random_airframe, random_state
-
-RIGID_BODY_ORDER = ("m", "g", "Jx", "Jy", "Jz", "Jxz")
-
-
-def check_against_fd(A, B, f_x, f_u, x, u):
-    A_fd = reference.central_difference(f_x, x, 1e-6 * np.maximum(1.0, np.abs(x)))
-    B_fd = reference.central_difference(f_u, u, 1e-6 * np.maximum(1.0, np.abs(u)))
-    np.testing.assert_allclose(A, A_fd, rtol=1e-6, atol=1e-6 * max(1.0, np.max(np.abs(A_fd))))
-    np.testing.assert_allclose(B, B_fd, rtol=1e-6, atol=1e-6 * max(1.0, np.max(np.abs(B_fd))))
-    A_cs = reference.complex_step(f_x, x)
-    B_cs = reference.complex_step(f_u, u)
-    scale = max(np.max(np.abs(A_cs)), np.max(np.abs(B_cs)))
-    np.testing.assert_allclose(A, A_cs, rtol=1e-10, atol=1e-13 * scale)
-    np.testing.assert_allclose(B, B_cs, rtol=1e-10, atol=1e-13 * scale)
+from agreement import assert_functions_agree, assert_matches_reference, extended_jacobian
+from conftest import (
+    casadi_function, param_vector, random_airframe, random_rotor_speeds, random_state, random_vector,
+)
 
 
-def test_quadrotor_jacobians_match_finite_differences(rng):
-    jac = casadi_function("quadrotor", "jacobians")
-    for _ in range(20):
-        a = random_airframe(rng)
-        assert a["Jxz"] != 0 and a["CT1"] != 0 and a["CT2"] != 0 and a["CQ1"] != 0 and a["CQ2"] != 0
-        x = random_state(rng)
-        n = rng.uniform(20.0, 120.0, 4)
-        A, B = evaluate(jac, x, n, param_vector(a))
-        check_against_fd(
-            A, B,
-            lambda z: reference.quadrotor_xdot(z, n, a),
-            lambda z: reference.quadrotor_xdot(x, z, a),
-            x, n,
+def check_jacobians(model, x, u, p, reference_function, reference_args):
+    """`model.jacobians` at `(x, u, p)` against complex steps of `reference_function(x, u, *reference_args)`."""
+    args = [x, u, *reference_args]
+    expected = {
+        "A": extended_jacobian(reference_function, args, 0),
+        "B": extended_jacobian(reference_function, args, 1),
+    }
+    got = assert_matches_reference(model, "jacobians", [x, u, p], expected, reference_function)
+    # Central differences: truncation and round-off limited, so loose; their
+    # scale is the largest entry of the complex-step Jacobian.
+    for name, wrt in (("A", x), ("B", u)):
+        fd = reference.central_difference(
+            (lambda z: reference_function(z, u, *reference_args)) if name == "A"
+            else (lambda z: reference_function(x, z, *reference_args)),
+            wrt, 1e-6 * np.maximum(1.0, np.abs(wrt)),
         )
+        scale = max(1.0, np.max(np.abs(expected[name])))
+        np.testing.assert_allclose(got[name], fd, rtol=1e-6, atol=1e-6 * scale,
+                                   err_msg=f"{model}: {name} vs central differences")
 
 
-def test_rigid_body_jacobians_match_finite_differences(rng):
-    jac = casadi_function("rigid_body", "jacobians")
+def rigid_body_xdot(x, wrench, a):
+    """`reference.rigid_body_xdot` with the wrench as one input, as the model takes it."""
+    return reference.rigid_body_xdot(x, wrench[0:3], wrench[3:6], a)
+
+
+def test_quadrotor_jacobians_match_reference(rng):
     for _ in range(20):
         a = random_airframe(rng)
         x = random_state(rng)
-        u = rng.normal(0.0, 5.0, 6)
-        A, B = evaluate(jac, x, u, [a[name] for name in RIGID_BODY_ORDER])
-        check_against_fd(
-            A, B,
-            lambda z: reference.rigid_body_xdot(z, u[0:3], u[3:6], a),
-            lambda z: reference.rigid_body_xdot(x, z[0:3], z[3:6], a),
-            x, u,
-        )
+        n = random_rotor_speeds(rng)
+        check_jacobians("quadrotor", x, n, param_vector(a), reference.quadrotor_xdot, [a])
+
+
+def test_rigid_body_jacobians_match_reference(rng):
+    for _ in range(20):
+        a = random_airframe(rng)
+        x = random_state(rng)
+        u = random_vector(params.WRENCH, rng)
+        check_jacobians("rigid_body", x, u, param_vector(a, params.RIGID_BODY_PARAMETERS), rigid_body_xdot, [a])
 
 
 def test_jacobians_at_extreme_points():
@@ -61,29 +63,32 @@ def test_jacobians_at_extreme_points():
     ])
     wrench = np.array([-22.3, 423.7, 528.7, -76.5, 122.5, -11.3])
     body = {"m": 32.4, "g": 8.38, "Jx": 0.00102, "Jy": 0.00587, "Jz": 0.00464, "Jxz": -0.00193}
-    A, B = evaluate(casadi_function("rigid_body", "jacobians"), x, wrench, [body[k] for k in RIGID_BODY_ORDER])
-    A_cs = reference.complex_step(lambda z: reference.rigid_body_xdot(z, wrench[:3], wrench[3:], body), x)
-    B_cs = reference.complex_step(lambda z: reference.rigid_body_xdot(x, z[:3], z[3:], body), wrench)
-    np.testing.assert_allclose(A, A_cs, rtol=1e-11, atol=1e-13 * np.max(np.abs(A_cs)))
-    np.testing.assert_allclose(B, B_cs, rtol=1e-11, atol=1e-13 * np.max(np.abs(B_cs)))
+    p = param_vector(body, params.RIGID_BODY_PARAMETERS)
+    expected = {
+        "A": extended_jacobian(rigid_body_xdot, [x, wrench, body], 0),
+        "B": extended_jacobian(rigid_body_xdot, [x, wrench, body], 1),
+    }
+    assert_matches_reference("rigid_body", "jacobians", [x, wrench, p], expected, reference.rigid_body_xdot)
 
 
-@pytest.mark.parametrize("model", ["rigid_body", "quadrotor"])
+MODELS = {
+    "rigid_body": lambda rng: (random_state(rng), random_vector(params.WRENCH, rng),
+                               param_vector(random_airframe(rng), params.RIGID_BODY_PARAMETERS)),
+    "quadrotor": lambda rng: (random_state(rng), random_rotor_speeds(rng), param_vector(random_airframe(rng))),
+}
+
+
+@pytest.mark.parametrize("model", sorted(MODELS))
 def test_dynamics_and_jacobians_agree_with_the_separate_functions(model, rng):
-    both = casadi_function(model, "dynamics_and_jacobians")
-    dyn = casadi_function(model, "dynamics")
-    jac = casadi_function(model, "jacobians")
-    n_u = 6 if model == "rigid_body" else 4
     for _ in range(10):
-        a = random_airframe(rng)
-        p = [a[k] for k in RIGID_BODY_ORDER] if model == "rigid_body" else param_vector(a)
-        x = random_state(rng)
-        u = rng.uniform(10.0, 100.0, n_u)
-        xdot, A, B = evaluate(both, x, u, p)
-        np.testing.assert_allclose(xdot, evaluate(dyn, x, u, p)[0], rtol=1e-13, atol=1e-13)
-        A2, B2 = evaluate(jac, x, u, p)
-        np.testing.assert_allclose(A, A2, rtol=1e-13, atol=1e-13)
-        np.testing.assert_allclose(B, B2, rtol=1e-13, atol=1e-13)
+        args = MODELS[model](rng)
+        everything = (model, "dynamics_and_jacobians", args)
+        header = f"{model}: dynamics_and_jacobians disagrees with"
+        whole = slice(None)
+        assert_functions_agree(everything, (model, "dynamics", args), [("xdot", whole, "xdot", whole)],
+                               f"{header} dynamics")
+        assert_functions_agree(everything, (model, "jacobians", args),
+                               [("A", whole, "A", whole), ("B", whole, "B", whole)], f"{header} jacobians")
 
 
 def test_rigid_body_structural_sparsity():
@@ -91,11 +96,17 @@ def test_rigid_body_structural_sparsity():
     jac = casadi_function("rigid_body", "jacobians")
     A = jac.sparsity_out(0)
     B = jac.sparsity_out(1)
-    pattern_A = np.zeros((12, 12), bool)
-    for col in range(12):
+    labels = params.STATE.labels
+    n = len(labels)
+    pattern_A = np.zeros((n, n), bool)
+    for col in range(n):
         for k in range(A.colind()[col], A.colind()[col + 1]):
             pattern_A[A.row()[k], col] = True
-    assert not pattern_A[:, 0:3].any()          # nothing depends on position
-    assert not pattern_A[3:12, 5].any()         # only the NED velocity depends on psi
-    assert not pattern_A[9:12, 0:9].any()       # rates depend on rates only
-    assert B.nnz() == 3 + 5                     # I/m on the force, J^-1 (5 non-zeros) on the moment
+    position = [labels.index(s) for s in ("p_n", "p_e", "p_d")]
+    psi = labels.index("psi")
+    rates = [labels.index(s) for s in params.RATES.labels]
+    assert not pattern_A[:, position].any()               # nothing depends on position
+    assert not np.delete(pattern_A[:, psi], position).any()  # only the NED velocity depends on psi
+    assert not np.delete(pattern_A[rates], rates, axis=1).any()  # rates depend on rates only
+    assert B.nnz() == 3 + 5                               # I/m on the force, J^-1 (5 non-zeros) on the moment
+

@@ -5,19 +5,23 @@ out) and against the Euler-angle model `quadrotor` at the same physical state.""
 import numpy as np
 import pytest
 
+import params
 import reference
-from conftest import DEFAULT_AIRFRAME, casadi_function, evaluate, param_vector, random_airframe, random_state
-from test_jacobians import check_against_fd
+from agreement import (
+    EPS, TERM_ROUNDING, assert_functions_agree, assert_matches_reference, extended, ir_function, term_scale,
+)
+from conftest import (
+    QUATERNION_SLICE, casadi_function, evaluate, param_vector, random_airframe, random_quat_state,
+    random_rotor_speeds, random_state, random_unit_quaternion, random_vector,
+)
+from test_jacobians import check_jacobians
+
+EULER_SLICE = slice(params.STATE.labels.index("phi"), params.STATE.labels.index("psi") + 1)
 
 
 def quaternion_state(x):
     """The 13-state of the Euler state `x`: same position, velocity and rates, the attitude converted."""
-    return np.concatenate([x[0:3], reference.euler_to_quaternion(*x[3:6]), x[6:12]])
-
-
-def random_quaternion(rng):
-    q = rng.normal(size=4)
-    return q / np.linalg.norm(q)
+    return np.concatenate([x[:EULER_SLICE.start], reference.euler_to_quaternion(*x[EULER_SLICE]), x[EULER_SLICE.stop:]])
 
 
 def convert(name, value):
@@ -26,120 +30,101 @@ def convert(name, value):
 
 
 def test_dynamics_matches_reference(rng):
-    f = casadi_function("quadrotor_quat", "dynamics")
     for _ in range(50):
         a = random_airframe(rng)
-        x = random_state(rng)
-        x = np.concatenate([x[0:3], random_quaternion(rng), x[6:12]])
-        n = rng.uniform(10.0, 150.0, 4)
-        (xdot,) = evaluate(f, x, n, param_vector(a))
-        np.testing.assert_allclose(xdot.ravel(), reference.quadrotor_quat_xdot(x, n, a), rtol=1e-10, atol=1e-10)
-
-
-def test_jacobians_match_finite_differences(rng):
-    jac = casadi_function("quadrotor_quat", "jacobians")
-    for _ in range(20):
-        a = random_airframe(rng)
-        x = random_state(rng)
-        x = np.concatenate([x[0:3], random_quaternion(rng), x[6:12]])
-        n = rng.uniform(20.0, 120.0, 4)
-        A, B = evaluate(jac, x, n, param_vector(a))
-        assert A.shape == (13, 13) and B.shape == (13, 4)
-        check_against_fd(
-            A, B,
-            lambda z: reference.quadrotor_quat_xdot(z, n, a),
-            lambda z: reference.quadrotor_quat_xdot(x, z, a),
-            x, n,
+        x = random_quat_state(rng)
+        n = random_rotor_speeds(rng)
+        assert_matches_reference(
+            "quadrotor_quat", "dynamics", [x, n, param_vector(a)],
+            {"xdot": extended(reference.quadrotor_quat_xdot, x, n, a)}, reference.quadrotor_quat_xdot,
         )
 
 
+def test_jacobians_match_reference(rng):
+    for _ in range(20):
+        a = random_airframe(rng)
+        x = random_quat_state(rng)
+        n = random_rotor_speeds(rng)
+        check_jacobians("quadrotor_quat", x, n, param_vector(a), reference.quadrotor_quat_xdot, [a])
+
+
 def test_dynamics_and_jacobians_agree_with_the_separate_functions(rng):
-    both = casadi_function("quadrotor_quat", "dynamics_and_jacobians")
+    whole = slice(None)
     for _ in range(10):
-        p = param_vector(random_airframe(rng))
-        x = quaternion_state(random_state(rng))
-        u = rng.uniform(10.0, 100.0, 4)
-        xdot, A, B = evaluate(both, x, u, p)
-        np.testing.assert_allclose(xdot, evaluate(casadi_function("quadrotor_quat", "dynamics"), x, u, p)[0],
-                                   rtol=1e-13, atol=1e-13)
-        A2, B2 = evaluate(casadi_function("quadrotor_quat", "jacobians"), x, u, p)
-        np.testing.assert_allclose(A, A2, rtol=1e-13, atol=1e-13)
-        np.testing.assert_allclose(B, B2, rtol=1e-13, atol=1e-13)
+        args = [quaternion_state(random_state(rng)), random_rotor_speeds(rng), param_vector(random_airframe(rng))]
+        everything = ("quadrotor_quat", "dynamics_and_jacobians", args)
+        assert_functions_agree(everything, ("quadrotor_quat", "dynamics", args), [("xdot", whole, "xdot", whole)],
+                               "quadrotor_quat: dynamics_and_jacobians disagrees with dynamics")
+        assert_functions_agree(everything, ("quadrotor_quat", "jacobians", args),
+                               [("A", whole, "A", whole), ("B", whole, "B", whole)],
+                               "quadrotor_quat: dynamics_and_jacobians disagrees with jacobians")
 
 
 def test_agrees_with_the_euler_model_at_the_same_state(rng):
     """Same physical state: equal body-frame derivatives and position rate; `q_dot` is `d q(Theta(t))/dt`."""
-    quat = casadi_function("quadrotor_quat", "dynamics")
-    euler = casadi_function("quadrotor", "dynamics")
     for _ in range(50):
         a = random_airframe(rng)
         x = random_state(rng)
-        n = rng.uniform(10.0, 150.0, 4)
-        (xdot_euler,) = evaluate(euler, x, n, param_vector(a))
-        (xdot_quat,) = evaluate(quat, quaternion_state(x), n, param_vector(a))
-        xdot_euler, xdot_quat = xdot_euler.ravel(), xdot_quat.ravel()
-        np.testing.assert_allclose(xdot_quat[0:3], xdot_euler[0:3], rtol=1e-12, atol=1e-12)
-        np.testing.assert_allclose(xdot_quat[7:13], xdot_euler[6:12], rtol=1e-12, atol=1e-12)
-        # the quaternion's rate along the Euler rates, by a complex step (exact to round-off)
-        theta_dot = xdot_euler[3:6]
+        n = random_rotor_speeds(rng)
+        p = param_vector(a)
+        xq = quaternion_state(x)
+        euler_rows = slice(EULER_SLICE.stop, None)
+        quat_rows = slice(QUATERNION_SLICE.stop, None)
+        position = slice(0, EULER_SLICE.start)
+        assert_functions_agree(
+            ("quadrotor_quat", "dynamics", [xq, n, p]), ("quadrotor", "dynamics", [x, n, p]),
+            [("xdot", position, "xdot", position), ("xdot", quat_rows, "xdot", euler_rows)],
+            "quadrotor_quat and quadrotor disagree at the same physical state",
+        )
+        # The quaternion's rate along the Euler rates, by a complex step (exact
+        # to round-off); its scale carries the Euler rates' through `dq/dTheta`.
+        (xdot_euler,) = evaluate(casadi_function("quadrotor", "dynamics"), x, n, p)
+        (xdot_quat,) = evaluate(casadi_function("quadrotor_quat", "dynamics"), xq, n, p)
+        theta_dot = xdot_euler.ravel()[EULER_SLICE]
         h = 1e-30
-        q_dot = np.imag(reference.euler_to_quaternion(*(x[3:6] + 1j * h * theta_dot))) / h
-        np.testing.assert_allclose(xdot_quat[3:7], q_dot, rtol=1e-11, atol=1e-12 * np.max(np.abs(theta_dot)))
+        q_dot = np.imag(reference.euler_to_quaternion(*(x[EULER_SLICE] + 1j * h * theta_dot))) / h
+        dq = reference.complex_step(lambda e: reference.euler_to_quaternion(*e), x[EULER_SLICE])
+        (scale_euler,) = term_scale(ir_function("quadrotor", "dynamics"), x, n, p)
+        (scale_quat,) = term_scale(ir_function("quadrotor_quat", "dynamics"), xq, n, p)
+        scale = scale_quat.ravel()[QUATERNION_SLICE] + np.abs(dq) @ scale_euler.ravel()[EULER_SLICE]
+        difference = np.abs(xdot_quat.ravel()[QUATERNION_SLICE] - q_dot)
+        assert np.all(difference <= TERM_ROUNDING * EPS * scale), (difference, scale)
 
 
 def test_quaternion_norm_is_constant_along_the_kinematics(rng):
-    f = casadi_function("quadrotor_quat", "dynamics")
+    fn = ir_function("quadrotor_quat", "dynamics")
     for _ in range(20):
-        x = quaternion_state(random_state(rng))
-        (xdot,) = evaluate(f, x, rng.uniform(10.0, 150.0, 4), param_vector(random_airframe(rng)))
-        assert abs(np.dot(x[3:7], xdot.ravel()[3:7])) < 1e-14 * np.max(np.abs(x[10:13]))
-
-
-def test_hover_closed_form():
-    """The jacobians doc's hover entries, from docs/model.md's formulas (default airframe, CT1 != 0)."""
-    a = dict(DEFAULT_AIRFRAME, CT1=-0.04, Jxz=0.002)
-    k = a["rho"] * a["D"] ** 4 * a["CT0"]
-    n_h = np.sqrt(a["m"] * a["g"] / (4 * k))
-    x = np.zeros(13)
-    x[3] = 1.0
-    u = np.full(4, n_h)
-    xdot, A, B = evaluate(casadi_function("quadrotor_quat", "dynamics_and_jacobians"), x, u, param_vector(a))
-    np.testing.assert_allclose(xdot.ravel(), 0.0, atol=1e-12)
-    g, m = a["g"], a["m"]
-    A_expected = np.zeros((13, 13))
-    A_expected[0:3, 7:10] = np.eye(3)
-    A_expected[4:7, 10:13] = 0.5 * np.eye(3)
-    A_expected[7, 5] = -2 * g
-    A_expected[8, 4] = 2 * g
-    A_expected[7:10, 7:10] = -g * a["Kc"] * np.eye(3)
-    A_expected[9, 9] += 4 * a["rho"] * a["D"] ** 3 * a["CT1"] * n_h / m
-    np.testing.assert_allclose(A, A_expected, atol=1e-12)
-    B_expected = np.zeros((13, 4))
-    B_expected[9, :] = -2 * k * n_h / m
-    J = reference.inertia(a["Jx"], a["Jy"], a["Jz"], a["Jxz"])
-    kq = a["rho"] * a["D"] ** 5 * a["CQ0"]
-    for i in range(4):
-        x_i, y_i = a["l"] / 2 * reference.ROTOR_POSITIONS[i]
-        dLMN = 2 * n_h * np.array([-y_i * k, x_i * k, -reference.SPIN[i] * kq])
-        B_expected[10:13, i] = np.linalg.solve(J, dLMN)
-    np.testing.assert_allclose(B, B_expected, rtol=1e-12, atol=1e-12)
+        args = [quaternion_state(random_state(rng)), random_rotor_speeds(rng), param_vector(random_airframe(rng))]
+        (xdot,) = evaluate(casadi_function("quadrotor_quat", "dynamics"), *args)
+        (scale,) = term_scale(fn, *args)
+        q = args[0][QUATERNION_SLICE]
+        assert abs(np.dot(q, xdot.ravel()[QUATERNION_SLICE])) <= TERM_ROUNDING * EPS * np.dot(
+            np.abs(q), scale.ravel()[QUATERNION_SLICE]
+        )
 
 
 def test_euler_to_quaternion_matches_reference_and_rotates_alike(rng):
     for _ in range(50):
-        euler = rng.uniform(-3.2, 3.2, 3)
-        q = convert("euler_to_quaternion", euler)
-        np.testing.assert_allclose(q, reference.euler_to_quaternion(*euler), atol=1e-15)
+        euler = random_vector(params.EULER, rng)
+        q = assert_matches_reference(
+            "quadrotor_quat", "euler_to_quaternion", [euler],
+            {"quaternion": extended(reference.euler_to_quaternion, *euler)}, reference.euler_to_quaternion,
+        )["quaternion"].ravel()
         assert abs(np.linalg.norm(q) - 1.0) < 1e-15
-        (R_eb,) = evaluate(casadi_function("blocks", "rotation_earth_to_body"), euler)
-        np.testing.assert_allclose(reference.rotation_body_to_earth_quat(q), R_eb.T, atol=1e-15)
+        assert_matches_reference(
+            "blocks", "rotation_earth_to_body", [euler],
+            {"R": extended(lambda q: reference.rotation_body_to_earth_quat(q).T, q)},
+            reference.rotation_body_to_earth_quat,
+        )
 
 
 def test_quaternion_to_euler_matches_reference_and_round_trips(rng):
     for _ in range(200):
-        q = random_quaternion(rng)
-        euler = convert("quaternion_to_euler", q)
-        np.testing.assert_allclose(euler, reference.quaternion_to_euler(q), atol=1e-12)
+        q = random_unit_quaternion(rng)
+        euler = assert_matches_reference(
+            "quadrotor_quat", "quaternion_to_euler", [q],
+            {"euler": extended(reference.quaternion_to_euler, q)}, reference.quaternion_to_euler,
+        )["euler"].ravel()
         assert abs(euler[1]) <= np.pi / 2 and np.all(np.abs(euler) <= np.pi)
         back = convert("euler_to_quaternion", euler)
         sign = np.sign(np.dot(back, q))
