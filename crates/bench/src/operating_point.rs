@@ -8,7 +8,7 @@
 //! [`BATCH_LEN`] points of the same distribution, the states a batch
 //! evaluation (a sampling controller's rollouts) takes at once.
 
-use drone_dynamics::{Quadrotor, QuadrotorParams, state};
+use drone_dynamics::{Quadrotor, QuadrotorParams, rotor, state};
 
 /// Banked, pitched nose-down and yawed; moving forward, sideways and
 /// sinking; rolling, pitching and yawing: `phi = 0.35` (about 20 deg),
@@ -19,7 +19,7 @@ pub const STATE: [f64; state::LEN] = [
 ];
 
 /// Unequal rotor speeds around the default airframe's hover speed (about 72.4 rev/s).
-pub const ROTOR_SPEEDS: [f64; 4] = [78.0, 70.5, 74.2, 68.9];
+pub const ROTOR_SPEEDS: [f64; rotor::COUNT] = [78.0, 70.5, 74.2, 68.9];
 
 /// The default airframe with advance-ratio dependent propeller coefficients
 /// and a small product of inertia, so that every parameter term is live.
@@ -43,7 +43,7 @@ pub struct OperatingPoint {
     /// [`STATE`].
     pub x: [f64; state::LEN],
     /// [`ROTOR_SPEEDS`].
-    pub u: [f64; 4],
+    pub u: [f64; rotor::COUNT],
 }
 
 impl OperatingPoint {
@@ -91,7 +91,7 @@ pub const RING_LEN: usize = 64;
 #[derive(Clone, Debug, PartialEq)]
 pub struct Ring {
     states: [[f64; state::LEN]; RING_LEN],
-    inputs: [[f64; 4]; RING_LEN],
+    inputs: [[f64; rotor::COUNT]; RING_LEN],
     next: usize,
 }
 
@@ -143,9 +143,9 @@ impl SplitMix64 {
 }
 
 /// A state and rotor speeds drawn from the box of [`Ring`].
-fn random_point(random: &mut SplitMix64) -> ([f64; state::LEN], [f64; 4]) {
+fn random_point(random: &mut SplitMix64) -> ([f64; state::LEN], [f64; rotor::COUNT]) {
     let x = STATE_SPREAD.map(|spread| random.uniform(-spread, spread));
-    let u = [(); 4].map(|()| random.uniform(ROTOR_SPEED_RANGE.0, ROTOR_SPEED_RANGE.1));
+    let u = [(); rotor::COUNT].map(|()| random.uniform(ROTOR_SPEED_RANGE.0, ROTOR_SPEED_RANGE.1));
     (x, u)
 }
 
@@ -155,7 +155,7 @@ impl Ring {
     pub fn new() -> Self {
         let mut random = SplitMix64(0x5eed_d20e_9e11_0001);
         let mut states = [[0.0; state::LEN]; RING_LEN];
-        let mut inputs = [[0.0; 4]; RING_LEN];
+        let mut inputs = [[0.0; rotor::COUNT]; RING_LEN];
         states[0] = STATE;
         inputs[0] = ROTOR_SPEEDS;
         for (x, u) in states.iter_mut().zip(&mut inputs).skip(1) {
@@ -169,13 +169,13 @@ impl Ring {
     }
 
     /// Every point, in ring order.
-    pub fn points(&self) -> impl Iterator<Item = (&[f64; state::LEN], &[f64; 4])> {
+    pub fn points(&self) -> impl Iterator<Item = (&[f64; state::LEN], &[f64; rotor::COUNT])> {
         self.states.iter().zip(&self.inputs)
     }
 
     /// The next point, then the one after it on the next call, wrapping around.
     #[inline(always)]
-    pub fn advance(&mut self) -> (&[f64; state::LEN], &[f64; 4]) {
+    pub fn advance(&mut self) -> (&[f64; state::LEN], &[f64; rotor::COUNT]) {
         let k = self.next;
         self.next = (k + 1) % RING_LEN;
         (&self.states[k], &self.inputs[k])
@@ -199,7 +199,7 @@ pub struct Batch {
     /// The states.
     pub states: Vec<[f64; state::LEN]>,
     /// The rotor speeds, one per state.
-    pub inputs: Vec<[f64; 4]>,
+    pub inputs: Vec<[f64; rotor::COUNT]>,
 }
 
 impl Batch {

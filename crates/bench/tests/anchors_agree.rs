@@ -3,13 +3,42 @@
 //!
 //! Tolerances, per entry, against the generated Rust `g`: CasADi's C runs the
 //! same algorithm, `|c - g| <= 1e-12 |g|`; forward AD through the hand-written
-//! model (the workspace's independent oracle) differs by rounding only, `|ad - g| <= 1e-10 max(|g|, 1)`; central
-//! differences have truncation error, `|fd - g| <= 1e-5 max(|g|, 1)`.
+//! model (the workspace's independent oracle) differs by rounding only,
+//! `|ad - g| <= 1e-10 max(|g|, s)`; central differences have truncation
+//! error, `|fd - g| <= 1e-5 max(|g|, s)`, where `s` is the largest `|g|` of
+//! the entry's row: the size of the terms a cancelling entry is summed from.
 
-use drone_dynamics::quadrotor;
+use drone_dynamics::{quadrotor, state};
 use dronegen_bench::{CasadiQuadrotor, OperatingPoint, finite_difference, forward_ad, reference};
 use dronegen_tests::compare::assert_agrees_with_oracle;
 use dronegen_tests::{ir, oracle};
+
+/// What an entry's error is measured against, besides the entry itself.
+#[derive(Clone, Copy)]
+enum Floor {
+    /// Nothing: strictly relative (exact where the entry is 0).
+    None,
+    /// The largest `|expected|` of the entry's row.
+    Row,
+}
+
+/// The floor of each entry of the column-major `expected` with `rows` rows.
+fn floors(rows: usize, expected: &[f64], floor: Floor) -> Vec<f64> {
+    let row_scale: Vec<f64> = (0..rows)
+        .map(|row| {
+            expected[row..]
+                .iter()
+                .step_by(rows)
+                .fold(0.0_f64, |scale, e| scale.max(e.abs()))
+        })
+        .collect();
+    (0..expected.len())
+        .map(|k| match floor {
+            Floor::None => f64::MIN_POSITIVE,
+            Floor::Row => row_scale[k % rows].max(f64::MIN_POSITIVE),
+        })
+        .collect()
+}
 
 /// Largest `|actual - expected| / max(|expected|, floor)` over the entries;
 /// fails naming the entry when it exceeds `tolerance`.
@@ -19,12 +48,13 @@ fn assert_close(
     actual: &[f64],
     expected: &[f64],
     tolerance: f64,
-    floor: f64,
+    floor: Floor,
 ) -> f64 {
     assert_eq!(actual.len(), expected.len(), "{what}: lengths");
+    let floors = floors(rows, expected, floor);
     let mut worst = 0.0_f64;
     for (k, (&a, &e)) in actual.iter().zip(expected).enumerate() {
-        let error = (a - e).abs() / e.abs().max(floor);
+        let error = (a - e).abs() / e.abs().max(floors[k]);
         assert!(
             error.is_finite() && error <= tolerance,
             "{what}[{}, {}]: {a:e} vs generated {e:e} (relative error {error:e} > {tolerance:e})",
@@ -44,12 +74,13 @@ fn assert_close_to_oracle(
     oracle: &[f64],
     generated: &[f64],
     tolerance: f64,
-    floor: f64,
+    floor: Floor,
 ) -> f64 {
     assert_eq!(oracle.len(), generated.len(), "{what}: lengths");
+    let floors = floors(rows, generated, floor);
     let mut worst = (0.0_f64, 0);
     for (k, (&a, &e)) in oracle.iter().zip(generated).enumerate() {
-        let error = (a - e).abs() / e.abs().max(floor);
+        let error = (a - e).abs() / e.abs().max(floors[k]);
         if error.is_nan() || error > worst.0 {
             worst = (error, k);
         }
@@ -75,7 +106,7 @@ fn assert_relative(
     expected: &[f64],
     tolerance: f64,
 ) -> f64 {
-    assert_close(what, rows, actual, expected, tolerance, f64::MIN_POSITIVE)
+    assert_close(what, rows, actual, expected, tolerance, Floor::None)
 }
 
 #[test]
@@ -86,18 +117,18 @@ fn casadi_c_matches_generated_rust() {
     let mut casadi = CasadiQuadrotor::new(point.model.params()).expect("CasADi C metadata");
 
     let f = quadrotor::dynamics(x, u, &params);
-    let mut worst = assert_relative("f", 12, &casadi.dynamics(x, u).unwrap(), &f, 1e-12);
+    let mut worst = assert_relative("f", state::LEN, &casadi.dynamics(x, u).unwrap(), &f, 1e-12);
 
     let (a, b) = quadrotor::jacobians(x, u, &params);
     let (ca, cb) = casadi.jacobians(x, u).unwrap();
-    worst = worst.max(assert_relative("A", 12, &ca, &a, 1e-12));
-    worst = worst.max(assert_relative("B", 12, &cb, &b, 1e-12));
+    worst = worst.max(assert_relative("A", state::LEN, &ca, &a, 1e-12));
+    worst = worst.max(assert_relative("B", state::LEN, &cb, &b, 1e-12));
 
     let (cf, ca, cb) = casadi.dynamics_and_jacobians(x, u).unwrap();
     let (f2, a2, b2) = quadrotor::dynamics_and_jacobians(x, u, &params);
-    worst = worst.max(assert_relative("f of f_A_B", 12, &cf, &f2, 1e-12));
-    worst = worst.max(assert_relative("A of f_A_B", 12, &ca, &a2, 1e-12));
-    worst = worst.max(assert_relative("B of f_A_B", 12, &cb, &b2, 1e-12));
+    worst = worst.max(assert_relative("f of f_A_B", state::LEN, &cf, &f2, 1e-12));
+    worst = worst.max(assert_relative("A of f_A_B", state::LEN, &ca, &a2, 1e-12));
+    worst = worst.max(assert_relative("B of f_A_B", state::LEN, &cb, &b2, 1e-12));
     println!("CasADi C: worst relative error {worst:e}");
 
     // CasADi's patterns are the IR's (generated/ir/quadrotor.json): every
@@ -117,7 +148,11 @@ fn casadi_c_matches_generated_rust() {
         "B: CasADi's C and the IR have different non-zeros; run `make generate`"
     );
     for (row, col) in casadi.a_pattern().positions() {
-        assert_ne!(a[row + 12 * col], 0.0, "A[{row}, {col}] is structural");
+        assert_ne!(
+            a[row + state::LEN * col],
+            0.0,
+            "A[{row}, {col}] is structural"
+        );
     }
     let (a_nz, b_nz) = casadi.jacobian_nonzeros(x, u).unwrap();
     assert_eq!(a_nz.len() + b_nz.len(), ir_a.len() + ir_b.len());
@@ -131,9 +166,9 @@ fn forward_ad_of_the_handwritten_model_matches_generated_jacobians() {
     let (ad_f, ad_a, ad_b) =
         forward_ad::dynamics_and_jacobians(&point.x, &point.u, point.model.params());
     let worst = [
-        assert_close_to_oracle("f (forward AD)", 12, &ad_f, &f, 1e-10, 1.0),
-        assert_close_to_oracle("A (forward AD)", 12, &ad_a, &a, 1e-10, 1.0),
-        assert_close_to_oracle("B (forward AD)", 12, &ad_b, &b, 1e-10, 1.0),
+        assert_close_to_oracle("f (forward AD)", state::LEN, &ad_f, &f, 1e-10, Floor::Row),
+        assert_close_to_oracle("A (forward AD)", state::LEN, &ad_a, &a, 1e-10, Floor::Row),
+        assert_close_to_oracle("B (forward AD)", state::LEN, &ad_b, &b, 1e-10, Floor::Row),
     ];
     println!(
         "forward AD: worst scaled error f {:e}, A {:e}, B {:e}",
@@ -148,7 +183,7 @@ fn handwritten_model_matches_generated_dynamics() {
     let point = OperatingPoint::new();
     let f = point.model.dynamics(&point.x, &point.u);
     let hand = reference::dynamics(&point.x, &point.u, point.model.params());
-    assert_close_to_oracle("f (hand-written)", 12, &hand, &f, 1e-12, 1.0);
+    assert_close_to_oracle("f (hand-written)", state::LEN, &hand, &f, 1e-12, Floor::Row);
 }
 
 #[test]
@@ -157,8 +192,8 @@ fn finite_differences_match_generated_jacobians() {
     let (a, b) = point.model.jacobians(&point.x, &point.u);
     let (fd_a, fd_b) = finite_difference::jacobians(&point.model, &point.x, &point.u);
     let worst = [
-        assert_close("FD A", 12, &fd_a, &a, 1e-5, 1.0),
-        assert_close("FD B", 12, &fd_b, &b, 1e-5, 1.0),
+        assert_close("FD A", state::LEN, &fd_a, &a, 1e-5, Floor::Row),
+        assert_close("FD B", state::LEN, &fd_b, &b, 1e-5, Floor::Row),
     ];
     println!(
         "finite differences: worst scaled error A {:e}, B {:e}",

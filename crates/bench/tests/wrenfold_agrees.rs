@@ -9,7 +9,7 @@
 //! ([`assert_close`]). Two algorithms of the same formulas differ by rounding
 //! only. The structural zeros are the same in both.
 
-use drone_dynamics::{Quadrotor, QuadrotorParams, quadrotor};
+use drone_dynamics::{Quadrotor, QuadrotorParams, quadrotor, state};
 use dronegen_bench::operating_point::{self, Ring};
 use dronegen_bench::wrenfold_quadrotor;
 
@@ -20,8 +20,9 @@ const TOLERANCE: f64 = 1e-12;
 const ROUNDING_FLOOR: f64 = 16.0 * f64::EPSILON;
 
 /// The benchmark airframe (`CT1`, `CT2`, `CQ1`, `CQ2`, `Jxz` non-zero) and a
-/// heavier one with other values everywhere, `Jxz` of the other sign and
-/// larger, and a thrust polynomial that rises with inflow.
+/// heavier one with other values for these, `Jxz` of the other sign and
+/// larger, and a thrust polynomial that rises with inflow (the defaults for
+/// any parameter not named here).
 fn airframes() -> [QuadrotorParams; 2] {
     let heavy = QuadrotorParams {
         m: 2.3,
@@ -41,6 +42,7 @@ fn airframes() -> [QuadrotorParams; 2] {
         cq1: 0.004,
         cq2: -0.003,
         kc: 0.15,
+        ..QuadrotorParams::default()
     };
     let params = [operating_point::params(), heavy];
     for p in &params {
@@ -97,13 +99,13 @@ fn wrenfold_matches_generated_dynamics_and_jacobians() {
             let at = |what: &str| format!("airframe {airframe}, point {k}: {what}");
             let f = quadrotor::dynamics(x, u, &params);
             let w = wrenfold_quadrotor::dynamics(x, u, &params);
-            worst[0] = worst[0].max(assert_close(&at("f"), 12, &w, &f));
+            worst[0] = worst[0].max(assert_close(&at("f"), state::LEN, &w, &f));
 
             let (f, a, b) = quadrotor::dynamics_and_jacobians(x, u, &params);
             let (wf, wa, wb) = wrenfold_quadrotor::dynamics_and_jacobians(x, u, &params);
-            worst[1] = worst[1].max(assert_close(&at("f of f_A_B"), 12, &wf, &f));
-            worst[2] = worst[2].max(assert_close(&at("A"), 12, &wa, &a));
-            worst[3] = worst[3].max(assert_close(&at("B"), 12, &wb, &b));
+            worst[1] = worst[1].max(assert_close(&at("f of f_A_B"), state::LEN, &wf, &f));
+            worst[2] = worst[2].max(assert_close(&at("A"), state::LEN, &wa, &a));
+            worst[3] = worst[3].max(assert_close(&at("B"), state::LEN, &wb, &b));
         }
     }
     println!(
@@ -118,7 +120,8 @@ fn wrenfold_matches_generated_dynamics_and_jacobians() {
 fn wrenfold_has_the_generated_sparsity() {
     let ring = Ring::new();
     let params = operating_point::params().to_array();
-    let (mut ours, mut theirs) = ([false; 144 + 48], [false; 144 + 48]);
+    const LEN: usize = quadrotor::JACOBIANS_A_LEN + quadrotor::JACOBIANS_B_LEN;
+    let (mut ours, mut theirs) = ([false; LEN], [false; LEN]);
     for (x, u) in ring.points() {
         let (_, a, b) = quadrotor::dynamics_and_jacobians(x, u, &params);
         let (_, wa, wb) = wrenfold_quadrotor::dynamics_and_jacobians(x, u, &params);
@@ -129,5 +132,13 @@ fn wrenfold_has_the_generated_sparsity() {
     }
     assert_eq!(ours, theirs);
     let count = |pattern: &[bool]| pattern.iter().filter(|&&nonzero| nonzero).count();
-    assert_eq!((count(&ours[..144]), count(&ours[144..])), (60, 24));
+    let a = quadrotor::JACOBIANS_A_LEN;
+    assert_eq!(
+        (count(&ours[..a]), count(&ours[a..])),
+        (
+            quadrotor::JACOBIANS_A_NONZEROS,
+            quadrotor::JACOBIANS_B_NONZEROS
+        ),
+        "every structural non-zero of the IR is non-zero somewhere on the ring"
+    );
 }
