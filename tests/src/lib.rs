@@ -7,8 +7,10 @@
 //! (`f64`) and exact derivatives ([`Dual`] numbers, [`forward_ad`]). Plus the
 //! small tools the integration tests and benchmarks need: a deterministic
 //! random number generator, samplers for valid states and parameter sets,
-//! finite differences, error measures with the oracle's failure message, and
-//! counts and structure read from the IR ([`ir`]).
+//! finite differences, the term scale of an IR function's entries
+//! ([`scale`]) that every comparison is relative to, comparisons whose
+//! failure names the reference file, the function and the entry
+//! ([`compare`]), and counts and structure read from the IR ([`ir`]).
 //!
 //! Conventions are those of `docs/model.md`: SI units, NED earth frame, body axes
 //! x forward / y right / z down, Z-Y-X Euler angles, rotor speeds in rev/s,
@@ -24,6 +26,7 @@ pub mod oracle;
 pub mod rng;
 pub mod sampling;
 pub mod scalar;
+pub mod scale;
 
 pub use dual::Dual;
 pub use rng::SplitMix64;

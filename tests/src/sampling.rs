@@ -1,42 +1,55 @@
-//! Random valid points for the cross-checks: states away from gimbal lock,
-//! quaternion states at any attitude, rotor speeds, wrenches and physically valid parameter sets, drawn as the
-//! generated crate's named parameter structs.
+//! Random valid points for the cross-checks, drawn from the ranges the
+//! derivation declares per vector entry (the generated `SAMPLES` tables,
+//! `codegen/params.py`): states (pitch away from gimbal lock), quaternion
+//! states at any attitude, wrenches and physically valid parameter sets, as
+//! the generated crate's named parameter structs. Rotor speeds are drawn
+//! relative to the airframe's own hover speed.
 
 use crate::oracle::Airframe;
 use crate::rng::SplitMix64;
-use core::f64::consts::{FRAC_PI_2, PI};
-use drone_dynamics::{QuadrotorParams, RigidBodyParams};
+use drone_dynamics::{QuadrotorParams, RigidBodyParams, Sample, quadrotor_quat, state, wrench};
 
-/// Margin kept from gimbal lock: `|theta| <= pi/2 - THETA_MARGIN`, so
-/// `|cos(theta)| >= sin(THETA_MARGIN)`, about 0.2.
-pub const THETA_MARGIN: f64 = 0.2;
+/// One value of `range` at a uniform random fraction of it.
+pub fn draw(rng: &mut SplitMix64, range: Sample) -> f64 {
+    range.at(rng.next_f64())
+}
 
-/// A random state: position within 100 m, any roll and yaw, pitch at least
-/// `THETA_MARGIN` from `±pi/2`, speeds up to 10 m/s, rates up to 5 rad/s.
-pub fn state(rng: &mut SplitMix64) -> [f64; 12] {
-    [
-        rng.symmetric(100.0),
-        rng.symmetric(100.0),
-        rng.symmetric(100.0),
-        rng.symmetric(PI),
-        rng.symmetric(FRAC_PI_2 - THETA_MARGIN),
-        rng.symmetric(PI),
-        rng.symmetric(10.0),
-        rng.symmetric(10.0),
-        rng.symmetric(10.0),
-        rng.symmetric(5.0),
-        rng.symmetric(5.0),
-        rng.symmetric(5.0),
-    ]
+/// One value per entry of `ranges`, in order.
+pub fn draw_all<const N: usize>(rng: &mut SplitMix64, ranges: &[Sample; N]) -> [f64; N] {
+    let mut values = [0.0; N];
+    for (value, range) in values.iter_mut().zip(ranges) {
+        *value = draw(rng, *range);
+    }
+    values
+}
+
+/// A random state of the Euler-angle models, each entry from its declared
+/// range (the pitch range keeps `|cos(theta)|` away from zero).
+pub fn state(rng: &mut SplitMix64) -> [f64; state::LEN] {
+    draw_all(rng, &state::SAMPLES)
+}
+
+/// Random Euler angles `[phi, theta, psi]` from the state's declared ranges.
+pub fn euler(rng: &mut SplitMix64) -> [f64; 3] {
+    let attitude = [state::PHI, state::THETA, state::PSI];
+    attitude.map(|i| draw(rng, state::SAMPLES[i]))
+}
+
+/// The declared pitch range's bound: `|theta| <= max_pitch()` for every
+/// sampled state, short of `pi/2`.
+pub fn max_pitch() -> f64 {
+    let (low, high) = state::SAMPLES[state::THETA].bounds();
+    low.abs().max(high.abs())
 }
 
 /// A random unit quaternion `[q_w, q_x, q_y, q_z]`, any attitude (gimbal lock
-/// of the Euler angles included): four entries in `[-1, 1]`, drawn again
-/// until their norm is in `[0.1, 1]` (so the direction is uniform), then
-/// normalised.
+/// of the Euler angles included): the four entries from their declared
+/// ranges (`[-1, 1]`), drawn again until their norm is in `[0.1, 1]` (so the
+/// direction is uniform), then normalised.
 pub fn unit_quaternion(rng: &mut SplitMix64) -> [f64; 4] {
+    use quadrotor_quat::state::{Q_W, SAMPLES};
     loop {
-        let q: [f64; 4] = core::array::from_fn(|_| rng.symmetric(1.0));
+        let q: [f64; 4] = core::array::from_fn(|i| draw(rng, SAMPLES[Q_W + i]));
         let norm = q.iter().map(|v| v * v).sum::<f64>().sqrt();
         if (0.1..=1.0).contains(&norm) {
             return q.map(|v| v / norm);
@@ -44,101 +57,70 @@ pub fn unit_quaternion(rng: &mut SplitMix64) -> [f64; 4] {
     }
 }
 
-/// A random state of the quaternion model
-/// `[p_n, p_e, p_d, q_w, q_x, q_y, q_z, u, v, w, p, q, r]`: position,
-/// velocity and rates as in [`state`], any attitude ([`unit_quaternion`]).
-pub fn quaternion_state(rng: &mut SplitMix64) -> [f64; 13] {
-    let x = state(rng);
-    let q = unit_quaternion(rng);
-    core::array::from_fn(|i| match i {
-        0..3 => x[i],
-        3..7 => q[i - 3],
-        _ => x[i - 1],
-    })
+/// A random state of the quaternion model: every entry but the attitude
+/// from its declared range, the attitude a [`unit_quaternion`].
+pub fn quaternion_state(rng: &mut SplitMix64) -> [f64; quadrotor_quat::state::LEN] {
+    use quadrotor_quat::state::{Q_W, Q_Z, SAMPLES};
+    let mut x = draw_all(rng, &SAMPLES);
+    x[Q_W..=Q_Z].copy_from_slice(&unit_quaternion(rng));
+    x
 }
 
 /// Random rotor speeds in `[0, 2*n_h)` for the airframe `p` (rev/s), with
-/// the oracle's hover speed `n_h`.
+/// the oracle's hover speed `n_h`: about hover for any airframe the
+/// parameter ranges allow.
 pub fn rotor_speeds(rng: &mut SplitMix64, p: &QuadrotorParams) -> [f64; 4] {
     let top = 2.0 * Airframe::from(p).hover_rotor_speed();
     core::array::from_fn(|_| rng.uniform(0.0, top))
 }
 
-/// A random wrench `[X, Y, Z, L, M, N]`: forces up to twice the weight,
-/// moments up to `weight * 0.5 m`.
-pub fn wrench(rng: &mut SplitMix64, body: &RigidBodyParams) -> [f64; 6] {
-    let weight = body.m * body.g;
-    core::array::from_fn(|i| {
-        if i < 3 {
-            rng.symmetric(2.0 * weight)
-        } else {
-            rng.symmetric(0.5 * weight)
-        }
-    })
+/// A random wrench `[X, Y, Z, L, M, N]`, each entry from its declared range.
+pub fn wrench(rng: &mut SplitMix64) -> [f64; wrench::LEN] {
+    draw_all(rng, &wrench::SAMPLES)
 }
 
-/// Random mass properties: `m` in 0.1..100 kg, `g` in 1..25 m/s^2,
-/// principal inertias 1e-3..1 kg m^2 and `Jxz` up to 90 % of
-/// `sqrt(Jx*Jz)` of either sign, so `J` is positive definite.
+/// Random mass properties, each parameter from its declared range (the
+/// ranges are chosen so that every point is valid).
 pub fn mass_properties(rng: &mut SplitMix64) -> RigidBodyParams {
-    let jx = rng.log_uniform(1e-3, 1.0);
-    let jy = rng.log_uniform(1e-3, 1.0);
-    let jz = rng.log_uniform(1e-3, 1.0);
-    RigidBodyParams {
-        m: rng.log_uniform(0.1, 100.0),
-        g: rng.uniform(1.0, 25.0),
-        jx,
-        jy,
-        jz,
-        jxz: 0.9 * rng.symmetric(1.0) * (jx * jz).sqrt(),
-    }
+    RigidBodyParams::from_array(&draw_all(rng, &RigidBodyParams::SAMPLES))
 }
 
-/// A random valid airframe: the mass properties above, `D` in 0.05..0.6 m,
-/// `l` in `(1.05..3)*D`, `rho` in 0.3..1.5, `CT0` in 0.05..0.2 with
-/// nonzero `CT1`, `CT2`, `CQ1`, `CQ2` of either sign, `Jp` and `Kc` from 0.
+/// A random airframe, each parameter from its declared range (the ranges
+/// are chosen so that every point is valid).
 pub fn airframe(rng: &mut SplitMix64) -> QuadrotorParams {
-    let RigidBodyParams {
-        m,
-        g,
-        jx,
-        jy,
-        jz,
-        jxz,
-    } = mass_properties(rng);
-    let d = rng.uniform(0.05, 0.6);
-    // Drawn in this order (the sequence the tests' sample points come from).
-    let jp = rng.uniform(0.0, 1e-3);
-    let l = d * rng.uniform(1.05, 3.0);
-    let rho = rng.uniform(0.3, 1.5);
-    let ct = [
-        rng.uniform(0.05, 0.2),
-        rng.uniform(-0.2, 0.05),
-        rng.symmetric(0.2),
-    ];
-    let cq = [
-        rng.uniform(0.001, 0.02),
-        rng.symmetric(0.02),
-        rng.symmetric(0.02),
-    ];
-    let kc = rng.uniform(0.0, 0.5);
-    QuadrotorParams {
-        m,
-        g,
-        jx,
-        jy,
-        jz,
-        jxz,
-        jp,
-        l,
-        d,
-        rho,
-        ct0: ct[0],
-        ct1: ct[1],
-        ct2: ct[2],
-        cq0: cq[0],
-        cq1: cq[1],
-        cq2: cq[2],
-        kc,
+    QuadrotorParams::from_array(&draw_all(rng, &QuadrotorParams::SAMPLES))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn sampled_parameter_sets_are_valid() {
+        let mut rng = SplitMix64::new(0x5a3_0001);
+        for _ in 0..2000 {
+            let p = airframe(&mut rng);
+            assert_eq!(p.validate(), Ok(()), "{p:?}");
+            assert_eq!(p.rigid_body().validate(), Ok(()), "{p:?}");
+            let body = mass_properties(&mut rng);
+            assert_eq!(body.validate(), Ok(()), "{body:?}");
+        }
+    }
+
+    #[test]
+    fn draws_stay_in_the_declared_ranges() {
+        let mut rng = SplitMix64::new(0x5a3_0002);
+        for _ in 0..1000 {
+            let x = state(&mut rng);
+            for (value, range) in x.iter().zip(state::SAMPLES) {
+                let (low, high) = range.bounds();
+                assert!((low..=high).contains(value), "{value} outside {range:?}");
+            }
+            assert!(x[state::THETA].abs() <= max_pitch());
+            let q = unit_quaternion(&mut rng);
+            let norm = q.iter().map(|v| v * v).sum::<f64>().sqrt();
+            assert!((norm - 1.0).abs() <= 4.0 * f64::EPSILON, "{q:?}");
+        }
+        assert!(max_pitch() < core::f64::consts::FRAC_PI_2);
     }
 }

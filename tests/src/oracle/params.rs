@@ -7,6 +7,9 @@ use drone_dynamics::{QuadrotorParams, RigidBodyParams};
 
 use super::vector::Mat3;
 
+/// This file, for failure messages.
+pub const SOURCE: &str = file!();
+
 /// Mass, gravity and inertia of a rigid body (`rigid_body` model).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct MassProperties {
