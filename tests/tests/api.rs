@@ -1,15 +1,18 @@
-//! The hand-written API of `drone-dynamics`: parameter names, defaults,
-//! conversions and validation; the checked evaluation functions.
+//! The hand-written API of `drone-dynamics`: parameter names, conversions
+//! and validation (each declared constraint enforced, read from the typed
+//! layer, plus the rules that relate several parameters); the checked
+//! evaluation functions. The parameter table itself is a spec pin
+//! (`spec.rs`, module `vectors`).
 
 use drone_dynamics::{
-    InputError, ParamError, Quadrotor, QuadrotorParams, RigidBody, RigidBodyParams, rotor, state,
-    wrench,
+    Constraint, InputError, ParamError, Quadrotor, QuadrotorParams, RigidBody, RigidBodyParams,
+    rotor, state, wrench,
 };
 use dronegen_tests::oracle::rotors;
-use dronegen_tests::{SplitMix64, ir, sampling};
+use dronegen_tests::{SplitMix64, ir};
 
 #[test]
-fn names_are_model_md_order() {
+fn names_are_the_irs() {
     // The parameter names and their order are the derivation's: the labels
     // of the `params` input in the IR.
     for (model, names) in [
@@ -23,72 +26,51 @@ fn names_are_model_md_order() {
             "{model}"
         );
     }
+    let ir = ir::load("quadrotor");
+    assert_eq!(state::LABELS[..], *ir::input_labels(&ir, "dynamics", "x"));
+    assert_eq!(rotor::LABELS[..], *ir::input_labels(&ir, "dynamics", "u"));
+    let ir = ir::load("rigid_body");
+    assert_eq!(wrench::LABELS[..], *ir::input_labels(&ir, "dynamics", "u"));
     assert_eq!(
         RigidBodyParams::NAMES,
         QuadrotorParams::NAMES[..RigidBodyParams::LEN],
         "the quadrotor's parameters start with the rigid body's"
     );
+    // The rotor table against the oracle's own.
+    assert_eq!(rotor::SPIN, rotors::SPIN, "update {}", rotors::SOURCE);
+    assert_eq!(rotor::POSITION, rotors::LAYOUT, "update {}", rotors::SOURCE);
     assert_eq!(
-        state::LABELS,
-        [
-            "p_n", "p_e", "p_d", "phi", "theta", "psi", "u", "v", "w", "p", "q", "r"
-        ]
+        [state::P_N, state::THETA, state::R],
+        [0, 4, state::LEN - 1],
+        "index constants"
     );
-    assert_eq!(rotor::LABELS, ["n1", "n2", "n3", "n4"]);
-    assert_eq!(wrench::LABELS, ["X", "Y", "Z", "L", "M", "N"]);
-    assert_eq!(rotor::SPIN, rotors::SPIN);
-    assert_eq!(rotor::POSITION, rotors::LAYOUT);
-    let indices = [
-        state::P_N,
-        state::P_E,
-        state::P_D,
-        state::PHI,
-        state::THETA,
-        state::PSI,
-        state::U,
-        state::V,
-        state::W,
-        state::P,
-        state::Q,
-        state::R,
-    ];
-    assert_eq!(indices, core::array::from_fn(|i| i));
 }
 
 #[test]
 fn named_fields_follow_names() {
-    // Each field set through its name lands at its docs/model.md index.
+    // Each field set through its name lands at its index.
     for (i, name) in QuadrotorParams::NAMES.iter().enumerate() {
         let mut p = QuadrotorParams::default();
         p.set(name, 1000.0 + i as f64).expect("known name");
         assert_eq!(p.to_array()[i], 1000.0 + i as f64, "{name}");
         assert_eq!(p.get(name), Some(1000.0 + i as f64));
+        assert_eq!(QuadrotorParams::index_of(name), Some(i));
+        let other_case = name.to_lowercase();
+        if other_case != *name {
+            assert_eq!(
+                p.set(&other_case, 1.0),
+                Err(ParamError::UnknownName),
+                "names are case-sensitive docs/model.md spellings"
+            );
+        }
     }
-    let p = QuadrotorParams::default();
-    assert_eq!(
-        (p.m, p.g, p.jx, p.jy, p.jz, p.jxz, p.jp, p.l, p.d, p.rho),
-        (
-            1.2, 9.81, 0.0123, 0.0123, 0.0224, 0.0, 6.0e-5, 0.32, 0.254, 1.225
-        )
-    );
-    assert_eq!(
-        (p.ct0, p.ct1, p.ct2, p.cq0, p.cq1, p.cq2, p.kc),
-        (0.11, 0.0, 0.0, 0.0072, 0.0, 0.0, 0.22)
-    );
     let mut q = QuadrotorParams::default();
     assert_eq!(q.set("mass", 1.0), Err(ParamError::UnknownName));
     assert_eq!(q.get("mass"), None);
-    assert_eq!(
-        q.set("kc", 1.0),
-        Err(ParamError::UnknownName),
-        "names are case-sensitive docs/model.md spellings"
-    );
 }
 
 #[test]
-fn defaults_are_model_md_airframe_and_valid() {
-    // The values themselves are checked against docs/model.md's table in
-    // `named_fields_follow_names`.
+fn defaults_are_valid() {
     assert_eq!(
         RigidBodyParams::default().to_array()[..],
         QuadrotorParams::default().to_array()[..RigidBodyParams::LEN]
@@ -101,6 +83,13 @@ fn defaults_are_model_md_airframe_and_valid() {
     assert_eq!(RigidBodyParams::default().validate(), Ok(()));
     assert!(Quadrotor::new(QuadrotorParams::default()).is_ok());
     assert!(RigidBody::new(RigidBodyParams::default()).is_ok());
+    for (name, (constraint, value)) in QuadrotorParams::NAMES.iter().zip(
+        QuadrotorParams::CONSTRAINTS
+            .iter()
+            .zip(QuadrotorParams::default().to_array()),
+    ) {
+        assert!(constraint.admits(value), "{name} = {value}: {constraint:?}");
+    }
 }
 
 #[test]
@@ -119,18 +108,6 @@ fn array_round_trip() {
     assert_eq!(model.params(), &QuadrotorParams::default());
 }
 
-#[test]
-fn sampled_airframes_are_valid() {
-    let mut rng = SplitMix64::new(0xa91_0002);
-    for _ in 0..1000 {
-        let p = sampling::airframe(&mut rng);
-        assert_eq!(p.validate(), Ok(()), "{p:?}");
-        assert_eq!(p.rigid_body().validate(), Ok(()), "{p:?}");
-        let body = sampling::mass_properties(&mut rng);
-        assert_eq!(body.validate(), Ok(()), "{body:?}");
-    }
-}
-
 /// The default airframe with one parameter changed.
 fn with(name: &str, value: f64) -> QuadrotorParams {
     let mut p = QuadrotorParams::default();
@@ -138,39 +115,59 @@ fn with(name: &str, value: f64) -> QuadrotorParams {
     p
 }
 
+/// Whether `error` is one of the rules relating several parameters, which
+/// may report a single bad value first (a negative `Jx` makes `J`
+/// indefinite, `l <= 0` makes the rotors overlap).
+fn is_joint_rule(error: &ParamError) -> bool {
+    matches!(
+        error,
+        ParamError::InertiaNotPositiveDefinite { .. }
+            | ParamError::RotorsOverlap { .. }
+            | ParamError::HoverOutOfRange { .. }
+    )
+}
+
 #[test]
-fn non_physical_parameters_are_rejected() {
-    for name in ["m", "g", "Jx", "Jy", "Jz", "l", "D", "rho", "CT0"] {
-        for value in [0.0, -1.0] {
+fn each_declared_constraint_is_enforced() {
+    for (name, constraint) in QuadrotorParams::NAMES
+        .into_iter()
+        .zip(QuadrotorParams::CONSTRAINTS)
+    {
+        let (bad, good): (&[f64], &[f64]) = match constraint {
+            Constraint::Positive => (&[0.0, -1.0], &[]),
+            Constraint::NonNegative => (&[-1e-9, -1.0], &[0.0]),
+            Constraint::Free => (&[], &[-1e-4, 1e-4]),
+            Constraint::Range { min, max } => (&[], &[min, max]),
+        };
+        for &value in bad {
             match with(name, value).validate() {
                 Err(ParamError::NotPositive {
                     name: reported,
                     value: v,
-                }) => {
+                }) if constraint == Constraint::Positive => {
                     assert_eq!((reported, v), (name, value));
                 }
-                // A negative Jx or Jz may also be caught as indefinite inertia.
-                Err(ParamError::InertiaNotPositiveDefinite { .. })
-                    if name == "Jx" || name == "Jz" => {}
-                // l <= D is also an overlap; either report is correct.
-                Err(ParamError::RotorsOverlap { .. }) if name == "l" => {}
-                other => panic!("{name} = {value}: expected NotPositive, got {other:?}"),
+                Err(ParamError::Negative {
+                    name: reported,
+                    value: v,
+                }) if constraint == Constraint::NonNegative => {
+                    assert_eq!((reported, v), (name, value));
+                }
+                Err(e) if is_joint_rule(&e) => {}
+                other => panic!("{name} = {value} ({constraint:?}): got {other:?}"),
             }
             assert!(
                 Quadrotor::new(with(name, value)).is_err(),
                 "{name} = {value}"
             );
         }
-    }
-    for name in ["Jp", "Kc", "CQ0"] {
-        assert_eq!(
-            with(name, -1e-9).validate(),
-            Err(ParamError::Negative { name, value: -1e-9 }),
-            "{name}"
-        );
-        assert_eq!(with(name, 0.0).validate(), Ok(()), "{name} = 0 is physical");
-    }
-    for name in QuadrotorParams::NAMES {
+        for &value in good {
+            assert_eq!(
+                with(name, value).validate(),
+                Ok(()),
+                "{name} = {value} obeys {constraint:?}"
+            );
+        }
         for value in [f64::NAN, f64::INFINITY, f64::NEG_INFINITY] {
             match with(name, value).validate() {
                 Err(ParamError::NotFinite {
@@ -184,6 +181,10 @@ fn non_physical_parameters_are_rejected() {
             }
         }
     }
+}
+
+#[test]
+fn rules_relating_several_parameters_are_enforced() {
     // J positive definite: Jx Jz > Jxz^2, with either sign of Jxz.
     let p = QuadrotorParams::default();
     let limit = (p.jx * p.jz).sqrt();
@@ -200,11 +201,11 @@ fn non_physical_parameters_are_rejected() {
     assert_eq!(with("Jxz", -0.999 * limit).validate(), Ok(()));
     // Rotor discs must not overlap: l > D.
     assert!(matches!(
-        with("l", 0.254).validate(),
+        with("l", p.d).validate(),
         Err(ParamError::RotorsOverlap { .. })
     ));
     assert!(matches!(
-        with("D", 0.33).validate(),
+        with("D", 1.03 * p.l).validate(),
         Err(ParamError::RotorsOverlap { .. })
     ));
     // Each value is in range, but the hover speed sqrt(m g / (4 rho D^4 CT0))
@@ -224,11 +225,6 @@ fn non_physical_parameters_are_rejected() {
         assert!(Quadrotor::new(params).is_err());
     }
     assert_eq!(with("CT0", 1e-300).validate(), Ok(()));
-    // CT1, CT2, CQ1, CQ2 may have either sign.
-    for name in ["CT1", "CT2", "CQ1", "CQ2"] {
-        assert_eq!(with(name, -0.1).validate(), Ok(()), "{name}");
-    }
-    assert!(Quadrotor::new(with("m", -1.0)).is_err());
 
     // The rigid body: same rules for m, g and J.
     let r = RigidBodyParams {
@@ -286,7 +282,7 @@ fn checked_apis_reject_bad_inputs() {
             label,
             value,
         }) => {
-            assert_eq!((index, label), (7, "v"));
+            assert_eq!((index, label), (state::V, state::LABELS[state::V]));
             assert!(value.is_nan());
         }
         other => panic!("NaN state: {other:?}"),

@@ -102,7 +102,7 @@ fn rigid_body_batch_is_dynamics_bit_for_bit() {
         check(
             "rigid_body",
             &mut rng,
-            |rng| sampling::wrench(rng, &params),
+            sampling::wrench,
             |x, u| model.dynamics(x, u),
             |x, u, out| model.dynamics_batch(x, u, out),
         );

@@ -1,24 +1,43 @@
 //! The generated `f` of both models against the independent oracle of
 //! `docs/model.md` (`dronegen_tests::oracle`), at random states, inputs and
-//! parameter sets, through the raw generated functions and the model types.
+//! parameter sets, through the raw generated functions and the model types;
+//! each entry within a few `eps` of the size of the terms it is summed from
+//! (`dronegen_tests::scale`).
 
-use drone_dynamics::{Quadrotor, QuadrotorParams, RigidBody, quadrotor, rigid_body};
-use dronegen_tests::compare::{assert_agrees_with_oracle, block_relative_error};
+use drone_dynamics::{Quadrotor, QuadrotorParams, RigidBody, quadrotor, rigid_body, rotor};
+use dronegen_tests::compare::{Reference, assert_output_agrees};
 use dronegen_tests::oracle::{self, Airframe, MassProperties};
+use dronegen_tests::scale::ScaledFunction;
 use dronegen_tests::{SplitMix64, sampling};
 
 /// Random points per model; each draws a new parameter set.
 const SAMPLES: usize = 2000;
 
-/// Largest error allowed, relative to the largest entry of each 3-block of
-/// `x_dot` (position rate, Euler rates, `V_dot`, `omega_dot`).
-const TOLERANCE: f64 = 1e-10;
-
-/// Scale floor of [`block_relative_error`]: no reference block is this small.
-const FLOOR: f64 = 1e-300;
+/// Compares the generated `xdot` with the oracle's at one point, within the
+/// term-scale allowance; returns the worst fraction of it used.
+fn check(
+    function: &ScaledFunction,
+    source: &str,
+    inputs: [&[f64]; 3],
+    got: &[f64],
+    expected: &[f64],
+    point: impl FnOnce() -> String,
+) -> f64 {
+    let scale = function.scales(&inputs);
+    assert_output_agrees(
+        &function.name(),
+        Reference::Oracle(source),
+        function.output(0),
+        got,
+        expected,
+        &scale[0],
+        point,
+    )
+}
 
 #[test]
 fn quadrotor_dynamics_matches_reference() {
+    let function = ScaledFunction::load("quadrotor", "dynamics");
     let mut rng = SplitMix64::new(0xd1_0001);
     let mut worst = 0.0_f64;
     for k in 0..SAMPLES {
@@ -28,19 +47,15 @@ fn quadrotor_dynamics_matches_reference() {
         let u = sampling::rotor_speeds(&mut rng, &airframe);
         let got = quadrotor::dynamics(&x, &u, &params);
         let expected = oracle::quadrotor::dynamics(&x, &u, &Airframe::from(&airframe));
-        let err = block_relative_error(&got, &expected, 3, FLOOR);
-        assert_agrees_with_oracle(
-            "quadrotor dynamics",
+        let used = check(
+            &function,
             oracle::quadrotor::SOURCE,
-            err,
-            TOLERANCE,
-            || {
-                format!(
-                    "sample {k}\n x = {x:?}\n u = {u:?}\n params = {params:?}\n got      {got:?}\n expected {expected:?}"
-                )
-            },
+            [&x, &u, &params],
+            &got,
+            &expected,
+            || format!("sample {k}\n x = {x:?}\n u = {u:?}\n params = {airframe:?}"),
         );
-        worst = worst.max(err);
+        worst = worst.max(used);
 
         let model = Quadrotor::new(airframe)
             .unwrap_or_else(|e| panic!("sample {k}: sampled parameters rejected: {e}"));
@@ -50,33 +65,32 @@ fn quadrotor_dynamics_matches_reference() {
             "sample {k}: Quadrotor::dynamics differs from the raw function"
         );
     }
-    eprintln!("quadrotor dynamics: worst block-relative error {worst:.2e} over {SAMPLES} samples");
+    eprintln!(
+        "quadrotor dynamics: worst {worst:.2e} of the term-scale allowance over {SAMPLES} samples"
+    );
 }
 
 #[test]
 fn rigid_body_dynamics_matches_reference() {
+    let function = ScaledFunction::load("rigid_body", "dynamics");
     let mut rng = SplitMix64::new(0xd1_0002);
     let mut worst = 0.0_f64;
     for k in 0..SAMPLES {
         let body = sampling::mass_properties(&mut rng);
         let params = body.to_array();
         let x = sampling::state(&mut rng);
-        let u = sampling::wrench(&mut rng, &body);
+        let u = sampling::wrench(&mut rng);
         let got = rigid_body::dynamics(&x, &u, &params);
         let expected = oracle::rigid_body::dynamics(&x, &u, &MassProperties::from(&body));
-        let err = block_relative_error(&got, &expected, 3, FLOOR);
-        assert_agrees_with_oracle(
-            "rigid_body dynamics",
+        let used = check(
+            &function,
             oracle::rigid_body::SOURCE,
-            err,
-            TOLERANCE,
-            || {
-                format!(
-                    "sample {k}\n x = {x:?}\n u = {u:?}\n params = {params:?}\n got      {got:?}\n expected {expected:?}"
-                )
-            },
+            [&x, &u, &params],
+            &got,
+            &expected,
+            || format!("sample {k}\n x = {x:?}\n u = {u:?}\n params = {body:?}"),
         );
-        worst = worst.max(err);
+        worst = worst.max(used);
 
         let model = RigidBody::new(body)
             .unwrap_or_else(|e| panic!("sample {k}: sampled parameters rejected: {e}"));
@@ -86,7 +100,9 @@ fn rigid_body_dynamics_matches_reference() {
             "sample {k}: RigidBody::dynamics differs from the raw function"
         );
     }
-    eprintln!("rigid_body dynamics: worst block-relative error {worst:.2e} over {SAMPLES} samples");
+    eprintln!(
+        "rigid_body dynamics: worst {worst:.2e} of the term-scale allowance over {SAMPLES} samples"
+    );
 }
 
 /// Points the random sampler rarely or never hits: rotors stopped (the thrust
@@ -94,41 +110,42 @@ fn rigid_body_dynamics_matches_reference() {
 /// and `Kc`, a strongly coupled `Jxz`, level attitude.
 #[test]
 fn quadrotor_dynamics_edge_points() {
+    let function = ScaledFunction::load("quadrotor", "dynamics");
     let mut rng = SplitMix64::new(0xd1_0003);
-    let mut cases: Vec<(QuadrotorParams, [f64; 12], [f64; 4])> = Vec::new();
+    let mut cases: Vec<(QuadrotorParams, [f64; 12], [f64; rotor::COUNT])> = Vec::new();
     let base = sampling::airframe(&mut rng);
+    let n_h = base.hover_rotor_speed();
     let x = sampling::state(&mut rng);
     cases.push((base, x, [0.0; 4]));
-    cases.push((base, x, [0.0, 50.0, 0.0, 10.0]));
+    cases.push((base, x, [0.0, 0.7 * n_h, 0.0, 0.1 * n_h]));
     let mut level = x;
     level[3] = 0.0;
     level[4] = 0.0;
     level[8] = 0.0;
-    cases.push((base, level, [40.0, 41.0, 42.0, 43.0]));
+    cases.push((base, level, [0.95, 0.98, 1.02, 1.05].map(|r| r * n_h)));
     let mut ideal = base;
     ideal.jp = 0.0;
     ideal.kc = 0.0;
-    cases.push((ideal, x, [30.0, 60.0, 90.0, 120.0]));
+    let spread = [0.4, 0.8, 1.2, 1.6].map(|r| r * n_h);
+    cases.push((ideal, x, spread));
     let mut coupled = base;
     coupled.jxz = 0.999 * (coupled.jx * coupled.jz).sqrt();
-    cases.push((coupled, x, [30.0, 60.0, 90.0, 120.0]));
-    cases.push((QuadrotorParams::default(), x, [72.0, 73.0, 71.0, 72.5]));
+    cases.push((coupled, x, spread));
+    let default = QuadrotorParams::default();
+    let n_default = default.hover_rotor_speed();
+    cases.push((default, x, [1.0, 1.01, 0.99, 1.005].map(|r| r * n_default)));
 
     for (k, (airframe, x, u)) in cases.iter().enumerate() {
         let params = airframe.to_array();
         let got = quadrotor::dynamics(x, u, &params);
         let expected = oracle::quadrotor::dynamics(x, u, &Airframe::from(airframe));
-        let err = block_relative_error(&got, &expected, 3, FLOOR);
-        assert_agrees_with_oracle(
-            "quadrotor dynamics",
+        check(
+            &function,
             oracle::quadrotor::SOURCE,
-            err,
-            TOLERANCE,
-            || {
-                format!(
-                    "case {k}\n x = {x:?}\n u = {u:?}\n params = {params:?}\n got      {got:?}\n expected {expected:?}"
-                )
-            },
+            [x, u, &params],
+            &got,
+            &expected,
+            || format!("case {k}\n x = {x:?}\n u = {u:?}\n params = {airframe:?}"),
         );
     }
 }

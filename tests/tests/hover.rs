@@ -1,21 +1,15 @@
-//! Hover trim and the hover linearization of `docs/model.md`, "Linearization":
-//! the trim is an equilibrium at any position and yaw; `A`, `B` there are
-//! the oracle's (whole matrices, zeros included) and have the entries that
-//! `docs/model.md` writes out in closed form.
+//! The hover trim (docs/model.md "Hover equilibrium of `quadrotor`") as a
+//! property of the generated model: its rotor speed is the oracle's, every
+//! entry of `x_dot` vanishes there (within the size of the terms that
+//! cancel) at any position and yaw, and `A`, `B` there are the oracle's,
+//! every entry, zeros included. The closed forms of those entries are spec
+//! pins (`spec.rs`, module `hover`).
 
-use drone_dynamics::{Quadrotor, QuadrotorParams, quadrotor};
-use dronegen_tests::compare::assert_agrees_with_oracle;
-use dronegen_tests::oracle::vector::{inverse, mat_vec};
+use drone_dynamics::{Quadrotor, QuadrotorParams, quadrotor, state};
+use dronegen_tests::compare::{Reference, TERM_ROUNDING, allowance, assert_entries_agree};
 use dronegen_tests::oracle::{self, Airframe};
+use dronegen_tests::scale::ScaledFunction;
 use dronegen_tests::{SplitMix64, sampling};
-use nalgebra::SMatrix;
-
-/// Largest `|x_dot|` entry at a trim.
-const EQUILIBRIUM_TOLERANCE: f64 = 1e-12;
-
-/// Relative tolerance of the `A`, `B` entries, against the largest entry of
-/// their row in the expected `[A B]`.
-const ENTRY_TOLERANCE: f64 = 1e-12;
 
 fn model_of(params: &QuadrotorParams) -> Quadrotor {
     Quadrotor::new(*params).expect("valid parameters")
@@ -28,236 +22,132 @@ fn airframes(rng: &mut SplitMix64, count: usize) -> Vec<QuadrotorParams> {
     airframes
 }
 
+/// Fails unless every `x_dot` entry at `x`, `u` is zero within the
+/// term-scale allowance (the terms cancel at an equilibrium); returns the
+/// worst fraction of the allowance used.
+fn assert_equilibrium(
+    dynamics: &ScaledFunction,
+    params: &QuadrotorParams,
+    x: &[f64; state::LEN],
+    u: &[f64; 4],
+) -> f64 {
+    let p = params.to_array();
+    let scales = dynamics.scales(&[x, u, &p]);
+    let xdot = quadrotor::dynamics(x, u, &p);
+    assert_entries_agree(
+        &dynamics.name(),
+        Reference::Other("x_dot = 0 at the hover trim"),
+        |i| dronegen_tests::compare::entry_label(dynamics.output(0), i),
+        &xdot,
+        &[0.0; state::LEN],
+        &allowance(&scales[0]),
+        || format!("x = {x:?}\n u = {u:?}\n params = {params:?}"),
+    )
+}
+
 #[test]
-fn trim_speed_is_closed_form() {
+fn trim_speed_is_the_oracles_and_the_trim_is_an_equilibrium() {
+    let dynamics = ScaledFunction::load("quadrotor", "dynamics");
     let mut rng = SplitMix64::new(0x40_0001);
     for params in &airframes(&mut rng, 200) {
-        // n_h = sqrt(m*g / (4*rho*D^4*CT0)).
         let expected = Airframe::from(params).hover_rotor_speed();
         let model = model_of(params);
         let trim = model.hover_trim();
         let n_h = trim.u[0];
-        assert!(
-            (n_h - expected).abs() <= 1e-14 * expected,
-            "{n_h} vs {expected}"
+        // A square root of a product and a quotient: no sums, so its terms
+        // are its value.
+        assert_entries_agree(
+            "Quadrotor::hover_trim",
+            Reference::Oracle(oracle::params::SOURCE),
+            |_| "n_h".into(),
+            &[n_h],
+            &[expected],
+            &[TERM_ROUNDING * f64::EPSILON * expected],
+            || format!("params = {params:?}"),
         );
         assert_eq!(trim.u, [n_h; 4]);
         assert_eq!(
-            trim.x, [0.0; 12],
+            trim.x,
+            [0.0; state::LEN],
             "trim state is the origin, level, psi = 0, at rest"
         );
         // closed form: no iterations; the residual is that of the dynamics there
         assert_eq!(trim.iterations, 0);
         let xdot = model.dynamics(&trim.x, &trim.u);
-        let residual = xdot[6..12].iter().fold(0.0_f64, |m, v| m.max(v.abs()));
+        let residual = xdot[state::U..].iter().fold(0.0_f64, |m, v| m.max(v.abs()));
         assert_eq!(trim.residual, residual);
-        assert!(trim.residual < EQUILIBRIUM_TOLERANCE);
+        assert_equilibrium(&dynamics, params, &trim.x, &trim.u);
     }
+}
+
+/// The hover trim moved to a random position (from the state's declared
+/// ranges) and yawed by a random `psi`.
+fn moved_trim(rng: &mut SplitMix64, trim_x: &[f64; state::LEN]) -> [f64; state::LEN] {
+    let drawn = sampling::state(rng);
+    let mut x = *trim_x;
+    for i in [state::P_N, state::P_E, state::P_D, state::PSI] {
+        x[i] = drawn[i];
+    }
+    x
 }
 
 #[test]
 fn trim_is_equilibrium_at_any_yaw_and_position() {
+    let dynamics = ScaledFunction::load("quadrotor", "dynamics");
     let mut rng = SplitMix64::new(0x40_0002);
     let mut worst = 0.0_f64;
     for params in &airframes(&mut rng, 500) {
-        let model = model_of(params);
-        let trim = model.hover_trim();
+        let trim = model_of(params).hover_trim();
         for _ in 0..4 {
-            let mut x = trim.x;
-            x[0] = rng.symmetric(1000.0);
-            x[1] = rng.symmetric(1000.0);
-            x[2] = rng.symmetric(1000.0);
-            x[5] = rng.symmetric(std::f64::consts::PI);
-            let xdot = model.dynamics(&x, &trim.u);
-            let size = xdot.iter().fold(0.0_f64, |m, v| m.max(v.abs()));
-            assert!(
-                size < EQUILIBRIUM_TOLERANCE,
-                "|x_dot| = {size:e} at hover\n x = {x:?}\n params = {:?}",
-                params.to_array()
-            );
-            worst = worst.max(size);
+            let x = moved_trim(&mut rng, &trim.x);
+            worst = worst.max(assert_equilibrium(&dynamics, params, &x, &trim.u));
         }
     }
-    eprintln!("hover trim: worst |x_dot| entry {worst:.2e}");
+    eprintln!("hover trim: worst |x_dot| {worst:.2e} of the term-scale allowance");
 }
 
-/// An entry of `A` or `B`.
-#[derive(Clone, Copy, Debug)]
-enum Entry {
-    A(usize, usize),
-    B(usize, usize),
-}
-
-/// The entries of `A` and `B` at hover that `docs/model.md` "Linearization"
-/// writes in closed form, with the position block rotated by `psi` (`I` at
-/// `psi = 0`). The rest of both matrices is the oracle's to state.
-fn hover_closed_form(p: &Airframe, psi: f64) -> Vec<(Entry, f64)> {
-    let (m, g) = (p.body.m, p.body.g);
-    let n_h = p.hover_rotor_speed();
-    let k = p.rho * p.d.powi(4) * p.ct[0];
-    let k_q = p.rho * p.d.powi(5) * p.cq[0];
-    let d = 4.0 * k * n_h * n_h * p.kc / m;
-    assert!((d - g * p.kc).abs() <= 1e-12 * d.max(1e-300), "d = g Kc");
-
-    let mut entries = Vec::new();
-    // Position from velocity: R_b^E at level attitude, a yaw rotation.
-    let (s, c) = psi.sin_cos();
-    let yaw = [[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]];
-    // Drag, -d*I, and on top of it the inflow term of A[8,8].
-    let inflow = 4.0 * p.rho * p.d.powi(3) * p.ct[1] * n_h / m;
-    for (i, yaw_row) in yaw.iter().enumerate() {
-        for (j, &yaw_entry) in yaw_row.iter().enumerate() {
-            let identity = if i == j { 1.0 } else { 0.0 };
-            entries.push((Entry::A(i, 6 + j), yaw_entry));
-            // Angles from rates.
-            entries.push((Entry::A(3 + i, 9 + j), identity));
-            let drag = -d * identity + if (i, j) == (2, 2) { inflow } else { 0.0 };
-            entries.push((Entry::A(6 + i, 6 + j), drag));
-        }
-    }
-    // Gravity seen in tilted body axes.
-    entries.push((Entry::A(6, 4), -g));
-    entries.push((Entry::A(7, 3), g));
-
-    // B[9..12, i] = J^-1 d[L, M, N]/dn_i from L = (l/2)(-T1 - T2 + T3 + T4),
-    // M = (l/2)(T1 - T2 - T3 + T4), N = -Q1 + Q2 - Q3 + Q4 with
-    // dT_i/dn_i = 2 k n_h, dQ_i/dn_i = 2 k_q n_h at hover.
-    let l_sign = [-1.0, -1.0, 1.0, 1.0];
-    let m_sign = [1.0, -1.0, -1.0, 1.0];
-    let n_sign = [-1.0, 1.0, -1.0, 1.0];
-    let j_inv = inverse(&p.body.inertia()).expect("J positive definite");
-    for i in 0..4 {
-        entries.push((Entry::B(8, i), -2.0 * k * n_h / m));
-        let dmoment = [
-            p.l / 2.0 * l_sign[i] * 2.0 * k * n_h,
-            p.l / 2.0 * m_sign[i] * 2.0 * k * n_h,
-            n_sign[i] * 2.0 * k_q * n_h,
-        ];
-        let domega = mat_vec(&j_inv, &dmoment);
-        for (row, value) in domega.into_iter().enumerate() {
-            entries.push((Entry::B(9 + row, i), value));
-        }
-    }
-    entries
-}
-
-/// Compares the generated `A`, `B` at a hover trim moved to `position` and
-/// yawed by `psi` with the oracle's (every entry) and with the closed-form
-/// entries of `docs/model.md`, each relative to the largest entry of its row in
-/// the oracle's `[A B]`. Returns the worst error.
-fn check_hover(params: &QuadrotorParams, psi: f64, position: [f64; 3]) -> f64 {
-    let p = Airframe::from(params);
+/// Compares the generated `A`, `B` at the hover trim of `params`, at `x`,
+/// with the oracle's, every entry, within the term-scale allowance; returns
+/// the worst fraction of it used.
+fn check_hover(jacobians: &ScaledFunction, params: &QuadrotorParams, x: &[f64; 12]) -> f64 {
     let trim = model_of(params).hover_trim();
-    let mut x = trim.x;
-    x[..3].copy_from_slice(&position);
-    x[5] = psi;
-    let (a_flat, b_flat) = quadrotor::jacobians(&x, &trim.u, &params.to_array());
-    let a = SMatrix::<f64, 12, 12>::from_column_slice(&a_flat);
-    let b = SMatrix::<f64, 12, 4>::from_column_slice(&b_flat);
-    let (_, a_oracle, b_oracle) = oracle::quadrotor::linearization(&x, &trim.u, &p);
-    let scale = |i: usize| {
-        a_oracle
-            .row(i)
-            .amax()
-            .max(b_oracle.row(i).amax())
-            .max(1e-300)
-    };
-    let context = |what: &str, got: f64, expected: f64| {
-        format!(
-            "hover {what} = {got:e}, expected {expected:e} (psi = {psi}, params = {:?})",
-            params.to_array()
-        )
-    };
-    let mut worst = 0.0_f64;
-    for i in 0..12 {
-        for j in 0..16 {
-            let (what, got, expected) = if j < 12 {
-                (format!("A[{i},{j}]"), a[(i, j)], a_oracle[(i, j)])
-            } else {
-                (
-                    format!("B[{i},{}]", j - 12),
-                    b[(i, j - 12)],
-                    b_oracle[(i, j - 12)],
-                )
-            };
-            let err = (got - expected).abs() / scale(i);
-            assert_agrees_with_oracle(
-                "hover linearization",
-                oracle::quadrotor::SOURCE,
-                err,
-                ENTRY_TOLERANCE,
-                || context(&what, got, expected),
-            );
-            worst = worst.max(err);
-        }
-    }
-    for (entry, expected) in hover_closed_form(&p, psi) {
-        let (i, got) = match entry {
-            Entry::A(i, j) => (i, a[(i, j)]),
-            Entry::B(i, j) => (i, b[(i, j)]),
-        };
-        let err = (got - expected).abs() / scale(i);
-        assert!(
-            err <= ENTRY_TOLERANCE,
-            "{} (docs/model.md closed form)",
-            context(&format!("{entry:?}"), got, expected)
-        );
-        worst = worst.max(err);
-    }
-    worst
-}
-
-#[test]
-fn hover_linearization_of_default_airframe() {
-    let mut p = QuadrotorParams::default();
-    check_hover(&p, 0.0, [0.0; 3]);
-    // With CT1 != 0 the inflow term of A[8,8] appears.
-    p.ct1 = -0.08;
-    check_hover(&p, 0.0, [0.0; 3]);
-    let model = model_of(&p);
-    let trim = model.hover_trim();
-    let (a, _) = model.jacobians(&trim.x, &trim.u);
-    let drag = -p.g * p.kc;
-    let inflow = 4.0 * p.rho * p.d.powi(3) * p.ct1 * trim.u[0] / p.m;
-    assert!(inflow < 0.0, "CT1 < 0 damps");
-    assert!(
-        (a[8 + 8 * 12] - (drag + inflow)).abs() < 1e-12,
-        "A[8,8] = -g Kc + 4 rho D^3 CT1 n_h / m"
+    let p = params.to_array();
+    let (a, b) = quadrotor::jacobians(x, &trim.u, &p);
+    let (_, a_oracle, b_oracle) =
+        oracle::quadrotor::linearization(x, &trim.u, &Airframe::from(params));
+    let scales = jacobians.scales(&[x, &trim.u, &p]);
+    let context = || format!("hover at x = {x:?}\n params = {params:?}");
+    let used_a = dronegen_tests::compare::assert_output_agrees(
+        &jacobians.name(),
+        Reference::Oracle(oracle::quadrotor::SOURCE),
+        jacobians.output(0),
+        &a,
+        a_oracle.as_slice(),
+        &scales[0],
+        context,
     );
-    // The psi = 0 position block is exactly the identity.
-    for i in 0..3 {
-        for j in 0..3 {
-            assert_eq!(
-                a[i + (6 + j) * 12],
-                if i == j { 1.0 } else { 0.0 },
-                "A[{i},{}]",
-                6 + j
-            );
-            assert_eq!(
-                a[(3 + i) + (9 + j) * 12],
-                if i == j { 1.0 } else { 0.0 },
-                "A[{},{}]",
-                3 + i,
-                9 + j
-            );
-        }
-    }
+    let used_b = dronegen_tests::compare::assert_output_agrees(
+        &jacobians.name(),
+        Reference::Oracle(oracle::quadrotor::SOURCE),
+        jacobians.output(1),
+        &b,
+        b_oracle.as_slice(),
+        &scales[1],
+        context,
+    );
+    used_a.max(used_b)
 }
 
 #[test]
-fn hover_linearization_of_random_airframes() {
+fn hover_linearization_is_the_oracles() {
+    let jacobians = ScaledFunction::load("quadrotor", "jacobians");
     let mut rng = SplitMix64::new(0x40_0003);
     let mut worst = 0.0_f64;
-    for _ in 0..300 {
-        let p = sampling::airframe(&mut rng);
-        let psi = rng.symmetric(std::f64::consts::PI);
-        let position = [
-            rng.symmetric(100.0),
-            rng.symmetric(100.0),
-            rng.symmetric(100.0),
-        ];
-        worst = worst.max(check_hover(&p, 0.0, [0.0; 3]));
-        worst = worst.max(check_hover(&p, psi, position));
+    for p in airframes(&mut rng, 300) {
+        let trim = model_of(&p).hover_trim();
+        worst = worst.max(check_hover(&jacobians, &p, &trim.x));
+        let x = moved_trim(&mut rng, &trim.x);
+        worst = worst.max(check_hover(&jacobians, &p, &x));
     }
-    eprintln!("hover A, B: worst error against the oracle and the closed form {worst:.2e}");
+    eprintln!("hover A, B against the oracle: worst {worst:.2e} of the term-scale allowance");
 }

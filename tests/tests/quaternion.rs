@@ -12,31 +12,36 @@ use drone_dynamics::{
     InputError, QUATERNION_NORM_TOLERANCE, Quadrotor, QuadrotorParams, QuadrotorQuat,
     euler_to_quaternion, quaternion_to_euler, state,
 };
-use dronegen_tests::compare::{assert_agrees_with_oracle, block_relative_error};
-use dronegen_tests::finite_difference::five_point_difference;
+use dronegen_tests::compare::{
+    Reference, allowance, assert_entries_agree, assert_output_agrees, entry_label,
+};
+use dronegen_tests::finite_difference::{five_point_difference, step};
 use dronegen_tests::oracle::{self, Airframe};
+use dronegen_tests::scale::ScaledFunction;
 use dronegen_tests::{SplitMix64, sampling};
-use nalgebra::SMatrix;
 
 /// Random points per test.
 const SAMPLES: usize = 1000;
 
-/// `x_dot` against the oracle: error relative to the largest entry of each
-/// physical block (position rate, quaternion rate, `V_dot`, `omega_dot`).
-const TOLERANCE: f64 = 1e-10;
-
-/// The blocks of the 13-state: `[start, end)`.
-const BLOCKS: [(usize, usize); 4] = [(0, 3), (3, 7), (7, 10), (10, 13)];
-
-/// [`block_relative_error`] over the blocks of the 13-state.
-fn state_error(got: &[f64; 13], expected: &[f64; 13]) -> f64 {
-    BLOCKS
-        .iter()
-        .map(|&(a, b)| {
-            let len = b - a;
-            block_relative_error(&got[a..b], &expected[a..b], len, 1e-300)
-        })
-        .fold(0.0, f64::max)
+/// `x_dot` of the generated model against `expected` (the oracle's), entry
+/// by entry within the term-scale allowance of the IR's `dynamics`.
+fn check_dynamics(
+    dynamics: &ScaledFunction,
+    inputs: [&[f64]; 3],
+    got: &[f64],
+    expected: &[f64],
+    context: impl FnOnce() -> String,
+) -> f64 {
+    let scale = dynamics.scales(&inputs);
+    assert_output_agrees(
+        &dynamics.name(),
+        Reference::Oracle(oracle::quaternion::SOURCE),
+        dynamics.output(0),
+        got,
+        expected,
+        &scale[0],
+        context,
+    )
 }
 
 /// The quaternion state of an Euler state: same position, body velocity and
@@ -52,6 +57,7 @@ fn quaternion_state_of(x: &[f64; 12]) -> [f64; 13] {
 
 #[test]
 fn dynamics_matches_the_oracle() {
+    let dynamics = ScaledFunction::load("quadrotor_quat", "dynamics");
     let mut rng = SplitMix64::new(0x9a_0001);
     let mut worst = 0.0_f64;
     for k in 0..SAMPLES {
@@ -61,40 +67,42 @@ fn dynamics_matches_the_oracle() {
         let u = sampling::rotor_speeds(&mut rng, &airframe);
         let got = quadrotor_quat::dynamics(&x, &u, &params);
         let expected = oracle::quaternion::dynamics(&x, &u, &Airframe::from(&airframe));
-        let err = state_error(&got, &expected);
-        assert_agrees_with_oracle(
-            "quadrotor_quat dynamics",
-            oracle::quaternion::SOURCE,
-            err,
-            TOLERANCE,
-            || format!("sample {k}\n x = {x:?}\n u = {u:?}\n got {got:?}\n expected {expected:?}"),
-        );
-        worst = worst.max(err);
+        let used = check_dynamics(&dynamics, [&x, &u, &params], &got, &expected, || {
+            format!("sample {k}\n x = {x:?}\n u = {u:?}\n params = {airframe:?}")
+        });
+        worst = worst.max(used);
         let model = QuadrotorQuat::new(airframe).expect("sampled parameters are valid");
         assert_eq!(model.dynamics(&x, &u), got, "sample {k}: model type = raw");
     }
-    eprintln!("quadrotor_quat dynamics vs oracle: worst block-relative error {worst:.2e}");
+    eprintln!("quadrotor_quat dynamics vs oracle: worst {worst:.2e} of the term-scale allowance");
 }
 
-/// Worst `|a - b| / max(|b_ij|, floor * max_j |b_ij|)` over the matrix, each
-/// row measured against its own largest entry times `floor`.
-fn matrix_error<const C: usize>(a: &SMatrix<f64, 13, C>, b: &SMatrix<f64, 13, C>) -> f64 {
-    let mut worst = 0.0_f64;
-    for i in 0..13 {
-        let row_max = b.row(i).iter().fold(1e-300_f64, |m, v| m.max(v.abs()));
-        for j in 0..C {
-            let scale = b[(i, j)].abs().max(1e-3 * row_max);
-            let err = (a[(i, j)] - b[(i, j)]).abs() / scale;
-            if err.is_nan() || err > worst {
-                worst = err;
-            }
-        }
-    }
-    worst
+/// Five-point differences with step `1e-3 * max(1, |x_j|)`: allowed
+/// `FIVE_POINT * S_ij` (the entry's term scale) plus the round-off
+/// `ROUNDOFF_MARGIN * eps * S_f_i / h_j` of the quotient.
+const FIVE_POINT: f64 = 1e-7;
+/// The relative step of the five-point differences.
+const FIVE_POINT_STEP: f64 = 1e-3;
+/// Round-off allowance of a difference quotient, in `eps * S_f / h`.
+const ROUNDOFF_MARGIN: f64 = 16.0;
+
+fn difference_allowance<const C: usize>(
+    entry_scale: &[f64],
+    f_scale: &[f64],
+    at: &[f64; C],
+) -> Vec<f64> {
+    (0..13 * C)
+        .map(|k| {
+            let (i, j) = (k % 13, k / 13);
+            FIVE_POINT * entry_scale[k]
+                + ROUNDOFF_MARGIN * f64::EPSILON * f_scale[i] / step(at[j], FIVE_POINT_STEP)
+        })
+        .collect()
 }
 
 #[test]
 fn jacobians_match_the_oracle_and_finite_differences() {
+    let function = ScaledFunction::load("quadrotor_quat", "dynamics_and_jacobians");
     let mut rng = SplitMix64::new(0x9a_0002);
     let (mut worst_ad, mut worst_fd) = (0.0_f64, 0.0_f64);
     for k in 0..300 {
@@ -106,42 +114,71 @@ fn jacobians_match_the_oracle_and_finite_differences() {
         let (f, a2, b2) = model.dynamics_and_jacobians(&x, &u);
         assert_eq!(f, model.dynamics(&x, &u));
         assert_eq!((a.as_slice(), b.as_slice()), (&a2[..], &b2[..]));
+        let params = airframe.to_array();
+        let scales = function.scales(&[&x, &u, &params]);
+        let context = || format!("sample {k}\n x = {x:?}\n u = {u:?}\n params = {airframe:?}");
 
         let (_, a_ad, b_ad) = oracle::quaternion::linearization(&x, &u, &Airframe::from(&airframe));
-        let err_ad = matrix_error(&a, &a_ad).max(matrix_error(&b, &b_ad));
-        assert_agrees_with_oracle(
-            "quadrotor_quat jacobians",
-            oracle::quaternion::SOURCE,
-            err_ad,
-            1e-9,
-            || format!("sample {k}\n x = {x:?}\n u = {u:?}"),
-        );
-        worst_ad = worst_ad.max(err_ad);
+        for (index, got, expected) in [
+            (1, a.as_slice(), a_ad.as_slice()),
+            (2, b.as_slice(), b_ad.as_slice()),
+        ] {
+            worst_ad = worst_ad.max(assert_output_agrees(
+                &function.name(),
+                Reference::Oracle(oracle::quaternion::SOURCE),
+                function.output(index),
+                got,
+                expected,
+                &scales[index],
+                context,
+            ));
+        }
 
-        let a_fd = five_point_difference(|z| model.dynamics(z, &u), &x, 1e-3);
-        let b_fd = five_point_difference(|z| model.dynamics(&x, z), &u, 1e-3);
-        let err_fd = matrix_error(&a, &a_fd).max(matrix_error(&b, &b_fd));
-        assert!(
-            err_fd < 1e-6,
-            "sample {k}: finite differences differ by {err_fd:e}"
-        );
-        worst_fd = worst_fd.max(err_fd);
+        let a_fd = five_point_difference(|z| model.dynamics(z, &u), &x, FIVE_POINT_STEP);
+        let b_fd = five_point_difference(|z| model.dynamics(&x, z), &u, FIVE_POINT_STEP);
+        let against = Reference::Other("five-point differences of the dynamics");
+        worst_fd = worst_fd.max(assert_entries_agree(
+            &function.name(),
+            against,
+            |i| entry_label(function.output(1), i),
+            a.as_slice(),
+            a_fd.as_slice(),
+            &difference_allowance(&scales[1], &scales[0], &x),
+            context,
+        ));
+        worst_fd = worst_fd.max(assert_entries_agree(
+            &function.name(),
+            against,
+            |i| entry_label(function.output(2), i),
+            b.as_slice(),
+            b_fd.as_slice(),
+            &difference_allowance(&scales[2], &scales[0], &u),
+            context,
+        ));
     }
     eprintln!(
-        "quadrotor_quat jacobians: worst error {worst_ad:.2e} vs forward AD, {worst_fd:.2e} vs five-point differences"
+        "quadrotor_quat jacobians: worst {worst_ad:.2e} of the allowance vs forward AD, {worst_fd:.2e} vs five-point differences"
     );
 }
 
+/// The quaternion rate against the derivative of the conversion in time:
+/// allowed this much of the rate's term scale on top of the round-off.
+const Q_DOT_TOLERANCE: f64 = 1e-9;
+
 /// The same physical state in both models: position, attitude (converted),
 /// body velocity and rates. The body-frame derivatives and the position rate
-/// are the same; the quaternion's rate is the derivative of the conversion
-/// along the Euler model's `Theta_dot`, by five-point differences in time.
+/// are the same, within the allowance of both models' terms; the
+/// quaternion's rate is the derivative of the conversion along the Euler
+/// model's `Theta_dot`, by five-point differences in time.
 #[test]
 fn agrees_with_the_euler_model_away_from_gimbal_lock() {
+    let quat_ir = ScaledFunction::load("quadrotor_quat", "dynamics");
+    let euler_ir = ScaledFunction::load("quadrotor", "dynamics");
     let mut rng = SplitMix64::new(0x9a_0003);
-    let (mut worst_body, mut worst_position, mut worst_q_dot) = (0.0_f64, 0.0_f64, 0.0_f64);
+    let (mut worst_same, mut worst_q_dot) = (0.0_f64, 0.0_f64);
     for k in 0..SAMPLES {
         let airframe = sampling::airframe(&mut rng);
+        let params = airframe.to_array();
         let euler_model = Quadrotor::new(airframe).expect("valid");
         let quat_model = QuadrotorQuat::new(airframe).expect("valid");
         let x = sampling::state(&mut rng);
@@ -150,9 +187,32 @@ fn agrees_with_the_euler_model_away_from_gimbal_lock() {
         QuadrotorQuat::check(&xq, &u).expect("a converted attitude is a unit quaternion");
         let f = euler_model.dynamics(&x, &u);
         let fq = quat_model.dynamics(&xq, &u);
+        let s = euler_ir.scales(&[&x, &u, &params]).remove(0);
+        let sq = quat_ir.scales(&[&xq, &u, &params]).remove(0);
+        let context = || format!("sample {k}\n x = {x:?}\n u = {u:?}\n params = {airframe:?}");
 
-        let body = block_relative_error(&fq[qstate::U..], &f[state::U..], 3, 1e-300);
-        let position = block_relative_error(&fq[..3], &f[..3], 3, 1e-300);
+        // Position rate and body-frame rates: the same entries of both.
+        let shared: Vec<(usize, usize)> = (state::P_N..=state::P_D)
+            .map(|i| (i, qstate::P_N + i))
+            .chain((state::U..=state::R).map(|i| (i, qstate::U + i - state::U)))
+            .collect();
+        let pick = |v: &[f64], of_quat: bool| -> Vec<f64> {
+            shared
+                .iter()
+                .map(|&(e, q)| if of_quat { v[q] } else { v[e] })
+                .collect()
+        };
+        let both: Vec<f64> = shared.iter().map(|&(e, q)| s[e] + sq[q]).collect();
+        worst_same = worst_same.max(assert_entries_agree(
+            &quat_ir.name(),
+            Reference::Other("the Euler-angle quadrotor::dynamics at the same physical state"),
+            |i| format!("xdot[{}]", state::LABELS[shared[i].0]),
+            &pick(&fq, true),
+            &pick(&f, false),
+            &allowance(&both),
+            context,
+        ));
+
         let theta = [x[state::PHI], x[state::THETA], x[state::PSI]];
         let theta_dot = [f[state::PHI], f[state::THETA], f[state::PSI]];
         let along = |t: &[f64; 1]| {
@@ -160,41 +220,45 @@ fn agrees_with_the_euler_model_away_from_gimbal_lock() {
         };
         // a step of 1e-3 rad along the fastest Euler rate
         let speed = theta_dot.iter().fold(1.0_f64, |m, v| m.max(v.abs()));
-        let q_dot = five_point_difference(along, &[0.0], 1e-3 / speed);
-        let q_dot: [f64; 4] = core::array::from_fn(|i| q_dot[(i, 0)]);
-        let q_dot_err = block_relative_error(&fq[qstate::Q_W..=qstate::Q_Z], &q_dot, 4, 1e-300);
-        assert!(
-            body <= 1e-12 && position <= 1e-12 && q_dot_err <= 1e-9,
-            "sample {k}: body {body:e}, position {position:e}, q_dot {q_dot_err:e}\n x = {x:?}\n u = {u:?}"
-        );
-        worst_body = worst_body.max(body);
-        worst_position = worst_position.max(position);
-        worst_q_dot = worst_q_dot.max(q_dot_err);
+        let h = 1e-3 / speed;
+        let q_dot = five_point_difference(along, &[0.0], h);
+        let allowed: Vec<f64> = (qstate::Q_W..=qstate::Q_Z)
+            .map(|i| Q_DOT_TOLERANCE * sq[i] + ROUNDOFF_MARGIN * f64::EPSILON / h)
+            .collect();
+        worst_q_dot = worst_q_dot.max(assert_entries_agree(
+            &quat_ir.name(),
+            Reference::Other("d/dt euler_to_quaternion(Theta) along the Euler model's Theta_dot"),
+            |i| format!("xdot[{}]", qstate::LABELS[qstate::Q_W + i]),
+            &fq[qstate::Q_W..=qstate::Q_Z],
+            q_dot.as_slice(),
+            &allowed,
+            context,
+        ));
     }
     eprintln!(
-        "quadrotor_quat vs quadrotor: worst block-relative difference u_dot..r_dot {worst_body:.2e}, \
-         p_dot {worst_position:.2e}, q_dot vs d/dt q(Theta) {worst_q_dot:.2e}"
+        "quadrotor_quat vs quadrotor: worst {worst_same:.2e} of the allowance (p_dot, u_dot..r_dot), \
+         {worst_q_dot:.2e} (q_dot vs d/dt q(Theta))"
     );
 }
 
 #[test]
 fn conversions_round_trip_and_match_the_oracle() {
+    let to_quaternion = ScaledFunction::load("quadrotor_quat", "euler_to_quaternion");
     let mut rng = SplitMix64::new(0x9a_0004);
     for k in 0..SAMPLES {
         // Euler -> quaternion: the oracle's product of elementary rotations
-        let euler = [
-            rng.symmetric(PI),
-            rng.symmetric(FRAC_PI_2 - sampling::THETA_MARGIN),
-            rng.symmetric(PI),
-        ];
+        let euler = sampling::euler(&mut rng);
         let q = euler_to_quaternion(&euler);
         let expected = oracle::quaternion::from_euler(&euler);
-        let err = q
-            .iter()
-            .zip(expected)
-            .map(|(a, b)| (a - b).abs())
-            .fold(0.0, f64::max);
-        assert!(err < 1e-15, "sample {k}: {q:?} vs {expected:?}");
+        assert_output_agrees(
+            &to_quaternion.name(),
+            Reference::Oracle(oracle::quaternion::SOURCE),
+            to_quaternion.output(0),
+            &q,
+            &expected,
+            &to_quaternion.scales(&[&euler])[0],
+            || format!("sample {k}: euler = {euler:?}"),
+        );
         let back = quaternion_to_euler(&q);
         let err = back
             .iter()
@@ -237,18 +301,11 @@ fn pitch_near_gimbal_lock_is_recovered_to_rounding() {
 fn parameters_are_the_quadrotors() {
     assert_eq!(QuadrotorQuatParams::NAMES, QuadrotorParams::NAMES);
     assert_eq!(QuadrotorQuatParams::UNITS, QuadrotorParams::UNITS);
+    assert_eq!(QuadrotorQuatParams::SAMPLES, QuadrotorParams::SAMPLES);
     assert_eq!(
         QuadrotorQuatParams::default().to_array(),
         QuadrotorParams::default().to_array()
     );
-    assert_eq!(qstate::LEN, 13);
-    assert_eq!(
-        qstate::LABELS,
-        [
-            "p_n", "p_e", "p_d", "q_w", "q_x", "q_y", "q_z", "u", "v", "w", "p", "q", "r"
-        ]
-    );
-    assert_eq!(QuadrotorQuat::INPUTS, 4);
 }
 
 #[test]
@@ -411,6 +468,14 @@ fn flip_through_90_degrees_stays_finite_and_unit() {
     );
 }
 
+/// The two trajectories of [`tumbling_flip_follows_the_oracle`] may drift
+/// apart by this many `eps` times the size of what was summed into each
+/// state entry, `|x_0| + sum over steps of dt * S_f` (`S_f` the term scale
+/// of `x_dot` along the way): every step adds the rounding of its
+/// increments, and the flip's dynamics amplify earlier differences
+/// (observed about 1 % of it).
+const TRAJECTORY_ROUNDING: f64 = 1e3;
+
 /// A tumbling flip with roll and yaw rates (gyroscopic coupling, rotor
 /// momentum from unequal speeds): the generated model and the oracle,
 /// integrated alike, stay together while the pitch read from the quaternion
@@ -418,10 +483,12 @@ fn flip_through_90_degrees_stays_finite_and_unit() {
 /// body y, so the nose does not point exactly up).
 #[test]
 fn tumbling_flip_follows_the_oracle() {
+    let dynamics = ScaledFunction::load("quadrotor_quat", "dynamics");
     let airframe = QuadrotorParams {
         jxz: 0.002,
         ..QuadrotorParams::default()
     };
+    let params = airframe.to_array();
     let model = QuadrotorQuat::new(airframe).expect("valid");
     let reference = Airframe::from(&airframe);
     let n_h = airframe.hover_rotor_speed();
@@ -429,14 +496,35 @@ fn tumbling_flip_follows_the_oracle() {
     let mut x =
         quaternion_state_of(&[0.0, 0.0, 0.0, 0.0, 0.0, 0.3, 1.0, 0.0, 0.0, 0.1, 4.0, -0.05]);
     let mut y = x;
+    // |x_0| plus dt times the term scale of x_dot at every RK4 stage (the
+    // stages' weights sum to 1 per step; counting each with 1 keeps a margin).
+    let summed = core::cell::RefCell::new(x.map(f64::abs));
     let dt = 1e-3;
     let (mut max_pitch, mut worst) = (f64::NEG_INFINITY, 0.0_f64);
     for step in 1..=2000 {
-        x = rk4_renormalised(|z| model.dynamics(z, &u), &x, dt).0;
+        let stage = |z: &[f64; 13]| {
+            let scale = dynamics.scales(&[z, &u, &params]).remove(0);
+            for (s, f) in summed.borrow_mut().iter_mut().zip(scale) {
+                *s += dt * f;
+            }
+            model.dynamics(z, &u)
+        };
+        x = rk4_renormalised(stage, &x, dt).0;
         y = rk4_renormalised(|z| oracle::quaternion::dynamics(z, &u, &reference), &y, dt).0;
         assert!(x.iter().all(|v| v.is_finite()), "step {step}: {x:?}");
         assert!((quaternion_norm(&x) - 1.0).abs() <= RENORMALISED_NORM_BOUND);
-        worst = worst.max(state_error(&x, &y));
+        let allowed = summed
+            .borrow()
+            .map(|s| TRAJECTORY_ROUNDING * f64::EPSILON * s);
+        worst = worst.max(assert_entries_agree(
+            "quadrotor_quat::dynamics integrated by RK4",
+            Reference::Oracle(oracle::quaternion::SOURCE),
+            |i| format!("x[{}] after {step} steps", qstate::LABELS[i]),
+            &x,
+            &y,
+            &allowed,
+            || format!("x = {x:?}\n oracle  {y:?}"),
+        ));
         let pitch = quaternion_to_euler(&[x[3], x[4], x[5], x[6]])[1];
         max_pitch = max_pitch.max(pitch);
     }
@@ -444,32 +532,36 @@ fn tumbling_flip_follows_the_oracle() {
         max_pitch > FRAC_PI_2 - 0.035,
         "the pitch rose to {max_pitch} only"
     );
-    assert_agrees_with_oracle(
-        "quadrotor_quat trajectory",
-        oracle::quaternion::SOURCE,
-        worst,
-        1e-9,
-        || format!("final x = {x:?}\n oracle  {y:?}"),
-    );
     eprintln!(
-        "tumbling flip: pitch up to {max_pitch:.4} rad; worst block-relative difference to the oracle's trajectory {worst:.1e}"
+        "tumbling flip: pitch up to {max_pitch:.4} rad; worst {worst:.1e} of the allowance against the oracle's trajectory"
     );
 }
 
 /// The generated `f` of the quaternion model at hover is an equilibrium at
-/// any heading, as the Euler model's is.
+/// any heading, as the Euler model's is: every entry zero within the
+/// allowance of the terms that cancel.
 #[test]
 fn hover_is_an_equilibrium() {
-    let model = QuadrotorQuat::new(QuadrotorParams::default()).expect("valid");
-    let trim = Quadrotor::new(QuadrotorParams::default())
-        .expect("valid")
-        .hover_trim();
+    let dynamics = ScaledFunction::load("quadrotor_quat", "dynamics");
+    let params = QuadrotorParams::default();
+    let model = QuadrotorQuat::new(params).expect("valid");
+    let trim = Quadrotor::new(params).expect("valid").hover_trim();
     for psi in [0.0, 1.0, -2.5] {
         let mut x = trim.x;
         x[state::PSI] = psi;
-        let xdot = model
-            .checked_dynamics(&quaternion_state_of(&x), &trim.u)
-            .expect("valid");
-        assert!(xdot.iter().all(|v| v.abs() < 1e-12), "psi {psi}: {xdot:?}");
+        let xq = quaternion_state_of(&x);
+        let xdot = model.checked_dynamics(&xq, &trim.u).expect("valid");
+        let scale = dynamics
+            .scales(&[&xq, &trim.u, &params.to_array()])
+            .remove(0);
+        assert_entries_agree(
+            &dynamics.name(),
+            Reference::Other("x_dot = 0 at the hover trim"),
+            |i| entry_label(dynamics.output(0), i),
+            &xdot,
+            &[0.0; qstate::LEN],
+            &allowance(&scale),
+            || format!("psi = {psi}"),
+        );
     }
 }

@@ -6,15 +6,17 @@
 //! of computing them (the CasADi-derived `quadrotor::step_and_jacobians`);
 //! bad step lengths are errors.
 //!
-//! Matrices are compared column by column: the error of column `j` is
-//! `max_i |a_ij - e_ij| / max_i |e_ij|` (`compare::block_relative_error`
-//! with the column as the block), so each column, the response to one state
-//! or input, is measured on its own scale.
+//! Every comparison is entry by entry, within the size of the terms the
+//! entry is summed from: the IR's term scales of `f`, `A`, `B` at the four
+//! stages, carried through the step (`step_scales`).
 
-use drone_dynamics::{DiscreteModel, InputError, Quadrotor, QuadrotorParams, RigidBody, state};
-use dronegen_tests::compare::{assert_agrees_with_oracle, block_relative_error};
+use drone_dynamics::{
+    DiscreteModel, InputError, Quadrotor, QuadrotorParams, RigidBody, rotor, state, wrench,
+};
+use dronegen_tests::compare::{Reference, allowance, assert_entries_agree};
 use dronegen_tests::finite_difference::{central_difference, step};
 use dronegen_tests::oracle::{self, Airframe, MassProperties};
+use dronegen_tests::scale::ScaledFunction;
 use dronegen_tests::{SplitMix64, sampling};
 use nalgebra::{SMatrix, SVector};
 
@@ -33,25 +35,15 @@ const SAMPLES: usize = 40;
 /// no difference quotient converges.
 const RESOLVED: f64 = 2.0;
 
-/// Two exact ways to the same step (the chain rule against CasADi's
-/// symbolic composition, or against forward AD through the oracle): per
-/// column, relative (observed 3e-15 at resolved points; 2e-13 even where
-/// the step is unstable).
-const EXACT: f64 = 1e-12;
-
-/// The step against the oracle's step, per block of the state (observed
-/// 2e-15: the two `f` round differently).
-const VALUE: f64 = 1e-13;
-
 /// Central differences with the step `cbrt(eps) * max(1, |v|)`: truncation
-/// about `h^2 |x_next'''|`, beyond the round-off allowance below (observed
-/// 6e-10).
+/// about `h^2 |x_next'''|`, allowed this much of the entry's term scale
+/// beyond the round-off allowance below.
 const CENTRAL: f64 = 1e-7;
 /// `cbrt(f64::EPSILON)`, the step that balances truncation and round-off.
 const CENTRAL_STEP: f64 = 6.055_454_452_393_343e-6;
 
 /// Round-off of a difference quotient of `x_next_i` with step `h`: about
-/// `eps max(1, |x_next_i|) / h`; this many times that is not counted.
+/// `eps S(x_next_i) / h`, `S` its term scale; this many times that is allowed.
 const ROUNDOFF_MARGIN: f64 = 16.0;
 
 /// One point of a model: the model, the state, the input, the step length.
@@ -124,7 +116,7 @@ fn draw_rigid_body(rng: &mut SplitMix64, default: bool) -> (RigidBody, [f64; 12]
     };
     let model = RigidBody::new(params).expect("sampled mass properties are valid");
     let x = sampling::state(rng);
-    let u = sampling::wrench(rng, &params);
+    let u = sampling::wrench(rng);
     (model, x, u)
 }
 
@@ -172,150 +164,289 @@ fn step_is_the_simulators_rk4_bit_for_bit() {
     }
 }
 
-/// `x_next` of `step_and_jacobians` is `step`'s, to rounding (its stages use
-/// the `x_dot` of the fused `dynamics_and_jacobians`).
-fn check_fused_value<M: DiscreteModel>(model: &M, x: &M::State, u: &M::Input, dt: f64) {
-    let alone = model.step(x, u, dt);
-    let (fused, _, _) = model.step_and_jacobians(x, u, dt);
-    let error = block_relative_error(fused.as_ref(), alone.as_ref(), 3, 1.0);
-    assert!(error <= 1e-15, "fused x_next off by {error:e}");
+/// The term scales of one RK4 step at a point: of `x_next`, `F` and `G`
+/// (flat column-major), from the IR's term scales of `f`, `A`, `B` at the
+/// four stages. `x_next = x + dt/6 (k1 + 2 k2 + 2 k3 + k4)` sums `|x|` and
+/// the stages' terms; `F` and `G` are sums of products of the stage
+/// Jacobians (the chain rule through the stages), whose scales multiply as
+/// magnitude matrices.
+struct StepScales {
+    x_next: [f64; 12],
+    f: Vec<f64>,
+    g: Vec<f64>,
+}
+
+fn step_scales<const NU: usize>(
+    function: &ScaledFunction,
+    dynamics: impl Fn(&[f64; 12]) -> [f64; 12],
+    x: &[f64; 12],
+    u: &[f64; NU],
+    params: &[f64],
+    dt: f64,
+) -> StepScales {
+    let eye = SMatrix::<f64, 12, 12>::identity();
+    let (mut x_next, mut f, mut g) = (x.map(f64::abs), eye, SMatrix::<f64, 12, NU>::zeros());
+    // The stage's point and the scales of its dk/dx, dk/du.
+    let mut point = *x;
+    let (mut dkx, mut dku) = (
+        SMatrix::<f64, 12, 12>::zeros(),
+        SMatrix::<f64, 12, NU>::zeros(),
+    );
+    for (stage, (offset, weight)) in [(0.0, 1.0), (0.5, 2.0), (0.5, 2.0), (1.0, 1.0)]
+        .into_iter()
+        .enumerate()
+    {
+        let scales = function.scales(&[&point, u, params]);
+        let sa = SMatrix::<f64, 12, 12>::from_column_slice(&scales[1]);
+        let sb = SMatrix::<f64, 12, NU>::from_column_slice(&scales[2]);
+        // dk_s/dx = A_s (I + c dt dk_{s-1}/dx), dk_s/du = A_s c dt dk_{s-1}/du + B_s.
+        let (new_dkx, new_dku) = (
+            sa * (eye + dkx * (offset * dt)),
+            sa * (dku * (offset * dt)) + sb,
+        );
+        dkx = new_dkx;
+        dku = new_dku;
+        for i in 0..12 {
+            x_next[i] += dt / 6.0 * weight * scales[0][i];
+        }
+        f += dkx * (dt / 6.0 * weight);
+        g += dku * (dt / 6.0 * weight);
+        // The next stage's point.
+        let next_offset = [0.5, 0.5, 1.0, 0.0][stage];
+        let k = dynamics(&point);
+        point = core::array::from_fn(|i| x[i] + next_offset * dt * k[i]);
+    }
+    StepScales {
+        x_next,
+        f: f.as_slice().to_vec(),
+        g: g.as_slice().to_vec(),
+    }
+}
+
+/// The step scales of a quadrotor point.
+fn quadrotor_scales(function: &ScaledFunction, p: &Point<Quadrotor, 4>) -> StepScales {
+    let params = p.model.params().to_array();
+    step_scales(
+        function,
+        |z| p.model.dynamics(z, &p.u),
+        &p.x,
+        &p.u,
+        &params,
+        p.dt,
+    )
+}
+
+/// The step scales of a rigid-body point.
+fn rigid_body_scales(function: &ScaledFunction, p: &Point<RigidBody, 6>) -> StepScales {
+    let params = p.model.params().to_array();
+    step_scales(
+        function,
+        |z| p.model.dynamics(z, &p.u),
+        &p.x,
+        &p.u,
+        &params,
+        p.dt,
+    )
+}
+
+/// `x_next` of `step_and_jacobians` is `step`'s, within the allowance of
+/// its terms (its stages use the `x_dot` of the fused
+/// `dynamics_and_jacobians`).
+fn check_fused_value<M: DiscreteModel + core::fmt::Debug, const NU: usize>(
+    point: &Point<M, NU>,
+    x: &M::State,
+    u: &M::Input,
+    scales: &StepScales,
+) {
+    let alone = point.model.step(x, u, point.dt);
+    let (fused, _, _) = point.model.step_and_jacobians(x, u, point.dt);
+    assert_entries_agree(
+        "step_and_jacobians x_next",
+        Reference::Other("step"),
+        |i| format!("x_next[{}]", state::LABELS[i]),
+        fused.as_ref(),
+        alone.as_ref(),
+        &allowance(&scales.x_next),
+        || describe(point),
+    );
 }
 
 #[test]
 fn fused_step_is_the_step() {
+    let quad = ScaledFunction::load("quadrotor", "dynamics_and_jacobians");
+    let rigid = ScaledFunction::load("rigid_body", "dynamics_and_jacobians");
     for (k, &dt) in STEP_LENGTHS.iter().enumerate() {
         for p in quadrotor_points(dt, 0xf05e_0000 + k as u64) {
-            check_fused_value(&p.model, &p.x, &p.u, dt);
+            check_fused_value(&p, &p.x, &p.u, &quadrotor_scales(&quad, &p));
         }
         for p in rigid_body_points(dt, 0xf05e_1000 + k as u64) {
-            check_fused_value(&p.model, &p.x, &p.u, dt);
+            check_fused_value(&p, &p.x, &p.u, &rigid_body_scales(&rigid, &p));
         }
     }
 }
 
-/// Worst per-column error of `F` and `G` (flat column-major) against `(F_e, G_e)`.
-fn jacobian_error<const NU: usize>(
-    f: &[f64],
-    g: &[f64],
-    f_expected: &SMatrix<f64, 12, 12>,
-    g_expected: &SMatrix<f64, 12, NU>,
-) -> f64 {
-    block_relative_error(f, f_expected.as_slice(), 12, 1e-300).max(block_relative_error(
-        g,
-        g_expected.as_slice(),
-        12,
-        1e-300,
-    ))
+/// The label of entry `k` of the step's `F` (`input = None`) or `G`.
+fn step_label(k: usize, input: Option<&[&str]>) -> String {
+    let (row, col) = (k % 12, k / 12);
+    match input {
+        None => format!("F[{}, {}]", state::LABELS[row], state::LABELS[col]),
+        Some(labels) => format!("G[{}, {}]", state::LABELS[row], labels[col]),
+    }
 }
 
-/// `(x_next, F, G)` of a point against the oracle's step by forward AD;
-/// returns the worst errors (value, Jacobians).
+/// `(x_next, F, G)` of a point against the oracle's step by forward AD,
+/// each entry within the allowance of its terms; returns the worst
+/// fractions of it used (value, Jacobians).
 fn check_against_oracle<M: core::fmt::Debug, const NU: usize>(
     point: &Point<M, NU>,
+    input_labels: &[&str],
     ours: ([f64; 12], &[f64], &[f64]),
     oracle_step: (SVector<f64, 12>, SMatrix<f64, 12, 12>, SMatrix<f64, 12, NU>),
+    scales: &StepScales,
 ) -> (f64, f64) {
     let (x_next, f, g) = ours;
     let (x_oracle, f_oracle, g_oracle) = oracle_step;
-    let value = block_relative_error(&x_next, x_oracle.as_slice(), 3, 1.0);
-    let jacobians = jacobian_error(f, g, &f_oracle, &g_oracle);
-    let source = oracle::discrete::SOURCE;
-    assert_agrees_with_oracle("RK4 step x_next", source, value, VALUE, || describe(point));
-    assert_agrees_with_oracle("RK4 step F, G", source, jacobians, EXACT, || {
-        describe(point)
-    });
-    (value, jacobians)
+    let source = Reference::Oracle(oracle::discrete::SOURCE);
+    let value = assert_entries_agree(
+        "RK4 step",
+        source,
+        |i| format!("x_next[{}]", state::LABELS[i]),
+        &x_next,
+        x_oracle.as_slice(),
+        &allowance(&scales.x_next),
+        || describe(point),
+    );
+    let jf = assert_entries_agree(
+        "RK4 step",
+        source,
+        |k| step_label(k, None),
+        f,
+        f_oracle.as_slice(),
+        &allowance(&scales.f),
+        || describe(point),
+    );
+    let jg = assert_entries_agree(
+        "RK4 step",
+        source,
+        |k| step_label(k, Some(input_labels)),
+        g,
+        g_oracle.as_slice(),
+        &allowance(&scales.g),
+        || describe(point),
+    );
+    (value, jf.max(jg))
 }
 
 #[test]
 fn jacobians_agree_with_forward_ad_through_the_oracle_step() {
+    let quad = ScaledFunction::load("quadrotor", "dynamics_and_jacobians");
+    let rigid = ScaledFunction::load("rigid_body", "dynamics_and_jacobians");
     let mut worst = (0.0_f64, 0.0_f64);
     for (k, &dt) in STEP_LENGTHS.iter().enumerate() {
         for p in quadrotor_points(dt, 0xad00_0000 + k as u64) {
             let (x_next, f, g) = p.model.step_and_jacobians(&p.x, &p.u, dt);
             let airframe = Airframe::from(p.model.params());
             let expected = oracle::quadrotor::step_linearization(&p.x, &p.u, &airframe, dt);
-            let e = check_against_oracle(&p, (x_next, &f, &g), expected);
+            let scales = quadrotor_scales(&quad, &p);
+            let e = check_against_oracle(&p, &rotor::LABELS, (x_next, &f, &g), expected, &scales);
             worst = (worst.0.max(e.0), worst.1.max(e.1));
         }
         for p in rigid_body_points(dt, 0xad00_1000 + k as u64) {
             let (x_next, f, g) = p.model.step_and_jacobians(&p.x, &p.u, dt);
             let body = MassProperties::from(p.model.params());
             let expected = oracle::rigid_body::step_linearization(&p.x, &p.u, &body, dt);
-            let e = check_against_oracle(&p, (x_next, &f, &g), expected);
+            let scales = rigid_body_scales(&rigid, &p);
+            let e = check_against_oracle(&p, &wrench::LABELS, (x_next, &f, &g), expected, &scales);
             worst = (worst.0.max(e.0), worst.1.max(e.1));
         }
     }
     eprintln!(
-        "step against forward AD through the oracle's RK4: x_next {:.1e}, F and G {:.1e} (per column)",
+        "step against forward AD through the oracle's RK4: x_next {:.1e}, F and G {:.1e} of the term-scale allowance",
         worst.0, worst.1
     );
 }
 
-/// Worst per-column error of the analytic Jacobian (flat column-major)
-/// against a central difference, beyond the round-off allowance.
-fn difference_error<const C: usize>(
-    analytic: &[f64],
-    numeric: &SMatrix<f64, 12, C>,
-    x_next: &[f64; 12],
-    steps: &[f64; C],
-) -> f64 {
-    let mut worst = 0.0_f64;
-    for j in 0..C {
-        let column = &analytic[12 * j..12 * (j + 1)];
-        let scale = column.iter().fold(1e-300, |s: f64, v| s.max(v.abs()));
-        for (i, &a) in column.iter().enumerate() {
-            let roundoff = ROUNDOFF_MARGIN * f64::EPSILON * x_next[i].abs().max(1.0) / steps[j];
-            let diff = (a - numeric[(i, j)]).abs();
-            let err = (diff - roundoff).max(0.0) / scale;
-            if err.is_nan() || err > worst {
-                worst = err;
-            }
-        }
-    }
-    worst
+/// The allowance of each entry of `F` or `G` against a central difference:
+/// `CENTRAL` times the entry's term scale, plus the round-off of the
+/// quotient, `ROUNDOFF_MARGIN * eps * S(x_next_i) / h_j`.
+fn difference_allowance(entry_scale: &[f64], x_next_scale: &[f64; 12], steps: &[f64]) -> Vec<f64> {
+    (0..entry_scale.len())
+        .map(|k| {
+            let (i, j) = (k % 12, k / 12);
+            CENTRAL * entry_scale[k] + ROUNDOFF_MARGIN * f64::EPSILON * x_next_scale[i] / steps[j]
+        })
+        .collect()
 }
 
-/// `F`, `G` of one point against central differences of `step`.
+/// `F`, `G` of one point against central differences of `step`; returns
+/// the worst fraction of the allowance used.
 fn check_against_differences<M: core::fmt::Debug, const NU: usize>(
     point: &Point<M, NU>,
+    input_labels: &[&str],
     step_fn: impl Fn(&[f64; 12], &[f64; NU]) -> [f64; 12],
-    ours: ([f64; 12], &[f64], &[f64]),
+    ours: (&[f64], &[f64]),
+    scales: &StepScales,
 ) -> f64 {
-    let (x_next, f, g) = ours;
+    let (f, g) = ours;
     let (x, u) = (&point.x, &point.u);
     let f_fd = central_difference(|z: &[f64; 12]| step_fn(z, u), x, CENTRAL_STEP);
     let g_fd = central_difference(|z: &[f64; NU]| step_fn(x, z), u, CENTRAL_STEP);
     let x_steps = x.map(|v| step(v, CENTRAL_STEP));
     let u_steps = u.map(|v| step(v, CENTRAL_STEP));
-    let error = difference_error(f, &f_fd, &x_next, &x_steps)
-        .max(difference_error(g, &g_fd, &x_next, &u_steps));
-    assert!(
-        error <= CENTRAL,
-        "F, G against central differences of step: error {error:e} > {CENTRAL:e}\n{}",
-        describe(point)
+    let against = Reference::Other("central differences of step");
+    let jf = assert_entries_agree(
+        "step_and_jacobians",
+        against,
+        |k| step_label(k, None),
+        f,
+        f_fd.as_slice(),
+        &difference_allowance(&scales.f, &scales.x_next, &x_steps),
+        || describe(point),
     );
-    error
+    let jg = assert_entries_agree(
+        "step_and_jacobians",
+        against,
+        |k| step_label(k, Some(input_labels)),
+        g,
+        g_fd.as_slice(),
+        &difference_allowance(&scales.g, &scales.x_next, &u_steps),
+        || describe(point),
+    );
+    jf.max(jg)
 }
 
 #[test]
 fn jacobians_agree_with_central_differences_of_the_step() {
+    let quad = ScaledFunction::load("quadrotor", "dynamics_and_jacobians");
+    let rigid = ScaledFunction::load("rigid_body", "dynamics_and_jacobians");
     let mut worst = 0.0_f64;
     for (k, &dt) in STEP_LENGTHS.iter().enumerate() {
         for p in quadrotor_points(dt, 0xfd00_0000 + k as u64) {
-            let (x_next, f, g) = p.model.step_and_jacobians(&p.x, &p.u, dt);
+            let (_, f, g) = p.model.step_and_jacobians(&p.x, &p.u, dt);
             let step_fn = |x: &[f64; 12], u: &[f64; 4]| p.model.step(x, u, dt);
-            worst = worst.max(check_against_differences(&p, step_fn, (x_next, &f, &g)));
+            let scales = quadrotor_scales(&quad, &p);
+            worst = worst.max(check_against_differences(
+                &p,
+                &rotor::LABELS,
+                step_fn,
+                (&f, &g),
+                &scales,
+            ));
         }
         for p in rigid_body_points(dt, 0xfd00_1000 + k as u64) {
-            let (x_next, f, g) = p.model.step_and_jacobians(&p.x, &p.u, dt);
+            let (_, f, g) = p.model.step_and_jacobians(&p.x, &p.u, dt);
             let step_fn = |x: &[f64; 12], u: &[f64; 6]| p.model.step(x, u, dt);
-            worst = worst.max(check_against_differences(&p, step_fn, (x_next, &f, &g)));
+            let scales = rigid_body_scales(&rigid, &p);
+            worst = worst.max(check_against_differences(
+                &p,
+                &wrench::LABELS,
+                step_fn,
+                (&f, &g),
+                &scales,
+            ));
         }
     }
-    eprintln!(
-        "step Jacobians against central differences: {worst:.1e} beyond round-off (per column)"
-    );
+    eprintln!("step Jacobians against central differences: worst {worst:.1e} of the allowance");
 }
 
 #[test]
