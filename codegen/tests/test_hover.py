@@ -38,7 +38,7 @@ def trim_speed(airframe):
     """The equal rotor speed at which `w_dot = 0`, level and at rest: Newton's method on the derivation."""
     f = casadi_function("quadrotor", "dynamics_and_jacobians")
     p = param_vector(airframe)
-    n = params.ROTOR_SPEEDS.entry("n1").sample["uniform"][1]
+    ((_kind, (_low, n)),) = params.ROTOR_SPEEDS.entries[0].sample.items()  # from the top of the sampling range
     for _ in range(200):
         xdot, _A, B = evaluate(f, level_at_rest(), np.full(N_ROTORS, n), p)
         step = xdot[X["w"], 0] / B[X["w"]].sum()

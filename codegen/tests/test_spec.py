@@ -97,7 +97,11 @@ def test_parameter_table_is_params_py():
     """docs/model.md "Parameters": names in order, units, the default airframe, single-entry constraints."""
     rows = section_table("Parameters")
     where = 'docs/model.md "Parameters" table vs codegen/params.py PARAMETER_ENTRIES'
-    assert [unquote(r["name"]) for r in rows] == list(params.QUADROTOR_PARAMETERS.labels), f"{where}: names, in order"
+    documented, declared = [unquote(r["name"]) for r in rows], list(params.QUADROTOR_PARAMETERS.labels)
+    assert documented == declared, (
+        f"{where}: names, in order; only in docs/model.md {sorted(set(documented) - set(declared))},"
+        f" only in params.py {sorted(set(declared) - set(documented))}"
+    )
     assert [int(r["index"]) for r in rows] == list(range(len(rows))), f"{where}: the index column"
     for row, entry in zip(rows, params.PARAMETER_ENTRIES):
         name = entry.label
