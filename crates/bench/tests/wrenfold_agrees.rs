@@ -24,6 +24,10 @@ const ROUNDING_FLOOR: f64 = 16.0 * f64::EPSILON;
 /// larger, and a thrust polynomial that rises with inflow (the defaults for
 /// any parameter not named here).
 fn airframes() -> [QuadrotorParams; 2] {
+    #[allow(
+        clippy::needless_update,
+        reason = "every field is set today; the update gives a parameter added to the model its default"
+    )]
     let heavy = QuadrotorParams {
         m: 2.3,
         g: 9.7803,
