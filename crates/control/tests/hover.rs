@@ -1,7 +1,7 @@
 //! The hover LQR controller: deviations, the law at the trim, saturation, errors.
 
 use core::f64::consts::PI;
-use drone_dynamics::{Quadrotor, QuadrotorParams};
+use drone_dynamics::{Quadrotor, QuadrotorParams, rotor, state};
 use dronegen_control::{ControllerError, HoverLqr, HoverReference, LqrWeights, wrap_angle};
 
 fn controller() -> (Quadrotor, HoverLqr) {
@@ -18,7 +18,7 @@ fn at_the_reference_the_law_gives_the_trim() {
         position: [1.0, -2.0, -3.0],
         yaw: 0.4,
     };
-    let mut x = [0.0; 12];
+    let mut x = [0.0; state::LEN];
     x[..3].copy_from_slice(&reference.position);
     x[5] = 0.4 + 2.0 * PI; // the same heading, one turn later
     for (n, n_h) in c.control(&x, &reference).iter().zip(trim.u) {
@@ -39,7 +39,7 @@ fn deviations_wrap_the_heading_and_rotate_the_position() {
         yaw: PI / 2.0,
     };
     // facing east, a point 1 m north lies to the left: -1 m along the heading frame's y
-    let mut x = [0.0; 12];
+    let mut x = [0.0; state::LEN];
     x[0] = 1.0;
     x[2] = 0.5;
     x[5] = PI / 2.0;
@@ -50,7 +50,7 @@ fn deviations_wrap_the_heading_and_rotate_the_position() {
         position: [0.0; 3],
         yaw: -3.1,
     };
-    let mut x = [0.0; 12];
+    let mut x = [0.0; state::LEN];
     x[5] = 3.1;
     assert!((c.deviation(&x, &r)[5] - (6.2 - 2.0 * PI)).abs() < 1e-12);
     assert!((wrap_angle(PI) + PI).abs() < 1e-15);
@@ -61,13 +61,13 @@ fn deviations_wrap_the_heading_and_rotate_the_position() {
 fn rotor_speeds_are_clamped_at_zero() {
     let (_, c) = controller();
     // far above the reference and rolling fast: the law asks for reversed rotors
-    let mut x = [0.0; 12];
+    let mut x = [0.0; state::LEN];
     x[2] = -50.0;
     x[9] = 30.0;
     let raw = c.command(&x, &HoverReference::default());
     assert!(raw.iter().any(|n| *n < 0.0), "{raw:?}");
     let clamped = c.control(&x, &HoverReference::default());
-    for i in 0..4 {
+    for i in 0..rotor::COUNT {
         assert_eq!(clamped[i], raw[i].max(0.0));
     }
 }
@@ -77,12 +77,12 @@ fn gain_directions_make_physical_sense() {
     // a roll to the right (phi > 0) must be answered by more thrust on the right
     // rotors 1, 2 than on the left 3, 4 (rolling back left)
     let (_, c) = controller();
-    let mut x = [0.0; 12];
+    let mut x = [0.0; state::LEN];
     x[3] = 0.1;
     let n = c.command(&x, &HoverReference::default());
     assert!(n[0] + n[1] > n[2] + n[3], "{n:?}");
     // too low (p_d > 0, below the reference): more thrust on all
-    let mut x = [0.0; 12];
+    let mut x = [0.0; state::LEN];
     x[2] = 0.5;
     let t = c.trim().u[0];
     assert!(
@@ -116,7 +116,7 @@ fn invalid_designs_are_errors() {
 #[test]
 fn a_nan_command_is_not_clamped_to_stopped_rotors() {
     let (_, lqr) = controller();
-    let mut x = [0.0; 12];
+    let mut x = [0.0; state::LEN];
     x[3] = f64::NAN;
     let u = lqr.control(&x, &HoverReference::default());
     assert!(u.iter().all(|n| n.is_nan()), "{u:?}");
