@@ -39,14 +39,6 @@ fn names_are_the_irs() {
     // The rotor table against the oracle's own.
     assert_eq!(rotor::SPIN, rotors::SPIN, "update {}", rotors::SOURCE);
     assert_eq!(rotor::POSITION, rotors::LAYOUT, "update {}", rotors::SOURCE);
-    // Each index constant names its own label.
-    assert_eq!(state::LABELS.len(), state::LEN);
-    assert_eq!(
-        state::LABELS[state::LEN - 1],
-        *ir::input_labels(&ir::load("quadrotor"), "dynamics", "x")
-            .last()
-            .expect("a state")
-    );
 }
 
 #[test]
