@@ -319,14 +319,14 @@ fn velocity_decays_at_the_drag_pole() {
     let d = p.g * p.kc;
     let e = (-d * t).exp();
     let section = "A and B at hover, closed form";
-    for i in 0..3 {
+    for (i, &v0_i) in v0.iter().enumerate() {
         let (position, velocity) = (state::P_N + i, state::U + i);
         pin(
             &format!("RK4 {} at t = {t} s", state::LABELS[velocity]),
             section,
             "d = g*Kc: V(t) = V0*exp(-d*t)",
             x[velocity],
-            v0[i] * e,
+            v0_i * e,
             1e-12,
         );
         pin(
@@ -334,7 +334,7 @@ fn velocity_decays_at_the_drag_pole() {
             section,
             "d = g*Kc: p(t) = V0*(1 - exp(-d*t))/d",
             x[position],
-            v0[i] * (1.0 - e) / d,
+            v0_i * (1.0 - e) / d,
             1e-12,
         );
     }
