@@ -248,14 +248,16 @@ def disagreements(out, got, expected, scale, tolerance=TERM_ROUNDING):
     ]
 
 
-def assert_agrees(model, name, args, expected, header, *, describe=None, tolerance=TERM_ROUNDING):
+def assert_agrees(model, name, args, expected, header, *, describe=None, expected_scale=None, tolerance=TERM_ROUNDING):
     """Evaluate `model.name` at `args` and compare each output with `expected`.
 
     `expected` maps output names to arrays (an output left out is not
     compared, nor an entry given as NaN). On failure the message is `header`, then one line per
     differing entry: its label, `describe(label)` if given (the formula it
     checks), the derivation's value and the expected one, then the inputs.
-    Returns the derivation's outputs by name.
+    `expected_scale` maps output names to the term scale of the expected
+    side, added to the derivation's where it sums other terms (an input
+    that is itself a rounded result). Returns the derivation's outputs by name.
     """
     fn = ir_function(model, name)
     outputs = evaluate(casadi_function(model, name), *args)
@@ -264,6 +266,8 @@ def assert_agrees(model, name, args, expected, header, *, describe=None, toleran
     for out, got, bound in zip(fn["outputs"], outputs, bounds):
         if out["name"] not in expected:
             continue
+        if expected_scale and out["name"] in expected_scale:
+            bound = bound + np.reshape(expected_scale[out["name"]], bound.shape)
         for label, g, e, allowed in disagreements(out, got, expected[out["name"]], bound, tolerance):
             what = f" ({describe(label)})" if describe else ""
             lines.append(
@@ -277,7 +281,7 @@ def assert_agrees(model, name, args, expected, header, *, describe=None, toleran
     return {out["name"]: got for out, got in zip(fn["outputs"], outputs)}
 
 
-def assert_matches_reference(model, name, args, expected, reference_function):
+def assert_matches_reference(model, name, args, expected, reference_function, expected_scale=None):
     """`assert_agrees` against a function of `reference.py`; the failure names the file and function to update."""
     function = getattr(reference_function, "__name__", str(reference_function))
     header = (
@@ -285,7 +289,7 @@ def assert_matches_reference(model, name, args, expected, reference_function):
         f" numpy transcription of {SPEC_FILE}: after an edit of the model, update `{function}` in"
         f" {REFERENCE_FILE} the same way; otherwise the derivation is wrong."
     )
-    return assert_agrees(model, name, args, expected, header)
+    return assert_agrees(model, name, args, expected, header, expected_scale=expected_scale)
 
 
 def assert_matches_spec(model, name, args, expected, section, formulas=None):

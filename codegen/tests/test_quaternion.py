@@ -111,10 +111,13 @@ def test_euler_to_quaternion_matches_reference_and_rotates_alike(rng):
             {"quaternion": extended(reference.euler_to_quaternion, *euler)}, reference.euler_to_quaternion,
         )["quaternion"].ravel()
         assert abs(np.linalg.norm(q) - 1.0) < 1e-15
+        # The terms of `R_b^E(q)` (docs/model.md: 1 and twice products of two
+        # components) sum to at most `1 + 2|q|^2` per entry, the scale of the
+        # rounding of the derivation's `q` that the reference rotates by.
         assert_matches_reference(
             "blocks", "rotation_earth_to_body", [euler],
             {"R": extended(lambda q: reference.rotation_body_to_earth_quat(q).T, q)},
-            reference.rotation_body_to_earth_quat,
+            reference.rotation_body_to_earth_quat, expected_scale={"R": np.full((3, 3), 1 + 2 * np.dot(q, q))},
         )
 
 
