@@ -2,21 +2,15 @@
 //! built-in scenarios with the same CSV and plot, on both state layouts; the
 //! hover LQR through the trait; commands the model refuses.
 
+mod common;
+
+use common::header;
 use drone_dynamics::{Quadrotor, QuadrotorParams, QuadrotorQuat, quadrotor_quat, rotor, state};
 use dronegen_control::{HoverLqr, HoverReference};
 use dronegen_sim::{
     Controller, FlightState, Scenario, SimConfig, SimError, csv_header, plot_svg, run_scenario,
     run_scenario_quaternion, run_scenario_with, write_csv,
 };
-
-/// The CSV header of a run over `states`: time, the state labels, the rotor labels.
-fn header(states: &[&str]) -> String {
-    std::iter::once("t")
-        .chain(states.iter().copied())
-        .chain(rotor::LABELS)
-        .collect::<Vec<_>>()
-        .join(",")
-}
 
 /// Altitude hold by PD on the height error, all four rotors alike: the
 /// thrust, in units of the hover thrust `4 k n_h^2`, is

@@ -1,16 +1,10 @@
 //! Scenario names, run settings, progress, CSV and SVG output.
 
+mod common;
+
+use common::header;
 use drone_dynamics::{Quadrotor, QuadrotorParams, rotor, state};
 use dronegen_sim::{Scenario, SimConfig, SimError, csv_header, plot_svg, run_scenario, write_csv};
-
-/// The CSV header of a run over `states`: time, the state labels, the rotor labels.
-fn header(states: &[&str]) -> String {
-    std::iter::once("t")
-        .chain(states.iter().copied())
-        .chain(rotor::LABELS)
-        .collect::<Vec<_>>()
-        .join(",")
-}
 
 fn quad() -> Quadrotor {
     Quadrotor::new(QuadrotorParams::default()).unwrap()
