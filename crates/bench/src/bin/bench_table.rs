@@ -7,6 +7,19 @@
 //! CasADi's C once per state, and the batch's throughput relative to
 //! CasADi's C. `make bench` runs it after the benchmarks.
 //!
+//! Above the table, one line says where and when it was measured, so that
+//! the output can be pasted into `docs/performance.md` as it is:
+//!
+//! ```text
+//! machine: <CPU model> (<N> cores); commit: <short hash>; date: <YYYY-MM-DD> (UTC)
+//! ```
+//!
+//! The CPU model is `/proc/cpuinfo`'s first `model name`, the cores its
+//! distinct `physical id`/`core id` pairs (`<N> cores, <M> threads` when
+//! there are more logical processors than cores), the commit
+//! `git rev-parse --short HEAD` in the workspace; what cannot be read is
+//! `unknown`.
+//!
 //! ```text
 //! bench_table [CRITERION_DIR]
 //! ```
@@ -21,7 +34,8 @@ use std::fmt::Write as _;
 use std::fs;
 use std::io;
 use std::path::{Path, PathBuf};
-use std::process::ExitCode;
+use std::process::{Command, ExitCode};
+use std::time::{SystemTime, UNIX_EPOCH};
 
 use dronegen_bench::operating_point::BATCH_LEN;
 use serde_json::Value;
@@ -56,6 +70,12 @@ const BATCH_IMPLEMENTATIONS: [(&str, &str); 3] = [
     ("casadi_c", "CasADi C (once per state)"),
 ];
 
+/// The workspace root (`crates/bench` -> `.`).
+fn workspace_root() -> &'static Path {
+    let manifest = Path::new(env!("CARGO_MANIFEST_DIR"));
+    manifest.ancestors().nth(2).unwrap_or(manifest)
+}
+
 /// Where criterion writes, in its own order of preference.
 fn default_criterion_dir() -> PathBuf {
     if let Some(home) = env::var_os("CRITERION_HOME") {
@@ -64,13 +84,103 @@ fn default_criterion_dir() -> PathBuf {
     if let Some(target) = env::var_os("CARGO_TARGET_DIR") {
         return PathBuf::from(target).join("criterion");
     }
-    // crates/bench -> the workspace root.
-    let manifest = Path::new(env!("CARGO_MANIFEST_DIR"));
-    manifest
-        .ancestors()
-        .nth(2)
-        .unwrap_or(manifest)
-        .join("target/criterion")
+    workspace_root().join("target/criterion")
+}
+
+/// The machine as `/proc/cpuinfo` describes it: `Intel(R) Xeon(R) Processor
+/// (2 cores)`, `... (4 cores, 8 threads)`; `None` without a `model name`.
+fn machine(cpuinfo: &str) -> Option<String> {
+    let field = |line: &str, key: &str| -> Option<String> {
+        let (name, value) = line.split_once(':')?;
+        (name.trim() == key).then(|| value.trim().to_owned())
+    };
+    let model = cpuinfo
+        .lines()
+        .find_map(|line| field(line, "model name"))
+        .filter(|model| !model.is_empty())?;
+    // One block per logical processor, separated by blank lines.
+    let mut threads = 0;
+    let mut cores = Vec::new();
+    for block in cpuinfo.split("\n\n") {
+        if !block.lines().any(|line| field(line, "processor").is_some()) {
+            continue;
+        }
+        threads += 1;
+        let physical = block.lines().find_map(|line| field(line, "physical id"));
+        let core = block.lines().find_map(|line| field(line, "core id"));
+        if let (Some(physical), Some(core)) = (physical, core) {
+            if !cores.contains(&(physical.clone(), core.clone())) {
+                cores.push((physical, core));
+            }
+        }
+    }
+    // Without core ids (some virtual machines), every processor is a core.
+    let cores = if cores.is_empty() {
+        threads
+    } else {
+        cores.len()
+    };
+    let plural = |n: usize| if n == 1 { "" } else { "s" };
+    Some(if threads > cores {
+        format!("{model} ({cores} core{}, {threads} threads)", plural(cores))
+    } else {
+        format!("{model} ({cores} core{})", plural(cores))
+    })
+}
+
+/// `git rev-parse --short HEAD` in the workspace, `None` without git or a repository.
+fn commit() -> Option<String> {
+    let output = Command::new("git")
+        .args(["rev-parse", "--short", "HEAD"])
+        .current_dir(workspace_root())
+        .output()
+        .ok()?;
+    let hash = String::from_utf8(output.stdout).ok()?.trim().to_owned();
+    (output.status.success() && !hash.is_empty()).then_some(hash)
+}
+
+/// The proleptic Gregorian `(year, month, day)` of a count of days since
+/// 1970-01-01 (Howard Hinnant's `civil_from_days`).
+fn civil_from_days(days: i64) -> (i64, u32, u32) {
+    let z = days + 719_468;
+    let era = z.div_euclid(146_097);
+    let day_of_era = z.rem_euclid(146_097);
+    let year_of_era =
+        (day_of_era - day_of_era / 1460 + day_of_era / 36_524 - day_of_era / 146_096) / 365;
+    let day_of_year = day_of_era - (365 * year_of_era + year_of_era / 4 - year_of_era / 100);
+    let shifted_month = (5 * day_of_year + 2) / 153; // March = 0
+    let day = day_of_year - (153 * shifted_month + 2) / 5 + 1;
+    let month = if shifted_month < 10 {
+        shifted_month + 3
+    } else {
+        shifted_month - 9
+    };
+    let year = year_of_era + era * 400 + i64::from(month <= 2);
+    #[allow(
+        clippy::cast_possible_truncation,
+        clippy::cast_sign_loss,
+        reason = "month in 1..=12, day in 1..=31"
+    )]
+    (year, month as u32, day as u32)
+}
+
+/// Today's date in UTC, `YYYY-MM-DD`; `None` when the clock is before 1970.
+fn today_utc() -> Option<String> {
+    let seconds = SystemTime::now().duration_since(UNIX_EPOCH).ok()?.as_secs();
+    let days = i64::try_from(seconds / 86_400).ok()?;
+    let (year, month, day) = civil_from_days(days);
+    Some(format!("{year:04}-{month:02}-{day:02}"))
+}
+
+/// The line above the table: the machine, the commit and the date (UTC).
+fn provenance(machine: Option<String>, commit: Option<String>, date: Option<String>) -> String {
+    let or_unknown = |value: Option<String>| value.unwrap_or_else(|| "unknown".to_owned());
+    format!(
+        "machine: {}; commit: {}; date: {} (UTC)",
+        or_unknown(machine),
+        or_unknown(commit),
+        or_unknown(date)
+    )
 }
 
 /// The median in ns of one benchmark; `Ok(None)` when it has no results.
@@ -191,6 +301,8 @@ fn main() -> ExitCode {
         .map_or_else(default_criterion_dir, PathBuf::from);
     match table(&criterion) {
         Ok(Some(table)) => {
+            let cpuinfo = fs::read_to_string("/proc/cpuinfo").unwrap_or_default();
+            println!("{}\n", provenance(machine(&cpuinfo), commit(), today_utc()));
             print!("{table}");
             ExitCode::SUCCESS
         }
@@ -283,6 +395,59 @@ mod tests {
         let error = table(&dir).unwrap_err();
         fs::remove_dir_all(&dir).unwrap();
         assert!(error.contains("f/wrenfold/new/estimates.json"), "{error}");
+    }
+
+    #[test]
+    fn the_machine_is_the_cpu_model_and_its_cores() {
+        let block = |processor: u32, core: u32| {
+            format!(
+                "processor\t: {processor}\nmodel name\t: Intel(R) Xeon(R) Processor\n\
+                 physical id\t: 0\ncore id\t\t: {core}\nflags\t\t: fpu sse2\n"
+            )
+        };
+        let two_cores = [block(0, 0), block(1, 1)].join("\n");
+        assert_eq!(
+            machine(&two_cores).as_deref(),
+            Some("Intel(R) Xeon(R) Processor (2 cores)")
+        );
+        let hyperthreaded = [block(0, 0), block(1, 1), block(2, 0), block(3, 1)].join("\n");
+        assert_eq!(
+            machine(&hyperthreaded).as_deref(),
+            Some("Intel(R) Xeon(R) Processor (2 cores, 4 threads)")
+        );
+        let no_core_ids = "processor\t: 0\nmodel name\t: AMD EPYC\n";
+        assert_eq!(machine(no_core_ids).as_deref(), Some("AMD EPYC (1 core)"));
+        assert_eq!(machine("processor\t: 0\nBogoMIPS\t: 50.00\n"), None);
+        assert_eq!(machine(""), None);
+    }
+
+    #[test]
+    fn dates_are_proleptic_gregorian() {
+        assert_eq!(civil_from_days(0), (1970, 1, 1));
+        assert_eq!(civil_from_days(-1), (1969, 12, 31));
+        assert_eq!(civil_from_days(10_956), (1999, 12, 31));
+        assert_eq!(civil_from_days(11_016), (2000, 2, 29));
+        assert_eq!(civil_from_days(11_017), (2000, 3, 1));
+        assert_eq!(civil_from_days(47_540), (2100, 2, 28));
+        assert_eq!(civil_from_days(47_541), (2100, 3, 1));
+        let today = today_utc().unwrap();
+        let digits: Vec<bool> = today.chars().map(|c| c.is_ascii_digit()).collect();
+        assert_eq!(today.len(), 10, "{today}");
+        assert!(
+            digits
+                .iter()
+                .enumerate()
+                .all(|(i, &d)| d == (i != 4 && i != 7)),
+            "{today}"
+        );
+    }
+
+    #[test]
+    fn the_provenance_line_says_unknown_for_what_it_cannot_read() {
+        assert_eq!(
+            provenance(Some("AMD EPYC (2 cores)".to_owned()), None, None),
+            "machine: AMD EPYC (2 cores); commit: unknown; date: unknown (UTC)"
+        );
     }
 
     #[test]
