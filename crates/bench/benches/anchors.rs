@@ -10,10 +10,10 @@
 //! - `casadi_c`: CasADi's C code (`-O3`) through FFI, writing only the 60 + 24
 //!   structural non-zeros of `A` and `B` into buffers it is handed, as CasADi
 //!   does (the Rust returns all 144 + 48 entries, zeros included);
-//! - `wrenfold`: wrenfold's generated Rust of MODEL.md, returning all entries
+//! - `wrenfold`: wrenfold's generated Rust of docs/model.md, returning all entries
 //!   like the generated Rust (`dynamics` and the fused `dynamics_and_jacobians`;
 //!   it has no function for `A` and `B` alone);
-//! - `handwritten`: `f` written by hand from MODEL.md, on `f64`;
+//! - `handwritten`: `f` written by hand from docs/model.md, on `f64`;
 //! - `finite_diff`: central differences, 2 * (12 + 4) calls of the generated `f`;
 //! - `forward_ad`: one evaluation of the hand-written `f` on 16-wide dual numbers.
 //!
@@ -180,8 +180,8 @@ const STEP_DT: f64 = 0.01;
 /// - `forward_ad`: forward AD through the oracle's RK4 step, four
 ///   evaluations of the hand-written `f` on 16-wide duals.
 ///
-/// (The step derived in CasADi and emitted as one function was measured
-/// too, about twice as slow: docs/performance.md.)
+/// (The step derived in CasADi and emitted as one function is about twice
+/// as slow: docs/performance.md, "The discrete step".)
 fn step(c: &mut Criterion) {
     let point = OperatingPoint::new();
     let model = &point.model;

@@ -15,7 +15,8 @@
 //!   `sin_cos_lanes::<1024>` call, `ours_lanes_8` 128 calls of
 //!   `sin_cos_lanes::<8>`.
 //!
-//! `cargo bench -p dronegen-sincos`
+//! `make bench-sincos` (`cargo bench -p dronegen-bench --bench sincos`); the
+//! numbers are in docs/performance.md, "The sine/cosine pair".
 
 use std::hint::black_box;
 use std::time::Duration;

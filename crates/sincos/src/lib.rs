@@ -72,7 +72,7 @@
 //! `lo = +0`, quadrant 0, exactly): the functions skip them, the same bits
 //! with half the operations and about 28 fewer cycles of latency. Roll and
 //! pitch are there in flight, which is where the generated dynamics spend
-//! their sines and cosines (4 ns of a 38 ns `dynamics` call, measured).
+//! their sines and cosines (what it saves them: `docs/performance.md`).
 //!
 //! Beyond the bound, and for NaN and infinities: [`libm::sincos`] (musl's
 //! Payne-Hanek reduction, good for every double).
@@ -306,13 +306,14 @@ pub fn cos(x: f64) -> f64 {
 /// The body of [`sin_cos_lanes`] and [`sin_cos_lanes_inlined`], one text
 /// for both: a function both called would not do, because rustc inlines
 /// such a small wrapper into every caller, and the always-inlined body with
-/// it (measured: `dynamics` lost its call, and 1 ns).
+/// it (the generated `dynamics`, which is faster with the call, would lose
+/// it: `docs/performance.md`).
 macro_rules! lanes_body {
     ($x:ident) => {{
         // Branch-free over the lanes; a lane past the fast path's bound (or
         // NaN, or infinite) sends the whole call to the cold per-lane path,
-        // which keeps the hot loop free of fallback bookkeeping (1 ns per
-        // three-angle call, measured).
+        // which keeps the hot loop free of fallback bookkeeping (faster than
+        // a per-pair fallback branch: `docs/performance.md`).
         if $x.iter().fold(false, |any, &xi| any | needs_fallback(xi)) {
             return lane_by_lane($x);
         }

@@ -17,8 +17,8 @@ use crate::{quadrotor, rigid_body, state};
 
 /// States per chunk of the batch methods: 16 measured fastest on x86-64,
 /// baseline (SSE2) and `x86-64-v3` (AVX2) alike: 4 and 8 leave more
-/// overhead per state, 32 and 64 are no faster (`dronegen-emit`'s `lanes`
-/// module has the numbers).
+/// overhead per state, 32 and 64 are no faster (`docs/performance.md`,
+/// "Batch evaluation", has the numbers).
 pub const BATCH_LANES: usize = 16;
 
 /// `Ok` when a batch call has one input and one output per state.
