@@ -6,12 +6,9 @@
 //! number, when the division stays).
 //!
 //! This changes rounding: `fl(a * fl(1 / d))` instead of `fl(a / d)`,
-//! within `2u + u^2` of the exact quotient (`u = 2^-53`), so within 3 ulp
-//! of the division it replaces, as long as `1 / d` is a normal number
-//! (`2^-1022 <= |1 / d|`, roughly `|d| <= 2^1022`, and `1 / d` finite). For a
-//! subnormal or infinite reciprocal the product can be far off or infinite
-//! (`1e-310 / 1e-310` is `1`, `1e-310 * (1 / 1e-310)` is `inf`): the bound of
-//! [`super::enclose`] says nothing downstream of such a division.
+//! within the division budget of [`super::accuracy`] as long as `1 / d` is
+//! a normal number; downstream of a division by a subnormal or huge divisor
+//! the budget says nothing.
 
 use super::builder::rebuild;
 use super::cleanup::simplify;

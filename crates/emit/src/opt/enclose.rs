@@ -1,55 +1,13 @@
-//! The stated accuracy of the optimizer, as a computable bound: for a
-//! program and inputs, an [`Enclosure`] of every output that contains
-//! whatever any admissible optimization of the program computes there.
+//! The accuracy budget of the optimizer ([`super::accuracy`]) as a
+//! computable bound: for a program and inputs, an [`Enclosure`] of every
+//! output that contains whatever any admissible optimization of the program
+//! computes there. Test machinery: compiled for the crate's tests and with
+//! the `verify` feature, not in a build step that only emits.
 //!
 //! Admissible: exact rewrites anywhere (clean-up, hoisting: same bits, a NaN
-//! possibly another NaN), and at four kinds of sites a local change of
-//! rounding within a per-site budget, relative to the site's exact value
-//! (or, for sums, to the magnitudes of their operands):
-//!
-//! - a division `a / d` (the division pass's `a * (1 / d)`): the reference
-//!   `fl(a / d)` is within `u` of the exact quotient and `fl(a * fl(1 / d))`
-//!   within `2u + u^2`, so the budget is [`DIVISION_BUDGET`] `= 4u`
-//!   around the reference (`u = 2^-53`; `4u` is 2 to 4 ulp of the result).
-//!   Only while `1 / d` is a normal number: for `|d|` outside
-//!   `[2^-1021, 2^1021]` the enclosure says nothing ("anything, NaN
-//!   included"), as `1e-310 / 1e-310 = 1` but `1e-310 * (1 / 1e-310) = inf`.
-//!   Division by an exact zero or infinity is exact (`a * (1 / ±0)` is
-//!   `a / ±0`, bit for bit).
-//! - a tangent `tan(a)` (the trigonometry pass's `sin(a) / cos(a)`, or
-//!   `sin(a) * (1 / cos(a))`): with `sin`, `cos` and `tan` within 1 ulp
-//!   (`2u` relative) of the exact values, as glibc's, musl's and `libm`'s
-//!   are, the quotient is within `(1 + 2u)(1 + u)^2 / (1 - 2u) - 1 ~ 6u`
-//!   of the exact tangent, which is within `2u` of the reference: the budget
-//!   is [`TANGENT_BUDGET`] `= 10u` (with margin for the `u^2` terms).
-//!
-//! - a product (the reassociation pass's regrouped products, which may
-//!   span several multiplications of the reference, and the divisions and
-//!   tangents that became products): each multiplication of a product
-//!   tree of `n` factors is one of its `n - 1` roundings whatever the
-//!   order, so a reassociated tree is within `(n - 1) u` of the exact
-//!   product like the reference; [`PRODUCT_BUDGET`] `= 3u` per
-//!   multiplication (and per division and tangent, on top of their own
-//!   budgets) covers the difference and the inward rounding of the
-//!   interval corners (`2u` would just do). Only while no partial product
-//!   can overflow or underflow, whatever the order: every partial product
-//!   of the factors below a multiplication (through multiplications,
-//!   divisions and tangents, shared or not) is between the products of
-//!   `min(1, |f|)` and of `max(1, |f|)` over its factors `f`, and those
-//!   must be normal numbers (an exact zero counts as 1: it makes any
-//!   product an exact zero); otherwise "anything".
-//! - a sum (the common-factor pass's regrouped sums, up to 8 terms of up to
-//!   8 factors): in any order within `(8 - 1) u` of the sum of the terms'
-//!   magnitudes, the products within `(8 - 1) u` of themselves, so the two
-//!   evaluations differ by at most `2 (8 + 8) u` times the sum of the
-//!   terms' magnitudes: [`SUM_BUDGET`] `= 32u` times the sum of the
-//!   operands' magnitudes per addition and subtraction of the reference,
-//!   absolutely (each term is an operand of one of them, so the budgets of
-//!   a sum's additions add up to at least that). Only while those sums stay
-//!   below `2^1000` (no regrouping overflows); otherwise "anything".
-//!
-//! Each site also gets an absolute slack of a few `2^-1074` for results in
-//! the subnormal range, where relative error bounds do not hold.
+//! possibly another NaN), and at the four kinds of sites of
+//! [`super::accuracy`] a local change of rounding within the site's
+//! [`Budget`].
 //!
 //! Downstream of a site, the deviation propagates by interval arithmetic on
 //! the reference program: for `+ - * /` and `sqrt` (correctly rounded, so
@@ -68,35 +26,15 @@
 //! So the rule for NaN and infinity: where the reference is NaN (or the
 //! enclosure otherwise admits NaN, `nan`), the optimized value may be NaN;
 //! where it is not, the optimized value must not be NaN; an infinite
-//! reference value is an interval endpoint like any other.
-//!
-//! The one way two exact programs can differ is the sign of a NaN, which
-//! Rust leaves unspecified: `copysign(a, NaN)` is `±|a|` ([`enclose`] says
-//! so).
+//! reference value is an interval endpoint like any other. The one way two
+//! exact programs can differ is the sign of a NaN, which Rust leaves
+//! unspecified: `copysign(a, NaN)` is `±|a|` (an enclosure says so).
 
 use crate::ir::Op;
 
+use super::accuracy::{Budget, UNIT_ROUNDOFF};
 use super::eval::{apply, sign};
 use super::program::{Node, Program};
-
-/// `u`, the unit round-off of `f64`: `2^-53`.
-pub const UNIT_ROUNDOFF: f64 = f64::EPSILON / 2.0;
-
-/// The relative budget of a division site, in units of [`UNIT_ROUNDOFF`].
-pub const DIVISION_BUDGET: f64 = 4.0;
-
-/// The relative budget of a tangent site, in units of [`UNIT_ROUNDOFF`].
-pub const TANGENT_BUDGET: f64 = 10.0;
-
-/// The relative budget of a multiplication (and, on top of their own, of
-/// a division and a tangent) when products may be reassociated, in units of
-/// [`UNIT_ROUNDOFF`].
-pub const PRODUCT_BUDGET: f64 = 3.0;
-
-/// The relative budget of a sum whose terms may be regrouped, in units of
-/// [`UNIT_ROUNDOFF`] times the sum of its operands' magnitudes:
-/// `2 (MAX_TERMS + MAX_FACTORS)` (see [`super::common_factors`]).
-pub const SUM_BUDGET: f64 = 32.0;
 
 /// Above this sum of operand magnitudes (`2^1000`), a regrouped sum or its
 /// products with a shared factor might overflow: the bound says nothing.
@@ -117,63 +55,6 @@ const ABSOLUTE_SLACK: f64 = 4.0 * 5e-324;
 /// The smallest and largest divisor magnitudes whose reciprocal is a normal
 /// number with room to spare.
 const DIVISOR_RANGE: (f64, f64) = (4.450_147_717_014_403e-308, 2.247_116_418_577_895e307);
-
-/// Which sites may change rounding, and by how much.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Budget {
-    /// Relative budget of each division, in units of `u`; zero: divisions
-    /// are computed as the reference computes them.
-    pub division: f64,
-    /// Relative budget of each `tan`, in units of `u`; zero: as the
-    /// reference.
-    pub tangent: f64,
-    /// Relative budget of each multiplication (and of each division and
-    /// tangent on top of theirs), in units of `u`, with the factor range
-    /// checked; zero: products are computed in the reference's order.
-    pub product: f64,
-    /// Budget of each addition and subtraction, in units of `u` times the
-    /// sum of its operands' magnitudes; zero: sums are computed in the
-    /// reference's order.
-    pub sum: f64,
-}
-
-impl Budget {
-    /// No site changes rounding: everything exact.
-    pub const EXACT: Budget = Budget {
-        division: 0.0,
-        tangent: 0.0,
-        product: 0.0,
-        sum: 0.0,
-    };
-
-    /// The budgets [`super::optimize`] with these options needs.
-    #[must_use]
-    pub fn of(options: &super::Options) -> Budget {
-        Budget {
-            division: if options.reciprocals {
-                DIVISION_BUDGET
-            } else {
-                0.0
-            },
-            tangent: if options.tan_to_sin_cos {
-                TANGENT_BUDGET
-            } else {
-                0.0
-            },
-            // Taking a factor out of a sum regroups products too.
-            product: if options.reassociate || options.common_factors {
-                PRODUCT_BUDGET
-            } else {
-                0.0
-            },
-            sum: if options.common_factors {
-                SUM_BUDGET
-            } else {
-                0.0
-            },
-        }
-    }
-}
 
 /// The values an optimized program may compute for one reference value.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -905,6 +786,7 @@ fn next_down(x: f64) -> f64 {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::opt::accuracy::{DIVISION_BUDGET, PRODUCT_BUDGET, TANGENT_BUDGET};
     use crate::opt::eval::{binary, unary};
     use crate::opt::program::InputKind;
 

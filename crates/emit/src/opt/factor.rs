@@ -16,15 +16,11 @@
 //! is left over to fold into a new per-model factor (which an edit of the
 //! sum then added to the prepared values). Only per-call factors: taking
 //! out a per-model factor (`p*x + p*y` as `p*(x + y)`) saves as much on
-//! paper and was slower in the generated dynamics, measured.
+//! paper but makes the generated dynamics slower (docs/performance.md).
 //!
 //! This changes rounding: the terms are summed in another order, and the
-//! products of the terms that share the factor are rounded differently. A
-//! sum of `T` terms is within `(T - 1) u` of the magnitudes of its terms
-//! in any order, a product of `K` factors within `(K - 1) u` of itself, so
-//! the rewritten sum is within `2 (T + K) u` times the sum of the terms'
-//! magnitudes of the reference: [`super::SUM_BUDGET`] per addition of the
-//! reference, relative to the sum of its operands' magnitudes, covers it.
+//! products of the terms that share the factor are rounded differently,
+//! within the sum budget of [`super::accuracy`].
 
 use super::builder::{Builder, rebuild};
 use super::cleanup::simplify;
@@ -552,9 +548,10 @@ const MAX_SWEEPS: usize = 8;
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::opt::accuracy::{Budget, PRODUCT_BUDGET, SUM_BUDGET};
     use crate::opt::cleanup;
     use crate::opt::counts::Counts;
-    use crate::opt::enclose::{Budget, PRODUCT_BUDGET, SUM_BUDGET, enclose};
+    use crate::opt::enclose::enclose;
     use crate::opt::eval::eval;
     use crate::opt::program::InputKind;
 

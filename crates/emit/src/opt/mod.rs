@@ -1,14 +1,13 @@
 //! The optimizing middle end: passes over an SSA [`Program`] between the
 //! IR and the printer, self-contained (its own node type, its own reference
-//! evaluator), so the printer can adopt it without the rest of the crate
-//! changing.
+//! evaluator).
 //!
 //! ```text
 //! ir::Function --from_function--> Program --optimize--> Split { prepare, per_call }
 //! ```
 //!
 //! - [`from_function`] lowers an IR function exactly as the printer computes
-//!   it today (`sq` as `a * a`, `twice` as `2.0 * a`, ...): the unoptimized
+//!   it (`sq` as `a * a`, `twice` as `2.0 * a`, ...): the unoptimized
 //!   program evaluates ([`eval`]) bit for bit like the emitted code.
 //! - [`cleanup`]: constant folding, exact identities (`a - (-b)`, `-(-a)`,
 //!   `a * 1`, `a * -1`, `(-a) * (-b)`, `a + (-b)`, ...), exact divisions
@@ -50,49 +49,9 @@
 //!
 //! # Accuracy
 //!
-//! With [`Options::exact`] (no reciprocals, no `tan` rewrite, no
-//! reassociation, no common factors) the optimized
-//! split computes exactly the unoptimized program's bits, NaN for NaN (the
-//! sign and payload of a NaN are unspecified in Rust; `copysign(a, NaN)`
-//! therefore is too).
-//!
-//! With the default options four kinds of sites change rounding, locally,
-//! relative to the exact value of the site (`u = 2^-53`, one ulp of `x` is
-//! between `u|x|` and `2u|x|`):
-//!
-//! - a division `a / d` computed as `a * (1 / d)`: within `2u + u^2` of the
-//!   exact quotient, `3u + O(u^2)` of the reference `fl(a / d)`, so under 3
-//!   ulp; the bound grants [`DIVISION_BUDGET`] `= 4u` (at most 4 ulp). Only
-//!   while `1 / d` is a normal number: for a divisor below `2^-1021` or
-//!   above `2^1021` in magnitude the bound says nothing downstream (and a
-//!   constant divisor of that kind stays a division);
-//! - a `tan(a)` computed as `sin(a) / cos(a)` or `sin(a) * (1 / cos(a))`:
-//!   with `sin`, `cos`, `tan` within 1 ulp of exact (glibc's, musl's,
-//!   `libm`'s), within `~6u` of the exact tangent, `~8u` of the reference;
-//!   granted [`TANGENT_BUDGET`] `= 10u` (at most 10 ulp);
-//! - a product of `n` factors regrouped: `n - 1` roundings in either order,
-//!   so within `2 (n - 1) u` of the reference; granted [`PRODUCT_BUDGET`]
-//!   `= 3u` per multiplication of the reference (on top of the budgets of
-//!   divisions and tangents, which become products too). Only while no
-//!   partial product, in any order, can overflow or underflow (the bound
-//!   bounds them by the factors' magnitudes);
-//! - a sum whose terms are regrouped around a common factor: up to
-//!   [`MAX_TERMS`] terms of up to 8 factors, within `2 (8 + 8) u` times the
-//!   sum of its terms' magnitudes of the reference; granted [`SUM_BUDGET`]
-//!   `= 32u` times the sum of the operands' magnitudes per addition of the
-//!   reference (an absolute bound: where the terms cancel, no relative
-//!   one holds). Only below `2^1000`.
-//!
-//! Downstream values deviate by at most what interval arithmetic on the
-//! unoptimized program propagates from those sites (a relative bound per
-//! output cannot exist: `a / d - c` with `c` close to `a / d` turns a 1-ulp
-//! change into any relative error). [`enclose`] computes that bound per
-//! output at given inputs; the property tests and the quadrotor test check
-//! the optimized values against it. Where the reference value is NaN, or
-//! where an interval rule cannot exclude it (a divisor interval holding
-//! zero, `0 * inf`, ...), the optimized value may be NaN; elsewhere it must
-//! not be. Infinite values are interval ends like any other. Its module doc
-//! has the rules.
+//! The exact passes keep the unoptimized program's bits; the
+//! rounding-changing ones ([`Options`]) stay within the budget stated in
+//! [`accuracy`], the one text on it.
 //!
 //! # Property tests
 //!
@@ -106,14 +65,16 @@
 //! PROPTEST_CASES=100000 cargo test -p dronegen-emit --test opt_robustness
 //! ```
 //!
-//! On the 2-core development machine (test profile, `opt-level = 1`) the
-//! first takes about 20-30 s, the second about 6.5 minutes (most of it
-//! emitting the mutated files that stay valid).
+//! How long each takes is in `docs/performance.md` ("Property tests"). Both
+//! need the bound (`enclose`), which the crate's tests compile with the
+//! `verify` feature.
 
+pub mod accuracy;
 mod builder;
 mod cleanup;
 mod counts;
 mod divisions;
+#[cfg(any(test, feature = "verify"))]
 mod enclose;
 mod eval;
 mod factor;
@@ -128,14 +89,15 @@ mod trig;
 #[cfg(test)]
 mod equivalence;
 
+pub use accuracy::{
+    Budget, DIVISION_BUDGET, PRODUCT_BUDGET, SUM_BUDGET, TANGENT_BUDGET, UNIT_ROUNDOFF,
+};
 pub use builder::prune;
 pub use cleanup::cleanup;
 pub use counts::Counts;
 pub use divisions::reciprocals;
-pub use enclose::{
-    Budget, DIVISION_BUDGET, Enclosure, PRODUCT_BUDGET, SUM_BUDGET, TANGENT_BUDGET, UNIT_ROUNDOFF,
-    enclose,
-};
+#[cfg(any(test, feature = "verify"))]
+pub use enclose::{Enclosure, enclose};
 pub use eval::{eval, eval_nodes};
 pub use factor::{MAX_TERMS, common_factors, distribute_scales};
 pub use from_ir::from_function;
