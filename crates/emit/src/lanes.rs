@@ -2,37 +2,21 @@
 //! `F_prepared` for `N` calls at once (sampling controllers roll out
 //! thousands of states), from one set of prepared values.
 //!
-//! The layout is the one that measured fastest: the calls' inputs as the
-//! caller holds them, an array of `N` input vectors (`x: &[[f64; 12]; N]`),
-//! the results written into an array of `N` output vectors
-//! (`out: &mut [[f64; 12]; N]`), and the body one loop over the lanes whose
-//! iteration is the per-call code, which the compiler vectorises across the
-//! lanes, one vector operation per scalar one. The sines and cosines that
-//! the per-call code takes with one `sin_cos_lanes` call over its input
-//! angles are taken before the loop, one `sin_cos_lanes_inlined` over the
-//! `N` lanes per angle (inlined: 20.8 -> 20.3 ns per state on the
-//! quadrotor's `dynamics`, three runs in one binary, against the call); the
-//! prepared values are read once, before the loop. The loop's statements
-//! are in the one-sweep depth-first order of `opt::schedule_for_lanes`
-//! (20.3 -> 19.4 ns per state against the scalar functions' order).
-//!
-//! Measured on the quadrotor's `dynamics` (1024 states, best of 500
-//! rounds, ns per state, x86-64 baseline (SSE2) / `-C target-cpu=x86-64-v3`
-//! (AVX2); CasADi's C once per state: 60 / 58, `dynamics_prepared` once per
-//! state: 36 / 35):
-//!
-//! | layout | N = 4 | 8 | 16 | 32 |
-//! |---|---:|---:|---:|---:|
-//! | this one | 31.7 / 23.5 | 27.6 / 18.3 | **25.7 / 16.5** | 26.6 / 16.3 |
-//! | the same, returning the array of results | | 34.5 / 25.6 | 30.1 / 20.6 | 28.6 / 19.5 |
-//! | structure of arrays (`x: &[[f64; N]; 12]`), transposed by the caller | 37.2 / 16.0 | 31.5 / 21.6 | 37.7 / 25.7 | |
-//! | structure of arrays, every value a `[f64; N]` (`core::array::from_fn`) | 30.8 / 26.0 | 34.1 / 32.5 | | |
-//! | `wide::f64x4` values | 29.0 / 17.6 | | | |
-//!
-//! The sines and cosines of the three angles alone take 17.9 / 12.5 ns of
-//! it. `wide` does not beat the loop the compiler vectorises (whose
-//! assembly has one `mulpd` per scalar product), so the code stays plain
-//! arrays of `f64`, no dependency, `no_std`.
+//! The layout: the calls' inputs as the caller holds them, an array of
+//! `N` input vectors (`x: &[[f64; 12]; N]`), the results written into an
+//! array of `N` output vectors (`out: &mut [[f64; 12]; N]`), and the body
+//! one loop over the lanes whose iteration is the per-call code, which the
+//! compiler vectorises across the lanes, one vector operation per scalar
+//! one. So the code stays plain arrays of `f64`: no SIMD dependency, and
+//! `no_std`. The sines and cosines that the per-call code takes with one
+//! `sin_cos_lanes` call over its input angles are taken before the loop,
+//! one `sin_cos_lanes_inlined` over the `N` lanes per angle, inlined
+//! because a call's boundary keeps the compiler from scheduling across it;
+//! the prepared values are read once, before the loop. The loop's
+//! statements are in the one-sweep depth-first order of
+//! `opt::schedule_for_lanes`, since inside the loop nothing waits for a
+//! sine. `docs/performance.md` has what each choice measured, against the
+//! layouts not taken (returning the results, structure of arrays, `wide`).
 //!
 //! Each lane runs the per-call code's operations, on the same values, in
 //! the same order, so each lane's result is bit for bit what `F_prepared`
@@ -44,18 +28,12 @@ use quote::{format_ident, quote};
 
 use crate::error::EmitError;
 use crate::ir::Function;
+use crate::names::{LANE, LANES, OUT};
 use crate::opt::{self, Id, Node, Program};
 use crate::rust::{
     Emitter, Operands, Pairs, allow_case, batched, destructure, doc_attrs, node_value,
     output_array, reads_by_input, trig_batch,
 };
-
-/// The loop variable over the lanes.
-pub(crate) const LANE: &str = "lane";
-/// The output argument.
-pub(crate) const OUT: &str = "out";
-/// The number of lanes, the const generic parameter.
-pub(crate) const LANES: &str = "N";
 
 /// What the lane-wise function is made of: the per-call program and how
 /// the per-call function reads it.

@@ -59,9 +59,11 @@ pub mod error;
 pub mod ir;
 
 mod eval;
+mod hash;
 mod lanes;
 mod listing;
 mod literal;
+mod names;
 pub mod opt;
 mod rust;
 mod symbolic;
@@ -202,9 +204,9 @@ pub fn emit(ir: &Ir) -> Result<String, EmitError> {
 /// # Errors
 ///
 /// [`ErrorKind::Options`] for a math path or error path that does not parse;
-/// [`ErrorKind::InvalidIdentifier`] for an input named like the emitter's
-/// locals (`t0`, `t1`, ...); [`ErrorKind::Format`] if the emitted tokens do
-/// not parse (an emitter bug).
+/// [`ErrorKind::Format`] if the emitted tokens do not parse (an emitter
+/// bug). Names that would clash with the emitter's own (an input named like
+/// a local) are rejected by [`parse`] already.
 pub fn emit_with(ir: &Ir, options: &EmitOptions) -> Result<String, EmitError> {
     let file = ir.file();
     let mut emitter = rust::Emitter::new(file, &options.math_path)?;

@@ -8,11 +8,12 @@ use proc_macro2::{Ident, Literal, TokenStream};
 use quote::{format_ident, quote};
 
 use crate::error::{EmitError, ErrorKind, Location};
+use crate::hash;
 use crate::ir::{Function, Input, Output, VectorKind};
 use crate::lanes;
 use crate::literal;
+use crate::names::{LITERAL_TEST_MODULE, OUT, PREPARED, entry_name, is_snake_case};
 use crate::opt::{self, Id, Node, Program};
-use crate::validate::is_snake_case;
 
 /// `#[doc = " line"]` attributes, one per line (an empty line stays empty).
 pub(crate) fn doc_attrs(lines: &[String]) -> TokenStream {
@@ -26,9 +27,6 @@ pub(crate) fn doc_attrs(lines: &[String]) -> TokenStream {
     });
     quote!(#(#attrs)*)
 }
-
-/// Name of the generated test module that checks every float literal.
-const LITERAL_TEST_MODULE: &str = "literal_round_trip";
 
 /// Emits functions and remembers the constants they use, for the literal
 /// round-trip test.
@@ -90,20 +88,9 @@ impl<'a> Emitter<'a> {
         })
     }
 
-    /// The parameter names, checked against the emitter's local names.
+    /// The parameter names (that they clash with no local, the parser
+    /// checked).
     fn parameters(&self, function: &Function) -> Result<Vec<Ident>, EmitError> {
-        // The locals of every input's entries, once (computing them again
-        // for each input was quadratic in the number of inputs).
-        let entries: BTreeSet<String> = function
-            .inputs
-            .iter()
-            .flat_map(|other| {
-                other
-                    .labels()
-                    .iter()
-                    .map(|label| entry_name(&other.name, label))
-            })
-            .collect();
         function
             .inputs
             .iter()
@@ -114,20 +101,6 @@ impl<'a> Emitter<'a> {
                         .function(&function.name)
                         .item(format!("input {position}, name"))
                 };
-                if is_local_name(&input.name)
-                    || RESERVED.contains(&input.name.as_str())
-                    || entries.contains(&input.name)
-                {
-                    return Err(EmitError::new(
-                        location(),
-                        ErrorKind::InvalidIdentifier,
-                        format!(
-                            "`{}` clashes with the emitter's local names (`t_` or `c_` and hex digits, `INPUT_LABEL`), {}",
-                            input.name,
-                            RESERVED.map(|name| format!("`{name}`")).join(", ")
-                        ),
-                    ));
-                }
                 self.ident(location, &input.name)
             })
             .collect()
@@ -364,7 +337,8 @@ impl<'a> Emitter<'a> {
     }
 
     /// The output arguments of an `_into` function: `name: &mut [f64; N]`
-    /// per output, named as the outputs, checked against the input names.
+    /// per output, named as the outputs (that they clash with no other
+    /// argument, the parser checked).
     fn output_arguments(
         &self,
         function: &Function,
@@ -379,23 +353,6 @@ impl<'a> Emitter<'a> {
                         .function(&function.name)
                         .item(format!("output {position}, name"))
                 };
-                let clashes = function
-                    .inputs
-                    .iter()
-                    .any(|input| input.name == output.name)
-                    || is_local_name(&output.name)
-                    || output.name == PREPARED;
-                if clashes {
-                    return Err(EmitError::new(
-                        location(),
-                        ErrorKind::InvalidIdentifier,
-                        format!(
-                            "output `{}` clashes with an input name or the emitter's local names \
-                             (`t0`, `t1`, ..., `prepared`), as an argument of `{}_into`",
-                            output.name, function.name
-                        ),
-                    ));
-                }
                 let ident = self.ident(location, &output.name)?;
                 let len = Literal::usize_unsuffixed(output.len());
                 let argument = quote!(#ident: &mut [f64; #len]);
@@ -519,7 +476,7 @@ impl<'a> Emitter<'a> {
             // end; the compiler builds the local in the caller's return slot
             // (a tuple local, assigned by field: separate locals per output
             // were copied into it instead). See docs/performance.md.
-            let out = format_ident!("{}", lanes::OUT);
+            let out = format_ident!("{}", OUT);
             let zeros: Vec<TokenStream> = function
                 .outputs
                 .iter()
@@ -848,17 +805,6 @@ pub(crate) fn destructure(
     Some((quote!(let [#(#pattern,)* #rest] = #source;), copies))
 }
 
-/// Whether `name` has the shape of the emitter's value locals, `t_` or `c_`
-/// and hex digits.
-fn is_local_name(name: &str) -> bool {
-    ["t_", "c_"].iter().any(|prefix| {
-        name.strip_prefix(prefix).is_some_and(|rest| {
-            let digits = rest.split('_').next().unwrap_or_default();
-            !digits.is_empty() && digits.bytes().all(|b| b.is_ascii_hexdigit())
-        })
-    })
-}
-
 /// An entry of a program input: the local it is read into, and the hash
 /// that names the values computed from it.
 #[derive(Clone, Debug)]
@@ -866,23 +812,6 @@ struct Entry {
     name: String,
     hash: u64,
 }
-
-/// The local an input entry is read into: `x_theta`, `params_jx` (snake
-/// case: rustc's lint applies to locals; a clash is resolved by `_2`).
-fn entry_name(input: &str, label: &str) -> String {
-    format!("{input}_{}", label.to_ascii_lowercase())
-}
-
-/// FNV-1a over `bytes`, continuing from `state`.
-fn fnv(mut state: u64, bytes: &[u8]) -> u64 {
-    for &byte in bytes {
-        state ^= u64::from(byte);
-        state = state.wrapping_mul(0x0000_0100_0000_01b3);
-    }
-    state
-}
-
-const FNV_OFFSET: u64 = 0xcbf2_9ce4_8422_2325;
 
 /// The entries of the function's inputs: read into `INPUT_LABEL` (`x_theta`),
 /// hashed by that name.
@@ -897,7 +826,7 @@ fn input_entries(function: &Function) -> Vec<Vec<Entry>> {
                 .map(|label| {
                     let name = entry_name(&input.name, label);
                     Entry {
-                        hash: fnv(FNV_OFFSET, name.as_bytes()),
+                        hash: hash::fnv(hash::OFFSET, name.as_bytes()),
                         name,
                     }
                 })
@@ -917,18 +846,18 @@ fn node_hashes(program: &Program, entries: &[Vec<Entry>]) -> Vec<u64> {
         let hash = match *node {
             Node::Input { input, index } => {
                 entries.get(input).and_then(|e| e.get(index)).map_or_else(
-                    || fnv(FNV_OFFSET, format!("input {input} {index}").as_bytes()),
+                    || hash::fnv(hash::OFFSET, format!("input {input} {index}").as_bytes()),
                     |e| e.hash,
                 )
             }
-            Node::Const(bits) => fnv(fnv(FNV_OFFSET, b"const"), &bits.to_le_bytes()),
+            Node::Const(bits) => hash::fnv(hash::fnv(hash::OFFSET, b"const"), &bits.to_le_bytes()),
             _ => {
-                let mut state = fnv(FNV_OFFSET, node.name().as_bytes());
+                let mut state = hash::fnv(hash::OFFSET, node.name().as_bytes());
                 if let Node::Call1(op, _) | Node::Call2(op, _, _) = node {
-                    state = fnv(state, op.name().as_bytes());
+                    state = hash::fnv(state, op.name().as_bytes());
                 }
                 for id in node.operands() {
-                    state = fnv(state, &operand(id));
+                    state = hash::fnv(state, &operand(id));
                 }
                 state
             }
@@ -969,13 +898,6 @@ fn local_names(program: &Program, entries: &[Vec<Entry>], live: &[bool]) -> Vec<
         })
         .collect()
 }
-
-/// The name of the prepared-values argument of `F_prepared`.
-const PREPARED: &str = "prepared";
-
-/// The names the emitted functions use besides `t0`, `t1`, ...: no input
-/// may have one of them.
-const RESERVED: [&str; 4] = [PREPARED, lanes::LANE, lanes::OUT, lanes::LANES];
 
 /// How much of the middle end [`crate::emit_with`] runs.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
@@ -1043,8 +965,8 @@ pub(crate) fn trig_batch(program: &Program, live: &[bool]) -> Vec<BatchLane> {
     }
     // In the inputs' memory order (`phi, theta, psi` are `x[3..6]`): the
     // argument array of `sin_cos_lanes` is then a copy of contiguous
-    // entries, which the compiler moves in whole registers (measured: 2 ns
-    // less per `dynamics` call than the order of first use).
+    // entries, which the compiler moves in whole registers, faster than the
+    // order of first use (docs/performance.md).
     lanes.sort_by_key(|lane| (lane.input, lane.index));
     lanes
 }
@@ -1196,7 +1118,7 @@ pub(crate) fn node_value(
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 enum Trig {
     /// `sin_cos_lanes`, which the compiler keeps a call: the smaller
-    /// functions (`dynamics`), measured faster so.
+    /// functions (`dynamics`), which are faster so (docs/performance.md).
     Call,
     /// `sin_cos_lanes_inlined`: functions with structural zeros (the
     /// Jacobians), whose code after the angles is long enough that the
@@ -1573,16 +1495,5 @@ mod tests {
         assert_eq!(error.location().file, "x.json");
         let tokens = error.tokens().unwrap_or_default();
         assert!(tokens.contains("pub fn broken"), "{tokens}");
-    }
-
-    #[test]
-    fn local_names_are_recognised() {
-        assert!(is_local_name("t_0a12ff"));
-        assert!(is_local_name("c_123abc"));
-        assert!(is_local_name("t_0a12ff_2"));
-        assert!(!is_local_name("t_"));
-        assert!(!is_local_name("theta"));
-        assert!(!is_local_name("t_x"));
-        assert!(!is_local_name("t1"));
     }
 }

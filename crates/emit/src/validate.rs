@@ -11,55 +11,9 @@ use crate::ir::{
     Constant, Constraint, Function, Input, Instruction, Ir, MAX_OUTPUT_LEN, Op, OpCounts, Output,
     RawConstant, RawError, RawFunction, RawIr, RawOutput, RawVector, Sample, Vector, VectorKind,
 };
-
-/// Rust's strict and reserved keywords (edition 2024, so `gen` too): none
-/// of them can name a function, a module or a field.
-const KEYWORDS: &[&str] = &[
-    "Self", "abstract", "as", "async", "await", "become", "box", "break", "const", "continue",
-    "crate", "do", "dyn", "else", "enum", "extern", "false", "final", "fn", "for", "gen", "if",
-    "impl", "in", "let", "loop", "macro", "match", "mod", "move", "mut", "override", "priv", "pub",
-    "ref", "return", "self", "static", "struct", "super", "trait", "true", "try", "type", "typeof",
-    "unsafe", "unsized", "use", "virtual", "where", "while", "yield",
-];
-
-/// Names the typed layer generates inside each vector's module, which no
-/// index constant or table may take.
-pub(crate) const VECTOR_MODULE_ITEMS: &[&str] = &[
-    "LEN",
-    "LABELS",
-    "UNITS",
-    "DOCS",
-    "DEFAULTS",
-    "CONSTRAINTS",
-    "SAMPLES",
-];
-
-/// Why `name` is not a plain (ASCII, non-raw) Rust identifier, if it is not.
-pub(crate) fn identifier_problem(name: &str) -> Option<&'static str> {
-    let mut chars = name.chars();
-    let Some(first) = chars.next() else {
-        return Some("it is empty");
-    };
-    if !(first.is_ascii_alphabetic() || first == '_') {
-        return Some("it must start with an ASCII letter or `_`");
-    }
-    if !chars.all(|c| c.is_ascii_alphanumeric() || c == '_') {
-        return Some("it may contain only ASCII letters, digits and `_`");
-    }
-    if name == "_" {
-        return Some("`_` alone is not an identifier");
-    }
-    if KEYWORDS.contains(&name) {
-        return Some("it is a Rust keyword");
-    }
-    None
-}
-
-/// Whether rustc's `non_snake_case` lint accepts `name`.
-pub(crate) fn is_snake_case(name: &str) -> bool {
-    let trimmed = name.trim_matches('_');
-    !trimmed.contains("__") && !trimmed.chars().any(|c| c.is_ascii_uppercase())
-}
+use crate::names::{
+    VECTOR_MODULE_ITEMS, entry_name, identifier_problem, input_clash, is_snake_case, output_clash,
+};
 
 /// Where things are, for the errors of one file.
 struct Checker<'a> {
@@ -472,6 +426,25 @@ fn check_function(
         .map(|output| check_output(check, &name, output, instructions.len()))
         .collect::<Result<Vec<_>, _>>()?;
     check_op_counts(check, &name, &instructions, &raw.op_counts)?;
+    // A function with structural zeros also has an `F_into` form, whose
+    // arguments are the inputs, maybe the prepared values, and the outputs.
+    if outputs
+        .iter()
+        .any(|output| output.nonzeros.len() < output.len())
+    {
+        let input_names: Vec<&str> = inputs.iter().map(|input| input.name.as_str()).collect();
+        for (position, output) in outputs.iter().enumerate() {
+            if let Some(message) = output_clash(&output.name, &name, &input_names) {
+                return Err(EmitError::new(
+                    check
+                        .in_function(&name)
+                        .item(format!("output {position}, name")),
+                    ErrorKind::InvalidIdentifier,
+                    message,
+                ));
+            }
+        }
+    }
     Ok(Function {
         name: raw.name,
         doc: raw.doc,
@@ -522,6 +495,29 @@ fn check_inputs(
             name: input.name.clone(),
             vector: vector.clone(),
         });
+    }
+    // The emitted functions read each input entry into a local of its own
+    // and name their values `t_...`: no input may take one of those names.
+    let entries: Vec<String> = inputs
+        .iter()
+        .flat_map(|input| {
+            input
+                .labels()
+                .iter()
+                .map(|label| entry_name(&input.name, label))
+        })
+        .collect();
+    for (position, input) in inputs.iter().enumerate() {
+        if let Some(message) = input_clash(&input.name, &entries) {
+            return Err(EmitError::new(
+                check
+                    .in_function(name)
+                    .item(format!("input {position}"))
+                    .item("name"),
+                ErrorKind::InvalidIdentifier,
+                message,
+            ));
+        }
     }
     Ok(inputs)
 }

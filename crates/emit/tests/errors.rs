@@ -550,30 +550,42 @@ fn op_counts_must_match_the_instructions() {
 }
 
 #[test]
-fn input_named_like_a_local_is_rejected_at_emission() {
-    // A valid IR by the README...
-    let mut value = common::example_value();
-    function(&mut value, 0)["inputs"][0]["name"] = json!("t_00ab12");
-    let text = serde_json::to_string(&value).unwrap();
-    let ir = dronegen_emit::parse(&text, FILE).unwrap();
-    // ...that the emitter cannot write without shadowing.
-    let message = dronegen_emit::emit(&ir).unwrap_err().to_string();
+fn input_named_like_a_local_is_rejected_by_parse() {
+    // The emitted functions name their values `t_` and hex digits...
+    let (message, error) = broken(|v| function(v, 0)["inputs"][0]["name"] = json!("t_00ab12"));
+    assert_eq!(error.kind(), ErrorKind::InvalidIdentifier);
     assert_eq!(
         message,
         "example.json: function `readme`, input 0, name: `t_00ab12` clashes with the emitter's local names (`t_` or `c_` and hex digits, `INPUT_LABEL`), `prepared`, `lane`, `out`, `N`"
     );
-    // `prepared` names the prepared values of the per-call functions.
-    let mut value = common::example_value();
-    function(&mut value, 1)["inputs"][2]["name"] = json!("prepared");
-    let ir = dronegen_emit::parse(&serde_json::to_string(&value).unwrap(), FILE).unwrap();
-    let message = dronegen_emit::emit(&ir).unwrap_err().to_string();
+    // ...the prepared values of the per-call functions `prepared`...
+    let (message, _) = broken(|v| function(v, 1)["inputs"][2]["name"] = json!("prepared"));
     assert!(message.contains("`prepared` clashes"), "{message}");
-    // So does the local an input entry is read into, `INPUT_LABEL`.
-    let mut value = common::example_value();
-    function(&mut value, 1)["inputs"][2]["name"] = json!("x_q");
-    let ir = dronegen_emit::parse(&serde_json::to_string(&value).unwrap(), FILE).unwrap();
-    let message = dronegen_emit::emit(&ir).unwrap_err().to_string();
+    // ...the lanes' loop variable, output and length `lane`, `out`, `N`...
+    let (message, _) = broken(|v| function(v, 1)["inputs"][2]["name"] = json!("lane"));
+    assert!(message.contains("`lane` clashes"), "{message}");
+    // ...and the local an input entry is read into `INPUT_LABEL`.
+    let (message, _) = broken(|v| function(v, 1)["inputs"][2]["name"] = json!("x_q"));
     assert!(message.contains("`x_q` clashes"), "{message}");
+}
+
+#[test]
+fn output_named_like_an_argument_of_into_is_rejected_by_parse() {
+    // `all_ops` has structural zeros, so an `all_ops_into` whose arguments
+    // are its inputs and its outputs.
+    let (message, error) = broken(|v| function(v, 1)["outputs"][1]["name"] = json!("x"));
+    assert_eq!(error.kind(), ErrorKind::InvalidIdentifier);
+    assert_eq!(
+        message,
+        "example.json: function `all_ops`, output 1, name: output `x` clashes with an input name or the emitter's local names (`t_` or `c_` and hex digits, `prepared`), as an argument of `all_ops_into`"
+    );
+    let (message, _) = broken(|v| function(v, 1)["outputs"][0]["name"] = json!("prepared"));
+    assert!(message.contains("output `prepared` clashes"), "{message}");
+    // `readme`'s output is dense: no `_into` form, no clash, and it emits.
+    let mut value = common::example_value();
+    function(&mut value, 0)["outputs"][0]["name"] = json!("x");
+    let ir = dronegen_emit::parse(&serde_json::to_string(&value).unwrap(), FILE).unwrap();
+    dronegen_emit::emit(&ir).unwrap();
 }
 
 #[test]

@@ -21,13 +21,8 @@
 //! what is shared, so that two functions would compute the same product
 //! with different roundings, visible where they cancel.
 //!
-//! This changes rounding: a product of `n` factors is rounded `n - 1` times
-//! whatever the order, each time by at most `u = 2^-53` relative, so the
-//! reassociated product is within `(n - 1) u + O(u^2)` of the exact
-//! product, like the reference, and within `2 (n - 1) u` of the reference:
-//! [`super::PRODUCT_BUDGET`] per multiplication of the reference covers it,
-//! as long as no partial product overflows or underflows, which the bound
-//! ([`super::enclose`]) checks by the magnitudes of the factors.
+//! This changes rounding, within the product budget of [`super::accuracy`]
+//! (as long as no partial product overflows or underflows).
 
 use super::builder::rebuild;
 use super::cleanup::simplify;
@@ -140,16 +135,14 @@ pub(crate) fn shapes(program: &Program) -> Vec<u64> {
     shapes
 }
 
-/// FNV-1a over the tag and the parts' bytes.
+/// The structural hash ([`crate::hash`]) over the tag and the parts'
+/// little-endian bytes.
 fn mix(tag: u64, parts: &[u64]) -> u64 {
-    let mut hash: u64 = 0xcbf2_9ce4_8422_2325;
-    for word in std::iter::once(tag).chain(parts.iter().copied()) {
-        for byte in word.to_le_bytes() {
-            hash ^= u64::from(byte);
-            hash = hash.wrapping_mul(0x0100_0000_01b3);
-        }
-    }
-    hash
+    std::iter::once(tag)
+        .chain(parts.iter().copied())
+        .fold(crate::hash::OFFSET, |state, word| {
+            crate::hash::fnv(state, &word.to_le_bytes())
+        })
 }
 
 fn hash_name(name: &str) -> u64 {
@@ -194,7 +187,8 @@ pub fn reassociate_products(program: &Program) -> Program {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::opt::enclose::{Budget, PRODUCT_BUDGET, enclose};
+    use crate::opt::accuracy::{Budget, PRODUCT_BUDGET};
+    use crate::opt::enclose::enclose;
     use crate::opt::eval::eval;
     use crate::opt::hoist::split;
     use crate::opt::program::InputKind;

@@ -264,33 +264,25 @@ fn common_prefix(a: &str, b: &str) -> usize {
     a.bytes().zip(b.bytes()).take_while(|(x, y)| x == y).count()
 }
 
-/// FNV-1a over tagged words and bytes, with a final mix so that the leading
-/// hex digits (the names) depend on every input bit. Fixed, so names are
-/// the same on every platform and in every build.
+/// The structural hash ([`crate::hash`]) over tagged words and byte
+/// strings, each followed by `0xff`, with a final mix so that the leading
+/// hex digits (the names) depend on every input bit.
 struct Hasher(u64);
 
 impl Hasher {
     fn new(tag: u8) -> Hasher {
-        Hasher(0xcbf2_9ce4_8422_2325).bytes(&[tag])
+        Hasher(crate::hash::OFFSET).bytes(&[tag])
     }
 
-    fn bytes(mut self, bytes: &[u8]) -> Hasher {
-        for &byte in bytes.iter().chain(&[0xff]) {
-            self.0 ^= u64::from(byte);
-            self.0 = self.0.wrapping_mul(0x0100_0000_01b3);
-        }
-        self
+    fn bytes(self, bytes: &[u8]) -> Hasher {
+        Hasher(crate::hash::fnv(crate::hash::fnv(self.0, bytes), &[0xff]))
     }
 
     fn word(self, word: u64) -> Hasher {
         self.bytes(&word.to_le_bytes())
     }
 
-    /// splitmix64's finalizer.
     fn finish(self) -> u64 {
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
-        z ^ (z >> 31)
+        crate::hash::finish(self.0)
     }
 }
