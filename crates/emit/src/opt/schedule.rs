@@ -15,12 +15,10 @@
 //! runs while they compute, instead of sitting after a hundred
 //! instructions that wait. The inputs come first, in their old order, and
 //! a sine and a cosine of one argument stay adjacent (the printer computes
-//! them in one call). With the `_into` functions, which store each entry
-//! right after computing it, this took `jacobians_into` from 56.8 to 54.4
-//! ns and `dynamics_and_jacobians_into` from 69.0 to 66.7 ns
-//! (docs/performance.md); the array-returning functions, which then built
-//! their arrays at the end, did not change measurably (they now store each
-//! entry as they go too, into their zeroed result).
+//! them in one call). The printers store each entry right after computing
+//! it (the `_into` functions into the caller's array, the others into
+//! their zeroed result), so the order also decides when each store runs.
+//! What it buys is in docs/performance.md.
 
 use super::program::{Id, Node, Program};
 use super::trig::sin_cos_pairs;
@@ -36,9 +34,8 @@ pub fn schedule(program: &Program) -> Program {
 /// or cosine first: for the lane-wise functions, which take the sines and
 /// cosines of their input angles for all lanes before their loop, so that
 /// inside it they wait for nothing and the split only keeps values live
-/// longer (on the quadrotor's `dynamics_lanes`, 20.3 -> 19.4 ns per state,
-/// three runs in one binary; the scalar functions measured slower so:
-/// `jacobians_into` 44.3 -> 46.7 ns). Evaluates to the same bits.
+/// longer. The scalar functions keep the two sweeps, which are faster for
+/// them (docs/performance.md). Evaluates to the same bits.
 #[must_use]
 pub fn schedule_for_lanes(program: &Program) -> Program {
     depth_first(program, &[true])
