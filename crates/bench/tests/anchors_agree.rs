@@ -8,7 +8,7 @@
 //! error, `|fd - g| <= 1e-5 max(|g|, s)`, where `s` is the largest `|g|` of
 //! the entry's row: the size of the terms a cancelling entry is summed from.
 
-use drone_dynamics::{quadrotor, state};
+use drone_dynamics::{quadrotor, rotor, state};
 use dronegen_bench::{CasadiQuadrotor, OperatingPoint, finite_difference, forward_ad, reference};
 use dronegen_tests::compare::assert_agrees_with_oracle;
 use dronegen_tests::{ir, oracle};
@@ -67,15 +67,17 @@ fn assert_close(
 }
 
 /// [`assert_close`] for a value of the independent oracle (`oracle`) against
-/// the generated `expected`: a failure names the oracle file to update.
+/// the generated `expected`: a failure names the oracle file to update and
+/// the entry by its labels (`columns` labels the columns, empty for a vector).
 fn assert_close_to_oracle(
     what: &str,
-    rows: usize,
+    columns: &[&str],
     oracle: &[f64],
     generated: &[f64],
     tolerance: f64,
     floor: Floor,
 ) -> f64 {
+    let rows = state::LEN;
     assert_eq!(oracle.len(), generated.len(), "{what}: lengths");
     let floors = floors(rows, generated, floor);
     let mut worst = (0.0_f64, 0);
@@ -86,13 +88,14 @@ fn assert_close_to_oracle(
         }
     }
     let (error, k) = worst;
+    let entry = match columns.get(k / rows) {
+        Some(column) => format!("{}, {column}", state::LABELS[k % rows]),
+        None => state::LABELS[k % rows].to_owned(),
+    };
     assert_agrees_with_oracle(what, oracle::quadrotor::SOURCE, error, tolerance, || {
         format!(
-            "at the benchmark's operating point, entry [{}, {}]: oracle {:e} vs generated {:e}",
-            k % rows,
-            k / rows,
-            oracle[k],
-            generated[k]
+            "at the benchmark's operating point, entry [{entry}]: oracle {:e} vs generated {:e}",
+            oracle[k], generated[k]
         )
     });
     error
@@ -166,9 +169,23 @@ fn forward_ad_of_the_handwritten_model_matches_generated_jacobians() {
     let (ad_f, ad_a, ad_b) =
         forward_ad::dynamics_and_jacobians(&point.x, &point.u, point.model.params());
     let worst = [
-        assert_close_to_oracle("f (forward AD)", state::LEN, &ad_f, &f, 1e-10, Floor::Row),
-        assert_close_to_oracle("A (forward AD)", state::LEN, &ad_a, &a, 1e-10, Floor::Row),
-        assert_close_to_oracle("B (forward AD)", state::LEN, &ad_b, &b, 1e-10, Floor::Row),
+        assert_close_to_oracle("f (forward AD)", &[], &ad_f, &f, 1e-10, Floor::Row),
+        assert_close_to_oracle(
+            "A (forward AD)",
+            &state::LABELS,
+            &ad_a,
+            &a,
+            1e-10,
+            Floor::Row,
+        ),
+        assert_close_to_oracle(
+            "B (forward AD)",
+            &rotor::LABELS,
+            &ad_b,
+            &b,
+            1e-10,
+            Floor::Row,
+        ),
     ];
     println!(
         "forward AD: worst scaled error f {:e}, A {:e}, B {:e}",
@@ -183,7 +200,7 @@ fn handwritten_model_matches_generated_dynamics() {
     let point = OperatingPoint::new();
     let f = point.model.dynamics(&point.x, &point.u);
     let hand = reference::dynamics(&point.x, &point.u, point.model.params());
-    assert_close_to_oracle("f (hand-written)", state::LEN, &hand, &f, 1e-12, Floor::Row);
+    assert_close_to_oracle("f (hand-written)", &[], &hand, &f, 1e-12, Floor::Row);
 }
 
 #[test]

@@ -9,7 +9,7 @@
 //! ([`assert_close`]). Two algorithms of the same formulas differ by rounding
 //! only. The structural zeros are the same in both.
 
-use drone_dynamics::{Quadrotor, QuadrotorParams, quadrotor, state};
+use drone_dynamics::{Quadrotor, QuadrotorParams, quadrotor, rotor, state};
 use dronegen_bench::operating_point::{self, Ring};
 use dronegen_bench::wrenfold_quadrotor;
 
@@ -67,7 +67,11 @@ fn airframes() -> [QuadrotorParams; 2] {
 /// (`A[p, w]` at a point of the ring) keeps an absolute error of a few
 /// 1e-17 of the row in either algorithm, which is large relative to itself.
 /// For `f`, a column, the row is the entry itself: strictly relative.
-fn assert_close(what: &str, rows: usize, actual: &[f64], expected: &[f64]) -> f64 {
+///
+/// The rows are the state's; `columns` labels the columns (empty for a
+/// vector), so a failure names the entry as `A[w, q]`, and the file to update.
+fn assert_close(what: &str, columns: &[&str], actual: &[f64], expected: &[f64]) -> f64 {
+    let rows = state::LEN;
     assert_eq!(actual.len(), expected.len(), "{what}: lengths");
     let row_scale: Vec<f64> = (0..rows)
         .map(|row| {
@@ -81,9 +85,16 @@ fn assert_close(what: &str, rows: usize, actual: &[f64], expected: &[f64]) -> f6
     for (k, (&w, &g)) in actual.iter().zip(expected).enumerate() {
         let (row, col) = (k % rows, k / rows);
         let bound = TOLERANCE * g.abs() + ROUNDING_FLOOR * row_scale[row];
+        let entry = match columns.get(col) {
+            Some(column) => format!("{}, {column}", state::LABELS[row]),
+            None => state::LABELS[row].to_owned(),
+        };
         assert!(
             (w - g).abs() <= bound,
-            "{what}[{row}, {col}]: wrenfold {w:e}, generated {g:e} (|difference| {:e} > {bound:e})",
+            "codegen/export_wrenfold.py (wrenfold's transcription of docs/model.md) disagrees \
+             with the generated quadrotor: {what}[{entry}]: wrenfold {w:e}, generated {g:e} \
+             (|difference| {:e} > {bound:e}). If the model changed on purpose, update its \
+             equations there and run `make generate`.",
             (w - g).abs()
         );
         if g != 0.0 {
@@ -103,13 +114,13 @@ fn wrenfold_matches_generated_dynamics_and_jacobians() {
             let at = |what: &str| format!("airframe {airframe}, point {k}: {what}");
             let f = quadrotor::dynamics(x, u, &params);
             let w = wrenfold_quadrotor::dynamics(x, u, &params);
-            worst[0] = worst[0].max(assert_close(&at("f"), state::LEN, &w, &f));
+            worst[0] = worst[0].max(assert_close(&at("f"), &[], &w, &f));
 
             let (f, a, b) = quadrotor::dynamics_and_jacobians(x, u, &params);
             let (wf, wa, wb) = wrenfold_quadrotor::dynamics_and_jacobians(x, u, &params);
-            worst[1] = worst[1].max(assert_close(&at("f of f_A_B"), state::LEN, &wf, &f));
-            worst[2] = worst[2].max(assert_close(&at("A"), state::LEN, &wa, &a));
-            worst[3] = worst[3].max(assert_close(&at("B"), state::LEN, &wb, &b));
+            worst[1] = worst[1].max(assert_close(&at("f of f_A_B"), &[], &wf, &f));
+            worst[2] = worst[2].max(assert_close(&at("A"), &state::LABELS, &wa, &a));
+            worst[3] = worst[3].max(assert_close(&at("B"), &rotor::LABELS, &wb, &b));
         }
     }
     println!(
