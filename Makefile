@@ -2,7 +2,7 @@
 #   make            regenerate the IR, build, print the hover linearization, run hover-recovery
 #   make test       every check CI runs (format, lints, Rust and Python tests, IR freshness, no_std build, docs), all to the end, then the list of what failed
 #   make generate   re-derive the model (CasADi) into generated/ir/*.json and crates/bench/casadi/*.{c,h}, crates/bench/wrenfold/*.rs
-#   make snapshots  after a model edit: re-derive if stale, accept the snapshots (symbolic view, generated Rust), print what moved
+#   make snapshots  after a model edit: re-derive if stale, accept the snapshots (symbolic view, generated Rust), redraw docs/flip.svg, print what moved
 #   make bench      criterion benchmarks of the generated code against its anchors (CasADi C, wrenfold, AD, finite differences), one table
 
 SHELL := /bin/bash
@@ -34,13 +34,15 @@ generate: venv
 
 # Accept the snapshots after a model edit, without cargo-insta: re-derive when
 # the committed IR is stale, then run only the snapshot tests, so that a numeric
-# cross-check failing after a deliberate edit does not stop them; then show
-# which snapshots moved (review them with `git diff -- tests/tests/snapshots`).
+# cross-check failing after a deliberate edit does not stop them; redraw the
+# README's figure (the flip moves with the model); then show which snapshots
+# moved (review them with `git diff -- tests/tests/snapshots`).
 # The venv is ready by then, so the inner make takes it as it is (`-o`).
 snapshots: venv
 	$(PY) codegen/export.py --check generated/ir || $(MAKE) -o $(VENV)/.installed generate
 	INSTA_UPDATE=always $(CARGO) test -p dronegen-tests --test symbolic --test snapshots
-	@git diff --stat -- tests/tests/snapshots
+	$(MAKE) --no-print-directory figures
+	@git diff --stat -- tests/tests/snapshots docs/flip.svg
 	@git ls-files --others --exclude-standard -- tests/tests/snapshots | sed 's/^/ new: /'
 
 # The CLI through cargo, so that CARGO_TARGET_DIR (wherever the build lands) is respected.
