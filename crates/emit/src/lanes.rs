@@ -65,22 +65,16 @@ impl Emitter<'_> {
     ) -> Result<TokenStream, EmitError> {
         let program = per_call.program;
         let names = per_call.names;
-        let local_of = |id: Id| -> Ident {
-            per_call
-                .locals
-                .get(id)
-                .cloned()
-                .unwrap_or_else(|| format_ident!("t_{}", id))
-        };
+        let local_of = |id: Id| -> Ident { per_call.locals[id].clone() };
         let live = program.live();
-        let is_live = |id: Id| live.get(id).copied().unwrap_or(false);
+        let is_live = |id: Id| live[id];
         // The per-call code takes the sines and cosines of its input angles
         // in one `sin_cos_lanes` call when there are several of them (and
         // `sin_cos`, `sin`, `cos` otherwise): those, and only those, are
         // taken over the lanes here, so each lane calls what it calls.
         let batch = trig_batch(program, &live);
         let batched = batched(&batch, program.nodes.len());
-        let is_batched = |id: Id| batched.get(id).copied().unwrap_or(false);
+        let is_batched = |id: Id| batched[id];
         let pairs = Pairs::of(program);
 
         // What the loop reads: operands of its statements, and the outputs.
@@ -88,16 +82,12 @@ impl Emitter<'_> {
         for (id, node) in program.nodes.iter().enumerate() {
             if is_live(id) && !is_batched(id) {
                 for operand in node.operands() {
-                    if let Some(flag) = read.get_mut(operand) {
-                        *flag = true;
-                    }
+                    read[operand] = true;
                 }
             }
         }
         for &id in program.outputs.iter().flatten() {
-            if let Some(flag) = read.get_mut(id) {
-                *flag = true;
-            }
+            read[id] = true;
         }
 
         let lane = format_ident!("{}", LANE);
@@ -120,7 +110,7 @@ impl Emitter<'_> {
         let mut statements = Vec::new();
         // Each input's entries, one destructuring statement per input: the
         // prepared values before the loop, the others per lane.
-        let reads = reads_by_input(program, |id| read.get(id).copied().unwrap_or(false));
+        let reads = reads_by_input(program, |id| read[id]);
         for (input, nodes) in reads.iter().enumerate() {
             let name = self.input_name(names, input)?;
             let source = if input == per_call.prepared_input {
@@ -132,9 +122,7 @@ impl Emitter<'_> {
             let Some((read, copies)) = destructure(nodes, len, local_of, &source) else {
                 continue;
             };
-            if let Some(flag) = used.get_mut(input) {
-                *flag = true;
-            }
+            used[input] = true;
             let target = if input == per_call.prepared_input {
                 &mut before
             } else {
@@ -146,9 +134,7 @@ impl Emitter<'_> {
         // Input `input`, entry `index`, in lane `lane`.
         let mut input_read = |input: usize, index: usize| -> Result<TokenStream, EmitError> {
             let name = self.input_name(names, input)?;
-            if let Some(flag) = used.get_mut(input) {
-                *flag = true;
-            }
+            used[input] = true;
             let index = Literal::usize_unsuffixed(index);
             Ok(if input == per_call.prepared_input {
                 quote!(#name[#index])
@@ -246,7 +232,7 @@ impl Emitter<'_> {
         unused_inputs.push(per_call.prepared_input);
         let unused = unused_inputs
             .iter()
-            .filter(|&&i| !used.get(i).copied().unwrap_or(false))
+            .filter(|&&i| !used[i])
             .filter_map(|&i| names.get(i))
             .map(|arg| quote!(let _ = #arg;));
 

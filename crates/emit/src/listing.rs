@@ -100,11 +100,7 @@ pub(crate) fn function_listing(ir: &Ir, function: &Function) -> String {
     let live = ir_liveness(function);
     for (id, instruction) in function.instructions.iter().enumerate() {
         if let Some(rhs) = rhs(function, instruction) {
-            let dead = if live.get(id).copied().unwrap_or(false) {
-                ""
-            } else {
-                "  # unused"
-            };
+            let dead = if live[id] { "" } else { "  # unused" };
             let _ = writeln!(text, "t{id} = {rhs}{dead}");
         }
     }
@@ -155,7 +151,7 @@ fn ir_liveness(function: &Function) -> Vec<bool> {
     }
     // Operands come strictly earlier, so one backward sweep suffices.
     for id in (0..live.len()).rev() {
-        if !live.get(id).copied().unwrap_or(false) {
+        if !live[id] {
             continue;
         }
         let operands = function
@@ -163,9 +159,7 @@ fn ir_liveness(function: &Function) -> Vec<bool> {
             .get(id)
             .map_or(&[][..], Instruction::args);
         for &operand in operands {
-            if let Some(flag) = live.get_mut(operand) {
-                *flag = true;
-            }
+            live[operand] = true;
         }
     }
     live

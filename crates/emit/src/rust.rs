@@ -161,7 +161,7 @@ impl<'a> Emitter<'a> {
                 .map(|ids| {
                     ids.iter()
                         .map(|&id| {
-                            let hash = prepare_hashes.get(id).copied().unwrap_or(0);
+                            let hash = prepare_hashes[id];
                             Entry {
                                 name: format!("c_{:06x}", hash >> 40),
                                 hash,
@@ -390,7 +390,7 @@ impl<'a> Emitter<'a> {
         }
         let unused = unused_inputs
             .iter()
-            .filter(|&&i| !body.used.get(i).copied().unwrap_or(false))
+            .filter(|&&i| !body.used[i])
             .filter_map(|&i| names.get(i))
             .map(|arg| quote!(let _ = #arg;));
         let arrays: Vec<&Ident> = outputs.iter().map(|(array, _)| array).collect();
@@ -465,7 +465,7 @@ impl<'a> Emitter<'a> {
         }
         let unused = unused_inputs
             .iter()
-            .filter(|&&i| !body.used.get(i).copied().unwrap_or(false))
+            .filter(|&&i| !body.used[i])
             .filter_map(|&i| names.get(i))
             .map(|arg| quote!(let _ = #arg;));
         let result_type = result_type(function);
@@ -529,12 +529,7 @@ impl<'a> Emitter<'a> {
     ) -> Result<Body, EmitError> {
         let live = program.live();
         let locals = local_names(program, entries, &live);
-        let local = |id: usize| -> Ident {
-            locals
-                .get(id)
-                .cloned()
-                .unwrap_or_else(|| format_ident!("t{}", id))
-        };
+        let local = |id: usize| -> Ident { locals[id].clone() };
         let pairs = Pairs::of(program);
         let mut used = vec![false; names.len()];
         let mut statements = Vec::new();
@@ -550,36 +545,29 @@ impl<'a> Emitter<'a> {
         let batch = trig_batch(program, &live);
         let batched = batched(&batch, program.nodes.len());
         let mut order: Vec<usize> = (0..program.nodes.len())
-            .filter(|&id| matches!(program.nodes.get(id), Some(Node::Input { .. })))
+            .filter(|&id| matches!(program.nodes[id], Node::Input { .. }))
             .collect();
         let inputs_end = order.len();
         order.extend(
-            (0..program.nodes.len())
-                .filter(|&id| !matches!(program.nodes.get(id), Some(Node::Input { .. }))),
+            (0..program.nodes.len()).filter(|&id| !matches!(program.nodes[id], Node::Input { .. })),
         );
         // The inputs, one destructuring statement each.
-        let reads = reads_by_input(program, |id| live.get(id).copied().unwrap_or(false));
+        let reads = reads_by_input(program, |id| live[id]);
         for (input, nodes) in reads.iter().enumerate() {
             let name = self.input_name(names, input)?;
-            let len = program.inputs.get(input).map(|kind| kind.len());
+            let len = Some(program.inputs[input].len());
             let Some((read, copies)) = destructure(nodes, len, local, &quote!(*#name)) else {
                 continue;
             };
-            if let Some(flag) = used.get_mut(input) {
-                *flag = true;
-            }
+            used[input] = true;
             statements.push(read);
             statements.extend(copies);
             for &(id, _) in nodes {
-                if let Some(slot) = defined_at.get_mut(id) {
-                    *slot = Some(statements.len() - 1);
-                }
+                defined_at[id] = Some(statements.len() - 1);
             }
         }
         for (position, &id) in order.iter().enumerate() {
-            let Some(node) = program.nodes.get(id) else {
-                continue;
-            };
+            let node = &program.nodes[id];
             if position == inputs_end && batch.len() > 1 {
                 let lanes = |pick: fn(&BatchLane) -> Option<Id>| -> Vec<TokenStream> {
                     batch
@@ -608,16 +596,14 @@ impl<'a> Emitter<'a> {
                 });
                 for lane in &batch {
                     for id in [lane.sin, lane.cos].into_iter().flatten() {
-                        if let Some(slot) = defined_at.get_mut(id) {
-                            *slot = Some(statements.len() - 1);
-                        }
+                        defined_at[id] = Some(statements.len() - 1);
                     }
                 }
             }
-            if !live.get(id).copied().unwrap_or(false) {
+            if !live[id] {
                 continue;
             }
-            if batched.get(id).copied().unwrap_or(false) {
+            if batched[id] {
                 continue;
             }
             if matches!(node, Node::Const(_)) {
@@ -630,9 +616,7 @@ impl<'a> Emitter<'a> {
                     let math = &self.math;
                     statements.push(quote!(let (#s, #c): (f64, f64) = #math::sin_cos(#a);));
                     for id in [pair.sin, pair.cos] {
-                        if let Some(slot) = defined_at.get_mut(id) {
-                            *slot = Some(statements.len() - 1);
-                        }
+                        defined_at[id] = Some(statements.len() - 1);
                     }
                 }
                 continue;
@@ -647,18 +631,12 @@ impl<'a> Emitter<'a> {
                 },
             };
             statements.push(quote!(let #name: f64 = #value;));
-            if let Some(slot) = defined_at.get_mut(id) {
-                *slot = Some(statements.len() - 1);
-            }
+            defined_at[id] = Some(statements.len() - 1);
         }
         let placement = program
             .outputs
             .iter()
-            .map(|ids| {
-                ids.iter()
-                    .map(|&id| defined_at.get(id).copied().flatten())
-                    .collect()
-            })
+            .map(|ids| ids.iter().map(|&id| defined_at[id]).collect())
             .collect();
         let outputs = program
             .outputs
@@ -698,12 +676,10 @@ impl<'a> Emitter<'a> {
     ) -> Result<Vec<Option<(TokenStream, bool)>>, EmitError> {
         let mut literals: Vec<Option<(TokenStream, bool)>> = vec![None; program.nodes.len()];
         for (id, node) in program.nodes.iter().enumerate() {
-            if let (Node::Const(bits), true) = (node, live.get(id).copied().unwrap_or(false)) {
+            if let (Node::Const(bits), true) = (node, live[id]) {
                 let literal = self.float(*bits)?;
                 let negative = literal.to_string().starts_with('-');
-                if let Some(slot) = literals.get_mut(id) {
-                    *slot = Some((literal, negative));
-                }
+                literals[id] = Some((literal, negative));
             }
         }
         Ok(literals)
@@ -842,7 +818,7 @@ fn input_entries(function: &Function) -> Vec<Vec<Entry>> {
 fn node_hashes(program: &Program, entries: &[Vec<Entry>]) -> Vec<u64> {
     let mut hashes: Vec<u64> = Vec::with_capacity(program.nodes.len());
     for node in &program.nodes {
-        let operand = |id: usize| hashes.get(id).copied().unwrap_or(0).to_le_bytes();
+        let operand = |id: usize| hashes[id].to_le_bytes();
         let hash = match *node {
             Node::Input { input, index } => {
                 entries.get(input).and_then(|e| e.get(index)).map_or_else(
@@ -883,9 +859,9 @@ fn local_names(program: &Program, entries: &[Vec<Entry>], live: &[bool]) -> Vec<
                     .get(input)
                     .and_then(|e| e.get(index))
                     .map_or_else(|| format!("in{input}_{index}"), |e| e.name.clone()),
-                _ => format!("t_{:06x}", hashes.get(id).copied().unwrap_or(0) >> 40),
+                _ => format!("t_{:06x}", hashes[id] >> 40),
             };
-            if !live.get(id).copied().unwrap_or(false) {
+            if !live[id] {
                 return format_ident!("{}", base);
             }
             let count = taken.entry(base.clone()).or_insert(0);
@@ -934,7 +910,7 @@ pub(crate) fn trig_batch(program: &Program, live: &[bool]) -> Vec<BatchLane> {
     // quadratic in the number of angles).
     let mut lane_of: BTreeMap<Id, usize> = BTreeMap::new();
     for (id, node) in program.nodes.iter().enumerate() {
-        if !live.get(id).copied().unwrap_or(false) {
+        if !live[id] {
             continue;
         }
         let (argument, is_sin) = match *node {
@@ -942,7 +918,7 @@ pub(crate) fn trig_batch(program: &Program, live: &[bool]) -> Vec<BatchLane> {
             Node::Cos(a) => (a, false),
             _ => continue,
         };
-        let Some(&Node::Input { input, index }) = program.nodes.get(argument) else {
+        let Node::Input { input, index } = program.nodes[argument] else {
             continue;
         };
         let lane = match lane_of.get(&argument) {
@@ -977,9 +953,7 @@ pub(crate) fn batched(batch: &[BatchLane], len: usize) -> Vec<bool> {
     let mut flags = vec![false; len];
     if batch.len() > 1 {
         for id in batch.iter().flat_map(|lane| [lane.sin, lane.cos]).flatten() {
-            if let Some(flag) = flags.get_mut(id) {
-                *flag = true;
-            }
+            flags[id] = true;
         }
     }
     flags
@@ -1178,7 +1152,7 @@ impl Body {
         names
             .iter()
             .enumerate()
-            .filter(|(i, _)| !self.used.get(*i).copied().unwrap_or(false))
+            .filter(|(i, _)| !self.used[*i])
             .map(|(_, arg)| quote!(let _ = #arg;))
             .collect()
     }
@@ -1335,9 +1309,7 @@ pub(crate) fn output_array(
     let mut entries: Vec<Option<&TokenStream>> = vec![None; output.len()];
     for (nonzero, value) in output.nonzeros.iter().zip(values) {
         let flat = nonzero.row + nonzero.col * output.rows;
-        if let Some(entry) = entries.get_mut(flat) {
-            *entry = Some(value);
-        }
+        entries[flat] = Some(value);
     }
     let entries = entries.into_iter().map(|entry| match entry {
         Some(value) => value.clone(),
@@ -1364,7 +1336,7 @@ pub(crate) fn function_doc(function: &Function, used: &[bool], ops: &[String]) -
     }
     for (index, input) in function.inputs.iter().enumerate() {
         // Without a record of what is read (`used` empty), every input counts as used.
-        input_doc(&mut lines, input, used.get(index).copied().unwrap_or(true));
+        input_doc(&mut lines, input, used.is_empty() || used[index]);
     }
     lines.push(String::new());
     lines.push("# Outputs".to_owned());

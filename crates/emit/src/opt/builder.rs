@@ -22,13 +22,12 @@ impl Builder {
         Builder::default()
     }
 
-    /// The node `id` (a `Const(NaN)` stand-in for an id that does not
-    /// exist, which a pass never asks for).
+    /// The node `id`, built already.
     pub(crate) fn node(&self, id: Id) -> Node {
-        self.nodes
+        *self
+            .nodes
             .get(id)
-            .copied()
-            .unwrap_or(Node::constant(f64::NAN))
+            .unwrap_or_else(|| panic!("builder: node {id} is not built yet"))
     }
 
     /// The constant value of node `id`, if it is a constant.
@@ -85,26 +84,23 @@ fn canonical(node: Node) -> Node {
 #[must_use]
 pub fn prune(program: Program) -> Program {
     let live = program.live();
-    let mut new_id = vec![usize::MAX; program.nodes.len()];
+    // The new id of each live node; a live node's operands are live.
+    let mut new_id: Vec<Option<Id>> = vec![None; program.nodes.len()];
+    let kept = |new_id: &[Option<Id>], id: Id| {
+        new_id[id].unwrap_or_else(|| panic!("prune: node {id} is used but not live"))
+    };
     let mut nodes = Vec::with_capacity(program.nodes.len());
     for (id, node) in program.nodes.iter().enumerate() {
-        if live.get(id).copied().unwrap_or(false) {
-            let node = node.map_operands(|a| new_id.get(a).copied().unwrap_or(usize::MAX));
-            if let Some(slot) = new_id.get_mut(id) {
-                *slot = nodes.len();
-            }
+        if live[id] {
+            let node = node.map_operands(|a| kept(&new_id, a));
+            new_id[id] = Some(nodes.len());
             nodes.push(node);
         }
     }
     let outputs = program
         .outputs
         .iter()
-        .map(|entries| {
-            entries
-                .iter()
-                .map(|&id| new_id.get(id).copied().unwrap_or(usize::MAX))
-                .collect()
-        })
+        .map(|entries| entries.iter().map(|&id| kept(&new_id, id)).collect())
         .collect();
     Program {
         nodes,
@@ -124,32 +120,18 @@ pub(crate) fn rebuild(
     mut rewrite: impl FnMut(&mut Builder, Id, Node, &[Id]) -> Id,
 ) -> Program {
     let mut builder = Builder::new();
+    // Operands are strictly earlier ([`Program::check`]): each is renumbered
+    // by the time a node reads it.
     let mut new_id: Vec<Id> = Vec::with_capacity(program.nodes.len());
-    // Stands for ids that do not exist (never, in a checked program).
-    let mut missing: Option<Id> = None;
-    let mut lookup = |builder: &mut Builder, new_id: &[Id], id: Id| match new_id.get(id) {
-        Some(&new) => new,
-        None => *missing.get_or_insert_with(|| builder.constant(f64::NAN)),
-    };
     for (old, node) in program.nodes.iter().enumerate() {
-        let mut operands = [0; 2];
-        for (slot, operand) in operands.iter_mut().zip(node.operands()) {
-            *slot = lookup(&mut builder, &new_id, operand);
-        }
-        let mut next = operands.into_iter();
-        let node = node.map_operands(|_| next.next().unwrap_or(0));
+        let node = node.map_operands(|a| new_id[a]);
         let id = rewrite(&mut builder, old, node, &new_id);
         new_id.push(id);
     }
     let outputs: Vec<Vec<Id>> = program
         .outputs
         .iter()
-        .map(|entries| {
-            entries
-                .iter()
-                .map(|&id| lookup(&mut builder, &new_id, id))
-                .collect()
-        })
+        .map(|entries| entries.iter().map(|&id| new_id[id]).collect())
         .collect();
     builder.finish(outputs, program.inputs.clone())
 }

@@ -26,14 +26,10 @@ pub fn reciprocals(program: &Program) -> Program {
     for (node, _) in program.nodes.iter().zip(&live).filter(|(_, live)| **live) {
         match *node {
             Node::Div(_, d) => {
-                if let Some(count) = divisions.get_mut(d) {
-                    *count += 1;
-                }
+                divisions[d] += 1;
             }
             Node::Recip(d) => {
-                if let Some(flag) = has_reciprocal.get_mut(d) {
-                    *flag = true;
-                }
+                has_reciprocal[d] = true;
             }
             _ => {}
         }
@@ -42,18 +38,17 @@ pub fn reciprocals(program: &Program) -> Program {
         let Node::Div(a, d) = node else {
             return simplify(b, node);
         };
-        let Some(Node::Div(_, old_d)) = program.nodes.get(old) else {
+        let Node::Div(_, old_d) = program.nodes[old] else {
             return simplify(b, node);
         };
-        let uses = divisions.get(*old_d).copied().unwrap_or(0)
-            + usize::from(has_reciprocal.get(*old_d).copied().unwrap_or(false));
+        let uses = divisions[old_d] + usize::from(has_reciprocal[old_d]);
         // A constant divisor is known: keep the division where its
         // reciprocal is not a normal number (the product could be far off).
-        let reciprocal_ok = match program.nodes.get(*old_d) {
-            Some(Node::Const(bits)) => (1.0 / f64::from_bits(*bits)).is_normal(),
+        let reciprocal_ok = match program.nodes[old_d] {
+            Node::Const(bits) => (1.0 / f64::from_bits(bits)).is_normal(),
             _ => true,
         };
-        if reciprocal_ok && (uses >= 2 || fixed.get(*old_d).copied().unwrap_or(false)) {
+        if reciprocal_ok && (uses >= 2 || fixed[old_d]) {
             let reciprocal = simplify(b, Node::Recip(d));
             simplify(b, Node::Mul(a, reciprocal))
         } else {

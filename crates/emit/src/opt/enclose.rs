@@ -130,9 +130,7 @@ pub fn enclose(program: &Program, inputs: &[&[f64]], budget: &Budget) -> Vec<Vec
                 .copied()
                 .unwrap_or(Enclosure::Exact(f64::NAN))
         };
-        let growth = Growth::of(node, &at, |id| {
-            growths.get(id).copied().unwrap_or(Growth::UNBOUNDED)
-        });
+        let growth = Growth::of(node, &at, |id| growths[id]);
         let enclosure = match *node {
             Node::Input { input, index } => Enclosure::Exact(
                 inputs

@@ -9,20 +9,16 @@ use super::program::{Id, Node, Program};
 /// Evaluates `program` at `inputs` (one slice per input) and returns, per
 /// output, the value of each structural non-zero.
 ///
-/// Never panics: a missing input or entry reads as NaN, and so does an
-/// operand that is not an earlier node (which [`Program::check`] rules out).
+/// A missing input or entry reads as NaN (the inputs are the caller's
+/// data). The program must pass [`Program::check`]: an operand or output
+/// that is not an earlier node panics.
 #[must_use]
 pub fn eval(program: &Program, inputs: &[&[f64]]) -> Vec<Vec<f64>> {
     let values = eval_nodes(program, inputs);
     program
         .outputs
         .iter()
-        .map(|entries| {
-            entries
-                .iter()
-                .map(|&id| values.get(id).copied().unwrap_or(f64::NAN))
-                .collect()
-        })
+        .map(|entries| entries.iter().map(|&id| values[id]).collect())
         .collect()
 }
 
@@ -37,7 +33,7 @@ pub fn eval_nodes(program: &Program, inputs: &[&[f64]]) -> Vec<f64> {
                 .and_then(|values| values.get(index))
                 .copied()
                 .unwrap_or(f64::NAN),
-            _ => apply(node, |id| values.get(id).copied().unwrap_or(f64::NAN)),
+            _ => apply(node, |id| values[id]),
         };
         values.push(value);
     }
@@ -163,12 +159,30 @@ mod tests {
     }
 
     #[test]
-    fn missing_inputs_and_forward_operands_read_as_nan() {
+    fn missing_inputs_read_as_nan() {
         let p = Program {
-            nodes: vec![Node::Input { input: 3, index: 0 }, Node::Neg(5)],
-            outputs: vec![vec![0, 1, 9]],
-            inputs: vec![],
+            nodes: vec![Node::Input { input: 1, index: 2 }, Node::Neg(0)],
+            outputs: vec![vec![0, 1]],
+            inputs: vec![InputKind::PerCall(1), InputKind::PerCall(3)],
         };
-        assert!(eval(&p, &[]).iter().flatten().all(|v| v.is_nan()));
+        assert!(eval(&p, &[&[1.0]]).iter().flatten().all(|v| v.is_nan()));
+        assert!(
+            eval(&p, &[&[1.0], &[1.0]])
+                .iter()
+                .flatten()
+                .all(|v| v.is_nan())
+        );
+    }
+
+    /// A program that fails [`Program::check`] stops the evaluator.
+    #[test]
+    #[should_panic(expected = "index out of bounds")]
+    fn a_forward_operand_panics() {
+        let p = Program {
+            nodes: vec![Node::Input { input: 0, index: 0 }, Node::Neg(5)],
+            outputs: vec![vec![1]],
+            inputs: vec![InputKind::PerCall(1)],
+        };
+        let _ = eval(&p, &[&[1.0]]);
     }
 }

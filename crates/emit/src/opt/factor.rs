@@ -57,9 +57,7 @@ impl Facts {
     fn of(program: &Program) -> Facts {
         let mut uses = program.use_counts();
         for &id in program.outputs.iter().flatten() {
-            if let Some(count) = uses.get_mut(id) {
-                *count += 1;
-            }
+            uses[id] += 1;
         }
         Facts {
             fixed: program.parameter_only(),
@@ -68,11 +66,11 @@ impl Facts {
     }
 
     fn single_use(&self, id: Id) -> bool {
-        self.uses.get(id) == Some(&1)
+        self.uses[id] == 1
     }
 
     fn is_fixed(&self, id: Id) -> bool {
-        self.fixed.get(id).copied().unwrap_or(false)
+        self.fixed[id]
     }
 }
 
@@ -85,8 +83,8 @@ fn sum(program: &Program, facts: &Facts, id: Id) -> Option<(Vec<Term>, Vec<Id>)>
     let mut stack = vec![(id, false, true)];
     while let Some((at, negative, top)) = stack.pop() {
         let inner = top || facts.single_use(at);
-        match program.nodes.get(at) {
-            Some(&Node::Add(a, b)) if inner && !facts.is_fixed(at) => {
+        match program.nodes[at] {
+            Node::Add(a, b) if inner && !facts.is_fixed(at) => {
                 // A sum of T terms has T - 1 additions: stop early on long ones.
                 if nodes.len() >= MAX_TERMS {
                     return None;
@@ -95,7 +93,7 @@ fn sum(program: &Program, facts: &Facts, id: Id) -> Option<(Vec<Term>, Vec<Id>)>
                 stack.push((b, negative, false));
                 stack.push((a, negative, false));
             }
-            Some(&Node::Sub(a, b)) if inner && !facts.is_fixed(at) => {
+            Node::Sub(a, b) if inner && !facts.is_fixed(at) => {
                 if nodes.len() >= MAX_TERMS {
                     return None;
                 }
@@ -132,16 +130,16 @@ fn term(program: &Program, facts: &Facts, id: Id, negative: bool) -> Term {
         let room = out.factors.len() + stack.len() < MAX_FACTORS;
         let per_call = !facts.is_fixed(at) && room;
         let inner = (top || facts.single_use(at)) && per_call;
-        match program.nodes.get(at) {
+        match program.nodes[at] {
             // A square of a per-call value counts as its two factors even
             // when other values read it too (the rotor speeds' `n * n` are
             // in the drag as well): `a*n^2 + b*n*v` is then `n*(a*n + b*v)`,
             // the Horner form, and the square stays for its other readers.
-            Some(&Node::Mul(a, b)) if inner || (per_call && a == b) => {
+            Node::Mul(a, b) if inner || (per_call && a == b) => {
                 stack.push((b, false));
                 stack.push((a, false));
             }
-            Some(&Node::Neg(a)) if inner => {
+            Node::Neg(a) if inner => {
                 out.negative = !out.negative;
                 stack.push((a, false));
             }
@@ -183,7 +181,7 @@ fn common_factor(facts: &Facts, shape: &[u64], terms: &[Term]) -> Option<(Id, us
     // By the expression each computes, not by node order: which factor is
     // taken out on a tie does not change when an edit elsewhere moves the
     // nodes.
-    candidates.sort_unstable_by_key(|&f| (shape.get(f).copied(), f));
+    candidates.sort_unstable_by_key(|&f| (shape[f], f));
     candidates.dedup();
     // The most terms; on a tie, the most terms that nothing else reads
     // (taking a factor out of a shared product keeps that product for its
@@ -211,7 +209,7 @@ fn common_factor(facts: &Facts, shape: &[u64], terms: &[Term]) -> Option<(Id, us
 fn product(b: &mut Builder, factors: impl IntoIterator<Item = Id>) -> Option<Id> {
     let mut factors: Vec<Option<Id>> = factors.into_iter().map(Some).collect();
     for k in 0..factors.len() {
-        let Some(f) = factors.get(k).copied().flatten() else {
+        let Some(f) = factors[k] else {
             continue;
         };
         let twin = factors
@@ -220,12 +218,8 @@ fn product(b: &mut Builder, factors: impl IntoIterator<Item = Id>) -> Option<Id>
             .position(|&other| other == Some(f));
         if let Some(offset) = twin {
             let square = simplify(b, Node::Mul(f, f));
-            if let Some(slot) = factors.get_mut(k) {
-                *slot = Some(square);
-            }
-            if let Some(slot) = factors.get_mut(k + 1 + offset) {
-                *slot = None;
-            }
+            factors[k] = Some(square);
+            factors[k + 1 + offset] = None;
         }
     }
     let mut value = None;
@@ -263,10 +257,10 @@ fn sweep(program: &Program) -> Program {
     let mut plans: Vec<Option<(Vec<Term>, Id)>> = vec![None; program.nodes.len()];
     let mut inside = vec![false; program.nodes.len()];
     for id in (0..program.nodes.len()).rev() {
-        let candidate = live.get(id).copied().unwrap_or(false)
-            && !inside.get(id).copied().unwrap_or(true)
+        let candidate = live[id]
+            && !inside[id]
             && !facts.is_fixed(id)
-            && matches!(program.nodes.get(id), Some(Node::Add(..) | Node::Sub(..)));
+            && matches!(program.nodes[id], Node::Add(..) | Node::Sub(..));
         if !candidate {
             continue;
         }
@@ -280,18 +274,14 @@ fn sweep(program: &Program) -> Program {
             continue;
         };
         for node in nodes {
-            if let Some(flag) = inside.get_mut(node) {
-                *flag = true;
-            }
+            inside[node] = true;
         }
-        if let Some(slot) = plans.get_mut(id) {
-            *slot = Some((terms, factor));
-        }
+        plans[id] = Some((terms, factor));
     }
     let rewritten = rebuild(program, |b, old, node, new_of| {
-        match plans.get(old).cloned().flatten() {
+        match plans[old].clone() {
             Some((terms, factor)) => {
-                let new = |id: Id| new_of.get(id).copied().unwrap_or(usize::MAX);
+                let new = |id: Id| new_of[id];
                 let one = b.constant(1.0);
                 let (mut with, mut without) = (Vec::new(), Vec::new());
                 // Where the shared product goes among the other terms: where
@@ -347,20 +337,14 @@ fn distribute_sweep(program: &Program) -> Program {
     let mut plans: Vec<Option<(Vec<Term>, Id)>> = vec![None; program.nodes.len()];
     let mut inside = vec![false; program.nodes.len()];
     for id in (0..program.nodes.len()).rev() {
-        let Some(&Node::Mul(a, b)) = program.nodes.get(id) else {
+        let Node::Mul(a, b) = program.nodes[id] else {
             continue;
         };
-        if !live.get(id).copied().unwrap_or(false)
-            || inside.get(id).copied().unwrap_or(true)
-            || facts.is_fixed(id)
-        {
+        if !live[id] || inside[id] || facts.is_fixed(id) {
             continue;
         }
         let (scale, summed) = if facts.is_fixed(a) { (a, b) } else { (b, a) };
-        let is_sum = matches!(
-            program.nodes.get(summed),
-            Some(Node::Add(..) | Node::Sub(..))
-        );
+        let is_sum = matches!(program.nodes[summed], Node::Add(..) | Node::Sub(..));
         if !facts.is_fixed(scale) || !is_sum || !facts.single_use(summed) {
             continue;
         }
@@ -377,19 +361,15 @@ fn distribute_sweep(program: &Program) -> Program {
             continue;
         }
         for node in nodes.into_iter().chain([summed]) {
-            if let Some(flag) = inside.get_mut(node) {
-                *flag = true;
-            }
+            inside[node] = true;
         }
-        if let Some(slot) = plans.get_mut(id) {
-            *slot = Some((terms, scale));
-        }
+        plans[id] = Some((terms, scale));
     }
     drop_costly_plans(&facts, &mut plans);
     let rewritten = rebuild(program, |b, old, node, new_of| {
-        match plans.get(old).cloned().flatten() {
+        match plans[old].clone() {
             Some((terms, scale)) => {
-                let new = |id: Id| new_of.get(id).copied().unwrap_or(usize::MAX);
+                let new = |id: Id| new_of[id];
                 let mut values = Vec::with_capacity(terms.len());
                 for t in &terms {
                     // The scale joins a per-model factor of the term, in
@@ -443,8 +423,8 @@ fn scaled(
         return None;
     }
     let below = depth - 1;
-    match program.nodes.get(at) {
-        Some(&Node::Mul(x, y)) => {
+    match program.nodes[at] {
+        Node::Mul(x, y) => {
             if let Some(x) = scaled(program, facts, x, false, below, scale, new, b) {
                 Some(simplify(b, Node::Mul(x, new(y))))
             } else {
@@ -452,7 +432,7 @@ fn scaled(
                 Some(simplify(b, Node::Mul(new(x), y)))
             }
         }
-        Some(&Node::Neg(x)) => {
+        Node::Neg(x) => {
             let x = scaled(program, facts, x, false, below, scale, new, b)?;
             Some(simplify(b, Node::Neg(x)))
         }
@@ -478,8 +458,9 @@ fn drop_costly_plans(facts: &Facts, plans: &mut [Option<(Vec<Term>, Id)>]) {
         for slot in plans.iter_mut() {
             let costly = slot.as_ref().is_some_and(|(terms, scale)| {
                 terms.iter().filter(|t| t.shared).any(|t| {
+                    // Absent: no kept plan reads it.
                     let within = readers.get(&(t.top, *scale)).copied().unwrap_or(0);
-                    facts.uses.get(t.top).copied().unwrap_or(0) > within
+                    facts.uses[t.top] > within
                 })
             });
             if costly {

@@ -12,10 +12,9 @@ use super::program::{Id, InputKind, Node, Program};
 /// `parameter_inputs[i]` is `true`, per call otherwise (also when the slice
 /// is shorter).
 ///
-/// The function is assumed valid (operands earlier, arities right, as
-/// the parser checks); an operand that is not an earlier value reads
-/// as a NaN constant rather than panicking, so the result always passes
-/// [`Program::check`] when the inputs exist.
+/// The function is valid ([`crate::parse`] is the only way to get one:
+/// operands earlier, arities right, a `constpow`'s exponent a constant), so
+/// the result passes [`Program::check`].
 #[must_use]
 pub fn from_function(function: &Function, parameter_inputs: &[bool]) -> Program {
     let inputs = function
@@ -33,7 +32,6 @@ pub fn from_function(function: &Function, parameter_inputs: &[bool]) -> Program 
     let mut lowering = Lowering {
         nodes: Vec::with_capacity(function.instructions.len()),
         ids: Vec::with_capacity(function.instructions.len()),
-        nan: None,
     };
     for instruction in &function.instructions {
         let id = lowering.instruction(function, instruction);
@@ -50,19 +48,19 @@ pub fn from_function(function: &Function, parameter_inputs: &[bool]) -> Program 
                 .collect()
         })
         .collect();
-    Program {
+    let program = Program {
         nodes: lowering.nodes,
         outputs,
         inputs,
-    }
+    };
+    debug_assert_eq!(program.check(), Ok(()), "from_function: {}", function.name);
+    program
 }
 
 struct Lowering {
     nodes: Vec<Node>,
     /// The node of each IR value so far.
     ids: Vec<Id>,
-    /// The NaN constant standing for operands that do not exist.
-    nan: Option<Id>,
 }
 
 impl Lowering {
@@ -71,19 +69,12 @@ impl Lowering {
         self.nodes.len() - 1
     }
 
-    /// The node of IR value `value`.
-    fn value(&mut self, value: usize) -> Id {
-        match self.ids.get(value) {
-            Some(&id) => id,
-            None => match self.nan {
-                Some(id) => id,
-                None => {
-                    let id = self.push(Node::constant(f64::NAN));
-                    self.nan = Some(id);
-                    id
-                }
-            },
-        }
+    /// The node of IR value `value`, an earlier one.
+    fn value(&self, value: usize) -> Id {
+        *self
+            .ids
+            .get(value)
+            .unwrap_or_else(|| panic!("from_function: value {value} is used before it is defined"))
     }
 
     fn instruction(&mut self, function: &Function, instruction: &Instruction) -> Id {
@@ -97,14 +88,18 @@ impl Lowering {
             Instruction::Const { bits, .. } => return self.push(Node::Const(*bits)),
             Instruction::Apply { op, args } => (*op, args),
         };
-        let first = args.first().copied().unwrap_or(usize::MAX);
-        let second = args.get(1).copied().unwrap_or(usize::MAX);
-        let a = self.value(first);
+        let operand = |k: usize| {
+            *args
+                .get(k)
+                .unwrap_or_else(|| panic!("from_function: `{}` has no operand {k}", op.name()))
+        };
+        let a = self.value(operand(0));
+        let second = || operand(1);
         let node = match op {
-            Op::Add => Node::Add(a, self.value(second)),
-            Op::Sub => Node::Sub(a, self.value(second)),
-            Op::Mul => Node::Mul(a, self.value(second)),
-            Op::Div => Node::Div(a, self.value(second)),
+            Op::Add => Node::Add(a, self.value(second())),
+            Op::Sub => Node::Sub(a, self.value(second())),
+            Op::Mul => Node::Mul(a, self.value(second())),
+            Op::Div => Node::Div(a, self.value(second())),
             Op::Neg => Node::Neg(a),
             Op::Sq => Node::Mul(a, a),
             Op::Twice => {
@@ -116,22 +111,21 @@ impl Lowering {
             Op::Sin => Node::Sin(a),
             Op::Cos => Node::Cos(a),
             Op::Constpow => {
-                let exponent = match function.instructions.get(second) {
-                    Some(Instruction::Const { bits, .. }) => Some(f64::from_bits(*bits)),
-                    _ => None,
+                let Instruction::Const { bits, .. } = function.instructions[second()] else {
+                    panic!("from_function: the exponent of a `constpow` is not a constant");
                 };
-                match exponent {
-                    Some(2.0) => Node::Mul(a, a),
-                    Some(3.0) => {
+                match f64::from_bits(bits) {
+                    2.0 => Node::Mul(a, a),
+                    3.0 => {
                         let square = self.push(Node::Mul(a, a));
                         Node::Mul(square, a)
                     }
-                    Some(4.0) => {
+                    4.0 => {
                         let square = self.push(Node::Mul(a, a));
                         Node::Mul(square, square)
                     }
-                    Some(-1.0) => Node::Recip(a),
-                    _ => Node::Call2(Op::Pow, a, self.value(second)),
+                    -1.0 => Node::Recip(a),
+                    _ => Node::Call2(Op::Pow, a, self.value(second())),
                 }
             }
             Op::Sqrt
@@ -148,7 +142,7 @@ impl Lowering {
             | Op::Floor
             | Op::Ceil => Node::Call1(op, a),
             Op::Pow | Op::Atan2 | Op::Fmin | Op::Fmax | Op::Copysign | Op::Hypot => {
-                Node::Call2(op, a, self.value(second))
+                Node::Call2(op, a, self.value(second()))
             }
         };
         self.push(node)

@@ -50,7 +50,8 @@ impl Split {
         let parameters: Vec<&[f64]> = self
             .parameter_inputs
             .iter()
-            .map(|&i| inputs.get(i).copied().unwrap_or(&[]))
+            // A missing input reads as NaN, as in [`eval`].
+            .map(|&i| inputs.get(i).copied().unwrap_or_default())
             .collect();
         let prepared = self.prepare_values(&parameters);
         let mut all: Vec<&[f64]> = inputs.to_vec();
@@ -75,27 +76,21 @@ impl Split {
 pub fn split(program: &Program) -> Split {
     let live = program.live();
     let fixed = program.parameter_only();
-    let is = |flags: &[bool], id: Id| flags.get(id).copied().unwrap_or(false);
-
     // Prepared: fixed, not a constant, read by a per-call value or an output.
     let mut prepared = vec![false; program.nodes.len()];
     for (id, node) in program.nodes.iter().enumerate() {
-        if is(&live, id) && !is(&fixed, id) {
+        if live[id] && !fixed[id] {
             for operand in node.operands() {
-                if let Some(flag) = prepared.get_mut(operand) {
-                    *flag = true;
-                }
+                prepared[operand] = true;
             }
         }
     }
     for &id in program.outputs.iter().flatten() {
-        if let Some(flag) = prepared.get_mut(id) {
-            *flag = true;
-        }
+        prepared[id] = true;
     }
     for (id, flag) in prepared.iter_mut().enumerate() {
-        let constant = matches!(program.nodes.get(id), Some(Node::Const(_)));
-        *flag = *flag && is(&fixed, id) && !constant;
+        let constant = matches!(program.nodes[id], Node::Const(_));
+        *flag = *flag && fixed[id] && !constant;
     }
 
     let parameter_inputs: Vec<usize> = program
@@ -111,7 +106,7 @@ pub fn split(program: &Program) -> Split {
     let mut in_prepare: Vec<Option<Id>> = vec![None; program.nodes.len()];
     let mut prepared_ids = Vec::new();
     for (id, node) in program.nodes.iter().enumerate() {
-        if !(is(&live, id) && is(&fixed, id)) {
+        if !(live[id] && fixed[id]) {
             continue;
         }
         let node = match *node {
@@ -119,23 +114,28 @@ pub fn split(program: &Program) -> Split {
                 input: parameter_inputs
                     .iter()
                     .position(|&p| p == input)
-                    .unwrap_or(usize::MAX),
+                    .unwrap_or_else(|| {
+                        panic!("split: input {input} of fixed node {id} is per call")
+                    }),
                 index,
             },
-            _ => node.map_operands(|a| in_prepare.get(a).copied().flatten().unwrap_or(usize::MAX)),
+            // A fixed node's operands are fixed, and earlier.
+            _ => node.map_operands(|a| {
+                in_prepare[a].unwrap_or_else(|| {
+                    panic!("split: operand {a} of fixed node {id} is not prepared")
+                })
+            }),
         };
         let new = prepare.intern(node);
-        if let Some(slot) = in_prepare.get_mut(id) {
-            *slot = Some(new);
-        }
-        if is(&prepared, id) {
+        in_prepare[id] = Some(new);
+        if prepared[id] {
             prepared_ids.push(new);
         }
     }
     let prepared_len = prepared_ids.len();
     let prepare_inputs: Vec<InputKind> = parameter_inputs
         .iter()
-        .filter_map(|&i| program.inputs.get(i).copied())
+        .map(|&i| program.inputs[i])
         .collect();
     let prepare = prepare.finish(vec![prepared_ids], prepare_inputs);
 
@@ -143,13 +143,17 @@ pub fn split(program: &Program) -> Split {
     // values read from the new last input.
     let prepared_input = program.inputs.len();
     let mut per_call = Builder::new();
-    let mut in_per_call: Vec<Id> = vec![usize::MAX; program.nodes.len()];
+    // The per-call node of each live node the per-call part needs.
+    let mut in_per_call: Vec<Option<Id>> = vec![None; program.nodes.len()];
+    let per_call_of = |in_per_call: &[Option<Id>], id: Id| {
+        in_per_call[id].unwrap_or_else(|| panic!("split: node {id} is not in the per-call part"))
+    };
     let mut next_prepared = 0;
     for (id, node) in program.nodes.iter().enumerate() {
-        if !is(&live, id) {
+        if !live[id] {
             continue;
         }
-        let new = if is(&prepared, id) {
+        let new = if prepared[id] {
             next_prepared += 1;
             per_call.intern(Node::Input {
                 input: prepared_input,
@@ -157,16 +161,13 @@ pub fn split(program: &Program) -> Split {
             })
         } else if let Node::Const(bits) = *node {
             per_call.intern(Node::Const(bits))
-        } else if is(&fixed, id) {
+        } else if fixed[id] {
             // Needed only by the prepare part.
             continue;
         } else {
-            per_call
-                .intern(node.map_operands(|a| in_per_call.get(a).copied().unwrap_or(usize::MAX)))
+            per_call.intern(node.map_operands(|a| per_call_of(&in_per_call, a)))
         };
-        if let Some(slot) = in_per_call.get_mut(id) {
-            *slot = new;
-        }
+        in_per_call[id] = Some(new);
     }
     let outputs = program
         .outputs
@@ -174,7 +175,7 @@ pub fn split(program: &Program) -> Split {
         .map(|entries| {
             entries
                 .iter()
-                .map(|&id| in_per_call.get(id).copied().unwrap_or(usize::MAX))
+                .map(|&id| per_call_of(&in_per_call, id))
                 .collect()
         })
         .collect();

@@ -15,24 +15,21 @@ use super::program::{Id, Node, Program};
 #[must_use]
 pub fn negations_into_factors(program: &Program) -> Program {
     let fixed = program.parameter_only();
-    let is_fixed = |id: Id| fixed.get(id).copied().unwrap_or(false);
+    let is_fixed = |id: Id| fixed[id];
     let uses = program.use_counts();
     let mut read_by_output = vec![false; program.nodes.len()];
     for &id in program.outputs.iter().flatten() {
-        if let Some(flag) = read_by_output.get_mut(id) {
-            *flag = true;
-        }
+        read_by_output[id] = true;
     }
     // Which factor of a negated product to negate, per negation.
     let factor = |old: Id| -> Option<(Id, Id)> {
-        let Some(&Node::Neg(product)) = program.nodes.get(old) else {
+        let Node::Neg(product) = program.nodes[old] else {
             return None;
         };
-        let Some(&Node::Mul(a, c)) = program.nodes.get(product) else {
+        let Node::Mul(a, c) = program.nodes[product] else {
             return None;
         };
-        let single_use =
-            uses.get(product) == Some(&1) && !read_by_output.get(product).copied().unwrap_or(true);
+        let single_use = uses[product] == 1 && !read_by_output[product];
         if !single_use || is_fixed(product) {
             return None;
         }
@@ -46,14 +43,9 @@ pub fn negations_into_factors(program: &Program) -> Program {
     };
     let rewritten = rebuild(program, |b, old, node, new_of| match factor(old) {
         Some((negated, other)) => {
-            let new = |id: Id| new_of.get(id).copied();
-            match (new(negated), new(other)) {
-                (Some(negated), Some(other)) => {
-                    let minus = simplify(b, Node::Neg(negated));
-                    simplify(b, Node::Mul(minus, other))
-                }
-                _ => simplify(b, node),
-            }
+            // Both are operands of the product below `old`: built already.
+            let minus = simplify(b, Node::Neg(new_of[negated]));
+            simplify(b, Node::Mul(minus, new_of[other]))
         }
         None => simplify(b, node),
     });

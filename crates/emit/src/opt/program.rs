@@ -311,20 +311,13 @@ impl Program {
     pub fn live(&self) -> Vec<bool> {
         let mut live = vec![false; self.nodes.len()];
         for &id in self.outputs.iter().flatten() {
-            if let Some(flag) = live.get_mut(id) {
-                *flag = true;
-            }
+            live[id] = true;
         }
         // Operands come strictly earlier, so one backward sweep suffices.
-        for id in (0..self.nodes.len()).rev() {
-            if !live.get(id).copied().unwrap_or(false) {
-                continue;
-            }
-            if let Some(node) = self.nodes.get(id) {
+        for (id, node) in self.nodes.iter().enumerate().rev() {
+            if live[id] {
                 for operand in node.operands() {
-                    if let Some(flag) = live.get_mut(operand) {
-                        *flag = true;
-                    }
+                    live[operand] = true;
                 }
             }
         }
@@ -338,15 +331,9 @@ impl Program {
         let mut fixed: Vec<bool> = Vec::with_capacity(self.nodes.len());
         for node in &self.nodes {
             let value = match *node {
-                Node::Input { input, .. } => self
-                    .inputs
-                    .get(input)
-                    .is_some_and(|kind| kind.is_parameter()),
+                Node::Input { input, .. } => self.inputs[input].is_parameter(),
                 Node::Const(_) => true,
-                _ => node
-                    .operands()
-                    .into_iter()
-                    .all(|operand| fixed.get(operand).copied().unwrap_or(false)),
+                _ => node.operands().into_iter().all(|operand| fixed[operand]),
             };
             fixed.push(value);
         }
@@ -361,9 +348,7 @@ impl Program {
         let mut uses = vec![0; self.nodes.len()];
         for (node, _) in self.nodes.iter().zip(&live).filter(|(_, live)| **live) {
             for operand in node.operands() {
-                if let Some(count) = uses.get_mut(operand) {
-                    *count += 1;
-                }
+                uses[operand] += 1;
             }
         }
         uses

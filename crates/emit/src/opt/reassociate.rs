@@ -47,8 +47,8 @@ fn per_call_leaves(program: &Program) -> Vec<u8> {
     let fixed = program.parameter_only();
     let mut counts: Vec<u8> = Vec::with_capacity(program.nodes.len());
     for (id, node) in program.nodes.iter().enumerate() {
-        let of = |id: Id| counts.get(id).copied().unwrap_or(2);
-        let count = if fixed.get(id).copied().unwrap_or(false) {
+        let of = |id: Id| counts[id];
+        let count = if fixed[id] {
             0
         } else {
             match *node {
@@ -65,10 +65,8 @@ fn per_call_leaves(program: &Program) -> Vec<u8> {
 /// The leaves of the scaled value `id`, if it is one and rewriting it saves
 /// work or gives it its canonical form.
 fn scaled(program: &Program, leaves: &[u8], shape: &[u64], id: Id) -> Option<Scaled> {
-    let is_scaled_product = |id: Id| {
-        leaves.get(id) == Some(&1)
-            && matches!(program.nodes.get(id), Some(Node::Mul(..) | Node::Neg(_)))
-    };
+    let is_scaled_product =
+        |id: Id| leaves[id] == 1 && matches!(program.nodes[id], Node::Mul(..) | Node::Neg(_));
     if !is_scaled_product(id) {
         return None;
     }
@@ -81,17 +79,13 @@ fn scaled(program: &Program, leaves: &[u8], shape: &[u64], id: Id) -> Option<Sca
     };
     let mut at = id;
     while is_scaled_product(at) && out.fixed.len() < MAX_FACTORS {
-        match program.nodes.get(at) {
-            Some(&Node::Mul(a, b)) => {
-                let (factor, rest) = if leaves.get(a) == Some(&0) {
-                    (a, b)
-                } else {
-                    (b, a)
-                };
+        match program.nodes[at] {
+            Node::Mul(a, b) => {
+                let (factor, rest) = if leaves[a] == 0 { (a, b) } else { (b, a) };
                 out.fixed.push(factor);
                 at = rest;
             }
-            Some(&Node::Neg(a)) => {
+            Node::Neg(a) => {
                 out.negative = !out.negative;
                 at = a;
             }
@@ -99,8 +93,7 @@ fn scaled(program: &Program, leaves: &[u8], shape: &[u64], id: Id) -> Option<Sca
         }
     }
     out.varying = at;
-    out.fixed
-        .sort_by_key(|&factor| (shape.get(factor).copied(), factor));
+    out.fixed.sort_by_key(|&factor| (shape[factor], factor));
     // `x * p` as it is; `x * p1 * p2`, `-(x * p)`: one multiplication, and
     // the canonical order.
     let rewrite = out.fixed.len() >= 2 || (out.negative && !out.fixed.is_empty());
@@ -114,7 +107,7 @@ fn scaled(program: &Program, leaves: &[u8], shape: &[u64], id: Id) -> Option<Sca
 pub(crate) fn shapes(program: &Program) -> Vec<u64> {
     let mut shapes: Vec<u64> = Vec::with_capacity(program.nodes.len());
     for node in &program.nodes {
-        let of = |id: Id| shapes.get(id).copied().unwrap_or(0);
+        let of = |id: Id| shapes[id];
         let (tag, parts): (u64, Vec<u64>) = match *node {
             Node::Input { input, index } => (1, vec![input as u64, index as u64]),
             Node::Const(bits) => (2, vec![bits]),
@@ -158,7 +151,7 @@ pub fn reassociate_products(program: &Program) -> Program {
     let rewritten = rebuild(program, |b, old, node, new_of| {
         match scaled(program, &leaves, &shape, old) {
             Some(plan) => {
-                let new = |id: Id| new_of.get(id).copied().unwrap_or(usize::MAX);
+                let new = |id: Id| new_of[id];
                 let mut factor: Option<Id> = None;
                 for &f in &plan.fixed {
                     let f = new(f);

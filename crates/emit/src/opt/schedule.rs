@@ -51,19 +51,15 @@ fn depth_first(program: &Program, sweeps: &[bool]) -> Program {
         let below: usize = node
             .operands()
             .into_iter()
-            .map(|operand| size.get(operand).copied().unwrap_or(0))
+            .map(|operand| size[operand])
             .fold(0, usize::saturating_add);
-        if let Some(slot) = size.get_mut(id) {
-            *slot = slot.saturating_add(below);
-        }
+        size[id] = size[id].saturating_add(below);
     }
     // The partner of each sine or cosine: the other one of the same argument.
     let mut partner: Vec<Option<Id>> = vec![None; n];
     for pair in sin_cos_pairs(program) {
         for (one, other) in [(pair.sin, pair.cos), (pair.cos, pair.sin)] {
-            if let Some(slot) = partner.get_mut(one) {
-                *slot = Some(other);
-            }
+            partner[one] = Some(other);
         }
     }
 
@@ -82,10 +78,8 @@ fn depth_first(program: &Program, sweeps: &[bool]) -> Program {
             || node
                 .operands()
                 .into_iter()
-                .any(|operand| after_trig.get(operand).copied().unwrap_or(false));
-        if let Some(slot) = after_trig.get_mut(id) {
-            *slot = waits;
-        }
+                .any(|operand| after_trig[operand]);
+        after_trig[id] = waits;
     }
     // Iterative post-order (a deep chain must not overflow the stack):
     // first every value that needs no sine or cosine, then the rest.
@@ -98,48 +92,49 @@ fn depth_first(program: &Program, sweeps: &[bool]) -> Program {
         for &root in program.outputs.iter().flatten() {
             stack.push((root, false));
             while let Some((id, expanded)) = stack.pop() {
-                if new_id.get(id).copied().flatten().is_some() {
+                if new_id[id].is_some() {
                     continue;
                 }
-                let Some(node) = program.nodes.get(id) else {
-                    continue;
-                };
+                let node = &program.nodes[id];
                 if expanded {
-                    if !trig_pass && after_trig.get(id).copied().unwrap_or(false) {
+                    if !trig_pass && after_trig[id] {
                         continue;
                     }
                     new_id[id] = Some(order.len());
                     order.push(id);
-                    if let Some(other) = partner.get(id).copied().flatten() {
+                    if let Some(other) = partner[id] {
                         // The partner reads the same (already placed) argument.
-                        if new_id.get(other).copied().flatten().is_none() {
+                        if new_id[other].is_none() {
                             new_id[other] = Some(order.len());
                             order.push(other);
                         }
                     }
                     continue;
                 }
-                if seen.get(id).copied().unwrap_or(true) {
+                if seen[id] {
                     continue;
                 }
                 seen[id] = true;
                 stack.push((id, true));
                 let mut operands: Vec<Id> = node.operands().into_iter().collect();
                 // Larger subtree first: pushed last, so popped first.
-                operands.sort_by_key(|&operand| size.get(operand).copied().unwrap_or(0));
+                operands.sort_by_key(|&operand| size[operand]);
                 for operand in operands {
-                    if new_id.get(operand).copied().flatten().is_none() {
+                    if new_id[operand].is_none() {
                         stack.push((operand, false));
                     }
                 }
             }
         }
     }
-    let remap = |id: Id| new_id.get(id).copied().flatten().unwrap_or(id);
+    // The last sweep places everything the outputs need.
+    let remap = |id: Id| {
+        new_id[id].unwrap_or_else(|| panic!("schedule: node {id} is needed but not placed"))
+    };
     Program {
         nodes: order
             .iter()
-            .filter_map(|&id| program.nodes.get(id).map(|node| node.map_operands(remap)))
+            .map(|&id| program.nodes[id].map_operands(remap))
             .collect(),
         outputs: program
             .outputs

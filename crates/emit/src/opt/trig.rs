@@ -60,12 +60,12 @@ pub fn sin_cos_pairs(program: &Program) -> Vec<SinCosPair> {
     let mut sin: Vec<Option<Id>> = vec![None; program.nodes.len()];
     let mut cos: Vec<Option<Id>> = vec![None; program.nodes.len()];
     for (id, node) in program.nodes.iter().enumerate() {
-        if !live.get(id).copied().unwrap_or(false) {
+        if !live[id] {
             continue;
         }
         let slot = match *node {
-            Node::Sin(a) => sin.get_mut(a),
-            Node::Cos(a) => cos.get_mut(a),
+            Node::Sin(a) => Some(&mut sin[a]),
+            Node::Cos(a) => Some(&mut cos[a]),
             _ => None,
         };
         if let Some(slot) = slot {

@@ -55,8 +55,6 @@ pub(super) struct Terms<'a> {
     /// version of the model.
     hashes: Vec<u64>,
     values: Vec<TermId>,
-    /// The NaN constant standing for a value that does not exist.
-    nan: TermId,
 }
 
 /// One printed entry: its expression and the definitions of its local
@@ -75,32 +73,26 @@ impl<'a> Terms<'a> {
             ops: Vec::with_capacity(function.instructions.len()),
             hashes: Vec::with_capacity(function.instructions.len()),
             values: Vec::with_capacity(function.instructions.len()),
-            nan: 0,
         };
         let mut index: HashMap<Term, TermId> = HashMap::new();
-        let nan = Term::Const(f64::NAN.to_bits());
         for instruction in &function.instructions {
-            // Validation guarantees earlier operands and the op's arity; an
-            // operand that is not there reads as NaN rather than panicking.
-            let operand = |id: &usize| terms.values.get(*id).copied();
+            // Validation guarantees earlier operands and the op's arity.
+            let operand = |id: &usize| terms.values[*id];
             let term = match instruction {
-                Instruction::Input { input, index } => Some(Term::Input {
+                Instruction::Input { input, index } => Term::Input {
                     input: *input,
                     index: *index,
-                }),
-                Instruction::Const { bits } => Some(Term::Const(*bits)),
+                },
+                Instruction::Const { bits } => Term::Const(*bits),
                 Instruction::Apply { op, args } => match args.as_slice() {
-                    [a] => operand(a).map(|a| Term::Unary(*op, a)),
-                    [a, b] => operand(a)
-                        .zip(operand(b))
-                        .map(|(a, b)| Term::Binary(*op, a, b)),
-                    _ => None,
+                    [a] => Term::Unary(*op, operand(a)),
+                    [a, b] => Term::Binary(*op, operand(a), operand(b)),
+                    _ => panic!("symbolic: `{}` with {} operands", op.name(), args.len()),
                 },
             };
-            let id = terms.intern(&mut index, term.unwrap_or(nan));
+            let id = terms.intern(&mut index, term);
             terms.values.push(id);
         }
-        terms.nan = terms.intern(&mut index, nan);
         terms
     }
 
@@ -108,12 +100,7 @@ impl<'a> Terms<'a> {
         if let Some(&id) = index.get(&term) {
             return id;
         }
-        let operand = |id: TermId| {
-            (
-                self.ops.get(id).copied().unwrap_or(0),
-                self.hashes.get(id).copied().unwrap_or(0),
-            )
-        };
+        let operand = |id: TermId| (self.ops[id], self.hashes[id]);
         let (ops, hash) = match term {
             Term::Input { input, index } => {
                 let label = self.label(input, index);
@@ -142,17 +129,13 @@ impl<'a> Terms<'a> {
         id
     }
 
-    /// The term of SSA value `id` (the NaN stand-in if there is no such
-    /// value, which validation rules out).
+    /// The term of SSA value `id`.
     pub(super) fn value(&self, id: usize) -> TermId {
-        self.values.get(id).copied().unwrap_or(self.nan)
+        self.values[id]
     }
 
     pub(super) fn term(&self, id: TermId) -> Term {
-        self.terms
-            .get(id)
-            .copied()
-            .unwrap_or(Term::Const(f64::NAN.to_bits()))
+        self.terms[id]
     }
 
     /// The label of an input entry, as the view writes it.
@@ -205,9 +188,7 @@ impl<'a> Terms<'a> {
             }
         }
         uses.into_iter()
-            .filter(|&(id, count)| {
-                count >= 2 && self.ops.get(id).copied().unwrap_or(0) >= MIN_NAMED_OPS
-            })
+            .filter(|&(id, count)| count >= 2 && self.ops[id] >= MIN_NAMED_OPS)
             .map(|(id, _)| id)
             .collect()
     }
@@ -219,7 +200,7 @@ impl<'a> Terms<'a> {
     fn names(&self, order: &[TermId], prefix: &str) -> HashMap<TermId, String> {
         let digits: Vec<String> = order
             .iter()
-            .map(|&id| format!("{:016x}", self.hashes.get(id).copied().unwrap_or(0)))
+            .map(|&id| format!("{:016x}", self.hashes[id]))
             .collect();
         // The fewest digits (at least NAME_DIGITS) that tell each hash from
         // every other of the entry: the longest common prefix with another
