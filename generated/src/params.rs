@@ -124,17 +124,15 @@ impl QuadrotorParams {
         crate::math::sqrt(self.m * self.g / (4.0 * self.thrust_constant()))
     }
 
-    /// The rigid-body part of this airframe: mass, gravity and inertia.
+    /// The rigid-body part of this airframe: mass, gravity and inertia, the
+    /// first entries of the quadrotor's parameter array (the derivation
+    /// declares `rigid_body`'s parameters as that prefix, docs/model.md
+    /// "Parameters").
     #[must_use]
-    pub const fn rigid_body(&self) -> RigidBodyParams {
-        RigidBodyParams {
-            m: self.m,
-            g: self.g,
-            jx: self.jx,
-            jy: self.jy,
-            jz: self.jz,
-            jxz: self.jxz,
-        }
+    pub fn rigid_body(&self) -> RigidBodyParams {
+        const { assert!(RigidBodyParams::LEN <= QuadrotorParams::LEN) };
+        let all = self.to_array();
+        RigidBodyParams::from_array(&core::array::from_fn(|i| all[i]))
     }
 
     /// Static thrust constant `k = rho D^4 CT0` (N per (rev/s)^2): `T = k n^2` without inflow.
@@ -155,6 +153,15 @@ impl QuadrotorParams {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn the_rigid_body_part_is_the_same_parameters_by_name() {
+        let p = QuadrotorParams::from_array(&core::array::from_fn(|i| 1.0 + i as f64));
+        let body = p.rigid_body();
+        for name in RigidBodyParams::NAMES {
+            assert_eq!(body.get(name), p.get(name), "{name}");
+        }
+    }
 
     #[test]
     fn inertia_check_survives_overflowing_products() {
