@@ -54,9 +54,8 @@ pub fn evaluate(function: &Function, inputs: &[&[f64]]) -> Result<Vec<Vec<f64>>,
         .map(|(output, values)| {
             let mut dense = vec![0.0; output.len()];
             for (nonzero, value) in output.nonzeros.iter().zip(values) {
-                if let Some(entry) = dense.get_mut(nonzero.row + nonzero.col * output.rows) {
-                    *entry = value;
-                }
+                // Inside the shape: the parser checked it.
+                dense[nonzero.row + nonzero.col * output.rows] = value;
             }
             dense
         })

@@ -144,9 +144,7 @@ fn ir_liveness(function: &Function) -> Vec<bool> {
     let mut live = vec![false; function.instructions.len()];
     for output in &function.outputs {
         for nonzero in &output.nonzeros {
-            if let Some(flag) = live.get_mut(nonzero.value) {
-                *flag = true;
-            }
+            live[nonzero.value] = true;
         }
     }
     // Operands come strictly earlier, so one backward sweep suffices.

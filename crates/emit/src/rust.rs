@@ -974,9 +974,7 @@ impl Pairs {
         let mut of = vec![None; program.nodes.len()];
         for (k, pair) in pairs.iter().enumerate() {
             for id in [pair.sin, pair.cos] {
-                if let Some(slot) = of.get_mut(id) {
-                    slot.get_or_insert(k);
-                }
+                of[id].get_or_insert(k);
             }
         }
         Self { pairs, of }
