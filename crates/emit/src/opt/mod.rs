@@ -84,6 +84,8 @@ mod negations;
 mod program;
 mod reassociate;
 mod schedule;
+#[cfg(test)]
+mod sexpr;
 mod trig;
 
 #[cfg(test)]
