@@ -45,7 +45,7 @@ pub fn evaluate(function: &Function, inputs: &[&[f64]]) -> Result<Vec<Vec<f64>>,
         }
     }
     // The unoptimized program: exactly the arithmetic the printer starts from.
-    let program = opt::from_function(function, &[]);
+    let program = opt::from_function(function);
     let values = opt::eval(&program, inputs);
     Ok(function
         .outputs

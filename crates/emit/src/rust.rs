@@ -9,7 +9,7 @@ use quote::{format_ident, quote};
 
 use crate::error::{EmitError, ErrorKind, Location};
 use crate::hash;
-use crate::ir::{Function, Input, Output, VectorKind};
+use crate::ir::{Function, Input, Output};
 use crate::lanes;
 use crate::literal;
 use crate::names::{LITERAL_TEST_MODULE, OUT, PREPARED, entry_name, is_snake_case};
@@ -123,12 +123,7 @@ impl<'a> Emitter<'a> {
         )?;
         let mut names = self.parameters(function)?;
         names.push(format_ident!("{}", PREPARED));
-        let is_parameter: Vec<bool> = function
-            .inputs
-            .iter()
-            .map(|input| input.vector.kind == VectorKind::Parameter)
-            .collect();
-        let program = opt::from_function(function, &is_parameter);
+        let program = opt::from_function(function);
         let derived = total_ops_line(function);
         let mut entries = input_entries(function);
         entries.push(Vec::new());

@@ -83,12 +83,7 @@ pub(crate) fn function_view(ir: &Ir, function: &Function) -> String {
 /// cost (the Rust printer runs the same `opt::optimize`).
 fn push_counts(text: &mut String, function: &Function) {
     let _ = writeln!(text, "ops as derived: {}", ir_counts(&function.op_counts));
-    let parameters: Vec<bool> = function
-        .inputs
-        .iter()
-        .map(|input| input.vector.kind == VectorKind::Parameter)
-        .collect();
-    let program = opt::from_function(function, &parameters);
+    let program = opt::from_function(function);
     let split = opt::optimize(&program, &opt::Options::default());
     let _ = writeln!(
         text,

@@ -306,12 +306,7 @@ fn expected(
         Optimization::Exact => opt::Options::exact(),
         Optimization::Full => opt::Options::default(),
     };
-    let parameters: Vec<bool> = function
-        .inputs()
-        .iter()
-        .map(|input| input.vector().kind() == VectorKind::Parameter)
-        .collect();
-    let program = opt::from_function(function, &parameters);
+    let program = opt::from_function(function);
     let values = opt::optimize(&program, &options).eval(inputs);
     // The split gives each output's structural non-zeros; the program prints dense arrays.
     function

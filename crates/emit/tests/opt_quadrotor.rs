@@ -5,9 +5,10 @@
 //! of the unoptimized program at varied states, controls and airframes.
 
 use dronegen_emit::Ir;
-use dronegen_emit::ir::{Function, Sample, VectorKind};
+use dronegen_emit::ir::{Sample, VectorKind};
 use dronegen_emit::opt::{
-    self, Budget, Counts, Node, Options, Program, Split, enclose, from_function, sin_cos_pairs,
+    self, Budget, Counts, Node, Options, PASSES, Program, Split, enclose, from_function,
+    sin_cos_pairs,
 };
 
 const QUADROTOR: &str = concat!(
@@ -18,16 +19,6 @@ const QUADROTOR: &str = concat!(
 fn load() -> Option<Ir> {
     let json = std::fs::read_to_string(QUADROTOR).ok()?;
     Some(dronegen_emit::parse(&json, "generated/ir/quadrotor.json").expect("the IR is valid"))
-}
-
-/// Which inputs of `function` are fixed per model: those the IR declares
-/// parameter vectors.
-fn parameters(function: &Function) -> Vec<bool> {
-    function
-        .inputs()
-        .iter()
-        .map(|input| input.vector().kind() == VectorKind::Parameter)
-        .collect()
 }
 
 /// The default airframe: the defaults and sampling ranges the IR declares
@@ -110,50 +101,35 @@ fn ulps(a: f64, b: f64) -> u64 {
 struct Report {
     name: String,
     ir_total: usize,
-    stages: Vec<(&'static str, Counts)>,
+    stages: Vec<(String, Counts)>,
     split: Split,
 }
 
-/// The rounding-changing passes of [`opt::optimize`], added one after the
-/// other to the exact ones (which always run): the emitter's own pipeline,
-/// in its own order, with more of it switched on at each stage.
-fn stages() -> [(&'static str, Options); 5] {
-    let exact = Options::exact();
-    let tangents = Options {
-        tan_to_sin_cos: true,
-        ..exact
-    };
-    let reciprocals = Options {
-        reciprocals: true,
-        ..tangents
-    };
-    let products = Options {
-        reassociate: true,
-        ..reciprocals
-    };
-    let all = Options {
-        common_factors: true,
-        ..products
-    };
-    assert_eq!(all, Options::default(), "every pass is in a stage");
-    [
-        ("exact passes", exact),
-        ("+ tan as sin/cos", tangents),
-        ("+ reciprocals", reciprocals),
-        ("+ products reassociated", products),
-        ("+ common factors (all)", all),
-    ]
+/// The rounding-changing passes of [`opt::optimize`] ([`PASSES`]), added
+/// one after the other to the exact ones (which always run): the emitter's
+/// own pipeline, in its own order, with more of it switched on at each
+/// stage.
+fn stages() -> Vec<(String, Options)> {
+    let mut options = Options::exact();
+    let mut stages = vec![("exact passes".to_owned(), options)];
+    for (k, pass) in PASSES.iter().enumerate() {
+        options = options.with(*pass);
+        let all = if k + 1 == PASSES.len() { " (all)" } else { "" };
+        stages.push((format!("+ {}{all}", pass.label()), options));
+    }
+    assert_eq!(options, Options::default(), "every pass is in a stage");
+    stages
 }
 
 fn report(ir: &Ir, name: &str) -> (Program, Report) {
     let function = ir.function(name).expect("the function exists");
-    let program = from_function(function, &parameters(function));
+    let program = from_function(function);
     let split = opt::optimize(&program, &Options::default());
-    let mut stages = vec![("lowered", Counts::of(&program))];
+    let mut stages = vec![("lowered".to_owned(), Counts::of(&program))];
     for (stage, options) in stages_of(&program) {
         stages.push((stage, options));
     }
-    stages.push(("all passes, prepare", Counts::of(&split.prepare)));
+    stages.push(("all passes, prepare".to_owned(), Counts::of(&split.prepare)));
     let report = Report {
         name: name.to_owned(),
         ir_total: function.op_counts().total,
@@ -164,14 +140,12 @@ fn report(ir: &Ir, name: &str) -> (Program, Report) {
 }
 
 /// Per-call counts of `program` after each of [`stages`].
-fn stages_of(program: &Program) -> Vec<(&'static str, Counts)> {
+fn stages_of(program: &Program) -> Vec<(String, Counts)> {
     stages()
-        .iter()
+        .into_iter()
         .map(|(stage, options)| {
-            (
-                *stage,
-                Counts::of(&opt::optimize(program, options).per_call),
-            )
+            let counts = Counts::of(&opt::optimize(program, &options).per_call);
+            (stage, counts)
         })
         .collect()
 }
@@ -299,7 +273,7 @@ fn quadrotor_lowering_is_the_printers_arithmetic_bit_for_bit() {
         return;
     };
     for function in ir.functions() {
-        let program = from_function(function, &parameters(function));
+        let program = from_function(function);
         for point in points(&ir, 20) {
             let slices: Vec<&[f64]> = point.iter().map(Vec::as_slice).collect();
             let dense = dronegen_emit::evaluate(function, &slices).expect("evaluates");
@@ -320,7 +294,7 @@ fn quadrotor_optimized_split_is_within_the_bound() {
         return;
     };
     for function in ir.functions() {
-        let program = from_function(function, &parameters(function));
+        let program = from_function(function);
         let exact = opt::optimize(&program, &Options::exact());
         let options = Options::default();
         let split = opt::optimize(&program, &options);
@@ -380,39 +354,13 @@ fn rounding_effect_of_each_pass() {
     let Some(ir) = load() else {
         return;
     };
-    let exact = Options::exact();
-    let reciprocals = Options {
-        reciprocals: true,
-        ..exact
-    };
-    let tangents = Options {
-        tan_to_sin_cos: true,
-        ..reciprocals
-    };
-    let products = Options {
-        reassociate: true,
-        ..tangents
-    };
-    let stages = [
-        ("exact passes", exact),
-        ("+ reciprocals", reciprocals),
-        ("+ tan as sin/cos", tangents),
-        ("+ products reassociated", products),
-        ("+ common factors (all)", Options::default()),
-    ];
-    assert_eq!(
-        Options {
-            common_factors: true,
-            ..products
-        },
-        Options::default()
-    );
+    let stages = stages();
     println!(
         "  {:<24} {:<24} {:>10} {:>8} {:>8} {:>10}",
         "function", "passes", "same bits", "p99 ulp", "max ulp", "max u*scale"
     );
     for function in ir.functions() {
-        let program = from_function(function, &parameters(function));
+        let program = from_function(function);
         let points = points(&ir, 500);
         for (stage, options) in &stages {
             let split = opt::optimize(&program, options);
@@ -445,7 +393,7 @@ fn rounding_effect_of_each_pass() {
                 max,
                 worst_scaled
             );
-            if *stage == "exact passes" {
+            if stage == "exact passes" {
                 assert_eq!(same, differences.len(), "{}", function.name());
             }
             // Common factors (Horner form of the rotor polynomials, the

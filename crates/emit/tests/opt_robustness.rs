@@ -223,8 +223,15 @@ fn exercise(text: &str) -> bool {
         let slices: Vec<&[f64]> = inputs.iter().map(Vec::as_slice).collect();
         let _ = dronegen_emit::evaluate(function, &slices);
         let _ = dronegen_emit::evaluate(function, &slices[..slices.len().saturating_sub(1)]);
-        let parameters: Vec<bool> = (0..function.inputs().len()).map(|i| i % 2 == 1).collect();
-        let program = opt::from_function(function, &parameters);
+        // Every other input a parameter, whatever the IR declares.
+        let mut program = opt::from_function(function);
+        for (i, kind) in program.inputs.iter_mut().enumerate() {
+            *kind = if i % 2 == 1 {
+                opt::InputKind::Parameter(kind.len())
+            } else {
+                opt::InputKind::PerCall(kind.len())
+            };
+        }
         let options = Options::default();
         let split = opt::optimize(&program, &options);
         let _ = split.eval(&slices);

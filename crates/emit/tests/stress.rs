@@ -182,12 +182,7 @@ fn exercise_value(name: &str, value: &Value, run: Run) {
         .unwrap_or_else(|e| panic!("{name}: evaluate: {e}"));
     lap("evaluate", &mut times);
     if run.check_values {
-        let parameters: Vec<bool> = function
-            .inputs()
-            .iter()
-            .map(|input| input.vector().kind() == dronegen_emit::ir::VectorKind::Parameter)
-            .collect();
-        let program = opt::from_function(function, &parameters);
+        let program = opt::from_function(function);
         let reference = opt::eval(&program, &slices);
         assert_eq!(reference.len(), evaluated.len(), "{name}");
         let options = Options::default();

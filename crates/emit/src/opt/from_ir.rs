@@ -4,29 +4,25 @@
 //! `a * a * a`, `(a * a) * (a * a)` or `1.0 / a`, any other `constpow` is
 //! `pow`. Nothing is merged or removed: that is the clean-up's work.
 
-use crate::ir::{Function, Instruction, Op};
+use crate::ir::{Function, Instruction, Op, VectorKind};
 
 use super::program::{Id, InputKind, Node, Program};
 
-/// Lowers `function`; input `i` is a parameter (fixed per model) when
-/// `parameter_inputs[i]` is `true`, per call otherwise (also when the slice
-/// is shorter).
+/// Lowers `function`; an input is a parameter (fixed per model) when the
+/// IR declares its vector of kind [`VectorKind::Parameter`], per call
+/// otherwise.
 ///
 /// The function is valid ([`crate::parse`] is the only way to get one:
 /// operands earlier, arities right, a `constpow`'s exponent a constant), so
 /// the result passes [`Program::check`].
 #[must_use]
-pub fn from_function(function: &Function, parameter_inputs: &[bool]) -> Program {
+pub fn from_function(function: &Function) -> Program {
     let inputs = function
         .inputs
         .iter()
-        .enumerate()
-        .map(|(i, input)| {
-            if parameter_inputs.get(i).copied().unwrap_or(false) {
-                InputKind::Parameter(input.len())
-            } else {
-                InputKind::PerCall(input.len())
-            }
+        .map(|input| match input.vector.kind {
+            VectorKind::Parameter => InputKind::Parameter(input.len()),
+            VectorKind::PerCall => InputKind::PerCall(input.len()),
         })
         .collect();
     let mut lowering = Lowering {
@@ -163,7 +159,7 @@ mod tests {
     fn lowering_evaluates_like_the_printer_bit_for_bit() {
         let ir = crate::parse(EXAMPLE, "example.json").expect("the fixture is valid");
         for function in &ir.functions {
-            let program = from_function(function, &[false, true, false]);
+            let program = from_function(function);
             assert_eq!(program.check(), Ok(()), "{}", function.name);
             for fill in [0.37, -1.25, 0.0, -0.0, 2.0, 1e-310, 3.0e300] {
                 let inputs: Vec<Vec<f64>> = function
@@ -197,11 +193,23 @@ mod tests {
     #[test]
     fn lowering_keeps_every_instruction_and_marks_parameters() {
         let ir = crate::parse(EXAMPLE, "example.json").expect("the fixture is valid");
-        let function = &ir.functions[0];
-        let program = from_function(function, &[true]);
-        assert!(program.nodes.len() >= function.instructions.len());
-        assert!(program.inputs[0].is_parameter());
-        let program = from_function(function, &[]);
+        for function in &ir.functions {
+            let program = from_function(function);
+            assert!(program.nodes.len() >= function.instructions.len());
+            for (kind, input) in program.inputs.iter().zip(&function.inputs) {
+                assert_eq!(
+                    kind.is_parameter(),
+                    input.vector.kind == VectorKind::Parameter,
+                    "{}: input {}",
+                    function.name,
+                    input.name
+                );
+            }
+        }
+        // The fixture has both kinds of input.
+        let all_ops = ir.function("all_ops").expect("the fixture has all_ops");
+        let program = from_function(all_ops);
+        assert!(program.inputs[1].is_parameter());
         assert!(!program.inputs[0].is_parameter());
     }
 }

@@ -112,21 +112,60 @@ pub use reassociate::{MAX_FACTORS, reassociate_products};
 pub use schedule::{schedule, schedule_for_lanes};
 pub use trig::{SinCosPair, sin_cos_pairs, tan_to_sin_cos};
 
+/// A rounding-changing pass of [`optimize`] (the exact ones always run).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum Pass {
+    /// `tan(a)` as `sin(a) / cos(a)` ([`tan_to_sin_cos`]).
+    TanToSinCos,
+    /// Divisions by shared or per-model divisors as products with one
+    /// reciprocal ([`reciprocals`]).
+    Reciprocals,
+    /// The per-model factors of a product multiplied together once per
+    /// model ([`reassociate_products`]).
+    Reassociate,
+    /// Per-call factors shared by terms of a sum taken out of them
+    /// ([`common_factors`]), after per-model scales are distributed over
+    /// their sums ([`distribute_scales`]).
+    CommonFactors,
+}
+
+/// The rounding-changing passes in the order [`optimize`] runs them: the
+/// tangents and the reciprocals in each round of the fixed point (with the
+/// exact negations and clean-up), then the reassociation once, then the
+/// common factors to their own fixed point. [`Options::default`] runs all
+/// of them; adding them to [`Options::exact`] one by one in this order
+/// gives the stages of the pipeline.
+pub const PASSES: [Pass; 4] = [
+    Pass::TanToSinCos,
+    Pass::Reciprocals,
+    Pass::Reassociate,
+    Pass::CommonFactors,
+];
+
+impl Pass {
+    /// A short name for reports: `tan as sin/cos`, `reciprocals`, ...
+    #[must_use]
+    pub const fn label(self) -> &'static str {
+        match self {
+            Pass::TanToSinCos => "tan as sin/cos",
+            Pass::Reciprocals => "reciprocals",
+            Pass::Reassociate => "products reassociated",
+            Pass::CommonFactors => "common factors",
+        }
+    }
+}
+
 /// Which rounding-changing passes [`optimize`] runs (the exact ones always
 /// run).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct Options {
-    /// Divisions by shared or per-model divisors as products with one
-    /// reciprocal ([`reciprocals`]).
+    /// [`Pass::Reciprocals`].
     pub reciprocals: bool,
-    /// `tan(a)` as `sin(a) / cos(a)` ([`tan_to_sin_cos`]).
+    /// [`Pass::TanToSinCos`].
     pub tan_to_sin_cos: bool,
-    /// The per-model factors of a product multiplied together once per
-    /// model ([`reassociate_products`]).
+    /// [`Pass::Reassociate`].
     pub reassociate: bool,
-    /// Per-call factors shared by terms of a sum taken out of them
-    /// ([`common_factors`]), after per-model scales are distributed over
-    /// their sums ([`distribute_scales`]).
+    /// [`Pass::CommonFactors`].
     pub common_factors: bool,
 }
 
@@ -141,17 +180,48 @@ impl Options {
             common_factors: false,
         }
     }
+
+    /// These options with `pass` switched on.
+    #[must_use]
+    pub const fn with(self, pass: Pass) -> Options {
+        match pass {
+            Pass::TanToSinCos => Options {
+                tan_to_sin_cos: true,
+                ..self
+            },
+            Pass::Reciprocals => Options {
+                reciprocals: true,
+                ..self
+            },
+            Pass::Reassociate => Options {
+                reassociate: true,
+                ..self
+            },
+            Pass::CommonFactors => Options {
+                common_factors: true,
+                ..self
+            },
+        }
+    }
+
+    /// Whether `pass` runs.
+    #[must_use]
+    pub const fn runs(self, pass: Pass) -> bool {
+        match pass {
+            Pass::TanToSinCos => self.tan_to_sin_cos,
+            Pass::Reciprocals => self.reciprocals,
+            Pass::Reassociate => self.reassociate,
+            Pass::CommonFactors => self.common_factors,
+        }
+    }
 }
 
 impl Default for Options {
-    /// Every pass.
+    /// Every pass of [`PASSES`].
     fn default() -> Options {
-        Options {
-            reciprocals: true,
-            tan_to_sin_cos: true,
-            reassociate: true,
-            common_factors: true,
-        }
+        PASSES
+            .iter()
+            .fold(Options::exact(), |options, &pass| options.with(pass))
     }
 }
 
@@ -166,10 +236,10 @@ pub fn optimize(program: &Program, options: &Options) -> Split {
     let mut current = cleanup(program);
     for _ in 0..MAX_ROUNDS {
         let mut next = current.clone();
-        if options.tan_to_sin_cos {
+        if options.runs(Pass::TanToSinCos) {
             next = tan_to_sin_cos(&next);
         }
-        if options.reciprocals {
+        if options.runs(Pass::Reciprocals) {
             next = reciprocals(&next);
         }
         next = negations_into_factors(&next);
@@ -179,17 +249,17 @@ pub fn optimize(program: &Program, options: &Options) -> Split {
         }
         current = next;
     }
-    if options.reassociate {
+    if options.runs(Pass::Reassociate) {
         current = cleanup(&negations_into_factors(&cleanup(&reassociate_products(
             &current,
         ))));
     }
-    if options.common_factors {
+    if options.runs(Pass::CommonFactors) {
         // Taking factors out leaves new scaled products, whose canonical
         // form may share factors again.
         for _ in 0..MAX_ROUNDS {
             let mut next = common_factors(&distribute_scales(&current));
-            if options.reassociate {
+            if options.runs(Pass::Reassociate) {
                 next = cleanup(&reassociate_products(&next));
             }
             if next == current {
@@ -251,6 +321,14 @@ mod tests {
         assert_eq!(counts.get("tan"), 1, "{counts}");
         // x / 2 is x * 0.5 either way.
         assert_eq!(counts.get("mul"), 1, "{counts}");
+    }
+
+    #[test]
+    fn the_default_runs_every_pass_and_exact_none() {
+        for pass in PASSES {
+            assert!(Options::default().runs(pass), "{pass:?}");
+            assert!(!Options::exact().runs(pass), "{pass:?}");
+        }
     }
 
     #[test]
