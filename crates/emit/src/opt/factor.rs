@@ -535,19 +535,19 @@ mod tests {
     use crate::opt::enclose::enclose;
     use crate::opt::eval::eval;
     use crate::opt::program::InputKind;
+    use crate::opt::sexpr::Notation;
 
-    fn x(index: usize) -> Node {
-        Node::Input { input: 0, index }
+    /// Per-call inputs `a` to `e`, the parameter `p`.
+    fn notation() -> Notation {
+        Notation::new("(a b c d e) (param p)")
     }
 
-    const P: Node = Node::Input { input: 1, index: 0 };
+    fn program(text: &str) -> Program {
+        notation().program(text)
+    }
 
-    fn program(nodes: Vec<Node>, outputs: Vec<Id>) -> Program {
-        Program {
-            nodes,
-            outputs: vec![outputs],
-            inputs: vec![InputKind::PerCall(5), InputKind::Parameter(1)],
-        }
+    fn print(program: &Program) -> String {
+        notation().print(program)
     }
 
     /// Checks `q`, a rewrite of `p`, and its values against `p`'s bound at
@@ -583,101 +583,42 @@ mod tests {
 
     #[test]
     fn a_factor_shared_by_terms_is_taken_out() {
-        // p + (s * t) * q + (c * t) * r -> p + t * (s * q + c * r)
-        let nodes = vec![
-            x(0),
-            x(1),
-            x(2),
-            x(3),
-            x(4),
-            Node::Mul(1, 2),
-            Node::Mul(5, 3),
-            Node::Add(0, 6),
-            Node::Mul(4, 2),
-            Node::Mul(8, 0),
-            Node::Add(7, 9),
-        ];
-        let before = program(nodes, vec![10]);
+        // a + (b * c) * d + (e * c) * a -> a + c * (b * d + e * a)
+        let before = program("(+ (+ a (* (* b c) d)) (* (* e c) a))");
         assert_eq!(Counts::of(&before).to_string(), "total 6: add 2, mul 4");
         assert_eq!(rewritten(&before).to_string(), "total 5: add 2, mul 3");
-        // Signs: t * a - (b * t) -> t * (a - b); -(a * t) - b * t -> -(t * (a + b)).
-        let difference = program(
-            vec![
-                x(0),
-                x(1),
-                x(2),
-                Node::Mul(2, 0),
-                Node::Mul(1, 2),
-                Node::Sub(3, 4),
-            ],
-            vec![5],
+        assert_eq!(
+            print(&common_factors(&before)),
+            "(+ a (* c (+ (* b d) (* a e))))"
         );
+        // Signs: c * a - (b * c) -> c * (a - b); -(a * c) - b * c -> -(c * (a + b)).
+        let difference = program("(- (* c a) (* b c))");
         assert_eq!(rewritten(&difference).to_string(), "total 2: mul 1, sub 1");
-        let negated = program(
-            vec![
-                x(0),
-                x(1),
-                x(2),
-                Node::Mul(0, 2),
-                Node::Neg(3),
-                Node::Mul(1, 2),
-                Node::Sub(4, 5),
-            ],
-            vec![6],
-        );
+        assert_eq!(print(&common_factors(&difference)), "(* c (- a b))");
+        let negated = program("(- (neg (* a c)) (* b c))");
         assert_eq!(
             rewritten(&negated).to_string(),
             "total 3: add 1, mul 1, neg 1"
         );
+        assert_eq!(print(&common_factors(&negated)), "(neg (* c (+ a b)))");
         // The shared product stands where its first term stood, a positive
-        // term first: a*t - c - b*t -> t*(a - b) - c, not -(c - t*(a - b)).
-        let placed = program(
-            vec![
-                x(0),
-                x(1),
-                x(2),
-                x(3),
-                Node::Mul(0, 2),
-                Node::Sub(4, 3),
-                Node::Mul(1, 2),
-                Node::Sub(5, 6),
-            ],
-            vec![7],
-        );
+        // term first: a*c - d - b*c -> c*(a - b) - d, not -(d - c*(a - b)).
+        let placed = program("(- (- (* a c) d) (* b c))");
         assert_eq!(rewritten(&placed).to_string(), "total 3: mul 1, sub 2");
+        assert_eq!(print(&common_factors(&placed)), "(- (* c (- a b)) d)");
     }
 
     #[test]
     fn per_model_factors_shared_values_and_lone_factors_stay() {
-        // p * x + p * y: a per-model factor; t * a + t * b with t * a used
-        // twice: no saving; t + a * t: nothing to save.
-        for (nodes, outputs) in [
-            (
-                vec![
-                    x(0),
-                    x(1),
-                    P,
-                    Node::Mul(2, 0),
-                    Node::Mul(2, 1),
-                    Node::Add(3, 4),
-                ],
-                vec![5],
-            ),
-            (
-                vec![
-                    x(0),
-                    x(1),
-                    x(2),
-                    Node::Mul(2, 0),
-                    Node::Mul(2, 1),
-                    Node::Add(3, 4),
-                ],
-                vec![5, 3],
-            ),
-            (vec![x(0), x(1), Node::Mul(1, 0), Node::Add(0, 2)], vec![3]),
+        // p * a + p * b: a per-model factor; c * a + c * b with c * a used
+        // twice: no saving; a + b * a: nothing to save.
+        for text in [
+            "(+ (* p a) (* p b))",
+            "(out (+ (* c a) (* c b)) (* c a))",
+            "(+ a (* b a))",
         ] {
-            let p = cleanup(&program(nodes, outputs));
-            assert_eq!(common_factors(&p), p);
+            let p = cleanup(&program(text));
+            assert_eq!(common_factors(&p), p, "{text}");
         }
     }
 
@@ -696,50 +637,33 @@ mod tests {
 
     #[test]
     fn a_scale_goes_into_the_terms_of_its_sum() {
-        // (P * P) * (P * x0 + x1 * (P * x2)): the scale P * P joins each
+        // (p * p) * (p * a + b * (p * c)): the scale p * p joins each
         // term's per-model factor (prepared), the multiplication by it goes.
-        let nodes = vec![
-            x(0),
-            x(1),
-            x(2),
-            P,
-            Node::Mul(3, 3),
-            Node::Mul(3, 0),
-            Node::Mul(3, 2),
-            Node::Mul(1, 6),
-            Node::Add(5, 7),
-            Node::Mul(4, 8),
-        ];
-        let before = cleanup(&program(nodes, vec![9]));
+        let before = cleanup(&program("(* (* p p) (+ (* p a) (* b (* p c))))"));
         assert_eq!(per_call(&before).to_string(), "total 5: add 1, mul 4");
         assert_eq!(distributed(&before).to_string(), "total 4: add 1, mul 3");
+        // Both terms' per-model factors are p * (p * p), prepared as `k`.
+        let q = common_factors(&distribute_scales(&before));
+        assert_eq!(
+            Notation::new("(a b c d e) (param p) (param k)").print(&crate::opt::split(&q).per_call),
+            "(+ (* a k) (* b (* c k)))"
+        );
     }
 
     #[test]
     fn a_scaled_quadratic_becomes_horner_form() {
-        // P * (P*n*n - (n*P)*v + P*v*v), n*n also an output (the rotor
-        // speeds' squares are in the drag too): n * (P*n - P*v) + P*v*v.
-        let nodes = vec![
-            x(0),             // 0 n
-            x(1),             // 1 v
-            P,                // 2
-            Node::Mul(0, 0),  // 3 n*n
-            Node::Mul(2, 3),  // 4 P*n*n
-            Node::Mul(0, 2),  // 5 n*P
-            Node::Mul(5, 1),  // 6 (n*P)*v
-            Node::Sub(4, 6),  // 7
-            Node::Mul(1, 1),  // 8 v*v
-            Node::Mul(2, 8),  // 9 P*v*v
-            Node::Add(7, 9),  // 10
-            Node::Mul(2, 10), // 11 P * (...)
-        ];
-        let before = cleanup(&program(nodes, vec![11, 3]));
-        // n*n, P*n*n, n*P, *v, -, v*v, P*v*v, +, P*(...)
+        // With a the rotor speed and b the airspeed: p * (p*a*a - (a*p)*b +
+        // p*b*b), a*a also an output (the rotor speeds' squares are in the
+        // drag too): a * (p*a - p*b) + p*b*b.
+        let before = cleanup(&program(
+            "(out (* p (+ (- (* p (* a a)) (* (* a p) b)) (* p (* b b)))) (* a a))",
+        ));
+        // a*a, p*a*a, a*p, *b, -, b*b, p*b*b, +, p*(...)
         assert_eq!(
             per_call(&before).to_string(),
             "total 9: add 1, mul 7, sub 1"
         );
-        // n*n, P*n, P*v, -, n*(...), v*v, P*v*v, +
+        // a*a, p*a, p*b, -, a*(...), b*b, p*b*b, +
         assert_eq!(
             distributed(&before).to_string(),
             "total 8: add 1, mul 6, sub 1"
@@ -748,41 +672,33 @@ mod tests {
 
     #[test]
     fn scales_stay_where_a_term_is_read_elsewhere_or_terms_cancel() {
-        // P * (P*x0 + P*x1) with P*x1 also an output: scaling it would add a
-        // multiplication for the output's sake; P * (P*x0 - P*x0 + x1*P):
+        // p * (p*a + p*b) with p*b also an output: scaling it would add a
+        // multiplication for the output's sake; p * (p*a - a*p + b*p):
         // rebuilt, the sum would compute `x - x`.
-        for (nodes, outputs) in [
-            (
-                vec![
-                    x(0),
-                    x(1),
-                    P,
-                    Node::Mul(2, 0),
-                    Node::Mul(2, 1),
-                    Node::Add(3, 4),
-                    Node::Mul(2, 5),
-                ],
-                vec![6, 4],
-            ),
-            (
-                vec![
-                    x(0),
-                    x(1),
-                    P,
-                    Node::Mul(2, 0),
-                    Node::Mul(0, 2),
-                    Node::Sub(3, 4),
-                    Node::Mul(1, 2),
-                    Node::Add(5, 6),
-                    Node::Mul(2, 7),
-                ],
-                vec![8],
-            ),
+        for text in [
+            "(out (* p (+ (* p a) (* p b))) (* p b))",
+            "(* p (+ (- (* p a) (* a p)) (* b p)))",
         ] {
-            let p = cleanup(&program(nodes, outputs));
-            assert_eq!(distribute_scales(&p), p);
+            let p = cleanup(&program(text));
+            assert_eq!(distribute_scales(&p), p, "{text}");
         }
     }
+
+    /// A program of hand-built `nodes` over inputs `a` to `e` and `p`,
+    /// for the stress tests, whose programs are loops, not text.
+    fn built(nodes: Vec<Node>, output: Id) -> Program {
+        Program {
+            nodes,
+            outputs: vec![vec![output]],
+            inputs: vec![InputKind::PerCall(5), InputKind::Parameter(1)],
+        }
+    }
+
+    fn x(index: usize) -> Node {
+        Node::Input { input: 0, index }
+    }
+
+    const P: Node = Node::Input { input: 1, index: 0 };
 
     #[test]
     fn a_deep_product_beside_the_scale_is_no_deep_recursion() {
@@ -802,7 +718,7 @@ mod tests {
             Node::Add(n, n + 1),
             Node::Mul(2, n + 2),
         ]);
-        let p = program(nodes, vec![n + 3]);
+        let p = built(nodes, n + 3);
         let q = common_factors(&distribute_scales(&p));
         assert_eq!(q.check(), Ok(()));
         assert!(per_call(&q).total <= per_call(&p).total);
@@ -821,7 +737,7 @@ mod tests {
             nodes.push(Node::Add(last, term));
             last = nodes.len() - 1;
         }
-        let p = cleanup(&program(nodes, vec![last]));
+        let p = cleanup(&built(nodes, last));
         let q = common_factors(&p);
         assert_eq!(q.check(), Ok(()));
         assert!(Counts::of(&q).total <= Counts::of(&p).total);
