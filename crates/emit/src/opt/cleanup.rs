@@ -181,30 +181,27 @@ fn is_power_of_two(x: f64) -> bool {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::opt::builder::prune;
     use crate::opt::eval::eval;
     use crate::opt::program::InputKind;
+    use crate::opt::sexpr::Notation;
 
-    /// Builds `x`, `y` (inputs) and whatever `body` adds, cleans it up.
-    fn clean(body: impl FnOnce(&mut Vec<Node>) -> Id) -> Program {
-        let mut nodes = vec![
-            Node::Input { input: 0, index: 0 },
-            Node::Input { input: 0, index: 1 },
-        ];
-        let out = body(&mut nodes);
-        let program = Program {
-            nodes,
-            outputs: vec![vec![out]],
-            inputs: vec![InputKind::PerCall(2)],
-        };
-        let cleaned = cleanup(&program);
-        // Exact: same bits at awkward points.
+    /// Programs of the per-call inputs `x`, `y`.
+    fn notation() -> Notation {
+        Notation::new("(x y)")
+    }
+
+    /// `program` cleaned up, after checking that it is exact: the same bits
+    /// at awkward points.
+    fn clean(program: &Program) -> Program {
+        let cleaned = cleanup(program);
         for (x, y) in [
             (0.3, -0.7),
             (-0.0, 0.0),
             (0.0, -0.0),
             (f64::INFINITY, 1e-310),
         ] {
-            let want = eval(&program, &[&[x, y]]);
+            let want = eval(program, &[&[x, y]]);
             let got = eval(&cleaned, &[&[x, y]]);
             let (w, g) = (want[0][0], got[0][0]);
             assert!(
@@ -215,139 +212,58 @@ mod tests {
         cleaned
     }
 
-    fn push(nodes: &mut Vec<Node>, node: Node) -> Id {
-        nodes.push(node);
-        nodes.len() - 1
+    /// Cleaning `text` up gives the nodes of `want`, in its order: identical
+    /// nodes merged, dead ones (an unread `y`) dropped.
+    #[track_caller]
+    fn assert_cleans(text: &str, want: &str) {
+        let n = notation();
+        let cleaned = clean(&n.program(text));
+        let want = prune(n.program(want));
+        assert_eq!(n.print(&cleaned), n.print(&want), "{text}");
+        assert_eq!(cleaned.nodes, want.nodes, "{text}");
     }
-
-    const X: Node = Node::Input { input: 0, index: 0 };
-    const Y: Node = Node::Input { input: 0, index: 1 };
 
     #[test]
     fn constants_fold_with_f64_semantics() {
-        let p = clean(|n| {
-            let two = push(n, Node::constant(2.0));
-            let three = push(n, Node::constant(3.0));
-            let sum = push(n, Node::Add(two, three));
-            let q = push(n, Node::Div(sum, three));
-            let r = push(n, Node::Call1(Op::Sqrt, q));
-            push(n, Node::Neg(r))
-        });
-        assert_eq!(p.nodes, [Node::constant(-(5.0_f64 / 3.0).sqrt())]);
+        let folded = -(5.0_f64 / 3.0).sqrt();
+        assert_cleans("(neg (sqrt (/ (+ 2 3) 3)))", &format!("{folded:?}"));
         // -0.0 stays -0.0; 0 * inf folds to NaN, as computed.
-        let p = clean(|n| {
-            let zero = push(n, Node::constant(0.0));
-            push(n, Node::Neg(zero))
-        });
-        assert_eq!(p.nodes, [Node::constant(-0.0)]);
+        assert_cleans("(neg 0)", "-0.0");
     }
 
     #[test]
     fn transcendental_functions_of_constants_are_left_for_hoisting() {
-        let p = clean(|n| {
-            let one = push(n, Node::constant(1.0));
-            push(n, Node::Sin(one))
-        });
-        assert_eq!(p.nodes, [Node::constant(1.0), Node::Sin(0)]);
-        let p = clean(|n| {
-            let zero = push(n, Node::constant(0.0));
-            let minus_zero = push(n, Node::constant(-0.0));
-            push(n, Node::Call2(Op::Fmin, zero, minus_zero))
-        });
-        assert_eq!(p.nodes.len(), 3);
+        assert_cleans("(sin 1)", "(sin 1)");
+        assert_cleans("(fmin 0 -0)", "(fmin 0 -0)");
     }
 
     #[test]
     fn negations_fold_exactly() {
-        // a - (-b) -> a + b
-        let p = clean(|n| {
-            let minus_y = push(n, Node::Neg(1));
-            push(n, Node::Sub(0, minus_y))
-        });
-        assert_eq!(p.nodes, [X, Y, Node::Add(0, 1)]);
-        // -(-a) -> a
-        let p = clean(|n| {
-            let m = push(n, Node::Neg(0));
-            push(n, Node::Neg(m))
-        });
-        assert_eq!(p.nodes, [X]);
-        // a + (-b) -> a - b, (-a) + b -> b - a
-        let p = clean(|n| {
-            let minus_y = push(n, Node::Neg(1));
-            push(n, Node::Add(0, minus_y))
-        });
-        assert_eq!(p.nodes, [X, Y, Node::Sub(0, 1)]);
-        let p = clean(|n| {
-            let minus_x = push(n, Node::Neg(0));
-            push(n, Node::Add(minus_x, 1))
-        });
-        assert_eq!(p.nodes, [X, Y, Node::Sub(1, 0)]);
-        // (-a) * (-b) -> a * b; (-a) / (-b) -> a / b
-        let p = clean(|n| {
-            let minus_x = push(n, Node::Neg(0));
-            let minus_y = push(n, Node::Neg(1));
-            push(n, Node::Mul(minus_x, minus_y))
-        });
-        assert_eq!(p.nodes, [X, Y, Node::Mul(0, 1)]);
-        let p = clean(|n| {
-            let minus_x = push(n, Node::Neg(0));
-            let minus_y = push(n, Node::Neg(1));
-            push(n, Node::Div(minus_x, minus_y))
-        });
-        assert_eq!(p.nodes, [X, Y, Node::Div(0, 1)]);
-        // (-a) * 3 -> a * -3
-        let p = clean(|n| {
-            let minus_x = push(n, Node::Neg(0));
-            let three = push(n, Node::constant(3.0));
-            push(n, Node::Mul(minus_x, three))
-        });
-        assert_eq!(p.nodes, [X, Node::constant(-3.0), Node::Mul(0, 1)]);
+        assert_cleans("(- x (neg y))", "(+ x y)");
+        assert_cleans("(neg (neg x))", "x");
+        assert_cleans("(+ x (neg y))", "(- x y)");
+        assert_cleans("(+ (neg x) y)", "(- y x)");
+        assert_cleans("(* (neg x) (neg y))", "(* x y)");
+        assert_cleans("(/ (neg x) (neg y))", "(/ x y)");
+        assert_cleans("(* (neg x) 3)", "(* x -3)");
     }
 
     #[test]
     fn units_and_minus_units() {
-        for (k, want) in [(1.0, vec![X]), (-1.0, vec![X, Node::Neg(0)])] {
-            let p = clean(|n| {
-                let c = push(n, Node::constant(k));
-                push(n, Node::Mul(0, c))
-            });
-            assert_eq!(p.nodes, want, "x * {k}");
-            let p = clean(|n| {
-                let c = push(n, Node::constant(k));
-                push(n, Node::Mul(c, 0))
-            });
-            assert_eq!(p.nodes, want, "{k} * x");
-            let p = clean(|n| {
-                let c = push(n, Node::constant(k));
-                push(n, Node::Div(0, c))
-            });
-            assert_eq!(p.nodes, want, "x / {k}");
+        for (k, want) in [("1", "x"), ("-1", "(neg x)")] {
+            assert_cleans(&format!("(* x {k})"), want);
+            assert_cleans(&format!("(* {k} x)"), want);
+            assert_cleans(&format!("(/ x {k})"), want);
         }
         // 1 / x is the reciprocal.
-        let p = clean(|n| {
-            let one = push(n, Node::constant(1.0));
-            push(n, Node::Div(one, 0))
-        });
-        assert_eq!(p.nodes, [X, Node::Recip(0)]);
+        assert_cleans("(/ 1 x)", "(recip x)");
     }
 
     #[test]
     fn signed_zero_and_zero_products_are_not_simplified() {
-        let p = clean(|n| {
-            let zero = push(n, Node::constant(0.0));
-            push(n, Node::Add(0, zero))
-        });
-        assert_eq!(p.nodes.len(), 3);
-        let p = clean(|n| {
-            let zero = push(n, Node::constant(0.0));
-            push(n, Node::Mul(0, zero))
-        });
-        assert_eq!(p.nodes.len(), 3);
-        let p = clean(|n| {
-            let d = push(n, Node::Sub(0, 1));
-            push(n, Node::Neg(d))
-        });
-        assert_eq!(p.nodes, [X, Y, Node::Sub(0, 1), Node::Neg(2)]);
+        assert_cleans("(+ x 0)", "(+ x 0)");
+        assert_cleans("(* x 0)", "(* x 0)");
+        assert_cleans("(neg (- x y))", "(neg (- x y))");
     }
 
     #[test]
@@ -357,42 +273,48 @@ mod tests {
             (-0.25, -4.0),
             (2f64.powi(1023), 2f64.powi(-1023)),
         ] {
-            let p = clean(|n| {
-                let c = push(n, Node::constant(k));
-                push(n, Node::Div(0, c))
-            });
-            assert_eq!(p.nodes, [X, Node::constant(r), Node::Mul(0, 1)], "x / {k}");
+            assert_cleans(&format!("(/ x {k:?})"), &format!("(* x {r:?})"));
         }
         // 3 is no power of two; the reciprocal of 2^-1074 overflows; 0 and
         // inf have none.
         for k in [3.0, 5e-324, 0.0, f64::INFINITY] {
-            let p = clean(|n| {
-                let c = push(n, Node::constant(k));
-                push(n, Node::Div(0, c))
-            });
-            assert!(matches!(p.nodes.last(), Some(Node::Div(..))), "x / {k}");
+            let text = format!("(/ x {k:?})");
+            assert_cleans(&text, &text);
         }
     }
 
     #[test]
     fn identical_nodes_and_constants_merge() {
-        let p = clean(|n| {
-            let a = push(n, Node::constant(0.5));
-            let b = push(n, Node::constant(0.5));
-            let s1 = push(n, Node::Mul(0, a));
-            let s2 = push(n, Node::Mul(b, 0));
-            let c1 = push(n, Node::Cos(s1));
-            let c2 = push(n, Node::Call1(Op::Cos, s2));
-            push(n, Node::Sub(c1, c2))
-        });
-        assert_eq!(
-            p.nodes,
-            [
-                X,
+        // Two constants 0.5, `x * 0.5` and `0.5 * x`, `cos` and the call of
+        // `cos`: built by hand, since the notation merges what it reads.
+        let x = Node::Input { input: 0, index: 0 };
+        let program = Program {
+            nodes: vec![
+                x,
+                Node::constant(0.5),
                 Node::constant(0.5),
                 Node::Mul(0, 1),
-                Node::Cos(2),
-                Node::Sub(3, 3)
+                Node::Mul(2, 0),
+                Node::Cos(3),
+                Node::Call1(Op::Cos, 4),
+                Node::Sub(5, 6),
+            ],
+            outputs: vec![vec![7]],
+            inputs: vec![InputKind::PerCall(2)],
+        };
+        let n = notation();
+        assert_eq!(
+            n.print(&program),
+            "(- (cos (* x 0.5)) (call cos (* 0.5 x)))"
+        );
+        assert_eq!(
+            n.print_nodes(&clean(&program)),
+            [
+                "x",
+                "0.5",
+                "(* x 0.5)",
+                "(cos (* x 0.5))",
+                "(- (cos (* x 0.5)) (cos (* x 0.5)))"
             ]
         );
     }
