@@ -185,23 +185,16 @@ mod tests {
     use crate::opt::eval::eval;
     use crate::opt::hoist::split;
     use crate::opt::program::InputKind;
+    use crate::opt::sexpr::Notation;
     use crate::opt::{Counts, cleanup};
 
-    /// Per-call inputs `x[0..3]`, parameters `p[0..3]`.
-    fn x(index: usize) -> Node {
-        Node::Input { input: 0, index }
+    /// Per-call inputs `x y z`, parameters `p q r`.
+    fn notation() -> Notation {
+        Notation::new("(x y z) (param p q r)")
     }
 
-    fn p(index: usize) -> Node {
-        Node::Input { input: 1, index }
-    }
-
-    fn program(nodes: Vec<Node>, outputs: Vec<Id>) -> Program {
-        Program {
-            nodes,
-            outputs: vec![outputs],
-            inputs: vec![InputKind::PerCall(3), InputKind::Parameter(3)],
-        }
+    fn program(text: &str) -> Program {
+        notation().program(text)
     }
 
     const PRODUCTS: Budget = Budget {
@@ -209,9 +202,9 @@ mod tests {
         ..Budget::EXACT
     };
 
-    /// Reassociated, cleaned and split: the per-call and prepare counts,
-    /// after checking the values against the bound at a few points.
-    fn counts(p: &Program) -> (Counts, Counts) {
+    /// Reassociated and cleaned, after checking the values against the
+    /// bound at a few points.
+    fn reassociated(p: &Program) -> Program {
         let q = cleanup(&reassociate_products(p));
         assert_eq!(q.check(), Ok(()));
         for (xs, ps) in [
@@ -224,64 +217,65 @@ mod tests {
                 assert!(bound.contains(*value), "{value:e} outside {bound:?}");
             }
         }
-        let parts = split(&q);
+        q
+    }
+
+    /// Reassociated, cleaned, checked and split: the per-call and prepare
+    /// counts.
+    fn counts(p: &Program) -> (Counts, Counts) {
+        let parts = split(&reassociated(p));
         (Counts::of(&parts.per_call), Counts::of(&parts.prepare))
+    }
+
+    /// Reassociated, cleaned, checked and split: the per-call part, which
+    /// reads the prepared values as `k0`, `k1`, ..., and the prepare part,
+    /// which computes them from the parameters.
+    fn parts(p: &Program) -> (String, String) {
+        let parts = split(&reassociated(p));
+        let per_call = Notation::new("(x y z) (param p q r) (param k0 k1 k2)");
+        let prepare = Notation::new("(param p q r)");
+        (
+            per_call.print(&parts.per_call),
+            prepare.print(&parts.prepare),
+        )
     }
 
     #[test]
     fn per_model_factors_are_multiplied_once_per_model() {
         // (k * s) * c -> s * (k * c)
-        let (per_call, prepare) = counts(&program(
-            vec![x(0), p(0), p(1), Node::Mul(1, 0), Node::Mul(3, 2)],
-            vec![4],
-        ));
+        let before = program("(* (* p x) q)");
+        let (per_call, prepare) = counts(&before);
         assert_eq!(per_call.to_string(), "total 1: mul 1");
         assert_eq!(prepare.to_string(), "total 1: mul 1");
+        assert_eq!(parts(&before), ("(* x k0)".into(), "(* p q)".into()));
         // c * (p * x) * 2 -> x * (2 c p), the constant folded into it.
-        let (per_call, _) = counts(&program(
-            vec![
-                x(0),
-                p(0),
-                p(1),
-                Node::Mul(2, 0),
-                Node::Mul(1, 3),
-                Node::constant(2.0),
-                Node::Mul(4, 5),
-            ],
-            vec![6],
-        ));
+        let before = program("(* (* p (* q x)) 2)");
+        let (per_call, _) = counts(&before);
         assert_eq!(per_call.to_string(), "total 1: mul 1");
+        assert_eq!(parts(&before), ("(* x k0)".into(), "(* p (* q 2))".into()));
     }
 
     #[test]
     fn negations_go_into_the_per_model_product() {
         // -(a * x) -> x * (-a)
-        let (per_call, prepare) = counts(&program(
-            vec![x(0), p(0), Node::Mul(1, 0), Node::Neg(2)],
-            vec![3],
-        ));
+        let before = program("(neg (* p x))");
+        let (per_call, prepare) = counts(&before);
         assert_eq!(per_call.to_string(), "total 1: mul 1");
         assert_eq!(prepare.to_string(), "total 1: neg 1");
+        assert_eq!(parts(&before), ("(* x k0)".into(), "(neg p)".into()));
         // -(x * y): nothing per model, the negation stays.
-        let (per_call, _) = counts(&program(
-            vec![x(0), x(1), Node::Mul(0, 1), Node::Neg(2)],
-            vec![3],
-        ));
+        let before = program("(neg (* x y))");
+        let (per_call, _) = counts(&before);
         assert_eq!(per_call.to_string(), "total 2: mul 1, neg 1");
+        assert_eq!(parts(&before).0, "(neg (* x y))");
     }
 
     #[test]
     fn the_form_does_not_depend_on_what_is_shared() {
-        // (x * p0) * p1 with x * p0 also an output, and alone: the same
-        // x * (p0 * p1) either way, so the same bits.
-        let alone = program(
-            vec![x(0), p(0), p(1), Node::Mul(0, 1), Node::Mul(3, 2)],
-            vec![4],
-        );
-        let shared = program(
-            vec![x(0), p(0), p(1), Node::Mul(0, 1), Node::Mul(3, 2)],
-            vec![4, 3],
-        );
+        // (x * p) * q with x * p also an output, and alone: the same
+        // x * (p * q) either way, so the same bits.
+        let alone = program("(* (* x p) q)");
+        let shared = program("(out (* (* x p) q) (* x p))");
         let (a, b) = (reassociate_products(&alone), reassociate_products(&shared));
         let inputs: [&[f64]; 2] = [&[0.3, 0.0, 0.0], &[1.1, 9.81, 0.0]];
         assert_eq!(
@@ -289,11 +283,8 @@ mod tests {
             eval(&b, &inputs)[0][0].to_bits()
         );
         // The per-model factors in the order of their shapes, not of their
-        // ids: p1 * (p0 * x) and p0 * (p1 * x) are the same node.
-        let swapped = program(
-            vec![x(0), p(0), p(1), Node::Mul(0, 2), Node::Mul(3, 1)],
-            vec![4],
-        );
+        // ids: q * (p * x) and p * (q * x) are the same node.
+        let swapped = program("(* (* x q) p)");
         let c = reassociate_products(&swapped);
         assert_eq!(a.nodes, c.nodes);
     }
@@ -301,32 +292,30 @@ mod tests {
     #[test]
     fn products_of_several_per_call_factors_are_left_alone() {
         // x * y * p: two per-call factors; (x * p) used twice stays shared.
-        for (nodes, outputs) in [
-            (
-                vec![x(0), x(1), p(0), Node::Mul(0, 1), Node::Mul(3, 2)],
-                vec![4],
-            ),
-            (
-                vec![x(0), x(1), p(0), Node::Mul(0, 2), Node::Mul(3, 1)],
-                vec![3, 4],
-            ),
-        ] {
-            let p = program(nodes, outputs);
-            assert_eq!(reassociate_products(&p), cleanup(&p));
+        for text in ["(* (* x y) p)", "(out (* x p) (* (* x p) y))"] {
+            let p = program(text);
+            assert_eq!(reassociate_products(&p), cleanup(&p), "{text}");
         }
     }
 
     #[test]
     fn long_chains_are_walked_without_recursion() {
         // x * p0 * p1 * p0 * p1 ... (100 000 factors): no stack overflow,
-        // the values within the bound, fewer multiplications.
-        let mut nodes = vec![x(0), p(0), p(1), Node::Mul(0, 1)];
+        // the values within the bound, fewer multiplications. Built by
+        // hand: a loop, not text.
+        let x = Node::Input { input: 0, index: 0 };
+        let param = |index| Node::Input { input: 1, index };
+        let mut nodes = vec![x, param(0), param(1), Node::Mul(0, 1)];
         for k in 0..100_000 {
             let last = nodes.len() - 1;
             nodes.push(Node::Mul(last, 1 + k % 2));
         }
         let last = nodes.len() - 1;
-        let p = program(nodes, vec![last]);
+        let p = Program {
+            nodes,
+            outputs: vec![vec![last]],
+            inputs: vec![InputKind::PerCall(3), InputKind::Parameter(3)],
+        };
         let q = cleanup(&reassociate_products(&p));
         assert_eq!(q.check(), Ok(()));
         assert!(Counts::of(&split(&q).per_call).total < Counts::of(&p).total / 4);
