@@ -8,7 +8,9 @@
 //! `g` entry 1 of input 1).
 //!
 //! A program is a sequence of outputs, each `(out e ...)` with its entries,
-//! or a bare expression `e`, short for `(out e)`. An expression is a
+//! or a bare expression `e`, short for `(out e)`, and of `(let e ...)`,
+//! which builds its expressions' nodes but makes no output (a dead value,
+//! or work the node order puts before the outputs'). An expression is a
 //! declared name, a number (`2`, `-0.5`, `1e-310`, `inf`, `NaN`) or a list
 //! `(op e ...)` with the ops of [`Node`]: `+ - * /`, `neg` (also `(- a)`),
 //! `recip` (also `inv`), `sin`, `cos`, `sign`, the `math` calls by their IR
@@ -27,7 +29,8 @@
 //! sine. Nothing is pruned: a declared but unread input is a dead node.
 //!
 //! [`Notation::print`] prints the outputs back in the same notation (each
-//! output's entries as trees, shared nodes repeated), and
+//! output's entries as trees, shared nodes repeated; no `let`, so a
+//! program with dead values does not read back to itself), and
 //! [`Notation::print_nodes`] every node in order, each as its tree, for a
 //! test about node order or merging.
 
@@ -230,6 +233,11 @@ impl Notation {
                         .collect::<Result<_, _>>()?;
                     outputs.push(entries);
                 }
+                Sexp::List(_, items) if matches!(items.first(), Some(Sexp::Atom(_, "let"))) => {
+                    for value in &items[1..] {
+                        parser.expression(value)?;
+                    }
+                }
                 _ => outputs.push(vec![parser.expression(&item)?]),
             }
         }
@@ -342,7 +350,18 @@ fn number(value: f64) -> String {
 fn is_op(name: &str) -> bool {
     matches!(
         name,
-        "+" | "-" | "*" | "/" | "neg" | "recip" | "inv" | "sin" | "cos" | "sign" | "call" | "out"
+        "+" | "-"
+            | "*"
+            | "/"
+            | "neg"
+            | "recip"
+            | "inv"
+            | "sin"
+            | "cos"
+            | "sign"
+            | "call"
+            | "out"
+            | "let"
     ) || call_op(name).is_some()
 }
 
@@ -393,8 +412,8 @@ impl Parser<'_> {
                     ("sin", &[a]) => Node::Sin(a),
                     ("cos", &[a]) => Node::Cos(a),
                     ("sign", &[a]) => Node::Sign(a),
-                    ("out", _) => {
-                        return Err(error(head_offset, "`out` only at the top level"));
+                    ("out" | "let", _) => {
+                        return Err(error(head_offset, format!("`{op}` only at the top level")));
                     }
                     _ => match call_op(op) {
                         Some(op) => self.call_node(head_offset, op, &ids)?,
@@ -567,6 +586,23 @@ mod tests {
             ]
         );
         assert_eq!(p.outputs, [vec![4], vec![5, 2]]);
+        // `let` builds nodes, here one no output reads, and no output.
+        let p =
+            n.program("(let (* (+ x y) (cos x))) (out (sin x) (* (+ x y) (cos x))) (let (neg y))");
+        assert_eq!(
+            n.print_nodes(&p),
+            [
+                "x",
+                "y",
+                "(+ x y)",
+                "(cos x)",
+                "(* (+ x y) (cos x))",
+                "(sin x)",
+                "(neg y)"
+            ]
+        );
+        assert_eq!(p.outputs, [vec![5, 4]]);
+        assert_eq!(n.print(&p), "(out (sin x) (* (+ x y) (cos x)))");
     }
 
     #[test]
@@ -614,6 +650,10 @@ mod tests {
         assert_eq!(
             at("(+ (out a) b)"),
             (4, "`out` only at the top level".into())
+        );
+        assert_eq!(
+            at("(neg (let a))"),
+            (6, "`let` only at the top level".into())
         );
         assert_eq!(at("(+ a sin)"), (5, "`sin` is an op: `(sin ...)`".into()));
         assert_eq!(at("((a) b)"), (1, "an op is a name, not a list".into()));
