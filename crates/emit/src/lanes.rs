@@ -30,10 +30,9 @@ use crate::error::EmitError;
 use crate::ir::Function;
 use crate::names::{LANE, LANES, OUT};
 use crate::opt::{self, Id, Node, Program};
-use crate::rust::{
-    Emitter, Operands, Pairs, allow_case, batched, destructure, doc_attrs, node_value,
-    output_array, reads_by_input, trig_batch,
-};
+use crate::rust::lower::{Pairs, batched, destructure, reads_by_input, trig_batch};
+use crate::rust::printer::{Emitter, Operands, node_value, output_array};
+use crate::rust::{allow_case, doc_attrs};
 
 /// What the lane-wise function is made of: the per-call program and how
 /// the per-call function reads it.

@@ -58,6 +58,7 @@
 pub mod error;
 pub mod ir;
 
+mod compiled;
 mod eval;
 mod hash;
 mod lanes;
@@ -76,10 +77,10 @@ use std::path::Path;
 use proc_macro2::TokenStream;
 use quote::{format_ident, quote};
 
+pub use compiled::Optimization;
 pub use error::{EmitError, ErrorKind, Location};
 pub use eval::evaluate;
 pub use ir::Ir;
-pub use rust::Optimization;
 pub use typed::{ParameterTypes, parameter_struct_name};
 
 /// How [`emit_with`] writes a file.
@@ -221,7 +222,8 @@ pub fn emit_with(ir: &Ir, options: &EmitOptions) -> Result<String, EmitError> {
         },
     )?);
     for function in ir.functions() {
-        tokens.extend(emitter.function(function, options.optimization)?);
+        let compiled = compiled::Compiled::new(function, options.optimization);
+        tokens.extend(emitter.function(&compiled)?);
     }
     for bits in literals {
         emitter.remember(bits);
@@ -329,7 +331,8 @@ pub fn emit_function_with(
     let found = find_function(ir, function)?;
     let file = ir.file();
     let mut emitter = rust::Emitter::new(file, &options.math_path)?;
-    let tokens = emitter.function(found, options.optimization)?;
+    let compiled = compiled::Compiled::new(found, options.optimization);
+    let tokens = emitter.function(&compiled)?;
     rust::format_file(file, tokens)
 }
 
@@ -401,7 +404,8 @@ pub fn listing(ir: &Ir, function: &str) -> Result<String, EmitError> {
 /// [`ErrorKind::UnknownFunction`] if `ir` has no function `function`.
 pub fn symbolic(ir: &Ir, function: &str) -> Result<String, EmitError> {
     let found = find_function(ir, function)?;
-    Ok(symbolic::function_view(ir, found))
+    let compiled = compiled::Compiled::new(found, Optimization::Full);
+    Ok(symbolic::function_view(ir, &compiled))
 }
 
 /// Writes `contents` to `path` unless the file already holds exactly that,

@@ -4,7 +4,18 @@
 //! the rules an IR name must keep so as not to clash with them. The
 //! validator ([`crate::validate`]) enforces the rules at parse time, so that
 //! `dronegen-ir-check` rejects exactly what the build rejects; the typed
-//! layer and the printers generate the names.
+//! layer and the printers generate the names; the locals of a compiled
+//! function ([`crate::compiled`]) are named here, by a hash of what they
+//! compute.
+
+use std::collections::BTreeMap;
+
+use proc_macro2::Ident;
+use quote::format_ident;
+
+use crate::hash;
+use crate::ir::Function;
+use crate::opt::{Node, Program};
 
 /// Rust's strict and reserved keywords (edition 2024, so `gen` too): none
 /// of them can name a function, a module or a field.
@@ -120,6 +131,122 @@ pub(crate) fn output_clash(name: &str, function: &str, inputs: &[&str]) -> Optio
              (`t_` or `c_` and hex digits, `prepared`), as an argument of `{function}_into`"
         )
     })
+}
+
+/// An entry of a program input: the local it is read into, and the hash
+/// that names the values computed from it.
+#[derive(Clone, Debug)]
+pub(crate) struct Entry {
+    name: String,
+    hash: u64,
+}
+
+/// The entries of the function's inputs: read into `INPUT_LABEL` (`x_theta`),
+/// hashed by that name.
+pub(crate) fn input_entries(function: &Function) -> Vec<Vec<Entry>> {
+    function
+        .inputs
+        .iter()
+        .map(|input| {
+            input
+                .labels()
+                .iter()
+                .map(|label| {
+                    let name = entry_name(&input.name, label);
+                    Entry {
+                        hash: hash::fnv(hash::OFFSET, name.as_bytes()),
+                        name,
+                    }
+                })
+                .collect()
+        })
+        .collect()
+}
+
+/// A hash of each node's expression: of its kind and its operands' hashes,
+/// inputs by their entries' hashes, constants by their bits. Equal
+/// expressions hash alike wherever they stand, so a name made from the hash
+/// survives edits elsewhere in the model.
+fn node_hashes(program: &Program, entries: &[Vec<Entry>]) -> Vec<u64> {
+    let mut hashes: Vec<u64> = Vec::with_capacity(program.nodes.len());
+    for node in &program.nodes {
+        let operand = |id: usize| hashes[id].to_le_bytes();
+        let hash = match *node {
+            Node::Input { input, index } => {
+                entries.get(input).and_then(|e| e.get(index)).map_or_else(
+                    || hash::fnv(hash::OFFSET, format!("input {input} {index}").as_bytes()),
+                    |e| e.hash,
+                )
+            }
+            Node::Const(bits) => hash::fnv(hash::fnv(hash::OFFSET, b"const"), &bits.to_le_bytes()),
+            _ => {
+                let mut state = hash::fnv(hash::OFFSET, node.name().as_bytes());
+                if let Node::Call1(op, _) | Node::Call2(op, _, _) = node {
+                    state = hash::fnv(state, op.name().as_bytes());
+                }
+                for id in node.operands() {
+                    state = hash::fnv(state, &operand(id));
+                }
+                state
+            }
+        };
+        hashes.push(hash);
+    }
+    hashes
+}
+
+/// The local name of each live node: an input entry by its entry's name,
+/// any other value `t_` and six hex digits of its expression's hash (a second
+/// value with the same digits gets `_2`, and so on, in node order).
+pub(crate) fn local_names(program: &Program, entries: &[Vec<Entry>], live: &[bool]) -> Vec<Ident> {
+    let hashes = node_hashes(program, entries);
+    let mut taken: BTreeMap<String, usize> = BTreeMap::new();
+    program
+        .nodes
+        .iter()
+        .enumerate()
+        .map(|(id, node)| {
+            let base = match *node {
+                Node::Input { input, index } => entries
+                    .get(input)
+                    .and_then(|e| e.get(index))
+                    .map_or_else(|| format!("in{input}_{index}"), |e| e.name.clone()),
+                _ => format!("t_{:06x}", hashes[id] >> 40),
+            };
+            if !live[id] {
+                return format_ident!("{}", base);
+            }
+            let count = taken.entry(base.clone()).or_insert(0);
+            *count += 1;
+            if *count == 1 {
+                format_ident!("{}", base)
+            } else {
+                format_ident!("{}_{}", base, *count)
+            }
+        })
+        .collect()
+}
+
+/// The entries of the prepared values, the outputs of `prepare` (whose
+/// inputs have `entries`): each named `c_` and six hex digits of its
+/// expression's hash, and hashed so.
+pub(crate) fn prepared_entries(prepare: &Program, entries: &[Vec<Entry>]) -> Vec<Entry> {
+    let hashes = node_hashes(prepare, entries);
+    prepare
+        .outputs
+        .first()
+        .map(|ids| {
+            ids.iter()
+                .map(|&id| {
+                    let hash = hashes[id];
+                    Entry {
+                        name: format!("c_{:06x}", hash >> 40),
+                        hash,
+                    }
+                })
+                .collect()
+        })
+        .unwrap_or_default()
 }
 
 #[cfg(test)]

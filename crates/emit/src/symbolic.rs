@@ -26,14 +26,17 @@ mod tests;
 
 use std::fmt::Write as _;
 
+use crate::compiled::Compiled;
 use crate::ir::{Function, Ir, OpCounts, Output, VectorKind};
 use crate::opt;
 use crate::rust::split_lines;
 
 use terms::Terms;
 
-/// The view of one (validated) function of `ir`.
-pub(crate) fn function_view(ir: &Ir, function: &Function) -> String {
+/// The view of one (validated) function of `ir`, its op counts from
+/// `compiled` (compiled with every pass, as the Rust printer's default).
+pub(crate) fn function_view(ir: &Ir, compiled: &Compiled<'_>) -> String {
+    let function = compiled.function;
     let mut text = String::new();
     let _ = writeln!(text, "{}::{}", ir.model, function.name);
     if let Some(line) = function
@@ -52,7 +55,7 @@ pub(crate) fn function_view(ir: &Ir, function: &Function) -> String {
         };
         let _ = writeln!(text, "  {}{kind}: {}", input.name, input.labels().join(" "));
     }
-    push_counts(&mut text, function);
+    push_counts(&mut text, compiled);
 
     let terms = Terms::of(function);
     let prefix = name_prefix(function);
@@ -80,21 +83,27 @@ pub(crate) fn function_view(ir: &Ir, function: &Function) -> String {
 
 /// The op counts as derived and, per call and once per model, after the
 /// optimizing middle end: what the generated `F_prepared` and `prepare_F`
-/// cost (the Rust printer runs the same `opt::optimize`).
-fn push_counts(text: &mut String, function: &Function) {
+/// cost (the Rust printer reads the same compiled form).
+fn push_counts(text: &mut String, compiled: &Compiled<'_>) {
+    let function = compiled.function;
     let _ = writeln!(text, "ops as derived: {}", ir_counts(&function.op_counts));
-    let program = opt::from_function(function);
-    let split = opt::optimize(&program, &opt::Options::default());
     let _ = writeln!(
         text,
         "ops per call, optimized: {}",
-        opt::Counts::of(&split.per_call)
+        opt::Counts::of(&compiled.per_call.program)
+    );
+    let (prepare, prepared_len) = compiled.optimized.as_ref().map_or_else(
+        || (opt::Counts::default(), 0),
+        |optimized| {
+            (
+                opt::Counts::of(&optimized.prepare.program),
+                optimized.prepared_len,
+            )
+        },
     );
     let _ = writeln!(
         text,
-        "ops once per model, optimized: {}; prepared values: {}",
-        opt::Counts::of(&split.prepare),
-        split.prepared_len
+        "ops once per model, optimized: {prepare}; prepared values: {prepared_len}"
     );
 }
 

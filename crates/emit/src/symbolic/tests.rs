@@ -379,7 +379,8 @@ fn deep_nesting_is_named_not_recursed() {
 fn the_view_has_header_inputs_counts_and_labelled_entries() {
     let program = [op("sin", &[0]), op("mul", &[4, 3])];
     let ir = ir(&program, &[5, 2]);
-    let view = function_view(&ir, &ir.functions[0]);
+    let compiled = Compiled::new(&ir.functions[0], crate::Optimization::Full);
+    let view = function_view(&ir, &compiled);
     let expected = "\
 m::f
   The function.

@@ -1,0 +1,134 @@
+//! The compiled form of one IR function, built once by the driver
+//! ([`crate::emit_with`], [`crate::symbolic`]) and read by every printer:
+//! the lowered program, what the middle end made of it (the per-call part,
+//! the parameter-only part and the lane-wise order of the per-call part),
+//! and the local name of every value of each.
+//!
+//! ```text
+//! ir::Function --opt::from_function--> Program --opt::optimize--> Split --> Compiled
+//! ```
+
+use proc_macro2::Ident;
+
+use crate::ir::Function;
+use crate::names::{input_entries, local_names, prepared_entries};
+use crate::opt::{self, Program};
+
+/// How much of the middle end [`crate::emit_with`] runs.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
+pub enum Optimization {
+    /// The IR's instructions as they are (dead values dropped): the emitted
+    /// code computes exactly what [`crate::evaluate`] computes.
+    None,
+    /// The exact passes only (clean-up, hoisting): the same bits as
+    /// [`crate::evaluate`], less work per call.
+    Exact,
+    /// Every pass, reciprocals, `tan` as `sin / cos` and regrouped products
+    /// included: a few ulp from [`crate::evaluate`] (see the `opt` module's
+    /// accuracy notes).
+    #[default]
+    Full,
+}
+
+/// A program with the local name of each of its nodes.
+pub(crate) struct Named {
+    pub(crate) program: Program,
+    /// The local of node `id` (for the live nodes, distinct).
+    pub(crate) locals: Vec<Ident>,
+}
+
+/// One IR function, compiled.
+pub(crate) struct Compiled<'a> {
+    pub(crate) function: &'a Function,
+    /// What the per-call function computes: without optimization the
+    /// lowered program, else the split's per-call part (its inputs the
+    /// function's, then the prepared values).
+    pub(crate) per_call: Named,
+    /// What the middle end did, `None` without optimization.
+    pub(crate) optimized: Option<Optimized>,
+}
+
+/// The split of an optimized function.
+pub(crate) struct Optimized {
+    /// The parameter-only part (empty when nothing is parameter-only), its
+    /// inputs the function's parameter inputs `parameter_inputs`.
+    pub(crate) prepare: Named,
+    /// For each input of `prepare`, the index of that input in the
+    /// function; empty when nothing is prepared.
+    pub(crate) parameter_inputs: Vec<usize>,
+    /// The number of prepared values.
+    pub(crate) prepared_len: usize,
+    /// The index of the prepared values among `per_call`'s inputs.
+    pub(crate) prepared_input: usize,
+    /// The per-call part in the lane-wise order
+    /// ([`opt::schedule_for_lanes`]), with the same names for the same
+    /// values; `None` when nothing is prepared (no lane-wise function).
+    pub(crate) lanes: Option<Named>,
+}
+
+impl Optimized {
+    /// Whether the function has parameter-only work, hoisted into a
+    /// prepare step.
+    pub(crate) fn is_split(&self) -> bool {
+        !self.parameter_inputs.is_empty()
+    }
+}
+
+impl<'a> Compiled<'a> {
+    /// Lowers `function`, runs the middle end as `optimization` says, and
+    /// names every value.
+    pub(crate) fn new(function: &'a Function, optimization: Optimization) -> Self {
+        let program = opt::from_function(function);
+        let mut entries = input_entries(function);
+        let options = match optimization {
+            Optimization::None => {
+                return Compiled {
+                    function,
+                    per_call: named(program, &entries),
+                    optimized: None,
+                };
+            }
+            Optimization::Exact => opt::Options::exact(),
+            Optimization::Full => opt::Options::default(),
+        };
+        let split = opt::optimize(&program, &options);
+        // The prepared values are named by what they compute, like any other value.
+        let prepare_entries: Vec<_> = split
+            .parameter_inputs
+            .iter()
+            .map(|&i| entries[i].clone())
+            .collect();
+        entries.push(prepared_entries(&split.prepare, &prepare_entries));
+        let prepared_input = split.prepared_input();
+        let lanes = (!split.parameter_inputs.is_empty())
+            .then(|| named(opt::schedule_for_lanes(&split.per_call), &entries));
+        Compiled {
+            function,
+            per_call: named(split.per_call, &entries),
+            optimized: Some(Optimized {
+                prepare: named(split.prepare, &prepare_entries),
+                parameter_inputs: split.parameter_inputs,
+                prepared_len: split.prepared_len,
+                prepared_input,
+                lanes,
+            }),
+        }
+    }
+
+    /// The indices of the inputs the per-call function takes, in signature
+    /// order: all but the prepared parameter inputs.
+    pub(crate) fn per_call_inputs(&self) -> Vec<usize> {
+        let prepared: &[usize] = self
+            .optimized
+            .as_ref()
+            .map_or(&[], |optimized| &optimized.parameter_inputs);
+        (0..self.function.inputs.len())
+            .filter(|i| !prepared.contains(i))
+            .collect()
+    }
+}
+
+fn named(program: Program, entries: &[Vec<crate::names::Entry>]) -> Named {
+    let locals = local_names(&program, entries, &program.live());
+    Named { program, locals }
+}
