@@ -56,25 +56,31 @@ pub fn negations_into_factors(program: &Program) -> Program {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::opt::builder::prune;
     use crate::opt::eval::eval;
-    use crate::opt::program::InputKind;
+    use crate::opt::sexpr::Notation;
 
-    const X: Node = Node::Input { input: 0, index: 0 };
-    const P: Node = Node::Input { input: 1, index: 0 };
+    /// The per-call input `x`, the parameter `p`.
+    fn notation() -> Notation {
+        Notation::new("(x) (param p)")
+    }
 
-    fn program(nodes: Vec<Node>, outputs: Vec<Id>) -> Program {
-        Program {
-            nodes,
-            outputs: vec![outputs],
-            inputs: vec![InputKind::PerCall(1), InputKind::Parameter(1)],
-        }
+    /// Moving the negations of `text` gives the nodes of `want`, in its
+    /// order (an unread `x` or `p` dropped).
+    #[track_caller]
+    fn assert_moves(text: &str, want: &str) {
+        let n = notation();
+        let moved = negations_into_factors(&n.program(text));
+        let want = prune(n.program(want));
+        assert_eq!(n.print(&moved), n.print(&want), "{text}");
+        assert_eq!(moved.nodes, want.nodes, "{text}");
     }
 
     #[test]
     fn a_negated_product_negates_its_parameter_factor() {
-        let p = program(vec![X, P, Node::Mul(0, 1), Node::Neg(2)], vec![3]);
+        assert_moves("(neg (* x p))", "(* x (neg p))");
+        let p = notation().program("(neg (* x p))");
         let q = negations_into_factors(&p);
-        assert_eq!(q.nodes, [X, P, Node::Neg(1), Node::Mul(0, 2)]);
         for (x, m) in [(0.0, 1.0), (-0.0, 3.0), (2.5, -0.0), (1e308, 10.0)] {
             let inputs: [&[f64]; 2] = [&[x], &[m]];
             assert_eq!(
@@ -83,21 +89,12 @@ mod tests {
             );
         }
         // A constant factor folds.
-        let p = program(
-            vec![X, Node::constant(3.0), Node::Mul(0, 1), Node::Neg(2)],
-            vec![3],
-        );
-        assert_eq!(
-            negations_into_factors(&p).nodes,
-            [X, Node::constant(-3.0), Node::Mul(0, 1)]
-        );
+        assert_moves("(neg (* x 3))", "(* x -3)");
     }
 
     #[test]
     fn a_shared_or_per_call_product_keeps_its_negation() {
-        let shared = program(vec![X, P, Node::Mul(0, 1), Node::Neg(2)], vec![3, 2]);
-        assert_eq!(negations_into_factors(&shared).nodes, shared.nodes);
-        let per_call = program(vec![X, Node::Mul(0, 0), Node::Neg(1)], vec![2]);
-        assert_eq!(negations_into_factors(&per_call).nodes, per_call.nodes);
+        assert_moves("(out (neg (* x p)) (* x p))", "(out (neg (* x p)) (* x p))");
+        assert_moves("(neg (* x x))", "(neg (* x x))");
     }
 }
