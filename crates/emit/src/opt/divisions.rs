@@ -62,66 +62,53 @@ pub fn reciprocals(program: &Program) -> Program {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::opt::program::InputKind;
+    use crate::opt::builder::prune;
+    use crate::opt::sexpr::Notation;
 
-    const X: Node = Node::Input { input: 0, index: 0 };
-    const Y: Node = Node::Input { input: 0, index: 1 };
-    const P: Node = Node::Input { input: 1, index: 0 };
+    /// The per-call inputs `x`, `y`, the parameter `p`.
+    fn notation() -> Notation {
+        Notation::new("(x y) (param p)")
+    }
 
-    fn program(nodes: Vec<Node>, outputs: Vec<usize>) -> Program {
-        Program {
-            nodes,
-            outputs: vec![outputs],
-            inputs: vec![InputKind::PerCall(2), InputKind::Parameter(1)],
-        }
+    /// The reciprocals of `text` give the nodes of `want`, in its order
+    /// (dead values and unread inputs dropped).
+    #[track_caller]
+    fn assert_reciprocals(text: &str, want: &str) {
+        let n = notation();
+        let rewritten = reciprocals(&n.program(text));
+        let want = prune(n.program(want));
+        assert_eq!(n.print(&rewritten), n.print(&want), "{text}");
+        assert_eq!(rewritten.nodes, want.nodes, "{text}");
     }
 
     #[test]
     fn a_shared_divisor_gets_one_reciprocal() {
-        let p = program(
-            vec![X, Y, Node::Div(0, 1), Node::Div(1, 1), Node::Sin(0)],
-            vec![2, 3],
-        );
-        assert_eq!(
-            reciprocals(&p).nodes,
-            [X, Y, Node::Recip(1), Node::Mul(0, 2), Node::Mul(1, 2)]
+        assert_reciprocals(
+            "(out (/ x y) (/ y y)) (let (sin x))",
+            "(out (* x (recip y)) (* y (recip y)))",
         );
     }
 
     #[test]
     fn a_divisor_whose_reciprocal_exists_uses_it() {
-        let p = program(vec![X, Y, Node::Recip(1), Node::Div(0, 1)], vec![2, 3]);
-        assert_eq!(
-            reciprocals(&p).nodes,
-            [X, Y, Node::Recip(1), Node::Mul(0, 2)]
-        );
+        assert_reciprocals("(out (recip y) (/ x y))", "(out (recip y) (* x (recip y)))");
     }
 
     #[test]
     fn a_single_per_call_divisor_stays_a_division() {
-        let p = program(vec![X, Y, Node::Div(0, 1)], vec![2]);
-        assert_eq!(reciprocals(&p).nodes, p.nodes);
+        assert_reciprocals("(/ x y)", "(/ x y)");
         // A dead second division does not count.
-        let p = program(vec![X, Y, Node::Div(0, 1), Node::Div(1, 1)], vec![2]);
-        assert_eq!(reciprocals(&p).nodes, [X, Y, Node::Div(0, 1)]);
+        assert_reciprocals("(/ x y) (let (/ y y))", "(/ x y)");
     }
 
     #[test]
     fn parameter_and_constant_divisors_become_reciprocals() {
-        let p = program(vec![X, P, Node::Div(0, 1)], vec![2]);
-        assert_eq!(
-            reciprocals(&p).nodes,
-            [X, P, Node::Recip(1), Node::Mul(0, 2)]
-        );
-        let p = program(vec![X, Node::constant(3.0), Node::Div(0, 1)], vec![2]);
-        assert_eq!(
-            reciprocals(&p).nodes,
-            [X, Node::constant(1.0 / 3.0), Node::Mul(0, 1)]
-        );
+        assert_reciprocals("(/ x p)", "(* x (recip p))");
+        assert_reciprocals("(/ x 3)", &format!("(* x {:?})", 1.0 / 3.0));
         // Unless the reciprocal of the constant is not a normal number.
         for k in [1e-310, 0.0, f64::INFINITY, 1e308, f64::NAN] {
-            let p = program(vec![X, Node::constant(k), Node::Div(0, 1)], vec![2]);
-            assert_eq!(reciprocals(&p).nodes, p.nodes, "x / {k}");
+            let text = format!("(/ x {k:?})");
+            assert_reciprocals(&text, &text);
         }
     }
 }
