@@ -89,20 +89,16 @@ pub fn sin_cos_pairs(program: &Program) -> Vec<SinCosPair> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::opt::program::InputKind;
-
-    const X: Node = Node::Input { input: 0, index: 0 };
-    const Y: Node = Node::Input { input: 0, index: 1 };
+    use crate::opt::sexpr::Notation;
 
     #[test]
     fn tan_reuses_the_sine_and_cosine_of_its_angle() {
-        let p = Program {
-            nodes: vec![X, Node::Sin(0), Node::Cos(0), Node::Call1(Op::Tan, 0)],
-            outputs: vec![vec![1, 2, 3]],
-            inputs: vec![InputKind::PerCall(1)],
-        };
-        let q = tan_to_sin_cos(&p);
-        assert_eq!(q.nodes, [X, Node::Sin(0), Node::Cos(0), Node::Div(1, 2)]);
+        let n = Notation::new("(x)");
+        let q = tan_to_sin_cos(&n.program("(out (sin x) (cos x) (tan x))"));
+        assert_eq!(
+            n.print_nodes(&q),
+            ["x", "(sin x)", "(cos x)", "(/ (sin x) (cos x))"]
+        );
         assert_eq!(
             sin_cos_pairs(&q),
             [SinCosPair {
@@ -115,11 +111,13 @@ mod tests {
 
     #[test]
     fn pairs_need_both_halves_alive() {
-        let p = Program {
-            nodes: vec![X, Y, Node::Cos(1), Node::Sin(0), Node::Sin(1), Node::Cos(0)],
-            outputs: vec![vec![2, 3, 4]],
-            inputs: vec![InputKind::PerCall(2)],
-        };
+        // cos(x) is dead: only y's sine and cosine pair.
+        let n = Notation::new("(x y)");
+        let p = n.program("(out (cos y) (sin x) (sin y)) (let (cos x))");
+        assert_eq!(
+            n.print_nodes(&p),
+            ["x", "y", "(cos y)", "(sin x)", "(sin y)", "(cos x)"]
+        );
         assert_eq!(
             sin_cos_pairs(&p),
             [SinCosPair {
