@@ -195,60 +195,33 @@ pub fn split(program: &Program) -> Split {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::opt::sexpr::Notation;
 
-    const X: Node = Node::Input { input: 0, index: 0 };
-    const M: Node = Node::Input { input: 1, index: 0 };
-    const G: Node = Node::Input { input: 1, index: 1 };
-
-    /// `x * (m * g) + m` and `2 * g`, `3`: x per call, (m, g) parameters.
+    /// `x * (m * g) + m` and `2 * g`, `3`, and a dead `sin(2 * g)`: x per
+    /// call, (m, g) parameters.
     fn example() -> Program {
-        Program {
-            nodes: vec![
-                X,
-                M,
-                G,
-                Node::Mul(1, 2),
-                Node::Mul(0, 3),
-                Node::Add(4, 1),
-                Node::constant(2.0),
-                Node::Mul(6, 2),
-                Node::constant(3.0),
-                Node::Sin(7),
-            ],
-            outputs: vec![vec![5, 7, 8]],
-            inputs: vec![InputKind::PerCall(1), InputKind::Parameter(2)],
-        }
+        Notation::new("(x) (param m g)")
+            .program("(out (+ (* x (* m g)) m) (* 2 g) 3) (let (sin (* 2 g)))")
     }
 
     #[test]
     fn parameter_only_work_moves_into_prepare() {
         let split = split(&example());
-        let prepared = |index| Node::Input { input: 2, index };
         // m, m*g and 2*g are prepared; x, the products with x, 3 stay.
         assert_eq!(split.prepared_len, 3);
         assert_eq!(split.parameter_inputs, [1]);
+        let prepare = Notation::new("(param m g)");
         assert_eq!(
-            split.prepare.nodes,
-            [
-                Node::Input { input: 0, index: 0 },
-                Node::Input { input: 0, index: 1 },
-                Node::Mul(0, 1),
-                Node::constant(2.0),
-                Node::Mul(1, 3)
-            ]
+            prepare.print_nodes(&split.prepare),
+            ["m", "g", "(* m g)", "2", "(* g 2)"]
         );
+        assert_eq!(prepare.print(&split.prepare), "(out m (* m g) (* g 2))");
         assert_eq!(split.prepare.outputs, [vec![0, 2, 4]]);
+        // The prepared values `k0` (m), `k1` (m*g), `k2` (2*g).
+        let per_call = Notation::new("(x) (param m g) (param k0 k1 k2)");
         assert_eq!(
-            split.per_call.nodes,
-            [
-                X,
-                prepared(0),
-                prepared(1),
-                Node::Mul(0, 2),
-                Node::Add(1, 3),
-                prepared(2),
-                Node::constant(3.0)
-            ]
+            per_call.print_nodes(&split.per_call),
+            ["x", "k0", "k1", "(* x k1)", "(+ k0 (* x k1))", "k2", "3"]
         );
         assert_eq!(split.per_call.outputs, [vec![4, 5, 6]]);
         assert_eq!(
