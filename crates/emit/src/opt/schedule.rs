@@ -148,28 +148,20 @@ fn depth_first(program: &Program, sweeps: &[bool]) -> Program {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::opt::sexpr::Notation;
     use crate::opt::{InputKind, eval};
 
-    const X: Node = Node::Input { input: 0, index: 0 };
-    const Y: Node = Node::Input { input: 0, index: 1 };
+    /// The per-call inputs `x`, `y`.
+    fn notation() -> Notation {
+        Notation::new("(x y)")
+    }
 
     /// Outputs `[sin(x) * y, (x + y) * cos(x)]`, the second output's work
     /// first, and a dead negation.
     fn sine_and_sum() -> Program {
-        Program {
-            nodes: vec![
-                X,
-                Y,
-                Node::Add(0, 1),
-                Node::Cos(0),
-                Node::Mul(2, 3),
-                Node::Sin(0),
-                Node::Mul(5, 1),
-                Node::Neg(0),
-            ],
-            outputs: vec![vec![6, 4]],
-            inputs: vec![InputKind::PerCall(2)],
-        }
+        notation().program(
+            "(let (* (+ x y) (cos x))) (out (* (sin x) y) (* (+ x y) (cos x))) (let (neg x))",
+        )
     }
 
     /// `a` and `b` give the same bits at a few points.
@@ -196,26 +188,28 @@ mod tests {
         // Inputs first; the dead negation dropped; what needs no sine or
         // cosine (x + y) before what does; sine and cosine adjacent; then
         // the outputs' work in output order.
+        let n = notation();
         assert_eq!(
-            scheduled.nodes,
-            vec![
-                X,
-                Y,
-                Node::Add(0, 1),
-                Node::Sin(0),
-                Node::Cos(0),
-                Node::Mul(3, 1),
-                Node::Mul(2, 4),
+            n.print_nodes(&scheduled),
+            [
+                "x",
+                "y",
+                "(+ x y)",
+                "(sin x)",
+                "(cos x)",
+                "(* (sin x) y)",
+                "(* (+ x y) (cos x))",
             ]
         );
-        assert_eq!(scheduled.outputs, vec![vec![5, 6]]);
+        assert_eq!(scheduled.outputs, [vec![5, 6]]);
     }
 
     #[test]
     fn a_deep_shared_chain_waiting_for_a_sine_is_walked_once() {
         // t_{k+1} = t_k * t_k from sin(x), 200 deep: 2^200 paths from the
-        // output to the sine, which the first sweep must not walk one by one.
-        let mut nodes = vec![X, Node::Sin(0)];
+        // output to the sine, which the first sweep must not walk one by
+        // one. Built by hand: a loop, and a text 2^200 long.
+        let mut nodes = vec![Node::Input { input: 0, index: 0 }, Node::Sin(0)];
         for k in 1..=200 {
             nodes.push(Node::Mul(k, k));
         }
@@ -238,36 +232,26 @@ mod tests {
         let scheduled = schedule_for_lanes(&program);
         scheduled.check().unwrap();
         assert_eq!(
-            scheduled.nodes,
-            vec![
-                X,
-                Y,
-                Node::Sin(0),
-                Node::Cos(0),
-                Node::Mul(2, 1),
-                Node::Add(0, 1),
-                Node::Mul(5, 3),
+            notation().print_nodes(&scheduled),
+            [
+                "x",
+                "y",
+                "(sin x)",
+                "(cos x)",
+                "(* (sin x) y)",
+                "(+ x y)",
+                "(* (+ x y) (cos x))",
             ]
         );
-        assert_eq!(scheduled.outputs, vec![vec![4, 6]]);
+        assert_eq!(scheduled.outputs, [vec![4, 6]]);
         assert_same_bits(&program, &scheduled);
         assert_eq!(schedule_for_lanes(&scheduled), scheduled);
     }
 
     #[test]
     fn scheduling_is_idempotent() {
-        let program = Program {
-            nodes: vec![
-                X,
-                Y,
-                Node::Add(0, 1),
-                Node::Mul(2, 2),
-                Node::Sub(3, 0),
-                Node::Mul(4, 1),
-            ],
-            outputs: vec![vec![5, 3]],
-            inputs: vec![InputKind::PerCall(2)],
-        };
+        let program =
+            notation().program("(out (* (- (* (+ x y) (+ x y)) x) y) (* (+ x y) (+ x y)))");
         let once = schedule(&program);
         assert_eq!(schedule(&once), once);
     }
