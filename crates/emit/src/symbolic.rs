@@ -19,6 +19,7 @@
 //!
 //! The infix rules are [`infix`]'s.
 
+mod entry;
 mod infix;
 mod terms;
 #[cfg(test)]

@@ -1,13 +1,11 @@
-//! The expression of each output entry: the function's SSA values as terms
-//! compared by structure (two values computing the same thing from the same
-//! operands are one term, whatever their ids), and which subexpressions of an
-//! entry get a local name, and which name.
+//! The function's SSA values as terms compared by structure (two values
+//! computing the same thing from the same operands are one term, whatever
+//! their ids), and which subexpressions of an entry get a local name, and
+//! which name; [`super::entry`] prints an entry with them.
 
 use std::collections::{HashMap, HashSet};
 
 use crate::ir::{Function, Instruction, Op};
-
-use super::infix::Printer;
 
 /// An index into [`Terms::terms`].
 pub(super) type TermId = usize;
@@ -55,14 +53,6 @@ pub(super) struct Terms<'a> {
     /// version of the model.
     hashes: Vec<u64>,
     values: Vec<TermId>,
-}
-
-/// One printed entry: its expression and the definitions of its local
-/// names, `(name, definition)` in order of first appearance.
-#[derive(Debug, PartialEq, Eq)]
-pub(super) struct Entry {
-    pub(super) expression: String,
-    pub(super) bindings: Vec<(String, String)>,
 }
 
 impl<'a> Terms<'a> {
@@ -148,34 +138,9 @@ impl<'a> Terms<'a> {
             .unwrap_or_else(|| format!("input{input}[{index}]"))
     }
 
-    /// The entry whose expression is term `root`, its local names made of
-    /// `prefix` and hex digits.
-    pub(super) fn entry(&self, root: TermId, prefix: &str) -> Entry {
-        let shared = self.shared(root);
-        // The names depend on which terms are named, which printing finds
-        // (a term nested too deep is named too): print once to find them,
-        // then again with the names.
-        let unnamed = HashMap::new();
-        let mut printer = Printer::new(self, &shared, &unnamed);
-        printer.entry(root);
-        let names = self.names(printer.named(), prefix);
-        let mut printer = Printer::new(self, &shared, &names);
-        let (expression, definitions) = printer.entry(root);
-        let bindings = printer
-            .named()
-            .iter()
-            .zip(definitions)
-            .map(|(id, definition)| (names.get(id).cloned().unwrap_or_default(), definition))
-            .collect();
-        Entry {
-            expression,
-            bindings,
-        }
-    }
-
     /// The terms the entry `root` names because it uses them twice or more:
     /// as an operand of two distinct terms, or twice of one (`s*s`).
-    fn shared(&self, root: TermId) -> HashSet<TermId> {
+    pub(super) fn shared(&self, root: TermId) -> HashSet<TermId> {
         let mut uses: HashMap<TermId, usize> = HashMap::new();
         let mut seen: HashSet<TermId> = HashSet::from([root]);
         let mut stack = vec![root];
@@ -197,7 +162,7 @@ impl<'a> Terms<'a> {
     /// [`NAME_DIGITS`] hex digits of the term's hash, more where two terms
     /// of the entry agree in those (a suffix `_2`, `_3`, ... if two distinct
     /// terms ever had one hash).
-    fn names(&self, order: &[TermId], prefix: &str) -> HashMap<TermId, String> {
+    pub(super) fn names(&self, order: &[TermId], prefix: &str) -> HashMap<TermId, String> {
         let digits: Vec<String> = order
             .iter()
             .map(|&id| format!("{:016x}", self.hashes[id]))

@@ -4,8 +4,9 @@
 
 use std::collections::BTreeMap;
 
+use super::entry::Entry;
 use super::infix::{MAX_DEPTH, constant};
-use super::terms::{Entry, MIN_NAMED_OPS, Terms};
+use super::terms::{MIN_NAMED_OPS, Terms};
 use super::*;
 
 /// An IR with one function `f` of inputs `x: [a, b, c]` and `k: [s1]` (a
