@@ -1,16 +1,18 @@
 //! The compiled form of one IR function, built once by the driver
-//! ([`crate::emit_with`], [`crate::symbolic`]) and read by every printer:
+//! ([`crate::emit_with`], [`crate::symbolic()`]) and read by every printer:
 //! the lowered program, what the middle end made of it (the per-call part,
 //! the parameter-only part and the lane-wise order of the per-call part),
-//! and the local name of every value of each.
+//! each as statements ([`crate::lower`]), and the local name of every value
+//! of each.
 //!
 //! ```text
-//! ir::Function --opt::from_function--> Program --opt::optimize--> Split --> Compiled
+//! ir::Function --opt::from_function--> Program --opt::optimize--> Split --lower--> Compiled
 //! ```
 
 use proc_macro2::Ident;
 
 use crate::ir::Function;
+use crate::lower::{Lowered, lower};
 use crate::names::{input_entries, local_names, prepared_entries};
 use crate::opt::{self, Program};
 
@@ -30,9 +32,11 @@ pub enum Optimization {
     Full,
 }
 
-/// A program with the local name of each of its nodes.
+/// A program, its statements and the local name of each of its nodes.
 pub(crate) struct Named {
     pub(crate) program: Program,
+    /// The program as statements ([`crate::lower`]).
+    pub(crate) lowered: Lowered,
     /// The local of node `id` (for the live nodes, distinct).
     pub(crate) locals: Vec<Ident>,
 }
@@ -129,6 +133,11 @@ impl<'a> Compiled<'a> {
 }
 
 fn named(program: Program, entries: &[Vec<crate::names::Entry>]) -> Named {
-    let locals = local_names(&program, entries, &program.live());
-    Named { program, locals }
+    let lowered = lower(&program);
+    let locals = local_names(&program, entries, &lowered.live);
+    Named {
+        program,
+        lowered,
+        locals,
+    }
 }

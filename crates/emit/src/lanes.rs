@@ -26,32 +26,33 @@
 use proc_macro2::{Ident, Literal, TokenStream};
 use quote::{format_ident, quote};
 
+use crate::compiled::Named;
 use crate::error::EmitError;
 use crate::ir::Function;
+use crate::lower::Statement;
 use crate::names::{LANE, LANES, OUT};
-use crate::opt::{self, Id, Node, Program};
-use crate::rust::lower::{Pairs, batched, destructure, reads_by_input, trig_batch};
+use crate::opt::{self, Id};
+use crate::rust::body::destructure;
 use crate::rust::printer::{Emitter, Operands, node_value, output_array};
 use crate::rust::{allow_case, doc_attrs};
 
 /// What the lane-wise function is made of: the per-call program and how
 /// the per-call function reads it.
 pub(crate) struct PerCall<'a> {
-    /// The per-call part of the split.
-    pub(crate) program: &'a Program,
-    /// Input `i` of `program` is named `names[i]` (the last is `prepared`).
+    /// The per-call part of the split in the lane-wise order, lowered, its
+    /// locals named as the scalar functions name them (by expression), so
+    /// that a model edit renames as little here as there.
+    pub(crate) named: &'a Named,
+    /// Input `i` of the program is named `names[i]` (the last is `prepared`).
     pub(crate) names: &'a [Ident],
     /// The indices of the per-call inputs, in signature order.
     pub(crate) inputs: &'a [usize],
-    /// The index of the prepared values among `program`'s inputs.
+    /// The index of the prepared values among the program's inputs.
     pub(crate) prepared_input: usize,
     /// The length constant of the prepared values.
     pub(crate) prepared_len: &'a Ident,
     /// The per-call function (`F_prepared`), for the docs.
     pub(crate) per_call_name: &'a Ident,
-    /// The local of each node, as the scalar functions name it (by its
-    /// expression), so that a model edit renames as little here as there.
-    pub(crate) locals: &'a [Ident],
 }
 
 impl Emitter<'_> {
@@ -62,38 +63,23 @@ impl Emitter<'_> {
         function: &Function,
         per_call: &PerCall<'_>,
     ) -> Result<TokenStream, EmitError> {
-        let program = per_call.program;
+        let named = per_call.named;
+        let (program, lowered) = (&named.program, &named.lowered);
         let names = per_call.names;
-        let local_of = |id: Id| -> Ident { per_call.locals[id].clone() };
-        let live = program.live();
-        let is_live = |id: Id| live[id];
+        let local_of = |id: Id| -> Ident { named.locals[id].clone() };
         // The per-call code takes the sines and cosines of its input angles
         // in one `sin_cos_lanes` call when there are several of them (and
         // `sin_cos`, `sin`, `cos` otherwise): those, and only those, are
         // taken over the lanes here, so each lane calls what it calls.
-        let batch = trig_batch(program, &live);
-        let batched = batched(&batch, program.nodes.len());
-        let is_batched = |id: Id| batched[id];
-        let pairs = Pairs::of(program);
-
+        let is_batched = |id: Id| lowered.batched[id];
         // What the loop reads: operands of its statements, and the outputs.
-        let mut read = vec![false; program.nodes.len()];
-        for (id, node) in program.nodes.iter().enumerate() {
-            if is_live(id) && !is_batched(id) {
-                for operand in node.operands() {
-                    read[operand] = true;
-                }
-            }
-        }
-        for &id in program.outputs.iter().flatten() {
-            read[id] = true;
-        }
+        let read = &lowered.read;
 
         let lane = format_ident!("{}", LANE);
         let out = format_ident!("{}", OUT);
         let lanes = format_ident!("{}", LANES);
         let math = self.math().clone();
-        let operands = Operands::new(self.literals_of(program, &live)?, |id| {
+        let operands = Operands::new(self.literals_of(program, &lowered.live)?, |id| {
             let local = local_of(id);
             if is_batched(id) {
                 quote!(#local[#lane])
@@ -107,73 +93,70 @@ impl Emitter<'_> {
         let mut before = Vec::new();
         let mut inputs = Vec::new();
         let mut statements = Vec::new();
-        // Each input's entries, one destructuring statement per input: the
-        // prepared values before the loop, the others per lane.
-        let reads = reads_by_input(program, |id| read[id]);
-        for (input, nodes) in reads.iter().enumerate() {
-            let name = self.input_name(names, input)?;
-            let source = if input == per_call.prepared_input {
-                quote!(*#name)
-            } else {
-                quote!(#name[#lane])
-            };
-            let len = program.inputs.get(input).map(|kind| kind.len());
-            let Some((read, copies)) = destructure(nodes, len, local_of, &source) else {
-                continue;
-            };
-            used[input] = true;
-            let target = if input == per_call.prepared_input {
-                &mut before
-            } else {
-                &mut inputs
-            };
-            target.push(read);
-            target.extend(copies);
-        }
-        // Input `input`, entry `index`, in lane `lane`.
-        let mut input_read = |input: usize, index: usize| -> Result<TokenStream, EmitError> {
-            let name = self.input_name(names, input)?;
-            used[input] = true;
-            let index = Literal::usize_unsuffixed(index);
-            Ok(if input == per_call.prepared_input {
-                quote!(#name[#index])
-            } else {
-                quote!(#name[#lane][#index])
-            })
-        };
-
-        if batch.len() > 1 {
-            for angle in &batch {
-                let pick = |id: Option<Id>| match id {
-                    Some(id) => {
-                        let local = local_of(id);
-                        quote!(#local)
+        for statement in &lowered.statements {
+            match statement {
+                // Each input's entries the loop reads, one destructuring
+                // statement per input: the prepared values before the loop,
+                // the others per lane.
+                Statement::Read { input, nodes } => {
+                    let input = *input;
+                    let nodes: Vec<(Id, usize)> =
+                        nodes.iter().copied().filter(|&(id, _)| read[id]).collect();
+                    let name = self.input_name(names, input)?;
+                    let source = if input == per_call.prepared_input {
+                        quote!(*#name)
+                    } else {
+                        quote!(#name[#lane])
+                    };
+                    let len = program.inputs.get(input).map(|kind| kind.len());
+                    let Some((read, copies)) = destructure(&nodes, len, local_of, &source) else {
+                        continue;
+                    };
+                    used[input] = true;
+                    let target = if input == per_call.prepared_input {
+                        &mut before
+                    } else {
+                        &mut inputs
+                    };
+                    target.push(read);
+                    target.extend(copies);
+                }
+                Statement::SinCosBatch => {
+                    for angle in &lowered.batch {
+                        let pick = |id: Option<Id>| match id {
+                            Some(id) => {
+                                let local = local_of(id);
+                                quote!(#local)
+                            }
+                            None => quote!(_),
+                        };
+                        let (sin, cos) = (pick(angle.sin), pick(angle.cos));
+                        // Entry `index` of input `input`, in lane `lane`.
+                        let name = self.input_name(names, angle.input)?;
+                        used[angle.input] = true;
+                        let index = Literal::usize_unsuffixed(angle.index);
+                        let argument = if angle.input == per_call.prepared_input {
+                            quote!(#name[#index])
+                        } else {
+                            quote!(#name[#lane][#index])
+                        };
+                        before.push(quote! {
+                            let (#sin, #cos): ([f64; #lanes], [f64; #lanes]) =
+                                #math::sin_cos_lanes_inlined(&::core::array::from_fn(|#lane| #argument));
+                        });
                     }
-                    None => quote!(_),
-                };
-                let (sin, cos) = (pick(angle.sin), pick(angle.cos));
-                let argument = input_read(angle.input, angle.index)?;
-                before.push(quote! {
-                    let (#sin, #cos): ([f64; #lanes], [f64; #lanes]) =
-                        #math::sin_cos_lanes_inlined(&::core::array::from_fn(|#lane| #argument));
-                });
-            }
-        }
-        for (id, node) in program.nodes.iter().enumerate() {
-            if !is_live(id) || is_batched(id) || matches!(node, Node::Input { .. }) {
-                continue;
-            }
-            if let Some(pair) = pairs.at(id) {
-                if pair.first() == id {
+                }
+                Statement::SinCos(pair) => {
                     let (s, c) = (local_of(pair.sin), local_of(pair.cos));
                     let a = v(pair.argument);
                     statements.push(quote!(let (#s, #c): (f64, f64) = #math::sin_cos(#a);));
                 }
-                continue;
-            }
-            if let Some(value) = node_value(*node, &math, v, t) {
-                let local = local_of(id);
-                statements.push(quote!(let #local: f64 = #value;));
+                Statement::Assign(id) => {
+                    let value = node_value(program.nodes[*id], &math, v, t)
+                        .expect("lower: an assignment computes a value");
+                    let local = local_of(*id);
+                    statements.push(quote!(let #local: f64 = #value;));
+                }
             }
         }
         let writes: Vec<TokenStream> = function
@@ -254,7 +237,7 @@ impl Emitter<'_> {
                 "[`{per_call_name}()`] for `{LANES}` calls at once: lane `k` (entry `k` of each input) is one call, {what}, bit for bit what [`{per_call_name}()`] returns for it."
             ),
             String::new(),
-            if batch.len() > 1 {
+            if !lowered.batch.is_empty() {
                 "The loop over the lanes is the per-call code, which the compiler vectorises across the lanes; the sines and cosines of input angles come from one `sin_cos_lanes_inlined` per angle over the lanes."
             } else {
                 "The loop over the lanes is the per-call code, which the compiler vectorises across the lanes."

@@ -64,6 +64,7 @@ mod hash;
 mod lanes;
 mod listing;
 mod literal;
+mod lower;
 mod names;
 pub mod opt;
 mod rust;

@@ -14,8 +14,8 @@ use crate::lanes;
 use crate::names::{OUT, PREPARED};
 use crate::opt;
 
+use super::body::{Body, Trig, has_structural_zeros};
 use super::docs::{allow_case, allow_case_into, doc_attrs, function_doc, into_doc, total_ops_line};
-use super::lower::{Body, Trig, has_structural_zeros};
 use super::printer::{Emitter, output_array};
 
 /// A function's arguments by name, what every item's signature is built
@@ -88,12 +88,7 @@ impl Emitter<'_> {
     ) -> Result<TokenStream, EmitError> {
         let function = compiled.function;
         let per_call = &compiled.per_call;
-        let body = self.body(
-            &per_call.program,
-            &signature.names,
-            &per_call.locals,
-            Trig::for_function(function),
-        )?;
+        let body = self.body(per_call, &signature.names, Trig::for_function(function))?;
         let mut ops = vec![total_ops_line(function)];
         if compiled.optimized.is_some() {
             let counts = opt::Counts::of(&per_call.program);
@@ -122,9 +117,8 @@ impl Emitter<'_> {
             len: format_ident!("{}_PREPARED_LEN", function.name.to_ascii_uppercase()),
         };
         let body = self.body(
-            &compiled.per_call.program,
+            &compiled.per_call,
             &signature.names,
-            &compiled.per_call.locals,
             Trig::for_function(function),
         )?;
         let prepare_item = self.prepare_item(optimized, signature, &split)?;
@@ -153,13 +147,12 @@ impl Emitter<'_> {
         let lanes_item = self.lanes_item(
             function,
             &lanes::PerCall {
-                program: &lanes.program,
+                named: lanes,
                 names: &signature.names,
                 inputs: &per_call_inputs,
                 prepared_input: optimized.prepared_input,
                 prepared_len: &split.len,
                 per_call_name: &split.per_call,
-                locals: &lanes.locals,
             },
         )?;
         let stateless_item = stateless_item(compiled, optimized, signature, &split, per_call);
@@ -206,12 +199,7 @@ impl Emitter<'_> {
             .map(|&i| signature.names[i].clone())
             .collect();
         let prepare = &optimized.prepare;
-        let prepare_body = self.body(
-            &prepare.program,
-            &prepare_names,
-            &prepare.locals,
-            Trig::Call,
-        )?;
+        let prepare_body = self.body(prepare, &prepare_names, Trig::Call)?;
         let prepare_counts = opt::Counts::of(&prepare.program);
         let (len_name, prepare_name) = (&split.len, &split.prepare);
         let len = Literal::usize_unsuffixed(optimized.prepared_len);

@@ -2,16 +2,16 @@
 //! work is prepared, the items around it), built with `quote!` from the
 //! compiled form ([`crate::compiled`]), formatted with prettyplease.
 //!
-//! By job: [`lower`] turns a program into statements (reads, the batched
-//! sines and cosines, one `let` per value, where each output entry is
-//! stored); [`items`] builds the items around them; [`docs`] writes their
-//! doc comments and lint allowances; [`printer`] holds the printer's state
-//! (math path, literals) and writes expressions and files. The local names
-//! come with the compiled form ([`crate::names`]).
+//! By job: [`body`] prints a lowered program's statements
+//! ([`crate::lower`]) and places the output stores; [`items`] builds the
+//! items around them; [`docs`] writes their doc comments and lint
+//! allowances; [`printer`] holds the printer's state (math path, literals)
+//! and writes expressions and files. The statements and the local names
+//! come with the compiled form ([`crate::compiled`]).
 
+pub(crate) mod body;
 mod docs;
 mod items;
-pub(crate) mod lower;
 pub(crate) mod printer;
 
 pub(crate) use docs::{allow_case, doc_attrs, split_lines};
