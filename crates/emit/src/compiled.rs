@@ -41,9 +41,25 @@ pub(crate) struct Named {
     pub(crate) locals: Vec<Ident>,
 }
 
+/// How the per-call functions hand back their outputs, decided once per
+/// function.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) enum Outputs {
+    /// Every output dense: returned as array literals of the values.
+    Returned,
+    /// Some output has structural zeros: the result zeroed first, each
+    /// non-zero stored right after the statement computing it (as the
+    /// `_into` form, which only this layout has, stores it into the
+    /// caller's arrays), so that no value stays live to the end; and the
+    /// batched sines and cosines inlined, the code after them being long.
+    Stored,
+}
+
 /// One IR function, compiled.
 pub(crate) struct Compiled<'a> {
     pub(crate) function: &'a Function,
+    /// How its outputs are handed back.
+    pub(crate) outputs: Outputs,
     /// What the per-call function computes: without optimization the
     /// lowered program, else the split's per-call part (its inputs the
     /// function's, then the prepared values).
@@ -84,10 +100,20 @@ impl<'a> Compiled<'a> {
     pub(crate) fn new(function: &'a Function, optimization: Optimization) -> Self {
         let program = opt::from_function(function);
         let mut entries = input_entries(function);
+        let outputs = if function
+            .outputs
+            .iter()
+            .any(|output| output.nonzeros.len() < output.len())
+        {
+            Outputs::Stored
+        } else {
+            Outputs::Returned
+        };
         let options = match optimization {
             Optimization::None => {
                 return Compiled {
                     function,
+                    outputs,
                     per_call: named(program, &entries),
                     optimized: None,
                 };
@@ -108,6 +134,7 @@ impl<'a> Compiled<'a> {
             .then(|| named(opt::schedule_for_lanes(&split.per_call), &entries));
         Compiled {
             function,
+            outputs,
             per_call: named(split.per_call, &entries),
             optimized: Some(Optimized {
                 prepare: named(split.prepare, &prepare_entries),

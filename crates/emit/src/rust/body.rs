@@ -5,9 +5,8 @@
 use proc_macro2::{Ident, Literal, TokenStream};
 use quote::quote;
 
-use crate::compiled::Named;
+use crate::compiled::{Named, Outputs};
 use crate::error::EmitError;
-use crate::ir::Function;
 use crate::lower::{BatchLane, Statement};
 use crate::opt::Id;
 
@@ -157,11 +156,11 @@ pub(crate) enum Trig {
 }
 
 impl Trig {
-    pub(crate) fn for_function(function: &Function) -> Self {
-        if has_structural_zeros(function) {
-            Self::Inlined
-        } else {
-            Self::Call
+    /// The per-call functions' call, by how they hand back their outputs.
+    pub(crate) fn for_outputs(outputs: Outputs) -> Self {
+        match outputs {
+            Outputs::Stored => Self::Inlined,
+            Outputs::Returned => Self::Call,
         }
     }
 }
@@ -210,13 +209,4 @@ impl Body {
             .map(|(_, arg)| quote!(let _ = #arg;))
             .collect()
     }
-}
-
-/// Whether some output of `function` has fewer structural non-zeros than
-/// entries.
-pub(crate) fn has_structural_zeros(function: &Function) -> bool {
-    function
-        .outputs
-        .iter()
-        .any(|output| output.nonzeros.len() < output.len())
 }

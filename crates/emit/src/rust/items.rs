@@ -7,14 +7,14 @@
 use proc_macro2::{Ident, Literal, TokenStream};
 use quote::{format_ident, quote};
 
-use crate::compiled::{Compiled, Optimized};
+use crate::compiled::{Compiled, Optimized, Outputs};
 use crate::error::{EmitError, Location};
 use crate::ir::Function;
 use crate::lanes;
 use crate::names::{OUT, PREPARED};
 use crate::opt;
 
-use super::body::{Body, Trig, has_structural_zeros};
+use super::body::{Body, Trig};
 use super::docs::{allow_case, allow_case_into, doc_attrs, function_doc, into_doc, total_ops_line};
 use super::printer::{Emitter, output_array};
 
@@ -88,7 +88,11 @@ impl Emitter<'_> {
     ) -> Result<TokenStream, EmitError> {
         let function = compiled.function;
         let per_call = &compiled.per_call;
-        let body = self.body(per_call, &signature.names, Trig::for_function(function))?;
+        let body = self.body(
+            per_call,
+            &signature.names,
+            Trig::for_outputs(compiled.outputs),
+        )?;
         let mut ops = vec![total_ops_line(function)];
         if compiled.optimized.is_some() {
             let counts = opt::Counts::of(&per_call.program);
@@ -97,8 +101,8 @@ impl Emitter<'_> {
         let docs = function_doc(function, &body.used, &ops);
         let inputs = compiled.per_call_inputs();
         let name = &signature.name;
-        let item = self.item(function, name, &docs, &inputs, None, &body);
-        let into = self.item_into(function, name, &inputs, None, &body)?;
+        let item = self.item(compiled, name, &docs, &inputs, None, &body);
+        let into = self.item_into(compiled, name, &inputs, None, &body)?;
         Ok(quote!(#item #into))
     }
 
@@ -119,7 +123,7 @@ impl Emitter<'_> {
         let body = self.body(
             &compiled.per_call,
             &signature.names,
-            Trig::for_function(function),
+            Trig::for_outputs(compiled.outputs),
         )?;
         let prepare_item = self.prepare_item(optimized, signature, &split)?;
 
@@ -133,7 +137,7 @@ impl Emitter<'_> {
             format!("Per call, optimized: {per_call}."),
         ];
         let per_call_item = self.item(
-            function,
+            compiled,
             &split.per_call,
             &per_call_docs,
             &per_call_inputs,
@@ -157,18 +161,13 @@ impl Emitter<'_> {
         )?;
         let stateless_item = stateless_item(compiled, optimized, signature, &split, per_call);
         let per_call_into = self.item_into(
-            function,
+            compiled,
             &split.per_call,
             &per_call_inputs,
             Some(&split.len),
             &body,
         )?;
-        let stateless_into = self.stateless_into(
-            signature,
-            &split,
-            &per_call_inputs,
-            &optimized.parameter_inputs,
-        )?;
+        let stateless_into = self.stateless_into(compiled, optimized, signature, &split)?;
         Ok(quote! {
             #prepare_item
 
@@ -248,15 +247,16 @@ impl Emitter<'_> {
     /// outputs are dense.
     fn item_into(
         &self,
-        function: &Function,
+        compiled: &Compiled<'_>,
         name: &Ident,
         inputs: &[usize],
         prepared: Option<&Ident>,
         body: &Body,
     ) -> Result<TokenStream, EmitError> {
-        if !has_structural_zeros(function) {
+        if compiled.outputs == Outputs::Returned {
             return Ok(quote!());
         }
+        let function = compiled.function;
         let outputs = self.output_arguments(function)?;
         let names = &body.names;
         let into_name = format_ident!("{}_into", name);
@@ -289,15 +289,15 @@ impl Emitter<'_> {
     /// `F_into` of a split function: `F_prepared_into` after `prepare_F`.
     fn stateless_into(
         &self,
+        compiled: &Compiled<'_>,
+        optimized: &Optimized,
         signature: &Signature<'_>,
         split: &SplitNames,
-        per_call_inputs: &[usize],
-        parameter_inputs: &[usize],
     ) -> Result<TokenStream, EmitError> {
-        let function = signature.function;
-        if !has_structural_zeros(function) {
+        if compiled.outputs == Outputs::Returned {
             return Ok(quote!());
         }
+        let function = compiled.function;
         let outputs = self.output_arguments(function)?;
         let name = &signature.name;
         let into_name = format_ident!("{}_into", name);
@@ -308,8 +308,8 @@ impl Emitter<'_> {
         let mut arguments = signature.all_arguments();
         arguments.extend(outputs.iter().map(|(_, argument)| argument.clone()));
         let arrays = outputs.iter().map(|(array, _)| array);
-        let call_names = signature.pick(per_call_inputs);
-        let parameter_names = signature.pick(parameter_inputs);
+        let call_names = signature.pick(&compiled.per_call_inputs());
+        let parameter_names = signature.pick(&optimized.parameter_inputs);
         Ok(quote! {
             #docs
             #[inline]
@@ -324,13 +324,14 @@ impl Emitter<'_> {
     /// inputs) and, with `prepared`, the prepared values.
     fn item(
         &self,
-        function: &Function,
+        compiled: &Compiled<'_>,
         name: &Ident,
         docs: &[String],
         inputs: &[usize],
         prepared: Option<&Ident>,
         body: &Body,
     ) -> TokenStream {
+        let function = compiled.function;
         let names = &body.names;
         let docs = doc_attrs(docs);
         let allow_case = allow_case(function);
@@ -345,7 +346,7 @@ impl Emitter<'_> {
             .filter_map(|&i| names.get(i))
             .map(|arg| quote!(let _ = #arg;));
         let result_type = result_type(function);
-        let (statements, result) = if has_structural_zeros(function) {
+        let (statements, result) = if compiled.outputs == Outputs::Stored {
             // The result zeroed first (one `memset`, while hardly a value is
             // live), each non-zero stored into it right after its statement,
             // as the `_into` form does, so that no value stays live to the
