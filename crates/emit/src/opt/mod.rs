@@ -40,7 +40,8 @@
 //!   [`schedule_for_lanes`] is its one-sweep form, for the lane-wise
 //!   functions.
 //! - [`optimize`]: the first ones to a fixed point, then the reassociation,
-//!   the common factors, then the split and the schedule.
+//!   the common factors, then the split and the schedule. [`PASSES`] lists
+//!   its rounding-changing passes in that order, [`Options`] says which run.
 //!
 //! Every pass keeps the invariants of [`Program::check`] (operands strictly
 //! earlier, ...; debug builds assert it) and is deterministic: node order is
