@@ -55,14 +55,30 @@ pub(crate) struct PerCall<'a> {
     pub(crate) per_call_name: &'a Ident,
 }
 
+/// The statements of `F_lanes`, by where they stand.
+struct LanesBody {
+    /// Per input of the program: whether a statement reads it.
+    used: Vec<bool>,
+    /// Before the loop.
+    before: Vec<TokenStream>,
+    /// At the start of each lane: its inputs read.
+    inputs: Vec<TokenStream>,
+    /// The per-call statements.
+    statements: Vec<TokenStream>,
+    /// At the end of each lane: its outputs written.
+    writes: Vec<TokenStream>,
+}
+
 impl Emitter<'_> {
-    /// `F_lanes::<N>(inputs as arrays of N, prepared, out)`: the per-call
-    /// function of `function` on `N` calls at once.
-    pub(crate) fn lanes_item(
+    /// The lane-wise statements of `per_call`'s lowered program: what runs
+    /// before the loop (the prepared values read, the sines and cosines of
+    /// input angles over the lanes), and per lane the inputs read, the
+    /// per-call statements and the outputs written.
+    fn lanes_body(
         &mut self,
         function: &Function,
         per_call: &PerCall<'_>,
-    ) -> Result<TokenStream, EmitError> {
+    ) -> Result<LanesBody, EmitError> {
         let named = per_call.named;
         let (program, lowered) = (&named.program, &named.lowered);
         let names = per_call.names;
@@ -176,6 +192,33 @@ impl Emitter<'_> {
             })
             .collect();
 
+        Ok(LanesBody {
+            used,
+            before,
+            inputs,
+            statements,
+            writes,
+        })
+    }
+
+    /// `F_lanes::<N>(inputs as arrays of N, prepared, out)`: the per-call
+    /// function of `function` on `N` calls at once.
+    pub(crate) fn lanes_item(
+        &mut self,
+        function: &Function,
+        per_call: &PerCall<'_>,
+    ) -> Result<TokenStream, EmitError> {
+        let LanesBody {
+            used,
+            before,
+            inputs,
+            statements,
+            writes,
+        } = self.lanes_body(function, per_call)?;
+        let names = per_call.names;
+        let out = format_ident!("{}", OUT);
+        let lane = format_ident!("{}", LANE);
+        let lanes = format_ident!("{}", LANES);
         let mut arguments: Vec<TokenStream> = per_call
             .inputs
             .iter()
@@ -219,33 +262,7 @@ impl Emitter<'_> {
             .map(|arg| quote!(let _ = #arg;));
 
         let name = format_ident!("{}_lanes", function.name);
-        let per_call_name = per_call.per_call_name;
-        let counts = opt::Counts::of(program);
-        let what = if let [_, _, ..] = function.outputs.as_slice() {
-            let names: Vec<String> = function
-                .outputs
-                .iter()
-                .enumerate()
-                .map(|(i, output)| format!("`{OUT}.{i}[k]` its `{}`", output.name))
-                .collect();
-            names.join(", ")
-        } else {
-            format!("`{OUT}[k]` its result")
-        };
-        let docs = doc_attrs(&[
-            format!(
-                "[`{per_call_name}()`] for `{LANES}` calls at once: lane `k` (entry `k` of each input) is one call, {what}, bit for bit what [`{per_call_name}()`] returns for it."
-            ),
-            String::new(),
-            if !lowered.batch.is_empty() {
-                "The loop over the lanes is the per-call code, which the compiler vectorises across the lanes; the sines and cosines of input angles come from one `sin_cos_lanes_inlined` per angle over the lanes."
-            } else {
-                "The loop over the lanes is the per-call code, which the compiler vectorises across the lanes."
-            }
-            .to_owned(),
-            String::new(),
-            format!("Per lane, optimized: {counts}."),
-        ]);
+        let docs = lanes_doc(function, per_call);
         let allow_case = allow_case(function);
         Ok(quote! {
             #docs
@@ -263,4 +280,36 @@ impl Emitter<'_> {
             }
         })
     }
+}
+
+/// The doc comment of `F_lanes`.
+fn lanes_doc(function: &Function, per_call: &PerCall<'_>) -> TokenStream {
+    let (program, lowered) = (&per_call.named.program, &per_call.named.lowered);
+    let per_call_name = per_call.per_call_name;
+    let counts = opt::Counts::of(program);
+    let what = if let [_, _, ..] = function.outputs.as_slice() {
+        let names: Vec<String> = function
+            .outputs
+            .iter()
+            .enumerate()
+            .map(|(i, output)| format!("`{OUT}.{i}[k]` its `{}`", output.name))
+            .collect();
+        names.join(", ")
+    } else {
+        format!("`{OUT}[k]` its result")
+    };
+    doc_attrs(&[
+        format!(
+            "[`{per_call_name}()`] for `{LANES}` calls at once: lane `k` (entry `k` of each input) is one call, {what}, bit for bit what [`{per_call_name}()`] returns for it."
+        ),
+        String::new(),
+        if !lowered.batch.is_empty() {
+            "The loop over the lanes is the per-call code, which the compiler vectorises across the lanes; the sines and cosines of input angles come from one `sin_cos_lanes_inlined` per angle over the lanes."
+        } else {
+            "The loop over the lanes is the per-call code, which the compiler vectorises across the lanes."
+        }
+        .to_owned(),
+        String::new(),
+        format!("Per lane, optimized: {counts}."),
+    ])
 }
