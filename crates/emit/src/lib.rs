@@ -61,7 +61,6 @@ pub mod ir;
 mod compiled;
 mod eval;
 mod hash;
-mod lanes;
 mod listing;
 mod literal;
 mod lower;

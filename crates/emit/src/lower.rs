@@ -1,6 +1,6 @@
 //! Lowering a program to a statement list, the one place that decides what
-//! is computed where; each printer ([`crate::rust`]'s scalar and `_into`
-//! functions, [`crate::lanes`]) writes the statements in its own syntax and
+//! is computed where; each printer ([`crate::rust`]'s scalar, `_into` and
+//! lane-wise functions) writes the statements in its own syntax and
 //! decides nothing of its own about them.
 //!
 //! The statements: the inputs' entries read (one statement per input); the

@@ -141,7 +141,7 @@ pub(crate) fn destructure(
 
 /// How a scalar function's sines and cosines of inputs, computed together
 /// over lanes, are called (the lane-wise functions always inline them, see
-/// [`crate::lanes`]).
+/// [`crate::rust::lanes`]).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub(crate) enum Trig {
     /// `sin_cos_lanes`, which the compiler keeps a call: the smaller

@@ -2,15 +2,15 @@
 //! whole function `F` (and `F_into`) when nothing is prepared; for a split
 //! function the prepare step `prepare_F` with `F_PREPARED_LEN`, the
 //! per-call `F_prepared` (and `F_prepared_into`), the lane-wise `F_lanes`
-//! ([`crate::lanes`]), and the stateless `F` (and `F_into`) calling them.
+//! ([`crate::rust::lanes`]), and the stateless `F` (and `F_into`) calling them.
 
 use proc_macro2::{Ident, Literal, TokenStream};
 use quote::{format_ident, quote};
 
+use super::lanes;
 use crate::compiled::{Compiled, Optimized, Outputs};
 use crate::error::{EmitError, Location};
 use crate::ir::Function;
-use crate::lanes;
 use crate::names::{OUT, PREPARED};
 use crate::opt;
 
@@ -56,7 +56,7 @@ impl Emitter<'_> {
     /// hoisted (parameter inputs, optimization on): `prepare_F` (the
     /// parameter-only values, computed once per model), `F_prepared` (the
     /// per-call part, reading them), `F_lanes` (`F_prepared` for `N` calls
-    /// at once, see [`crate::lanes`]), `F` (the stateless convenience) and
+    /// at once, see [`crate::rust::lanes`]), `F` (the stateless convenience) and
     /// `F_PREPARED_LEN`. Otherwise one `pub fn F`. Each beside its `_into`
     /// form where the outputs have structural zeros.
     pub(crate) fn function(&mut self, compiled: &Compiled<'_>) -> Result<TokenStream, EmitError> {

@@ -3,16 +3,17 @@
 //! compiled form ([`crate::compiled`]), formatted with prettyplease.
 //!
 //! By job: [`body`] prints a lowered program's statements
-//! ([`crate::lower`]) and places the output stores; [`items`] builds the
-//! items around them; [`docs`] writes their doc comments and lint
+//! ([`crate::lower`]) and places the output stores, [`lanes`] prints them
+//! lane-wise; [`items`] builds the items around them; [`docs`] writes their doc comments and lint
 //! allowances; [`printer`] holds the printer's state (math path, literals)
 //! and writes expressions and files. The statements and the local names
 //! come with the compiled form ([`crate::compiled`]).
 
-pub(crate) mod body;
+mod body;
 mod docs;
 mod items;
-pub(crate) mod printer;
+mod lanes;
+mod printer;
 
-pub(crate) use docs::{allow_case, doc_attrs, split_lines};
+pub(crate) use docs::{doc_attrs, split_lines};
 pub(crate) use printer::{Emitter, format_file};

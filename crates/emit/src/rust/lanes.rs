@@ -32,9 +32,10 @@ use crate::ir::Function;
 use crate::lower::Statement;
 use crate::names::{LANE, LANES, OUT};
 use crate::opt::{self, Id};
-use crate::rust::body::destructure;
-use crate::rust::printer::{Emitter, Operands, node_value, output_array};
-use crate::rust::{allow_case, doc_attrs};
+
+use super::body::destructure;
+use super::docs::{allow_case, doc_attrs};
+use super::printer::{Emitter, Operands, node_value, output_array};
 
 /// What the lane-wise function is made of: the per-call program and how
 /// the per-call function reads it.
