@@ -168,3 +168,57 @@ fn named(program: Program, entries: &[Vec<crate::names::Entry>]) -> Named {
         locals,
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use std::collections::BTreeSet;
+
+    use super::*;
+
+    const EXAMPLE: &str = include_str!("../tests/fixtures/example.json");
+
+    fn distinct_live_locals(named: &Named) -> bool {
+        let live: Vec<String> = (0..named.program.nodes.len())
+            .filter(|&id| named.lowered.live[id])
+            .map(|id| named.locals[id].to_string())
+            .collect();
+        live.iter().collect::<BTreeSet<_>>().len() == live.len()
+    }
+
+    #[test]
+    fn without_optimization_the_lowered_program_is_the_per_call_one() {
+        let ir = crate::parse(EXAMPLE, "example.json").expect("the fixture is valid");
+        let function = ir.function("readme").expect("the fixture has readme");
+        let compiled = Compiled::new(function, Optimization::None);
+        assert!(compiled.optimized.is_none());
+        assert_eq!(compiled.per_call.program, opt::from_function(function));
+        assert_eq!(compiled.per_call_inputs(), [0]);
+        assert_eq!(compiled.outputs, Outputs::Returned);
+        assert!(distinct_live_locals(&compiled.per_call));
+    }
+
+    #[test]
+    fn a_parameter_input_is_prepared_and_lane_wise_named_alike() {
+        let ir = crate::parse(EXAMPLE, "example.json").expect("the fixture is valid");
+        let function = ir.function("all_ops").expect("the fixture has all_ops");
+        let compiled = Compiled::new(function, Optimization::Full);
+        let optimized = compiled.optimized.as_ref().expect("optimized");
+        assert!(optimized.is_split());
+        assert_eq!(optimized.parameter_inputs, [1]);
+        assert_eq!(compiled.per_call_inputs(), [0, 2]);
+        assert_eq!(optimized.prepared_input, function.inputs.len());
+        assert_eq!(compiled.outputs, Outputs::Stored);
+        let lanes = optimized.lanes.as_ref().expect("a lane-wise program");
+        for named in [&compiled.per_call, &optimized.prepare, lanes] {
+            assert!(distinct_live_locals(named));
+        }
+        // The same values under the same names, in either order.
+        let names = |named: &Named| -> BTreeSet<String> {
+            (0..named.program.nodes.len())
+                .filter(|&id| named.lowered.live[id])
+                .map(|id| named.locals[id].to_string())
+                .collect()
+        };
+        assert_eq!(names(&compiled.per_call), names(lanes));
+    }
+}
