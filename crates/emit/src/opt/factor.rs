@@ -376,8 +376,14 @@ fn distribute_sweep(program: &Program) -> Program {
                     // place: the rest of the term's products stay as they
                     // were (so `n * c` stays single-use, and the sweeps of
                     // common_factors can still see `n` through it).
-                    let depth = 2 * MAX_FACTORS + 2;
-                    let value = scaled(program, &facts, t.top, true, depth, new(scale), &new, b)
+                    let scaling = Scaling {
+                        program,
+                        facts: &facts,
+                        scale: new(scale),
+                        new: &new,
+                    };
+                    let value = scaling
+                        .scaled(b, t.top, true, 2 * MAX_FACTORS + 2)
                         .unwrap_or_else(|| simplify(b, Node::Mul(new(scale), new(t.top))));
                     values.push((t.subtracted, value));
                 }
@@ -394,49 +400,49 @@ fn distribute_sweep(program: &Program) -> Program {
     rewritten
 }
 
-/// The term at `at` with `scale` (a new id) multiplied into one of its
-/// per-model factors, rebuilding only the products on the way to it
-/// (through the `*` and unary `-` that [`term`] looks through), or `None`
-/// when no per-model factor is reachable within `depth` more levels. [`term`]
-/// finds its factors within [`MAX_FACTORS`] products (and the negations
-/// between them, which clean-up keeps from doubling); the caller grants
-/// twice that, so the recursion stays shallow whatever the program (a
-/// 100,000-deep chain of products beside the per-model factor included).
-#[allow(
-    clippy::too_many_arguments,
-    reason = "the walk's state, passed down a short recursion"
-)]
-fn scaled(
-    program: &Program,
-    facts: &Facts,
-    at: Id,
-    top: bool,
-    depth: usize,
+/// What [`Scaling::scaled`] multiplies into a term: the program and its
+/// facts, the scale (a new id), and the new id of each old one.
+struct Scaling<'a> {
+    program: &'a Program,
+    facts: &'a Facts,
     scale: Id,
-    new: &dyn Fn(Id) -> Id,
-    b: &mut Builder,
-) -> Option<Id> {
-    if facts.is_fixed(at) {
-        return Some(simplify(b, Node::Mul(scale, new(at))));
-    }
-    if !(top || facts.single_use(at)) || depth == 0 {
-        return None;
-    }
-    let below = depth - 1;
-    match program.nodes[at] {
-        Node::Mul(x, y) => {
-            if let Some(x) = scaled(program, facts, x, false, below, scale, new, b) {
-                Some(simplify(b, Node::Mul(x, new(y))))
-            } else {
-                let y = scaled(program, facts, y, false, below, scale, new, b)?;
-                Some(simplify(b, Node::Mul(new(x), y)))
+    new: &'a dyn Fn(Id) -> Id,
+}
+
+impl Scaling<'_> {
+    /// The term at `at` with the scale multiplied into one of its
+    /// per-model factors, rebuilding only the products on the way to it
+    /// (through the `*` and unary `-` that [`term`] looks through), or
+    /// `None` when no per-model factor is reachable within `depth` more
+    /// levels. [`term`] finds its factors within [`MAX_FACTORS`] products
+    /// (and the negations between them, which clean-up keeps from
+    /// doubling); the caller grants twice that, so the recursion stays
+    /// shallow whatever the program (a 100,000-deep chain of products
+    /// beside the per-model factor included).
+    fn scaled(&self, b: &mut Builder, at: Id, top: bool, depth: usize) -> Option<Id> {
+        let new = self.new;
+        if self.facts.is_fixed(at) {
+            return Some(simplify(b, Node::Mul(self.scale, new(at))));
+        }
+        if !(top || self.facts.single_use(at)) || depth == 0 {
+            return None;
+        }
+        let below = depth - 1;
+        match self.program.nodes[at] {
+            Node::Mul(x, y) => {
+                if let Some(x) = self.scaled(b, x, false, below) {
+                    Some(simplify(b, Node::Mul(x, new(y))))
+                } else {
+                    let y = self.scaled(b, y, false, below)?;
+                    Some(simplify(b, Node::Mul(new(x), y)))
+                }
             }
+            Node::Neg(x) => {
+                let x = self.scaled(b, x, false, below)?;
+                Some(simplify(b, Node::Neg(x)))
+            }
+            _ => None,
         }
-        Node::Neg(x) => {
-            let x = scaled(program, facts, x, false, below, scale, new, b)?;
-            Some(simplify(b, Node::Neg(x)))
-        }
-        _ => None,
     }
 }
 
@@ -653,20 +659,39 @@ mod tests {
     #[test]
     fn a_scaled_quadratic_becomes_horner_form() {
         // With a the rotor speed and b the airspeed: p * (p*a*a - (a*p)*b +
-        // p*b*b), a*a also an output (the rotor speeds' squares are in the
-        // drag too): a * (p*a - p*b) + p*b*b.
+        // p*b*b) is a * (P*a - P*b) + P*b*b with P = p*p prepared.
         let before = cleanup(&program(
-            "(out (* p (+ (- (* p (* a a)) (* (* a p) b)) (* p (* b b)))) (* a a))",
+            "(* p (+ (- (* p (* a a)) (* (* a p) b)) (* p (* b b))))",
         ));
         // a*a, p*a*a, a*p, *b, -, b*b, p*b*b, +, p*(...)
         assert_eq!(
             per_call(&before).to_string(),
             "total 9: add 1, mul 7, sub 1"
         );
-        // a*a, p*a, p*b, -, a*(...), b*b, p*b*b, +
+        let after = common_factors(&distribute_scales(&before));
+        assert_within_bound(&before, &after);
+        // P*a, P*b, -, a*(...), b*b, P*b*b, + (clean-up orders the sum's
+        // operands).
         assert_eq!(
-            distributed(&before).to_string(),
-            "total 8: add 1, mul 6, sub 1"
+            print(&crate::opt::split(&after).per_call),
+            "(+ (* (* b b) (input 2 0)) (* a (- (* a (input 2 0)) (* b (input 2 0)))))"
+        );
+    }
+
+    #[test]
+    fn a_square_read_elsewhere_stays_when_horner_form_saves_nothing() {
+        // The same sum with a*a also an output: taking `a` out costs as
+        // much as the square it leaves (8 operations either way), so the
+        // sum keeps its terms, P*(a*a) reading the shared square.
+        let before = cleanup(&program(
+            "(out (* p (+ (- (* p (* a a)) (* (* a p) b)) (* p (* b b)))) (* a a))",
+        ));
+        let after = common_factors(&distribute_scales(&before));
+        assert_within_bound(&before, &after);
+        assert_eq!(per_call(&after).to_string(), "total 8: add 1, mul 6, sub 1");
+        assert_eq!(
+            print(&crate::opt::split(&after).per_call),
+            "(out (+ (* (* b b) (input 2 0)) (- (* (* a a) (input 2 0)) (* b (* a (input 2 0))))) (* a a))"
         );
     }
 
