@@ -12,7 +12,7 @@
 use proc_macro2::Ident;
 
 use crate::ir::Function;
-use crate::lower::{Lowered, lower};
+use crate::lower::{Form, Lowered, lower};
 use crate::names::{input_entries, local_names, prepared_entries};
 use crate::opt::{self, Program};
 
@@ -53,6 +53,16 @@ pub(crate) enum Outputs {
     /// caller's arrays), so that no value stays live to the end; and the
     /// batched sines and cosines inlined, the code after them being long.
     Stored,
+}
+
+impl Outputs {
+    /// The form the per-call program is lowered to.
+    fn form(self) -> Form {
+        match self {
+            Outputs::Returned => Form::Returned,
+            Outputs::Stored => Form::Stored,
+        }
+    }
 }
 
 /// One IR function, compiled.
@@ -114,7 +124,7 @@ impl<'a> Compiled<'a> {
                 return Compiled {
                     function,
                     outputs,
-                    per_call: named(program, &entries),
+                    per_call: named(program, &entries, outputs.form()),
                     optimized: None,
                 };
             }
@@ -130,14 +140,19 @@ impl<'a> Compiled<'a> {
             .collect();
         entries.push(prepared_entries(&split.prepare, &prepare_entries));
         let prepared_input = split.prepared_input();
-        let lanes = (!split.parameter_inputs.is_empty())
-            .then(|| named(opt::schedule_for_lanes(&split.per_call), &entries));
+        let lanes = (!split.parameter_inputs.is_empty()).then(|| {
+            named(
+                opt::schedule_for_lanes(&split.per_call),
+                &entries,
+                Form::Lanes,
+            )
+        });
         Compiled {
             function,
             outputs,
-            per_call: named(split.per_call, &entries),
+            per_call: named(split.per_call, &entries, outputs.form()),
             optimized: Some(Optimized {
-                prepare: named(split.prepare, &prepare_entries),
+                prepare: named(split.prepare, &prepare_entries, Form::Returned),
                 parameter_inputs: split.parameter_inputs,
                 prepared_len: split.prepared_len,
                 prepared_input,
@@ -159,8 +174,8 @@ impl<'a> Compiled<'a> {
     }
 }
 
-fn named(program: Program, entries: &[Vec<crate::names::Entry>]) -> Named {
-    let lowered = lower(&program);
+fn named(program: Program, entries: &[Vec<crate::names::Entry>], form: Form) -> Named {
+    let lowered = lower(&program, form);
     let locals = local_names(&program, entries, &lowered.live);
     Named {
         program,

@@ -1,36 +1,80 @@
 //! Lowering a program to a statement list, the one place that decides what
-//! is computed where; each printer ([`crate::rust`]'s scalar, `_into` and
-//! lane-wise functions) writes the statements in its own syntax and
-//! decides nothing of its own about them.
+//! is computed where and in which form; each printer ([`crate::rust`]'s
+//! scalar, `_into` and lane-wise functions) writes the statements in its
+//! own syntax and decides nothing of its own about them.
 //!
 //! The statements: the inputs' entries read (one statement per input); the
 //! sines and cosines of input entries (attitude angles), all in one call
 //! over lanes when there are several; a sine and a cosine of one argument
-//! together; every other live value, one assignment, in node order. For
-//! each output entry the lowered form says after which statement its value
-//! is known, so that a printer storing it there keeps no value live to the
-//! end.
+//! together; every other live value, one assignment, in node order; in the
+//! [`Form::Stored`] form each output entry stored right after the statement
+//! that computes it (so no value stays live to the end); in the
+//! [`Form::Lanes`] form, what is the same for every lane (the reads of
+//! parameter inputs, the sines and cosines over the lanes) before
+//! [`Statement::Lanes`], the rest per lane after it.
 
 use std::collections::BTreeMap;
 
-use crate::opt::{self, Id, Node, Program};
+use crate::opt::{self, Id, InputKind, Node, Program};
+
+/// The form a program is lowered to, decided once per program by the
+/// driver ([`crate::compiled`]).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) enum Form {
+    /// The outputs returned after the statements, as array literals of
+    /// their values (functions whose outputs are dense, and the prepare
+    /// step); the batched sines and cosines called ([`BatchCall::Called`]).
+    Returned,
+    /// Each structural non-zero stored right after its statement
+    /// ([`Statement::Store`]; functions whose outputs have structural
+    /// zeros); the batched sines and cosines inlined.
+    Stored,
+    /// One call per lane of a batch: the statements before
+    /// [`Statement::Lanes`] once, the ones after it per lane, the outputs
+    /// written at the end of each lane; the sines and cosines of input
+    /// angles over the lanes, inlined.
+    Lanes,
+}
+
+/// How the batched sines and cosines ([`Statement::SinCosBatch`]) are
+/// computed.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) enum BatchCall {
+    /// `sin_cos_lanes`, which the compiler keeps a call: the smaller
+    /// functions (`dynamics`), which are faster so (docs/performance.md).
+    Called,
+    /// `sin_cos_lanes_inlined`: functions with structural zeros (the
+    /// Jacobians), whose code after the angles is long enough that the
+    /// call's boundary (no value kept in a register across it, no work
+    /// scheduled by the compiler across it) costs more than inlining
+    /// (docs/performance.md); and the lane-wise functions, one call per
+    /// angle over the lanes.
+    Inlined,
+}
 
 /// One statement of a lowered program.
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub(crate) enum Statement {
-    /// The live entries of input `input`, `(node, entry)` in node order
-    /// (an entry read twice has two nodes).
+    /// The entries of input `input` that a later statement or an output
+    /// reads, `(node, entry)` in node order (an entry read twice has two
+    /// nodes).
     Read {
         input: usize,
         nodes: Vec<(Id, usize)>,
     },
-    /// The sines and cosines of [`Lowered::batch`], in one call over lanes.
+    /// The sines and cosines of [`Lowered::batch`], in one call over the
+    /// angles (the lane-wise form: one call over the lanes per angle).
     SinCosBatch,
     /// A sine and a cosine of one argument, in one call.
     SinCos(opt::SinCosPair),
     /// The value of node `id` (neither an input nor a constant) from its
     /// operands.
     Assign(Id),
+    /// Structural non-zero `entry` of output `output` stored (its value is
+    /// `program.outputs[output][entry]`).
+    Store { output: usize, entry: usize },
+    /// The lane-wise form: the statements after this one run once per lane.
+    Lanes,
 }
 
 /// A program as statements.
@@ -38,24 +82,23 @@ pub(crate) struct Lowered {
     /// Per node: whether an output needs it.
     pub(crate) live: Vec<bool>,
     pub(crate) statements: Vec<Statement>,
+    /// How [`Statement::SinCosBatch`] is computed.
+    pub(crate) batch_call: BatchCall,
     /// The lanes of [`Statement::SinCosBatch`]: empty when the program has
     /// no such statement (fewer than two input entries whose sine or cosine
     /// it takes).
     pub(crate) batch: Vec<BatchLane>,
     /// Per node: whether [`Statement::SinCosBatch`] computes it.
     pub(crate) batched: Vec<bool>,
-    /// Per node: whether a statement other than the reads and the batched
-    /// call reads it, or an output is it (so an input entry only the
-    /// batched call reads is not).
-    pub(crate) read: Vec<bool>,
-    /// Per output, per structural non-zero: the index of the statement
-    /// after which its value is known (`None` for a constant).
-    pub(crate) placement: Vec<Vec<Option<usize>>>,
+    /// Per input of the program: whether a statement reads it (a printer
+    /// marks the others unused).
+    pub(crate) used: Vec<bool>,
 }
 
-/// Lowers `program`: its inputs read first, then the batched sines and
-/// cosines of inputs, then the rest in node order.
-pub(crate) fn lower(program: &Program) -> Lowered {
+/// Lowers `program` to `form`: its inputs read first, then the batched
+/// sines and cosines of inputs, then the rest in node order, each store
+/// right after the value it stores.
+pub(crate) fn lower(program: &Program, form: Form) -> Lowered {
     let len = program.nodes.len();
     let live = program.live();
     let pairs = Pairs::of(program);
@@ -64,45 +107,25 @@ pub(crate) fn lower(program: &Program) -> Lowered {
         batch.clear();
     }
     let batched = batched(&batch, len);
-    let mut statements = Vec::new();
-    // The statement defining each node.
-    let mut defined_at: Vec<Option<usize>> = vec![None; len];
-    for (input, nodes) in reads_by_input(program, |id| live[id])
-        .into_iter()
-        .enumerate()
-    {
-        if nodes.is_empty() {
-            continue;
-        }
-        for &(id, _) in &nodes {
-            defined_at[id] = Some(statements.len());
-        }
-        statements.push(Statement::Read { input, nodes });
-    }
-    if !batch.is_empty() {
-        for id in batch.iter().flat_map(|lane| [lane.sin, lane.cos]).flatten() {
-            defined_at[id] = Some(statements.len());
-        }
-        statements.push(Statement::SinCosBatch);
-    }
+    // The values after the reads and the batch, in node order.
+    let mut values = Vec::new();
     for (id, node) in program.nodes.iter().enumerate() {
         if !live[id] || batched[id] || matches!(node, Node::Input { .. } | Node::Const(_)) {
             continue;
         }
         if let Some(pair) = pairs.at(id) {
             if pair.first() == id {
-                for id in [pair.sin, pair.cos] {
-                    defined_at[id] = Some(statements.len());
-                }
-                statements.push(Statement::SinCos(*pair));
+                values.push(Statement::SinCos(*pair));
             }
             continue;
         }
-        defined_at[id] = Some(statements.len());
-        statements.push(Statement::Assign(id));
+        values.push(Statement::Assign(id));
     }
+    // What reads each node: a statement after the batch (or, outside the
+    // lane-wise form, the batch itself, which reads its arguments' locals),
+    // or an output.
     let mut read = vec![false; len];
-    for statement in &statements {
+    for statement in &values {
         match *statement {
             Statement::SinCos(pair) => read[pair.argument] = true,
             Statement::Assign(id) => {
@@ -110,25 +133,121 @@ pub(crate) fn lower(program: &Program) -> Lowered {
                     read[operand] = true;
                 }
             }
-            Statement::Read { .. } | Statement::SinCosBatch => {}
+            _ => {}
+        }
+    }
+    if form != Form::Lanes {
+        for lane in &batch {
+            read[lane.argument] = true;
         }
     }
     for &id in program.outputs.iter().flatten() {
         read[id] = true;
     }
-    let placement = program
-        .outputs
-        .iter()
-        .map(|ids| ids.iter().map(|&id| defined_at[id]).collect())
+    let mut used = vec![false; program.inputs.len()];
+    if form == Form::Lanes {
+        for lane in &batch {
+            used[lane.input] = true;
+        }
+    }
+    let reads: Vec<Statement> = reads_by_input(program, |id| read[id])
+        .into_iter()
+        .enumerate()
+        .filter(|(_, nodes)| !nodes.is_empty())
+        .map(|(input, nodes)| {
+            used[input] = true;
+            Statement::Read { input, nodes }
+        })
         .collect();
+    let batch_statement = (!batch.is_empty()).then_some(Statement::SinCosBatch);
+    let statements: Vec<Statement> = match form {
+        Form::Returned | Form::Stored => reads
+            .into_iter()
+            .chain(batch_statement)
+            .chain(values)
+            .collect(),
+        Form::Lanes => {
+            let shared = |statement: &Statement| {
+                matches!(statement, Statement::Read { input, .. }
+                    if matches!(program.inputs[*input], InputKind::Parameter(_)))
+            };
+            let (once, per_lane): (Vec<Statement>, Vec<Statement>) =
+                reads.into_iter().partition(shared);
+            once.into_iter()
+                .chain(batch_statement)
+                .chain([Statement::Lanes])
+                .chain(per_lane)
+                .chain(values)
+                .collect()
+        }
+    };
+    let statements = match form {
+        Form::Stored => with_stores(program, &batched, statements),
+        Form::Returned | Form::Lanes => statements,
+    };
+    let batch_call = match form {
+        Form::Returned => BatchCall::Called,
+        Form::Stored | Form::Lanes => BatchCall::Inlined,
+    };
     Lowered {
         live,
         statements,
+        batch_call,
         batch,
         batched,
-        read,
-        placement,
+        used,
     }
+}
+
+/// `statements` with a [`Statement::Store`] of each output entry right
+/// after the statement that defines its value (in output order, then entry
+/// order); the stores of constants first.
+fn with_stores(program: &Program, batched: &[bool], statements: Vec<Statement>) -> Vec<Statement> {
+    let mut defined_at: Vec<Option<usize>> = vec![None; program.nodes.len()];
+    for (at, statement) in statements.iter().enumerate() {
+        let defined: Vec<Id> = match statement {
+            Statement::Read { nodes, .. } => nodes.iter().map(|&(id, _)| id).collect(),
+            Statement::SinCos(pair) => vec![pair.sin, pair.cos],
+            Statement::Assign(id) => vec![*id],
+            Statement::SinCosBatch | Statement::Store { .. } | Statement::Lanes => Vec::new(),
+        };
+        for id in defined {
+            defined_at[id] = Some(at);
+        }
+    }
+    // The batch defines its sines and cosines.
+    if let Some(at) = statements
+        .iter()
+        .position(|statement| *statement == Statement::SinCosBatch)
+    {
+        for (id, _) in batched.iter().enumerate().filter(|&(_, &b)| b) {
+            defined_at[id] = Some(at);
+        }
+    }
+    let mut after: Vec<Vec<Statement>> = vec![Vec::new(); statements.len()];
+    let mut first = Vec::new();
+    for (output, ids) in program.outputs.iter().enumerate() {
+        for (entry, &id) in ids.iter().enumerate() {
+            let store = Statement::Store { output, entry };
+            match program.nodes[id] {
+                Node::Const(_) => first.push(store),
+                _ => {
+                    let at = defined_at[id]
+                        .unwrap_or_else(|| panic!("lower: output {output} entry {entry} (node {id}) has no defining statement"));
+                    after[at].push(store);
+                }
+            }
+        }
+    }
+    first
+        .into_iter()
+        .chain(
+            statements
+                .into_iter()
+                .zip(after)
+                .flat_map(|(statement, stores)| std::iter::once(statement).chain(stores)),
+        )
+        .collect()
 }
 
 /// Per input of `program`, the `(id, index)` of its `Input` nodes that
@@ -247,12 +366,11 @@ impl Pairs {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::opt::InputKind;
 
     /// `x0` and `x1` read, their sine and cosine batched, the pair of
-    /// `sin(x0) * cos(x1)` in one call, the rest assigned in node order.
-    #[test]
-    fn statements_reads_then_batch_then_node_order() {
+    /// `sin(x0) * cos(x1)` in one call; outputs that value, the constant 2
+    /// and `x0`.
+    fn example() -> Program {
         let program = Program {
             nodes: vec![
                 Node::Input { input: 0, index: 0 },
@@ -269,12 +387,18 @@ mod tests {
             inputs: vec![InputKind::PerCall(3)],
         };
         assert_eq!(program.check(), Ok(()));
-        let lowered = lower(&program);
-        let pair = opt::SinCosPair {
-            argument: 4,
-            sin: 6,
-            cos: 7,
-        };
+        program
+    }
+
+    const PAIR: opt::SinCosPair = opt::SinCosPair {
+        argument: 4,
+        sin: 6,
+        cos: 7,
+    };
+
+    #[test]
+    fn statements_reads_then_batch_then_node_order() {
+        let lowered = lower(&example(), Form::Returned);
         assert_eq!(
             lowered.statements,
             [
@@ -284,18 +408,92 @@ mod tests {
                 },
                 Statement::SinCosBatch,
                 Statement::Assign(4),
-                Statement::SinCos(pair),
+                Statement::SinCos(PAIR),
                 Statement::Assign(8),
             ]
         );
+        assert_eq!(lowered.batch_call, BatchCall::Called);
         assert_eq!(lowered.batch.len(), 2);
         assert_eq!(
             (0..9).filter(|&id| lowered.batched[id]).collect::<Vec<_>>(),
             [2, 3]
         );
-        // `x1` only feeds the batched call; `x0` is an output too.
-        assert!(lowered.read[0] && !lowered.read[1]);
-        assert_eq!(lowered.placement, [vec![Some(4), None, Some(0)]]);
+        assert_eq!(lowered.used, [true]);
+    }
+
+    #[test]
+    fn each_store_follows_the_statement_defining_its_value() {
+        let lowered = lower(&example(), Form::Stored);
+        let store = |entry| Statement::Store { output: 0, entry };
+        assert_eq!(
+            lowered.statements,
+            [
+                // The constant first, `x0` after its read.
+                store(1),
+                Statement::Read {
+                    input: 0,
+                    nodes: vec![(0, 0), (1, 1)]
+                },
+                store(2),
+                Statement::SinCosBatch,
+                Statement::Assign(4),
+                Statement::SinCos(PAIR),
+                Statement::Assign(8),
+                store(0),
+            ]
+        );
+        assert_eq!(lowered.batch_call, BatchCall::Inlined);
+    }
+
+    #[test]
+    fn lanes_read_shared_inputs_once_and_the_batch_from_the_inputs() {
+        // Input 1 is a parameter: read before the loop.
+        let mut program = example();
+        program.inputs.push(InputKind::Parameter(1));
+        let p = program.nodes.len();
+        program.nodes.push(Node::Input { input: 1, index: 0 });
+        program.nodes.push(Node::Mul(8, p));
+        program.outputs[0][0] = p + 1;
+        assert_eq!(program.check(), Ok(()));
+        let lowered = lower(&program, Form::Lanes);
+        assert_eq!(
+            lowered.statements,
+            [
+                Statement::Read {
+                    input: 1,
+                    nodes: vec![(p, 0)]
+                },
+                Statement::SinCosBatch,
+                Statement::Lanes,
+                // `x1` only feeds the batch, which reads it from the input
+                // array: only `x0`, an output, is read into a local.
+                Statement::Read {
+                    input: 0,
+                    nodes: vec![(0, 0)]
+                },
+                Statement::Assign(4),
+                Statement::SinCos(PAIR),
+                Statement::Assign(8),
+                Statement::Assign(p + 1),
+            ]
+        );
+        assert_eq!(lowered.used, [true, true]);
+    }
+
+    #[test]
+    fn an_input_nothing_reads_is_unused() {
+        let program = Program {
+            nodes: vec![
+                Node::Input { input: 0, index: 0 },
+                Node::Input { input: 1, index: 0 },
+                Node::Neg(0),
+            ],
+            outputs: vec![vec![2]],
+            inputs: vec![InputKind::PerCall(1), InputKind::PerCall(1)],
+        };
+        for form in [Form::Returned, Form::Stored, Form::Lanes] {
+            assert_eq!(lower(&program, form).used, [true, false], "{form:?}");
+        }
     }
 
     #[test]
@@ -310,7 +508,7 @@ mod tests {
             outputs: vec![vec![3]],
             inputs: vec![InputKind::PerCall(1)],
         };
-        let lowered = lower(&program);
+        let lowered = lower(&program, Form::Returned);
         assert!(lowered.batch.is_empty());
         assert!(!lowered.statements.contains(&Statement::SinCosBatch));
         assert!(lowered.batched.iter().all(|&b| !b));

@@ -5,25 +5,25 @@
 use proc_macro2::{Ident, Literal, TokenStream};
 use quote::quote;
 
-use crate::compiled::{Named, Outputs};
+use crate::compiled::Named;
 use crate::error::EmitError;
-use crate::lower::{BatchLane, Statement};
+use crate::lower::{BatchCall, BatchLane, Statement};
 use crate::opt::Id;
 
 use super::printer::{Emitter, Operands, node_value};
 
 impl Emitter<'_> {
-    /// The statements of `named`'s lowered program, one printed statement
-    /// per lowered one, input `i` read from `names[i]`.
+    /// The statements of `named`'s lowered program (not in the lane-wise
+    /// form), one printed statement per lowered one, input `i` read from
+    /// `names[i]`, output `o` stored into `destinations[o]`.
     pub(crate) fn body(
         &mut self,
         named: &Named,
         names: &[Ident],
-        trig: Trig,
+        destinations: &[Destination],
     ) -> Result<Body, EmitError> {
         let (program, lowered) = (&named.program, &named.lowered);
         let local = |id: Id| -> Ident { named.locals[id].clone() };
-        let mut used = vec![false; names.len()];
         let operands = Operands::new(self.literals_of(program, &lowered.live)?, |id| {
             let name = local(id);
             quote!(#name)
@@ -38,7 +38,6 @@ impl Emitter<'_> {
                     let len = Some(program.inputs[*input].len());
                     let (read, copies) = destructure(nodes, len, local, &quote!(*#name))
                         .expect("lower: a read statement reads an entry");
-                    used[*input] = true;
                     quote!(#read #(#copies)*)
                 }
                 Statement::SinCosBatch => {
@@ -59,9 +58,9 @@ impl Emitter<'_> {
                     let arguments: Vec<TokenStream> =
                         batch.iter().map(|lane| v(lane.argument)).collect();
                     let n = Literal::usize_unsuffixed(batch.len());
-                    let function = match trig {
-                        Trig::Call => quote!(sin_cos_lanes),
-                        Trig::Inlined => quote!(sin_cos_lanes_inlined),
+                    let function = match lowered.batch_call {
+                        BatchCall::Called => quote!(sin_cos_lanes),
+                        BatchCall::Inlined => quote!(sin_cos_lanes_inlined),
                     };
                     quote! {
                         let ([#(#sines),*], [#(#cosines),*]): ([f64; #n], [f64; #n]) =
@@ -79,6 +78,18 @@ impl Emitter<'_> {
                         .expect("lower: an assignment computes a value");
                     quote!(let #name: f64 = #value;)
                 }
+                Statement::Store { output, entry } => {
+                    let destination = destinations
+                        .get(*output)
+                        .expect("lower: a store's output has a destination");
+                    let array = &destination.array;
+                    let flat = Literal::usize_unsuffixed(destination.flat[*entry]);
+                    let value = v(program.outputs[*output][*entry]);
+                    quote!(#array[#flat] = #value;)
+                }
+                Statement::Lanes => {
+                    panic!("rust::body: a lane-wise program given to the scalar printer")
+                }
             });
         }
         let outputs = program
@@ -88,10 +99,9 @@ impl Emitter<'_> {
             .collect();
         Ok(Body {
             names: names.to_vec(),
-            used,
+            used: lowered.used.clone(),
             statements,
             outputs,
-            placement: lowered.placement.clone(),
         })
     }
 }
@@ -139,29 +149,22 @@ pub(crate) fn destructure(
     Some((quote!(let [#(#pattern,)* #rest] = #source;), copies))
 }
 
-/// How a scalar function's sines and cosines of inputs, computed together
-/// over lanes, are called (the lane-wise functions always inline them, see
-/// [`crate::rust::lanes`]).
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub(crate) enum Trig {
-    /// `sin_cos_lanes`, which the compiler keeps a call: the smaller
-    /// functions (`dynamics`), which are faster so (docs/performance.md).
-    Call,
-    /// `sin_cos_lanes_inlined`: functions with structural zeros (the
-    /// Jacobians), whose code after the angles is long enough that the
-    /// call's boundary (no value kept in a register across it, no work
-    /// scheduled by the compiler across it) costs more than inlining
-    /// (docs/performance.md).
-    Inlined,
+/// Where the stores of one output go: the array, and the flat
+/// (column-major) index of each structural non-zero in it.
+pub(crate) struct Destination {
+    pub(crate) array: TokenStream,
+    pub(crate) flat: Vec<usize>,
 }
 
-impl Trig {
-    /// The per-call functions' call, by how they hand back their outputs.
-    pub(crate) fn for_outputs(outputs: Outputs) -> Self {
-        match outputs {
-            Outputs::Stored => Self::Inlined,
-            Outputs::Returned => Self::Call,
-        }
+impl Destination {
+    /// Output `output`'s structural non-zeros into `array`.
+    pub(crate) fn new(output: &crate::ir::Output, array: TokenStream) -> Self {
+        let flat = output
+            .nonzeros
+            .iter()
+            .map(|nonzero| nonzero.row + nonzero.col * output.rows)
+            .collect();
+        Self { array, flat }
     }
 }
 
@@ -172,34 +175,9 @@ pub(crate) struct Body {
     pub(crate) statements: Vec<TokenStream>,
     /// Per output, per structural non-zero: the expression holding it.
     pub(crate) outputs: Vec<Vec<TokenStream>>,
-    /// Per output, per structural non-zero: the statement defining it
-    /// (`None` for a literal).
-    pub(crate) placement: Vec<Vec<Option<usize>>>,
 }
 
 impl Body {
-    /// The statements with `stores[o][k]` (the store of non-zero `k` of
-    /// output `o`) right after the statement defining its value, so that
-    /// the value need not stay live to the end; stores of literals first.
-    pub(crate) fn with_stores(&self, stores: &[Vec<TokenStream>]) -> Vec<TokenStream> {
-        let mut after: Vec<Vec<&TokenStream>> = vec![Vec::new(); self.statements.len()];
-        let mut first: Vec<&TokenStream> = Vec::new();
-        for (stores, placement) in stores.iter().zip(&self.placement) {
-            for (store, at) in stores.iter().zip(placement) {
-                match at.and_then(|at| after.get_mut(at)) {
-                    Some(slot) => slot.push(store),
-                    None => first.push(store),
-                }
-            }
-        }
-        let mut all: Vec<TokenStream> = first.into_iter().cloned().collect();
-        for (statement, stores) in self.statements.iter().zip(after) {
-            all.push(statement.clone());
-            all.extend(stores.into_iter().cloned());
-        }
-        all
-    }
-
     /// `let _ = name;` for each of `names` no statement reads.
     pub(crate) fn unused(&self, names: &[Ident]) -> Vec<TokenStream> {
         names

@@ -14,7 +14,7 @@ use crate::ir::Function;
 use crate::names::{OUT, PREPARED};
 use crate::opt;
 
-use super::body::{Body, Trig};
+use super::body::{Body, Destination};
 use super::docs::{allow_case, allow_case_into, doc_attrs, function_doc, into_doc, total_ops_line};
 use super::printer::{Emitter, output_array};
 
@@ -88,21 +88,16 @@ impl Emitter<'_> {
     ) -> Result<TokenStream, EmitError> {
         let function = compiled.function;
         let per_call = &compiled.per_call;
-        let body = self.body(
-            per_call,
-            &signature.names,
-            Trig::for_outputs(compiled.outputs),
-        )?;
         let mut ops = vec![total_ops_line(function)];
         if compiled.optimized.is_some() {
             let counts = opt::Counts::of(&per_call.program);
             ops.push(format!("Per call, optimized: {counts}."));
         }
-        let docs = function_doc(function, &body.used, &ops);
+        let docs = function_doc(function, &per_call.lowered.used, &ops);
         let inputs = compiled.per_call_inputs();
         let name = &signature.name;
-        let item = self.item(compiled, name, &docs, &inputs, None, &body);
-        let into = self.item_into(compiled, name, &inputs, None, &body)?;
+        let item = self.item(compiled, signature, name, &docs, &inputs, None)?;
+        let into = self.item_into(compiled, signature, name, &inputs, None)?;
         Ok(quote!(#item #into))
     }
 
@@ -120,12 +115,6 @@ impl Emitter<'_> {
             per_call: format_ident!("{}_prepared", function.name),
             len: format_ident!("{}_PREPARED_LEN", function.name.to_ascii_uppercase()),
         };
-        let body = self.body(
-            &compiled.per_call,
-            &signature.names,
-            Trig::for_outputs(compiled.outputs),
-        )?;
-        let prepare_item = self.prepare_item(optimized, signature, &split)?;
 
         let per_call = opt::Counts::of(&compiled.per_call.program);
         let per_call_docs = vec![
@@ -138,12 +127,15 @@ impl Emitter<'_> {
         ];
         let per_call_item = self.item(
             compiled,
+            signature,
             &split.per_call,
             &per_call_docs,
             &per_call_inputs,
             Some(&split.len),
-            &body,
-        );
+        )?;
+        // After the per-call function, so that the literal test lists the
+        // per-call literals first.
+        let prepare_item = self.prepare_item(optimized, signature, &split)?;
         let lanes = optimized
             .lanes
             .as_ref()
@@ -162,10 +154,10 @@ impl Emitter<'_> {
         let stateless_item = stateless_item(compiled, optimized, signature, &split, per_call);
         let per_call_into = self.item_into(
             compiled,
+            signature,
             &split.per_call,
             &per_call_inputs,
             Some(&split.len),
-            &body,
         )?;
         let stateless_into = self.stateless_into(compiled, optimized, signature, &split)?;
         Ok(quote! {
@@ -198,7 +190,7 @@ impl Emitter<'_> {
             .map(|&i| signature.names[i].clone())
             .collect();
         let prepare = &optimized.prepare;
-        let prepare_body = self.body(prepare, &prepare_names, Trig::Call)?;
+        let prepare_body = self.body(prepare, &prepare_names, &[])?;
         let prepare_counts = opt::Counts::of(&prepare.program);
         let (len_name, prepare_name) = (&split.len, &split.prepare);
         let len = Literal::usize_unsuffixed(optimized.prepared_len);
@@ -246,40 +238,38 @@ impl Emitter<'_> {
     /// zeros are the caller's, written once); nothing for a function whose
     /// outputs are dense.
     fn item_into(
-        &self,
+        &mut self,
         compiled: &Compiled<'_>,
+        signature: &Signature<'_>,
         name: &Ident,
         inputs: &[usize],
         prepared: Option<&Ident>,
-        body: &Body,
     ) -> Result<TokenStream, EmitError> {
         if compiled.outputs == Outputs::Returned {
             return Ok(quote!());
         }
         let function = compiled.function;
         let outputs = self.output_arguments(function)?;
+        let destinations: Vec<Destination> = function
+            .outputs
+            .iter()
+            .zip(&outputs)
+            .map(|(output, (array, _))| Destination::new(output, quote!(#array)))
+            .collect();
+        let body = self.body(&compiled.per_call, &signature.names, &destinations)?;
         let names = &body.names;
         let into_name = format_ident!("{}_into", name);
         let docs = doc_attrs(&into_doc(function, name));
         let allow_case = allow_case_into(function);
-        let mut signature = arguments(function, names, inputs, prepared);
-        signature.extend(outputs.iter().map(|(_, argument)| argument.clone()));
-        let mut unused_inputs: Vec<usize> = inputs.to_vec();
-        if prepared.is_some() {
-            unused_inputs.push(function.inputs.len());
-        }
-        let unused = unused_inputs
-            .iter()
-            .filter(|&&i| !body.used[i])
-            .filter_map(|&i| names.get(i))
-            .map(|arg| quote!(let _ = #arg;));
-        let arrays: Vec<&Ident> = outputs.iter().map(|(array, _)| array).collect();
-        let statements = body.with_stores(&stores(function, &body.outputs, &arrays));
+        let mut arguments = arguments(function, names, inputs, prepared);
+        arguments.extend(outputs.iter().map(|(_, argument)| argument.clone()));
+        let unused = unused(&body, inputs, prepared.is_some());
+        let statements = &body.statements;
         Ok(quote! {
             #docs
             #[inline]
             #allow_case
-            pub fn #into_name(#(#signature),*) {
+            pub fn #into_name(#(#arguments),*) {
                 #(#unused)*
                 #(#statements)*
             }
@@ -323,77 +313,101 @@ impl Emitter<'_> {
     /// One `pub fn` over the inputs `inputs` (indices into the function's
     /// inputs) and, with `prepared`, the prepared values.
     fn item(
-        &self,
+        &mut self,
         compiled: &Compiled<'_>,
+        signature: &Signature<'_>,
         name: &Ident,
         docs: &[String],
         inputs: &[usize],
         prepared: Option<&Ident>,
-        body: &Body,
-    ) -> TokenStream {
+    ) -> Result<TokenStream, EmitError> {
         let function = compiled.function;
+        let result_type = result_type(function);
+        let out = format_ident!("{}", OUT);
+        let (body, zeroed, result) = match compiled.outputs {
+            Outputs::Stored => {
+                // The result zeroed first (one `memset`, while hardly a
+                // value is live), each non-zero stored into it right after
+                // its statement, as the `_into` form does, so that no value
+                // stays live to the end; the compiler builds the local in
+                // the caller's return slot (a tuple local, assigned by
+                // field: separate locals per output were copied into it
+                // instead). See docs/performance.md.
+                let zeros: Vec<TokenStream> = function
+                    .outputs
+                    .iter()
+                    .map(|output| {
+                        let len = Literal::usize_unsuffixed(output.len());
+                        quote!([0.0; #len])
+                    })
+                    .collect();
+                let single = function.outputs.len() == 1;
+                let destinations: Vec<Destination> = function
+                    .outputs
+                    .iter()
+                    .enumerate()
+                    .map(|(o, output)| {
+                        let field = syn::Index::from(o);
+                        let array = if single {
+                            quote!(#out)
+                        } else {
+                            quote!(#out.#field)
+                        };
+                        Destination::new(output, array)
+                    })
+                    .collect();
+                let body = self.body(&compiled.per_call, &signature.names, &destinations)?;
+                let zeroed = match zeros.as_slice() {
+                    [single] => single.clone(),
+                    _ => quote!((#(#zeros),*)),
+                };
+                (
+                    body,
+                    Some(quote!(let mut #out: #result_type = #zeroed;)),
+                    quote!(#out),
+                )
+            }
+            Outputs::Returned => {
+                let body = self.body(&compiled.per_call, &signature.names, &[])?;
+                let result = results(function, &body.outputs);
+                (body, None, result)
+            }
+        };
         let names = &body.names;
         let docs = doc_attrs(docs);
         let allow_case = allow_case(function);
-        let signature = arguments(function, names, inputs, prepared);
-        let mut unused_inputs: Vec<usize> = inputs.to_vec();
-        if prepared.is_some() {
-            unused_inputs.push(function.inputs.len());
-        }
-        let unused = unused_inputs
-            .iter()
-            .filter(|&&i| !body.used[i])
-            .filter_map(|&i| names.get(i))
-            .map(|arg| quote!(let _ = #arg;));
-        let result_type = result_type(function);
-        let (statements, result) = if compiled.outputs == Outputs::Stored {
-            // The result zeroed first (one `memset`, while hardly a value is
-            // live), each non-zero stored into it right after its statement,
-            // as the `_into` form does, so that no value stays live to the
-            // end; the compiler builds the local in the caller's return slot
-            // (a tuple local, assigned by field: separate locals per output
-            // were copied into it instead). See docs/performance.md.
-            let out = format_ident!("{}", OUT);
-            let zeros: Vec<TokenStream> = function
-                .outputs
-                .iter()
-                .map(|output| {
-                    let len = Literal::usize_unsuffixed(output.len());
-                    quote!([0.0; #len])
-                })
-                .collect();
-            let (zeroed, places): (TokenStream, Vec<TokenStream>) = match zeros.as_slice() {
-                [single] => (single.clone(), vec![quote!(#out)]),
-                _ => (
-                    quote!((#(#zeros),*)),
-                    (0..zeros.len())
-                        .map(|o| {
-                            let field = syn::Index::from(o);
-                            quote!(#out.#field)
-                        })
-                        .collect(),
-                ),
-            };
-            let places: Vec<&TokenStream> = places.iter().collect();
-            let mut statements = vec![quote!(let mut #out: #result_type = #zeroed;)];
-            statements.extend(body.with_stores(&stores(function, &body.outputs, &places)));
-            (statements, quote!(#out))
-        } else {
-            let result = results(function, &body.outputs);
-            (body.statements.clone(), result)
-        };
-        quote! {
+        let arguments = arguments(function, names, inputs, prepared);
+        let unused = unused(&body, inputs, prepared.is_some());
+        let statements = &body.statements;
+        Ok(quote! {
             #docs
             #[inline]
             #[must_use]
             #allow_case
-            pub fn #name(#(#signature),*) -> #result_type {
+            pub fn #name(#(#arguments),*) -> #result_type {
                 #(#unused)*
+                #zeroed
                 #(#statements)*
                 #result
             }
-        }
+        })
     }
+}
+
+/// `let _ = name;` for each of the arguments `inputs` (and, with
+/// `prepared`, the prepared values) that no statement of `body` reads.
+fn unused(body: &Body, inputs: &[usize], prepared: bool) -> Vec<TokenStream> {
+    let mut all: Vec<usize> = inputs.to_vec();
+    if prepared {
+        all.push(body.names.len() - 1);
+    }
+    all.iter()
+        .filter(|&&i| !body.used[i])
+        .map(|&i| {
+            let arg = &body.names[i];
+            quote!(let _ = #arg;)
+        })
+        .collect()
 }
 
 /// `F` of a split function: `F_prepared` after `prepare_F`.
@@ -471,32 +485,6 @@ fn result_type(function: &Function) -> TokenStream {
         [single] => single.clone(),
         _ => quote!((#(#types),*)),
     }
-}
-
-/// `array[flat] = value;` per structural non-zero of each output, into
-/// `arrays[o]`.
-fn stores<A: quote::ToTokens>(
-    function: &Function,
-    values: &[Vec<TokenStream>],
-    arrays: &[&A],
-) -> Vec<Vec<TokenStream>> {
-    function
-        .outputs
-        .iter()
-        .zip(values)
-        .zip(arrays)
-        .map(|((output, values), array)| {
-            output
-                .nonzeros
-                .iter()
-                .zip(values)
-                .map(|(nonzero, value)| {
-                    let flat = Literal::usize_unsuffixed(nonzero.row + nonzero.col * output.rows);
-                    quote!(#array[#flat] = #value;)
-                })
-                .collect()
-        })
-        .collect()
 }
 
 /// The returned arrays of a function without structural zeros,

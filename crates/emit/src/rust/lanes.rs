@@ -84,13 +84,7 @@ impl Emitter<'_> {
         let (program, lowered) = (&named.program, &named.lowered);
         let names = per_call.names;
         let local_of = |id: Id| -> Ident { named.locals[id].clone() };
-        // The per-call code takes the sines and cosines of its input angles
-        // in one `sin_cos_lanes` call when there are several of them (and
-        // `sin_cos`, `sin`, `cos` otherwise): those, and only those, are
-        // taken over the lanes here, so each lane calls what it calls.
         let is_batched = |id: Id| lowered.batched[id];
-        // What the loop reads: operands of its statements, and the outputs.
-        let read = &lowered.read;
 
         let lane = format_ident!("{}", LANE);
         let out = format_ident!("{}", OUT);
@@ -105,36 +99,28 @@ impl Emitter<'_> {
             }
         });
         let (v, t) = (|id| operands.value(id), |id| operands.operand(id));
+        // An input the same for every lane (the prepared values) is read as
+        // it is, the others in lane `lane`.
+        let shared = |input: usize| matches!(program.inputs[input], opt::InputKind::Parameter(_));
 
-        let mut used = vec![false; names.len()];
         let mut before = Vec::new();
         let mut inputs = Vec::new();
         let mut statements = Vec::new();
+        let mut in_loop = false;
         for statement in &lowered.statements {
             match statement {
-                // Each input's entries the loop reads, one destructuring
-                // statement per input: the prepared values before the loop,
-                // the others per lane.
                 Statement::Read { input, nodes } => {
                     let input = *input;
-                    let nodes: Vec<(Id, usize)> =
-                        nodes.iter().copied().filter(|&(id, _)| read[id]).collect();
                     let name = self.input_name(names, input)?;
-                    let source = if input == per_call.prepared_input {
+                    let source = if shared(input) {
                         quote!(*#name)
                     } else {
                         quote!(#name[#lane])
                     };
-                    let len = program.inputs.get(input).map(|kind| kind.len());
-                    let Some((read, copies)) = destructure(&nodes, len, local_of, &source) else {
-                        continue;
-                    };
-                    used[input] = true;
-                    let target = if input == per_call.prepared_input {
-                        &mut before
-                    } else {
-                        &mut inputs
-                    };
+                    let len = Some(program.inputs[input].len());
+                    let (read, copies) = destructure(nodes, len, local_of, &source)
+                        .expect("lower: a read statement reads an entry");
+                    let target = if in_loop { &mut inputs } else { &mut before };
                     target.push(read);
                     target.extend(copies);
                 }
@@ -150,9 +136,8 @@ impl Emitter<'_> {
                         let (sin, cos) = (pick(angle.sin), pick(angle.cos));
                         // Entry `index` of input `input`, in lane `lane`.
                         let name = self.input_name(names, angle.input)?;
-                        used[angle.input] = true;
                         let index = Literal::usize_unsuffixed(angle.index);
-                        let argument = if angle.input == per_call.prepared_input {
+                        let argument = if shared(angle.input) {
                             quote!(#name[#index])
                         } else {
                             quote!(#name[#lane][#index])
@@ -163,6 +148,7 @@ impl Emitter<'_> {
                         });
                     }
                 }
+                Statement::Lanes => in_loop = true,
                 Statement::SinCos(pair) => {
                     let (s, c) = (local_of(pair.sin), local_of(pair.cos));
                     let a = v(pair.argument);
@@ -173,6 +159,9 @@ impl Emitter<'_> {
                         .expect("lower: an assignment computes a value");
                     let local = local_of(*id);
                     statements.push(quote!(let #local: f64 = #value;));
+                }
+                Statement::Store { .. } => {
+                    panic!("rust::lanes: a stored program given to the lane-wise printer")
                 }
             }
         }
@@ -194,7 +183,7 @@ impl Emitter<'_> {
             .collect();
 
         Ok(LanesBody {
-            used,
+            used: lowered.used.clone(),
             before,
             inputs,
             statements,
