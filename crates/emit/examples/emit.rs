@@ -1,6 +1,8 @@
 //! Prints the emitted Rust of an IR file; with `--listing FUNCTION` the
 //! instruction listing of one function (its SSA, for debugging the emitter),
-//! with `--symbolic FUNCTION` its symbolic view (what the snapshots hold).
+//! with `--compiled FUNCTION` the statements the Rust is printed from (the
+//! optimized, lowered form), with `--symbolic FUNCTION` its symbolic view
+//! (what the snapshots hold).
 //!
 //! ```text
 //! cargo run -p dronegen-emit --example emit -- generated/ir/quadrotor.json --listing dynamics
@@ -11,7 +13,9 @@ use std::process::ExitCode;
 fn main() -> ExitCode {
     let args: Vec<String> = std::env::args().skip(1).collect();
     let Some(path) = args.first() else {
-        eprintln!("usage: emit IR.json [--listing FUNCTION | --symbolic FUNCTION]");
+        eprintln!(
+            "usage: emit IR.json [--listing FUNCTION | --compiled FUNCTION | --symbolic FUNCTION]"
+        );
         return ExitCode::from(2);
     };
     let result = std::fs::read_to_string(path)
@@ -21,6 +25,15 @@ fn main() -> ExitCode {
             Some("--listing") => {
                 let function = args.get(2).map_or("", String::as_str);
                 dronegen_emit::listing(&ir, function).map_err(|e| e.to_string())
+            }
+            Some("--compiled") => {
+                let function = args.get(2).map_or("", String::as_str);
+                dronegen_emit::compiled_listing(
+                    &ir,
+                    function,
+                    &dronegen_emit::EmitOptions::default(),
+                )
+                .map_err(|e| e.to_string())
             }
             Some("--symbolic") => {
                 let function = args.get(2).map_or("", String::as_str);

@@ -367,6 +367,24 @@ pub fn listing(ir: &Ir, function: &str) -> Result<String, EmitError> {
     Ok(listing::function_listing(ir, found))
 }
 
+/// The compiled listing of one function of `ir`: the statements the
+/// generated Rust is printed from (with `options`' optimization), the
+/// prepare step's and the per-call ones, each value under its local name,
+/// each store after the statement computing its value.
+///
+/// # Errors
+///
+/// [`ErrorKind::UnknownFunction`] if `ir` has no function `function`.
+pub fn compiled_listing(
+    ir: &Ir,
+    function: &str,
+    options: &EmitOptions,
+) -> Result<String, EmitError> {
+    let found = find_function(ir, function)?;
+    let compiled = compiled::Compiled::new(found, options.optimization);
+    Ok(listing::compiled_listing(ir, &compiled))
+}
+
 /// The symbolic view of one function of `ir`, the review surface of a model
 /// edit: the function's name, the first line of its doc, its inputs with
 /// their labels (parameter vectors marked), the op counts (as derived, and

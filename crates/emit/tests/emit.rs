@@ -459,3 +459,44 @@ fn write_if_changed_leaves_equal_files_alone() {
     assert_eq!(std::fs::read_to_string(&path).unwrap(), "b");
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+#[test]
+fn the_compiled_listing_shows_what_the_rust_computes() {
+    let ir = example_ir();
+    let rust = dronegen_emit::emit(&ir).unwrap();
+    let listing = dronegen_emit::compiled_listing(&ir, "all_ops", &EmitOptions::default()).unwrap();
+    let function = ir.function("all_ops").unwrap();
+    // One store per structural non-zero of the outputs.
+    let nonzeros: usize = function.outputs().iter().map(|o| o.nonzeros().len()).sum();
+    let stores = listing
+        .lines()
+        .filter(|l| l.starts_with("  store "))
+        .count();
+    assert_eq!(stores, nonzeros, "{listing}");
+    // Every value assigned per call is a local of the generated Rust.
+    let per_call = listing
+        .split("per call:\n")
+        .nth(1)
+        .expect("a per-call part");
+    for line in per_call.lines() {
+        let Some((name, _)) = line.trim().split_once(" = ") else {
+            continue;
+        };
+        if name.starts_with("t_") {
+            assert!(
+                rust.contains(&format!("let {name}: f64")),
+                "{name} not in the Rust"
+            );
+        }
+    }
+    assert!(listing.contains("prepare ("), "{listing}");
+    // Unoptimized: nothing prepared, the outputs' entries listed after the
+    // statements of a dense function.
+    let options = EmitOptions {
+        optimization: dronegen_emit::Optimization::None,
+        ..EmitOptions::default()
+    };
+    let plain = dronegen_emit::compiled_listing(&ir, "readme", &options).unwrap();
+    assert!(!plain.contains("prepare ("), "{plain}");
+    assert!(plain.lines().any(|l| l.starts_with("  y[0]")), "{plain}");
+}
