@@ -147,12 +147,11 @@ fn fold(b: &Builder, node: &Node) -> Option<f64> {
     }
     let operands: Vec<Id> = node.operands().into_iter().collect();
     Some(apply(node, |id| {
-        operands
+        let k = operands
             .iter()
             .position(|&o| o == id)
-            .and_then(|i| constants.get(i))
-            .copied()
-            .unwrap_or(f64::NAN)
+            .unwrap_or_else(|| panic!("cleanup: node {id} is not an operand of {node:?}"));
+        constants[k]
     }))
 }
 

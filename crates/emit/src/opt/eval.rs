@@ -9,9 +9,10 @@ use super::program::{Id, Node, Program};
 /// Evaluates `program` at `inputs` (one slice per input) and returns, per
 /// output, the value of each structural non-zero.
 ///
-/// A missing input or entry reads as NaN (the inputs are the caller's
-/// data). The program must pass [`Program::check`]: an operand or output
-/// that is not an earlier node panics.
+/// The program must pass [`Program::check`] (an operand or output that is
+/// not an earlier node panics), and `inputs` must hold every entry it
+/// reads: a missing input or entry panics, naming the node, the input and
+/// the entry.
 #[must_use]
 pub fn eval(program: &Program, inputs: &[&[f64]]) -> Vec<Vec<f64>> {
     let values = eval_nodes(program, inputs);
@@ -32,7 +33,16 @@ pub fn eval_nodes(program: &Program, inputs: &[&[f64]]) -> Vec<f64> {
                 .get(input)
                 .and_then(|values| values.get(index))
                 .copied()
-                .unwrap_or(f64::NAN),
+                .unwrap_or_else(|| {
+                    panic!(
+                        "eval: node {} reads entry {index} of input {input}, which {}",
+                        values.len(),
+                        match inputs.get(input) {
+                            Some(values) => format!("has {} entries", values.len()),
+                            None => format!("is not given ({} inputs)", inputs.len()),
+                        }
+                    )
+                }),
             _ => apply(node, |id| values[id]),
         };
         values.push(value);
@@ -158,20 +168,26 @@ mod tests {
         assert_eq!(got, want);
     }
 
-    #[test]
-    fn missing_inputs_read_as_nan() {
-        let p = Program {
+    fn reads_entry_2_of_input_1() -> Program {
+        Program {
             nodes: vec![Node::Input { input: 1, index: 2 }, Node::Neg(0)],
             outputs: vec![vec![0, 1]],
             inputs: vec![InputKind::PerCall(1), InputKind::PerCall(3)],
-        };
-        assert!(eval(&p, &[&[1.0]]).iter().flatten().all(|v| v.is_nan()));
-        assert!(
-            eval(&p, &[&[1.0], &[1.0]])
-                .iter()
-                .flatten()
-                .all(|v| v.is_nan())
-        );
+        }
+    }
+
+    #[test]
+    #[should_panic(
+        expected = "eval: node 0 reads entry 2 of input 1, which is not given (1 inputs)"
+    )]
+    fn a_missing_input_panics_naming_it() {
+        let _ = eval(&reads_entry_2_of_input_1(), &[&[1.0]]);
+    }
+
+    #[test]
+    #[should_panic(expected = "eval: node 0 reads entry 2 of input 1, which has 1 entries")]
+    fn a_missing_entry_panics_naming_it() {
+        let _ = eval(&reads_entry_2_of_input_1(), &[&[1.0], &[1.0]]);
     }
 
     /// A program that fails [`Program::check`] stops the evaluator.

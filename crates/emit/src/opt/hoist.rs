@@ -50,8 +50,14 @@ impl Split {
         let parameters: Vec<&[f64]> = self
             .parameter_inputs
             .iter()
-            // A missing input reads as NaN, as in [`eval`].
-            .map(|&i| inputs.get(i).copied().unwrap_or_default())
+            .map(|&i| {
+                *inputs.get(i).unwrap_or_else(|| {
+                    panic!(
+                        "Split::eval: parameter input {i} is not given ({} inputs)",
+                        inputs.len()
+                    )
+                })
+            })
             .collect();
         let prepared = self.prepare_values(&parameters);
         let mut all: Vec<&[f64]> = inputs.to_vec();
@@ -67,7 +73,7 @@ impl Split {
         eval(&self.prepare, parameters)
             .into_iter()
             .next()
-            .unwrap_or_default()
+            .expect("split: the prepare part has one output, the prepared values")
     }
 }
 

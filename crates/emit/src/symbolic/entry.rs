@@ -2,8 +2,6 @@
 //! over the terms ([`super::terms`]), with the local names of the
 //! subexpressions it shares.
 
-use std::collections::HashMap;
-
 use super::infix::Printer;
 use super::terms::{TermId, Terms};
 
@@ -23,17 +21,21 @@ impl Terms<'_> {
         // The names depend on which terms are named, which printing finds
         // (a term nested too deep is named too): print once to find them,
         // then again with the names.
-        let unnamed = HashMap::new();
-        let mut printer = Printer::new(self, &shared, &unnamed);
+        let mut printer = Printer::new(self, &shared, None);
         printer.entry(root);
         let names = self.names(printer.named(), prefix);
-        let mut printer = Printer::new(self, &shared, &names);
+        let mut printer = Printer::new(self, &shared, Some(&names));
         let (expression, definitions) = printer.entry(root);
         let bindings = printer
             .named()
             .iter()
             .zip(definitions)
-            .map(|(id, definition)| (names.get(id).cloned().unwrap_or_default(), definition))
+            .map(|(id, definition)| {
+                let name = names
+                    .get(id)
+                    .unwrap_or_else(|| panic!("symbolic: bound term {id:?} has no name"));
+                (name.clone(), definition)
+            })
             .collect();
         Entry {
             expression,

@@ -66,8 +66,9 @@ pub(super) struct Printer<'t, 'a> {
     terms: &'t Terms<'a>,
     /// Terms the entry uses twice or more, printed by name.
     shared: &'t HashSet<TermId>,
-    /// The name of each named term (empty while the names are not known).
-    names: &'t HashMap<TermId, String>,
+    /// The name of each named term; `None` while the names are not known
+    /// (the first printing, which finds which terms are named).
+    names: Option<&'t HashMap<TermId, String>>,
     /// The named terms in order of first appearance.
     order: Vec<TermId>,
     seen: HashSet<TermId>,
@@ -77,7 +78,7 @@ impl<'t, 'a> Printer<'t, 'a> {
     pub(super) fn new(
         terms: &'t Terms<'a>,
         shared: &'t HashSet<TermId>,
-        names: &'t HashMap<TermId, String>,
+        names: Option<&'t HashMap<TermId, String>>,
     ) -> Printer<'t, 'a> {
         Printer {
             terms,
@@ -113,7 +114,14 @@ impl<'t, 'a> Printer<'t, 'a> {
             if self.seen.insert(id) {
                 self.order.push(id);
             }
-            return Printed::atom(self.names.get(&id).cloned().unwrap_or_default());
+            let name = match self.names {
+                Some(names) => names
+                    .get(&id)
+                    .unwrap_or_else(|| panic!("symbolic: named term {id:?} has no name"))
+                    .clone(),
+                None => String::new(),
+            };
+            return Printed::atom(name);
         }
         self.structure(id, depth)
     }

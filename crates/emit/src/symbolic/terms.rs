@@ -191,8 +191,8 @@ impl<'a> Terms<'a> {
         let mut names = HashMap::new();
         let mut taken: HashSet<String> = HashSet::new();
         for (i, &id) in order.iter().enumerate() {
-            let own = digits.get(i).map_or("", String::as_str);
-            let length = lengths.get(own).copied().unwrap_or(NAME_DIGITS);
+            let own = digits[i].as_str();
+            let length = lengths[own];
             let base = format!("{prefix}{}", own.get(..length).unwrap_or(own));
             let mut name = base.clone();
             let mut suffix = 2;

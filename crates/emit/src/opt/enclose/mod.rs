@@ -121,12 +121,8 @@ pub fn enclose(program: &Program, inputs: &[&[f64]], budget: &Budget) -> Vec<Vec
     let mut enclosures: Vec<Enclosure> = Vec::with_capacity(program.nodes.len());
     let mut growths: Vec<Growth> = Vec::with_capacity(program.nodes.len());
     for node in &program.nodes {
-        let at = |id: usize| {
-            enclosures
-                .get(id)
-                .copied()
-                .unwrap_or(Enclosure::Exact(f64::NAN))
-        };
+        // Operands are earlier nodes (`Program::check`).
+        let at = |id: usize| enclosures[id];
         let growth = Growth::of(node, &at, |id| growths[id]);
         let enclosure = match *node {
             Node::Input { input, index } => Enclosure::Exact(
@@ -134,7 +130,7 @@ pub fn enclose(program: &Program, inputs: &[&[f64]], budget: &Budget) -> Vec<Vec
                     .get(input)
                     .and_then(|values| values.get(index))
                     .copied()
-                    .unwrap_or(f64::NAN),
+                    .unwrap_or_else(|| panic!("enclose: input {input} entry {index} is not given")),
             ),
             _ if budget.product > 0.0 && growth.product && !growth.is_bounded() => {
                 Enclosure::ANYTHING
@@ -147,17 +143,7 @@ pub fn enclose(program: &Program, inputs: &[&[f64]], budget: &Budget) -> Vec<Vec
     program
         .outputs
         .iter()
-        .map(|entries| {
-            entries
-                .iter()
-                .map(|&id| {
-                    enclosures
-                        .get(id)
-                        .copied()
-                        .unwrap_or(Enclosure::Exact(f64::NAN))
-                })
-                .collect()
-        })
+        .map(|entries| entries.iter().map(|&id| enclosures[id]).collect())
         .collect()
 }
 

@@ -164,11 +164,11 @@ fn drop_costly_plans(facts: &Facts, plans: &mut [Option<(Vec<Term>, Id)>]) {
 /// `(s*a)*x + (s*b)*y` (every term must have a per-model factor to take
 /// `s`; the products `s*a` are prepared): the per-call multiplication by
 /// `s` goes. The rotor polynomials are such sums, `rho*D^4*(CT0*n^2 +
-/// CT1*n*V/D + CT2*(V/D)^2)`; with `s` inside, [`common_factors`] takes `n`
+/// CT1*n*V/D + CT2*(V/D)^2)`; with `s` inside, [`super::common_factors`] takes `n`
 /// out of the first two terms and `(s*CT1/D)*V` is shared by the four
-/// rotors. Kept only while it saves per-call work, like [`common_factors`].
+/// rotors. Kept only while it saves per-call work, like [`super::common_factors`].
 ///
-/// This changes rounding like [`common_factors`]: each term's product has
+/// This changes rounding like [`super::common_factors`]: each term's product has
 /// one factor more (at most 8), the sum is rounded before the scaling no
 /// more; within `2 (T + K) u` of the terms' magnitudes, which
 /// [`crate::opt::SUM_BUDGET`] per addition of the reference covers.
