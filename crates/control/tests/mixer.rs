@@ -2,6 +2,7 @@
 //! at zero velocity) and the generated dynamics at rest. The allocation
 //! matrix's closed form is pinned in `tests/tests/spec/control.rs`.
 
+use drone_dynamics::nalgebra::{SMatrix, SVector};
 use drone_dynamics::{Quadrotor, QuadrotorParams, blocks, rotor, state};
 use dronegen_control::{Mixer, MixerError};
 
@@ -164,4 +165,183 @@ fn commands_whose_speeds_overflow_are_errors() {
     }
     let n = mixer.rotor_speeds(1e300, [0.0; 3]).unwrap();
     assert!(n.iter().all(|v| v.is_finite() && *v > 0.0));
+}
+
+/// A hexacopter's allocation matrix written out (rotor `i` at angle
+/// `30 + 60 i` degrees from the nose on a circle of radius `r`, turning
+/// directions alternating): `[k; -y_i k; x_i k; -s_i kq]`.
+fn hexacopter() -> SMatrix<f64, 4, 6> {
+    let (k, kq, r) = (1.2e-5, 2.0e-7, 0.3);
+    SMatrix::<f64, 4, 6>::from_fn(|row, i| {
+        let angle = (30.0 + 60.0 * i as f64).to_radians();
+        let (x, y) = (r * angle.cos(), r * angle.sin());
+        let s = if i % 2 == 0 { 1.0 } else { -1.0 };
+        [k, -y * k, x * k, -s * kq][row]
+    })
+}
+
+const HEX_LABELS: [&str; 6] = ["n1", "n2", "n3", "n4", "n5", "n6"];
+
+#[test]
+fn a_hexacopter_mixer_gives_the_least_norm_squared_speeds() {
+    let g = hexacopter();
+    let mixer = Mixer::from_allocation(g, HEX_LABELS).unwrap();
+    let (thrust, moments) = (20.0, [0.3, -0.2, 0.01]);
+    let n = mixer.rotor_speeds(thrust, moments).unwrap();
+    let s = SVector::<f64, 6>::from_fn(|i, _| n[i] * n[i]);
+    // G s is the command ...
+    let w = g * s;
+    let command = [thrust, moments[0], moments[1], moments[2]];
+    for (j, want) in command.iter().enumerate() {
+        assert!(
+            (w[j] - want).abs() <= 1e-12 * thrust,
+            "wrench {j}: {} vs {want}",
+            w[j]
+        );
+    }
+    // ... and s has no component along G's null space (least norm).
+    // The null space of a 4 x 6 matrix of rank 4 is two-dimensional: its
+    // projector I - G+ G annihilates s.
+    let projector = SMatrix::<f64, 6, 6>::identity() - mixer.inverse() * g;
+    assert!(
+        (projector * s).amax() <= 1e-9 * s.amax(),
+        "{}",
+        projector * s
+    );
+}
+
+#[test]
+fn dependent_rows_are_refused() {
+    let mut g = hexacopter();
+    let roll = g.row(1).into_owned();
+    g.set_row(2, &roll);
+    assert_eq!(
+        Mixer::from_allocation(g, HEX_LABELS),
+        Err(MixerError::RankDeficient { rotors: 6 })
+    );
+    g[(0, 0)] = f64::NAN;
+    assert!(Mixer::from_allocation(g, HEX_LABELS).is_err());
+}
+
+/// Deterministic pseudo-random numbers in `[lo, hi)` (a 64-bit LCG).
+fn uniform(seed: &mut u64, lo: f64, hi: f64) -> f64 {
+    *seed = seed
+        .wrapping_mul(6_364_136_223_846_793_005)
+        .wrapping_add(1_442_695_040_888_963_407);
+    lo + (hi - lo) * ((*seed >> 11) as f64 / (1u64 << 53) as f64)
+}
+
+/// Checks [`Mixer::saturated`] on `mixer` at random commands around hover:
+/// speeds within the limit, the wrench they make what `Saturated` says it
+/// kept, a feasible command kept whole.
+fn check_saturation<const N: usize>(mixer: &Mixer<N>, hover_thrust: f64, n_max: f64) {
+    let g = mixer.allocation();
+    let mut seed = 7;
+    let (mut clipped_yaw, mut clipped_roll) = (0, 0);
+    for _ in 0..2000 {
+        let thrust = uniform(&mut seed, -0.5, 3.0) * hover_thrust;
+        let moments = [
+            uniform(&mut seed, -1.0, 1.0) * 0.2 * hover_thrust,
+            uniform(&mut seed, -1.0, 1.0) * 0.2 * hover_thrust,
+            uniform(&mut seed, -1.0, 1.0) * 0.002 * hover_thrust,
+        ];
+        let out = mixer.saturated(thrust, moments, n_max).unwrap();
+        assert!(
+            out.speeds.iter().all(|n| (0.0..=n_max).contains(n)),
+            "{out:?}"
+        );
+        assert!((0.0..=1.0).contains(&out.roll_pitch) && (0.0..=1.0).contains(&out.yaw));
+        let s = SVector::<f64, N>::from_fn(|i, _| out.speeds[i] * out.speeds[i]);
+        let w = g * s;
+        let kept = [
+            out.thrust,
+            out.roll_pitch * moments[0],
+            out.roll_pitch * moments[1],
+            out.yaw * moments[2],
+        ];
+        for j in 0..4 {
+            assert!(
+                (w[j] - kept[j]).abs() <= 1e-9 * hover_thrust,
+                "T = {thrust}, {moments:?}: wrench {j} {} vs kept {}",
+                w[j],
+                kept[j]
+            );
+        }
+        let feasible = mixer
+            .rotor_speeds(thrust, moments)
+            .is_ok_and(|n| n.iter().all(|v| *v <= n_max));
+        if feasible {
+            assert_eq!((out.roll_pitch, out.yaw), (1.0, 1.0), "{out:?}");
+            assert!(
+                (out.thrust - thrust).abs() <= 1e-12 * hover_thrust,
+                "T = {thrust}, {moments:?}: {out:?}"
+            );
+        }
+        // Whatever was given up, some rotor is at a limit (else more of it
+        // would have fit): for roll and pitch before yaw is added, for yaw
+        // after.
+        let inverse = mixer.inverse();
+        let before_yaw: Vec<f64> = (0..N)
+            .map(|i| s[i] - out.yaw * moments[2] * inverse[(i, 3)])
+            .collect();
+        let top = n_max * n_max;
+        let at_limit = |squares: &[f64]| {
+            squares
+                .iter()
+                .any(|v| v.abs() <= 1e-9 * top || (top - v).abs() <= 1e-9 * top)
+        };
+        if out.roll_pitch < 1.0 {
+            assert!(at_limit(&before_yaw), "T = {thrust}, {moments:?}: {out:?}");
+        }
+        if out.yaw < 1.0 {
+            assert!(at_limit(s.as_slice()), "T = {thrust}, {moments:?}: {out:?}");
+        }
+        if out.roll_pitch < 1.0 {
+            clipped_roll += 1;
+        } else if out.yaw < 1.0 {
+            clipped_yaw += 1;
+        }
+    }
+    // The commands reach both kinds of saturation.
+    assert!(
+        clipped_yaw > 0 && clipped_roll > 0,
+        "{clipped_yaw} {clipped_roll}"
+    );
+}
+
+#[test]
+fn saturation_keeps_speeds_within_the_limit_in_priority_order() {
+    let p = QuadrotorParams::default();
+    let quad = Mixer::new(&p).unwrap();
+    let hover = p.m * p.g;
+    let n_h = p.hover_rotor_speed();
+    check_saturation(&quad, hover, 1.6 * n_h);
+    let hex = Mixer::from_allocation(hexacopter(), HEX_LABELS).unwrap();
+    check_saturation(&hex, 20.0, 1.6 * (20.0 / 6.0 / 1.2e-5_f64).sqrt());
+}
+
+#[test]
+fn saturation_gives_up_yaw_first() {
+    let p = QuadrotorParams::default();
+    let mixer = Mixer::new(&p).unwrap();
+    let n_max = 1.3 * p.hover_rotor_speed();
+    let hover = p.m * p.g;
+    // Hover thrust with a small roll and a yaw moment too large for the
+    // remaining room: roll and thrust whole, yaw in part.
+    let out = mixer
+        .saturated(hover, [0.02 * hover * p.l, 0.0, 0.05 * hover], n_max)
+        .unwrap();
+    assert_eq!(out.roll_pitch, 1.0);
+    assert!((out.thrust - hover).abs() <= 1e-12 * hover);
+    assert!(out.yaw > 0.0 && out.yaw < 1.0, "{out:?}");
+    // Full thrust asked with a roll moment: the thrust gives way to the roll.
+    let out = mixer
+        .saturated(10.0 * hover, [0.05 * hover * p.l, 0.0, 0.0], n_max)
+        .unwrap();
+    assert_eq!(out.roll_pitch, 1.0);
+    assert!(out.thrust < 10.0 * hover);
+    assert!(matches!(
+        mixer.saturated(hover, [0.0; 3], 0.0),
+        Err(MixerError::BadLimit { .. })
+    ));
 }
