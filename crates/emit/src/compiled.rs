@@ -14,7 +14,7 @@ use proc_macro2::Ident;
 use crate::ir::Function;
 use crate::lower::{Form, Lowered, lower};
 use crate::names::{input_entries, local_names, prepared_entries};
-use crate::opt::{self, Program};
+use crate::opt::{self, NodeMap, Program};
 
 /// How much of the middle end [`crate::emit_with`] runs.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
@@ -38,7 +38,7 @@ pub(crate) struct Named {
     /// The program as statements ([`crate::lower`]).
     pub(crate) lowered: Lowered,
     /// The local of node `id` (for the live nodes, distinct).
-    pub(crate) locals: Vec<Ident>,
+    pub(crate) locals: NodeMap<Ident>,
 }
 
 /// How the per-call functions hand back their outputs, decided once per
@@ -193,7 +193,10 @@ mod tests {
     const EXAMPLE: &str = include_str!("../tests/fixtures/example.json");
 
     fn distinct_live_locals(named: &Named) -> bool {
-        let live: Vec<String> = (0..named.program.nodes.len())
+        let live: Vec<String> = named
+            .program
+            .nodes
+            .ids()
             .filter(|&id| named.lowered.live[id])
             .map(|id| named.locals[id].to_string())
             .collect();
@@ -229,7 +232,10 @@ mod tests {
         }
         // The same values under the same names, in either order.
         let names = |named: &Named| -> BTreeSet<String> {
-            (0..named.program.nodes.len())
+            named
+                .program
+                .nodes
+                .ids()
                 .filter(|&id| named.lowered.live[id])
                 .map(|id| named.locals[id].to_string())
                 .collect()

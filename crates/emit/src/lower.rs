@@ -15,7 +15,7 @@
 
 use std::collections::BTreeMap;
 
-use crate::opt::{self, Id, InputKind, Node, Program};
+use crate::opt::{self, Id, InputKind, Node, NodeMap, Program};
 
 /// The form a program is lowered to, decided once per program by the
 /// driver ([`crate::compiled`]).
@@ -80,7 +80,7 @@ pub(crate) enum Statement {
 /// A program as statements.
 pub(crate) struct Lowered {
     /// Per node: whether an output needs it.
-    pub(crate) live: Vec<bool>,
+    pub(crate) live: NodeMap<bool>,
     pub(crate) statements: Vec<Statement>,
     /// How [`Statement::SinCosBatch`] is computed.
     pub(crate) batch_call: BatchCall,
@@ -89,7 +89,7 @@ pub(crate) struct Lowered {
     /// it takes).
     pub(crate) batch: Vec<BatchLane>,
     /// Per node: whether [`Statement::SinCosBatch`] computes it.
-    pub(crate) batched: Vec<bool>,
+    pub(crate) batched: NodeMap<bool>,
     /// Per input of the program: whether a statement reads it (a printer
     /// marks the others unused).
     pub(crate) used: Vec<bool>,
@@ -99,17 +99,16 @@ pub(crate) struct Lowered {
 /// sines and cosines of inputs, then the rest in node order, each store
 /// right after the value it stores.
 pub(crate) fn lower(program: &Program, form: Form) -> Lowered {
-    let len = program.nodes.len();
     let live = program.live();
     let pairs = Pairs::of(program);
     let mut batch = trig_batch(program, &live);
     if batch.len() < 2 {
         batch.clear();
     }
-    let batched = batched(&batch, len);
+    let batched = batched(program, &batch);
     // The values after the reads and the batch, in node order.
     let mut values = Vec::new();
-    for (id, node) in program.nodes.iter().enumerate() {
+    for (id, node) in program.nodes.iter_enumerated() {
         if !live[id] || batched[id] || matches!(node, Node::Input { .. } | Node::Const(_)) {
             continue;
         }
@@ -124,7 +123,7 @@ pub(crate) fn lower(program: &Program, form: Form) -> Lowered {
     // What reads each node: a statement after the batch (or, outside the
     // lane-wise form, the batch itself, which reads its arguments' locals),
     // or an output.
-    let mut read = vec![false; len];
+    let mut read = program.map(|_| false);
     for statement in &values {
         match *statement {
             Statement::SinCos(pair) => read[pair.argument] = true,
@@ -202,8 +201,12 @@ pub(crate) fn lower(program: &Program, form: Form) -> Lowered {
 /// `statements` with a [`Statement::Store`] of each output entry right
 /// after the statement that defines its value (in output order, then entry
 /// order); the stores of constants first.
-fn with_stores(program: &Program, batched: &[bool], statements: Vec<Statement>) -> Vec<Statement> {
-    let mut defined_at: Vec<Option<usize>> = vec![None; program.nodes.len()];
+fn with_stores(
+    program: &Program,
+    batched: &NodeMap<bool>,
+    statements: Vec<Statement>,
+) -> Vec<Statement> {
+    let mut defined_at: NodeMap<Option<usize>> = program.map(|_| None);
     for (at, statement) in statements.iter().enumerate() {
         let defined: Vec<Id> = match statement {
             Statement::Read { nodes, .. } => nodes.iter().map(|&(id, _)| id).collect(),
@@ -220,7 +223,7 @@ fn with_stores(program: &Program, batched: &[bool], statements: Vec<Statement>) 
         .iter()
         .position(|statement| *statement == Statement::SinCosBatch)
     {
-        for (id, _) in batched.iter().enumerate().filter(|&(_, &b)| b) {
+        for (id, _) in batched.iter_enumerated().filter(|&(_, &b)| b) {
             defined_at[id] = Some(at);
         }
     }
@@ -254,10 +257,10 @@ fn with_stores(program: &Program, batched: &[bool], statements: Vec<Statement>) 
 /// `is_read`, in node order (what a read statement lists), in one sweep.
 fn reads_by_input(program: &Program, is_read: impl Fn(Id) -> bool) -> Vec<Vec<(Id, usize)>> {
     let mut reads: Vec<Vec<(Id, usize)>> = vec![Vec::new(); program.inputs.len()];
-    for (id, node) in program.nodes.iter().enumerate() {
+    for (id, node) in program.nodes.iter_enumerated() {
         if let Node::Input { input, index } = *node {
-            if let (true, Some(list)) = (is_read(id), reads.get_mut(input)) {
-                list.push((id, index));
+            if is_read(id) {
+                reads[input].push((id, index));
             }
         }
     }
@@ -277,12 +280,12 @@ pub(crate) struct BatchLane {
 
 /// The live sines and cosines whose argument is an input, one lane per
 /// input, in the order of the inputs' entries.
-fn trig_batch(program: &Program, live: &[bool]) -> Vec<BatchLane> {
+fn trig_batch(program: &Program, live: &NodeMap<bool>) -> Vec<BatchLane> {
     let mut lanes: Vec<BatchLane> = Vec::new();
     // The lane of each argument so far (a search of the lanes per sine was
     // quadratic in the number of angles).
     let mut lane_of: BTreeMap<Id, usize> = BTreeMap::new();
-    for (id, node) in program.nodes.iter().enumerate() {
+    for (id, node) in program.nodes.iter_enumerated() {
         if !live[id] {
             continue;
         }
@@ -320,10 +323,10 @@ fn trig_batch(program: &Program, live: &[bool]) -> Vec<BatchLane> {
     lanes
 }
 
-/// Whether each of `len` nodes is a sine or cosine of the batched call
+/// Whether each node of `program` is a sine or cosine of the batched call
 /// (only when the batch has several lanes).
-fn batched(batch: &[BatchLane], len: usize) -> Vec<bool> {
-    let mut flags = vec![false; len];
+fn batched(program: &Program, batch: &[BatchLane]) -> NodeMap<bool> {
+    let mut flags = program.map(|_| false);
     if batch.len() > 1 {
         for id in batch.iter().flat_map(|lane| [lane.sin, lane.cos]).flatten() {
             flags[id] = true;
@@ -338,13 +341,13 @@ struct Pairs {
     pairs: Vec<opt::SinCosPair>,
     /// Per node: the index in `pairs` of the pair it is the sine or cosine
     /// of, the first if several.
-    of: Vec<Option<usize>>,
+    of: NodeMap<Option<usize>>,
 }
 
 impl Pairs {
     fn of(program: &Program) -> Self {
         let pairs = opt::sin_cos_pairs(program);
-        let mut of = vec![None; program.nodes.len()];
+        let mut of = program.map(|_| None);
         for (k, pair) in pairs.iter().enumerate() {
             for id in [pair.sin, pair.cos] {
                 of[id].get_or_insert(k);
@@ -355,91 +358,87 @@ impl Pairs {
 
     /// The pair node `id` is the sine or cosine of.
     fn at(&self, id: Id) -> Option<&opt::SinCosPair> {
-        self.of
-            .get(id)
-            .copied()
-            .flatten()
-            .and_then(|k| self.pairs.get(k))
+        self.of[id].map(|k| &self.pairs[k])
     }
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::opt::sexpr::Notation;
 
-    /// `x0` and `x1` read, their sine and cosine batched, the pair of
-    /// `sin(x0) * cos(x1)` in one call; outputs that value, the constant 2
-    /// and `x0`.
-    fn example() -> Program {
-        let program = Program {
-            nodes: vec![
-                Node::Input { input: 0, index: 0 },
-                Node::Input { input: 0, index: 1 },
-                Node::Sin(0),
-                Node::Cos(1),
-                Node::Mul(2, 3),
-                Node::constant(2.0),
-                Node::Sin(4),
-                Node::Cos(4),
-                Node::Add(6, 7),
-            ],
-            outputs: vec![vec![8, 5, 0]],
-            inputs: vec![InputKind::PerCall(3)],
-        };
-        assert_eq!(program.check(), Ok(()));
-        program
+    /// `a` and `b` read, their sine and cosine batched, the pair of
+    /// `sin(a) * cos(b)` in one call; outputs a value of that pair, the
+    /// constant 2 and `a`; `c` unread.
+    const EXAMPLE: &str = "(out (+ (sin (* (sin a) (cos b))) (cos (* (sin a) (cos b)))) 2 a)";
+
+    /// The sum [`EXAMPLE`] outputs first.
+    const SUM: &str = "(+ (sin (* (sin a) (cos b))) (cos (* (sin a) (cos b))))";
+
+    /// The statements of `lowered`, each in a line of `n`'s notation.
+    fn statements(n: &Notation, program: &Program, lowered: &Lowered) -> Vec<String> {
+        let e = |id| n.expression(program, id);
+        lowered
+            .statements
+            .iter()
+            .map(|statement| match statement {
+                Statement::Read { input, nodes } => {
+                    let read: Vec<String> = nodes.iter().map(|&(id, _)| e(id)).collect();
+                    format!("read {input}: {}", read.join(" "))
+                }
+                Statement::SinCosBatch => "sin_cos batch".to_owned(),
+                Statement::SinCos(pair) => format!("sin_cos {}", e(pair.argument)),
+                Statement::Assign(id) => format!("let {}", e(*id)),
+                Statement::Store { output, entry } => format!("store {output}[{entry}]"),
+                Statement::Lanes => "lanes".to_owned(),
+            })
+            .collect()
     }
-
-    const PAIR: opt::SinCosPair = opt::SinCosPair {
-        argument: 4,
-        sin: 6,
-        cos: 7,
-    };
 
     #[test]
     fn statements_reads_then_batch_then_node_order() {
-        let lowered = lower(&example(), Form::Returned);
+        let n = Notation::new("(a b c)");
+        let program = n.program(EXAMPLE);
+        let lowered = lower(&program, Form::Returned);
         assert_eq!(
-            lowered.statements,
+            statements(&n, &program, &lowered),
             [
-                Statement::Read {
-                    input: 0,
-                    nodes: vec![(0, 0), (1, 1)]
-                },
-                Statement::SinCosBatch,
-                Statement::Assign(4),
-                Statement::SinCos(PAIR),
-                Statement::Assign(8),
+                "read 0: a b",
+                "sin_cos batch",
+                "let (* (sin a) (cos b))",
+                "sin_cos (* (sin a) (cos b))",
+                &format!("let {SUM}"),
             ]
         );
         assert_eq!(lowered.batch_call, BatchCall::Called);
         assert_eq!(lowered.batch.len(), 2);
-        assert_eq!(
-            (0..9).filter(|&id| lowered.batched[id]).collect::<Vec<_>>(),
-            [2, 3]
-        );
+        let batched: Vec<String> = lowered
+            .batched
+            .iter_enumerated()
+            .filter(|&(_, &batched)| batched)
+            .map(|(id, _)| n.expression(&program, id))
+            .collect();
+        assert_eq!(batched, ["(sin a)", "(cos b)"]);
         assert_eq!(lowered.used, [true]);
     }
 
     #[test]
     fn each_store_follows_the_statement_defining_its_value() {
-        let lowered = lower(&example(), Form::Stored);
-        let store = |entry| Statement::Store { output: 0, entry };
+        let n = Notation::new("(a b c)");
+        let program = n.program(EXAMPLE);
+        let lowered = lower(&program, Form::Stored);
         assert_eq!(
-            lowered.statements,
+            statements(&n, &program, &lowered),
             [
-                // The constant first, `x0` after its read.
-                store(1),
-                Statement::Read {
-                    input: 0,
-                    nodes: vec![(0, 0), (1, 1)]
-                },
-                store(2),
-                Statement::SinCosBatch,
-                Statement::Assign(4),
-                Statement::SinCos(PAIR),
-                Statement::Assign(8),
-                store(0),
+                // The constant first, `a` after its read.
+                "store 0[1]",
+                "read 0: a b",
+                "store 0[2]",
+                "sin_cos batch",
+                "let (* (sin a) (cos b))",
+                "sin_cos (* (sin a) (cos b))",
+                &format!("let {SUM}"),
+                "store 0[0]",
             ]
         );
         assert_eq!(lowered.batch_call, BatchCall::Inlined);
@@ -448,33 +447,22 @@ mod tests {
     #[test]
     fn lanes_read_shared_inputs_once_and_the_batch_from_the_inputs() {
         // Input 1 is a parameter: read before the loop.
-        let mut program = example();
-        program.inputs.push(InputKind::Parameter(1));
-        let p = program.nodes.len();
-        program.nodes.push(Node::Input { input: 1, index: 0 });
-        program.nodes.push(Node::Mul(8, p));
-        program.outputs[0][0] = p + 1;
-        assert_eq!(program.check(), Ok(()));
+        let n = Notation::new("(a b c) (param p)");
+        let program = n.program(&format!("(out (* {SUM} p) 2 a)"));
         let lowered = lower(&program, Form::Lanes);
         assert_eq!(
-            lowered.statements,
+            statements(&n, &program, &lowered),
             [
-                Statement::Read {
-                    input: 1,
-                    nodes: vec![(p, 0)]
-                },
-                Statement::SinCosBatch,
-                Statement::Lanes,
-                // `x1` only feeds the batch, which reads it from the input
-                // array: only `x0`, an output, is read into a local.
-                Statement::Read {
-                    input: 0,
-                    nodes: vec![(0, 0)]
-                },
-                Statement::Assign(4),
-                Statement::SinCos(PAIR),
-                Statement::Assign(8),
-                Statement::Assign(p + 1),
+                "read 1: p",
+                "sin_cos batch",
+                "lanes",
+                // `b` only feeds the batch, which reads it from the input
+                // array: only `a`, an output, is read into a local.
+                "read 0: a",
+                "let (* (sin a) (cos b))",
+                "sin_cos (* (sin a) (cos b))",
+                &format!("let {SUM}"),
+                &format!("let (* {SUM} p)"),
             ]
         );
         assert_eq!(lowered.used, [true, true]);
@@ -482,15 +470,7 @@ mod tests {
 
     #[test]
     fn an_input_nothing_reads_is_unused() {
-        let program = Program {
-            nodes: vec![
-                Node::Input { input: 0, index: 0 },
-                Node::Input { input: 1, index: 0 },
-                Node::Neg(0),
-            ],
-            outputs: vec![vec![2]],
-            inputs: vec![InputKind::PerCall(1), InputKind::PerCall(1)],
-        };
+        let program = Notation::new("(x) (y)").program("(neg x)");
         for form in [Form::Returned, Form::Stored, Form::Lanes] {
             assert_eq!(lower(&program, form).used, [true, false], "{form:?}");
         }
@@ -498,16 +478,7 @@ mod tests {
 
     #[test]
     fn a_single_angle_is_not_batched() {
-        let program = Program {
-            nodes: vec![
-                Node::Input { input: 0, index: 0 },
-                Node::Sin(0),
-                Node::Cos(0),
-                Node::Mul(1, 2),
-            ],
-            outputs: vec![vec![3]],
-            inputs: vec![InputKind::PerCall(1)],
-        };
+        let program = Notation::new("(x)").program("(* (sin x) (cos x))");
         let lowered = lower(&program, Form::Returned);
         assert!(lowered.batch.is_empty());
         assert!(!lowered.statements.contains(&Statement::SinCosBatch));

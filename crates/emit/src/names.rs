@@ -15,7 +15,7 @@ use quote::format_ident;
 
 use crate::hash;
 use crate::ir::Function;
-use crate::opt::{Node, Program};
+use crate::opt::{Id, Node, NodeMap, Program};
 
 /// Rust's strict and reserved keywords (edition 2024, so `gen` too): none
 /// of them can name a function, a module or a field.
@@ -167,10 +167,10 @@ pub(crate) fn input_entries(function: &Function) -> Vec<Vec<Entry>> {
 /// inputs by their entries' hashes, constants by their bits. Equal
 /// expressions hash alike wherever they stand, so a name made from the hash
 /// survives edits elsewhere in the model.
-fn node_hashes(program: &Program, entries: &[Vec<Entry>]) -> Vec<u64> {
-    let mut hashes: Vec<u64> = Vec::with_capacity(program.nodes.len());
+fn node_hashes(program: &Program, entries: &[Vec<Entry>]) -> NodeMap<u64> {
+    let mut hashes: NodeMap<u64> = NodeMap::with_capacity(program.nodes.len());
     for node in &program.nodes {
-        let operand = |id: usize| hashes[id].to_le_bytes();
+        let operand = |id: Id| hashes[id].to_le_bytes();
         let hash = match *node {
             Node::Input { input, index } => {
                 entries.get(input).and_then(|e| e.get(index)).map_or_else(
@@ -198,13 +198,16 @@ fn node_hashes(program: &Program, entries: &[Vec<Entry>]) -> Vec<u64> {
 /// The local name of each live node: an input entry by its entry's name,
 /// any other value `t_` and six hex digits of its expression's hash (a second
 /// value with the same digits gets `_2`, and so on, in node order).
-pub(crate) fn local_names(program: &Program, entries: &[Vec<Entry>], live: &[bool]) -> Vec<Ident> {
+pub(crate) fn local_names(
+    program: &Program,
+    entries: &[Vec<Entry>],
+    live: &NodeMap<bool>,
+) -> NodeMap<Ident> {
     let hashes = node_hashes(program, entries);
     let mut taken: BTreeMap<String, usize> = BTreeMap::new();
     program
         .nodes
-        .iter()
-        .enumerate()
+        .iter_enumerated()
         .map(|(id, node)| {
             let base = match *node {
                 Node::Input { input, index } => entries

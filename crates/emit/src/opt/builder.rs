@@ -6,20 +6,27 @@
 
 use std::collections::BTreeMap;
 
-use super::program::{Id, Node, Program};
+use super::ids::{Id, NodeMap};
+use super::program::{InputKind, Node, Program};
 
-/// A program under construction: appends a node unless an identical one
-/// exists (after putting the operands of `+` and `*` in id order, which is
-/// exact: IEEE addition and multiplication commute).
-#[derive(Debug, Default)]
+/// A program under construction by pass `pass`: appends a node unless an
+/// identical one exists (after putting the operands of `+` and `*` in id
+/// order, which is exact: IEEE addition and multiplication commute).
+#[derive(Debug)]
 pub(crate) struct Builder {
-    nodes: Vec<Node>,
+    pass: &'static str,
+    nodes: NodeMap<Node>,
     interned: BTreeMap<Node, Id>,
 }
 
 impl Builder {
-    pub(crate) fn new() -> Builder {
-        Builder::default()
+    /// An empty program, built by `pass` (which its panics name).
+    pub(crate) fn new(pass: &'static str) -> Builder {
+        Builder {
+            pass,
+            nodes: NodeMap::new(),
+            interned: BTreeMap::new(),
+        }
     }
 
     /// The node `id`, built already.
@@ -27,26 +34,28 @@ impl Builder {
         *self
             .nodes
             .get(id)
-            .unwrap_or_else(|| panic!("builder: node {id} is not built yet"))
+            .unwrap_or_else(|| panic!("{}: node {id} is not built yet", self.pass))
     }
 
-    /// The constant value of node `id`, if it is a constant.
+    /// The constant value of node `id` (built already), if it is a constant.
     pub(crate) fn constant_of(&self, id: Id) -> Option<f64> {
-        self.nodes.get(id).and_then(Node::as_const)
+        self.node(id).as_const()
     }
 
     /// The id of `node`, appended if new. Operands must be existing ids.
     pub(crate) fn intern(&mut self, node: Node) -> Id {
         let node = canonical(node);
-        debug_assert!(
-            node.operands().into_iter().all(|a| a < self.nodes.len()),
-            "operand of {node:?} not yet built"
-        );
+        for operand in node.operands() {
+            assert!(
+                self.nodes.contains(operand),
+                "{}: node {operand} is not built yet (an operand of {node:?})",
+                self.pass
+            );
+        }
         if let Some(&id) = self.interned.get(&node) {
             return id;
         }
-        let id = self.nodes.len();
-        self.nodes.push(node);
+        let id = self.nodes.push(node);
         self.interned.insert(node, id);
         id
     }
@@ -58,16 +67,8 @@ impl Builder {
 
     /// The program of the nodes built, with these outputs and inputs, dead
     /// values removed.
-    pub(crate) fn finish(
-        self,
-        outputs: Vec<Vec<Id>>,
-        inputs: Vec<super::program::InputKind>,
-    ) -> Program {
-        prune(Program {
-            nodes: self.nodes,
-            outputs,
-            inputs,
-        })
+    pub(crate) fn finish(self, outputs: Vec<Vec<Id>>, inputs: Vec<InputKind>) -> Program {
+        prune(Program::built(self.pass, self.nodes, outputs, inputs))
     }
 }
 
@@ -85,16 +86,15 @@ fn canonical(node: Node) -> Node {
 pub fn prune(program: Program) -> Program {
     let live = program.live();
     // The new id of each live node; a live node's operands are live.
-    let mut new_id: Vec<Option<Id>> = vec![None; program.nodes.len()];
-    let kept = |new_id: &[Option<Id>], id: Id| {
+    let mut new_id: NodeMap<Option<Id>> = program.map(|_| None);
+    let kept = |new_id: &NodeMap<Option<Id>>, id: Id| {
         new_id[id].unwrap_or_else(|| panic!("prune: node {id} is used but not live"))
     };
-    let mut nodes = Vec::with_capacity(program.nodes.len());
-    for (id, node) in program.nodes.iter().enumerate() {
+    let mut nodes = NodeMap::with_capacity(program.nodes.len());
+    for (id, node) in program.nodes.iter_enumerated() {
         if live[id] {
             let node = node.map_operands(|a| kept(&new_id, a));
-            new_id[id] = Some(nodes.len());
-            nodes.push(node);
+            new_id[id] = Some(nodes.push(node));
         }
     }
     let outputs = program
@@ -102,28 +102,25 @@ pub fn prune(program: Program) -> Program {
         .iter()
         .map(|entries| entries.iter().map(|&id| kept(&new_id, id)).collect())
         .collect();
-    Program {
-        nodes,
-        outputs,
-        inputs: program.inputs,
-    }
+    Program::built("prune", nodes, outputs, program.inputs)
 }
 
-/// Rebuilds `program` through a [`Builder`], node by node in order:
-/// `rewrite(builder, old_id, node, new)` receives each node's old id, the
-/// node with its operands already renumbered and the new ids of the old
-/// nodes before it (`new[old_operand]`, for a pass that rewrites from the
-/// old program's structure), and returns the id standing for it. Outputs
-/// follow; dead values are removed.
+/// Rebuilds `program` through a [`Builder`] of `pass`, node by node in
+/// order: `rewrite(builder, old_id, node, new)` receives each node's old
+/// id, the node with its operands already renumbered and the new ids of the
+/// old nodes before it (`new[old_operand]`, for a pass that rewrites from
+/// the old program's structure), and returns the id standing for it.
+/// Outputs follow; dead values are removed.
 pub(crate) fn rebuild(
+    pass: &'static str,
     program: &Program,
-    mut rewrite: impl FnMut(&mut Builder, Id, Node, &[Id]) -> Id,
+    mut rewrite: impl FnMut(&mut Builder, Id, Node, &NodeMap<Id>) -> Id,
 ) -> Program {
-    let mut builder = Builder::new();
+    let mut builder = Builder::new(pass);
     // Operands are strictly earlier ([`Program::check`]): each is renumbered
     // by the time a node reads it.
-    let mut new_id: Vec<Id> = Vec::with_capacity(program.nodes.len());
-    for (old, node) in program.nodes.iter().enumerate() {
+    let mut new_id: NodeMap<Id> = NodeMap::with_capacity(program.nodes.len());
+    for (old, node) in program.nodes.iter_enumerated() {
         let node = node.map_operands(|a| new_id[a]);
         let id = rewrite(&mut builder, old, node, &new_id);
         new_id.push(id);
@@ -139,11 +136,11 @@ pub(crate) fn rebuild(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::opt::program::InputKind;
+    use crate::opt::sexpr::Notation;
 
     #[test]
     fn identical_nodes_merge_and_sums_commute() {
-        let mut b = Builder::new();
+        let mut b = Builder::new("test");
         let x = b.intern(Node::Input { input: 0, index: 0 });
         let y = b.intern(Node::Input { input: 0, index: 1 });
         assert_eq!(b.intern(Node::Input { input: 0, index: 0 }), x);
@@ -159,26 +156,21 @@ mod tests {
     }
 
     #[test]
+    #[should_panic(expected = "test: node 1 is not built yet")]
+    fn a_node_not_built_yet_panics_naming_the_pass_and_the_id() {
+        let mut b = Builder::new("test");
+        let x = b.intern(Node::Input { input: 0, index: 0 });
+        let mut other = Builder::new("other");
+        other.intern(Node::Input { input: 0, index: 0 });
+        let y = other.intern(Node::Neg(x));
+        let _ = b.intern(Node::Add(x, y));
+    }
+
+    #[test]
     fn prune_keeps_order_and_drops_dead_values() {
-        let p = Program {
-            nodes: vec![
-                Node::Input { input: 0, index: 0 },
-                Node::Sin(0),
-                Node::Cos(0),
-                Node::Mul(0, 2),
-            ],
-            outputs: vec![vec![3, 0]],
-            inputs: vec![InputKind::PerCall(1)],
-        };
-        let pruned = prune(p);
-        assert_eq!(
-            pruned.nodes,
-            [
-                Node::Input { input: 0, index: 0 },
-                Node::Cos(0),
-                Node::Mul(0, 1)
-            ]
-        );
-        assert_eq!(pruned.outputs, [vec![2, 0]]);
+        let n = Notation::new("(x)");
+        let pruned = prune(n.program("(let (sin x)) (out (* x (cos x)) x)"));
+        assert_eq!(n.print_nodes(&pruned), ["x", "(cos x)", "(* x (cos x))"]);
+        assert_eq!(n.print(&pruned), "(out (* x (cos x)) x)");
     }
 }

@@ -21,15 +21,14 @@ use crate::ir::Op;
 
 use super::builder::{Builder, rebuild};
 use super::eval::apply;
-use super::program::{Id, Node, Program};
+use super::ids::Id;
+use super::program::{Node, Program};
 
 /// One clean-up sweep over `program`: every node simplified, identical nodes
 /// merged, dead values removed.
 #[must_use]
 pub fn cleanup(program: &Program) -> Program {
-    let cleaned = rebuild(program, |b, _, node, _| simplify(b, node));
-    debug_assert_eq!(cleaned.check(), Ok(()));
-    cleaned
+    rebuild("cleanup", program, |b, _, node, _| simplify(b, node))
 }
 
 /// The id of `node` (operands already built in `b`), simplified.
@@ -182,6 +181,7 @@ mod tests {
     use super::*;
     use crate::opt::builder::prune;
     use crate::opt::eval::eval;
+    use crate::opt::ids::NodeMap;
     use crate::opt::program::InputKind;
     use crate::opt::sexpr::Notation;
 
@@ -286,19 +286,18 @@ mod tests {
     fn identical_nodes_and_constants_merge() {
         // Two constants 0.5, `x * 0.5` and `0.5 * x`, `cos` and the call of
         // `cos`: built by hand, since the notation merges what it reads.
-        let x = Node::Input { input: 0, index: 0 };
+        let mut nodes = NodeMap::new();
+        let x = nodes.push(Node::Input { input: 0, index: 0 });
+        let [half, other_half] = [0.5; 2].map(|k| nodes.push(Node::constant(k)));
+        let product = nodes.push(Node::Mul(x, half));
+        let reversed = nodes.push(Node::Mul(other_half, x));
+        let cos = nodes.push(Node::Cos(product));
+        let call = nodes.push(Node::Call1(Op::Cos, reversed));
+        let difference = nodes.push(Node::Sub(cos, call));
+        // `(call cos ..)` is no well-formed node: unchecked.
         let program = Program {
-            nodes: vec![
-                x,
-                Node::constant(0.5),
-                Node::constant(0.5),
-                Node::Mul(0, 1),
-                Node::Mul(2, 0),
-                Node::Cos(3),
-                Node::Call1(Op::Cos, 4),
-                Node::Sub(5, 6),
-            ],
-            outputs: vec![vec![7]],
+            nodes,
+            outputs: vec![vec![difference]],
             inputs: vec![InputKind::PerCall(2)],
         };
         let n = notation();

@@ -20,12 +20,8 @@ impl Counts {
     #[must_use]
     pub fn of(program: &Program) -> Counts {
         let mut counts = Counts::default();
-        for (node, _) in program
-            .nodes
-            .iter()
-            .zip(program.live())
-            .filter(|(_, live)| *live)
-        {
+        let live = program.live();
+        for (_, node) in program.nodes.iter_enumerated().filter(|&(id, _)| live[id]) {
             if matches!(node, Node::Input { .. } | Node::Const(_)) {
                 continue;
             }
@@ -57,23 +53,11 @@ impl fmt::Display for Counts {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::ir::Op;
-    use crate::opt::program::InputKind;
+    use crate::opt::sexpr::Notation;
 
     #[test]
     fn live_operations_are_counted_by_name() {
-        let p = Program {
-            nodes: vec![
-                Node::Input { input: 0, index: 0 },
-                Node::constant(2.0),
-                Node::Mul(0, 1),
-                Node::Call1(Op::Tan, 2),
-                Node::Mul(2, 3),
-                Node::Sin(0),
-            ],
-            outputs: vec![vec![4]],
-            inputs: vec![InputKind::PerCall(1)],
-        };
+        let p = Notation::new("(x)").program("(* (* x 2) (tan (* x 2))) (let (sin x))");
         let counts = Counts::of(&p);
         assert_eq!(counts.total, 3);
         assert_eq!(counts.get("mul"), 2);

@@ -21,9 +21,9 @@ pub fn reciprocals(program: &Program) -> Program {
     let live = program.live();
     let fixed = program.parameter_only();
     // Per divisor: live divisions by it, and whether its reciprocal exists.
-    let mut divisions = vec![0usize; program.nodes.len()];
-    let mut has_reciprocal = vec![false; program.nodes.len()];
-    for (node, _) in program.nodes.iter().zip(&live).filter(|(_, live)| **live) {
+    let mut divisions = program.map(|_| 0usize);
+    let mut has_reciprocal = program.map(|_| false);
+    for (_, node) in program.nodes.iter_enumerated().filter(|&(id, _)| live[id]) {
         match *node {
             Node::Div(_, d) => {
                 divisions[d] += 1;
@@ -34,7 +34,7 @@ pub fn reciprocals(program: &Program) -> Program {
             _ => {}
         }
     }
-    let rewritten = rebuild(program, |b, old, node, _| {
+    rebuild("reciprocals", program, |b, old, node, _| {
         let Node::Div(a, d) = node else {
             return simplify(b, node);
         };
@@ -54,9 +54,7 @@ pub fn reciprocals(program: &Program) -> Program {
         } else {
             simplify(b, node)
         }
-    });
-    debug_assert_eq!(rewritten.check(), Ok(()));
-    rewritten
+    })
 }
 
 #[cfg(test)]

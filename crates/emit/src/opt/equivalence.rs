@@ -63,12 +63,12 @@ const SPECIAL_INPUTS: &[f64] = &[
 /// ones, so that chains form, sometimes any.
 fn pick(choice: u32, n: usize) -> Id {
     let n = n.max(1);
-    if choice & 1 == 0 {
+    Id::new(if choice & 1 == 0 {
         let window = n.min(6);
         n - 1 - (choice as usize >> 1) % window
     } else {
         (choice as usize >> 1) % n
-    }
+    })
 }
 
 #[derive(Clone, Debug)]
@@ -108,7 +108,8 @@ fn build(inputs: &[(bool, usize)], recipes: &[Recipe], outputs: &[Vec<u32>]) -> 
             }
         })
         .collect();
-    let mut nodes = vec![Node::Input { input: 0, index: 0 }];
+    let mut nodes = NodeMap::new();
+    nodes.push(Node::Input { input: 0, index: 0 });
     let input_node = |a: u32, b: u32| {
         let input = a as usize % kinds.len();
         let len = kinds.get(input).map_or(1, |k| k.len());
@@ -121,10 +122,7 @@ fn build(inputs: &[(bool, usize)], recipes: &[Recipe], outputs: &[Vec<u32>]) -> 
         let n = nodes.len();
         let (x, y) = (pick(r.a, n), pick(r.b, n));
         let constant = CONSTANTS[r.c as usize % CONSTANTS.len()];
-        let mut push = |node: Node| {
-            nodes.push(node);
-            nodes.len() - 1
-        };
+        let mut push = |node: Node| nodes.push(node);
         match r.kind {
             0 => {
                 push(input_node(r.a, r.b));
@@ -174,7 +172,7 @@ fn build(inputs: &[(bool, usize)], recipes: &[Recipe], outputs: &[Vec<u32>]) -> 
             }
             13 => {
                 // A copy of an earlier node: a shared subexpression to merge.
-                let copy = nodes.get(x).copied().unwrap_or(Node::Neg(0));
+                let copy = nodes[x];
                 nodes.push(copy);
             }
             14 => {
@@ -241,20 +239,16 @@ fn build(inputs: &[(bool, usize)], recipes: &[Recipe], outputs: &[Vec<u32>]) -> 
                 .iter()
                 .map(|&choice| {
                     // Mostly the last values, which use the most.
-                    if choice % 3 == 0 {
+                    Id::new(if choice % 3 == 0 {
                         choice as usize / 3 % n
                     } else {
                         n - 1 - (choice as usize / 3) % n.min(4)
-                    }
+                    })
                 })
                 .collect()
         })
         .collect();
-    Program {
-        nodes,
-        outputs,
-        inputs: kinds,
-    }
+    Program::new(nodes, outputs, kinds).expect("the generator builds valid programs")
 }
 
 fn value() -> impl Strategy<Value = f64> {
@@ -309,7 +303,7 @@ fn check_split(program: &Program, split: &Split) -> Result<(), TestCaseError> {
     // Everything per call depends on a per-call input or is a constant or a
     // prepared value.
     let fixed = split.per_call.parameter_only();
-    for (id, node) in split.per_call.nodes.iter().enumerate() {
+    for (id, node) in split.per_call.nodes.iter_enumerated() {
         let leaf = matches!(node, Node::Const(_) | Node::Input { .. });
         prop_assert!(
             leaf || !fixed[id],

@@ -4,15 +4,14 @@
 
 use crate::ir::Op;
 
-use super::program::{Id, Node, Program};
+use super::ids::{Id, NodeMap};
+use super::program::{Node, Program};
 
 /// Evaluates `program` at `inputs` (one slice per input) and returns, per
 /// output, the value of each structural non-zero.
 ///
-/// The program must pass [`Program::check`] (an operand or output that is
-/// not an earlier node panics), and `inputs` must hold every entry it
-/// reads: a missing input or entry panics, naming the node, the input and
-/// the entry.
+/// `inputs` must hold every entry the program reads: a missing input or
+/// entry panics, naming the node, the input and the entry.
 #[must_use]
 pub fn eval(program: &Program, inputs: &[&[f64]]) -> Vec<Vec<f64>> {
     let values = eval_nodes(program, inputs);
@@ -25,8 +24,8 @@ pub fn eval(program: &Program, inputs: &[&[f64]]) -> Vec<Vec<f64>> {
 
 /// The value of every node of `program` at `inputs`, in node order.
 #[must_use]
-pub fn eval_nodes(program: &Program, inputs: &[&[f64]]) -> Vec<f64> {
-    let mut values: Vec<f64> = Vec::with_capacity(program.nodes.len());
+pub fn eval_nodes(program: &Program, inputs: &[&[f64]]) -> NodeMap<f64> {
+    let mut values: NodeMap<f64> = NodeMap::with_capacity(program.nodes.len());
     for node in &program.nodes {
         let value = match *node {
             Node::Input { input, index } => inputs
@@ -36,14 +35,21 @@ pub fn eval_nodes(program: &Program, inputs: &[&[f64]]) -> Vec<f64> {
                 .unwrap_or_else(|| {
                     panic!(
                         "eval: node {} reads entry {index} of input {input}, which {}",
-                        values.len(),
+                        values.next_id(),
                         match inputs.get(input) {
                             Some(values) => format!("has {} entries", values.len()),
                             None => format!("is not given ({} inputs)", inputs.len()),
                         }
                     )
                 }),
-            _ => apply(node, |id| values[id]),
+            _ => apply(node, |id| {
+                *values.get(id).unwrap_or_else(|| {
+                    panic!(
+                        "eval: node {} reads node {id}, which is not earlier",
+                        values.next_id()
+                    )
+                })
+            }),
         };
         values.push(value);
     }
@@ -120,31 +126,14 @@ pub(crate) fn binary(op: Op, a: f64, b: f64) -> f64 {
 mod tests {
     use super::*;
     use crate::opt::program::InputKind;
+    use crate::opt::sexpr::Notation;
 
     #[test]
     fn every_node_kind_has_the_printers_meaning() {
-        let p = Program {
-            nodes: vec![
-                Node::Input { input: 0, index: 0 },
-                Node::Input { input: 0, index: 1 },
-                Node::Add(0, 1),
-                Node::Sub(0, 1),
-                Node::Mul(0, 1),
-                Node::Div(0, 1),
-                Node::Neg(0),
-                Node::Recip(1),
-                Node::Sin(0),
-                Node::Cos(0),
-                Node::Call1(Op::Sqrt, 1),
-                Node::Call2(Op::Atan2, 0, 1),
-                Node::Sign(6),
-                Node::Sign(0),
-                Node::constant(-0.0),
-                Node::Sign(14),
-            ],
-            outputs: vec![(2..16).collect()],
-            inputs: vec![InputKind::PerCall(2)],
-        };
+        let p = Notation::new("(a b)").program(
+            "(out (+ a b) (- a b) (* a b) (/ a b) (neg a) (recip b) (sin a) (cos a) (sqrt b) \
+             (atan2 a b) (sign (neg a)) (sign a) -0 (sign -0))",
+        );
         let (a, b) = (0.75_f64, 4.0_f64);
         let out = eval(&p, &[&[a, b]]);
         let want = [
@@ -168,35 +157,35 @@ mod tests {
         assert_eq!(got, want);
     }
 
+    /// Reads entry 2 of input 1 (as node 3, after the entries before it).
     fn reads_entry_2_of_input_1() -> Program {
-        Program {
-            nodes: vec![Node::Input { input: 1, index: 2 }, Node::Neg(0)],
-            outputs: vec![vec![0, 1]],
-            inputs: vec![InputKind::PerCall(1), InputKind::PerCall(3)],
-        }
+        Notation::new("(u) (a b c)").program("(out c (neg c))")
     }
 
     #[test]
     #[should_panic(
-        expected = "eval: node 0 reads entry 2 of input 1, which is not given (1 inputs)"
+        expected = "eval: node 1 reads entry 0 of input 1, which is not given (1 inputs)"
     )]
     fn a_missing_input_panics_naming_it() {
         let _ = eval(&reads_entry_2_of_input_1(), &[&[1.0]]);
     }
 
     #[test]
-    #[should_panic(expected = "eval: node 0 reads entry 2 of input 1, which has 1 entries")]
+    #[should_panic(expected = "eval: node 3 reads entry 2 of input 1, which has 2 entries")]
     fn a_missing_entry_panics_naming_it() {
-        let _ = eval(&reads_entry_2_of_input_1(), &[&[1.0], &[1.0]]);
+        let _ = eval(&reads_entry_2_of_input_1(), &[&[1.0], &[1.0, 2.0]]);
     }
 
     /// A program that fails [`Program::check`] stops the evaluator.
     #[test]
-    #[should_panic(expected = "index out of bounds")]
+    #[should_panic(expected = "eval: node 1 reads node 5, which is not earlier")]
     fn a_forward_operand_panics() {
+        let mut nodes = NodeMap::new();
+        nodes.push(Node::Input { input: 0, index: 0 });
+        let neg = nodes.push(Node::Neg(Id::new(5)));
         let p = Program {
-            nodes: vec![Node::Input { input: 0, index: 0 }, Node::Neg(5)],
-            outputs: vec![vec![1]],
+            nodes,
+            outputs: vec![vec![neg]],
             inputs: vec![InputKind::PerCall(1)],
         };
         let _ = eval(&p, &[&[1.0]]);

@@ -6,7 +6,8 @@
 
 use crate::ir::{Function, Instruction, Op, VectorKind};
 
-use super::program::{Id, InputKind, Node, Program};
+use super::ids::{Id, NodeMap};
+use super::program::{InputKind, Node, Program};
 
 /// Lowers `function`; an input is a parameter (fixed per model) when the
 /// IR declares its vector of kind [`VectorKind::Parameter`], per call
@@ -26,7 +27,7 @@ pub fn from_function(function: &Function) -> Program {
         })
         .collect();
     let mut lowering = Lowering {
-        nodes: Vec::with_capacity(function.instructions.len()),
+        nodes: NodeMap::with_capacity(function.instructions.len()),
         ids: Vec::with_capacity(function.instructions.len()),
     };
     for instruction in &function.instructions {
@@ -44,25 +45,18 @@ pub fn from_function(function: &Function) -> Program {
                 .collect()
         })
         .collect();
-    let program = Program {
-        nodes: lowering.nodes,
-        outputs,
-        inputs,
-    };
-    debug_assert_eq!(program.check(), Ok(()), "from_function: {}", function.name);
-    program
+    Program::built("from_function", lowering.nodes, outputs, inputs)
 }
 
 struct Lowering {
-    nodes: Vec<Node>,
+    nodes: NodeMap<Node>,
     /// The node of each IR value so far.
     ids: Vec<Id>,
 }
 
 impl Lowering {
     fn push(&mut self, node: Node) -> Id {
-        self.nodes.push(node);
-        self.nodes.len() - 1
+        self.nodes.push(node)
     }
 
     /// The node of IR value `value`, an earlier one.

@@ -14,7 +14,8 @@
 
 use super::builder::Builder;
 use super::eval::eval;
-use super::program::{Id, InputKind, Node, Program};
+use super::ids::{Id, NodeMap};
+use super::program::{InputKind, Node, Program};
 
 /// A program split into the work done once per model and the work done per
 /// call.
@@ -83,8 +84,8 @@ pub fn split(program: &Program) -> Split {
     let live = program.live();
     let fixed = program.parameter_only();
     // Prepared: fixed, not a constant, read by a per-call value or an output.
-    let mut prepared = vec![false; program.nodes.len()];
-    for (id, node) in program.nodes.iter().enumerate() {
+    let mut prepared = program.map(|_| false);
+    for (id, node) in program.nodes.iter_enumerated() {
         if live[id] && !fixed[id] {
             for operand in node.operands() {
                 prepared[operand] = true;
@@ -94,9 +95,9 @@ pub fn split(program: &Program) -> Split {
     for &id in program.outputs.iter().flatten() {
         prepared[id] = true;
     }
-    for (id, flag) in prepared.iter_mut().enumerate() {
+    for id in program.nodes.ids() {
         let constant = matches!(program.nodes[id], Node::Const(_));
-        *flag = *flag && fixed[id] && !constant;
+        prepared[id] = prepared[id] && fixed[id] && !constant;
     }
 
     let parameter_inputs: Vec<usize> = program
@@ -108,10 +109,10 @@ pub fn split(program: &Program) -> Split {
         .collect();
 
     // The prepare part: every live fixed value, inputs renumbered.
-    let mut prepare = Builder::new();
-    let mut in_prepare: Vec<Option<Id>> = vec![None; program.nodes.len()];
+    let mut prepare = Builder::new("split");
+    let mut in_prepare: NodeMap<Option<Id>> = program.map(|_| None);
     let mut prepared_ids = Vec::new();
-    for (id, node) in program.nodes.iter().enumerate() {
+    for (id, node) in program.nodes.iter_enumerated() {
         if !(live[id] && fixed[id]) {
             continue;
         }
@@ -148,14 +149,14 @@ pub fn split(program: &Program) -> Split {
     // The per-call part: every live value that is not fixed, prepared
     // values read from the new last input.
     let prepared_input = program.inputs.len();
-    let mut per_call = Builder::new();
+    let mut per_call = Builder::new("split");
     // The per-call node of each live node the per-call part needs.
-    let mut in_per_call: Vec<Option<Id>> = vec![None; program.nodes.len()];
-    let per_call_of = |in_per_call: &[Option<Id>], id: Id| {
+    let mut in_per_call: NodeMap<Option<Id>> = program.map(|_| None);
+    let per_call_of = |in_per_call: &NodeMap<Option<Id>>, id: Id| {
         in_per_call[id].unwrap_or_else(|| panic!("split: node {id} is not in the per-call part"))
     };
     let mut next_prepared = 0;
-    for (id, node) in program.nodes.iter().enumerate() {
+    for (id, node) in program.nodes.iter_enumerated() {
         if !live[id] {
             continue;
         }
@@ -188,8 +189,6 @@ pub fn split(program: &Program) -> Split {
     let mut inputs = program.inputs.clone();
     inputs.push(InputKind::Parameter(prepared_len));
     let per_call = per_call.finish(outputs, inputs);
-    debug_assert_eq!(prepare.check(), Ok(()));
-    debug_assert_eq!(per_call.check(), Ok(()));
     Split {
         prepare,
         per_call,
@@ -203,11 +202,12 @@ mod tests {
     use super::*;
     use crate::opt::sexpr::Notation;
 
-    /// `x * (m * g) + m` and `2 * g`, `3`, and a dead `sin(2 * g)`: x per
-    /// call, (m, g) parameters.
+    /// `x * (m * g) + m` and `2 * g`, `3`, and a dead `sin(2 * g)`.
+    const EXAMPLE: &str = "(out (+ (* x (* m g)) m) (* 2 g) 3) (let (sin (* 2 g)))";
+
+    /// [`EXAMPLE`] with x per call, (m, g) parameters.
     fn example() -> Program {
-        Notation::new("(x) (param m g)")
-            .program("(out (+ (* x (* m g)) m) (* 2 g) 3) (let (sin (* 2 g)))")
+        Notation::new("(x) (param m g)").program(EXAMPLE)
     }
 
     #[test]
@@ -222,14 +222,16 @@ mod tests {
             ["m", "g", "(* m g)", "2", "(* g 2)"]
         );
         assert_eq!(prepare.print(&split.prepare), "(out m (* m g) (* g 2))");
-        assert_eq!(split.prepare.outputs, [vec![0, 2, 4]]);
         // The prepared values `k0` (m), `k1` (m*g), `k2` (2*g).
         let per_call = Notation::new("(x) (param m g) (param k0 k1 k2)");
         assert_eq!(
             per_call.print_nodes(&split.per_call),
             ["x", "k0", "k1", "(* x k1)", "(+ k0 (* x k1))", "k2", "3"]
         );
-        assert_eq!(split.per_call.outputs, [vec![4, 5, 6]]);
+        assert_eq!(
+            per_call.print(&split.per_call),
+            "(out (+ k0 (* x k1)) k2 3)"
+        );
         assert_eq!(
             split.per_call.inputs,
             [
@@ -258,11 +260,10 @@ mod tests {
 
     #[test]
     fn without_parameters_nothing_is_prepared() {
-        let mut program = example();
-        program.inputs[1] = InputKind::PerCall(2);
+        let program = Notation::new("(x) (m g)").program(EXAMPLE);
         let split = split(&program);
         assert_eq!(split.prepared_len, 0);
-        assert_eq!(split.prepare.outputs, [Vec::<Id>::new()]);
+        assert_eq!(split.prepare.outputs, [vec![]]);
         assert!(split.prepare.nodes.is_empty());
         assert_eq!(split.per_call.nodes.len(), program.nodes.len() - 1);
     }

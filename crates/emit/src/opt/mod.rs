@@ -81,12 +81,13 @@ mod eval;
 mod factor;
 mod from_ir;
 mod hoist;
+mod ids;
 mod negations;
 mod program;
 mod reassociate;
 mod schedule;
 #[cfg(test)]
-mod sexpr;
+pub(crate) mod sexpr;
 mod trig;
 
 #[cfg(test)]
@@ -105,10 +106,9 @@ pub use eval::{eval, eval_nodes};
 pub use factor::{MAX_TERMS, common_factors, distribute_scales};
 pub use from_ir::from_function;
 pub use hoist::{Split, split};
+pub use ids::{Id, NodeMap};
 pub use negations::negations_into_factors;
-pub use program::{
-    BINARY_CALLS, Id, InputKind, Node, Operands, Program, ProgramError, UNARY_CALLS,
-};
+pub use program::{BINARY_CALLS, InputKind, Node, Operands, Program, ProgramError, UNARY_CALLS};
 pub use reassociate::{MAX_FACTORS, reassociate_products};
 pub use schedule::{schedule, schedule_for_lanes};
 pub use trig::{SinCosPair, sin_cos_pairs, tan_to_sin_cos};
@@ -277,28 +277,11 @@ pub fn optimize(program: &Program, options: &Options) -> Split {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::ir::Op;
-
-    const X: Node = Node::Input { input: 0, index: 0 };
-    const M: Node = Node::Input { input: 1, index: 0 };
+    use crate::opt::sexpr::Notation;
 
     /// `tan(x) / m + x / cos(x)` and `x / 2`, m a parameter.
     fn example() -> Program {
-        Program {
-            nodes: vec![
-                X,
-                M,
-                Node::Call1(Op::Tan, 0),
-                Node::Div(2, 1),
-                Node::Cos(0),
-                Node::Div(0, 4),
-                Node::Add(3, 5),
-                Node::constant(2.0),
-                Node::Div(0, 7),
-            ],
-            outputs: vec![vec![6, 8]],
-            inputs: vec![InputKind::PerCall(1), InputKind::Parameter(1)],
-        }
+        Notation::new("(x) (param m)").program("(out (+ (/ (tan x) m) (/ x (cos x))) (/ x 2))")
     }
 
     #[test]

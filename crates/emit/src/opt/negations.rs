@@ -9,7 +9,8 @@
 
 use super::builder::rebuild;
 use super::cleanup::simplify;
-use super::program::{Id, Node, Program};
+use super::ids::Id;
+use super::program::{Node, Program};
 
 /// `program` with negated products of a per-model factor rewritten.
 #[must_use]
@@ -17,7 +18,7 @@ pub fn negations_into_factors(program: &Program) -> Program {
     let fixed = program.parameter_only();
     let is_fixed = |id: Id| fixed[id];
     let uses = program.use_counts();
-    let mut read_by_output = vec![false; program.nodes.len()];
+    let mut read_by_output = program.map(|_| false);
     for &id in program.outputs.iter().flatten() {
         read_by_output[id] = true;
     }
@@ -41,16 +42,18 @@ pub fn negations_into_factors(program: &Program) -> Program {
             None
         }
     };
-    let rewritten = rebuild(program, |b, old, node, new_of| match factor(old) {
-        Some((negated, other)) => {
-            // Both are operands of the product below `old`: built already.
-            let minus = simplify(b, Node::Neg(new_of[negated]));
-            simplify(b, Node::Mul(minus, new_of[other]))
-        }
-        None => simplify(b, node),
-    });
-    debug_assert_eq!(rewritten.check(), Ok(()));
-    rewritten
+    rebuild(
+        "negations_into_factors",
+        program,
+        |b, old, node, new_of| match factor(old) {
+            Some((negated, other)) => {
+                // Both are operands of the product below `old`: built already.
+                let minus = simplify(b, Node::Neg(new_of[negated]));
+                simplify(b, Node::Mul(minus, new_of[other]))
+            }
+            None => simplify(b, node),
+        },
+    )
 }
 
 #[cfg(test)]

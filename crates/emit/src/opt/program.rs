@@ -3,10 +3,8 @@
 
 use std::fmt;
 
+use super::ids::{Id, NodeMap};
 use crate::ir::Op;
-
-/// A node id: the index of a node in [`Program::nodes`].
-pub type Id = usize;
 
 /// One SSA value. Operands are ids of strictly earlier nodes.
 ///
@@ -90,13 +88,14 @@ impl Node {
     #[must_use]
     pub fn operands(&self) -> Operands {
         match *self {
-            Node::Input { .. } | Node::Const(_) => Operands([0, 0], 0),
+            // Places past the count are never yielded; they hold any id.
+            Node::Input { .. } | Node::Const(_) => Operands([Id::new(0); 2], 0),
             Node::Neg(a)
             | Node::Recip(a)
             | Node::Sin(a)
             | Node::Cos(a)
             | Node::Call1(_, a)
-            | Node::Sign(a) => Operands([a, 0], 1),
+            | Node::Sign(a) => Operands([a, a], 1),
             Node::Add(a, b)
             | Node::Sub(a, b)
             | Node::Mul(a, b)
@@ -206,7 +205,7 @@ impl InputKind {
 #[derive(Clone, Debug, Default, PartialEq, Eq)]
 pub struct Program {
     /// The values, each reading only earlier ones.
-    pub nodes: Vec<Node>,
+    pub nodes: NodeMap<Node>,
     /// Per output, per structural non-zero (in IR order), the node holding it.
     pub outputs: Vec<Vec<Id>>,
     /// Per function input, what it is and its length.
@@ -264,6 +263,49 @@ impl fmt::Display for ProgramError {
 impl std::error::Error for ProgramError {}
 
 impl Program {
+    /// The program of these nodes, outputs and inputs, checked
+    /// ([`Program::check`]): after this, every id it holds names one of its
+    /// nodes.
+    ///
+    /// # Errors
+    ///
+    /// The first violation [`Program::check`] finds.
+    pub fn new(
+        nodes: NodeMap<Node>,
+        outputs: Vec<Vec<Id>>,
+        inputs: Vec<InputKind>,
+    ) -> Result<Program, ProgramError> {
+        let program = Program {
+            nodes,
+            outputs,
+            inputs,
+        };
+        program.check()?;
+        Ok(program)
+    }
+
+    /// The program of these parts, which `pass` built valid by
+    /// construction (a [`super::builder::Builder`], a renumbering): debug
+    /// builds check it, naming the pass.
+    pub(super) fn built(
+        pass: &str,
+        nodes: NodeMap<Node>,
+        outputs: Vec<Vec<Id>>,
+        inputs: Vec<InputKind>,
+    ) -> Program {
+        let program = Program {
+            nodes,
+            outputs,
+            inputs,
+        };
+        if cfg!(debug_assertions) {
+            if let Err(error) = program.check() {
+                panic!("{pass}: built an invalid program: {error}");
+            }
+        }
+        program
+    }
+
     /// Checks the invariants every pass keeps: operands strictly earlier,
     /// inputs and entries that exist, calls of the right kind (`Call1` of
     /// [`UNARY_CALLS`], `Call2` of [`BINARY_CALLS`]), outputs naming nodes.
@@ -272,7 +314,7 @@ impl Program {
     ///
     /// The first violation found, in node order, then output order.
     pub fn check(&self) -> Result<(), ProgramError> {
-        for (node, value) in self.nodes.iter().enumerate() {
+        for (node, value) in self.nodes.iter_enumerated() {
             for operand in value.operands() {
                 if operand >= node {
                     return Err(ProgramError::ForwardOperand { node, operand });
@@ -298,7 +340,7 @@ impl Program {
         }
         for (output, entries) in self.outputs.iter().enumerate() {
             for (entry, &id) in entries.iter().enumerate() {
-                if id >= self.nodes.len() {
+                if !self.nodes.contains(id) {
                     return Err(ProgramError::BadOutput { output, entry });
                 }
             }
@@ -306,15 +348,21 @@ impl Program {
         Ok(())
     }
 
+    /// A table of one value per node, `f` of each node.
+    #[must_use]
+    pub fn map<T>(&self, f: impl FnMut(&Node) -> T) -> NodeMap<T> {
+        self.nodes.map(f)
+    }
+
     /// Which nodes some output needs.
     #[must_use]
-    pub fn live(&self) -> Vec<bool> {
-        let mut live = vec![false; self.nodes.len()];
+    pub fn live(&self) -> NodeMap<bool> {
+        let mut live = self.map(|_| false);
         for &id in self.outputs.iter().flatten() {
             live[id] = true;
         }
         // Operands come strictly earlier, so one backward sweep suffices.
-        for (id, node) in self.nodes.iter().enumerate().rev() {
+        for (id, node) in self.nodes.iter_enumerated().rev() {
             if live[id] {
                 for operand in node.operands() {
                     live[operand] = true;
@@ -327,8 +375,8 @@ impl Program {
     /// Which nodes depend on no [`InputKind::PerCall`] input (constants
     /// included): their values are fixed per model.
     #[must_use]
-    pub fn parameter_only(&self) -> Vec<bool> {
-        let mut fixed: Vec<bool> = Vec::with_capacity(self.nodes.len());
+    pub fn parameter_only(&self) -> NodeMap<bool> {
+        let mut fixed = NodeMap::with_capacity(self.nodes.len());
         for node in &self.nodes {
             let value = match *node {
                 Node::Input { input, .. } => self.inputs[input].is_parameter(),
@@ -343,10 +391,10 @@ impl Program {
     /// How many live nodes use each node as an operand (a node using one
     /// value twice counts twice); outputs are not counted.
     #[must_use]
-    pub fn use_counts(&self) -> Vec<usize> {
+    pub fn use_counts(&self) -> NodeMap<usize> {
         let live = self.live();
-        let mut uses = vec![0; self.nodes.len()];
-        for (node, _) in self.nodes.iter().zip(&live).filter(|(_, live)| **live) {
+        let mut uses = self.map(|_| 0);
+        for (_, node) in self.nodes.iter_enumerated().filter(|&(id, _)| live[id]) {
             for operand in node.operands() {
                 uses[operand] += 1;
             }
@@ -358,11 +406,16 @@ impl Program {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::opt::sexpr::Notation;
 
-    fn program(nodes: Vec<Node>, outputs: Vec<Vec<Id>>) -> Program {
+    /// A program of these nodes and outputs, named by position, unchecked.
+    fn program(nodes: Vec<Node>, outputs: Vec<Vec<usize>>) -> Program {
         Program {
-            nodes,
-            outputs,
+            nodes: nodes.into_iter().collect(),
+            outputs: outputs
+                .into_iter()
+                .map(|entries| entries.into_iter().map(Id::new).collect())
+                .collect(),
             inputs: vec![InputKind::PerCall(2), InputKind::Parameter(1)],
         }
     }
@@ -370,32 +423,33 @@ mod tests {
     #[test]
     fn check_names_the_first_violation() {
         let x = Node::Input { input: 0, index: 0 };
+        let id = Id::new;
         assert_eq!(
-            program(vec![x, Node::Neg(0)], vec![vec![1]]).check(),
+            program(vec![x, Node::Neg(id(0))], vec![vec![1]]).check(),
             Ok(())
         );
         assert_eq!(
-            program(vec![x, Node::Add(0, 1)], vec![]).check(),
+            program(vec![x, Node::Add(id(0), id(1))], vec![]).check(),
             Err(ProgramError::ForwardOperand {
-                node: 1,
-                operand: 1
+                node: id(1),
+                operand: id(1)
             })
         );
         assert_eq!(
             program(vec![Node::Input { input: 0, index: 2 }], vec![]).check(),
-            Err(ProgramError::BadInput { node: 0 })
+            Err(ProgramError::BadInput { node: id(0) })
         );
         assert_eq!(
             program(vec![Node::Input { input: 2, index: 0 }], vec![]).check(),
-            Err(ProgramError::BadInput { node: 0 })
+            Err(ProgramError::BadInput { node: id(0) })
         );
         assert_eq!(
-            program(vec![x, Node::Call1(Op::Sin, 0)], vec![]).check(),
-            Err(ProgramError::BadCall { node: 1 })
+            program(vec![x, Node::Call1(Op::Sin, id(0))], vec![]).check(),
+            Err(ProgramError::BadCall { node: id(1) })
         );
         assert_eq!(
-            program(vec![x, Node::Call2(Op::Add, 0, 0)], vec![]).check(),
-            Err(ProgramError::BadCall { node: 1 })
+            program(vec![x, Node::Call2(Op::Add, id(0), id(0))], vec![]).check(),
+            Err(ProgramError::BadCall { node: id(1) })
         );
         assert_eq!(
             program(vec![x], vec![vec![0], vec![0, 1]]).check(),
@@ -404,21 +458,31 @@ mod tests {
                 entry: 1
             })
         );
+        assert_eq!(
+            ProgramError::ForwardOperand {
+                node: id(1),
+                operand: id(1)
+            }
+            .to_string(),
+            "node 1 reads node 1, which is not earlier"
+        );
     }
 
     #[test]
     fn liveness_parameter_dependence_and_uses() {
-        let p = program(
-            vec![
-                Node::Input { input: 0, index: 0 },
-                Node::Input { input: 1, index: 0 },
-                Node::constant(2.0),
-                Node::Mul(1, 2),
-                Node::Add(0, 3),
-                Node::Sin(0),
-                Node::Mul(3, 3),
-            ],
-            vec![vec![4, 6]],
+        let n = Notation::new("(x) (param m)");
+        let p = n.program("(let (+ x (* m 2)) (sin x)) (out (+ x (* m 2)) (* (* m 2) (* m 2)))");
+        assert_eq!(
+            n.print_nodes(&p),
+            [
+                "x",
+                "m",
+                "2",
+                "(* m 2)",
+                "(+ x (* m 2))",
+                "(sin x)",
+                "(* (* m 2) (* m 2))"
+            ]
         );
         assert_eq!(p.live(), [true, true, true, true, true, false, true]);
         assert_eq!(

@@ -26,7 +26,8 @@
 
 use super::builder::rebuild;
 use super::cleanup::simplify;
-use super::program::{Id, Node, Program};
+use super::ids::{Id, NodeMap};
+use super::program::{Node, Program};
 
 /// The most per-model factors gathered into one product: a scaled value
 /// deeper than that keeps its lower part as its per-call factor.
@@ -43,10 +44,10 @@ struct Scaled {
 
 /// How many per-call leaves each node has below it through per-call `*`
 /// and `-` (0 for a value of parameters only, 2 meaning two or more).
-fn per_call_leaves(program: &Program) -> Vec<u8> {
+fn per_call_leaves(program: &Program) -> NodeMap<u8> {
     let fixed = program.parameter_only();
-    let mut counts: Vec<u8> = Vec::with_capacity(program.nodes.len());
-    for (id, node) in program.nodes.iter().enumerate() {
+    let mut counts: NodeMap<u8> = NodeMap::with_capacity(program.nodes.len());
+    for (id, node) in program.nodes.iter_enumerated() {
         let of = |id: Id| counts[id];
         let count = if fixed[id] {
             0
@@ -64,7 +65,7 @@ fn per_call_leaves(program: &Program) -> Vec<u8> {
 
 /// The leaves of the scaled value `id`, if it is one and rewriting it saves
 /// work or gives it its canonical form.
-fn scaled(program: &Program, leaves: &[u8], shape: &[u64], id: Id) -> Option<Scaled> {
+fn scaled(program: &Program, leaves: &NodeMap<u8>, shape: &NodeMap<u64>, id: Id) -> Option<Scaled> {
     let is_scaled_product =
         |id: Id| leaves[id] == 1 && matches!(program.nodes[id], Node::Mul(..) | Node::Neg(_));
     if !is_scaled_product(id) {
@@ -104,8 +105,8 @@ fn scaled(program: &Program, leaves: &[u8], shape: &[u64], id: Id) -> Option<Sca
 /// expression in any program (operands of `+` and `*` in either order):
 /// what orders the per-model factors of a product (and breaks a tie between
 /// common factors, [`super::common_factors`]).
-pub(crate) fn shapes(program: &Program) -> Vec<u64> {
-    let mut shapes: Vec<u64> = Vec::with_capacity(program.nodes.len());
+pub(crate) fn shapes(program: &Program) -> NodeMap<u64> {
+    let mut shapes: NodeMap<u64> = NodeMap::with_capacity(program.nodes.len());
     for node in &program.nodes {
         let of = |id: Id| shapes[id];
         let (tag, parts): (u64, Vec<u64>) = match *node {
@@ -148,8 +149,10 @@ fn hash_name(name: &str) -> u64 {
 pub fn reassociate_products(program: &Program) -> Program {
     let leaves = per_call_leaves(program);
     let shape = shapes(program);
-    let rewritten = rebuild(program, |b, old, node, new_of| {
-        match scaled(program, &leaves, &shape, old) {
+    rebuild(
+        "reassociate_products",
+        program,
+        |b, old, node, new_of| match scaled(program, &leaves, &shape, old) {
             Some(plan) => {
                 let new = |id: Id| new_of[id];
                 let mut factor: Option<Id> = None;
@@ -171,10 +174,8 @@ pub fn reassociate_products(program: &Program) -> Program {
                 }
             }
             None => simplify(b, node),
-        }
-    });
-    debug_assert_eq!(rewritten.check(), Ok(()));
-    rewritten
+        },
+    )
 }
 
 #[cfg(test)]
@@ -303,21 +304,16 @@ mod tests {
         // x * p0 * p1 * p0 * p1 ... (100 000 factors): no stack overflow,
         // the values within the bound, fewer multiplications. Built by
         // hand: a loop, not text.
-        let x = Node::Input { input: 0, index: 0 };
-        let param = |index| Node::Input { input: 1, index };
-        let mut nodes = vec![x, param(0), param(1), Node::Mul(0, 1)];
+        let mut nodes = NodeMap::new();
+        let x = nodes.push(Node::Input { input: 0, index: 0 });
+        let p = [0, 1].map(|index| nodes.push(Node::Input { input: 1, index }));
+        let mut last = nodes.push(Node::Mul(x, p[0]));
         for k in 0..100_000 {
-            let last = nodes.len() - 1;
-            nodes.push(Node::Mul(last, 1 + k % 2));
+            last = nodes.push(Node::Mul(last, p[k % 2]));
         }
-        let last = nodes.len() - 1;
-        let p = Program {
-            nodes,
-            outputs: vec![vec![last]],
-            inputs: vec![InputKind::PerCall(3), InputKind::Parameter(3)],
-        };
+        let inputs = vec![InputKind::PerCall(3), InputKind::Parameter(3)];
+        let p = Program::new(nodes, vec![vec![last]], inputs).expect("a valid chain");
         let q = cleanup(&reassociate_products(&p));
-        assert_eq!(q.check(), Ok(()));
         assert!(Counts::of(&split(&q).per_call).total < Counts::of(&p).total / 4);
         let inputs: [&[f64]; 2] = [&[0.7, 0.0, 0.0], &[1.000_001, 0.999_999, 0.0]];
         let bound = enclose(&p, &inputs, &PRODUCTS)[0][0];

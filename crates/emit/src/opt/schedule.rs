@@ -20,7 +20,8 @@
 //! their zeroed result), so the order also decides when each store runs.
 //! What it buys is in docs/performance.md.
 
-use super::program::{Id, Node, Program};
+use super::ids::{Id, NodeMap};
+use super::program::{Node, Program};
 use super::trig::sin_cos_pairs;
 
 /// `program` with its nodes in the order described in the module docs;
@@ -46,8 +47,8 @@ pub fn schedule_for_lanes(program: &Program) -> Program {
 fn depth_first(program: &Program, sweeps: &[bool]) -> Program {
     let n = program.nodes.len();
     // Subtree sizes (shared nodes counted per use: a heuristic only).
-    let mut size = vec![1usize; n];
-    for (id, node) in program.nodes.iter().enumerate() {
+    let mut size = program.map(|_| 1usize);
+    for (id, node) in program.nodes.iter_enumerated() {
         let below: usize = node
             .operands()
             .into_iter()
@@ -56,24 +57,24 @@ fn depth_first(program: &Program, sweeps: &[bool]) -> Program {
         size[id] = size[id].saturating_add(below);
     }
     // The partner of each sine or cosine: the other one of the same argument.
-    let mut partner: Vec<Option<Id>> = vec![None; n];
+    let mut partner: NodeMap<Option<Id>> = program.map(|_| None);
     for pair in sin_cos_pairs(program) {
         for (one, other) in [(pair.sin, pair.cos), (pair.cos, pair.sin)] {
             partner[one] = Some(other);
         }
     }
 
-    let mut new_id: Vec<Option<Id>> = vec![None; n];
-    let mut order: Vec<Id> = Vec::with_capacity(n);
-    for (id, node) in program.nodes.iter().enumerate() {
+    let mut new_id: NodeMap<Option<Id>> = program.map(|_| None);
+    // The old id of each new node.
+    let mut order: NodeMap<Id> = NodeMap::with_capacity(n);
+    for (id, node) in program.nodes.iter_enumerated() {
         if matches!(node, Node::Input { .. }) {
-            new_id[id] = Some(order.len());
-            order.push(id);
+            new_id[id] = Some(order.push(id));
         }
     }
     // Which values wait for a sine or cosine.
-    let mut after_trig = vec![false; n];
-    for (id, node) in program.nodes.iter().enumerate() {
+    let mut after_trig = program.map(|_| false);
+    for (id, node) in program.nodes.iter_enumerated() {
         let waits = matches!(node, Node::Sin(_) | Node::Cos(_))
             || node
                 .operands()
@@ -88,7 +89,7 @@ fn depth_first(program: &Program, sweeps: &[bool]) -> Program {
         // Nodes whose operands this sweep has already pushed: a value the
         // first sweep leaves for the second is walked through once, not
         // once per path to it (which could be exponentially many).
-        let mut seen = vec![false; n];
+        let mut seen = program.map(|_| false);
         for &root in program.outputs.iter().flatten() {
             stack.push((root, false));
             while let Some((id, expanded)) = stack.pop() {
@@ -100,13 +101,11 @@ fn depth_first(program: &Program, sweeps: &[bool]) -> Program {
                     if !trig_pass && after_trig[id] {
                         continue;
                     }
-                    new_id[id] = Some(order.len());
-                    order.push(id);
+                    new_id[id] = Some(order.push(id));
                     if let Some(other) = partner[id] {
                         // The partner reads the same (already placed) argument.
                         if new_id[other].is_none() {
-                            new_id[other] = Some(order.len());
-                            order.push(other);
+                            new_id[other] = Some(order.push(other));
                         }
                     }
                     continue;
@@ -131,18 +130,19 @@ fn depth_first(program: &Program, sweeps: &[bool]) -> Program {
     let remap = |id: Id| {
         new_id[id].unwrap_or_else(|| panic!("schedule: node {id} is needed but not placed"))
     };
-    Program {
-        nodes: order
+    Program::built(
+        "schedule",
+        order
             .iter()
             .map(|&id| program.nodes[id].map_operands(remap))
             .collect(),
-        outputs: program
+        program
             .outputs
             .iter()
             .map(|entries| entries.iter().map(|&id| remap(id)).collect())
             .collect(),
-        inputs: program.inputs.clone(),
-    }
+        program.inputs.clone(),
+    )
 }
 
 #[cfg(test)]
@@ -201,7 +201,10 @@ mod tests {
                 "(* (+ x y) (cos x))",
             ]
         );
-        assert_eq!(scheduled.outputs, [vec![5, 6]]);
+        assert_eq!(
+            n.print(&scheduled),
+            "(out (* (sin x) y) (* (+ x y) (cos x)))"
+        );
     }
 
     #[test]
@@ -209,16 +212,14 @@ mod tests {
         // t_{k+1} = t_k * t_k from sin(x), 200 deep: 2^200 paths from the
         // output to the sine, which the first sweep must not walk one by
         // one. Built by hand: a loop, and a text 2^200 long.
-        let mut nodes = vec![Node::Input { input: 0, index: 0 }, Node::Sin(0)];
-        for k in 1..=200 {
-            nodes.push(Node::Mul(k, k));
+        let mut nodes = NodeMap::new();
+        let x = nodes.push(Node::Input { input: 0, index: 0 });
+        let mut last = nodes.push(Node::Sin(x));
+        for _ in 1..=200 {
+            last = nodes.push(Node::Mul(last, last));
         }
-        let last = nodes.len() - 1;
-        let program = Program {
-            nodes,
-            outputs: vec![vec![last]],
-            inputs: vec![InputKind::PerCall(1)],
-        };
+        let inputs = vec![InputKind::PerCall(1)];
+        let program = Program::new(nodes, vec![vec![last]], inputs).expect("a valid chain");
         let scheduled = schedule(&program);
         scheduled.check().unwrap();
         assert_eq!(scheduled, program);
@@ -243,7 +244,10 @@ mod tests {
                 "(* (+ x y) (cos x))",
             ]
         );
-        assert_eq!(scheduled.outputs, [vec![4, 6]]);
+        assert_eq!(
+            notation().print(&scheduled),
+            "(out (* (sin x) y) (* (+ x y) (cos x)))"
+        );
         assert_same_bits(&program, &scheduled);
         assert_eq!(schedule_for_lanes(&scheduled), scheduled);
     }

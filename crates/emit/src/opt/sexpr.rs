@@ -37,7 +37,8 @@
 use std::collections::BTreeMap;
 use std::fmt;
 
-use super::program::{BINARY_CALLS, Id, InputKind, Node, Program, UNARY_CALLS};
+use super::ids::{Id, NodeMap};
+use super::program::{BINARY_CALLS, InputKind, Node, Program, UNARY_CALLS};
 use crate::ir::Op;
 
 /// A parse error: what was wrong and the byte offset in the text where.
@@ -215,7 +216,7 @@ impl Notation {
     pub(crate) fn parse(&self, text: &str) -> Result<Program, ParseError> {
         let mut parser = Parser {
             notation: self,
-            nodes: vec![],
+            nodes: NodeMap::new(),
             interned: BTreeMap::new(),
         };
         for (input, names) in self.names.iter().enumerate() {
@@ -274,7 +275,9 @@ impl Notation {
     /// Every node of `program`, in order, each as its expression.
     #[must_use]
     pub(crate) fn print_nodes(&self, program: &Program) -> Vec<String> {
-        (0..program.nodes.len())
+        program
+            .nodes
+            .ids()
             .map(|id| self.expression(program, id))
             .collect()
     }
@@ -373,16 +376,16 @@ fn call_op(name: &str) -> Option<Op> {
 /// A program being read: its nodes, hash-consed exactly.
 struct Parser<'n> {
     notation: &'n Notation,
-    nodes: Vec<Node>,
+    nodes: NodeMap<Node>,
     interned: BTreeMap<Node, Id>,
 }
 
 impl Parser<'_> {
     fn intern(&mut self, node: Node) -> Id {
-        *self.interned.entry(node).or_insert_with(|| {
-            self.nodes.push(node);
-            self.nodes.len() - 1
-        })
+        *self
+            .interned
+            .entry(node)
+            .or_insert_with(|| self.nodes.push(node))
     }
 
     fn expression(&mut self, sexp: &Sexp<'_>) -> Result<Id, ParseError> {
@@ -492,6 +495,16 @@ mod tests {
         Notation::new("(a b c) (param m g)")
     }
 
+    /// The ids at these positions.
+    fn ids(positions: &[usize]) -> Vec<Id> {
+        positions.iter().copied().map(Id::new).collect()
+    }
+
+    /// The nodes of `program` from position `from` on.
+    fn nodes_from(program: &Program, from: usize) -> Vec<Node> {
+        program.nodes.iter().skip(from).copied().collect()
+    }
+
     #[test]
     fn a_declaration_names_input_entries() {
         let n = notation();
@@ -507,7 +520,7 @@ mod tests {
                 Node::Input { input: 1, index: 1 },
             ]
         );
-        assert_eq!(p.outputs, [vec![4]]);
+        assert_eq!(p.outputs, [ids(&[4])]);
         assert_eq!(p.inputs, n.inputs);
         assert_eq!(Notation::new("").inputs, []);
         assert_eq!(
@@ -523,36 +536,37 @@ mod tests {
             "(out (+ a b) (- a b) (* a b) (/ a b) (neg a) (- a) (recip a) (inv a) \
              (sin a) (cos a) (sign a) (sqrt a) (tan a) (pow a b) (atan2 a b) (call cos a) 2.5)",
         );
+        let [a, b, call] = [0, 1, 18].map(Id::new);
         assert_eq!(
             p.check(),
-            Err(crate::opt::ProgramError::BadCall { node: 18 })
+            Err(crate::opt::ProgramError::BadCall { node: call })
         );
         assert_eq!(
-            p.nodes[5..],
+            nodes_from(&p, 5),
             [
-                Node::Add(0, 1),
-                Node::Sub(0, 1),
-                Node::Mul(0, 1),
-                Node::Div(0, 1),
-                Node::Neg(0),
-                Node::Recip(0),
-                Node::Sin(0),
-                Node::Cos(0),
-                Node::Sign(0),
-                Node::Call1(Op::Sqrt, 0),
-                Node::Call1(Op::Tan, 0),
-                Node::Call2(Op::Pow, 0, 1),
-                Node::Call2(Op::Atan2, 0, 1),
-                Node::Call1(Op::Cos, 0),
+                Node::Add(a, b),
+                Node::Sub(a, b),
+                Node::Mul(a, b),
+                Node::Div(a, b),
+                Node::Neg(a),
+                Node::Recip(a),
+                Node::Sin(a),
+                Node::Cos(a),
+                Node::Sign(a),
+                Node::Call1(Op::Sqrt, a),
+                Node::Call1(Op::Tan, a),
+                Node::Call2(Op::Pow, a, b),
+                Node::Call2(Op::Atan2, a, b),
+                Node::Call1(Op::Cos, a),
                 Node::constant(2.5),
             ]
         );
         // `(- a)` is `(neg a)`, `(inv a)` is `(recip a)`: the same nodes.
         assert_eq!(
             p.outputs,
-            [vec![
+            [ids(&[
                 5, 6, 7, 8, 9, 9, 10, 10, 11, 12, 13, 14, 15, 16, 17, 18, 19
-            ]]
+            ])]
         );
     }
 
@@ -560,14 +574,15 @@ mod tests {
     fn the_same_text_is_the_same_node_and_operands_keep_their_order() {
         let n = notation();
         let p = n.program("(+ (* a b) (* a b)) (* b a)");
+        let [a, b, ab] = [0, 1, 5].map(Id::new);
         assert_eq!(
-            p.nodes[5..],
-            [Node::Mul(0, 1), Node::Add(5, 5), Node::Mul(1, 0)]
+            nodes_from(&p, 5),
+            [Node::Mul(a, b), Node::Add(ab, ab), Node::Mul(b, a)]
         );
-        assert_eq!(p.outputs, [vec![6], vec![7]]);
+        assert_eq!(p.outputs, [ids(&[6]), ids(&[7])]);
         // Constants by their bits: 0 and -0 differ, 2 and 2.0 do not.
         let p = n.program("(out 2 2.0 0 -0)");
-        assert_eq!(p.outputs, [vec![5, 5, 6, 7]]);
+        assert_eq!(p.outputs, [ids(&[5, 5, 6, 7])]);
     }
 
     #[test]
@@ -585,7 +600,7 @@ mod tests {
                 "(sin x)"
             ]
         );
-        assert_eq!(p.outputs, [vec![4], vec![5, 2]]);
+        assert_eq!(p.outputs, [ids(&[4]), ids(&[5, 2])]);
         // `let` builds nodes, here one no output reads, and no output.
         let p =
             n.program("(let (* (+ x y) (cos x))) (out (sin x) (* (+ x y) (cos x))) (let (neg y))");
@@ -601,7 +616,7 @@ mod tests {
                 "(neg y)"
             ]
         );
-        assert_eq!(p.outputs, [vec![5, 4]]);
+        assert_eq!(p.outputs, [ids(&[5, 4])]);
         assert_eq!(n.print(&p), "(out (sin x) (* (+ x y) (cos x)))");
     }
 
@@ -624,9 +639,12 @@ mod tests {
             n.print(&n.program("(out (- a) (inv 2.0))")),
             "(out (neg a) (recip 2))"
         );
-        let mut p = n.program("a");
-        p.nodes.push(Node::Input { input: 2, index: 1 });
-        p.outputs[0][0] = 5;
+        let p = n.program("a");
+        let mut nodes = p.nodes.clone();
+        let undeclared = nodes.push(Node::Input { input: 2, index: 1 });
+        let mut inputs = p.inputs.clone();
+        inputs.push(InputKind::PerCall(2));
+        let p = Program::new(nodes, vec![vec![undeclared]], inputs).expect("valid");
         assert_eq!(n.print(&p), "(input 2 1)");
     }
 

@@ -13,21 +13,20 @@ use crate::ir::Op;
 
 use super::builder::rebuild;
 use super::cleanup::simplify;
-use super::program::{Id, Node, Program};
+use super::ids::{Id, NodeMap};
+use super::program::{Node, Program};
 
 /// `program` with every `tan(a)` written as `sin(a) / cos(a)`.
 #[must_use]
 pub fn tan_to_sin_cos(program: &Program) -> Program {
-    let rewritten = rebuild(program, |b, _, node, _| match node {
+    rebuild("tan_to_sin_cos", program, |b, _, node, _| match node {
         Node::Call1(Op::Tan, a) => {
             let sin = simplify(b, Node::Sin(a));
             let cos = simplify(b, Node::Cos(a));
             simplify(b, Node::Div(sin, cos))
         }
         _ => simplify(b, node),
-    });
-    debug_assert_eq!(rewritten.check(), Ok(()));
-    rewritten
+    })
 }
 
 /// A sine and a cosine of one argument, which one `sin_cos` call computes.
@@ -57,9 +56,9 @@ impl SinCosPair {
 #[must_use]
 pub fn sin_cos_pairs(program: &Program) -> Vec<SinCosPair> {
     let live = program.live();
-    let mut sin: Vec<Option<Id>> = vec![None; program.nodes.len()];
-    let mut cos: Vec<Option<Id>> = vec![None; program.nodes.len()];
-    for (id, node) in program.nodes.iter().enumerate() {
+    let mut sin: NodeMap<Option<Id>> = program.map(|_| None);
+    let mut cos: NodeMap<Option<Id>> = program.map(|_| None);
+    for (id, node) in program.nodes.iter_enumerated() {
         if !live[id] {
             continue;
         }
@@ -72,15 +71,9 @@ pub fn sin_cos_pairs(program: &Program) -> Vec<SinCosPair> {
             slot.get_or_insert(id);
         }
     }
-    sin.iter()
-        .zip(&cos)
-        .enumerate()
-        .filter_map(|(argument, pair)| match pair {
-            (Some(sin), Some(cos)) => Some(SinCosPair {
-                argument,
-                sin: *sin,
-                cos: *cos,
-            }),
+    sin.iter_enumerated()
+        .filter_map(|(argument, &sin)| match (sin, cos[argument]) {
+            (Some(sin), Some(cos)) => Some(SinCosPair { argument, sin, cos }),
             _ => None,
         })
         .collect()
@@ -91,6 +84,17 @@ mod tests {
     use super::*;
     use crate::opt::sexpr::Notation;
 
+    /// The pairs of `program`, each as its argument, sine and cosine.
+    fn pairs(n: &Notation, program: &Program) -> Vec<[String; 3]> {
+        sin_cos_pairs(program)
+            .into_iter()
+            .map(|pair| {
+                let print = |id| n.expression(program, id);
+                [print(pair.argument), print(pair.sin), print(pair.cos)]
+            })
+            .collect()
+    }
+
     #[test]
     fn tan_reuses_the_sine_and_cosine_of_its_angle() {
         let n = Notation::new("(x)");
@@ -99,14 +103,7 @@ mod tests {
             n.print_nodes(&q),
             ["x", "(sin x)", "(cos x)", "(/ (sin x) (cos x))"]
         );
-        assert_eq!(
-            sin_cos_pairs(&q),
-            [SinCosPair {
-                argument: 0,
-                sin: 1,
-                cos: 2
-            }]
-        );
+        assert_eq!(pairs(&n, &q), [["x", "(sin x)", "(cos x)"]]);
     }
 
     #[test]
@@ -118,14 +115,9 @@ mod tests {
             n.print_nodes(&p),
             ["x", "y", "(cos y)", "(sin x)", "(sin y)", "(cos x)"]
         );
-        assert_eq!(
-            sin_cos_pairs(&p),
-            [SinCosPair {
-                argument: 1,
-                sin: 4,
-                cos: 2
-            }]
-        );
-        assert_eq!(sin_cos_pairs(&p)[0].first(), 2);
+        assert_eq!(pairs(&n, &p), [["y", "(sin y)", "(cos y)"]]);
+        let pair = sin_cos_pairs(&p)[0];
+        assert_eq!(pair.first(), pair.cos);
+        assert!(pair.cos < pair.sin);
     }
 }

@@ -123,13 +123,12 @@ pub(crate) fn destructure(
     let mut slots: Vec<Option<Id>> = vec![None; last + 1];
     let mut copies = Vec::new();
     for &(id, index) in nodes {
-        match slots.get_mut(index) {
-            Some(slot @ None) => *slot = Some(id),
-            Some(Some(first)) => {
-                let (copy, first) = (local(id), local(*first));
+        match slots[index] {
+            None => slots[index] = Some(id),
+            Some(first) => {
+                let (copy, first) = (local(id), local(first));
                 copies.push(quote!(let #copy: f64 = #first;));
             }
-            None => {}
         }
     }
     let pattern = slots.iter().map(|slot| match slot {

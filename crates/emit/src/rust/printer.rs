@@ -11,7 +11,7 @@ use crate::error::{EmitError, ErrorKind, Location};
 use crate::ir::{Function, Output};
 use crate::literal;
 use crate::names::LITERAL_TEST_MODULE;
-use crate::opt::{Id, Node, Program};
+use crate::opt::{Id, Node, NodeMap, Program};
 
 /// Emits functions and remembers the constants they use, for the literal
 /// round-trip test.
@@ -145,10 +145,10 @@ impl<'a> Emitter<'a> {
     pub(crate) fn literals_of(
         &mut self,
         program: &Program,
-        live: &[bool],
-    ) -> Result<Vec<Option<(TokenStream, bool)>>, EmitError> {
-        let mut literals: Vec<Option<(TokenStream, bool)>> = vec![None; program.nodes.len()];
-        for (id, node) in program.nodes.iter().enumerate() {
+        live: &NodeMap<bool>,
+    ) -> Result<NodeMap<Option<(TokenStream, bool)>>, EmitError> {
+        let mut literals: NodeMap<Option<(TokenStream, bool)>> = program.map(|_| None);
+        for (id, node) in program.nodes.iter_enumerated() {
             if let (Node::Const(bits), true) = (node, live[id]) {
                 let literal = self.float(*bits)?;
                 let negative = literal.to_string().starts_with('-');
@@ -198,28 +198,28 @@ impl<'a> Emitter<'a> {
 /// literals (written where they are used, so that `a - -1.0` reads
 /// `a - (-1.0)`), every other value by `local(id)`.
 pub(crate) struct Operands<F> {
-    literals: Vec<Option<(TokenStream, bool)>>,
+    literals: NodeMap<Option<(TokenStream, bool)>>,
     local: F,
 }
 
 impl<F: Fn(Id) -> TokenStream> Operands<F> {
     /// `literals` from [`Emitter::literals_of`]; `local` writes a non-constant value.
-    pub(crate) fn new(literals: Vec<Option<(TokenStream, bool)>>, local: F) -> Self {
+    pub(crate) fn new(literals: NodeMap<Option<(TokenStream, bool)>>, local: F) -> Self {
         Operands { literals, local }
     }
 
     /// A value where it stands alone (an argument, an array element).
     pub(crate) fn value(&self, id: Id) -> TokenStream {
-        match self.literals.get(id) {
-            Some(Some((literal, _))) => literal.clone(),
-            _ => (self.local)(id),
+        match &self.literals[id] {
+            Some((literal, _)) => literal.clone(),
+            None => (self.local)(id),
         }
     }
 
     /// An operand of an operator: a negative literal in parentheses.
     pub(crate) fn operand(&self, id: Id) -> TokenStream {
-        match self.literals.get(id) {
-            Some(Some((literal, true))) => quote!((#literal)),
+        match &self.literals[id] {
+            Some((literal, true)) => quote!((#literal)),
             _ => self.value(id),
         }
     }

@@ -5,6 +5,7 @@
 use super::Enclosure;
 use super::functions::tan_range;
 use crate::ir::Op;
+use crate::opt::ids::Id;
 use crate::opt::program::Node;
 
 /// The magnitudes every partial product of a reassociated product must
@@ -70,10 +71,10 @@ impl Growth {
     /// one factor otherwise.
     pub(super) fn of(
         node: &Node,
-        at: &impl Fn(usize) -> Enclosure,
-        grow: impl Fn(usize) -> Growth,
+        at: &impl Fn(Id) -> Enclosure,
+        grow: impl Fn(Id) -> Growth,
     ) -> Growth {
-        let factor = |id: usize| {
+        let factor = |id: Id| {
             let g = grow(id);
             if g.product {
                 g

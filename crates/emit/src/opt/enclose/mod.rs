@@ -47,6 +47,7 @@ use crate::ir::Op;
 
 use super::accuracy::Budget;
 use super::eval::{apply, sign};
+use super::ids::{Id, NodeMap};
 use super::program::{Node, Program};
 use functions::{binary_range, tan_range, unary_range};
 use growth::Growth;
@@ -118,11 +119,11 @@ impl Enclosure {
 /// optimizations within `budget`.
 #[must_use]
 pub fn enclose(program: &Program, inputs: &[&[f64]], budget: &Budget) -> Vec<Vec<Enclosure>> {
-    let mut enclosures: Vec<Enclosure> = Vec::with_capacity(program.nodes.len());
-    let mut growths: Vec<Growth> = Vec::with_capacity(program.nodes.len());
+    let mut enclosures: NodeMap<Enclosure> = NodeMap::with_capacity(program.nodes.len());
+    let mut growths: NodeMap<Growth> = NodeMap::with_capacity(program.nodes.len());
     for node in &program.nodes {
         // Operands are earlier nodes (`Program::check`).
-        let at = |id: usize| enclosures[id];
+        let at = |id: Id| enclosures[id];
         let growth = Growth::of(node, &at, |id| growths[id]);
         let enclosure = match *node {
             Node::Input { input, index } => Enclosure::Exact(
@@ -147,8 +148,8 @@ pub fn enclose(program: &Program, inputs: &[&[f64]], budget: &Budget) -> Vec<Vec
         .collect()
 }
 
-fn node_enclosure(node: &Node, at: &impl Fn(usize) -> Enclosure, budget: &Budget) -> Enclosure {
-    let exact = |id: usize| match at(id) {
+fn node_enclosure(node: &Node, at: &impl Fn(Id) -> Enclosure, budget: &Budget) -> Enclosure {
+    let exact = |id: Id| match at(id) {
         Enclosure::Exact(v) => Some(v),
         Enclosure::Range { .. } => None,
     };
@@ -197,7 +198,7 @@ fn node_enclosure(node: &Node, at: &impl Fn(usize) -> Enclosure, budget: &Budget
             }
         }
     }
-    let r = |id: usize| at(id).range();
+    let r = |id: Id| at(id).range();
     match *node {
         Node::Input { .. } => Enclosure::Exact(f64::NAN),
         Node::Const(bits) => Enclosure::Exact(f64::from_bits(bits)),

@@ -9,18 +9,11 @@ use crate::opt::accuracy::{
     Budget, DIVISION_BUDGET, PRODUCT_BUDGET, TANGENT_BUDGET, UNIT_ROUNDOFF,
 };
 use crate::opt::eval::{binary, unary};
-use crate::opt::program::{InputKind, Node, Program};
+use crate::opt::sexpr::Notation;
 
-const X: Node = Node::Input { input: 0, index: 0 };
-const Y: Node = Node::Input { input: 0, index: 1 };
-
-fn one(nodes: Vec<Node>, x: f64, y: f64, budget: &Budget) -> Enclosure {
-    let out = nodes.len() - 1;
-    let p = Program {
-        nodes,
-        outputs: vec![vec![out]],
-        inputs: vec![InputKind::PerCall(2)],
-    };
+/// The enclosure of the expression `text` of `x` and `y` at `(x, y)`.
+fn one(text: &str, x: f64, y: f64, budget: &Budget) -> Enclosure {
+    let p = Notation::new("(x y)").program(text);
     enclose(&p, &[&[x, y]], budget)[0][0]
 }
 
@@ -39,12 +32,7 @@ const FULL: Budget = Budget {
 
 #[test]
 fn without_sites_everything_is_exact() {
-    let e = one(
-        vec![X, Y, Node::Div(0, 1), Node::Sin(2)],
-        0.3,
-        0.7,
-        &Budget::EXACT,
-    );
+    let e = one("(sin (/ x y))", 0.3, 0.7, &Budget::EXACT);
     assert_eq!(e, Enclosure::Exact((0.3_f64 / 0.7).sin()));
     assert!(e.contains((0.3_f64 / 0.7).sin()));
     assert!(!e.contains(next_up((0.3_f64 / 0.7).sin())));
@@ -56,7 +44,7 @@ fn without_sites_everything_is_exact() {
 #[test]
 fn a_division_site_admits_the_reciprocal_product_and_little_more() {
     let (x, y) = (0.3, 0.7);
-    let e = one(vec![X, Y, Node::Div(0, 1)], x, y, &SITES);
+    let e = one("(/ x y)", x, y, &SITES);
     assert!(e.contains(x / y));
     assert!(e.contains(x * (1.0 / y)));
     let Enclosure::Range { lo, hi, nan } = e else {
@@ -65,35 +53,25 @@ fn a_division_site_admits_the_reciprocal_product_and_little_more() {
     assert!(!nan);
     assert!(hi - lo < 10.0 * UNIT_ROUNDOFF * (x / y), "{lo} {hi}");
     // Downstream, through a subtraction with cancellation: still sound.
-    let e = one(
-        vec![X, Y, Node::Div(0, 1), Node::Mul(2, 1), Node::Sub(3, 0)],
-        x,
-        y,
-        &SITES,
-    );
+    let e = one("(- (* (/ x y) y) x)", x, y, &SITES);
     assert!(e.contains(x / y * y - x));
     assert!(e.contains(x * (1.0 / y) * y - x));
     // Subnormal divisors: anything.
-    let e = one(vec![X, Y, Node::Div(0, 1)], 1e-310, 1e-310, &SITES);
+    let e = one("(/ x y)", 1e-310, 1e-310, &SITES);
     assert_eq!(e, Enclosure::ANYTHING);
     // Exact zero: exact.
-    let e = one(vec![X, Y, Node::Div(0, 1)], 1.0, -0.0, &SITES);
+    let e = one("(/ x y)", 1.0, -0.0, &SITES);
     assert_eq!(e, Enclosure::Exact(f64::NEG_INFINITY));
 }
 
 /// Found by the property tests: widening an infinite end gave NaN.
 #[test]
 fn infinite_ends_stay_infinite() {
-    let e = one(vec![X, Y, Node::Div(0, 1)], f64::INFINITY, 2.0, &SITES);
+    let e = one("(/ x y)", f64::INFINITY, 2.0, &SITES);
     assert!(e.contains(f64::INFINITY) && !e.contains(f64::NAN), "{e:?}");
-    let e = one(
-        vec![X, Y, Node::Div(0, 0), Node::Call2(Op::Hypot, 2, 1)],
-        2.5,
-        f64::INFINITY,
-        &SITES,
-    );
+    let e = one("(hypot (/ x x) y)", 2.5, f64::INFINITY, &SITES);
     assert!(e.contains(f64::INFINITY), "{e:?}");
-    let e = one(vec![X, Y, Node::Div(0, 1)], f64::MAX, 0.5, &SITES);
+    let e = one("(/ x y)", f64::MAX, 0.5, &SITES);
     assert!(e.contains(f64::INFINITY) && e.contains(f64::MAX), "{e:?}");
 }
 
@@ -108,7 +86,7 @@ fn a_tangent_site_admits_the_sine_cosine_quotient() {
         100.0,
         1e-9 - std::f64::consts::FRAC_PI_2,
     ] {
-        let e = one(vec![X, Node::Call1(Op::Tan, 0)], x, 0.0, &FULL);
+        let e = one("(tan x)", x, 0.0, &FULL);
         assert!(e.contains(x.tan()), "{x}");
         assert!(e.contains(x.sin() / x.cos()), "{x}");
         assert!(e.contains(x.sin() * (1.0 / x.cos())), "{x}");
@@ -117,22 +95,12 @@ fn a_tangent_site_admits_the_sine_cosine_quotient() {
 
 #[test]
 fn a_product_site_admits_any_order_of_its_factors() {
-    const P: Node = Node::Input { input: 1, index: 0 };
-    const Q: Node = Node::Input { input: 1, index: 1 };
-    let three = |nodes: Vec<Node>, x: f64, p: f64, q: f64| {
-        let out = nodes.len() - 1;
-        let program = Program {
-            nodes,
-            outputs: vec![vec![out]],
-            inputs: vec![InputKind::PerCall(1), InputKind::Parameter(2)],
-        };
-        enclose(&program, &[&[x], &[p, q]], &FULL)[0][0]
-    };
     // (x * p) * q, reassociated as x * (p * q) and (x * q) * p.
-    let chain = vec![X, P, Q, Node::Mul(0, 1), Node::Mul(3, 2)];
+    let chain = Notation::new("(x) (param p q)").program("(* (* x p) q)");
+    let three = |x: f64, p: f64, q: f64| enclose(&chain, &[&[x], &[p, q]], &FULL)[0][0];
     let mut worst = 0.0_f64;
     for (x, p, q) in [(0.3, 1.1, 7.0), (-2.5, 1e-3, 3.3), (1e200, 1e-250, 1e100)] {
-        let e = three(chain.clone(), x, p, q);
+        let e = three(x, p, q);
         for value in [(x * p) * q, x * (p * q), (x * q) * p] {
             assert!(e.contains(value), "{value:e} outside {e:?}");
         }
@@ -146,24 +114,13 @@ fn a_product_site_admits_any_order_of_its_factors() {
     assert!(worst < 24.0 * UNIT_ROUNDOFF, "{worst:e}");
     // A partial product could overflow (x * q = inf) or underflow:
     // anything.
-    assert_eq!(
-        three(chain.clone(), 1e300, 1e-300, 1e300),
-        Enclosure::ANYTHING
-    );
-    assert_eq!(
-        three(chain.clone(), 1e-300, 1e300, 1e-300),
-        Enclosure::ANYTHING
-    );
-    assert_eq!(three(chain.clone(), 1e-310, 1.0, 1.0), Enclosure::ANYTHING);
+    assert_eq!(three(1e300, 1e-300, 1e300), Enclosure::ANYTHING);
+    assert_eq!(three(1e-300, 1e300, 1e-300), Enclosure::ANYTHING);
+    assert_eq!(three(1e-310, 1.0, 1.0), Enclosure::ANYTHING);
     // An exact zero factor: an exact zero, whatever the order.
-    assert_eq!(three(chain, -0.0, 2.0, 3.0), Enclosure::Exact(-0.0));
+    assert_eq!(three(-0.0, 2.0, 3.0), Enclosure::Exact(-0.0));
     // Without the budget, the product is exact.
-    let p = Program {
-        nodes: vec![X, Y, Node::Mul(0, 1)],
-        outputs: vec![vec![2]],
-        inputs: vec![InputKind::PerCall(2)],
-    };
-    assert!(enclose(&p, &[&[0.3, 0.7]], &SITES)[0][0].is_exact());
+    assert!(one("(* x y)", 0.3, 0.7, &SITES).is_exact());
 }
 
 #[test]
@@ -229,12 +186,7 @@ fn ranges_propagate_through_every_rule() {
 
 #[test]
 fn copysign_of_a_nan_may_have_either_sign() {
-    let p = one(
-        vec![X, Y, Node::Sub(1, 1), Node::Call2(Op::Copysign, 0, 2)],
-        2.0,
-        f64::INFINITY,
-        &Budget::EXACT,
-    );
+    let p = one("(copysign x (- y y))", 2.0, f64::INFINITY, &Budget::EXACT);
     assert!(p.contains(2.0) && p.contains(-2.0));
 }
 

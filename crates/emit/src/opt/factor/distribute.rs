@@ -6,16 +6,17 @@
 use super::{Facts, MAX_FACTORS, Term, cancelling, per_call_cost, signed_sum, sum};
 use crate::opt::builder::{Builder, rebuild};
 use crate::opt::cleanup::simplify;
-use crate::opt::program::{Id, Node, Program};
+use crate::opt::ids::{Id, NodeMap};
+use crate::opt::program::{Node, Program};
 
 /// One sweep of [`distribute_scales`]: every `s * sum` rewritten.
 fn distribute_sweep(program: &Program) -> Program {
     let facts = Facts::of(program);
     let live = program.live();
     // At `s * sum`: the terms of the sum and the scale `s`.
-    let mut plans: Vec<Option<(Vec<Term>, Id)>> = vec![None; program.nodes.len()];
-    let mut inside = vec![false; program.nodes.len()];
-    for id in (0..program.nodes.len()).rev() {
+    let mut plans: NodeMap<Option<(Vec<Term>, Id)>> = program.map(|_| None);
+    let mut inside = program.map(|_| false);
+    for id in program.nodes.ids().rev() {
         let Node::Mul(a, b) = program.nodes[id] else {
             continue;
         };
@@ -45,7 +46,7 @@ fn distribute_sweep(program: &Program) -> Program {
         plans[id] = Some((terms, scale));
     }
     drop_costly_plans(&facts, &mut plans);
-    let rewritten = rebuild(program, |b, old, node, new_of| {
+    rebuild("distribute_scales", program, |b, old, node, new_of| {
         match plans[old].clone() {
             Some((terms, scale)) => {
                 let new = |id: Id| new_of[id];
@@ -74,9 +75,7 @@ fn distribute_sweep(program: &Program) -> Program {
             }
             None => simplify(b, node),
         }
-    });
-    debug_assert_eq!(rewritten.check(), Ok(()));
-    rewritten
+    })
 }
 
 /// What [`Scaling::scaled`] multiplies into a term: the program and its
@@ -130,7 +129,7 @@ impl Scaling<'_> {
 /// one more, unless every reader of the product is a distributed sum with
 /// the same scale (the four rotor sums of `c*v^2`: `(s*c)*v^2` serves them
 /// all). Dropping one plan can spoil another's condition: to a fixed point.
-fn drop_costly_plans(facts: &Facts, plans: &mut [Option<(Vec<Term>, Id)>]) {
+fn drop_costly_plans(facts: &Facts, plans: &mut NodeMap<Option<(Vec<Term>, Id)>>) {
     loop {
         // Per shared term product and scale: how many kept plans' terms it is.
         let mut readers: std::collections::BTreeMap<(Id, Id), usize> = Default::default();

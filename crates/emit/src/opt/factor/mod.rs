@@ -24,7 +24,8 @@
 
 use super::builder::{Builder, rebuild};
 use super::cleanup::simplify;
-use super::program::{Id, Node, Program};
+use super::ids::{Id, NodeMap};
+use super::program::{Node, Program};
 use super::reassociate::shapes;
 
 mod distribute;
@@ -52,9 +53,9 @@ struct Term {
 
 /// What the pass knows of the program it rewrites.
 struct Facts {
-    fixed: Vec<bool>,
+    fixed: NodeMap<bool>,
     /// Uses by live nodes, plus one per output entry.
-    uses: Vec<usize>,
+    uses: NodeMap<usize>,
 }
 
 impl Facts {
@@ -176,7 +177,7 @@ fn cancelling(terms: &[Term]) -> bool {
 
 /// The per-call factor most terms of two or more factors share (two at
 /// least) and how many share it.
-fn common_factor(facts: &Facts, shape: &[u64], terms: &[Term]) -> Option<(Id, usize)> {
+fn common_factor(facts: &Facts, shape: &NodeMap<u64>, terms: &[Term]) -> Option<(Id, usize)> {
     let mut candidates: Vec<Id> = terms
         .iter()
         .flat_map(|t| t.factors.iter().copied())
@@ -258,9 +259,9 @@ fn sweep(program: &Program) -> Program {
     let facts = Facts::of(program);
     let shape = shapes(program);
     let live = program.live();
-    let mut plans: Vec<Option<(Vec<Term>, Id)>> = vec![None; program.nodes.len()];
-    let mut inside = vec![false; program.nodes.len()];
-    for id in (0..program.nodes.len()).rev() {
+    let mut plans: NodeMap<Option<(Vec<Term>, Id)>> = program.map(|_| None);
+    let mut inside = program.map(|_| false);
+    for id in program.nodes.ids().rev() {
         let candidate = live[id]
             && !inside[id]
             && !facts.is_fixed(id)
@@ -282,7 +283,7 @@ fn sweep(program: &Program) -> Program {
         }
         plans[id] = Some((terms, factor));
     }
-    let rewritten = rebuild(program, |b, old, node, new_of| {
+    rebuild("common_factors", program, |b, old, node, new_of| {
         match plans[old].clone() {
             Some((terms, factor)) => {
                 let new = |id: Id| new_of[id];
@@ -328,9 +329,7 @@ fn sweep(program: &Program) -> Program {
             }
             None => simplify(b, node),
         }
-    });
-    debug_assert_eq!(rewritten.check(), Ok(()));
-    rewritten
+    })
 }
 
 /// The operations `program` leaves per call once hoisted: what both passes

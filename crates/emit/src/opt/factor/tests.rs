@@ -178,41 +178,36 @@ fn scales_stay_where_a_term_is_read_elsewhere_or_terms_cancel() {
 
 /// A program of hand-built `nodes` over inputs `a` to `e` and `p`,
 /// for the stress tests, whose programs are loops, not text.
-fn built(nodes: Vec<Node>, output: Id) -> Program {
-    Program {
-        nodes,
-        outputs: vec![vec![output]],
-        inputs: vec![InputKind::PerCall(5), InputKind::Parameter(1)],
-    }
+fn built(nodes: NodeMap<Node>, output: Id) -> Program {
+    let inputs = vec![InputKind::PerCall(5), InputKind::Parameter(1)];
+    Program::new(nodes, vec![vec![output]], inputs).expect("a valid program")
 }
 
-fn x(index: usize) -> Node {
-    Node::Input { input: 0, index }
+/// Nodes of `x0`, `x1` and `p`, and their ids.
+fn leaves() -> (NodeMap<Node>, [Id; 3]) {
+    let mut nodes = NodeMap::new();
+    let x0 = nodes.push(Node::Input { input: 0, index: 0 });
+    let x1 = nodes.push(Node::Input { input: 0, index: 1 });
+    let p = nodes.push(Node::Input { input: 1, index: 0 });
+    (nodes, [x0, x1, p])
 }
-
-const P: Node = Node::Input { input: 1, index: 0 };
 
 #[test]
 fn a_deep_product_beside_the_scale_is_no_deep_recursion() {
     // P * (chain * P + x1 * P), chain = ((x0 * x1) * x1) * ... 200,000
     // deep, each product read once: the walk to the per-model factor
     // stays shallow, no stack overflow.
-    let mut nodes = vec![x(0), x(1), P];
-    let mut chain = 0;
+    let (mut nodes, [x0, x1, p]) = leaves();
+    let mut chain = x0;
     for _ in 0..200_000 {
-        nodes.push(Node::Mul(chain, 1));
-        chain = nodes.len() - 1;
+        chain = nodes.push(Node::Mul(chain, x1));
     }
-    let n = nodes.len();
-    nodes.extend([
-        Node::Mul(chain, 2),
-        Node::Mul(1, 2),
-        Node::Add(n, n + 1),
-        Node::Mul(2, n + 2),
-    ]);
-    let p = built(nodes, n + 3);
+    let scaled = nodes.push(Node::Mul(chain, p));
+    let other = nodes.push(Node::Mul(x1, p));
+    let sum = nodes.push(Node::Add(scaled, other));
+    let out = nodes.push(Node::Mul(p, sum));
+    let p = built(nodes, out);
     let q = common_factors(&distribute_scales(&p));
-    assert_eq!(q.check(), Ok(()));
     assert!(per_call(&q).total <= per_call(&p).total);
 }
 
@@ -221,16 +216,14 @@ fn long_sums_are_left_alone_quickly() {
     // (((x0 * x1 + x0 * x1) + x0 * x1) + ...): 100 000 terms, no stack
     // overflow and no quadratic walk; past MAX_TERMS nothing changes
     // but the last few terms.
-    let mut nodes = vec![x(0), x(1), Node::Mul(0, 1), Node::Mul(1, 0)];
-    let mut last = 2;
+    let (mut nodes, [x0, x1, _]) = leaves();
+    let mut last = nodes.push(Node::Mul(x0, x1));
+    nodes.push(Node::Mul(x1, x0));
     for _ in 0..100_000 {
-        nodes.push(Node::Mul(0, 1));
-        let term = nodes.len() - 1;
-        nodes.push(Node::Add(last, term));
-        last = nodes.len() - 1;
+        let term = nodes.push(Node::Mul(x0, x1));
+        last = nodes.push(Node::Add(last, term));
     }
     let p = cleanup(&built(nodes, last));
     let q = common_factors(&p);
-    assert_eq!(q.check(), Ok(()));
     assert!(Counts::of(&q).total <= Counts::of(&p).total);
 }
