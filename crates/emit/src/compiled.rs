@@ -195,7 +195,7 @@ mod tests {
     fn distinct_live_locals(named: &Named) -> bool {
         let live: Vec<String> = named
             .program
-            .nodes
+            .nodes()
             .ids()
             .filter(|&id| named.lowered.live[id])
             .map(|id| named.locals[id].to_string())
@@ -234,7 +234,7 @@ mod tests {
         let names = |named: &Named| -> BTreeSet<String> {
             named
                 .program
-                .nodes
+                .nodes()
                 .ids()
                 .filter(|&id| named.lowered.live[id])
                 .map(|id| named.locals[id].to_string())

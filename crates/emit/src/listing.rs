@@ -196,7 +196,7 @@ pub(crate) fn compiled_listing(ir: &Ir, compiled: &Compiled<'_>) -> String {
         );
         statements(&mut text, &optimized.prepare, &names, &[]);
         let named = &optimized.prepare;
-        for (k, &id) in named.program.outputs.iter().flatten().enumerate() {
+        for (k, &id) in named.program.outputs().iter().flatten().enumerate() {
             let _ = writeln!(text, "  {PREPARED}[{k}] = {}", value(named, id));
         }
     }
@@ -214,7 +214,7 @@ pub(crate) fn compiled_listing(ir: &Ir, compiled: &Compiled<'_>) -> String {
         .iter()
         .any(|s| matches!(s, Statement::Store { .. }))
     {
-        for (output, ids) in function.outputs.iter().zip(&named.program.outputs) {
+        for (output, ids) in function.outputs.iter().zip(named.program.outputs()) {
             for (nonzero, &id) in output.nonzeros.iter().zip(ids) {
                 let label = entry_label(output, nonzero.row, nonzero.col);
                 let _ = writeln!(text, "  {}{label} = {}", output.name, value(named, id));
@@ -229,7 +229,7 @@ pub(crate) fn compiled_listing(ir: &Ir, compiled: &Compiled<'_>) -> String {
 /// A value as the listing writes it: a constant by its value, anything
 /// else by its local name.
 fn value(named: &Named, id: Id) -> String {
-    match named.program.nodes[id] {
+    match named.program.nodes()[id] {
         Node::Const(bits) => literal::shortest(f64::from_bits(bits)),
         _ => named.locals[id].to_string(),
     }
@@ -284,7 +284,7 @@ fn statements(
                 v(pair.argument)
             ),
             Statement::Assign(id) => {
-                let node = named.program.nodes[*id];
+                let node = named.program.nodes()[*id];
                 let operands: Vec<String> = node.operands().into_iter().map(v).collect();
                 let rhs = match (node, operands.as_slice()) {
                     (Node::Add(..), [a, b]) => format!("{a} + {b}"),
@@ -304,7 +304,7 @@ fn statements(
                 format!("{} = {rhs}", v(*id))
             }
             Statement::Store { output, entry } => {
-                let id = named.program.outputs[*output][*entry];
+                let id = named.program.outputs()[*output][*entry];
                 let output = &outputs[*output];
                 let nonzero = &output.nonzeros[*entry];
                 let label = entry_label(output, nonzero.row, nonzero.col);

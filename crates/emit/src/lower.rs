@@ -71,7 +71,7 @@ pub(crate) enum Statement {
     /// operands.
     Assign(Id),
     /// Structural non-zero `entry` of output `output` stored (its value is
-    /// `program.outputs[output][entry]`).
+    /// `program.outputs()[output][entry]`).
     Store { output: usize, entry: usize },
     /// The lane-wise form: the statements after this one run once per lane.
     Lanes,
@@ -108,7 +108,7 @@ pub(crate) fn lower(program: &Program, form: Form) -> Lowered {
     let batched = batched(program, &batch);
     // The values after the reads and the batch, in node order.
     let mut values = Vec::new();
-    for (id, node) in program.nodes.iter_enumerated() {
+    for (id, node) in program.nodes().iter_enumerated() {
         if !live[id] || batched[id] || matches!(node, Node::Input { .. } | Node::Const(_)) {
             continue;
         }
@@ -128,7 +128,7 @@ pub(crate) fn lower(program: &Program, form: Form) -> Lowered {
         match *statement {
             Statement::SinCos(pair) => read[pair.argument] = true,
             Statement::Assign(id) => {
-                for operand in program.nodes[id].operands() {
+                for operand in program.nodes()[id].operands() {
                     read[operand] = true;
                 }
             }
@@ -140,10 +140,10 @@ pub(crate) fn lower(program: &Program, form: Form) -> Lowered {
             read[lane.argument] = true;
         }
     }
-    for &id in program.outputs.iter().flatten() {
+    for &id in program.outputs().iter().flatten() {
         read[id] = true;
     }
-    let mut used = vec![false; program.inputs.len()];
+    let mut used = vec![false; program.inputs().len()];
     if form == Form::Lanes {
         for lane in &batch {
             used[lane.input] = true;
@@ -168,7 +168,7 @@ pub(crate) fn lower(program: &Program, form: Form) -> Lowered {
         Form::Lanes => {
             let shared = |statement: &Statement| {
                 matches!(statement, Statement::Read { input, .. }
-                    if matches!(program.inputs[*input], InputKind::Parameter(_)))
+                    if matches!(program.inputs()[*input], InputKind::Parameter(_)))
             };
             let (once, per_lane): (Vec<Statement>, Vec<Statement>) =
                 reads.into_iter().partition(shared);
@@ -229,10 +229,10 @@ fn with_stores(
     }
     let mut after: Vec<Vec<Statement>> = vec![Vec::new(); statements.len()];
     let mut first = Vec::new();
-    for (output, ids) in program.outputs.iter().enumerate() {
+    for (output, ids) in program.outputs().iter().enumerate() {
         for (entry, &id) in ids.iter().enumerate() {
             let store = Statement::Store { output, entry };
-            match program.nodes[id] {
+            match program.nodes()[id] {
                 Node::Const(_) => first.push(store),
                 _ => {
                     let at = defined_at[id]
@@ -256,8 +256,8 @@ fn with_stores(
 /// Per input of `program`, the `(id, index)` of its `Input` nodes that
 /// `is_read`, in node order (what a read statement lists), in one sweep.
 fn reads_by_input(program: &Program, is_read: impl Fn(Id) -> bool) -> Vec<Vec<(Id, usize)>> {
-    let mut reads: Vec<Vec<(Id, usize)>> = vec![Vec::new(); program.inputs.len()];
-    for (id, node) in program.nodes.iter_enumerated() {
+    let mut reads: Vec<Vec<(Id, usize)>> = vec![Vec::new(); program.inputs().len()];
+    for (id, node) in program.nodes().iter_enumerated() {
         if let Node::Input { input, index } = *node {
             if is_read(id) {
                 reads[input].push((id, index));
@@ -285,7 +285,7 @@ fn trig_batch(program: &Program, live: &NodeMap<bool>) -> Vec<BatchLane> {
     // The lane of each argument so far (a search of the lanes per sine was
     // quadratic in the number of angles).
     let mut lane_of: BTreeMap<Id, usize> = BTreeMap::new();
-    for (id, node) in program.nodes.iter_enumerated() {
+    for (id, node) in program.nodes().iter_enumerated() {
         if !live[id] {
             continue;
         }
@@ -294,7 +294,7 @@ fn trig_batch(program: &Program, live: &NodeMap<bool>) -> Vec<BatchLane> {
             Node::Cos(a) => (a, false),
             _ => continue,
         };
-        let Node::Input { input, index } = program.nodes[argument] else {
+        let Node::Input { input, index } = program.nodes()[argument] else {
             continue;
         };
         let lane = match lane_of.get(&argument) {

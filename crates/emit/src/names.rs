@@ -168,8 +168,8 @@ pub(crate) fn input_entries(function: &Function) -> Vec<Vec<Entry>> {
 /// expressions hash alike wherever they stand, so a name made from the hash
 /// survives edits elsewhere in the model.
 fn node_hashes(program: &Program, entries: &[Vec<Entry>]) -> NodeMap<u64> {
-    let mut hashes: NodeMap<u64> = NodeMap::with_capacity(program.nodes.len());
-    for node in &program.nodes {
+    let mut hashes: NodeMap<u64> = NodeMap::with_capacity(program.nodes().len());
+    for node in program.nodes() {
         let operand = |id: Id| hashes[id].to_le_bytes();
         let hash = match *node {
             Node::Input { input, index } => {
@@ -206,7 +206,7 @@ pub(crate) fn local_names(
     let hashes = node_hashes(program, entries);
     let mut taken: BTreeMap<String, usize> = BTreeMap::new();
     program
-        .nodes
+        .nodes()
         .iter_enumerated()
         .map(|(id, node)| {
             let base = match *node {
@@ -236,7 +236,7 @@ pub(crate) fn local_names(
 pub(crate) fn prepared_entries(prepare: &Program, entries: &[Vec<Entry>]) -> Vec<Entry> {
     let hashes = node_hashes(prepare, entries);
     prepare
-        .outputs
+        .outputs()
         .first()
         .map(|ids| {
             ids.iter()

@@ -156,7 +156,7 @@ fn stages_of(program: &Program) -> Vec<(String, Counts)> {
 fn divisors_and_angles(program: &Program) -> (usize, usize) {
     let cleaned = opt::cleanup(program);
     let (mut divisors, mut angles) = (Vec::new(), Vec::new());
-    for node in &cleaned.nodes {
+    for node in cleaned.nodes() {
         match *node {
             Node::Div(_, d) | Node::Recip(d) => divisors.push(d),
             Node::Sin(a) | Node::Cos(a) => angles.push(a),

@@ -224,14 +224,15 @@ fn exercise(text: &str) -> bool {
         let _ = dronegen_emit::evaluate(function, &slices);
         let _ = dronegen_emit::evaluate(function, &slices[..slices.len().saturating_sub(1)]);
         // Every other input a parameter, whatever the IR declares.
-        let mut program = opt::from_function(function);
-        for (i, kind) in program.inputs.iter_mut().enumerate() {
+        let (nodes, outputs, mut kinds) = opt::from_function(function).into_parts();
+        for (i, kind) in kinds.iter_mut().enumerate() {
             *kind = if i % 2 == 1 {
                 opt::InputKind::Parameter(kind.len())
             } else {
                 opt::InputKind::PerCall(kind.len())
             };
         }
+        let program = opt::Program::new(nodes, outputs, kinds).expect("the same lengths");
         let options = Options::default();
         let split = opt::optimize(&program, &options);
         let _ = split.eval(&slices);

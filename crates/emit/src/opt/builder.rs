@@ -7,7 +7,7 @@
 use std::collections::BTreeMap;
 
 use super::ids::{Id, NodeMap};
-use super::program::{InputKind, Node, Program};
+use super::program::{InputKind, Node, Program, live};
 
 /// A program under construction by pass `pass`: appends a node unless an
 /// identical one exists (after putting the operands of `+` and `*` in id
@@ -68,7 +68,7 @@ impl Builder {
     /// The program of the nodes built, with these outputs and inputs, dead
     /// values removed.
     pub(crate) fn finish(self, outputs: Vec<Vec<Id>>, inputs: Vec<InputKind>) -> Program {
-        prune(Program::built(self.pass, self.nodes, outputs, inputs))
+        pruned(self.pass, &self.nodes, &outputs, inputs)
     }
 }
 
@@ -84,25 +84,36 @@ fn canonical(node: Node) -> Node {
 /// `program` without the nodes no output needs, in the same order.
 #[must_use]
 pub fn prune(program: Program) -> Program {
-    let live = program.live();
+    let (nodes, outputs, inputs) = program.into_parts();
+    pruned("prune", &nodes, &outputs, inputs)
+}
+
+/// The program of `nodes`, `outputs` and `inputs` without the nodes no
+/// output needs, in the same order, as `pass` built it.
+fn pruned(
+    pass: &str,
+    nodes: &NodeMap<Node>,
+    outputs: &[Vec<Id>],
+    inputs: Vec<InputKind>,
+) -> Program {
+    let live = live(nodes, outputs);
     // The new id of each live node; a live node's operands are live.
-    let mut new_id: NodeMap<Option<Id>> = program.map(|_| None);
+    let mut new_id: NodeMap<Option<Id>> = nodes.map(|_| None);
     let kept = |new_id: &NodeMap<Option<Id>>, id: Id| {
-        new_id[id].unwrap_or_else(|| panic!("prune: node {id} is used but not live"))
+        new_id[id].unwrap_or_else(|| panic!("{pass}: node {id} is used but not live"))
     };
-    let mut nodes = NodeMap::with_capacity(program.nodes.len());
-    for (id, node) in program.nodes.iter_enumerated() {
+    let mut kept_nodes = NodeMap::with_capacity(nodes.len());
+    for (id, node) in nodes.iter_enumerated() {
         if live[id] {
             let node = node.map_operands(|a| kept(&new_id, a));
-            new_id[id] = Some(nodes.push(node));
+            new_id[id] = Some(kept_nodes.push(node));
         }
     }
-    let outputs = program
-        .outputs
+    let outputs = outputs
         .iter()
         .map(|entries| entries.iter().map(|&id| kept(&new_id, id)).collect())
         .collect();
-    Program::built("prune", nodes, outputs, program.inputs)
+    Program::built(pass, kept_nodes, outputs, inputs)
 }
 
 /// Rebuilds `program` through a [`Builder`] of `pass`, node by node in
@@ -119,18 +130,22 @@ pub(crate) fn rebuild(
     let mut builder = Builder::new(pass);
     // Operands are strictly earlier ([`Program::check`]): each is renumbered
     // by the time a node reads it.
-    let mut new_id: NodeMap<Id> = NodeMap::with_capacity(program.nodes.len());
-    for (old, node) in program.nodes.iter_enumerated() {
-        let node = node.map_operands(|a| new_id[a]);
+    let mut new_id: NodeMap<Id> = NodeMap::with_capacity(program.nodes().len());
+    for (old, node) in program.nodes().iter_enumerated() {
+        let node = node.map_operands(|a| {
+            *new_id.get(a).unwrap_or_else(|| {
+                panic!("{pass}: node {old} reads node {a}, which is not earlier")
+            })
+        });
         let id = rewrite(&mut builder, old, node, &new_id);
         new_id.push(id);
     }
     let outputs: Vec<Vec<Id>> = program
-        .outputs
+        .outputs()
         .iter()
         .map(|entries| entries.iter().map(|&id| new_id[id]).collect())
         .collect();
-    builder.finish(outputs, program.inputs.clone())
+    builder.finish(outputs, program.inputs().to_vec())
 }
 
 #[cfg(test)]
@@ -164,6 +179,18 @@ mod tests {
         other.intern(Node::Input { input: 0, index: 0 });
         let y = other.intern(Node::Neg(x));
         let _ = b.intern(Node::Add(x, y));
+    }
+
+    /// A program that is not well formed (built by a test only) stops a
+    /// pass, which names itself and the ids.
+    #[test]
+    #[should_panic(expected = "cleanup: node 1 reads node 5, which is not earlier")]
+    fn a_forward_operand_stops_the_pass_naming_it() {
+        let mut nodes = NodeMap::new();
+        nodes.push(Node::Input { input: 0, index: 0 });
+        let neg = nodes.push(Node::Neg(Id::new(5)));
+        let inputs = vec![InputKind::PerCall(1)];
+        let _ = crate::opt::cleanup(&Program::unchecked(nodes, vec![vec![neg]], inputs));
     }
 
     #[test]

@@ -219,7 +219,7 @@ mod tests {
         let cleaned = clean(&n.program(text));
         let want = prune(n.program(want));
         assert_eq!(n.print(&cleaned), n.print(&want), "{text}");
-        assert_eq!(cleaned.nodes, want.nodes, "{text}");
+        assert_eq!(cleaned.nodes(), want.nodes(), "{text}");
     }
 
     #[test]
@@ -295,11 +295,8 @@ mod tests {
         let call = nodes.push(Node::Call1(Op::Cos, reversed));
         let difference = nodes.push(Node::Sub(cos, call));
         // `(call cos ..)` is no well-formed node: unchecked.
-        let program = Program {
-            nodes,
-            outputs: vec![vec![difference]],
-            inputs: vec![InputKind::PerCall(2)],
-        };
+        let program =
+            Program::unchecked(nodes, vec![vec![difference]], vec![InputKind::PerCall(2)]);
         let n = notation();
         assert_eq!(
             n.print(&program),

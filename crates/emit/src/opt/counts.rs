@@ -21,7 +21,11 @@ impl Counts {
     pub fn of(program: &Program) -> Counts {
         let mut counts = Counts::default();
         let live = program.live();
-        for (_, node) in program.nodes.iter_enumerated().filter(|&(id, _)| live[id]) {
+        for (_, node) in program
+            .nodes()
+            .iter_enumerated()
+            .filter(|&(id, _)| live[id])
+        {
             if matches!(node, Node::Input { .. } | Node::Const(_)) {
                 continue;
             }

@@ -23,7 +23,11 @@ pub fn reciprocals(program: &Program) -> Program {
     // Per divisor: live divisions by it, and whether its reciprocal exists.
     let mut divisions = program.map(|_| 0usize);
     let mut has_reciprocal = program.map(|_| false);
-    for (_, node) in program.nodes.iter_enumerated().filter(|&(id, _)| live[id]) {
+    for (_, node) in program
+        .nodes()
+        .iter_enumerated()
+        .filter(|&(id, _)| live[id])
+    {
         match *node {
             Node::Div(_, d) => {
                 divisions[d] += 1;
@@ -38,13 +42,13 @@ pub fn reciprocals(program: &Program) -> Program {
         let Node::Div(a, d) = node else {
             return simplify(b, node);
         };
-        let Node::Div(_, old_d) = program.nodes[old] else {
+        let Node::Div(_, old_d) = program.nodes()[old] else {
             return simplify(b, node);
         };
         let uses = divisions[old_d] + usize::from(has_reciprocal[old_d]);
         // A constant divisor is known: keep the division where its
         // reciprocal is not a normal number (the product could be far off).
-        let reciprocal_ok = match program.nodes[old_d] {
+        let reciprocal_ok = match program.nodes()[old_d] {
             Node::Const(bits) => (1.0 / f64::from_bits(bits)).is_normal(),
             _ => true,
         };
@@ -76,7 +80,7 @@ mod tests {
         let rewritten = reciprocals(&n.program(text));
         let want = prune(n.program(want));
         assert_eq!(n.print(&rewritten), n.print(&want), "{text}");
-        assert_eq!(rewritten.nodes, want.nodes, "{text}");
+        assert_eq!(rewritten.nodes(), want.nodes(), "{text}");
     }
 
     #[test]

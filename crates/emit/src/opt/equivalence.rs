@@ -266,7 +266,7 @@ fn points() -> impl Strategy<Value = Vec<Vec<f64>>> {
 fn inputs_at(program: &Program, pool: &[f64]) -> Vec<Vec<f64>> {
     let mut k = 0;
     program
-        .inputs
+        .inputs()
         .iter()
         .map(|kind| {
             (0..kind.len())
@@ -285,16 +285,16 @@ fn inputs_at(program: &Program, pool: &[f64]) -> Vec<Vec<f64>> {
 fn check_split(program: &Program, split: &Split) -> Result<(), TestCaseError> {
     prop_assert_eq!(split.prepare.check(), Ok(()));
     prop_assert_eq!(split.per_call.check(), Ok(()));
-    prop_assert_eq!(split.prepare.outputs.len(), 1);
-    prop_assert_eq!(split.prepare.outputs[0].len(), split.prepared_len);
-    prop_assert_eq!(split.per_call.outputs.len(), program.outputs.len());
-    prop_assert!(split.prepare.inputs.iter().all(|k| k.is_parameter()));
+    prop_assert_eq!(split.prepare.outputs().len(), 1);
+    prop_assert_eq!(split.prepare.outputs()[0].len(), split.prepared_len);
+    prop_assert_eq!(split.per_call.outputs().len(), program.outputs().len());
+    prop_assert!(split.prepare.inputs().iter().all(|k| k.is_parameter()));
     let prepared = split.prepared_input();
-    for node in &split.per_call.nodes {
+    for node in split.per_call.nodes() {
         if let Node::Input { input, .. } = *node {
             // Per-call code reads per-call inputs and prepared values only.
             prop_assert!(
-                input == prepared || !program.inputs[input].is_parameter(),
+                input == prepared || !program.inputs()[input].is_parameter(),
                 "per-call code reads parameter input {}",
                 input
             );
@@ -303,7 +303,7 @@ fn check_split(program: &Program, split: &Split) -> Result<(), TestCaseError> {
     // Everything per call depends on a per-call input or is a constant or a
     // prepared value.
     let fixed = split.per_call.parameter_only();
-    for (id, node) in split.per_call.nodes.iter_enumerated() {
+    for (id, node) in split.per_call.nodes().iter_enumerated() {
         let leaf = matches!(node, Node::Const(_) | Node::Input { .. });
         prop_assert!(
             leaf || !fixed[id],
@@ -349,8 +349,8 @@ fn check_within(
                     value,
                     want,
                     bound,
-                    program.nodes,
-                    split.per_call.nodes
+                    program.nodes(),
+                    split.per_call.nodes()
                 );
                 exact += usize::from(bound.is_exact());
             }
@@ -429,11 +429,11 @@ fn the_generator_covers_every_node_kind() {
             continue;
         };
         let p = tree.current();
-        for node in &p.nodes {
+        for node in p.nodes() {
             names.insert(node.name());
         }
-        nodes += p.nodes.len();
-        merged += p.nodes.len() - cleanup(&p).nodes.len();
+        nodes += p.nodes().len();
+        merged += p.nodes().len() - cleanup(&p).nodes().len();
     }
     for name in [
         "input", "const", "add", "sub", "mul", "div", "neg", "recip", "sin", "cos", "sign", "tan",

@@ -16,7 +16,7 @@ use super::program::{Node, Program};
 pub fn eval(program: &Program, inputs: &[&[f64]]) -> Vec<Vec<f64>> {
     let values = eval_nodes(program, inputs);
     program
-        .outputs
+        .outputs()
         .iter()
         .map(|entries| entries.iter().map(|&id| values[id]).collect())
         .collect()
@@ -25,8 +25,8 @@ pub fn eval(program: &Program, inputs: &[&[f64]]) -> Vec<Vec<f64>> {
 /// The value of every node of `program` at `inputs`, in node order.
 #[must_use]
 pub fn eval_nodes(program: &Program, inputs: &[&[f64]]) -> NodeMap<f64> {
-    let mut values: NodeMap<f64> = NodeMap::with_capacity(program.nodes.len());
-    for node in &program.nodes {
+    let mut values: NodeMap<f64> = NodeMap::with_capacity(program.nodes().len());
+    for node in program.nodes() {
         let value = match *node {
             Node::Input { input, index } => inputs
                 .get(input)
@@ -183,11 +183,7 @@ mod tests {
         let mut nodes = NodeMap::new();
         nodes.push(Node::Input { input: 0, index: 0 });
         let neg = nodes.push(Node::Neg(Id::new(5)));
-        let p = Program {
-            nodes,
-            outputs: vec![vec![neg]],
-            inputs: vec![InputKind::PerCall(1)],
-        };
+        let p = Program::unchecked(nodes, vec![vec![neg]], vec![InputKind::PerCall(1)]);
         let _ = eval(&p, &[&[1.0]]);
     }
 }

@@ -189,8 +189,8 @@ mod tests {
         let ir = crate::parse(EXAMPLE, "example.json").expect("the fixture is valid");
         for function in &ir.functions {
             let program = from_function(function);
-            assert!(program.nodes.len() >= function.instructions.len());
-            for (kind, input) in program.inputs.iter().zip(&function.inputs) {
+            assert!(program.nodes().len() >= function.instructions.len());
+            for (kind, input) in program.inputs().iter().zip(&function.inputs) {
                 assert_eq!(
                     kind.is_parameter(),
                     input.vector.kind == VectorKind::Parameter,
@@ -203,7 +203,7 @@ mod tests {
         // The fixture has both kinds of input.
         let all_ops = ir.function("all_ops").expect("the fixture has all_ops");
         let program = from_function(all_ops);
-        assert!(program.inputs[1].is_parameter());
-        assert!(!program.inputs[0].is_parameter());
+        assert!(program.inputs()[1].is_parameter());
+        assert!(!program.inputs()[0].is_parameter());
     }
 }

@@ -40,7 +40,7 @@ impl Split {
     /// The index of the prepared input in [`Split::per_call`].
     #[must_use]
     pub fn prepared_input(&self) -> usize {
-        self.per_call.inputs.len().saturating_sub(1)
+        self.per_call.inputs().len().saturating_sub(1)
     }
 
     /// Runs `prepare` on the parameter inputs among `inputs` (the unsplit
@@ -85,23 +85,23 @@ pub fn split(program: &Program) -> Split {
     let fixed = program.parameter_only();
     // Prepared: fixed, not a constant, read by a per-call value or an output.
     let mut prepared = program.map(|_| false);
-    for (id, node) in program.nodes.iter_enumerated() {
+    for (id, node) in program.nodes().iter_enumerated() {
         if live[id] && !fixed[id] {
             for operand in node.operands() {
                 prepared[operand] = true;
             }
         }
     }
-    for &id in program.outputs.iter().flatten() {
+    for &id in program.outputs().iter().flatten() {
         prepared[id] = true;
     }
-    for id in program.nodes.ids() {
-        let constant = matches!(program.nodes[id], Node::Const(_));
+    for id in program.nodes().ids() {
+        let constant = matches!(program.nodes()[id], Node::Const(_));
         prepared[id] = prepared[id] && fixed[id] && !constant;
     }
 
     let parameter_inputs: Vec<usize> = program
-        .inputs
+        .inputs()
         .iter()
         .enumerate()
         .filter(|(_, kind)| kind.is_parameter())
@@ -112,7 +112,7 @@ pub fn split(program: &Program) -> Split {
     let mut prepare = Builder::new("split");
     let mut in_prepare: NodeMap<Option<Id>> = program.map(|_| None);
     let mut prepared_ids = Vec::new();
-    for (id, node) in program.nodes.iter_enumerated() {
+    for (id, node) in program.nodes().iter_enumerated() {
         if !(live[id] && fixed[id]) {
             continue;
         }
@@ -142,13 +142,13 @@ pub fn split(program: &Program) -> Split {
     let prepared_len = prepared_ids.len();
     let prepare_inputs: Vec<InputKind> = parameter_inputs
         .iter()
-        .map(|&i| program.inputs[i])
+        .map(|&i| program.inputs()[i])
         .collect();
     let prepare = prepare.finish(vec![prepared_ids], prepare_inputs);
 
     // The per-call part: every live value that is not fixed, prepared
     // values read from the new last input.
-    let prepared_input = program.inputs.len();
+    let prepared_input = program.inputs().len();
     let mut per_call = Builder::new("split");
     // The per-call node of each live node the per-call part needs.
     let mut in_per_call: NodeMap<Option<Id>> = program.map(|_| None);
@@ -156,7 +156,7 @@ pub fn split(program: &Program) -> Split {
         in_per_call[id].unwrap_or_else(|| panic!("split: node {id} is not in the per-call part"))
     };
     let mut next_prepared = 0;
-    for (id, node) in program.nodes.iter_enumerated() {
+    for (id, node) in program.nodes().iter_enumerated() {
         if !live[id] {
             continue;
         }
@@ -177,7 +177,7 @@ pub fn split(program: &Program) -> Split {
         in_per_call[id] = Some(new);
     }
     let outputs = program
-        .outputs
+        .outputs()
         .iter()
         .map(|entries| {
             entries
@@ -186,7 +186,7 @@ pub fn split(program: &Program) -> Split {
                 .collect()
         })
         .collect();
-    let mut inputs = program.inputs.clone();
+    let mut inputs = program.inputs().to_vec();
     inputs.push(InputKind::Parameter(prepared_len));
     let per_call = per_call.finish(outputs, inputs);
     Split {
@@ -233,7 +233,7 @@ mod tests {
             "(out (+ k0 (* x k1)) k2 3)"
         );
         assert_eq!(
-            split.per_call.inputs,
+            split.per_call.inputs(),
             [
                 InputKind::PerCall(1),
                 InputKind::Parameter(2),
@@ -263,8 +263,8 @@ mod tests {
         let program = Notation::new("(x) (m g)").program(EXAMPLE);
         let split = split(&program);
         assert_eq!(split.prepared_len, 0);
-        assert_eq!(split.prepare.outputs, [vec![]]);
-        assert!(split.prepare.nodes.is_empty());
-        assert_eq!(split.per_call.nodes.len(), program.nodes.len() - 1);
+        assert_eq!(split.prepare.outputs(), [vec![]]);
+        assert!(split.prepare.nodes().is_empty());
+        assert_eq!(split.per_call.nodes().len(), program.nodes().len() - 1);
     }
 }

@@ -43,10 +43,14 @@
 //!   the common factors, then the split and the schedule. [`PASSES`] lists
 //!   its rounding-changing passes in that order, [`Options`] says which run.
 //!
-//! Every pass keeps the invariants of [`Program::check`] (operands strictly
-//! earlier, ...; debug builds assert it) and is deterministic: node order is
-//! the order of the old nodes, merging uses a `BTreeMap`, no hash map's
-//! iteration order leaks out.
+//! A [`Program`] is checked once, where it is built ([`Program::new`]:
+//! operands strictly earlier, ...); its ids ([`Id`]) then index it and the
+//! per-node tables made for it ([`NodeMap`]) without further checks. Every
+//! pass builds its result valid by construction (through the builder, or a
+//! renumbering; debug builds check it, naming the pass), an id that names
+//! no node stops it with a message naming the place and the id, and every
+//! pass is deterministic: node order is the order of the old nodes, merging
+//! uses a `BTreeMap`, no hash map's iteration order leaks out.
 //!
 //! # Accuracy
 //!
@@ -320,6 +324,6 @@ mod tests {
         let once = optimize(&example(), &Options::default());
         assert_eq!(once, optimize(&example(), &Options::default()));
         let again = optimize(&once.per_call, &Options::default());
-        assert_eq!(again.per_call.nodes.len(), once.per_call.nodes.len());
+        assert_eq!(again.per_call.nodes().len(), once.per_call.nodes().len());
     }
 }

@@ -19,15 +19,15 @@ pub fn negations_into_factors(program: &Program) -> Program {
     let is_fixed = |id: Id| fixed[id];
     let uses = program.use_counts();
     let mut read_by_output = program.map(|_| false);
-    for &id in program.outputs.iter().flatten() {
+    for &id in program.outputs().iter().flatten() {
         read_by_output[id] = true;
     }
     // Which factor of a negated product to negate, per negation.
     let factor = |old: Id| -> Option<(Id, Id)> {
-        let Node::Neg(product) = program.nodes[old] else {
+        let Node::Neg(product) = program.nodes()[old] else {
             return None;
         };
-        let Node::Mul(a, c) = program.nodes[product] else {
+        let Node::Mul(a, c) = program.nodes()[product] else {
             return None;
         };
         let single_use = uses[product] == 1 && !read_by_output[product];
@@ -76,7 +76,7 @@ mod tests {
         let moved = negations_into_factors(&n.program(text));
         let want = prune(n.program(want));
         assert_eq!(n.print(&moved), n.print(&want), "{text}");
-        assert_eq!(moved.nodes, want.nodes, "{text}");
+        assert_eq!(moved.nodes(), want.nodes(), "{text}");
     }
 
     #[test]

@@ -201,15 +201,35 @@ impl InputKind {
     }
 }
 
-/// A function as the optimizer sees it.
+/// A function as the optimizer sees it, well formed ([`Program::check`]):
+/// checked once where it is built ([`Program::new`]; a pass builds it valid
+/// by construction), so that every id it holds names one of its nodes.
 #[derive(Clone, Debug, Default, PartialEq, Eq)]
 pub struct Program {
     /// The values, each reading only earlier ones.
-    pub nodes: NodeMap<Node>,
+    nodes: NodeMap<Node>,
     /// Per output, per structural non-zero (in IR order), the node holding it.
-    pub outputs: Vec<Vec<Id>>,
+    outputs: Vec<Vec<Id>>,
     /// Per function input, what it is and its length.
-    pub inputs: Vec<InputKind>,
+    inputs: Vec<InputKind>,
+}
+
+/// Which of `nodes` (each reading only earlier ones) an entry of `outputs`
+/// needs: [`Program::live`], for a program still in parts.
+pub(super) fn live(nodes: &NodeMap<Node>, outputs: &[Vec<Id>]) -> NodeMap<bool> {
+    let mut live = nodes.map(|_| false);
+    for &id in outputs.iter().flatten() {
+        live[id] = true;
+    }
+    // Operands come strictly earlier, so one backward sweep suffices.
+    for (id, node) in nodes.iter_enumerated().rev() {
+        if live[id] {
+            for operand in node.operands() {
+                live[operand] = true;
+            }
+        }
+    }
+    live
 }
 
 /// Why a [`Program`] is not well formed.
@@ -284,6 +304,22 @@ impl Program {
         Ok(program)
     }
 
+    /// The program of these parts, not checked: for a test that needs a
+    /// program that is not well formed (to show what rejects it, or how a
+    /// pass or the evaluator stops on it).
+    #[cfg(test)]
+    pub(crate) fn unchecked(
+        nodes: NodeMap<Node>,
+        outputs: Vec<Vec<Id>>,
+        inputs: Vec<InputKind>,
+    ) -> Program {
+        Program {
+            nodes,
+            outputs,
+            inputs,
+        }
+    }
+
     /// The program of these parts, which `pass` built valid by
     /// construction (a [`super::builder::Builder`], a renumbering): debug
     /// builds check it, naming the pass.
@@ -306,9 +342,36 @@ impl Program {
         program
     }
 
-    /// Checks the invariants every pass keeps: operands strictly earlier,
-    /// inputs and entries that exist, calls of the right kind (`Call1` of
-    /// [`UNARY_CALLS`], `Call2` of [`BINARY_CALLS`]), outputs naming nodes.
+    /// The values, each reading only earlier ones.
+    #[must_use]
+    pub fn nodes(&self) -> &NodeMap<Node> {
+        &self.nodes
+    }
+
+    /// Per output, per structural non-zero (in IR order), the node holding
+    /// it.
+    #[must_use]
+    pub fn outputs(&self) -> &[Vec<Id>] {
+        &self.outputs
+    }
+
+    /// Per function input, what it is and its length.
+    #[must_use]
+    pub fn inputs(&self) -> &[InputKind] {
+        &self.inputs
+    }
+
+    /// The nodes, outputs and inputs, for building another program from
+    /// them ([`Program::new`] checks it again).
+    #[must_use]
+    pub fn into_parts(self) -> (NodeMap<Node>, Vec<Vec<Id>>, Vec<InputKind>) {
+        (self.nodes, self.outputs, self.inputs)
+    }
+
+    /// Checks the invariants every program holds ([`Program::new`] runs
+    /// this): operands strictly earlier, inputs and entries that exist,
+    /// calls of the right kind (`Call1` of [`UNARY_CALLS`], `Call2` of
+    /// [`BINARY_CALLS`]), outputs naming nodes.
     ///
     /// # Errors
     ///
@@ -357,19 +420,7 @@ impl Program {
     /// Which nodes some output needs.
     #[must_use]
     pub fn live(&self) -> NodeMap<bool> {
-        let mut live = self.map(|_| false);
-        for &id in self.outputs.iter().flatten() {
-            live[id] = true;
-        }
-        // Operands come strictly earlier, so one backward sweep suffices.
-        for (id, node) in self.nodes.iter_enumerated().rev() {
-            if live[id] {
-                for operand in node.operands() {
-                    live[operand] = true;
-                }
-            }
-        }
-        live
+        live(&self.nodes, &self.outputs)
     }
 
     /// Which nodes depend on no [`InputKind::PerCall`] input (constants
@@ -408,51 +459,47 @@ mod tests {
     use super::*;
     use crate::opt::sexpr::Notation;
 
-    /// A program of these nodes and outputs, named by position, unchecked.
-    fn program(nodes: Vec<Node>, outputs: Vec<Vec<usize>>) -> Program {
-        Program {
-            nodes: nodes.into_iter().collect(),
-            outputs: outputs
-                .into_iter()
-                .map(|entries| entries.into_iter().map(Id::new).collect())
-                .collect(),
-            inputs: vec![InputKind::PerCall(2), InputKind::Parameter(1)],
-        }
+    /// Whether a program of these nodes and outputs (named by position) is
+    /// well formed: [`Program::new`] checks it.
+    fn program(nodes: Vec<Node>, outputs: Vec<Vec<usize>>) -> Result<(), ProgramError> {
+        let outputs = outputs
+            .into_iter()
+            .map(|entries| entries.into_iter().map(Id::new).collect())
+            .collect();
+        let inputs = vec![InputKind::PerCall(2), InputKind::Parameter(1)];
+        Program::new(nodes.into_iter().collect(), outputs, inputs).map(|_| ())
     }
 
     #[test]
     fn check_names_the_first_violation() {
         let x = Node::Input { input: 0, index: 0 };
         let id = Id::new;
+        assert_eq!(program(vec![x, Node::Neg(id(0))], vec![vec![1]]), Ok(()));
         assert_eq!(
-            program(vec![x, Node::Neg(id(0))], vec![vec![1]]).check(),
-            Ok(())
-        );
-        assert_eq!(
-            program(vec![x, Node::Add(id(0), id(1))], vec![]).check(),
+            program(vec![x, Node::Add(id(0), id(1))], vec![]),
             Err(ProgramError::ForwardOperand {
                 node: id(1),
                 operand: id(1)
             })
         );
         assert_eq!(
-            program(vec![Node::Input { input: 0, index: 2 }], vec![]).check(),
+            program(vec![Node::Input { input: 0, index: 2 }], vec![]),
             Err(ProgramError::BadInput { node: id(0) })
         );
         assert_eq!(
-            program(vec![Node::Input { input: 2, index: 0 }], vec![]).check(),
+            program(vec![Node::Input { input: 2, index: 0 }], vec![]),
             Err(ProgramError::BadInput { node: id(0) })
         );
         assert_eq!(
-            program(vec![x, Node::Call1(Op::Sin, id(0))], vec![]).check(),
+            program(vec![x, Node::Call1(Op::Sin, id(0))], vec![]),
             Err(ProgramError::BadCall { node: id(1) })
         );
         assert_eq!(
-            program(vec![x, Node::Call2(Op::Add, id(0), id(0))], vec![]).check(),
+            program(vec![x, Node::Call2(Op::Add, id(0), id(0))], vec![]),
             Err(ProgramError::BadCall { node: id(1) })
         );
         assert_eq!(
-            program(vec![x], vec![vec![0], vec![0, 1]]).check(),
+            program(vec![x], vec![vec![0], vec![0, 1]]),
             Err(ProgramError::BadOutput {
                 output: 1,
                 entry: 1

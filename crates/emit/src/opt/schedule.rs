@@ -45,10 +45,10 @@ pub fn schedule_for_lanes(program: &Program) -> Program {
 /// The depth-first order, one sweep per entry of `sweeps`: a `false`
 /// sweep places only what needs no sine or cosine, a `true` one the rest.
 fn depth_first(program: &Program, sweeps: &[bool]) -> Program {
-    let n = program.nodes.len();
+    let n = program.nodes().len();
     // Subtree sizes (shared nodes counted per use: a heuristic only).
     let mut size = program.map(|_| 1usize);
-    for (id, node) in program.nodes.iter_enumerated() {
+    for (id, node) in program.nodes().iter_enumerated() {
         let below: usize = node
             .operands()
             .into_iter()
@@ -67,14 +67,14 @@ fn depth_first(program: &Program, sweeps: &[bool]) -> Program {
     let mut new_id: NodeMap<Option<Id>> = program.map(|_| None);
     // The old id of each new node.
     let mut order: NodeMap<Id> = NodeMap::with_capacity(n);
-    for (id, node) in program.nodes.iter_enumerated() {
+    for (id, node) in program.nodes().iter_enumerated() {
         if matches!(node, Node::Input { .. }) {
             new_id[id] = Some(order.push(id));
         }
     }
     // Which values wait for a sine or cosine.
     let mut after_trig = program.map(|_| false);
-    for (id, node) in program.nodes.iter_enumerated() {
+    for (id, node) in program.nodes().iter_enumerated() {
         let waits = matches!(node, Node::Sin(_) | Node::Cos(_))
             || node
                 .operands()
@@ -90,13 +90,13 @@ fn depth_first(program: &Program, sweeps: &[bool]) -> Program {
         // first sweep leaves for the second is walked through once, not
         // once per path to it (which could be exponentially many).
         let mut seen = program.map(|_| false);
-        for &root in program.outputs.iter().flatten() {
+        for &root in program.outputs().iter().flatten() {
             stack.push((root, false));
             while let Some((id, expanded)) = stack.pop() {
                 if new_id[id].is_some() {
                     continue;
                 }
-                let node = &program.nodes[id];
+                let node = &program.nodes()[id];
                 if expanded {
                     if !trig_pass && after_trig[id] {
                         continue;
@@ -134,14 +134,14 @@ fn depth_first(program: &Program, sweeps: &[bool]) -> Program {
         "schedule",
         order
             .iter()
-            .map(|&id| program.nodes[id].map_operands(remap))
+            .map(|&id| program.nodes()[id].map_operands(remap))
             .collect(),
         program
-            .outputs
+            .outputs()
             .iter()
             .map(|entries| entries.iter().map(|&id| remap(id)).collect())
             .collect(),
-        program.inputs.clone(),
+        program.inputs().to_vec(),
     )
 }
 
@@ -181,9 +181,7 @@ mod tests {
     #[test]
     fn scheduling_keeps_the_values_and_the_invariants() {
         let program = sine_and_sum();
-        program.check().unwrap();
         let scheduled = schedule(&program);
-        scheduled.check().unwrap();
         assert_same_bits(&program, &scheduled);
         // Inputs first; the dead negation dropped; what needs no sine or
         // cosine (x + y) before what does; sine and cosine adjacent; then
@@ -221,7 +219,6 @@ mod tests {
         let inputs = vec![InputKind::PerCall(1)];
         let program = Program::new(nodes, vec![vec![last]], inputs).expect("a valid chain");
         let scheduled = schedule(&program);
-        scheduled.check().unwrap();
         assert_eq!(scheduled, program);
     }
 
@@ -231,7 +228,6 @@ mod tests {
         // comes before `x + y`.
         let program = sine_and_sum();
         let scheduled = schedule_for_lanes(&program);
-        scheduled.check().unwrap();
         assert_eq!(
             notation().print_nodes(&scheduled),
             [

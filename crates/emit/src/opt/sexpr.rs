@@ -19,7 +19,9 @@
 //! [`Node::Call2`] of any op (`(call cos x)`, which a well-formed program
 //! does not hold, for a test of the pass that removes it). There is no
 //! `sq` or `twice`: [`Node`] has none, and the printer must print what it
-//! reads.
+//! reads. For such a call the program is not checked
+//! ([`Program::check`]); anything else the notation reads is well formed
+//! (operands are read before the node, names are declared entries).
 //!
 //! Parsing hash-conses without reordering operands: the same text is the
 //! same node, `(+ y x)` is not `(+ x y)`. Every declared input entry is a
@@ -242,11 +244,11 @@ impl Notation {
                 _ => outputs.push(vec![parser.expression(&item)?]),
             }
         }
-        Ok(Program {
-            nodes: parser.nodes,
+        Ok(Program::unchecked(
+            parser.nodes,
             outputs,
-            inputs: self.inputs.clone(),
-        })
+            self.inputs.clone(),
+        ))
     }
 
     /// The outputs of `program` in this notation: an output of one entry as
@@ -254,7 +256,7 @@ impl Notation {
     #[must_use]
     pub(crate) fn print(&self, program: &Program) -> String {
         program
-            .outputs
+            .outputs()
             .iter()
             .map(|entries| match entries[..] {
                 [id] => self.expression(program, id),
@@ -276,7 +278,7 @@ impl Notation {
     #[must_use]
     pub(crate) fn print_nodes(&self, program: &Program) -> Vec<String> {
         program
-            .nodes
+            .nodes()
             .ids()
             .map(|id| self.expression(program, id))
             .collect()
@@ -291,7 +293,7 @@ impl Notation {
     }
 
     fn write(&self, program: &Program, id: Id, text: &mut String) {
-        let node = program.nodes[id];
+        let node = program.nodes()[id];
         let head = match node {
             Node::Input { input, index } => {
                 match self.names.get(input).and_then(|names| names.get(index)) {
@@ -502,7 +504,7 @@ mod tests {
 
     /// The nodes of `program` from position `from` on.
     fn nodes_from(program: &Program, from: usize) -> Vec<Node> {
-        program.nodes.iter().skip(from).copied().collect()
+        program.nodes().iter().skip(from).copied().collect()
     }
 
     #[test]
@@ -511,7 +513,7 @@ mod tests {
         assert_eq!(n.inputs, [InputKind::PerCall(3), InputKind::Parameter(2)]);
         let p = n.program("g");
         assert_eq!(
-            p.nodes,
+            *p.nodes(),
             [
                 Node::Input { input: 0, index: 0 },
                 Node::Input { input: 0, index: 1 },
@@ -520,8 +522,8 @@ mod tests {
                 Node::Input { input: 1, index: 1 },
             ]
         );
-        assert_eq!(p.outputs, [ids(&[4])]);
-        assert_eq!(p.inputs, n.inputs);
+        assert_eq!(p.outputs(), [ids(&[4])]);
+        assert_eq!(p.inputs(), n.inputs);
         assert_eq!(Notation::new("").inputs, []);
         assert_eq!(
             Notation::new("() (param)").inputs,
@@ -563,7 +565,7 @@ mod tests {
         );
         // `(- a)` is `(neg a)`, `(inv a)` is `(recip a)`: the same nodes.
         assert_eq!(
-            p.outputs,
+            p.outputs(),
             [ids(&[
                 5, 6, 7, 8, 9, 9, 10, 10, 11, 12, 13, 14, 15, 16, 17, 18, 19
             ])]
@@ -579,10 +581,10 @@ mod tests {
             nodes_from(&p, 5),
             [Node::Mul(a, b), Node::Add(ab, ab), Node::Mul(b, a)]
         );
-        assert_eq!(p.outputs, [ids(&[6]), ids(&[7])]);
+        assert_eq!(p.outputs(), [ids(&[6]), ids(&[7])]);
         // Constants by their bits: 0 and -0 differ, 2 and 2.0 do not.
         let p = n.program("(out 2 2.0 0 -0)");
-        assert_eq!(p.outputs, [ids(&[5, 5, 6, 7])]);
+        assert_eq!(p.outputs(), [ids(&[5, 5, 6, 7])]);
     }
 
     #[test]
@@ -600,7 +602,7 @@ mod tests {
                 "(sin x)"
             ]
         );
-        assert_eq!(p.outputs, [ids(&[4]), ids(&[5, 2])]);
+        assert_eq!(p.outputs(), [ids(&[4]), ids(&[5, 2])]);
         // `let` builds nodes, here one no output reads, and no output.
         let p =
             n.program("(let (* (+ x y) (cos x))) (out (sin x) (* (+ x y) (cos x))) (let (neg y))");
@@ -616,7 +618,7 @@ mod tests {
                 "(neg y)"
             ]
         );
-        assert_eq!(p.outputs, [ids(&[5, 4])]);
+        assert_eq!(p.outputs(), [ids(&[5, 4])]);
         assert_eq!(n.print(&p), "(out (sin x) (* (+ x y) (cos x)))");
     }
 
@@ -640,9 +642,8 @@ mod tests {
             "(out (neg a) (recip 2))"
         );
         let p = n.program("a");
-        let mut nodes = p.nodes.clone();
+        let (mut nodes, _, mut inputs) = p.into_parts();
         let undeclared = nodes.push(Node::Input { input: 2, index: 1 });
-        let mut inputs = p.inputs.clone();
         inputs.push(InputKind::PerCall(2));
         let p = Program::new(nodes, vec![vec![undeclared]], inputs).expect("valid");
         assert_eq!(n.print(&p), "(input 2 1)");

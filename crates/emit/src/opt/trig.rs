@@ -58,7 +58,7 @@ pub fn sin_cos_pairs(program: &Program) -> Vec<SinCosPair> {
     let live = program.live();
     let mut sin: NodeMap<Option<Id>> = program.map(|_| None);
     let mut cos: NodeMap<Option<Id>> = program.map(|_| None);
-    for (id, node) in program.nodes.iter_enumerated() {
+    for (id, node) in program.nodes().iter_enumerated() {
         if !live[id] {
             continue;
         }

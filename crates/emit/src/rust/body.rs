@@ -35,7 +35,7 @@ impl Emitter<'_> {
             statements.push(match statement {
                 Statement::Read { input, nodes } => {
                     let name = self.input_name(names, *input)?;
-                    let len = Some(program.inputs[*input].len());
+                    let len = Some(program.inputs()[*input].len());
                     let (read, copies) = destructure(nodes, len, local, &quote!(*#name))
                         .expect("lower: a read statement reads an entry");
                     quote!(#read #(#copies)*)
@@ -74,7 +74,7 @@ impl Emitter<'_> {
                 }
                 Statement::Assign(id) => {
                     let name = local(*id);
-                    let value = node_value(program.nodes[*id], math, v, t)
+                    let value = node_value(program.nodes()[*id], math, v, t)
                         .expect("lower: an assignment computes a value");
                     quote!(let #name: f64 = #value;)
                 }
@@ -84,7 +84,7 @@ impl Emitter<'_> {
                         .expect("lower: a store's output has a destination");
                     let array = &destination.array;
                     let flat = Literal::usize_unsuffixed(destination.flat[*entry]);
-                    let value = v(program.outputs[*output][*entry]);
+                    let value = v(program.outputs()[*output][*entry]);
                     quote!(#array[#flat] = #value;)
                 }
                 Statement::Lanes => {
@@ -93,7 +93,7 @@ impl Emitter<'_> {
             });
         }
         let outputs = program
-            .outputs
+            .outputs()
             .iter()
             .map(|ids| ids.iter().map(|&id| v(id)).collect())
             .collect();

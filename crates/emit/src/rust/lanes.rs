@@ -101,7 +101,7 @@ impl Emitter<'_> {
         let (v, t) = (|id| operands.value(id), |id| operands.operand(id));
         // An input the same for every lane (the prepared values) is read as
         // it is, the others in lane `lane`.
-        let shared = |input: usize| matches!(program.inputs[input], opt::InputKind::Parameter(_));
+        let shared = |input: usize| matches!(program.inputs()[input], opt::InputKind::Parameter(_));
 
         let mut before = Vec::new();
         let mut inputs = Vec::new();
@@ -117,7 +117,7 @@ impl Emitter<'_> {
                     } else {
                         quote!(#name[#lane])
                     };
-                    let len = Some(program.inputs[input].len());
+                    let len = Some(program.inputs()[input].len());
                     let (read, copies) = destructure(nodes, len, local_of, &source)
                         .expect("lower: a read statement reads an entry");
                     let target = if in_loop { &mut inputs } else { &mut before };
@@ -155,7 +155,7 @@ impl Emitter<'_> {
                     statements.push(quote!(let (#s, #c): (f64, f64) = #math::sin_cos(#a);));
                 }
                 Statement::Assign(id) => {
-                    let value = node_value(program.nodes[*id], &math, v, t)
+                    let value = node_value(program.nodes()[*id], &math, v, t)
                         .expect("lower: an assignment computes a value");
                     let local = local_of(*id);
                     statements.push(quote!(let #local: f64 = #value;));
@@ -168,7 +168,7 @@ impl Emitter<'_> {
         let writes: Vec<TokenStream> = function
             .outputs
             .iter()
-            .zip(&program.outputs)
+            .zip(program.outputs())
             .enumerate()
             .map(|(position, (output, ids))| {
                 let values: Vec<TokenStream> = ids.iter().map(|&id| v(id)).collect();

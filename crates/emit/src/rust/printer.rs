@@ -148,7 +148,7 @@ impl<'a> Emitter<'a> {
         live: &NodeMap<bool>,
     ) -> Result<NodeMap<Option<(TokenStream, bool)>>, EmitError> {
         let mut literals: NodeMap<Option<(TokenStream, bool)>> = program.map(|_| None);
-        for (id, node) in program.nodes.iter_enumerated() {
+        for (id, node) in program.nodes().iter_enumerated() {
             if let (Node::Const(bits), true) = (node, live[id]) {
                 let literal = self.float(*bits)?;
                 let negative = literal.to_string().starts_with('-');

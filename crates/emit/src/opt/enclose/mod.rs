@@ -119,9 +119,9 @@ impl Enclosure {
 /// optimizations within `budget`.
 #[must_use]
 pub fn enclose(program: &Program, inputs: &[&[f64]], budget: &Budget) -> Vec<Vec<Enclosure>> {
-    let mut enclosures: NodeMap<Enclosure> = NodeMap::with_capacity(program.nodes.len());
-    let mut growths: NodeMap<Growth> = NodeMap::with_capacity(program.nodes.len());
-    for node in &program.nodes {
+    let mut enclosures: NodeMap<Enclosure> = NodeMap::with_capacity(program.nodes().len());
+    let mut growths: NodeMap<Growth> = NodeMap::with_capacity(program.nodes().len());
+    for node in program.nodes() {
         // Operands are earlier nodes (`Program::check`).
         let at = |id: Id| enclosures[id];
         let growth = Growth::of(node, &at, |id| growths[id]);
@@ -142,7 +142,7 @@ pub fn enclose(program: &Program, inputs: &[&[f64]], budget: &Budget) -> Vec<Vec
         growths.push(growth);
     }
     program
-        .outputs
+        .outputs()
         .iter()
         .map(|entries| entries.iter().map(|&id| enclosures[id]).collect())
         .collect()

@@ -16,15 +16,15 @@ fn distribute_sweep(program: &Program) -> Program {
     // At `s * sum`: the terms of the sum and the scale `s`.
     let mut plans: NodeMap<Option<(Vec<Term>, Id)>> = program.map(|_| None);
     let mut inside = program.map(|_| false);
-    for id in program.nodes.ids().rev() {
-        let Node::Mul(a, b) = program.nodes[id] else {
+    for id in program.nodes().ids().rev() {
+        let Node::Mul(a, b) = program.nodes()[id] else {
             continue;
         };
         if !live[id] || inside[id] || facts.is_fixed(id) {
             continue;
         }
         let (scale, summed) = if facts.is_fixed(a) { (a, b) } else { (b, a) };
-        let is_sum = matches!(program.nodes[summed], Node::Add(..) | Node::Sub(..));
+        let is_sum = matches!(program.nodes()[summed], Node::Add(..) | Node::Sub(..));
         if !facts.is_fixed(scale) || !is_sum || !facts.single_use(summed) {
             continue;
         }
@@ -106,7 +106,7 @@ impl Scaling<'_> {
             return None;
         }
         let below = depth - 1;
-        match self.program.nodes[at] {
+        match self.program.nodes()[at] {
             Node::Mul(x, y) => {
                 if let Some(x) = self.scaled(b, x, false, below) {
                     Some(simplify(b, Node::Mul(x, new(y))))

@@ -61,7 +61,7 @@ struct Facts {
 impl Facts {
     fn of(program: &Program) -> Facts {
         let mut uses = program.use_counts();
-        for &id in program.outputs.iter().flatten() {
+        for &id in program.outputs().iter().flatten() {
             uses[id] += 1;
         }
         Facts {
@@ -88,7 +88,7 @@ fn sum(program: &Program, facts: &Facts, id: Id) -> Option<(Vec<Term>, Vec<Id>)>
     let mut stack = vec![(id, false, true)];
     while let Some((at, negative, top)) = stack.pop() {
         let inner = top || facts.single_use(at);
-        match program.nodes[at] {
+        match program.nodes()[at] {
             Node::Add(a, b) if inner && !facts.is_fixed(at) => {
                 // A sum of T terms has T - 1 additions: stop early on long ones.
                 if nodes.len() >= MAX_TERMS {
@@ -135,7 +135,7 @@ fn term(program: &Program, facts: &Facts, id: Id, negative: bool) -> Term {
         let room = out.factors.len() + stack.len() < MAX_FACTORS;
         let per_call = !facts.is_fixed(at) && room;
         let inner = (top || facts.single_use(at)) && per_call;
-        match program.nodes[at] {
+        match program.nodes()[at] {
             // A square of a per-call value counts as its two factors even
             // when other values read it too (the rotor speeds' `n * n` are
             // in the drag as well): `a*n^2 + b*n*v` is then `n*(a*n + b*v)`,
@@ -261,11 +261,11 @@ fn sweep(program: &Program) -> Program {
     let live = program.live();
     let mut plans: NodeMap<Option<(Vec<Term>, Id)>> = program.map(|_| None);
     let mut inside = program.map(|_| false);
-    for id in program.nodes.ids().rev() {
+    for id in program.nodes().ids().rev() {
         let candidate = live[id]
             && !inside[id]
             && !facts.is_fixed(id)
-            && matches!(program.nodes[id], Node::Add(..) | Node::Sub(..));
+            && matches!(program.nodes()[id], Node::Add(..) | Node::Sub(..));
         if !candidate {
             continue;
         }

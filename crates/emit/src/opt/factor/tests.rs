@@ -23,11 +23,10 @@ fn print(program: &Program) -> String {
     notation().print(program)
 }
 
-/// Checks `q`, a rewrite of `p`, and its values against `p`'s bound at
+/// Checks the values of `q`, a rewrite of `p`, against `p`'s bound at
 /// a few points (the parameter small and positive, then large and
 /// negative).
 fn assert_within_bound(p: &Program, q: &Program) {
-    assert_eq!(q.check(), Ok(()));
     let budget = Budget {
         product: PRODUCT_BUDGET,
         sum: SUM_BUDGET,
