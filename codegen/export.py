@@ -13,6 +13,7 @@ import sys
 
 import casadi as ca
 
+import airframe
 import artifacts
 import forces
 import frames
@@ -25,6 +26,7 @@ from params import (
     EULER,
     EULER_LABELS,
     MASS_GRAVITY,
+    QUADROTOR_AIRFRAME,
     QUADROTOR_PARAMETERS,
     QUAT_STATE,
     QUATERNION,
@@ -41,6 +43,9 @@ from params import (
     VELOCITY_NED_LABELS,
     WRENCH,
     QuadrotorParams,
+    parameter_vector,
+    params_view,
+    rotor_speed_vector,
 )
 
 BODY_AXES = ("x_b", "y_b", "z_b")
@@ -121,18 +126,49 @@ def _model_functions(dynamics, state, input_vector, parameters, valid_where):
 EULER_VALIDITY = "at any point where `cos(theta) != 0`"
 
 
-def _rotor_constants():
-    """The rotor layout tables of the quadrotor models (docs/model.md rotor layout, `forces.ROTOR_*`)."""
+def _and(items):
+    items = list(items)
+    return items[0] if len(items) == 1 else ", ".join(items[:-1]) + " and " + items[-1]
+
+
+def _rotor_constants(af=QUADROTOR_AIRFRAME, rotors=ROTOR_SPEEDS):
+    """The rotor layout tables of a model whose positions are in units of a parameter (the quadrotor's `l/2`).
+
+    From the rotor table of `codegen/airframes/NAME.toml`: the positions `(x, y)`
+    in the file's unit, and the spin `s_i = -k_i` about `z_b` (+1 clockwise seen from above).
+    """
+    names = ", ".join(r.name for r in af.rotors)
+    clockwise = _and(str(r.number) for r in af.rotors if r.direction == "cw")
     return [
         Constant(
             "position",
-            "Rotor position `(x, y)` in body axes, in units of `l/2`: front-right, rear-right, rear-left, front-left.",
-            ROTOR_SPEEDS, ("x", "y"), forces.ROTOR_CORNERS,
+            f"Rotor position `(x, y)` in body axes, in units of `{af.position_unit}`: {names}.",
+            rotors, ("x", "y"), tuple(r.position[:2] for r in af.rotors),
         ),
         Constant(
             "spin",
-            "Spin direction `s_i`: rotor `i` spins about `s_i * z_b` (1 and 3 clockwise seen from above).",
-            ROTOR_SPEEDS, ("s",), tuple((s,) for s in forces.ROTOR_SPIN),
+            f"Spin direction `s_i`: rotor `i` spins about `s_i * z_b` ({clockwise} clockwise seen from above).",
+            rotors, ("s",), tuple((-r.turning,) for r in af.rotors),
+        ),
+    ]
+
+
+def _airframe_constants(af, rotors):
+    """The rotor table of an airframe whose positions are parameters: thrust axes, turning directions, PX4 motors."""
+    return [
+        Constant(
+            "axis", "Unit thrust axis `a_i` of each rotor in body axes (FRD); `[0, 0, -1]` pushes up.",
+            rotors, ("x", "y", "z"), tuple(r.axis for r in af.rotors),
+        ),
+        Constant(
+            "turning",
+            "Turning direction `k_i` seen from where the thrust points: +1 counter-clockwise, -1 clockwise"
+            " (the sign of PX4's `CA_ROTOR{i}_KM`).",
+            rotors, ("k",), tuple((r.turning,) for r in af.rotors),
+        ),
+        Constant(
+            "px4_motor", "PX4 motor number of each rotor (output function `Motor N`, parameters `CA_ROTOR{N-1}_*`).",
+            rotors, ("motor",), tuple((r.px4_motor,) for r in af.rotors),
         ),
     ]
 
@@ -169,6 +205,24 @@ def quadrotor_model():
     return ModelSpec("quadrotor", doc, functions, _rotor_constants())
 
 
+def _quaternion_conversions():
+    """`euler_to_quaternion` and `quaternion_to_euler` of a quaternion model."""
+    return [
+        FunctionSpec(
+            "euler_to_quaternion", doc_lines(frames.euler_to_quaternion), [InputSpec("euler", EULER)],
+            [OutputSpec("quaternion", "unit quaternion `[q_w, q_x, q_y, q_z]` (-) rotating body vectors into NED",
+                        QUATERNION_LABELS, None)],
+            lambda euler: [frames.euler_to_quaternion(euler)],
+        ),
+        FunctionSpec(
+            "quaternion_to_euler", doc_lines(frames.quaternion_to_euler), [InputSpec("quaternion", QUATERNION)],
+            [OutputSpec("euler", "Z-Y-X Euler angles `[phi, theta, psi]` (rad): roll, pitch, yaw",
+                        EULER_LABELS, None)],
+            lambda quat: [frames.quaternion_to_euler(quat)],
+        ),
+    ]
+
+
 def quadrotor_quat_model():
     functions = _model_functions(
         models.quadrotor_quat_dynamics, QUAT_STATE, ROTOR_SPEEDS, QUADROTOR_PARAMETERS,
@@ -183,20 +237,7 @@ def quadrotor_quat_model():
         "everything else 0.",
     ]
     functions[1] = functions[1]._replace(doc=functions[1].doc + hover)
-    functions += [
-        FunctionSpec(
-            "euler_to_quaternion", doc_lines(frames.euler_to_quaternion), [InputSpec("euler", EULER)],
-            [OutputSpec("quaternion", "unit quaternion `[q_w, q_x, q_y, q_z]` (-) rotating body vectors into NED",
-                        QUATERNION_LABELS, None)],
-            lambda euler: [frames.euler_to_quaternion(euler)],
-        ),
-        FunctionSpec(
-            "quaternion_to_euler", doc_lines(frames.quaternion_to_euler), [InputSpec("quaternion", QUATERNION)],
-            [OutputSpec("euler", "Z-Y-X Euler angles `[phi, theta, psi]` (rad): roll, pitch, yaw",
-                        EULER_LABELS, None)],
-            lambda quat: [frames.quaternion_to_euler(quat)],
-        ),
-    ]
+    functions += _quaternion_conversions()
     doc = [
         "Quadrotor flight dynamics with a quaternion attitude, rotor-speed input"
         " (docs/model.md \"Quaternion variant `quadrotor_quat`\").",
@@ -208,7 +249,57 @@ def quadrotor_quat_model():
     return ModelSpec("quadrotor_quat", doc, functions, _rotor_constants())
 
 
+# Doc lines of the blocks that sum over the rotor table, as the quadrotor's instance of them.
+QUADROTOR_BLOCK_DOCS = {
+    "drag_force": [
+        "Lumped drag `F_A^b` (N), body axes (seed eq. 18, aerodynamic moments `M_A^b = 0`, eq. 19).",
+        "",
+        "`F_A = -rho*CT0*D^4*(n1^2 + n2^2 + n3^2 + n4^2)*Kc*V^b`, the seed's `C_T`",
+        "read as the static coefficient `CT0`.",
+    ],
+    "rotor_thrust_torque": [
+        "Thrust `T_i` (N) and torque `Q_i` (N m) of the four rotors (seed propeller model).",
+        "",
+        "`T_i = rho*D^4*(CT0*n_i^2 + CT1*n_i*V_a/D + CT2*(V_a/D)^2)`,",
+        "`Q_i = rho*D^5*(CQ0*n_i^2 + CQ1*n_i*V_a/D + CQ2*(V_a/D)^2)`, with the",
+        "polynomials `C_T(J)`, `C_Q(J)` in the advance ratio `J = V_a/(n*D)`",
+        "multiplied out, and the axial inflow `V_a = -w`. One entry per rotor.",
+    ],
+    "rotor_forces_moments": [
+        "Rotor force `F_T` (N) and moment `[L, M, N]` (N m) on the airframe, body axes.",
+        "",
+        "`F_T = [0, 0, -(T1 + T2 + T3 + T4)]`;",
+        "`L = (l/2)*(-T1 - T2 + T3 + T4)` (sum of `-y_i*T_i`),",
+        "`M = (l/2)*(T1 - T2 - T3 + T4)` (sum of `x_i*T_i`),",
+        "`N = -Q1 + Q2 - Q3 + Q4` (reaction torque `-s_i*Q_i`, spin `s = [+1, -1, +1, -1]`).",
+        "Rotors 1..4 sit front-right, rear-right, rear-left, front-left on a square of",
+        "side `l`.",
+    ],
+    "allocation_matrix": [
+        "Static allocation matrix `G`: `[T, L, M, N] = G * [n1^2, n2^2, n3^2, n4^2]` at zero inflow"
+        " (seed propeller model, docs/model.md \"Model `quadrotor`\").",
+        "",
+        "`T = T1 + T2 + T3 + T4` is the total thrust along `-z_b` (`F_T = [0, 0, -T]`),",
+        "`[L, M, N]` the rotor moment of `rotor_forces_moments`. At rest (`V^b = 0`, so",
+        "`V_a = 0`) the rotor model is `T_i = k*n_i^2`, `Q_i = kq*n_i^2` with",
+        "`k = rho*D^4*CT0`, `kq = rho*D^5*CQ0`; the wrench is linear in the squared",
+        "speeds and `G` is its Jacobian with respect to them:",
+        "`G = [[k, k, k, k], (l/2)*k*[-1, -1, 1, 1], (l/2)*k*[1, -1, -1, 1], kq*[-1, 1, -1, 1]]`",
+        "for the docs/model.md layout and spins.",
+    ],
+    "angular_momentum": [
+        "Total angular momentum `H_total = J*omega + h_r` (kg m^2/s), body axes (seed problem 1).",
+        "",
+        "`J*omega` is the airframe's (seed eq. 4), `h_r = [0, 0, Jp*2*pi*(n1 - n2 + n3 - n4)]`",
+        "the rotors' spin momentum, a vector (docs/model.md errata 1).",
+    ],
+}
+
+
 def blocks_model():
+    af = QUADROTOR_AIRFRAME
+    docs = QUADROTOR_BLOCK_DOCS
+
     def P(params):
         return QuadrotorParams(*ca.vertsplit(params))
 
@@ -258,39 +349,39 @@ def blocks_model():
             lambda euler, v: [frames.velocity_body(euler, v), frames.velocity_body_tilt_derivatives(euler, v)],
         ),
         FunctionSpec(
-            "drag_force", doc_lines(forces.drag_force), [InputSpec("velocity_body", VELOCITY_BODY), ROTOR_SPEEDS_IN, PARAMS_IN],
+            "drag_force", docs["drag_force"], [InputSpec("velocity_body", VELOCITY_BODY), ROTOR_SPEEDS_IN, PARAMS_IN],
             [vector("F_A", "lumped drag force `F_A^b` in body axes (N)", BODY_AXES)],
             lambda v, n, params: [forces.drag_force(v, n, P(params))],
         ),
         FunctionSpec(
-            "rotor_thrust_torque", doc_lines(forces.rotor_thrust_torque),
+            "rotor_thrust_torque", docs["rotor_thrust_torque"],
             [ROTOR_SPEEDS_IN, InputSpec("velocity_body", VELOCITY_BODY), PARAMS_IN],
             [
                 vector("T", "thrust of each rotor along `-z_b` (N)", ("T1", "T2", "T3", "T4")),
                 vector("Q", "torque of each rotor about its spin axis (N m)", ("Q1", "Q2", "Q3", "Q4")),
             ],
-            lambda n, v, params: list(forces.rotor_thrust_torque(n, v, P(params))),
+            lambda n, v, params: list(forces.rotor_thrust_torque(af, n, v, P(params))),
         ),
         FunctionSpec(
-            "rotor_forces_moments", doc_lines(forces.rotor_forces_moments),
+            "rotor_forces_moments", docs["rotor_forces_moments"],
             [ROTOR_SPEEDS_IN, InputSpec("velocity_body", VELOCITY_BODY), PARAMS_IN],
             [
                 vector("F_T", "total rotor force `F_T` in body axes (N)", BODY_AXES),
                 vector("moments", "rotor moment `[L, M, N]` about the body axes (N m)", ("L", "M", "N")),
             ],
-            lambda n, v, params: list(forces.rotor_forces_moments(n, v, P(params))),
+            lambda n, v, params: list(forces.rotor_forces_moments(af, n, v, P(params))),
         ),
         FunctionSpec(
-            "allocation_matrix", doc_lines(forces.allocation_matrix), [PARAMS_IN],
+            "allocation_matrix", docs["allocation_matrix"], [PARAMS_IN],
             [OutputSpec("G", "allocation matrix: `[T, L, M, N] = G * [n1^2, n2^2, n3^2, n4^2]`"
                         " (N and N m per (rev/s)^2), zero inflow", WRENCH_LABELS, SQUARED_SPEED_LABELS)],
-            lambda params: [forces.allocation_matrix(P(params))],
+            lambda params: [forces.allocation_matrix(af, P(params))],
         ),
         FunctionSpec(
-            "angular_momentum", doc_lines(momentum.angular_momentum_total),
+            "angular_momentum", docs["angular_momentum"],
             [InputSpec("rates", RATES), ROTOR_SPEEDS_IN, PARAMS_IN],
             [vector("H_total", "total angular momentum `J*omega + h_r` in body axes (kg m^2/s)", BODY_AXES)],
-            lambda w, n, params: [momentum.angular_momentum_total(w, n, P(params))],
+            lambda w, n, params: [momentum.angular_momentum_total(af, w, n, P(params))],
         ),
     ]
     doc = [
@@ -304,6 +395,64 @@ def blocks_model():
 
 
 MODELS = (rigid_body_model, quadrotor_model, quadrotor_quat_model, blocks_model)
+
+# Airframe files (codegen/airframes/NAME.toml) whose models the derivation
+# builds, Euler and quaternion, outside `MODELS` (not yet exported to
+# generated/ir): `airframe_models(name)`.
+AIRFRAMES = ("quad_x", "hex_x", "octa_cox")
+ATTITUDE_SUFFIXES = {"euler": "", "quaternion": "_quat"}
+
+
+def airframe_model(name, attitude):
+    """The model of the airframe file `name` with the attitude `attitude` ("euler" or "quaternion").
+
+    Named `name` (Euler) or `name_quat`; `dynamics`, `jacobians`,
+    `dynamics_and_jacobians`, the static `allocation_matrix` of the rotor
+    table, and for the quaternion attitude the conversions to and from Euler
+    angles; the constant tables `axis`, `turning` and `px4_motor`.
+    """
+    af = airframe.load(name)
+    rotors = rotor_speed_vector(af)
+    parameters = parameter_vector(af)
+    state, valid_where = {
+        "euler": (STATE, EULER_VALIDITY),
+        "quaternion": (QUAT_STATE, "at any attitude (a quaternion has no gimbal lock)"),
+    }[attitude]
+    functions = _model_functions(models.multirotor_dynamics(af, attitude), state, rotors, parameters, valid_where)
+    view = params_view(af)
+    squared = tuple(f"{label}_sq" for label in rotors.labels)
+    functions.append(FunctionSpec(
+        "allocation_matrix", doc_lines(forces.allocation_matrix), [InputSpec("params", parameters)],
+        [OutputSpec("G", f"allocation matrix: `[T, L, M, N] = G * [{', '.join(f'{n}^2' for n in rotors.labels)}]`"
+                    " (N and N m per (rev/s)^2), zero inflow", WRENCH_LABELS, squared)],
+        lambda params: [forces.allocation_matrix(af, view(*ca.vertsplit(params)))],
+    ))
+    if attitude == "quaternion":
+        functions += _quaternion_conversions()
+    model = name + ATTITUDE_SUFFIXES[attitude]
+    doc = [
+        f"{af.doc}",
+        "",
+        f"Multirotor flight dynamics from the rotor table of codegen/airframes/{name}.toml"
+        " (docs/model.md \"Multirotors from a rotor table\"),",
+        f"{af.rotor_count} rotors, rotor-speed input; "
+        + ("Z-Y-X Euler angles." if attitude == "euler" else "a unit quaternion attitude, no singular attitude."),
+    ]
+    return ModelSpec(model, doc, functions, _airframe_constants(af, rotors))
+
+
+def airframe_models(name):
+    """The Euler and quaternion models of the airframe file `name`."""
+    return [airframe_model(name, attitude) for attitude in ATTITUDE_SUFFIXES]
+
+
+def render_airframes(names=AIRFRAMES):
+    """`{file name: JSON text}` of the airframe models of `names`, as `render` writes the exported ones."""
+    files = {}
+    for name in names:
+        for spec in airframe_models(name):
+            files[f"{spec.name}.json"] = dumps(model_ir(spec))
+    return files
 
 
 def render():

@@ -1,6 +1,7 @@
 """Full equations of motion and their linearization: seed sections "Full
 Equations of Motion" (eq. 20-23) and "Linearization", docs/model.md models
-`rigid_body`, `quadrotor` and `quadrotor_quat`.
+`rigid_body`, `quadrotor` and `quadrotor_quat`, and the multirotor of any
+rotor table (docs/model.md "Multirotors from a rotor table").
 
 State `x = [p_n, p_e, p_d, phi, theta, psi, u, v, w, p, q, r]` in that order
 (docs/model.md errata 9: the seed stacks `x_dot` in another order); the quaternion
@@ -20,7 +21,7 @@ from momentum import (
     rotor_angular_momentum,
     translational_dynamics,
 )
-from params import QuadrotorParams, RigidBodyParams
+from params import QUADROTOR_AIRFRAME, QuadrotorParams, RigidBodyParams, params_view
 
 
 # An attitude representation: the NED velocity `R_b^E * V^b`, gravity in body
@@ -81,7 +82,7 @@ def quadrotor_dynamics(x, u, params):
     """
     P = QuadrotorParams(*ca.vertsplit(params))
     _position, euler, velocity, rates = split_state(x)
-    return quadrotor_equations(EULER_ATTITUDE, euler, velocity, rates, u, P)
+    return multirotor_equations(QUADROTOR_AIRFRAME, EULER_ATTITUDE, euler, velocity, rates, u, P)
 
 
 def quadrotor_quat_dynamics(x, u, params):
@@ -96,28 +97,67 @@ def quadrotor_quat_dynamics(x, u, params):
     """
     P = QuadrotorParams(*ca.vertsplit(params))
     _position, quat, velocity, rates = split_quaternion_state(x)
-    return quadrotor_equations(QUATERNION_ATTITUDE, quat, velocity, rates, u, P)
+    return multirotor_equations(QUADROTOR_AIRFRAME, QUATERNION_ATTITUDE, quat, velocity, rates, u, P)
 
 
-def quadrotor_equations(attitude, orientation, velocity, rates, u, P):
-    """`x_dot` of a quadrotor whose attitude `orientation` is represented as `attitude` says (seed eq. 20-23, problem 2).
+def multirotor_equations(airframe, attitude, orientation, velocity, rates, u, P):
+    """`x_dot` of the multirotor `airframe` whose attitude `orientation` is represented as `attitude` says (seed eq. 20-23, problem 2).
 
     `[pE_dot, orientation_dot, V_dot, omega_dot]` with `pE_dot = R_b^E * V^b`,
     `V_dot = (F_T + F_g^b + F_A)/m - omega x V^b`,
     `omega_dot = J^-1*([L, M, N] - omega x (J*omega + h_r))`: the rotor wrench,
-    gravity, drag and rotor momentum are the same blocks for every attitude representation.
+    drag and rotor momentum are sums over the airframe's rotor table, the same
+    blocks for every attitude representation.
     """
-    rotor_force, moments = rotor_forces_moments(u, velocity, P)
+    rotor_force, moments = rotor_forces_moments(airframe, u, velocity, P)
     total_force = rotor_force + attitude.gravity_body(orientation, P.m, P.g) + drag_force(velocity, u, P)
     J = inertia_matrix(P.Jx, P.Jy, P.Jz, P.Jxz)
     J_inv = inertia_matrix_inverse(P.Jx, P.Jy, P.Jz, P.Jxz)
-    h_r = rotor_angular_momentum(u, P.Jp)
+    h_r = rotor_angular_momentum(airframe, u, P.Jp)
     return ca.vertcat(
         attitude.velocity_ned(orientation, velocity),
         attitude.kinematics(orientation, rates),
         translational_dynamics(velocity, rates, total_force, P.m),
         rotational_dynamics(rates, moments, J, J_inv, h_r),
     )
+
+
+# Attitude representations by name: the attitude, how a state splits, the name of the kinematics.
+ATTITUDES = {
+    "euler": (EULER_ATTITUDE, split_state, "Z-Y-X Euler angles `Theta`, `Theta_dot = H(Theta)^-1 * omega`"),
+    "quaternion": (
+        QUATERNION_ATTITUDE, split_quaternion_state,
+        "the unit quaternion `q` rotating body vectors into NED, `q_dot = 0.5 * q (x) [0, omega]`",
+    ),
+}
+
+
+def multirotor_dynamics(airframe, attitude):
+    """The function `dynamics(x, u, params)` of `airframe` (an `airframe.Airframe`) with the attitude `attitude` ("euler" or "quaternion").
+
+    Its docstring states the model (it becomes the IR doc of `dynamics`).
+    """
+    representation, split, kinematics = ATTITUDES[attitude]
+    view = params_view(airframe)
+    labels = ", ".join(view._fields)
+    count = airframe.rotor_count
+
+    def dynamics(x, u, params):
+        P = view(*ca.vertsplit(params))
+        _position, orientation, velocity, rates = split(x)
+        return multirotor_equations(airframe, representation, orientation, velocity, rates, u, P)
+
+    dynamics.__doc__ = f"""Equations of motion `x_dot = f(x, u, params)` of the airframe `{airframe.name}` (codegen/airframes/{airframe.name}.toml), {count} rotors.
+
+    Attitude: {kinematics}. Input `u = [n1, ..., n{count}]` (rev/s); `params = [{labels}]`.
+    `pE_dot = R_b^E * V^b`; `V_dot = (F_T + F_g^b + F_A)/m - omega x V^b`;
+    `omega_dot = J^-1*([L, M, N] - omega x (J*omega + h_r))`, the rotor wrench summed over the rotor table:
+    `F_T = sum(T_i*a_i)`, `[L, M, N] = sum(r_i x (T_i*a_i) - k_i*Q_i*a_i)` (`a_i` the thrust axis, `k_i = +1`
+    counter-clockwise, `-1` clockwise), thrust `T_i` and torque `Q_i` of the seed's propeller with the inflow
+    `V_a = a_i . V^b`; drag `F_A = -rho*CT0*D^4*sum(n_i^2)*Kc*V^b`; rotor momentum `h_r = sum(Jp*2*pi*n_i*k_i*a_i)`.
+    """
+    dynamics.__name__ = f"{airframe.name}_{attitude}_dynamics"
+    return dynamics
 
 
 def linearization(xdot, x, u):

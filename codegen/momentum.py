@@ -9,7 +9,7 @@ import math
 
 import casadi as ca
 
-from forces import ROTOR_SPIN
+from forces import linear_combination
 
 
 def inertia_matrix(Jx, Jy, Jz, Jxz):
@@ -27,24 +27,29 @@ def inertia_matrix_inverse(Jx, Jy, Jz, Jxz):
     return ca.blockcat([[Jz / G, 0, Jxz / G], [0, 1 / Jy, 0], [Jxz / G, 0, Jx / G]])
 
 
-def rotor_angular_momentum(rotor_speeds, Jp):
-    """Angular momentum of the four rotors `h_r = [0, 0, Jp*2*pi*(n1 - n2 + n3 - n4)]` (kg m^2/s).
+def rotor_angular_momentum(airframe, rotor_speeds, Jp):
+    """Spin angular momentum of the rotors `h_r = sum(Jp*2*pi*n_i*k_i*a_i)` (kg m^2/s), body axes.
 
-    Rotor i spins at `2*pi*n_i` rad/s about `s_i * z_b`, `s = [+1, -1, +1, -1]`;
-    a vector along `z_b` (docs/model.md errata 1: the seed adds it as a scalar).
+    Rotor i turns at `2*pi*n_i` rad/s about `k_i*a_i`: `a_i` its thrust axis,
+    `k_i = +1` counter-clockwise seen from where the thrust points, `-1`
+    clockwise. A vector (docs/model.md errata 1: the seed adds it as a
+    scalar); along `z_b` when every axis is.
     """
-    spin_sum = sum(s * n for s, n in zip(ROTOR_SPIN, ca.vertsplit(rotor_speeds)))
-    return ca.vertcat(0, 0, 2 * math.pi * Jp * spin_sum)
+    components = []
+    for j in range(3):
+        spin_sum = linear_combination([r.turning * r.axis[j] for r in airframe.rotors], ca.vertsplit(rotor_speeds))
+        components.append(0 if spin_sum is None else 2 * math.pi * Jp * spin_sum)
+    return ca.vertcat(*components)
 
 
-def angular_momentum_total(rates, rotor_speeds, P):
+def angular_momentum_total(airframe, rates, rotor_speeds, P):
     """Total angular momentum `H_total = J*omega + h_r` (kg m^2/s), body axes (seed problem 1).
 
-    `J*omega` is the airframe's (seed eq. 4), `h_r = [0, 0, Jp*2*pi*(n1 - n2 + n3 - n4)]`
-    the rotors' spin momentum, a vector (docs/model.md errata 1).
+    `J*omega` is the airframe's (seed eq. 4), `h_r` the rotors' spin momentum
+    of `rotor_angular_momentum`, a vector (docs/model.md errata 1).
     """
     J = inertia_matrix(P.Jx, P.Jy, P.Jz, P.Jxz)
-    return ca.mtimes(J, rates) + rotor_angular_momentum(rotor_speeds, P.Jp)
+    return ca.mtimes(J, rates) + rotor_angular_momentum(airframe, rotor_speeds, P.Jp)
 
 
 def translational_dynamics(velocity_body, rates, force, m):

@@ -17,6 +17,7 @@ definite), so tests draw each entry independently.
 import math
 from collections import namedtuple
 
+import airframe
 from ir import FREE, NON_NEGATIVE, POSITIVE, Entry, Vector, between, log_uniform, uniform
 
 # Body attitude sampled away from gimbal lock: |theta| <= pi/2 - 0.2, so
@@ -44,20 +45,6 @@ STATE_ENTRIES = (
 _STATE = {e.label: e for e in STATE_ENTRIES}
 
 
-def _rotor(index, corner, spin):
-    return Entry(
-        f"n{index}", "rev/s", f"Speed of rotor {index}, {corner}, {spin} seen from above (rev/s, >= 0).",
-        constraint=NON_NEGATIVE, sample=uniform(0, 150),
-    )
-
-
-ROTOR_SPEED_ENTRIES = (
-    _rotor(1, "front-right", "clockwise"),
-    _rotor(2, "rear-right", "counter-clockwise"),
-    _rotor(3, "rear-left", "clockwise"),
-    _rotor(4, "front-left", "counter-clockwise"),
-)
-
 # Model `rigid_body`: force and moment input.
 WRENCH_ENTRIES = (
     Entry("X", "N", "Force along body x (N).", constraint=FREE, sample=uniform(-50, 50)),
@@ -68,61 +55,197 @@ WRENCH_ENTRIES = (
     Entry("N", "N m", "Yawing moment (N m).", constraint=FREE, sample=uniform(-5, 5)),
 )
 
-# docs/model.md "Parameters": the table, in array order; `default` is the
-# column "default airframe".
-PARAMETER_ENTRIES = (
-    Entry("m", "kg", "Mass `m` (kg).", default=1.2, constraint=POSITIVE, sample=log_uniform(0.1, 100)),
+# docs/model.md "Parameters": the rows of every multirotor's parameter
+# vector, in array order, the geometry row `l` standing for the airframe's
+# geometry (`parameter_entries`). Defaults come from the airframe file
+# (`codegen/airframes/*.toml`), except those of the environment, `g` and
+# `rho`, stated here.
+_PARAMETER_ROWS = (
+    Entry("m", "kg", "Mass `m` (kg).", constraint=POSITIVE, sample=log_uniform(0.1, 100)),
     Entry(
         "g", "m/s^2", "Gravity `g` (m/s^2), acting along +z of NED.",
         default=9.81, constraint=POSITIVE, sample=uniform(1, 25),
     ),
     Entry(
         "Jx", "kg m^2", "Moment of inertia about body x, `Jx` (kg m^2), rotors included as mass.",
-        default=0.0123, constraint=POSITIVE, sample=log_uniform(1e-3, 1),
+        constraint=POSITIVE, sample=log_uniform(1e-3, 1),
     ),
     Entry(
         "Jy", "kg m^2", "Moment of inertia about body y, `Jy` (kg m^2).",
-        default=0.0123, constraint=POSITIVE, sample=log_uniform(1e-3, 1),
+        constraint=POSITIVE, sample=log_uniform(1e-3, 1),
     ),
     Entry(
         "Jz", "kg m^2", "Moment of inertia about body z, `Jz` (kg m^2).",
-        default=0.0224, constraint=POSITIVE, sample=log_uniform(1e-3, 1),
+        constraint=POSITIVE, sample=log_uniform(1e-3, 1),
     ),
     Entry(
         "Jxz", "kg m^2",
         "Product of inertia `Jxz` (kg m^2); `J = [[Jx, 0, -Jxz], [0, Jy, 0], [-Jxz, 0, Jz]]`, positive definite.",
-        default=0.0, constraint=FREE, sample=uniform(-9e-4, 9e-4),
+        constraint=FREE, sample=uniform(-9e-4, 9e-4),
     ),
     Entry(
         "Jp", "kg m^2", "Spin inertia of one rotor (propeller and motor bell), `Jp` (kg m^2).",
-        default=6.0e-5, constraint=NON_NEGATIVE, sample=uniform(0, 1e-3),
+        constraint=NON_NEGATIVE, sample=uniform(0, 1e-3),
     ),
     Entry(
         "l", "m", "Side of the rotor square, `l` (m); rotors sit at `(+-l/2, +-l/2, 0)`.",
-        default=0.32, constraint=POSITIVE, sample=uniform(0.31, 1.5),
+        constraint=POSITIVE, sample=uniform(0.31, 1.5),
     ),
-    Entry("D", "m", "Propeller diameter `D` (m).", default=0.254, constraint=POSITIVE, sample=uniform(0.05, 0.3)),
+    Entry("D", "m", "Propeller diameter `D` (m).", constraint=POSITIVE, sample=uniform(0.05, 0.3)),
     Entry("rho", "kg/m^3", "Air density `rho` (kg/m^3).", default=1.225, constraint=POSITIVE, sample=uniform(0.3, 1.5)),
     Entry(
         "CT0", "-", "Static thrust coefficient `CT0` of `C_T(J) = CT0 + CT1 J + CT2 J^2`.",
-        default=0.11, constraint=POSITIVE, sample=uniform(0.05, 0.2),
+        constraint=POSITIVE, sample=uniform(0.05, 0.2),
     ),
     Entry(
         "CT1", "-", "Linear thrust coefficient `CT1` (usually negative: thrust drops with inflow).",
-        default=0.0, constraint=FREE, sample=uniform(-0.2, 0.05),
+        constraint=FREE, sample=uniform(-0.2, 0.05),
     ),
-    Entry("CT2", "-", "Quadratic thrust coefficient `CT2`.", default=0.0, constraint=FREE, sample=uniform(-0.2, 0.2)),
+    Entry("CT2", "-", "Quadratic thrust coefficient `CT2`.", constraint=FREE, sample=uniform(-0.2, 0.2)),
     Entry(
         "CQ0", "-", "Static torque coefficient `CQ0` of `C_Q(J) = CQ0 + CQ1 J + CQ2 J^2`.",
-        default=0.0072, constraint=NON_NEGATIVE, sample=uniform(0.001, 0.02),
+        constraint=NON_NEGATIVE, sample=uniform(0.001, 0.02),
     ),
-    Entry("CQ1", "-", "Linear torque coefficient `CQ1`.", default=0.0, constraint=FREE, sample=uniform(-0.02, 0.02)),
-    Entry("CQ2", "-", "Quadratic torque coefficient `CQ2`.", default=0.0, constraint=FREE, sample=uniform(-0.02, 0.02)),
+    Entry("CQ1", "-", "Linear torque coefficient `CQ1`.", constraint=FREE, sample=uniform(-0.02, 0.02)),
+    Entry("CQ2", "-", "Quadratic torque coefficient `CQ2`.", constraint=FREE, sample=uniform(-0.02, 0.02)),
     Entry(
         "Kc", "s/m", "Lumped drag constant `Kc` (s/m) of `F_A = -rho CT0 D^4 sum(n_i^2) Kc V^b`.",
-        default=0.22, constraint=NON_NEGATIVE, sample=uniform(0, 0.5),
+        constraint=NON_NEGATIVE, sample=uniform(0, 0.5),
     ),
 )
+
+_ROW = {e.label: e for e in _PARAMETER_ROWS}
+
+# Half-width (m) of the sampling range of a rotor coordinate around its default.
+POSITION_SAMPLE_HALF_WIDTH = 0.01
+
+
+def _position_entries(af):
+    """`x_i, y_i, z_i` of every rotor of `af` (m, body FRD), defaults from the file.
+
+    Each coordinate is sampled within `POSITION_SAMPLE_HALF_WIDTH` of its default.
+    """
+    entries = []
+    for rotor in af.rotors:
+        for axis, value in zip("xyz", rotor.position):
+            px4 = f"CA_ROTOR{rotor.px4_motor - 1}_P{axis.upper()}"
+            entries.append(Entry(
+                f"{axis}{rotor.number}", "m",
+                f"Position of rotor {rotor.number} ({rotor.name}) along body {axis}, `{axis}{rotor.number}` (m),"
+                f" from the c.g.; PX4 `{px4}`.",
+                default=value, constraint=FREE,
+                sample=uniform(round(value - POSITION_SAMPLE_HALF_WIDTH, 9), round(value + POSITION_SAMPLE_HALF_WIDTH, 9)),
+            ))
+    return tuple(entries)
+
+
+def _diameter_entry(af):
+    """`D` of an airframe with rotor positions in metres: sampled below the closest distance of two rotors in one plane.
+
+    Two rotors whose default `z` is the same turn in one plane, and their
+    discs must not overlap anywhere in the sampling box: `D` is sampled up to
+    90 % of the closest such distance, less what the position ranges can
+    take off it (at most 0.3 m, the quadrotor's bound). Coaxial rotors turn in
+    different planes.
+    """
+    closest = math.inf
+    for i, a in enumerate(af.rotors):
+        for b in af.rotors[i + 1:]:
+            if a.position[2] == b.position[2]:
+                closest = min(closest, math.dist(a.position[:2], b.position[:2]))
+    low, high = _ROW["D"].sample["uniform"]
+    high = min(high, math.floor(900 * (closest - 2 * math.sqrt(2) * POSITION_SAMPLE_HALF_WIDTH)) / 1000)
+    if not high > low:
+        raise ValueError(f"{af.path}: rotors {closest} m apart in one plane: no propeller diameter fits")
+    return _ROW["D"]._replace(sample=uniform(low, high))
+
+
+def parameter_entries(af):
+    """The parameter vector's entries of the airframe `af` (an `airframe.Airframe`), in order.
+
+    `m, g, Jx, Jy, Jz, Jxz, Jp`, then the geometry (the scale parameter, `l`
+    for the quadrotor, or every rotor's `x_i, y_i, z_i`), then
+    `D, rho, CT0, CT1, CT2, CQ0, CQ1, CQ2, Kc`; defaults from the file.
+    """
+    entries = []
+    for row in _PARAMETER_ROWS:
+        if row.label == "l":
+            if af.scale is None:
+                entries.extend(_position_entries(af))
+                continue
+            if af.scale.parameter not in GEOMETRY_PHRASES:
+                raise ValueError(
+                    f"{af.path}: [geometry]: position_unit {af.scale.unit!r}: no parameter row"
+                    f" '{af.scale.parameter}' in codegen/params.py (known: {', '.join(GEOMETRY_PHRASES)})"
+                )
+            entries.append(_ROW[af.scale.parameter]._replace(default=af.scale.default))
+        elif row.label == "D" and af.scale is None:
+            entries.append(_diameter_entry(af)._replace(default=af.defaults["D"]))
+        elif row.default is None:
+            entries.append(row._replace(default=af.defaults[row.label]))
+        else:
+            entries.append(row)
+    return tuple(entries)
+
+
+# What the parameter vector's doc calls each geometry row.
+GEOMETRY_PHRASES = {"l": "rotor square side"}
+
+
+def _rotor_entry(rotor):
+    return Entry(
+        f"n{rotor.number}", "rev/s",
+        f"Speed of rotor {rotor.number}, {rotor.name}, {rotor.direction_words} seen from above (rev/s, >= 0).",
+        constraint=NON_NEGATIVE, sample=uniform(0, 150),
+    )
+
+
+def rotor_speed_entries(af):
+    """The rotor speeds `n1 ... nN` of the airframe `af`, one per row of its rotor table."""
+    return tuple(_rotor_entry(rotor) for rotor in af.rotors)
+
+
+def _and(items):
+    items = list(items)
+    return items[0] if len(items) == 1 else ", ".join(items[:-1]) + " and " + items[-1]
+
+
+def rotor_speed_vector(af):
+    """The per-call input `rotor` of the airframe `af`: its speeds, where each rotor sits and which turn clockwise."""
+    entries = rotor_speed_entries(af)
+    where = ", ".join(f"{r.number} {r.name}" for r in af.rotors)
+    clockwise = [str(r.number) for r in af.rotors if r.direction == "cw"]
+    verb = "turns" if len(clockwise) == 1 else "turn"
+    return _per_call(
+        "rotor",
+        _vector_doc("rotor speeds", entries)
+        + f" (rev/s, non-negative): {where}; {_and(clockwise)} {verb} clockwise seen from above",
+        entries,
+    )
+
+
+def parameter_vector(af):
+    """The parameter vector `params` of the airframe `af` (docs/model.md "Parameters")."""
+    entries = parameter_entries(af)
+    geometry = "rotor positions (m, body axes)" if af.scale is None else GEOMETRY_PHRASES[af.scale.parameter]
+    return Vector(
+        "params",
+        _vector_doc("airframe parameters", entries)
+        + f": mass, gravity, inertia, rotor inertia, {geometry}, propeller diameter,"
+        " air density, thrust and torque coefficients, drag constant (docs/model.md parameter table)",
+        "parameter", entries,
+    )
+
+
+def params_view(af):
+    """The named view of `af`'s parameter vector: `params_view(af)(*casadi.vertsplit(params))`."""
+    return namedtuple(f"{af.name.title().replace('_', '')}Params", [e.label for e in parameter_entries(af)])
+
+
+# The seed's quadrotor, `codegen/airframes/quadrotor.toml`.
+QUADROTOR_AIRFRAME = airframe.load("quadrotor")
+PARAMETER_ENTRIES = parameter_entries(QUADROTOR_AIRFRAME)
+ROTOR_SPEED_ENTRIES = rotor_speed_entries(QUADROTOR_AIRFRAME)
 _PARAMETER = {e.label: e for e in PARAMETER_ENTRIES}
 
 # The mass properties, the first six parameters: the `rigid_body` model's set.
@@ -173,6 +296,8 @@ def _state_entries(*labels):
     return tuple(_STATE[label] for label in labels)
 
 
+
+
 # The vectors of the models, as the IR declares them (`ir.Vector`). `kind` is
 # "per_call" for what changes on every call and "parameter" for what a model
 # value holds fixed (the generated code prepares parameter-only work once).
@@ -182,13 +307,7 @@ STATE = _per_call(
     + ": NED position (m), Z-Y-X Euler angles (rad), body velocity (m/s), body rates (rad/s)",
     STATE_ENTRIES,
 )
-ROTOR_SPEEDS = _per_call(
-    "rotor",
-    _vector_doc("rotor speeds", ROTOR_SPEED_ENTRIES)
-    + " (rev/s, non-negative): 1 front-right, 2 rear-right, 3 rear-left, 4 front-left;"
-    " 1 and 3 turn clockwise seen from above",
-    ROTOR_SPEED_ENTRIES,
-)
+ROTOR_SPEEDS = rotor_speed_vector(QUADROTOR_AIRFRAME)
 WRENCH = _per_call(
     "wrench",
     _vector_doc("body-axis force", WRENCH_ENTRIES[:3])
@@ -197,13 +316,7 @@ WRENCH = _per_call(
     + " (N m) from propulsion and controls, gravity excluded",
     WRENCH_ENTRIES,
 )
-QUADROTOR_PARAMETERS = Vector(
-    "params",
-    _vector_doc("airframe parameters", PARAMETER_ENTRIES)
-    + ": mass, gravity, inertia, rotor inertia, rotor square side, propeller diameter,"
-    " air density, thrust and torque coefficients, drag constant (docs/model.md parameter table)",
-    "parameter", PARAMETER_ENTRIES,
-)
+QUADROTOR_PARAMETERS = parameter_vector(QUADROTOR_AIRFRAME)
 RIGID_BODY_PARAMETERS = Vector(
     "params",
     _vector_doc("parameters", PARAMETER_ENTRIES[: len(RIGID_BODY_PARAM_NAMES)])

@@ -74,4 +74,4 @@ def test_allocation_matrix_rejects_a_rotor_model_not_quadratic_at_rest(monkeypat
     monkeypatch.setattr(forces, "rotor_thrust", lambda n, inflow, P: original(n, inflow, P) + P.CT1 * n)
     P = QuadrotorParams(*ca.vertsplit(ca.SX.sym("p", len(params.QUADROTOR_PARAMETERS.entries))))
     with pytest.raises(ValueError, match="not linear in the squared"):
-        forces.allocation_matrix(P)
+        forces.allocation_matrix(params.QUADROTOR_AIRFRAME, P)

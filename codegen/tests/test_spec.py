@@ -129,7 +129,7 @@ def test_state_table_is_params_py():
 
 def test_rotor_layout_is_the_ir_constant_tables():
     tables = {c["name"]: c for c in ir_files()["quadrotor.json"]["constants"]}
-    where = 'docs/model.md "Rotor layout and spin" table vs the IR constants (forces.ROTOR_CORNERS, ROTOR_SPIN)'
+    where = 'docs/model.md "Rotor layout and spin" table vs the IR constants (the rotor table of codegen/airframes/quadrotor.toml)'
     assert tables["position"]["values"] == CORNERS.tolist(), where
     assert tables["spin"]["values"] == [[s] for s in SPIN], where
 
