@@ -20,6 +20,7 @@ CODEGEN = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 sys.path.insert(0, CODEGEN)
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 
+import airframe  # noqa: E402
 import export  # noqa: E402
 import ir  # noqa: E402
 import params  # noqa: E402
@@ -28,8 +29,9 @@ import params  # noqa: E402
 @functools.lru_cache(maxsize=None)
 def _specs():
     specs = {}
-    for make_model in export.MODELS:
-        model = make_model()
+    models = [make_model() for make_model in export.MODELS]
+    models += [model for name in export.AIRFRAMES for model in export.airframe_models(name)]
+    for model in models:
         specs[model.name] = {spec.name: spec for spec in model.functions}
     return specs
 
@@ -53,8 +55,15 @@ def resolved_inputs(data, fn):
 
 
 @functools.lru_cache(maxsize=None)
+def airframe_ir_files():
+    """`{file name: parsed JSON}` of the airframe models the exporter builds outside its list (`export.AIRFRAMES`)."""
+    return {name: json.loads(text) for name, text in export.render_airframes().items()}
+
+
+@functools.lru_cache(maxsize=None)
 def _ir_function(model, name):
-    data = ir_files()[f"{model}.json"]
+    files = ir_files()
+    data = files[f"{model}.json"] if f"{model}.json" in files else airframe_ir_files()[f"{model}.json"]
     for fn in data["functions"]:
         if fn["name"] == name:
             return dict(fn, inputs=resolved_inputs(data, fn))
@@ -127,6 +136,23 @@ def random_quat_state(rng):
     x = random_vector(params.QUAT_STATE, rng)
     x[QUATERNION_SLICE] = random_unit_quaternion(rng)
     return x
+
+
+@functools.lru_cache(maxsize=None)
+def airframe_vectors(name):
+    """`(airframe, rotor speed vector, parameter vector)` of the airframe file `name`."""
+    af = airframe.load(name)
+    return af, params.rotor_speed_vector(af), params.parameter_vector(af)
+
+
+def random_parameters(vector, rng):
+    """A parameter dict of `vector`, every entry drawn from its sampling range."""
+    return dict(zip(vector.labels, random_vector(vector, rng)))
+
+
+def default_parameters(vector):
+    """The defaults of the parameter vector `vector`, by name."""
+    return dict(zip(vector.labels, vector.defaults))
 
 
 @pytest.fixture

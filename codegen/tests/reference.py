@@ -3,16 +3,23 @@
 Written from docs/model.md in a different shape on purpose: the rotation from the
 seed's expanded matrix, `H^-1` by a linear solve, `J^-1` by a linear solve,
 thrust with the advance ratio `J = V_a/(n*D)` not multiplied out, moments as
-cross products `r_i x F_i` over the rotor positions; for the quaternion model,
-quaternion products where the derivation writes out matrices.
+cross products `r_i x F_i` over the rotor positions, one rotor at a time; for
+the quaternion model, quaternion products where the derivation writes out
+matrices.
+
+The rotor table is read here from the airframe file itself
+(`codegen/airframes/NAME.toml`, with `tomllib`), not through the derivation's
+loader: `Multirotor(NAME)` is the model of that file (docs/model.md
+"Multirotors from a rotor table"), and the module-level quadrotor functions
+are those of `quadrotor.toml`.
 """
+
+import os
+import tomllib
 
 import numpy as np
 
-ROTOR_POSITIONS = np.array(  # (x, y) in units of l/2: FR, RR, RL, FL
-    [[+1.0, +1.0], [-1.0, +1.0], [-1.0, -1.0], [+1.0, -1.0]]
-)
-SPIN = np.array([+1.0, -1.0, +1.0, -1.0])
+AIRFRAMES = os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(__file__))), "airframes")
 
 
 def rotation_earth_to_body(phi, theta, psi):
@@ -43,28 +50,95 @@ def gravity_body(phi, theta, psi, m, g):
     return rotation_earth_to_body(phi, theta, psi) @ np.array([0.0, 0.0, m * g])
 
 
-def thrust_torque(n, w, a):
-    """Per-rotor T, Q from `C_T(J)`, `C_Q(J)` with `J = V_a/(n*D)`, `V_a = -w` (n != 0)."""
-    n = np.asarray(n)
-    Va = -w
-    J = Va / (n * a["D"])
-    CT = a["CT0"] + a["CT1"] * J + a["CT2"] * J**2
-    CQ = a["CQ0"] + a["CQ1"] * J + a["CQ2"] * J**2
-    T = a["rho"] * n**2 * a["D"] ** 4 * CT
-    Q = a["rho"] * n**2 * a["D"] ** 5 * CQ
-    return T, Q
+class Multirotor:
+    """The multirotor of `codegen/airframes/NAME.toml`: rotor i at `r_i`, unit thrust axis `a_i`,
+    turning `k_i = +1` counter-clockwise (seen from where the thrust points), `-1` clockwise.
+
+    Positions in metres are the parameters `x_i, y_i, z_i` of the parameter
+    dict; a position unit `NAME/K` scales the file's numbers by `a[NAME]/K`.
+    """
+
+    def __init__(self, name):
+        with open(os.path.join(AIRFRAMES, f"{name}.toml"), "rb") as f:
+            data = tomllib.load(f)
+        self.name = name
+        self.unit = data["geometry"]["position_unit"]
+        rows = data["rotor"]
+        self.count = len(rows)
+        self.file_positions = np.array([row["position"] for row in rows], dtype=float)
+        self.axes = np.array([row["axis"] for row in rows], dtype=float)
+        self.turning = np.array([{"ccw": 1.0, "cw": -1.0}[row["direction"]] for row in rows])
+
+    def positions(self, a):
+        """`r_i` (m), one row per rotor."""
+        if self.unit == "m":
+            return [np.array([a[f"{c}{i + 1}"] for c in "xyz"]) for i in range(self.count)]
+        name, _, divisor = self.unit.partition("/")
+        return [a[name] / float(divisor or 1) * p for p in self.file_positions]
+
+    def thrust_torque(self, n, V, a):
+        """Per-rotor T, Q from `C_T(J)`, `C_Q(J)` with `J = V_a/(n*D)`, `V_a = a_i . V` (n != 0)."""
+        n = np.asarray(n)
+        Va = np.array([axis @ np.asarray(V) for axis in self.axes])
+        J = Va / (n * a["D"])
+        CT = a["CT0"] + a["CT1"] * J + a["CT2"] * J**2
+        CQ = a["CQ0"] + a["CQ1"] * J + a["CQ2"] * J**2
+        T = a["rho"] * n**2 * a["D"] ** 4 * CT
+        Q = a["rho"] * n**2 * a["D"] ** 5 * CQ
+        return T, Q
+
+    def forces_moments(self, n, V, a):
+        """`F_T = sum(F_i)`, `F_i = T_i a_i`; `[L, M, N] = sum(r_i x F_i - k_i Q_i a_i)`."""
+        T, Q = self.thrust_torque(n, V, a)
+        force = np.zeros(3, dtype=T.dtype)
+        moment = np.zeros(3, dtype=T.dtype)
+        for r_i, a_i, k_i, T_i, Q_i in zip(self.positions(a), self.axes, self.turning, T, Q):
+            F_i = T_i * a_i
+            force += F_i
+            moment += np.cross(r_i, F_i) - k_i * Q_i * a_i
+        return force, moment
+
+    def rotor_momentum(self, n, a):
+        """`h_r = sum(Jp * 2*pi*n_i * k_i a_i)`: rotor i turns about `k_i a_i`."""
+        n = np.asarray(n)
+        h = np.zeros(3, dtype=np.result_type(n, a["Jp"]))
+        for n_i, a_i, k_i in zip(n, self.axes, self.turning):
+            h += a["Jp"] * 2 * np.pi * n_i * k_i * a_i
+        return h
+
+    def xdot(self, x, n, a):
+        """docs/model.md equations of motion with Euler angles, this rotor table."""
+        V = x[6:9]
+        F_T, moment = self.forces_moments(n, V, a)
+        return _xdot(x, F_T + drag(V, n, a), moment, a, self.rotor_momentum(n, a))
+
+    def quat_xdot(self, x, n, a):
+        """docs/model.md equations of motion with a quaternion attitude, this rotor table."""
+        q, V, omega = x[3:7], x[7:10], x[10:13]
+        R_bE = rotation_body_to_earth_quat(q)
+        F_T, moment = self.forces_moments(n, V, a)
+        J = inertia(a["Jx"], a["Jy"], a["Jz"], a["Jxz"])
+        F = F_T + drag(V, n, a) + R_bE.T @ np.array([0.0, 0.0, a["m"] * a["g"]])
+        h_r = self.rotor_momentum(n, a)
+        return np.concatenate([
+            R_bE @ V,
+            0.5 * quaternion_rate_matrix(omega) @ q,
+            F / a["m"] - np.cross(omega, V),
+            np.linalg.solve(J, moment - np.cross(omega, J @ omega + h_r)),
+        ])
 
 
-def rotor_forces_moments(n, w, a):
-    T, Q = thrust_torque(n, w, a)
-    force = np.zeros(3, dtype=T.dtype)
-    moment = np.zeros(3, dtype=T.dtype)
-    for i in range(4):
-        r_i = np.array([*(a["l"] / 2 * ROTOR_POSITIONS[i]), 0.0])
-        F_i = np.array([0.0, 0.0, -T[i]])
-        force += F_i
-        moment += np.cross(r_i, F_i) + np.array([0.0, 0.0, -SPIN[i] * Q[i]])
-    return force, moment
+QUADROTOR = Multirotor("quadrotor")
+
+
+def thrust_torque(n, V, a):
+    """The quadrotor's per-rotor T, Q at body velocity `V`."""
+    return QUADROTOR.thrust_torque(n, V, a)
+
+
+def rotor_forces_moments(n, V, a):
+    """The quadrotor's rotor force and moment at body velocity `V`."""
+    return QUADROTOR.forces_moments(n, V, a)
 
 
 def drag(V, n, a):
@@ -72,7 +146,8 @@ def drag(V, n, a):
 
 
 def rotor_momentum(n, a):
-    return np.array([0.0, 0.0, a["Jp"] * np.sum(SPIN * 2 * np.pi * np.asarray(n))], dtype=np.asarray(n).dtype)
+    """The quadrotor's rotor momentum."""
+    return QUADROTOR.rotor_momentum(n, a)
 
 
 def rigid_body_xdot(x, force, moment, a):
@@ -96,9 +171,7 @@ def _xdot(x, force, moment, a, h_r):
 
 def quadrotor_xdot(x, n, a):
     """docs/model.md quadrotor equations of motion."""
-    V = x[6:9]
-    F_T, moment = rotor_forces_moments(n, V[2], a)
-    return _xdot(x, F_T + drag(V, n, a), moment, a, rotor_momentum(n, a))
+    return QUADROTOR.xdot(x, n, a)
 
 
 def complex_step(f, z, h=1e-30):
@@ -204,15 +277,4 @@ def quaternion_to_euler(q):
 
 def quadrotor_quat_xdot(x, n, a):
     """docs/model.md quaternion variant: the quadrotor's forces and moments, attitude from `q`."""
-    q, V, omega = x[3:7], x[7:10], x[10:13]
-    R_bE = rotation_body_to_earth_quat(q)
-    F_T, moment = rotor_forces_moments(n, V[2], a)
-    J = inertia(a["Jx"], a["Jy"], a["Jz"], a["Jxz"])
-    F = F_T + drag(V, n, a) + R_bE.T @ np.array([0.0, 0.0, a["m"] * a["g"]])
-    h_r = rotor_momentum(n, a)
-    return np.concatenate([
-        R_bE @ V,
-        0.5 * quaternion_rate_matrix(omega) @ q,
-        F / a["m"] - np.cross(omega, V),
-        np.linalg.solve(J, moment - np.cross(omega, J @ omega + h_r)),
-    ])
+    return QUADROTOR.quat_xdot(x, n, a)

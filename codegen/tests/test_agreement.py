@@ -47,7 +47,7 @@ def test_extended_evaluation_agrees_with_float64(rng):
     x, n = random_state(rng), random_rotor_speeds(rng)
     np.testing.assert_allclose(extended(reference.quadrotor_xdot, x, n, a), reference.quadrotor_xdot(x, n, a),
                                rtol=1e-12, atol=1e-12)
-    T, Q = extended(reference.thrust_torque, n, x[8], a)
+    T, Q = extended(reference.thrust_torque, n, x[6:9], a)
     assert T.dtype == np.float64 and Q.shape == n.shape
 
 

@@ -48,8 +48,8 @@ def test_blocks_match_reference(rng):
         m_g = param_vector(a, params.MASS_GRAVITY)
         R_ref = extended(reference.rotation_earth_to_body, phi, theta, psi)
         H_ref = extended(reference.euler_rate_matrix, phi, theta)
-        T_ref, Q_ref = extended(reference.thrust_torque, n, V[2], a)
-        F_T_ref, LMN_ref = extended(reference.rotor_forces_moments, n, V[2], a)
+        T_ref, Q_ref = extended(reference.thrust_torque, n, V, a)
+        F_T_ref, LMN_ref = extended(reference.rotor_forces_moments, n, V, a)
 
         def momentum(omega, n, a):
             return reference.inertia(a["Jx"], a["Jy"], a["Jz"], a["Jxz"]) @ omega + reference.rotor_momentum(n, a)
