@@ -17,16 +17,18 @@ import numpy as np
 import pytest
 
 import airframe
+import artifacts
 import export
 import forces
 import params
 import reference
 from agreement import assert_matches_reference, extended
 from conftest import (
-    QUATERNION_SLICE, airframe_vectors, casadi_function, default_parameters, evaluate, ir_function,
+    QUATERNION_SLICE, airframe_ir_files, airframe_vectors, casadi_function, default_parameters, evaluate, ir_function,
     random_parameters, random_quat_state, random_state, random_vector,
 )
 from test_jacobians import check_jacobians
+from test_spec import section_table, unquote
 
 ATTITUDES = (("euler", ""), ("quaternion", "_quat"))
 MODELS = [(name, attitude, name + suffix) for name in export.AIRFRAMES for attitude, suffix in ATTITUDES]
@@ -296,12 +298,25 @@ def test_the_per_call_cost_grows_with_the_rotor_count():
 
 
 def ir_function_file(model):
-    from conftest import airframe_ir_files
-
     return airframe_ir_files()[f"{model}.json"]
 
 
 def test_the_rust_parser_accepts_the_airframe_models():
-    import artifacts
-
     artifacts.rust_check(export.render_airframes())
+
+
+# docs/model.md -----------------------------------------------------------------------
+
+@pytest.mark.parametrize("name", airframe.shipped())
+def test_the_numbering_table_of_docs_is_the_file(name):
+    """docs/model.md "Airframe `NAME`": number, where, position, turning direction and PX4 motor of every rotor."""
+    rows = section_table(f"Airframe `{name}`")
+    af = airframe.load(name)
+    where = f'docs/model.md "Airframe `{name}`" table vs codegen/airframes/{name}.toml'
+    assert len(rows) == af.rotor_count, where
+    for row, rotor in zip(rows, af.rotors):
+        position = tuple(float(c) for c in unquote(row["position `(x_i, y_i, z_i)`"]).strip("()").split(","))
+        assert int(row["rotor"]) == rotor.number and row["where"] == rotor.name, where
+        assert position == rotor.position, f"{where}: rotor {rotor.number} position"
+        assert row["turning"] == rotor.direction_words, f"{where}: rotor {rotor.number} turning"
+        assert int(row["PX4 motor"]) == rotor.px4_motor, f"{where}: rotor {rotor.number} PX4 motor"
