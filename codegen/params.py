@@ -8,10 +8,19 @@ sample it from. The IR carries all of it, and the typed layer of the
 generated crate is generated from it (`validate` enforces the constraints).
 Every other module indexes these vectors through the names defined here.
 
+A multirotor's rotor speeds and parameters are built from its airframe file
+(`codegen/airframes/NAME.toml`, `airframe.load`): one speed per rotor of the
+table (`rotor_speed_vector`), and the parameter rows below with the file's
+defaults and its geometry, the scale parameter `l` of the quadrotor or the
+coordinates of every rotor (`parameter_vector`). The quadrotor's vectors
+are those of `quadrotor.toml`.
+
 The sampling ranges of the parameters are chosen so that every point of
-their box is a valid airframe: `D <= 0.3 < 0.31 <= l` (no overlapping
-rotor discs) and `|Jxz| <= 9e-4 < 1e-3 <= Jx, Jz` (inertia positive
-definite), so tests draw each entry independently.
+their box is a valid airframe: `D <= 0.3 < 0.31 <= l` for the quadrotor and
+`D` below the closest distance of two rotors in one plane for a table of
+positions (no overlapping rotor discs, `_diameter_entry`), and
+`|Jxz| <= 9e-4 < 1e-3 <= Jx, Jz` (inertia positive definite), so tests draw
+each entry independently.
 """
 
 import math

@@ -1,0 +1,80 @@
+"""The airframe models against `reference.py` at many random points, with the numbers.
+
+    python codegen/tests/multirotor_agreement.py [POINTS]      # 10000 by default
+
+For every model of `export.AIRFRAMES` (Euler and quaternion attitude), at
+POINTS random points drawn from the sampling ranges (state, rotor speeds,
+parameters), `dynamics_and_jacobians` is compared with the reference's
+`x_dot` and its complex-step Jacobians, both in extended precision
+(`agreement.extended`, `agreement.extended_jacobian`). It prints, per model
+and output, the largest difference relative to the term scale `S` of the
+entry (`agreement.term_scale`) and in units of `eps * S`, and exits 1 if any
+exceeds the acceptance bound of 1e-9 relative to scale. The tests
+(`test_multirotor.py`) check fewer points at the tighter bound
+`TERM_ROUNDING * eps * S`.
+"""
+
+import os
+import sys
+
+sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+
+import numpy as np  # noqa: E402
+
+import export  # noqa: E402
+import reference  # noqa: E402
+from agreement import EPS, extended, extended_jacobian, term_scale  # noqa: E402
+from conftest import (  # noqa: E402
+    airframe_vectors, casadi_function, evaluate, ir_function, random_parameters, random_quat_state, random_state,
+    random_vector,
+)
+
+BOUND = 1e-9
+ATTITUDES = (("euler", ""), ("quaternion", "_quat"))
+
+
+def measure(name, attitude, suffix, points, rng):
+    """`{output: largest |derivation - reference| / S}` of one model over `points` random points."""
+    _af, rotors, parameters = airframe_vectors(name)
+    multirotor = reference.Multirotor(name)
+    function = multirotor.xdot if attitude == "euler" else multirotor.quat_xdot
+    model = name + suffix
+    fn = ir_function(model, "dynamics_and_jacobians")
+    casadi = casadi_function(model, "dynamics_and_jacobians")
+    worst = {"xdot": 0.0, "A": 0.0, "B": 0.0}
+    for _ in range(points):
+        a = random_parameters(parameters, rng)
+        x = random_state(rng) if attitude == "euler" else random_quat_state(rng)
+        n = random_vector(rotors, rng)
+        p = np.array([a[label] for label in parameters.labels])
+        got = evaluate(casadi, x, n, p)
+        scales = term_scale(fn, x, n, p)
+        expected = [
+            extended(function, x, n, a).reshape(-1, 1),
+            extended_jacobian(function, [x, n, a], 0),
+            extended_jacobian(function, [x, n, a], 1),
+        ]
+        for key, g, e, s in zip(worst, got, expected, scales):
+            scale = np.where(s > 0, s, 1.0)
+            worst[key] = max(worst[key], float(np.max(np.abs(g - e) / scale)))
+    return worst
+
+
+def main(argv):
+    points = int(argv[1]) if len(argv) > 1 else 10000
+    rng = np.random.default_rng(20240611)
+    failed = False
+    print(f"{points} random points per model; largest |derivation - reference| / S, and in units of eps*S")
+    for name in export.AIRFRAMES:
+        for attitude, suffix in ATTITUDES:
+            worst = measure(name, attitude, suffix, points, rng)
+            cells = ", ".join(f"{key} {value:.3g} ({value / EPS:.2f} eps)" for key, value in worst.items())
+            print(f"  {name + suffix}: {cells}")
+            failed |= any(value > BOUND for value in worst.values())
+    print("FAILED: beyond 1e-9 relative to scale" if failed else f"all within {BOUND:g} relative to scale")
+    return 1 if failed else 0
+
+
+if __name__ == "__main__":
+    sys.exit(main(sys.argv))
