@@ -320,3 +320,27 @@ def test_the_numbering_table_of_docs_is_the_file(name):
         assert position == rotor.position, f"{where}: rotor {rotor.number} position"
         assert row["turning"] == rotor.direction_words, f"{where}: rotor {rotor.number} turning"
         assert int(row["PX4 motor"]) == rotor.px4_motor, f"{where}: rotor {rotor.number} PX4 motor"
+
+
+@pytest.mark.parametrize("name", export.AIRFRAMES)
+def test_the_sampling_box_keeps_the_discs_of_one_plane_apart(name):
+    """Every point of the parameters' sampling box is a valid airframe: two rotors turning in one plane
+    (the same default z) stay more than the largest sampled `D` apart, however far each moves."""
+    af, _rotors, parameters = airframe_vectors(name)
+    ((_kind, (_low, d_max)),) = parameters.entry("D").sample.items()
+    for label in parameters.labels:
+        if label[0] in "xyz" and label[1:].isdigit():
+            ((_kind, (low, high)),) = parameters.entry(label).sample.items()
+            assert low < parameters.entry(label).default < high, label
+    for i, a in enumerate(af.rotors):
+        for b in af.rotors[i + 1:]:
+            if a.position[2] != b.position[2]:
+                continue
+            boxes = [[parameters.entry(f"{c}{r.number}").sample["uniform"] for c in "xy"] for r in (a, b)]
+            # the closest the two rotors' boxes get, in x and in y
+            gap = [max(0.0, lo2 - hi1, lo1 - hi2) for (lo1, hi1), (lo2, hi2) in zip(*boxes)]
+            assert math.hypot(*gap) > d_max, f"{name}: rotors {a.number} and {b.number}"
+    planes = {r.position[2] for r in af.rotors}
+    for r in af.rotors:  # a rotor's z range reaches no other plane
+        ((_kind, (low, high)),) = parameters.entry(f"z{r.number}").sample.items()
+        assert all(not (low <= z <= high) for z in planes - {r.position[2]}), r.number
