@@ -5,7 +5,10 @@
 
 Defines the files of `generated/ir/README.md` ("The files and their
 functions"): names, docs, labels and units of every function, input and
-output, and the derivation each function exports.
+output, and the derivation each function exports. The models of the
+airframe files in `AIRFRAMES` (`codegen/airframes/NAME.toml`) are built by
+`airframe_models(NAME)` and rendered by `render_airframes`, outside the
+exported files (`MODELS`).
 """
 
 import inspect
