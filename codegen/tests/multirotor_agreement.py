@@ -1,6 +1,6 @@
 """The airframe models against `reference.py` at many random points, with the numbers.
 
-    python codegen/tests/multirotor_agreement.py [POINTS]      # 10000 by default
+    python codegen/tests/multirotor_agreement.py [POINTS [AIRFRAME...]]   # 10000, every airframe by default
 
 For every model of `export.AIRFRAMES` (Euler and quaternion attitude), at
 POINTS random points drawn from the sampling ranges (state, rotor speeds,
@@ -24,7 +24,7 @@ import numpy as np  # noqa: E402
 
 import export  # noqa: E402
 import reference  # noqa: E402
-from agreement import EPS, extended, extended_jacobian, term_scale  # noqa: E402
+from agreement import EPS, entry_label, extended, extended_jacobian, term_scale  # noqa: E402
 from conftest import (  # noqa: E402
     airframe_vectors, casadi_function, evaluate, ir_function, random_parameters, random_quat_state, random_state,
     random_vector,
@@ -35,14 +35,17 @@ ATTITUDES = (("euler", ""), ("quaternion", "_quat"))
 
 
 def measure(name, attitude, suffix, points, rng):
-    """`{output: largest |derivation - reference| / S}` of one model over `points` random points."""
+    """`{output: (largest |derivation - reference| / S, where)}` of one model over `points` random points.
+
+    `where` names the entry and the rotor speeds and `w` of that point.
+    """
     _af, rotors, parameters = airframe_vectors(name)
     multirotor = reference.Multirotor(name)
     function = multirotor.xdot if attitude == "euler" else multirotor.quat_xdot
     model = name + suffix
     fn = ir_function(model, "dynamics_and_jacobians")
     casadi = casadi_function(model, "dynamics_and_jacobians")
-    worst = {"xdot": 0.0, "A": 0.0, "B": 0.0}
+    worst = {"xdot": (0.0, ""), "A": (0.0, ""), "B": (0.0, "")}
     for _ in range(points):
         a = random_parameters(parameters, rng)
         x = random_state(rng) if attitude == "euler" else random_quat_state(rng)
@@ -55,23 +58,28 @@ def measure(name, attitude, suffix, points, rng):
             extended_jacobian(function, [x, n, a], 0),
             extended_jacobian(function, [x, n, a], 1),
         ]
-        for key, g, e, s in zip(worst, got, expected, scales):
-            scale = np.where(s > 0, s, 1.0)
-            worst[key] = max(worst[key], float(np.max(np.abs(g - e) / scale)))
+        for out, g, e, s in zip(fn["outputs"], got, expected, scales):
+            ratio = np.abs(g - e) / np.where(s > 0, s, 1.0)
+            i, j = np.unravel_index(np.argmax(ratio), ratio.shape)
+            if ratio[i, j] > worst[out["name"]][0]:
+                speeds = ", ".join(f"{v:.6g}" for v in n)
+                worst[out["name"]] = (float(ratio[i, j]), f"{entry_label(out, i, j)} at n = [{speeds}], w = {x[-4]:.6g}")
     return worst
 
 
 def main(argv):
     points = int(argv[1]) if len(argv) > 1 else 10000
+    names = argv[2:] or export.AIRFRAMES
     rng = np.random.default_rng(20240611)
     failed = False
     print(f"{points} random points per model; largest |derivation - reference| / S, and in units of eps*S")
-    for name in export.AIRFRAMES:
+    for name in names:
         for attitude, suffix in ATTITUDES:
             worst = measure(name, attitude, suffix, points, rng)
-            cells = ", ".join(f"{key} {value:.3g} ({value / EPS:.2f} eps)" for key, value in worst.items())
-            print(f"  {name + suffix}: {cells}")
-            failed |= any(value > BOUND for value in worst.values())
+            print(f"  {name + suffix}:")
+            for key, (value, where) in worst.items():
+                print(f"    {key}: {value:.3g} ({value / EPS:.2f} eps), {where}")
+            failed |= any(value > BOUND for value, _where in worst.values())
     print("FAILED: beyond 1e-9 relative to scale" if failed else f"all within {BOUND:g} relative to scale")
     return 1 if failed else 0
 
