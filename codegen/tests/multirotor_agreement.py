@@ -12,6 +12,14 @@ entry (`agreement.term_scale`) and in units of `eps * S`, and exits 1 if any
 exceeds the acceptance bound of 1e-9 relative to scale. The tests
 (`test_multirotor.py`) check fewer points at the tighter bound
 `TERM_ROUNDING * eps * S`.
+
+The reference writes the thrust and torque with the advance ratio
+`J = V_a/(n*D)`, so its `dT/dn` cancels terms of size `J^2/n` that the
+derivation (multiplied out, smooth at `n = 0`) never forms; extended
+precision resolves them only for rotors faster than about `SLOW` rev/s. `B`
+is therefore also reported over the points whose rotors all turn at least
+that fast (`B, n >= SLOW`); below it the differences are the reference's
+rounding, in the slow rotor's column.
 """
 
 import os
@@ -31,6 +39,7 @@ from conftest import (  # noqa: E402
 )
 
 BOUND = 1e-9
+SLOW = 0.1
 ATTITUDES = (("euler", ""), ("quaternion", "_quat"))
 
 
@@ -45,7 +54,7 @@ def measure(name, attitude, suffix, points, rng):
     model = name + suffix
     fn = ir_function(model, "dynamics_and_jacobians")
     casadi = casadi_function(model, "dynamics_and_jacobians")
-    worst = {"xdot": (0.0, ""), "A": (0.0, ""), "B": (0.0, "")}
+    worst = {"xdot": (0.0, ""), "A": (0.0, ""), "B": (0.0, ""), f"B, n >= {SLOW:g}": (0.0, "")}
     for _ in range(points):
         a = random_parameters(parameters, rng)
         x = random_state(rng) if attitude == "euler" else random_quat_state(rng)
@@ -58,12 +67,14 @@ def measure(name, attitude, suffix, points, rng):
             extended_jacobian(function, [x, n, a], 0),
             extended_jacobian(function, [x, n, a], 1),
         ]
-        for out, g, e, s in zip(fn["outputs"], got, expected, scales):
+        outputs = list(zip(fn["outputs"], got, expected, scales))
+        keys = ["xdot", "A", "B"] + ([f"B, n >= {SLOW:g}"] if np.min(n) >= SLOW else [])
+        for key, (out, g, e, s) in zip(keys, outputs + outputs[2:]):
             ratio = np.abs(g - e) / np.where(s > 0, s, 1.0)
             i, j = np.unravel_index(np.argmax(ratio), ratio.shape)
-            if ratio[i, j] > worst[out["name"]][0]:
+            if ratio[i, j] > worst[key][0]:
                 speeds = ", ".join(f"{v:.6g}" for v in n)
-                worst[out["name"]] = (float(ratio[i, j]), f"{entry_label(out, i, j)} at n = [{speeds}], w = {x[-4]:.6g}")
+                worst[key] = (float(ratio[i, j]), f"{entry_label(out, i, j)} at n = [{speeds}], w = {x[-4]:.6g}")
     return worst
 
 
