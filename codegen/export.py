@@ -400,8 +400,8 @@ def blocks_model():
 MODELS = (rigid_body_model, quadrotor_model, quadrotor_quat_model, blocks_model)
 
 # Airframe files (codegen/airframes/NAME.toml) whose models the derivation
-# builds, Euler and quaternion, outside `MODELS` (not yet exported to
-# generated/ir): `airframe_models(name)`.
+# builds and exports, Euler and quaternion: `airframe_models(name)`. The
+# generated crate compiles each behind the Cargo feature of its name.
 AIRFRAMES = ("quad_x", "hex_x", "octa_cox")
 ATTITUDE_SUFFIXES = {"euler": "", "quaternion": "_quat"}
 
@@ -459,11 +459,12 @@ def render_airframes(names=AIRFRAMES):
 
 
 def render():
-    """`{file name: JSON text}` of every IR file."""
+    """`{file name: JSON text}` of every IR file: `MODELS`, then the airframe models of `AIRFRAMES`."""
     files = {}
     for make_model in MODELS:
         spec = make_model()
         files[f"{spec.name}.json"] = dumps(model_ir(spec))
+    files.update(render_airframes())
     return files
 
 

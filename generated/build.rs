@@ -1,6 +1,9 @@
 //! Turns every `ir/*.json` into Rust in `OUT_DIR`, with `dronegen-emit`, and
 //! writes `models.rs`, the module index that `src/lib.rs` includes: the list
-//! of models is the IR folder's, and nothing else.
+//! of models is the IR folder's, and nothing else. A model whose airframe
+//! (its name without `_quat`) is a feature of this crate's `Cargo.toml`
+//! (`hex_x`, ...) is compiled only with that feature, so a consumer builds
+//! the vehicles it enables.
 //!
 //! Thin on purpose: all logic lives in the emitter library, which tests call
 //! without Cargo. A file is rewritten only when its contents change.
@@ -20,6 +23,7 @@ fn run() -> Result<(), String> {
     let out_dir = PathBuf::from(env::var_os("OUT_DIR").ok_or("OUT_DIR is not set")?);
     let ir_dir = Path::new(&manifest_dir).join("ir");
     println!("cargo:rerun-if-changed=ir");
+    println!("cargo:rerun-if-changed=Cargo.toml");
     let options = dronegen_emit::EmitOptions {
         math_path: "crate::math".to_owned(),
         header: dronegen_emit::DEFAULT_HEADER.to_owned(),
@@ -31,14 +35,24 @@ fn run() -> Result<(), String> {
         }),
         optimization: dronegen_emit::Optimization::Full,
     };
+    let manifest = fs::read_to_string(Path::new(&manifest_dir).join("Cargo.toml"))
+        .map_err(|e| format!("generated/Cargo.toml: cannot read ({e})"))?;
+    let optional = features(&manifest);
     let mut irs = Vec::new();
     for file_name in ir_files(&ir_dir)? {
+        let stem = file_name.trim_end_matches(".json");
+        let airframe = stem.strip_suffix("_quat").unwrap_or(stem);
+        let enabled = |feature: &str| {
+            env::var_os(format!("CARGO_FEATURE_{}", feature.to_ascii_uppercase())).is_some()
+        };
+        if optional.iter().any(|f| f == airframe) && !enabled(airframe) {
+            continue;
+        }
         println!("cargo:rerun-if-changed=ir/{file_name}");
         let display = format!("generated/ir/{file_name}");
         let json = fs::read_to_string(ir_dir.join(&file_name))
             .map_err(|e| format!("{display}: cannot read ({e}); run `make generate`"))?;
         let ir = dronegen_emit::parse(&json, &display).map_err(|e| e.to_string())?;
-        let stem = file_name.trim_end_matches(".json");
         if ir.model() != stem {
             return Err(format!(
                 "{display}: declares model `{}`, expected `{stem}` (the file name)",
@@ -61,6 +75,21 @@ fn write(path: &Path, contents: &str) -> Result<(), String> {
     dronegen_emit::write_if_changed(path, contents)
         .map(|_| ())
         .map_err(|e| format!("{}: cannot write ({e})", path.display()))
+}
+
+/// The names of the `[features]` table of a `Cargo.toml` (`name = [...]`
+/// lines up to the next table).
+fn features(manifest: &str) -> Vec<String> {
+    manifest
+        .lines()
+        .map(str::trim)
+        .skip_while(|line| *line != "[features]")
+        .skip(1)
+        .take_while(|line| !line.starts_with('['))
+        .filter_map(|line| line.split_once('=').map(|(name, _)| name.trim()))
+        .filter(|name| !name.is_empty() && !name.starts_with('#'))
+        .map(str::to_owned)
+        .collect()
 }
 
 /// The `*.json` file names of the IR folder, sorted.

@@ -68,6 +68,23 @@ pub enum ParamError {
         /// Propeller diameter (m).
         d: f64,
     },
+    /// Two rotors of a multirotor in one plane (their heights within `D/10`)
+    /// closer than a propeller diameter: their discs overlap.
+    #[error(
+        "rotors {first} and {second} overlap: their centres are {} m apart in the body x-y plane, less than D = {} m (parameters x{first}, y{first}, x{second}, y{second})",
+        Num(*.distance),
+        Num(*.d)
+    )]
+    RotorDiscsOverlap {
+        /// The first rotor's number (from 1).
+        first: usize,
+        /// The second rotor's number.
+        second: usize,
+        /// Their distance in the body x-y plane (m).
+        distance: f64,
+        /// Propeller diameter (m).
+        d: f64,
+    },
     /// Each value is in range, but together they put the hover rotor speed
     /// `sqrt(m g / (4 rho D^4 CT0))` beyond `f64` (overflow or underflow).
     #[error(

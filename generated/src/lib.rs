@@ -77,12 +77,24 @@ pub use model::{
     BATCH_LANES, DynamicsModel, QUATERNION_NORM_TOLERANCE, Quadrotor, QuadrotorQuat, RigidBody,
     SINGULAR_COS_THETA, Trim,
 };
+#[cfg(feature = "hex_x")]
+pub use model::{HexX, HexXQuat};
+#[cfg(feature = "octa_cox")]
+pub use model::{OctaCox, OctaCoxQuat};
+#[cfg(feature = "quad_x")]
+pub use model::{QuadX, QuadXQuat};
 pub use params::ParameterSet;
 pub use step::{DiscreteModel, check_step_length};
 
 // One module per `generated/ir/*.json`, written by build.rs.
 include!(concat!(env!("OUT_DIR"), "/models.rs"));
 
+#[cfg(feature = "hex_x")]
+pub use hex_x::HexXParams;
+#[cfg(feature = "octa_cox")]
+pub use octa_cox::OctaCoxParams;
+#[cfg(feature = "quad_x")]
+pub use quad_x::QuadXParams;
 pub use quadrotor::{QuadrotorParams, state};
 pub use quadrotor_quat::{euler_to_quaternion, quaternion_to_euler};
 pub use rigid_body::{RigidBodyParams, wrench};

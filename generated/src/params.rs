@@ -59,6 +59,111 @@ macro_rules! parameter_set {
 parameter_set!(RigidBodyParams, "rigid_body");
 parameter_set!(QuadrotorParams, "quadrotor");
 
+/// The rules of [`ParameterSet::validate`] for the parameter struct of a
+/// multirotor of `codegen/airframes/` (rotor positions `x1, y1, z1, ...` as
+/// parameters): each entry as declared, `J` positive definite, no two
+/// rotors of one plane overlapping, a hover rotor speed within `f64`.
+macro_rules! airframe_params {
+    ($feature:literal, $name:ty, $model:literal, $module:ident) => {
+        #[cfg(feature = $feature)]
+        impl $name {
+            /// Checks that the parameters are physical: each on its own as
+            /// the derivation declares it ([`Self::check_entries`]), then
+            /// `J` positive definite, no two rotor discs of one plane
+            /// overlapping (rotors whose heights differ by less than `D/10`
+            /// at least `D` apart in the body x-y plane), and a hover rotor
+            /// speed `sqrt(m g / (N rho D^4 CT0))` that is a positive finite
+            /// `f64`.
+            ///
+            /// # Errors
+            ///
+            /// The first rule broken, naming the parameters.
+            pub fn validate(&self) -> Result<(), ParamError> {
+                self.check_entries()?;
+                inertia_positive_definite(self.jx, self.jz, self.jxz)?;
+                check_rotor_discs::<{ crate::$module::rotor::LEN }>(
+                    &self.to_array(),
+                    &Self::NAMES,
+                    self.d,
+                )?;
+                let d2 = self.d * self.d;
+                let k = self.rho * d2 * d2 * self.ct0;
+                let rotors = crate::$module::rotor::LEN as f64;
+                let rotor_speed = crate::math::sqrt(self.m * self.g / (rotors * k));
+                if !(rotor_speed.is_finite() && rotor_speed > 0.0) {
+                    return Err(ParamError::HoverOutOfRange { rotor_speed });
+                }
+                Ok(())
+            }
+        }
+
+        #[cfg(feature = $feature)]
+        parameter_set!($name, $model);
+    };
+}
+
+airframe_params!("quad_x", crate::quad_x::QuadXParams, "quad_x", quad_x);
+airframe_params!("hex_x", crate::hex_x::HexXParams, "hex_x", hex_x);
+airframe_params!(
+    "octa_cox",
+    crate::octa_cox::OctaCoxParams,
+    "octa_cox",
+    octa_cox
+);
+
+/// Checks the positions of `N` rotors among the parameter values `values`
+/// (named `x1, y1, z1, ..., xN, yN, zN` in `names`, the convention of the
+/// airframe files) for overlapping discs of diameter `d` in one plane
+/// (heights within `d/10`): [`ParamError::RotorDiscsOverlap`] names the
+/// first pair closer than `d`. A rotor whose coordinates `names` lacks
+/// counts as overlapping (NaN is no distance).
+///
+/// # Errors
+///
+/// The first pair of rotors that overlap.
+pub fn check_rotor_discs<const N: usize>(
+    values: &[f64],
+    names: &[&str],
+    d: f64,
+) -> Result<(), ParamError> {
+    let mut position = [[f64::NAN; 3]; N];
+    for (name, &value) in names.iter().zip(values) {
+        let mut chars = name.chars();
+        let axis = match chars.next() {
+            Some('x') => 0,
+            Some('y') => 1,
+            Some('z') => 2,
+            _ => continue,
+        };
+        if let Ok(rotor) = chars.as_str().parse::<usize>() {
+            if (1..=N).contains(&rotor) {
+                position[rotor - 1][axis] = value;
+            }
+        }
+    }
+    for first in 0..N {
+        for second in first + 1..N {
+            let (a, b) = (position[first], position[second]);
+            // Coaxial rotors (an octocopter's pairs) sit a fraction of a
+            // metre apart in height: another plane, whatever their x-y.
+            if crate::math::fabs(a[2] - b[2]) >= 0.1 * d {
+                continue;
+            }
+            let (dx, dy) = (a[0] - b[0], a[1] - b[1]);
+            let distance = crate::math::sqrt(dx * dx + dy * dy);
+            if distance < d || distance.is_nan() {
+                return Err(ParamError::RotorDiscsOverlap {
+                    first: first + 1,
+                    second: second + 1,
+                    distance,
+                    d,
+                });
+            }
+        }
+    }
+    Ok(())
+}
+
 /// `J = [[Jx, 0, -Jxz], [0, Jy, 0], [-Jxz, 0, Jz]]` positive definite, given
 /// `Jx, Jy, Jz > 0` (checked on their own before).
 fn inertia_positive_definite(jx: f64, jz: f64, jxz: f64) -> Result<(), ParamError> {

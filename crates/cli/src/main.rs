@@ -124,6 +124,9 @@ enum Command {
         #[command(flatten)]
         params: ParamArgs,
     },
+    /// List the models, with the rotor table of each multirotor (number,
+    /// position, turning direction, PX4 motor number).
+    Models,
     /// Print the parameters (defaults, or as modified) as TOML for --params.
     Params {
         /// `quadrotor` (default), `quadrotor_quat` (the same airframe) or `rigid_body`.
@@ -237,6 +240,7 @@ fn run(cli: Cli, out: &mut dyn Write) -> Result<(), error::CliError> {
             &params,
             out,
         ),
+        Command::Models => commands::models::run(out),
         Command::Params { model, params } => {
             commands::params::run(model.as_deref().unwrap_or("quadrotor"), &params, out)
         }

@@ -739,3 +739,62 @@ fn overflowing_singular_inertia_is_rejected() {
         &["inertia is not positive definite"],
     );
 }
+
+/// `dronegen models` lists each multirotor's rotor table as the generated
+/// crate declares it: one row per rotor, its turning direction and PX4
+/// motor from the generated tables, its position the default parameters.
+#[test]
+fn models_lists_the_rotor_tables() {
+    use drone_dynamics::{HexXParams, OctaCoxParams, QuadXParams, hex_x, octa_cox, quad_x};
+    let text = ok(&["models"]);
+    let section = |model: &str| -> Vec<Vec<String>> {
+        let start = text
+            .find(&format!("\n{model}, {model}_quat:"))
+            .unwrap_or_else(|| panic!("no {model} in:\n{text}"));
+        text[start + 1..]
+            .lines()
+            .skip(2)
+            .take_while(|line| line.starts_with("  n"))
+            .map(|line| line.split_whitespace().map(str::to_owned).collect())
+            .collect()
+    };
+    fn check(rows: &[Vec<String>], turning: &[f64], motors: &[f64], get: impl Fn(&str) -> f64) {
+        assert_eq!(rows.len(), turning.len());
+        for (i, row) in rows.iter().enumerate() {
+            assert_eq!(row[0], format!("n{}", i + 1));
+            for (column, axis) in ["x", "y", "z"].iter().enumerate() {
+                let shown: f64 = row[1 + column].parse().unwrap();
+                let want = get(&format!("{axis}{}", i + 1));
+                assert!(
+                    (shown - want).abs() <= 1e-6,
+                    "rotor {}: {axis} {shown} vs {want}",
+                    i + 1
+                );
+            }
+            assert_eq!(row[4], if turning[i] > 0.0 { "ccw" } else { "cw" });
+            assert_eq!(row[5], format!("{}", motors[i]));
+        }
+    }
+    let q = QuadXParams::default();
+    check(
+        &section("quad_x"),
+        &quad_x::rotor::TURNING,
+        &quad_x::rotor::PX4_MOTOR,
+        |n| q.get(n).unwrap(),
+    );
+    let h = HexXParams::default();
+    check(
+        &section("hex_x"),
+        &hex_x::rotor::TURNING,
+        &hex_x::rotor::PX4_MOTOR,
+        |n| h.get(n).unwrap(),
+    );
+    let o = OctaCoxParams::default();
+    check(
+        &section("octa_cox"),
+        &octa_cox::rotor::TURNING,
+        &octa_cox::rotor::PX4_MOTOR,
+        |n| o.get(n).unwrap(),
+    );
+    assert_eq!(section("quadrotor").len(), 4);
+}

@@ -18,7 +18,9 @@
 //! - [`rotors`]: thrust and torque, rotor forces and moments, drag, angular momentum;
 //! - [`rigid_body`]: the equations of motion and the `rigid_body` model;
 //! - [`quadrotor`]: the `quadrotor` model;
-//! - [`quaternion`]: the quaternion attitude and the `quadrotor_quat` model.
+//! - [`quaternion`]: the quaternion attitude and the `quadrotor_quat` model;
+//! - [`multirotor`]: any multirotor of a rotor table (`codegen/airframes/`),
+//!   Euler or quaternion attitude.
 //! - [`discrete`]: one RK4 step of either model, whose Jacobians `F`, `G`
 //!   come from the same forward-mode AD.
 //!
@@ -27,6 +29,7 @@
 
 pub mod discrete;
 pub mod frames;
+pub mod multirotor;
 pub mod params;
 pub mod quadrotor;
 pub mod quaternion;

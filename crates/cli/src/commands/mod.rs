@@ -2,6 +2,7 @@
 
 pub mod eval;
 pub mod linearize;
+pub mod models;
 pub mod params;
 pub mod simulate;
 pub mod step;
