@@ -97,7 +97,8 @@ def model_text(name, *specs):
 
 
 def test_file_set_and_function_tables():
-    assert sorted(ir_files()) == ["blocks.json", "quadrotor.json", "quadrotor_quat.json", "rigid_body.json"]
+    # The seed's models and blocks, then every airframe's Euler and quaternion model.
+    assert sorted(ir_files()) == sorted(f"{name}.json" for name in ir_files_models())
     for model, table in EXPECTED.items():
         data = ir_files()[f"{model}.json"]
         assert list(data) == [
@@ -115,6 +116,9 @@ def test_file_set_and_function_tables():
 def test_vectors_are_params_py():
     """Every vector of every file is one of params.py's, with its labels, units, docs, defaults, constraints and samples."""
     known = [ir.vector_object(v) for v in PARAMS_VECTORS]
+    for name in export.AIRFRAMES:
+        af = export.airframe.load(name)
+        known += [ir.vector_object(v) for v in (export.rotor_speed_vector(af), export.parameter_vector(af))]
     for file_name, data in sorted(ir_files().items()):
         for vec in data["vectors"]:
             assert vec in known, f"{file_name}: vector {vec['name']} is not one of params.py's"
@@ -271,13 +275,20 @@ def run_exporter(*args, env=None):
     )
 
 
+def ir_files_models():
+    """The model names `export.py` writes: the seed's models and blocks, then every airframe's."""
+    return [make().name for make in export.MODELS] + [
+        spec.name for name in export.AIRFRAMES for spec in export.airframe_models(name)
+    ]
+
+
 def test_export_is_deterministic_across_processes(tmp_path):
     first, second = tmp_path / "a", tmp_path / "b"
     env = dict(os.environ)
     assert run_exporter("--out", str(first), env=dict(env, PYTHONHASHSEED="1")).returncode == 0
     assert run_exporter("--out", str(second), env=dict(env, PYTHONHASHSEED="2")).returncode == 0
     names = sorted(os.listdir(first))
-    assert names == sorted(os.listdir(second)) == ["blocks.json", "quadrotor.json", "quadrotor_quat.json", "rigid_body.json"]
+    assert names == sorted(os.listdir(second)) == sorted(f"{name}.json" for name in ir_files_models())
     for name in names:
         data = (first / name).read_bytes()
         assert data == (second / name).read_bytes(), name
