@@ -9,20 +9,27 @@ use crate::ir::{Function, Instruction, Op, VectorKind};
 use super::program::{Id, InputKind, Node, Program};
 
 /// Lowers `function`; an input is a parameter (fixed per model) when the
-/// IR declares its vector of kind [`VectorKind::Parameter`], per call
-/// otherwise.
+/// IR declares its vector of kind [`VectorKind::Parameter`] and some other
+/// input is per call, per call otherwise.
 ///
 /// The function is valid ([`crate::parse`] is the only way to get one:
 /// operands earlier, arities right, a `constpow`'s exponent a constant), so
 /// the result passes [`Program::check`].
 #[must_use]
 pub fn from_function(function: &Function) -> Program {
+    // A function of parameters alone (an airframe's allocation matrix) is
+    // computed whole, its inputs per call: hoisting would leave nothing per
+    // call but a copy of the prepared values.
+    let hoistable = function
+        .inputs
+        .iter()
+        .any(|input| input.vector.kind == VectorKind::PerCall);
     let inputs = function
         .inputs
         .iter()
         .map(|input| match input.vector.kind {
-            VectorKind::Parameter => InputKind::Parameter(input.len()),
-            VectorKind::PerCall => InputKind::PerCall(input.len()),
+            VectorKind::Parameter if hoistable => InputKind::Parameter(input.len()),
+            VectorKind::Parameter | VectorKind::PerCall => InputKind::PerCall(input.len()),
         })
         .collect();
     let mut lowering = Lowering {
