@@ -10,7 +10,7 @@
 
 use drone_dynamics::{
     HexX, HexXParams, HexXQuat, OctaCox, OctaCoxParams, OctaCoxQuat, ParameterSet, QuadX,
-    QuadXParams, QuadXQuat, hex_x, hex_x_quat, octa_cox, octa_cox_quat, quad_x, quad_x_quat,
+    QuadXParams, QuadXQuat, hex_x, hex_x_quat, octa_cox, octa_cox_quat, quad_x, quad_x_quat, state,
 };
 use dronegen_emit::ir::Output;
 use dronegen_tests::compare::{
@@ -76,18 +76,20 @@ fn parameters<P: ParameterSet>(rng: &mut SplitMix64, from_array: impl Fn(&[f64])
 }
 
 /// The checks of one airframe model: `$module` its generated module,
-/// `$model` its model type, `$params` the parameter struct, `$rotors` the
-/// rotor count, `$states` the state length, `$oracle` the oracle's dynamics
+/// `$model` its model type, `$params` the parameter struct (the rotor count
+/// and the state length are the module's), `$oracle` the oracle's dynamics
 /// (`dynamics_euler` or `dynamics_quaternion`), `$state` the state sampler.
 macro_rules! airframe_test {
     (
         $test:ident, $file:literal, $module:ident, $model:ident, $params:ident,
-        $rotors:literal, $states:literal, $oracle:ident, $state:expr, $seed:literal
+        $oracle:ident, $state:expr, $seed:literal
     ) => {
         #[test]
         fn $test() {
+            const ROTORS: usize = $module::rotor::LEN;
+            const STATES: usize = $module::state::LEN;
             let model_name = stringify!($module);
-            let table = RotorTable::<$rotors>::load($file);
+            let table = RotorTable::<ROTORS>::load($file);
             let f_function = ScaledFunction::load(model_name, "dynamics");
             let ab_function = ScaledFunction::load(model_name, "jacobians");
             let mut rng = SplitMix64::new($seed);
@@ -98,7 +100,7 @@ macro_rules! airframe_test {
                 });
                 let params = p.to_array();
                 let oracle = table.airframe(&p);
-                let state: fn(&mut SplitMix64) -> [f64; $states] = $state;
+                let state: fn(&mut SplitMix64) -> [f64; STATES] = $state;
                 let x = state(&mut rng);
                 let u = rotor_speeds(&mut rng, &oracle);
                 let point = || format!("sample {k}\n x = {x:?}\n u = {u:?}\n params = {p:?}");
@@ -117,7 +119,7 @@ macro_rules! airframe_test {
                 ));
 
                 let (a, b) = $module::jacobians(&x, &u, &params);
-                let (_, a_oracle, b_oracle) = linearize::<{ $states + $rotors }, $states, $rotors>(
+                let (_, a_oracle, b_oracle) = linearize::<{ STATES + ROTORS }, STATES, ROTORS>(
                     |x, u| oracle.$oracle(x, u),
                     &x,
                     &u,
@@ -159,8 +161,6 @@ airframe_test!(
     quad_x,
     QuadX,
     QuadXParams,
-    4,
-    12,
     dynamics_euler,
     sampling::state,
     0xa1_0001
@@ -171,8 +171,6 @@ airframe_test!(
     quad_x_quat,
     QuadXQuat,
     QuadXParams,
-    4,
-    13,
     dynamics_quaternion,
     sampling::quaternion_state,
     0xa1_0002
@@ -183,8 +181,6 @@ airframe_test!(
     hex_x,
     HexX,
     HexXParams,
-    6,
-    12,
     dynamics_euler,
     sampling::state,
     0xa1_0003
@@ -195,8 +191,6 @@ airframe_test!(
     hex_x_quat,
     HexXQuat,
     HexXParams,
-    6,
-    13,
     dynamics_quaternion,
     sampling::quaternion_state,
     0xa1_0004
@@ -207,8 +201,6 @@ airframe_test!(
     octa_cox,
     OctaCox,
     OctaCoxParams,
-    8,
-    12,
     dynamics_euler,
     sampling::state,
     0xa1_0005
@@ -219,8 +211,6 @@ airframe_test!(
     octa_cox_quat,
     OctaCoxQuat,
     OctaCoxParams,
-    8,
-    13,
     dynamics_quaternion,
     sampling::quaternion_state,
     0xa1_0006
@@ -260,24 +250,29 @@ fn allocation_matrices_are_the_effectiveness_matrices() {
 /// (right, clockwise), negative roll, no pitch and negative yaw.
 #[test]
 fn motor_one_signs() {
-    fn response<const N: usize>(b_col: &[f64]) -> [f64; 3] {
-        [b_col[9], b_col[10], b_col[11]]
+    // the body-rate rows of B's first column (motor 1)
+    fn response(b_col: &[f64]) -> [f64; 3] {
+        [b_col[state::P], b_col[state::Q], b_col[state::R]]
     }
-    let mut q = QuadXParams::default();
-    q.jxz = 0.0;
-    let n = [table_hover::<4>("quad_x", &q); 4];
-    let (_, b) = quad_x::jacobians(&[0.0; 12], &n, &q.to_array());
-    let [p, qd, r] = response::<4>(&b[0..12]);
+    let q = QuadXParams {
+        jxz: 0.0,
+        ..QuadXParams::default()
+    };
+    let n = [table_hover::<{ quad_x::rotor::LEN }>("quad_x", &q); quad_x::rotor::LEN];
+    let (_, b) = quad_x::jacobians(&[0.0; state::LEN], &n, &q.to_array());
+    let [p, qd, r] = response(&b[..state::LEN]);
     assert!(
         p < 0.0 && qd > 0.0 && r > 0.0,
         "quad_x motor 1: {p} {qd} {r}"
     );
 
-    let mut h = HexXParams::default();
-    h.jxz = 0.0;
-    let n = [table_hover::<6>("hex_x", &h); 6];
-    let (_, b) = hex_x::jacobians(&[0.0; 12], &n, &h.to_array());
-    let [p, qd, r] = response::<6>(&b[0..12]);
+    let h = HexXParams {
+        jxz: 0.0,
+        ..HexXParams::default()
+    };
+    let n = [table_hover::<{ hex_x::rotor::LEN }>("hex_x", &h); hex_x::rotor::LEN];
+    let (_, b) = hex_x::jacobians(&[0.0; state::LEN], &n, &h.to_array());
+    let [p, qd, r] = response(&b[..state::LEN]);
     assert!(p < 0.0 && r < 0.0, "hex_x motor 1: {p} {qd} {r}");
     assert!(qd.abs() <= 1e-12 * p.abs(), "hex_x motor 1 pitches: {qd}");
 }
@@ -294,19 +289,19 @@ fn table_hover<const N: usize>(file: &str, p: &impl ParameterSet) -> f64 {
 fn coaxial_heights_leave_the_moments_unchanged() {
     let p = OctaCoxParams::default();
     let mut flat = p;
-    for rotor in 1..=8 {
+    for rotor in 1..=octa_cox::rotor::LEN {
         flat.set(&format!("z{rotor}"), 0.0).expect("z parameters");
     }
     assert_ne!(p, flat, "the file's heights are not zero");
     let mut rng = SplitMix64::new(0xa1_0007);
     for _ in 0..100 {
         let x = sampling::state(&mut rng);
-        let u: [f64; 8] = core::array::from_fn(|_| rng.uniform(0.0, 150.0));
+        let u: [f64; octa_cox::rotor::LEN] = core::array::from_fn(|_| rng.uniform(0.0, 150.0));
         let (a, b) = (
             octa_cox::dynamics(&x, &u, &p.to_array()),
             octa_cox::dynamics(&x, &u, &flat.to_array()),
         );
-        for j in 0..12 {
+        for j in 0..state::LEN {
             assert!(
                 (a[j] - b[j]).abs() <= 1e-12 * (1.0 + b[j].abs()),
                 "xdot[{j}]: {} with the file's heights, {} flat",
