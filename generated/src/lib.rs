@@ -67,6 +67,7 @@ pub mod entries;
 pub mod error;
 pub mod math;
 pub mod model;
+pub mod multirotor;
 pub mod params;
 pub mod step;
 
@@ -83,6 +84,7 @@ pub use model::{HexX, HexXQuat};
 pub use model::{OctaCox, OctaCoxQuat};
 #[cfg(feature = "quad_x")]
 pub use model::{QuadX, QuadXQuat};
+pub use multirotor::Multirotor;
 pub use params::ParameterSet;
 pub use step::{DiscreteModel, check_step_length};
 

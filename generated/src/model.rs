@@ -402,17 +402,19 @@ airframe_models!(
     octa_cox_quat
 );
 
-/// A trimmed flight condition of the quadrotor: state and input with (up to
-/// `residual`) zero velocity and rate derivatives.
+/// A trimmed flight condition of a multirotor with `NU` rotors: the
+/// Euler-angle state and the input with (up to `residual`) zero velocity and
+/// rate derivatives.
 ///
-/// [`Quadrotor::hover_trim`] gives hover in closed form; `dronegen_control`'s
-/// Newton trims (steady climb, descent, level flight) return the same type.
+/// [`Quadrotor::hover_trim`] gives the quadrotor's hover in closed form;
+/// `dronegen_control`'s hover trim of any rotor table and its Newton trims
+/// (steady climb, descent, level flight) return the same type.
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Trim {
-    /// Trim state; the position is the origin.
+pub struct Trim<const NU: usize = { rotor::COUNT }> {
+    /// Trim state, Euler angles ([`crate::state`]); the position is the origin.
     pub x: [f64; state::LEN],
     /// Trim input: rotor speeds, rev/s.
-    pub u: [f64; rotor::COUNT],
+    pub u: [f64; NU],
     /// Newton iterations used (0 for the closed form).
     pub iterations: usize,
     /// Largest absolute velocity or rate derivative left at `(x, u)`

@@ -1,7 +1,7 @@
 //! The hover LQR controller: `u = u_trim - K (x - x_ref)`.
 //!
-//! `K` is the discrete LQR gain of the generated `A`, `B` at the closed-form
-//! hover trim (heading 0), discretized with a zero-order hold at the controller
+//! `K` is the discrete LQR gain of the generated `A`, `B` at the hover trim
+//! ([`crate::hover_trim`]: level, heading 0, the least-norm squared speeds), discretized with a zero-order hold at the controller
 //! rate. The reference is a hover point: a position and a heading. Position and
 //! heading enter as deviations: the heading error is wrapped to `[-pi, pi)`, and
 //! the position error is expressed in the reference heading's frame
@@ -17,25 +17,26 @@
 
 use crate::discretize::{DiscretizeError, discretize_zoh};
 use crate::riccati::{DareOptions, Lqr, RiccatiError, dlqr};
-use crate::trim::Trim;
+use crate::trim::{Trim, TrimError, hover_trim};
 use core::f64::consts::PI;
-use drone_dynamics::{InputError, Num, Quadrotor, blocks, rotor, state};
+use drone_dynamics::{InputError, Multirotor, Num, blocks, state};
 use nalgebra::{SMatrix, SVector};
 
-/// Diagonal LQR weights: `Q = diag(state)`, `R = diag(input)`.
+/// Diagonal LQR weights of a vehicle with `NU` rotors: `Q = diag(state)`,
+/// `R = diag(input)`.
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct LqrWeights {
+pub struct LqrWeights<const NU: usize = 4> {
     /// State weights, in the order of [`drone_dynamics::state`], SI units^-2.
-    pub state: [f64; 12],
+    pub state: [f64; state::LEN],
     /// Rotor speed weights, (rev/s)^-2.
-    pub input: [f64; 4],
+    pub input: [f64; NU],
 }
 
-impl LqrWeights {
+impl<const NU: usize> LqrWeights<NU> {
     /// Bryson's rule: each weight is one over the square of the largest
     /// acceptable deviation.
     #[must_use]
-    pub fn bryson(max_state: [f64; 12], max_input: [f64; 4]) -> Self {
+    pub fn bryson(max_state: [f64; state::LEN], max_input: [f64; NU]) -> Self {
         Self {
             state: max_state.map(|d| 1.0 / (d * d)),
             input: max_input.map(|d| 1.0 / (d * d)),
@@ -43,10 +44,10 @@ impl LqrWeights {
     }
 }
 
-impl Default for LqrWeights {
+impl<const NU: usize> Default for LqrWeights<NU> {
     /// Bryson's rule with: horizontal position 1 m, height 0.5 m, roll and
     /// pitch 0.35 rad (20 deg), heading 0.5 rad, velocity 1 m/s, body rates
-    /// 3 rad/s, rotor speeds 10 rev/s.
+    /// 3 rad/s, every rotor speed 10 rev/s.
     ///
     /// Taking the 1 m step of the `step` scenario as the acceptable position
     /// deviation keeps that step gentle (default airframe: peak rotor speed
@@ -56,7 +57,7 @@ impl Default for LqrWeights {
     fn default() -> Self {
         Self::bryson(
             [1.0, 1.0, 0.5, 0.35, 0.35, 0.5, 1.0, 1.0, 1.0, 3.0, 3.0, 3.0],
-            [10.0; 4],
+            [10.0; NU],
         )
     }
 }
@@ -95,6 +96,9 @@ pub enum ControllerError {
     /// The model rejected the trim point.
     #[error("hover controller: linearization at the trim failed: {0}")]
     Linearization(#[from] InputError),
+    /// The airframe has no level hover with its rotors alike.
+    #[error("hover controller: {0}")]
+    Hover(#[from] TrimError),
     /// The ZOH discretization failed.
     #[error("hover controller: {0}")]
     Discretize(#[from] DiscretizeError),
@@ -103,14 +107,15 @@ pub enum ControllerError {
     Riccati(#[from] RiccatiError),
 }
 
-/// Discrete LQR hover controller, see the module documentation.
+/// Discrete LQR hover controller of a vehicle with `NU` rotors, see the
+/// module documentation.
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct HoverLqr {
-    trim: Trim,
+pub struct HoverLqr<const NU: usize = 4> {
+    trim: Trim<NU>,
     rate: f64,
     a: SMatrix<f64, 12, 12>,
-    b: SMatrix<f64, 12, 4>,
-    lqr: Lqr<12, 4>,
+    b: SMatrix<f64, 12, NU>,
+    lqr: Lqr<12, NU>,
 }
 
 /// Wraps an angle to `[-pi, pi)`.
@@ -119,9 +124,14 @@ pub fn wrap_angle(angle: f64) -> f64 {
     (angle + PI).rem_euclid(2.0 * PI) - PI
 }
 
-impl HoverLqr {
-    /// Designs the controller for `quad` at `rate` Hz with the given weights.
-    pub fn new(quad: &Quadrotor, weights: &LqrWeights, rate: f64) -> Result<Self, ControllerError> {
+impl<const NU: usize> HoverLqr<NU> {
+    /// Designs the controller for the Euler-angle model `model` at `rate` Hz
+    /// with the given weights, at its hover trim ([`hover_trim`]).
+    pub fn new<M: Multirotor<{ state::LEN }, NU>>(
+        model: &M,
+        weights: &LqrWeights<NU>,
+        rate: f64,
+    ) -> Result<Self, ControllerError> {
         if !(rate.is_finite() && rate > 0.0) {
             return Err(ControllerError::InvalidRate { rate });
         }
@@ -134,7 +144,7 @@ impl HoverLqr {
                 });
             }
         }
-        for (label, value) in rotor::LABELS.iter().zip(weights.input) {
+        for (label, value) in M::ROTOR_LABELS.iter().zip(weights.input) {
             if !(value.is_finite() && value > 0.0) {
                 return Err(ControllerError::InvalidWeight {
                     label,
@@ -143,13 +153,12 @@ impl HoverLqr {
                 });
             }
         }
-        let trim = quad.hover_trim();
-        let (a, b) = quad.checked_jacobians(&trim.x, &trim.u)?;
-        let a = SMatrix::<f64, 12, 12>::from_column_slice(&a);
-        let b = SMatrix::<f64, 12, 4>::from_column_slice(&b);
+        let trim = hover_trim(model)?;
+        M::check(&trim.x, &trim.u)?;
+        let (_, a, b) = model.linearize(&trim.x, &trim.u);
         let (ad, bd) = discretize_zoh(&a, &b, 1.0 / rate)?;
         let q = SMatrix::<f64, 12, 12>::from_diagonal(&SVector::from(weights.state));
-        let r = SMatrix::<f64, 4, 4>::from_diagonal(&SVector::from(weights.input));
+        let r = SMatrix::<f64, NU, NU>::from_diagonal(&SVector::from(weights.input));
         let lqr = dlqr(&ad, &bd, &q, &r, &DareOptions::default())?;
         Ok(Self {
             trim,
@@ -162,7 +171,7 @@ impl HoverLqr {
 
     /// The hover trim the controller regulates about (heading 0, origin).
     #[must_use]
-    pub fn trim(&self) -> &Trim {
+    pub fn trim(&self) -> &Trim<NU> {
         &self.trim
     }
 
@@ -180,19 +189,19 @@ impl HoverLqr {
 
     /// The continuous linearization `(A, B)` at the trim.
     #[must_use]
-    pub fn linearization(&self) -> (&SMatrix<f64, 12, 12>, &SMatrix<f64, 12, 4>) {
+    pub fn linearization(&self) -> (&SMatrix<f64, 12, 12>, &SMatrix<f64, 12, NU>) {
         (&self.a, &self.b)
     }
 
     /// The LQR design: gain `K`, Riccati solution and its checks.
     #[must_use]
-    pub fn lqr(&self) -> &Lqr<12, 4> {
+    pub fn lqr(&self) -> &Lqr<12, NU> {
         &self.lqr
     }
 
-    /// The gain `K` (4x12) of `u = u_trim - K dx`.
+    /// The gain `K` (`NU` x 12) of `u = u_trim - K dx`.
     #[must_use]
-    pub fn gain(&self) -> &SMatrix<f64, 4, 12> {
+    pub fn gain(&self) -> &SMatrix<f64, NU, 12> {
         &self.lqr.gain
     }
 
@@ -216,7 +225,7 @@ impl HoverLqr {
 
     /// The unclamped control law `u_trim - K dx`, rev/s (may be negative).
     #[must_use]
-    pub fn command(&self, x: &[f64; 12], reference: &HoverReference) -> [f64; 4] {
+    pub fn command(&self, x: &[f64; 12], reference: &HoverReference) -> [f64; NU] {
         let dx = SVector::<f64, 12>::from(self.deviation(x, reference));
         let du = self.lqr.gain * dx;
         core::array::from_fn(|i| self.trim.u[i] - du[i])
@@ -226,7 +235,7 @@ impl HoverLqr {
     /// command (NaN or overflowing state) stays NaN, for the model's checks to
     /// reject, rather than becoming a stopped rotor (`NaN.max(0.0)` is `0`).
     #[must_use]
-    pub fn control(&self, x: &[f64; 12], reference: &HoverReference) -> [f64; 4] {
+    pub fn control(&self, x: &[f64; 12], reference: &HoverReference) -> [f64; NU] {
         self.command(x, reference)
             .map(|n| if n.is_nan() { n } else { n.max(0.0) })
     }

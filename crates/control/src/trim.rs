@@ -1,28 +1,34 @@
 //! Trim: inputs and states of steady flight.
 //!
-//! Hover has a closed form (docs/model.md: `n_h = sqrt(m g / (4 rho D^4 CT0))`,
-//! [`Quadrotor::hover_trim`]). Steady rectilinear flight at another velocity
-//! does not once the rotor coefficients depend on the inflow (`CT1 != 0`) or
-//! the drag acts, so [`steady_trim`] solves it with Newton's method on the
-//! generated dynamics and Jacobians:
+//! Hover is linear in the squared rotor speeds: at rest the inflow is zero,
+//! so `[m g, 0, 0, 0] = G [n_1^2, ..., n_N^2]` with the generated allocation
+//! matrix `G`, and [`hover_trim`] takes its least-norm solution (for the
+//! quadrotor the closed form of docs/model.md, `n_h = sqrt(m g / (4 rho D^4
+//! CT0))`, [`drone_dynamics::Quadrotor::hover_trim`]). Steady rectilinear
+//! flight at another velocity is not linear once the rotor coefficients
+//! depend on the inflow (`CT1 != 0`) or the drag acts, so [`steady_trim`]
+//! solves it with Newton's method on the generated dynamics and Jacobians:
 //!
 //! - given: the earth-frame (NED) velocity `V^E` and the yaw `psi`; rates are
 //!   zero and the body velocity is `V^b = R_E^b(phi, theta, psi) V^E`, with its
 //!   derivatives by roll and pitch from the generated
 //!   [`drone_dynamics::blocks::velocity_body()`];
-//! - unknowns: roll `phi`, pitch `theta` and the four rotor speeds;
+//! - unknowns: roll `phi`, pitch `theta` and the `N` rotor speeds;
 //! - equations: `u_dot = v_dot = w_dot = p_dot = q_dot = r_dot = 0`
 //!   (the position moves at `V^E`, the angles stay since the rates are zero).
 //!
-//! The Newton matrix is `[A[6..12, {phi, theta}] + A[6..12, 6..9] dV^b/d(phi, theta),
-//! B[6..12, :]]`, from the generated `A` and `B`. A vertical climb or descent
-//! ([`climb_trim`]) is the case `V^E = [0, 0, w]`: level attitude, four equal
-//! rotor speeds.
+//! The Newton matrix is `J = [A[6..12, {phi, theta}] + A[6..12, 6..9]
+//! dV^b/d(phi, theta), B[6..12, :]]` (6 x `2 + N`), from the generated `A`
+//! and `B`. With four rotors it is square and the step solves it; with more
+//! the step is the least-norm one, `J^T (J J^T)^-1 r`, so that from the
+//! hover trim the iteration stays near the least-norm speeds. A vertical
+//! climb or descent ([`climb_trim`]) is the case `V^E = [0, 0, w]`.
 //!
 //! [`Trim`] is [`drone_dynamics::Trim`], the one result type of every trim.
 
-use drone_dynamics::{InputError, Num, NumList, Quadrotor, blocks, rotor, state};
-use nalgebra::{SMatrix, SVector, Vector3};
+use crate::mixer::{Mixer, MixerError};
+use drone_dynamics::{InputError, Multirotor, Num, NumList, blocks, state};
+use nalgebra::{DMatrix, DVector, SVector, Vector3};
 
 pub use drone_dynamics::Trim;
 
@@ -106,6 +112,11 @@ pub enum TrimError {
         /// The speed found, rev/s.
         value: f64,
     },
+    /// The airframe cannot hover level with every rotor turning: its
+    /// allocation matrix does not span `[T, L, M, N]`, or the least-norm
+    /// squared speeds of `[m g, 0, 0, 0]` have a negative entry.
+    #[error("trim: no level hover: {0}")]
+    Hover(#[from] MixerError),
     /// An iterate left the domain of the model (gimbal lock, non-finite values).
     #[error("trim: iteration {iteration} left the model's domain: {source}")]
     Domain {
@@ -130,9 +141,13 @@ pub enum TrimError {
 
 /// Steady vertical flight at body (= earth, since level) down velocity `w`,
 /// m/s: `w < 0` climbs, `w > 0` descends. See [`steady_trim`].
-pub fn climb_trim(quad: &Quadrotor, w: f64, options: &TrimOptions) -> Result<Trim, TrimError> {
+pub fn climb_trim<M: Multirotor<{ state::LEN }, NU>, const NU: usize>(
+    model: &M,
+    w: f64,
+    options: &TrimOptions,
+) -> Result<Trim<NU>, TrimError> {
     steady_trim(
-        quad,
+        model,
         &SteadyFlight {
             velocity_ned: [0.0, 0.0, w],
             yaw: 0.0,
@@ -141,16 +156,39 @@ pub fn climb_trim(quad: &Quadrotor, w: f64, options: &TrimOptions) -> Result<Tri
     )
 }
 
+/// Level hover at rest at the origin, heading 0, of the Euler-angle model
+/// `model`: the least-norm squared speeds `G+ [m g, 0, 0, 0]` of its
+/// generated allocation matrix ([`Mixer::rotor_speeds`]). `residual` is
+/// measured on the generated dynamics at that point. An airframe that cannot
+/// hover with every rotor turning is [`TrimError::Hover`], naming the rotor.
+pub fn hover_trim<M: Multirotor<{ state::LEN }, NU>, const NU: usize>(
+    model: &M,
+) -> Result<Trim<NU>, TrimError> {
+    let mixer = Mixer::from_allocation(model.allocation(), M::ROTOR_LABELS)?;
+    let u = mixer.rotor_speeds(model.weight(), [0.0; 3])?;
+    let x = M::REST;
+    let xdot = model.dynamics(&x, &u);
+    let residual = xdot[state::U..]
+        .iter()
+        .fold(0.0, |worst: f64, v| worst.max(v.abs()));
+    Ok(Trim {
+        x,
+        u,
+        iterations: 0,
+        residual,
+    })
+}
+
 /// Trim for steady rectilinear flight by Newton's method on the generated
-/// dynamics and Jacobians, started from the closed-form hover trim. Errors
-/// report non-convergence (with the residual), a singular Newton matrix,
-/// iterates outside the model's domain and solutions with a negative rotor
-/// speed.
-pub fn steady_trim(
-    quad: &Quadrotor,
+/// dynamics and Jacobians, started from the hover trim ([`hover_trim`]).
+/// Errors report non-convergence (with the residual), a singular Newton
+/// matrix, iterates outside the model's domain and solutions with a
+/// negative rotor speed.
+pub fn steady_trim<M: Multirotor<{ state::LEN }, NU>, const NU: usize>(
+    model: &M,
     condition: &SteadyFlight,
     options: &TrimOptions,
-) -> Result<Trim, TrimError> {
+) -> Result<Trim<NU>, TrimError> {
     let names = ["v_n", "v_e", "v_d"];
     for (name, value) in names.iter().zip(condition.velocity_ned) {
         if !value.is_finite() {
@@ -170,11 +208,12 @@ pub fn steady_trim(
     }
     let v_ned = condition.velocity_ned;
     let psi = condition.yaw;
-    let hover = quad.hover_trim();
+    let hover = hover_trim(model)?;
 
-    // unknowns z = [phi, theta, n1, n2, n3, n4]
-    let mut z = SVector::<f64, 6>::new(0.0, 0.0, hover.u[0], hover.u[1], hover.u[2], hover.u[3]);
-    let point = |z: &SVector<f64, 6>| {
+    // unknowns z = [phi, theta, n1, ..., nN]
+    let mut z = DVector::<f64>::zeros(2 + NU);
+    z.rows_mut(2, NU).copy_from_slice(&hover.u);
+    let point = |z: &DVector<f64>| {
         // V^b = R_E^b V^E and [dV^b/dphi, dV^b/dtheta] (3x2, column-major)
         let (vb, dvb) = blocks::velocity_body(&[z[0], z[1], psi], &v_ned);
         let mut x = [0.0; 12];
@@ -182,17 +221,16 @@ pub fn steady_trim(
         x[state::THETA] = z[1];
         x[state::PSI] = psi;
         x[state::U..=state::W].copy_from_slice(&vb);
-        let u = [z[2], z[3], z[4], z[5]];
+        let u: [f64; NU] = core::array::from_fn(|i| z[2 + i]);
         let dvb_phi = Vector3::from_column_slice(&dvb[0..3]);
         let dvb_theta = Vector3::from_column_slice(&dvb[3..6]);
         (x, u, dvb_phi, dvb_theta)
     };
-    let residual_at = |z: &SVector<f64, 6>, iteration: usize| {
+    let residual_at = |z: &DVector<f64>, iteration: usize| {
         let (x, u, dphi, dtheta) = point(z);
         // the speeds' sign is checked at the end: an iterate may cross zero
-        Quadrotor::check(&x, &u.map(f64::abs))
-            .map_err(|source| TrimError::Domain { iteration, source })?;
-        let (f, a, b) = quad.dynamics_and_jacobians(&x, &u);
+        M::check(&x, &u.map(f64::abs)).map_err(|source| TrimError::Domain { iteration, source })?;
+        let (f, a, b) = model.linearize(&x, &u);
         // NaN compares false with any tolerance: never let one pass as converged
         if !f.iter().chain(&a).chain(&b).all(|v| v.is_finite()) {
             return Err(TrimError::NotFinite {
@@ -216,29 +254,31 @@ pub fn steady_trim(
             });
         }
         iterations += 1;
-        let a_mat = SMatrix::<f64, 12, 12>::from_column_slice(&a);
-        let b_mat = SMatrix::<f64, 12, 4>::from_column_slice(&b);
-        let a_vel = a_mat.fixed_view::<6, 3>(6, 6);
-        let mut jac = SMatrix::<f64, 6, 6>::zeros();
-        jac.set_column(0, &(a_mat.fixed_view::<6, 1>(6, state::PHI) + a_vel * dphi));
-        jac.set_column(
-            1,
-            &(a_mat.fixed_view::<6, 1>(6, state::THETA) + a_vel * dtheta),
-        );
-        jac.fixed_view_mut::<6, 4>(0, 2)
-            .copy_from(&b_mat.fixed_view::<6, 4>(6, 0));
-        let step = jac
-            .lu()
-            .solve(&r)
-            .filter(|s| s.iter().all(|v| v.is_finite()))
-            .ok_or(TrimError::Singular {
-                iteration: iterations,
-            })?;
+        let a_vel = a.fixed_view::<6, 3>(6, 6);
+        let mut jac = DMatrix::<f64>::zeros(6, 2 + NU);
+        jac.set_column(0, &(a.fixed_view::<6, 1>(6, state::PHI) + a_vel * dphi));
+        jac.set_column(1, &(a.fixed_view::<6, 1>(6, state::THETA) + a_vel * dtheta));
+        jac.view_mut((0, 2), (6, NU))
+            .copy_from(&b.fixed_view::<6, NU>(6, 0));
+        let residual = DVector::from_column_slice(r.as_slice());
+        let step = if NU == 4 {
+            jac.lu().solve(&residual)
+        } else {
+            // least norm: J^T (J J^T)^-1 r
+            (&jac * jac.transpose())
+                .lu()
+                .solve(&residual)
+                .map(|y| jac.transpose() * y)
+        }
+        .filter(|s| s.iter().all(|v| v.is_finite()))
+        .ok_or(TrimError::Singular {
+            iteration: iterations,
+        })?;
         // damped Newton: halve the step until the residual drops
         let mut scale = 1.0;
         let mut accepted = false;
         for _ in 0..40 {
-            let candidate = z - step * scale;
+            let candidate = &z - &step * scale;
             if let Ok(next) = residual_at(&candidate, iterations) {
                 let next_norm = next.0.amax();
                 if next_norm < norm {
@@ -259,11 +299,11 @@ pub fn steady_trim(
             });
         }
     }
-    if let Some(index) = (0..rotor::COUNT).find(|&i| u[i] < 0.0) {
+    if let Some(index) = (0..NU).find(|&i| u[i] < 0.0) {
         return Err(TrimError::NegativeRotorSpeed {
             velocity_ned: condition.velocity_ned,
             index,
-            label: rotor::LABELS[index],
+            label: M::ROTOR_LABELS[index],
             value: u[index],
         });
     }

@@ -42,17 +42,16 @@
 //! ```
 
 use crate::state::FlightState;
-use drone_dynamics::rotor;
 use dronegen_control::{HoverLqr, HoverReference};
 
 /// A feedback law for a model with `N` states (12: [`drone_dynamics::state`],
-/// 13: [`drone_dynamics::quadrotor_quat::state`]).
-pub trait Controller<const N: usize> {
-    /// The rotor speeds `[n1, n2, n3, n4]` (rev/s) to hold from time `t` (s)
+/// 13: [`drone_dynamics::quadrotor_quat::state`]) and `NU` rotors.
+pub trait Controller<const N: usize, const NU: usize = 4> {
+    /// The rotor speeds `[n1, ..., nN]` (rev/s) to hold from time `t` (s)
     /// until the next call, given the state `x` and the hover point the
     /// scenario asks for. The model refuses a negative or non-finite speed
     /// (the run stops with [`SimError::Command`](crate::SimError::Command)).
-    fn command(&mut self, t: f64, x: &[f64; N], reference: &HoverReference) -> [f64; rotor::COUNT];
+    fn command(&mut self, t: f64, x: &[f64; N], reference: &HoverReference) -> [f64; NU];
 
     /// The rate the controller was designed for, Hz: the run calls it at
     /// that rate. `None` (the default): at
@@ -68,16 +67,11 @@ pub trait Controller<const N: usize> {
 /// [`HoverLqr::control`] (clamped at zero). Call it as
 /// `Controller::command(&mut lqr, ...)`: `lqr.command(x, reference)` is the
 /// inherent, unclamped [`HoverLqr::command`].
-impl<const N: usize> Controller<N> for HoverLqr
+impl<const N: usize, const NU: usize> Controller<N, NU> for HoverLqr<NU>
 where
     [f64; N]: FlightState,
 {
-    fn command(
-        &mut self,
-        _t: f64,
-        x: &[f64; N],
-        reference: &HoverReference,
-    ) -> [f64; rotor::COUNT] {
+    fn command(&mut self, _t: f64, x: &[f64; N], reference: &HoverReference) -> [f64; NU] {
         self.control(&x.to_euler_state(), reference)
     }
 

@@ -12,21 +12,26 @@
 //!    rotation after `alpha T^2 = 2 pi`, one full turn;
 //! 5. recovery: the hover LQR brings the vehicle back to the reference.
 //!
+//! The front and rear rotors are those whose speed pitches the vehicle at
+//! hover: the sign of their column of the generated `B` in the `q` row (the
+//! sign of `x_i`; a rotor on the pitch axis, as hexa-X's motors 1 and 2, is
+//! neither and keeps the mean speed). For the symmetric layouts shipped,
 //! `+-dn` about a common speed gives a pitch moment exactly linear in `dn`
-//! (the `n^2` terms cancel) and no roll or yaw moment (the yaw torques and the
-//! rotor momenta cancel in pairs), so `alpha = dn * b` with
-//! `b = sum_i sign(x_i) B[q, i]`, from the generated `B` at hover that the LQR
-//! was designed with. The phase lengths are whole controller periods, so the
+//! (the `n^2` terms cancel) and no roll or yaw moment (the yaw torques and
+//! the rotor momenta cancel in pairs), so `alpha = dn * b` with
+//! `b = sum_i side_i B[q, i]`, from the `B` at hover that the LQR was
+//! designed with. The phase lengths are whole controller periods, so the
 //! turn is `2 pi` up to the inflow dependence of the thrust (`CT1`, `CQ1`,
 //! zero by default) at any controller rate. A rotor speed the script would
 //! take below zero (an airframe too heavy to turn in `T`) is clamped to zero.
 //!
 //! The vehicle passes `theta = 90 deg` on the way up and is upside down half
-//! way: only the quaternion model (`quadrotor_quat`) can fly this.
+//! way: only a quaternion model (`quadrotor_quat`, `quad_x_quat`, ...) can fly
+//! this.
 
 use crate::controller::Controller;
 use core::f64::consts::PI;
-use drone_dynamics::{quadrotor_quat, rotor, state};
+use drone_dynamics::{quadrotor_quat, state};
 use dronegen_control::{HoverLqr, HoverReference};
 
 /// Hover time before the flip, s.
@@ -51,9 +56,11 @@ pub struct FlipSchedule {
     pub pitch_down: f64,
     /// The rotation is over and the LQR takes back over, s.
     pub end: f64,
-    /// Rotor speed of the boost, rev/s.
+    /// Rotor speed of the boost (of rotor 1; each rotor at `sqrt(2)` times
+    /// its hover speed), rev/s.
     pub boost_speed: f64,
-    /// Mean rotor speed while turning (the hover speed), rev/s.
+    /// Mean rotor speed while turning (the hover speed of rotor 1; each
+    /// rotor turns about its own), rev/s.
     pub mean_speed: f64,
     /// Differential `dn` added at the front rotors and taken at the rear
     /// ones while pitching up (the reverse while stopping), rev/s.
@@ -62,15 +69,26 @@ pub struct FlipSchedule {
     pub pitch_acceleration: f64,
 }
 
-/// `sign(x_i)` of each rotor, from the generated rotor table: `+1` front, `-1` rear.
-fn front_minus_rear() -> [f64; rotor::COUNT] {
-    rotor::POSITION.map(|p| p[0].signum())
+/// Each rotor's side: `+1` front, `-1` rear, `0` on the pitch axis, the sign
+/// of its pitch acceleration at hover (`B[q, i]`), zero below `1e-9` of the
+/// largest.
+fn front_minus_rear<const NU: usize>(lqr: &HoverLqr<NU>) -> [f64; NU] {
+    let (_, b) = lqr.linearization();
+    let largest = (0..NU).fold(0.0_f64, |m, i| m.max(b[(state::Q, i)].abs()));
+    core::array::from_fn(|i| {
+        let pitch = b[(state::Q, i)];
+        if pitch.abs() <= 1e-9 * largest {
+            0.0
+        } else {
+            pitch.signum()
+        }
+    })
 }
 
 impl FlipSchedule {
     /// The schedule for the airframe and rate of `lqr` (see the module docs).
     #[must_use]
-    pub fn new(lqr: &HoverLqr) -> Self {
+    pub fn new<const NU: usize>(lqr: &HoverLqr<NU>) -> Self {
         let rate = lqr.rate();
         // whole controller periods, at least one
         let periods = |s: f64| (s * rate).round().max(1.0);
@@ -80,7 +98,7 @@ impl FlipSchedule {
         let (pitch_down, end) = (pitch_up + half, pitch_up + 2.0 * half);
         let n_h = lqr.trim().u[0];
         let (_, b) = lqr.linearization();
-        let b_pitch: f64 = front_minus_rear()
+        let b_pitch: f64 = front_minus_rear(lqr)
             .iter()
             .enumerate()
             .map(|(i, s)| s * b[(state::Q, i)])
@@ -101,11 +119,13 @@ impl FlipSchedule {
     }
 }
 
-/// The flip controller of the `flip` scenario, on the quaternion state.
+/// The flip controller of the `flip` scenario, on the quaternion state of a
+/// vehicle with `NU` rotors.
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct FlipManeuver {
-    lqr: HoverLqr,
+pub struct FlipManeuver<const NU: usize = 4> {
+    lqr: HoverLqr<NU>,
     schedule: FlipSchedule,
+    side: [f64; NU],
 }
 
 /// Where in the flip a time falls.
@@ -117,12 +137,17 @@ enum Phase {
     PitchDown,
 }
 
-impl FlipManeuver {
+impl<const NU: usize> FlipManeuver<NU> {
     /// The flip flown around `lqr` (hover before, recovery after), at its rate.
     #[must_use]
-    pub fn new(lqr: HoverLqr) -> Self {
+    pub fn new(lqr: HoverLqr<NU>) -> Self {
         let schedule = FlipSchedule::new(&lqr);
-        Self { lqr, schedule }
+        let side = front_minus_rear(&lqr);
+        Self {
+            lqr,
+            schedule,
+            side,
+        }
     }
 
     /// The timing and rotor speeds.
@@ -149,20 +174,22 @@ impl FlipManeuver {
     }
 }
 
-impl Controller<{ quadrotor_quat::state::LEN }> for FlipManeuver {
+impl<const NU: usize> Controller<{ quadrotor_quat::state::LEN }, NU> for FlipManeuver<NU> {
     fn command(
         &mut self,
         t: f64,
         x: &[f64; quadrotor_quat::state::LEN],
         reference: &HoverReference,
-    ) -> [f64; rotor::COUNT] {
+    ) -> [f64; NU] {
         let s = &self.schedule;
-        let differential = |sign: f64| {
-            front_minus_rear().map(|side| (s.mean_speed + sign * side * s.differential).max(0.0))
+        // about each rotor's hover speed (all alike on the layouts shipped)
+        let hover = self.lqr.trim().u;
+        let differential = |sign: f64| -> [f64; NU] {
+            core::array::from_fn(|i| (hover[i] + sign * self.side[i] * s.differential).max(0.0))
         };
         match self.phase(t) {
             Phase::Hover => Controller::command(&mut self.lqr, t, x, reference),
-            Phase::Boost => [s.boost_speed; rotor::COUNT],
+            Phase::Boost => hover.map(|n| n * FLIP_BOOST_THRUST.sqrt()),
             Phase::PitchUp => differential(1.0),
             Phase::PitchDown => differential(-1.0),
         }

@@ -1,6 +1,6 @@
 //! The fixed-step integrator: classical RK4 with the input held over the step.
 
-use drone_dynamics::{InputError, Quadrotor, QuadrotorQuat, quadrotor_quat, rotor, state};
+use drone_dynamics::{InputError, Multirotor, quadrotor_quat, state};
 
 /// Largest `| |q| - 1 |` of the attitude quaternion after a step of
 /// [`rk4_step_quaternion`], as measured with an `f64` norm: the rounding of
@@ -24,23 +24,32 @@ fn rk4<const N: usize, E>(
 }
 
 /// One classical Runge-Kutta (RK4) step of `dx/dt = f(x, u)` over `dt` with the
-/// input `u` held constant (zero-order hold), on the generated quadrotor `f`.
+/// input `u` held constant (zero-order hold), on the generated `f` of an
+/// Euler-angle model (`quadrotor`, `quad_x`, `hex_x`, ...).
 ///
-/// Every stage goes through [`Quadrotor::checked_dynamics`], so a state that
-/// has become non-finite, reached gimbal lock (`cos(theta) = 0`) or an input
-/// with a negative rotor speed is an error, not a NaN that spreads.
-pub fn rk4_step(
-    quad: &Quadrotor,
+/// Every stage goes through the model's check ([`Multirotor::check`]), so a
+/// state that has become non-finite, reached gimbal lock (`cos(theta) = 0`)
+/// or an input with a negative rotor speed is an error, not a NaN that
+/// spreads.
+pub fn rk4_step<M: Multirotor<{ state::LEN }, NU>, const NU: usize>(
+    model: &M,
     x: &[f64; state::LEN],
-    u: &[f64; rotor::COUNT],
+    u: &[f64; NU],
     dt: f64,
 ) -> Result<[f64; state::LEN], InputError> {
-    let next = rk4(|z| quad.checked_dynamics(z, u), x, dt)?;
-    Quadrotor::check(&next, u)?;
+    let next = rk4(
+        |z| {
+            M::check(z, u)?;
+            Ok(model.dynamics(z, u))
+        },
+        x,
+        dt,
+    )?;
+    M::check(&next, u)?;
     Ok(next)
 }
 
-/// One RK4 step of the quaternion model `quadrotor_quat`, then the
+/// One RK4 step of a quaternion model (`quadrotor_quat`, `quad_x_quat`, ...), then the
 /// quaternion divided by its norm (renormalised), so that
 /// `| |q| - 1 | <= QUATERNION_NORM_BOUND` after every step.
 ///
@@ -49,22 +58,22 @@ pub fn rk4_step(
 /// rounding of every step), unbounded over a long run, until the checked API
 /// ([`drone_dynamics::QUATERNION_NORM_TOLERANCE`], `1e-6`) refuses the state;
 /// with it, the norm stays at rounding level. `x` and the result go through
-/// [`QuadrotorQuat::check`]; the four stages are evaluated unchecked, because
+/// the model's check; the four stages are evaluated unchecked, because
 /// inside a step the quaternion leaves the unit sphere by about
 /// `(dt |omega|)^2 / 8`, more than that tolerance at flip rates.
-pub fn rk4_step_quaternion(
-    quat: &QuadrotorQuat,
+pub fn rk4_step_quaternion<M: Multirotor<{ quadrotor_quat::state::LEN }, NU>, const NU: usize>(
+    model: &M,
     x: &[f64; quadrotor_quat::state::LEN],
-    u: &[f64; rotor::COUNT],
+    u: &[f64; NU],
     dt: f64,
 ) -> Result<[f64; quadrotor_quat::state::LEN], InputError> {
     use quadrotor_quat::state::{Q_W, Q_Z};
-    QuadrotorQuat::check(x, u)?;
-    let mut next = rk4(|z| Ok::<_, InputError>(quat.dynamics(z, u)), x, dt)?;
+    M::check(x, u)?;
+    let mut next = rk4(|z| Ok::<_, InputError>(model.dynamics(z, u)), x, dt)?;
     let q = &mut next[Q_W..=Q_Z];
     // a non-finite or zero norm leaves a non-finite state for the check below
     let norm = q.iter().map(|v| v * v).sum::<f64>().sqrt();
     q.iter_mut().for_each(|v| *v /= norm);
-    QuadrotorQuat::check(&next, u)?;
+    M::check(&next, u)?;
     Ok(next)
 }

@@ -8,7 +8,7 @@
 use crate::run::{SimError, Trajectory};
 use crate::state::FlightState;
 use core::f64::consts::PI;
-use drone_dynamics::{rotor, state};
+use drone_dynamics::state;
 use plotters::prelude::*;
 
 const COLORS: [RGBColor; 4] = [
@@ -44,11 +44,11 @@ fn range(panel: &Panel) -> (f64, f64) {
     ((lo - pad).max(-limit), (hi + pad).min(limit))
 }
 
-fn panels<const N: usize>(trajectory: &Trajectory<N>) -> [Panel; 3]
+fn panels<const N: usize, const NU: usize>(trajectory: &Trajectory<N, NU>) -> [Panel; 3]
 where
     [f64; N]: FlightState,
 {
-    let column = |f: &dyn Fn(&crate::run::Sample<N>) -> f64| -> Vec<(f64, f64)> {
+    let column = |f: &dyn Fn(&crate::run::Sample<N, NU>) -> f64| -> Vec<(f64, f64)> {
         trajectory.samples.iter().map(|s| (s.t, f(s))).collect()
     };
     let deg = 180.0 / PI;
@@ -81,15 +81,18 @@ where
         Panel {
             title: "rotor speeds",
             y_label: "rev/s",
-            series: (0..rotor::COUNT)
-                .map(|i| (rotor::LABELS[i], column(&|s| s.u[i])))
+            series: (0..NU)
+                .map(|i| (trajectory.rotor_labels[i], column(&|s| s.u[i])))
                 .collect(),
         },
     ]
 }
 
 /// Draws the three panels of `trajectory` into the SVG file `path`.
-pub fn plot_svg<const N: usize>(trajectory: &Trajectory<N>, path: &str) -> Result<(), SimError>
+pub fn plot_svg<const N: usize, const NU: usize>(
+    trajectory: &Trajectory<N, NU>,
+    path: &str,
+) -> Result<(), SimError>
 where
     [f64; N]: FlightState,
 {

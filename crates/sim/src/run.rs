@@ -6,12 +6,12 @@ use crate::plant::Plant;
 use crate::scenario::Scenario;
 use crate::state::{FlightState, unwrapped_pitch};
 use core::f64::consts::PI;
-use drone_dynamics::{InputError, Num, Quadrotor, QuadrotorQuat, quadrotor_quat, rotor, state};
+use drone_dynamics::{InputError, Multirotor, Num, quadrotor_quat, state};
 use dronegen_control::{ControllerError, HoverLqr, HoverReference, LqrWeights, wrap_angle};
 
-/// Settings of a closed-loop run.
+/// Settings of a closed-loop run of a vehicle with `NU` rotors.
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct SimConfig {
+pub struct SimConfig<const NU: usize = 4> {
     /// Simulated time, s (rounded to a whole number of integration steps).
     pub duration: f64,
     /// Integration step, s.
@@ -21,10 +21,10 @@ pub struct SimConfig {
     /// [`Controller::design_rate`] is called at that rate instead.
     pub controller_rate: f64,
     /// LQR weights of the hover controller.
-    pub weights: LqrWeights,
+    pub weights: LqrWeights<NU>,
 }
 
-impl Default for SimConfig {
+impl<const NU: usize> Default for SimConfig<NU> {
     /// 10 s, 1 ms steps, the controller at 200 Hz, default weights.
     fn default() -> Self {
         Self {
@@ -65,7 +65,7 @@ pub enum SimError {
     /// The scenario passes `theta = 90 deg`, where the Euler-angle model is
     /// singular.
     #[error(
-        "simulate: the {scenario} scenario pitches through theta = 90 deg, where the Euler-angle model quadrotor is singular (gimbal lock): fly it with the quaternion model quadrotor_quat"
+        "simulate: the {scenario} scenario pitches through theta = 90 deg, where an Euler-angle model is singular (gimbal lock): fly it with the quaternion model (quadrotor_quat, quad_x_quat, ...)"
     )]
     SingularScenario {
         /// The scenario.
@@ -93,22 +93,24 @@ pub enum SimError {
 /// `N` is the state size: 12 ([`drone_dynamics::state`]) or 13
 /// ([`drone_dynamics::quadrotor_quat::state`]).
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Sample<const N: usize = { state::LEN }> {
+pub struct Sample<const N: usize = { state::LEN }, const NU: usize = 4> {
     /// Time, s.
     pub t: f64,
     /// State, in the order of the model's state labels.
     pub x: [f64; N],
     /// Rotor speeds held until the next sample, rev/s.
-    pub u: [f64; rotor::COUNT],
+    pub u: [f64; NU],
 }
 
 /// The record of a run: one sample per controller update, and the last state.
 #[derive(Clone, Debug, PartialEq)]
-pub struct Trajectory<const N: usize = { state::LEN }> {
+pub struct Trajectory<const N: usize = { state::LEN }, const NU: usize = 4> {
     /// The hover point the controller held.
     pub reference: HoverReference,
+    /// The rotor labels `n1, ..., nN`, as the model names them.
+    pub rotor_labels: [&'static str; NU],
     /// The samples, in time order; the first is the initial state.
-    pub samples: Vec<Sample<N>>,
+    pub samples: Vec<Sample<N, NU>>,
 }
 
 /// Progress of a run, reported at every tenth of it.
@@ -122,16 +124,16 @@ pub struct Progress {
     pub duration: f64,
 }
 
-impl<const N: usize> Trajectory<N> {
+impl<const N: usize, const NU: usize> Trajectory<N, NU> {
     /// The last sample (a trajectory always has at least the initial one).
     #[must_use]
-    pub fn last(&self) -> Option<&Sample<N>> {
+    pub fn last(&self) -> Option<&Sample<N, NU>> {
         self.samples.last()
     }
 
     /// Position error of a sample: distance to the reference point, m.
     #[must_use]
-    pub fn position_error(&self, sample: &Sample<N>) -> f64 {
+    pub fn position_error(&self, sample: &Sample<N, NU>) -> f64 {
         (0..3)
             .map(|i| (sample.x[i] - self.reference.position[i]).powi(2))
             .sum::<f64>()
@@ -139,7 +141,7 @@ impl<const N: usize> Trajectory<N> {
     }
 }
 
-impl<const N: usize> Trajectory<N>
+impl<const N: usize, const NU: usize> Trajectory<N, NU>
 where
     [f64; N]: FlightState,
 {
@@ -147,7 +149,7 @@ where
     /// and the wrapped heading error (Euler angles, converted from the
     /// quaternion for the 13-state).
     #[must_use]
-    pub fn attitude_error_deg(&self, sample: &Sample<N>) -> f64 {
+    pub fn attitude_error_deg(&self, sample: &Sample<N, NU>) -> f64 {
         let x = sample.x.to_euler_state();
         let psi = wrap_angle(x[state::PSI] - self.reference.yaw);
         [x[state::PHI], x[state::THETA], psi]
@@ -161,7 +163,7 @@ where
     /// `attitude_deg` degrees of the reference; `None` if the last one does not.
     #[must_use]
     pub fn settling_time(&self, position: f64, attitude_deg: f64) -> Option<f64> {
-        let within = |s: &Sample<N>| {
+        let within = |s: &Sample<N, NU>| {
             self.position_error(s) <= position && self.attitude_error_deg(s) <= attitude_deg
         };
         let mut settled = None;
@@ -182,7 +184,7 @@ where
     }
 }
 
-impl Trajectory<{ quadrotor_quat::state::LEN }> {
+impl<const NU: usize> Trajectory<{ quadrotor_quat::state::LEN }, NU> {
     /// The largest `| |q| - 1 |` of the attitude quaternion over the samples
     /// (NaN if a norm is NaN); within [`crate::QUATERNION_NORM_BOUND`] for a
     /// run of [`simulate`].
@@ -217,19 +219,20 @@ fn refused(t: f64, source: InputError) -> SimError {
 /// [`Controller::design_rate`], else of `config.controller_rate`. `progress`
 /// is called at each tenth of the run.
 ///
-/// `N` is the state size: `Quadrotor` flies the 12-state, `QuadrotorQuat`
-/// the 13-state; the controller reads the same layout.
-pub fn simulate<const N: usize, P, C>(
+/// `N` is the state size: an Euler-angle model flies the 12-state, a
+/// quaternion model the 13-state; the controller reads the same layout.
+/// `NU` is the rotor count.
+pub fn simulate<const N: usize, const NU: usize, P, C>(
     plant: &P,
     controller: &mut C,
     x0: &[f64; N],
     reference: &HoverReference,
-    config: &SimConfig,
+    config: &SimConfig<NU>,
     progress: &mut dyn FnMut(Progress),
-) -> Result<Trajectory<N>, SimError>
+) -> Result<Trajectory<N, NU>, SimError>
 where
-    P: Plant<N> + ?Sized,
-    C: Controller<N> + ?Sized,
+    P: Plant<N, NU> + ?Sized,
+    C: Controller<N, NU> + ?Sized,
 {
     let rate = controller.design_rate().unwrap_or(config.controller_rate);
     let (steps, per_control) = step_counts(config, rate)?;
@@ -263,6 +266,7 @@ where
     }
     Ok(Trajectory {
         reference: *reference,
+        rotor_labels: P::ROTOR_LABELS,
         samples,
     })
 }
@@ -273,7 +277,10 @@ pub const MAX_STEPS: f64 = 1e8;
 pub const MAX_SAMPLES: f64 = 1e6;
 
 /// Number of integration steps, and steps per controller period.
-fn step_counts(config: &SimConfig, rate: f64) -> Result<(usize, usize), SimError> {
+fn step_counts<const NU: usize>(
+    config: &SimConfig<NU>,
+    rate: f64,
+) -> Result<(usize, usize), SimError> {
     let SimConfig { duration, dt, .. } = *config;
     let (duration_s, dt_s, rate_hz) = (Num(duration), Num(dt), Num(rate));
     if !(dt.is_finite() && dt > 0.0) {
@@ -333,16 +340,16 @@ where
 /// through [`simulate`]; the result goes to [`crate::write_csv`] and
 /// [`crate::plot_svg`] like that of a built-in run. The flip on the 12-state
 /// is [`SimError::SingularScenario`].
-pub fn run_scenario_with<const N: usize, P, C>(
+pub fn run_scenario_with<const N: usize, const NU: usize, P, C>(
     plant: &P,
     controller: &mut C,
     scenario: Scenario,
-    config: &SimConfig,
+    config: &SimConfig<NU>,
     progress: &mut dyn FnMut(Progress),
-) -> Result<Trajectory<N>, SimError>
+) -> Result<Trajectory<N, NU>, SimError>
 where
-    P: Plant<N> + ?Sized,
-    C: Controller<N> + ?Sized,
+    P: Plant<N, NU> + ?Sized,
+    C: Controller<N, NU> + ?Sized,
     [f64; N]: FlightState,
 {
     ensure_flyable::<N>(scenario)?;
@@ -357,32 +364,37 @@ where
     )
 }
 
-/// Designs the hover LQR for `quad` from `config` and runs `scenario` on the
-/// Euler-angle model. The flip is [`SimError::SingularScenario`]: fly it with
-/// [`run_scenario_quaternion`].
-pub fn run_scenario(
-    quad: &Quadrotor,
+/// Designs the hover LQR for the Euler-angle model `model` (any rotor
+/// table) from `config` and runs `scenario` on it. The flip is
+/// [`SimError::SingularScenario`]: fly it with [`run_scenario_quaternion`].
+pub fn run_scenario<M: Multirotor<{ state::LEN }, NU>, const NU: usize>(
+    model: &M,
     scenario: Scenario,
-    config: &SimConfig,
+    config: &SimConfig<NU>,
     progress: &mut dyn FnMut(Progress),
-) -> Result<Trajectory, SimError> {
+) -> Result<Trajectory<{ state::LEN }, NU>, SimError> {
     ensure_flyable::<{ state::LEN }>(scenario)?;
-    let mut controller = HoverLqr::new(quad, &config.weights, config.controller_rate)?;
-    run_scenario_with(quad, &mut controller, scenario, config, progress)
+    let mut controller = HoverLqr::new(model, &config.weights, config.controller_rate)?;
+    run_scenario_with(model, &mut controller, scenario, config, progress)
 }
 
 /// Runs `scenario` on the quaternion model `quat` with the built-in
 /// controller: the hover LQR, designed on the Euler-angle model `design`
-/// (normally the same airframe: `Quadrotor::new(*quat.params())`; another one
-/// flies a model mismatch) and fed the quaternion state converted to Euler
-/// angles; for the flip, [`FlipManeuver`] around it.
-pub fn run_scenario_quaternion(
-    quat: &QuadrotorQuat,
-    design: &Quadrotor,
+/// (normally the same airframe: `Quadrotor::new(*quat.params())` for
+/// `QuadrotorQuat`; another one flies a model mismatch) and fed the
+/// quaternion state converted to Euler angles; for the flip, [`FlipManeuver`]
+/// around it.
+pub fn run_scenario_quaternion<Q, E, const NU: usize>(
+    quat: &Q,
+    design: &E,
     scenario: Scenario,
-    config: &SimConfig,
+    config: &SimConfig<NU>,
     progress: &mut dyn FnMut(Progress),
-) -> Result<Trajectory<{ quadrotor_quat::state::LEN }>, SimError> {
+) -> Result<Trajectory<{ quadrotor_quat::state::LEN }, NU>, SimError>
+where
+    Q: Multirotor<{ quadrotor_quat::state::LEN }, NU>,
+    E: Multirotor<{ state::LEN }, NU>,
+{
     let lqr = HoverLqr::new(design, &config.weights, config.controller_rate)?;
     match scenario {
         Scenario::Flip => run_scenario_with(

@@ -98,7 +98,7 @@ fn a_users_pd_flies_the_step_scenario_on_both_models() {
         header(&quadrotor_quat::state::LABELS)
     );
     assert_eq!(
-        csv_header::<{ quadrotor_quat::state::LEN }>(),
+        csv_header::<{ quadrotor_quat::state::LEN }>(&rotor::LABELS),
         text.lines().next().unwrap()
     );
     assert_eq!(lines.count(), quaternion.samples.len());

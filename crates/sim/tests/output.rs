@@ -86,7 +86,12 @@ fn csv_has_the_header_and_one_row_per_controller_update() {
     let mut lines = text.lines();
     assert_eq!(lines.next().unwrap(), header(&state::LABELS));
     let columns = 1 + state::LEN + rotor::COUNT;
-    assert_eq!(csv_header::<{ state::LEN }>().split(',').count(), columns);
+    assert_eq!(
+        csv_header::<{ state::LEN }>(&rotor::LABELS)
+            .split(',')
+            .count(),
+        columns
+    );
     let rows: Vec<Vec<f64>> = lines
         .map(|l| l.split(',').map(|v| v.parse().unwrap()).collect())
         .collect();
@@ -168,6 +173,7 @@ fn plot_of_extreme_or_constant_data_is_drawn() {
     for (name, samples) in cases {
         let trajectory = Trajectory {
             reference: HoverReference::default(),
+            rotor_labels: rotor::LABELS,
             samples,
         };
         let path = format!("{dir}/plot-{name}.svg");
