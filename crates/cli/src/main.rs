@@ -40,14 +40,15 @@ pub struct ParamArgs {
 enum Command {
     /// Evaluate xdot = f(x, u) and the Jacobians A = df/dx, B = df/du as JSON.
     Eval {
-        /// `quadrotor`, `quadrotor_quat` or `rigid_body`.
+        /// A model of `dronegen models`: `quadrotor`, `quadrotor_quat`,
+        /// `rigid_body`, `quad_x`, `quad_x_quat`, `hex_x`, ...
         model: String,
         /// The state values (SI, rad): 12, p_n,p_e,p_d,phi,theta,psi,u,v,w,p,q,r;
-        /// for quadrotor_quat 13, p_n,p_e,p_d,q_w,q_x,q_y,q_z,u,v,w,p,q,r with
-        /// a unit quaternion (an error names the tolerance).
+        /// for a quaternion model (`*_quat`) 13, p_n,p_e,p_d,q_w,q_x,q_y,q_z,u,v,w,p,q,r
+        /// with a unit quaternion (an error names the tolerance).
         #[arg(long, value_name = "V0,...", allow_hyphen_values = true)]
         x: String,
-        /// The inputs: n1..n4 in rev/s (quadrotor, quadrotor_quat) or X,Y,Z,L,M,N (rigid_body).
+        /// The inputs: the rotor speeds n1..nN in rev/s, or X,Y,Z,L,M,N (rigid_body).
         #[arg(long, value_name = "V0,...", allow_hyphen_values = true)]
         u: String,
         #[command(flatten)]
@@ -56,12 +57,12 @@ enum Command {
     /// One RK4 step of length --dt with the input held: x_next and its
     /// Jacobians F = d x_next / dx, G = d x_next / du as JSON.
     Step {
-        /// `quadrotor` or `rigid_body`.
+        /// A model of `dronegen models`.
         model: String,
-        /// The 12 state values p_n,p_e,p_d,phi,theta,psi,u,v,w,p,q,r (SI, rad).
+        /// The state values (12, or 13 for a quaternion model; SI, rad).
         #[arg(long, value_name = "V0,...,V11", allow_hyphen_values = true)]
         x: String,
-        /// The inputs, held over the step: n1..n4 in rev/s (quadrotor) or X,Y,Z,L,M,N (rigid_body).
+        /// The inputs, held over the step: n1..nN in rev/s, or X,Y,Z,L,M,N (rigid_body).
         #[arg(long, value_name = "V0,...", allow_hyphen_values = true)]
         u: String,
         /// Step length, s (finite, positive).
@@ -70,9 +71,12 @@ enum Command {
         #[command(flatten)]
         params: ParamArgs,
     },
-    /// Trim the quadrotor: hover (closed form), or steady flight (Newton) with
-    /// --w or --velocity; prints {"x": [...], "u": [...]} as JSON.
+    /// Trim a rotor-speed model: hover (least-norm squared speeds), or steady
+    /// flight (Newton) with --w or --velocity; prints {"x": [...], "u": [...]}
+    /// as JSON (x in the model's state layout).
     Trim {
+        /// A rotor-speed model (see `dronegen models`); default `quadrotor`.
+        model: Option<String>,
         /// Steady vertical flight at this down velocity, m/s (negative climbs).
         #[arg(
             long,
@@ -95,8 +99,8 @@ enum Command {
     /// (rigid_body); with --dt also the discrete Ad, Bd (zero-order hold); a
     /// table, or JSON with --json.
     Linearize {
-        /// `quadrotor`, `quadrotor_quat` (A 13x13, the trim converted to a
-        /// quaternion) or `rigid_body`.
+        /// A model of `dronegen models` (a quaternion model: A 13x13, the
+        /// trim of its Euler-angle twin converted to a quaternion).
         model: String,
         /// Trim in steady rectilinear flight at this NED velocity, m/s.
         #[arg(
@@ -129,7 +133,8 @@ enum Command {
     Models,
     /// Print the parameters (defaults, or as modified) as TOML for --params.
     Params {
-        /// `quadrotor` (default), `quadrotor_quat` (the same airframe) or `rigid_body`.
+        /// A model of `dronegen models` (default `quadrotor`; a quaternion model
+        /// has the parameters of its airframe).
         model: Option<String>,
         #[command(flatten)]
         params: ParamArgs,
@@ -139,11 +144,12 @@ enum Command {
     /// model; CSV and SVG output.
     Simulate {
         /// `hover-recovery`, `step` or `flip` (a backflip through theta = 90
-        /// deg: quadrotor_quat only).
+        /// deg: quaternion models only).
         #[arg(long, value_name = "NAME")]
         scenario: String,
-        /// `quadrotor` (Euler angles, 12 states) or `quadrotor_quat` (unit
-        /// quaternion, 13 states, renormalised after every step).
+        /// A rotor-speed model: `quadrotor`, `quad_x`, `hex_x`, `octa_cox`
+        /// (Euler angles, 12 states) or their `*_quat` twins (unit quaternion,
+        /// 13 states, renormalised after every step).
         #[arg(long, value_name = "MODEL", default_value = "quadrotor")]
         model: String,
         /// Simulated time, s.
@@ -154,7 +160,7 @@ enum Command {
             allow_hyphen_values = true
         )]
         duration: String,
-        /// Write the trajectory as CSV (t, the 12 or 13 states, n1..n4) to this file.
+        /// Write the trajectory as CSV (t, the 12 or 13 states, n1..nN) to this file.
         #[arg(long, value_name = "FILE.csv")]
         out: Option<String>,
         /// Draw position, attitude and rotor speeds as SVG into this file.
@@ -209,14 +215,14 @@ fn run(cli: Cli, out: &mut dyn Write) -> Result<(), error::CliError> {
             out,
         ),
         Command::Trim {
+            model,
             w,
             velocity,
             yaw,
             params,
         } => commands::trim::run(
-            w.as_deref(),
-            velocity.as_deref(),
-            yaw.as_deref(),
+            model.as_deref().unwrap_or("quadrotor"),
+            (w.as_deref(), velocity.as_deref(), yaw.as_deref()),
             &params,
             out,
         ),

@@ -245,7 +245,14 @@ fn trim_is_the_hover_trim_and_newton_climb() {
     .unwrap()
     .hover_trim();
     assert_eq!(vector(&v["x"]), hover.x.to_vec());
-    assert_eq!(vector(&v["u"]), hover.u.to_vec());
+    // the least-norm squared speeds of the allocation matrix against the
+    // closed form of docs/model.md: equal up to rounding
+    for (got, want) in vector(&v["u"]).iter().zip(hover.u) {
+        assert!(
+            (got - want).abs() <= 4.0 * f64::EPSILON * want,
+            "{got} vs {want}"
+        );
+    }
     assert_eq!(v.as_object().unwrap().len(), 2, "exactly x and u");
 
     let v = json(&["trim", "--w", "-1.5", "--param", "CT1=-0.05"]);

@@ -3,12 +3,9 @@
 use super::{ensure_finite, print_json, row_major};
 use crate::ParamArgs;
 use crate::error::CliError;
-use crate::input::{Model, parse_vector};
+use crate::input::{Model, for_model, parse_vector};
 use crate::params_source::load_model;
-use drone_dynamics::{
-    DynamicsModel, InputError, Quadrotor, QuadrotorQuat, RigidBody, quadrotor_quat, rotor, state,
-    wrench,
-};
+use drone_dynamics::{DynamicsModel, InputError, Multirotor, RigidBody, state, wrench};
 use serde_json::json;
 use std::io::Write;
 
@@ -56,6 +53,30 @@ fn evaluate<
     })
 }
 
+/// `xdot`, `A`, `B` of a rotor-speed model `M` through its checked API.
+fn multirotor<M: Multirotor<NX, NU>, const NX: usize, const NU: usize>(
+    model: Model,
+    vectors: (&str, &str),
+    params: &ParamArgs,
+) -> Result<Evaluation, CliError> {
+    let x = parse_vector("--x", vectors.0, "the state", &M::STATE_LABELS)?;
+    let what = format!("{} input", model.name());
+    let u = parse_vector("--u", vectors.1, &what, &M::ROTOR_LABELS)?;
+    let loaded = load_model::<M>(params)?;
+    M::check(&x, &u).map_err(|source| CliError::Input {
+        command: "eval",
+        source,
+    })?;
+    let (xdot, a, b) = loaded.linearize(&x, &u);
+    Ok(Evaluation {
+        xdot: xdot.to_vec(),
+        a: a.as_slice().to_vec(),
+        b: b.as_slice().to_vec(),
+        states: NX,
+        inputs: NU,
+    })
+}
+
 /// Runs the subcommand.
 pub fn run(
     model: &str,
@@ -66,29 +87,17 @@ pub fn run(
 ) -> Result<(), CliError> {
     let model = Model::parse(model)?;
     let vectors = (x, u);
-    let e = match model {
-        Model::Quadrotor => evaluate(
-            model,
-            vectors,
-            params,
-            (&state::LABELS, &rotor::LABELS),
-            Quadrotor::checked_dynamics_and_jacobians,
-        ),
-        Model::QuadrotorQuat => evaluate(
-            model,
-            vectors,
-            params,
-            (&quadrotor_quat::state::LABELS, &rotor::LABELS),
-            QuadrotorQuat::checked_dynamics_and_jacobians,
-        ),
-        Model::RigidBody => evaluate(
+    let e = for_model!(
+        model,
+        |M, _E| multirotor::<M, _, _>(model, vectors, params),
+        rigid_body => evaluate(
             model,
             vectors,
             params,
             (&state::LABELS, &wrench::LABELS),
             RigidBody::checked_dynamics_and_jacobians,
         ),
-    }?;
+    )?;
     ensure_finite("eval", "xdot", &e.xdot)?;
     ensure_finite("eval", "A (column-major)", &e.a)?;
     ensure_finite("eval", "B (column-major)", &e.b)?;

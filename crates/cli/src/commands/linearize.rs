@@ -16,15 +16,15 @@
 use super::{ensure_finite, print_json, row_major};
 use crate::ParamArgs;
 use crate::error::CliError;
-use crate::input::{Model, parse_number, parse_vector};
+use crate::input::{Model, for_model, parse_number, parse_vector};
 use crate::params_source::{build_model, load};
 use crate::table::{format_number, matrix_table};
 use drone_dynamics::nalgebra::SMatrix;
 use drone_dynamics::{
-    InputError, Num, NumList, Quadrotor, QuadrotorParams, QuadrotorQuat, RigidBody,
-    RigidBodyParams, quadrotor_quat, rotor, state, wrench,
+    DiscreteModel, DynamicsModel, InputError, Multirotor, Num, NumList, RigidBody, RigidBodyParams,
+    state, wrench,
 };
-use dronegen_control::{SteadyFlight, Trim, TrimOptions, discretize_zoh, steady_trim};
+use dronegen_control::{SteadyFlight, Trim, TrimOptions, discretize_zoh, hover_trim, steady_trim};
 use dronegen_sim::FlightState;
 use serde_json::json;
 use std::io::Write;
@@ -73,8 +73,8 @@ struct Discrete {
 /// the discrete forms asked for.
 struct Linearization {
     trim: TrimPoint,
-    state_labels: &'static [&'static str],
-    input_labels: &'static [&'static str],
+    state_labels: Vec<&'static str>,
+    input_labels: Vec<&'static str>,
     a: Vec<f64>,
     b: Vec<f64>,
     discrete: Vec<Discrete>,
@@ -151,23 +151,21 @@ fn rk4_jacobians<const NN: usize, const NG: usize>(
     Ok((f.to_vec(), g.to_vec()))
 }
 
-/// The quadrotor trim point of `flight` (hover without one) on the
-/// Euler-angle model, with `x` in the layout of `model`.
-fn quadrotor_trim(
+/// The trim point of `flight` (hover without one) of the Euler-angle model
+/// `design`, with `x` in the layout of `model` (`NX` states).
+fn multirotor_trim<E: Multirotor<{ state::LEN }, NU>, const NX: usize, const NU: usize>(
     model: Model,
-    quad: &Quadrotor,
+    design: &E,
     flight: Option<SteadyFlight>,
-) -> Result<(Trim, TrimPoint), CliError> {
+) -> Result<(Trim<NU>, TrimPoint), CliError>
+where
+    [f64; NX]: FlightState,
+{
     let trim = match flight {
-        Some(flight) => steady_trim(quad, &flight, &TrimOptions::default())?,
-        None => quad.hover_trim(),
+        Some(flight) => steady_trim(design, &flight, &TrimOptions::default())?,
+        None => hover_trim(design)?,
     };
-    let x = match model {
-        Model::QuadrotorQuat => {
-            <[f64; quadrotor_quat::state::LEN]>::from_euler_state(&trim.x).to_vec()
-        }
-        Model::Quadrotor | Model::RigidBody => trim.x.to_vec(),
-    };
+    let x = <[f64; NX]>::from_euler_state(&trim.x).as_ref().to_vec();
     let description = match flight {
         Some(flight) => format!(
             "{} in steady flight at V = {} m/s (NED), psi = {} rad: phi = {} rad, theta = {} rad, rotors [{}] rev/s (Newton: {} iterations, residual {:.1e})",
@@ -180,10 +178,15 @@ fn quadrotor_trim(
             trim.iterations,
             trim.residual,
         ),
-        None => format!(
+        None if trim.u.iter().all(|&n| n == trim.u[0]) => format!(
             "{} at hover: level, at rest, psi = 0, every rotor at n_h = {} rev/s",
             model.name(),
-            format_number(quad.params().hover_rotor_speed())
+            format_number(trim.u[0])
+        ),
+        None => format!(
+            "{} at hover: level, at rest, psi = 0, rotors [{}] rev/s (least-norm squared speeds)",
+            model.name(),
+            trim.u.map(format_number).join(", ")
         ),
     };
     let point = TrimPoint {
@@ -199,53 +202,53 @@ fn quadrotor_trim(
     Ok((trim, point))
 }
 
+/// The linearization of the rotor-speed model `M` at the trim of its
+/// Euler-angle model `E` (the same airframe, validated once for both).
+fn multirotor<M, E, const NX: usize, const NU: usize>(
+    model: Model,
+    flight: Option<SteadyFlight>,
+    dt: Option<f64>,
+    params: &ParamArgs,
+) -> Result<Linearization, CliError>
+where
+    M: Multirotor<NX, NU> + DiscreteModel<State = [f64; NX], Input = [f64; NU]>,
+    E: Multirotor<{ state::LEN }, NU> + DynamicsModel<Params = M::Params>,
+    [f64; NX]: FlightState,
+{
+    let airframe = load::<M::Params>(params)?;
+    let design = build_model::<E>(airframe)?;
+    let vehicle = build_model::<M>(airframe)?;
+    let (trim, point) = multirotor_trim::<E, NX, NU>(model, &design, flight)?;
+    let x = <[f64; NX]>::from_euler_state(&trim.x);
+    M::check(&x, &trim.u).map_err(input_error)?;
+    let (_, a, b) = vehicle.linearize(&x, &trim.u);
+    let (a, b) = (a.as_slice().to_vec(), b.as_slice().to_vec());
+    let discrete = discrete_forms::<NX, NU>(&a, &b, dt, |dt| {
+        let (_, f, g) = vehicle
+            .checked_step_and_jacobians(&x, &trim.u, dt)
+            .map_err(input_error)?;
+        Ok((f.as_ref().to_vec(), g.as_ref().to_vec()))
+    })?;
+    Ok(Linearization {
+        trim: point,
+        state_labels: <M as Multirotor<NX, NU>>::STATE_LABELS.to_vec(),
+        input_labels: M::ROTOR_LABELS.to_vec(),
+        discrete,
+        a,
+        b,
+    })
+}
+
 fn linearize(
     model: Model,
     flight: Option<SteadyFlight>,
     dt: Option<f64>,
     params: &ParamArgs,
 ) -> Result<Linearization, CliError> {
-    match model {
-        Model::Quadrotor => {
-            let quad = build_model::<Quadrotor>(load::<QuadrotorParams>(params)?)?;
-            let (trim, point) = quadrotor_trim(model, &quad, flight)?;
-            let (a, b) = quad
-                .checked_jacobians(&trim.x, &trim.u)
-                .map_err(input_error)?;
-            Ok(Linearization {
-                trim: point,
-                state_labels: &state::LABELS,
-                input_labels: &rotor::LABELS,
-                discrete: discrete_forms::<{ state::LEN }, { rotor::COUNT }>(&a, &b, dt, |dt| {
-                    rk4_jacobians(quad.checked_step_and_jacobians(&trim.x, &trim.u, dt))
-                })?,
-                a: a.to_vec(),
-                b: b.to_vec(),
-            })
-        }
-        Model::QuadrotorQuat => {
-            // one airframe, validated once, for both attitude representations
-            let airframe = load::<QuadrotorParams>(params)?;
-            let quad = build_model::<Quadrotor>(airframe)?;
-            let quat = build_model::<QuadrotorQuat>(airframe)?;
-            let (trim, point) = quadrotor_trim(model, &quad, flight)?;
-            let x = <[f64; quadrotor_quat::state::LEN]>::from_euler_state(&trim.x);
-            let (a, b) = quat.checked_jacobians(&x, &trim.u).map_err(input_error)?;
-            Ok(Linearization {
-                trim: point,
-                state_labels: &quadrotor_quat::state::LABELS,
-                input_labels: &rotor::LABELS,
-                discrete: discrete_forms::<{ quadrotor_quat::state::LEN }, { rotor::COUNT }>(
-                    &a,
-                    &b,
-                    dt,
-                    |dt| rk4_jacobians(quat.checked_step_and_jacobians(&x, &trim.u, dt)),
-                )?,
-                a: a.to_vec(),
-                b: b.to_vec(),
-            })
-        }
-        Model::RigidBody => {
+    for_model!(
+        model,
+        |M, E| multirotor::<M, E, _, _>(model, flight, dt, params),
+        rigid_body => {
             let body = build_model::<RigidBody>(load::<RigidBodyParams>(params)?)?;
             let p = body.params();
             let x = [0.0; state::LEN];
@@ -270,8 +273,8 @@ fn linearize(
                         format_number(u[wrench::Z])
                     ),
                 },
-                state_labels: &state::LABELS,
-                input_labels: &wrench::LABELS,
+                state_labels: state::LABELS.to_vec(),
+                input_labels: wrench::LABELS.to_vec(),
                 discrete: discrete_forms::<{ state::LEN }, { wrench::LEN }>(&a, &b, dt, |dt| {
                     rk4_jacobians(body.checked_step_and_jacobians(&x, &u, dt))
                 })?,
@@ -279,7 +282,7 @@ fn linearize(
                 b: b.to_vec(),
             })
         }
-    }
+    )
 }
 
 /// The steady flight of the flags (`None`: hover); `rigid_body` takes none.
@@ -388,17 +391,17 @@ pub fn run(options: &Options<'_>, params: &ParamArgs, out: &mut dyn Write) -> Re
     let mut text = format!(
         "{}\n\nA = d(xdot)/dx\n{}\nB = d(xdot)/du\n{}",
         lin.trim.description,
-        matrix_table(&rows, lin.state_labels, &row_major(&lin.a, nx, nx)),
-        matrix_table(&rows, lin.input_labels, &row_major(&lin.b, nx, nu)),
+        matrix_table(&rows, &lin.state_labels, &row_major(&lin.a, nx, nx)),
+        matrix_table(&rows, &lin.input_labels, &row_major(&lin.b, nx, nu)),
     );
     let next: Vec<String> = lin.state_labels.iter().map(|l| format!("{l}+")).collect();
     for d in &lin.discrete {
         text.push_str(&format!(
             "\n{}\n{}\n{}\n{}",
             d.a_title,
-            matrix_table(&next, lin.state_labels, &row_major(&d.a, nx, nx)),
+            matrix_table(&next, &lin.state_labels, &row_major(&d.a, nx, nx)),
             d.b_title,
-            matrix_table(&next, lin.input_labels, &row_major(&d.b, nx, nu)),
+            matrix_table(&next, &lin.input_labels, &row_major(&d.b, nx, nu)),
         ));
     }
     out.write_all(text.as_bytes()).map_err(CliError::Stdout)

@@ -113,7 +113,7 @@ pub fn run(out: &mut dyn Write) -> Result<(), CliError> {
     text.push_str(
         "Turning direction seen from above (PX4's sign of CA_ROTOR{i}_KM: ccw positive); \
          the positions of quad_x, hex_x and octa_cox are parameters (x1, y1, z1, ...). \
-         eval, step, trim, linearize, params and simulate take the quadrotor models and rigid_body.\n",
+         eval, step, linearize and params take every model; trim and simulate every rotor-speed model.\n",
     );
     out.write_all(text.as_bytes()).map_err(CliError::Stdout)
 }

@@ -2,9 +2,9 @@
 
 use crate::ParamArgs;
 use crate::error::CliError;
-use crate::input::Model;
+use crate::input::{Model, for_model};
 use crate::params_source::load;
-use drone_dynamics::{ParameterSet, QuadrotorParams, RigidBodyParams};
+use drone_dynamics::{DynamicsModel, ParameterSet, RigidBodyParams};
 use std::io::Write;
 
 /// TOML of a parameter set of `model`, with the unit of each value as a comment.
@@ -33,12 +33,11 @@ fn to_toml<P: ParameterSet>(model: Model, params: &P) -> String {
 /// Runs the subcommand.
 pub fn run(model: &str, params: &ParamArgs, out: &mut dyn Write) -> Result<(), CliError> {
     let model = Model::parse(model)?;
-    let text = match model {
-        // the quaternion model flies the quadrotor's airframe
-        Model::Quadrotor | Model::QuadrotorQuat => {
-            to_toml(model, &load::<QuadrotorParams>(params)?)
-        }
-        Model::RigidBody => to_toml(model, &load::<RigidBodyParams>(params)?),
-    };
+    // a quaternion model flies the airframe of its Euler-angle twin
+    let text = for_model!(
+        model,
+        |M, _E| to_toml(model, &load::<<M as DynamicsModel>::Params>(params)?),
+        rigid_body => to_toml(model, &load::<RigidBodyParams>(params)?),
+    );
     out.write_all(text.as_bytes()).map_err(CliError::Stdout)
 }

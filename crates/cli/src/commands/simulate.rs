@@ -1,16 +1,17 @@
 //! `dronegen simulate --scenario NAME [--model MODEL] ...`: a closed-loop run,
 //! CSV and SVG.
 //!
-//! `--model quadrotor` (default) flies the Euler-angle model, `quadrotor_quat`
-//! the quaternion model (RK4, the quaternion renormalised after every step);
-//! the hover LQR is designed on the Euler model of the same airframe either
-//! way. The `flip` scenario needs the quaternion model.
+//! `--model quadrotor` (default), `quad_x`, `hex_x`, `octa_cox` fly an
+//! Euler-angle model, `quadrotor_quat`, `quad_x_quat`, ... the quaternion
+//! model of the same airframe (RK4, the quaternion renormalised after every
+//! step); the hover LQR is designed on the Euler model of the airframe either
+//! way. The `flip` scenario needs a quaternion model.
 
 use crate::ParamArgs;
 use crate::error::CliError;
-use crate::input::{Model, parse_number};
+use crate::input::{Model, for_model, parse_number};
 use crate::params_source::{build_model, load, load_model};
-use drone_dynamics::{Quadrotor, QuadrotorParams, QuadrotorQuat};
+use drone_dynamics::DynamicsModel;
 use dronegen_sim::{
     FlightState, Progress, Scenario, SimConfig, SimError, Trajectory, plot_svg, run_scenario,
     run_scenario_quaternion, write_csv,
@@ -40,7 +41,10 @@ pub struct Options<'a> {
     pub quiet: bool,
 }
 
-fn write_csv_file<const N: usize>(path: &str, trajectory: &Trajectory<N>) -> Result<(), CliError>
+fn write_csv_file<const N: usize, const NU: usize>(
+    path: &str,
+    trajectory: &Trajectory<N, NU>,
+) -> Result<(), CliError>
 where
     [f64; N]: FlightState,
 {
@@ -56,9 +60,9 @@ where
 
 /// Writes the files and the summary of a finished run; `extra` is appended
 /// to the summary line.
-fn report<const N: usize>(
+fn report<const N: usize, const NU: usize>(
     scenario: Scenario,
-    trajectory: &Trajectory<N>,
+    trajectory: &Trajectory<N, NU>,
     extra: &str,
     options: &Options<'_>,
     out: &mut dyn Write,
@@ -95,6 +99,17 @@ where
     Ok(())
 }
 
+/// The run's settings `(duration, dt, controller rate)` with the default LQR
+/// weights of a vehicle with `NU` rotors.
+fn sim_config<const NU: usize>((duration, dt, controller_rate): (f64, f64, f64)) -> SimConfig<NU> {
+    SimConfig {
+        duration,
+        dt,
+        controller_rate,
+        ..SimConfig::default()
+    }
+}
+
 /// Runs the subcommand; a summary goes to `out`, progress to stderr.
 pub fn run(options: &Options<'_>, params: &ParamArgs, out: &mut dyn Write) -> Result<(), CliError> {
     let scenario: Scenario =
@@ -106,13 +121,13 @@ pub fn run(options: &Options<'_>, params: &ParamArgs, out: &mut dyn Write) -> Re
                 message: e.to_string(),
             })?;
     let model = Model::parse(options.model)?;
-    let config = SimConfig {
-        duration: parse_number("--duration", options.duration)?,
-        dt: parse_number("--dt", options.dt)?,
-        controller_rate: parse_number("--rate", options.rate)?,
-        ..SimConfig::default()
-    };
-    let show = !options.quiet && config.duration / config.dt >= PROGRESS_MIN_STEPS;
+    let (duration, dt, controller_rate) = (
+        parse_number("--duration", options.duration)?,
+        parse_number("--dt", options.dt)?,
+        parse_number("--rate", options.rate)?,
+    );
+    let settings = (duration, dt, controller_rate);
+    let show = !options.quiet && duration / dt >= PROGRESS_MIN_STEPS;
     let mut progress = |p: Progress| {
         if show {
             eprintln!(
@@ -123,18 +138,19 @@ pub fn run(options: &Options<'_>, params: &ParamArgs, out: &mut dyn Write) -> Re
             );
         }
     };
-    match model {
-        Model::Quadrotor => {
-            let quad = load_model::<Quadrotor>(params)?;
-            let trajectory = run_scenario(&quad, scenario, &config, &mut progress)?;
+    for_model!(
+        model,
+        euler: |E| {
+            let vehicle = load_model::<E>(params)?;
+            let trajectory = run_scenario(&vehicle, scenario, &sim_config(settings), &mut progress)?;
             report(scenario, &trajectory, "", options, out)
-        }
-        Model::QuadrotorQuat => {
-            let airframe = load::<QuadrotorParams>(params)?;
-            let quat = build_model::<QuadrotorQuat>(airframe)?;
-            let design = build_model::<Quadrotor>(airframe)?;
+        },
+        quaternion: |Q, E| {
+            let airframe = load::<<Q as DynamicsModel>::Params>(params)?;
+            let quat = build_model::<Q>(airframe)?;
+            let design = build_model::<E>(airframe)?;
             let trajectory =
-                run_scenario_quaternion(&quat, &design, scenario, &config, &mut progress)?;
+                run_scenario_quaternion(&quat, &design, scenario, &sim_config(settings), &mut progress)?;
             let max_pitch = trajectory
                 .unwrapped_pitch()
                 .into_iter()
@@ -145,11 +161,11 @@ pub fn run(options: &Options<'_>, params: &ParamArgs, out: &mut dyn Write) -> Re
                 trajectory.max_quaternion_norm_error()
             );
             report(scenario, &trajectory, &extra, options, out)
-        }
-        Model::RigidBody => Err(CliError::UnsupportedModel {
+        },
+        rigid_body => Err(CliError::UnsupportedModel {
             command: "simulate",
             model: model.name(),
-            supported: "quadrotor, quadrotor_quat",
+            supported: "the rotor-speed models (every model but rigid_body)",
         }),
-    }
+    )
 }

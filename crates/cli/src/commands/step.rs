@@ -4,11 +4,9 @@
 use super::{ensure_finite, print_json, row_major};
 use crate::ParamArgs;
 use crate::error::CliError;
-use crate::input::{Model, parse_array, parse_number};
+use crate::input::{Model, for_model, parse_array, parse_number};
 use crate::params_source::load_model;
-use drone_dynamics::{
-    DiscreteModel, ParameterSet, Quadrotor, QuadrotorQuat, RigidBody, check_step_length,
-};
+use drone_dynamics::{DiscreteModel, ParameterSet, RigidBody, check_step_length};
 use serde_json::json;
 use std::io::Write;
 
@@ -27,12 +25,11 @@ pub struct Options<'a> {
 /// Runs the subcommand.
 pub fn run(options: &Options<'_>, params: &ParamArgs, out: &mut dyn Write) -> Result<(), CliError> {
     let model = Model::parse(options.model)?;
-    // One line per model: its model type.
-    match model {
-        Model::Quadrotor => step::<Quadrotor>(model, options, params, out),
-        Model::QuadrotorQuat => step::<QuadrotorQuat>(model, options, params, out),
-        Model::RigidBody => step::<RigidBody>(model, options, params, out),
-    }
+    for_model!(
+        model,
+        |M, _E| step::<M>(model, options, params, out),
+        rigid_body => step::<RigidBody>(model, options, params, out),
+    )
 }
 
 /// The step of model type `M`, printed as `{"model", "x_next", "F", "G"}`.
