@@ -48,6 +48,15 @@ pub enum CliError {
         /// What went wrong.
         message: String,
     },
+    /// The PX4 parameter file of `--px4` cannot be read, or does not fit
+    /// the model.
+    #[error("--px4 {path}: {message}")]
+    Px4File {
+        /// The file.
+        path: String,
+        /// What went wrong.
+        message: String,
+    },
     /// The parameters are not physical (drone_dynamics validation).
     #[error("invalid {model} parameters ({origin}): {source}")]
     InvalidParams {

@@ -9,6 +9,7 @@ mod commands;
 mod error;
 mod input;
 mod params_source;
+mod px4;
 mod table;
 
 use clap::{Args, Parser, Subcommand};
@@ -31,7 +32,12 @@ pub struct ParamArgs {
     /// TOML file of `name = value` parameters (docs/model.md names), applied first.
     #[arg(long = "params", value_name = "FILE")]
     pub file: Option<String>,
-    /// Override one parameter (docs/model.md name), after the file; repeatable.
+    /// PX4 parameter file (`param set CA_ROTOR0_PX 0.13` lines of an
+    /// airframe script, or a QGroundControl dump): the rotor geometry and
+    /// torque ratio of a multirotor model (docs/px4.md), after --params.
+    #[arg(long = "px4", value_name = "FILE")]
+    pub px4: Option<String>,
+    /// Override one parameter (docs/model.md name), after the files; repeatable.
     #[arg(long = "param", value_name = "NAME=VALUE")]
     pub overrides: Vec<String>,
 }
@@ -131,11 +137,16 @@ enum Command {
     /// List the models, with the rotor table of each multirotor (number,
     /// position, turning direction, PX4 motor number).
     Models,
-    /// Print the parameters (defaults, or as modified) as TOML for --params.
+    /// Print the parameters (defaults, or as modified) as TOML for --params,
+    /// or with --to-px4 the rotor geometry as PX4 `param set` lines.
     Params {
         /// A model of `dronegen models` (default `quadrotor`; a quaternion model
         /// has the parameters of its airframe).
         model: Option<String>,
+        /// Print PX4's control-allocation parameters (CA_ROTOR_COUNT,
+        /// CA_ROTOR{i}_PX/PY/PZ/AX/AY/AZ/KM) instead of TOML.
+        #[arg(long = "to-px4")]
+        to_px4: bool,
         #[command(flatten)]
         params: ParamArgs,
     },
@@ -247,9 +258,16 @@ fn run(cli: Cli, out: &mut dyn Write) -> Result<(), error::CliError> {
             out,
         ),
         Command::Models => commands::models::run(out),
-        Command::Params { model, params } => {
-            commands::params::run(model.as_deref().unwrap_or("quadrotor"), &params, out)
-        }
+        Command::Params {
+            model,
+            to_px4,
+            params,
+        } => commands::params::run(
+            model.as_deref().unwrap_or("quadrotor"),
+            to_px4,
+            &params,
+            out,
+        ),
         Command::Simulate {
             scenario,
             model,

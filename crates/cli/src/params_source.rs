@@ -3,6 +3,7 @@
 use crate::ParamArgs;
 use crate::error::CliError;
 use crate::input::parse_number;
+use crate::px4::{self, Px4Layout};
 use drone_dynamics::{DynamicsModel, ParameterSet};
 
 fn set_named<P: ParameterSet>(
@@ -58,13 +59,36 @@ fn apply_file<P: ParameterSet>(params: &mut P, path: &str) -> Result<(), CliErro
     Ok(())
 }
 
-/// The parameters: defaults, then the file, then each `--param`, validated.
+/// Applies the PX4 parameter file `path` to `params` (docs/px4.md); its
+/// notes (what it did not map, and why) go to stderr.
+fn apply_px4<P: ParameterSet>(params: &mut P, path: &str) -> Result<(), CliError> {
+    let fail = |message: String| CliError::Px4File {
+        path: path.to_string(),
+        message,
+    };
+    let layout = Px4Layout::for_model(P::MODEL)
+        .ok_or_else(|| fail(format!("{} has no rotors to map", P::MODEL)))?;
+    let text = std::fs::read_to_string(path).map_err(|e| fail(format!("cannot read: {e}")))?;
+    let parsed = px4::parse(&text, path).map_err(|e| fail(e.to_string()))?;
+    let notes = px4::apply(params, &layout, &parsed).map_err(|e| fail(e.to_string()))?;
+    for note in notes {
+        eprintln!("note: --px4 {path}: {note}");
+    }
+    Ok(())
+}
+
+/// The parameters: defaults, then the `--params` file, then the `--px4`
+/// file, then each `--param`, validated.
 pub fn load<P: ParameterSet>(args: &ParamArgs) -> Result<P, CliError> {
     let mut params = P::default();
     let mut origins = Vec::new();
     if let Some(path) = &args.file {
         apply_file(&mut params, path)?;
         origins.push(format!("--params {path}"));
+    }
+    if let Some(path) = &args.px4 {
+        apply_px4(&mut params, path)?;
+        origins.push(format!("--px4 {path}"));
     }
     for item in &args.overrides {
         let origin = format!("--param {item}");

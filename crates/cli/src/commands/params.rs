@@ -4,6 +4,7 @@ use crate::ParamArgs;
 use crate::error::CliError;
 use crate::input::{Model, for_model};
 use crate::params_source::load;
+use crate::px4::{self, Px4Layout};
 use drone_dynamics::{DynamicsModel, ParameterSet, RigidBodyParams};
 use std::io::Write;
 
@@ -30,14 +31,33 @@ fn to_toml<P: ParameterSet>(model: Model, params: &P) -> String {
     text
 }
 
+/// TOML of `params`, or with `to_px4` PX4's control-allocation parameters
+/// of the rotor table.
+fn print<P: ParameterSet>(model: Model, params: &P, to_px4: bool) -> Result<String, CliError> {
+    if !to_px4 {
+        return Ok(to_toml(model, params));
+    }
+    let layout = Px4Layout::for_model(model.name()).ok_or(CliError::UnsupportedModel {
+        command: "params --to-px4",
+        model: model.name(),
+        supported: "the rotor-speed models (every model but rigid_body)",
+    })?;
+    Ok(px4::to_px4(params, &layout))
+}
+
 /// Runs the subcommand.
-pub fn run(model: &str, params: &ParamArgs, out: &mut dyn Write) -> Result<(), CliError> {
+pub fn run(
+    model: &str,
+    to_px4: bool,
+    params: &ParamArgs,
+    out: &mut dyn Write,
+) -> Result<(), CliError> {
     let model = Model::parse(model)?;
     // a quaternion model flies the airframe of its Euler-angle twin
     let text = for_model!(
         model,
-        |M, _E| to_toml(model, &load::<<M as DynamicsModel>::Params>(params)?),
-        rigid_body => to_toml(model, &load::<RigidBodyParams>(params)?),
+        |M, _E| print(model, &load::<<M as DynamicsModel>::Params>(params)?, to_px4)?,
+        rigid_body => print(model, &load::<RigidBodyParams>(params)?, to_px4)?,
     );
     out.write_all(text.as_bytes()).map_err(CliError::Stdout)
 }

@@ -1,0 +1,1101 @@
+//! PX4 control-allocation parameters in and out: the rotor geometry of a
+//! multirotor model as PX4's `CA_ROTOR_COUNT` and `CA_ROTOR{i}_*`
+//! (PX4-Autopilot `src/modules/control_allocator/module.yaml`), read from an
+//! airframe script or a QGroundControl parameter file and written as
+//! `param set` lines. The mapping is docs/px4.md; the conventions are those
+//! of docs/model.md, "Multirotors from a rotor table".
+//!
+//! Pure: text in, text or parameters out; the caller reads the file,
+//! validates the parameters and prints the notes.
+
+use drone_dynamics::{Num, ParameterSet, hex_x, octa_cox, quad_x, quadrotor};
+use std::collections::HashMap;
+use std::fmt::Write as _;
+
+/// The rotor table of a model as PX4 sees it: for each of our rotors (in
+/// our numbering, entry `k - 1` for rotor `k`) its label, PX4 motor number,
+/// turning direction and thrust axis, and how the positions are parameters.
+#[derive(Clone, Copy, Debug)]
+pub struct Px4Layout<'a> {
+    /// The model (airframe) name, as in messages and `codegen/airframes/MODEL.toml`.
+    pub model: &'static str,
+    /// Our rotor labels `n1, n2, ...`, one per rotor.
+    pub labels: &'a [&'static str],
+    /// The PX4 motor number of each of our rotors (1-based: motor `M` is
+    /// `CA_ROTOR{M-1}_*`); each number from 1 to the rotor count once.
+    pub px4_motor: &'a [f64],
+    /// Whether each of our rotors turns counter-clockwise seen from where
+    /// its thrust points (PX4's positive `CA_ROTOR{i}_KM`).
+    pub counter_clockwise: &'a [bool],
+    /// The unit thrust axis of each of our rotors, body axes FRD
+    /// (`[0, 0, -1]` pushes up).
+    pub axis: &'a [[f64; 3]],
+    /// How the rotor positions are parameters of the model.
+    pub positions: Positions,
+}
+
+/// How a model's rotor positions map to its parameters.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Positions {
+    /// Each coordinate is a parameter: `x{k}, y{k}, z{k}` (m) for our rotor `k`.
+    PerRotor,
+    /// The seed's quadrotor: the rotors sit at `corners` (one `(x, y)` per
+    /// rotor, in units of `l/2`, at height 0), `l` the one parameter.
+    Square {
+        /// Rotor positions `(x, y)` in units of `l/2`, one per rotor.
+        corners: &'static [[f64; 2]],
+    },
+}
+
+/// Per rotor: counter-clockwise when the turning direction is positive.
+const fn positive<const N: usize>(values: [f64; N]) -> [bool; N] {
+    let mut out = [false; N];
+    let mut i = 0;
+    while i < N {
+        out[i] = values[i] > 0.0;
+        i += 1;
+    }
+    out
+}
+
+/// Per rotor: counter-clockwise when the seed's spin `s_i` about `z_b` is
+/// negative (`s_i = +1` is clockwise seen from above).
+const fn negative<const N: usize>(values: [f64; N]) -> [bool; N] {
+    let mut out = [false; N];
+    let mut i = 0;
+    while i < N {
+        out[i] = values[i] < 0.0;
+        i += 1;
+    }
+    out
+}
+
+/// The seed quadrotor's PX4 motor numbers: rotor `k` is motor `k`.
+const QUADROTOR_PX4_MOTOR: [f64; quadrotor::rotor::LEN] = {
+    let mut out = [0.0; quadrotor::rotor::LEN];
+    let mut i = 0;
+    while i < out.len() {
+        out[i] = (i + 1) as f64;
+        i += 1;
+    }
+    out
+};
+
+impl Px4Layout<'static> {
+    /// The seed's quadrotor (models `quadrotor`, `quadrotor_quat`): corners
+    /// of a square of side `l`, vertical axes, rotor `k` is PX4 motor `k`.
+    pub const QUADROTOR: Self = Px4Layout {
+        model: "quadrotor",
+        labels: &quadrotor::rotor::LABELS,
+        px4_motor: &QUADROTOR_PX4_MOTOR,
+        counter_clockwise: &negative(quadrotor::rotor::SPIN),
+        axis: &[[0.0, 0.0, -1.0]; quadrotor::rotor::LEN],
+        positions: Positions::Square {
+            corners: &quadrotor::rotor::POSITION,
+        },
+    };
+    /// PX4's quad-X with the x500's dimensions (model `quad_x`).
+    pub const QUAD_X: Self = Px4Layout {
+        model: "quad_x",
+        labels: &quad_x::rotor::LABELS,
+        px4_motor: &quad_x::rotor::PX4_MOTOR,
+        counter_clockwise: &positive(quad_x::rotor::TURNING),
+        axis: &quad_x::rotor::AXIS,
+        positions: Positions::PerRotor,
+    };
+    /// PX4's hexa-X (model `hex_x`).
+    pub const HEX_X: Self = Px4Layout {
+        model: "hex_x",
+        labels: &hex_x::rotor::LABELS,
+        px4_motor: &hex_x::rotor::PX4_MOTOR,
+        counter_clockwise: &positive(hex_x::rotor::TURNING),
+        axis: &hex_x::rotor::AXIS,
+        positions: Positions::PerRotor,
+    };
+    /// PX4's coaxial octocopter (model `octa_cox`).
+    pub const OCTA_COX: Self = Px4Layout {
+        model: "octa_cox",
+        labels: &octa_cox::rotor::LABELS,
+        px4_motor: &octa_cox::rotor::PX4_MOTOR,
+        counter_clockwise: &positive(octa_cox::rotor::TURNING),
+        axis: &octa_cox::rotor::AXIS,
+        positions: Positions::PerRotor,
+    };
+
+    /// The layout of the multirotor model `model` (`quadrotor`, `quad_x`,
+    /// `hex_x`, `octa_cox`, or the quaternion model of one of them,
+    /// `NAME_quat`, which flies the same airframe); `None` for any other
+    /// name (`rigid_body` has no rotors).
+    pub fn for_model(model: &str) -> Option<Self> {
+        match model.strip_suffix("_quat").unwrap_or(model) {
+            "quadrotor" => Some(Self::QUADROTOR),
+            "quad_x" => Some(Self::QUAD_X),
+            "hex_x" => Some(Self::HEX_X),
+            "octa_cox" => Some(Self::OCTA_COX),
+            _ => None,
+        }
+    }
+}
+
+impl Px4Layout<'_> {
+    /// The number of rotors.
+    pub fn rotor_count(&self) -> usize {
+        self.labels.len()
+    }
+
+    /// Our rotor index (0-based: rotor `k` is `k - 1`) of PX4 motor
+    /// `motor` (1-based), if the model has that motor.
+    pub fn rotor_of_motor(&self, motor: usize) -> Option<usize> {
+        self.px4_motor.iter().position(|&m| m == motor as f64)
+    }
+}
+
+/// One parameter read from a file.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Px4Entry {
+    /// PX4's name, as written (`CA_ROTOR0_PX`).
+    pub name: String,
+    /// Its value. A QGroundControl entry of type REAL32 (9) is the shortest
+    /// decimal of its `f32`: `0.129999995231628418` reads as `0.13`.
+    pub value: f64,
+    /// The 1-based line it is on.
+    pub line: usize,
+}
+
+/// The PX4 parameters of one file, each name once, in file order.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Px4Params {
+    origin: String,
+    entries: Vec<Px4Entry>,
+    index: HashMap<String, usize>,
+}
+
+impl Px4Params {
+    /// Where the parameters come from (the file name given to [`parse`]).
+    pub fn origin(&self) -> &str {
+        &self.origin
+    }
+
+    /// The entry of parameter `name`, if the file sets it.
+    pub fn entry(&self, name: &str) -> Option<&Px4Entry> {
+        self.index.get(name).map(|&i| &self.entries[i])
+    }
+
+    /// The value of parameter `name`, if the file sets it.
+    #[cfg(test)]
+    pub fn get(&self, name: &str) -> Option<f64> {
+        self.entry(name).map(|e| e.value)
+    }
+
+    /// Every parameter, in the order of the lines that first set it.
+    pub fn entries(&self) -> &[Px4Entry] {
+        &self.entries
+    }
+
+    /// The number of distinct parameters.
+    #[cfg(test)]
+    pub fn len(&self) -> usize {
+        self.entries.len()
+    }
+
+    /// Whether the file sets no parameter.
+    #[cfg(test)]
+    pub fn is_empty(&self) -> bool {
+        self.entries.is_empty()
+    }
+}
+
+/// What is wrong with a PX4 parameter file, or with applying it to a model:
+/// one line, naming the file, the line and the parameter.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+pub enum Px4Error {
+    /// A line that is a parameter line but malformed (no name, no value,
+    /// a value that is not a finite number, a field missing).
+    #[error("{origin} line {line}: {message}")]
+    Syntax {
+        /// The file.
+        origin: String,
+        /// 1-based line number.
+        line: usize,
+        /// What is wrong.
+        message: String,
+    },
+    /// One parameter set twice with different values.
+    #[error(
+        "{origin}: {name} is set twice with different values, {} (line {first_line}) and {} (line {second_line})",
+        Num(*.first),
+        Num(*.second)
+    )]
+    Conflict {
+        /// The file.
+        origin: String,
+        /// The parameter.
+        name: String,
+        /// Line of the first value.
+        first_line: usize,
+        /// The first value.
+        first: f64,
+        /// Line of the second value.
+        second_line: usize,
+        /// The second value.
+        second: f64,
+    },
+    /// `CA_ROTOR_COUNT` is not the model's number of rotors.
+    #[error("`{model}` has {rotors} rotors, {origin} sets CA_ROTOR_COUNT = {} (line {line})", Num(*.count))]
+    RotorCount {
+        /// The model.
+        model: &'static str,
+        /// Its number of rotors.
+        rotors: usize,
+        /// The file.
+        origin: String,
+        /// The file's `CA_ROTOR_COUNT`.
+        count: f64,
+        /// Its line.
+        line: usize,
+    },
+    /// A `CA_ROTOR{i}_*` of a motor the model does not have (without
+    /// `CA_ROTOR_COUNT`, which would say PX4 ignores it).
+    #[error(
+        "{origin} line {line}: {name} is of PX4 motor {motor}, but `{model}` has {rotors} rotors (motors 1 to {rotors}, CA_ROTOR0 to CA_ROTOR{last})",
+        last = .rotors - 1
+    )]
+    NoSuchMotor {
+        /// The file.
+        origin: String,
+        /// 1-based line.
+        line: usize,
+        /// The parameter.
+        name: String,
+        /// Its PX4 motor number (index + 1).
+        motor: usize,
+        /// The model.
+        model: &'static str,
+        /// Its number of rotors.
+        rotors: usize,
+    },
+    /// The sign of `CA_ROTOR{i}_KM` is not the model's turning direction.
+    #[error(
+        "motor {motor} of `{model}` turns {turning} (KM {sign} 0), {origin} line {line} has {name} = {}; the turning directions come from codegen/airframes/{model}.toml",
+        Num(*.value),
+        turning = if *.counter_clockwise { "counter-clockwise" } else { "clockwise" },
+        sign = if *.counter_clockwise { ">" } else { "<" }
+    )]
+    Turning {
+        /// PX4 motor number.
+        motor: usize,
+        /// The model.
+        model: &'static str,
+        /// The model's direction for that motor.
+        counter_clockwise: bool,
+        /// The file.
+        origin: String,
+        /// 1-based line.
+        line: usize,
+        /// The parameter.
+        name: String,
+        /// Its value.
+        value: f64,
+    },
+    /// `CA_ROTOR{i}_KM = 0`.
+    #[error(
+        "{origin} line {line}: {name} = 0 gives no turning direction and no yaw torque; `{model}` needs KM = D*CQ0/CT0 > 0 in magnitude, signed by the turning direction"
+    )]
+    ZeroKm {
+        /// The file.
+        origin: String,
+        /// 1-based line.
+        line: usize,
+        /// The parameter.
+        name: String,
+        /// The model.
+        model: &'static str,
+    },
+    /// Two `|KM|` that differ: the model has one propeller for all rotors.
+    #[error(
+        "{origin}: |{first_name}| = {} (line {first_line}) and |{second_name}| = {} (line {second_line}) differ; `{model}` has one propeller, one CQ0, for all rotors",
+        Num(*.first),
+        Num(*.second)
+    )]
+    KmDiffers {
+        /// The file.
+        origin: String,
+        /// The model.
+        model: &'static str,
+        /// The first KM parameter.
+        first_name: String,
+        /// Its line.
+        first_line: usize,
+        /// Its magnitude.
+        first: f64,
+        /// The KM parameter that differs.
+        second_name: String,
+        /// Its line.
+        second_line: usize,
+        /// Its magnitude.
+        second: f64,
+    },
+    /// A thrust axis other than the model's.
+    #[error(
+        "{origin} line {line}: the thrust axis of motor {motor} is {file_axis}, `{model}`'s is {}: the axes are not parameters, they come from codegen/airframes/{model}.toml; other axes need a new airframe file",
+        drone_dynamics::NumList(.model_axis)
+    )]
+    Axis {
+        /// The file.
+        origin: String,
+        /// Line of the first axis component given.
+        line: usize,
+        /// PX4 motor number.
+        motor: usize,
+        /// The file's axis, normalised (PX4's defaults for components not
+        /// given), and the components given: `[1, 0, 0] (CA_ROTOR0_AX = 1, ...)`.
+        file_axis: String,
+        /// The model's axis.
+        model_axis: [f64; 3],
+        /// The model.
+        model: &'static str,
+    },
+    /// A position the seed quadrotor's square cannot have.
+    #[error(
+        "{origin} line {line}: {name} = {} does not fit the `{model}` model, whose rotors are the corners of a square of side l at height 0 ({why}); for another geometry use model quad_x, whose rotor positions are parameters",
+        Num(*.value)
+    )]
+    NotSquare {
+        /// The file.
+        origin: String,
+        /// 1-based line.
+        line: usize,
+        /// The parameter.
+        name: String,
+        /// Its value.
+        value: f64,
+        /// The model.
+        model: &'static str,
+        /// PX4 motor number.
+        motor: usize,
+        /// Where the model puts that motor and what the value should have
+        /// been (`motor 1 at (l/2, l/2, 0): with l/2 = ...`).
+        why: String,
+    },
+    /// A parameter value PX4 itself would refuse (a rotor count that is
+    /// not a whole number).
+    #[error("{origin} line {line}: {name} = {} {message}", Num(*.value))]
+    BadValue {
+        /// The file.
+        origin: String,
+        /// 1-based line.
+        line: usize,
+        /// The parameter.
+        name: String,
+        /// Its value.
+        value: f64,
+        /// What is wrong.
+        message: String,
+    },
+}
+
+/// A number as PX4's `param set` and people read it: the shortest decimal
+/// that reads back to the same `f64`, scientific outside `[1e-4, 1e16)`,
+/// `0` for either zero.
+pub fn number(v: f64) -> String {
+    if v == 0.0 {
+        return "0".to_string();
+    }
+    Num(v).to_string()
+}
+
+/// Parses a value; `None` unless a finite number.
+fn finite(text: &str) -> Option<f64> {
+    text.parse::<f64>().ok().filter(|v| v.is_finite())
+}
+
+/// A PX4 parameter name: letters, digits and `_`.
+fn is_name(text: &str) -> bool {
+    !text.is_empty() && text.bytes().all(|b| b.is_ascii_alphanumeric() || b == b'_')
+}
+
+/// The `(name, value)` of one line, `None` for a line that sets nothing.
+fn parse_line(line: &str) -> Result<Option<(&str, f64)>, String> {
+    let trimmed = line.trim();
+    if trimmed.is_empty() || trimmed.starts_with('#') {
+        return Ok(None);
+    }
+    let mut words = trimmed.split_whitespace();
+    if words.next() == Some("param") {
+        let command = words.next().unwrap_or("");
+        if command != "set" && command != "set-default" {
+            // param save, param select, param compare, ...
+            return Ok(None);
+        }
+        let Some(name) = words.next() else {
+            return Err(format!("`param {command}` without a parameter name"));
+        };
+        if !is_name(name) {
+            return Err(format!(
+                "`param {command} {name}`: `{name}` is not a parameter name"
+            ));
+        }
+        let Some(text) = words.next() else {
+            return Err(format!("`param {command} {name}` has no value"));
+        };
+        let Some(value) = finite(text) else {
+            return Err(format!("{name}: value `{text}` is not a finite number"));
+        };
+        // `param set NAME VALUE fail` is PX4's; a comment may follow
+        let mut rest = words.take_while(|w| !w.starts_with('#'));
+        match (rest.next(), rest.next()) {
+            (None, _) | (Some("fail"), None) => {}
+            (Some("fail"), Some(word)) | (Some(word), _) => {
+                return Err(format!("{name}: unexpected `{word}` after the value"));
+            }
+        }
+        return Ok(Some((name, value)));
+    }
+    // QGroundControl: vehicle-id, component-id, name, value, type (tabs)
+    let fields: Vec<&str> = trimmed.split('\t').map(str::trim).collect();
+    if fields.len() < 2 || fields[0].parse::<u32>().is_err() {
+        // shell lines, `. ${R}etc/init.d/rc.mc_defaults`, ...
+        return Ok(None);
+    }
+    const FIELDS: &str = "vehicle-id, component-id, name, value, type";
+    if fields.len() != 5 {
+        return Err(format!(
+            "a QGroundControl parameter line has 5 tab-separated fields ({FIELDS}), this one {}",
+            fields.len()
+        ));
+    }
+    let (component, name, text, kind) = (fields[1], fields[2], fields[3], fields[4]);
+    if component.parse::<u32>().is_err() {
+        return Err(format!(
+            "component-id `{component}` is not a whole number ({FIELDS})"
+        ));
+    }
+    if !is_name(name) {
+        return Err(format!("`{name}` is not a parameter name ({FIELDS})"));
+    }
+    let Some(value) = finite(text) else {
+        return Err(format!("{name}: value `{text}` is not a finite number"));
+    };
+    let Ok(kind) = kind.parse::<u32>() else {
+        return Err(format!(
+            "{name}: type `{kind}` is not a MAVLink parameter type number"
+        ));
+    };
+    // MAV_PARAM_TYPE_REAL32: QGC writes the f32 with 18 digits; the value
+    // meant is the shortest decimal of that f32 (0.13, not 0.129999995...)
+    const REAL32: u32 = 9;
+    let value = if kind == REAL32 {
+        (value as f32).to_string().parse().unwrap_or(value)
+    } else {
+        value
+    };
+    Ok(Some((name, value)))
+}
+
+/// Parses PX4 parameters from `text`, read from `origin` (a file name, for
+/// messages). Each line is one of:
+///
+/// - an airframe-script line `param set NAME VALUE` or `param set-default
+///   NAME VALUE` (PX4's optional `fail` and a `# comment` may follow);
+/// - a QGroundControl parameter-file line, tab-separated
+///   `vehicle-id component-id NAME VALUE type` (a REAL32 value, type 9, is
+///   the shortest decimal of its `f32`);
+/// - anything else (blank, `#` comments, shell lines, other `param`
+///   commands), ignored.
+///
+/// # Errors
+///
+/// A parameter line that is malformed ([`Px4Error::Syntax`], naming the
+/// line), or one name set twice with different values
+/// ([`Px4Error::Conflict`], naming both lines).
+pub fn parse(text: &str, origin: &str) -> Result<Px4Params, Px4Error> {
+    let mut params = Px4Params {
+        origin: origin.to_string(),
+        entries: Vec::new(),
+        index: HashMap::new(),
+    };
+    for (i, line) in text.lines().enumerate() {
+        let line_number = i + 1;
+        let parsed = parse_line(line).map_err(|message| Px4Error::Syntax {
+            origin: origin.to_string(),
+            line: line_number,
+            message,
+        })?;
+        let Some((name, value)) = parsed else {
+            continue;
+        };
+        if let Some(first) = params.entry(name) {
+            if first.value != value {
+                return Err(Px4Error::Conflict {
+                    origin: origin.to_string(),
+                    name: name.to_string(),
+                    first_line: first.line,
+                    first: first.value,
+                    second_line: line_number,
+                    second: value,
+                });
+            }
+            continue;
+        }
+        params.index.insert(name.to_string(), params.entries.len());
+        params.entries.push(Px4Entry {
+            name: name.to_string(),
+            value,
+            line: line_number,
+        });
+    }
+    Ok(params)
+}
+
+/// What a `CA_ROTOR{i}_*` parameter is about.
+#[derive(Clone, Copy, Debug, PartialEq)]
+enum Field {
+    /// `_PX`, `_PY`, `_PZ`: coordinate 0, 1, 2.
+    Position(usize),
+    /// `_AX`, `_AY`, `_AZ`: component 0, 1, 2.
+    Axis(usize),
+    /// `_KM`.
+    Km,
+    /// `_CT`.
+    Ct,
+    /// `_TILT`.
+    Tilt,
+    /// Any other suffix.
+    Other,
+}
+
+/// `CA_ROTOR{index}_{field}`, or `None` for any other name.
+fn rotor_parameter(name: &str) -> Option<(usize, Field)> {
+    let rest = name.strip_prefix("CA_ROTOR")?;
+    let (index, suffix) = rest.split_once('_')?;
+    if index.is_empty() || !index.bytes().all(|b| b.is_ascii_digit()) {
+        return None;
+    }
+    let index = index.parse().ok()?;
+    let field = match suffix {
+        "PX" => Field::Position(0),
+        "PY" => Field::Position(1),
+        "PZ" => Field::Position(2),
+        "AX" => Field::Axis(0),
+        "AY" => Field::Axis(1),
+        "AZ" => Field::Axis(2),
+        "KM" => Field::Km,
+        "CT" => Field::Ct,
+        "TILT" => Field::Tilt,
+        _ => Field::Other,
+    };
+    Some((index, field))
+}
+
+/// The value of parameter `name` of `params`, which the layout says exists.
+fn param<P: ParameterSet>(params: &P, name: &str) -> f64 {
+    params.get(name).unwrap_or_else(|| {
+        panic!(
+            "`{}` has no parameter `{name}`: not the layout's model",
+            P::MODEL
+        )
+    })
+}
+
+/// Sets parameter `name` of `params`, which the layout says exists.
+fn set<P: ParameterSet>(params: &mut P, name: &str, value: f64) {
+    if params.set(name, value).is_err() {
+        panic!(
+            "`{}` has no parameter `{name}`: not the layout's model",
+            P::MODEL
+        );
+    }
+}
+
+/// `|KM| = D*CQ0/CT0`: PX4's torque-to-thrust ratio at zero inflow.
+fn km_magnitude<P: ParameterSet>(params: &P) -> f64 {
+    param(params, "D") * param(params, "CQ0") / param(params, "CT0")
+}
+
+/// The `CQ0` that gives `params` the torque ratio `km = D*CQ0/CT0`: the
+/// current one if it does (importing an export of these parameters changes
+/// nothing), else `km*CT0/D` or the `f64` nearest it (within 2 ulps) for
+/// which `D*CQ0/CT0` is `km` to the last bit, so that exporting again writes
+/// the same KM. (`CQ0 -> KM` rounds twice and is not one-to-one: an export
+/// imported elsewhere gives `CQ0` back to a few ulps, not always exactly.)
+fn cq0_for<P: ParameterSet>(params: &P, km: f64) -> f64 {
+    if km_magnitude(params) == km {
+        return param(params, "CQ0");
+    }
+    let (d, ct0) = (param(params, "D"), param(params, "CT0"));
+    let guess = km * ct0 / d;
+    let (up, down) = (guess.next_up(), guess.next_down());
+    [guess, up, down, up.next_up(), down.next_down()]
+        .into_iter()
+        .find(|&cq0| d * cq0 / ct0 == km)
+        .unwrap_or(guess)
+}
+
+/// `a` scaled to length 1; `None` for a zero or non-finite vector.
+fn normalised(a: [f64; 3]) -> Option<[f64; 3]> {
+    let length = (a[0] * a[0] + a[1] * a[1] + a[2] * a[2]).sqrt();
+    (length.is_finite() && length > 0.0).then(|| a.map(|c| c / length))
+}
+
+/// `a, b and c` of a list of names.
+fn listing(names: &[String]) -> String {
+    match names {
+        [] => String::new(),
+        [one] => one.clone(),
+        [init @ .., last] => format!("{} and {last}", init.join(", ")),
+    }
+}
+
+/// Applies the rotor geometry and torque ratio of `px4` to `params`, the
+/// parameters of `layout`'s model; returns notes (one line each) on what
+/// was not mapped and why. The caller validates `params` afterwards.
+///
+/// - `CA_ROTOR_COUNT`, if given, must be the model's rotor count;
+///   `CA_ROTOR{i}_*` of a motor beyond it are ignored (as PX4 does; a
+///   ground-station dump has every instance), but without it they are an
+///   error.
+/// - `CA_ROTOR{i}_PX/PY/PZ` (PX4 motor `i + 1`) set the position of our
+///   rotor with that PX4 motor number: `x{k}, y{k}, z{k}`, or for the
+///   square ([`Positions::Square`]) `l`, when every given coordinate is its
+///   corner times one `l/2 > 0` (1e-6 relative) and every height 0.
+///   Positions not given keep their values (for the square: they move with
+///   `l`, noted).
+/// - `CA_ROTOR{i}_KM`: its sign must be the model's turning direction for
+///   that motor, all `|KM|` equal (1e-9 relative; one propeller) and not 0;
+///   `|KM|` sets `CQ0 = |KM| CT0 / D` (noted; `CQ1`, `CQ2` unchanged), to
+///   the last bit the `CQ0` whose `D CQ0 / CT0` is `|KM|` when there is one.
+/// - `CA_ROTOR{i}_AX/AY/AZ` must give the model's axis (after
+///   normalisation, 1e-6 per component; components not given are PX4's
+///   defaults `0, 0, -1`): the axes are not parameters.
+/// - `CA_ROTOR{i}_CT` (thrust per normalised command), a non-zero
+///   `CA_ROTOR{i}_TILT` and unknown `CA_ROTOR*` names are noted, not used;
+///   every other parameter is ignored.
+///
+/// # Errors
+///
+/// The first rule broken ([`Px4Error::RotorCount`],
+/// [`Px4Error::NoSuchMotor`], [`Px4Error::Axis`], [`Px4Error::Turning`],
+/// [`Px4Error::ZeroKm`], [`Px4Error::KmDiffers`], [`Px4Error::NotSquare`],
+/// [`Px4Error::BadValue`]), naming the file, line and parameter; `params`
+/// is then unchanged.
+///
+/// # Panics
+///
+/// If `P` lacks a parameter the layout names (`D`, `CT0`, `CQ0`, `l` or
+/// `x{k}, y{k}, z{k}`): `P` is not the layout's model.
+pub fn apply<P: ParameterSet>(
+    params: &mut P,
+    layout: &Px4Layout,
+    px4: &Px4Params,
+) -> Result<Vec<String>, Px4Error> {
+    let origin = px4.origin();
+    let model = layout.model;
+    let rotors = layout.rotor_count();
+    let mut notes = Vec::new();
+
+    let count = px4.entry("CA_ROTOR_COUNT");
+    if let Some(entry) = count {
+        if entry.value.fract() != 0.0 || entry.value < 0.0 {
+            return Err(Px4Error::BadValue {
+                origin: origin.to_string(),
+                line: entry.line,
+                name: entry.name.clone(),
+                value: entry.value,
+                message: "is not a rotor count (a whole number)".to_string(),
+            });
+        }
+        if entry.value != rotors as f64 {
+            return Err(Px4Error::RotorCount {
+                model,
+                rotors,
+                origin: origin.to_string(),
+                count: entry.value,
+                line: entry.line,
+            });
+        }
+    }
+
+    // per PX4 motor index: the entries of that rotor, in file order
+    let mut by_motor: Vec<Vec<(Field, &Px4Entry)>> = vec![Vec::new(); rotors];
+    let mut beyond = Vec::new();
+    let mut unknown = Vec::new();
+    for entry in px4.entries() {
+        if !entry.name.starts_with("CA_ROTOR") || entry.name == "CA_ROTOR_COUNT" {
+            continue;
+        }
+        let Some((index, field)) = rotor_parameter(&entry.name) else {
+            unknown.push(entry.name.clone());
+            continue;
+        };
+        if index >= rotors {
+            if count.is_none() {
+                return Err(Px4Error::NoSuchMotor {
+                    origin: origin.to_string(),
+                    line: entry.line,
+                    name: entry.name.clone(),
+                    motor: index + 1,
+                    model,
+                    rotors,
+                });
+            }
+            beyond.push(entry.name.clone());
+            continue;
+        }
+        by_motor[index].push((field, entry));
+    }
+
+    let mut updated = *params;
+
+    // the axes: fixed by the airframe file
+    for (index, fields) in by_motor.iter().enumerate() {
+        let given: Vec<(usize, &Px4Entry)> = fields
+            .iter()
+            .filter_map(|&(field, entry)| match field {
+                Field::Axis(c) => Some((c, entry)),
+                _ => None,
+            })
+            .collect();
+        let Some(&(_, first)) = given.first() else {
+            continue;
+        };
+        let rotor = rotor_index(layout, index);
+        let mut axis = [0.0, 0.0, -1.0];
+        for &(c, entry) in &given {
+            axis[c] = entry.value;
+        }
+        let model_axis = normalised(layout.axis[rotor]).unwrap_or(layout.axis[rotor]);
+        let file_axis = normalised(axis);
+        let same =
+            file_axis.is_some_and(|a| a.iter().zip(model_axis).all(|(x, y)| (x - y).abs() <= 1e-6));
+        if !same {
+            let given = given
+                .iter()
+                .map(|(_, e)| format!("{} = {}", e.name, Num(e.value)))
+                .collect::<Vec<_>>()
+                .join(", ");
+            return Err(Px4Error::Axis {
+                origin: origin.to_string(),
+                line: first.line,
+                motor: index + 1,
+                file_axis: format!(
+                    "{} ({given})",
+                    drone_dynamics::NumList(&file_axis.unwrap_or(axis))
+                ),
+                model_axis,
+                model,
+            });
+        }
+    }
+
+    // KM: the turning directions and one torque ratio
+    let mut km: Option<&Px4Entry> = None;
+    let mut km_missing = Vec::new();
+    for (index, fields) in by_motor.iter().enumerate() {
+        let Some(&(_, entry)) = fields.iter().find(|(f, _)| *f == Field::Km) else {
+            km_missing.push((index + 1).to_string());
+            continue;
+        };
+        if entry.value == 0.0 {
+            return Err(Px4Error::ZeroKm {
+                origin: origin.to_string(),
+                line: entry.line,
+                name: entry.name.clone(),
+                model,
+            });
+        }
+        let counter_clockwise = layout.counter_clockwise[rotor_index(layout, index)];
+        if (entry.value > 0.0) != counter_clockwise {
+            return Err(Px4Error::Turning {
+                motor: index + 1,
+                model,
+                counter_clockwise,
+                origin: origin.to_string(),
+                line: entry.line,
+                name: entry.name.clone(),
+                value: entry.value,
+            });
+        }
+        match km {
+            None => km = Some(entry),
+            Some(first) => {
+                let (a, b) = (first.value.abs(), entry.value.abs());
+                if (a - b).abs() > 1e-9 * a.max(b) {
+                    return Err(Px4Error::KmDiffers {
+                        origin: origin.to_string(),
+                        model,
+                        first_name: first.name.clone(),
+                        first_line: first.line,
+                        first: a,
+                        second_name: entry.name.clone(),
+                        second_line: entry.line,
+                        second: b,
+                    });
+                }
+            }
+        }
+    }
+    if let Some(first) = km {
+        let magnitude = first.value.abs();
+        let cq0 = cq0_for(&updated, magnitude);
+        set(&mut updated, "CQ0", cq0);
+        let mut note = format!(
+            "CQ0 = {} from |KM| = {} ({}, line {}): CQ0 = |KM|*CT0/D with CT0 = {}, D = {}; CQ1, CQ2 unchanged",
+            Num(param(&updated, "CQ0")),
+            Num(magnitude),
+            first.name,
+            first.line,
+            Num(param(&updated, "CT0")),
+            Num(param(&updated, "D")),
+        );
+        if !km_missing.is_empty() {
+            let _ = write!(
+                note,
+                "; no KM for motor {}, CQ0 is every rotor's",
+                km_missing.join(", ")
+            );
+        }
+        notes.push(note);
+    }
+
+    // the positions
+    match layout.positions {
+        Positions::PerRotor => {
+            for (index, fields) in by_motor.iter().enumerate() {
+                let rotor = rotor_index(layout, index) + 1;
+                for &(field, entry) in fields {
+                    if let Field::Position(c) = field {
+                        let axis = ["x", "y", "z"][c];
+                        set(&mut updated, &format!("{axis}{rotor}"), entry.value);
+                    }
+                }
+            }
+        }
+        Positions::Square { corners } => {
+            if let Some(note) = apply_square(&mut updated, layout, corners, &by_motor, origin)? {
+                notes.push(note);
+            }
+        }
+    }
+
+    // what is not used
+    let mut cts = Vec::new();
+    let mut tilts = Vec::new();
+    for fields in &by_motor {
+        for &(field, entry) in fields {
+            match field {
+                Field::Ct => cts.push(entry.name.clone()),
+                Field::Tilt if entry.value != 0.0 => {
+                    tilts.push(format!("{} = {}", entry.name, Num(entry.value)));
+                }
+                Field::Other => unknown.push(entry.name.clone()),
+                _ => {}
+            }
+        }
+    }
+    if !cts.is_empty() {
+        let (verb, what) = if cts.len() == 1 {
+            ("has", "")
+        } else {
+            ("have", "s")
+        };
+        notes.push(format!(
+            "{} (thrust per normalised command) {verb} no counterpart in C_T(J); not used (thrust coefficient{what} of PX4's mixer, not of the propeller)",
+            listing(&cts)
+        ));
+    }
+    if !tilts.is_empty() {
+        notes.push(format!(
+            "{}: tilt servos are not modelled (`{model}`'s axes are fixed); not used",
+            listing(&tilts)
+        ));
+    }
+    if !unknown.is_empty() {
+        notes.push(format!(
+            "{}: not a rotor-geometry parameter dronegen knows; not used",
+            listing(&unknown)
+        ));
+    }
+    if let Some(count) = count.filter(|_| !beyond.is_empty()) {
+        notes.push(format!(
+            "{} parameter{} of motors beyond CA_ROTOR_COUNT = {} (line {}) ignored, as PX4 does",
+            beyond.len(),
+            if beyond.len() == 1 { "" } else { "s" },
+            Num(count.value),
+            count.line
+        ));
+    }
+
+    *params = updated;
+    Ok(notes)
+}
+
+/// Our rotor index (0-based) of PX4 motor index `index` (0-based).
+fn rotor_index(layout: &Px4Layout, index: usize) -> usize {
+    layout
+        .rotor_of_motor(index + 1)
+        .unwrap_or_else(|| panic!("`{}` has no PX4 motor {}", layout.model, index + 1))
+}
+
+/// `(l/2, -l/2, 0)` for a corner in units of `l/2`.
+fn corner_text(corner: [f64; 2]) -> String {
+    let coordinate = |c: f64| {
+        if c == 0.0 {
+            "0".to_string()
+        } else if c == 1.0 {
+            "l/2".to_string()
+        } else if c == -1.0 {
+            "-l/2".to_string()
+        } else {
+            format!("{}*l/2", Num(c))
+        }
+    };
+    format!("({}, {}, 0)", coordinate(corner[0]), coordinate(corner[1]))
+}
+
+/// The positions of the seed quadrotor: every given coordinate the corner
+/// times one `l/2 > 0`, heights 0; sets `l`, and returns a note when some
+/// coordinates are missing (they move with `l`).
+fn apply_square<P: ParameterSet>(
+    params: &mut P,
+    layout: &Px4Layout,
+    corners: &[[f64; 2]],
+    by_motor: &[Vec<(Field, &Px4Entry)>],
+    origin: &str,
+) -> Result<Option<String>, Px4Error> {
+    // (motor index, coordinate, corner component or 0 for z, entry)
+    let mut given = Vec::new();
+    for (index, fields) in by_motor.iter().enumerate() {
+        let corner = corners[rotor_index(layout, index)];
+        for &(field, entry) in fields {
+            if let Field::Position(c) = field {
+                given.push((index, c, corner, entry));
+            }
+        }
+    }
+    // l/2 from the first horizontal coordinate whose corner component is not 0
+    let scale = given
+        .iter()
+        .find(|&&(_, c, corner, _)| c < 2 && corner[c] != 0.0)
+        .map(|&(index, c, corner, entry)| (entry.value / corner[c], index, entry));
+    let half = scale.map_or(param(params, "l") / 2.0, |(h, _, _)| h);
+    let fail = |index: usize, entry: &Px4Entry, why: String| Px4Error::NotSquare {
+        origin: origin.to_string(),
+        line: entry.line,
+        name: entry.name.clone(),
+        value: entry.value,
+        model: layout.model,
+        motor: index + 1,
+        why: format!(
+            "motor {} at {}: {why}",
+            index + 1,
+            corner_text(corners[rotor_index(layout, index)])
+        ),
+    };
+    if let Some((h, index, entry)) = scale {
+        if !(h.is_finite() && h > 0.0) {
+            return Err(fail(
+                index,
+                entry,
+                format!("it gives l/2 = {}, not positive", Num(h)),
+            ));
+        }
+    }
+    let from = scale.map_or_else(
+        || format!("the current l = {}", Num(2.0 * half)),
+        |(_, _, e)| format!("{} (line {})", e.name, e.line),
+    );
+    for &(index, c, corner, entry) in &given {
+        let expected = if c < 2 { corner[c] * half } else { 0.0 };
+        let tolerance = 1e-6
+            * if expected != 0.0 {
+                expected.abs()
+            } else {
+                half
+            };
+        if (entry.value - expected).abs() > tolerance {
+            return Err(fail(
+                index,
+                entry,
+                format!(
+                    "with l/2 = {} from {from} it would be {}",
+                    Num(half),
+                    number(expected)
+                ),
+            ));
+        }
+    }
+    if scale.is_none() {
+        return Ok(None);
+    }
+    set(params, "l", 2.0 * half);
+    let horizontal = given.iter().filter(|g| g.1 < 2).count();
+    let rotors = layout.rotor_count();
+    Ok((horizontal < 2 * rotors).then(|| {
+        format!(
+            "l = {} from {from}: {horizontal} of the {} CA_ROTOR{{i}}_PX/PY given; `{}`'s rotors all move with l",
+            Num(2.0 * half),
+            2 * rotors,
+            layout.model
+        )
+    }))
+}
+
+/// The `param set` lines of `params` (the parameters of `layout`'s model):
+/// a comment header, `CA_ROTOR_COUNT`, then per PX4 motor in order
+/// `CA_ROTOR{i}_PX/PY/PZ` (m, FRD), `_AX/_AY/_AZ` (always written, also
+/// PX4's default `[0, 0, -1]`) and `_KM` (`D*CQ0/CT0`, positive for a
+/// counter-clockwise rotor). `CA_ROTOR{i}_CT` is not written (thrust per
+/// normalised command: not a property of the model). Numbers are the
+/// shortest decimals that read back to the same `f64` ([`number`]).
+///
+/// # Panics
+///
+/// If `P` lacks a parameter the layout names: `P` is not the layout's model.
+pub fn to_px4<P: ParameterSet>(params: &P, layout: &Px4Layout) -> String {
+    let rotors = layout.rotor_count();
+    let km = km_magnitude(params);
+    let mut text = String::new();
+    let _ = writeln!(
+        text,
+        "# dronegen {}: rotor geometry as PX4 control-allocation parameters",
+        layout.model
+    );
+    text.push_str(
+        "# (PX4 src/modules/control_allocator/module.yaml; body axes FRD, metres; KM = D*CQ0/CT0, ccw positive).\n\
+         # CA_ROTOR{i}_CT is not written: it is thrust per normalised actuator command,\n\
+         # a property of motor, ESC and battery that C_T(J) does not give (docs/px4.md).\n",
+    );
+    let _ = writeln!(text, "param set CA_ROTOR_COUNT {rotors}");
+    for index in 0..rotors {
+        let rotor = rotor_index(layout, index);
+        let position = match layout.positions {
+            Positions::PerRotor => {
+                ["x", "y", "z"].map(|axis| param(params, &format!("{axis}{}", rotor + 1)))
+            }
+            Positions::Square { corners } => {
+                let half = param(params, "l") / 2.0;
+                [corners[rotor][0] * half, corners[rotor][1] * half, 0.0]
+            }
+        };
+        let counter_clockwise = layout.counter_clockwise[rotor];
+        let _ = writeln!(
+            text,
+            "# motor {}: rotor {} ({})",
+            index + 1,
+            layout.labels[rotor],
+            if counter_clockwise { "ccw" } else { "cw" }
+        );
+        for (suffix, value) in ["PX", "PY", "PZ"].iter().zip(position) {
+            let _ = writeln!(text, "param set CA_ROTOR{index}_{suffix} {}", number(value));
+        }
+        for (suffix, value) in ["AX", "AY", "AZ"].iter().zip(layout.axis[rotor]) {
+            let _ = writeln!(text, "param set CA_ROTOR{index}_{suffix} {}", number(value));
+        }
+        let signed = if counter_clockwise { km } else { -km };
+        let _ = writeln!(text, "param set CA_ROTOR{index}_KM {}", number(signed));
+    }
+    text
+}
+
+#[cfg(test)]
+mod tests;
