@@ -3,9 +3,7 @@
 //! against finite differences of the library's `f`, `step` against the
 //! library, the scenarios settling, and PX4 parameters in and out.
 
-use drone_dynamics::{
-    HexX, HexXParams, HexXQuat, ParameterSet, QuadXParams, hex_x, hex_x_quat, quad_x, state,
-};
+use drone_dynamics::{HexX, HexXParams, HexXQuat, QuadXParams, hex_x, hex_x_quat, quad_x, state};
 use serde_json::Value;
 
 mod common;
