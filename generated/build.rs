@@ -1,6 +1,8 @@
 //! Turns every `ir/*.json` into Rust in `OUT_DIR`, with `dronegen-emit`, and
-//! writes `models.rs`, the module index that `src/lib.rs` includes: the list
-//! of models is the IR folder's, and nothing else. A model whose airframe
+//! writes `models.rs`, the module index that `src/lib.rs` includes, and
+//! `registry.rs`, the rotor-speed models among them (which the typed layer
+//! registers without a line per vehicle): the list of models is the IR
+//! folder's, and nothing else. A model whose airframe
 //! (its name without `_quat`) is a feature of this crate's `Cargo.toml`
 //! (`hex_x`, ...) is compiled only with that feature, so a consumer builds
 //! the vehicles it enables.
@@ -66,9 +68,13 @@ fn run() -> Result<(), String> {
     if irs.is_empty() {
         return Err("generated/ir has no *.json files; run `make generate`".to_owned());
     }
-    let index =
-        dronegen_emit::module_index(&irs.iter().collect::<Vec<_>>()).map_err(|e| e.to_string())?;
-    write(&out_dir.join("models.rs"), &index)
+    let irs: Vec<&dronegen_emit::Ir> = irs.iter().collect();
+    let index = dronegen_emit::module_index(&irs).map_err(|e| e.to_string())?;
+    write(&out_dir.join("models.rs"), &index)?;
+    write(
+        &out_dir.join("registry.rs"),
+        &dronegen_emit::multirotor_registry(&irs),
+    )
 }
 
 fn write(path: &Path, contents: &str) -> Result<(), String> {

@@ -61,6 +61,11 @@
 
 pub use nalgebra;
 
+// The registry of the IR folder's rotor-speed models (`for_each_airframe!`,
+// `MULTIROTORS`, `for_multirotor!`), written by build.rs; first, so that its
+// macros reach every module below.
+include!(concat!(env!("OUT_DIR"), "/registry.rs"));
+
 pub mod discrete;
 pub mod display;
 pub mod entries;
@@ -78,25 +83,24 @@ pub use model::{
     BATCH_LANES, DynamicsModel, QUATERNION_NORM_TOLERANCE, Quadrotor, QuadrotorQuat, RigidBody,
     SINGULAR_COS_THETA, Trim,
 };
-#[cfg(feature = "hex_x")]
-pub use model::{HexX, HexXQuat};
-#[cfg(feature = "octa_cox")]
-pub use model::{OctaCox, OctaCoxQuat};
-#[cfg(feature = "quad_x")]
-pub use model::{QuadX, QuadXQuat};
-pub use multirotor::Multirotor;
+pub use multirotor::{Multirotor, RotorPositions};
 pub use params::ParameterSet;
 pub use step::{DiscreteModel, check_step_length};
 
 // One module per `generated/ir/*.json`, written by build.rs.
 include!(concat!(env!("OUT_DIR"), "/models.rs"));
 
-#[cfg(feature = "hex_x")]
-pub use hex_x::HexXParams;
-#[cfg(feature = "octa_cox")]
-pub use octa_cox::OctaCoxParams;
-#[cfg(feature = "quad_x")]
-pub use quad_x::QuadXParams;
+/// The model types and the parameter struct of an airframe at the crate root.
+// unused when no airframe is compiled in
+#[allow(unused_macros)]
+macro_rules! airframe_exports {
+    ($module:ident, $quat_module:ident, $euler:ident, $quat:ident, $params:ident) => {
+        pub use model::{$euler, $quat};
+        pub use $module::$params;
+    };
+}
+
+for_each_airframe!(airframe_exports);
 pub use quadrotor::{QuadrotorParams, state};
 pub use quadrotor_quat::{euler_to_quaternion, quaternion_to_euler};
 pub use rigid_body::{RigidBodyParams, wrench};

@@ -11,12 +11,6 @@ use crate::params::ParameterSet;
 use crate::{
     QuadrotorParams, RigidBodyParams, math, quadrotor, quadrotor_quat, rigid_body, rotor, state,
 };
-#[cfg(feature = "hex_x")]
-use crate::{hex_x, hex_x_quat};
-#[cfg(feature = "octa_cox")]
-use crate::{octa_cox, octa_cox_quat};
-#[cfg(feature = "quad_x")]
-use crate::{quad_x, quad_x_quat};
 
 mod batch;
 pub use batch::BATCH_LANES;
@@ -342,65 +336,42 @@ model_type! {
 }
 
 /// The Euler and quaternion model types of an airframe of
-/// `codegen/airframes/`, compiled with the Cargo feature of its name.
+/// `codegen/airframes/` ([`for_each_airframe`]: the registry of the IR
+/// folder, an airframe compiled with the Cargo feature of its name).
+// unused when no airframe is compiled in
+#[allow(unused_macros)]
 macro_rules! airframe_models {
-    (
-        $feature:literal, $euler:ident, $quat:ident, $params:ty, $module:ident, $quat_module:ident
-    ) => {
-        #[cfg(feature = $feature)]
+    ($module:ident, $quat_module:ident, $euler:ident, $quat:ident, $params:ident) => {
+        use crate::{$module, $quat_module};
         model_type! {
             #[doc = concat!(
-                "The `", $feature, "` model (docs/model.md \"Multirotors from a rotor table\", ",
-                "codegen/airframes/", $feature, ".toml): input `u = [n1, ..., nN]` in rev/s, ",
+                "The `", stringify!($module), "` model (docs/model.md \"Multirotors from a rotor table\", ",
+                "codegen/airframes/", stringify!($module), ".toml): input `u = [n1, ..., nN]` in rev/s, ",
                 "Z-Y-X Euler angles, state indexed by [`crate::state`].\n\n",
                 "[`Self::check`] refuses non-finite values, gimbal lock ",
                 "(`|cos(theta)| < SINGULAR_COS_THETA`) and negative rotor speeds."
             )]
-            $euler, $params, $module, input = rotor,
+            $euler, crate::$module::$params, $module, input = rotor,
             check_state = check_euler_state,
             check_input = |u| check_speeds(u, &crate::$module::rotor::LABELS)
         }
 
-        #[cfg(feature = $feature)]
         model_type! {
             #[doc = concat!(
-                "The `", $feature, "_quat` model: the forces, moments, parameters and input of [`",
+                "The `", stringify!($quat_module), "` model: the forces, moments, parameters and input of [`",
                 stringify!($euler), "`], the attitude as a unit quaternion (state indexed by ",
                 "[`crate::quadrotor_quat::state`]).\n\n",
                 "[`Self::check`] refuses non-finite values, a quaternion whose norm is more than ",
                 "[`QUATERNION_NORM_TOLERANCE`] from 1 and negative rotor speeds."
             )]
-            $quat, $params, $quat_module, input = rotor,
+            $quat, crate::$module::$params, $quat_module, input = rotor,
             check_state = check_quaternion_state,
             check_input = |u| check_speeds(u, &crate::$quat_module::rotor::LABELS)
         }
     };
 }
 
-airframe_models!(
-    "quad_x",
-    QuadX,
-    QuadXQuat,
-    crate::quad_x::QuadXParams,
-    quad_x,
-    quad_x_quat
-);
-airframe_models!(
-    "hex_x",
-    HexX,
-    HexXQuat,
-    crate::hex_x::HexXParams,
-    hex_x,
-    hex_x_quat
-);
-airframe_models!(
-    "octa_cox",
-    OctaCox,
-    OctaCoxQuat,
-    crate::octa_cox::OctaCoxParams,
-    octa_cox,
-    octa_cox_quat
-);
+for_each_airframe!(airframe_models);
 
 /// A trimmed flight condition of a multirotor with `NU` rotors: the
 /// Euler-angle state and the input with (up to `residual`) zero velocity and

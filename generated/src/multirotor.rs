@@ -10,18 +10,39 @@ use nalgebra::SMatrix;
 
 use crate::error::InputError;
 use crate::model::DynamicsModel;
-#[cfg(feature = "hex_x")]
-use crate::{HexX, HexXQuat, hex_x, hex_x_quat};
-#[cfg(feature = "octa_cox")]
-use crate::{OctaCox, OctaCoxQuat, octa_cox, octa_cox_quat};
-#[cfg(feature = "quad_x")]
-use crate::{QuadX, QuadXQuat, quad_x, quad_x_quat};
 use crate::{Quadrotor, QuadrotorQuat, blocks, quadrotor, quadrotor_quat};
+
+/// How the rotor positions of a model are parameters.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum RotorPositions {
+    /// Each coordinate is a parameter: `x{k}, y{k}, z{k}` (m, body axes FRD)
+    /// for rotor `k` (the airframes of `codegen/airframes/`).
+    PerRotor,
+    /// The seed's quadrotor: the rotors sit at `corners` (one `(x, y)` per
+    /// rotor, in units of `l/2`, at height 0), the side `l` the one parameter.
+    Square {
+        /// Rotor positions `(x, y)` in units of `l/2`, one per rotor.
+        corners: &'static [[f64; 2]],
+    },
+}
 
 /// A model with `NX` states whose input is the speeds of `NU` rotors (rev/s).
 pub trait Multirotor<const NX: usize, const NU: usize>: DynamicsModel {
     /// The model's name (its IR file, `generated/ir/NAME.json`).
     const NAME: &'static str;
+    /// The airframe it flies: the name of its Euler-angle model
+    /// (`quad_x` for `quad_x_quat`).
+    const AIRFRAME: &'static str;
+    /// Per rotor: turning counter-clockwise seen from above (PX4's positive
+    /// `CA_ROTOR{i}_KM`), else clockwise.
+    const COUNTER_CLOCKWISE: [bool; NU];
+    /// Per rotor: its PX4 motor number (output `Motor M`, parameters
+    /// `CA_ROTOR{M-1}_*`).
+    const PX4_MOTOR: [f64; NU];
+    /// Per rotor: the unit thrust axis in body axes FRD (`[0, 0, -1]` up).
+    const AXIS: [[f64; 3]; NU];
+    /// How the rotor positions are parameters.
+    const POSITIONS: RotorPositions;
     /// State labels, in state order.
     const STATE_LABELS: [&'static str; NX];
     /// Rotor-speed labels `n1, ..., nN`.
@@ -52,9 +73,14 @@ pub trait Multirotor<const NX: usize, const NU: usize>: DynamicsModel {
 /// `Multirotor` for a model type of the generated module `$module`, whose
 /// allocation matrix is `$allocation(&params)`.
 macro_rules! multirotor {
-    ($model:ty, $module:ident, $allocation:path, rest = $rest:expr) => {
+    (
+        $model:ty, $module:ident, $allocation:path, rest = $rest:expr,
+        airframe = $airframe:ident, table = $table:ident!($($args:tt)*)
+    ) => {
         impl Multirotor<{ $module::state::LEN }, { $module::rotor::LEN }> for $model {
             const NAME: &'static str = stringify!($module);
+            const AIRFRAME: &'static str = stringify!($airframe);
+            $table!($($args)*);
             const STATE_LABELS: [&'static str; $module::state::LEN] = $module::state::LABELS;
             const ROTOR_LABELS: [&'static str; $module::rotor::LEN] = $module::rotor::LABELS;
             const REST: [f64; $module::state::LEN] = $rest;
@@ -113,6 +139,58 @@ const QUATERNION_REST: [f64; quadrotor_quat::state::LEN] = {
     x
 };
 
+/// Per entry: `values[i] > 0` (or `< 0` with `negate`).
+const fn signs<const N: usize>(values: [f64; N], negate: bool) -> [bool; N] {
+    let mut out = [false; N];
+    let mut i = 0;
+    while i < N {
+        out[i] = if negate {
+            values[i] < 0.0
+        } else {
+            values[i] > 0.0
+        };
+        i += 1;
+    }
+    out
+}
+
+/// `1, 2, ..., N`.
+const fn one_to<const N: usize>() -> [f64; N] {
+    let mut out = [0.0; N];
+    let mut i = 0;
+    while i < N {
+        out[i] = (i + 1) as f64;
+        i += 1;
+    }
+    out
+}
+
+/// The seed quadrotor's rotor table: the corners of the square, spin
+/// `s_i = +1` clockwise seen from above (docs/model.md), rotor `k` PX4's
+/// motor `k`, vertical thrust.
+macro_rules! quadrotor_table {
+    () => {
+        const COUNTER_CLOCKWISE: [bool; quadrotor::rotor::LEN] =
+            signs(quadrotor::rotor::SPIN, true);
+        const PX4_MOTOR: [f64; quadrotor::rotor::LEN] = one_to();
+        const AXIS: [[f64; 3]; quadrotor::rotor::LEN] = [[0.0, 0.0, -1.0]; quadrotor::rotor::LEN];
+        const POSITIONS: RotorPositions = RotorPositions::Square {
+            corners: &quadrotor::rotor::POSITION,
+        };
+    };
+}
+
+/// The rotor table of an airframe's generated module `$module`.
+macro_rules! airframe_table {
+    ($module:ident) => {
+        const COUNTER_CLOCKWISE: [bool; $module::rotor::LEN] =
+            signs($module::rotor::TURNING, false);
+        const PX4_MOTOR: [f64; $module::rotor::LEN] = $module::rotor::PX4_MOTOR;
+        const AXIS: [[f64; 3]; $module::rotor::LEN] = $module::rotor::AXIS;
+        const POSITIONS: RotorPositions = RotorPositions::PerRotor;
+    };
+}
+
 /// The blocks' allocation matrix of the quadrotor's parameter array.
 fn quadrotor_allocation(params: &[f64; quadrotor::params::LEN]) -> [f64; 16] {
     blocks::allocation_matrix(params)
@@ -122,43 +200,42 @@ multirotor!(
     Quadrotor,
     quadrotor,
     quadrotor_allocation,
-    rest = EULER_REST
+    rest = EULER_REST,
+    airframe = quadrotor,
+    table = quadrotor_table!()
 );
 multirotor!(
     QuadrotorQuat,
     quadrotor_quat,
     quadrotor_allocation,
-    rest = QUATERNION_REST
+    rest = QUATERNION_REST,
+    airframe = quadrotor,
+    table = quadrotor_table!()
 );
-#[cfg(feature = "quad_x")]
-multirotor!(QuadX, quad_x, quad_x::allocation_matrix, rest = EULER_REST);
-#[cfg(feature = "quad_x")]
-multirotor!(
-    QuadXQuat,
-    quad_x_quat,
-    quad_x_quat::allocation_matrix,
-    rest = QUATERNION_REST
-);
-#[cfg(feature = "hex_x")]
-multirotor!(HexX, hex_x, hex_x::allocation_matrix, rest = EULER_REST);
-#[cfg(feature = "hex_x")]
-multirotor!(
-    HexXQuat,
-    hex_x_quat,
-    hex_x_quat::allocation_matrix,
-    rest = QUATERNION_REST
-);
-#[cfg(feature = "octa_cox")]
-multirotor!(
-    OctaCox,
-    octa_cox,
-    octa_cox::allocation_matrix,
-    rest = EULER_REST
-);
-#[cfg(feature = "octa_cox")]
-multirotor!(
-    OctaCoxQuat,
-    octa_cox_quat,
-    octa_cox_quat::allocation_matrix,
-    rest = QUATERNION_REST
-);
+
+/// `Multirotor` for an airframe's two model types ([`for_each_airframe`]).
+// unused when no airframe is compiled in
+#[allow(unused_macros)]
+macro_rules! airframe_multirotors {
+    ($module:ident, $quat_module:ident, $euler:ident, $quat:ident, $params:ident) => {
+        use crate::{$module, $quat_module};
+        multirotor!(
+            crate::model::$euler,
+            $module,
+            crate::$module::allocation_matrix,
+            rest = EULER_REST,
+            airframe = $module,
+            table = airframe_table!($module)
+        );
+        multirotor!(
+            crate::model::$quat,
+            $quat_module,
+            crate::$quat_module::allocation_matrix,
+            rest = QUATERNION_REST,
+            airframe = $module,
+            table = airframe_table!($module)
+        );
+    };
+}
+
+for_each_airframe!(airframe_multirotors);

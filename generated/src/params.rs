@@ -33,7 +33,7 @@ pub trait ParameterSet: Copy + Default + PartialEq + core::fmt::Debug {
 /// Implements [`ParameterSet`] for a generated parameter struct that has an
 /// inherent `validate`.
 macro_rules! parameter_set {
-    ($name:ty, $model:literal) => {
+    ($name:ty, $model:expr) => {
         impl ParameterSet for $name {
             const MODEL: &'static str = $model;
             const NAMES: &'static [&'static str] = &<$name>::NAMES;
@@ -63,10 +63,11 @@ parameter_set!(QuadrotorParams, "quadrotor");
 /// multirotor of `codegen/airframes/` (rotor positions `x1, y1, z1, ...` as
 /// parameters): each entry as declared, `J` positive definite, no two
 /// rotors of one plane overlapping, a hover rotor speed within `f64`.
+// unused when no airframe is compiled in
+#[allow(unused_macros)]
 macro_rules! airframe_params {
-    ($feature:literal, $name:ty, $model:literal, $module:ident) => {
-        #[cfg(feature = $feature)]
-        impl $name {
+    ($module:ident, $quat_module:ident, $euler:ident, $quat:ident, $params:ident) => {
+        impl crate::$module::$params {
             /// Checks that the parameters are physical: each on its own as
             /// the derivation declares it ([`Self::check_entries`]), then
             /// `J` positive definite, no two rotor discs of one plane
@@ -97,19 +98,11 @@ macro_rules! airframe_params {
             }
         }
 
-        #[cfg(feature = $feature)]
-        parameter_set!($name, $model);
+        parameter_set!(crate::$module::$params, stringify!($module));
     };
 }
 
-airframe_params!("quad_x", crate::quad_x::QuadXParams, "quad_x", quad_x);
-airframe_params!("hex_x", crate::hex_x::HexXParams, "hex_x", hex_x);
-airframe_params!(
-    "octa_cox",
-    crate::octa_cox::OctaCoxParams,
-    "octa_cox",
-    octa_cox
-);
+for_each_airframe!(airframe_params);
 
 /// Checks the positions of `N` rotors among the parameter values `values`
 /// (named `x1, y1, z1, ..., xN, yN, zN` in `names`, the convention of the

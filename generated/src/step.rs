@@ -21,12 +21,6 @@ use nalgebra::{SMatrix, SVector};
 use crate::discrete;
 use crate::error::InputError;
 use crate::model::DynamicsModel;
-#[cfg(feature = "hex_x")]
-use crate::{HexX, HexXQuat, hex_x, hex_x_quat};
-#[cfg(feature = "octa_cox")]
-use crate::{OctaCox, OctaCoxQuat, octa_cox, octa_cox_quat};
-#[cfg(feature = "quad_x")]
-use crate::{QuadX, QuadXQuat, quad_x, quad_x_quat};
 use crate::{Quadrotor, QuadrotorQuat, RigidBody, quadrotor, quadrotor_quat, rigid_body};
 
 /// Checks a step length: finite and positive.
@@ -234,15 +228,17 @@ macro_rules! discrete_step {
 discrete_step!(Quadrotor, quadrotor, state = state, input = rotor);
 discrete_step!(QuadrotorQuat, quadrotor_quat, state = state, input = rotor);
 discrete_step!(RigidBody, rigid_body, state = state, input = wrench);
-#[cfg(feature = "quad_x")]
-discrete_step!(QuadX, quad_x, state = state, input = rotor);
-#[cfg(feature = "quad_x")]
-discrete_step!(QuadXQuat, quad_x_quat, state = state, input = rotor);
-#[cfg(feature = "hex_x")]
-discrete_step!(HexX, hex_x, state = state, input = rotor);
-#[cfg(feature = "hex_x")]
-discrete_step!(HexXQuat, hex_x_quat, state = state, input = rotor);
-#[cfg(feature = "octa_cox")]
-discrete_step!(OctaCox, octa_cox, state = state, input = rotor);
-#[cfg(feature = "octa_cox")]
-discrete_step!(OctaCoxQuat, octa_cox_quat, state = state, input = rotor);
+
+/// The steps of an airframe's two model types ([`for_each_airframe`]).
+// unused when no airframe is compiled in
+#[allow(unused_macros)]
+macro_rules! airframe_steps {
+    ($module:ident, $quat_module:ident, $euler:ident, $quat:ident, $params:ident) => {
+        use crate::model::{$euler, $quat};
+        use crate::{$module, $quat_module};
+        discrete_step!($euler, $module, state = state, input = rotor);
+        discrete_step!($quat, $quat_module, state = state, input = rotor);
+    };
+}
+
+for_each_airframe!(airframe_steps);

@@ -2,69 +2,51 @@
 
 use crate::error::CliError;
 
-/// The models of docs/model.md: the seed's quadrotor, the rigid body, and
-/// the airframes of `codegen/airframes/`, each with Euler angles and with a
-/// unit quaternion.
+/// A model of docs/model.md by name: `rigid_body` or one of the rotor-speed
+/// models the generated crate registers ([`drone_dynamics::MULTIROTORS`]:
+/// the seed's quadrotor and every airframe of `codegen/airframes/`, each
+/// with Euler angles and as `NAME_quat` with a unit quaternion).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Model {
-    /// Four rotors, rotor-speed input.
-    Quadrotor,
-    /// The quadrotor with a unit-quaternion attitude (13 states).
-    QuadrotorQuat,
-    /// Any aircraft, force and moment input.
-    RigidBody,
-    /// PX4's quad-X, the x500's dimensions.
-    QuadX,
-    /// `quad_x` with a unit-quaternion attitude.
-    QuadXQuat,
-    /// PX4's hexa-X.
-    HexX,
-    /// `hex_x` with a unit-quaternion attitude.
-    HexXQuat,
-    /// PX4's coaxial octocopter.
-    OctaCox,
-    /// `octa_cox` with a unit-quaternion attitude.
-    OctaCoxQuat,
-}
+pub struct Model(&'static str);
+
+/// The model that is not flown by rotor speeds.
+pub const RIGID_BODY: &str = "rigid_body";
 
 impl Model {
-    /// Every model with its name, in the order `dronegen models` lists them.
-    pub const ALL: [(Model, &'static str); 9] = [
-        (Model::Quadrotor, "quadrotor"),
-        (Model::QuadrotorQuat, "quadrotor_quat"),
-        (Model::RigidBody, "rigid_body"),
-        (Model::QuadX, "quad_x"),
-        (Model::QuadXQuat, "quad_x_quat"),
-        (Model::HexX, "hex_x"),
-        (Model::HexXQuat, "hex_x_quat"),
-        (Model::OctaCox, "octa_cox"),
-        (Model::OctaCoxQuat, "octa_cox_quat"),
-    ];
+    /// Every model, in the order `dronegen models` lists them: the
+    /// rotor-speed models, then `rigid_body`.
+    pub fn all() -> impl Iterator<Item = Model> {
+        drone_dynamics::MULTIROTORS
+            .into_iter()
+            .chain([RIGID_BODY])
+            .map(Model)
+    }
 
     /// Parses a model name (`quadrotor`, `quad_x_quat`, ...).
     pub fn parse(name: &str) -> Result<Self, CliError> {
-        Self::ALL
-            .iter()
-            .find(|(_, n)| *n == name)
-            .map(|(m, _)| *m)
+        Self::all()
+            .find(|m| m.0 == name)
             .ok_or_else(|| CliError::UnknownModel(name.to_string()))
     }
 
     /// The name, as in docs/model.md.
     pub fn name(self) -> &'static str {
-        Self::ALL
-            .iter()
-            .find(|(m, _)| *m == self)
-            .map_or("", |(_, n)| n)
+        self.0
+    }
+
+    /// `true` for `rigid_body`, the one model not flown by rotor speeds.
+    pub fn is_rigid_body(self) -> bool {
+        self.0 == RIGID_BODY
     }
 
     /// The names of every model, comma-separated (for messages).
     pub fn names() -> String {
-        Self::ALL.map(|(_, n)| n).join(", ")
+        Self::all().map(Model::name).collect::<Vec<_>>().join(", ")
     }
 }
 
-/// The one place that maps a model name to its types. Two forms:
+/// The one place that maps a model to its types, through the generated
+/// crate's registry ([`drone_dynamics::for_multirotor`]). Two forms:
 ///
 /// - `for_model!(model, |M, E| body, rigid_body => other)`: `body` with the
 ///   type names `M` (the model type) and `E` (the Euler-angle model of the
@@ -91,48 +73,15 @@ macro_rules! for_model {
         euler: |$eu:ident| $euler:expr,
         quaternion: |$q:ident, $qe:ident| $quaternion:expr,
         rigid_body => $rigid:expr $(,)?
-    ) => {{
-        use $crate::input::Model;
-        match $model {
-            Model::Quadrotor => {
-                type $eu = drone_dynamics::Quadrotor;
-                $euler
-            }
-            Model::QuadX => {
-                type $eu = drone_dynamics::QuadX;
-                $euler
-            }
-            Model::HexX => {
-                type $eu = drone_dynamics::HexX;
-                $euler
-            }
-            Model::OctaCox => {
-                type $eu = drone_dynamics::OctaCox;
-                $euler
-            }
-            Model::QuadrotorQuat => {
-                type $q = drone_dynamics::QuadrotorQuat;
-                type $qe = drone_dynamics::Quadrotor;
-                $quaternion
-            }
-            Model::QuadXQuat => {
-                type $q = drone_dynamics::QuadXQuat;
-                type $qe = drone_dynamics::QuadX;
-                $quaternion
-            }
-            Model::HexXQuat => {
-                type $q = drone_dynamics::HexXQuat;
-                type $qe = drone_dynamics::HexX;
-                $quaternion
-            }
-            Model::OctaCoxQuat => {
-                type $q = drone_dynamics::OctaCoxQuat;
-                type $qe = drone_dynamics::OctaCox;
-                $quaternion
-            }
-            Model::RigidBody => $rigid,
-        }
-    }};
+    ) => {
+        // a parsed model is a rotor-speed model or rigid_body
+        drone_dynamics::for_multirotor!(
+            $crate::input::Model::name($model),
+            euler: |$eu| $euler,
+            quaternion: |$q, $qe| $quaternion,
+            other => $rigid,
+        )
+    };
 }
 pub(crate) use for_model;
 

@@ -753,7 +753,8 @@ fn overflowing_singular_inertia_is_rejected() {
 #[test]
 fn models_lists_the_rotor_tables() {
     use drone_dynamics::{HexXParams, OctaCoxParams, QuadXParams, hex_x, octa_cox, quad_x};
-    let text = ok(&["models"]);
+    // each table's header starts a line
+    let text = format!("\n{}", ok(&["models"]));
     let section = |model: &str| -> Vec<Vec<String>> {
         let start = text
             .find(&format!("\n{model}, {model}_quat:"))

@@ -66,6 +66,7 @@ mod literal;
 mod lower;
 mod names;
 pub mod opt;
+mod registry;
 mod rust;
 mod symbolic;
 mod typed;
@@ -81,6 +82,7 @@ pub use compiled::Optimization;
 pub use error::{EmitError, ErrorKind, Location};
 pub use eval::evaluate;
 pub use ir::Ir;
+pub use registry::multirotor_registry;
 pub use typed::{ParameterTypes, parameter_struct_name};
 
 /// How [`emit_with`] writes a file.

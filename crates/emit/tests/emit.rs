@@ -500,3 +500,66 @@ fn the_compiled_listing_shows_what_the_rust_computes() {
     assert!(!plain.contains("prepare ("), "{plain}");
     assert!(plain.lines().any(|l| l.starts_with("  y[0]")), "{plain}");
 }
+
+/// The registry of the IR folder: the rotor-speed models (those whose
+/// `dynamics` reads a `rotor` vector), the seed's first, each Euler-angle
+/// model before its `_quat` twin, an airframe callback line for each rotor
+/// table (a model with its own `allocation_matrix`) with its type names;
+/// the others (`rigid_body`, `blocks`) absent.
+#[test]
+fn the_registry_lists_the_rotor_speed_models() {
+    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../generated/ir");
+    let mut files: Vec<_> = std::fs::read_dir(&dir)
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .filter(|p| p.extension().is_some_and(|e| e == "json"))
+        .collect();
+    files.sort();
+    let irs: Vec<dronegen_emit::Ir> = files
+        .iter()
+        .map(|p| {
+            let name = format!("generated/ir/{}", p.file_name().unwrap().to_str().unwrap());
+            dronegen_emit::parse(&std::fs::read_to_string(p).unwrap(), &name).unwrap()
+        })
+        .collect();
+    let text = dronegen_emit::multirotor_registry(&irs.iter().collect::<Vec<_>>());
+    let reads_rotors = |ir: &dronegen_emit::Ir| {
+        ir.functions()
+            .iter()
+            .filter(|f| f.name() == "dynamics")
+            .flat_map(|f| f.inputs())
+            .any(|i| i.vector().name() == "rotor")
+    };
+    let list_line = text
+        .lines()
+        .find(|l| l.starts_with("pub const MULTIROTORS"))
+        .expect("the name list");
+    for ir in &irs {
+        let quoted = format!("\"{}\"", ir.model());
+        assert_eq!(
+            list_line.contains(&quoted),
+            reads_rotors(ir),
+            "{}: {list_line}",
+            ir.model()
+        );
+        let table = ir
+            .functions()
+            .iter()
+            .any(|f| f.name() == "allocation_matrix");
+        if table && reads_rotors(ir) && !ir.model().ends_with("_quat") {
+            assert!(
+                text.contains(&format!("$callback!({0}, {0}_quat,", ir.model())),
+                "{}:\n{text}",
+                ir.model()
+            );
+        }
+    }
+    assert!(
+        list_line.contains("[\"quadrotor\", \"quadrotor_quat\","),
+        "{list_line}"
+    );
+    assert!(text.contains("$callback!(hex_x, hex_x_quat, HexX, HexXQuat, HexXParams);"));
+    assert!(text.contains("type $qe = $crate::Quadrotor;"));
+    // the registry is Rust
+    syn::parse_file(&text.replace("$", "__")).expect("parses");
+}

@@ -298,7 +298,7 @@ fn flight(model: Model, options: &Options<'_>) -> Result<Option<SteadyFlight>, C
         (None, None) => None,
     };
     let yaw = options.yaw.map(|y| parse_number("--yaw", y)).transpose()?;
-    if model == Model::RigidBody {
+    if model.is_rigid_body() {
         let flag = [
             ("--velocity", options.velocity),
             ("--climb", options.climb),

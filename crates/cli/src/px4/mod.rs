@@ -8,7 +8,7 @@
 //! Pure: text in, text or parameters out; the caller reads the file,
 //! validates the parameters and prints the notes.
 
-use drone_dynamics::{Num, ParameterSet, hex_x, octa_cox, quad_x, quadrotor};
+use drone_dynamics::{Multirotor, Num, ParameterSet};
 use std::collections::HashMap;
 use std::fmt::Write as _;
 
@@ -34,106 +34,34 @@ pub struct Px4Layout<'a> {
     pub positions: Positions,
 }
 
-/// How a model's rotor positions map to its parameters.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub enum Positions {
-    /// Each coordinate is a parameter: `x{k}, y{k}, z{k}` (m) for our rotor `k`.
-    PerRotor,
-    /// The seed's quadrotor: the rotors sit at `corners` (one `(x, y)` per
-    /// rotor, in units of `l/2`, at height 0), `l` the one parameter.
-    Square {
-        /// Rotor positions `(x, y)` in units of `l/2`, one per rotor.
-        corners: &'static [[f64; 2]],
-    },
-}
-
-/// Per rotor: counter-clockwise when the turning direction is positive.
-const fn positive<const N: usize>(values: [f64; N]) -> [bool; N] {
-    let mut out = [false; N];
-    let mut i = 0;
-    while i < N {
-        out[i] = values[i] > 0.0;
-        i += 1;
-    }
-    out
-}
-
-/// Per rotor: counter-clockwise when the seed's spin `s_i` about `z_b` is
-/// negative (`s_i = +1` is clockwise seen from above).
-const fn negative<const N: usize>(values: [f64; N]) -> [bool; N] {
-    let mut out = [false; N];
-    let mut i = 0;
-    while i < N {
-        out[i] = values[i] < 0.0;
-        i += 1;
-    }
-    out
-}
-
-/// The seed quadrotor's PX4 motor numbers: rotor `k` is motor `k`.
-const QUADROTOR_PX4_MOTOR: [f64; quadrotor::rotor::LEN] = {
-    let mut out = [0.0; quadrotor::rotor::LEN];
-    let mut i = 0;
-    while i < out.len() {
-        out[i] = (i + 1) as f64;
-        i += 1;
-    }
-    out
-};
+/// How a model's rotor positions map to its parameters: the generated
+/// crate's [`RotorPositions`].
+pub use drone_dynamics::RotorPositions as Positions;
 
 impl Px4Layout<'static> {
-    /// The seed's quadrotor (models `quadrotor`, `quadrotor_quat`): corners
-    /// of a square of side `l`, vertical axes, rotor `k` is PX4 motor `k`.
-    pub const QUADROTOR: Self = Px4Layout {
-        model: "quadrotor",
-        labels: &quadrotor::rotor::LABELS,
-        px4_motor: &QUADROTOR_PX4_MOTOR,
-        counter_clockwise: &negative(quadrotor::rotor::SPIN),
-        axis: &[[0.0, 0.0, -1.0]; quadrotor::rotor::LEN],
-        positions: Positions::Square {
-            corners: &quadrotor::rotor::POSITION,
-        },
-    };
-    /// PX4's quad-X with the x500's dimensions (model `quad_x`).
-    pub const QUAD_X: Self = Px4Layout {
-        model: "quad_x",
-        labels: &quad_x::rotor::LABELS,
-        px4_motor: &quad_x::rotor::PX4_MOTOR,
-        counter_clockwise: &positive(quad_x::rotor::TURNING),
-        axis: &quad_x::rotor::AXIS,
-        positions: Positions::PerRotor,
-    };
-    /// PX4's hexa-X (model `hex_x`).
-    pub const HEX_X: Self = Px4Layout {
-        model: "hex_x",
-        labels: &hex_x::rotor::LABELS,
-        px4_motor: &hex_x::rotor::PX4_MOTOR,
-        counter_clockwise: &positive(hex_x::rotor::TURNING),
-        axis: &hex_x::rotor::AXIS,
-        positions: Positions::PerRotor,
-    };
-    /// PX4's coaxial octocopter (model `octa_cox`).
-    pub const OCTA_COX: Self = Px4Layout {
-        model: "octa_cox",
-        labels: &octa_cox::rotor::LABELS,
-        px4_motor: &octa_cox::rotor::PX4_MOTOR,
-        counter_clockwise: &positive(octa_cox::rotor::TURNING),
-        axis: &octa_cox::rotor::AXIS,
-        positions: Positions::PerRotor,
-    };
-
-    /// The layout of the multirotor model `model` (`quadrotor`, `quad_x`,
-    /// `hex_x`, `octa_cox`, or the quaternion model of one of them,
-    /// `NAME_quat`, which flies the same airframe); `None` for any other
-    /// name (`rigid_body` has no rotors).
-    pub fn for_model(model: &str) -> Option<Self> {
-        match model.strip_suffix("_quat").unwrap_or(model) {
-            "quadrotor" => Some(Self::QUADROTOR),
-            "quad_x" => Some(Self::QUAD_X),
-            "hex_x" => Some(Self::HEX_X),
-            "octa_cox" => Some(Self::OCTA_COX),
-            _ => None,
+    /// The rotor table of the rotor-speed model `M` (its airframe's: a
+    /// quaternion model flies that of its Euler-angle twin).
+    pub fn of<M: Multirotor<NX, NU>, const NX: usize, const NU: usize>() -> Self {
+        Px4Layout {
+            model: M::AIRFRAME,
+            labels: const { &M::ROTOR_LABELS },
+            px4_motor: const { &M::PX4_MOTOR },
+            counter_clockwise: const { &M::COUNTER_CLOCKWISE },
+            axis: const { &M::AXIS },
+            positions: M::POSITIONS,
         }
+    }
+
+    /// The layout of the rotor-speed model called `model` (`quadrotor`,
+    /// `quad_x_quat`, ...; [`drone_dynamics::MULTIROTORS`]); `None` for any
+    /// other name (`rigid_body` has no rotors).
+    pub fn for_model(model: &str) -> Option<Self> {
+        drone_dynamics::for_multirotor!(
+            model,
+            euler: |E| Some(Self::of::<E, _, _>()),
+            quaternion: |Q, _E| Some(Self::of::<Q, _, _>()),
+            other => None,
+        )
     }
 }
 

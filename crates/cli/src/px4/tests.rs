@@ -1,6 +1,11 @@
 //! The PX4 mapping against hand-transcribed PX4 files and hand computations.
 use super::*;
-use drone_dynamics::{HexXParams, OctaCoxParams, QuadXParams, QuadrotorParams};
+
+/// The layout of the model `name`, which the registry knows.
+fn layout(name: &str) -> Px4Layout<'static> {
+    Px4Layout::for_model(name).expect("a rotor-speed model")
+}
+use drone_dynamics::{HexXParams, OctaCoxParams, QuadXParams, QuadrotorParams, quad_x};
 
 /// The CA_ROTOR lines (and a few of the others around them) of PX4's
 /// SITL airframe ROMFS/px4fmu_common/init.d-posix/airframes/4001_gz_x500,
@@ -249,34 +254,34 @@ fn modified<P: ParameterSet>(layout: &Px4Layout) -> P {
 
 #[test]
 fn round_trip_quad_x() {
-    round_trip(QuadXParams::default(), &Px4Layout::QUAD_X);
+    round_trip(QuadXParams::default(), &layout("quad_x"));
     round_trip(
-        modified::<QuadXParams>(&Px4Layout::QUAD_X),
-        &Px4Layout::QUAD_X,
+        modified::<QuadXParams>(&layout("quad_x")),
+        &layout("quad_x"),
     );
 }
 
 #[test]
 fn round_trip_hex_x() {
-    round_trip(HexXParams::default(), &Px4Layout::HEX_X);
-    round_trip(modified::<HexXParams>(&Px4Layout::HEX_X), &Px4Layout::HEX_X);
+    round_trip(HexXParams::default(), &layout("hex_x"));
+    round_trip(modified::<HexXParams>(&layout("hex_x")), &layout("hex_x"));
 }
 
 #[test]
 fn round_trip_octa_cox() {
-    round_trip(OctaCoxParams::default(), &Px4Layout::OCTA_COX);
+    round_trip(OctaCoxParams::default(), &layout("octa_cox"));
     round_trip(
-        modified::<OctaCoxParams>(&Px4Layout::OCTA_COX),
-        &Px4Layout::OCTA_COX,
+        modified::<OctaCoxParams>(&layout("octa_cox")),
+        &layout("octa_cox"),
     );
 }
 
 #[test]
 fn round_trip_quadrotor() {
-    round_trip(QuadrotorParams::default(), &Px4Layout::QUADROTOR);
+    round_trip(QuadrotorParams::default(), &layout("quadrotor"));
     round_trip(
-        modified::<QuadrotorParams>(&Px4Layout::QUADROTOR),
-        &Px4Layout::QUADROTOR,
+        modified::<QuadrotorParams>(&layout("quadrotor")),
+        &layout("quadrotor"),
     );
 }
 
@@ -284,27 +289,27 @@ fn round_trip_quadrotor() {
 fn the_layouts_are_docs_model_md_tables() {
     // docs/model.md "Shipped airframes": turning seen from above
     assert_eq!(
-        Px4Layout::QUADROTOR.counter_clockwise,
+        layout("quadrotor").counter_clockwise,
         [false, true, false, true]
     );
     assert_eq!(
-        Px4Layout::QUAD_X.counter_clockwise,
+        layout("quad_x").counter_clockwise,
         [true, true, false, false]
     );
     assert_eq!(
-        Px4Layout::HEX_X.counter_clockwise,
+        layout("hex_x").counter_clockwise,
         [false, true, false, true, true, false]
     );
     assert_eq!(
-        Px4Layout::OCTA_COX.counter_clockwise,
+        layout("octa_cox").counter_clockwise,
         [true, false, true, false, true, false, true, false]
     );
-    assert_eq!(Px4Layout::QUADROTOR.px4_motor, [1.0, 2.0, 3.0, 4.0]);
+    assert_eq!(layout("quadrotor").px4_motor, [1.0, 2.0, 3.0, 4.0]);
     for layout in [
-        Px4Layout::QUADROTOR,
-        Px4Layout::QUAD_X,
-        Px4Layout::HEX_X,
-        Px4Layout::OCTA_COX,
+        layout("quadrotor"),
+        layout("quad_x"),
+        layout("hex_x"),
+        layout("octa_cox"),
     ] {
         let n = layout.rotor_count();
         assert_eq!(layout.px4_motor.len(), n);
@@ -323,7 +328,7 @@ fn the_layouts_are_docs_model_md_tables() {
 
 #[test]
 fn to_px4_writes_quad_x_as_px4_parameters() {
-    let text = to_px4(&QuadXParams::default(), &Px4Layout::QUAD_X);
+    let text = to_px4(&QuadXParams::default(), &layout("quad_x"));
     let lines: Vec<&str> = text.lines().collect();
     assert_eq!(
         lines[0],
@@ -371,7 +376,7 @@ fn to_px4_writes_quad_x_as_px4_parameters() {
 
 #[test]
 fn to_px4_writes_the_quadrotor_square() {
-    let text = to_px4(&QuadrotorParams::default(), &Px4Layout::QUADROTOR);
+    let text = to_px4(&QuadrotorParams::default(), &layout("quadrotor"));
     // l = 0.32: (+-0.16, +-0.16); rotor 1 front-right clockwise
     for line in [
         "param set CA_ROTOR0_PX 0.16",
@@ -417,7 +422,7 @@ fn the_x500_sets_quad_x_positions_and_cq0() {
             p.set(&format!("{axis}{k}"), 0.5 * k as f64).unwrap();
         }
     }
-    let notes = apply_text(&mut p, &Px4Layout::QUAD_X, X500).unwrap();
+    let notes = apply_text(&mut p, &layout("quad_x"), X500).unwrap();
     assert_eq!([p.x1, p.y1, p.x2, p.y2], [0.13, 0.22, -0.13, -0.2]);
     assert_eq!([p.x3, p.y3, p.x4, p.y4], [0.13, -0.22, -0.13, 0.2]);
     // no PZ in the file: the heights stay
@@ -443,7 +448,7 @@ fn a_rotor_count_other_than_the_models_is_an_error() {
     let text = "# hexa\nparam set CA_ROTOR_COUNT 6\n";
     let error = apply(
         &mut p,
-        &Px4Layout::QUAD_X,
+        &layout("quad_x"),
         &parse(text, "hexa.params").unwrap(),
     );
     assert_eq!(
@@ -451,7 +456,7 @@ fn a_rotor_count_other_than_the_models_is_an_error() {
         "`quad_x` has 4 rotors, hexa.params sets CA_ROTOR_COUNT = 6 (line 2)"
     );
     assert_eq!(p, QuadXParams::default());
-    let error = apply_text(&mut p, &Px4Layout::QUAD_X, "param set CA_ROTOR_COUNT 4.5\n");
+    let error = apply_text(&mut p, &layout("quad_x"), "param set CA_ROTOR_COUNT 4.5\n");
     assert!(
         matches!(error, Err(Px4Error::BadValue { line: 1, .. })),
         "{error:?}"
@@ -461,7 +466,7 @@ fn a_rotor_count_other_than_the_models_is_an_error() {
 #[test]
 fn a_motor_beyond_the_rotors_is_an_error_without_a_count() {
     let mut p = QuadXParams::default();
-    let error = apply_text(&mut p, &Px4Layout::QUAD_X, "param set CA_ROTOR4_PX 0.1\n");
+    let error = apply_text(&mut p, &layout("quad_x"), "param set CA_ROTOR4_PX 0.1\n");
     assert_eq!(
         error.unwrap_err().to_string(),
         "file.params line 1: CA_ROTOR4_PX is of PX4 motor 5, but `quad_x` has 4 rotors (motors 1 to 4, CA_ROTOR0 to CA_ROTOR3)"
@@ -469,7 +474,7 @@ fn a_motor_beyond_the_rotors_is_an_error_without_a_count() {
     // with CA_ROTOR_COUNT, PX4 ignores them, and so does apply
     let text =
         "param set CA_ROTOR_COUNT 4\nparam set CA_ROTOR4_PX 0.1\nparam set CA_ROTOR7_KM 0.05\n";
-    let notes = apply_text(&mut p, &Px4Layout::QUAD_X, text).unwrap();
+    let notes = apply_text(&mut p, &layout("quad_x"), text).unwrap();
     assert_eq!(p, QuadXParams::default());
     assert_eq!(
         notes,
@@ -481,18 +486,14 @@ fn a_motor_beyond_the_rotors_is_an_error_without_a_count() {
 fn a_turning_direction_other_than_the_models_is_an_error() {
     let mut p = QuadXParams::default();
     let text = "param set CA_ROTOR1_KM 0.05\nparam set CA_ROTOR0_KM -0.05\n";
-    let error = apply(
-        &mut p,
-        &Px4Layout::QUAD_X,
-        &parse(text, "x.params").unwrap(),
-    );
+    let error = apply(&mut p, &layout("quad_x"), &parse(text, "x.params").unwrap());
     assert_eq!(
         error.unwrap_err().to_string(),
         "motor 1 of `quad_x` turns counter-clockwise (KM > 0), x.params line 2 has CA_ROTOR0_KM = -0.05; the turning directions come from codegen/airframes/quad_x.toml"
     );
     // the x500 (PX4's quad-X) on the seed quadrotor, whose motor 1 turns clockwise
     let mut q = QuadrotorParams::default();
-    let error = apply_text(&mut q, &Px4Layout::QUADROTOR, X500).unwrap_err();
+    let error = apply_text(&mut q, &layout("quadrotor"), X500).unwrap_err();
     assert!(
         matches!(
             error,
@@ -511,13 +512,13 @@ fn a_turning_direction_other_than_the_models_is_an_error() {
 #[test]
 fn km_of_zero_or_of_two_magnitudes_is_an_error() {
     let mut p = QuadXParams::default();
-    let error = apply_text(&mut p, &Px4Layout::QUAD_X, "param set CA_ROTOR2_KM 0\n");
+    let error = apply_text(&mut p, &layout("quad_x"), "param set CA_ROTOR2_KM 0\n");
     assert!(
         matches!(error, Err(Px4Error::ZeroKm { line: 1, .. })),
         "{error:?}"
     );
     let text = "param set CA_ROTOR0_KM 0.05\nparam set CA_ROTOR2_KM -0.06\n";
-    let error = apply_text(&mut p, &Px4Layout::QUAD_X, text).unwrap_err();
+    let error = apply_text(&mut p, &layout("quad_x"), text).unwrap_err();
     assert_eq!(
         error.to_string(),
         "file.params: |CA_ROTOR0_KM| = 0.05 (line 1) and |CA_ROTOR2_KM| = 0.06 (line 2) differ; `quad_x` has one propeller, one CQ0, for all rotors"
@@ -525,7 +526,7 @@ fn km_of_zero_or_of_two_magnitudes_is_an_error() {
     // a single KM sets CQ0 for every rotor, and says so
     let notes = apply_text(
         &mut p,
-        &Px4Layout::QUAD_X,
+        &layout("quad_x"),
         "param set CA_ROTOR2_KM -0.0254\n",
     )
     .unwrap();
@@ -539,7 +540,7 @@ fn km_of_zero_or_of_two_magnitudes_is_an_error() {
 #[test]
 fn ct_is_a_note_not_an_error() {
     let mut p = QuadXParams::default();
-    let notes = apply_text(&mut p, &Px4Layout::QUAD_X, "param set CA_ROTOR0_CT 6.5\n").unwrap();
+    let notes = apply_text(&mut p, &layout("quad_x"), "param set CA_ROTOR0_CT 6.5\n").unwrap();
     assert_eq!(p, QuadXParams::default());
     assert_eq!(notes.len(), 1);
     assert!(
@@ -550,7 +551,7 @@ fn ct_is_a_note_not_an_error() {
         notes[0]
     );
     let text = "param set CA_ROTOR0_CT 6.5\nparam set CA_ROTOR3_CT 6.5\nparam set CA_ROTOR1_CT 7\n";
-    let notes = apply_text(&mut p, &Px4Layout::QUAD_X, text).unwrap();
+    let notes = apply_text(&mut p, &layout("quad_x"), text).unwrap();
     assert!(notes[0].starts_with("CA_ROTOR0_CT, CA_ROTOR1_CT and CA_ROTOR3_CT (thrust per normalised command) have no counterpart"), "{}", notes[0]);
 }
 
@@ -559,11 +560,11 @@ fn other_parameters_are_ignored_and_unknown_rotor_ones_noted() {
     let mut p = QuadXParams::default();
     let text = "param set MPC_THR_HOVER 0.6\nparam set CA_AIRFRAME 0\nparam set CA_ROTOR0_TILT 0\n";
     assert_eq!(
-        apply_text(&mut p, &Px4Layout::QUAD_X, text).unwrap(),
+        apply_text(&mut p, &layout("quad_x"), text).unwrap(),
         Vec::<String>::new()
     );
     let text = "param set CA_ROTOR1_TILT 1\nparam set CA_ROTOR0_FOO 1\nparam set CA_ROTORX 2\n";
-    let notes = apply_text(&mut p, &Px4Layout::QUAD_X, text).unwrap();
+    let notes = apply_text(&mut p, &layout("quad_x"), text).unwrap();
     assert_eq!(p, QuadXParams::default());
     assert_eq!(notes.len(), 2, "{notes:?}");
     assert!(
@@ -582,7 +583,7 @@ fn other_parameters_are_ignored_and_unknown_rotor_ones_noted() {
 fn an_axis_other_than_the_models_is_an_error() {
     let mut p = HexXParams::default();
     let text = "param set CA_ROTOR_COUNT 6\nparam set CA_ROTOR3_AX 1\n";
-    let error = apply_text(&mut p, &Px4Layout::HEX_X, text).unwrap_err();
+    let error = apply_text(&mut p, &layout("hex_x"), text).unwrap_err();
     assert!(
         matches!(
             error,
@@ -602,10 +603,10 @@ fn an_axis_other_than_the_models_is_an_error() {
     assert!(message.contains("CA_ROTOR3_AX = 1"), "{message}");
     // the same direction, other length: PX4 normalises
     let text = "param set CA_ROTOR3_AZ -2\nparam set CA_ROTOR3_AX 0\n";
-    assert!(apply_text(&mut p, &Px4Layout::HEX_X, text).is_ok());
-    let error = apply_text(&mut p, &Px4Layout::HEX_X, "param set CA_ROTOR0_AZ 0\n");
+    assert!(apply_text(&mut p, &layout("hex_x"), text).is_ok());
+    let error = apply_text(&mut p, &layout("hex_x"), "param set CA_ROTOR0_AZ 0\n");
     assert!(matches!(error, Err(Px4Error::Axis { .. })), "{error:?}");
-    let error = apply_text(&mut p, &Px4Layout::HEX_X, "param set CA_ROTOR0_AZ 1\n");
+    let error = apply_text(&mut p, &layout("hex_x"), "param set CA_ROTOR0_AZ 1\n");
     assert!(matches!(error, Err(Px4Error::Axis { .. })), "{error:?}");
     assert_eq!(p, HexXParams::default());
 }
@@ -626,7 +627,7 @@ param set CA_ROTOR3_PY -0.25
 param set CA_ROTOR0_KM -0.03
 param set CA_ROTOR1_KM 0.03
 ";
-    let notes = apply_text(&mut q, &Px4Layout::QUADROTOR, text).unwrap();
+    let notes = apply_text(&mut q, &layout("quadrotor"), text).unwrap();
     assert_eq!(q.l, 0.5);
     assert!((q.cq0 - 0.03 * q.ct0 / q.d).abs() < 1e-16);
     assert_eq!(notes.len(), 1, "{notes:?}");
@@ -635,7 +636,7 @@ param set CA_ROTOR1_KM 0.03
     let mut q = QuadrotorParams::default();
     let notes = apply_text(
         &mut q,
-        &Px4Layout::QUADROTOR,
+        &layout("quadrotor"),
         "param set CA_ROTOR2_PY -0.2\n",
     )
     .unwrap();
@@ -652,16 +653,12 @@ param set CA_ROTOR1_KM 0.03
 fn a_geometry_other_than_a_square_is_an_error_for_the_quadrotor() {
     let mut q = QuadrotorParams::default();
     let text = "param set CA_ROTOR0_PX 0.13\nparam set CA_ROTOR0_PY 0.22\n";
-    let error = apply_text(&mut q, &Px4Layout::QUADROTOR, text).unwrap_err();
+    let error = apply_text(&mut q, &layout("quadrotor"), text).unwrap_err();
     assert_eq!(
         error.to_string(),
         "file.params line 2: CA_ROTOR0_PY = 0.22 does not fit the `quadrotor` model, whose rotors are the corners of a square of side l at height 0 (motor 1 at (l/2, l/2, 0): with l/2 = 0.13 from CA_ROTOR0_PX (line 1) it would be 0.13); for another geometry use model quad_x, whose rotor positions are parameters"
     );
-    let error = apply_text(
-        &mut q,
-        &Px4Layout::QUADROTOR,
-        "param set CA_ROTOR1_PZ 0.1\n",
-    );
+    let error = apply_text(&mut q, &layout("quadrotor"), "param set CA_ROTOR1_PZ 0.1\n");
     assert!(
         matches!(error, Err(Px4Error::NotSquare { motor: 2, .. })),
         "{error:?}"
@@ -669,7 +666,7 @@ fn a_geometry_other_than_a_square_is_an_error_for_the_quadrotor() {
     // mirrored: l/2 < 0
     let error = apply_text(
         &mut q,
-        &Px4Layout::QUADROTOR,
+        &layout("quadrotor"),
         "param set CA_ROTOR0_PX -0.16\n",
     );
     assert!(
@@ -678,7 +675,7 @@ fn a_geometry_other_than_a_square_is_an_error_for_the_quadrotor() {
     );
     // within 1e-6 relative is the same corner
     let text = "param set CA_ROTOR0_PX 0.16\nparam set CA_ROTOR3_PY -0.16000001\n";
-    apply_text(&mut q, &Px4Layout::QUADROTOR, text).unwrap();
+    apply_text(&mut q, &layout("quadrotor"), text).unwrap();
     assert_eq!(q.l, 0.32);
 }
 
