@@ -32,6 +32,11 @@
 //! `Quadrotor::dynamics` once per state; `casadi_c`, CasADi's C once per
 //! state; all three writing into the same output slice.
 //!
+//! The `airframes` group times `f` and `f_A_B` of every Euler-angle
+//! rotor-speed model the generated crate registers, each at its default
+//! parameters on a [`RotorRing`] around its hover speed (the table puts
+//! each next to the quadrotor's).
+//!
 //! `make bench` runs this, then `bench_table` (`src/bin/bench_table.rs`)
 //! prints the medians side by side.
 
@@ -40,8 +45,8 @@ use std::time::Duration;
 
 use criterion::measurement::WallTime;
 use criterion::{BenchmarkGroup, Criterion, Throughput, criterion_group, criterion_main};
-use drone_dynamics::quadrotor;
-use dronegen_bench::operating_point::{BATCH_LEN, Batch, Ring};
+use drone_dynamics::{DynamicsModel, Multirotor, quadrotor};
+use dronegen_bench::operating_point::{BATCH_LEN, Batch, Ring, RotorRing};
 use dronegen_bench::{
     CasadiQuadrotor, OperatingPoint, finite_difference, forward_ad, reference, wrenfold_quadrotor,
 };
@@ -252,6 +257,45 @@ fn batch(c: &mut Criterion) {
     group.finish();
 }
 
+/// `f` and `f_A_B` of the Euler-angle model `E` at its default parameters,
+/// as `airframes/NAME_f` and `airframes/NAME_f_A_B`, on a [`RotorRing`]
+/// around its hover speed.
+fn airframe<E: Multirotor<12, NU>, const NU: usize>(group: &mut BenchmarkGroup<'_, WallTime>) {
+    let model = E::new(<E as DynamicsModel>::Params::default()).expect("default airframe");
+    // level hover with the rotors alike: n^2 = m g / sum of the thrust row
+    let thrust_row: f64 = model.allocation().row(0).sum();
+    let mut ring = RotorRing::<NU>::new((model.weight() / thrust_row).sqrt());
+    group.bench_function(format!("{}_f", E::NAME), |b| {
+        b.iter(|| {
+            let (x, u) = ring.advance();
+            consume(black_box(&model).dynamics(black_box(x), black_box(u)));
+        });
+    });
+    group.bench_function(format!("{}_f_A_B", E::NAME), |b| {
+        b.iter(|| {
+            let (x, u) = ring.advance();
+            consume(black_box(&model).linearize(black_box(x), black_box(u)));
+        });
+    });
+}
+
+/// The `airframes` group: every registered Euler-angle rotor-speed model
+/// (the seed's quadrotor and each rotor table) through the same
+/// `Multirotor` calls, so that the per-call cost of a rotor table is read
+/// next to the quadrotor's of the same run.
+fn airframes(c: &mut Criterion) {
+    let mut group = c.benchmark_group("airframes");
+    for name in drone_dynamics::MULTIROTORS {
+        drone_dynamics::for_multirotor!(
+            name,
+            euler: |E| airframe::<E, _>(&mut group),
+            quaternion: |_Q, _E| (),
+            other => (),
+        );
+    }
+    group.finish();
+}
+
 fn config() -> Criterion {
     // Sub-microsecond functions: short windows still give millions of
     // iterations, and the whole run stays near a minute on 2 cores.
@@ -263,6 +307,6 @@ fn config() -> Criterion {
 criterion_group! {
     name = anchors;
     config = config();
-    targets = dynamics, jacobians, dynamics_and_jacobians, step, batch
+    targets = dynamics, jacobians, dynamics_and_jacobians, step, batch, airframes
 }
 criterion_main!(anchors);

@@ -188,6 +188,48 @@ impl Default for Ring {
     }
 }
 
+/// [`Ring`]'s states with the speeds of `NU` rotors, for comparing
+/// airframes at the same flight conditions: each rotor independently within
+/// the ring's range scaled by the airframe's hover speed `n_h` (the ring's
+/// range is about `0.83 n_h` to `1.17 n_h` of the default quadrotor).
+#[derive(Clone, Debug, PartialEq)]
+pub struct RotorRing<const NU: usize> {
+    states: [[f64; state::LEN]; RING_LEN],
+    inputs: [[f64; NU]; RING_LEN],
+    next: usize,
+}
+
+impl<const NU: usize> RotorRing<NU> {
+    /// The ring of an airframe hovering at `hover_speed` rev/s (the same
+    /// points on every call for one hover speed).
+    #[must_use]
+    pub fn new(hover_speed: f64) -> Self {
+        let ring = Ring::new();
+        let reference = QuadrotorParams::default().hover_rotor_speed();
+        let scale = hover_speed / reference;
+        let mut random = SplitMix64(0x5eed_d20e_9e11_0003);
+        let mut inputs = [[0.0; NU]; RING_LEN];
+        for u in &mut inputs {
+            *u = [(); NU].map(|()| {
+                scale * random.uniform(ROTOR_SPEED_RANGE.0, ROTOR_SPEED_RANGE.1)
+            });
+        }
+        Self {
+            states: ring.states,
+            inputs,
+            next: 0,
+        }
+    }
+
+    /// The next point, then the one after it on the next call, wrapping around.
+    #[inline(always)]
+    pub fn advance(&mut self) -> (&[f64; state::LEN], &[f64; NU]) {
+        let k = self.next;
+        self.next = (k + 1) % RING_LEN;
+        (&self.states[k], &self.inputs[k])
+    }
+}
+
 /// Number of points of a [`Batch`]: the states of one batch evaluation.
 pub const BATCH_LEN: usize = 1024;
 

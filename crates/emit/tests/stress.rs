@@ -202,9 +202,11 @@ fn exercise_value(name: &str, value: &Value, run: Run) {
     }
     let total = start.elapsed();
     eprintln!("{name}: {total:?} {times:?}");
-    // Generous (a loaded machine, a debug build): what it catches is
-    // quadratic or exponential time, which is far above.
-    assert!(total < Duration::from_secs(20), "{name}: took {total:?}");
+    // A guard against super-linear passes, not a speed claim (criterion
+    // measures speed): generous for a loaded 2-core machine running the
+    // debug-assertion build beside other test binaries; quadratic or
+    // exponential time at these sizes is minutes to hours, far above.
+    assert!(total < Duration::from_secs(90), "{name}: took {total:?}");
 }
 
 /// `x0 op x1 op ... ` as a left-leaning chain `n` deep, the inputs cycling.

@@ -5,7 +5,8 @@
 //! same run; then one row for `f` over a batch of states (`batch` group):
 //! the median time per state of `dynamics_batch`, of `dynamics` and of
 //! CasADi's C once per state, and the batch's throughput relative to
-//! CasADi's C. `make bench` runs it after the benchmarks.
+//! CasADi's C; then the `airframes` group: `f` and `f_A_B` of every rotor
+//! table next to the quadrotor's. `make bench` runs it after the benchmarks.
 //!
 //! Above the table, one line says where and when it was measured, so that
 //! the output can be pasted into `docs/performance.md` as it is:
@@ -69,6 +70,9 @@ const BATCH_IMPLEMENTATIONS: [(&str, &str); 3] = [
     ("rust_model", "ours (`dynamics`, once per state)"),
     ("casadi_c", "CasADi C (once per state)"),
 ];
+
+/// The group of the airframes' table: benchmarks `MODEL_f`, `MODEL_f_A_B`.
+const AIRFRAME_GROUP: &str = "airframes";
 
 /// The workspace root (`crates/bench` -> `.`).
 fn workspace_root() -> &'static Path {
@@ -244,6 +248,7 @@ fn table(criterion: &Path) -> Result<Option<String>, String> {
          in parentheses, the ratio to CasADi's C of the same run"
     );
     found |= batch_table(criterion, &mut out)?;
+    found |= airframe_table(criterion, &mut out)?;
     Ok(found.then_some(out))
 }
 
@@ -291,6 +296,43 @@ fn batch_table(criterion: &Path, out: &mut String) -> Result<bool, String> {
         out,
         "\nmedian time per state over one batch of {BATCH_LEN} varied states; \
          in parentheses, the ratio to CasADi's C of the same run"
+    );
+    Ok(true)
+}
+
+/// The `airframes` group's table, appended to `out`: a row per function
+/// (`f`, `f_A_B`), a column per Euler-angle rotor-speed model the generated
+/// crate registers, each cell the median per call and its ratio to the
+/// seed's quadrotor; whether it had any result.
+fn airframe_table(criterion: &Path, out: &mut String) -> Result<bool, String> {
+    let models: Vec<&str> = drone_dynamics::MULTIROTORS
+        .into_iter()
+        .filter(|name| !name.ends_with("_quat"))
+        .collect();
+    let mut rows = String::new();
+    let mut found = false;
+    for (function, label) in [("f", "`f`"), ("f_A_B", "`f_A_B`")] {
+        let baseline = median_ns(criterion, AIRFRAME_GROUP, &format!("quadrotor_{function}"))?;
+        let mut cells = Vec::with_capacity(models.len());
+        for model in &models {
+            let ns = median_ns(criterion, AIRFRAME_GROUP, &format!("{model}_{function}"))?;
+            found |= ns.is_some();
+            cells.push(cell(ns, baseline));
+        }
+        let _ = writeln!(rows, "| {label} | {} |", cells.join(" | "));
+    }
+    if !found {
+        return Ok(false);
+    }
+    let header: Vec<String> = models.iter().map(|m| format!("`{m}`")).collect();
+    let _ = writeln!(out, "\n| airframe | {} |", header.join(" | "));
+    let _ = writeln!(out, "|---|{}", "---:|".repeat(models.len()));
+    out.push_str(&rows);
+    let _ = writeln!(
+        out,
+        "\nmedian time per call through `Multirotor`, each model at its default \
+         parameters (states of the ring, rotor speeds around its hover); in \
+         parentheses, the ratio to `quadrotor` of the same run"
     );
     Ok(true)
 }
