@@ -210,9 +210,8 @@ impl<const NU: usize> RotorRing<NU> {
         let mut random = SplitMix64(0x5eed_d20e_9e11_0003);
         let mut inputs = [[0.0; NU]; RING_LEN];
         for u in &mut inputs {
-            *u = [(); NU].map(|()| {
-                scale * random.uniform(ROTOR_SPEED_RANGE.0, ROTOR_SPEED_RANGE.1)
-            });
+            *u =
+                [(); NU].map(|()| scale * random.uniform(ROTOR_SPEED_RANGE.0, ROTOR_SPEED_RANGE.1));
         }
         Self {
             states: ring.states,

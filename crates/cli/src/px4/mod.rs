@@ -35,7 +35,7 @@ pub struct Px4Layout<'a> {
 }
 
 /// How a model's rotor positions map to its parameters: the generated
-/// crate's [`RotorPositions`].
+/// crate's [`drone_dynamics::RotorPositions`].
 pub use drone_dynamics::RotorPositions as Positions;
 
 impl Px4Layout<'static> {
