@@ -98,7 +98,7 @@ check-ir: venv
 	  $(PY) codegen/export_c.py --check crates/bench/casadi || s=1; \
 	  $(PY) codegen/export_wrenfold.py --check crates/bench/wrenfold || s=1; exit $$s)
 
-# The README's figure, drawn by the CLI (crates/cli/tests/flight.rs checks it is fresh).
+# The README's figure, drawn by the CLI (crates/cli/tests/suite/flight.rs checks it is fresh).
 figures:
 	$(DRONEGEN) simulate --model quadrotor_quat --scenario flip --duration 4 \
 		--out $(OUT)/flip.csv --plot docs/flip.svg

@@ -63,7 +63,7 @@
 //! `cargo test -p dronegen-emit` runs each property on 256 random cases
 //! (proptest's default): the equivalence properties here
 //! (`opt::equivalence`) and the no-panic properties of
-//! `tests/opt_robustness.rs`. The long campaign is proptest's own switch:
+//! `tests/suite/opt_robustness.rs`. The long campaign is proptest's own switch:
 //!
 //! ```text
 //! PROPTEST_CASES=100000 cargo test -p dronegen-emit --lib opt::equivalence

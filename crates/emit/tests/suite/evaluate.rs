@@ -1,6 +1,6 @@
 //! The reference evaluator against numbers written out by hand.
 
-mod common;
+use crate::common;
 
 use common::example_ir;
 

@@ -11,7 +11,7 @@ use drone_dynamics::{
 use dronegen_control::{SteadyFlight, TrimOptions, climb_trim, discretize_zoh, steady_trim};
 use serde_json::Value;
 
-mod common;
+use crate::common;
 
 /// Lengths and indices of the quaternion model's state.
 use quadrotor_quat::state as qs;

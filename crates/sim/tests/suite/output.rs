@@ -1,6 +1,6 @@
 //! Scenario names, run settings, progress, CSV and SVG output.
 
-mod common;
+use crate::common;
 
 use common::header;
 use drone_dynamics::{Quadrotor, QuadrotorParams, rotor, state};

@@ -2,7 +2,7 @@
 //! in turn by values at the edges, gives either a valid IR (which then
 //! emits, lists, prints symbolically and evaluates) or an error.
 
-mod common;
+use crate::common;
 
 use serde_json::{Value, json};
 

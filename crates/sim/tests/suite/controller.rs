@@ -2,7 +2,7 @@
 //! built-in scenarios with the same CSV and plot, on both state layouts; the
 //! hover LQR through the trait; commands the model refuses.
 
-mod common;
+use crate::common;
 
 use common::header;
 use drone_dynamics::{Quadrotor, QuadrotorParams, QuadrotorQuat, quadrotor_quat, rotor, state};

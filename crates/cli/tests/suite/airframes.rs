@@ -6,7 +6,7 @@
 use drone_dynamics::{HexX, HexXParams, HexXQuat, QuadXParams, hex_x, hex_x_quat, quad_x, state};
 use serde_json::Value;
 
-mod common;
+use crate::common;
 
 use common::{assert_error, dronegen, json, ok, vector};
 

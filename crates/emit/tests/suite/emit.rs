@@ -2,7 +2,7 @@
 //! the promised shape; emission is deterministic; the listing reads as
 //! documented.
 
-mod common;
+use crate::common;
 
 use common::{EXAMPLE, FILE, example_ir};
 use dronegen_emit::{EmitOptions, Optimization};

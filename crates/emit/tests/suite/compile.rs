@@ -7,7 +7,7 @@
 //! Runs for the fixture and for each of the real IR files present in
 //! `generated/ir/`.
 
-mod common;
+use crate::common;
 
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};

@@ -2,7 +2,7 @@
 //! messages name the file, the function and the instruction (or output,
 //! input, non-zero) at fault.
 
-mod common;
+use crate::common;
 
 use common::{FILE, broken, function, instruction};
 use dronegen_emit::{EmitOptions, ErrorKind};

@@ -22,7 +22,7 @@ const BLOCKS: &str = concat!(
 );
 
 /// The fixture if `blocks.json` is absent, so the test never goes empty.
-const FALLBACK: &str = include_str!("fixtures/example.json");
+const FALLBACK: &str = include_str!("../fixtures/example.json");
 
 fn original() -> &'static Value {
     static ORIGINAL: OnceLock<Value> = OnceLock::new();

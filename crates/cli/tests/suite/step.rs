@@ -9,7 +9,7 @@ use drone_dynamics::{
 };
 use serde_json::Value;
 
-mod common;
+use crate::common;
 
 use common::{assert_error, dronegen, json, vector};
 

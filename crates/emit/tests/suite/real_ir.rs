@@ -4,7 +4,7 @@
 //! parts and each Jacobian output with a finite difference of the function
 //! it differentiates. The emitter itself knows none of these names: only
 //! this test reads the README's tables.
-mod common;
+use crate::common;
 
 use std::path::Path;
 
