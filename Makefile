@@ -77,17 +77,19 @@ test: venv
 logged = mkdir -p $(TEST_LOGS) && rm -f $(TEST_LOGS)/$(1).failed && \
 	{ { $(2); } 2>&1 | tee $(TEST_LOGS)/$(1).log || { touch $(TEST_LOGS)/$(1).failed; exit 1; }; }
 
+# The stages build with the test profile, so that the host artifacts they
+# share (build scripts, the emitter they run, proc macros) are built once.
 lint:
-	@$(call logged,lint,s=0; $(CARGO) fmt --all --check || s=1; $(CARGO) clippy --workspace --all-targets -- -D warnings || s=1; exit $$s)
+	@$(call logged,lint,s=0; $(CARGO) fmt --all --check || s=1; $(CARGO) clippy --profile test --workspace --all-targets -- -D warnings || s=1; exit $$s)
 
 test-rust:
 	@$(call logged,test-rust,CI=true $(CARGO) test --workspace --no-fail-fast)
 
 nostd:
-	@$(call logged,nostd,$(CARGO) build -p drone-dynamics --no-default-features --features libm)
+	@$(call logged,nostd,$(CARGO) build --profile test -p drone-dynamics --no-default-features --features libm)
 
 docs:
-	@$(call logged,docs,RUSTDOCFLAGS="-D warnings" $(CARGO) doc --workspace --no-deps)
+	@$(call logged,docs,RUSTDOCFLAGS="-D warnings" $(CARGO) doc --profile test --workspace --no-deps)
 
 test-python: venv
 	@$(call logged,test-python,$(PY) -m pytest -q -rf codegen/tests)
