@@ -60,6 +60,8 @@ demo: build
 		--out $(OUT)/hover-recovery.csv --plot $(OUT)/hover-recovery.svg
 	@echo "wrote $(OUT)/hover-recovery.csv and $(OUT)/hover-recovery.svg"
 
+# The Python stage checks the IR with the `dronegen-ir-check` the Rust stage
+# built before it (IR_CHECK_BIN), instead of building it again.
 # Every stage runs to the end, whatever failed before it (`make -k`; the Rust
 # tests with `--no-fail-fast`, pytest always runs all), each logged to
 # $(TEST_LOGS)/STAGE.log; then one list of what failed: the stages, the
@@ -69,7 +71,8 @@ TEST_LOGS := $(OUT)/test-logs
 
 test: venv
 	@rm -rf $(TEST_LOGS) && mkdir -p $(TEST_LOGS)
-	@status=0; $(MAKE) -k --no-print-directory -o $(VENV)/.installed $(TEST_STAGES) || status=$$?; \
+	@status=0; $(MAKE) -k --no-print-directory -o $(VENV)/.installed \
+	  IR_CHECK_BIN=$(abspath $(or $(CARGO_TARGET_DIR),target))/debug/dronegen-ir-check $(TEST_STAGES) || status=$$?; \
 	  $(PYTHON) tests/failures.py $(TEST_LOGS) $(TEST_STAGES); exit $$status
 
 # One stage: its commands' output to the terminal and to $(TEST_LOGS)/STAGE.log,
@@ -92,7 +95,7 @@ docs:
 	@$(call logged,docs,RUSTDOCFLAGS="-D warnings" $(CARGO) doc --profile test --workspace --no-deps)
 
 test-python: venv
-	@$(call logged,test-python,$(PY) -m pytest -q -rf codegen/tests)
+	@$(call logged,test-python,$(if $(IR_CHECK_BIN),DRONEGEN_IR_CHECK=$(IR_CHECK_BIN)) $(PY) -m pytest -q -rf codegen/tests)
 
 # The committed IR (and CasADi's C of the benchmark anchor) must be what the derivation emits today.
 check-ir: venv

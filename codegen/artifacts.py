@@ -52,7 +52,14 @@ def rust_check(files):
     Raises `InvalidArtifact` with the parser's messages when it rejects any file.
     The files are written to a temporary folder, so nothing is left behind.
     """
-    cargo = os.environ.get("CARGO", "cargo")
+    # A built `dronegen-ir-check` (`make test` passes the one its Rust stage
+    # built, so that this stage does not build it again), else cargo's.
+    binary = os.environ.get("DRONEGEN_IR_CHECK")
+    if binary and os.path.isfile(binary):
+        command = [binary]
+    else:
+        cargo = os.environ.get("CARGO", "cargo")
+        command = [cargo, "run", "--quiet", "-p", "dronegen-emit", "--bin", "dronegen-ir-check", "--"]
     with tempfile.TemporaryDirectory() as folder:
         paths = []
         for name, text in sorted(files.items()):
@@ -61,7 +68,7 @@ def rust_check(files):
                 out.write(text.encode("utf-8"))
             paths.append(path)
         result = subprocess.run(
-            [cargo, "run", "--quiet", "-p", "dronegen-emit", "--bin", "dronegen-ir-check", "--", *paths],
+            [*command, *paths],
             cwd=REPO, capture_output=True, text=True,
         )
     if result.returncode != 0:
