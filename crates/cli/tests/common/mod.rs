@@ -57,3 +57,24 @@ pub fn assert_error(args: &[&str], needles: &[&str]) {
     }
     assert!(!stderr.contains("panicked") && !stderr.contains("backtrace"));
 }
+
+/// The rows of a JSON matrix (an array of arrays).
+pub fn matrix(v: &Value) -> Vec<Vec<f64>> {
+    v.as_array().expect("an array").iter().map(vector).collect()
+}
+
+/// `v0,v1,...`, each printed so that it parses back to the same bits.
+pub fn csv(values: &[f64]) -> String {
+    values
+        .iter()
+        .map(|v| format!("{v:?}"))
+        .collect::<Vec<_>>()
+        .join(",")
+}
+
+/// The bound of a central difference of row `row` of a Jacobian: `tolerance`
+/// relative to the largest entry of the row (the size of the terms its
+/// derivative sums), so that a cancelling entry is not judged against itself.
+pub fn row_bound(jacobian: &[Vec<f64>], row: usize, tolerance: f64) -> f64 {
+    tolerance * jacobian[row].iter().fold(0.0_f64, |m, v| m.max(v.abs()))
+}

@@ -4,23 +4,10 @@
 //! library, the scenarios settling, and PX4 parameters in and out.
 
 use drone_dynamics::{HexX, HexXParams, HexXQuat, QuadXParams, hex_x, hex_x_quat, quad_x, state};
-use serde_json::Value;
 
 use crate::common;
 
-use common::{assert_error, dronegen, json, ok, vector};
-
-fn matrix(v: &Value) -> Vec<Vec<f64>> {
-    v.as_array().unwrap().iter().map(vector).collect()
-}
-
-fn csv(values: &[f64]) -> String {
-    values
-        .iter()
-        .map(|v| format!("{v:?}"))
-        .collect::<Vec<_>>()
-        .join(",")
-}
+use common::{assert_error, csv, dronegen, json, matrix, ok, vector};
 
 fn tmp(name: &str) -> String {
     format!("{}/airframes-{name}", env!("CARGO_TARGET_TMPDIR"))

@@ -5,34 +5,13 @@ use drone_dynamics::{
     quadrotor_quat, rotor, state, wrench,
 };
 use dronegen_control::{TrimOptions, climb_trim};
-use serde_json::Value;
 
 use crate::common;
 
 /// Lengths and indices of the quaternion model's state.
 use quadrotor_quat::state as qs;
 
-use common::{assert_error, dronegen, json, ok, vector};
-
-fn matrix(v: &Value) -> Vec<Vec<f64>> {
-    v.as_array().unwrap().iter().map(vector).collect()
-}
-
-fn csv(values: &[f64]) -> String {
-    values
-        .iter()
-        .map(|v| format!("{v:?}"))
-        .collect::<Vec<_>>()
-        .join(",")
-}
-
-/// The bound of a central difference of row `row` of a Jacobian: `tolerance`
-/// relative to the largest entry of that row (the size of the terms the
-/// row's derivative sums), so that an entry that cancels is not judged
-/// against itself.
-fn row_bound(jacobian: &[Vec<f64>], row: usize, tolerance: f64) -> f64 {
-    tolerance * jacobian[row].iter().fold(0.0_f64, |m, v| m.max(v.abs()))
-}
+use common::{assert_error, csv, dronegen, json, matrix, ok, row_bound, vector};
 
 fn tmp(name: &str) -> String {
     format!("{}/{name}", env!("CARGO_TARGET_TMPDIR"))

@@ -7,31 +7,10 @@
 use drone_dynamics::{
     Quadrotor, QuadrotorParams, RigidBody, RigidBodyParams, quadrotor_quat, rotor, state, wrench,
 };
-use serde_json::Value;
 
 use crate::common;
 
-use common::{assert_error, dronegen, json, vector};
-
-fn matrix(v: &Value) -> Vec<Vec<f64>> {
-    v.as_array().expect("an array").iter().map(vector).collect()
-}
-
-/// `v0,v1,...`, each printed so that it parses back to the same bits.
-fn csv(values: &[f64]) -> String {
-    values
-        .iter()
-        .map(|v| format!("{v:?}"))
-        .collect::<Vec<_>>()
-        .join(",")
-}
-
-/// The bound of a central difference of row `row` of a Jacobian: `tolerance`
-/// relative to the largest entry of the row (the size of the terms its
-/// derivative sums), so that a cancelling entry is not judged against itself.
-fn row_bound(jacobian: &[Vec<f64>], row: usize, tolerance: f64) -> f64 {
-    tolerance * jacobian[row].iter().fold(0.0_f64, |m, v| m.max(v.abs()))
-}
+use common::{assert_error, csv, dronegen, json, matrix, row_bound, vector};
 
 /// The rounding error of a central difference `(p - m) / step` of values
 /// of size `p`, `m`: a few ulp of the values over the step.
