@@ -3,8 +3,9 @@
 //! parameters, turning direction, PX4 motor number).
 
 use crate::error::CliError;
+use crate::px4::rotor_position;
 use crate::table::format_number;
-use drone_dynamics::{DynamicsModel, Multirotor, ParameterSet, RotorPositions, state, wrench};
+use drone_dynamics::{DynamicsModel, Multirotor, RotorPositions, state, wrench};
 use std::io::Write;
 
 /// One rotor of a table: position (m), turning direction, PX4 motor.
@@ -19,21 +20,15 @@ struct Row {
 /// quadrotor the corners of the square of side `l`.
 fn table_rows<E: Multirotor<{ state::LEN }, NU>, const NU: usize>() -> Vec<Row> {
     let p = <E as DynamicsModel>::Params::default();
-    let parameter = |name: String| {
-        p.get(&name)
-            .unwrap_or_else(|| panic!("`{}` has no parameter {name}", E::NAME))
-    };
     (0..NU)
         .map(|i| Row {
-            position: match E::POSITIONS {
-                RotorPositions::PerRotor => {
-                    ["x", "y", "z"].map(|axis| parameter(format!("{axis}{}", i + 1)))
-                }
-                RotorPositions::Square { corners } => {
-                    let half = parameter("l".to_string()) / 2.0;
-                    [corners[i][0] * half, corners[i][1] * half, 0.0]
-                }
-            },
+            position: rotor_position(E::POSITIONS, &p, i).unwrap_or_else(|| {
+                panic!(
+                    "`{}` has no position parameters of rotor {}",
+                    E::NAME,
+                    i + 1
+                )
+            }),
             counter_clockwise: E::COUNTER_CLOCKWISE[i],
             px4_motor: E::PX4_MOTOR[i] as usize,
         })

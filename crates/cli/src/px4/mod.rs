@@ -516,6 +516,29 @@ fn rotor_parameter(name: &str) -> Option<(usize, Field)> {
 }
 
 /// The value of parameter `name` of `params`, which the layout says exists.
+/// The position (m, body axes FRD) of rotor `rotor` (0-based) of a table
+/// whose positions are `positions`, under `params`: the parameters `x{k}`,
+/// `y{k}`, `z{k}`, or the square's corner times `l/2`; `None` if `params`
+/// lacks a parameter it needs.
+pub fn rotor_position<P: ParameterSet>(
+    positions: Positions,
+    params: &P,
+    rotor: usize,
+) -> Option<[f64; 3]> {
+    match positions {
+        Positions::PerRotor => Some([
+            params.get(&format!("x{}", rotor + 1))?,
+            params.get(&format!("y{}", rotor + 1))?,
+            params.get(&format!("z{}", rotor + 1))?,
+        ]),
+        Positions::Square { corners } => {
+            let half = params.get("l")? / 2.0;
+            let [x, y] = *corners.get(rotor)?;
+            Some([x * half, y * half, 0.0])
+        }
+    }
+}
+
 fn param<P: ParameterSet>(params: &P, name: &str) -> f64 {
     params.get(name).unwrap_or_else(|| {
         panic!(
@@ -996,15 +1019,13 @@ pub fn to_px4<P: ParameterSet>(params: &P, layout: &Px4Layout) -> String {
     let _ = writeln!(text, "param set CA_ROTOR_COUNT {rotors}");
     for index in 0..rotors {
         let rotor = rotor_index(layout, index);
-        let position = match layout.positions {
-            Positions::PerRotor => {
-                ["x", "y", "z"].map(|axis| param(params, &format!("{axis}{}", rotor + 1)))
-            }
-            Positions::Square { corners } => {
-                let half = param(params, "l") / 2.0;
-                [corners[rotor][0] * half, corners[rotor][1] * half, 0.0]
-            }
-        };
+        let position = rotor_position(layout.positions, params, rotor).unwrap_or_else(|| {
+            panic!(
+                "`{}` has no position parameters of rotor {}: not the layout's model",
+                P::MODEL,
+                rotor + 1
+            )
+        });
         let counter_clockwise = layout.counter_clockwise[rotor];
         let _ = writeln!(
             text,
