@@ -7,6 +7,9 @@
 //! (`hex_x`, ...) is compiled only with that feature, so a consumer builds
 //! the vehicles it enables.
 //!
+//! With the feature `f32`, each model is also emitted in single precision
+//! (`MODEL_f32.rs`, indexed by `models_f32.rs`, the modules of `crate::f32`).
+//!
 //! Thin on purpose: all logic lives in the emitter library, which tests call
 //! without Cargo. A file is rewritten only when its contents change.
 
@@ -36,6 +39,7 @@ fn run() -> Result<(), String> {
             sample_type: "crate::Sample".to_owned(),
         }),
         optimization: dronegen_emit::Optimization::Full,
+        scalar: dronegen_emit::Scalar::F64,
     };
     let manifest = fs::read_to_string(Path::new(&manifest_dir).join("Cargo.toml"))
         .map_err(|e| format!("generated/Cargo.toml: cannot read ({e})"))?;
@@ -61,20 +65,46 @@ fn run() -> Result<(), String> {
                 ir.model()
             ));
         }
-        let code = dronegen_emit::emit_with(&ir, &options).map_err(|e| e.to_string())?;
-        write(&out_dir.join(format!("{stem}.rs")), &code)?;
+        for scalar in scalars() {
+            let options = dronegen_emit::EmitOptions {
+                math_path: match scalar {
+                    dronegen_emit::Scalar::F64 => options.math_path.clone(),
+                    dronegen_emit::Scalar::F32 => "crate::f32::math".to_owned(),
+                },
+                scalar,
+                ..options.clone()
+            };
+            let code = dronegen_emit::emit_with(&ir, &options).map_err(|e| e.to_string())?;
+            let file = dronegen_emit::emitted_file_stem(&ir, scalar);
+            write(&out_dir.join(format!("{file}.rs")), &code)?;
+        }
         irs.push(ir);
     }
     if irs.is_empty() {
         return Err("generated/ir has no *.json files; run `make generate`".to_owned());
     }
     let irs: Vec<&dronegen_emit::Ir> = irs.iter().collect();
-    let index = dronegen_emit::module_index(&irs).map_err(|e| e.to_string())?;
-    write(&out_dir.join("models.rs"), &index)?;
+    for scalar in scalars() {
+        let index = dronegen_emit::module_index_for(&irs, scalar).map_err(|e| e.to_string())?;
+        let name = match scalar {
+            dronegen_emit::Scalar::F64 => "models.rs",
+            dronegen_emit::Scalar::F32 => "models_f32.rs",
+        };
+        write(&out_dir.join(name), &index)?;
+    }
     write(
         &out_dir.join("registry.rs"),
         &dronegen_emit::multirotor_registry(&irs),
     )
+}
+
+/// The precisions to emit: `f64` always, `f32` with the feature `f32`.
+fn scalars() -> Vec<dronegen_emit::Scalar> {
+    let mut scalars = vec![dronegen_emit::Scalar::F64];
+    if env::var_os("CARGO_FEATURE_F32").is_some() {
+        scalars.push(dronegen_emit::Scalar::F32);
+    }
+    scalars
 }
 
 fn write(path: &Path, contents: &str) -> Result<(), String> {

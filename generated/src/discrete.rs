@@ -28,6 +28,8 @@
 //! (`A[row + N * col]`); their lengths are const parameters that the compiler
 //! infers from the arrays and checks against `N` when it compiles a call.
 
+use super::scalar::Real;
+
 /// `out += a * (c s)`: `a` is `N x N`, `s` and `out` are `N x (S / N)`.
 ///
 /// A column of `s` that is entirely zero adds nothing and is skipped: exact,
@@ -36,10 +38,10 @@
 /// column, so the multiply-adds of a column stay one unrolled vector loop.
 #[inline]
 fn add_scaled_product<const N: usize, const NN: usize, const S: usize>(
-    out: &mut [f64; S],
-    a: &[f64; NN],
-    c: f64,
-    s: &[f64; S],
+    out: &mut [Real; S],
+    a: &[Real; NN],
+    c: Real,
+    s: &[Real; S],
 ) {
     for (out_col, s_col) in out.chunks_exact_mut(N).zip(s.chunks_exact(N)) {
         if s_col.iter().all(|&v| v == 0.0) {
@@ -56,7 +58,7 @@ fn add_scaled_product<const N: usize, const NN: usize, const S: usize>(
 
 /// `acc += w * m`, entrywise.
 #[inline]
-fn accumulate<const L: usize>(acc: &mut [f64; L], w: f64, m: &[f64; L]) {
+fn accumulate<const L: usize>(acc: &mut [Real; L], w: Real, m: &[Real; L]) {
     for (a, &v) in acc.iter_mut().zip(m) {
         *a += w * v;
     }
@@ -64,13 +66,13 @@ fn accumulate<const L: usize>(acc: &mut [f64; L], w: f64, m: &[f64; L]) {
 
 /// `x + c * k`.
 #[inline]
-fn offset<const N: usize>(x: &[f64; N], c: f64, k: &[f64; N]) -> [f64; N] {
+fn offset<const N: usize>(x: &[Real; N], c: Real, k: &[Real; N]) -> [Real; N] {
     core::array::from_fn(|i| x[i] + c * k[i])
 }
 
 /// `x + dt/6 (k1 + 2 k2 + 2 k3 + k4)`.
 #[inline]
-fn combine<const N: usize>(x: &[f64; N], dt: f64, k: [&[f64; N]; 4]) -> [f64; N] {
+fn combine<const N: usize>(x: &[Real; N], dt: Real, k: [&[Real; N]; 4]) -> [Real; N] {
     let sixth = dt / 6.0;
     core::array::from_fn(|i| x[i] + sixth * (k[0][i] + 2.0 * k[1][i] + 2.0 * k[2][i] + k[3][i]))
 }
@@ -83,10 +85,10 @@ fn combine<const N: usize>(x: &[f64; N], dt: f64, k: [&[f64; N]; 4]) -> [f64; N]
 #[inline]
 #[must_use]
 pub fn rk4_step<const N: usize>(
-    f: impl Fn(&[f64; N]) -> [f64; N],
-    x: &[f64; N],
-    dt: f64,
-) -> [f64; N] {
+    f: impl Fn(&[Real; N]) -> [Real; N],
+    x: &[Real; N],
+    dt: Real,
+) -> [Real; N] {
     let half = dt / 2.0;
     let k1 = f(x);
     let k2 = f(&offset(x, half, &k1));
@@ -107,10 +109,10 @@ pub fn rk4_step<const N: usize>(
 /// [`rk4_step`]'s over the `x_dot` of `f_jacobians`.
 #[must_use]
 pub fn rk4_step_and_jacobians<const N: usize, const NN: usize, const NG: usize>(
-    f_jacobians: impl Fn(&[f64; N]) -> ([f64; N], [f64; NN], [f64; NG]),
-    x: &[f64; N],
-    dt: f64,
-) -> ([f64; N], [f64; NN], [f64; NG]) {
+    f_jacobians: impl Fn(&[Real; N]) -> ([Real; N], [Real; NN], [Real; NG]),
+    x: &[Real; N],
+    dt: Real,
+) -> ([Real; N], [Real; NN], [Real; NG]) {
     const {
         assert!(NN == N * N, "A and F are N x N");
         assert!(N > 0 && NG % N == 0, "B and G are N x NU");
@@ -158,7 +160,7 @@ mod tests {
         let a = [0.0, -4.0, 1.0, -0.5]; // column-major
         let b = [0.0, 2.0];
         let u = 0.3;
-        let f = |x: &[f64; 2]| {
+        let f = |x: &[Real; 2]| {
             let xdot = [
                 a[0] * x[0] + a[2] * x[1] + b[0] * u,
                 a[1] * x[0] + a[3] * x[1] + b[1] * u,
@@ -166,7 +168,7 @@ mod tests {
             (xdot, a, b)
         };
         let h = 0.1;
-        let mul = |p: &[f64; 4], q: &[f64; 4]| {
+        let mul = |p: &[Real; 4], q: &[Real; 4]| {
             [
                 p[0] * q[0] + p[2] * q[1],
                 p[1] * q[0] + p[3] * q[1],
@@ -179,9 +181,9 @@ mod tests {
         let ha3 = mul(&ha2, &ha);
         let ha4 = mul(&ha3, &ha);
         let eye = [1.0, 0.0, 0.0, 1.0];
-        let expected_f: [f64; 4] =
+        let expected_f: [Real; 4] =
             core::array::from_fn(|i| eye[i] + ha[i] + ha2[i] / 2.0 + ha3[i] / 6.0 + ha4[i] / 24.0);
-        let series: [f64; 4] =
+        let series: [Real; 4] =
             core::array::from_fn(|i| eye[i] + ha[i] / 2.0 + ha2[i] / 6.0 + ha3[i] / 24.0);
         let expected_g = [
             h * (series[0] * b[0] + series[2] * b[1]),
@@ -194,12 +196,12 @@ mod tests {
             .zip(&expected_f)
             .chain(big_g.iter().zip(&expected_g))
         {
-            assert!((got - want).abs() < 1e-15, "{big_f:?} {big_g:?}");
+            assert!((got - want).abs() < 8.0 * Real::EPSILON, "{big_f:?} {big_g:?}");
         }
         // The step of a linear system is linear: x_next = F x + G u.
         for i in 0..2 {
             let linear = big_f[i] * x[0] + big_f[i + 2] * x[1] + big_g[i] * u;
-            assert!((x_next[i] - linear).abs() < 1e-15, "{x_next:?}");
+            assert!((x_next[i] - linear).abs() < 8.0 * Real::EPSILON, "{x_next:?}");
         }
         assert_eq!(rk4_step(|x| f(x).0, &x, h), x_next);
     }

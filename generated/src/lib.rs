@@ -57,6 +57,9 @@
 
 #![cfg_attr(not(feature = "std"), no_std)]
 #![forbid(unsafe_code)]
+// The precision-generic modules (written over `Real`) are compiled twice on
+// purpose: here in `f64` and in `f32::` (src/f32.rs) in `f32`.
+#![cfg_attr(feature = "f32", allow(clippy::duplicate_mod))]
 #![warn(missing_docs)]
 
 pub use nalgebra;
@@ -65,6 +68,27 @@ pub use nalgebra;
 // `MULTIROTORS`, `for_multirotor!`), written by build.rs; first, so that its
 // macros reach every module below.
 include!(concat!(env!("OUT_DIR"), "/registry.rs"));
+
+/// The scalar type of the root API and what depends on it; `f32::scalar`
+/// is its single-precision twin. The modules compiled for both precisions
+/// (`discrete`, `math`, `model`, `multirotor`, `params`, `step`) are
+/// written over `Real` and reach the generated modules by `super::`.
+mod scalar {
+    /// The type every value of the root API has.
+    pub type Real = f64;
+    /// See [`crate::SINGULAR_COS_THETA`].
+    pub const SINGULAR_COS_THETA: Real = 1e-9;
+    /// See [`crate::QUATERNION_NORM_TOLERANCE`].
+    pub const QUATERNION_NORM_TOLERANCE: Real = 1e-6;
+    /// See [`crate::BATCH_LANES`].
+    pub const BATCH_LANES: usize = 16;
+    pub use dronegen_sincos::{sin_cos, sin_cos_lanes, sin_cos_lanes_inlined};
+    /// A value as `f64`, for the errors (which carry `f64`).
+    #[inline]
+    pub const fn wide(x: Real) -> f64 {
+        x
+    }
+}
 
 pub mod discrete;
 pub mod display;
@@ -108,7 +132,10 @@ pub use rigid_body::{RigidBodyParams, wrench};
 /// The quadrotor input `u = [n1, n2, n3, n4]`: rotor speeds in rev/s, each
 /// `>= 0`; [`quadrotor::rotor`] with the name `COUNT` for its length.
 pub mod rotor {
-    pub use crate::quadrotor::rotor::*;
+    pub use super::quadrotor::rotor::*;
     /// Number of rotors (`LEN`).
     pub const COUNT: usize = LEN;
 }
+
+#[cfg(feature = "f32")]
+pub mod f32;

@@ -7,8 +7,10 @@
 #[cfg(not(any(feature = "std", feature = "libm")))]
 compile_error!("drone-dynamics needs feature `std` (default) or `libm` for its math functions");
 
-/// Defines each function twice: on `std` as the inherent `f64` method, on
-/// `libm` as the function of the same name.
+use super::scalar::{self, Real};
+
+/// Defines each function twice: on `std` as the inherent method of the
+/// scalar type, on `libm` as its function of the same name (`sinf` for `f32`).
 macro_rules! math_functions {
     ($( $(#[$doc:meta])* $name:ident ( $($arg:ident),+ ) => $method:ident ;)*) => {
         $(
@@ -16,7 +18,7 @@ macro_rules! math_functions {
             #[cfg(feature = "std")]
             #[inline]
             #[must_use]
-            pub fn $name($($arg: f64),+) -> f64 {
+            pub fn $name($($arg: Real),+) -> Real {
                 math_functions!(@call $method $($arg),+)
             }
 
@@ -24,8 +26,8 @@ macro_rules! math_functions {
             #[cfg(all(not(feature = "std"), feature = "libm"))]
             #[inline]
             #[must_use]
-            pub fn $name($($arg: f64),+) -> f64 {
-                libm::$name($($arg),+)
+            pub fn $name($($arg: Real),+) -> Real {
+                libm::Libm::<Real>::$name($($arg),+)
             }
         )*
     };
@@ -84,8 +86,8 @@ math_functions! {
 /// beyond `|x| > 2^17`), the same bits on `std` and `no_std` builds.
 #[inline]
 #[must_use]
-pub fn sin_cos(x: f64) -> (f64, f64) {
-    dronegen_sincos::sin_cos(x)
+pub fn sin_cos(x: Real) -> (Real, Real) {
+    scalar::sin_cos(x)
 }
 
 /// [`sin_cos`] of each lane of `x`, branch-free over the lanes (vectorised),
@@ -93,8 +95,8 @@ pub fn sin_cos(x: f64) -> (f64, f64) {
 /// attitude angles.
 #[inline]
 #[must_use]
-pub fn sin_cos_lanes<const N: usize>(x: &[f64; N]) -> ([f64; N], [f64; N]) {
-    dronegen_sincos::sin_cos_lanes(x)
+pub fn sin_cos_lanes<const N: usize>(x: &[Real; N]) -> ([Real; N], [Real; N]) {
+    scalar::sin_cos_lanes(x)
 }
 
 /// [`sin_cos_lanes`], always inlined into the caller (the same bits): what
@@ -103,14 +105,14 @@ pub fn sin_cos_lanes<const N: usize>(x: &[f64; N]) -> ([f64; N], [f64; N]) {
 /// (`docs/performance.md`).
 #[inline(always)]
 #[must_use]
-pub fn sin_cos_lanes_inlined<const N: usize>(x: &[f64; N]) -> ([f64; N], [f64; N]) {
-    dronegen_sincos::sin_cos_lanes_inlined(x)
+pub fn sin_cos_lanes_inlined<const N: usize>(x: &[Real; N]) -> ([Real; N], [Real; N]) {
+    scalar::sin_cos_lanes_inlined(x)
 }
 
 /// Sign of `x`: `-1`, `0` or `1`; NaN for NaN.
 #[inline]
 #[must_use]
-pub fn sign(x: f64) -> f64 {
+pub fn sign(x: Real) -> Real {
     if x > 0.0 {
         1.0
     } else if x < 0.0 {

@@ -6,17 +6,23 @@
 
 use nalgebra::{SMatrix, SVector};
 
-use crate::error::{InputError, ParamError};
-use crate::params::ParameterSet;
-use crate::{
+use super::params::ParameterSet;
+use super::scalar::{Real, wide};
+use super::{
     QuadrotorParams, RigidBodyParams, math, quadrotor, quadrotor_quat, rigid_body, rotor, state,
 };
+use crate::error::{InputError, ParamError};
 
+// By path, so that the file is found when this module is compiled as
+// `f32::model` too.
+#[path = "model/batch.rs"]
 mod batch;
 pub use batch::BATCH_LANES;
 
-/// Below this `|cos(theta)|` the checked APIs report gimbal lock.
-pub const SINGULAR_COS_THETA: f64 = 1e-9;
+/// Below this `|cos(theta)|` the checked APIs report gimbal lock: `1e-9`
+/// in `f64`; `1e-6` in `f32`, where the nearest value to pi/2 has a cosine
+/// of `-4.4e-8`.
+pub const SINGULAR_COS_THETA: Real = super::scalar::SINGULAR_COS_THETA;
 
 /// What every model type offers regardless of its input size: construction
 /// from validated parameters. Lets code be generic over models.
@@ -40,17 +46,19 @@ pub trait DynamicsModel: Sized {
 /// values at `q / |q|`: far below what any parameter is known to. An integrator that renormalises
 /// after each step stays within a few `1e-16`; the stages inside a step drift by
 /// `(h |omega|)^2 / 8` and are evaluated unchecked. A quaternion typed by hand
-/// needs about 7 significant digits (or normalising first).
-pub const QUATERNION_NORM_TOLERANCE: f64 = 1e-6;
+/// needs about 7 significant digits (or normalising first). `1e-6` in `f64`;
+/// `1e-5` in `f32`, whose unit roundoff is `6e-8`: a quaternion normalised
+/// in `f32` is within a few of those, a typed one within its 7 digits.
+pub const QUATERNION_NORM_TOLERANCE: Real = super::scalar::QUATERNION_NORM_TOLERANCE;
 
 /// Checks the entries of a state for finite values.
-fn check_finite_state(x: &[f64], labels: &[&'static str]) -> Result<(), InputError> {
+fn check_finite_state(x: &[Real], labels: &[&'static str]) -> Result<(), InputError> {
     for (index, (&value, &label)) in x.iter().zip(labels).enumerate() {
         if !value.is_finite() {
             return Err(InputError::StateNotFinite {
                 index,
                 label,
-                value,
+                value: wide(value),
             });
         }
     }
@@ -58,36 +66,36 @@ fn check_finite_state(x: &[f64], labels: &[&'static str]) -> Result<(), InputErr
 }
 
 /// Checks an Euler-angle state for finite values and a defined Euler kinematics.
-fn check_euler_state(x: &[f64; state::LEN]) -> Result<(), InputError> {
+fn check_euler_state(x: &[Real; state::LEN]) -> Result<(), InputError> {
     check_finite_state(x, &state::LABELS)?;
     let theta = x[state::THETA];
     if math::fabs(math::cos(theta)) < SINGULAR_COS_THETA {
-        return Err(InputError::SingularAttitude { theta });
+        return Err(InputError::SingularAttitude { theta: wide(theta) });
     }
     Ok(())
 }
 
 /// Checks a quaternion state for finite values and a unit quaternion
 /// (within [`QUATERNION_NORM_TOLERANCE`]).
-fn check_quaternion_state(x: &[f64; quadrotor_quat::state::LEN]) -> Result<(), InputError> {
+fn check_quaternion_state(x: &[Real; quadrotor_quat::state::LEN]) -> Result<(), InputError> {
     use quadrotor_quat::state::{LABELS, Q_W, Q_Z};
     check_finite_state(x, &LABELS)?;
     let norm = math::sqrt(x[Q_W..=Q_Z].iter().map(|v| v * v).sum());
     // The entries are finite, so the norm is a number (infinite on overflow).
     if math::fabs(norm - 1.0) > QUATERNION_NORM_TOLERANCE {
-        return Err(InputError::QuaternionNotUnit { norm });
+        return Err(InputError::QuaternionNotUnit { norm: wide(norm) });
     }
     Ok(())
 }
 
 /// Checks an input vector for finite values.
-fn check_finite_input(u: &[f64], labels: &[&'static str]) -> Result<(), InputError> {
+fn check_finite_input(u: &[Real], labels: &[&'static str]) -> Result<(), InputError> {
     for (index, (&value, &label)) in u.iter().zip(labels).enumerate() {
         if !value.is_finite() {
             return Err(InputError::InputNotFinite {
                 index,
                 label,
-                value,
+                value: wide(value),
             });
         }
     }
@@ -107,11 +115,11 @@ macro_rules! model_type {
         #[derive(Clone, Copy, Debug, PartialEq)]
         pub struct $name {
             params: $params,
-            values: [f64; <$params>::LEN],
+            values: [Real; <$params>::LEN],
             // The parameter-only work of each function, done once by `new`.
-            dynamics: [f64; $module::DYNAMICS_PREPARED_LEN],
-            jacobians: [f64; $module::JACOBIANS_PREPARED_LEN],
-            dynamics_and_jacobians: [f64; $module::DYNAMICS_AND_JACOBIANS_PREPARED_LEN],
+            dynamics: [Real; $module::DYNAMICS_PREPARED_LEN],
+            jacobians: [Real; $module::JACOBIANS_PREPARED_LEN],
+            dynamics_and_jacobians: [Real; $module::DYNAMICS_AND_JACOBIANS_PREPARED_LEN],
         }
 
         impl $name {
@@ -141,14 +149,14 @@ macro_rules! model_type {
 
             /// The parameter array passed to the generated functions.
             #[must_use]
-            pub const fn param_array(&self) -> &[f64; <$params>::LEN] {
+            pub const fn param_array(&self) -> &[Real; <$params>::LEN] {
                 &self.values
             }
 
             /// State derivative `x_dot = f(x, u)`, in state order.
             #[inline]
             #[must_use]
-            pub fn dynamics(&self, x: &[f64; $module::state::LEN], u: &[f64; { $module::$input::LEN }]) -> [f64; $module::state::LEN] {
+            pub fn dynamics(&self, x: &[Real; $module::state::LEN], u: &[Real; { $module::$input::LEN }]) -> [Real; $module::state::LEN] {
                 $module::dynamics_prepared(x, u, &self.dynamics)
             }
 
@@ -156,7 +164,7 @@ macro_rules! model_type {
             /// column-major: `A[row + NX*col]`.
             #[inline]
             #[must_use]
-            pub fn jacobians(&self, x: &[f64; $module::state::LEN], u: &[f64; { $module::$input::LEN }]) -> ([f64; $module::JACOBIANS_A_LEN], [f64; $module::JACOBIANS_B_LEN]) {
+            pub fn jacobians(&self, x: &[Real; $module::state::LEN], u: &[Real; { $module::$input::LEN }]) -> ([Real; $module::JACOBIANS_A_LEN], [Real; $module::JACOBIANS_B_LEN]) {
                 $module::jacobians_prepared(x, u, &self.jacobians)
             }
 
@@ -165,9 +173,9 @@ macro_rules! model_type {
             #[must_use]
             pub fn dynamics_and_jacobians(
                 &self,
-                x: &[f64; $module::state::LEN],
-                u: &[f64; { $module::$input::LEN }],
-            ) -> ([f64; $module::state::LEN], [f64; $module::JACOBIANS_A_LEN], [f64; $module::JACOBIANS_B_LEN]) {
+                x: &[Real; $module::state::LEN],
+                u: &[Real; { $module::$input::LEN }],
+            ) -> ([Real; $module::state::LEN], [Real; $module::JACOBIANS_A_LEN], [Real; $module::JACOBIANS_B_LEN]) {
                 $module::dynamics_and_jacobians_prepared(x, u, &self.dynamics_and_jacobians)
             }
 
@@ -178,10 +186,10 @@ macro_rules! model_type {
             #[inline]
             pub fn jacobians_into(
                 &self,
-                x: &[f64; $module::state::LEN],
-                u: &[f64; { $module::$input::LEN }],
-                a: &mut [f64; $module::JACOBIANS_A_LEN],
-                b: &mut [f64; $module::JACOBIANS_B_LEN],
+                x: &[Real; $module::state::LEN],
+                u: &[Real; { $module::$input::LEN }],
+                a: &mut [Real; $module::JACOBIANS_A_LEN],
+                b: &mut [Real; $module::JACOBIANS_B_LEN],
             ) {
                 $module::jacobians_prepared_into(x, u, &self.jacobians, a, b);
             }
@@ -192,31 +200,31 @@ macro_rules! model_type {
             #[inline]
             pub fn dynamics_and_jacobians_into(
                 &self,
-                x: &[f64; $module::state::LEN],
-                u: &[f64; { $module::$input::LEN }],
-                f: &mut [f64; $module::state::LEN],
-                a: &mut [f64; $module::JACOBIANS_A_LEN],
-                b: &mut [f64; $module::JACOBIANS_B_LEN],
+                x: &[Real; $module::state::LEN],
+                u: &[Real; { $module::$input::LEN }],
+                f: &mut [Real; $module::state::LEN],
+                a: &mut [Real; $module::JACOBIANS_A_LEN],
+                b: &mut [Real; $module::JACOBIANS_B_LEN],
             ) {
                 $module::dynamics_and_jacobians_prepared_into(x, u, &self.dynamics_and_jacobians, f, a, b);
             }
 
             /// Checks `x` and `u`: finite values and the model's state and input
             /// rules (see the type's documentation).
-            pub fn check(x: &[f64; $module::state::LEN], u: &[f64; { $module::$input::LEN }]) -> Result<(), InputError> {
-                let check_state: fn(&[f64; $module::state::LEN]) -> Result<(), InputError> = $check_state;
+            pub fn check(x: &[Real; $module::state::LEN], u: &[Real; { $module::$input::LEN }]) -> Result<(), InputError> {
+                let check_state: fn(&[Real; $module::state::LEN]) -> Result<(), InputError> = $check_state;
                 check_state(x)?;
                 check_finite_input(u, &$module::$input::LABELS)?;
-                let check_input: fn(&[f64; { $module::$input::LEN }]) -> Result<(), InputError> = $check_input;
+                let check_input: fn(&[Real; { $module::$input::LEN }]) -> Result<(), InputError> = $check_input;
                 check_input(u)
             }
 
             /// [`Self::dynamics`] after [`Self::check`].
             pub fn checked_dynamics(
                 &self,
-                x: &[f64; $module::state::LEN],
-                u: &[f64; { $module::$input::LEN }],
-            ) -> Result<[f64; $module::state::LEN], InputError> {
+                x: &[Real; $module::state::LEN],
+                u: &[Real; { $module::$input::LEN }],
+            ) -> Result<[Real; $module::state::LEN], InputError> {
                 Self::check(x, u)?;
                 Ok(self.dynamics(x, u))
             }
@@ -224,9 +232,9 @@ macro_rules! model_type {
             /// [`Self::jacobians`] after [`Self::check`].
             pub fn checked_jacobians(
                 &self,
-                x: &[f64; $module::state::LEN],
-                u: &[f64; { $module::$input::LEN }],
-            ) -> Result<([f64; $module::JACOBIANS_A_LEN], [f64; $module::JACOBIANS_B_LEN]), InputError> {
+                x: &[Real; $module::state::LEN],
+                u: &[Real; { $module::$input::LEN }],
+            ) -> Result<([Real; $module::JACOBIANS_A_LEN], [Real; $module::JACOBIANS_B_LEN]), InputError> {
                 Self::check(x, u)?;
                 Ok(self.jacobians(x, u))
             }
@@ -234,9 +242,9 @@ macro_rules! model_type {
             /// [`Self::dynamics_and_jacobians`] after [`Self::check`].
             pub fn checked_dynamics_and_jacobians(
                 &self,
-                x: &[f64; $module::state::LEN],
-                u: &[f64; { $module::$input::LEN }],
-            ) -> Result<([f64; $module::state::LEN], [f64; $module::JACOBIANS_A_LEN], [f64; $module::JACOBIANS_B_LEN]), InputError> {
+                x: &[Real; $module::state::LEN],
+                u: &[Real; { $module::$input::LEN }],
+            ) -> Result<([Real; $module::state::LEN], [Real; $module::JACOBIANS_A_LEN], [Real; $module::JACOBIANS_B_LEN]), InputError> {
                 Self::check(x, u)?;
                 Ok(self.dynamics_and_jacobians(x, u))
             }
@@ -245,9 +253,9 @@ macro_rules! model_type {
             #[must_use]
             pub fn dynamics_vector(
                 &self,
-                x: &SVector<f64, { $module::state::LEN }>,
-                u: &SVector<f64, { $module::$input::LEN }>,
-            ) -> SVector<f64, { $module::state::LEN }> {
+                x: &SVector<Real, { $module::state::LEN }>,
+                u: &SVector<Real, { $module::$input::LEN }>,
+            ) -> SVector<Real, { $module::state::LEN }> {
                 SVector::from(self.dynamics(&(*x).into(), &(*u).into()))
             }
 
@@ -255,9 +263,9 @@ macro_rules! model_type {
             #[must_use]
             pub fn jacobian_matrices(
                 &self,
-                x: &SVector<f64, { $module::state::LEN }>,
-                u: &SVector<f64, { $module::$input::LEN }>,
-            ) -> (SMatrix<f64, { $module::state::LEN }, { $module::state::LEN }>, SMatrix<f64, { $module::state::LEN }, { $module::$input::LEN }>) {
+                x: &SVector<Real, { $module::state::LEN }>,
+                u: &SVector<Real, { $module::$input::LEN }>,
+            ) -> (SMatrix<Real, { $module::state::LEN }, { $module::state::LEN }>, SMatrix<Real, { $module::state::LEN }, { $module::$input::LEN }>) {
                 let (a, b) = self.jacobians(&(*x).into(), &(*u).into());
                 // Both sides are column-major, so the flat arrays are the storage.
                 (SMatrix::from_column_slice(&a), SMatrix::from_column_slice(&b))
@@ -281,7 +289,7 @@ macro_rules! model_type {
 
 /// Rotor speeds must not be negative; `labels` name them in the error.
 fn check_speeds<const N: usize>(
-    u: &[f64; N],
+    u: &[Real; N],
     labels: &[&'static str; N],
 ) -> Result<(), InputError> {
     for (index, &value) in u.iter().enumerate() {
@@ -289,7 +297,7 @@ fn check_speeds<const N: usize>(
             return Err(InputError::NegativeRotorSpeed {
                 index,
                 label: labels[index],
-                value,
+                value: wide(value),
             });
         }
     }
@@ -297,7 +305,7 @@ fn check_speeds<const N: usize>(
 }
 
 /// The quadrotor's rotor speeds must not be negative.
-fn check_rotor_speeds(u: &[f64; rotor::COUNT]) -> Result<(), InputError> {
+fn check_rotor_speeds(u: &[Real; rotor::COUNT]) -> Result<(), InputError> {
     check_speeds(u, &rotor::LABELS)
 }
 
@@ -342,7 +350,7 @@ model_type! {
 #[allow(unused_macros)]
 macro_rules! airframe_models {
     ($module:ident, $quat_module:ident, $euler:ident, $quat:ident, $params:ident) => {
-        use crate::{$module, $quat_module};
+        use super::{$module, $quat_module};
         model_type! {
             #[doc = concat!(
                 "The `", stringify!($module), "` model (docs/model.md \"Multirotors from a rotor table\", ",
@@ -351,9 +359,9 @@ macro_rules! airframe_models {
                 "[`Self::check`] refuses non-finite values, gimbal lock ",
                 "(`|cos(theta)| < SINGULAR_COS_THETA`) and negative rotor speeds."
             )]
-            $euler, crate::$module::$params, $module, input = rotor,
+            $euler, super::$module::$params, $module, input = rotor,
             check_state = check_euler_state,
-            check_input = |u| check_speeds(u, &crate::$module::rotor::LABELS)
+            check_input = |u| check_speeds(u, &super::$module::rotor::LABELS)
         }
 
         model_type! {
@@ -364,9 +372,9 @@ macro_rules! airframe_models {
                 "[`Self::check`] refuses non-finite values, a quaternion whose norm is more than ",
                 "[`QUATERNION_NORM_TOLERANCE`] from 1 and negative rotor speeds."
             )]
-            $quat, crate::$module::$params, $quat_module, input = rotor,
+            $quat, super::$module::$params, $quat_module, input = rotor,
             check_state = check_quaternion_state,
-            check_input = |u| check_speeds(u, &crate::$quat_module::rotor::LABELS)
+            check_input = |u| check_speeds(u, &super::$quat_module::rotor::LABELS)
         }
     };
 }
@@ -383,14 +391,14 @@ for_each_airframe!(airframe_models);
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Trim<const NU: usize = { rotor::COUNT }> {
     /// Trim state, Euler angles ([`crate::state`]); the position is the origin.
-    pub x: [f64; state::LEN],
+    pub x: [Real; state::LEN],
     /// Trim input: rotor speeds, rev/s.
-    pub u: [f64; NU],
+    pub u: [Real; NU],
     /// Newton iterations used (0 for the closed form).
     pub iterations: usize,
     /// Largest absolute velocity or rate derivative left at `(x, u)`
     /// (`x_dot[u..=r]`), m/s^2 or rad/s^2.
-    pub residual: f64,
+    pub residual: Real,
 }
 
 impl Quadrotor {
@@ -406,7 +414,7 @@ impl Quadrotor {
         let xdot = self.dynamics(&x, &u);
         let residual = xdot[state::U..]
             .iter()
-            .fold(0.0, |worst: f64, v| worst.max(math::fabs(*v)));
+            .fold(0.0, |worst: Real, v| worst.max(math::fabs(*v)));
         Trim {
             x,
             u,

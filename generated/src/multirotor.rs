@@ -8,9 +8,10 @@
 
 use nalgebra::SMatrix;
 
+use super::model::DynamicsModel;
+use super::scalar::Real;
+use super::{Quadrotor, QuadrotorQuat, blocks, quadrotor, quadrotor_quat};
 use crate::error::InputError;
-use crate::model::DynamicsModel;
-use crate::{Quadrotor, QuadrotorQuat, blocks, quadrotor, quadrotor_quat};
 
 /// How the rotor positions of a model are parameters.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -22,7 +23,7 @@ pub enum RotorPositions {
     /// rotor, in units of `l/2`, at height 0), the side `l` the one parameter.
     Square {
         /// Rotor positions `(x, y)` in units of `l/2`, one per rotor.
-        corners: &'static [[f64; 2]],
+        corners: &'static [[Real; 2]],
     },
 }
 
@@ -38,9 +39,9 @@ pub trait Multirotor<const NX: usize, const NU: usize>: DynamicsModel {
     const COUNTER_CLOCKWISE: [bool; NU];
     /// Per rotor: its PX4 motor number (output `Motor M`, parameters
     /// `CA_ROTOR{M-1}_*`).
-    const PX4_MOTOR: [f64; NU];
+    const PX4_MOTOR: [Real; NU];
     /// Per rotor: the unit thrust axis in body axes FRD (`[0, 0, -1]` up).
-    const AXIS: [[f64; 3]; NU];
+    const AXIS: [[Real; 3]; NU];
     /// How the rotor positions are parameters.
     const POSITIONS: RotorPositions;
     /// State labels, in state order.
@@ -49,25 +50,25 @@ pub trait Multirotor<const NX: usize, const NU: usize>: DynamicsModel {
     const ROTOR_LABELS: [&'static str; NU];
     /// The state of level rest at the origin, heading 0 (zero angles, or the
     /// identity quaternion).
-    const REST: [f64; NX];
+    const REST: [Real; NX];
 
     /// Checks `x` and `u` with the model's rules (finite values, the
     /// attitude rule, no negative rotor speed).
-    fn check(x: &[f64; NX], u: &[f64; NU]) -> Result<(), InputError>;
+    fn check(x: &[Real; NX], u: &[Real; NU]) -> Result<(), InputError>;
     /// `x_dot = f(x, u)`.
-    fn dynamics(&self, x: &[f64; NX], u: &[f64; NU]) -> [f64; NX];
+    fn dynamics(&self, x: &[Real; NX], u: &[Real; NU]) -> [Real; NX];
     /// `(x_dot, A, B)` in one pass.
     fn linearize(
         &self,
-        x: &[f64; NX],
-        u: &[f64; NU],
-    ) -> ([f64; NX], SMatrix<f64, NX, NX>, SMatrix<f64, NX, NU>);
+        x: &[Real; NX],
+        u: &[Real; NU],
+    ) -> ([Real; NX], SMatrix<Real, NX, NX>, SMatrix<Real, NX, NU>);
     /// The allocation matrix `G` (4 x `NU`) of the generated
     /// `allocation_matrix`: `[T, L, M, N] = G [n_1^2, ..., n_N^2]` at zero
     /// inflow (N and N m per (rev/s)^2).
-    fn allocation(&self) -> SMatrix<f64, 4, NU>;
+    fn allocation(&self) -> SMatrix<Real, 4, NU>;
     /// The weight `m g`, N: the thrust of level hover.
-    fn weight(&self) -> f64;
+    fn weight(&self) -> Real;
 }
 
 /// `Multirotor` for a model type of the generated module `$module`, whose
@@ -83,31 +84,31 @@ macro_rules! multirotor {
             $table!($($args)*);
             const STATE_LABELS: [&'static str; $module::state::LEN] = $module::state::LABELS;
             const ROTOR_LABELS: [&'static str; $module::rotor::LEN] = $module::rotor::LABELS;
-            const REST: [f64; $module::state::LEN] = $rest;
+            const REST: [Real; $module::state::LEN] = $rest;
 
             fn check(
-                x: &[f64; $module::state::LEN],
-                u: &[f64; $module::rotor::LEN],
+                x: &[Real; $module::state::LEN],
+                u: &[Real; $module::rotor::LEN],
             ) -> Result<(), InputError> {
                 <$model>::check(x, u)
             }
 
             fn dynamics(
                 &self,
-                x: &[f64; $module::state::LEN],
-                u: &[f64; $module::rotor::LEN],
-            ) -> [f64; $module::state::LEN] {
+                x: &[Real; $module::state::LEN],
+                u: &[Real; $module::rotor::LEN],
+            ) -> [Real; $module::state::LEN] {
                 <$model>::dynamics(self, x, u)
             }
 
             fn linearize(
                 &self,
-                x: &[f64; $module::state::LEN],
-                u: &[f64; $module::rotor::LEN],
+                x: &[Real; $module::state::LEN],
+                u: &[Real; $module::rotor::LEN],
             ) -> (
-                [f64; $module::state::LEN],
-                SMatrix<f64, { $module::state::LEN }, { $module::state::LEN }>,
-                SMatrix<f64, { $module::state::LEN }, { $module::rotor::LEN }>,
+                [Real; $module::state::LEN],
+                SMatrix<Real, { $module::state::LEN }, { $module::state::LEN }>,
+                SMatrix<Real, { $module::state::LEN }, { $module::rotor::LEN }>,
             ) {
                 let (f, a, b) = self.dynamics_and_jacobians(x, u);
                 // Both sides are column-major, so the flat arrays are the storage.
@@ -118,11 +119,11 @@ macro_rules! multirotor {
                 )
             }
 
-            fn allocation(&self) -> SMatrix<f64, 4, { $module::rotor::LEN }> {
+            fn allocation(&self) -> SMatrix<Real, 4, { $module::rotor::LEN }> {
                 SMatrix::from_column_slice(&$allocation(self.param_array()))
             }
 
-            fn weight(&self) -> f64 {
+            fn weight(&self) -> Real {
                 self.params().m * self.params().g
             }
         }
@@ -130,17 +131,17 @@ macro_rules! multirotor {
 }
 
 /// Level rest in the Euler-angle state: every entry zero.
-const EULER_REST: [f64; quadrotor::state::LEN] = [0.0; quadrotor::state::LEN];
+const EULER_REST: [Real; quadrotor::state::LEN] = [0.0; quadrotor::state::LEN];
 
 /// Level rest in the quaternion state: the identity quaternion.
-const QUATERNION_REST: [f64; quadrotor_quat::state::LEN] = {
+const QUATERNION_REST: [Real; quadrotor_quat::state::LEN] = {
     let mut x = [0.0; quadrotor_quat::state::LEN];
     x[quadrotor_quat::state::Q_W] = 1.0;
     x
 };
 
 /// Per entry: `values[i] > 0` (or `< 0` with `negate`).
-const fn signs<const N: usize>(values: [f64; N], negate: bool) -> [bool; N] {
+const fn signs<const N: usize>(values: [Real; N], negate: bool) -> [bool; N] {
     let mut out = [false; N];
     let mut i = 0;
     while i < N {
@@ -155,11 +156,11 @@ const fn signs<const N: usize>(values: [f64; N], negate: bool) -> [bool; N] {
 }
 
 /// `1, 2, ..., N`.
-const fn one_to<const N: usize>() -> [f64; N] {
+const fn one_to<const N: usize>() -> [Real; N] {
     let mut out = [0.0; N];
     let mut i = 0;
     while i < N {
-        out[i] = (i + 1) as f64;
+        out[i] = (i + 1) as Real;
         i += 1;
     }
     out
@@ -172,8 +173,8 @@ macro_rules! quadrotor_table {
     () => {
         const COUNTER_CLOCKWISE: [bool; quadrotor::rotor::LEN] =
             signs(quadrotor::rotor::SPIN, true);
-        const PX4_MOTOR: [f64; quadrotor::rotor::LEN] = one_to();
-        const AXIS: [[f64; 3]; quadrotor::rotor::LEN] = [[0.0, 0.0, -1.0]; quadrotor::rotor::LEN];
+        const PX4_MOTOR: [Real; quadrotor::rotor::LEN] = one_to();
+        const AXIS: [[Real; 3]; quadrotor::rotor::LEN] = [[0.0, 0.0, -1.0]; quadrotor::rotor::LEN];
         const POSITIONS: RotorPositions = RotorPositions::Square {
             corners: &quadrotor::rotor::POSITION,
         };
@@ -181,18 +182,20 @@ macro_rules! quadrotor_table {
 }
 
 /// The rotor table of an airframe's generated module `$module`.
+// unused when no airframe is compiled in
+#[allow(unused_macros)]
 macro_rules! airframe_table {
     ($module:ident) => {
         const COUNTER_CLOCKWISE: [bool; $module::rotor::LEN] =
             signs($module::rotor::TURNING, false);
-        const PX4_MOTOR: [f64; $module::rotor::LEN] = $module::rotor::PX4_MOTOR;
-        const AXIS: [[f64; 3]; $module::rotor::LEN] = $module::rotor::AXIS;
+        const PX4_MOTOR: [Real; $module::rotor::LEN] = $module::rotor::PX4_MOTOR;
+        const AXIS: [[Real; 3]; $module::rotor::LEN] = $module::rotor::AXIS;
         const POSITIONS: RotorPositions = RotorPositions::PerRotor;
     };
 }
 
 /// The blocks' allocation matrix of the quadrotor's parameter array.
-fn quadrotor_allocation(params: &[f64; quadrotor::params::LEN]) -> [f64; 16] {
+fn quadrotor_allocation(params: &[Real; quadrotor::params::LEN]) -> [Real; 16] {
     blocks::allocation_matrix(params)
 }
 
@@ -218,19 +221,19 @@ multirotor!(
 #[allow(unused_macros)]
 macro_rules! airframe_multirotors {
     ($module:ident, $quat_module:ident, $euler:ident, $quat:ident, $params:ident) => {
-        use crate::{$module, $quat_module};
+        use super::{$module, $quat_module};
         multirotor!(
-            crate::model::$euler,
+            super::model::$euler,
             $module,
-            crate::$module::allocation_matrix,
+            super::$module::allocation_matrix,
             rest = EULER_REST,
             airframe = $module,
             table = airframe_table!($module)
         );
         multirotor!(
-            crate::model::$quat,
+            super::model::$quat,
             $quat_module,
-            crate::$quat_module::allocation_matrix,
+            super::$quat_module::allocation_matrix,
             rest = QUATERNION_REST,
             airframe = $module,
             table = airframe_table!($module)

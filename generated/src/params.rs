@@ -5,9 +5,10 @@
 //! and `check_entries`, which enforces each parameter's declared constraint)
 //! are generated from the IR.
 
+use super::scalar::{Real, wide};
+use super::{QuadrotorParams, RigidBodyParams};
 use crate::entries::{Constraint, Sample};
 use crate::error::ParamError;
-use crate::{QuadrotorParams, RigidBodyParams};
 
 /// What every model's parameter set offers, for code generic over models
 /// (command lines, parameter files, sweeps).
@@ -23,9 +24,9 @@ pub trait ParameterSet: Copy + Default + PartialEq + core::fmt::Debug {
     /// The range tests and sweeps draw each parameter from, in array order.
     const SAMPLES: &'static [Sample];
     /// Value of the parameter called `name`, if there is one.
-    fn get(&self, name: &str) -> Option<f64>;
+    fn get(&self, name: &str) -> Option<Real>;
     /// Sets the parameter called `name` ([`ParamError::UnknownName`] if none).
-    fn set(&mut self, name: &str, value: f64) -> Result<(), ParamError>;
+    fn set(&mut self, name: &str, value: Real) -> Result<(), ParamError>;
     /// Checks that the parameters are physical.
     fn validate(&self) -> Result<(), ParamError>;
 }
@@ -41,11 +42,11 @@ macro_rules! parameter_set {
             const CONSTRAINTS: &'static [Constraint] = &<$name>::CONSTRAINTS;
             const SAMPLES: &'static [Sample] = &<$name>::SAMPLES;
 
-            fn get(&self, name: &str) -> Option<f64> {
+            fn get(&self, name: &str) -> Option<Real> {
                 <$name>::get(self, name)
             }
 
-            fn set(&mut self, name: &str, value: f64) -> Result<(), ParamError> {
+            fn set(&mut self, name: &str, value: Real) -> Result<(), ParamError> {
                 <$name>::set(self, name, value)
             }
 
@@ -67,7 +68,7 @@ parameter_set!(QuadrotorParams, "quadrotor");
 #[allow(unused_macros)]
 macro_rules! airframe_params {
     ($module:ident, $quat_module:ident, $euler:ident, $quat:ident, $params:ident) => {
-        impl crate::$module::$params {
+        impl super::$module::$params {
             /// Checks that the parameters are physical: each on its own as
             /// the derivation declares it ([`Self::check_entries`]), then
             /// `J` positive definite, no two rotor discs of one plane
@@ -82,23 +83,25 @@ macro_rules! airframe_params {
             pub fn validate(&self) -> Result<(), ParamError> {
                 self.check_entries()?;
                 inertia_positive_definite(self.jx, self.jz, self.jxz)?;
-                check_rotor_discs::<{ crate::$module::rotor::LEN }>(
+                check_rotor_discs::<{ super::$module::rotor::LEN }>(
                     &self.to_array(),
                     &Self::NAMES,
                     self.d,
                 )?;
                 let d2 = self.d * self.d;
                 let k = self.rho * d2 * d2 * self.ct0;
-                let rotors = crate::$module::rotor::LEN as f64;
-                let rotor_speed = crate::math::sqrt(self.m * self.g / (rotors * k));
+                let rotors = super::$module::rotor::LEN as Real;
+                let rotor_speed = super::math::sqrt(self.m * self.g / (rotors * k));
                 if !(rotor_speed.is_finite() && rotor_speed > 0.0) {
-                    return Err(ParamError::HoverOutOfRange { rotor_speed });
+                    return Err(ParamError::HoverOutOfRange {
+                        rotor_speed: wide(rotor_speed),
+                    });
                 }
                 Ok(())
             }
         }
 
-        parameter_set!(crate::$module::$params, stringify!($module));
+        parameter_set!(super::$module::$params, stringify!($module));
     };
 }
 
@@ -115,11 +118,11 @@ for_each_airframe!(airframe_params);
 ///
 /// The first pair of rotors that overlap.
 pub fn check_rotor_discs<const N: usize>(
-    values: &[f64],
+    values: &[Real],
     names: &[&str],
-    d: f64,
+    d: Real,
 ) -> Result<(), ParamError> {
-    let mut position = [[f64::NAN; 3]; N];
+    let mut position = [[Real::NAN; 3]; N];
     for (name, &value) in names.iter().zip(values) {
         let mut chars = name.chars();
         let axis = match chars.next() {
@@ -139,17 +142,17 @@ pub fn check_rotor_discs<const N: usize>(
             let (a, b) = (position[first], position[second]);
             // Coaxial rotors (an octocopter's pairs) sit a fraction of a
             // metre apart in height: another plane, whatever their x-y.
-            if crate::math::fabs(a[2] - b[2]) >= 0.1 * d {
+            if super::math::fabs(a[2] - b[2]) >= 0.1 * d {
                 continue;
             }
             let (dx, dy) = (a[0] - b[0], a[1] - b[1]);
-            let distance = crate::math::sqrt(dx * dx + dy * dy);
+            let distance = super::math::sqrt(dx * dx + dy * dy);
             if distance < d || distance.is_nan() {
                 return Err(ParamError::RotorDiscsOverlap {
                     first: first + 1,
                     second: second + 1,
-                    distance,
-                    d,
+                    distance: wide(distance),
+                    d: wide(d),
                 });
             }
         }
@@ -159,7 +162,7 @@ pub fn check_rotor_discs<const N: usize>(
 
 /// `J = [[Jx, 0, -Jxz], [0, Jy, 0], [-Jxz, 0, Jz]]` positive definite, given
 /// `Jx, Jy, Jz > 0` (checked on their own before).
-fn inertia_positive_definite(jx: f64, jz: f64, jxz: f64) -> Result<(), ParamError> {
+fn inertia_positive_definite(jx: Real, jz: Real, jxz: Real) -> Result<(), ParamError> {
     // With Jx, Jy, Jz > 0, J is positive definite exactly when its x-z block is.
     // When both products overflow, `inf - inf` is NaN, which passes no `<=`
     // test: decide with the scaled form `Jz - Jxz (Jxz / Jx)` (no overflow).
@@ -170,7 +173,11 @@ fn inertia_positive_definite(jx: f64, jz: f64, jxz: f64) -> Result<(), ParamErro
         det > 0.0
     };
     if !positive_definite {
-        return Err(ParamError::InertiaNotPositiveDefinite { jx, jz, jxz });
+        return Err(ParamError::InertiaNotPositiveDefinite {
+            jx: wide(jx),
+            jz: wide(jz),
+            jxz: wide(jxz),
+        });
     }
     Ok(())
 }
@@ -205,21 +212,23 @@ impl QuadrotorParams {
         inertia_positive_definite(self.jx, self.jz, self.jxz)?;
         if self.l <= self.d {
             return Err(ParamError::RotorsOverlap {
-                l: self.l,
-                d: self.d,
+                l: wide(self.l),
+                d: wide(self.d),
             });
         }
         let rotor_speed = self.hover_rotor_speed();
         if !(rotor_speed.is_finite() && rotor_speed > 0.0) {
-            return Err(ParamError::HoverOutOfRange { rotor_speed });
+            return Err(ParamError::HoverOutOfRange {
+                rotor_speed: wide(rotor_speed),
+            });
         }
         Ok(())
     }
 
     /// Hover rotor speed `n_h = sqrt(m g / (4 rho D^4 CT0))` (rev/s) of docs/model.md.
     #[must_use]
-    pub fn hover_rotor_speed(&self) -> f64 {
-        crate::math::sqrt(self.m * self.g / (4.0 * self.thrust_constant()))
+    pub fn hover_rotor_speed(&self) -> Real {
+        super::math::sqrt(self.m * self.g / (4.0 * self.thrust_constant()))
     }
 
     /// The rigid-body part of this airframe: mass, gravity and inertia, the
@@ -235,14 +244,14 @@ impl QuadrotorParams {
 
     /// Static thrust constant `k = rho D^4 CT0` (N per (rev/s)^2): `T = k n^2` without inflow.
     #[must_use]
-    pub fn thrust_constant(&self) -> f64 {
+    pub fn thrust_constant(&self) -> Real {
         let d2 = self.d * self.d;
         self.rho * d2 * d2 * self.ct0
     }
 
     /// Static torque constant `rho D^5 CQ0` (N m per (rev/s)^2): `Q = kq n^2` without inflow.
     #[must_use]
-    pub fn torque_constant(&self) -> f64 {
+    pub fn torque_constant(&self) -> Real {
         let d2 = self.d * self.d;
         self.rho * d2 * d2 * self.d * self.cq0
     }
@@ -254,7 +263,7 @@ mod tests {
 
     #[test]
     fn the_rigid_body_part_is_the_same_parameters_by_name() {
-        let p = QuadrotorParams::from_array(&core::array::from_fn(|i| 1.0 + i as f64));
+        let p = QuadrotorParams::from_array(&core::array::from_fn(|i| 1.0 + i as Real));
         let body = p.rigid_body();
         for name in RigidBodyParams::NAMES {
             assert_eq!(body.get(name), p.get(name), "{name}");
@@ -264,20 +273,21 @@ mod tests {
     #[test]
     fn inertia_check_survives_overflowing_products() {
         // Jx Jz and Jxz^2 both overflow to inf (inf - inf = NaN): singular J
+        let big = Real::MAX / 4.0;
         let mut p = RigidBodyParams::default();
-        (p.jx, p.jz, p.jxz) = (1e200, 1e200, 1e200);
+        (p.jx, p.jz, p.jxz) = (big, big, big);
         assert!(matches!(
             p.validate(),
             Err(ParamError::InertiaNotPositiveDefinite { .. })
         ));
         let mut q = QuadrotorParams::default();
-        (q.jx, q.jz, q.jxz) = (1e200, 1e200, 1e200);
+        (q.jx, q.jz, q.jxz) = (big, big, big);
         assert!(matches!(
             q.validate(),
             Err(ParamError::InertiaNotPositiveDefinite { .. })
         ));
         // the same overflow with a positive definite J is accepted
-        (p.jx, p.jz, p.jxz) = (1e200, 1e200, 0.5e200);
+        (p.jx, p.jz, p.jxz) = (big, big, 0.5 * big);
         assert_eq!(p.validate(), Ok(()));
         // the boundary Jx Jz = Jxz^2 stays rejected
         (p.jx, p.jz, p.jxz) = (0.01, 0.01, 0.01);

@@ -18,17 +18,18 @@
 
 use nalgebra::{SMatrix, SVector};
 
-use crate::discrete;
+use super::discrete;
+use super::model::DynamicsModel;
+use super::scalar::{Real, wide};
+use super::{Quadrotor, QuadrotorQuat, RigidBody, quadrotor, quadrotor_quat, rigid_body};
 use crate::error::InputError;
-use crate::model::DynamicsModel;
-use crate::{Quadrotor, QuadrotorQuat, RigidBody, quadrotor, quadrotor_quat, rigid_body};
 
 /// Checks a step length: finite and positive.
-pub fn check_step_length(dt: f64) -> Result<(), InputError> {
+pub fn check_step_length(dt: Real) -> Result<(), InputError> {
     if !dt.is_finite() {
-        Err(InputError::StepLengthNotFinite { dt })
+        Err(InputError::StepLengthNotFinite { dt: wide(dt) })
     } else if dt <= 0.0 {
-        Err(InputError::StepLengthNotPositive { dt })
+        Err(InputError::StepLengthNotPositive { dt: wide(dt) })
     } else {
         Ok(())
     }
@@ -39,32 +40,32 @@ pub fn check_step_length(dt: f64) -> Result<(), InputError> {
 /// types, and the step functions on them.
 pub trait DiscreteModel: DynamicsModel {
     /// The state, `[f64; NX]`.
-    type State: Copy + AsRef<[f64]> + for<'a> TryFrom<&'a [f64]>;
+    type State: Copy + AsRef<[Real]> + for<'a> TryFrom<&'a [Real]>;
     /// The input, `[f64; NU]`.
-    type Input: Copy + AsRef<[f64]> + for<'a> TryFrom<&'a [f64]>;
+    type Input: Copy + AsRef<[Real]> + for<'a> TryFrom<&'a [Real]>;
     /// `F = d x_next / dx`, flat column-major `[f64; NX * NX]` (`F[row + NX * col]`).
-    type StateJacobian: Copy + AsRef<[f64]>;
+    type StateJacobian: Copy + AsRef<[Real]>;
     /// `G = d x_next / du`, flat column-major `[f64; NX * NU]` (`G[row + NX * col]`).
-    type InputJacobian: Copy + AsRef<[f64]>;
+    type InputJacobian: Copy + AsRef<[Real]>;
     /// State labels, in state order.
     const STATE_LABELS: &'static [&'static str];
     /// Input labels, in input order.
     const INPUT_LABELS: &'static [&'static str];
     /// One RK4 step of length `dt` (s), the input held: `x_next`.
-    fn step(&self, x: &Self::State, u: &Self::Input, dt: f64) -> Self::State;
+    fn step(&self, x: &Self::State, u: &Self::Input, dt: Real) -> Self::State;
     /// `(x_next, F, G)` of one RK4 step.
     fn step_and_jacobians(
         &self,
         x: &Self::State,
         u: &Self::Input,
-        dt: f64,
+        dt: Real,
     ) -> (Self::State, Self::StateJacobian, Self::InputJacobian);
     /// [`DiscreteModel::step`] after checking `dt`, `x` and `u`.
     fn checked_step(
         &self,
         x: &Self::State,
         u: &Self::Input,
-        dt: f64,
+        dt: Real,
     ) -> Result<Self::State, InputError>;
     /// [`DiscreteModel::step_and_jacobians`] after checking `dt`, `x` and `u`.
     #[allow(
@@ -75,7 +76,7 @@ pub trait DiscreteModel: DynamicsModel {
         &self,
         x: &Self::State,
         u: &Self::Input,
-        dt: f64,
+        dt: Real,
     ) -> Result<(Self::State, Self::StateJacobian, Self::InputJacobian), InputError>;
 }
 
@@ -94,10 +95,10 @@ macro_rules! discrete_step {
             #[must_use]
             pub fn step(
                 &self,
-                x: &[f64; $module::$state::LEN],
-                u: &[f64; $module::$input::LEN],
-                dt: f64,
-            ) -> [f64; $module::$state::LEN] {
+                x: &[Real; $module::$state::LEN],
+                u: &[Real; $module::$input::LEN],
+                dt: Real,
+            ) -> [Real; $module::$state::LEN] {
                 discrete::rk4_step(|x| self.dynamics(x, u), x, dt)
             }
 
@@ -109,13 +110,13 @@ macro_rules! discrete_step {
             #[must_use]
             pub fn step_and_jacobians(
                 &self,
-                x: &[f64; $module::$state::LEN],
-                u: &[f64; $module::$input::LEN],
-                dt: f64,
+                x: &[Real; $module::$state::LEN],
+                u: &[Real; $module::$input::LEN],
+                dt: Real,
             ) -> (
-                [f64; $module::$state::LEN],
-                [f64; $module::$state::LEN * $module::$state::LEN],
-                [f64; $module::$state::LEN * $module::$input::LEN],
+                [Real; $module::$state::LEN],
+                [Real; $module::$state::LEN * $module::$state::LEN],
+                [Real; $module::$state::LEN * $module::$input::LEN],
             ) {
                 discrete::rk4_step_and_jacobians(|x| self.dynamics_and_jacobians(x, u), x, dt)
             }
@@ -123,9 +124,9 @@ macro_rules! discrete_step {
             /// Checks a step's arguments: `dt` finite and positive
             /// ([`check_step_length`]), then `x` and `u` as [`Self::check`] does.
             pub fn check_step(
-                x: &[f64; $module::$state::LEN],
-                u: &[f64; $module::$input::LEN],
-                dt: f64,
+                x: &[Real; $module::$state::LEN],
+                u: &[Real; $module::$input::LEN],
+                dt: Real,
             ) -> Result<(), InputError> {
                 check_step_length(dt)?;
                 Self::check(x, u)
@@ -134,10 +135,10 @@ macro_rules! discrete_step {
             /// [`Self::step`] after [`Self::check_step`].
             pub fn checked_step(
                 &self,
-                x: &[f64; $module::$state::LEN],
-                u: &[f64; $module::$input::LEN],
-                dt: f64,
-            ) -> Result<[f64; $module::$state::LEN], InputError> {
+                x: &[Real; $module::$state::LEN],
+                u: &[Real; $module::$input::LEN],
+                dt: Real,
+            ) -> Result<[Real; $module::$state::LEN], InputError> {
                 Self::check_step(x, u, dt)?;
                 Ok(self.step(x, u, dt))
             }
@@ -145,14 +146,14 @@ macro_rules! discrete_step {
             /// [`Self::step_and_jacobians`] after [`Self::check_step`].
             pub fn checked_step_and_jacobians(
                 &self,
-                x: &[f64; $module::$state::LEN],
-                u: &[f64; $module::$input::LEN],
-                dt: f64,
+                x: &[Real; $module::$state::LEN],
+                u: &[Real; $module::$input::LEN],
+                dt: Real,
             ) -> Result<
                 (
-                    [f64; $module::$state::LEN],
-                    [f64; $module::$state::LEN * $module::$state::LEN],
-                    [f64; $module::$state::LEN * $module::$input::LEN],
+                    [Real; $module::$state::LEN],
+                    [Real; $module::$state::LEN * $module::$state::LEN],
+                    [Real; $module::$state::LEN * $module::$input::LEN],
                 ),
                 InputError,
             > {
@@ -164,13 +165,13 @@ macro_rules! discrete_step {
             #[must_use]
             pub fn step_and_jacobian_matrices(
                 &self,
-                x: &SVector<f64, { $module::$state::LEN }>,
-                u: &SVector<f64, { $module::$input::LEN }>,
-                dt: f64,
+                x: &SVector<Real, { $module::$state::LEN }>,
+                u: &SVector<Real, { $module::$input::LEN }>,
+                dt: Real,
             ) -> (
-                SVector<f64, { $module::$state::LEN }>,
-                SMatrix<f64, { $module::$state::LEN }, { $module::$state::LEN }>,
-                SMatrix<f64, { $module::$state::LEN }, { $module::$input::LEN }>,
+                SVector<Real, { $module::$state::LEN }>,
+                SMatrix<Real, { $module::$state::LEN }, { $module::$state::LEN }>,
+                SMatrix<Real, { $module::$state::LEN }, { $module::$input::LEN }>,
             ) {
                 let (x_next, f, g) = self.step_and_jacobians(&(*x).into(), &(*u).into(), dt);
                 // Both sides are column-major, so the flat arrays are the storage.
@@ -183,14 +184,14 @@ macro_rules! discrete_step {
         }
 
         impl DiscreteModel for $name {
-            type State = [f64; $module::$state::LEN];
-            type Input = [f64; $module::$input::LEN];
-            type StateJacobian = [f64; $module::$state::LEN * $module::$state::LEN];
-            type InputJacobian = [f64; $module::$state::LEN * $module::$input::LEN];
+            type State = [Real; $module::$state::LEN];
+            type Input = [Real; $module::$input::LEN];
+            type StateJacobian = [Real; $module::$state::LEN * $module::$state::LEN];
+            type InputJacobian = [Real; $module::$state::LEN * $module::$input::LEN];
             const STATE_LABELS: &'static [&'static str] = &$module::$state::LABELS;
             const INPUT_LABELS: &'static [&'static str] = &$module::$input::LABELS;
 
-            fn step(&self, x: &Self::State, u: &Self::Input, dt: f64) -> Self::State {
+            fn step(&self, x: &Self::State, u: &Self::Input, dt: Real) -> Self::State {
                 Self::step(self, x, u, dt)
             }
 
@@ -198,7 +199,7 @@ macro_rules! discrete_step {
                 &self,
                 x: &Self::State,
                 u: &Self::Input,
-                dt: f64,
+                dt: Real,
             ) -> (Self::State, Self::StateJacobian, Self::InputJacobian) {
                 Self::step_and_jacobians(self, x, u, dt)
             }
@@ -207,7 +208,7 @@ macro_rules! discrete_step {
                 &self,
                 x: &Self::State,
                 u: &Self::Input,
-                dt: f64,
+                dt: Real,
             ) -> Result<Self::State, InputError> {
                 Self::checked_step(self, x, u, dt)
             }
@@ -216,7 +217,7 @@ macro_rules! discrete_step {
                 &self,
                 x: &Self::State,
                 u: &Self::Input,
-                dt: f64,
+                dt: Real,
             ) -> Result<(Self::State, Self::StateJacobian, Self::InputJacobian), InputError> {
                 Self::checked_step_and_jacobians(self, x, u, dt)
             }
@@ -234,8 +235,8 @@ discrete_step!(RigidBody, rigid_body, state = state, input = wrench);
 #[allow(unused_macros)]
 macro_rules! airframe_steps {
     ($module:ident, $quat_module:ident, $euler:ident, $quat:ident, $params:ident) => {
-        use crate::model::{$euler, $quat};
-        use crate::{$module, $quat_module};
+        use super::model::{$euler, $quat};
+        use super::{$module, $quat_module};
         discrete_step!($euler, $module, state = state, input = rotor);
         discrete_step!($quat, $quat_module, state = state, input = rotor);
     };

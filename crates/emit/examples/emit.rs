@@ -2,7 +2,8 @@
 //! instruction listing of one function (its SSA, for debugging the emitter),
 //! with `--compiled FUNCTION` the statements the Rust is printed from (the
 //! optimized, lowered form), with `--symbolic FUNCTION` its symbolic view
-//! (what the snapshots hold).
+//! (what the snapshots hold), with `--f32` the emitted Rust in single
+//! precision.
 //!
 //! ```text
 //! cargo run -p dronegen-emit --example emit -- generated/ir/quadrotor.json --listing dynamics
@@ -14,7 +15,7 @@ fn main() -> ExitCode {
     let args: Vec<String> = std::env::args().skip(1).collect();
     let Some(path) = args.first() else {
         eprintln!(
-            "usage: emit IR.json [--listing FUNCTION | --compiled FUNCTION | --symbolic FUNCTION]"
+            "usage: emit IR.json [--listing FUNCTION | --compiled FUNCTION | --symbolic FUNCTION | --f32]"
         );
         return ExitCode::from(2);
     };
@@ -38,6 +39,13 @@ fn main() -> ExitCode {
             Some("--symbolic") => {
                 let function = args.get(2).map_or("", String::as_str);
                 dronegen_emit::symbolic(&ir, function).map_err(|e| e.to_string())
+            }
+            Some("--f32") => {
+                let options = dronegen_emit::EmitOptions {
+                    scalar: dronegen_emit::Scalar::F32,
+                    ..dronegen_emit::EmitOptions::default()
+                };
+                dronegen_emit::emit_with(&ir, &options).map_err(|e| e.to_string())
             }
             _ => dronegen_emit::emit(&ir).map_err(|e| e.to_string()),
         });

@@ -71,6 +71,69 @@ pub(crate) fn rust_expr(bits: u64) -> String {
     format!("{sign}{magnitude:?}")
 }
 
+/// The constants of `core::f32::consts` that [`rust_expr_f32`] writes by name.
+const NAMED_F32: &[(&str, f32)] = &[
+    ("PI", core::f32::consts::PI),
+    ("TAU", core::f32::consts::TAU),
+    ("E", core::f32::consts::E),
+    ("FRAC_PI_2", core::f32::consts::FRAC_PI_2),
+    ("FRAC_PI_3", core::f32::consts::FRAC_PI_3),
+    ("FRAC_PI_4", core::f32::consts::FRAC_PI_4),
+    ("FRAC_PI_6", core::f32::consts::FRAC_PI_6),
+    ("FRAC_PI_8", core::f32::consts::FRAC_PI_8),
+    ("FRAC_1_PI", core::f32::consts::FRAC_1_PI),
+    ("FRAC_2_PI", core::f32::consts::FRAC_2_PI),
+    ("FRAC_2_SQRT_PI", core::f32::consts::FRAC_2_SQRT_PI),
+    ("SQRT_2", core::f32::consts::SQRT_2),
+    ("FRAC_1_SQRT_2", core::f32::consts::FRAC_1_SQRT_2),
+    ("LN_2", core::f32::consts::LN_2),
+    ("LN_10", core::f32::consts::LN_10),
+    ("LOG2_E", core::f32::consts::LOG2_E),
+    ("LOG10_E", core::f32::consts::LOG10_E),
+    ("LOG2_10", core::f32::consts::LOG2_10),
+    ("LOG10_2", core::f32::consts::LOG10_2),
+];
+
+/// [`rust_expr`] for `f32`: a Rust expression of type `f32` whose value has
+/// exactly `bits` (`0.5`, `::core::f32::consts::PI`, `f32::NAN`,
+/// `f32::from_bits(0x...)`, ...). The literal has no suffix: the generated
+/// code's types make it `f32`.
+#[must_use]
+pub(crate) fn rust_expr_f32(bits: u32) -> String {
+    let value = f32::from_bits(bits);
+    if value.is_nan() {
+        return if bits == f32::NAN.to_bits() {
+            "f32::NAN".to_owned()
+        } else {
+            format!("f32::from_bits({})", hex_u32(bits))
+        };
+    }
+    if value.is_infinite() {
+        return if value > 0.0 {
+            "f32::INFINITY".to_owned()
+        } else {
+            "f32::NEG_INFINITY".to_owned()
+        };
+    }
+    let sign = if value.is_sign_negative() { "-" } else { "" };
+    let magnitude = value.abs();
+    if let Some((name, _)) = NAMED_F32
+        .iter()
+        .find(|(_, c)| c.to_bits() == magnitude.to_bits())
+    {
+        return format!("{sign}::core::f32::consts::{name}");
+    }
+    // The shortest text that reads back as this f32 (parsed as f32).
+    format!("{sign}{magnitude:?}")
+}
+
+/// `0x` and the 8 hex digits of `bits` in groups of four.
+#[must_use]
+pub(crate) fn hex_u32(bits: u32) -> String {
+    let digits = format!("{bits:08x}");
+    format!("0x{}_{}", &digits[..4], &digits[4..])
+}
+
 /// `0x` and the 16 hex digits of `bits` in groups of four.
 #[must_use]
 pub(crate) fn hex_u64(bits: u64) -> String {
@@ -141,5 +204,39 @@ mod tests {
             let parsed = if negative { -parsed } else { parsed };
             assert_eq!(parsed.to_bits(), state, "{text}");
         }
+    }
+
+    /// Every finite `f32` literal text parses back, as `f32`, to the same bits.
+    #[test]
+    fn finite_f32_literals_round_trip() {
+        let mut state: u32 = 0x9e37_79b9;
+        for _ in 0..20_000 {
+            state ^= state << 13;
+            state ^= state >> 17;
+            state ^= state << 5;
+            let value = f32::from_bits(state);
+            if !value.is_finite() {
+                continue;
+            }
+            let text = rust_expr_f32(state);
+            if text.contains("consts") {
+                continue;
+            }
+            let (negative, digits) = match text.strip_prefix('-') {
+                Some(rest) => (true, rest),
+                None => (false, text.as_str()),
+            };
+            assert!(digits.contains('.') || digits.contains('e'), "{text}");
+            let parsed: f32 = digits.parse().unwrap_or(f32::NAN);
+            let parsed = if negative { -parsed } else { parsed };
+            assert_eq!(parsed.to_bits(), state, "{text}");
+        }
+        assert_eq!(
+            rust_expr_f32(core::f32::consts::PI.to_bits()),
+            "::core::f32::consts::PI"
+        );
+        assert_eq!(rust_expr_f32(f32::NAN.to_bits()), "f32::NAN");
+        assert_eq!(rust_expr_f32((-0.0f32).to_bits()), "-0.0");
+        assert_eq!(hex_u32(0x7fc0_0001), "0x7fc0_0001");
     }
 }

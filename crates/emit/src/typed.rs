@@ -12,8 +12,8 @@ use quote::{format_ident, quote};
 
 use crate::error::EmitError;
 use crate::ir::{Constant, Constraint, Function, Ir, Sample, Vector, VectorKind};
-use crate::literal;
 use crate::rust::doc_attrs;
+use crate::scalar::Scalar;
 
 /// The hand-written types the generated parameter API names, as paths the
 /// generated code sees (`crate::ParamError`, ...).
@@ -86,6 +86,8 @@ pub fn parameter_struct_name(ir: &Ir, vector: &Vector) -> String {
 pub(crate) struct Literals<'a> {
     pub(crate) file: &'a str,
     pub(crate) bits: &'a mut Vec<u64>,
+    /// The type the values are written in.
+    pub(crate) scalar: Scalar,
 }
 
 impl Literals<'_> {
@@ -94,7 +96,22 @@ impl Literals<'_> {
         // Every use, in order: the caller keeps the first of each (a search
         // here was quadratic in the number of distinct literals).
         self.bits.push(bits);
-        lex(self.file, &literal::rust_expr(bits))
+        lex(self.file, &self.scalar.literal(bits))
+    }
+
+    /// `value` as an `f64` literal whatever the scalar: the constraints and
+    /// sampling ranges are the hand-written `f64` types' in either precision.
+    fn wide(&mut self, value: f64) -> Result<TokenStream, EmitError> {
+        let bits = value.to_bits();
+        if self.scalar == Scalar::F64 {
+            self.bits.push(bits);
+        }
+        lex(self.file, &Scalar::F64.literal(bits))
+    }
+
+    /// The type the values are written in, as tokens.
+    fn real(&self) -> TokenStream {
+        self.scalar.ty()
     }
 }
 
@@ -177,9 +194,10 @@ fn vector_module(
                 .iter()
                 .map(|&v| literals.float(v))
                 .collect::<Result<Vec<_>, _>>()?;
+            let real = literals.real();
             quote! {
                 /// The derivation's default of each entry, in order.
-                pub const DEFAULTS: [f64; LEN] = [#(#values),*];
+                pub const DEFAULTS: [#real; LEN] = [#(#values),*];
             }
         }
         None => quote!(),
@@ -222,7 +240,7 @@ fn entry_rules(
             Constraint::NonNegative => quote!(#constraint_type::NonNegative),
             Constraint::Free => quote!(#constraint_type::Free),
             Constraint::Range([min, max]) => {
-                let (min, max) = (literals.float(min)?, literals.float(max)?);
+                let (min, max) = (literals.wide(min)?, literals.wide(max)?);
                 quote!(#constraint_type::Range { min: #min, max: #max })
             }
         });
@@ -230,7 +248,7 @@ fn entry_rules(
     let mut samples = Vec::with_capacity(vector.len());
     for sample in vector.samples() {
         let [min, max] = sample.bounds();
-        let (min, max) = (literals.float(min)?, literals.float(max)?);
+        let (min, max) = (literals.wide(min)?, literals.wide(max)?);
         samples.push(match sample {
             Sample::Uniform(_) => quote!(#sample_type::Uniform { min: #min, max: #max }),
             Sample::LogUniform(_) => quote!(#sample_type::LogUniform { min: #min, max: #max }),
@@ -261,10 +279,11 @@ fn constant_table(table: &Constant, literals: &mut Literals<'_>) -> Result<Token
             .collect::<Result<Vec<_>, _>>()?;
         rows.push(values);
     }
+    let real = literals.real();
     if let [_single] = columns {
         let doc = doc_attrs(&[table.doc().to_owned()]);
         let values = rows.into_iter().flatten();
-        Ok(quote!(#doc pub const #name: [f64; LEN] = [#(#values),*];))
+        Ok(quote!(#doc pub const #name: [#real; LEN] = [#(#values),*];))
     } else {
         let doc = doc_attrs(&[
             table.doc().to_owned(),
@@ -273,7 +292,7 @@ fn constant_table(table: &Constant, literals: &mut Literals<'_>) -> Result<Token
         ]);
         let cols = Literal::usize_unsuffixed(columns.len());
         let rows = rows.into_iter().map(|row| quote!([#(#row),*]));
-        Ok(quote!(#doc pub const #name: [[f64; #cols]; LEN] = [#(#rows),*];))
+        Ok(quote!(#doc pub const #name: [[#real; #cols]; LEN] = [#(#rows),*];))
     }
 }
 
@@ -314,6 +333,12 @@ fn parameter_struct(
         String::new(),
         "`Default` is the derivation's default of each parameter.".to_owned(),
     ]);
+    let real = literals.real();
+    // The hand-written constraint checks `f64`: an `f32` widens exactly.
+    let wide_value = match literals.scalar {
+        Scalar::F64 => quote!(value),
+        Scalar::F32 => quote!(f64::from(value)),
+    };
     let checked = match types {
         Some(ParsedTypes {
             error_type,
@@ -333,7 +358,7 @@ fn parameter_struct(
             /// # Errors
             ///
             #[doc = concat!(" `", stringify!(#unknown_name), "` for a name not in `NAMES`.")]
-            pub fn set(&mut self, name: &str, value: f64) -> Result<(), #error_type> {
+            pub fn set(&mut self, name: &str, value: #real) -> Result<(), #error_type> {
                 let slot = self.get_mut(name).ok_or(#unknown_name)?;
                 *slot = value;
                 Ok(())
@@ -353,7 +378,7 @@ fn parameter_struct(
                     .zip(self.to_array())
                     .zip(Self::CONSTRAINTS)
                 {
-                    constraint.check(name, value)?;
+                    constraint.check(name, #wide_value)?;
                 }
                 Ok(())
             }
@@ -363,11 +388,31 @@ fn parameter_struct(
     let indices = labels
         .iter()
         .map(|label| format_ident!("{}", label.to_ascii_uppercase()));
+    let conversions = match literals.scalar {
+        Scalar::F64 => quote!(),
+        Scalar::F32 => quote! {
+            /// The parameters from their `f64` values in array order (the
+            /// `f64` struct's `to_array()`), each rounded once to nearest.
+            #[inline]
+            #[must_use]
+            pub const fn from_f64(values: &[f64; #module::LEN]) -> Self {
+                let [#(#fields),*] = *values;
+                Self { #(#fields: #fields as f32),* }
+            }
+
+            /// The parameters in array order, widened (exactly) to `f64`.
+            #[inline]
+            #[must_use]
+            pub fn to_f64(&self) -> [f64; #module::LEN] {
+                [#(f64::from(self.#fields)),*]
+            }
+        },
+    };
     Ok(quote! {
         #struct_doc
         #[derive(Clone, Copy, Debug, PartialEq)]
         pub struct #name {
-            #(#field_docs pub #fields: f64,)*
+            #(#field_docs pub #fields: #real,)*
         }
 
         impl Default for #name {
@@ -387,14 +432,14 @@ fn parameter_struct(
             /// The parameter array, in order, as the generated functions take it.
             #[inline]
             #[must_use]
-            pub const fn to_array(&self) -> [f64; #module::LEN] {
+            pub const fn to_array(&self) -> [#real; #module::LEN] {
                 [#(self.#fields),*]
             }
 
             /// Named parameters from an array in order (not checked).
             #[inline]
             #[must_use]
-            pub const fn from_array(values: &[f64; #module::LEN]) -> Self {
+            pub const fn from_array(values: &[#real; #module::LEN]) -> Self {
                 let [#(#fields),*] = *values;
                 Self { #(#fields),* }
             }
@@ -407,12 +452,12 @@ fn parameter_struct(
 
             /// Value of the parameter called `name`, if there is one.
             #[must_use]
-            pub fn get(&self, name: &str) -> Option<f64> {
+            pub fn get(&self, name: &str) -> Option<#real> {
                 Self::index_of(name).map(|index| self.to_array()[index])
             }
 
             /// The field of the parameter called `name`, if there is one.
-            pub fn get_mut(&mut self, name: &str) -> Option<&mut f64> {
+            pub fn get_mut(&mut self, name: &str) -> Option<&mut #real> {
                 match Self::index_of(name)? {
                     #(#module::#indices => Some(&mut self.#fields),)*
                     _ => None,
@@ -421,9 +466,11 @@ fn parameter_struct(
 
             #checked
 
+            #conversions
+
             /// The first parameter, in array order, that is NaN or infinite, with its value.
             #[must_use]
-            pub fn first_non_finite(&self) -> Option<(&'static str, f64)> {
+            pub fn first_non_finite(&self) -> Option<(&'static str, #real)> {
                 Self::NAMES
                     .iter()
                     .zip(self.to_array())

@@ -11,15 +11,17 @@
 //! values, and the sines and cosines of the angles from `sin_cos_lanes_inlined`,
 //! which is `sin_cos` lane by lane.
 
+use super::super::scalar::Real;
+use super::super::{quadrotor, rigid_body, state};
 use super::{Quadrotor, RigidBody};
 use crate::error::BatchLengthError;
-use crate::{quadrotor, rigid_body, state};
 
-/// States per chunk of the batch methods: 16 measured fastest on x86-64,
-/// baseline (SSE2) and `x86-64-v3` (AVX2) alike: 4 and 8 leave more
+/// States per chunk of the batch methods: in `f64` 16, measured fastest on
+/// x86-64, baseline (SSE2) and `x86-64-v3` (AVX2) alike: 4 and 8 leave more
 /// overhead per state, 32 and 64 are no faster (`docs/performance.md`,
-/// "Batch evaluation", has the numbers).
-pub const BATCH_LANES: usize = 16;
+/// "Batch evaluation", has the numbers); in `f32` twice that, as a register
+/// holds twice the lanes.
+pub const BATCH_LANES: usize = super::super::scalar::BATCH_LANES;
 
 /// `Ok` when a batch call has one input and one output per state.
 fn check_lengths(states: usize, inputs: usize, outputs: usize) -> Result<(), BatchLengthError> {
@@ -49,9 +51,9 @@ macro_rules! batch_methods {
             /// then `out` is left as it was.
             pub fn dynamics_batch(
                 &self,
-                x: &[[f64; state::LEN]],
-                u: &[[f64; { $module::$input::LEN }]],
-                out: &mut [[f64; state::LEN]],
+                x: &[[Real; state::LEN]],
+                u: &[[Real; { $module::$input::LEN }]],
+                out: &mut [[Real; state::LEN]],
             ) -> Result<(), BatchLengthError> {
                 check_lengths(x.len(), u.len(), out.len())?;
                 let chunks = x

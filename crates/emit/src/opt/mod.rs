@@ -89,6 +89,7 @@ mod ids;
 mod negations;
 mod program;
 mod reassociate;
+mod rounding;
 mod schedule;
 #[cfg(test)]
 pub(crate) mod sexpr;
@@ -114,6 +115,7 @@ pub use ids::{Id, NodeMap};
 pub use negations::negations_into_factors;
 pub use program::{BINARY_CALLS, InputKind, Node, Operands, Program, ProgramError, UNARY_CALLS};
 pub use reassociate::{MAX_FACTORS, reassociate_products};
+pub use rounding::{Rounding, rounded_inputs, rounding_bounds};
 pub use schedule::{schedule, schedule_for_lanes};
 pub use trig::{SinCosPair, sin_cos_pairs, tan_to_sin_cos};
 

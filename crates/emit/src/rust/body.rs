@@ -30,13 +30,14 @@ impl Emitter<'_> {
         });
         let (v, t) = (|id| operands.value(id), |id| operands.operand(id));
         let math = self.math();
+        let real = self.real();
         let mut statements = Vec::with_capacity(lowered.statements.len());
         for statement in &lowered.statements {
             statements.push(match statement {
                 Statement::Read { input, nodes } => {
                     let name = self.input_name(names, *input)?;
                     let len = Some(program.inputs()[*input].len());
-                    let (read, copies) = destructure(nodes, len, local, &quote!(*#name))
+                    let (read, copies) = destructure(nodes, len, local, &quote!(*#name), &real)
                         .expect("lower: a read statement reads an entry");
                     quote!(#read #(#copies)*)
                 }
@@ -63,20 +64,20 @@ impl Emitter<'_> {
                         BatchCall::Inlined => quote!(sin_cos_lanes_inlined),
                     };
                     quote! {
-                        let ([#(#sines),*], [#(#cosines),*]): ([f64; #n], [f64; #n]) =
+                        let ([#(#sines),*], [#(#cosines),*]): ([#real; #n], [#real; #n]) =
                             #math::#function(&[#(#arguments),*]);
                     }
                 }
                 Statement::SinCos(pair) => {
                     let (s, c) = (local(pair.sin), local(pair.cos));
                     let a = v(pair.argument);
-                    quote!(let (#s, #c): (f64, f64) = #math::sin_cos(#a);)
+                    quote!(let (#s, #c): (#real, #real) = #math::sin_cos(#a);)
                 }
                 Statement::Assign(id) => {
                     let name = local(*id);
                     let value = node_value(program.nodes()[*id], math, v, t)
                         .expect("lower: an assignment computes a value");
-                    quote!(let #name: f64 = #value;)
+                    quote!(let #name: #real = #value;)
                 }
                 Statement::Store { output, entry } => {
                     let destination = destinations
@@ -118,6 +119,7 @@ pub(crate) fn destructure(
     len: Option<usize>,
     local: impl Fn(Id) -> Ident,
     source: &TokenStream,
+    real: &TokenStream,
 ) -> Option<(TokenStream, Vec<TokenStream>)> {
     let last = nodes.iter().map(|&(_, index)| index).max()?;
     let mut slots: Vec<Option<Id>> = vec![None; last + 1];
@@ -127,7 +129,7 @@ pub(crate) fn destructure(
             None => slots[index] = Some(id),
             Some(first) => {
                 let (copy, first) = (local(id), local(first));
-                copies.push(quote!(let #copy: f64 = #first;));
+                copies.push(quote!(let #copy: #real = #first;));
             }
         }
     }

@@ -7,6 +7,7 @@ use quote::quote;
 
 use crate::ir::{Function, Input, Output};
 use crate::names::is_snake_case;
+use crate::scalar::Scalar;
 
 /// `#[doc = " line"]` attributes, one per line (an empty line stays empty).
 pub(crate) fn doc_attrs(lines: &[String]) -> TokenStream {
@@ -74,7 +75,12 @@ pub(crate) fn into_doc(function: &Function, name: &Ident) -> Vec<String> {
 
 /// The doc comment of a function, line by line, in SymForce's shape: what it
 /// computes, its inputs, its outputs, its operation count.
-pub(crate) fn function_doc(function: &Function, used: &[bool], ops: &[String]) -> Vec<String> {
+pub(crate) fn function_doc(
+    function: &Function,
+    used: &[bool],
+    ops: &[String],
+    scalar: Scalar,
+) -> Vec<String> {
     let mut lines: Vec<String> = function
         .doc
         .iter()
@@ -101,7 +107,7 @@ pub(crate) fn function_doc(function: &Function, used: &[bool], ops: &[String]) -
         lines.push(String::new());
     }
     for output in &function.outputs {
-        output_doc(&mut lines, output);
+        output_doc(&mut lines, output, scalar);
     }
     lines.push(String::new());
     lines.extend(ops.iter().cloned());
@@ -136,11 +142,12 @@ fn input_doc(lines: &mut Vec<String>, input: &Input, used: bool) {
     }
 }
 
-fn output_doc(lines: &mut Vec<String>, output: &Output) {
+fn output_doc(lines: &mut Vec<String>, output: &Output, scalar: Scalar) {
+    let real = scalar.name();
     let len = output.len();
     let nonzeros = output.nonzeros.len();
     lines.push(format!(
-        "- `{}`: {}; {}x{}, column-major, flat index = `row + col*rows` (`[f64; {len}]`); \
+        "- `{}`: {}; {}x{}, column-major, flat index = `row + col*rows` (`[{real}; {len}]`); \
          {nonzeros} structural non-zero{} of {len}.",
         output.name,
         one_line(&output.doc),

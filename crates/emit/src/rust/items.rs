@@ -15,6 +15,8 @@ use crate::names::{OUT, PREPARED};
 use crate::opt;
 
 use super::body::{Body, Destination};
+use crate::scalar::Scalar;
+
 use super::docs::{allow_case, allow_case_into, doc_attrs, function_doc, into_doc, total_ops_line};
 use super::printer::{Emitter, output_array};
 
@@ -26,6 +28,8 @@ struct Signature<'a> {
     name: Ident,
     /// Input `i`'s argument is `names[i]`; the last is the prepared values.
     names: Vec<Ident>,
+    /// The type of every value.
+    scalar: Scalar,
 }
 
 impl Signature<'_> {
@@ -37,7 +41,7 @@ impl Signature<'_> {
     /// The arguments of every input of the function.
     fn all_arguments(&self) -> Vec<TokenStream> {
         let all: Vec<usize> = (0..self.function.inputs.len()).collect();
-        arguments(self.function, &self.names, &all, None)
+        arguments(self.function, &self.names, &all, None, self.scalar)
     }
 }
 
@@ -71,6 +75,7 @@ impl Emitter<'_> {
             function,
             name,
             names,
+            scalar: self.scalar(),
         };
         match &compiled.optimized {
             Some(optimized) if optimized.is_split() => {
@@ -93,7 +98,7 @@ impl Emitter<'_> {
             let counts = opt::Counts::of(&per_call.program);
             ops.push(format!("Per call, optimized: {counts}."));
         }
-        let docs = function_doc(function, &per_call.lowered.used, &ops);
+        let docs = function_doc(function, &per_call.lowered.used, &ops, signature.scalar);
         let inputs = compiled.per_call_inputs();
         let name = &signature.name;
         let item = self.item(compiled, signature, name, &docs, &inputs, None)?;
@@ -199,6 +204,7 @@ impl Emitter<'_> {
             &signature.names,
             &optimized.parameter_inputs,
             None,
+            signature.scalar,
         );
         let len_doc = doc_attrs(&[format!(
             "Number of parameter-only values of [`{}()`], computed once by [`{prepare_name}()`].",
@@ -216,6 +222,7 @@ impl Emitter<'_> {
         let prepare_statements = &prepare_body.statements;
         let prepare_values = prepare_body.outputs.first().cloned().unwrap_or_default();
         let allow_case = allow_case(function);
+        let real = signature.scalar.ty();
         Ok(quote! {
             #len_doc
             pub const #len_name: usize = #len;
@@ -224,7 +231,7 @@ impl Emitter<'_> {
             #[inline]
             #[must_use]
             #allow_case
-            pub fn #prepare_name(#(#parameter_args),*) -> [f64; #len_name] {
+            pub fn #prepare_name(#(#parameter_args),*) -> [#real; #len_name] {
                 #(#unused_prepare)*
                 #(#prepare_statements)*
                 [#(#prepare_values),*]
@@ -261,7 +268,7 @@ impl Emitter<'_> {
         let into_name = format_ident!("{}_into", name);
         let docs = doc_attrs(&into_doc(function, name));
         let allow_case = allow_case_into(function);
-        let mut arguments = arguments(function, names, inputs, prepared);
+        let mut arguments = arguments(function, names, inputs, prepared, signature.scalar);
         arguments.extend(outputs.iter().map(|(_, argument)| argument.clone()));
         let unused = unused(&body, inputs, prepared.is_some());
         let statements = &body.statements;
@@ -322,7 +329,7 @@ impl Emitter<'_> {
         prepared: Option<&Ident>,
     ) -> Result<TokenStream, EmitError> {
         let function = compiled.function;
-        let result_type = result_type(function);
+        let result_type = result_type(function, signature.scalar);
         let out = format_ident!("{}", OUT);
         let (body, zeroed, result) = match compiled.outputs {
             Outputs::Stored => {
@@ -376,7 +383,7 @@ impl Emitter<'_> {
         let names = &body.names;
         let docs = doc_attrs(docs);
         let allow_case = allow_case(function);
-        let arguments = arguments(function, names, inputs, prepared);
+        let arguments = arguments(function, names, inputs, prepared, signature.scalar);
         let unused = unused(&body, inputs, prepared.is_some());
         let statements = &body.statements;
         Ok(quote! {
@@ -428,9 +435,9 @@ fn stateless_item(
             opt::Counts::of(&optimized.prepare.program)
         ),
     ];
-    let docs = doc_attrs(&function_doc(function, &[], &ops));
+    let docs = doc_attrs(&function_doc(function, &[], &ops, signature.scalar));
     let arguments = signature.all_arguments();
-    let result_type = result_type(function);
+    let result_type = result_type(function, signature.scalar);
     let allow_case = allow_case(function);
     let name = &signature.name;
     let (per_call_name, prepare_name) = (&split.per_call, &split.prepare);
@@ -448,37 +455,40 @@ fn stateless_item(
 }
 
 /// The arguments: the function's inputs `inputs`, then, with `prepared`,
-/// the prepared values (an array of length `prepared`).
+/// the prepared values (an array of length `prepared`), arrays of `scalar`.
 fn arguments(
     function: &Function,
     names: &[Ident],
     inputs: &[usize],
     prepared: Option<&Ident>,
+    scalar: Scalar,
 ) -> Vec<TokenStream> {
+    let real = scalar.ty();
     let mut arguments: Vec<TokenStream> = inputs
         .iter()
         .filter_map(|&i| {
             let input = function.inputs.get(i)?;
             let name = names.get(i)?;
             let len = Literal::usize_unsuffixed(input.len());
-            Some(quote!(#name: &[f64; #len]))
+            Some(quote!(#name: &[#real; #len]))
         })
         .collect();
     if let Some(len) = prepared {
         let name = format_ident!("{}", PREPARED);
-        arguments.push(quote!(#name: &[f64; #len]));
+        arguments.push(quote!(#name: &[#real; #len]));
     }
     arguments
 }
 
-/// `[f64; N]`, or a tuple of them for several outputs.
-fn result_type(function: &Function) -> TokenStream {
+/// `[f64; N]` (of `scalar`), or a tuple of them for several outputs.
+fn result_type(function: &Function, scalar: Scalar) -> TokenStream {
+    let real = scalar.ty();
     let types: Vec<TokenStream> = function
         .outputs
         .iter()
         .map(|output| {
             let len = Literal::usize_unsuffixed(output.len());
-            quote!([f64; #len])
+            quote!([#real; #len])
         })
         .collect();
     match types.as_slice() {

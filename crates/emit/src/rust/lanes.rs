@@ -90,6 +90,7 @@ impl Emitter<'_> {
         let out = format_ident!("{}", OUT);
         let lanes = format_ident!("{}", LANES);
         let math = self.math().clone();
+        let real = self.real();
         let operands = Operands::new(self.literals_of(program, &lowered.live)?, |id| {
             let local = local_of(id);
             if is_batched(id) {
@@ -118,7 +119,7 @@ impl Emitter<'_> {
                         quote!(#name[#lane])
                     };
                     let len = Some(program.inputs()[input].len());
-                    let (read, copies) = destructure(nodes, len, local_of, &source)
+                    let (read, copies) = destructure(nodes, len, local_of, &source, &real)
                         .expect("lower: a read statement reads an entry");
                     let target = if in_loop { &mut inputs } else { &mut before };
                     target.push(read);
@@ -143,7 +144,7 @@ impl Emitter<'_> {
                             quote!(#name[#lane][#index])
                         };
                         before.push(quote! {
-                            let (#sin, #cos): ([f64; #lanes], [f64; #lanes]) =
+                            let (#sin, #cos): ([#real; #lanes], [#real; #lanes]) =
                                 #math::sin_cos_lanes_inlined(&::core::array::from_fn(|#lane| #argument));
                         });
                     }
@@ -152,13 +153,13 @@ impl Emitter<'_> {
                 Statement::SinCos(pair) => {
                     let (s, c) = (local_of(pair.sin), local_of(pair.cos));
                     let a = v(pair.argument);
-                    statements.push(quote!(let (#s, #c): (f64, f64) = #math::sin_cos(#a);));
+                    statements.push(quote!(let (#s, #c): (#real, #real) = #math::sin_cos(#a);));
                 }
                 Statement::Assign(id) => {
                     let value = node_value(program.nodes()[*id], &math, v, t)
                         .expect("lower: an assignment computes a value");
                     let local = local_of(*id);
-                    statements.push(quote!(let #local: f64 = #value;));
+                    statements.push(quote!(let #local: #real = #value;));
                 }
                 Statement::Store { .. } => {
                     panic!("rust::lanes: a stored program given to the lane-wise printer")
@@ -209,6 +210,7 @@ impl Emitter<'_> {
         let out = format_ident!("{}", OUT);
         let lane = format_ident!("{}", LANE);
         let lanes = format_ident!("{}", LANES);
+        let real = self.real();
         let mut arguments: Vec<TokenStream> = per_call
             .inputs
             .iter()
@@ -216,18 +218,18 @@ impl Emitter<'_> {
                 let input = function.inputs.get(i)?;
                 let name = names.get(i)?;
                 let len = Literal::usize_unsuffixed(input.len());
-                Some(quote!(#name: &[[f64; #len]; #lanes]))
+                Some(quote!(#name: &[[#real; #len]; #lanes]))
             })
             .collect();
         let prepared = self.input_name(names, per_call.prepared_input)?;
         let prepared_len = per_call.prepared_len;
-        arguments.push(quote!(#prepared: &[f64; #prepared_len]));
+        arguments.push(quote!(#prepared: &[#real; #prepared_len]));
         let out_types: Vec<TokenStream> = function
             .outputs
             .iter()
             .map(|output| {
                 let len = Literal::usize_unsuffixed(output.len());
-                quote!(&mut [[f64; #len]; #lanes])
+                quote!(&mut [[#real; #len]; #lanes])
             })
             .collect();
         // One destination per output, as the per-call function returns one

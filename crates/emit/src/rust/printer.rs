@@ -9,22 +9,24 @@ use quote::{format_ident, quote};
 
 use crate::error::{EmitError, ErrorKind, Location};
 use crate::ir::{Function, Output};
-use crate::literal;
 use crate::names::LITERAL_TEST_MODULE;
 use crate::opt::{Id, Node, NodeMap, Program};
+use crate::scalar::Scalar;
 
 /// Emits functions and remembers the constants they use, for the literal
 /// round-trip test.
 pub(crate) struct Emitter<'a> {
     file: &'a str,
     math: syn::Path,
+    scalar: Scalar,
     pub(crate) literals: Vec<u64>,
     seen: BTreeSet<u64>,
 }
 
 impl<'a> Emitter<'a> {
-    /// `math_path` is where `sin`, `cos`, ... live, e.g. `crate::math`.
-    pub(crate) fn new(file: &'a str, math_path: &str) -> Result<Self, EmitError> {
+    /// `math_path` is where `sin`, `cos`, ... live, e.g. `crate::math`;
+    /// `scalar` the type the code computes in.
+    pub(crate) fn new(file: &'a str, math_path: &str, scalar: Scalar) -> Result<Self, EmitError> {
         let math = syn::parse_str::<syn::Path>(math_path).map_err(|e| {
             EmitError::new(
                 Location::file(file),
@@ -35,6 +37,7 @@ impl<'a> Emitter<'a> {
         Ok(Emitter {
             file,
             math,
+            scalar,
             literals: Vec::new(),
             seen: BTreeSet::new(),
         })
@@ -59,9 +62,19 @@ impl<'a> Emitter<'a> {
         })
     }
 
+    /// The type the code computes in.
+    pub(crate) fn scalar(&self) -> Scalar {
+        self.scalar
+    }
+
+    /// The type the code computes in, as tokens (`f64`, `f32`).
+    pub(crate) fn real(&self) -> TokenStream {
+        self.scalar.ty()
+    }
+
     fn float(&mut self, bits: u64) -> Result<TokenStream, EmitError> {
         self.remember(bits);
-        self.tokens(&literal::rust_expr(bits))
+        self.tokens(&self.scalar.literal(bits))
     }
 
     /// Adds `bits` to the literals of the round-trip test, unless it is
@@ -100,7 +113,7 @@ impl<'a> Emitter<'a> {
             .collect()
     }
 
-    /// The output arguments of an `_into` function: `name: &mut [f64; N]`
+    /// The output arguments of an `_into` function: `name: &mut [f64; N]` (in the scalar type)
     /// per output, named as the outputs (that they clash with no other
     /// argument, the parser checked).
     pub(crate) fn output_arguments(
@@ -119,7 +132,8 @@ impl<'a> Emitter<'a> {
                 };
                 let ident = self.ident(location, &output.name)?;
                 let len = Literal::usize_unsuffixed(output.len());
-                let argument = quote!(#ident: &mut [f64; #len]);
+                let real = self.real();
+                let argument = quote!(#ident: &mut [#real; #len]);
                 Ok((ident, argument))
             })
             .collect()
@@ -170,18 +184,25 @@ impl<'a> Emitter<'a> {
             return Ok(quote!());
         }
         let module = format_ident!("{}", LITERAL_TEST_MODULE);
-        let len = Literal::usize_unsuffixed(self.literals.len());
         let mut cases = Vec::with_capacity(self.literals.len());
+        // In `f32` the IR's values rounded once: the bits of each rounding
+        // (the same rounding may serve several IR values).
+        let mut seen = BTreeSet::new();
         for &bits in &self.literals {
-            let value = self.tokens(&literal::rust_expr(bits))?;
-            let pattern = self.tokens(&literal::hex_u64(bits))?;
+            if !seen.insert(self.scalar.bits(bits)) {
+                continue;
+            }
+            let value = self.tokens(&self.scalar.literal(bits))?;
+            let pattern = self.tokens(&self.scalar.bits_literal(bits))?;
             cases.push(quote!((#value, #pattern)));
         }
+        let len = Literal::usize_unsuffixed(cases.len());
+        let (real, bits_ty) = (self.real(), self.scalar.bits_ty());
         Ok(quote! {
             #[cfg(test)]
             mod #module {
                 /// Every float literal of this file, with the IR's bits for it.
-                const LITERALS: [(f64, u64); #len] = [#(#cases),*];
+                const LITERALS: [(#real, #bits_ty); #len] = [#(#cases),*];
 
                 #[test]
                 fn every_literal_round_trips_bit_for_bit() {

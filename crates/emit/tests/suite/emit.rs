@@ -314,6 +314,7 @@ fn options_set_the_math_path_and_the_header() {
         header: "// first line for {model}\nsecond line from {file}".to_owned(),
         parameter_types: None,
         optimization: dronegen_emit::Optimization::Full,
+        scalar: dronegen_emit::Scalar::F64,
     };
     let code = dronegen_emit::emit_with(&example_ir(), &options).unwrap();
     let mut lines = code.lines();

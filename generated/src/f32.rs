@@ -1,0 +1,77 @@
+//! The whole API in single precision, for flight controllers whose FPU
+//! has only `f32` (Cortex-M4F/M7): the same generated functions from
+//! the same IR, printed in `f32` by the emitter (every literal the IR's
+//! value rounded once), and the same model types, parameter structs,
+//! RK4 step and batch methods, compiled from the same source as the
+//! `f64` ones at the crate root. No `f64` operation runs on this path:
+//! the sines and cosines are `dronegen-sincos`'s `f32` pair, the other
+//! functions `f32`'s own (or `libm`'s `sinf`, ...). Only the errors
+//! carry `f64` (widened exactly).
+//!
+//! A parameter struct converts from the `f64` one's array:
+//! `f32::QuadrotorParams::from_f64(&params.to_array())`, each value
+//! rounded once. How far the results are from the `f64` ones, per
+//! function and model, is in `docs/f32.md`.
+
+/// The single-precision twin of the crate's root `scalar`.
+mod scalar {
+    /// The type every value of this API has.
+    pub type Real = f32;
+    /// See [`super::SINGULAR_COS_THETA`].
+    pub const SINGULAR_COS_THETA: Real = 1e-6;
+    /// See [`super::QUATERNION_NORM_TOLERANCE`].
+    pub const QUATERNION_NORM_TOLERANCE: Real = 1e-5;
+    /// See [`super::BATCH_LANES`]: twice the `f64` lanes, as a register
+    /// holds twice as many.
+    pub const BATCH_LANES: usize = 32;
+    pub fn sin_cos(x: f32) -> (f32, f32) {
+        (x.sin(), x.cos())
+    }
+    pub fn sin_cos_lanes<const N: usize>(x: &[f32; N]) -> ([f32; N], [f32; N]) {
+        (x.map(f32::sin), x.map(f32::cos))
+    }
+    pub fn sin_cos_lanes_inlined<const N: usize>(x: &[f32; N]) -> ([f32; N], [f32; N]) {
+        (x.map(f32::sin), x.map(f32::cos))
+    }
+    /// A value as `f64`, for the errors (which carry `f64`), exactly.
+    #[inline]
+    pub fn wide(x: Real) -> f64 {
+        f64::from(x)
+    }
+}
+
+#[path = "discrete.rs"]
+pub mod discrete;
+#[path = "math.rs"]
+pub mod math;
+#[path = "model.rs"]
+pub mod model;
+#[path = "multirotor.rs"]
+pub mod multirotor;
+#[path = "params.rs"]
+pub mod params;
+#[path = "step.rs"]
+pub mod step;
+
+pub use model::{
+    BATCH_LANES, DynamicsModel, QUATERNION_NORM_TOLERANCE, Quadrotor, QuadrotorQuat, RigidBody,
+    SINGULAR_COS_THETA, Trim,
+};
+pub use multirotor::{Multirotor, RotorPositions};
+pub use params::ParameterSet;
+pub use step::{DiscreteModel, check_step_length};
+
+// One module per `generated/ir/*.json` in `f32`, written by build.rs.
+include!(concat!(env!("OUT_DIR"), "/models_f32.rs"));
+
+for_each_airframe!(airframe_exports);
+pub use quadrotor::{QuadrotorParams, state};
+pub use quadrotor_quat::{euler_to_quaternion, quaternion_to_euler};
+pub use rigid_body::{RigidBodyParams, wrench};
+
+/// [`crate::rotor`] in `f32`.
+pub mod rotor {
+    pub use super::quadrotor::rotor::*;
+    /// Number of rotors (`LEN`).
+    pub const COUNT: usize = LEN;
+}
