@@ -40,7 +40,7 @@ generate: venv
 # The venv is ready by then, so the inner make takes it as it is (`-o`).
 snapshots: venv
 	$(PY) codegen/export.py --check generated/ir || $(MAKE) -o $(VENV)/.installed generate
-	INSTA_UPDATE=always $(CARGO) test -p dronegen-tests --test symbolic --test snapshots
+	INSTA_UPDATE=always $(CARGO) test -p dronegen-tests --test suite -- symbolic:: snapshots::
 	$(MAKE) --no-print-directory figures
 	@git diff --stat -- tests/tests/snapshots docs/flip.svg
 	@git ls-files --others --exclude-standard -- tests/tests/snapshots | sed 's/^/ new: /'

@@ -1,6 +1,6 @@
-//! Shared by the two snapshot families (`symbolic.rs`, `snapshots.rs`): the
-//! committed IR files, the loop that compares one snapshot per generated
-//! function, and the orphan check.
+//! Shared by the two snapshot families (`suite/symbolic.rs`,
+//! `suite/snapshots.rs`): the committed IR files, the loop that compares one
+//! snapshot per generated function, and the orphan check.
 //!
 //! Snapshots are named `FAMILY__MODEL__FUNCTION.snap` in
 //! `tests/tests/snapshots/`. After a model edit, `make snapshots` accepts
@@ -16,7 +16,8 @@ use dronegen_emit::Ir;
 /// The committed IR files.
 pub const IR_DIR: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../generated/ir");
 
-/// Where the snapshots live (insta's default, next to the test files).
+/// Where the snapshots live: next to the test folders, named by family, not
+/// by the module path of the test (set in [`assert_snapshots`]).
 pub const SNAPSHOT_DIR: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/snapshots");
 
 /// Every snapshot family: the prefix of its files. A `.snap` file of

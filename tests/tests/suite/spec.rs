@@ -6,14 +6,9 @@
 //! the generated model itself, so that a model edit breaks only these pins
 //! and the references.
 
-// A test target's root finds its modules next to itself, `spec/` is named.
-#[path = "spec/control.rs"]
 mod control;
-#[path = "spec/errata.rs"]
 mod errata;
-#[path = "spec/hover.rs"]
 mod hover;
-#[path = "spec/vectors.rs"]
 mod vectors;
 
 /// Fails unless `got` is within `allowed` of `expected`, the value

@@ -8,7 +8,7 @@
 //! Accept new snapshots with `make snapshots`; with `CI=true` a mismatch
 //! fails and nothing is written.
 
-mod common;
+use crate::common;
 
 /// The family of these snapshots: their files' prefix.
 const FAMILY: &str = "symbolic";

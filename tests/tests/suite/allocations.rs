@@ -1,37 +1,50 @@
 //! No evaluation allocates: a counting global allocator around `System`,
-//! in its own test binary so it counts nothing but this file's one test.
+//! the suite's allocator. It counts per thread, so the tests running beside
+//! this one on other threads add nothing to what it counts.
 
 use std::alloc::{GlobalAlloc, Layout, System};
+use std::cell::Cell;
 use std::hint::black_box;
-use std::sync::atomic::{AtomicUsize, Ordering};
 
 use drone_dynamics::{
     Quadrotor, QuadrotorParams, QuadrotorQuat, RigidBody, RigidBodyParams, blocks,
     euler_to_quaternion, quaternion_to_euler,
 };
 
-/// Counts every allocation and reallocation, then defers to `System`.
+/// Counts every allocation and reallocation of the calling thread, then
+/// defers to `System`.
 struct CountingAllocator;
 
-static ALLOCATIONS: AtomicUsize = AtomicUsize::new(0);
+thread_local! {
+    /// This thread's allocations and reallocations. A `const` `Cell` of no
+    /// destructor: reading and bumping it never allocates.
+    static ALLOCATIONS: Cell<usize> = const { Cell::new(0) };
+}
+
+/// Counts one allocation on this thread.
+fn count() {
+    // `try_with` fails only once the thread is being torn down; nothing is
+    // counted then.
+    let _ = ALLOCATIONS.try_with(|n| n.set(n.get() + 1));
+}
 
 // SAFETY: every call is forwarded unchanged to `System`, which upholds the
 // `GlobalAlloc` contract; counting has no effect on the memory handed out.
 unsafe impl GlobalAlloc for CountingAllocator {
     unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
-        ALLOCATIONS.fetch_add(1, Ordering::SeqCst);
+        count();
         // SAFETY: same contract as the caller's.
         unsafe { System.alloc(layout) }
     }
 
     unsafe fn alloc_zeroed(&self, layout: Layout) -> *mut u8 {
-        ALLOCATIONS.fetch_add(1, Ordering::SeqCst);
+        count();
         // SAFETY: same contract as the caller's.
         unsafe { System.alloc_zeroed(layout) }
     }
 
     unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
-        ALLOCATIONS.fetch_add(1, Ordering::SeqCst);
+        count();
         // SAFETY: same contract as the caller's.
         unsafe { System.realloc(ptr, layout, new_size) }
     }
@@ -45,14 +58,13 @@ unsafe impl GlobalAlloc for CountingAllocator {
 #[global_allocator]
 static GLOBAL: CountingAllocator = CountingAllocator;
 
-/// Allocations made while `f` runs.
+/// Allocations made on this thread while `f` runs.
 fn allocations_during(f: impl FnOnce()) -> usize {
-    let before = ALLOCATIONS.load(Ordering::SeqCst);
+    let before = ALLOCATIONS.get();
     f();
-    ALLOCATIONS.load(Ordering::SeqCst) - before
+    ALLOCATIONS.get() - before
 }
 
-/// One test function, so no other test thread allocates while it counts.
 #[test]
 fn evaluation_does_not_allocate() {
     let quad = Quadrotor::new(QuadrotorParams::default()).expect("valid");
