@@ -14,6 +14,11 @@
 //!   compiler may vectorise what it inlines. `ours_lanes_1024` is one
 //!   `sin_cos_lanes::<1024>` call, `ours_lanes_8` 128 calls of
 //!   `sin_cos_lanes::<8>`.
+//! - `f32_call_65536/*`, `f32_array/*`: the same for the single-precision
+//!   `sin_cos_f32` and `sin_cos_lanes_f32` against libm's `sincosf` and std's
+//!   `f32::sin_cos`, on the same arguments rounded to `f32`. On x86-64 this
+//!   is no measure of the Cortex-M4F they are for, only of their relative
+//!   cost and of how they vectorise.
 //!
 //! `make bench-sincos` (`cargo bench -p dronegen-bench --bench sincos`); the
 //! numbers are in docs/performance.md, "The sine/cosine pair".
@@ -24,7 +29,7 @@ use std::time::Duration;
 use criterion::{
     BenchmarkGroup, Criterion, Throughput, criterion_group, criterion_main, measurement::WallTime,
 };
-use dronegen_sincos::{sin_cos, sin_cos_lanes};
+use dronegen_sincos::{sin_cos, sin_cos_f32, sin_cos_lanes, sin_cos_lanes_f32};
 
 const N: usize = 1024;
 
@@ -52,6 +57,15 @@ fn std_sin_and_cos(x: f64) -> (f64, f64) {
 
 fn libm_sin_and_cos(x: f64) -> (f64, f64) {
     (libm::sin(x), libm::cos(x))
+}
+
+/// `arguments(len)` rounded to `f32`.
+fn arguments_f32(len: usize) -> Vec<f32> {
+    arguments(len).iter().map(|&x| x as f32).collect()
+}
+
+fn std_sin_cos_f32(x: f32) -> (f32, f32) {
+    x.sin_cos()
 }
 
 fn call(c: &mut Criterion, len: usize) {
@@ -144,5 +158,66 @@ fn configure(group: &mut BenchmarkGroup<'_, WallTime>) {
     group.measurement_time(Duration::from_secs(3));
 }
 
-criterion_group!(benches, call_1024, call_65536, array);
+fn f32_call_65536(c: &mut Criterion) {
+    const LEN: usize = 65_536;
+    let xs = arguments_f32(LEN);
+    let mut group = c.benchmark_group("f32_call_65536");
+    configure(&mut group);
+    macro_rules! one_call {
+        ($name:expr, $f:expr) => {
+            group.bench_function($name, |b| {
+                let mut i = 0;
+                b.iter(|| {
+                    i = (i + 1) & (LEN - 1);
+                    black_box($f(black_box(xs[i])))
+                });
+            });
+        };
+    }
+    one_call!("std_sin_cos", std_sin_cos_f32);
+    one_call!("libm_sincosf", libm::sincosf);
+    one_call!("ours_sin_cos_f32", sin_cos_f32);
+    group.finish();
+}
+
+fn f32_array(c: &mut Criterion) {
+    let xs: [f32; N] = arguments_f32(N).try_into().expect("N arguments");
+    let mut group = c.benchmark_group("f32_array");
+    configure(&mut group);
+    group.throughput(Throughput::Elements(N as u64));
+    macro_rules! over_array {
+        ($name:expr, $f:expr) => {
+            group.bench_function($name, |b| {
+                let mut s = [0.0; N];
+                let mut c = [0.0; N];
+                b.iter(|| {
+                    let xs = black_box(&xs);
+                    for ((x, s), c) in xs.iter().zip(&mut s).zip(&mut c) {
+                        (*s, *c) = $f(*x);
+                    }
+                    black_box((&s, &c));
+                });
+            });
+        };
+    }
+    over_array!("std_sin_cos", std_sin_cos_f32);
+    over_array!("libm_sincosf", libm::sincosf);
+    over_array!("ours_sin_cos_f32", sin_cos_f32);
+    group.bench_function("ours_lanes_1024", |b| {
+        b.iter(|| {
+            let out = sin_cos_lanes_f32(black_box(&xs));
+            black_box(&out);
+        });
+    });
+    group.finish();
+}
+
+criterion_group!(
+    benches,
+    call_1024,
+    call_65536,
+    array,
+    f32_call_65536,
+    f32_array
+);
 criterion_main!(benches);

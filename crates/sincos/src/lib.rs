@@ -79,6 +79,23 @@
 //!
 //! The constants come from `tools/gen_constants.py` (mpmath); rerunning it
 //! prints them and the error bounds above (`tools/gen_constants.out`).
+//!
+//! # Single precision
+//!
+//! [`sin_cos_f32`], [`sin_cos_lanes_f32`] and [`sin_cos_lanes_inlined_f32`]
+//! are the same algorithm in `f32` arithmetic only, for FPUs without `f64`
+//! (Cortex-M4F): a four-part Cody-Waite reduction for `|x| <=`
+//! [`FAST_PATH_BOUND_F32`] (`2^12`), degree-7 and degree-8 polynomials,
+//! [`libm::sincosf`] beyond. Measured against correctly rounded values over
+//! every `f32` up to the bound: max **1 ulp** for `sin` and for `cos`
+//! ([`sin_cos_f32`] has the numbers).
+//!
+//! ```
+//! let (s, c) = dronegen_sincos::sin_cos_f32(0.25);
+//! assert!((s - 0.25_f32.sin()).abs() <= f32::EPSILON * s);
+//! let (s4, c4) = dronegen_sincos::sin_cos_lanes_f32(&[0.25_f32, -2.0, 3.0, 1.0e30]);
+//! assert_eq!((s4[0], c4[0]), (s, c));
+//! ```
 
 #![no_std]
 #![forbid(unsafe_code)]
@@ -308,6 +325,10 @@ pub fn cos(x: f64) -> f64 {
 /// such a small wrapper into every caller, and the always-inlined body with
 /// it (the generated `dynamics`, which is faster with the call, would lose
 /// it: `docs/performance.md`).
+///
+/// `single.rs` expands it too, for the `f32` forms: `macro_rules!` resolves
+/// `needs_fallback`, `lane_by_lane`, `is_small`, `small` and `fast` where it
+/// is expanded, so each module's expansion calls that module's functions.
 macro_rules! lanes_body {
     ($x:ident) => {{
         // Branch-free over the lanes; a lane past the fast path's bound (or
@@ -394,6 +415,10 @@ fn lane_by_lane<const N: usize>(x: &[f64; N]) -> ([f64; N], [f64; N]) {
     }
     (sines, cosines)
 }
+
+// After `lanes_body!`, which it expands.
+mod single;
+pub use single::{FAST_PATH_BOUND_F32, sin_cos_f32, sin_cos_lanes_f32, sin_cos_lanes_inlined_f32};
 
 #[cfg(test)]
 mod tests {

@@ -23,7 +23,7 @@ It prints, in a few seconds:
 4. The Rust `const` lines, to paste into src/lib.rs (the sin coefficients
    negated, as NS0..NS5).
 
-Only mpmath and the Python standard library are used.
+Only mpmath and the Python standard library are used (and remez.py, beside it).
 """
 
 import math
@@ -31,6 +31,8 @@ import sys
 
 import mpmath
 from mpmath import mp, mpf
+
+from remez import cos_f, cos_w, fit_rounded, log2, max_rel_err, round_bits, sin_f, sin_w
 
 mp.dps = 90
 
@@ -52,15 +54,6 @@ def to_f64(v):
     """Round an mpf to the nearest double (mpmath rounds correctly at 53 bits)."""
     with mpmath.workprec(53):
         return float(+v)
-
-
-def round_bits(v, bits):
-    """v rounded to `bits` significant bits."""
-    if v == 0:
-        return mpf(0)
-    e = int(mpmath.floor(mpmath.log(abs(v), 2)))
-    scale = mpf(2) ** (bits - 1 - e)
-    return mpmath.nint(v * scale) / scale
 
 
 def sig_bits(f):
@@ -122,139 +115,11 @@ k_ratio, d_ratio = worst_ratio[0], mpf(worst_ratio[1]) / mpf(2) ** SCALE
 red_rel = A * k_ratio / d_ratio + mpf(2) ** -105
 
 # --------------------------------------------------------------------------
-# 3. Remez
+# 3. Remez (remez.py)
 # --------------------------------------------------------------------------
-
-
-def golden_max(g, a, b, iters=60):
-    """Maximise g on [a, b] (unimodal near the grid extremum)."""
-    phi = (mpmath.sqrt(5) - 1) / 2
-    x1 = b - phi * (b - a)
-    x2 = a + phi * (b - a)
-    f1, f2 = g(x1), g(x2)
-    for _ in range(iters):
-        if f1 > f2:
-            b, x2, f2 = x2, x1, f1
-            x1 = b - phi * (b - a)
-            f1 = g(x1)
-        else:
-            a, x1, f1 = x1, x2, f2
-            x2 = a + phi * (b - a)
-            f2 = g(x2)
-    return (x1, f1) if f1 > f2 else (x2, f2)
-
-
-def remez(f, w, n, a, b, grid=3000, tol=mpf("1e-12")):
-    """Coefficients c_0..c_n minimising max |w(z) (f(z) - sum c_j z^j)| on [a, b].
-
-    w may vanish at a (then a is never a reference point: the error is 0 there).
-    """
-    m = n + 2
-    ref = [a + (b - a) * (1 - mpmath.cos(mp.pi * (i + 1) / m)) / 2 for i in range(m)]
-    xs = [a + (b - a) * (1 - mpmath.cos(mp.pi * i / (grid - 1))) / 2 for i in range(grid)]
-    xs = [x for x in xs if w(x) != 0]
-    fx = [f(x) for x in xs]
-    wx = [w(x) for x in xs]
-    for _ in range(60):
-        mat = mpmath.matrix(m, m)
-        rhs = mpmath.matrix(m, 1)
-        for i, z in enumerate(ref):
-            for j in range(n + 1):
-                mat[i, j] = z**j
-            mat[i, n + 1] = (-1) ** i / w(z)
-            rhs[i] = f(z)
-        sol = mpmath.lu_solve(mat, rhs)
-        c = [sol[j] for j in range(n + 1)]
-
-        def err(z, c=c):
-            return w(z) * (f(z) - mpmath.polyval(c[::-1], z))
-
-        ex = [wx[i] * (fx[i] - mpmath.polyval(c[::-1], x)) for i, x in enumerate(xs)]
-        # local extrema of the sampled error (endpoints included)
-        cand = []
-        for i in range(len(xs)):
-            left = ex[i - 1] if i > 0 else None
-            right = ex[i + 1] if i + 1 < len(xs) else None
-            v = abs(ex[i])
-            if (left is None or v >= abs(left)) and (right is None or v >= abs(right)):
-                cand.append(i)
-        pts = []
-        for i in cand:
-            if 0 < i < len(xs) - 1:
-                z, _ = golden_max(lambda t: abs(err(t)), xs[i - 1], xs[i + 1])
-            else:
-                z = xs[i]
-            pts.append((z, err(z)))
-        # keep the largest of each run of equal signs
-        alt = []
-        for z, e in pts:
-            if alt and (alt[-1][1] > 0) == (e > 0):
-                if abs(e) > abs(alt[-1][1]):
-                    alt[-1] = (z, e)
-            else:
-                alt.append((z, e))
-        while len(alt) > m:
-            if abs(alt[0][1]) < abs(alt[-1][1]):
-                alt.pop(0)
-            else:
-                alt.pop()
-        if len(alt) < m:
-            raise RuntimeError("Remez: lost alternation")
-        ref = [z for z, _ in alt]
-        hi = max(abs(e) for _, e in alt)
-        lo = min(abs(e) for _, e in alt)
-        if (hi - lo) / hi < tol:
-            break
-    return c, hi
-
-
-def fit_rounded(f, w, n, a, b):
-    """Minimax fit, then round c_0, refit c_1.., round c_1, ... (all f64)."""
-    fixed = []
-    for j in range(n + 1):
-        def fj(z, j=j):
-            return (f(z) - sum(mpf(c) * z**i for i, c in enumerate(fixed))) / z**j
-
-        def wj(z, j=j):
-            return w(z) * z**j
-
-        c, lev = remez(fj, wj, n - j, a, b)
-        if j == 0:
-            level = lev
-        fixed.append(to_f64(c[0]))
-    return fixed, level
-
-
-def sin_f(z):
-    r = mpmath.sqrt(z)
-    return (mpmath.sin(r) / r - 1) / z
-
-
-def sin_w(z):
-    r = mpmath.sqrt(z)
-    return r * z / mpmath.sin(r) if z != 0 else mpf(0)
-
-
-def cos_f(z):
-    r = mpmath.sqrt(z)
-    return (mpmath.cos(r) - 1 + z / 2) / z**2
-
-
-def cos_w(z):
-    return z**2 / mpmath.cos(mpmath.sqrt(z)) if z != 0 else mpf(0)
-
-
-def max_rel_err(poly, exact, samples=4000):
-    worst = mpf(0)
-    for i in range(1, samples + 1):
-        r = R_MAX * i / samples
-        worst = max(worst, abs(poly(r) / exact(r) - 1))
-    return worst
-
-
 zmax = R_MAX**2
-sin_c, sin_level = fit_rounded(sin_f, sin_w, SIN_TERMS - 1, mpf(0), zmax)
-cos_c, cos_level = fit_rounded(cos_f, cos_w, COS_TERMS - 1, mpf(0), zmax)
+sin_c, sin_level = fit_rounded(sin_f, sin_w, SIN_TERMS - 1, mpf(0), zmax, to_f64)
+cos_c, cos_level = fit_rounded(cos_f, cos_w, COS_TERMS - 1, mpf(0), zmax, to_f64)
 
 
 def sin_poly(r):
@@ -267,13 +132,8 @@ def cos_poly(r):
     return 1 - z / 2 + z * z * mpmath.polyval([mpf(c) for c in cos_c[::-1]], z)
 
 
-sin_err = max_rel_err(sin_poly, mpmath.sin)
-cos_err = max_rel_err(cos_poly, mpmath.cos)
-
-
-def log2(v):
-    return float(mpmath.log(v, 2)) if v > 0 else float("-inf")
-
+sin_err = max_rel_err(sin_poly, mpmath.sin, R_MAX)
+cos_err = max_rel_err(cos_poly, mpmath.cos, R_MAX)
 
 # --------------------------------------------------------------------------
 # 4. Report

@@ -65,3 +65,34 @@ pub fn ulps(a: f64, b: f64) -> u64 {
         _ => u64::MAX,
     }
 }
+
+/// Position of `x` on the line of `f32`s (-0.0 and +0.0 both at 0).
+fn ordinal_f32(x: f32) -> i64 {
+    let b = i64::from(x.to_bits() as i32);
+    if b < 0 { i64::from(i32::MIN) - b } else { b }
+}
+
+/// Number of `f32`s between `a` and `b` (0 when equal, also for NaN == NaN;
+/// `u64::MAX` when exactly one is NaN).
+pub fn ulps_f32(a: f32, b: f32) -> u64 {
+    match (a.is_nan(), b.is_nan()) {
+        (true, true) => 0,
+        (false, false) => ordinal_f32(a).abs_diff(ordinal_f32(b)),
+        _ => u64::MAX,
+    }
+}
+
+/// The spacing of the `f32`s at `v` (`v`'s binade, subnormals' below
+/// `2^-126`), for an error in ulp as a real number.
+pub fn f32_ulp_at(v: f64) -> f64 {
+    let exponent = ((v.to_bits() >> 52) & 0x7ff) as i32 - 1023;
+    2f64.powi(exponent.max(-126) - 23)
+}
+
+/// `(sin x, cos x)` of an `f32` by std's `f64` functions: within an `f64`
+/// ulp of the truth, so, rounded to `f32`, correctly rounded unless the truth
+/// is within about `2^-28` `f32` ulp of a midpoint between two `f32`s.
+pub fn reference_f32(x: f32) -> (f64, f64) {
+    let x = f64::from(x);
+    (x.sin(), x.cos())
+}
