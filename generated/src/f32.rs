@@ -24,15 +24,10 @@ mod scalar {
     /// See [`super::BATCH_LANES`]: twice the `f64` lanes, as a register
     /// holds twice as many.
     pub const BATCH_LANES: usize = 32;
-    pub fn sin_cos(x: f32) -> (f32, f32) {
-        (x.sin(), x.cos())
-    }
-    pub fn sin_cos_lanes<const N: usize>(x: &[f32; N]) -> ([f32; N], [f32; N]) {
-        (x.map(f32::sin), x.map(f32::cos))
-    }
-    pub fn sin_cos_lanes_inlined<const N: usize>(x: &[f32; N]) -> ([f32; N], [f32; N]) {
-        (x.map(f32::sin), x.map(f32::cos))
-    }
+    pub use dronegen_sincos::{
+        sin_cos_f32 as sin_cos, sin_cos_lanes_f32 as sin_cos_lanes,
+        sin_cos_lanes_inlined_f32 as sin_cos_lanes_inlined,
+    };
     /// A value as `f64`, for the errors (which carry `f64`), exactly.
     #[inline]
     pub fn wide(x: Real) -> f64 {

@@ -57,6 +57,12 @@ pub trait Multirotor<const NX: usize, const NU: usize>: DynamicsModel {
     fn check(x: &[Real; NX], u: &[Real; NU]) -> Result<(), InputError>;
     /// `x_dot = f(x, u)`.
     fn dynamics(&self, x: &[Real; NX], u: &[Real; NU]) -> [Real; NX];
+    /// `(A, B)`, the generated `jacobians` (without `x_dot`).
+    fn jacobians(
+        &self,
+        x: &[Real; NX],
+        u: &[Real; NU],
+    ) -> (SMatrix<Real, NX, NX>, SMatrix<Real, NX, NU>);
     /// `(x_dot, A, B)` in one pass.
     fn linearize(
         &self,
@@ -99,6 +105,18 @@ macro_rules! multirotor {
                 u: &[Real; $module::rotor::LEN],
             ) -> [Real; $module::state::LEN] {
                 <$model>::dynamics(self, x, u)
+            }
+
+            fn jacobians(
+                &self,
+                x: &[Real; $module::state::LEN],
+                u: &[Real; $module::rotor::LEN],
+            ) -> (
+                SMatrix<Real, { $module::state::LEN }, { $module::state::LEN }>,
+                SMatrix<Real, { $module::state::LEN }, { $module::rotor::LEN }>,
+            ) {
+                let (a, b) = <$model>::jacobians(self, x, u);
+                (SMatrix::from_column_slice(&a), SMatrix::from_column_slice(&b))
             }
 
             fn linearize(

@@ -91,7 +91,10 @@ fn multirotors<'a>(irs: &[&'a Ir]) -> Vec<Multirotor<'a>> {
 /// - `macro_rules! for_multirotor` (exported): `for_multirotor!(name, euler:
 ///   |E| body, quaternion: |Q, E| body, other => expr)` evaluates the body
 ///   of the model called `name` with its type names bound (`E` the
-///   Euler-angle model of the airframe), `other` for any other name.
+///   Euler-angle model of the airframe), `other` for any other name;
+/// - `macro_rules! for_multirotor_f32` (exported): `for_multirotor_f32!(name,
+///   euler: |S, W| body, quaternion: |S, W| body, other => expr)` binds the
+///   model's single-precision type `S` and its `f64` type `W`.
 #[must_use]
 pub fn multirotor_registry(irs: &[&Ir]) -> String {
     let models = multirotors(irs);
@@ -128,28 +131,71 @@ pub fn multirotor_registry(irs: &[&Ir]) -> String {
         names.len(),
         names.join(", ")
     ));
-    text.push_str(
+    text.push_str(&dispatch_macro(
+        &models,
+        "for_multirotor",
+        "$crate",
         "/// Evaluates the body for the rotor-speed model called `$name` with its\n\
          /// type names bound: `euler: |E| body` for an Euler-angle model,\n\
          /// `quaternion: |Q, E| body` for a quaternion model (`E` the Euler-angle\n\
          /// model of its airframe); `other => expr` for any other name. The one\n\
-         /// place that maps a model name to its types ([`MULTIROTORS`]).\n\
-         #[macro_export]\n\
-         macro_rules! for_multirotor {\n    (\n        $name:expr,\n        \
+         /// place that maps a model name to its types ([`MULTIROTORS`]).\n",
+    ));
+    text.push('\n');
+    text.push_str(&single_dispatch_macro(&models));
+    text
+}
+
+/// `macro_rules! NAME` (exported), the `match` of a model name that binds
+/// the model's types under `path` (`$crate::Quadrotor`, ...).
+fn dispatch_macro(models: &[Multirotor<'_>], name: &str, path: &str, doc: &str) -> String {
+    let mut text = String::from(doc);
+    text.push_str(&format!(
+        "#[macro_export]\n\
+         macro_rules! {name} {{\n    (\n        $name:expr,\n        \
          euler: |$e:ident| $euler:expr,\n        quaternion: |$q:ident, $qe:ident| $quaternion:expr,\n        \
-         other => $other:expr $(,)?\n    ) => {\n        match $name {\n",
-    );
-    for m in &models {
+         other => $other:expr $(,)?\n    ) => {{\n        match $name {{\n",
+    ));
+    for m in models {
         text.push_str(&format!(
-            "            \"{name}\" => {{\n                type $e = $crate::{e};\n                $euler\n            }}\n",
+            "            \"{name}\" => {{\n                type $e = {path}::{e};\n                $euler\n            }}\n",
             name = m.euler,
             e = camel_case(m.euler),
         ));
         if let Some(quat) = m.quaternion {
             text.push_str(&format!(
-                "            \"{quat}\" => {{\n                type $q = $crate::{q};\n                type $qe = $crate::{e};\n                $quaternion\n            }}\n",
+                "            \"{quat}\" => {{\n                type $q = {path}::{q};\n                type $qe = {path}::{e};\n                $quaternion\n            }}\n",
                 q = camel_case(quat),
                 e = camel_case(m.euler),
+            ));
+        }
+    }
+    text.push_str("            _ => $other,\n        }\n    };\n}\n");
+    text
+}
+
+/// `macro_rules! for_multirotor_f32` (exported): the `match` of a model
+/// name that binds its single-precision type and the `f64` type of the
+/// same model (`$crate::f32::Quadrotor`, `$crate::Quadrotor`).
+fn single_dispatch_macro(models: &[Multirotor<'_>]) -> String {
+    let mut text = String::from(
+        "/// [`for_multirotor`] in single precision (the crate's feature `f32`):\n\
+         /// `euler: |S, W| body` and `quaternion: |S, W| body` bind `S` to the\n\
+         /// model's `f32` type (`$crate::f32::Quadrotor`) and `W` to its `f64`\n\
+         /// type (`$crate::Quadrotor`), whose parameters it rounds.\n\
+         #[macro_export]\n\
+         macro_rules! for_multirotor_f32 {\n    (\n        $name:expr,\n        \
+         euler: |$e:ident, $ew:ident| $euler:expr,\n        quaternion: |$q:ident, $qw:ident| $quaternion:expr,\n        \
+         other => $other:expr $(,)?\n    ) => {\n        match $name {\n",
+    );
+    for m in models {
+        for (name, single, wide, body) in std::iter::once((m.euler, "$e", "$ew", "$euler"))
+            .chain(m.quaternion.map(|q| (q, "$q", "$qw", "$quaternion")))
+        {
+            let camel = camel_case(name);
+            text.push_str(&format!(
+                "            \"{name}\" => {{\n                type {single} = $crate::f32::{camel};\n                \
+                 type {wide} = $crate::{camel};\n                {body}\n            }}\n",
             ));
         }
     }
