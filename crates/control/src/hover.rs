@@ -124,6 +124,26 @@ pub fn wrap_angle(angle: f64) -> f64 {
     (angle + PI).rem_euclid(2.0 * PI) - PI
 }
 
+/// The deviation `dx` of the Euler-angle state `x` from the hover point
+/// `reference`, for a linearization at the level trim state `trim_x` (heading
+/// 0, origin): position error in the reference heading's frame, wrapped
+/// heading error, the rest as is. Every hover controller designed at that
+/// trim acts on it ([`HoverLqr::deviation`], the MPC of `dronegen-mpc`).
+#[must_use]
+pub fn hover_deviation(trim_x: &[f64; 12], x: &[f64; 12], reference: &HoverReference) -> [f64; 12] {
+    let mut dx: [f64; 12] = core::array::from_fn(|i| x[i] - trim_x[i]);
+    let en = x[state::P_N] - reference.position[0];
+    let ee = x[state::P_E] - reference.position[1];
+    // R_z(psi_ref) is R_E^b at zero roll and pitch; its horizontal 2x2
+    // block (column-major) turns the north/east error into the heading frame
+    let r = blocks::rotation_earth_to_body(&[0.0, 0.0, reference.yaw]);
+    dx[state::P_N] = r[0] * en + r[3] * ee;
+    dx[state::P_E] = r[1] * en + r[4] * ee;
+    dx[state::P_D] = x[state::P_D] - reference.position[2];
+    dx[state::PSI] = wrap_angle(x[state::PSI] - reference.yaw);
+    dx
+}
+
 impl<const NU: usize> HoverLqr<NU> {
     /// Designs the controller for the Euler-angle model `model` at `rate` Hz
     /// with the given weights, at its hover trim ([`hover_trim`]).
@@ -205,22 +225,11 @@ impl<const NU: usize> HoverLqr<NU> {
         &self.lqr.gain
     }
 
-    /// The deviation `dx` from the hover point `reference` that the gain acts on:
-    /// position error in the reference heading's frame, wrapped heading error,
-    /// the rest as is.
+    /// The deviation `dx` from the hover point `reference` that the gain acts on
+    /// ([`hover_deviation`] from this controller's trim).
     #[must_use]
     pub fn deviation(&self, x: &[f64; 12], reference: &HoverReference) -> [f64; 12] {
-        let mut dx: [f64; 12] = core::array::from_fn(|i| x[i] - self.trim.x[i]);
-        let en = x[state::P_N] - reference.position[0];
-        let ee = x[state::P_E] - reference.position[1];
-        // R_z(psi_ref) is R_E^b at zero roll and pitch; its horizontal 2x2
-        // block (column-major) turns the north/east error into the heading frame
-        let r = blocks::rotation_earth_to_body(&[0.0, 0.0, reference.yaw]);
-        dx[state::P_N] = r[0] * en + r[3] * ee;
-        dx[state::P_E] = r[1] * en + r[4] * ee;
-        dx[state::P_D] = x[state::P_D] - reference.position[2];
-        dx[state::PSI] = wrap_angle(x[state::PSI] - reference.yaw);
-        dx
+        hover_deviation(&self.trim.x, x, reference)
     }
 
     /// The unclamped control law `u_trim - K dx`, rev/s (may be negative).

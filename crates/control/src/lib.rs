@@ -19,7 +19,9 @@ pub mod riccati;
 pub mod trim;
 
 pub use discretize::{DiscretizeError, discretize_zoh, expm};
-pub use hover::{ControllerError, HoverLqr, HoverReference, LqrWeights, wrap_angle};
+pub use hover::{
+    ControllerError, HoverLqr, HoverReference, LqrWeights, hover_deviation, wrap_angle,
+};
 pub use mixer::{Mixer, MixerError};
 pub use riccati::{DareOptions, Lqr, RiccatiError, dare_residual, dlqr};
 pub use trim::{SteadyFlight, Trim, TrimError, TrimOptions, climb_trim, hover_trim, steady_trim};

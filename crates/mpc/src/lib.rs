@@ -1,0 +1,17 @@
+//! Model predictive control on the generated drone model, through TinyMPC
+//! ([`tinympc_rs`]: ADMM on a linear model, `f32`, `no_std`).
+//!
+//! - [`hover_model`]: the prediction model, the exact Jacobians of one RK4
+//!   step of the generated dynamics at the hover trim, in `f32`;
+//! - [`HoverMpc`]: the hover controller, a [`dronegen_sim::Controller`] for
+//!   the Euler-angle model of any rotor table, with the hover LQR's costs
+//!   and the rotor speeds boxed in `[0, n_max]`.
+//!
+//! docs/mpc.md has the design and the measured behaviour.
+#![warn(missing_docs)]
+
+pub mod controller;
+pub mod hover_model;
+
+pub use controller::{HORIZON, HoverMpc, MpcError, MpcSettings, MpcStats};
+pub use hover_model::{HoverModel, HoverModelError, hover_model};

@@ -1,0 +1,4 @@
+//! The MPC's integration tests, one binary.
+
+mod closed_loop;
+mod model;
