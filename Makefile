@@ -88,8 +88,17 @@ lint:
 test-rust:
 	@$(call logged,test-rust,CI=true $(CARGO) test --workspace --no-fail-fast)
 
+# The no_std + libm build of the generated crate, f32 path and every
+# airframe included, as a flight controller would build it (release), with
+# the optimized LLVM IR of examples/f32_probe.rs, in which
+# tests/no_double.py finds no f64 operation reachable from the f32 path.
+PROBE_DIR := $(or $(CARGO_TARGET_DIR),target)/release/examples
 nostd:
-	@$(call logged,nostd,$(CARGO) build --profile test -p drone-dynamics --no-default-features --features libm)
+	@$(call logged,nostd,rm -f $(PROBE_DIR)/f32_probe-*.ll && \
+	  $(CARGO) rustc --release -p drone-dynamics --example f32_probe \
+	    --no-default-features --features 'libm f32 airframes' -- --emit=llvm-ir && \
+	  $(PYTHON) tests/no_double.py --self-test && \
+	  $(PYTHON) tests/no_double.py $(PROBE_DIR)/f32_probe-*.ll)
 
 docs:
 	@$(call logged,docs,RUSTDOCFLAGS="-D warnings" $(CARGO) doc --profile test --workspace --no-deps)
