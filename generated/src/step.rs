@@ -7,7 +7,7 @@
 //! by the chain rule through the four stages ([`crate::discrete`]). The
 //! derivation also exports the same step derived in CasADi
 //! (`quadrotor::step`, `quadrotor::step_and_jacobians`); both are exact to
-//! rounding (they agree to 1e-12 per column, `tests/tests/step.rs`), and the
+//! rounding (they agree to 1e-12 per column, `tests/tests/suite/step.rs`), and the
 //! composition is about twice as fast (`crates/bench`, groups `step` and
 //! `step_x`; docs/performance.md): the derived function is one straight line
 //! of about 9500 scalar operations, larger than the instruction cache, where
