@@ -94,6 +94,9 @@ pub enum CliError {
     /// The simulation failed.
     #[error("{0}")]
     Sim(#[from] SimError),
+    /// The MPC could not be designed.
+    #[error("{0}")]
+    Mpc(#[from] dronegen_mpc::MpcError),
     /// JSON serialization failed.
     #[error("cannot serialize the output: {0}")]
     Json(#[from] serde_json::Error),

@@ -57,6 +57,11 @@ enum Command {
         /// The inputs: the rotor speeds n1..nN in rev/s, or X,Y,Z,L,M,N (rigid_body).
         #[arg(long, value_name = "V0,...", allow_hyphen_values = true)]
         u: String,
+        /// Evaluate the single-precision model (what a flight controller
+        /// runs): parameters, x and u rounded once to f32, results printed
+        /// as the f32 values.
+        #[arg(long = "f32")]
+        single: bool,
         #[command(flatten)]
         params: ParamArgs,
     },
@@ -74,6 +79,10 @@ enum Command {
         /// Step length, s (finite, positive).
         #[arg(long, value_name = "S", allow_hyphen_values = true)]
         dt: String,
+        /// Step the single-precision model: parameters, x, u and dt rounded
+        /// once to f32, results printed as the f32 values.
+        #[arg(long = "f32")]
+        single: bool,
         #[command(flatten)]
         params: ParamArgs,
     },
@@ -150,9 +159,9 @@ enum Command {
         #[command(flatten)]
         params: ParamArgs,
     },
-    /// Simulate a scenario with the hover LQR in the loop (for the flip: a
-    /// scripted backflip, then the LQR), on the Euler or the quaternion
-    /// model; CSV and SVG output.
+    /// Simulate a scenario with the hover LQR (or the TinyMPC hover MPC) in
+    /// the loop (for the flip: a scripted backflip, then the LQR), on the
+    /// Euler or the quaternion model; CSV and SVG output.
     Simulate {
         /// `hover-recovery`, `step` or `flip` (a backflip through theta = 90
         /// deg: quaternion models only).
@@ -196,6 +205,14 @@ enum Command {
         /// No progress lines on stderr (shown for runs of 20000 steps or more).
         #[arg(long)]
         quiet: bool,
+        /// The controller in the loop: `lqr` (the hover LQR) or `tinympc` (the
+        /// hover MPC of dronegen-mpc, rotor speeds boxed; Euler-angle models).
+        #[arg(long, value_name = "NAME", default_value = "lqr")]
+        controller: String,
+        /// Also fly this controller (`lqr` or `tinympc`) in the same scenario,
+        /// print its summary and draw it thin behind the run in --plot.
+        #[arg(long, value_name = "NAME")]
+        compare: Option<String>,
         #[command(flatten)]
         params: ParamArgs,
     },
@@ -207,13 +224,21 @@ fn run(cli: Cli, out: &mut dyn Write) -> Result<(), error::CliError> {
             model,
             x,
             u,
+            single,
             params,
-        } => commands::eval::run(&model, &x, &u, &params, out),
+        } => commands::eval::run(
+            &model,
+            (&x, &u),
+            &params,
+            commands::Precision::from_flag(single),
+            out,
+        ),
         Command::Step {
             model,
             x,
             u,
             dt,
+            single,
             params,
         } => commands::step::run(
             &commands::step::Options {
@@ -223,6 +248,7 @@ fn run(cli: Cli, out: &mut dyn Write) -> Result<(), error::CliError> {
                 dt: &dt,
             },
             &params,
+            commands::Precision::from_flag(single),
             out,
         ),
         Command::Trim {
@@ -277,6 +303,8 @@ fn run(cli: Cli, out: &mut dyn Write) -> Result<(), error::CliError> {
             dt,
             rate,
             quiet,
+            controller,
+            compare,
             params,
         } => commands::simulate::run(
             &commands::simulate::Options {
@@ -288,6 +316,8 @@ fn run(cli: Cli, out: &mut dyn Write) -> Result<(), error::CliError> {
                 dt: &dt,
                 rate: &rate,
                 quiet,
+                controller: &controller,
+                compare: compare.as_deref(),
             },
             &params,
             out,

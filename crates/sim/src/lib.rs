@@ -30,7 +30,7 @@ pub use csv::{csv_header, write_csv};
 pub use flip::{FlipManeuver, FlipSchedule};
 pub use integrate::{QUATERNION_NORM_BOUND, rk4_step, rk4_step_quaternion};
 pub use plant::Plant;
-pub use plot::plot_svg;
+pub use plot::{plot_svg, plot_svg_compare};
 pub use run::{
     MAX_SAMPLES, MAX_STEPS, Progress, Sample, SimConfig, SimError, Trajectory, run_scenario,
     run_scenario_quaternion, run_scenario_with, simulate,

@@ -96,16 +96,57 @@ pub fn plot_svg<const N: usize, const NU: usize>(
 where
     [f64; N]: FlightState,
 {
+    draw(trajectory, None, path)
+}
+
+/// [`plot_svg`] with a second run of the same vehicle drawn thin behind it
+/// in the same colors, `name` in the legend (another controller in the same
+/// scenario).
+pub fn plot_svg_compare<const N: usize, const M: usize, const NU: usize>(
+    trajectory: &Trajectory<N, NU>,
+    comparison: &Trajectory<M, NU>,
+    name: &str,
+    path: &str,
+) -> Result<(), SimError>
+where
+    [f64; N]: FlightState,
+    [f64; M]: FlightState,
+{
+    let t_end = comparison.last().map_or(0.0, |s| s.t);
+    draw(trajectory, Some((name, panels(comparison), t_end)), path)
+}
+
+fn draw<const N: usize, const NU: usize>(
+    trajectory: &Trajectory<N, NU>,
+    comparison: Option<(&str, [Panel; 3], f64)>,
+    path: &str,
+) -> Result<(), SimError>
+where
+    [f64; N]: FlightState,
+{
     let fail = |e: &dyn std::fmt::Display| SimError::Plot {
         path: path.to_string(),
         message: e.to_string(),
     };
-    let t_end = trajectory.last().map_or(1.0, |s| s.t).max(1e-9);
+    let t_other = comparison.as_ref().map_or(0.0, |c| c.2);
+    let t_end = trajectory
+        .last()
+        .map_or(1.0, |s| s.t)
+        .max(t_other)
+        .max(1e-9);
+    let (name, mut others) = match comparison {
+        Some((name, panels, _)) => (name, panels.map(Some)),
+        None => ("", [None, None, None]),
+    };
     let root = SVGBackend::new(path, (900, 900)).into_drawing_area();
     root.fill(&WHITE).map_err(|e| fail(&e))?;
     let areas = root.split_evenly((3, 1));
-    for (area, panel) in areas.iter().zip(panels(trajectory)) {
-        let (lo, hi) = range(&panel);
+    for ((area, panel), other) in areas.iter().zip(panels(trajectory)).zip(&mut others) {
+        let (mut lo, mut hi) = range(&panel);
+        if let Some(other) = other {
+            let (other_lo, other_hi) = range(other);
+            (lo, hi) = (lo.min(other_lo), hi.max(other_hi));
+        }
         let mut chart = ChartBuilder::on(area)
             .caption(panel.title, ("sans-serif", 18))
             .margin(8)
@@ -119,6 +160,19 @@ where
             .y_desc(panel.y_label)
             .draw()
             .map_err(|e| fail(&e))?;
+        if let Some(other) = other.take() {
+            for (k, (_, points)) in other.series.into_iter().enumerate() {
+                let color = COLORS[k % COLORS.len()].mix(0.5);
+                let series = chart
+                    .draw_series(LineSeries::new(points, color.stroke_width(1)))
+                    .map_err(|e| fail(&e))?;
+                if k == 0 {
+                    series.label(format!("thin: {name}")).legend(move |(x, y)| {
+                        PathElement::new(vec![(x, y), (x + 20, y)], BLACK.mix(0.5))
+                    });
+                }
+            }
+        }
         for (k, (label, points)) in panel.series.into_iter().enumerate() {
             let color = COLORS[k % COLORS.len()];
             chart

@@ -6,17 +6,27 @@
 //! model of the same airframe (RK4, the quaternion renormalised after every
 //! step); the hover LQR is designed on the Euler model of the airframe either
 //! way. The `flip` scenario needs a quaternion model.
+//!
+//! `--controller tinympc` flies the hover MPC of `dronegen-mpc` instead (the
+//! Euler-angle models), with the LQR's weights at the same rate; its summary
+//! adds the rotor speed bound, the ADMM iterations and the host time of one
+//! solve (mean and max over the control periods, `std::time::Instant`).
+//! `--compare lqr|tinympc` flies the other controller too, prints its summary
+//! and draws it thin behind the run in `--plot`.
 
 use crate::ParamArgs;
 use crate::error::CliError;
 use crate::input::{Model, for_model, parse_number};
 use crate::params_source::{build_model, load, load_model};
-use drone_dynamics::DynamicsModel;
+use drone_dynamics::{DiscreteModel, DynamicsModel, Multirotor, state};
+use dronegen_control::HoverReference;
+use dronegen_mpc::{HoverMpc, MpcSettings};
 use dronegen_sim::{
-    FlightState, Progress, Scenario, SimConfig, SimError, Trajectory, plot_svg, run_scenario,
-    run_scenario_quaternion, write_csv,
+    Controller, FlightState, Progress, Scenario, SimConfig, SimError, Trajectory, plot_svg,
+    plot_svg_compare, run_scenario, run_scenario_quaternion, run_scenario_with, write_csv,
 };
 use std::io::{BufWriter, Write};
+use std::time::{Duration, Instant};
 
 /// Runs of at least this many integration steps report progress on stderr.
 pub const PROGRESS_MIN_STEPS: f64 = 20_000.0;
@@ -39,6 +49,124 @@ pub struct Options<'a> {
     pub rate: &'a str,
     /// No progress lines.
     pub quiet: bool,
+    /// `--controller`: `lqr` or `tinympc`.
+    pub controller: &'a str,
+    /// `--compare`: the other controller, if any.
+    pub compare: Option<&'a str>,
+}
+
+/// The controllers `--controller` and `--compare` name.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum ControllerKind {
+    Lqr,
+    TinyMpc,
+}
+
+impl ControllerKind {
+    const NAMES: [&'static str; 2] = ["lqr", "tinympc"];
+
+    fn parse(flag: &str, name: &str) -> Result<Self, CliError> {
+        match name {
+            "lqr" => Ok(Self::Lqr),
+            "tinympc" => Ok(Self::TinyMpc),
+            _ => Err(CliError::BadValue {
+                origin: flag.to_string(),
+                message: format!(
+                    "unknown controller `{name}` (expected one of: {})",
+                    Self::NAMES.join(", ")
+                ),
+            }),
+        }
+    }
+
+    fn name(self) -> &'static str {
+        match self {
+            Self::Lqr => Self::NAMES[0],
+            Self::TinyMpc => Self::NAMES[1],
+        }
+    }
+}
+
+/// A controller whose every command is timed on the host.
+struct Timed<'a, C> {
+    inner: &'a mut C,
+    times: Vec<Duration>,
+}
+
+impl<const N: usize, const NU: usize, C: Controller<N, NU>> Controller<N, NU> for Timed<'_, C> {
+    fn command(&mut self, t: f64, x: &[f64; N], reference: &HoverReference) -> [f64; NU] {
+        let start = Instant::now();
+        let u = self.inner.command(t, x, reference);
+        self.times.push(start.elapsed());
+        u
+    }
+
+    fn design_rate(&self) -> Option<f64> {
+        self.inner.design_rate()
+    }
+}
+
+/// The largest rotor speed of a run, rev/s.
+fn max_rotor_speed<const N: usize, const NU: usize>(trajectory: &Trajectory<N, NU>) -> f64 {
+    trajectory
+        .samples
+        .iter()
+        .flat_map(|s| s.u)
+        .fold(0.0, f64::max)
+}
+
+/// Flies `kind` on the Euler-angle model `vehicle`: the run, and what the
+/// summary adds for it.
+fn fly<E, const NU: usize>(
+    vehicle: &E,
+    kind: ControllerKind,
+    scenario: Scenario,
+    config: &SimConfig<NU>,
+    progress: &mut dyn FnMut(Progress),
+) -> Result<(Trajectory<{ state::LEN }, NU>, String), CliError>
+where
+    E: Multirotor<{ state::LEN }, NU> + DiscreteModel<State = [f64; state::LEN], Input = [f64; NU]>,
+{
+    match kind {
+        ControllerKind::Lqr => {
+            let trajectory = run_scenario(vehicle, scenario, config, progress)?;
+            let extra = format!(
+                "; lqr: max rotor speed {:.2} rev/s",
+                max_rotor_speed(&trajectory)
+            );
+            Ok((trajectory, extra))
+        }
+        ControllerKind::TinyMpc => {
+            let settings = MpcSettings {
+                rate: config.controller_rate,
+                weights: config.weights,
+                ..MpcSettings::default()
+            };
+            let mut mpc = HoverMpc::new(vehicle, &settings)?;
+            let mut timed = Timed {
+                inner: &mut mpc,
+                times: Vec::new(),
+            };
+            let trajectory = run_scenario_with(vehicle, &mut timed, scenario, config, progress)?;
+            let times = timed.times;
+            let micros = |d: &Duration| d.as_secs_f64() * 1e6;
+            let mean = times.iter().map(micros).sum::<f64>() / times.len().max(1) as f64;
+            let max = times.iter().map(micros).fold(0.0, f64::max);
+            let stats = mpc.stats();
+            let extra = format!(
+                "; tinympc: max rotor speed {:.2} rev/s of n_max {:.2} rev/s (thrust/weight {}), on the bound in {} of {} periods, ADMM iterations mean {:.1} max {} ({} at the limit), solve time mean {mean:.1} us max {max:.1} us (host)",
+                max_rotor_speed(&trajectory),
+                mpc.max_rotor_speed(),
+                settings.thrust_to_weight,
+                stats.on_bound,
+                stats.solves,
+                stats.iterations as f64 / stats.solves.max(1) as f64,
+                stats.max_iterations,
+                stats.unconverged,
+            );
+            Ok((trajectory, extra))
+        }
+    }
 }
 
 fn write_csv_file<const N: usize, const NU: usize>(
@@ -58,12 +186,39 @@ where
     write_csv(trajectory, BufWriter::new(file)).map_err(io)
 }
 
+/// The summary line of a finished run.
+fn summary<const N: usize, const NU: usize>(
+    scenario: Scenario,
+    trajectory: &Trajectory<N, NU>,
+) -> Option<String>
+where
+    [f64; N]: FlightState,
+{
+    let last = trajectory.last()?;
+    let settled = match trajectory.settling_time(0.05, 0.5) {
+        Some(t) => format!("{t:.3} s"),
+        None => "not yet".to_string(),
+    };
+    Some(format!(
+        "{scenario}: t = {:.3} s, final position error {:.3e} m, attitude error {:.3e} deg, within 5 cm and 0.5 deg from {settled}",
+        last.t,
+        trajectory.position_error(last),
+        trajectory.attitude_error_deg(last),
+    ))
+}
+
+/// A second run of the same scenario (`--compare`): its name, the run and
+/// what its summary adds.
+type Comparison<'a, const NU: usize> = (&'a str, &'a Trajectory<{ state::LEN }, NU>, &'a str);
+
 /// Writes the files and the summary of a finished run; `extra` is appended
-/// to the summary line.
+/// to the summary line. A comparison gets its own summary line and is drawn
+/// behind the run.
 fn report<const N: usize, const NU: usize>(
     scenario: Scenario,
     trajectory: &Trajectory<N, NU>,
     extra: &str,
+    comparison: Option<Comparison<'_, NU>>,
     options: &Options<'_>,
     out: &mut dyn Write,
 ) -> Result<(), CliError>
@@ -74,23 +229,22 @@ where
         write_csv_file(path, trajectory)?;
     }
     if let Some(path) = options.plot {
-        plot_svg(trajectory, path)?;
+        match comparison {
+            Some((name, other, _)) => {
+                plot_svg_compare::<N, { state::LEN }, NU>(trajectory, other, name, path)?
+            }
+            None => plot_svg(trajectory, path)?,
+        }
     }
-    let Some(last) = trajectory.last() else {
+    let Some(line) = summary(scenario, trajectory) else {
         return Ok(());
     };
-    let settled = match trajectory.settling_time(0.05, 0.5) {
-        Some(t) => format!("{t:.3} s"),
-        None => "not yet".to_string(),
-    };
-    writeln!(
-        out,
-        "{scenario}: t = {:.3} s, final position error {:.3e} m, attitude error {:.3e} deg, within 5 cm and 0.5 deg from {settled}{extra}",
-        last.t,
-        trajectory.position_error(last),
-        trajectory.attitude_error_deg(last),
-    )
-    .map_err(CliError::Stdout)?;
+    writeln!(out, "{line}{extra}").map_err(CliError::Stdout)?;
+    if let Some((name, other, other_extra)) = comparison
+        && let Some(line) = summary::<{ state::LEN }, NU>(scenario, other)
+    {
+        writeln!(out, "compare {name}: {line}{other_extra}").map_err(CliError::Stdout)?;
+    }
     for (what, path) in [("csv", options.csv), ("plot", options.plot)] {
         if let Some(path) = path {
             writeln!(out, "{what}: {path}").map_err(CliError::Stdout)?;
@@ -138,14 +292,44 @@ pub fn run(options: &Options<'_>, params: &ParamArgs, out: &mut dyn Write) -> Re
             );
         }
     };
+    let controller = ControllerKind::parse("--controller", options.controller)?;
+    let compare = options
+        .compare
+        .map(|name| ControllerKind::parse("--compare", name))
+        .transpose()?;
+    if compare == Some(controller) {
+        return Err(CliError::BadValue {
+            origin: "--compare".to_string(),
+            message: format!(
+                "`{}` is the --controller already: compare with the other one",
+                controller.name()
+            ),
+        });
+    }
+    let mpc_unsupported = || CliError::UnsupportedModel {
+        command: "simulate --controller tinympc (or --compare tinympc)",
+        model: model.name(),
+        supported: "the Euler-angle rotor-speed models: quadrotor, quad_x, hex_x, octa_cox",
+    };
     for_model!(
         model,
         euler: |E| {
             let vehicle = load_model::<E>(params)?;
-            let trajectory = run_scenario(&vehicle, scenario, &sim_config(settings), &mut progress)?;
-            report(scenario, &trajectory, "", options, out)
+            let config = sim_config(settings);
+            let (trajectory, extra) = fly(&vehicle, controller, scenario, &config, &mut progress)?;
+            let other = match compare {
+                Some(kind) => Some((kind, fly(&vehicle, kind, scenario, &config, &mut |_| {})?)),
+                None => None,
+            };
+            let comparison = other
+                .as_ref()
+                .map(|(kind, (run, extra))| (kind.name(), run, extra.as_str()));
+            report(scenario, &trajectory, &extra, comparison, options, out)
         },
         quaternion: |Q, E| {
+            if controller == ControllerKind::TinyMpc || compare.is_some() {
+                return Err(mpc_unsupported());
+            }
             let airframe = load::<<Q as DynamicsModel>::Params>(params)?;
             let quat = build_model::<Q>(airframe)?;
             let design = build_model::<E>(airframe)?;
@@ -160,7 +344,7 @@ pub fn run(options: &Options<'_>, params: &ParamArgs, out: &mut dyn Write) -> Re
                 max_pitch.to_degrees(),
                 trajectory.max_quaternion_norm_error()
             );
-            report(scenario, &trajectory, &extra, options, out)
+            report(scenario, &trajectory, &extra, None, options, out)
         },
         rigid_body => Err(CliError::UnsupportedModel {
             command: "simulate",

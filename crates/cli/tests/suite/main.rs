@@ -9,4 +9,5 @@ mod common;
 mod airframes;
 mod cli;
 mod flight;
+mod mpc;
 mod step;
