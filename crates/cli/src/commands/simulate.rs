@@ -154,7 +154,7 @@ where
             let max = times.iter().map(micros).fold(0.0, f64::max);
             let stats = mpc.stats();
             let extra = format!(
-                "; tinympc: max rotor speed {:.2} rev/s of n_max {:.2} rev/s (thrust/weight {}), on the bound in {} of {} periods, ADMM iterations mean {:.1} max {} ({} at the limit), solve time mean {mean:.1} us max {max:.1} us (host)",
+                "; tinympc: max rotor speed {:.2} rev/s of n_max {:.2} rev/s (thrust/weight {}), on the bound in {} of {} periods, ADMM iterations mean {:.2} max {} ({} at the limit), solve time mean {mean:.1} us max {max:.1} us (host)",
                 max_rotor_speed(&trajectory),
                 mpc.max_rotor_speed(),
                 settings.thrust_to_weight,
