@@ -1,7 +1,7 @@
 //! Model predictive control on the generated drone model, through TinyMPC
 //! ([`tinympc_rs`]: ADMM on a linear model, `f32`, `no_std`).
 //!
-//! - [`hover_model`]: the prediction model, the exact Jacobians of one RK4
+//! - [`hover_model()`]: the prediction model, the exact Jacobians of one RK4
 //!   step of the generated dynamics at the hover trim, in `f32`;
 //! - [`HoverMpc`]: the hover controller, a [`dronegen_sim::Controller`] for
 //!   the Euler-angle model of any rotor table, with the hover LQR's costs
