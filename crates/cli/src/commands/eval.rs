@@ -1,6 +1,6 @@
 //! `dronegen eval MODEL --x ... --u ...`: `xdot`, `A`, `B` as JSON.
 
-use super::{ensure_finite, print_json, row_major};
+use super::{Precision, ensure_finite, print_json, row_major, single};
 use crate::ParamArgs;
 use crate::error::CliError;
 use crate::input::{Model, for_model, parse_vector};
@@ -14,12 +14,17 @@ type Checked<M, const NX: usize, const NU: usize, const NA: usize, const NB: usi
     fn(&M, &[f64; NX], &[f64; NU]) -> Result<([f64; NX], [f64; NA], [f64; NB]), InputError>;
 
 /// `xdot`, `A`, `B` (flat, column-major) and the sizes of one evaluation.
-struct Evaluation {
-    xdot: Vec<f64>,
-    a: Vec<f64>,
-    b: Vec<f64>,
-    states: usize,
-    inputs: usize,
+pub struct Evaluation {
+    /// `xdot`.
+    pub xdot: Vec<f64>,
+    /// `A`, flat, column-major.
+    pub a: Vec<f64>,
+    /// `B`, flat, column-major.
+    pub b: Vec<f64>,
+    /// Number of states.
+    pub states: usize,
+    /// Number of inputs.
+    pub inputs: usize,
 }
 
 /// Parses `x` and `u` against the model's labels, loads the model and
@@ -77,17 +82,38 @@ fn multirotor<M: Multirotor<NX, NU>, const NX: usize, const NU: usize>(
     })
 }
 
-/// Runs the subcommand.
+/// Runs the subcommand in `precision`.
 pub fn run(
     model: &str,
-    x: &str,
-    u: &str,
+    (x, u): (&str, &str),
     params: &ParamArgs,
+    precision: Precision,
     out: &mut dyn Write,
 ) -> Result<(), CliError> {
     let model = Model::parse(model)?;
     let vectors = (x, u);
-    let e = for_model!(
+    let e = match precision {
+        Precision::F64 => wide(model, vectors, params)?,
+        Precision::F32 => single::evaluate(model, vectors, params)?,
+    };
+    ensure_finite("eval", "xdot", &e.xdot)?;
+    ensure_finite("eval", "A (column-major)", &e.a)?;
+    ensure_finite("eval", "B (column-major)", &e.b)?;
+    let mut fields = vec![("model", json!(model.name()))];
+    if precision == Precision::F32 {
+        fields.push(("precision", json!("f32")));
+    }
+    fields.extend([
+        ("xdot", json!(e.xdot)),
+        ("A", json!(row_major(&e.a, e.states, e.states))),
+        ("B", json!(row_major(&e.b, e.states, e.inputs))),
+    ]);
+    print_json(out, &fields)
+}
+
+/// The `f64` evaluation of `model`.
+fn wide(model: Model, vectors: (&str, &str), params: &ParamArgs) -> Result<Evaluation, CliError> {
+    for_model!(
         model,
         |M, _E| multirotor::<M, _, _>(model, vectors, params),
         rigid_body => evaluate(
@@ -97,17 +123,5 @@ pub fn run(
             (&state::LABELS, &wrench::LABELS),
             RigidBody::checked_dynamics_and_jacobians,
         ),
-    )?;
-    ensure_finite("eval", "xdot", &e.xdot)?;
-    ensure_finite("eval", "A (column-major)", &e.a)?;
-    ensure_finite("eval", "B (column-major)", &e.b)?;
-    print_json(
-        out,
-        &[
-            ("model", json!(model.name())),
-            ("xdot", json!(e.xdot)),
-            ("A", json!(row_major(&e.a, e.states, e.states))),
-            ("B", json!(row_major(&e.b, e.states, e.inputs))),
-        ],
     )
 }

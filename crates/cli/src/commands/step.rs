@@ -1,7 +1,7 @@
 //! `dronegen step MODEL --x ... --u ... --dt DT`: one RK4 step `x_next` and
 //! its Jacobians `F = d x_next / dx`, `G = d x_next / du` as JSON.
 
-use super::{ensure_finite, print_json, row_major};
+use super::{Precision, ensure_finite, print_json, row_major, single};
 use crate::ParamArgs;
 use crate::error::CliError;
 use crate::input::{Model, for_model, parse_array, parse_number};
@@ -22,23 +22,59 @@ pub struct Options<'a> {
     pub dt: &'a str,
 }
 
-/// Runs the subcommand.
-pub fn run(options: &Options<'_>, params: &ParamArgs, out: &mut dyn Write) -> Result<(), CliError> {
-    let model = Model::parse(options.model)?;
-    for_model!(
-        model,
-        |M, _E| step::<M>(model, options, params, out),
-        rigid_body => step::<RigidBody>(model, options, params, out),
-    )
+/// `x_next`, `F`, `G` (flat, column-major) and the sizes of one step.
+pub struct Stepped {
+    /// `x_next`.
+    pub x_next: Vec<f64>,
+    /// `F = d x_next / dx`, flat, column-major.
+    pub f: Vec<f64>,
+    /// `G = d x_next / du`, flat, column-major.
+    pub g: Vec<f64>,
+    /// Number of states.
+    pub states: usize,
+    /// Number of inputs.
+    pub inputs: usize,
 }
 
-/// The step of model type `M`, printed as `{"model", "x_next", "F", "G"}`.
-fn step<M: DiscreteModel>(
-    model: Model,
+/// Runs the subcommand in `precision`, printing `{"model", "x_next", "F",
+/// "G"}` (with `"precision": "f32"` after the model for `--f32`).
+pub fn run(
     options: &Options<'_>,
     params: &ParamArgs,
+    precision: Precision,
     out: &mut dyn Write,
 ) -> Result<(), CliError> {
+    let model = Model::parse(options.model)?;
+    let s = match precision {
+        Precision::F64 => for_model!(
+            model,
+            |M, _E| step::<M>(options, params),
+            rigid_body => step::<RigidBody>(options, params),
+        )?,
+        Precision::F32 => {
+            single::step(model, (options.x, options.u, options.dt), params)?
+        }
+    };
+    ensure_finite("step", "x_next", &s.x_next)?;
+    ensure_finite("step", "F (column-major)", &s.f)?;
+    ensure_finite("step", "G (column-major)", &s.g)?;
+    let mut fields = vec![("model", json!(model.name()))];
+    if precision == Precision::F32 {
+        fields.push(("precision", json!("f32")));
+    }
+    fields.extend([
+        ("x_next", json!(s.x_next)),
+        ("F", json!(row_major(&s.f, s.states, s.states))),
+        ("G", json!(row_major(&s.g, s.states, s.inputs))),
+    ]);
+    print_json(out, &fields)
+}
+
+/// The `f64` step of model type `M`.
+fn step<M: DiscreteModel>(
+    options: &Options<'_>,
+    params: &ParamArgs,
+) -> Result<Stepped, CliError> {
     let x: M::State = parse_array("--x", options.x, "the state", M::STATE_LABELS)?;
     let what = format!("{} input", <M::Params as ParameterSet>::MODEL);
     let u: M::Input = parse_array("--u", options.u, &what, M::INPUT_LABELS)?;
@@ -54,18 +90,11 @@ fn step<M: DiscreteModel>(
             command: "step",
             source,
         })?;
-    let (x_next, f, g) = (x_next.as_ref(), f.as_ref(), g.as_ref());
-    ensure_finite("step", "x_next", x_next)?;
-    ensure_finite("step", "F (column-major)", f)?;
-    ensure_finite("step", "G (column-major)", g)?;
-    let (nx, nu) = (M::STATE_LABELS.len(), M::INPUT_LABELS.len());
-    print_json(
-        out,
-        &[
-            ("model", json!(model.name())),
-            ("x_next", json!(x_next)),
-            ("F", json!(row_major(f, nx, nx))),
-            ("G", json!(row_major(g, nx, nu))),
-        ],
-    )
+    Ok(Stepped {
+        x_next: x_next.as_ref().to_vec(),
+        f: f.as_ref().to_vec(),
+        g: g.as_ref().to_vec(),
+        states: M::STATE_LABELS.len(),
+        inputs: M::INPUT_LABELS.len(),
+    })
 }

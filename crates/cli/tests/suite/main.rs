@@ -10,4 +10,5 @@ mod airframes;
 mod cli;
 mod flight;
 mod mpc;
+mod single;
 mod step;
