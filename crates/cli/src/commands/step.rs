@@ -51,9 +51,7 @@ pub fn run(
             |M, _E| step::<M>(options, params),
             rigid_body => step::<RigidBody>(options, params),
         )?,
-        Precision::F32 => {
-            single::step(model, (options.x, options.u, options.dt), params)?
-        }
+        Precision::F32 => single::step(model, (options.x, options.u, options.dt), params)?,
     };
     ensure_finite("step", "x_next", &s.x_next)?;
     ensure_finite("step", "F (column-major)", &s.f)?;
@@ -71,10 +69,7 @@ pub fn run(
 }
 
 /// The `f64` step of model type `M`.
-fn step<M: DiscreteModel>(
-    options: &Options<'_>,
-    params: &ParamArgs,
-) -> Result<Stepped, CliError> {
+fn step<M: DiscreteModel>(options: &Options<'_>, params: &ParamArgs) -> Result<Stepped, CliError> {
     let x: M::State = parse_array("--x", options.x, "the state", M::STATE_LABELS)?;
     let what = format!("{} input", <M::Params as ParameterSet>::MODEL);
     let u: M::Input = parse_array("--u", options.u, &what, M::INPUT_LABELS)?;
