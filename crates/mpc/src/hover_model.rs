@@ -6,9 +6,11 @@
 //! dynamics ([`DiscreteModel::step_and_jacobians`]) of length `dt` (the
 //! controller period) from the trim, the input held over the step (zero-order
 //! hold, as the simulator applies it). [`hover_model`] is the one place that
-//! builds it: computed in `f64`, rounded to `f32` for TinyMPC.
+//! builds it: the trim in `f64`, the step's Jacobians on the generated `f32`
+//! model (`drone_dynamics::f32`), TinyMPC's scalar.
 
-use drone_dynamics::{DiscreteModel, InputError, Multirotor, state};
+use drone_dynamics::f32 as single;
+use drone_dynamics::{DiscreteModel, InputError, Multirotor, ParamError, ParameterSet, state};
 use dronegen_control::{Trim, TrimError, hover_trim};
 
 /// The hover linearization of one RK4 step, `f32`, matrices as arrays of
@@ -35,6 +37,12 @@ pub enum HoverModelError {
     /// The step length, or the trim, was refused by the model.
     #[error("MPC hover model: {0}")]
     Step(#[from] InputError),
+    /// The parameters, rounded to `f32`, were refused by the `f32` model.
+    #[error("MPC hover model: the parameters in f32: {0}")]
+    Params(#[from] ParamError),
+    /// No `f32` model of this name and size (a model outside the registry).
+    #[error("MPC hover model: no f32 model `{0}` of the same state and rotor count")]
+    NoSingle(&'static str),
     /// A Jacobian entry is not finite in `f32` (`dt` far too long).
     #[error("MPC hover model: {what}[{row}, {col}] = {value} does not fit an f32 (dt = {dt} s)")]
     NotFinite {
@@ -52,8 +60,11 @@ pub enum HoverModelError {
 }
 
 /// The hover model of the Euler-angle model `model` for the sample time
-/// `dt` (s): trim, then `(x_next, A, B)` of one RK4 step from it (`dt` and
-/// the trim checked by [`DiscreteModel::checked_step_and_jacobians`]).
+/// `dt` (s): the trim in `f64` ([`hover_trim`]), then `(x_next, A, B)` of
+/// one RK4 step from it on the generated single-precision model of the
+/// same name (`drone_dynamics::f32`, what a flight computer runs), its
+/// parameters, the trim and `dt` rounded once (`dt` and the trim checked by
+/// its `checked_step_and_jacobians`).
 pub fn hover_model<M, const NU: usize>(
     model: &M,
     dt: f64,
@@ -62,40 +73,71 @@ where
     M: Multirotor<{ state::LEN }, NU> + DiscreteModel<State = [f64; state::LEN], Input = [f64; NU]>,
 {
     let trim = hover_trim(model)?;
-    let (_, a, b) = model.checked_step_and_jacobians(&trim.x, &trim.u, dt)?;
-    let (a, b) = (a.as_ref(), b.as_ref());
+    let (a, b) = drone_dynamics::for_multirotor_f32!(
+        M::NAME,
+        euler: |S, _W| single_jacobians::<S, M, NU>(model, &trim, dt),
+        quaternion: |S, _W| single_jacobians::<S, M, NU>(model, &trim, dt),
+        other => Err(HoverModelError::NoSingle(M::NAME)),
+    )?;
     let mut out = HoverModel {
         trim,
         dt,
         a: [[0.0; state::LEN]; state::LEN],
         b: [[0.0; state::LEN]; NU],
     };
-    let round = |what, flat: &[f64], row: usize, col: usize| {
+    let check = |what, flat: &[f32], row: usize, col: usize| {
         let value = flat[row + state::LEN * col];
-        // rounding to nearest: the f32 model is the f64 one to half an ulp
-        #[allow(clippy::cast_possible_truncation, reason = "f32 is TinyMPC's scalar")]
-        let single = value as f32;
-        if single.is_finite() {
-            Ok(single)
+        if value.is_finite() {
+            Ok(value)
         } else {
             Err(HoverModelError::NotFinite {
                 what,
                 row,
                 col,
-                value,
+                value: f64::from(value),
                 dt,
             })
         }
     };
     for (col, column) in out.a.iter_mut().enumerate() {
         for (row, entry) in column.iter_mut().enumerate() {
-            *entry = round("A", a, row, col)?;
+            *entry = check("A", &a, row, col)?;
         }
     }
     for (col, column) in out.b.iter_mut().enumerate() {
         for (row, entry) in column.iter_mut().enumerate() {
-            *entry = round("B", b, row, col)?;
+            *entry = check("B", &b, row, col)?;
         }
     }
     Ok(out)
+}
+
+/// `F`, `G` (flat, column-major) of one RK4 step of the `f32` model `S` at
+/// the trim, `S`'s parameters `model`'s rounded by name.
+#[allow(
+    clippy::cast_possible_truncation,
+    reason = "the rounding to f32 is the point"
+)]
+fn single_jacobians<S, M, const NU: usize>(
+    model: &M,
+    trim: &Trim<NU>,
+    dt: f64,
+) -> Result<(Vec<f32>, Vec<f32>), HoverModelError>
+where
+    S: single::DiscreteModel,
+    M: Multirotor<{ state::LEN }, NU>,
+{
+    let wide = model.params();
+    let mut params = S::Params::default();
+    for &name in <M::Params as ParameterSet>::NAMES {
+        let value = wide.get(name).unwrap_or(f64::NAN);
+        single::ParameterSet::set(&mut params, name, value as f32)?;
+    }
+    let single_model = S::new(params)?;
+    let narrow = |values: &[f64]| -> Vec<f32> { values.iter().map(|&v| v as f32).collect() };
+    let length = || HoverModelError::NoSingle(M::NAME);
+    let x = S::State::try_from(&narrow(&trim.x)).map_err(|_| length())?;
+    let u = S::Input::try_from(&narrow(&trim.u)).map_err(|_| length())?;
+    let (_, a, b) = single_model.checked_step_and_jacobians(&x, &u, dt as f32)?;
+    Ok((a.as_ref().to_vec(), b.as_ref().to_vec()))
 }

@@ -2,7 +2,8 @@
 //! ([`tinympc_rs`]: ADMM on a linear model, `f32`, `no_std`).
 //!
 //! - [`hover_model()`]: the prediction model, the exact Jacobians of one RK4
-//!   step of the generated dynamics at the hover trim, in `f32`;
+//!   step of the generated single-precision model (`drone_dynamics::f32`)
+//!   at the hover trim;
 //! - [`HoverMpc`]: the hover controller, a [`dronegen_sim::Controller`] for
 //!   the Euler-angle model of any rotor table, with the hover LQR's costs
 //!   and the rotor speeds boxed in `[0, n_max]`.
