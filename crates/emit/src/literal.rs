@@ -36,6 +36,50 @@ pub(crate) fn shortest(value: f64) -> String {
     format!("{value:?}")
 }
 
+/// What a float literal is, whatever its type.
+struct Parts {
+    /// `f64` or `f32`.
+    ty: &'static str,
+    /// For a NaN, whether it is the type's `NAN`.
+    nan: Option<bool>,
+    infinite: bool,
+    negative: bool,
+    /// The `core::{ty}::consts` name of the magnitude, if it has one.
+    name: Option<&'static str>,
+    /// The shortest round-trip text of the magnitude (`{:?}`).
+    magnitude: String,
+    /// The bits as a hex literal.
+    hex: String,
+}
+
+impl Parts {
+    fn expr(self) -> String {
+        let ty = self.ty;
+        if let Some(default) = self.nan {
+            return if default {
+                format!("{ty}::NAN")
+            } else {
+                format!("{ty}::from_bits({})", self.hex)
+            };
+        }
+        if self.infinite {
+            return if self.negative {
+                format!("{ty}::NEG_INFINITY")
+            } else {
+                format!("{ty}::INFINITY")
+            };
+        }
+        let sign = if self.negative { "-" } else { "" };
+        if let Some(name) = self.name {
+            return format!("{sign}::core::{ty}::consts::{name}");
+        }
+        // `{:?}` is the shortest round-trip form and always has a `.` or an
+        // `e`, so the literal is a float literal (of the type the generated
+        // code gives it); the sign is a negation, which keeps -0.0 negative.
+        format!("{sign}{}", self.magnitude)
+    }
+}
+
 /// A Rust expression of type `f64` whose value has exactly `bits`:
 /// `0.5`, `-1.5`, `-0.0`, `1e-300`, `::core::f64::consts::PI`, `f64::NAN`,
 /// `f64::INFINITY`, `f64::NEG_INFINITY`, or `f64::from_bits(0x...)` for a NaN
@@ -43,88 +87,46 @@ pub(crate) fn shortest(value: f64) -> String {
 #[must_use]
 pub(crate) fn rust_expr(bits: u64) -> String {
     let value = f64::from_bits(bits);
-    if value.is_nan() {
-        return if bits == f64::NAN.to_bits() {
-            "f64::NAN".to_owned()
-        } else {
-            format!("f64::from_bits({})", hex_u64(bits))
-        };
-    }
-    if value.is_infinite() {
-        return if value > 0.0 {
-            "f64::INFINITY".to_owned()
-        } else {
-            "f64::NEG_INFINITY".to_owned()
-        };
-    }
-    let sign = if value.is_sign_negative() { "-" } else { "" };
     let magnitude = value.abs();
-    if let Some((name, _)) = NAMED
-        .iter()
-        .find(|(_, c)| c.to_bits() == magnitude.to_bits())
-    {
-        return format!("{sign}::core::f64::consts::{name}");
+    Parts {
+        ty: "f64",
+        nan: value.is_nan().then(|| bits == f64::NAN.to_bits()),
+        infinite: value.is_infinite(),
+        negative: value.is_sign_negative(),
+        name: NAMED
+            .iter()
+            .find(|(_, c)| c.to_bits() == magnitude.to_bits())
+            .map(|(name, _)| *name),
+        magnitude: format!("{magnitude:?}"),
+        hex: hex_u64(bits),
     }
-    // `{:?}` is the shortest round-trip form and always has a `.` or an `e`,
-    // so the literal is an f64 literal; the sign is a negation, which keeps
-    // -0.0 negative.
-    format!("{sign}{magnitude:?}")
+    .expr()
 }
-
-/// The constants of `core::f32::consts` that [`rust_expr_f32`] writes by name.
-const NAMED_F32: &[(&str, f32)] = &[
-    ("PI", core::f32::consts::PI),
-    ("TAU", core::f32::consts::TAU),
-    ("E", core::f32::consts::E),
-    ("FRAC_PI_2", core::f32::consts::FRAC_PI_2),
-    ("FRAC_PI_3", core::f32::consts::FRAC_PI_3),
-    ("FRAC_PI_4", core::f32::consts::FRAC_PI_4),
-    ("FRAC_PI_6", core::f32::consts::FRAC_PI_6),
-    ("FRAC_PI_8", core::f32::consts::FRAC_PI_8),
-    ("FRAC_1_PI", core::f32::consts::FRAC_1_PI),
-    ("FRAC_2_PI", core::f32::consts::FRAC_2_PI),
-    ("FRAC_2_SQRT_PI", core::f32::consts::FRAC_2_SQRT_PI),
-    ("SQRT_2", core::f32::consts::SQRT_2),
-    ("FRAC_1_SQRT_2", core::f32::consts::FRAC_1_SQRT_2),
-    ("LN_2", core::f32::consts::LN_2),
-    ("LN_10", core::f32::consts::LN_10),
-    ("LOG2_E", core::f32::consts::LOG2_E),
-    ("LOG10_E", core::f32::consts::LOG10_E),
-    ("LOG2_10", core::f32::consts::LOG2_10),
-    ("LOG10_2", core::f32::consts::LOG10_2),
-];
 
 /// [`rust_expr`] for `f32`: a Rust expression of type `f32` whose value has
 /// exactly `bits` (`0.5`, `::core::f32::consts::PI`, `f32::NAN`,
-/// `f32::from_bits(0x...)`, ...). The literal has no suffix: the generated
-/// code's types make it `f32`.
+/// `f32::from_bits(0x...)`, ...). The named constants are those of
+/// `core::f64::consts` rounded to `f32` (which `core::f32::consts` are; the
+/// literal test of each emitted file checks the bits).
 #[must_use]
 pub(crate) fn rust_expr_f32(bits: u32) -> String {
     let value = f32::from_bits(bits);
-    if value.is_nan() {
-        return if bits == f32::NAN.to_bits() {
-            "f32::NAN".to_owned()
-        } else {
-            format!("f32::from_bits({})", hex_u32(bits))
-        };
-    }
-    if value.is_infinite() {
-        return if value > 0.0 {
-            "f32::INFINITY".to_owned()
-        } else {
-            "f32::NEG_INFINITY".to_owned()
-        };
-    }
-    let sign = if value.is_sign_negative() { "-" } else { "" };
     let magnitude = value.abs();
-    if let Some((name, _)) = NAMED_F32
+    #[allow(clippy::cast_possible_truncation)] // the f32 of each constant
+    let name = NAMED
         .iter()
-        .find(|(_, c)| c.to_bits() == magnitude.to_bits())
-    {
-        return format!("{sign}::core::f32::consts::{name}");
+        .find(|(_, c)| (*c as f32).to_bits() == magnitude.to_bits())
+        .map(|(name, _)| *name);
+    Parts {
+        ty: "f32",
+        nan: value.is_nan().then(|| bits == f32::NAN.to_bits()),
+        infinite: value.is_infinite(),
+        negative: value.is_sign_negative(),
+        name,
+        magnitude: format!("{magnitude:?}"),
+        hex: hex_u32(bits),
     }
-    // The shortest text that reads back as this f32 (parsed as f32).
-    format!("{sign}{magnitude:?}")
+    .expr()
 }
 
 /// `0x` and the 8 hex digits of `bits` in groups of four.
@@ -231,10 +233,21 @@ mod tests {
             let parsed = if negative { -parsed } else { parsed };
             assert_eq!(parsed.to_bits(), state, "{text}");
         }
-        assert_eq!(
-            rust_expr_f32(core::f32::consts::PI.to_bits()),
-            "::core::f32::consts::PI"
-        );
+        use core::f32::consts as c;
+        for (value, name) in [
+            (c::PI, "PI"),
+            (c::TAU, "TAU"),
+            (c::E, "E"),
+            (c::SQRT_2, "SQRT_2"),
+            (c::FRAC_1_SQRT_2, "FRAC_1_SQRT_2"),
+            (c::LN_10, "LN_10"),
+            (c::LOG10_2, "LOG10_2"),
+        ] {
+            assert_eq!(
+                rust_expr_f32(value.to_bits()),
+                format!("::core::f32::consts::{name}")
+            );
+        }
         assert_eq!(rust_expr_f32(f32::NAN.to_bits()), "f32::NAN");
         assert_eq!(rust_expr_f32((-0.0f32).to_bits()), "-0.0");
         assert_eq!(hex_u32(0x7fc0_0001), "0x7fc0_0001");
