@@ -48,25 +48,7 @@ pub mod params;
 #[path = "step.rs"]
 pub mod step;
 
-pub use model::{
-    BATCH_LANES, DynamicsModel, QUATERNION_NORM_TOLERANCE, Quadrotor, QuadrotorQuat, RigidBody,
-    SINGULAR_COS_THETA, Trim,
-};
-pub use multirotor::{Multirotor, RotorPositions};
-pub use params::ParameterSet;
-pub use step::{DiscreteModel, check_step_length};
-
 // One module per `generated/ir/*.json` in `f32`, written by build.rs.
 include!(concat!(env!("OUT_DIR"), "/models_f32.rs"));
 
-for_each_airframe!(airframe_exports);
-pub use quadrotor::{QuadrotorParams, state};
-pub use quadrotor_quat::{euler_to_quaternion, quaternion_to_euler};
-pub use rigid_body::{RigidBodyParams, wrench};
-
-/// [`crate::rotor`] in `f32`.
-pub mod rotor {
-    pub use super::quadrotor::rotor::*;
-    /// Number of rotors (`LEN`).
-    pub const COUNT: usize = LEN;
-}
+model_exports!();

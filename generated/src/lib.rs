@@ -103,13 +103,6 @@ pub mod step;
 pub use display::{Num, NumList};
 pub use entries::{Constraint, Sample};
 pub use error::{BatchLengthError, InputError, ParamError};
-pub use model::{
-    BATCH_LANES, DynamicsModel, QUATERNION_NORM_TOLERANCE, Quadrotor, QuadrotorQuat, RigidBody,
-    SINGULAR_COS_THETA, Trim,
-};
-pub use multirotor::{Multirotor, RotorPositions};
-pub use params::ParameterSet;
-pub use step::{DiscreteModel, check_step_length};
 
 // One module per `generated/ir/*.json`, written by build.rs.
 include!(concat!(env!("OUT_DIR"), "/models.rs"));
@@ -124,18 +117,35 @@ macro_rules! airframe_exports {
     };
 }
 
-for_each_airframe!(airframe_exports);
-pub use quadrotor::{QuadrotorParams, state};
-pub use quadrotor_quat::{euler_to_quaternion, quaternion_to_euler};
-pub use rigid_body::{RigidBodyParams, wrench};
+/// The names every precision exports beside its modules (here and in
+/// `f32`): the airframes' model types and parameter structs,
+/// the seed's vectors and conversions, and `rotor`.
+macro_rules! model_exports {
+    () => {
+        pub use model::{
+            BATCH_LANES, DynamicsModel, QUATERNION_NORM_TOLERANCE, Quadrotor, QuadrotorQuat,
+            RigidBody, SINGULAR_COS_THETA, Trim,
+        };
+        pub use multirotor::{Multirotor, RotorPositions};
+        pub use params::ParameterSet;
+        pub use step::{DiscreteModel, check_step_length};
+        for_each_airframe!(airframe_exports);
+        pub use quadrotor::{QuadrotorParams, state};
+        pub use quadrotor_quat::{euler_to_quaternion, quaternion_to_euler};
+        pub use rigid_body::{RigidBodyParams, wrench};
 
-/// The quadrotor input `u = [n1, n2, n3, n4]`: rotor speeds in rev/s, each
-/// `>= 0`; [`quadrotor::rotor`] with the name `COUNT` for its length.
-pub mod rotor {
-    pub use super::quadrotor::rotor::*;
-    /// Number of rotors (`LEN`).
-    pub const COUNT: usize = LEN;
+        /// The quadrotor input `u = [n1, n2, n3, n4]`: rotor speeds in rev/s,
+        /// each `>= 0`; [`quadrotor::rotor`] with the name `COUNT` for its
+        /// length.
+        pub mod rotor {
+            pub use super::quadrotor::rotor::*;
+            /// Number of rotors (`LEN`).
+            pub const COUNT: usize = LEN;
+        }
+    };
 }
+
+model_exports!();
 
 #[cfg(feature = "f32")]
 pub mod f32;

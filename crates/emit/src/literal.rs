@@ -193,19 +193,30 @@ mod tests {
             if !value.is_finite() {
                 continue;
             }
-            let text = rust_expr(state);
-            if text.contains("consts") {
-                continue;
-            }
-            let (negative, digits) = match text.strip_prefix('-') {
-                Some(rest) => (true, rest),
-                None => (false, text.as_str()),
-            };
-            assert!(digits.contains('.') || digits.contains('e'), "{text}");
-            let parsed: f64 = digits.parse().unwrap_or(f64::NAN);
-            let parsed = if negative { -parsed } else { parsed };
-            assert_eq!(parsed.to_bits(), state, "{text}");
+            assert_reads_back(&rust_expr(state), state, |v: f64| v.to_bits());
         }
+    }
+
+    /// A literal's text (a named constant aside) is a float literal, and
+    /// parses, as `T`, to `bits`.
+    fn assert_reads_back<T, B>(text: &str, bits: B, to_bits: impl Fn(T) -> B)
+    where
+        T: core::str::FromStr + core::ops::Neg<Output = T>,
+        B: PartialEq + core::fmt::Debug,
+    {
+        if text.contains("consts") {
+            return;
+        }
+        let (negative, digits) = match text.strip_prefix('-') {
+            Some(rest) => (true, rest),
+            None => (false, text),
+        };
+        assert!(digits.contains('.') || digits.contains('e'), "{text}");
+        let Ok(parsed) = digits.parse::<T>() else {
+            panic!("{text} does not parse")
+        };
+        let parsed = if negative { -parsed } else { parsed };
+        assert_eq!(to_bits(parsed), bits, "{text}");
     }
 
     /// Every finite `f32` literal text parses back, as `f32`, to the same bits.
@@ -220,18 +231,7 @@ mod tests {
             if !value.is_finite() {
                 continue;
             }
-            let text = rust_expr_f32(state);
-            if text.contains("consts") {
-                continue;
-            }
-            let (negative, digits) = match text.strip_prefix('-') {
-                Some(rest) => (true, rest),
-                None => (false, text.as_str()),
-            };
-            assert!(digits.contains('.') || digits.contains('e'), "{text}");
-            let parsed: f32 = digits.parse().unwrap_or(f32::NAN);
-            let parsed = if negative { -parsed } else { parsed };
-            assert_eq!(parsed.to_bits(), state, "{text}");
+            assert_reads_back(&rust_expr_f32(state), state, |v: f32| v.to_bits());
         }
         use core::f32::consts as c;
         for (value, name) in [
