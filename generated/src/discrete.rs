@@ -196,12 +196,18 @@ mod tests {
             .zip(&expected_f)
             .chain(big_g.iter().zip(&expected_g))
         {
-            assert!((got - want).abs() < 8.0 * Real::EPSILON, "{big_f:?} {big_g:?}");
+            assert!(
+                (got - want).abs() < 8.0 * Real::EPSILON,
+                "{big_f:?} {big_g:?}"
+            );
         }
         // The step of a linear system is linear: x_next = F x + G u.
         for i in 0..2 {
             let linear = big_f[i] * x[0] + big_f[i + 2] * x[1] + big_g[i] * u;
-            assert!((x_next[i] - linear).abs() < 8.0 * Real::EPSILON, "{x_next:?}");
+            assert!(
+                (x_next[i] - linear).abs() < 8.0 * Real::EPSILON,
+                "{x_next:?}"
+            );
         }
         assert_eq!(rk4_step(|x| f(x).0, &x, h), x_next);
     }
