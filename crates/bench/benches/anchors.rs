@@ -17,6 +17,14 @@
 //! - `finite_diff`: central differences, 2 * (12 + 4) calls of the generated `f`;
 //! - `forward_ad`: one evaluation of the hand-written `f` on 16-wide dual numbers.
 //!
+//! In single precision, in `f` and `f_A_B` beside the above (the same ring,
+//! rounded to `f32`, [`RingF32`]):
+//!
+//! - `rust_model_f32`, `rust_model_into_f32`: `drone_dynamics::f32::Quadrotor`'s
+//!   methods, the parameters rounded to `f32`;
+//! - `casadi_c_f32`: the same C file compiled with `casadi_real` as `float`
+//!   (`build.rs`), through the same FFI, writing only the structural non-zeros.
+//!
 //! Every call takes the next state and rotor speeds of a [`Ring`] of 64
 //! varied operating points, the same sequence for every anchor, so that no
 //! anchor is timed on one input over and over. Inputs pass through
@@ -30,7 +38,9 @@
 //! per iteration (the table divides by it): `rust_batch`,
 //! `Quadrotor::dynamics_batch` on the slices; `rust_model`,
 //! `Quadrotor::dynamics` once per state; `casadi_c`, CasADi's C once per
-//! state; all three writing into the same output slice.
+//! state; all three writing into the same output slice; `rust_batch_f32`,
+//! `f32::Quadrotor::dynamics_batch` over the same states rounded to `f32`
+//! ([`BatchF32`]), `f32::BATCH_LANES` at a time.
 //!
 //! The `airframes` group times `f` and `f_A_B` of every Euler-angle
 //! rotor-speed model the generated crate registers, each at its default
@@ -46,9 +56,10 @@ use std::time::Duration;
 use criterion::measurement::WallTime;
 use criterion::{BenchmarkGroup, Criterion, Throughput, criterion_group, criterion_main};
 use drone_dynamics::{DynamicsModel, Multirotor, quadrotor};
-use dronegen_bench::operating_point::{BATCH_LEN, Batch, Ring, RotorRing};
+use dronegen_bench::operating_point::{BATCH_LEN, Batch, BatchF32, Ring, RingF32, RotorRing};
 use dronegen_bench::{
-    CasadiQuadrotor, OperatingPoint, finite_difference, forward_ad, reference, wrenfold_quadrotor,
+    CasadiQuadrotor, CasadiQuadrotorF32, OperatingPoint, finite_difference, forward_ad, reference,
+    wrenfold_quadrotor,
 };
 
 /// Keeps `out` observable without moving it.
@@ -72,8 +83,28 @@ fn on_ring(
     });
 }
 
+/// [`on_ring`] in `f32`, on [`RingF32`].
+fn on_ring_f32(
+    group: &mut BenchmarkGroup<'_, WallTime>,
+    name: &str,
+    mut call: impl FnMut(&[f32; 12], &[f32; 4]),
+) {
+    let mut ring = RingF32::new();
+    group.bench_function(name, |b| {
+        b.iter(|| {
+            let (x, u) = ring.advance();
+            call(black_box(x), black_box(u));
+        });
+    });
+}
+
 fn casadi(point: &OperatingPoint) -> CasadiQuadrotor {
     CasadiQuadrotor::new(point.model.params()).expect("CasADi C metadata")
+}
+
+/// The single-precision C, with the `f32` model's parameters.
+fn casadi_f32(model: &drone_dynamics::f32::Quadrotor) -> CasadiQuadrotorF32 {
+    CasadiQuadrotorF32::from_array(&model.params().to_array()).expect("CasADi C metadata")
 }
 
 fn dynamics(c: &mut Criterion) {
@@ -96,6 +127,14 @@ fn dynamics(c: &mut Criterion) {
     });
     on_ring(&mut group, "handwritten", |x, u| {
         consume(reference::dynamics(x, u, black_box(model).params()));
+    });
+    let model = &point.model_f32();
+    let mut casadi = casadi_f32(model);
+    on_ring_f32(&mut group, "rust_model_f32", |x, u| {
+        consume(black_box(model).dynamics(x, u));
+    });
+    on_ring_f32(&mut group, "casadi_c_f32", |x, u| {
+        consume(casadi.dynamics(x, u).expect("CasADi C call"));
     });
     group.finish();
 }
@@ -167,6 +206,23 @@ fn dynamics_and_jacobians(c: &mut Criterion) {
             u,
             black_box(model).params(),
         ));
+    });
+    let model = &point.model_f32();
+    let mut casadi = casadi_f32(model);
+    on_ring_f32(&mut group, "rust_model_f32", |x, u| {
+        consume(black_box(model).dynamics_and_jacobians(x, u));
+    });
+    let (mut f, mut a, mut b) = ([0.0; 12], [0.0; 144], [0.0; 48]);
+    on_ring_f32(&mut group, "rust_model_into_f32", |x, u| {
+        black_box(model).dynamics_and_jacobians_into(x, u, &mut f, &mut a, &mut b);
+        consume((&f, &a, &b));
+    });
+    on_ring_f32(&mut group, "casadi_c_f32", |x, u| {
+        consume(
+            casadi
+                .dynamics_and_jacobian_nonzeros(x, u)
+                .expect("CasADi C call"),
+        );
     });
     group.finish();
 }
@@ -251,6 +307,18 @@ fn batch(c: &mut Criterion) {
                     .dynamics(black_box(x), black_box(u))
                     .expect("CasADi C call");
             }
+            consume(&mut out);
+        });
+    });
+    let model = &point.model_f32();
+    let batch = BatchF32::new();
+    let (states, inputs) = (&batch.states, &batch.inputs);
+    let mut out = vec![[0.0_f32; 12]; BATCH_LEN];
+    group.bench_function("rust_batch_f32", |b| {
+        b.iter(|| {
+            black_box(model)
+                .dynamics_batch(black_box(states), black_box(inputs), &mut out)
+                .expect("one input and one output per state");
             consume(&mut out);
         });
     });

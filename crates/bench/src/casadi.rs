@@ -1,8 +1,14 @@
 //! CasADi's own C code of the quadrotor (`casadi/quadrotor.c`), behind a safe
 //! wrapper over CasADi's C calling convention. The crate's only `unsafe`.
 //!
+//! The file is linked twice (`build.rs`): as written, `casadi_real` being
+//! `double` (the `quadrotor_*` symbols, [`QUADROTOR_DYNAMICS`], ...), and
+//! with `casadi_real` defined as `float` (the same names prefixed
+//! `quadrotor_f32_*`, [`QUADROTOR_F32_DYNAMICS`], ...). [`Function`] is
+//! generic over the [`Real`] the library it calls was compiled with.
+//!
 //! For a generated function `F`, CasADi's convention is
-//! `int F(const double** arg, double** res, casadi_int* iw, double* w, int mem)`:
+//! `int F(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem)`:
 //!
 //! - `arg[i]` points to the structural non-zeros of input `i` (null reads as
 //!   zeros), `res[i]` to those of output `i` (null: not wanted);
@@ -27,15 +33,31 @@ use crate::sparsity::{Sparsity, SparsityError};
 /// `casadi_int`: `codegen/export_c.py` sets it to `long long int`.
 pub type CasadiInt = i64;
 
-/// Signature of a generated function's evaluation.
-type Eval =
-    unsafe extern "C" fn(*mut *const f64, *mut *mut f64, *mut CasadiInt, *mut f64, c_int) -> c_int;
+/// `casadi_real`: `f64` for the file as written, `f32` for the copy
+/// compiled with `-Dcasadi_real=float`.
+pub trait Real: Copy + Default + fmt::Debug + sealed::Sealed + 'static {}
 
-/// The C entry points of one generated function.
-#[derive(Clone, Copy)]
-pub struct EntryPoints {
+impl Real for f64 {}
+impl Real for f32 {}
+
+mod sealed {
+    /// Only the two types the C file is compiled with.
+    pub trait Sealed {}
+    impl Sealed for f64 {}
+    impl Sealed for f32 {}
+}
+
+/// Signature of a generated function's evaluation.
+type Eval<T> =
+    unsafe extern "C" fn(*mut *const T, *mut *mut T, *mut CasadiInt, *mut T, c_int) -> c_int;
+
+/// The C entry points of one generated function, compiled with `casadi_real` `T`.
+pub struct EntryPoints<T: Real> {
     name: &'static str,
-    eval: Eval,
+    eval: Eval<T>,
+    /// `sizeof(casadi_int)` and `sizeof(casadi_real)` of the library `eval` is in.
+    int_size: extern "C" fn() -> c_int,
+    real_size: extern "C" fn() -> c_int,
     n_in: unsafe extern "C" fn() -> CasadiInt,
     n_out: unsafe extern "C" fn() -> CasadiInt,
     sparsity_in: unsafe extern "C" fn(CasadiInt) -> *const CasadiInt,
@@ -52,7 +74,15 @@ pub struct EntryPoints {
     release: unsafe extern "C" fn(c_int),
 }
 
-impl fmt::Debug for EntryPoints {
+impl<T: Real> Clone for EntryPoints<T> {
+    fn clone(&self) -> Self {
+        *self
+    }
+}
+
+impl<T: Real> Copy for EntryPoints<T> {}
+
+impl<T: Real> fmt::Debug for EntryPoints<T> {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         f.debug_struct("EntryPoints")
             .field("name", &self.name)
@@ -61,14 +91,20 @@ impl fmt::Debug for EntryPoints {
 }
 
 /// Declares the C symbols `$c_name`, `$c_name_n_in`, ... of one generated
-/// function and collects them into an [`EntryPoints`] constant.
+/// function, and the type sizes of its library (`$prefix` followed by
+/// `casadi_int_size`, `casadi_real_size`), and collects them into an
+/// [`EntryPoints`] constant for `casadi_real` `$real`.
 macro_rules! entry_points {
-    ($(#[$doc:meta])* $constant:ident = $c_name:literal) => {
+    ($(#[$doc:meta])* $constant:ident: $real:ty = $prefix:literal, $c_name:literal) => {
         $(#[$doc])*
-        pub const $constant: EntryPoints = {
+        pub const $constant: EntryPoints<$real> = {
             unsafe extern "C" {
                 #[link_name = $c_name]
-                fn eval(arg: *mut *const f64, res: *mut *mut f64, iw: *mut CasadiInt, w: *mut f64, mem: c_int) -> c_int;
+                fn eval(arg: *mut *const $real, res: *mut *mut $real, iw: *mut CasadiInt, w: *mut $real, mem: c_int) -> c_int;
+                #[link_name = concat!($prefix, "casadi_int_size")]
+                safe fn int_size() -> c_int;
+                #[link_name = concat!($prefix, "casadi_real_size")]
+                safe fn real_size() -> c_int;
                 #[link_name = concat!($c_name, "_n_in")]
                 fn n_in() -> CasadiInt;
                 #[link_name = concat!($c_name, "_n_out")]
@@ -91,6 +127,8 @@ macro_rules! entry_points {
             EntryPoints {
                 name: $c_name,
                 eval,
+                int_size,
+                real_size,
                 n_in,
                 n_out,
                 sparsity_in,
@@ -107,29 +145,37 @@ macro_rules! entry_points {
 
 entry_points! {
     /// `quadrotor_dynamics(x, u, params) -> (xdot)`, dense.
-    QUADROTOR_DYNAMICS = "quadrotor_dynamics"
+    QUADROTOR_DYNAMICS: f64 = "quadrotor_", "quadrotor_dynamics"
 }
 
 entry_points! {
     /// `quadrotor_jacobians(x, u, params) -> (A, B)`, sparse.
-    QUADROTOR_JACOBIANS = "quadrotor_jacobians"
+    QUADROTOR_JACOBIANS: f64 = "quadrotor_", "quadrotor_jacobians"
 }
 
 entry_points! {
     /// `quadrotor_dynamics_and_jacobians(x, u, params) -> (xdot, A, B)`, sparse.
-    QUADROTOR_DYNAMICS_AND_JACOBIANS = "quadrotor_dynamics_and_jacobians"
+    QUADROTOR_DYNAMICS_AND_JACOBIANS: f64 = "quadrotor_", "quadrotor_dynamics_and_jacobians"
 }
 
 entry_points! {
     /// `quadrotor_step_and_jacobians(x, u, params, dt[1]) -> (x_next, F, G)`, sparse.
-    QUADROTOR_STEP_AND_JACOBIANS = "quadrotor_step_and_jacobians"
+    QUADROTOR_STEP_AND_JACOBIANS: f64 = "quadrotor_", "quadrotor_step_and_jacobians"
 }
 
-unsafe extern "C" {
-    /// `sizeof(casadi_int)` the C file was compiled with.
-    safe fn quadrotor_casadi_int_size() -> c_int;
-    /// `sizeof(casadi_real)` the C file was compiled with.
-    safe fn quadrotor_casadi_real_size() -> c_int;
+entry_points! {
+    /// [`QUADROTOR_DYNAMICS`] in single precision.
+    QUADROTOR_F32_DYNAMICS: f32 = "quadrotor_f32_", "quadrotor_f32_dynamics"
+}
+
+entry_points! {
+    /// [`QUADROTOR_JACOBIANS`] in single precision.
+    QUADROTOR_F32_JACOBIANS: f32 = "quadrotor_f32_", "quadrotor_f32_jacobians"
+}
+
+entry_points! {
+    /// [`QUADROTOR_DYNAMICS_AND_JACOBIANS`] in single precision.
+    QUADROTOR_F32_DYNAMICS_AND_JACOBIANS: f32 = "quadrotor_f32_", "quadrotor_f32_dynamics_and_jacobians"
 }
 
 /// What went wrong with a CasADi function, naming it.
@@ -137,10 +183,14 @@ unsafe extern "C" {
 pub enum CasadiError {
     /// The C file was compiled with other integer or real types than this wrapper's.
     TypeSizes {
+        /// C function name.
+        function: &'static str,
         /// `sizeof(casadi_int)` in C.
         int: c_int,
         /// `sizeof(casadi_real)` in C.
         real: c_int,
+        /// The size of the wrapper's real type.
+        expected_real: usize,
     },
     /// A size or pattern the C code reports is unusable.
     BadMetadata {
@@ -168,10 +218,16 @@ pub enum CasadiError {
 impl fmt::Display for CasadiError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
-            Self::TypeSizes { int, real } => write!(
+            Self::TypeSizes {
+                function,
+                int,
+                real,
+                expected_real,
+            } => write!(
                 f,
-                "casadi/quadrotor.c was compiled with sizeof(casadi_int) = {int}, sizeof(casadi_real) = {real}; \
-                 the wrapper needs 8 and 8 (codegen/export_c.py options)"
+                "{function}: casadi/quadrotor.c was compiled with sizeof(casadi_int) = {int}, \
+                 sizeof(casadi_real) = {real}; the wrapper needs 8 and {expected_real} \
+                 (codegen/export_c.py options, build.rs)"
             ),
             Self::BadMetadata { function, message } => write!(f, "{function}: {message}"),
             Self::Shape { function, message } => write!(f, "{function}: {message}"),
@@ -223,31 +279,36 @@ unsafe fn read_sparsity(
 /// One generated CasADi function, ready to call: its patterns, and its `arg`,
 /// `res`, `iw`, `w` arrays allocated once.
 #[derive(Debug)]
-pub struct Function {
-    entry: EntryPoints,
+pub struct Function<T: Real = f64> {
+    entry: EntryPoints<T>,
     mem: c_int,
     sparsity_in: Vec<Sparsity>,
     sparsity_out: Vec<Sparsity>,
-    arg: Vec<*const f64>,
-    res: Vec<*mut f64>,
+    arg: Vec<*const T>,
+    res: Vec<*mut T>,
     iw: Vec<CasadiInt>,
-    w: Vec<f64>,
+    w: Vec<T>,
 }
 
-impl Function {
+impl<T: Real> Function<T> {
     /// Reads the function's sizes and patterns, allocates its work arrays and
     /// checks out a memory slot.
     ///
     /// # Errors
     /// When the C file's types or metadata are not what the wrapper expects.
-    pub fn new(entry: EntryPoints) -> Result<Self, CasadiError> {
-        let (int, real) = (quadrotor_casadi_int_size(), quadrotor_casadi_real_size());
-        if usize::try_from(int).ok() != Some(size_of::<CasadiInt>())
-            || usize::try_from(real).ok() != Some(size_of::<f64>())
-        {
-            return Err(CasadiError::TypeSizes { int, real });
-        }
+    pub fn new(entry: EntryPoints<T>) -> Result<Self, CasadiError> {
         let name = entry.name;
+        let (int, real) = ((entry.int_size)(), (entry.real_size)());
+        if usize::try_from(int).ok() != Some(size_of::<CasadiInt>())
+            || usize::try_from(real).ok() != Some(size_of::<T>())
+        {
+            return Err(CasadiError::TypeSizes {
+                function: name,
+                int,
+                real,
+                expected_real: size_of::<T>(),
+            });
+        }
         // SAFETY: `EntryPoints` are only built by `entry_points!` from the
         // declarations of the generated file, whose signatures they copy.
         // Metadata functions take no pointers or write only the four given
@@ -312,7 +373,7 @@ impl Function {
             arg: vec![ptr::null(); sz_arg],
             res: vec![ptr::null_mut(); sz_res],
             iw: vec![0; sz_iw],
-            w: vec![0.0; sz_w],
+            w: vec![T::default(); sz_w],
         })
     }
 
@@ -341,11 +402,7 @@ impl Function {
     /// [`CasadiError::Shape`] when a count or length does not match the
     /// patterns (nothing is called then); [`CasadiError::Failed`] when the C
     /// code reports a failure.
-    pub fn call(
-        &mut self,
-        inputs: &[&[f64]],
-        outputs: &mut [&mut [f64]],
-    ) -> Result<(), CasadiError> {
+    pub fn call(&mut self, inputs: &[&[T]], outputs: &mut [&mut [T]]) -> Result<(), CasadiError> {
         let function = self.entry.name;
         if inputs.len() != self.sparsity_in.len() || outputs.len() != self.sparsity_out.len() {
             return Err(CasadiError::Shape {
@@ -407,7 +464,7 @@ impl Function {
     }
 }
 
-impl Drop for Function {
+impl<T: Real> Drop for Function<T> {
     fn drop(&mut self) {
         // SAFETY: returns the slot checked out in `new` and balances its `incref`.
         unsafe {

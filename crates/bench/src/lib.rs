@@ -7,7 +7,9 @@
 //!
 //! - [`casadi`]: CasADi's own C code of the same functions
 //!   (`casadi/quadrotor.c`, written by `codegen/export_c.py`), compiled with
-//!   `-O3` and called through its C calling convention ([`CasadiQuadrotor`]).
+//!   `-O3` and called through its C calling convention ([`CasadiQuadrotor`]);
+//!   the same file compiled a second time with `casadi_real` as `float`
+//!   ([`CasadiQuadrotorF32`]), the anchor of `drone_dynamics::f32`.
 //! - [`wrenfold_quadrotor`]: wrenfold's generated Rust of the same model,
 //!   written in wrenfold's Python API from docs/model.md by
 //!   `codegen/export_wrenfold.py`, independently of the CasADi derivation
@@ -50,7 +52,7 @@ pub mod sparsity;
 pub mod wrenfold_quadrotor;
 
 pub use casadi::CasadiError;
-pub use casadi_quadrotor::CasadiQuadrotor;
+pub use casadi_quadrotor::{CasadiQuadrotor, CasadiQuadrotorF32};
 pub use dronegen_tests::{Dual, Scalar};
 pub use operating_point::OperatingPoint;
 pub use sparsity::Sparsity;

@@ -7,6 +7,10 @@
 //! would flatter it), each anchor on the same sequence. [`Batch`] is
 //! [`BATCH_LEN`] points of the same distribution, the states a batch
 //! evaluation (a sampling controller's rollouts) takes at once.
+//!
+//! [`RingF32`] and [`BatchF32`] are the same points rounded to `f32`, and
+//! [`OperatingPoint::model_f32`] the same model in single precision, for the
+//! benchmarks of `drone_dynamics::f32`.
 
 use drone_dynamics::{Quadrotor, QuadrotorParams, rotor, state};
 
@@ -66,6 +70,25 @@ impl OperatingPoint {
     pub fn param_array(&self) -> [f64; QuadrotorParams::LEN] {
         self.model.params().to_array()
     }
+
+    /// [`Self::model`] in single precision, each parameter rounded once.
+    ///
+    /// # Panics
+    /// Never: [`params`] rounded to `f32` are valid (a unit test checks it).
+    #[must_use]
+    pub fn model_f32(&self) -> drone_dynamics::f32::Quadrotor {
+        let params = drone_dynamics::f32::QuadrotorParams::from_f64(&self.param_array());
+        drone_dynamics::f32::Quadrotor::new(params).expect("the benchmark airframe is valid in f32")
+    }
+}
+
+/// `x` rounded to `f32`, entry by entry.
+#[allow(
+    clippy::cast_possible_truncation,
+    reason = "rounding to f32 is the point"
+)]
+fn round<const N: usize>(x: &[f64; N]) -> [f32; N] {
+    x.map(|v| v as f32)
 }
 
 impl Default for OperatingPoint {
@@ -188,6 +211,46 @@ impl Default for Ring {
     }
 }
 
+/// [`Ring`]'s points rounded to `f32`, in the same order.
+#[derive(Clone, Debug, PartialEq)]
+pub struct RingF32 {
+    states: [[f32; state::LEN]; RING_LEN],
+    inputs: [[f32; rotor::COUNT]; RING_LEN],
+    next: usize,
+}
+
+impl RingF32 {
+    /// The ring (the same points on every call).
+    #[must_use]
+    pub fn new() -> Self {
+        let ring = Ring::new();
+        Self {
+            states: ring.states.map(|x| round(&x)),
+            inputs: ring.inputs.map(|u| round(&u)),
+            next: 0,
+        }
+    }
+
+    /// Every point, in ring order.
+    pub fn points(&self) -> impl Iterator<Item = (&[f32; state::LEN], &[f32; rotor::COUNT])> {
+        self.states.iter().zip(&self.inputs)
+    }
+
+    /// The next point, then the one after it on the next call, wrapping around.
+    #[inline(always)]
+    pub fn advance(&mut self) -> (&[f32; state::LEN], &[f32; rotor::COUNT]) {
+        let k = self.next;
+        self.next = (k + 1) % RING_LEN;
+        (&self.states[k], &self.inputs[k])
+    }
+}
+
+impl Default for RingF32 {
+    fn default() -> Self {
+        Self::new()
+    }
+}
+
 /// [`Ring`]'s states with the speeds of `NU` rotors, for comparing
 /// airframes at the same flight conditions: each rotor independently within
 /// the ring's range scaled by the airframe's hover speed `n_h` (the ring's
@@ -259,6 +322,33 @@ impl Default for Batch {
     }
 }
 
+/// [`Batch`]'s points rounded to `f32`, in the same order.
+#[derive(Clone, Debug, PartialEq)]
+pub struct BatchF32 {
+    /// The states.
+    pub states: Vec<[f32; state::LEN]>,
+    /// The rotor speeds, one per state.
+    pub inputs: Vec<[f32; rotor::COUNT]>,
+}
+
+impl BatchF32 {
+    /// The batch (the same points on every call).
+    #[must_use]
+    pub fn new() -> Self {
+        let batch = Batch::new();
+        Self {
+            states: batch.states.iter().map(round).collect(),
+            inputs: batch.inputs.iter().map(round).collect(),
+        }
+    }
+}
+
+impl Default for BatchF32 {
+    fn default() -> Self {
+        Self::new()
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -308,6 +398,25 @@ mod tests {
         sorted.sort_unstable();
         sorted.dedup();
         assert_eq!(sorted.len(), BATCH_LEN, "every yaw angle differs");
+    }
+
+    #[test]
+    fn the_f32_points_are_the_f64_ones_rounded_and_valid() {
+        let point = OperatingPoint::new();
+        let model = point.model_f32();
+        let ring = RingF32::new();
+        assert_eq!(ring.points().count(), RING_LEN);
+        for ((x, u), (x64, u64)) in ring.points().zip(Ring::new().points()) {
+            assert_eq!((x, u), (&round(x64), &round(u64)));
+            let xdot = model.dynamics(x, u);
+            assert!(xdot.iter().all(|v| v.is_finite()), "{xdot:?}");
+        }
+        let batch = BatchF32::new();
+        assert_eq!(
+            (batch.states.len(), batch.inputs.len()),
+            (BATCH_LEN, BATCH_LEN)
+        );
+        assert_eq!(batch.states[7], round(&Batch::new().states[7]));
     }
 
     #[test]

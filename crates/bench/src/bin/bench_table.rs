@@ -5,8 +5,12 @@
 //! same run; then one row for `f` over a batch of states (`batch` group):
 //! the median time per state of `dynamics_batch`, of `dynamics` and of
 //! CasADi's C once per state, and the batch's throughput relative to
-//! CasADi's C; then the `airframes` group: `f` and `f_A_B` of every rotor
-//! table next to the quadrotor's. `make bench` runs it after the benchmarks.
+//! CasADi's C; then the single-precision rows: `f` and `f_A_B` of
+//! `drone_dynamics::f32` and of CasADi's C compiled with `float`, each
+//! relative to the `f64` one of the same run, and the `f32` batch's
+//! throughput relative to the `f64` batch's; then the `airframes` group:
+//! `f` and `f_A_B` of every rotor table next to the quadrotor's. `make
+//! bench` runs it after the benchmarks.
 //!
 //! Above the table, one line says where and when it was measured, so that
 //! the output can be pasted into `docs/performance.md` as it is:
@@ -70,6 +74,19 @@ const BATCH_IMPLEMENTATIONS: [(&str, &str); 3] = [
     ("rust_model", "ours (`dynamics`, once per state)"),
     ("casadi_c", "CasADi C (once per state)"),
 ];
+
+/// The single-precision table's rows (criterion group, label) and columns:
+/// the `f32` benchmark, its `f64` twin in the same group, label.
+const F32_FUNCTIONS: [(&str, &str); 2] = [("f", "`f`"), ("f_A_B", "`f_A_B`")];
+const F32_IMPLEMENTATIONS: [(&str, &str, &str); 3] = [
+    ("rust_model_f32", "rust_model", "ours (`f32::Quadrotor`)"),
+    ("rust_model_into_f32", "rust_model_into", "ours, `_into`"),
+    ("casadi_c_f32", "casadi_c", "CasADi C (`float`)"),
+];
+/// The column the single-precision cells' ratios divide by.
+const F32_BASELINE: &str = "casadi_c_f32";
+/// The `f32` batch and the `f64` batch it is compared with, in [`BATCH_GROUP`].
+const F32_BATCH: (&str, &str) = ("rust_batch_f32", "rust_batch");
 
 /// The group of the airframes' table: benchmarks `MODEL_f`, `MODEL_f_A_B`.
 const AIRFRAME_GROUP: &str = "airframes";
@@ -248,6 +265,7 @@ fn table(criterion: &Path) -> Result<Option<String>, String> {
          in parentheses, the ratio to CasADi's C of the same run"
     );
     found |= batch_table(criterion, &mut out)?;
+    found |= f32_table(criterion, &mut out)?;
     found |= airframe_table(criterion, &mut out)?;
     Ok(found.then_some(out))
 }
@@ -296,6 +314,88 @@ fn batch_table(criterion: &Path, out: &mut String) -> Result<bool, String> {
         out,
         "\nmedian time per state over one batch of {BATCH_LEN} varied states; \
          in parentheses, the ratio to CasADi's C of the same run"
+    );
+    Ok(true)
+}
+
+/// `a / b` as `0.52x`, `-` without either.
+fn ratio(a: Option<f64>, b: Option<f64>) -> String {
+    match (a, b) {
+        (Some(a), Some(b)) => format!("{:.2}x", a / b),
+        _ => "-".to_owned(),
+    }
+}
+
+/// The single-precision tables, appended to `out`: a row per function
+/// (`f`, `f_A_B`), each cell the median per call of the `f32` form and its
+/// ratio to CasADi's C in `float`, then the ratio of each `f32` form to its
+/// `f64` twin of the same run; and the batch's time per state in `f32` and
+/// `f64` with the throughput ratio. Whether it had any result.
+fn f32_table(criterion: &Path, out: &mut String) -> Result<bool, String> {
+    let mut rows = String::new();
+    let mut found = false;
+    for (group, label) in F32_FUNCTIONS {
+        let baseline = median_ns(criterion, group, F32_BASELINE)?;
+        let mut cells = Vec::with_capacity(2 * F32_IMPLEMENTATIONS.len());
+        let mut ratios = Vec::with_capacity(F32_IMPLEMENTATIONS.len());
+        for (bench, twin, _) in F32_IMPLEMENTATIONS {
+            let ns = median_ns(criterion, group, bench)?;
+            found |= ns.is_some();
+            cells.push(cell(ns, baseline));
+            ratios.push(ratio(ns, median_ns(criterion, group, twin)?));
+        }
+        cells.extend(ratios);
+        let _ = writeln!(rows, "| {label} | {} |", cells.join(" | "));
+    }
+    if found {
+        let header: Vec<String> = F32_IMPLEMENTATIONS
+            .iter()
+            .map(|&(_, _, label)| label.to_owned())
+            .chain(
+                F32_IMPLEMENTATIONS
+                    .iter()
+                    .map(|&(_, _, label)| format!("{label}, `f32` / `f64`")),
+            )
+            .collect();
+        let _ = writeln!(out, "\n| `f32` | {} |", header.join(" | "));
+        let _ = writeln!(out, "|---|{}", "---:|".repeat(header.len()));
+        out.push_str(&rows);
+        let _ = writeln!(
+            out,
+            "\nmedian time per call in single precision (the ring rounded to `f32`); \
+             in parentheses, the ratio to CasADi's C compiled with `float` of the same run; \
+             `f32` / `f64`: the ratio to the same implementation in `f64` of the same run"
+        );
+    }
+    #[allow(
+        clippy::cast_precision_loss,
+        reason = "BATCH_LEN is a small integer, exact in an f64"
+    )]
+    let states = BATCH_LEN as f64;
+    let per_state = |bench: &str| -> Result<Option<f64>, String> {
+        Ok(median_ns(criterion, BATCH_GROUP, bench)?.map(|ns| ns / states))
+    };
+    let (batch32, batch64) = (per_state(F32_BATCH.0)?, per_state(F32_BATCH.1)?);
+    if batch32.is_none() {
+        return Ok(found);
+    }
+    let _ = writeln!(
+        out,
+        "\n| `f` over {BATCH_LEN} states | ours `f32` (`dynamics_batch`) | \
+         ours `f64` (`dynamics_batch`) | `f32` batch throughput / `f64` batch |"
+    );
+    let _ = writeln!(out, "|---|---:|---:|---:|");
+    let _ = writeln!(
+        out,
+        "| per state | {} | {} | {} |",
+        cell(batch32, None),
+        cell(batch64, None),
+        ratio(batch64, batch32)
+    );
+    let _ = writeln!(
+        out,
+        "\nmedian time per state over one batch of {BATCH_LEN} varied states \
+         (`f32`: the same states rounded), `f32::BATCH_LANES` and `BATCH_LANES` at a time"
     );
     Ok(true)
 }
@@ -425,6 +525,61 @@ mod tests {
             row,
             "| per state | 20.0 ns (0.33x) | - | 60.0 ns (1.00x) | 3.00x |"
         );
+    }
+
+    /// Writes `ns` as the median of `group/bench` under `dir`.
+    fn write_median(dir: &Path, group: &str, bench: &str, ns: f64) {
+        let new = dir.join(group).join(bench).join("new");
+        fs::create_dir_all(&new).unwrap();
+        fs::write(
+            new.join("estimates.json"),
+            format!(r#"{{"median":{{"point_estimate":{ns}}}}}"#),
+        )
+        .unwrap();
+    }
+
+    #[test]
+    fn the_f32_rows_give_the_ratios_to_casadi_float_and_to_f64() {
+        let dir = fake_criterion_dir("f32");
+        #[allow(clippy::cast_precision_loss, reason = "a small integer")]
+        let states = BATCH_LEN as f64;
+        for (group, bench, ns) in [
+            ("f", "rust_model", 40.0),
+            ("f", "rust_model_f32", 30.0),
+            ("f", "casadi_c_f32", 120.0),
+            ("f_A_B", "rust_model_into", 100.0),
+            ("f_A_B", "rust_model_into_f32", 90.0),
+            ("batch", "rust_batch", 20.0 * states),
+            ("batch", "rust_batch_f32", 8.0 * states),
+        ] {
+            write_median(&dir, group, bench, ns);
+        }
+        let table = table(&dir).unwrap().unwrap();
+        fs::remove_dir_all(&dir).unwrap();
+        let lines: Vec<&str> = table.lines().collect();
+        let at = |start: &str| {
+            lines
+                .iter()
+                .position(|line| line.starts_with(start))
+                .unwrap_or_else(|| panic!("no line {start:?} in\n{table}"))
+        };
+        let header = at("| `f32` |");
+        assert_eq!(
+            lines[header],
+            "| `f32` | ours (`f32::Quadrotor`) | ours, `_into` | CasADi C (`float`) | \
+             ours (`f32::Quadrotor`), `f32` / `f64` | ours, `_into`, `f32` / `f64` | \
+             CasADi C (`float`), `f32` / `f64` |"
+        );
+        assert_eq!(
+            lines[header + 2],
+            "| `f` | 30.0 ns (0.25x) | - | 120 ns (1.00x) | 0.75x | - | 0.60x |"
+        );
+        assert_eq!(
+            lines[header + 3],
+            "| `f_A_B` | - | 90.0 ns | - | - | 0.90x | - |"
+        );
+        let batch = at(&format!("| `f` over {BATCH_LEN} states | ours `f32`"));
+        assert_eq!(lines[batch + 2], "| per state | 8.0 ns | 20.0 ns | 2.50x |");
     }
 
     #[test]
