@@ -13,6 +13,11 @@ PYTHON ?= python3
 VENV := .venv
 PY := $(VENV)/bin/python
 CARGO ?= cargo
+# A fresh build of the large generated crate takes several times longer
+# with incremental compilation (its caches of many small codegen units), so
+# the Makefile's builds go without it; `cargo` run by hand keeps the
+# profile's default, and `make test CARGO_INCREMENTAL=1` turns it back on.
+export CARGO_INCREMENTAL ?= 0
 OUT ?= $(or $(CARGO_TARGET_DIR),target)/dronegen
 
 .PHONY: all venv generate snapshots build demo test test-rust test-python check-ir lint nostd docs bench bench-sincos figures clean

@@ -330,7 +330,7 @@ pub fn cos(x: f64) -> f64 {
 /// `needs_fallback`, `lane_by_lane`, `is_small`, `small` and `fast` where it
 /// is expanded, so each module's expansion calls that module's functions.
 macro_rules! lanes_body {
-    ($x:ident) => {{
+    ($x:ident, $width:literal) => {{
         // Branch-free over the lanes; a lane past the fast path's bound (or
         // NaN, or infinite) sends the whole call to the cold per-lane path,
         // which keeps the hot loop free of fallback bookkeeping (faster than
@@ -340,13 +340,14 @@ macro_rules! lanes_body {
         }
         let mut sines = [0.0; N];
         let mut cosines = [0.0; N];
-        // Two lanes (one SSE2 register) at a time: both small (roll and pitch,
-        // next to each other in a state) take the short path, which is the
-        // same bits; otherwise both the full one.
+        // `$width` lanes (one SSE2 register: two `f64`, four `f32`) at a
+        // time: all small (roll and pitch, next to each other in a state)
+        // take the short path, which is the same bits; otherwise all the
+        // full one.
         let chunks = $x
-            .chunks(2)
-            .zip(sines.chunks_mut(2))
-            .zip(cosines.chunks_mut(2));
+            .chunks($width)
+            .zip(sines.chunks_mut($width))
+            .zip(cosines.chunks_mut($width));
         for ((xs, ss), cs) in chunks {
             let short = xs.iter().all(|&xi| is_small(xi));
             for ((&xi, s), c) in xs.iter().zip(ss).zip(cs) {
@@ -378,7 +379,7 @@ macro_rules! lanes_body {
 #[inline]
 #[must_use]
 pub fn sin_cos_lanes<const N: usize>(x: &[f64; N]) -> ([f64; N], [f64; N]) {
-    lanes_body!(x)
+    lanes_body!(x, 2)
 }
 
 /// [`sin_cos_lanes`], always inlined into its caller: the same bits.
@@ -401,7 +402,7 @@ pub fn sin_cos_lanes<const N: usize>(x: &[f64; N]) -> ([f64; N], [f64; N]) {
 #[inline(always)]
 #[must_use]
 pub fn sin_cos_lanes_inlined<const N: usize>(x: &[f64; N]) -> ([f64; N], [f64; N]) {
-    lanes_body!(x)
+    lanes_body!(x, 2)
 }
 
 /// [`sin_cos`] of each lane, for a call with a lane that needs the fallback.

@@ -264,9 +264,9 @@ pub fn sin_cos_f32(x: f32) -> (f32, f32) {
 /// [`sin_cos_f32`] of every lane: `(sines, cosines)`, each lane bit for bit
 /// what [`sin_cos_f32`] returns for it.
 ///
-/// The structure of [`sin_cos_lanes`](crate::sin_cos_lanes): pairs of lanes
-/// without branches within a pair, a pair within `±0.785` (roll and pitch,
-/// next to each other in a state) taking the short path; when some lane is
+/// The structure of [`sin_cos_lanes`](crate::sin_cos_lanes) with four lanes
+/// (one SSE register of `f32`) in place of two: no branches within a group
+/// of four, a group within `±0.785` taking the short path; when some lane is
 /// beyond [`FAST_PATH_BOUND_F32`] (or NaN, or infinite), the whole call goes
 /// lane by lane through [`sin_cos_f32`].
 ///
@@ -281,7 +281,7 @@ pub fn sin_cos_f32(x: f32) -> (f32, f32) {
 #[inline]
 #[must_use]
 pub fn sin_cos_lanes_f32<const N: usize>(x: &[f32; N]) -> ([f32; N], [f32; N]) {
-    lanes_body!(x)
+    lanes_body!(x, 4)
 }
 
 /// [`sin_cos_lanes_f32`], always inlined into its caller: the same bits.
@@ -298,7 +298,7 @@ pub fn sin_cos_lanes_f32<const N: usize>(x: &[f32; N]) -> ([f32; N], [f32; N]) {
 #[inline(always)]
 #[must_use]
 pub fn sin_cos_lanes_inlined_f32<const N: usize>(x: &[f32; N]) -> ([f32; N], [f32; N]) {
-    lanes_body!(x)
+    lanes_body!(x, 4)
 }
 
 /// [`sin_cos_f32`] of each lane, for a call with a lane that needs the
