@@ -71,13 +71,24 @@ demo: build
 # tests with `--no-fail-fast`, pytest always runs all), each logged to
 # $(TEST_LOGS)/STAGE.log; then one list of what failed: the stages, the
 # cargo test targets, the Rust tests and the Python tests.
+# Two lanes, as the Python stages are single-threaded and use no cargo: the
+# cargo stages one after the other; beside them check-ir from the start, and
+# test-python once test-rust has built the checker. The Python stages' output
+# goes to their logs only, and is printed after the cargo stages'.
 TEST_STAGES := lint test-rust nostd docs test-python check-ir
 TEST_LOGS := $(OUT)/test-logs
+STAGE := $(MAKE) -k --no-print-directory -o $(VENV)/.installed \
+	IR_CHECK_BIN=$(abspath $(or $(CARGO_TARGET_DIR),target))/debug/dronegen-ir-check
 
 test: venv
 	@rm -rf $(TEST_LOGS) && mkdir -p $(TEST_LOGS)
-	@status=0; $(MAKE) -k --no-print-directory -o $(VENV)/.installed \
-	  IR_CHECK_BIN=$(abspath $(or $(CARGO_TARGET_DIR),target))/debug/dronegen-ir-check $(TEST_STAGES) || status=$$?; \
+	@status=0; \
+	  $(STAGE) check-ir > /dev/null 2>&1 & ir=$$!; \
+	  $(STAGE) lint test-rust || status=$$?; \
+	  $(STAGE) test-python > /dev/null 2>&1 & py=$$!; \
+	  $(STAGE) nostd docs || status=$$?; \
+	  wait $$py || status=$$?; wait $$ir || status=$$?; \
+	  cat $(TEST_LOGS)/test-python.log $(TEST_LOGS)/check-ir.log; \
 	  $(PYTHON) tests/failures.py $(TEST_LOGS) $(TEST_STAGES); exit $$status
 
 # One stage: its commands' output to the terminal and to $(TEST_LOGS)/STAGE.log,
