@@ -52,3 +52,23 @@ pub mod step;
 include!(concat!(env!("OUT_DIR"), "/models_f32.rs"));
 
 model_exports!();
+
+/// The parameters `wide` (an `f64` parameter set) rounded once to the `f32`
+/// set `S` of the same names (`S::default()` for a name `wide` does not
+/// have). Not validated: `S`'s model's `new` does that.
+///
+/// # Errors
+///
+/// [`crate::ParamError::UnknownName`] for a name of `wide` that `S` does
+/// not have.
+#[allow(clippy::cast_possible_truncation)] // the rounding is the point
+pub fn rounded_params<W: crate::ParameterSet, S: ParameterSet>(
+    wide: &W,
+) -> Result<S, crate::ParamError> {
+    let mut narrow = S::default();
+    for &name in W::NAMES {
+        let value = wide.get(name).unwrap_or(f64::NAN);
+        narrow.set(name, value as f32)?;
+    }
+    Ok(narrow)
+}

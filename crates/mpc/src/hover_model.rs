@@ -10,7 +10,7 @@
 //! model (`drone_dynamics::f32`), TinyMPC's scalar.
 
 use drone_dynamics::f32 as single;
-use drone_dynamics::{DiscreteModel, InputError, Multirotor, ParamError, ParameterSet, state};
+use drone_dynamics::{DiscreteModel, InputError, Multirotor, ParamError, state};
 use dronegen_control::{Trim, TrimError, hover_trim};
 
 /// The hover linearization of one RK4 step, `f32`, matrices as arrays of
@@ -127,13 +127,7 @@ where
     S: single::DiscreteModel,
     M: Multirotor<{ state::LEN }, NU>,
 {
-    let wide = model.params();
-    let mut params = S::Params::default();
-    for &name in <M::Params as ParameterSet>::NAMES {
-        let value = wide.get(name).unwrap_or(f64::NAN);
-        single::ParameterSet::set(&mut params, name, value as f32)?;
-    }
-    let single_model = S::new(params)?;
+    let single_model = S::new(single::rounded_params(model.params())?)?;
     let narrow = |values: &[f64]| -> Vec<f32> { values.iter().map(|&v| v as f32).collect() };
     let length = || HoverModelError::NoSingle(M::NAME);
     let x = S::State::try_from(&narrow(&trim.x)).map_err(|_| length())?;

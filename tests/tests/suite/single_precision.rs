@@ -140,16 +140,8 @@ fn compare(
 }
 
 /// The parameters of `P64` rounded to `P32`, by name.
-#[allow(clippy::cast_possible_truncation)]
 fn narrow_params<P64: ParameterSet, P32: single::ParameterSet>(wide: &P64) -> P32 {
-    let mut narrow = P32::default();
-    for name in P64::NAMES {
-        let value = wide.get(name).expect("a parameter of its own NAMES");
-        narrow
-            .set(name, value as f32)
-            .unwrap_or_else(|e| panic!("{}: {e}", P64::MODEL));
-    }
-    narrow
+    single::rounded_params(wide).unwrap_or_else(|e| panic!("{}: {e}", P64::MODEL))
 }
 
 /// The rows of one rotor-speed model: `dynamics`, `jacobians`,

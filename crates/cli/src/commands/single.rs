@@ -57,29 +57,20 @@ fn shown(values: &[f32]) -> Vec<f64> {
         .collect()
 }
 
-/// The `f64` parameters of `W` rounded to those of `S`, by name.
-fn narrow_params<W: ParameterSet, S: single::ParameterSet>(wide: &W) -> Result<S, CliError> {
-    let mut narrowed = S::default();
-    for &name in W::NAMES {
-        let value = wide.get(name).unwrap_or(f64::NAN);
-        narrowed
-            .set(name, narrow(value))
-            .map_err(|source| CliError::InvalidParams {
-                model: W::MODEL,
-                origin: "rounded to f32".to_string(),
-                source,
-            })?;
-    }
-    Ok(narrowed)
-}
-
 /// The model `S` of the parameters the user gave `W` (checked in `f64`),
 /// rounded to `f32` and checked again.
 fn load_single<W: DynamicsModel, S: single::DynamicsModel>(
     params: &ParamArgs,
 ) -> Result<S, CliError> {
     let wide: W = load_model(params)?;
-    let narrowed = narrow_params::<W::Params, S::Params>(wide.params())?;
+    let narrowed =
+        single::rounded_params::<W::Params, S::Params>(wide.params()).map_err(|source| {
+            CliError::InvalidParams {
+                model: <W::Params as ParameterSet>::MODEL,
+                origin: "rounded to f32".to_string(),
+                source,
+            }
+        })?;
     S::new(narrowed).map_err(|source| CliError::InvalidParams {
         model: <W::Params as ParameterSet>::MODEL,
         origin: "rounded to f32 and validated".to_string(),
