@@ -112,7 +112,7 @@ PROBE_DIR := $(or $(CARGO_TARGET_DIR),target)/release/examples
 nostd:
 	@$(call logged,nostd,rm -f $(PROBE_DIR)/f32_probe-*.ll && \
 	  $(CARGO) rustc --release -p drone-dynamics --example f32_probe \
-	    --no-default-features --features 'libm f32 airframes' -- --emit=llvm-ir && \
+	    --no-default-features --features 'libm f32' -- --emit=llvm-ir && \
 	  $(PYTHON) tests/no_double.py --self-test && \
 	  $(PYTHON) tests/no_double.py $(PROBE_DIR)/f32_probe-*.ll)
 

@@ -23,7 +23,7 @@ import frames
 import models
 import momentum
 from artifacts import check_files, rust_check, write_files
-from ir import Constant, FunctionSpec, InputSpec, ModelSpec, OutputSpec, dumps, model_ir
+from ir import Constant, FunctionSpec, InputSpec, ModelKind, ModelSpec, OutputSpec, RotorRow, dumps, model_ir
 from params import (
     BLOCK_PARAMETERS,
     EULER,
@@ -176,6 +176,53 @@ def _airframe_constants(af, rotors):
     ]
 
 
+ATTITUDE_SUFFIXES = {"euler": "", "quaternion": "_quat"}
+# The state entries of each attitude representation (README "KIND").
+ATTITUDE_ENTRIES = {
+    "euler": (STATE, ("phi", "theta", "psi")),
+    "quaternion": (QUAT_STATE, ("q_w", "q_x", "q_y", "q_z")),
+}
+
+
+def _attitude(representation):
+    state, labels = ATTITUDE_ENTRIES[representation]
+    return representation, tuple(state.labels.index(label) for label in labels)
+
+
+def _rotor_rows(af):
+    """The rotor table of `af` as the IR states it: each position coordinate `scale * parameter`."""
+    def position(rotor):
+        if af.scale is None:
+            return tuple((f"{c}{rotor.number}", 1.0) for c in "xyz")
+        return tuple((af.scale.parameter, coordinate / af.scale.divisor) for coordinate in rotor.position)
+
+    return tuple(RotorRow(position(r), r.axis, r.turning, r.px4_motor) for r in af.rotors)
+
+
+def multirotor_kind(af, attitude):
+    """The IR kind of the model of airframe `af` with `attitude`: its twin is the other attitude's model."""
+    other = "quaternion" if attitude == "euler" else "euler"
+    return ModelKind("multirotor", _attitude(attitude), af.name, af.name + ATTITUDE_SUFFIXES[other], _rotor_rows(af))
+
+
+def allocation_function(af, rotors, parameters, params_of, doc):
+    """`allocation_matrix(params)` of the rotor table of `af`; `params_of(symbols)` names the parameters."""
+    squared = tuple(f"{label}_sq" for label in rotors.labels)
+    return FunctionSpec(
+        "allocation_matrix", doc, [InputSpec("params", parameters)],
+        [OutputSpec("G", f"allocation matrix: `[T, L, M, N] = G * [{', '.join(f'{n}^2' for n in rotors.labels)}]`"
+                    " (N and N m per (rev/s)^2), zero inflow", WRENCH_LABELS, squared)],
+        lambda params: [forces.allocation_matrix(af, params_of(ca.vertsplit(params)))],
+    )
+
+
+def _seed_allocation():
+    return allocation_function(
+        QUADROTOR_AIRFRAME, ROTOR_SPEEDS, QUADROTOR_PARAMETERS, lambda symbols: QuadrotorParams(*symbols),
+        QUADROTOR_BLOCK_DOCS["allocation_matrix"],
+    )
+
+
 def rigid_body_model():
     functions = _model_functions(models.rigid_body_dynamics, STATE, WRENCH, RIGID_BODY_PARAMETERS, EULER_VALIDITY)
     doc = [
@@ -184,7 +231,7 @@ def rigid_body_model():
         "Seed eq. 20-23 without aerodynamics: the input is the body-axis force and moment",
         "from propulsion and controls; the model adds gravity. NED earth frame, Z-Y-X Euler angles.",
     ]
-    return ModelSpec("rigid_body", doc, functions, [])
+    return ModelSpec("rigid_body", doc, functions, [], ModelKind("rigid_body", _attitude("euler"), None, None, ()))
 
 
 def quadrotor_model():
@@ -198,6 +245,7 @@ def quadrotor_model():
         "`B[8, i] = -2*k*n_h/m`, `B[9..12, i] = J^-1 * d[L, M, N]/dn_i`; everything else 0.",
     ]
     functions[1] = functions[1]._replace(doc=functions[1].doc + hover)
+    functions.append(_seed_allocation())
     doc = [
         "Quadrotor flight dynamics, rotor-speed input (docs/model.md model `quadrotor`).",
         "",
@@ -205,7 +253,7 @@ def quadrotor_model():
         "rotors' angular momentum. Rotors on the corners of a square of side `l`:",
         "1 front-right, 2 rear-right, 3 rear-left, 4 front-left; spin `s = [+1, -1, +1, -1]` about `z_b`.",
     ]
-    return ModelSpec("quadrotor", doc, functions, _rotor_constants())
+    return ModelSpec("quadrotor", doc, functions, _rotor_constants(), multirotor_kind(QUADROTOR_AIRFRAME, "euler"))
 
 
 def _quaternion_conversions():
@@ -240,6 +288,7 @@ def quadrotor_quat_model():
         "everything else 0.",
     ]
     functions[1] = functions[1]._replace(doc=functions[1].doc + hover)
+    functions.append(_seed_allocation())
     functions += _quaternion_conversions()
     doc = [
         "Quadrotor flight dynamics with a quaternion attitude, rotor-speed input"
@@ -249,7 +298,9 @@ def quadrotor_quat_model():
         "`[q_w, q_x, q_y, q_z]` rotating body vectors into NED, so no attitude is singular.",
         "Conversions to and from Z-Y-X Euler angles.",
     ]
-    return ModelSpec("quadrotor_quat", doc, functions, _rotor_constants())
+    return ModelSpec(
+        "quadrotor_quat", doc, functions, _rotor_constants(), multirotor_kind(QUADROTOR_AIRFRAME, "quaternion"),
+    )
 
 
 # Doc lines of the blocks that sum over the rotor table, as the quadrotor's instance of them.
@@ -403,7 +454,6 @@ MODELS = (rigid_body_model, quadrotor_model, quadrotor_quat_model, blocks_model)
 # builds and exports, Euler and quaternion: `airframe_models(name)`. The
 # generated crate compiles each behind the Cargo feature of its name.
 AIRFRAMES = ("quad_x", "hex_x", "octa_cox")
-ATTITUDE_SUFFIXES = {"euler": "", "quaternion": "_quat"}
 
 
 def airframe_model(name, attitude):
@@ -423,12 +473,8 @@ def airframe_model(name, attitude):
     }[attitude]
     functions = _model_functions(models.multirotor_dynamics(af, attitude), state, rotors, parameters, valid_where)
     view = params_view(af)
-    squared = tuple(f"{label}_sq" for label in rotors.labels)
-    functions.append(FunctionSpec(
-        "allocation_matrix", doc_lines(forces.allocation_matrix), [InputSpec("params", parameters)],
-        [OutputSpec("G", f"allocation matrix: `[T, L, M, N] = G * [{', '.join(f'{n}^2' for n in rotors.labels)}]`"
-                    " (N and N m per (rev/s)^2), zero inflow", WRENCH_LABELS, squared)],
-        lambda params: [forces.allocation_matrix(af, view(*ca.vertsplit(params)))],
+    functions.append(allocation_function(
+        af, rotors, parameters, lambda symbols: view(*symbols), doc_lines(forces.allocation_matrix),
     ))
     if attitude == "quaternion":
         functions += _quaternion_conversions()
@@ -441,7 +487,7 @@ def airframe_model(name, attitude):
         f"{af.rotor_count} rotors, rotor-speed input; "
         + ("Z-Y-X Euler angles." if attitude == "euler" else "a unit quaternion attitude, no singular attitude."),
     ]
-    return ModelSpec(model, doc, functions, _airframe_constants(af, rotors))
+    return ModelSpec(model, doc, functions, _airframe_constants(af, rotors), multirotor_kind(af, attitude))
 
 
 def airframe_models(name):

@@ -1,4 +1,4 @@
-"""Lowering of CasADi SX functions to the dronegen IR, format v2.
+"""Lowering of CasADi SX functions to the dronegen IR, format v3.
 
 The format is specified in `generated/ir/README.md`; this module knows
 nothing of drones. `lower_function` builds a `casadi.Function` from a
@@ -17,7 +17,7 @@ from collections import Counter, namedtuple
 import casadi as ca
 
 FORMAT = "dronegen-ir"
-VERSION = 2
+VERSION = 3
 GENERATOR = "dronegen-codegen 0.2.0"
 
 # Constraints an entry's value obeys (README "VECTOR", `constraints`): the
@@ -105,8 +105,46 @@ Constant = namedtuple("Constant", "name doc vector col_labels rows")
 OutputSpec = namedtuple("OutputSpec", "name doc row_labels col_labels")
 # `build(*symbols)` returns one SX expression per output, in `outputs` order.
 FunctionSpec = namedtuple("FunctionSpec", "name doc inputs outputs build")
-# One IR file: the model's name, doc lines, functions and constant tables.
-ModelSpec = namedtuple("ModelSpec", "name doc functions constants")
+# One IR file: the model's name, doc lines, functions and constant tables, and
+# what the model is (`kind`, a `ModelKind`; `BLOCKS` when it is a set of functions).
+ModelSpec = namedtuple("ModelSpec", "name doc functions constants kind", defaults=(None,))
+
+
+class ModelKind(namedtuple("ModelKind", "type attitude airframe twin rotors")):
+    """What a model is (README "KIND"): `type` is "multirotor", "rigid_body" or
+    "blocks"; `attitude` None or `(representation, state_entries)` with
+    representation "euler" or "quaternion"; `airframe` and `twin` model names
+    or None; `rotors` one `RotorRow` per rotor (multirotors), else empty."""
+
+    def to_object(self):
+        return {
+            "type": self.type,
+            "attitude": None if self.attitude is None else {
+                "representation": self.attitude[0],
+                "state_entries": list(self.attitude[1]),
+            },
+            "airframe": self.airframe,
+            "twin": self.twin,
+            "rotors": [row.to_object() for row in self.rotors],
+        }
+
+
+class RotorRow(namedtuple("RotorRow", "position axis turning px4_motor")):
+    """One rotor of a multirotor's table: `position` three `(parameter, scale)`
+    pairs (coordinate = scale * the parameter's value, m, body FRD), `axis` the
+    unit thrust axis, `turning` +1 counter-clockwise / -1 clockwise seen from
+    where the thrust points, `px4_motor` PX4's motor number (1-based)."""
+
+    def to_object(self):
+        return {
+            "position": [{"parameter": name, "scale": float(scale)} for name, scale in self.position],
+            "axis": [float(a) for a in self.axis],
+            "turning": int(self.turning),
+            "px4_motor": int(self.px4_motor),
+        }
+
+
+BLOCKS = ModelKind("blocks", None, None, None, ())
 
 
 class InputSpec(namedtuple("InputSpec", "name vector")):
@@ -319,6 +357,7 @@ def model_ir(spec):
         "casadi_version": ca.__version__,
         "model": spec.name,
         "doc": list(spec.doc),
+        "kind": (spec.kind or BLOCKS).to_object(),
         "vectors": [vector_object(v) for v in model_vectors(spec)],
         "constants": [constant_object(c) for c in spec.constants],
         "functions": [lower_function(fn) for fn in spec.functions],

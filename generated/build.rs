@@ -1,17 +1,19 @@
 //! Turns every `ir/*.json` into Rust in `OUT_DIR`, with `dronegen-emit`, and
 //! writes `models.rs`, the module index that `src/lib.rs` includes, and
-//! `registry.rs`, the rotor-speed models among them (which the typed layer
-//! registers without a line per vehicle): the list of models is the IR
-//! folder's, and nothing else. A model whose airframe
-//! (its name without `_quat`) is a feature of this crate's `Cargo.toml`
-//! (`hex_x`, ...) is compiled only with that feature, so a consumer builds
-//! the vehicles it enables.
+//! `model_types.rs`, the model types of the files whose IR `kind` has one,
+//! their trait impls and the registry (`AnyModel`), printed by
+//! `build/registry.rs` from the IR alone: the list of models is the IR
+//! folder's, and nothing else.
 //!
 //! With the feature `f32`, each model is also emitted in single precision
-//! (`MODEL_f32.rs`, indexed by `models_f32.rs`, the modules of `crate::f32`).
+//! (`MODEL_f32.rs`, indexed by `models_f32.rs`, with `model_types_f32.rs`:
+//! the modules and types of `crate::f32`).
 //!
-//! Thin on purpose: all logic lives in the emitter library, which tests call
-//! without Cargo. A file is rewritten only when its contents change.
+//! Thin on purpose: the functions are the emitter library's, which tests
+//! call without Cargo. A file is rewritten only when its contents change.
+
+#[path = "build/registry.rs"]
+mod registry;
 
 use std::path::{Path, PathBuf};
 use std::{env, fs, process};
@@ -28,7 +30,7 @@ fn run() -> Result<(), String> {
     let out_dir = PathBuf::from(env::var_os("OUT_DIR").ok_or("OUT_DIR is not set")?);
     let ir_dir = Path::new(&manifest_dir).join("ir");
     println!("cargo:rerun-if-changed=ir");
-    println!("cargo:rerun-if-changed=Cargo.toml");
+    println!("cargo:rerun-if-changed=build");
     let options = dronegen_emit::EmitOptions {
         math_path: "crate::math".to_owned(),
         header: dronegen_emit::DEFAULT_HEADER.to_owned(),
@@ -41,19 +43,9 @@ fn run() -> Result<(), String> {
         optimization: dronegen_emit::Optimization::Full,
         scalar: dronegen_emit::Scalar::F64,
     };
-    let manifest = fs::read_to_string(Path::new(&manifest_dir).join("Cargo.toml"))
-        .map_err(|e| format!("generated/Cargo.toml: cannot read ({e})"))?;
-    let optional = features(&manifest);
     let mut irs = Vec::new();
     for file_name in ir_files(&ir_dir)? {
         let stem = file_name.trim_end_matches(".json");
-        let airframe = stem.strip_suffix("_quat").unwrap_or(stem);
-        let enabled = |feature: &str| {
-            env::var_os(format!("CARGO_FEATURE_{}", feature.to_ascii_uppercase())).is_some()
-        };
-        if optional.iter().any(|f| f == airframe) && !enabled(airframe) {
-            continue;
-        }
         println!("cargo:rerun-if-changed=ir/{file_name}");
         let display = format!("generated/ir/{file_name}");
         let json = fs::read_to_string(ir_dir.join(&file_name))
@@ -91,11 +83,14 @@ fn run() -> Result<(), String> {
             dronegen_emit::Scalar::F32 => "models_f32.rs",
         };
         write(&out_dir.join(name), &index)?;
+        let types = registry::model_types(&irs, scalar)?;
+        let name = match scalar {
+            dronegen_emit::Scalar::F64 => "model_types.rs",
+            dronegen_emit::Scalar::F32 => "model_types_f32.rs",
+        };
+        write(&out_dir.join(name), &types)?;
     }
-    write(
-        &out_dir.join("registry.rs"),
-        &dronegen_emit::multirotor_registry(&irs),
-    )
+    Ok(())
 }
 
 /// The precisions to emit: `f64` always, `f32` with the feature `f32`.
@@ -111,21 +106,6 @@ fn write(path: &Path, contents: &str) -> Result<(), String> {
     dronegen_emit::write_if_changed(path, contents)
         .map(|_| ())
         .map_err(|e| format!("{}: cannot write ({e})", path.display()))
-}
-
-/// The names of the `[features]` table of a `Cargo.toml` (`name = [...]`
-/// lines up to the next table).
-fn features(manifest: &str) -> Vec<String> {
-    manifest
-        .lines()
-        .map(str::trim)
-        .skip_while(|line| *line != "[features]")
-        .skip(1)
-        .take_while(|line| !line.starts_with('['))
-        .filter_map(|line| line.split_once('=').map(|(name, _)| name.trim()))
-        .filter(|name| !name.is_empty() && !name.starts_with('#'))
-        .map(str::to_owned)
-        .collect()
 }
 
 /// The `*.json` file names of the IR folder, sorted.

@@ -102,9 +102,9 @@ def test_file_set_and_function_tables():
     for model, table in EXPECTED.items():
         data = ir_files()[f"{model}.json"]
         assert list(data) == [
-            "format", "version", "generator", "casadi_version", "model", "doc", "vectors", "constants", "functions",
+            "format", "version", "generator", "casadi_version", "model", "doc", "kind", "vectors", "constants", "functions",
         ]
-        assert (data["format"], data["version"], data["model"]) == ("dronegen-ir", 2, model)
+        assert (data["format"], data["version"], data["model"]) == ("dronegen-ir", 3, model)
         assert data["casadi_version"] == ca.__version__
         assert [fn["name"] for fn in data["functions"]] == list(table)
         for fn in data["functions"]:
@@ -161,7 +161,7 @@ def test_the_rust_parser_accepts_every_file():
 
 def test_the_rust_parser_names_what_is_wrong():
     files = export.render()
-    broken = files["blocks.json"].replace('"version": 2', '"version": 7', 1)
+    broken = files["blocks.json"].replace('"version": 3', '"version": 7', 1)
     with pytest.raises(artifacts.InvalidArtifact, match="blocks.json: unsupported IR version 7"):
         artifacts.rust_check({"blocks.json": broken})
 
@@ -307,7 +307,7 @@ def test_check_reports_stale_missing_and_extra_files(tmp_path):
     export.write(str(target))
     assert export.check(str(target)) == []
     quad = target / "quadrotor.json"
-    quad.write_bytes(quad.read_bytes().replace(b'"version": 2', b'"version": 2 '))
+    quad.write_bytes(quad.read_bytes().replace(b'"version": 3', b'"version": 3 '))
     (target / "blocks.json").unlink()
     (target / "old.json").write_text("{}\n")
     problems = export.check(str(target))

@@ -56,24 +56,13 @@ pub enum ParamError {
         /// `Jxz` (kg m^2).
         jxz: f64,
     },
-    /// `l <= D`: neighbouring rotor discs overlap.
-    #[error(
-        "rotor discs overlap: side l = {} m must exceed the diameter D = {} m",
-        Num(*.l),
-        Num(*.d)
-    )]
-    RotorsOverlap {
-        /// Side of the rotor square (m).
-        l: f64,
-        /// Propeller diameter (m).
-        d: f64,
-    },
     /// Two rotors of a multirotor in one plane (their heights within `D/10`)
     /// closer than a propeller diameter: their discs overlap.
     #[error(
-        "rotors {first} and {second} overlap: their centres are {} m apart in the body x-y plane, less than D = {} m (parameters x{first}, y{first}, x{second}, y{second})",
+        "rotors {first} and {second} overlap: their centres are {} m apart in the body x-y plane, less than D = {} m ({})",
         Num(*.distance),
-        Num(*.d)
+        Num(*.d),
+        ParameterList(.parameters)
     )]
     RotorDiscsOverlap {
         /// The first rotor's number (from 1).
@@ -84,6 +73,9 @@ pub enum ParamError {
         distance: f64,
         /// Propeller diameter (m).
         d: f64,
+        /// The parameters of their x-y positions: first x, first y,
+        /// second x, second y.
+        parameters: [&'static str; 4],
     },
     /// Each value is in range, but together they put the hover rotor speed
     /// `sqrt(m g / (4 rho D^4 CT0))` beyond `f64` (overflow or underflow).
@@ -177,4 +169,79 @@ pub struct BatchLengthError {
     pub inputs: usize,
     /// Length of the output slice.
     pub outputs: usize,
+}
+
+/// `parameters x1, y1, x2, y2`, or `parameter l` when they are one.
+struct ParameterList<'a>(&'a [&'static str; 4]);
+
+impl core::fmt::Display for ParameterList<'_> {
+    fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
+        let [first, ..] = self.0;
+        if self.0.iter().all(|p| p == first) {
+            return write!(f, "parameter {first}");
+        }
+        f.write_str("parameters ")?;
+        for (i, p) in self.0.iter().enumerate() {
+            if i > 0 {
+                f.write_str(", ")?;
+            }
+            f.write_str(p)?;
+        }
+        Ok(())
+    }
+}
+
+/// Why a model could not be built by name ([`crate::AnyModel::new`]).
+#[derive(Clone, Copy, Debug, PartialEq, thiserror::Error)]
+pub enum ModelError<'a> {
+    /// No compiled model has this name.
+    #[error("unknown model `{name}` (models: {})", NameList(known))]
+    UnknownModel {
+        /// The name asked for.
+        name: &'a str,
+        /// The models compiled in.
+        known: &'static [&'static str],
+    },
+    /// The model has no parameter of this name.
+    #[error("model `{model}` has no parameter `{name}` (parameters: {})", NameList(known))]
+    UnknownParameter {
+        /// The model.
+        model: &'static str,
+        /// The name given.
+        name: &'a str,
+        /// The model's parameter names.
+        known: &'static [&'static str],
+    },
+    /// The parameters break a rule of the model.
+    #[error("{0}")]
+    Params(ParamError),
+}
+
+/// `a, b, c`.
+struct NameList<'a>(&'a [&'static str]);
+
+impl core::fmt::Display for NameList<'_> {
+    fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
+        for (i, name) in self.0.iter().enumerate() {
+            if i > 0 {
+                f.write_str(", ")?;
+            }
+            f.write_str(name)?;
+        }
+        Ok(())
+    }
+}
+
+/// A slice handed to [`crate::AnyModel`] whose length is not the model's.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, thiserror::Error)]
+#[error("model `{model}`: `{argument}` has {got} values, expected {expected}")]
+pub struct LengthError {
+    /// The model.
+    pub model: &'static str,
+    /// The argument (`x`, `u`, `out`, `A`, ...).
+    pub argument: &'static str,
+    /// The length the model needs.
+    pub expected: usize,
+    /// The length given.
+    pub got: usize,
 }

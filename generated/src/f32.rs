@@ -35,8 +35,12 @@ mod scalar {
     }
 }
 
+#[path = "any.rs"]
+pub mod any;
 #[path = "discrete.rs"]
 pub mod discrete;
+#[path = "interface.rs"]
+pub mod interface;
 #[path = "math.rs"]
 pub mod math;
 #[path = "model.rs"]
@@ -51,7 +55,22 @@ pub mod step;
 // One module per `generated/ir/*.json` in `f32`, written by build.rs.
 include!(concat!(env!("OUT_DIR"), "/models_f32.rs"));
 
-model_exports!();
+model_exports!("model_types_f32.rs");
+
+/// The `f32` model of the `f64` model `W`, built from named `f64`
+/// parameters: validated in `f64`, rounded once to `f32` by name, and
+/// validated again (a set valid in `f64` can fail in `f32`).
+///
+/// # Errors
+///
+/// What [`crate::AnyModel::new`] refuses, or the rounded set's first broken rule.
+pub(crate) fn build_single<'a, W: crate::Model>(
+    params: &[(&'a str, f64)],
+) -> Result<W::Single, crate::ModelError<'a>> {
+    let wide = crate::by_name::build::<W>(params)?;
+    let narrow = rounded_params(wide.params()).map_err(crate::ModelError::Params)?;
+    <W::Single as Model>::new(narrow).map_err(crate::ModelError::Params)
+}
 
 /// The parameters `wide` (an `f64` parameter set) rounded once to the `f32`
 /// set `S` of the same names (`S::default()` for a name `wide` does not

@@ -64,11 +64,6 @@
 
 pub use nalgebra;
 
-// The registry of the IR folder's rotor-speed models (`for_each_airframe!`,
-// `MULTIROTORS`, `for_multirotor!`), written by build.rs; first, so that its
-// macros reach every module below.
-include!(concat!(env!("OUT_DIR"), "/registry.rs"));
-
 /// The scalar type of the root API and what depends on it; `f32::scalar`
 /// is its single-precision twin. The modules compiled for both precisions
 /// (`discrete`, `math`, `model`, `multirotor`, `params`, `step`) are
@@ -90,10 +85,14 @@ mod scalar {
     }
 }
 
+pub mod any;
+mod by_name;
 pub mod discrete;
 pub mod display;
 pub mod entries;
 pub mod error;
+pub mod interface;
+pub mod kind;
 pub mod math;
 pub mod model;
 pub mod multirotor;
@@ -102,37 +101,40 @@ pub mod step;
 
 pub use display::{Num, NumList};
 pub use entries::{Constraint, Sample};
-pub use error::{BatchLengthError, InputError, ParamError};
+pub use error::{BatchLengthError, InputError, LengthError, ModelError, ParamError};
+pub use kind::{Attitude, Coordinate, ModelType, RotorGeometry};
 
 // One module per `generated/ir/*.json`, written by build.rs.
 include!(concat!(env!("OUT_DIR"), "/models.rs"));
 
-/// The model types and the parameter struct of an airframe at the crate root.
-// unused when no airframe is compiled in
-#[allow(unused_macros)]
-macro_rules! airframe_exports {
-    ($module:ident, $quat_module:ident, $euler:ident, $quat:ident, $params:ident) => {
-        pub use model::{$euler, $quat};
-        pub use $module::$params;
-    };
-}
-
-/// The names every precision exports beside its modules (here and in
-/// `f32`): the airframes' model types and parameter structs,
-/// the seed's vectors and conversions, and `rotor`.
+/// What every precision has beside its generated modules (here and in
+/// `f32`): the model types, their traits and registry (`$types`, the file
+/// build.rs writes from the IR's kinds), the seed's vectors and
+/// conversions, and `rotor`.
 macro_rules! model_exports {
-    () => {
-        pub use model::{
-            BATCH_LANES, DynamicsModel, QUATERNION_NORM_TOLERANCE, Quadrotor, QuadrotorQuat,
-            RigidBody, SINGULAR_COS_THETA, Trim,
-        };
-        pub use multirotor::{Multirotor, RotorPositions};
+    ($types:literal) => {
+        pub use any::{CallError, ModelInfo};
+        pub use interface::{Array, Model, ModelVisitor, Multirotor, Rotorcraft, TypeVisitor};
+        pub use model::{BATCH_LANES, QUATERNION_NORM_TOLERANCE, SINGULAR_COS_THETA, Trim};
+        pub use multirotor::RotorPositions;
         pub use params::ParameterSet;
-        pub use step::{DiscreteModel, check_step_length};
-        for_each_airframe!(airframe_exports);
-        pub use quadrotor::{QuadrotorParams, state};
+        pub use step::check_step_length;
+
+        /// The model types, their `Model` (and `Rotorcraft`) impls, the
+        /// parameter sets' impls and the registry (`MODELS`, `AnyModel`,
+        /// `visit_model_type`), generated from the IR folder.
+        mod types {
+            use super::interface::{Model, ModelVisitor, Rotorcraft, TypeVisitor};
+            use super::scalar::Real;
+            use super::*;
+            use crate::error::{BatchLengthError, InputError, ParamError};
+            use nalgebra::{SMatrix, SVector};
+            include!(concat!(env!("OUT_DIR"), "/", $types));
+        }
+        pub use types::*;
+        pub use quadrotor::state;
         pub use quadrotor_quat::{euler_to_quaternion, quaternion_to_euler};
-        pub use rigid_body::{RigidBodyParams, wrench};
+        pub use rigid_body::wrench;
 
         /// The quadrotor input `u = [n1, n2, n3, n4]`: rotor speeds in rev/s,
         /// each `>= 0`; [`quadrotor::rotor`] with the name `COUNT` for its
@@ -145,7 +147,7 @@ macro_rules! model_exports {
     };
 }
 
-model_exports!();
+model_exports!("model_types.rs");
 
 #[cfg(feature = "f32")]
 pub mod f32;

@@ -1,6 +1,8 @@
 //! What is hand-written about the parameter sets: the physical rules that
-//! relate several parameters, derived constants, and the [`ParameterSet`]
-//! trait. The structs themselves (named fields, `Default`, `to_array`,
+//! relate several parameters (the rigid body's, and every multirotor's,
+//! [`check_multirotor`], which the generated `validate` of a multirotor's
+//! parameters calls), derived constants, and the [`ParameterSet`] trait
+//! (implemented for each parameter struct by build.rs). The structs themselves (named fields, `Default`, `to_array`,
 //! `from_array`, `get`, `set`, `NAMES`, `UNITS`, `CONSTRAINTS`, `SAMPLES`,
 //! and `check_entries`, which enforces each parameter's declared constraint)
 //! are generated from the IR.
@@ -9,6 +11,7 @@ use super::scalar::{Real, wide};
 use super::{QuadrotorParams, RigidBodyParams};
 use crate::entries::{Constraint, Sample};
 use crate::error::ParamError;
+use crate::kind::RotorGeometry;
 
 /// What every model's parameter set offers, for code generic over models
 /// (command lines, parameter files, sweeps).
@@ -31,121 +34,62 @@ pub trait ParameterSet: Copy + Default + PartialEq + core::fmt::Debug {
     fn validate(&self) -> Result<(), ParamError>;
 }
 
-/// Implements [`ParameterSet`] for a generated parameter struct that has an
-/// inherent `validate`.
-macro_rules! parameter_set {
-    ($name:ty, $model:expr) => {
-        impl ParameterSet for $name {
-            const MODEL: &'static str = $model;
-            const NAMES: &'static [&'static str] = &<$name>::NAMES;
-            const UNITS: &'static [&'static str] = &<$name>::UNITS;
-            const CONSTRAINTS: &'static [Constraint] = &<$name>::CONSTRAINTS;
-            const SAMPLES: &'static [Sample] = &<$name>::SAMPLES;
-
-            fn get(&self, name: &str) -> Option<Real> {
-                <$name>::get(self, name)
-            }
-
-            fn set(&mut self, name: &str, value: Real) -> Result<(), ParamError> {
-                <$name>::set(self, name, value)
-            }
-
-            fn validate(&self) -> Result<(), ParamError> {
-                <$name>::validate(self)
-            }
-        }
-    };
+/// The rules of every multirotor's parameters beyond each entry's own
+/// (`check_entries`), for the parameter array `values` of the set `p` and
+/// its rotor table `rotors`: `J` positive definite, no two rotor discs of
+/// one plane overlapping (rotors whose heights differ by less than `D/10`
+/// at least `D` apart in the body x-y plane), and a hover rotor speed
+/// `sqrt(m g / (N rho D^4 CT0))` that is a positive finite number.
+///
+/// # Errors
+///
+/// The first rule broken, naming the parameters.
+pub fn check_multirotor<P: ParameterSet>(
+    p: &P,
+    values: &[Real],
+    rotors: &[RotorGeometry],
+) -> Result<(), ParamError> {
+    let get = |name: &str| p.get(name).unwrap_or(Real::NAN);
+    inertia_positive_definite(get("Jx"), get("Jz"), get("Jxz"))?;
+    let d = get("D");
+    check_rotor_discs(values, rotors, d)?;
+    let d2 = d * d;
+    let k = get("rho") * d2 * d2 * get("CT0");
+    #[allow(clippy::cast_precision_loss)] // a rotor count
+    let rotors = rotors.len() as Real;
+    let rotor_speed = super::math::sqrt(get("m") * get("g") / (rotors * k));
+    if !(rotor_speed.is_finite() && rotor_speed > 0.0) {
+        return Err(ParamError::HoverOutOfRange {
+            rotor_speed: wide(rotor_speed),
+        });
+    }
+    Ok(())
 }
 
-parameter_set!(RigidBodyParams, "rigid_body");
-parameter_set!(QuadrotorParams, "quadrotor");
-
-/// The rules of [`ParameterSet::validate`] for the parameter struct of a
-/// multirotor of `codegen/airframes/` (rotor positions `x1, y1, z1, ...` as
-/// parameters): each entry as declared, `J` positive definite, no two
-/// rotors of one plane overlapping, a hover rotor speed within `f64`.
-// unused when no airframe is compiled in
-#[allow(unused_macros)]
-macro_rules! airframe_params {
-    ($module:ident, $quat_module:ident, $euler:ident, $quat:ident, $params:ident) => {
-        impl super::$module::$params {
-            /// Checks that the parameters are physical: each on its own as
-            /// the derivation declares it ([`Self::check_entries`]), then
-            /// `J` positive definite, no two rotor discs of one plane
-            /// overlapping (rotors whose heights differ by less than `D/10`
-            /// at least `D` apart in the body x-y plane), and a hover rotor
-            /// speed `sqrt(m g / (N rho D^4 CT0))` that is a positive finite
-            /// `f64`.
-            ///
-            /// # Errors
-            ///
-            /// The first rule broken, naming the parameters.
-            pub fn validate(&self) -> Result<(), ParamError> {
-                self.check_entries()?;
-                inertia_positive_definite(self.jx, self.jz, self.jxz)?;
-                check_rotor_discs::<{ super::$module::rotor::LEN }>(
-                    &self.to_array(),
-                    &Self::NAMES,
-                    self.d,
-                )?;
-                let d2 = self.d * self.d;
-                let k = self.rho * d2 * d2 * self.ct0;
-                let rotors = super::$module::rotor::LEN as Real;
-                let rotor_speed = super::math::sqrt(self.m * self.g / (rotors * k));
-                if !(rotor_speed.is_finite() && rotor_speed > 0.0) {
-                    return Err(ParamError::HoverOutOfRange {
-                        rotor_speed: wide(rotor_speed),
-                    });
-                }
-                Ok(())
-            }
-        }
-
-        parameter_set!(super::$module::$params, stringify!($module));
-    };
-}
-
-for_each_airframe!(airframe_params);
-
-/// Checks the positions of `N` rotors among the parameter values `values`
-/// (named `x1, y1, z1, ..., xN, yN, zN` in `names`, the convention of the
-/// airframe files) for overlapping discs of diameter `d` in one plane
-/// (heights within `d/10`): [`ParamError::RotorDiscsOverlap`] names the
-/// first pair closer than `d`. A rotor whose coordinates `names` lacks
-/// counts as overlapping (NaN is no distance).
+/// Checks the rotor table `rotors` at the parameter array `values` for
+/// overlapping discs of diameter `d` in one plane (heights within `d/10`):
+/// [`ParamError::RotorDiscsOverlap`] names the first pair closer than `d`
+/// and the parameters their positions are made of.
 ///
 /// # Errors
 ///
 /// The first pair of rotors that overlap.
-pub fn check_rotor_discs<const N: usize>(
-    values: &[Real],
-    names: &[&str],
-    d: Real,
-) -> Result<(), ParamError> {
-    let mut position = [[Real::NAN; 3]; N];
-    for (name, &value) in names.iter().zip(values) {
-        let mut chars = name.chars();
-        let axis = match chars.next() {
-            Some('x') => 0,
-            Some('y') => 1,
-            Some('z') => 2,
-            _ => continue,
-        };
-        if let Ok(rotor) = chars.as_str().parse::<usize>() {
-            if (1..=N).contains(&rotor) {
-                position[rotor - 1][axis] = value;
-            }
-        }
-    }
-    for first in 0..N {
-        for second in first + 1..N {
-            let (a, b) = (position[first], position[second]);
+#[allow(clippy::unnecessary_cast, clippy::cast_possible_truncation)] // f64 table scales into `Real`
+pub fn check_rotor_discs(values: &[Real], rotors: &[RotorGeometry], d: Real) -> Result<(), ParamError> {
+    let position = |rotor: &RotorGeometry| {
+        rotor
+            .position
+            .map(|c| c.scale as Real * values.get(c.parameter).copied().unwrap_or(Real::NAN))
+    };
+    for (first, a) in rotors.iter().enumerate() {
+        for (second, b) in rotors.iter().enumerate().skip(first + 1) {
+            let (pa, pb) = (position(a), position(b));
             // Coaxial rotors (an octocopter's pairs) sit a fraction of a
             // metre apart in height: another plane, whatever their x-y.
-            if super::math::fabs(a[2] - b[2]) >= 0.1 * d {
+            if super::math::fabs(pa[2] - pb[2]) >= 0.1 * d {
                 continue;
             }
-            let (dx, dy) = (a[0] - b[0], a[1] - b[1]);
+            let (dx, dy) = (pa[0] - pb[0], pa[1] - pb[1]);
             let distance = super::math::sqrt(dx * dx + dy * dy);
             if distance < d || distance.is_nan() {
                 return Err(ParamError::RotorDiscsOverlap {
@@ -153,6 +97,12 @@ pub fn check_rotor_discs<const N: usize>(
                     second: second + 1,
                     distance: wide(distance),
                     d: wide(d),
+                    parameters: [
+                        a.position[0].name,
+                        a.position[1].name,
+                        b.position[0].name,
+                        b.position[1].name,
+                    ],
                 });
             }
         }
@@ -198,33 +148,6 @@ impl RigidBodyParams {
 }
 
 impl QuadrotorParams {
-    /// Checks that the parameters are physical: each on its own as the
-    /// derivation declares it ([`Self::check_entries`], `CONSTRAINTS`), then
-    /// the rules that relate several: `J` positive definite; `l > D`
-    /// (otherwise neighbouring rotor discs overlap); and a hover rotor speed
-    /// that is a positive finite `f64`.
-    ///
-    /// # Errors
-    ///
-    /// The first rule broken, naming the parameters.
-    pub fn validate(&self) -> Result<(), ParamError> {
-        self.check_entries()?;
-        inertia_positive_definite(self.jx, self.jz, self.jxz)?;
-        if self.l <= self.d {
-            return Err(ParamError::RotorsOverlap {
-                l: wide(self.l),
-                d: wide(self.d),
-            });
-        }
-        let rotor_speed = self.hover_rotor_speed();
-        if !(rotor_speed.is_finite() && rotor_speed > 0.0) {
-            return Err(ParamError::HoverOutOfRange {
-                rotor_speed: wide(rotor_speed),
-            });
-        }
-        Ok(())
-    }
-
     /// Hover rotor speed `n_h = sqrt(m g / (4 rho D^4 CT0))` (rev/s) of docs/model.md.
     #[must_use]
     pub fn hover_rotor_speed(&self) -> Real {

@@ -41,6 +41,9 @@ pub enum ErrorKind {
     /// A vector that is declared wrongly or that an input names but the file
     /// does not declare.
     Vector,
+    /// A `kind` that the file's functions or vectors contradict, or a rotor
+    /// table that breaks a rule (README "KIND").
+    Kind,
     /// [`crate::emit_function`], [`crate::listing`] or [`crate::symbolic`]
     /// asked for a function the file does not have.
     UnknownFunction,

@@ -1,4 +1,4 @@
-//! `dronegen-emit`: reads the dronegen IR (format version 2, described in
+//! `dronegen-emit`: reads the dronegen IR (format version 3, described in
 //! `generated/ir/README.md`), validates it, and emits Rust.
 //!
 //! The IR is a model with named vectors (labels, units, entry docs, and for
@@ -15,7 +15,7 @@
 //!
 //! ```
 //! let json = r#"{
-//!   "format": "dronegen-ir", "version": 2, "generator": "example",
+//!   "format": "dronegen-ir", "version": 3, "generator": "example",
 //!   "casadi_version": "3.8.2", "model": "example", "doc": ["An example."],
 //!   "vectors": [{"name": "input", "doc": "the input", "kind": "per_call",
 //!                "labels": ["a"], "units": ["m"], "entry_docs": ["The length."],
@@ -66,7 +66,6 @@ mod literal;
 mod lower;
 mod names;
 pub mod opt;
-mod registry;
 mod rust;
 mod scalar;
 mod symbolic;
@@ -83,7 +82,6 @@ pub use compiled::Optimization;
 pub use error::{EmitError, ErrorKind, Location};
 pub use eval::evaluate;
 pub use ir::Ir;
-pub use registry::multirotor_registry;
 pub use scalar::Scalar;
 pub use typed::{ParameterTypes, parameter_struct_name};
 

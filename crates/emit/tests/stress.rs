@@ -109,7 +109,7 @@ impl Builder {
             })
             .collect();
         json!({
-            "format": "dronegen-ir", "version": 2, "generator": "stress",
+            "format": "dronegen-ir", "version": 3, "generator": "stress",
             "casadi_version": "3.8.2", "model": "stress", "doc": ["Stress."],
             "vectors": vectors, "constants": [],
             "functions": [{

@@ -6,14 +6,11 @@
 //! `dynamics_lanes` (the per-call code in a loop over the states of the
 //! chunk, which the compiler vectorises across them); the last, shorter
 //! chunk goes through `dynamics`, one state at a time. Every state's result
-//! is, bit for bit, what [`Quadrotor::dynamics`] (or
-//! [`RigidBody::dynamics`]) returns for it: the same operations on the same
+//! is, bit for bit, what the model's `dynamics` returns for it: the same operations on the same
 //! values, and the sines and cosines of the angles from `sin_cos_lanes_inlined`,
 //! which is `sin_cos` lane by lane.
 
 use super::super::scalar::Real;
-use super::super::{quadrotor, rigid_body, state};
-use super::{Quadrotor, RigidBody};
 use crate::error::BatchLengthError;
 
 /// States per chunk of the batch methods: in `f64` 16, measured fastest on
@@ -36,52 +33,41 @@ fn check_lengths(states: usize, inputs: usize, outputs: usize) -> Result<(), Bat
     }
 }
 
-/// The batch methods of a model type.
-macro_rules! batch_methods {
-    ($name:ident, $module:ident, input = $input:ident) => {
-        impl $name {
-            /// [`Self::dynamics`] of every state: `out[k] = f(x[k], u[k])`, bit
-            /// for bit what `self.dynamics(&x[k], &u[k])` returns, computed
-            /// [`BATCH_LANES`] states at a time (vectorised across them).
-            /// Unchecked, like [`Self::dynamics`]: see [`Self::check`].
-            ///
-            /// # Errors
-            ///
-            /// [`BatchLengthError`] when `x`, `u` and `out` differ in length;
-            /// then `out` is left as it was.
-            pub fn dynamics_batch(
-                &self,
-                x: &[[Real; state::LEN]],
-                u: &[[Real; { $module::$input::LEN }]],
-                out: &mut [[Real; state::LEN]],
-            ) -> Result<(), BatchLengthError> {
-                check_lengths(x.len(), u.len(), out.len())?;
-                let chunks = x
-                    .chunks(BATCH_LANES)
-                    .zip(u.chunks(BATCH_LANES))
-                    .zip(out.chunks_mut(BATCH_LANES));
-                for ((x, u), out) in chunks {
-                    match (
-                        <&[_; BATCH_LANES]>::try_from(x),
-                        <&[_; BATCH_LANES]>::try_from(u),
-                        <&mut [_; BATCH_LANES]>::try_from(&mut *out),
-                    ) {
-                        (Ok(x), Ok(u), Ok(out)) => {
-                            $module::dynamics_lanes(x, u, &self.dynamics, out);
-                        }
-                        // The last chunk, shorter than `BATCH_LANES`.
-                        _ => {
-                            for ((x, u), out) in x.iter().zip(u).zip(out.iter_mut()) {
-                                *out = self.dynamics(x, u);
-                            }
-                        }
-                    }
+/// The batch loop of every model type's `dynamics_batch`: `out[k] =
+/// single(x[k], u[k])`, in chunks of [`BATCH_LANES`] through `lanes` (the
+/// generated `dynamics_lanes`), the last, shorter chunk through `single`.
+///
+/// # Errors
+///
+/// [`BatchLengthError`] when `x`, `u` and `out` differ in length; then
+/// `out` is left as it was.
+#[inline]
+pub(crate) fn batch<const NX: usize, const NU: usize>(
+    x: &[[Real; NX]],
+    u: &[[Real; NU]],
+    out: &mut [[Real; NX]],
+    lanes: impl Fn(&[[Real; NX]; BATCH_LANES], &[[Real; NU]; BATCH_LANES], &mut [[Real; NX]; BATCH_LANES]),
+    single: impl Fn(&[Real; NX], &[Real; NU]) -> [Real; NX],
+) -> Result<(), BatchLengthError> {
+    check_lengths(x.len(), u.len(), out.len())?;
+    let chunks = x
+        .chunks(BATCH_LANES)
+        .zip(u.chunks(BATCH_LANES))
+        .zip(out.chunks_mut(BATCH_LANES));
+    for ((x, u), out) in chunks {
+        match (
+            <&[_; BATCH_LANES]>::try_from(x),
+            <&[_; BATCH_LANES]>::try_from(u),
+            <&mut [_; BATCH_LANES]>::try_from(&mut *out),
+        ) {
+            (Ok(x), Ok(u), Ok(out)) => lanes(x, u, out),
+            // The last chunk, shorter than `BATCH_LANES`.
+            _ => {
+                for ((x, u), out) in x.iter().zip(u).zip(out.iter_mut()) {
+                    *out = single(x, u);
                 }
-                Ok(())
             }
         }
-    };
+    }
+    Ok(())
 }
-
-batch_methods!(Quadrotor, quadrotor, input = rotor);
-batch_methods!(RigidBody, rigid_body, input = wrench);

@@ -1,4 +1,4 @@
-//! The IR, format version 2, as Rust types (see `generated/ir/README.md`).
+//! The IR, format version 3, as Rust types (see `generated/ir/README.md`).
 //!
 //! [`crate::parse`] is the only way to get an [`Ir`]: it reads the JSON,
 //! checks every rule of the README, and returns these types with private
@@ -11,11 +11,13 @@
 //! the JSON form before validation in `raw`.
 
 mod function;
+mod kind;
 mod model;
 mod op;
 mod raw;
 
 pub use function::{Function, Input, Instruction, Nonzero, OpCounts, Output};
+pub use kind::{Attitude, Coordinate, KindType, ModelKind, Representation, Rotor};
 pub use model::{Constant, Constraint, Sample, Vector, VectorKind};
 pub use op::Op;
 pub(crate) use raw::{RawConstant, RawError, RawFunction, RawIr, RawOutput, RawVector};
@@ -24,7 +26,7 @@ pub(crate) use raw::{RawConstant, RawError, RawFunction, RawIr, RawOutput, RawVe
 pub const FORMAT: &str = "dronegen-ir";
 
 /// The only format version this crate reads.
-pub const VERSION: u64 = 2;
+pub const VERSION: u64 = 3;
 
 /// The most entries (`rows * cols`) an output may have: each becomes an
 /// element of an array literal in the emitted code.
@@ -39,6 +41,7 @@ pub struct Ir {
     pub(crate) casadi_version: String,
     pub(crate) model: String,
     pub(crate) doc: Vec<String>,
+    pub(crate) kind: ModelKind,
     pub(crate) vectors: Vec<Vector>,
     pub(crate) constants: Vec<Constant>,
     pub(crate) functions: Vec<Function>,
@@ -75,6 +78,12 @@ impl Ir {
     #[must_use]
     pub fn doc(&self) -> &[String] {
         &self.doc
+    }
+
+    /// What the model is: kind, attitude, airframe, twin, rotor table.
+    #[must_use]
+    pub fn kind(&self) -> &ModelKind {
+        &self.kind
     }
 
     /// The model's named vectors, in file order.

@@ -7,6 +7,7 @@ use std::fmt;
 use serde::Deserialize;
 
 use super::function::{Instruction, Nonzero, OpCounts};
+use super::kind::ModelKind;
 use super::model::{Constraint, Sample, VectorKind};
 use super::op::Op;
 use super::parse_bits;
@@ -164,6 +165,8 @@ pub(crate) struct RawIr {
     pub(crate) casadi_version: String,
     pub(crate) model: String,
     pub(crate) doc: Vec<String>,
+    #[serde(default)]
+    pub(crate) kind: ModelKind,
     pub(crate) vectors: Vec<RawVector>,
     pub(crate) constants: Vec<RawConstant>,
     pub(crate) functions: Vec<RawFunction>,

@@ -31,7 +31,7 @@ fn ir(instructions: &[String], roots: &[usize]) -> Ir {
         .collect();
     let json = format!(
         r#"{{
-  "format": "dronegen-ir", "version": 2, "generator": "test", "casadi_version": "0",
+  "format": "dronegen-ir", "version": 3, "generator": "test", "casadi_version": "0",
   "model": "m", "doc": ["A model."],
   "vectors": [
     {{"name": "x", "doc": "x", "kind": "per_call", "labels": ["a", "b", "c"],

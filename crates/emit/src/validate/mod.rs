@@ -10,6 +10,7 @@
 //! functions (inputs, instructions, outputs, op counts) in `functions`.
 
 mod functions;
+mod kind;
 mod vectors;
 
 use std::collections::BTreeSet;
@@ -103,12 +104,14 @@ pub(crate) fn validate(raw: RawIr, file: &str) -> Result<Ir, EmitError> {
     for function in raw.functions {
         functions.push(check_function(&check, function, &vectors)?);
     }
+    kind::check_kind(&check, &raw.kind, &raw.model, &functions)?;
     Ok(Ir {
         file: file.to_owned(),
         generator: raw.generator,
         casadi_version: raw.casadi_version,
         model: raw.model,
         doc: raw.doc,
+        kind: raw.kind,
         vectors,
         constants,
         functions,

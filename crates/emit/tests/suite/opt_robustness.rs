@@ -251,7 +251,7 @@ proptest! {
         let _ = dronegen_emit::parse(&text, "bytes.json");
         // And the same bytes inside a plausible header.
         let wrapped = format!(
-            r#"{{"format": "dronegen-ir", "version": 2, "generator": "g", "casadi_version": "3", "model": "m", "doc": [], "vectors": [{{"name": "v", "doc": "", "kind": "per_call", "labels": ["a"], "units": ["-"], "entry_docs": [""], "constraints": ["free"], "samples": [{{"uniform": [-1.0, 1.0]}}]}}], "constants": [], "functions": [{text}]}}"#
+            r#"{{"format": "dronegen-ir", "version": 3, "generator": "g", "casadi_version": "3", "model": "m", "doc": [], "vectors": [{{"name": "v", "doc": "", "kind": "per_call", "labels": ["a"], "units": ["-"], "entry_docs": [""], "constraints": ["free"], "samples": [{{"uniform": [-1.0, 1.0]}}]}}], "constants": [], "functions": [{text}]}}"#
         );
         let _ = exercise(&wrapped);
     }

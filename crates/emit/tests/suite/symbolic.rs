@@ -110,7 +110,7 @@ fn model(outputs: &[Output]) -> dronegen_emit::Ir {
         v
     };
     let ir = json!({
-        "format": "dronegen-ir", "version": 2, "generator": "test", "casadi_version": "0",
+        "format": "dronegen-ir", "version": 3, "generator": "test", "casadi_version": "0",
         "model": "toy", "doc": ["A toy model."],
         "vectors": [
             vector("state", "per_call", &["u", "v", "w", "phi"]),
@@ -355,7 +355,7 @@ fn program_ir(program: &Program, wrapped: Option<usize>) -> dronegen_emit::Ir {
         .map(|(row, &node)| json!({"row": row, "col": 0, "value": ids[node]}))
         .collect();
     let ir = json!({
-        "format": "dronegen-ir", "version": 2, "generator": "test", "casadi_version": "0",
+        "format": "dronegen-ir", "version": 3, "generator": "test", "casadi_version": "0",
         "model": "random", "doc": ["Random."],
         "vectors": [{"name": "state", "doc": "x", "kind": "per_call",
                      "labels": ["u", "v", "w", "phi"], "units": ["-", "-", "-", "-"],

@@ -1,0 +1,329 @@
+//! The slice interface of [`AnyModel`]: every evaluation of the model on
+//! `&[Real]` in and `&mut [Real]` out, lengths checked once per call (an
+//! error naming the argument and both lengths), no allocation. Matrices
+//! are flat column-major, as the typed functions return them.
+
+use super::interface::{Array, Model, ModelVisitor};
+use super::scalar::Real;
+use super::{AnyModel, ParameterSet};
+use crate::error::{InputError, LengthError};
+use crate::kind::{Attitude, ModelType};
+
+/// `slice` as the array `T`, or the error naming `argument`.
+fn array<T: Array>(model: &'static str, argument: &'static str, slice: &[Real], expected: usize) -> Result<T, LengthError> {
+    T::try_from(slice).map_err(|_| LengthError {
+        model,
+        argument,
+        expected,
+        got: slice.len(),
+    })
+}
+
+/// `slice`, checked to hold `expected` values, or the error naming `argument`.
+fn checked_mut<'s>(
+    model: &'static str,
+    argument: &'static str,
+    slice: &'s mut [Real],
+    expected: usize,
+) -> Result<&'s mut [Real], LengthError> {
+    if slice.len() == expected {
+        Ok(slice)
+    } else {
+        Err(LengthError {
+            model,
+            argument,
+            expected,
+            got: slice.len(),
+        })
+    }
+}
+
+/// The sizes and names of a model, what [`AnyModel::info`] returns.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct ModelInfo {
+    /// The model's name.
+    pub name: &'static str,
+    /// Multirotor or rigid body.
+    pub model_type: ModelType,
+    /// How the state holds the attitude.
+    pub attitude: Attitude,
+    /// State labels and units.
+    pub state_labels: &'static [&'static str],
+    /// State units.
+    pub state_units: &'static [&'static str],
+    /// Input labels.
+    pub input_labels: &'static [&'static str],
+    /// Input units.
+    pub input_units: &'static [&'static str],
+    /// Parameter names.
+    pub param_names: &'static [&'static str],
+    /// Parameter units.
+    pub param_units: &'static [&'static str],
+}
+
+impl ModelInfo {
+    /// Number of states.
+    #[must_use]
+    pub const fn state_len(&self) -> usize {
+        self.state_labels.len()
+    }
+    /// Number of inputs.
+    #[must_use]
+    pub const fn input_len(&self) -> usize {
+        self.input_labels.len()
+    }
+}
+
+struct Info;
+impl ModelVisitor for Info {
+    type Output = ModelInfo;
+    fn visit<M: Model>(self, _: &M) -> ModelInfo {
+        ModelInfo {
+            name: M::NAME,
+            model_type: M::TYPE,
+            attitude: M::ATTITUDE,
+            state_labels: M::STATE_LABELS,
+            state_units: M::STATE_UNITS,
+            input_labels: M::INPUT_LABELS,
+            input_units: M::INPUT_UNITS,
+            param_names: <M::Params as ParameterSet>::NAMES,
+            param_units: <M::Params as ParameterSet>::UNITS,
+        }
+    }
+}
+
+/// `(x, u)` of a call as the model's arrays.
+fn point<M: Model>(x: &[Real], u: &[Real]) -> Result<(M::State, M::Input), LengthError> {
+    Ok((
+        array(M::NAME, "x", x, M::STATE_LEN)?,
+        array(M::NAME, "u", u, M::INPUT_LEN)?,
+    ))
+}
+
+/// What an evaluation through [`AnyModel`] can refuse.
+#[derive(Clone, Copy, Debug, PartialEq, thiserror::Error)]
+pub enum CallError {
+    /// A slice of the wrong length.
+    #[error(transparent)]
+    Length(#[from] LengthError),
+    /// A state, input or step length the checked call refuses.
+    #[error(transparent)]
+    Input(#[from] InputError),
+}
+
+struct Dynamics<'a> {
+    x: &'a [Real],
+    u: &'a [Real],
+    out: &'a mut [Real],
+}
+impl ModelVisitor for Dynamics<'_> {
+    type Output = Result<(), LengthError>;
+    #[inline]
+    fn visit<M: Model>(self, model: &M) -> Self::Output {
+        let (x, u) = point::<M>(self.x, self.u)?;
+        let out = checked_mut(M::NAME, "out", self.out, M::STATE_LEN)?;
+        out.copy_from_slice(model.dynamics(&x, &u).as_ref());
+        Ok(())
+    }
+}
+
+struct Jacobians<'a> {
+    x: &'a [Real],
+    u: &'a [Real],
+    f: Option<&'a mut [Real]>,
+    a: &'a mut [Real],
+    b: &'a mut [Real],
+}
+impl ModelVisitor for Jacobians<'_> {
+    type Output = Result<(), LengthError>;
+    #[inline]
+    fn visit<M: Model>(self, model: &M) -> Self::Output {
+        let (x, u) = point::<M>(self.x, self.u)?;
+        let nx = M::STATE_LEN;
+        let a = checked_mut(M::NAME, "A", self.a, nx * nx)?;
+        let b = checked_mut(M::NAME, "B", self.b, nx * M::INPUT_LEN)?;
+        match self.f {
+            Some(f) => {
+                let f = checked_mut(M::NAME, "f", f, nx)?;
+                let (fx, ax, bx) = model.dynamics_and_jacobians(&x, &u);
+                f.copy_from_slice(fx.as_ref());
+                a.copy_from_slice(ax.as_ref());
+                b.copy_from_slice(bx.as_ref());
+            }
+            None => {
+                let (ax, bx) = model.jacobians(&x, &u);
+                a.copy_from_slice(ax.as_ref());
+                b.copy_from_slice(bx.as_ref());
+            }
+        }
+        Ok(())
+    }
+}
+
+struct Step<'a> {
+    x: &'a [Real],
+    u: &'a [Real],
+    dt: Real,
+    x_next: &'a mut [Real],
+    jacobians: Option<(&'a mut [Real], &'a mut [Real])>,
+}
+impl ModelVisitor for Step<'_> {
+    type Output = Result<(), CallError>;
+    fn visit<M: Model>(self, model: &M) -> Self::Output {
+        let (x, u) = point::<M>(self.x, self.u)?;
+        let nx = M::STATE_LEN;
+        let x_next = checked_mut(M::NAME, "x_next", self.x_next, nx)?;
+        M::check_step(&x, &u, self.dt)?;
+        match self.jacobians {
+            Some((f, g)) => {
+                let f = checked_mut(M::NAME, "F", f, nx * nx)?;
+                let g = checked_mut(M::NAME, "G", g, nx * M::INPUT_LEN)?;
+                let (xn, fx, gx) = model.step_and_jacobians(&x, &u, self.dt);
+                x_next.copy_from_slice(xn.as_ref());
+                f.copy_from_slice(fx.as_ref());
+                g.copy_from_slice(gx.as_ref());
+            }
+            None => x_next.copy_from_slice(model.step(&x, &u, self.dt).as_ref()),
+        }
+        Ok(())
+    }
+}
+
+struct Check<'a> {
+    x: &'a [Real],
+    u: &'a [Real],
+}
+impl ModelVisitor for Check<'_> {
+    type Output = Result<(), CallError>;
+    fn visit<M: Model>(self, _: &M) -> Self::Output {
+        let (x, u) = point::<M>(self.x, self.u)?;
+        Ok(M::check(&x, &u)?)
+    }
+}
+
+struct Batch<'a> {
+    x: &'a [Real],
+    u: &'a [Real],
+    out: &'a mut [Real],
+}
+impl ModelVisitor for Batch<'_> {
+    type Output = Result<usize, LengthError>;
+    fn visit<M: Model>(self, model: &M) -> Self::Output {
+        let (nx, nu) = (M::STATE_LEN, M::INPUT_LEN);
+        let states = self.x.len() / nx;
+        let whole = |argument, slice: &[Real], width: usize| {
+            if slice.len() == states * width && slice.len() % width == 0 {
+                Ok(())
+            } else {
+                Err(LengthError {
+                    model: M::NAME,
+                    argument,
+                    expected: states * width,
+                    got: slice.len(),
+                })
+            }
+        };
+        whole("x", self.x, nx)?;
+        whole("u", self.u, nu)?;
+        whole("out", self.out, nx)?;
+        for ((x, u), out) in self
+            .x
+            .chunks_exact(nx)
+            .zip(self.u.chunks_exact(nu))
+            .zip(self.out.chunks_exact_mut(nx))
+        {
+            let x: M::State = array(M::NAME, "x", x, nx)?;
+            let u: M::Input = array(M::NAME, "u", u, nu)?;
+            out.copy_from_slice(model.dynamics(&x, &u).as_ref());
+        }
+        Ok(states)
+    }
+}
+
+impl AnyModel {
+    /// The model's sizes, labels and units.
+    #[must_use]
+    pub fn info(&self) -> ModelInfo {
+        self.visit(Info)
+    }
+
+    /// `out = f(x, u)`, unchecked (see [`AnyModel::check`]).
+    ///
+    /// # Errors
+    ///
+    /// [`LengthError`] for a slice of the wrong length; `out` is then untouched.
+    #[inline]
+    pub fn dynamics(&self, x: &[Real], u: &[Real], out: &mut [Real]) -> Result<(), LengthError> {
+        self.visit(Dynamics { x, u, out })
+    }
+
+    /// `A = df/dx` (`nx * nx`) and `B = df/du` (`nx * nu`), flat column-major.
+    ///
+    /// # Errors
+    ///
+    /// [`LengthError`] for a slice of the wrong length.
+    pub fn jacobians(&self, x: &[Real], u: &[Real], a: &mut [Real], b: &mut [Real]) -> Result<(), LengthError> {
+        self.visit(Jacobians { x, u, f: None, a, b })
+    }
+
+    /// `f`, `A` and `B` in one pass.
+    ///
+    /// # Errors
+    ///
+    /// [`LengthError`] for a slice of the wrong length.
+    pub fn dynamics_and_jacobians(
+        &self,
+        x: &[Real],
+        u: &[Real],
+        f: &mut [Real],
+        a: &mut [Real],
+        b: &mut [Real],
+    ) -> Result<(), LengthError> {
+        self.visit(Jacobians { x, u, f: Some(f), a, b })
+    }
+
+    /// One RK4 step of length `dt`, checked (`dt`, `x`, `u`).
+    ///
+    /// # Errors
+    ///
+    /// [`CallError`]: a slice of the wrong length or an argument the model refuses.
+    pub fn step(&self, x: &[Real], u: &[Real], dt: Real, x_next: &mut [Real]) -> Result<(), CallError> {
+        self.visit(Step { x, u, dt, x_next, jacobians: None })
+    }
+
+    /// One RK4 step and its Jacobians `F` (`nx * nx`), `G` (`nx * nu`), checked.
+    ///
+    /// # Errors
+    ///
+    /// [`CallError`]: a slice of the wrong length or an argument the model refuses.
+    pub fn step_and_jacobians(
+        &self,
+        x: &[Real],
+        u: &[Real],
+        dt: Real,
+        x_next: &mut [Real],
+        f: &mut [Real],
+        g: &mut [Real],
+    ) -> Result<(), CallError> {
+        self.visit(Step { x, u, dt, x_next, jacobians: Some((f, g)) })
+    }
+
+    /// Checks `x` and `u` with the model's rules.
+    ///
+    /// # Errors
+    ///
+    /// [`CallError`]: a slice of the wrong length or an entry the model refuses.
+    pub fn check(&self, x: &[Real], u: &[Real]) -> Result<(), CallError> {
+        self.visit(Check { x, u })
+    }
+
+    /// `f` of `N` states at once: `x` holds `N * nx` values (state after
+    /// state), `u` `N * nu`, `out` `N * nx`; returns `N`.
+    ///
+    /// # Errors
+    ///
+    /// [`LengthError`] when the lengths are not whole states of one `N`.
+    pub fn dynamics_batch(&self, x: &[Real], u: &[Real], out: &mut [Real]) -> Result<usize, LengthError> {
+        self.visit(Batch { x, u, out })
+    }
+}
