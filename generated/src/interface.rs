@@ -149,6 +149,71 @@ pub trait Model: Copy + core::fmt::Debug + PartialEq {
         super::step::check_step_length(dt)?;
         Self::check(x, u)
     }
+
+    /// [`Model::dynamics`] after [`Model::check`].
+    ///
+    /// # Errors
+    ///
+    /// What [`Model::check`] refuses.
+    fn checked_dynamics(&self, x: &Self::State, u: &Self::Input) -> Result<Self::State, InputError> {
+        Self::check(x, u)?;
+        Ok(self.dynamics(x, u))
+    }
+
+    /// [`Model::jacobians`] after [`Model::check`].
+    ///
+    /// # Errors
+    ///
+    /// What [`Model::check`] refuses.
+    fn checked_jacobians(
+        &self,
+        x: &Self::State,
+        u: &Self::Input,
+    ) -> Result<(Self::StateJacobian, Self::InputJacobian), InputError> {
+        Self::check(x, u)?;
+        Ok(self.jacobians(x, u))
+    }
+
+    /// [`Model::dynamics_and_jacobians`] after [`Model::check`].
+    ///
+    /// # Errors
+    ///
+    /// What [`Model::check`] refuses.
+    #[allow(clippy::type_complexity, reason = "the triple is the API: f, A, B")]
+    fn checked_dynamics_and_jacobians(
+        &self,
+        x: &Self::State,
+        u: &Self::Input,
+    ) -> Result<(Self::State, Self::StateJacobian, Self::InputJacobian), InputError> {
+        Self::check(x, u)?;
+        Ok(self.dynamics_and_jacobians(x, u))
+    }
+
+    /// [`Model::step`] after [`Model::check_step`].
+    ///
+    /// # Errors
+    ///
+    /// What [`Model::check_step`] refuses.
+    fn checked_step(&self, x: &Self::State, u: &Self::Input, dt: Real) -> Result<Self::State, InputError> {
+        Self::check_step(x, u, dt)?;
+        Ok(self.step(x, u, dt))
+    }
+
+    /// [`Model::step_and_jacobians`] after [`Model::check_step`].
+    ///
+    /// # Errors
+    ///
+    /// What [`Model::check_step`] refuses.
+    #[allow(clippy::type_complexity, reason = "the triple is the API: x_next, F, G")]
+    fn checked_step_and_jacobians(
+        &self,
+        x: &Self::State,
+        u: &Self::Input,
+        dt: Real,
+    ) -> Result<(Self::State, Self::StateJacobian, Self::InputJacobian), InputError> {
+        Self::check_step(x, u, dt)?;
+        Ok(self.step_and_jacobians(x, u, dt))
+    }
 }
 
 /// A model flown by rotor speeds: its rotor table and allocation.
@@ -186,6 +251,16 @@ pub trait Multirotor<const NX: usize, const NU: usize>:
         let mut i = 0;
         while i < NU {
             out[i] = Self::ROTORS[i].counter_clockwise();
+            i += 1;
+        }
+        out
+    };
+    /// The rotor-speed labels `n1, ..., nN` ([`Model::INPUT_LABELS`] as an array).
+    const ROTOR_LABELS: [&'static str; NU] = {
+        let mut out = [""; NU];
+        let mut i = 0;
+        while i < NU {
+            out[i] = Self::INPUT_LABELS[i];
             i += 1;
         }
         out

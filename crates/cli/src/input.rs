@@ -103,7 +103,7 @@ pub fn parse_vector<const N: usize>(
     flag: &str,
     text: &str,
     what: &str,
-    labels: &[&str; N],
+    labels: &[&str],
 ) -> Result<[f64; N], CliError> {
     parse_array(flag, text, what, labels)
 }

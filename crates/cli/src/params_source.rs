@@ -4,7 +4,7 @@ use crate::ParamArgs;
 use crate::error::CliError;
 use crate::input::parse_number;
 use crate::px4::{self, Px4Layout};
-use drone_dynamics::{DynamicsModel, ParameterSet};
+use drone_dynamics::{Model as ModelTrait, ParameterSet};
 
 fn set_named<P: ParameterSet>(
     params: &mut P,
@@ -117,13 +117,13 @@ pub fn load<P: ParameterSet>(args: &ParamArgs) -> Result<P, CliError> {
 }
 
 /// The model built from [`load`]ed parameters.
-pub fn load_model<M: DynamicsModel>(args: &ParamArgs) -> Result<M, CliError> {
+pub fn load_model<M: ModelTrait>(args: &ParamArgs) -> Result<M, CliError> {
     build_model(load::<M::Params>(args)?)
 }
 
 /// The model built from parameters already [`load`]ed (one airframe for two
 /// models: `quadrotor` and `quadrotor_quat`).
-pub fn build_model<M: DynamicsModel>(params: M::Params) -> Result<M, CliError> {
+pub fn build_model<M: ModelTrait>(params: M::Params) -> Result<M, CliError> {
     M::new(params).map_err(|source| CliError::InvalidParams {
         model: <M::Params as ParameterSet>::MODEL,
         origin: "validated".to_string(),

@@ -3,7 +3,7 @@
 
 use crate::hover_model::{HoverModel, HoverModelError, hover_model};
 use drone_dynamics::nalgebra as na;
-use drone_dynamics::{DiscreteModel, Multirotor, Num, state};
+use drone_dynamics::{Multirotor, Num, state};
 use dronegen_control::{
     DareOptions, HoverReference, LqrWeights, RiccatiError, Trim, dlqr, hover_deviation,
 };
@@ -193,8 +193,8 @@ impl<const NU: usize> HoverMpc<NU> {
     /// Designs the MPC for the Euler-angle model `model`.
     pub fn new<M>(model: &M, settings: &MpcSettings<NU>) -> Result<Self, MpcError>
     where
-        M: Multirotor<{ state::LEN }, NU>
-            + DiscreteModel<State = [f64; state::LEN], Input = [f64; NU]>,
+        M: Multirotor<{ state::LEN }, NU>,
+        M::Single: drone_dynamics::f32::Multirotor<{ state::LEN }, NU>,
     {
         let s = settings;
         let finite_positive = |v: f64| v.is_finite() && v > 0.0;

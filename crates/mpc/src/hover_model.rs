@@ -10,7 +10,7 @@
 //! model (`drone_dynamics::f32`), TinyMPC's scalar.
 
 use drone_dynamics::f32 as single;
-use drone_dynamics::{DiscreteModel, InputError, Multirotor, ParamError, state};
+use drone_dynamics::{InputError, Multirotor, ParamError, state};
 use dronegen_control::{Trim, TrimError, hover_trim};
 
 /// The hover linearization of one RK4 step, `f32`, matrices as arrays of
@@ -40,9 +40,6 @@ pub enum HoverModelError {
     /// The parameters, rounded to `f32`, were refused by the `f32` model.
     #[error("MPC hover model: the parameters in f32: {0}")]
     Params(#[from] ParamError),
-    /// No `f32` model of this name and size (a model outside the registry).
-    #[error("MPC hover model: no f32 model `{0}` of the same state and rotor count")]
-    NoSingle(&'static str),
     /// A Jacobian entry is not finite in `f32` (`dt` far too long).
     #[error("MPC hover model: {what}[{row}, {col}] = {value} does not fit an f32 (dt = {dt} s)")]
     NotFinite {
@@ -70,15 +67,11 @@ pub fn hover_model<M, const NU: usize>(
     dt: f64,
 ) -> Result<HoverModel<NU>, HoverModelError>
 where
-    M: Multirotor<{ state::LEN }, NU> + DiscreteModel<State = [f64; state::LEN], Input = [f64; NU]>,
+    M: Multirotor<{ state::LEN }, NU>,
+    M::Single: single::Multirotor<{ state::LEN }, NU>,
 {
     let trim = hover_trim(model)?;
-    let (a, b) = drone_dynamics::for_multirotor_f32!(
-        M::NAME,
-        euler: |S, _W| single_jacobians::<S, M, NU>(model, &trim, dt),
-        quaternion: |S, _W| single_jacobians::<S, M, NU>(model, &trim, dt),
-        other => Err(HoverModelError::NoSingle(M::NAME)),
-    )?;
+    let (a, b) = single_jacobians::<M, NU>(model, &trim, dt)?;
     let mut out = HoverModel {
         trim,
         dt,
@@ -112,26 +105,26 @@ where
     Ok(out)
 }
 
-/// `F`, `G` (flat, column-major) of one RK4 step of the `f32` model `S` at
-/// the trim, `S`'s parameters `model`'s rounded by name.
+/// `F`, `G` (flat, column-major) of one RK4 step of `M`'s `f32` twin at
+/// the trim, its parameters `model`'s rounded by name.
 #[allow(
     clippy::cast_possible_truncation,
     reason = "the rounding to f32 is the point"
 )]
-fn single_jacobians<S, M, const NU: usize>(
+fn single_jacobians<M, const NU: usize>(
     model: &M,
     trim: &Trim<NU>,
     dt: f64,
 ) -> Result<(Vec<f32>, Vec<f32>), HoverModelError>
 where
-    S: single::DiscreteModel,
     M: Multirotor<{ state::LEN }, NU>,
+    M::Single: single::Multirotor<{ state::LEN }, NU>,
 {
-    let single_model = S::new(single::rounded_params(model.params())?)?;
-    let narrow = |values: &[f64]| -> Vec<f32> { values.iter().map(|&v| v as f32).collect() };
-    let length = || HoverModelError::NoSingle(M::NAME);
-    let x = S::State::try_from(&narrow(&trim.x)).map_err(|_| length())?;
-    let u = S::Input::try_from(&narrow(&trim.u)).map_err(|_| length())?;
-    let (_, a, b) = single_model.checked_step_and_jacobians(&x, &u, dt as f32)?;
+    use single::Model as _;
+    let single_model = M::Single::new(single::rounded_params(model.params())?)?;
+    let x = trim.x.map(|v| v as f32);
+    let u = trim.u.map(|v| v as f32);
+    <M::Single as single::Model>::check_step(&x, &u, dt as f32)?;
+    let (_, a, b) = single_model.step_and_jacobians(&x, &u, dt as f32);
     Ok((a.as_ref().to_vec(), b.as_ref().to_vec()))
 }

@@ -5,7 +5,7 @@ use crate::ParamArgs;
 use crate::error::CliError;
 use crate::input::{Model, for_model, parse_vector};
 use crate::params_source::load_model;
-use drone_dynamics::{DynamicsModel, InputError, Multirotor, RigidBody, state, wrench};
+use drone_dynamics::{Model as ModelTrait, InputError, Multirotor, RigidBody, state, wrench};
 use serde_json::json;
 use std::io::Write;
 
@@ -30,7 +30,7 @@ pub struct Evaluation {
 /// Parses `x` and `u` against the model's labels, loads the model and
 /// evaluates it with its checked API: the same steps for every model.
 fn evaluate<
-    M: DynamicsModel,
+    M: ModelTrait,
     const NX: usize,
     const NU: usize,
     const NA: usize,

@@ -21,7 +21,7 @@ use crate::params_source::{build_model, load};
 use crate::table::{format_number, matrix_table};
 use drone_dynamics::nalgebra::SMatrix;
 use drone_dynamics::{
-    DiscreteModel, DynamicsModel, InputError, Multirotor, Num, NumList, RigidBody, RigidBodyParams,
+    Model as ModelTrait, InputError, Multirotor, Num, NumList, RigidBody, RigidBodyParams,
     state, wrench,
 };
 use dronegen_control::{SteadyFlight, Trim, TrimOptions, discretize_zoh, hover_trim, steady_trim};
@@ -211,8 +211,8 @@ fn multirotor<M, E, const NX: usize, const NU: usize>(
     params: &ParamArgs,
 ) -> Result<Linearization, CliError>
 where
-    M: Multirotor<NX, NU> + DiscreteModel<State = [f64; NX], Input = [f64; NU]>,
-    E: Multirotor<{ state::LEN }, NU> + DynamicsModel<Params = M::Params>,
+    M: Multirotor<NX, NU> + ModelTrait<State = [f64; NX], Input = [f64; NU]>,
+    E: Multirotor<{ state::LEN }, NU> + ModelTrait<Params = M::Params>,
     [f64; NX]: FlightState,
 {
     let airframe = load::<M::Params>(params)?;
@@ -231,7 +231,7 @@ where
     })?;
     Ok(Linearization {
         trim: point,
-        state_labels: <M as Multirotor<NX, NU>>::STATE_LABELS.to_vec(),
+        state_labels: M::STATE_LABELS.to_vec(),
         input_labels: M::ROTOR_LABELS.to_vec(),
         discrete,
         a,

@@ -5,7 +5,7 @@
 use crate::error::CliError;
 use crate::px4::rotor_position;
 use crate::table::format_number;
-use drone_dynamics::{DynamicsModel, Multirotor, RotorPositions, state, wrench};
+use drone_dynamics::{Model as ModelTrait, Multirotor, RotorPositions, Rotorcraft, state, wrench};
 use std::io::Write;
 
 /// One rotor of a table: position (m), turning direction, PX4 motor.
@@ -19,7 +19,7 @@ struct Row {
 /// positions from the parameters `x1, y1, z1, ...`, or for the seed's
 /// quadrotor the corners of the square of side `l`.
 fn table_rows<E: Multirotor<{ state::LEN }, NU>, const NU: usize>() -> Vec<Row> {
-    let p = <E as DynamicsModel>::Params::default();
+    let p = <E as ModelTrait>::Params::default();
     (0..NU)
         .map(|i| Row {
             position: rotor_position(E::POSITIONS, &p, i).unwrap_or_else(|| {

@@ -5,7 +5,7 @@ use crate::error::CliError;
 use crate::input::{Model, for_model};
 use crate::params_source::load;
 use crate::px4::{self, Px4Layout};
-use drone_dynamics::{DynamicsModel, ParameterSet, RigidBodyParams};
+use drone_dynamics::{Model as ModelTrait, ParameterSet, RigidBodyParams};
 use std::io::Write;
 
 /// TOML of a parameter set of `model`, with the unit of each value as a comment.
@@ -56,7 +56,7 @@ pub fn run(
     // a quaternion model flies the airframe of its Euler-angle twin
     let text = for_model!(
         model,
-        |M, _E| print(model, &load::<<M as DynamicsModel>::Params>(params)?, to_px4)?,
+        |M, _E| print(model, &load::<<M as ModelTrait>::Params>(params)?, to_px4)?,
         rigid_body => print(model, &load::<RigidBodyParams>(params)?, to_px4)?,
     );
     out.write_all(text.as_bytes()).map_err(CliError::Stdout)

@@ -18,7 +18,7 @@ use crate::ParamArgs;
 use crate::error::CliError;
 use crate::input::{Model, for_model, parse_number};
 use crate::params_source::{build_model, load, load_model};
-use drone_dynamics::{DiscreteModel, DynamicsModel, Multirotor, state};
+use drone_dynamics::{Model as ModelTrait, Multirotor, state};
 use dronegen_control::HoverReference;
 use dronegen_mpc::{HoverMpc, MpcSettings};
 use dronegen_sim::{
@@ -125,7 +125,8 @@ fn fly<E, const NU: usize>(
     progress: &mut dyn FnMut(Progress),
 ) -> Result<(Trajectory<{ state::LEN }, NU>, String), CliError>
 where
-    E: Multirotor<{ state::LEN }, NU> + DiscreteModel<State = [f64; state::LEN], Input = [f64; NU]>,
+    E: Multirotor<{ state::LEN }, NU>,
+    E::Single: drone_dynamics::f32::Multirotor<{ state::LEN }, NU>,
 {
     match kind {
         ControllerKind::Lqr => {
@@ -330,7 +331,7 @@ pub fn run(options: &Options<'_>, params: &ParamArgs, out: &mut dyn Write) -> Re
             if controller == ControllerKind::TinyMpc || compare.is_some() {
                 return Err(mpc_unsupported());
             }
-            let airframe = load::<<Q as DynamicsModel>::Params>(params)?;
+            let airframe = load::<<Q as ModelTrait>::Params>(params)?;
             let quat = build_model::<Q>(airframe)?;
             let design = build_model::<E>(airframe)?;
             let trajectory =

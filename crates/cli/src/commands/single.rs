@@ -7,7 +7,7 @@
 //! exact `f32` values.
 
 use drone_dynamics::f32 as single;
-use drone_dynamics::{DiscreteModel, DynamicsModel, Multirotor, ParameterSet};
+use drone_dynamics::{Model as ModelTrait, Multirotor, ParameterSet};
 
 use super::eval::Evaluation;
 use super::step::Stepped;
@@ -59,7 +59,7 @@ fn shown(values: &[f32]) -> Vec<f64> {
 
 /// The model `S` of the parameters the user gave `W` (checked in `f64`),
 /// rounded to `f32` and checked again.
-fn load_single<W: DynamicsModel, S: single::DynamicsModel>(
+fn load_single<W: ModelTrait, S: single::Model>(
     params: &ParamArgs,
 ) -> Result<S, CliError> {
     let wide: W = load_model(params)?;
@@ -168,7 +168,7 @@ pub fn step(
     )
 }
 
-fn discrete<S: single::DiscreteModel, W: DiscreteModel>(
+fn discrete<S: single::Model, W: ModelTrait>(
     model: Model,
     (x, u, dt): (&str, &str, &str),
     params: &ParamArgs,

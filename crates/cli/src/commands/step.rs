@@ -6,7 +6,7 @@ use crate::ParamArgs;
 use crate::error::CliError;
 use crate::input::{Model, for_model, parse_array, parse_number};
 use crate::params_source::load_model;
-use drone_dynamics::{DiscreteModel, ParameterSet, RigidBody, check_step_length};
+use drone_dynamics::{Model as ModelTrait, ParameterSet, RigidBody, check_step_length};
 use serde_json::json;
 use std::io::Write;
 
@@ -69,7 +69,7 @@ pub fn run(
 }
 
 /// The `f64` step of model type `M`.
-fn step<M: DiscreteModel>(options: &Options<'_>, params: &ParamArgs) -> Result<Stepped, CliError> {
+fn step<M: ModelTrait>(options: &Options<'_>, params: &ParamArgs) -> Result<Stepped, CliError> {
     let x: M::State = parse_array("--x", options.x, "the state", M::STATE_LABELS)?;
     let what = format!("{} input", <M::Params as ParameterSet>::MODEL);
     let u: M::Input = parse_array("--u", options.u, &what, M::INPUT_LABELS)?;

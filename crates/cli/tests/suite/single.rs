@@ -139,7 +139,7 @@ fn step_f32_is_the_library_f32_step() {
     let v = json(&args);
     assert_eq!(v["precision"], "f32");
     let (x_next, f, _g) =
-        single::DiscreteModel::step_and_jacobians(&model(), &narrow(&X), &narrow(&U), 0.01);
+        single::Model::step_and_jacobians(&model(), &narrow(&X), &narrow(&U), 0.01);
     assert_eq!(as_f32(&vector(&v["x_next"])), x_next.to_vec());
     let printed_f = matrix(&v["F"]);
     assert_eq!(
