@@ -8,75 +8,18 @@
 //! Pure: text in, text or parameters out; the caller reads the file,
 //! validates the parameters and prints the notes.
 
-use drone_dynamics::{Multirotor, Num, ParameterSet};
+mod export;
+mod layout;
+mod model_params;
+
+pub use export::{number, to_px4};
+pub use layout::{Positions, Px4Layout};
+pub use model_params::rotor_position;
+
+use drone_dynamics::{Num, ParameterSet};
+use model_params::{km_magnitude, param, set};
 use std::collections::HashMap;
 use std::fmt::Write as _;
-
-/// The rotor table of a model as PX4 sees it: for each of our rotors (in
-/// our numbering, entry `k - 1` for rotor `k`) its label, PX4 motor number,
-/// turning direction and thrust axis, and how the positions are parameters.
-#[derive(Clone, Copy, Debug)]
-pub struct Px4Layout<'a> {
-    /// The model (airframe) name, as in messages and `codegen/airframes/MODEL.toml`.
-    pub model: &'static str,
-    /// Our rotor labels `n1, n2, ...`, one per rotor.
-    pub labels: &'a [&'static str],
-    /// The PX4 motor number of each of our rotors (1-based: motor `M` is
-    /// `CA_ROTOR{M-1}_*`); each number from 1 to the rotor count once.
-    pub px4_motor: &'a [f64],
-    /// Whether each of our rotors turns counter-clockwise seen from where
-    /// its thrust points (PX4's positive `CA_ROTOR{i}_KM`).
-    pub counter_clockwise: &'a [bool],
-    /// The unit thrust axis of each of our rotors, body axes FRD
-    /// (`[0, 0, -1]` pushes up).
-    pub axis: &'a [[f64; 3]],
-    /// How the rotor positions are parameters of the model.
-    pub positions: Positions,
-}
-
-/// How a model's rotor positions map to its parameters: the generated
-/// crate's [`drone_dynamics::RotorPositions`].
-pub use drone_dynamics::RotorPositions as Positions;
-
-impl Px4Layout<'static> {
-    /// The rotor table of the rotor-speed model `M` (its airframe's: a
-    /// quaternion model flies that of its Euler-angle twin).
-    pub fn of<M: Multirotor<NX, NU>, const NX: usize, const NU: usize>() -> Self {
-        Px4Layout {
-            model: M::AIRFRAME,
-            labels: const { &M::ROTOR_LABELS },
-            px4_motor: const { &M::PX4_MOTOR },
-            counter_clockwise: const { &M::COUNTER_CLOCKWISE },
-            axis: const { &M::AXIS },
-            positions: M::POSITIONS,
-        }
-    }
-
-    /// The layout of the rotor-speed model called `model` (`quadrotor`,
-    /// `quad_x_quat`, ...; [`drone_dynamics::MULTIROTORS`]); `None` for any
-    /// other name (`rigid_body` has no rotors).
-    pub fn for_model(model: &str) -> Option<Self> {
-        drone_dynamics::for_multirotor!(
-            model,
-            euler: |E| Some(Self::of::<E, _, _>()),
-            quaternion: |Q, _E| Some(Self::of::<Q, _, _>()),
-            other => None,
-        )
-    }
-}
-
-impl Px4Layout<'_> {
-    /// The number of rotors.
-    pub fn rotor_count(&self) -> usize {
-        self.labels.len()
-    }
-
-    /// Our rotor index (0-based: rotor `k` is `k - 1`) of PX4 motor
-    /// `motor` (1-based), if the model has that motor.
-    pub fn rotor_of_motor(&self, motor: usize) -> Option<usize> {
-        self.px4_motor.iter().position(|&m| m == motor as f64)
-    }
-}
 
 /// One parameter read from a file.
 #[derive(Clone, Debug, PartialEq)]
@@ -322,16 +265,6 @@ pub enum Px4Error {
     },
 }
 
-/// A number as PX4's `param set` and people read it: the shortest decimal
-/// that reads back to the same `f64`, scientific outside `[1e-4, 1e16)`,
-/// `0` for either zero.
-pub fn number(v: f64) -> String {
-    if v == 0.0 {
-        return "0".to_string();
-    }
-    Num(v).to_string()
-}
-
 /// Parses a value; `None` unless a finite number.
 fn finite(text: &str) -> Option<f64> {
     text.parse::<f64>().ok().filter(|v| v.is_finite())
@@ -515,54 +448,6 @@ fn rotor_parameter(name: &str) -> Option<(usize, Field)> {
     Some((index, field))
 }
 
-/// The value of parameter `name` of `params`, which the layout says exists.
-/// The position (m, body axes FRD) of rotor `rotor` (0-based) of a table
-/// whose positions are `positions`, under `params`: the parameters `x{k}`,
-/// `y{k}`, `z{k}`, or the square's corner times `l/2`; `None` if `params`
-/// lacks a parameter it needs.
-pub fn rotor_position<P: ParameterSet>(
-    positions: Positions,
-    params: &P,
-    rotor: usize,
-) -> Option<[f64; 3]> {
-    match positions {
-        Positions::PerRotor => Some([
-            params.get(&format!("x{}", rotor + 1))?,
-            params.get(&format!("y{}", rotor + 1))?,
-            params.get(&format!("z{}", rotor + 1))?,
-        ]),
-        Positions::Square { corners } => {
-            let half = params.get("l")? / 2.0;
-            let [x, y] = *corners.get(rotor)?;
-            Some([x * half, y * half, 0.0])
-        }
-    }
-}
-
-fn param<P: ParameterSet>(params: &P, name: &str) -> f64 {
-    params.get(name).unwrap_or_else(|| {
-        panic!(
-            "`{}` has no parameter `{name}`: not the layout's model",
-            P::MODEL
-        )
-    })
-}
-
-/// Sets parameter `name` of `params`, which the layout says exists.
-fn set<P: ParameterSet>(params: &mut P, name: &str, value: f64) {
-    if params.set(name, value).is_err() {
-        panic!(
-            "`{}` has no parameter `{name}`: not the layout's model",
-            P::MODEL
-        );
-    }
-}
-
-/// `|KM| = D*CQ0/CT0`: PX4's torque-to-thrust ratio at zero inflow.
-fn km_magnitude<P: ParameterSet>(params: &P) -> f64 {
-    param(params, "D") * param(params, "CQ0") / param(params, "CT0")
-}
-
 /// The `CQ0` that gives `params` the torque ratio `km = D*CQ0/CT0`: the
 /// current one if it does (importing an export of these parameters changes
 /// nothing), else `km*CT0/D` or the `f64` nearest it (within 2 ulps) for
@@ -709,7 +594,7 @@ pub fn apply<P: ParameterSet>(
         let Some(&(_, first)) = given.first() else {
             continue;
         };
-        let rotor = rotor_index(layout, index);
+        let rotor = layout.rotor_of_index(index);
         let mut axis = [0.0, 0.0, -1.0];
         for &(c, entry) in &given {
             axis[c] = entry.value;
@@ -754,7 +639,7 @@ pub fn apply<P: ParameterSet>(
                 model,
             });
         }
-        let counter_clockwise = layout.counter_clockwise[rotor_index(layout, index)];
+        let counter_clockwise = layout.counter_clockwise[layout.rotor_of_index(index)];
         if (entry.value > 0.0) != counter_clockwise {
             return Err(Px4Error::Turning {
                 motor: index + 1,
@@ -812,7 +697,7 @@ pub fn apply<P: ParameterSet>(
     match layout.positions {
         Positions::PerRotor => {
             for (index, fields) in by_motor.iter().enumerate() {
-                let rotor = rotor_index(layout, index) + 1;
+                let rotor = layout.rotor_of_index(index) + 1;
                 for &(field, entry) in fields {
                     if let Field::Position(c) = field {
                         let axis = ["x", "y", "z"][c];
@@ -880,13 +765,6 @@ pub fn apply<P: ParameterSet>(
     Ok(notes)
 }
 
-/// Our rotor index (0-based) of PX4 motor index `index` (0-based).
-fn rotor_index(layout: &Px4Layout, index: usize) -> usize {
-    layout
-        .rotor_of_motor(index + 1)
-        .unwrap_or_else(|| panic!("`{}` has no PX4 motor {}", layout.model, index + 1))
-}
-
 /// `(l/2, -l/2, 0)` for a corner in units of `l/2`.
 fn corner_text(corner: [f64; 2]) -> String {
     let coordinate = |c: f64| {
@@ -916,7 +794,7 @@ fn apply_square<P: ParameterSet>(
     // (motor index, coordinate, corner component or 0 for z, entry)
     let mut given = Vec::new();
     for (index, fields) in by_motor.iter().enumerate() {
-        let corner = corners[rotor_index(layout, index)];
+        let corner = corners[layout.rotor_of_index(index)];
         for &(field, entry) in fields {
             if let Field::Position(c) = field {
                 given.push((index, c, corner, entry));
@@ -939,7 +817,7 @@ fn apply_square<P: ParameterSet>(
         why: format!(
             "motor {} at {}: {why}",
             index + 1,
-            corner_text(corners[rotor_index(layout, index)])
+            corner_text(corners[layout.rotor_of_index(index)])
         ),
     };
     if let Some((h, index, entry)) = scale {
@@ -989,61 +867,6 @@ fn apply_square<P: ParameterSet>(
             layout.model
         )
     }))
-}
-
-/// The `param set` lines of `params` (the parameters of `layout`'s model):
-/// a comment header, `CA_ROTOR_COUNT`, then per PX4 motor in order
-/// `CA_ROTOR{i}_PX/PY/PZ` (m, FRD), `_AX/_AY/_AZ` (always written, also
-/// PX4's default `[0, 0, -1]`) and `_KM` (`D*CQ0/CT0`, positive for a
-/// counter-clockwise rotor). `CA_ROTOR{i}_CT` is not written (thrust per
-/// normalised command: not a property of the model). Numbers are the
-/// shortest decimals that read back to the same `f64` ([`number`]).
-///
-/// # Panics
-///
-/// If `P` lacks a parameter the layout names: `P` is not the layout's model.
-pub fn to_px4<P: ParameterSet>(params: &P, layout: &Px4Layout) -> String {
-    let rotors = layout.rotor_count();
-    let km = km_magnitude(params);
-    let mut text = String::new();
-    let _ = writeln!(
-        text,
-        "# dronegen {}: rotor geometry as PX4 control-allocation parameters",
-        layout.model
-    );
-    text.push_str(
-        "# (PX4 src/modules/control_allocator/module.yaml; body axes FRD, metres; KM = D*CQ0/CT0, ccw positive).\n\
-         # CA_ROTOR{i}_CT is not written: it is thrust per normalised actuator command,\n\
-         # a property of motor, ESC and battery that C_T(J) does not give (docs/px4.md).\n",
-    );
-    let _ = writeln!(text, "param set CA_ROTOR_COUNT {rotors}");
-    for index in 0..rotors {
-        let rotor = rotor_index(layout, index);
-        let position = rotor_position(layout.positions, params, rotor).unwrap_or_else(|| {
-            panic!(
-                "`{}` has no position parameters of rotor {}: not the layout's model",
-                P::MODEL,
-                rotor + 1
-            )
-        });
-        let counter_clockwise = layout.counter_clockwise[rotor];
-        let _ = writeln!(
-            text,
-            "# motor {}: rotor {} ({})",
-            index + 1,
-            layout.labels[rotor],
-            if counter_clockwise { "ccw" } else { "cw" }
-        );
-        for (suffix, value) in ["PX", "PY", "PZ"].iter().zip(position) {
-            let _ = writeln!(text, "param set CA_ROTOR{index}_{suffix} {}", number(value));
-        }
-        for (suffix, value) in ["AX", "AY", "AZ"].iter().zip(layout.axis[rotor]) {
-            let _ = writeln!(text, "param set CA_ROTOR{index}_{suffix} {}", number(value));
-        }
-        let signed = if counter_clockwise { km } else { -km };
-        let _ = writeln!(text, "param set CA_ROTOR{index}_KM {}", number(signed));
-    }
-    text
 }
 
 #[cfg(test)]
