@@ -55,10 +55,10 @@ fn syntax_error(text: &str) -> (usize, String) {
         Err(Px4Error::Syntax {
             origin,
             line,
-            message,
+            error,
         }) => {
             assert_eq!(origin, "bad.params");
-            (line, message)
+            (line, error.to_string())
         }
         other => panic!("expected a syntax error, got {other:?}"),
     }
