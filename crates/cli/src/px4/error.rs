@@ -1,9 +1,11 @@
 //! What is wrong with a PX4 parameter file, or with applying it to a
 //! model: each error one line naming the file, the line and the parameter.
 
+use super::export::number;
 use super::ground_station::GroundStationError;
 use super::script::ScriptError;
-use drone_dynamics::Num;
+use drone_dynamics::{Num, NumList};
+use std::fmt;
 
 /// What is wrong with a PX4 parameter file, or with applying it to a model.
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
@@ -38,6 +40,18 @@ pub enum Px4Error {
         second_line: usize,
         /// The second value.
         second: f64,
+    },
+    /// `CA_ROTOR_COUNT` is not a whole number, which PX4 itself refuses.
+    #[error("{origin} line {line}: {name} = {} is not a rotor count (a whole number)", Num(*.value))]
+    NotACount {
+        /// The file.
+        origin: String,
+        /// 1-based line.
+        line: usize,
+        /// The parameter.
+        name: String,
+        /// Its value.
+        value: f64,
     },
     /// `CA_ROTOR_COUNT` is not the model's number of rotors.
     #[error("`{model}` has {rotors} rotors, {origin} sets CA_ROTOR_COUNT = {} (line {line})", Num(*.count))]
@@ -136,8 +150,10 @@ pub enum Px4Error {
     },
     /// A thrust axis other than the model's.
     #[error(
-        "{origin} line {line}: the thrust axis of motor {motor} is {file_axis}, `{model}`'s is {}: the axes are not parameters, they come from codegen/airframes/{model}.toml; other axes need a new airframe file",
-        drone_dynamics::NumList(.model_axis)
+        "{origin} line {line}: the thrust axis of motor {motor} is {} ({}), `{model}`'s is {}: the axes are not parameters, they come from codegen/airframes/{model}.toml; other axes need a new airframe file",
+        NumList(.file_axis),
+        Assignments(.given),
+        NumList(.model_axis)
     )]
     Axis {
         /// The file.
@@ -146,9 +162,12 @@ pub enum Px4Error {
         line: usize,
         /// PX4 motor number.
         motor: usize,
-        /// The file's axis, normalised (PX4's defaults for components not
-        /// given), and the components given: `[1, 0, 0] (CA_ROTOR0_AX = 1, ...)`.
-        file_axis: String,
+        /// The file's axis (PX4's defaults `0, 0, -1` for components not
+        /// given), normalised as PX4 does, or as given when it has no
+        /// direction.
+        file_axis: [f64; 3],
+        /// The components given, `(parameter, value)` in file order.
+        given: Box<[(String, f64)]>,
         /// The model's axis.
         model_axis: [f64; 3],
         /// The model.
@@ -156,8 +175,9 @@ pub enum Px4Error {
     },
     /// A position the seed quadrotor's square cannot have.
     #[error(
-        "{origin} line {line}: {name} = {} does not fit the `{model}` model, whose rotors are the corners of a square of side l at height 0 ({why}); for another geometry use model quad_x, whose rotor positions are parameters",
-        Num(*.value)
+        "{origin} line {line}: {name} = {} does not fit the `{model}` model, whose rotors are the corners of a square of side l at height 0 (motor {motor} at {}: {reason}); for another geometry use model quad_x, whose rotor positions are parameters",
+        Num(*.value),
+        Corner(*.corner)
     )]
     NotSquare {
         /// The file.
@@ -172,24 +192,11 @@ pub enum Px4Error {
         model: &'static str,
         /// PX4 motor number.
         motor: usize,
-        /// Where the model puts that motor and what the value should have
-        /// been (`motor 1 at (l/2, l/2, 0): with l/2 = ...`).
-        why: String,
-    },
-    /// A parameter value PX4 itself would refuse (a rotor count that is
-    /// not a whole number).
-    #[error("{origin} line {line}: {name} = {} {message}", Num(*.value))]
-    BadValue {
-        /// The file.
-        origin: String,
-        /// 1-based line.
-        line: usize,
-        /// The parameter.
-        name: String,
-        /// Its value.
-        value: f64,
-        /// What is wrong.
-        message: String,
+        /// Where the model puts that motor: its corner in units of `l/2`.
+        corner: [f64; 2],
+        /// Why the value does not fit (boxed: the rarest error need not
+        /// make every `Result` of the module larger).
+        reason: Box<OffSquare>,
     },
 }
 
@@ -202,4 +209,92 @@ pub enum LineError {
     /// A QGroundControl row.
     #[error(transparent)]
     GroundStation(#[from] GroundStationError),
+}
+
+/// Why a position is off the seed quadrotor's square.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+pub enum OffSquare {
+    /// The coordinate that sets the half side `l/2` gives one that is not
+    /// positive (a mirrored square).
+    #[error("it gives l/2 = {}, not positive", Num(*.half))]
+    HalfSide {
+        /// The half side it gives.
+        half: f64,
+    },
+    /// The coordinate is not its corner times the half side.
+    #[error("with l/2 = {} from {from} it would be {}", Num(*.half), number(*.expected))]
+    Coordinate {
+        /// The half side `l/2`.
+        half: f64,
+        /// Where the half side comes from.
+        from: HalfSideFrom,
+        /// The coordinate it gives this one.
+        expected: f64,
+    },
+}
+
+/// Where the seed quadrotor's half side `l/2` comes from.
+#[derive(Clone, Debug, PartialEq)]
+pub enum HalfSideFrom {
+    /// The model's `l`, which the file leaves as it is.
+    Current {
+        /// The side.
+        l: f64,
+    },
+    /// A coordinate of the file.
+    Entry {
+        /// The parameter.
+        name: String,
+        /// Its line.
+        line: usize,
+    },
+}
+
+impl fmt::Display for HalfSideFrom {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            HalfSideFrom::Current { l } => write!(f, "the current l = {}", Num(*l)),
+            HalfSideFrom::Entry { name, line } => write!(f, "{name} (line {line})"),
+        }
+    }
+}
+
+/// `A = 1, B = 2` of `(name, value)` pairs.
+struct Assignments<'a>(&'a [(String, f64)]);
+
+impl fmt::Display for Assignments<'_> {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        for (i, (name, value)) in self.0.iter().enumerate() {
+            if i > 0 {
+                f.write_str(", ")?;
+            }
+            write!(f, "{name} = {}", Num(*value))?;
+        }
+        Ok(())
+    }
+}
+
+/// A corner of the square in units of `l/2`, as `(l/2, -l/2, 0)`.
+struct Corner([f64; 2]);
+
+impl fmt::Display for Corner {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        let coordinate = |c: f64| {
+            if c == 0.0 {
+                "0".to_string()
+            } else if c == 1.0 {
+                "l/2".to_string()
+            } else if c == -1.0 {
+                "-l/2".to_string()
+            } else {
+                format!("{}*l/2", Num(c))
+            }
+        };
+        write!(
+            f,
+            "({}, {}, 0)",
+            coordinate(self.0[0]),
+            coordinate(self.0[1])
+        )
+    }
 }

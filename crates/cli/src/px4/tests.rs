@@ -458,7 +458,7 @@ fn a_rotor_count_other_than_the_models_is_an_error() {
     assert_eq!(p, QuadXParams::default());
     let error = apply_text(&mut p, &layout("quad_x"), "param set CA_ROTOR_COUNT 4.5\n");
     assert!(
-        matches!(error, Err(Px4Error::BadValue { line: 1, .. })),
+        matches!(error, Err(Px4Error::NotACount { line: 1, .. })),
         "{error:?}"
     );
 }
