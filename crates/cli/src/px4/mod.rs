@@ -34,10 +34,4 @@ pub use params::parse;
 pub use rules::apply;
 
 #[cfg(test)]
-use {
-    drone_dynamics::ParameterSet, error::Px4Error, export::number, layout::Positions,
-    params::Px4Params,
-};
-
-#[cfg(test)]
 mod tests;
