@@ -2,8 +2,11 @@
 //! and a file of either.
 
 use super::fixtures::X500;
-use crate::px4::error::Px4Error;
+use crate::px4::error::{LineError, Px4Error};
+use crate::px4::ground_station::GroundStationError;
+use crate::px4::line::NotFinite;
 use crate::px4::params::{Px4Params, parse};
+use crate::px4::script::{ScriptError, SetCommand};
 
 fn parsed(text: &str) -> Px4Params {
     parse(text, "test.params").expect("parses")
@@ -151,4 +154,37 @@ fn one_parameter_twice_with_different_values_names_both_lines() {
     let p = parsed("param set CA_ROTOR0_PX 0.13\n1\t1\tCA_ROTOR0_PX\t0.129999995231628418\t9\n");
     assert_eq!(p.len(), 1);
     assert_eq!(p.entry("CA_ROTOR0_PX").unwrap().line, 1);
+}
+
+/// A malformed line is an error of its format that names the parameter;
+/// both formats read a value by the one rule.
+#[test]
+fn malformed_lines_are_errors_of_their_format() {
+    let error = |text: &str| match parse(text, "f.params") {
+        Err(Px4Error::Syntax { error, .. }) => error,
+        other => panic!("expected a syntax error, got {other:?}"),
+    };
+    assert_eq!(
+        error("param set-default CA_ROTOR0_PX\n"),
+        LineError::Script(ScriptError::NoValue {
+            command: SetCommand::SetDefault,
+            name: "CA_ROTOR0_PX".to_string(),
+        })
+    );
+    assert_eq!(
+        error("1\t1\tCA_ROTOR0_PX\t0.1\n"),
+        LineError::GroundStation(GroundStationError::FieldCount { count: 4 })
+    );
+    let too_large = NotFinite {
+        name: "X".to_string(),
+        text: "1e999".to_string(),
+    };
+    assert_eq!(
+        error("param set X 1e999\n"),
+        LineError::Script(ScriptError::Value(too_large.clone()))
+    );
+    assert_eq!(
+        error("1\t1\tX\t1e999\t9\n"),
+        LineError::GroundStation(GroundStationError::Value(too_large))
+    );
 }
