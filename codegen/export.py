@@ -452,8 +452,9 @@ MODELS = (rigid_body_model, quadrotor_model, quadrotor_quat_model, blocks_model)
 
 # Airframe files (codegen/airframes/NAME.toml) whose models the derivation
 # builds and exports, Euler and quaternion: `airframe_models(name)`. The
-# generated crate compiles each behind the Cargo feature of its name.
-AIRFRAMES = ("quad_x", "hex_x", "octa_cox")
+# folder is the list: every file but the seed's quadrotor, whose models
+# are `MODELS`' own.
+AIRFRAMES = tuple(name for name in airframe.shipped() if name != QUADROTOR_AIRFRAME.name)
 
 
 def airframe_model(name, attitude):

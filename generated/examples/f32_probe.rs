@@ -18,7 +18,7 @@
 use std::hint::black_box;
 
 use drone_dynamics::f32 as single;
-use drone_dynamics::f32::DiscreteModel;
+use drone_dynamics::f32::Model;
 
 /// Runs `f` once; never inlined, so that each closure's body is one
 /// function of the IR named after this one.
@@ -59,10 +59,10 @@ macro_rules! probes {
             black_box((f, a, b));
         });
         f32_probe(|| {
-            black_box(DiscreteModel::step(&model, black_box(&x), black_box(&u), black_box(0.01)));
+            black_box(Model::step(&model, black_box(&x), black_box(&u), black_box(0.01)));
         });
         f32_probe(|| {
-            black_box(DiscreteModel::step_and_jacobians(
+            black_box(Model::step_and_jacobians(
                 &model,
                 black_box(&x),
                 black_box(&u),

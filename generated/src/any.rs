@@ -10,7 +10,12 @@ use crate::error::{InputError, LengthError};
 use crate::kind::{Attitude, ModelType};
 
 /// `slice` as the array `T`, or the error naming `argument`.
-fn array<T: Array>(model: &'static str, argument: &'static str, slice: &[Real], expected: usize) -> Result<T, LengthError> {
+fn array<T: Array>(
+    model: &'static str,
+    argument: &'static str,
+    slice: &[Real],
+    expected: usize,
+) -> Result<T, LengthError> {
     T::try_from(slice).map_err(|_| LengthError {
         model,
         argument,
@@ -262,8 +267,20 @@ impl AnyModel {
     /// # Errors
     ///
     /// [`LengthError`] for a slice of the wrong length.
-    pub fn jacobians(&self, x: &[Real], u: &[Real], a: &mut [Real], b: &mut [Real]) -> Result<(), LengthError> {
-        self.visit(Jacobians { x, u, f: None, a, b })
+    pub fn jacobians(
+        &self,
+        x: &[Real],
+        u: &[Real],
+        a: &mut [Real],
+        b: &mut [Real],
+    ) -> Result<(), LengthError> {
+        self.visit(Jacobians {
+            x,
+            u,
+            f: None,
+            a,
+            b,
+        })
     }
 
     /// `f`, `A` and `B` in one pass.
@@ -279,7 +296,13 @@ impl AnyModel {
         a: &mut [Real],
         b: &mut [Real],
     ) -> Result<(), LengthError> {
-        self.visit(Jacobians { x, u, f: Some(f), a, b })
+        self.visit(Jacobians {
+            x,
+            u,
+            f: Some(f),
+            a,
+            b,
+        })
     }
 
     /// One RK4 step of length `dt`, checked (`dt`, `x`, `u`).
@@ -287,8 +310,20 @@ impl AnyModel {
     /// # Errors
     ///
     /// [`CallError`]: a slice of the wrong length or an argument the model refuses.
-    pub fn step(&self, x: &[Real], u: &[Real], dt: Real, x_next: &mut [Real]) -> Result<(), CallError> {
-        self.visit(Step { x, u, dt, x_next, jacobians: None })
+    pub fn step(
+        &self,
+        x: &[Real],
+        u: &[Real],
+        dt: Real,
+        x_next: &mut [Real],
+    ) -> Result<(), CallError> {
+        self.visit(Step {
+            x,
+            u,
+            dt,
+            x_next,
+            jacobians: None,
+        })
     }
 
     /// One RK4 step and its Jacobians `F` (`nx * nx`), `G` (`nx * nu`), checked.
@@ -305,7 +340,13 @@ impl AnyModel {
         f: &mut [Real],
         g: &mut [Real],
     ) -> Result<(), CallError> {
-        self.visit(Step { x, u, dt, x_next, jacobians: Some((f, g)) })
+        self.visit(Step {
+            x,
+            u,
+            dt,
+            x_next,
+            jacobians: Some((f, g)),
+        })
     }
 
     /// Checks `x` and `u` with the model's rules.
@@ -323,7 +364,12 @@ impl AnyModel {
     /// # Errors
     ///
     /// [`LengthError`] when the lengths are not whole states of one `N`.
-    pub fn dynamics_batch(&self, x: &[Real], u: &[Real], out: &mut [Real]) -> Result<usize, LengthError> {
+    pub fn dynamics_batch(
+        &self,
+        x: &[Real],
+        u: &[Real],
+        out: &mut [Real],
+    ) -> Result<usize, LengthError> {
         self.visit(Batch { x, u, out })
     }
 }

@@ -203,7 +203,10 @@ pub enum ModelError<'a> {
         known: &'static [&'static str],
     },
     /// The model has no parameter of this name.
-    #[error("model `{model}` has no parameter `{name}` (parameters: {})", NameList(known))]
+    #[error(
+        "model `{model}` has no parameter `{name}` (parameters: {})",
+        NameList(known)
+    )]
     UnknownParameter {
         /// The model.
         model: &'static str,

@@ -93,7 +93,11 @@ pub trait Model: Copy + core::fmt::Debug + PartialEq {
     /// `x_dot = f(x, u)`.
     fn dynamics(&self, x: &Self::State, u: &Self::Input) -> Self::State;
     /// `(A, B)`.
-    fn jacobians(&self, x: &Self::State, u: &Self::Input) -> (Self::StateJacobian, Self::InputJacobian);
+    fn jacobians(
+        &self,
+        x: &Self::State,
+        u: &Self::Input,
+    ) -> (Self::StateJacobian, Self::InputJacobian);
     /// `(x_dot, A, B)` in one pass.
     fn dynamics_and_jacobians(
         &self,
@@ -155,7 +159,11 @@ pub trait Model: Copy + core::fmt::Debug + PartialEq {
     /// # Errors
     ///
     /// What [`Model::check`] refuses.
-    fn checked_dynamics(&self, x: &Self::State, u: &Self::Input) -> Result<Self::State, InputError> {
+    fn checked_dynamics(
+        &self,
+        x: &Self::State,
+        u: &Self::Input,
+    ) -> Result<Self::State, InputError> {
         Self::check(x, u)?;
         Ok(self.dynamics(x, u))
     }
@@ -194,7 +202,12 @@ pub trait Model: Copy + core::fmt::Debug + PartialEq {
     /// # Errors
     ///
     /// What [`Model::check_step`] refuses.
-    fn checked_step(&self, x: &Self::State, u: &Self::Input, dt: Real) -> Result<Self::State, InputError> {
+    fn checked_step(
+        &self,
+        x: &Self::State,
+        u: &Self::Input,
+        dt: Real,
+    ) -> Result<Self::State, InputError> {
         Self::check_step(x, u, dt)?;
         Ok(self.step(x, u, dt))
     }
@@ -204,7 +217,10 @@ pub trait Model: Copy + core::fmt::Debug + PartialEq {
     /// # Errors
     ///
     /// What [`Model::check_step`] refuses.
-    #[allow(clippy::type_complexity, reason = "the triple is the API: x_next, F, G")]
+    #[allow(
+        clippy::type_complexity,
+        reason = "the triple is the API: x_next, F, G"
+    )]
     fn checked_step_and_jacobians(
         &self,
         x: &Self::State,
@@ -290,7 +306,10 @@ pub trait Multirotor<const NX: usize, const NU: usize>:
     fn ab(&self, x: &[Real; NX], u: &[Real; NU]) -> (SMatrix<Real, NX, NX>, SMatrix<Real, NX, NU>) {
         let (a, b) = self.jacobians(x, u);
         // Both sides are column-major, so the flat arrays are the storage.
-        (SMatrix::from_column_slice(a.as_ref()), SMatrix::from_column_slice(b.as_ref()))
+        (
+            SMatrix::from_column_slice(a.as_ref()),
+            SMatrix::from_column_slice(b.as_ref()),
+        )
     }
 
     /// `(x_dot, A, B)` in one pass, `A`, `B` as nalgebra matrices.
@@ -300,7 +319,11 @@ pub trait Multirotor<const NX: usize, const NU: usize>:
         u: &[Real; NU],
     ) -> ([Real; NX], SMatrix<Real, NX, NX>, SMatrix<Real, NX, NU>) {
         let (f, a, b) = self.dynamics_and_jacobians(x, u);
-        (f, SMatrix::from_column_slice(a.as_ref()), SMatrix::from_column_slice(b.as_ref()))
+        (
+            f,
+            SMatrix::from_column_slice(a.as_ref()),
+            SMatrix::from_column_slice(b.as_ref()),
+        )
     }
 
     /// The allocation matrix `G` (4 x `NU`).
@@ -347,7 +370,9 @@ pub trait TypeVisitor {
     /// Any model type.
     fn visit<M: Model>(self) -> Self::Output;
     /// A rotor-speed model type (by default [`TypeVisitor::visit`]).
-    fn visit_multirotor<const NX: usize, const NU: usize, M: Multirotor<NX, NU>>(self) -> Self::Output
+    fn visit_multirotor<const NX: usize, const NU: usize, M: Multirotor<NX, NU>>(
+        self,
+    ) -> Self::Output
     where
         Self: Sized,
     {

@@ -25,7 +25,7 @@
 //!   [`quaternion_to_euler`] convert between the two attitudes. Each model
 //!   type has a discrete-time RK4 step with its exact Jacobians
 //!   `F = d x_next / dx`, `G = d x_next / du`
-//!   ([`Quadrotor::step_and_jacobians`], the [`DiscreteModel`] trait),
+//!   ([`Quadrotor::step_and_jacobians`], the [`Model`] trait),
 //!   composed from the generated functions by the chain rule ([`discrete`]),
 //!   and `dynamics_batch`, which evaluates many states at once,
 //!   [`BATCH_LANES`] at a time through the generated `dynamics_lanes`, bit
@@ -131,10 +131,10 @@ macro_rules! model_exports {
             use nalgebra::{SMatrix, SVector};
             include!(concat!(env!("OUT_DIR"), "/", $types));
         }
-        pub use types::*;
         pub use quadrotor::state;
         pub use quadrotor_quat::{euler_to_quaternion, quaternion_to_euler};
         pub use rigid_body::wrench;
+        pub use types::*;
 
         /// The quadrotor input `u = [n1, n2, n3, n4]`: rotor speeds in rev/s,
         /// each `>= 0`; [`quadrotor::rotor`] with the name `COUNT` for its

@@ -75,7 +75,11 @@ pub fn check_multirotor<P: ParameterSet>(
 ///
 /// The first pair of rotors that overlap.
 #[allow(clippy::unnecessary_cast, clippy::cast_possible_truncation)] // f64 table scales into `Real`
-pub fn check_rotor_discs(values: &[Real], rotors: &[RotorGeometry], d: Real) -> Result<(), ParamError> {
+pub fn check_rotor_discs(
+    values: &[Real],
+    rotors: &[RotorGeometry],
+    d: Real,
+) -> Result<(), ParamError> {
     let position = |rotor: &RotorGeometry| {
         rotor
             .position

@@ -55,7 +55,7 @@ use std::time::Duration;
 
 use criterion::measurement::WallTime;
 use criterion::{BenchmarkGroup, Criterion, Throughput, criterion_group, criterion_main};
-use drone_dynamics::{DynamicsModel, Multirotor, quadrotor};
+use drone_dynamics::{Model, Multirotor, quadrotor};
 use dronegen_bench::operating_point::{BATCH_LEN, Batch, BatchF32, Ring, RingF32, RotorRing};
 use dronegen_bench::{
     CasadiQuadrotor, CasadiQuadrotorF32, OperatingPoint, finite_difference, forward_ad, reference,
@@ -118,6 +118,15 @@ fn dynamics(c: &mut Criterion) {
     });
     on_ring(&mut group, "rust_model", |x, u| {
         consume(black_box(model).dynamics(x, u));
+    });
+    // The same model by name, over slices (lengths checked per call).
+    let any = drone_dynamics::AnyModel::Quadrotor(*model);
+    let mut out = [0.0; 12];
+    on_ring(&mut group, "rust_any_model", |x, u| {
+        black_box(&any)
+            .dynamics(x, u, &mut out)
+            .expect("the quadrotor's lengths");
+        consume(out);
     });
     on_ring(&mut group, "casadi_c", |x, u| {
         consume(casadi.dynamics(x, u).expect("CasADi C call"));
@@ -329,7 +338,7 @@ fn batch(c: &mut Criterion) {
 /// as `airframes/NAME_f` and `airframes/NAME_f_A_B`, on a [`RotorRing`]
 /// around its hover speed.
 fn airframe<E: Multirotor<12, NU>, const NU: usize>(group: &mut BenchmarkGroup<'_, WallTime>) {
-    let model = E::new(<E as DynamicsModel>::Params::default()).expect("default airframe");
+    let model = E::new(<E as Model>::Params::default()).expect("default airframe");
     // level hover with the rotors alike: n^2 = m g / sum of the thrust row
     let thrust_row: f64 = model.allocation().row(0).sum();
     let mut ring = RotorRing::<NU>::new((model.weight() / thrust_row).sqrt());

@@ -46,7 +46,11 @@ pub(crate) fn batch<const NX: usize, const NU: usize>(
     x: &[[Real; NX]],
     u: &[[Real; NU]],
     out: &mut [[Real; NX]],
-    lanes: impl Fn(&[[Real; NX]; BATCH_LANES], &[[Real; NU]; BATCH_LANES], &mut [[Real; NX]; BATCH_LANES]),
+    lanes: impl Fn(
+        &[[Real; NX]; BATCH_LANES],
+        &[[Real; NU]; BATCH_LANES],
+        &mut [[Real; NX]; BATCH_LANES],
+    ),
     single: impl Fn(&[Real; NX], &[Real; NU]) -> [Real; NX],
 ) -> Result<(), BatchLengthError> {
     check_lengths(x.len(), u.len(), out.len())?;

@@ -117,7 +117,7 @@ fn is_joint_rule(error: &ParamError) -> bool {
     matches!(
         error,
         ParamError::InertiaNotPositiveDefinite { .. }
-            | ParamError::RotorsOverlap { .. }
+            | ParamError::RotorDiscsOverlap { .. }
             | ParamError::HoverOutOfRange { .. }
     )
 }
@@ -194,14 +194,16 @@ fn rules_relating_several_parameters_are_enforced() {
     }
     assert_eq!(with("Jxz", 0.999 * limit).validate(), Ok(()));
     assert_eq!(with("Jxz", -0.999 * limit).validate(), Ok(()));
-    // Rotor discs must not overlap: l > D.
-    assert!(matches!(
-        with("l", p.d).validate(),
-        Err(ParamError::RotorsOverlap { .. })
-    ));
+    // Rotor discs must not overlap: neighbouring rotors of the square sit
+    // `l` apart, so `l < D` is refused, naming `l`.
+    let overlap = with("l", 0.99 * p.d).validate();
+    assert!(
+        matches!(overlap, Err(ParamError::RotorDiscsOverlap { parameters, .. }) if parameters == ["l"; 4]),
+        "{overlap:?}"
+    );
     assert!(matches!(
         with("D", 1.03 * p.l).validate(),
-        Err(ParamError::RotorsOverlap { .. })
+        Err(ParamError::RotorDiscsOverlap { .. })
     ));
     // Each value is in range, but the hover speed sqrt(m g / (4 rho D^4 CT0))
     // overflows (tiny CT0, huge m) or underflows to 0 (m g below the smallest

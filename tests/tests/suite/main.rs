@@ -17,6 +17,7 @@ mod dynamics;
 mod hover;
 mod jacobians;
 mod quaternion;
+mod registry;
 mod single_precision;
 mod snapshots;
 mod spec;

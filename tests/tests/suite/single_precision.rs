@@ -193,11 +193,11 @@ where
             &params,
             |x, u| {
                 let (a, b) = wide.jacobians(&array(x), &input(u));
-                vec![flat64(a.as_slice()), flat64(b.as_slice())]
+                vec![flat64(a.as_ref()), flat64(b.as_ref())]
             },
             |x, u| {
                 let (a, b) = narrow.jacobians(&narrow_arr(x), &narrow_arr(u));
-                vec![flat32(a.as_slice()), flat32(b.as_slice())]
+                vec![flat32(a.as_ref()), flat32(b.as_ref())]
             },
         ),
         compare(
@@ -367,12 +367,8 @@ fn f32_step_error_over_the_envelope() {
         let u: [f64; 4] = core::array::from_fn(|_| rng.uniform(0.3 * hover, 1.6 * hover));
         let (x1, f, g) = wide.step_and_jacobians(&x, &u, h);
         #[allow(clippy::cast_possible_truncation)]
-        let (y1, f32_f, f32_g) = single::DiscreteModel::step_and_jacobians(
-            &narrow_model,
-            &narrow(&x),
-            &narrow(&u),
-            h as f32,
-        );
+        let (y1, f32_f, f32_g) =
+            single::Model::step_and_jacobians(&narrow_model, &narrow(&x), &narrow(&u), h as f32);
         for (slot, (wide, single)) in [
             (x1.as_slice(), y1.as_slice()),
             (f.as_ref(), f32_f.as_ref()),

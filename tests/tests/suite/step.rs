@@ -11,7 +11,7 @@
 //! stages, carried through the step (`step_scales`).
 
 use drone_dynamics::{
-    DiscreteModel, InputError, Quadrotor, QuadrotorParams, RigidBody, rotor, state, wrench,
+    InputError, Model, Quadrotor, QuadrotorParams, RigidBody, rotor, state, wrench,
 };
 use dronegen_tests::compare::{Reference, allowance, assert_entries_agree};
 use dronegen_tests::finite_difference::{central_difference, step};
@@ -252,7 +252,7 @@ fn rigid_body_scales(function: &ScaledFunction, p: &Point<RigidBody, 6>) -> Step
 /// `x_next` of `step_and_jacobians` is `step`'s, within the allowance of
 /// its terms (its stages use the `x_dot` of the fused
 /// `dynamics_and_jacobians`).
-fn check_fused_value<M: DiscreteModel + core::fmt::Debug, const NU: usize>(
+fn check_fused_value<M: Model + core::fmt::Debug, const NU: usize>(
     point: &Point<M, NU>,
     x: &M::State,
     u: &M::Input,
@@ -492,13 +492,7 @@ fn bad_step_lengths() -> [(f64, InputError); 6] {
 
 /// The checked step APIs of one model (inherent, through the trait) reject
 /// `dt` as `expected` says.
-fn assert_rejects<M: DiscreteModel>(
-    model: &M,
-    x: &M::State,
-    u: &M::Input,
-    dt: f64,
-    expected: &str,
-) {
+fn assert_rejects<M: Model>(model: &M, x: &M::State, u: &M::Input, dt: f64, expected: &str) {
     let step = model
         .checked_step(x, u, dt)
         .map(|_| ())

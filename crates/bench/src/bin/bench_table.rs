@@ -55,9 +55,10 @@ const FUNCTIONS: [(&str, &str); 5] = [
 ];
 
 /// Columns: benchmark name in `benches/anchors.rs`, label.
-const IMPLEMENTATIONS: [(&str, &str); 6] = [
+const IMPLEMENTATIONS: [(&str, &str); 7] = [
     ("rust_model", "ours (`Quadrotor`)"),
     ("rust_model_into", "ours, `_into`"),
+    ("rust_any_model", "ours by name (`AnyModel`)"),
     ("casadi_c", "CasADi C"),
     ("wrenfold", "wrenfold"),
     ("forward_ad", "forward AD"),

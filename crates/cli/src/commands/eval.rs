@@ -5,7 +5,7 @@ use crate::ParamArgs;
 use crate::error::CliError;
 use crate::input::{Model, for_model, parse_vector};
 use crate::params_source::load_model;
-use drone_dynamics::{Model as ModelTrait, InputError, Multirotor, RigidBody, state, wrench};
+use drone_dynamics::{InputError, Model as ModelTrait, Multirotor, RigidBody, state, wrench};
 use serde_json::json;
 use std::io::Write;
 
@@ -29,13 +29,7 @@ pub struct Evaluation {
 
 /// Parses `x` and `u` against the model's labels, loads the model and
 /// evaluates it with its checked API: the same steps for every model.
-fn evaluate<
-    M: ModelTrait,
-    const NX: usize,
-    const NU: usize,
-    const NA: usize,
-    const NB: usize,
->(
+fn evaluate<M: ModelTrait, const NX: usize, const NU: usize, const NA: usize, const NB: usize>(
     model: Model,
     (x, u): (&str, &str),
     params: &ParamArgs,

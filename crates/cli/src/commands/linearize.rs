@@ -21,8 +21,8 @@ use crate::params_source::{build_model, load};
 use crate::table::{format_number, matrix_table};
 use drone_dynamics::nalgebra::SMatrix;
 use drone_dynamics::{
-    Model as ModelTrait, InputError, Multirotor, Num, NumList, RigidBody, RigidBodyParams,
-    state, wrench,
+    InputError, Model as ModelTrait, Multirotor, Num, NumList, RigidBody, RigidBodyParams, state,
+    wrench,
 };
 use dronegen_control::{SteadyFlight, Trim, TrimOptions, discretize_zoh, hover_trim, steady_trim};
 use dronegen_sim::FlightState;

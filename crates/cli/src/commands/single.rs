@@ -59,9 +59,7 @@ fn shown(values: &[f32]) -> Vec<f64> {
 
 /// The model `S` of the parameters the user gave `W` (checked in `f64`),
 /// rounded to `f32` and checked again.
-fn load_single<W: ModelTrait, S: single::Model>(
-    params: &ParamArgs,
-) -> Result<S, CliError> {
+fn load_single<W: ModelTrait, S: single::Model>(params: &ParamArgs) -> Result<S, CliError> {
     let wide: W = load_model(params)?;
     let narrowed =
         single::rounded_params::<W::Params, S::Params>(wide.params()).map_err(|source| {

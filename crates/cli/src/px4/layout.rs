@@ -19,7 +19,7 @@ pub struct Px4Layout<'a> {
     pub labels: &'a [&'static str],
     /// The PX4 motor number of each of our rotors (1-based: motor `M` is
     /// `CA_ROTOR{M-1}_*`); each number from 1 to the rotor count once.
-    pub px4_motor: &'a [f64],
+    pub px4_motor: &'a [u32],
     /// Whether each of our rotors turns counter-clockwise seen from where
     /// its thrust points (PX4's positive `CA_ROTOR{i}_KM`).
     pub counter_clockwise: &'a [bool],
@@ -66,7 +66,9 @@ impl Px4Layout<'_> {
     /// Our rotor index (0-based: rotor `k` is `k - 1`) of PX4 motor
     /// `motor` (1-based), if the model has that motor.
     pub fn rotor_of_motor(&self, motor: usize) -> Option<usize> {
-        self.px4_motor.iter().position(|&m| m == motor as f64)
+        self.px4_motor
+            .iter()
+            .position(|&m| usize::try_from(m) == Ok(motor))
     }
 
     /// Our rotor index (0-based) of PX4 motor index `index` (0-based, the

@@ -5,12 +5,12 @@
 //! and rate derivatives, the requested position rate and turning rotors.
 
 use drone_dynamics::{
-    DynamicsModel, HexX, HexXParams, Multirotor, OctaCox, OctaCoxParams, ParameterSet, QuadX,
-    QuadXParams, state,
+    HexX, HexXParams, Model, Multirotor, OctaCox, OctaCoxParams, ParameterSet, QuadX, QuadXParams,
+    state,
 };
 use dronegen_control::{SteadyFlight, TrimOptions, hover_trim, steady_trim};
 
-fn param<E: DynamicsModel>(model: &E, name: &str) -> f64 {
+fn param<E: Model>(model: &E, name: &str) -> f64 {
     model.params().get(name).expect("a multirotor parameter")
 }
 

@@ -8,13 +8,18 @@ use crate::error::{EmitError, ErrorKind};
 use crate::ir::{Function, KindType, ModelKind, Rotor, Vector, VectorKind};
 
 /// The functions every model with dynamics exports, each over `(x, u, params)`.
-pub(crate) const DYNAMICS_FUNCTIONS: [&str; 3] = ["dynamics", "jacobians", "dynamics_and_jacobians"];
+pub(crate) const DYNAMICS_FUNCTIONS: [&str; 3] =
+    ["dynamics", "jacobians", "dynamics_and_jacobians"];
 
 /// How far from 1 the norm of a thrust axis may be.
 const AXIS_NORM_TOLERANCE: f64 = 1e-12;
 
 fn kind_error(check: &Checker<'_>, item: impl Into<String>, message: String) -> EmitError {
-    EmitError::new(check.at().item(format!("kind: {}", item.into())), ErrorKind::Kind, message)
+    EmitError::new(
+        check.at().item(format!("kind: {}", item.into())),
+        ErrorKind::Kind,
+        message,
+    )
 }
 
 /// The `(state, input, parameter)` vectors of `function`, or why not.
@@ -23,14 +28,24 @@ fn dynamics_vectors<'f>(
     function: &'f Function,
 ) -> Result<[&'f Vector; 3], EmitError> {
     let kinds: Vec<VectorKind> = function.inputs().iter().map(|i| i.vector().kind).collect();
-    if kinds != [VectorKind::PerCall, VectorKind::PerCall, VectorKind::Parameter] {
+    if kinds
+        != [
+            VectorKind::PerCall,
+            VectorKind::PerCall,
+            VectorKind::Parameter,
+        ]
+    {
         return Err(EmitError::new(
             check.in_function(function.name()),
             ErrorKind::Kind,
             format!(
                 "a model's `{}` takes (state, input, parameters): a per-call vector, a per-call vector and a parameter vector, in that order; it takes {}",
                 function.name(),
-                kinds.iter().map(|k| k.name()).collect::<Vec<_>>().join(", ")
+                kinds
+                    .iter()
+                    .map(|k| k.name())
+                    .collect::<Vec<_>>()
+                    .join(", ")
             ),
         ));
     }
@@ -48,7 +63,11 @@ pub(super) fn check_kind(
     if let Some(twin) = &kind.twin {
         check.snake_identifier(check.at().item("kind: twin"), twin)?;
         if twin == model {
-            return Err(kind_error(check, "twin", format!("`{twin}` is the model itself")));
+            return Err(kind_error(
+                check,
+                "twin",
+                format!("`{twin}` is the model itself"),
+            ));
         }
     }
     if let Some(airframe) = &kind.airframe {
@@ -77,7 +96,10 @@ pub(super) fn check_kind(
             kind_error(
                 check,
                 "type",
-                format!("a model of type `{}` exports `{name}`; the file has no such function", kind.kind.name()),
+                format!(
+                    "a model of type `{}` exports `{name}`; the file has no such function",
+                    kind.kind.name()
+                ),
             )
         })?;
         let these = dynamics_vectors(check, function)?;
@@ -94,7 +116,11 @@ pub(super) fn check_kind(
     }
     let [state, input, params] = vectors.expect("the dynamics functions were found");
     let attitude = kind.attitude.as_ref().ok_or_else(|| {
-        kind_error(check, "attitude", format!("a model of type `{}` states its attitude", kind.kind.name()))
+        kind_error(
+            check,
+            "attitude",
+            format!("a model of type `{}` states its attitude", kind.kind.name()),
+        )
     })?;
     let mut seen = BTreeSet::new();
     if attitude.state_entries.len() != attitude.representation.len() {
@@ -116,7 +142,11 @@ pub(super) fn check_kind(
                 "attitude",
                 format!(
                     "state entry {entry} is {} (the state `{}` has {} entries)",
-                    if entry >= state.len() { "out of range" } else { "listed twice" },
+                    if entry >= state.len() {
+                        "out of range"
+                    } else {
+                        "listed twice"
+                    },
                     state.name(),
                     state.len()
                 ),
@@ -140,7 +170,11 @@ fn check_multirotor(
     functions: &[Function],
 ) -> Result<(), EmitError> {
     if kind.airframe.is_none() {
-        return Err(kind_error(check, "airframe", "a multirotor names its airframe".to_owned()));
+        return Err(kind_error(
+            check,
+            "airframe",
+            "a multirotor names its airframe".to_owned(),
+        ));
     }
     let count = kind.rotors.len();
     if count != input.len() {
@@ -162,15 +196,20 @@ fn check_multirotor(
         .iter()
         .find(|f| f.name() == "allocation_matrix")
         .ok_or_else(|| {
-            kind_error(check, "type", "a multirotor exports `allocation_matrix`; the file has none".to_owned())
+            kind_error(
+                check,
+                "type",
+                "a multirotor exports `allocation_matrix`; the file has none".to_owned(),
+            )
         })?;
     let at = || check.in_function("allocation_matrix");
-    let takes_params = allocation.inputs().len() == 1 && allocation.inputs()[0].vector().name() == params.name();
-    let shape = allocation
-        .outputs()
-        .first()
-        .map(|g| (g.rows(), g.cols()));
-    if !takes_params || allocation.outputs().len() != 1 || shape.is_none_or(|(_, cols)| cols != count) {
+    let takes_params =
+        allocation.inputs().len() == 1 && allocation.inputs()[0].vector().name() == params.name();
+    let shape = allocation.outputs().first().map(|g| (g.rows(), g.cols()));
+    if !takes_params
+        || allocation.outputs().len() != 1
+        || shape.is_none_or(|(_, cols)| cols != count)
+    {
         return Err(EmitError::new(
             at(),
             ErrorKind::Kind,
@@ -202,12 +241,18 @@ fn check_rotor(
             )));
         }
         if !coordinate.scale.is_finite() {
-            return Err(error(format!("position {axis}: scale {} is not finite", coordinate.scale)));
+            return Err(error(format!(
+                "position {axis}: scale {} is not finite",
+                coordinate.scale
+            )));
         }
     }
     let norm = rotor.axis.iter().map(|a| a * a).sum::<f64>().sqrt();
     if !((norm - 1.0).abs() <= AXIS_NORM_TOLERANCE) {
-        return Err(error(format!("axis {:?} is not a unit vector (norm {norm})", rotor.axis)));
+        return Err(error(format!(
+            "axis {:?} is not a unit vector (norm {norm})",
+            rotor.axis
+        )));
     }
     if rotor.turning != 1 && rotor.turning != -1 {
         return Err(error(format!(

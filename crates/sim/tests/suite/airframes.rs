@@ -6,7 +6,7 @@
 
 use core::f64::consts::FRAC_PI_2;
 use drone_dynamics::{
-    DynamicsModel, HexX, HexXQuat, Multirotor, OctaCox, OctaCoxQuat, QuadX, QuadXQuat, state,
+    HexX, HexXQuat, Model, Multirotor, OctaCox, OctaCoxQuat, QuadX, QuadXQuat, state,
 };
 use dronegen_control::hover_trim;
 use dronegen_sim::{
@@ -43,7 +43,7 @@ where
 
 /// Hover recovery and step on the Euler-angle model `M`.
 fn euler_scenarios<M: Multirotor<{ state::LEN }, NU>, const NU: usize>(name: &str) {
-    let model = M::new(<M as DynamicsModel>::Params::default()).expect("default airframe");
+    let model = M::new(<M as Model>::Params::default()).expect("default airframe");
     let config = SimConfig::<NU>::default();
     for scenario in [Scenario::HoverRecovery, Scenario::Step] {
         let run = run_scenario(&model, scenario, &config, &mut |_| {}).expect("the run");
@@ -68,7 +68,7 @@ fn euler_scenarios<M: Multirotor<{ state::LEN }, NU>, const NU: usize>(name: &st
 fn quaternion_scenarios<Q, E, const NU: usize>(name: &str)
 where
     Q: Multirotor<13, NU>,
-    E: Multirotor<{ state::LEN }, NU> + DynamicsModel<Params = Q::Params>,
+    E: Multirotor<{ state::LEN }, NU> + Model<Params = Q::Params>,
 {
     let p = Q::Params::default();
     let (quat, design) = (Q::new(p).expect("default"), E::new(p).expect("default"));

@@ -79,7 +79,7 @@ fn motors_map_through_the_px4_motor_number() {
     let layout = Px4Layout {
         model: "quad_x",
         labels: &quad_x::rotor::LABELS,
-        px4_motor: &[2.0, 1.0, 3.0, 4.0],
+        px4_motor: &[2, 1, 3, 4],
         counter_clockwise: &[true, true, false, false],
         axis: &quad_x::rotor::AXIS,
         positions: Positions::PerRotor,

@@ -22,7 +22,7 @@ fn the_layouts_are_docs_model_md_tables() {
         layout("octa_cox").counter_clockwise,
         [true, false, true, false, true, false, true, false]
     );
-    assert_eq!(layout("quadrotor").px4_motor, [1.0, 2.0, 3.0, 4.0]);
+    assert_eq!(layout("quadrotor").px4_motor, [1, 2, 3, 4]);
     for layout in [
         layout("quadrotor"),
         layout("quad_x"),
