@@ -130,6 +130,7 @@ check-ir: venv
 
 # The README's figure, drawn by the CLI (crates/cli/tests/suite/flight.rs checks it is fresh).
 figures:
+	mkdir -p $(OUT)
 	$(DRONEGEN) simulate --model quadrotor_quat --scenario flip --duration 4 \
 		--out $(OUT)/flip.csv --plot docs/flip.svg
 
