@@ -9,7 +9,7 @@
 //! units: at hover `xdot` is zero, a difference of thrust and weight, terms
 //! of the size of `g`). The `f32` inputs are the `f64` ones rounded.
 
-use drone_dynamics::{rotor, state};
+use drone_dynamics::{quadrotor, rotor, state};
 use dronegen_bench::operating_point::{OperatingPoint, Ring};
 use dronegen_bench::{CasadiQuadrotor, CasadiQuadrotorF32};
 
@@ -103,7 +103,13 @@ fn the_f32_entry_points_are_the_f32_librarys() {
     let model32 = point.model_f32();
     let c32 =
         CasadiQuadrotorF32::from_array(&model32.params().to_array()).expect("CasADi C metadata");
-    assert_eq!(c32.a_pattern().nnz(), 60);
+    // The f32 library's `A` has the IR's structural non-zeros (the
+    // generated crate's count, from generated/ir/quadrotor.json).
+    assert_eq!(
+        c32.a_pattern().nnz(),
+        quadrotor::JACOBIANS_A_NONZEROS,
+        "quadrotor_f32_jacobians: A's non-zeros against the IR's; if the IR moved, run `make generate`"
+    );
     let mut dynamics =
         dronegen_bench::casadi::Function::new(dronegen_bench::casadi::QUADROTOR_F32_DYNAMICS)
             .expect("CasADi C metadata");
