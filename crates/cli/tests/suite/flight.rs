@@ -364,12 +364,29 @@ fn the_readme_flip_figure_is_fresh() {
     );
 }
 
+/// What the flip's one revolution assumes of the model, with where
+/// docs/model.md specifies it (`crates/sim/tests/suite/flip.rs` checks it on
+/// the model's angular acceleration along the script).
+const ONE_TURN_ASSUMES: &str = "the flip turns one revolution (360 deg, then the recovery's \
+    overshoot) only while the script's rotor speeds give the same pitch acceleration at every \
+    state: thrust independent of the inflow (CT1 = 0, docs/model.md \"Thrust and torque of one \
+    propeller\", default in \"Parameters\"); from the front/rear differential no roll or yaw \
+    moment (\"Forces and moments of the rotors\"), no aerodynamic moment (\"Lumped drag\"), no \
+    rotor momentum (\"Angular momentum of the rotors\"); so q_dot = M/Jy (\"Momentum balance \
+    in body axes\")";
+
 #[test]
 fn simulate_flies_the_flip_with_the_quaternion_model() {
     let (csv_path, svg_path) = (tmp("flip.csv"), tmp("flip.svg"));
     let summary = simulate_flip("5", &csv_path, &svg_path);
     assert!(summary.starts_with("flip: t = 5.000 s"), "{summary}");
-    assert!(summary.contains("max pitch 36"), "{summary}");
+    // one revolution and the recovery's overshoot of under 10 deg, for the
+    // model properties of ONE_TURN_ASSUMES
+    assert!(
+        summary.contains("max pitch 36"),
+        "the max pitch does not read 36x deg (one revolution is 360); {ONE_TURN_ASSUMES}; \
+         the summary:\n{summary}"
+    );
     let text = std::fs::read_to_string(&csv_path).unwrap();
     let mut lines = text.lines();
     let header: Vec<&str> = std::iter::once("t")
@@ -405,9 +422,10 @@ fn simulate_flies_the_flip_with_the_quaternion_model() {
         .copied()
         .fold(f64::NEG_INFINITY, f64::max)
         .to_degrees();
+    // one revolution, as above (ONE_TURN_ASSUMES)
     assert!(
         max > 90.0 && (max - 360.0).abs() < 5.0,
-        "max pitch {max} deg"
+        "max pitch {max} deg, not 360 +- 5; {ONE_TURN_ASSUMES}"
     );
     // upside down on the way
     assert!(rows.iter().any(|r| {

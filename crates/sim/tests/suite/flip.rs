@@ -12,6 +12,7 @@ use dronegen_sim::{
     Controller, FlightState, FlipManeuver, FlipSchedule, QUATERNION_NORM_BOUND, Scenario,
     SimConfig, SimError, Trajectory, run_scenario, run_scenario_quaternion, run_scenario_with,
 };
+use quadrotor_quat::state as qs;
 
 fn models(p: QuadrotorParams) -> (QuadrotorQuat, Quadrotor) {
     (QuadrotorQuat::new(p).unwrap(), Quadrotor::new(p).unwrap())
@@ -27,9 +28,73 @@ fn schedule(p: QuadrotorParams, rate: f64) -> FlipSchedule {
     *FlipManeuver::new(HoverLqr::new(&quad, &LqrWeights::default(), rate).unwrap()).schedule()
 }
 
-/// Checks one flip run and returns (max unwrapped pitch, pitch at the end of
-/// the script), degrees.
-fn check_flip(name: &str, p: QuadrotorParams, config: &SimConfig) -> (f64, f64) {
+/// What one exact turn at the end of the script (`alpha T^2 = 2 pi`, 360 deg
+/// to rounding) assumes of the model, with where docs/model.md specifies it.
+const ONE_TURN_ASSUMES: &str = "one exact turn assumes that the script's rotor speeds give the \
+    angular acceleration [0, +-alpha, 0] at every state of the flip: thrust independent of the \
+    inflow V_a = -w (CT1 = 0, docs/model.md \"Thrust and torque of one propeller\", default in \
+    \"Parameters\"); from the front/rear differential a pitch moment and no roll or yaw moment \
+    (\"Forces and moments of the rotors\"); no aerodynamic moment (\"Lumped drag\"); no rotor \
+    momentum, n1 - n2 + n3 - n4 = 0 (\"Angular momentum of the rotors\"); so q_dot = M/Jy \
+    (\"Momentum balance in body axes\"; the same forces and moments in \"Quaternion model \
+    `quadrotor_quat`\")";
+
+/// One checked flip run.
+struct FlipRun {
+    name: String,
+    params: QuadrotorParams,
+    trajectory: Trajectory<13>,
+    schedule: FlipSchedule,
+    /// The largest unwrapped pitch, degrees.
+    max_pitch: f64,
+    /// The unwrapped pitch at the end of the script, degrees.
+    pitch_at_end: f64,
+}
+
+impl FlipRun {
+    /// Asserts one exact turn at the end of the script: first its premise,
+    /// the model's angular acceleration under the script at every sample
+    /// (the numbers a model edit would move), then the turn itself.
+    fn assert_one_turn(&self) {
+        let (name, s) = (&self.name, &self.schedule);
+        let quat = QuadrotorQuat::new(self.params).unwrap();
+        let alpha = s.pitch_acceleration;
+        // the samples and the phase boundaries fall on whole controller periods
+        let period = |t: f64| (t * s.rate).round();
+        for sample in &self.trajectory.samples {
+            let k = period(sample.t);
+            let sign = if (period(s.pitch_up)..period(s.pitch_down)).contains(&k) {
+                1.0
+            } else if (period(s.pitch_down)..period(s.end)).contains(&k) {
+                -1.0
+            } else {
+                continue;
+            };
+            let x_dot = quat.dynamics(&sample.x, &sample.u);
+            let omega_dot = [qs::P, qs::Q, qs::R].map(|i| x_dot[i]);
+            let expected = [0.0, sign * alpha, 0.0];
+            assert!(
+                omega_dot
+                    .iter()
+                    .zip(expected)
+                    .all(|(got, want)| (got - want).abs() <= 1e-9 * alpha),
+                "{name}: at t = {:.3} s the model's [p_dot, q_dot, r_dot] = {omega_dot:?}, \
+                 the script's {expected:?} rad/s^2; {ONE_TURN_ASSUMES}",
+                sample.t
+            );
+        }
+        let at_end = self.pitch_at_end;
+        assert!(
+            (at_end - 360.0).abs() < 1e-6,
+            "{name}: pitch {at_end} deg at the end of the script, not one turn (360 deg); \
+             {ONE_TURN_ASSUMES}"
+        );
+    }
+}
+
+/// Checks one flip run: finite, unit quaternion, through 90 deg, upside
+/// down, recovered.
+fn check_flip(name: &str, p: QuadrotorParams, config: &SimConfig) -> FlipRun {
     let t = flip(p, config);
     let s = schedule(p, config.controller_rate);
     for sample in &t.samples {
@@ -76,7 +141,14 @@ fn check_flip(name: &str, p: QuadrotorParams, config: &SimConfig) -> (f64, f64) 
         s.mean_speed + s.differential,
     );
     assert!(pos < 0.05 && att < 0.5, "{name}: not recovered");
-    (max.to_degrees(), pitch[end].to_degrees())
+    FlipRun {
+        name: name.to_owned(),
+        params: p,
+        max_pitch: max.to_degrees(),
+        pitch_at_end: pitch[end].to_degrees(),
+        trajectory: t,
+        schedule: s,
+    }
 }
 
 #[test]
@@ -85,10 +157,14 @@ fn flip_passes_90_degrees_turns_over_and_recovers() {
         duration: 6.0,
         ..SimConfig::default()
     };
-    let (max, at_end) = check_flip("default airframe", QuadrotorParams::default(), &config);
-    // without inflow dependence (CT1 = 0) the scripted turn is exact:
-    // alpha T^2 = 2 pi at the end of the script
-    assert!((at_end - 360.0).abs() < 1e-6, "{at_end}");
+    let run = check_flip("default airframe", QuadrotorParams::default(), &config);
+    // the scripted turn is exact, alpha T^2 = 2 pi at the end of the script,
+    // for the model properties of ONE_TURN_ASSUMES (docs/model.md sections
+    // "Thrust and torque of one propeller", "Forces and moments of the
+    // rotors", "Lumped drag", "Angular momentum of the rotors", "Momentum
+    // balance in body axes")
+    run.assert_one_turn();
+    let max = run.max_pitch;
     assert!(
         max < 362.0,
         "the recovery overshoots by {} deg",
@@ -107,10 +183,10 @@ fn flip_at_another_rate_and_mass() {
         controller_rate: 250.0,
         ..SimConfig::default()
     };
-    let (_, at_end) = check_flip("2 kg at 250 Hz", heavy, &config);
-    assert!((at_end - 360.0).abs() < 1e-6, "{at_end}");
-    // an inflow-dependent propeller turns a little off one turn, and the LQR
-    // takes up the rest
+    // exact for the model properties of ONE_TURN_ASSUMES, at any mass and rate
+    check_flip("2 kg at 250 Hz", heavy, &config).assert_one_turn();
+    // an inflow-dependent propeller (CT1 != 0: against the first property)
+    // turns a little off one turn, and the LQR takes up the rest
     let inflow = QuadrotorParams {
         ct1: -0.05,
         ..QuadrotorParams::default()
