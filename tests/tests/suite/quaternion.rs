@@ -412,22 +412,41 @@ fn quaternion_norm(x: &[f64; 13]) -> f64 {
         .sqrt()
 }
 
+/// What the torque-free flip assumes of the model, with where docs/model.md
+/// specifies it.
+const TORQUE_FREE_ASSUMES: &str = "a torque-free rotation assumes that equal rotor speeds at a \
+    pure pitch rate give omega_dot = 0 whatever the attitude and velocity: equal thrusts and \
+    torques cancel in L, M, N (docs/model.md \"Forces and moments of the rotors\"); no \
+    aerodynamic moment (\"Lumped drag\"); no rotor momentum, n1 - n2 + n3 - n4 = 0 \
+    (\"Angular momentum of the rotors\"); body y a principal axis, J with the product Jxz only \
+    (\"Parameters\"), so omega x J omega = 0 (\"Momentum balance in body axes\"; the same \
+    forces and moments in \"Quaternion model `quadrotor_quat`\")";
+
 /// A flip: from level hover, pitch rate `q = 4 rad/s` with hover thrust; with
-/// no moment the rate stays, so the attitude is known exactly,
-/// `q(t) = [cos(2 t), 0, sin(2 t), 0]`: pitch passes 90 deg at `t = pi/8`
-/// and the vehicle turns over more than once in 2 s.
+/// no moment (the model properties of [`TORQUE_FREE_ASSUMES`], checked on
+/// the model at every step) the rate stays, so the attitude is known
+/// exactly, `q(t) = [cos(2 t), 0, sin(2 t), 0]`: pitch passes 90 deg at
+/// `t = pi/8` and the vehicle turns over more than once in 2 s.
 #[test]
 fn flip_through_90_degrees_stays_finite_and_unit() {
     let model = QuadrotorQuat::new(QuadrotorParams::default()).expect("valid");
     let u = [model.params().hover_rotor_speed(); 4];
     let mut x = [0.0; 13];
     x[qstate::Q_W] = 1.0;
-    x[qstate::Q] = 4.0;
+    let q0 = 4.0;
+    x[qstate::Q] = q0;
     let dt = 1e-3;
     // highest nose (sin of the pitch) and lowest belly (down component of body z)
     let (mut nose_up, mut belly_down) = (f64::NEG_INFINITY, f64::INFINITY);
     let (mut worst_drift, mut worst_norm, mut worst_attitude) = (0.0_f64, 0.0_f64, 0.0_f64);
     for step in 1..=2000 {
+        let x_dot = model.dynamics(&x, &u);
+        let omega_dot = [qstate::P, qstate::Q, qstate::R].map(|i| x_dot[i]);
+        assert!(
+            omega_dot.iter().all(|a| a.abs() <= 1e-12 * q0 * q0),
+            "step {step}: the model's [p_dot, q_dot, r_dot] = {omega_dot:?} rad/s^2, not 0; \
+             {TORQUE_FREE_ASSUMES}"
+        );
         let (next, norm_before) = rk4_renormalised(|z| model.dynamics(z, &u), &x, dt);
         x = next;
         assert!(x.iter().all(|v| v.is_finite()), "step {step}: {x:?}");
@@ -435,7 +454,8 @@ fn flip_through_90_degrees_stays_finite_and_unit() {
         worst_drift = worst_drift.max((norm_before - 1.0).abs());
         worst_norm = worst_norm.max((quaternion_norm(&x) - 1.0).abs());
         let t = step as f64 * dt;
-        let exact = [(2.0 * t).cos(), 0.0, (2.0 * t).sin(), 0.0];
+        let half = q0 * t / 2.0;
+        let exact = [half.cos(), 0.0, half.sin(), 0.0];
         worst_attitude = x[qstate::Q_W..=qstate::Q_Z]
             .iter()
             .zip(exact)
@@ -460,7 +480,7 @@ fn flip_through_90_degrees_stays_finite_and_unit() {
     );
     assert!(
         worst_attitude < 1e-10,
-        "attitude off the exact rotation by {worst_attitude:e}"
+        "attitude off the torque-free rotation by {worst_attitude:e}; {TORQUE_FREE_ASSUMES}"
     );
     eprintln!(
         "flip: pitch passed 90 deg; | |q| - 1 | before renormalising <= {worst_drift:.1e}, after <= {worst_norm:.1e}; \

@@ -113,10 +113,21 @@ fn norm_error(x: &[f64; qs::LEN]) -> f64 {
         .abs()
 }
 
-/// Hover thrust and a pure pitch rate `q0`: no moment, so the rate stays and
-/// the attitude is `[cos(q0 t / 2), 0, sin(q0 t / 2), 0]`, around and around.
-/// Each step lands within the norm bound; the stages in between are off the
-/// unit sphere by far more than the checked API's tolerance at this step.
+/// What the torque-free rotation assumes of the model, with where
+/// docs/model.md specifies it.
+const TORQUE_FREE_ASSUMES: &str = "a torque-free rotation assumes that equal rotor speeds at a \
+    pure pitch rate give omega_dot = 0 whatever the attitude and velocity: equal thrusts and \
+    torques cancel in L, M, N (docs/model.md \"Forces and moments of the rotors\"); no \
+    aerodynamic moment (\"Lumped drag\"); no rotor momentum, n1 - n2 + n3 - n4 = 0 \
+    (\"Angular momentum of the rotors\"); body y a principal axis, J with the product Jxz only \
+    (\"Parameters\"), so omega x J omega = 0 (\"Momentum balance in body axes\"; the same \
+    forces and moments in \"Quaternion model `quadrotor_quat`\")";
+
+/// Hover thrust and a pure pitch rate `q0`: no moment (the model properties
+/// of [`TORQUE_FREE_ASSUMES`]), so the rate stays and the attitude is
+/// `[cos(q0 t / 2), 0, sin(q0 t / 2), 0]`, around and around. Each step
+/// lands within the norm bound; the stages in between are off the unit
+/// sphere by far more than the checked API's tolerance at this step.
 #[test]
 fn quaternion_step_follows_a_constant_rotation_and_stays_unit() {
     let quat = QuadrotorQuat::new(QuadrotorParams::default()).unwrap();
@@ -128,6 +139,14 @@ fn quaternion_step_follows_a_constant_rotation_and_stays_unit() {
     x[qs::Q] = q0;
     let (mut worst_norm, mut worst_attitude) = (0.0_f64, 0.0_f64);
     for k in 1..=1000 {
+        // the premise, from the model at every state the run passes
+        let x_dot = quat.dynamics(&x, &[n; rotor::COUNT]);
+        let omega_dot = [qs::P, qs::Q, qs::R].map(|i| x_dot[i]);
+        assert!(
+            omega_dot.iter().all(|a| a.abs() <= 1e-12 * q0 * q0),
+            "step {k}: the model's [p_dot, q_dot, r_dot] = {omega_dot:?} rad/s^2, not 0; \
+             {TORQUE_FREE_ASSUMES}"
+        );
         x = rk4_step_quaternion(&quat, &x, &[n; rotor::COUNT], dt).unwrap();
         worst_norm = worst_norm.max(norm_error(&x));
         let half = q0 * k as f64 * dt / 2.0;
@@ -138,8 +157,12 @@ fn quaternion_step_follows_a_constant_rotation_and_stays_unit() {
     }
     assert!(worst_norm <= QUATERNION_NORM_BOUND, "{worst_norm:e}");
     // 2 s at 20 rad/s is more than six turns; RK4's phase error stays small
-    assert!(worst_attitude < 1e-7, "{worst_attitude:e}");
-    assert_eq!(x[qs::Q], q0, "no moment: the rate is kept exactly");
+    // (against the rotation of TORQUE_FREE_ASSUMES)
+    assert!(
+        worst_attitude < 1e-7,
+        "attitude off the torque-free rotation by {worst_attitude:e}; {TORQUE_FREE_ASSUMES}"
+    );
+    assert_eq!(x[qs::Q], q0, "the pitch rate moved; {TORQUE_FREE_ASSUMES}");
 }
 
 #[test]
