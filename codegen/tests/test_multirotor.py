@@ -292,9 +292,12 @@ def test_jacobian_sparsity_is_the_quadrotors(name, attitude, model):
 def test_the_per_call_cost_grows_with_the_rotor_count():
     totals = {model: {fn["name"]: fn["op_counts"]["total"] for fn in ir_function_file(model)["functions"]}
               for _n, _a, model in MODELS}
+    by_rotors = sorted(export.AIRFRAMES, key=lambda name: airframe.load(name).rotor_count)
+    counts = [airframe.load(name).rotor_count for name in by_rotors]
     for suffix in ("", "_quat"):
-        quad, hexa, octa = (totals[name + suffix]["dynamics_and_jacobians"] for name in export.AIRFRAMES)
-        assert quad < hexa < octa
+        costs = [totals[name + suffix]["dynamics_and_jacobians"] for name in by_rotors]
+        for (fewer, more), (cheaper, dearer) in zip(zip(counts, counts[1:]), zip(costs, costs[1:])):
+            assert fewer == more or cheaper < dearer, (by_rotors, costs)
 
 
 def ir_function_file(model):
