@@ -94,7 +94,14 @@ pub fn check_rotor_discs(
                 continue;
             }
             let (dx, dy) = (pa[0] - pb[0], pa[1] - pb[1]);
-            let distance = super::math::sqrt(dx * dx + dy * dy);
+            // Scaled, so that tiny or huge positions neither underflow nor overflow.
+            let scale = super::math::fabs(dx).max(super::math::fabs(dy));
+            let distance = if scale > 0.0 {
+                let (sx, sy) = (dx / scale, dy / scale);
+                scale * super::math::sqrt(sx * sx + sy * sy)
+            } else {
+                scale
+            };
             if distance < d || distance.is_nan() {
                 return Err(ParamError::RotorDiscsOverlap {
                     first: first + 1,

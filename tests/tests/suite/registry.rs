@@ -57,7 +57,12 @@ impl TypeVisitor for TableAgainstFile {
             .iter()
             .map(|n| params.get(n).unwrap())
             .collect();
-        assert_eq!(M::PX4_MOTOR.map(|m| m as usize), file.px4_motors(), "{}", M::NAME);
+        assert_eq!(
+            M::PX4_MOTOR.map(|m| m as usize),
+            file.px4_motors(),
+            "{}",
+            M::NAME
+        );
         for (k, (row, rotor)) in M::ROTORS.iter().zip(&airframe.rotors).enumerate() {
             let at = format!("{} rotor {}", M::NAME, k + 1);
             assert_eq!(row.axis, rotor.axis, "{at}: axis");
@@ -116,12 +121,18 @@ impl TypeVisitor for SlicesAgainstTyped {
         any.dynamics_and_jacobians(x.as_ref(), u.as_ref(), &mut f, &mut a, &mut b)
             .unwrap();
         let (tf, ta, tb) = typed.dynamics_and_jacobians(&x, &u);
-        assert_eq!((&f[..], &a[..], &b[..]), (tf.as_ref(), ta.as_ref(), tb.as_ref()));
+        assert_eq!(
+            (&f[..], &a[..], &b[..]),
+            (tf.as_ref(), ta.as_ref(), tb.as_ref())
+        );
         let (mut g, mut x_next) = (vec![0.0; nx * nu], vec![0.0; nx]);
         any.step_and_jacobians(x.as_ref(), u.as_ref(), 0.01, &mut x_next, &mut a, &mut g)
             .unwrap();
         let (sx, sf, sg) = typed.step_and_jacobians(&x, &u, 0.01);
-        assert_eq!((&x_next[..], &a[..], &g[..]), (sx.as_ref(), sf.as_ref(), sg.as_ref()));
+        assert_eq!(
+            (&x_next[..], &a[..], &g[..]),
+            (sx.as_ref(), sf.as_ref(), sg.as_ref())
+        );
         // a batch of three states, each the per-call result
         let xs: Vec<f64> = (0..3).flat_map(|_| x.as_ref().to_vec()).collect();
         let us: Vec<f64> = (0..3).flat_map(|_| u.as_ref().to_vec()).collect();
@@ -131,12 +142,20 @@ impl TypeVisitor for SlicesAgainstTyped {
             assert_eq!(chunk, tf.as_ref());
         }
         // wrong lengths name the argument and both lengths
-        let error = any.dynamics(&x.as_ref()[1..], u.as_ref(), &mut f).unwrap_err();
+        let error = any
+            .dynamics(&x.as_ref()[1..], u.as_ref(), &mut f)
+            .unwrap_err();
         assert_eq!(
             error.to_string(),
-            format!("model `{}`: `x` has {} values, expected {nx}", M::NAME, nx - 1)
+            format!(
+                "model `{}`: `x` has {} values, expected {nx}",
+                M::NAME,
+                nx - 1
+            )
         );
-        let error = any.jacobians(x.as_ref(), u.as_ref(), &mut a, &mut b[1..]).unwrap_err();
+        let error = any
+            .jacobians(x.as_ref(), u.as_ref(), &mut a, &mut b[1..])
+            .unwrap_err();
         assert_eq!((error.argument, error.got), ("B", nx * nu - 1));
         assert!(any.step(x.as_ref(), u.as_ref(), -1.0, &mut x_next).is_err());
     }
@@ -153,11 +172,16 @@ fn any_model_computes_what_the_typed_model_computes() {
 #[test]
 fn any_model_errors_name_the_model_and_the_parameter() {
     let unknown = AnyModel::new("hexa", &[]).unwrap_err();
-    assert!(matches!(unknown, ModelError::UnknownModel { name: "hexa", .. }));
+    assert!(matches!(
+        unknown,
+        ModelError::UnknownModel { name: "hexa", .. }
+    ));
     assert!(unknown.to_string().contains("hex_x_quat"), "{unknown}");
     let parameter = AnyModel::new("hex_x", &[("mass", 2.0)]).unwrap_err();
     assert!(
-        parameter.to_string().starts_with("model `hex_x` has no parameter `mass`"),
+        parameter
+            .to_string()
+            .starts_with("model `hex_x` has no parameter `mass`"),
         "{parameter}"
     );
     let rule = AnyModel::new("quad_x", &[("m", -1.0)]).unwrap_err();

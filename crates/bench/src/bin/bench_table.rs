@@ -495,10 +495,10 @@ mod tests {
         let rows: Vec<&str> = table.lines().collect();
         assert_eq!(
             rows[2],
-            "| `f` | - | - | 200 ns (1.00x) | 150 ns (0.75x) | - | - |"
+            "| `f` | - | - | - | 200 ns (1.00x) | 150 ns (0.75x) | - | - |"
         );
-        assert_eq!(rows[3], "| `A_B` | 1234 ns | - | - | - | - | - |");
-        assert_eq!(rows[4], "| `f_A_B` | - | - | - | - | - | - |");
+        assert_eq!(rows[3], "| `A_B` | 1234 ns | - | - | - | - | - | - |");
+        assert_eq!(rows[4], "| `f_A_B` | - | - | - | - | - | - | - |");
     }
 
     #[test]

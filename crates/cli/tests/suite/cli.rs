@@ -697,7 +697,7 @@ fn errors_print_huge_and_tiny_numbers_readably() {
         ),
         (&["trim", "--w", "1e100"], "V = [0, 0, 1e100] m/s"),
         (&["trim", "--param", "g=-1e300"], "got -1e300"),
-        (&["trim", "--param", "l=1e-300"], "side l = 1e-300 m"),
+        (&["trim", "--param", "l=1e-300"], "1e-300 m apart"),
         (&["trim", "--param", "Jxz=1e200"], "Jxz^2 = inf"),
     ];
     for (args, needle) in cases {

@@ -81,15 +81,15 @@ fn unsupported_format() {
 
 #[test]
 fn unsupported_version_is_reported_before_the_shape() {
-    // A version-3 file may have other fields: the version is what is wrong.
+    // A version-4 file may have other fields: the version is what is wrong.
     let (message, error) = broken(|v| {
-        v["version"] = json!(3);
+        v["version"] = json!(4);
         v["new_field"] = json!(true);
     });
     assert!(error.kind() == ErrorKind::UnsupportedVersion, "{error:?}");
     assert_eq!(
         message,
-        "example.json: unsupported IR version 3 (this emitter reads version 2)"
+        "example.json: unsupported IR version 4 (this emitter reads version 3)"
     );
 }
 

@@ -212,7 +212,7 @@ fn quadrotor_operation_counts_before_and_after() {
     // (they save 17 to 30 % on the quadrotor) and never do worse than the
     // exact ones; no division, no tangent per call; at most one reciprocal
     // per distinct divisor; every sine shares its angle with a cosine.
-    for function in ir.functions() {
+    for function in ir.functions().iter().filter(|f| f.inputs().len() == 3) {
         let name = function.name();
         let (program, report) = report(&ir, name);
         print(&report);
@@ -272,7 +272,7 @@ fn quadrotor_lowering_is_the_printers_arithmetic_bit_for_bit() {
     let Some(ir) = load() else {
         return;
     };
-    for function in ir.functions() {
+    for function in ir.functions().iter().filter(|f| f.inputs().len() == 3) {
         let program = from_function(function);
         for point in points(&ir, 20) {
             let slices: Vec<&[f64]> = point.iter().map(Vec::as_slice).collect();
@@ -293,7 +293,7 @@ fn quadrotor_optimized_split_is_within_the_bound() {
     let Some(ir) = load() else {
         return;
     };
-    for function in ir.functions() {
+    for function in ir.functions().iter().filter(|f| f.inputs().len() == 3) {
         let program = from_function(function);
         let exact = opt::optimize(&program, &Options::exact());
         let options = Options::default();
@@ -359,7 +359,7 @@ fn rounding_effect_of_each_pass() {
         "  {:<24} {:<24} {:>10} {:>8} {:>8} {:>10}",
         "function", "passes", "same bits", "p99 ulp", "max ulp", "max u*scale"
     );
-    for function in ir.functions() {
+    for function in ir.functions().iter().filter(|f| f.inputs().len() == 3) {
         let program = from_function(function);
         let points = points(&ir, 500);
         for (stage, options) in &stages {

@@ -111,6 +111,7 @@ fn rigid_body_and_quadrotor_have_the_documented_signatures() {
                     && !s.contains("_prepared(")
                     && !s.contains("_lanes(")
                     && !s.contains("_into(")
+                    && !s.starts_with("allocation_matrix(")
             })
             .cloned()
             .collect();
