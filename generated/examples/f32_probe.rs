@@ -6,7 +6,7 @@
 //!
 //! ```text
 //! cargo rustc --release -p drone-dynamics --example f32_probe \
-//!     --no-default-features --features libm,f32,airframes -- --emit=llvm-ir
+//!     --no-default-features --features libm,f32 -- --emit=llvm-ir
 //! python3 tests/no_double.py target/release/examples/f32_probe-*.ll
 //! ```
 //!
@@ -18,7 +18,7 @@
 use std::hint::black_box;
 
 use drone_dynamics::f32 as single;
-use drone_dynamics::f32::Model;
+use drone_dynamics::f32::{Array, Model, TypeVisitor};
 
 /// Runs `f` once; never inlined, so that each closure's body is one
 /// function of the IR named after this one.
@@ -27,18 +27,24 @@ fn f32_probe<F: FnMut()>(mut f: F) {
     f();
 }
 
-/// `[0.01 k]` over the entries: some value for every input.
+/// `0.01 k + 0.5` in entry `k`: some value for every input.
 #[allow(clippy::cast_precision_loss)]
-fn ramp<const N: usize>() -> [f32; N] {
-    core::array::from_fn(|k| black_box(0.01 * k as f32 + 0.5))
+fn ramp<T: Array>() -> T {
+    let mut out = T::ZERO;
+    for (k, v) in out.as_mut().iter_mut().enumerate() {
+        *v = black_box(0.01 * k as f32 + 0.5);
+    }
+    out
 }
 
-/// The probes of one model type (a concrete type, for its inherent methods);
-/// `batch` for the types with `dynamics_batch`.
-macro_rules! probes {
-    ($model:ty $(, $batch:ident)?) => {{
-        let model = <$model>::new(Default::default()).expect("default parameters are valid");
-        let (x, u) = (ramp(), ramp());
+/// The probes of every function of one model type.
+struct Probes;
+
+impl TypeVisitor for Probes {
+    type Output = ();
+    fn visit<M: Model>(self) {
+        let model = M::new(Default::default()).expect("default parameters are valid");
+        let (x, u): (M::State, M::Input) = (ramp(), ramp());
         f32_probe(|| {
             black_box(model.dynamics(black_box(&x), black_box(&u)));
         });
@@ -59,44 +65,28 @@ macro_rules! probes {
             black_box((f, a, b));
         });
         f32_probe(|| {
-            black_box(Model::step(&model, black_box(&x), black_box(&u), black_box(0.01)));
+            black_box(model.step(black_box(&x), black_box(&u), black_box(0.01)));
         });
         f32_probe(|| {
-            black_box(Model::step_and_jacobians(
-                &model,
-                black_box(&x),
-                black_box(&u),
-                black_box(0.01),
-            ));
+            black_box(model.step_and_jacobians(black_box(&x), black_box(&u), black_box(0.01)));
         });
-        $(
-            let $batch = ();
-            f32_probe(|| {
-                let _ = $batch;
-                let states = [x; 70];
-                let inputs = [u; 70];
-                let mut out = [x; 70];
-                let result = model.dynamics_batch(black_box(&states), black_box(&inputs), &mut out);
-                black_box((result.is_ok(), out));
-            });
-        )?
+        f32_probe(|| {
+            let states = [x; 70];
+            let inputs = [u; 70];
+            let mut out = [x; 70];
+            let result = model.dynamics_batch(black_box(&states), black_box(&inputs), &mut out);
+            black_box((result.is_ok(), out));
+        });
         #[cfg(dronegen_probe_f64)]
         f32_probe(|| {
             let f = model.dynamics(black_box(&x), black_box(&u));
-            black_box(f64::from(f[0]) * black_box(1.5));
+            black_box(f64::from(f.as_ref()[0]) * black_box(1.5));
         });
-    }};
+    }
 }
 
 fn main() {
-    probes!(single::Quadrotor, batch);
-    probes!(single::RigidBody, batch);
-    for name in drone_dynamics::MULTIROTORS {
-        drone_dynamics::for_multirotor_f32!(
-            name,
-            euler: |S, _W| probes!(S),
-            quaternion: |S, _W| probes!(S),
-            other => panic!("{name}: not a rotor-speed model"),
-        );
+    for name in single::MODELS {
+        single::visit_model_type(name, Probes).expect("a registered model");
     }
 }

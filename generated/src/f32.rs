@@ -33,6 +33,9 @@ mod scalar {
     pub fn wide(x: Real) -> f64 {
         f64::from(x)
     }
+    /// Here any model: the twin of a single-precision model is itself.
+    pub trait SingleRotorcraft: super::Model {}
+    impl<M: super::Model> SingleRotorcraft for M {}
 }
 
 #[path = "any.rs"]

@@ -21,10 +21,17 @@ pub trait Array:
 {
     /// Every entry zero.
     const ZERO: Self;
+    /// The array of the same length in `f32`.
+    #[cfg(feature = "f32")]
+    type Single: crate::f32::Array;
+    /// The array of the same length in `f32`.
+    #[cfg(not(feature = "f32"))]
+    type Single;
 }
 
 impl<const N: usize> Array for [Real; N] {
     const ZERO: Self = [0.0; N];
+    type Single = [f32; N];
 }
 
 /// A model type: validated parameters plus the generated functions of one
@@ -70,9 +77,15 @@ pub trait Model: Copy + core::fmt::Debug + PartialEq {
     type StateJacobian: Array;
     /// `B = df/du` (or a step's `G`), flat `[Real; STATE_LEN * INPUT_LEN]`.
     type InputJacobian: Array;
-    /// The same model in single precision (`crate::f32`); itself there.
+    /// The same model in single precision (`crate::f32`), of the same
+    /// sizes; itself there.
     #[cfg(feature = "f32")]
-    type Single: crate::f32::Model;
+    type Single: crate::f32::Model<
+            State = <Self::State as Array>::Single,
+            Input = <Self::Input as Array>::Single,
+            StateJacobian = <Self::StateJacobian as Array>::Single,
+            InputJacobian = <Self::InputJacobian as Array>::Single,
+        >;
 
     /// Validates the parameters once and does the parameter-only work of
     /// every function; every evaluation after that does only the per-call work.
@@ -232,8 +245,9 @@ pub trait Model: Copy + core::fmt::Debug + PartialEq {
     }
 }
 
-/// A model flown by rotor speeds: its rotor table and allocation.
-pub trait Rotorcraft: Model {
+/// A model flown by rotor speeds: its rotor table and allocation (and,
+/// with the feature `f32`, a single-precision twin that is one too).
+pub trait Rotorcraft: super::scalar::SingleRotorcraft {
     /// The Euler-angle model of the same airframe (itself for an Euler model).
     type Euler: Rotorcraft<
             State = [Real; crate::state::LEN],

@@ -83,6 +83,18 @@ mod scalar {
     pub const fn wide(x: Real) -> f64 {
         x
     }
+    /// A model whose single-precision twin is a `Rotorcraft` too: the
+    /// supertrait of [`crate::Rotorcraft`], so that generic code over a
+    /// rotor-speed model reaches its twin's rotor-speed API.
+    #[cfg(feature = "f32")]
+    pub trait SingleRotorcraft: crate::Model<Single: crate::f32::Rotorcraft> {}
+    #[cfg(feature = "f32")]
+    impl<M: crate::Model<Single: crate::f32::Rotorcraft>> SingleRotorcraft for M {}
+    /// Without the feature `f32`: any model.
+    #[cfg(not(feature = "f32"))]
+    pub trait SingleRotorcraft: crate::Model {}
+    #[cfg(not(feature = "f32"))]
+    impl<M: crate::Model> SingleRotorcraft for M {}
 }
 
 pub mod any;

@@ -55,7 +55,7 @@ use std::time::Duration;
 
 use criterion::measurement::WallTime;
 use criterion::{BenchmarkGroup, Criterion, Throughput, criterion_group, criterion_main};
-use drone_dynamics::{Model, Multirotor, quadrotor};
+use drone_dynamics::{Attitude, Model, Multirotor, TypeVisitor, quadrotor};
 use dronegen_bench::operating_point::{BATCH_LEN, Batch, BatchF32, Ring, RingF32, RotorRing};
 use dronegen_bench::{
     CasadiQuadrotor, CasadiQuadrotorF32, OperatingPoint, finite_difference, forward_ad, reference,
@@ -362,15 +362,23 @@ fn airframe<E: Multirotor<12, NU>, const NU: usize>(group: &mut BenchmarkGroup<'
 /// next to the quadrotor's of the same run.
 fn airframes(c: &mut Criterion) {
     let mut group = c.benchmark_group("airframes");
-    for name in drone_dynamics::MULTIROTORS {
-        drone_dynamics::for_multirotor!(
-            name,
-            euler: |E| airframe::<E, _>(&mut group),
-            quaternion: |_Q, _E| (),
-            other => (),
-        );
+    for name in drone_dynamics::MODELS {
+        drone_dynamics::visit_model_type(name, Airframe(&mut group)).expect("a registered model");
     }
     group.finish();
+}
+
+/// [`airframe`] for each Euler-angle rotor-speed model.
+struct Airframe<'g, 'c>(&'g mut BenchmarkGroup<'c, WallTime>);
+
+impl TypeVisitor for Airframe<'_, '_> {
+    type Output = ();
+    fn visit<M: Model>(self) {}
+    fn visit_multirotor<const NX: usize, const NU: usize, M: Multirotor<NX, NU>>(self) {
+        if M::ATTITUDE == Attitude::Euler {
+            airframe::<M::Euler, NU>(self.0);
+        }
+    }
 }
 
 fn config() -> Criterion {

@@ -194,7 +194,6 @@ impl<const NU: usize> HoverMpc<NU> {
     pub fn new<M>(model: &M, settings: &MpcSettings<NU>) -> Result<Self, MpcError>
     where
         M: Multirotor<{ state::LEN }, NU>,
-        M::Single: drone_dynamics::f32::Multirotor<{ state::LEN }, NU>,
     {
         let s = settings;
         let finite_positive = |v: f64| v.is_finite() && v > 0.0;

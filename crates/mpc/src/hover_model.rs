@@ -68,7 +68,6 @@ pub fn hover_model<M, const NU: usize>(
 ) -> Result<HoverModel<NU>, HoverModelError>
 where
     M: Multirotor<{ state::LEN }, NU>,
-    M::Single: single::Multirotor<{ state::LEN }, NU>,
 {
     let trim = hover_trim(model)?;
     let (a, b) = single_jacobians::<M, NU>(model, &trim, dt)?;
@@ -118,7 +117,6 @@ fn single_jacobians<M, const NU: usize>(
 ) -> Result<(Vec<f32>, Vec<f32>), HoverModelError>
 where
     M: Multirotor<{ state::LEN }, NU>,
-    M::Single: single::Multirotor<{ state::LEN }, NU>,
 {
     use single::Model as _;
     let single_model = M::Single::new(single::rounded_params(model.params())?)?;

@@ -289,19 +289,30 @@ fn print(rows: &[Row]) {
     }
 }
 
+/// The rows of a rotor-speed model and its `f32` twin; none for the rigid
+/// body (its rows have their own envelope, [`rigid_body_rows`]).
+struct Rows<'a>(&'a mut SplitMix64);
+
+impl drone_dynamics::TypeVisitor for Rows<'_> {
+    type Output = Vec<Row>;
+    fn visit<M: drone_dynamics::Model>(self) -> Vec<Row> {
+        Vec::new()
+    }
+    fn visit_multirotor<const NX: usize, const NU: usize, M: Multirotor<NX, NU>>(self) -> Vec<Row> {
+        multirotor_rows(PhantomData::<(M, M::Single)>, self.0)
+    }
+}
+
 /// Every rotor-speed model and the rigid body, every function, each entry
 /// within its bound at every point of the envelope.
 #[test]
 fn f32_is_within_the_rounding_bound_over_the_envelope() {
     let mut rng = SplitMix64::new(0x00f3_2f32);
     let mut rows = Vec::new();
-    for name in drone_dynamics::MULTIROTORS {
-        rows.extend(drone_dynamics::for_multirotor_f32!(
-            name,
-            euler: |S, W| multirotor_rows(PhantomData::<(W, S)>, &mut rng),
-            quaternion: |S, W| multirotor_rows(PhantomData::<(W, S)>, &mut rng),
-            other => panic!("{name}: not a rotor-speed model in f32"),
-        ));
+    for name in drone_dynamics::MODELS {
+        rows.extend(
+            drone_dynamics::visit_model_type(name, Rows(&mut rng)).expect("a registered model"),
+        );
     }
     rows.extend(rigid_body_rows(&mut rng));
     print(&rows);

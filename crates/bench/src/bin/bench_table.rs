@@ -406,9 +406,15 @@ fn f32_table(criterion: &Path, out: &mut String) -> Result<bool, String> {
 /// crate registers, each cell the median per call and its ratio to the
 /// seed's quadrotor; whether it had any result.
 fn airframe_table(criterion: &Path, out: &mut String) -> Result<bool, String> {
-    let models: Vec<&str> = drone_dynamics::MULTIROTORS
+    let models: Vec<&str> = drone_dynamics::MODELS
         .into_iter()
-        .filter(|name| !name.ends_with("_quat"))
+        .filter(|name| {
+            drone_dynamics::AnyModel::new(name, &[]).is_ok_and(|m| {
+                let info = m.info();
+                info.model_type == drone_dynamics::ModelType::Multirotor
+                    && info.attitude == drone_dynamics::Attitude::Euler
+            })
+        })
         .collect();
     let mut rows = String::new();
     let mut found = false;

@@ -126,7 +126,6 @@ fn fly<E, const NU: usize>(
 ) -> Result<(Trajectory<{ state::LEN }, NU>, String), CliError>
 where
     E: Multirotor<{ state::LEN }, NU>,
-    E::Single: drone_dynamics::f32::Multirotor<{ state::LEN }, NU>,
 {
     match kind {
         ControllerKind::Lqr => {

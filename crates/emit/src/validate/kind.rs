@@ -248,7 +248,7 @@ fn check_rotor(
         }
     }
     let norm = rotor.axis.iter().map(|a| a * a).sum::<f64>().sqrt();
-    if !((norm - 1.0).abs() <= AXIS_NORM_TOLERANCE) {
+    if (norm - 1.0).abs() > AXIS_NORM_TOLERANCE || norm.is_nan() {
         return Err(error(format!(
             "axis {:?} is not a unit vector (norm {norm})",
             rotor.axis

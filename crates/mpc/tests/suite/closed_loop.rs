@@ -16,7 +16,6 @@ fn max_speed<const NU: usize>(t: &Trajectory<12, NU>) -> f64 {
 fn fly<M, const NU: usize>(model: &M, scenario: Scenario) -> (Trajectory<12, NU>, HoverMpc<NU>)
 where
     M: Multirotor<12, NU>,
-    M::Single: drone_dynamics::f32::Multirotor<12, NU>,
 {
     let mut mpc = HoverMpc::new(model, &MpcSettings::default()).unwrap();
     let run = run_scenario_with(
