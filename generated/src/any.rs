@@ -3,11 +3,11 @@
 //! error naming the argument and both lengths), no allocation. Matrices
 //! are flat column-major, as the typed functions return them.
 
-use super::interface::{Array, Model, ModelVisitor};
+use super::interface::{Array, Model, ModelVisitor, TypeVisitor};
 use super::scalar::Real;
-use super::{AnyModel, ParameterSet};
+use super::{AnyModel, ParameterSet, visit_model_type};
 use crate::error::{InputError, LengthError};
-use crate::kind::{Attitude, ModelType};
+use crate::kind::ModelInfo;
 
 /// `slice` as the array `T`, or the error naming `argument`.
 fn array<T: Array>(
@@ -43,39 +43,18 @@ fn checked_mut<'s>(
     }
 }
 
-/// The sizes and names of a model, what [`AnyModel::info`] returns.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub struct ModelInfo {
-    /// The model's name.
-    pub name: &'static str,
-    /// Multirotor or rigid body.
-    pub model_type: ModelType,
-    /// How the state holds the attitude.
-    pub attitude: Attitude,
-    /// State labels and units.
-    pub state_labels: &'static [&'static str],
-    /// State units.
-    pub state_units: &'static [&'static str],
-    /// Input labels.
-    pub input_labels: &'static [&'static str],
-    /// Input units.
-    pub input_units: &'static [&'static str],
-    /// Parameter names.
-    pub param_names: &'static [&'static str],
-    /// Parameter units.
-    pub param_units: &'static [&'static str],
-}
-
-impl ModelInfo {
-    /// Number of states.
-    #[must_use]
-    pub const fn state_len(&self) -> usize {
-        self.state_labels.len()
-    }
-    /// Number of inputs.
-    #[must_use]
-    pub const fn input_len(&self) -> usize {
-        self.input_labels.len()
+/// The [`ModelInfo`] of `M`.
+fn info<M: Model>() -> ModelInfo {
+    ModelInfo {
+        name: M::NAME,
+        model_type: M::TYPE,
+        attitude: M::ATTITUDE,
+        state_labels: M::STATE_LABELS,
+        state_units: M::STATE_UNITS,
+        input_labels: M::INPUT_LABELS,
+        input_units: M::INPUT_UNITS,
+        param_names: <M::Params as ParameterSet>::NAMES,
+        param_units: <M::Params as ParameterSet>::UNITS,
     }
 }
 
@@ -83,17 +62,15 @@ struct Info;
 impl ModelVisitor for Info {
     type Output = ModelInfo;
     fn visit<M: Model>(self, _: &M) -> ModelInfo {
-        ModelInfo {
-            name: M::NAME,
-            model_type: M::TYPE,
-            attitude: M::ATTITUDE,
-            state_labels: M::STATE_LABELS,
-            state_units: M::STATE_UNITS,
-            input_labels: M::INPUT_LABELS,
-            input_units: M::INPUT_UNITS,
-            param_names: <M::Params as ParameterSet>::NAMES,
-            param_units: <M::Params as ParameterSet>::UNITS,
-        }
+        info::<M>()
+    }
+}
+
+struct InfoOf;
+impl TypeVisitor for InfoOf {
+    type Output = ModelInfo;
+    fn visit<M: Model>(self) -> ModelInfo {
+        info::<M>()
     }
 }
 
@@ -250,6 +227,13 @@ impl AnyModel {
     #[must_use]
     pub fn info(&self) -> ModelInfo {
         self.visit(Info)
+    }
+
+    /// The sizes, labels and units of the model called `name` (no value
+    /// built); `None` for a name that is not one of `MODELS`.
+    #[must_use]
+    pub fn info_of(name: &str) -> Option<ModelInfo> {
+        visit_model_type(name, InfoOf)
     }
 
     /// `out = f(x, u)`, unchecked (see [`AnyModel::check`]).

@@ -96,6 +96,17 @@ pub trait Model: Copy + core::fmt::Debug + PartialEq {
     fn new(params: Self::Params) -> Result<Self, ParamError>;
     /// The validated parameters.
     fn params(&self) -> &Self::Params;
+    /// The same physical state from the Euler-angle state
+    /// ([`crate::state`]): position, body velocity and rates as they are,
+    /// the attitude converted (the generated `euler_to_quaternion`).
+    fn from_euler_state(x: &[Real; crate::state::LEN]) -> Self::State;
+    /// The Euler-angle state of `x` (the inverse of
+    /// [`Model::from_euler_state`] up to the angle ranges of the generated
+    /// `quaternion_to_euler`).
+    fn to_euler_state(x: &Self::State) -> [Real; crate::state::LEN];
+    /// The model as the run-time interface's value (its variant of
+    /// [`crate::AnyModel`], or of `crate::f32::AnyModel` in `f32`).
+    fn into_any(self) -> super::AnyModel;
     /// Checks `x` and `u`: finite values, the attitude rule (no gimbal
     /// lock, a unit quaternion), the input rule (no negative rotor speed).
     ///
@@ -251,6 +262,13 @@ pub trait Rotorcraft: super::scalar::SingleRotorcraft {
     /// The Euler-angle model of the same airframe (itself for an Euler model).
     type Euler: Rotorcraft<
             State = [Real; crate::state::LEN],
+            Input = Self::Input,
+            Params = Self::Params,
+            Allocation = Self::Allocation,
+        >;
+    /// The quaternion model of the same airframe (itself for a quaternion model).
+    type Quaternion: Rotorcraft<
+            State = [Real; crate::quadrotor_quat::state::LEN],
             Input = Self::Input,
             Params = Self::Params,
             Allocation = Self::Allocation,

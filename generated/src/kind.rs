@@ -79,3 +79,39 @@ impl RotorGeometry {
         self.turning > 0
     }
 }
+
+/// The type, attitude, sizes and names of a model (`AnyModel::info`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct ModelInfo {
+    /// The model's name.
+    pub name: &'static str,
+    /// Multirotor or rigid body.
+    pub model_type: ModelType,
+    /// How the state holds the attitude.
+    pub attitude: Attitude,
+    /// State labels and units.
+    pub state_labels: &'static [&'static str],
+    /// State units.
+    pub state_units: &'static [&'static str],
+    /// Input labels.
+    pub input_labels: &'static [&'static str],
+    /// Input units.
+    pub input_units: &'static [&'static str],
+    /// Parameter names.
+    pub param_names: &'static [&'static str],
+    /// Parameter units.
+    pub param_units: &'static [&'static str],
+}
+
+impl ModelInfo {
+    /// Number of states.
+    #[must_use]
+    pub const fn state_len(&self) -> usize {
+        self.state_labels.len()
+    }
+    /// Number of inputs.
+    #[must_use]
+    pub const fn input_len(&self) -> usize {
+        self.input_labels.len()
+    }
+}

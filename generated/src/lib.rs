@@ -114,7 +114,7 @@ pub mod step;
 pub use display::{Num, NumList};
 pub use entries::{Constraint, Sample};
 pub use error::{BatchLengthError, InputError, LengthError, ModelError, ParamError};
-pub use kind::{Attitude, Coordinate, ModelType, RotorGeometry};
+pub use kind::{Attitude, Coordinate, ModelInfo, ModelType, RotorGeometry};
 
 // One module per `generated/ir/*.json`, written by build.rs.
 include!(concat!(env!("OUT_DIR"), "/models.rs"));
@@ -125,7 +125,7 @@ include!(concat!(env!("OUT_DIR"), "/models.rs"));
 /// conversions, and `rotor`.
 macro_rules! model_exports {
     ($types:literal) => {
-        pub use any::{CallError, ModelInfo};
+        pub use any::CallError;
         pub use interface::{Array, Model, ModelVisitor, Multirotor, Rotorcraft, TypeVisitor};
         pub use model::{BATCH_LANES, QUATERNION_NORM_TOLERANCE, SINGULAR_COS_THETA, Trim};
         pub use multirotor::RotorPositions;

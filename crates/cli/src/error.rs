@@ -8,7 +8,7 @@ use dronegen_sim::SimError;
 #[derive(Debug, thiserror::Error)]
 pub enum CliError {
     /// MODEL is not a model name.
-    #[error("unknown model `{0}` (expected one of: {names})", names = crate::input::Model::names())]
+    #[error("unknown model `{0}` (expected one of: {names})", names = drone_dynamics::MODELS.join(", "))]
     UnknownModel(String),
     /// A model the subcommand does not offer (yet).
     #[error("{command} does not support model `{model}` (supported: {supported})")]

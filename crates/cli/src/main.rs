@@ -7,6 +7,7 @@
 
 mod commands;
 mod error;
+mod evaluation;
 mod input;
 mod params_source;
 mod px4;
@@ -230,7 +231,7 @@ fn run(cli: Cli, out: &mut dyn Write) -> Result<(), error::CliError> {
             &model,
             (&x, &u),
             &params,
-            commands::Precision::from_flag(single),
+            evaluation::Precision::from_flag(single),
             out,
         ),
         Command::Step {
@@ -248,7 +249,7 @@ fn run(cli: Cli, out: &mut dyn Write) -> Result<(), error::CliError> {
                 dt: &dt,
             },
             &params,
-            commands::Precision::from_flag(single),
+            evaluation::Precision::from_flag(single),
             out,
         ),
         Command::Trim {

@@ -16,16 +16,14 @@
 use super::{ensure_finite, print_json, row_major};
 use crate::ParamArgs;
 use crate::error::CliError;
-use crate::input::{Model, for_model, parse_number, parse_vector};
+use crate::input::{parse_number, parse_vector};
 use crate::params_source::{build_model, load};
 use crate::table::{format_number, matrix_table};
 use drone_dynamics::nalgebra::SMatrix;
 use drone_dynamics::{
-    InputError, Model as ModelTrait, Multirotor, Num, NumList, RigidBody, RigidBodyParams, state,
-    wrench,
+    InputError, Model, ModelInfo, ModelType, Multirotor, Num, NumList, TypeVisitor, state,
 };
 use dronegen_control::{SteadyFlight, Trim, TrimOptions, discretize_zoh, hover_trim, steady_trim};
-use dronegen_sim::FlightState;
 use serde_json::json;
 use std::io::Write;
 
@@ -143,33 +141,22 @@ fn discrete_forms<const N: usize, const M: usize>(
     ])
 }
 
-/// `(F, G)` of a model's checked RK4 step, as the discrete forms take them.
-fn rk4_jacobians<const NN: usize, const NG: usize>(
-    step: Result<(impl Sized, [f64; NN], [f64; NG]), InputError>,
-) -> Result<(Vec<f64>, Vec<f64>), CliError> {
-    let (_, f, g) = step.map_err(input_error)?;
-    Ok((f.to_vec(), g.to_vec()))
-}
-
-/// The trim point of `flight` (hover without one) of the Euler-angle model
-/// `design`, with `x` in the layout of `model` (`NX` states).
-fn multirotor_trim<E: Multirotor<{ state::LEN }, NU>, const NX: usize, const NU: usize>(
-    model: Model,
-    design: &E,
+/// The trim point of `flight` (hover without one) of the Euler-angle twin
+/// `design` of `M`, with `x` in `M`'s state.
+fn multirotor_trim<M: Multirotor<NX, NU>, const NX: usize, const NU: usize>(
+    design: &M::Euler,
     flight: Option<SteadyFlight>,
-) -> Result<(Trim<NU>, TrimPoint), CliError>
-where
-    [f64; NX]: FlightState,
-{
+) -> Result<(Trim<NU>, TrimPoint), CliError> {
+    let name = M::NAME;
     let trim = match flight {
         Some(flight) => steady_trim(design, &flight, &TrimOptions::default())?,
         None => hover_trim(design)?,
     };
-    let x = <[f64; NX]>::from_euler_state(&trim.x).as_ref().to_vec();
+    let x = M::from_euler_state(&trim.x).to_vec();
     let description = match flight {
         Some(flight) => format!(
             "{} in steady flight at V = {} m/s (NED), psi = {} rad: phi = {} rad, theta = {} rad, rotors [{}] rev/s (Newton: {} iterations, residual {:.1e})",
-            model.name(),
+            name,
             NumList(&flight.velocity_ned),
             Num(flight.yaw),
             format_number(trim.x[state::PHI]),
@@ -180,12 +167,12 @@ where
         ),
         None if trim.u.iter().all(|&n| n == trim.u[0]) => format!(
             "{} at hover: level, at rest, psi = 0, every rotor at n_h = {} rev/s",
-            model.name(),
+            name,
             format_number(trim.u[0])
         ),
         None => format!(
             "{} at hover: level, at rest, psi = 0, rotors [{}] rev/s (least-norm squared speeds)",
-            model.name(),
+            name,
             trim.u.map(format_number).join(", ")
         ),
     };
@@ -203,23 +190,17 @@ where
 }
 
 /// The linearization of the rotor-speed model `M` at the trim of its
-/// Euler-angle model `E` (the same airframe, validated once for both).
-fn multirotor<M, E, const NX: usize, const NU: usize>(
-    model: Model,
+/// Euler-angle twin (the same airframe, validated once for both).
+fn multirotor<M: Multirotor<NX, NU>, const NX: usize, const NU: usize>(
     flight: Option<SteadyFlight>,
     dt: Option<f64>,
     params: &ParamArgs,
-) -> Result<Linearization, CliError>
-where
-    M: Multirotor<NX, NU> + ModelTrait<State = [f64; NX], Input = [f64; NU]>,
-    E: Multirotor<{ state::LEN }, NU> + ModelTrait<Params = M::Params>,
-    [f64; NX]: FlightState,
-{
+) -> Result<Linearization, CliError> {
     let airframe = load::<M::Params>(params)?;
-    let design = build_model::<E>(airframe)?;
+    let design = build_model::<M::Euler>(airframe)?;
     let vehicle = build_model::<M>(airframe)?;
-    let (trim, point) = multirotor_trim::<E, NX, NU>(model, &design, flight)?;
-    let x = <[f64; NX]>::from_euler_state(&trim.x);
+    let (trim, point) = multirotor_trim::<M, NX, NU>(&design, flight)?;
+    let x = M::from_euler_state(&trim.x);
     M::check(&x, &trim.u).map_err(input_error)?;
     let (_, a, b) = vehicle.linearize(&x, &trim.u);
     let (a, b) = (a.as_slice().to_vec(), b.as_slice().to_vec());
@@ -239,54 +220,88 @@ where
     })
 }
 
-fn linearize(
-    model: Model,
+/// The linearization of a model type: a rotor-speed model at its trim,
+/// the rigid body at rest.
+struct Linearize<'a> {
     flight: Option<SteadyFlight>,
     dt: Option<f64>,
-    params: &ParamArgs,
-) -> Result<Linearization, CliError> {
-    for_model!(
-        model,
-        |M, E| multirotor::<M, E, _, _>(model, flight, dt, params),
-        rigid_body => {
-            let body = build_model::<RigidBody>(load::<RigidBodyParams>(params)?)?;
-            let p = body.params();
-            let x = [0.0; state::LEN];
-            let mut u = [0.0; wrench::LEN];
-            u[wrench::Z] = -p.m * p.g;
-            let (xdot, a, b) = body
-                .checked_dynamics_and_jacobians(&x, &u)
-                .map_err(input_error)?;
-            Ok(Linearization {
-                trim: TrimPoint {
-                    condition: "rest",
-                    velocity_ned: [0.0; 3],
-                    yaw: 0.0,
-                    x: x.to_vec(),
-                    u: u.to_vec(),
-                    iterations: 0,
-                    residual: xdot[state::U..]
-                        .iter()
-                        .fold(0.0, |worst: f64, v| worst.max(v.abs())),
-                    description: format!(
-                        "rigid_body at rest: level, psi = 0, u = [0, 0, -m g, 0, 0, 0] with -m g = {} N",
-                        format_number(u[wrench::Z])
-                    ),
-                },
-                state_labels: state::LABELS.to_vec(),
-                input_labels: wrench::LABELS.to_vec(),
-                discrete: discrete_forms::<{ state::LEN }, { wrench::LEN }>(&a, &b, dt, |dt| {
-                    rk4_jacobians(body.checked_step_and_jacobians(&x, &u, dt))
-                })?,
-                a: a.to_vec(),
-                b: b.to_vec(),
-            })
-        }
-    )
+    params: &'a ParamArgs,
 }
 
-/// The steady flight of the flags (`None`: hover); `rigid_body` takes none.
-fn flight(model: Model, options: &Options<'_>) -> Result<Option<SteadyFlight>, CliError> {
+impl TypeVisitor for Linearize<'_> {
+    type Output = Result<Linearization, CliError>;
+    fn visit_multirotor<const NX: usize, const NU: usize, M: Multirotor<NX, NU>>(
+        self,
+    ) -> Self::Output {
+        multirotor::<M, NX, NU>(self.flight, self.dt, self.params)
+    }
+    fn visit<M: Model>(self) -> Self::Output {
+        at_rest::<M>(self.dt, self.params)
+    }
+}
+
+/// A force-and-moment model at rest: level, the input the weight's
+/// opposite along body z (`u = [0, 0, -m g, 0, 0, 0]`).
+fn at_rest<M: Model>(dt: Option<f64>, params: &ParamArgs) -> Result<Linearization, CliError> {
+    use drone_dynamics::ParameterSet as _;
+    let body = build_model::<M>(load::<M::Params>(params)?)?;
+    let p = body.params();
+    let weight = p.get("m").unwrap_or(f64::NAN) * p.get("g").unwrap_or(f64::NAN);
+    let x = M::REST;
+    let mut u = <M::Input as drone_dynamics::Array>::ZERO;
+    // the wrench input's third entry is the body z force (docs/model.md model `rigid_body`)
+    u.as_mut()[2] = -weight;
+    let (xdot, a, b) = body
+        .checked_dynamics_and_jacobians(&x, &u)
+        .map_err(input_error)?;
+    let (nx, nu) = (M::STATE_LEN, M::INPUT_LEN);
+    let (a, b) = (a.as_ref().to_vec(), b.as_ref().to_vec());
+    let discrete = match dt {
+        None => Vec::new(),
+        Some(_) if (nx, nu) == (state::LEN, 6) => {
+            discrete_forms::<{ state::LEN }, 6>(&a, &b, dt, |dt| {
+                let (_, f, g) = body
+                    .checked_step_and_jacobians(&x, &u, dt)
+                    .map_err(input_error)?;
+                Ok((f.as_ref().to_vec(), g.as_ref().to_vec()))
+            })?
+        }
+        Some(_) => {
+            return Err(CliError::UnsupportedModel {
+                command: "linearize --dt",
+                model: M::NAME,
+                supported: "models of 12 states and 6 inputs at rest, and the rotor-speed models",
+            });
+        }
+    };
+    Ok(Linearization {
+        trim: TrimPoint {
+            condition: "rest",
+            velocity_ned: [0.0; 3],
+            yaw: 0.0,
+            x: x.as_ref().to_vec(),
+            u: u.as_ref().to_vec(),
+            iterations: 0,
+            residual: xdot.as_ref()[state::U..]
+                .iter()
+                .fold(0.0, |worst: f64, v| worst.max(v.abs())),
+            description: format!(
+                "{} at rest: level, psi = 0, u = [0, 0, -m g, 0, 0, 0] with -m g = {} N",
+                M::NAME,
+                format_number(-weight)
+            ),
+        },
+        state_labels: M::STATE_LABELS.to_vec(),
+        input_labels: M::INPUT_LABELS.to_vec(),
+        discrete,
+        a,
+        b,
+    })
+}
+
+/// The steady flight of the flags (`None`: hover); a model without rotors
+/// (`rigid_body`) takes none.
+fn flight(info: &ModelInfo, options: &Options<'_>) -> Result<Option<SteadyFlight>, CliError> {
     let velocity = match (options.velocity, options.climb) {
         (Some(v), _) => Some(parse_vector(
             "--velocity",
@@ -298,7 +313,7 @@ fn flight(model: Model, options: &Options<'_>) -> Result<Option<SteadyFlight>, C
         (None, None) => None,
     };
     let yaw = options.yaw.map(|y| parse_number("--yaw", y)).transpose()?;
-    if model.is_rigid_body() {
+    if info.model_type != ModelType::Multirotor {
         let flag = [
             ("--velocity", options.velocity),
             ("--climb", options.climb),
@@ -309,7 +324,10 @@ fn flight(model: Model, options: &Options<'_>) -> Result<Option<SteadyFlight>, C
         if let Some(flag) = flag {
             return Err(CliError::BadValue {
                 origin: flag.to_string(),
-                message: "rigid_body has no trim solver and is linearized at rest; flight conditions are for quadrotor and quadrotor_quat".to_string(),
+                message: format!(
+                    "{} has no trim solver and is linearized at rest; flight conditions are for quadrotor and quadrotor_quat",
+                    info.name
+                ),
             });
         }
         return Ok(None);
@@ -354,10 +372,11 @@ fn trim_json(trim: &TrimPoint) -> serde_json::Value {
 
 /// Runs the subcommand.
 pub fn run(options: &Options<'_>, params: &ParamArgs, out: &mut dyn Write) -> Result<(), CliError> {
-    let model = Model::parse(options.model)?;
+    let info = crate::evaluation::info(options.model)?;
     let dt = sample_time(options.dt)?;
-    let flight = flight(model, options)?;
-    let lin = linearize(model, flight, dt, params)?;
+    let flight = flight(&info, options)?;
+    let lin = drone_dynamics::visit_model_type(options.model, Linearize { flight, dt, params })
+        .ok_or_else(|| CliError::UnknownModel(options.model.to_string()))??;
     ensure_finite("linearize", "A (column-major)", &lin.a)?;
     ensure_finite("linearize", "B (column-major)", &lin.b)?;
     for d in &lin.discrete {
@@ -367,7 +386,7 @@ pub fn run(options: &Options<'_>, params: &ParamArgs, out: &mut dyn Write) -> Re
     let (nx, nu) = (lin.state_labels.len(), lin.input_labels.len());
     if options.json {
         let mut fields = vec![
-            ("model", json!(model.name())),
+            ("model", json!(info.name)),
             ("trim", trim_json(&lin.trim)),
             ("x", json!(lin.trim.x)),
             ("u", json!(lin.trim.u)),

@@ -5,28 +5,11 @@ pub mod linearize;
 pub mod models;
 pub mod params;
 pub mod simulate;
-pub mod single;
 pub mod step;
 pub mod trim;
 
 use crate::error::CliError;
 use std::io::Write;
-
-/// The precision `eval` and `step` compute in.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Precision {
-    /// The `f64` model (the default).
-    F64,
-    /// The `f32` model (`--f32`), what a flight controller runs.
-    F32,
-}
-
-impl Precision {
-    /// `F32` when `--f32` was given.
-    pub fn from_flag(f32: bool) -> Self {
-        if f32 { Precision::F32 } else { Precision::F64 }
-    }
-}
 
 /// Row-major nested rows of a flat column-major `rows x cols` matrix (the
 /// storage of the generated functions): `result[i][j] = flat[j * rows + i]`.

@@ -5,7 +5,7 @@
 use crate::error::CliError;
 use crate::px4::rotor_position;
 use crate::table::format_number;
-use drone_dynamics::{Model as ModelTrait, Multirotor, RotorPositions, Rotorcraft, state, wrench};
+use drone_dynamics::{Attitude, Model, Multirotor, RotorPositions, TypeVisitor, state};
 use std::io::Write;
 
 /// One rotor of a table: position (m), turning direction, PX4 motor.
@@ -19,7 +19,7 @@ struct Row {
 /// positions from the parameters `x1, y1, z1, ...`, or for the seed's
 /// quadrotor the corners of the square of side `l`.
 fn table_rows<E: Multirotor<{ state::LEN }, NU>, const NU: usize>() -> Vec<Row> {
-    let p = <E as ModelTrait>::Params::default();
+    let p = <E as Model>::Params::default();
     (0..NU)
         .map(|i| Row {
             position: rotor_position(E::POSITIONS, &p, i).unwrap_or_else(|| {
@@ -47,26 +47,27 @@ fn write_table(text: &mut String, labels: &[&str], rows: &[Row]) {
     }
 }
 
-/// Runs the subcommand.
-pub fn run(out: &mut dyn Write) -> Result<(), CliError> {
-    let mut text = String::new();
-    for name in drone_dynamics::MULTIROTORS {
-        let table = drone_dynamics::for_multirotor!(
-            name,
-            euler: |E| Some((E::ROTOR_LABELS.to_vec(), table_rows::<E, _>(), E::POSITIONS)),
-            quaternion: |_Q, _E| None,
-            other => None,
-        );
-        let Some((labels, rows, positions)) = table else {
-            continue;
-        };
-        let twin = format!("{name}_quat");
-        let models = if drone_dynamics::MULTIROTORS.contains(&twin.as_str()) {
-            format!("{name}, {twin}")
-        } else {
-            name.to_string()
-        };
-        let parameters = match positions {
+/// The listing of a model type: the rotor table of an Euler-angle rotor-speed
+/// model (its quaternion twin shares it), the input of the others.
+struct Listing<'a>(&'a mut String);
+
+impl TypeVisitor for Listing<'_> {
+    type Output = ();
+    fn visit<M: Model>(self) {
+        self.0.push_str(&format!(
+            "{}: any aircraft, input {} (N, N m)\n\n",
+            M::NAME,
+            M::INPUT_LABELS.join(", ")
+        ));
+    }
+    fn visit_multirotor<const NX: usize, const NU: usize, M: Multirotor<NX, NU>>(self) {
+        if M::ATTITUDE != Attitude::Euler {
+            return;
+        }
+        let text = self.0;
+        let rows = table_rows::<M::Euler, NU>();
+        let twin = <M::Quaternion as Model>::NAME;
+        let parameters = match M::POSITIONS {
             RotorPositions::PerRotor => {
                 "positions: parameters x1, y1, z1, ... (these their defaults)"
             }
@@ -74,14 +75,22 @@ pub fn run(out: &mut dyn Write) -> Result<(), CliError> {
                 "positions: the corners of the square of side l (default l)"
             }
         };
-        text.push_str(&format!("{models}: {} rotors; {parameters}\n", rows.len()));
-        write_table(&mut text, &labels, &rows);
+        text.push_str(&format!(
+            "{}, {twin}: {} rotors; {parameters}\n",
+            M::NAME,
+            rows.len()
+        ));
+        write_table(text, M::INPUT_LABELS, &rows);
         text.push('\n');
     }
-    text.push_str(&format!(
-        "rigid_body: any aircraft, input {} (N, N m)\n\n",
-        wrench::LABELS.join(", ")
-    ));
+}
+
+/// Runs the subcommand.
+pub fn run(out: &mut dyn Write) -> Result<(), CliError> {
+    let mut text = String::new();
+    for name in drone_dynamics::MODELS {
+        drone_dynamics::visit_model_type(name, Listing(&mut text));
+    }
     text.push_str(
         "Turning direction seen from above (PX4's sign of CA_ROTOR{i}_KM: ccw positive). \
          eval, step, linearize and params take every model; trim and simulate every rotor-speed model.\n",

@@ -2,18 +2,15 @@
 
 use crate::ParamArgs;
 use crate::error::CliError;
-use crate::input::{Model, for_model};
 use crate::params_source::load;
 use crate::px4::{self, Px4Layout};
-use drone_dynamics::{Model as ModelTrait, ParameterSet, RigidBodyParams};
+use drone_dynamics::{Model, ParameterSet, TypeVisitor};
 use std::io::Write;
 
 /// TOML of a parameter set of `model`, with the unit of each value as a comment.
-fn to_toml<P: ParameterSet>(model: Model, params: &P) -> String {
-    let mut text = format!(
-        "# {} parameters (docs/model.md names, SI units); use with --params FILE\n",
-        model.name()
-    );
+fn to_toml<P: ParameterSet>(model: &str, params: &P) -> String {
+    let mut text =
+        format!("# {model} parameters (docs/model.md names, SI units); use with --params FILE\n");
     let name_width = P::NAMES.iter().map(|n| n.len()).max().unwrap_or(0);
     // Debug formatting of f64 is the shortest text that reads back to the same
     // bits, and always a valid TOML float (`1.2`, `0.0`, `6e-5`)
@@ -33,16 +30,34 @@ fn to_toml<P: ParameterSet>(model: Model, params: &P) -> String {
 
 /// TOML of `params`, or with `to_px4` PX4's control-allocation parameters
 /// of the rotor table.
-fn print<P: ParameterSet>(model: Model, params: &P, to_px4: bool) -> Result<String, CliError> {
+fn print<P: ParameterSet>(
+    model: &'static str,
+    params: &P,
+    to_px4: bool,
+) -> Result<String, CliError> {
     if !to_px4 {
         return Ok(to_toml(model, params));
     }
-    let layout = Px4Layout::for_model(model.name()).ok_or(CliError::UnsupportedModel {
+    let layout = Px4Layout::for_model(model).ok_or(CliError::UnsupportedModel {
         command: "params --to-px4",
-        model: model.name(),
+        model,
         supported: "the rotor-speed models (every model but rigid_body)",
     })?;
     Ok(px4::to_px4(params, &layout))
+}
+
+/// The parameters of the model type (a quaternion model's are those of the
+/// airframe it shares with its Euler-angle twin).
+struct Print<'a> {
+    to_px4: bool,
+    params: &'a ParamArgs,
+}
+
+impl TypeVisitor for Print<'_> {
+    type Output = Result<String, CliError>;
+    fn visit<M: Model>(self) -> Self::Output {
+        print(M::NAME, &load::<M::Params>(self.params)?, self.to_px4)
+    }
 }
 
 /// Runs the subcommand.
@@ -52,12 +67,7 @@ pub fn run(
     params: &ParamArgs,
     out: &mut dyn Write,
 ) -> Result<(), CliError> {
-    let model = Model::parse(model)?;
-    // a quaternion model flies the airframe of its Euler-angle twin
-    let text = for_model!(
-        model,
-        |M, _E| print(model, &load::<<M as ModelTrait>::Params>(params)?, to_px4)?,
-        rigid_body => print(model, &load::<RigidBodyParams>(params)?, to_px4)?,
-    );
+    let text = drone_dynamics::visit_model_type(model, Print { to_px4, params })
+        .ok_or_else(|| CliError::UnknownModel(model.to_string()))??;
     out.write_all(text.as_bytes()).map_err(CliError::Stdout)
 }

@@ -16,9 +16,9 @@
 
 use crate::ParamArgs;
 use crate::error::CliError;
-use crate::input::{Model, for_model, parse_number};
+use crate::input::parse_number;
 use crate::params_source::{build_model, load, load_model};
-use drone_dynamics::{Model as ModelTrait, Multirotor, state};
+use drone_dynamics::{Attitude, Model, Multirotor, TypeVisitor, state};
 use dronegen_control::HoverReference;
 use dronegen_mpc::{HoverMpc, MpcSettings};
 use dronegen_sim::{
@@ -274,7 +274,7 @@ pub fn run(options: &Options<'_>, params: &ParamArgs, out: &mut dyn Write) -> Re
                 origin: "--scenario".to_string(),
                 message: e.to_string(),
             })?;
-    let model = Model::parse(options.model)?;
+    let model = crate::evaluation::info(options.model)?.name;
     let (duration, dt, controller_rate) = (
         parse_number("--duration", options.duration)?,
         parse_number("--dt", options.dt)?,
@@ -306,17 +306,58 @@ pub fn run(options: &Options<'_>, params: &ParamArgs, out: &mut dyn Write) -> Re
             ),
         });
     }
-    let mpc_unsupported = || CliError::UnsupportedModel {
-        command: "simulate --controller tinympc (or --compare tinympc)",
-        model: model.name(),
-        supported: "the Euler-angle rotor-speed models: quadrotor, quad_x, hex_x, octa_cox",
+    let run = Run {
+        scenario,
+        controller,
+        compare,
+        settings,
+        options,
+        params,
+        progress: &mut progress,
+        out,
     };
-    for_model!(
-        model,
-        euler: |E| {
-            let vehicle = load_model::<E>(params)?;
+    drone_dynamics::visit_model_type(model, run)
+        .ok_or_else(|| CliError::UnknownModel(model.to_string()))?
+}
+
+/// One run of the subcommand, for the model type it visits.
+struct Run<'a, 'o> {
+    scenario: Scenario,
+    controller: ControllerKind,
+    compare: Option<ControllerKind>,
+    settings: (f64, f64, f64),
+    options: &'a Options<'o>,
+    params: &'a ParamArgs,
+    progress: &'a mut dyn FnMut(Progress),
+    out: &'a mut dyn Write,
+}
+
+impl TypeVisitor for Run<'_, '_> {
+    type Output = Result<(), CliError>;
+    fn visit<M: Model>(self) -> Self::Output {
+        Err(CliError::UnsupportedModel {
+            command: "simulate",
+            model: M::NAME,
+            supported: "the rotor-speed models (every model but rigid_body)",
+        })
+    }
+    fn visit_multirotor<const NX: usize, const NU: usize, M: Multirotor<NX, NU>>(
+        self,
+    ) -> Self::Output {
+        let Run {
+            scenario,
+            controller,
+            compare,
+            settings,
+            options,
+            params,
+            progress,
+            out,
+        } = self;
+        if M::ATTITUDE == Attitude::Euler {
+            let vehicle = load_model::<M::Euler>(params)?;
             let config = sim_config(settings);
-            let (trajectory, extra) = fly(&vehicle, controller, scenario, &config, &mut progress)?;
+            let (trajectory, extra) = fly(&vehicle, controller, scenario, &config, progress)?;
             let other = match compare {
                 Some(kind) => Some((kind, fly(&vehicle, kind, scenario, &config, &mut |_| {})?)),
                 None => None,
@@ -324,32 +365,29 @@ pub fn run(options: &Options<'_>, params: &ParamArgs, out: &mut dyn Write) -> Re
             let comparison = other
                 .as_ref()
                 .map(|(kind, (run, extra))| (kind.name(), run, extra.as_str()));
-            report(scenario, &trajectory, &extra, comparison, options, out)
-        },
-        quaternion: |Q, E| {
-            if controller == ControllerKind::TinyMpc || compare.is_some() {
-                return Err(mpc_unsupported());
-            }
-            let airframe = load::<<Q as ModelTrait>::Params>(params)?;
-            let quat = build_model::<Q>(airframe)?;
-            let design = build_model::<E>(airframe)?;
-            let trajectory =
-                run_scenario_quaternion(&quat, &design, scenario, &sim_config(settings), &mut progress)?;
-            let max_pitch = trajectory
-                .unwrapped_pitch()
-                .into_iter()
-                .fold(f64::NEG_INFINITY, f64::max);
-            let extra = format!(
-                "; max pitch {:.1} deg (unwrapped), | |q| - 1 | <= {:.1e}",
-                max_pitch.to_degrees(),
-                trajectory.max_quaternion_norm_error()
-            );
-            report(scenario, &trajectory, &extra, None, options, out)
-        },
-        rigid_body => Err(CliError::UnsupportedModel {
-            command: "simulate",
-            model: model.name(),
-            supported: "the rotor-speed models (every model but rigid_body)",
-        }),
-    )
+            return report(scenario, &trajectory, &extra, comparison, options, out);
+        }
+        if controller == ControllerKind::TinyMpc || compare.is_some() {
+            return Err(CliError::UnsupportedModel {
+                command: "simulate --controller tinympc (or --compare tinympc)",
+                model: M::NAME,
+                supported: "the Euler-angle rotor-speed models: quadrotor, quad_x, hex_x, octa_cox",
+            });
+        }
+        let airframe = load::<M::Params>(params)?;
+        let quat = build_model::<M::Quaternion>(airframe)?;
+        let design = build_model::<M::Euler>(airframe)?;
+        let trajectory =
+            run_scenario_quaternion(&quat, &design, scenario, &sim_config(settings), progress)?;
+        let max_pitch = trajectory
+            .unwrapped_pitch()
+            .into_iter()
+            .fold(f64::NEG_INFINITY, f64::max);
+        let extra = format!(
+            "; max pitch {:.1} deg (unwrapped), | |q| - 1 | <= {:.1e}",
+            max_pitch.to_degrees(),
+            trajectory.max_quaternion_norm_error()
+        );
+        report(scenario, &trajectory, &extra, None, options, out)
+    }
 }

@@ -44,16 +44,26 @@ impl Px4Layout<'static> {
         }
     }
 
-    /// The layout of the rotor-speed model called `model` (`quadrotor`,
-    /// `quad_x_quat`, ...; [`drone_dynamics::MULTIROTORS`]); `None` for any
-    /// other name (`rigid_body` has no rotors).
+    /// The layout of the rotor-speed model called `model` (one of
+    /// [`drone_dynamics::MODELS`]); `None` for any other name (`rigid_body`
+    /// has no rotors).
     pub fn for_model(model: &str) -> Option<Self> {
-        drone_dynamics::for_multirotor!(
-            model,
-            euler: |E| Some(Self::of::<E, _, _>()),
-            quaternion: |Q, _E| Some(Self::of::<Q, _, _>()),
-            other => None,
-        )
+        drone_dynamics::visit_model_type(model, LayoutOf).flatten()
+    }
+}
+
+/// The layout of a rotor-speed model type.
+struct LayoutOf;
+
+impl drone_dynamics::TypeVisitor for LayoutOf {
+    type Output = Option<Px4Layout<'static>>;
+    fn visit<M: drone_dynamics::Model>(self) -> Self::Output {
+        None
+    }
+    fn visit_multirotor<const NX: usize, const NU: usize, M: Multirotor<NX, NU>>(
+        self,
+    ) -> Self::Output {
+        Some(Px4Layout::of::<M, NX, NU>())
     }
 }
 
