@@ -3,6 +3,7 @@
 //! Numbers in messages go through [`Num`] (no 300-digit floats).
 
 use crate::display::Num;
+use crate::kind::RotorGeometry;
 
 /// Non-physical or unknown parameters.
 #[derive(Clone, Copy, Debug, PartialEq, thiserror::Error)]
@@ -62,7 +63,7 @@ pub enum ParamError {
         "rotors {first} and {second} overlap: their centres are {} m apart in the body x-y plane, less than D = {} m ({})",
         Num(*.distance),
         Num(*.d),
-        ParameterList(.parameters)
+        ParameterList([first_rotor, second_rotor])
     )]
     RotorDiscsOverlap {
         /// The first rotor's number (from 1).
@@ -73,9 +74,10 @@ pub enum ParamError {
         distance: f64,
         /// Propeller diameter (m).
         d: f64,
-        /// The parameters of their x-y positions: first x, first y,
-        /// second x, second y.
-        parameters: [&'static str; 4],
+        /// The first rotor's row of the table (its position's parameters).
+        first_rotor: &'static RotorGeometry,
+        /// The second rotor's row.
+        second_rotor: &'static RotorGeometry,
     },
     /// Each value is in range, but together they put the hover rotor speed
     /// `sqrt(m g / (4 rho D^4 CT0))` beyond `f64` (overflow or underflow).
@@ -171,17 +173,19 @@ pub struct BatchLengthError {
     pub outputs: usize,
 }
 
-/// `parameters x1, y1, x2, y2`, or `parameter l` when they are one.
-struct ParameterList<'a>(&'a [&'static str; 4]);
+/// The parameters of two rotors' x-y positions: `parameters x1, y1, x2,
+/// y2`, or `parameter l` when they are one.
+struct ParameterList<'a>([&'a RotorGeometry; 2]);
 
 impl core::fmt::Display for ParameterList<'_> {
     fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
-        let [first, ..] = self.0;
-        if self.0.iter().all(|p| p == first) {
-            return write!(f, "parameter {first}");
+        let names = self.0.map(|r| [r.position[0].name, r.position[1].name]);
+        let names = [names[0][0], names[0][1], names[1][0], names[1][1]];
+        if names.iter().all(|p| *p == names[0]) {
+            return write!(f, "parameter {}", names[0]);
         }
         f.write_str("parameters ")?;
-        for (i, p) in self.0.iter().enumerate() {
+        for (i, p) in names.iter().enumerate() {
             if i > 0 {
                 f.write_str(", ")?;
             }

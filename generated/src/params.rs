@@ -47,7 +47,7 @@ pub trait ParameterSet: Copy + Default + PartialEq + core::fmt::Debug {
 pub fn check_multirotor<P: ParameterSet>(
     p: &P,
     values: &[Real],
-    rotors: &[RotorGeometry],
+    rotors: &'static [RotorGeometry],
 ) -> Result<(), ParamError> {
     let get = |name: &str| p.get(name).unwrap_or(Real::NAN);
     inertia_positive_definite(get("Jx"), get("Jz"), get("Jxz"))?;
@@ -77,7 +77,7 @@ pub fn check_multirotor<P: ParameterSet>(
 #[allow(clippy::unnecessary_cast, clippy::cast_possible_truncation)] // f64 table scales into `Real`
 pub fn check_rotor_discs(
     values: &[Real],
-    rotors: &[RotorGeometry],
+    rotors: &'static [RotorGeometry],
     d: Real,
 ) -> Result<(), ParamError> {
     let position = |rotor: &RotorGeometry| {
@@ -108,12 +108,8 @@ pub fn check_rotor_discs(
                     second: second + 1,
                     distance: wide(distance),
                     d: wide(d),
-                    parameters: [
-                        a.position[0].name,
-                        a.position[1].name,
-                        b.position[0].name,
-                        b.position[1].name,
-                    ],
+                    first_rotor: a,
+                    second_rotor: b,
                 });
             }
         }

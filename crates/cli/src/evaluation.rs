@@ -86,6 +86,10 @@ fn shown(values: &[f32]) -> Vec<f64> {
 }
 
 /// The model of the user's parameters, in the precision asked for.
+#[allow(
+    clippy::large_enum_variant,
+    reason = "one value per command, on the stack"
+)]
 enum Loaded {
     F64(AnyModel),
     F32(single::AnyModel),
@@ -239,8 +243,7 @@ impl Slices for single::AnyModel {
         u: &[f32],
         [f, a, b]: [&mut [f32]; 3],
     ) -> Result<(), CallError> {
-        single::AnyModel::dynamics_and_jacobians(self, x, u, f, a, b)
-            .map_err(|e| CallError::Length(e))
+        single::AnyModel::dynamics_and_jacobians(self, x, u, f, a, b).map_err(CallError::Length)
     }
     fn step_and_jacobians(
         &self,

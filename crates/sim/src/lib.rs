@@ -2,7 +2,7 @@
 //!
 //! - [`Plant`]: the models flown, [`drone_dynamics::Quadrotor`] (Euler
 //!   angles, 12 states, [`rk4_step`]) and [`drone_dynamics::QuadrotorQuat`]
-//!   (unit quaternion, 13 states, [`rk4_step_quaternion`]: RK4, then the
+//!   (unit quaternion, 13 states, [`rk4_step`]: RK4, then the
 //!   quaternion divided by its norm, `| |q| - 1 | <=` [`QUATERNION_NORM_BOUND`]);
 //! - [`Controller`]: state in, rotor speeds out, called once per controller
 //!   period and held in between; implemented by the hover LQR of
@@ -28,7 +28,7 @@ pub mod state;
 pub use controller::Controller;
 pub use csv::{csv_header, write_csv};
 pub use flip::{FlipManeuver, FlipSchedule};
-pub use integrate::{QUATERNION_NORM_BOUND, rk4_step, rk4_step_quaternion};
+pub use integrate::{QUATERNION_NORM_BOUND, rk4_step};
 pub use plant::Plant;
 pub use plot::{plot_svg, plot_svg_compare};
 pub use run::{

@@ -1,9 +1,11 @@
-//! The models the simulator integrates: every [`Multirotor`], with Euler
-//! angles (12 states, [`rk4_step`]) or a unit quaternion (13 states,
-//! [`rk4_step_quaternion`]).
+//! The models the simulator integrates: every [`Multirotor`], its attitude
+//! (Euler angles or a unit quaternion) the model type's, stepped by
+//! [`rk4_step`].
 
-use crate::integrate::{rk4_step, rk4_step_quaternion};
-use drone_dynamics::{InputError, Multirotor, quadrotor_quat, state};
+use crate::integrate::rk4_step;
+#[cfg(doc)]
+use drone_dynamics::Model;
+use drone_dynamics::{InputError, Multirotor};
 
 /// A model with `N` states and `NU` rotor speeds as input that the simulator
 /// can step.
@@ -17,44 +19,17 @@ pub trait Plant<const N: usize, const NU: usize = 4> {
     fn step(&self, x: &[f64; N], u: &[f64; NU], dt: f64) -> Result<[f64; N], InputError>;
 }
 
-impl<M: Multirotor<{ state::LEN }, NU>, const NU: usize> Plant<{ state::LEN }, NU> for M {
+/// Every rotor-speed model: the attitude (and with it whether the step
+/// renormalises a quaternion) is the model type's, [`Model::ATTITUDE`].
+impl<M: Multirotor<N, NU>, const N: usize, const NU: usize> Plant<N, NU> for M {
     const ROTOR_LABELS: [&'static str; NU] = M::ROTOR_LABELS;
 
-    fn check(&self, x: &[f64; state::LEN], u: &[f64; NU]) -> Result<(), InputError> {
+    fn check(&self, x: &[f64; N], u: &[f64; NU]) -> Result<(), InputError> {
         M::check(x, u)
     }
 
-    /// [`rk4_step`]: every stage checked.
-    fn step(
-        &self,
-        x: &[f64; state::LEN],
-        u: &[f64; NU],
-        dt: f64,
-    ) -> Result<[f64; state::LEN], InputError> {
+    /// [`rk4_step`]: the generated step, checked (the quaternion renormalised).
+    fn step(&self, x: &[f64; N], u: &[f64; NU], dt: f64) -> Result<[f64; N], InputError> {
         rk4_step(self, x, u, dt)
-    }
-}
-
-impl<M: Multirotor<{ quadrotor_quat::state::LEN }, NU>, const NU: usize>
-    Plant<{ quadrotor_quat::state::LEN }, NU> for M
-{
-    const ROTOR_LABELS: [&'static str; NU] = M::ROTOR_LABELS;
-
-    fn check(
-        &self,
-        x: &[f64; quadrotor_quat::state::LEN],
-        u: &[f64; NU],
-    ) -> Result<(), InputError> {
-        M::check(x, u)
-    }
-
-    /// [`rk4_step_quaternion`]: the quaternion renormalised after the step.
-    fn step(
-        &self,
-        x: &[f64; quadrotor_quat::state::LEN],
-        u: &[f64; NU],
-        dt: f64,
-    ) -> Result<[f64; quadrotor_quat::state::LEN], InputError> {
-        rk4_step_quaternion(self, x, u, dt)
     }
 }

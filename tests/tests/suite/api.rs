@@ -198,7 +198,7 @@ fn rules_relating_several_parameters_are_enforced() {
     // `l` apart, so `l < D` is refused, naming `l`.
     let overlap = with("l", 0.99 * p.d).validate();
     assert!(
-        matches!(overlap, Err(ParamError::RotorDiscsOverlap { parameters, .. }) if parameters == ["l"; 4]),
+        matches!(overlap, Err(ParamError::RotorDiscsOverlap { first_rotor, .. }) if first_rotor.position[0].name == "l"),
         "{overlap:?}"
     );
     assert!(matches!(

@@ -166,7 +166,7 @@ where
     let hover = (wide.weight() / thrust_per_speed_squared).sqrt();
     let points: Vec<(Vec<f64>, Vec<f64>)> = (0..POINTS)
         .map(|_| {
-            let x = envelope_state(rng, &M::STATE_LABELS);
+            let x = envelope_state(rng, M::STATE_LABELS);
             let u = (0..NU)
                 .map(|_| rng.uniform(0.3 * hover, 1.6 * hover))
                 .collect();

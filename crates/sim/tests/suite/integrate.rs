@@ -8,7 +8,7 @@ use drone_dynamics::{
     InputError, Quadrotor, QuadrotorParams, QuadrotorQuat, quadrotor_quat, rotor, state,
 };
 use dronegen_control::expm;
-use dronegen_sim::{QUATERNION_NORM_BOUND, rk4_step, rk4_step_quaternion};
+use dronegen_sim::{QUATERNION_NORM_BOUND, rk4_step};
 use quadrotor_quat::state as qs;
 
 /// `steps` RK4 steps over `t` seconds from the hover trim with the body
@@ -147,7 +147,7 @@ fn quaternion_step_follows_a_constant_rotation_and_stays_unit() {
             "step {k}: the model's [p_dot, q_dot, r_dot] = {omega_dot:?} rad/s^2, not 0; \
              {TORQUE_FREE_ASSUMES}"
         );
-        x = rk4_step_quaternion(&quat, &x, &[n; rotor::COUNT], dt).unwrap();
+        x = rk4_step(&quat, &x, &[n; rotor::COUNT], dt).unwrap();
         worst_norm = worst_norm.max(norm_error(&x));
         let half = q0 * k as f64 * dt / 2.0;
         let exact = [half.cos(), 0.0, half.sin(), 0.0];
@@ -171,17 +171,17 @@ fn quaternion_step_checks_its_state() {
     let mut x = [0.0; qs::LEN];
     x[qs::Q_W] = 1.0 + 1e-3;
     assert!(matches!(
-        rk4_step_quaternion(&quat, &x, &[70.0; rotor::COUNT], 1e-3),
+        rk4_step(&quat, &x, &[70.0; rotor::COUNT], 1e-3),
         Err(InputError::QuaternionNotUnit { .. })
     ));
     x[qs::Q_W] = 1.0;
     assert!(matches!(
-        rk4_step_quaternion(&quat, &x, &[70.0, 70.0, -1.0, 70.0], 1e-3),
+        rk4_step(&quat, &x, &[70.0, 70.0, -1.0, 70.0], 1e-3),
         Err(InputError::NegativeRotorSpeed { index: 2, .. })
     ));
     x[qs::W] = 1e300; // the step overflows
     assert!(matches!(
-        rk4_step_quaternion(&quat, &x, &[70.0; rotor::COUNT], 1.0),
+        rk4_step(&quat, &x, &[70.0; rotor::COUNT], 1.0),
         Err(InputError::StateNotFinite { .. })
     ));
 }
