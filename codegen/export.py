@@ -52,8 +52,10 @@ from params import (
 )
 
 BODY_AXES = ("x_b", "y_b", "z_b")
-# Rows of the allocation matrix: total thrust along -z_b, then the body moments.
+# Rows of the seed's allocation matrix (blocks): total thrust along -z_b, then the body moments.
 WRENCH_LABELS = ("T", "L", "M", "N")
+# Rows of a model's allocation matrix: the rotor force and moment, body axes FRD.
+FULL_WRENCH_LABELS = ("X", "Y", "Z", "L", "M", "N")
 SQUARED_SPEED_LABELS = tuple(f"{n}_sq" for n in ROTOR_SPEED_LABELS)
 
 
@@ -205,21 +207,20 @@ def multirotor_kind(af, attitude):
     return ModelKind("multirotor", _attitude(attitude), af.name, af.name + ATTITUDE_SUFFIXES[other], _rotor_rows(af))
 
 
-def allocation_function(af, rotors, parameters, params_of, doc):
-    """`allocation_matrix(params)` of the rotor table of `af`; `params_of(symbols)` names the parameters."""
+def allocation_function(af, rotors, parameters, params_of):
+    """`allocation_matrix(params)` of the rotor table of `af`, the full wrench; `params_of(symbols)` names the parameters."""
     squared = tuple(f"{label}_sq" for label in rotors.labels)
     return FunctionSpec(
-        "allocation_matrix", doc, [InputSpec("params", parameters)],
-        [OutputSpec("G", f"allocation matrix: `[T, L, M, N] = G * [{', '.join(f'{n}^2' for n in rotors.labels)}]`"
-                    " (N and N m per (rev/s)^2), zero inflow", WRENCH_LABELS, squared)],
-        lambda params: [forces.allocation_matrix(af, params_of(ca.vertsplit(params)))],
+        "allocation_matrix", doc_lines(forces.wrench_allocation_matrix), [InputSpec("params", parameters)],
+        [OutputSpec("G", f"allocation matrix: `[X, Y, Z, L, M, N] = G * [{', '.join(f'{n}^2' for n in rotors.labels)}]`"
+                    " (N and N m per (rev/s)^2, body axes FRD), zero inflow", FULL_WRENCH_LABELS, squared)],
+        lambda params: [forces.wrench_allocation_matrix(af, params_of(ca.vertsplit(params)))],
     )
 
 
 def _seed_allocation():
     return allocation_function(
         QUADROTOR_AIRFRAME, ROTOR_SPEEDS, QUADROTOR_PARAMETERS, lambda symbols: QuadrotorParams(*symbols),
-        QUADROTOR_BLOCK_DOCS["allocation_matrix"],
     )
 
 
@@ -474,9 +475,7 @@ def airframe_model(name, attitude):
     }[attitude]
     functions = _model_functions(models.multirotor_dynamics(af, attitude), state, rotors, parameters, valid_where)
     view = params_view(af)
-    functions.append(allocation_function(
-        af, rotors, parameters, lambda symbols: view(*symbols), doc_lines(forces.allocation_matrix),
-    ))
+    functions.append(allocation_function(af, rotors, parameters, lambda symbols: view(*symbols)))
     if attitude == "quaternion":
         functions += _quaternion_conversions()
     model = name + ATTITUDE_SUFFIXES[attitude]

@@ -187,31 +187,42 @@ def drag_force(velocity_body, rotor_speeds, P):
     return -P.rho * P.CT0 * P.D**4 * n_squared * P.Kc * velocity_body
 
 
-def allocation_matrix(airframe, P):
-    """Static allocation matrix `G`: `[T, L, M, N] = G * [n_1^2, ..., n_N^2]` at zero inflow (docs/model.md "Static allocation").
+def wrench_allocation_matrix(airframe, P):
+    """Static allocation matrix `G`: `[X, Y, Z, L, M, N] = G * [n_1^2, ..., n_N^2]` at zero inflow (docs/model.md "Static allocation and PX4's effectiveness matrix").
 
-    `T` is the total thrust along `-z_b` (`F_T = [0, 0, -T]`), `[L, M, N]` the
-    rotor moment of `rotor_forces_moments`. At rest (`V^b = 0`, so `V_a = 0`)
+    `[X, Y, Z]` is the rotor force `F_T` and `[L, M, N]` the rotor moment of
+    `rotor_forces_moments`, body axes FRD. At rest (`V^b = 0`, so `V_a = 0`)
     the rotor model is `T_i = k*n_i^2`, `Q_i = kq*n_i^2` with
     `k = rho*D^4*CT0`, `kq = rho*D^5*CQ0`; the wrench is linear in the squared
     speeds and `G` is its Jacobian with respect to them: column i is
-    `[-k*a_i,z, k*(r_i x a_i) - k_i*kq*a_i]`, PX4's effectiveness of rotor i
-    (`ActuatorEffectivenessRotors::computeEffectivenessMatrix`) with its rows
-    reordered and `CT = k`, `KM = k_i*kq/k`. It exists for thrust axes along
-    `z_b`, where `F_T` has no `x` or `y` component.
+    `[k*a_i ; k*(r_i x a_i) - k_i*kq*a_i]`, PX4's effectiveness of rotor i
+    (`ActuatorEffectivenessRotors::computeEffectivenessMatrix`, rows
+    `[Mx, My, Mz, Fx, Fy, Fz]`) with its two halves swapped and `CT = k`,
+    `KM = k_i*kq/k`. Any unit thrust axis: a table with vertical axes has
+    zero rows `X` and `Y`.
     """
     squared_speeds = ca.SX.sym("n_squared", airframe.rotor_count)
     force, moments = rotor_forces_moments(airframe, ca.sqrt(squared_speeds), ca.SX.zeros(3, 1), P)
-    if ca.depends_on(force[0:2], squared_speeds):
-        raise ValueError(
-            f"allocation_matrix: airframe '{airframe.name}' ({airframe.path}) has a thrust axis off `z_b`, so"
-            " the rotor force has x or y components that the rows [T, L, M, N] leave out"
-        )
-    wrench = ca.vertcat(-force[2], moments)
-    G = ca.jacobian(wrench, squared_speeds)
+    G = ca.jacobian(ca.vertcat(force, moments), squared_speeds)
     if ca.depends_on(G, squared_speeds):
         raise ValueError(
             "allocation_matrix: the rotor wrench at zero inflow is not linear in the squared"
             " rotor speeds, so no static allocation matrix exists for this rotor model"
         )
     return G
+
+
+def allocation_matrix(airframe, P):
+    """Static allocation matrix `G`: `[T, L, M, N] = G * [n_1^2, ..., n_N^2]` at zero inflow (docs/model.md "Static allocation").
+
+    The rows of `wrench_allocation_matrix` that a quadrotor's mixer inverts:
+    `T = -Z` the total thrust along `-z_b`, then the moments. It exists for
+    thrust axes along `z_b`, where `F_T` has no `x` or `y` component.
+    """
+    G = wrench_allocation_matrix(airframe, P)
+    if G[0:2, :].nnz() > 0:
+        raise ValueError(
+            f"allocation_matrix: airframe '{airframe.name}' ({airframe.path}) has a thrust axis off `z_b`, so"
+            " the rotor force has x or y components that the rows [T, L, M, N] leave out"
+        )
+    return ca.vertcat(-G[2, :], G[3:6, :])

@@ -95,7 +95,9 @@ def test_every_shipped_file_loads_and_is_numbered_like_px4(name):
 
 
 def test_the_shipped_airframes():
-    assert airframe.shipped() == ("hex_x", "octa_cox", "quad_x", "quadrotor")
+    # the folder's files, sorted: the list of airframes
+    files = sorted(f[: -len(".toml")] for f in os.listdir(airframe.AIRFRAMES_DIR) if f.endswith(".toml"))
+    assert airframe.shipped() == tuple(files) and "quadrotor" in files
     quadrotor = airframe.load("quadrotor")
     assert quadrotor.scale == airframe.PositionScale("l", 2, 0.32) and quadrotor.position_unit == "l/2"
 

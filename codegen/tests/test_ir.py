@@ -48,10 +48,10 @@ def model_functions(nx, nu, np_):
 E, V, R = n(params.EULER), n(params.VELOCITY_BODY), n(params.RATES)
 EXPECTED = {
     "rigid_body": model_functions(NX, NW, n(params.RIGID_BODY_PARAMETERS)),
-    "quadrotor": {**model_functions(NX, NU, NP), "allocation_matrix": ([("params", NP)], [("G", 4, NU)])},
+    "quadrotor": {**model_functions(NX, NU, NP), "allocation_matrix": ([("params", NP)], [("G", 6, NU)])},
     "quadrotor_quat": {
         **model_functions(NXQ, NU, NP),
-        "allocation_matrix": ([("params", NP)], [("G", 4, NU)]),
+        "allocation_matrix": ([("params", NP)], [("G", 6, NU)]),
         "euler_to_quaternion": ([("euler", E)], [("quaternion", n(params.QUATERNION), 1)]),
         "quaternion_to_euler": ([("quaternion", n(params.QUATERNION))], [("euler", E, 1)]),
     },

@@ -139,7 +139,7 @@ def px4_effectiveness(positions, axes, ct, km):
 
 @pytest.mark.parametrize("name", export.AIRFRAMES)
 def test_allocation_matrix_is_px4_effectiveness(name, rng):
-    """`G` (rows T, L, M, N) against PX4's formula from the same geometry: `CT = k`, `KM = k_i * D*CQ0/CT0`."""
+    """`G` (rows X, Y, Z, L, M, N) against PX4's formula from the same geometry: `CT = k`, `KM = k_i * D*CQ0/CT0`."""
     af, _rotors, parameters = airframe_vectors(name)
     model = name  # the Euler and quaternion models share the rotor table
     for p in [default_parameters(parameters)] + [random_parameters(parameters, rng) for _ in range(10)]:
@@ -148,10 +148,9 @@ def test_allocation_matrix_is_px4_effectiveness(name, rng):
         k = p["rho"] * p["D"] ** 4 * p["CT0"]
         km = [r.turning * p["D"] * p["CQ0"] / p["CT0"] for r in af.rotors]
         E = px4_effectiveness(positions, [r.axis for r in af.rotors], k, km)
-        np.testing.assert_array_equal(E[3:5], 0.0)  # vertical axes: no x or y force
-        expected = np.vstack([-E[5], E[0:3]])
+        expected = np.vstack([E[3:6], E[0:3]])  # PX4's rows [Mx, My, Mz, Fx, Fy, Fz], force first here
         np.testing.assert_allclose(G, expected, rtol=1e-12, atol=1e-15 * np.max(np.abs(expected)),
-                                   err_msg=f"{name}: allocation matrix vs PX4's effectiveness (rows T, L, M, N)")
+                                   err_msg=f"{name}: allocation matrix vs PX4's effectiveness (rows X, Y, Z, L, M, N)")
     (G_quat,) = evaluate(casadi_function(name + "_quat", "allocation_matrix"), vector_of(p, parameters))
     np.testing.assert_array_equal(G_quat, G)
 
@@ -222,8 +221,15 @@ def test_hex_x_motor_1_rolls_left_does_not_pitch_and_yaws_left(attitude):
     assert B["p"][0] < 0 and B["q"][0] == 0.0 and B["r"][0] < 0, {k: v[0] for k, v in B.items()}
 
 
-@pytest.mark.parametrize("name", export.AIRFRAMES)
+def vertical(name):
+    """Whether every thrust axis of the airframe file `name` is `-z_b`."""
+    return all(r.axis == PX4_AXIS for r in airframe.load(name).rotors)
+
+
+@pytest.mark.parametrize("name", [n for n in export.AIRFRAMES if vertical(n)])
 def test_each_rotor_yaws_with_its_turning_direction(name):
+    """With vertical axes a rotor's yaw moment is its reaction torque alone (docs/model.md
+    "Multirotors from a rotor table"); a tilted axis adds the yaw of its horizontal thrust."""
     af = airframe.load(name)
     B = hover_B(name, "euler")
     for i, rotor in enumerate(af.rotors):
@@ -278,7 +284,8 @@ def pattern(model, fn_name, output):
     return {(nz["row"], nz["col"]) for nz in out["nonzeros"]}
 
 
-@pytest.mark.parametrize("name, attitude, model", MODELS, ids=MODEL_IDS)
+@pytest.mark.parametrize("name, attitude, model", [m for m in MODELS if vertical(m[0])],
+                         ids=[i for i, m in zip(MODEL_IDS, MODELS) if vertical(m[0])])
 def test_jacobian_sparsity_is_the_quadrotors(name, attitude, model):
     """The thrust axes are constants, so every layout with vertical axes has the quadrotor's A, and B's
     columns are all the quadrotor's column."""
@@ -323,6 +330,11 @@ def test_the_numbering_table_of_docs_is_the_file(name):
         assert position == rotor.position, f"{where}: rotor {rotor.number} position"
         assert row["turning"] == rotor.direction_words, f"{where}: rotor {rotor.number} turning"
         assert int(row["PX4 motor"]) == rotor.px4_motor, f"{where}: rotor {rotor.number} PX4 motor"
+        if "axis `a_i`" in row:
+            axis = tuple(float(c) for c in unquote(row["axis `a_i`"]).strip("()").split(","))
+            np.testing.assert_allclose(axis, rotor.axis, atol=5e-7, err_msg=f"{where}: rotor {rotor.number} axis")
+        else:
+            assert rotor.axis == PX4_AXIS, f"{where}: rotor {rotor.number}: an axis off -z_b needs the axis column"
 
 
 @pytest.mark.parametrize("name", export.AIRFRAMES)

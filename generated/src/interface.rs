@@ -273,7 +273,7 @@ pub trait Rotorcraft: super::scalar::SingleRotorcraft {
             Params = Self::Params,
             Allocation = Self::Allocation,
         >;
-    /// The allocation matrix, flat column-major `[Real; 4 * INPUT_LEN]`.
+    /// The allocation matrix, flat column-major `[Real; 6 * INPUT_LEN]`.
     type Allocation: Array;
     /// The airframe (`codegen/airframes/NAME.toml`).
     const AIRFRAME: &'static str;
@@ -281,8 +281,9 @@ pub trait Rotorcraft: super::scalar::SingleRotorcraft {
     const POSITIONS: super::multirotor::RotorPositions;
     /// The rotor table, one row per rotor speed.
     const ROTORS: &'static [RotorGeometry];
-    /// The generated `allocation_matrix`: `[T, L, M, N] = G [n_1^2, ...]` at
-    /// zero inflow (N and N m per (rev/s)^2).
+    /// The generated `allocation_matrix`: `[X, Y, Z, L, M, N] = G [n_1^2,
+    /// ...]` at zero inflow (N and N m per (rev/s)^2, body axes FRD), PX4's
+    /// effectiveness matrix of the table.
     fn allocation_matrix(&self) -> Self::Allocation;
 }
 
@@ -358,8 +359,8 @@ pub trait Multirotor<const NX: usize, const NU: usize>:
         )
     }
 
-    /// The allocation matrix `G` (4 x `NU`).
-    fn allocation(&self) -> SMatrix<Real, 4, NU> {
+    /// The allocation matrix `G` (6 x `NU`): `[X, Y, Z, L, M, N] = G [n_1^2, ...]`.
+    fn allocation(&self) -> SMatrix<Real, 6, NU> {
         SMatrix::from_column_slice(self.allocation_matrix().as_ref())
     }
 

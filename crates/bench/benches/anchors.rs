@@ -339,8 +339,9 @@ fn batch(c: &mut Criterion) {
 /// around its hover speed.
 fn airframe<E: Multirotor<12, NU>, const NU: usize>(group: &mut BenchmarkGroup<'_, WallTime>) {
     let model = E::new(<E as Model>::Params::default()).expect("default airframe");
-    // level hover with the rotors alike: n^2 = m g / sum of the thrust row
-    let thrust_row: f64 = model.allocation().row(0).sum();
+    // level hover with the rotors alike: n^2 = m g / the upward force of the
+    // rotors at 1 (rev/s)^2 each (row Z of the allocation, FRD)
+    let thrust_row: f64 = -model.allocation().row(2).sum();
     let mut ring = RotorRing::<NU>::new((model.weight() / thrust_row).sqrt());
     group.bench_function(format!("{}_f", E::NAME), |b| {
         b.iter(|| {

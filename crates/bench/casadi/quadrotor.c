@@ -33,11 +33,13 @@ extern "C" {
 #define casadi_f0 CASADI_PREFIX(f0)
 #define casadi_f1 CASADI_PREFIX(f1)
 #define casadi_f2 CASADI_PREFIX(f2)
+#define casadi_f3 CASADI_PREFIX(f3)
 #define casadi_s0 CASADI_PREFIX(s0)
 #define casadi_s1 CASADI_PREFIX(s1)
 #define casadi_s2 CASADI_PREFIX(s2)
 #define casadi_s3 CASADI_PREFIX(s3)
 #define casadi_s4 CASADI_PREFIX(s4)
+#define casadi_s5 CASADI_PREFIX(s5)
 #define casadi_sq CASADI_PREFIX(sq)
 
 static casadi_real casadi_sq(casadi_real x) { return x*x;}
@@ -70,6 +72,10 @@ static const casadi_int casadi_s4[31] =
   7, 8, 9, 10, 11, 6, 7, 8,
   9, 10, 11, 6, 7, 8, 9, 10,
   11, 6, 7, 8, 9, 10, 11};
+static const casadi_int casadi_s5[23] = 
+  {6, 4, 0, 4, 8, 12, 16, 2,
+  3, 4, 5, 2, 3, 4, 5, 2,
+  3, 4, 5, 2, 3, 4, 5};
 
 /* quadrotor_dynamics:(x[12],u[4],params[17])->(xdot[12]) */
 static int casadi_f0(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
@@ -1739,6 +1745,117 @@ int quadrotor_dynamics_and_jacobians_work(casadi_int *sz_arg, casadi_int* sz_res
 int quadrotor_dynamics_and_jacobians_work_bytes(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w) {
   if (sz_arg) *sz_arg = 3*sizeof(const casadi_real*);
   if (sz_res) *sz_res = 3*sizeof(casadi_real*);
+  if (sz_iw) *sz_iw = 0*sizeof(casadi_int);
+  if (sz_w) *sz_w = 0*sizeof(casadi_real);
+  return 0;
+}
+
+/* quadrotor_allocation_matrix:(params[17])->(G[6x4,16nz]) */
+static int casadi_f3(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+  casadi_real a0, a1, a2, a3, a4, a5, a6;
+  a0=arg[0]? arg[0][9] : 0;
+  a1=arg[0]? arg[0][8] : 0;
+  a2=casadi_sq(a1);
+  a2=casadi_sq(a2);
+  a3=(a0*a2);
+  a4=arg[0]? arg[0][10] : 0;
+  a3=(a3*a4);
+  a4=(-a3);
+  if (res[0]!=0) res[0][0]=a4;
+  a5=arg[0]? arg[0][7] : 0;
+  a6=2.;
+  a5=(a5/a6);
+  a5=(a5*a3);
+  a3=(-a5);
+  if (res[0]!=0) res[0][1]=a3;
+  if (res[0]!=0) res[0][2]=a5;
+  a1=(a1*a2);
+  a0=(a0*a1);
+  a1=arg[0]? arg[0][13] : 0;
+  a0=(a0*a1);
+  a1=(-a0);
+  if (res[0]!=0) res[0][3]=a1;
+  if (res[0]!=0) res[0][4]=a4;
+  if (res[0]!=0) res[0][5]=a3;
+  if (res[0]!=0) res[0][6]=a3;
+  if (res[0]!=0) res[0][7]=a0;
+  if (res[0]!=0) res[0][8]=a4;
+  if (res[0]!=0) res[0][9]=a5;
+  if (res[0]!=0) res[0][10]=a3;
+  if (res[0]!=0) res[0][11]=a1;
+  if (res[0]!=0) res[0][12]=a4;
+  if (res[0]!=0) res[0][13]=a5;
+  if (res[0]!=0) res[0][14]=a5;
+  if (res[0]!=0) res[0][15]=a0;
+  return 0;
+}
+
+int quadrotor_allocation_matrix(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem){
+  return casadi_f3(arg, res, iw, w, mem);
+}
+
+int quadrotor_allocation_matrix_checkout(void) {
+  return 0;
+}
+
+void quadrotor_allocation_matrix_release(int mem) {
+}
+
+void quadrotor_allocation_matrix_incref(void) {
+}
+
+void quadrotor_allocation_matrix_decref(void) {
+}
+
+casadi_int quadrotor_allocation_matrix_n_in(void) { return 1;}
+
+casadi_int quadrotor_allocation_matrix_n_out(void) { return 1;}
+
+casadi_real quadrotor_allocation_matrix_default_in(casadi_int i) {
+  switch (i) {
+    default: return 0;
+  }
+}
+
+const char* quadrotor_allocation_matrix_name_in(casadi_int i) {
+  switch (i) {
+    case 0: return "params";
+    default: return 0;
+  }
+}
+
+const char* quadrotor_allocation_matrix_name_out(casadi_int i) {
+  switch (i) {
+    case 0: return "G";
+    default: return 0;
+  }
+}
+
+const casadi_int* quadrotor_allocation_matrix_sparsity_in(casadi_int i) {
+  switch (i) {
+    case 0: return casadi_s2;
+    default: return 0;
+  }
+}
+
+const casadi_int* quadrotor_allocation_matrix_sparsity_out(casadi_int i) {
+  switch (i) {
+    case 0: return casadi_s5;
+    default: return 0;
+  }
+}
+
+int quadrotor_allocation_matrix_work(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w) {
+  if (sz_arg) *sz_arg = 1;
+  if (sz_res) *sz_res = 1;
+  if (sz_iw) *sz_iw = 0;
+  if (sz_w) *sz_w = 0;
+  return 0;
+}
+
+int quadrotor_allocation_matrix_work_bytes(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w) {
+  if (sz_arg) *sz_arg = 1*sizeof(const casadi_real*);
+  if (sz_res) *sz_res = 1*sizeof(casadi_real*);
   if (sz_iw) *sz_iw = 0*sizeof(casadi_int);
   if (sz_w) *sz_w = 0*sizeof(casadi_real);
   return 0;

@@ -72,6 +72,24 @@ int quadrotor_dynamics_and_jacobians_work_bytes(casadi_int *sz_arg, casadi_int* 
 #define quadrotor_dynamics_and_jacobians_SZ_RES 3
 #define quadrotor_dynamics_and_jacobians_SZ_IW 0
 #define quadrotor_dynamics_and_jacobians_SZ_W 0
+int quadrotor_allocation_matrix(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem);
+int quadrotor_allocation_matrix_checkout(void);
+void quadrotor_allocation_matrix_release(int mem);
+void quadrotor_allocation_matrix_incref(void);
+void quadrotor_allocation_matrix_decref(void);
+casadi_int quadrotor_allocation_matrix_n_in(void);
+casadi_int quadrotor_allocation_matrix_n_out(void);
+casadi_real quadrotor_allocation_matrix_default_in(casadi_int i);
+const char* quadrotor_allocation_matrix_name_in(casadi_int i);
+const char* quadrotor_allocation_matrix_name_out(casadi_int i);
+const casadi_int* quadrotor_allocation_matrix_sparsity_in(casadi_int i);
+const casadi_int* quadrotor_allocation_matrix_sparsity_out(casadi_int i);
+int quadrotor_allocation_matrix_work(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w);
+int quadrotor_allocation_matrix_work_bytes(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w);
+#define quadrotor_allocation_matrix_SZ_ARG 1
+#define quadrotor_allocation_matrix_SZ_RES 1
+#define quadrotor_allocation_matrix_SZ_IW 0
+#define quadrotor_allocation_matrix_SZ_W 0
 void quadrotor_casadi_version(int* major, int* minor, int* patch);
 int quadrotor_casadi_int_size(void);
 int quadrotor_casadi_real_size(void);

@@ -196,6 +196,29 @@ impl<const N: usize> Mixer<N> {
         })
     }
 
+    /// The mixer of a model's full allocation matrix `G6` (`[X, Y, Z, L, M,
+    /// N] = G6 [n_1^2, ...]`, the generated `allocation_matrix`) when every
+    /// thrust axis is vertical (rows `X` and `Y` zero): rows `[-Z, L, M, N]`
+    /// are the `[T, L, M, N]` it maps. `None` for a table with tilted axes,
+    /// whose horizontal forces this mixer does not command.
+    #[must_use]
+    pub fn from_wrench_allocation(
+        allocation: &SMatrix<f64, 6, N>,
+        labels: [&'static str; N],
+    ) -> Option<Result<Self, MixerError>> {
+        if allocation.rows(0, 2).iter().any(|&v| v != 0.0) {
+            return None;
+        }
+        let rows = SMatrix::<f64, 4, N>::from_fn(|r, c| {
+            if r == 0 {
+                -allocation[(2, c)]
+            } else {
+                allocation[(r + 2, c)]
+            }
+        });
+        Some(Self::from_allocation(rows, labels))
+    }
+
     /// The allocation matrix `G`: `[T, L, M, N] = G [n_1^2, ..., n_N^2]`.
     #[must_use]
     pub fn allocation(&self) -> &SMatrix<f64, 4, N> {

@@ -117,6 +117,17 @@ pub enum TrimError {
     /// squared speeds of `[m g, 0, 0, 0]` have a negative entry.
     #[error("trim: no level hover: {0}")]
     Hover(#[from] MixerError),
+    /// The rotors of a table with tilted axes cannot make the level hover
+    /// wrench `[0, 0, -m g, 0, 0, 0]` exactly: the least-squares speeds leave
+    /// a force or moment of `residual`.
+    #[error(
+        "trim: no level hover: the rotors cannot make the hover wrench [0, 0, -m g, 0, 0, 0]; the closest squared speeds leave {} N (or N m)",
+        Num(*.residual)
+    )]
+    HoverWrench {
+        /// The largest entry of the wrench left, N or N m.
+        residual: f64,
+    },
     /// An iterate left the domain of the model (gimbal lock, non-finite values).
     #[error("trim: iteration {iteration} left the model's domain: {source}")]
     Domain {
@@ -164,8 +175,11 @@ pub fn climb_trim<M: Multirotor<{ state::LEN }, NU>, const NU: usize>(
 pub fn hover_trim<M: Multirotor<{ state::LEN }, NU>, const NU: usize>(
     model: &M,
 ) -> Result<Trim<NU>, TrimError> {
-    let mixer = Mixer::from_allocation(model.allocation(), M::ROTOR_LABELS)?;
-    let u = mixer.rotor_speeds(model.weight(), [0.0; 3])?;
+    let allocation = model.allocation();
+    let u = match Mixer::from_wrench_allocation(&allocation, M::ROTOR_LABELS) {
+        Some(mixer) => mixer?.rotor_speeds(model.weight(), [0.0; 3])?,
+        None => full_wrench_hover(&allocation, model.weight(), M::ROTOR_LABELS)?,
+    };
     let x = M::REST;
     let xdot = model.dynamics(&x, &u);
     let residual = xdot[state::U..]
@@ -177,6 +191,48 @@ pub fn hover_trim<M: Multirotor<{ state::LEN }, NU>, const NU: usize>(
         iterations: 0,
         residual,
     })
+}
+
+/// The least-norm squared speeds of the level hover wrench
+/// `[0, 0, -m g, 0, 0, 0]` (force and moment, body axes FRD) of a rotor
+/// table with tilted axes, from the full 6 x `NU` allocation matrix (its
+/// pseudo-inverse by SVD, rows equilibrated): the rotors must make the
+/// wrench exactly (no horizontal force, no moment left) with no negative
+/// squared speed.
+fn full_wrench_hover<const NU: usize>(
+    allocation: &nalgebra::SMatrix<f64, 6, NU>,
+    weight: f64,
+    labels: [&'static str; NU],
+) -> Result<[f64; NU], TrimError> {
+    let wrench = nalgebra::Vector6::new(0.0, 0.0, -weight, 0.0, 0.0, 0.0);
+    let norms: [f64; 6] = core::array::from_fn(|r| allocation.row(r).norm());
+    let scale = |r: usize| if norms[r] > 0.0 { norms[r] } else { 1.0 };
+    let scaled = DMatrix::from_fn(6, NU, |r, c| allocation[(r, c)] / scale(r));
+    let target = DVector::from_fn(6, |r, _| wrench[r] / scale(r));
+    let squared = scaled
+        .svd(true, true)
+        .solve(&target, 1e-12)
+        .map_err(|_| TrimError::HoverWrench { residual: f64::NAN })?;
+    let made = allocation * SVector::<f64, NU>::from_fn(|i, _| squared[i]);
+    let residual = (made - wrench).amax();
+    if !(residual <= 1e-9 * weight) {
+        return Err(TrimError::HoverWrench { residual });
+    }
+    let largest = squared.iter().fold(0.0_f64, |m, s| m.max(s.abs()));
+    let mut speeds = [0.0; NU];
+    for (i, &s) in squared.iter().enumerate() {
+        if s < -1e-12 * largest {
+            return Err(TrimError::Hover(MixerError::Infeasible {
+                index: i,
+                label: labels[i],
+                squared_speed: s,
+                thrust: weight,
+                moments: [0.0; 3],
+            }));
+        }
+        speeds[i] = s.max(0.0).sqrt();
+    }
+    Ok(speeds)
 }
 
 /// Trim for steady rectilinear flight by Newton's method on the generated

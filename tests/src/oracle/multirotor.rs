@@ -292,23 +292,25 @@ impl<const N: usize> Multirotor<N> {
         xdot
     }
 
-    /// The static allocation matrix: `[T, L, M, N]` per squared rotor speed
-    /// at rest, row-major `[row][rotor]`, `T` along `-z_b`: PX4's
-    /// effectiveness matrix with thrust `k n^2` and torque `kq n^2`.
+    /// The static allocation matrix: the wrench `[X, Y, Z, L, M, N]` (body
+    /// axes FRD) per squared rotor speed at rest, row-major `[row][rotor]`:
+    /// PX4's effectiveness matrix (`ActuatorEffectivenessRotors`, force
+    /// `ct a_i`, moment `ct (r_i x a_i) - ct km_i a_i`) with thrust `k n^2`
+    /// and torque `kq n^2` (`ct = k`, `km_i = k_i kq / k`), force rows first.
     #[must_use]
-    pub fn allocation(&self) -> [[f64; N]; 4] {
+    pub fn allocation(&self) -> [[f64; N]; 6] {
         let k = self.rho * self.d.powi(4) * self.ct[0];
         let kq = self.rho * self.d.powi(5) * self.cq[0];
-        let mut g = [[0.0; N]; 4];
+        let mut g = [[0.0; N]; 6];
         for (i, rotor) in self.rotors.iter().enumerate() {
             let f = rotor.axis.map(|c| k * c);
             let m = add(
                 &cross(&rotor.position, &f),
                 &rotor.axis.map(|c| -rotor.turning * kq * c),
             );
-            g[0][i] = -f[2];
             for j in 0..3 {
-                g[j + 1][i] = m[j];
+                g[j][i] = f[j];
+                g[j + 3][i] = m[j];
             }
         }
         g

@@ -1,5 +1,6 @@
 //! The multirotors of `codegen/airframes/` (`quad_x`, `hex_x`, `octa_cox`,
-//! each with Euler angles and with a quaternion) against the independent
+//! and `hex_tilt` with thrust axes off `z_b`, each with Euler angles and
+//! with a quaternion) against the independent
 //! multirotor oracle (`dronegen_tests::oracle::multirotor`, written from
 //! docs/model.md "Multirotors from a rotor table", its rotor table read from
 //! the same airframe file): `f`, `A`, `B` at random states, rotor speeds and
@@ -9,8 +10,9 @@
 //! effectiveness matrix with `k n^2` thrust); motor 1's signs.
 
 use drone_dynamics::{
-    HexX, HexXParams, HexXQuat, OctaCox, OctaCoxParams, OctaCoxQuat, ParameterSet, QuadX,
-    QuadXParams, QuadXQuat, hex_x, hex_x_quat, octa_cox, octa_cox_quat, quad_x, quad_x_quat, state,
+    HexTilt, HexTiltParams, HexTiltQuat, HexX, HexXParams, HexXQuat, OctaCox, OctaCoxParams,
+    OctaCoxQuat, ParameterSet, QuadX, QuadXParams, QuadXQuat, hex_tilt, hex_tilt_quat, hex_x,
+    hex_x_quat, octa_cox, octa_cox_quat, quad_x, quad_x_quat, state,
 };
 use dronegen_emit::ir::Output;
 use dronegen_tests::compare::{
@@ -196,6 +198,26 @@ airframe_test!(
     0xa1_0004
 );
 airframe_test!(
+    hex_tilt_matches_the_oracle,
+    "hex_tilt",
+    hex_tilt,
+    HexTilt,
+    HexTiltParams,
+    dynamics_euler,
+    sampling::state,
+    0xa1_0007
+);
+airframe_test!(
+    hex_tilt_quat_matches_the_oracle,
+    "hex_tilt",
+    hex_tilt_quat,
+    HexTiltQuat,
+    HexTiltParams,
+    dynamics_quaternion,
+    sampling::quaternion_state,
+    0xa1_0008
+);
+airframe_test!(
     octa_cox_matches_the_oracle,
     "octa_cox",
     octa_cox,
@@ -223,24 +245,40 @@ airframe_test!(
 /// `CT a`) with `CT = k`, `KM CT = k_i kq`.
 #[test]
 fn allocation_matrices_are_the_effectiveness_matrices() {
-    fn check<const N: usize, P: ParameterSet>(file: &str, p: &P, generated: &[f64]) {
-        let oracle = RotorTable::<N>::load(file).airframe(p).allocation();
-        for row in 0..4 {
-            for col in 0..N {
-                let (got, want) = (generated[row + 4 * col], oracle[row][col]);
-                assert!(
-                    (got - want).abs() <= 1e-12 * oracle[0][col].abs(),
-                    "{file}: G[{row}, {col}] generated {got:e}, PX4's formula {want:e}"
-                );
+    /// Every rotor-speed model's generated allocation against PX4's
+    /// formula for the table of its airframe file, at its defaults.
+    struct Check;
+    impl drone_dynamics::TypeVisitor for Check {
+        type Output = ();
+        fn visit<M: drone_dynamics::Model>(self) {}
+        fn visit_multirotor<
+            const NX: usize,
+            const NU: usize,
+            M: drone_dynamics::Multirotor<NX, NU>,
+        >(
+            self,
+        ) {
+            let p = M::Params::default();
+            let generated = M::new(p).unwrap().allocation();
+            let oracle = RotorTable::<NU>::load(M::AIRFRAME)
+                .airframe(&p)
+                .allocation();
+            for col in 0..NU {
+                let scale = (0..6).fold(0.0_f64, |m, row| m.max(oracle[row][col].abs()));
+                for row in 0..6 {
+                    let (got, want) = (generated[(row, col)], oracle[row][col]);
+                    assert!(
+                        (got - want).abs() <= 1e-12 * scale,
+                        "{}: G[{row}, {col}] generated {got:e}, PX4's formula {want:e}",
+                        M::NAME
+                    );
+                }
             }
         }
     }
-    let q = QuadXParams::default();
-    check::<4, _>("quad_x", &q, &quad_x::allocation_matrix(&q.to_array()));
-    let h = HexXParams::default();
-    check::<6, _>("hex_x", &h, &hex_x::allocation_matrix(&h.to_array()));
-    let o = OctaCoxParams::default();
-    check::<8, _>("octa_cox", &o, &octa_cox::allocation_matrix(&o.to_array()));
+    for name in drone_dynamics::MODELS {
+        drone_dynamics::visit_model_type(name, Check).unwrap();
+    }
 }
 
 /// docs/model.md "Multirotors from a rotor table", motor 1's signs, with

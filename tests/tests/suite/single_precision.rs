@@ -162,7 +162,8 @@ where
         .map(|name| p64.get(name).expect("a parameter of its own NAMES"))
         .collect();
     // Hover: the weight over the thrust of all rotors at 1 rev/s.
-    let thrust_per_speed_squared: f64 = wide.allocation().row(0).iter().sum::<f64>().abs();
+    // the force along -z_b (row Z of the wrench allocation) per squared speed
+    let thrust_per_speed_squared: f64 = wide.allocation().row(2).iter().sum::<f64>().abs();
     let hover = (wide.weight() / thrust_per_speed_squared).sqrt();
     let points: Vec<(Vec<f64>, Vec<f64>)> = (0..POINTS)
         .map(|_| {
