@@ -4,6 +4,7 @@
 //! are flat column-major, as the typed functions return them.
 
 use super::interface::{Array, Model, ModelVisitor, TypeVisitor};
+use super::model::BATCH_LANES;
 use super::scalar::Real;
 use super::{AnyModel, ParameterSet, visit_model_type};
 use crate::error::{InputError, LengthError};
@@ -208,15 +209,34 @@ impl ModelVisitor for Batch<'_> {
         whole("x", self.x, nx)?;
         whole("u", self.u, nu)?;
         whole("out", self.out, nx)?;
-        for ((x, u), out) in self
+        // Through the model's lane-wise batch, BATCH_LANES states at a
+        // time copied into arrays of the model's types (bit for bit the
+        // per-call results, as the typed batch is).
+        let mut xs = [M::State::ZERO; BATCH_LANES];
+        let mut us = [M::Input::ZERO; BATCH_LANES];
+        let mut outs = [M::State::ZERO; BATCH_LANES];
+        let chunks = self
             .x
-            .chunks_exact(nx)
-            .zip(self.u.chunks_exact(nu))
-            .zip(self.out.chunks_exact_mut(nx))
-        {
-            let x: M::State = array(M::NAME, "x", x, nx)?;
-            let u: M::Input = array(M::NAME, "u", u, nu)?;
-            out.copy_from_slice(model.dynamics(&x, &u).as_ref());
+            .chunks(nx * BATCH_LANES)
+            .zip(self.u.chunks(nu * BATCH_LANES))
+            .zip(self.out.chunks_mut(nx * BATCH_LANES));
+        for ((x, u), out) in chunks {
+            let count = x.len() / nx;
+            for (k, (x, u)) in x.chunks_exact(nx).zip(u.chunks_exact(nu)).enumerate() {
+                xs[k].as_mut().copy_from_slice(x);
+                us[k].as_mut().copy_from_slice(u);
+            }
+            model
+                .dynamics_batch(&xs[..count], &us[..count], &mut outs[..count])
+                .map_err(|_| LengthError {
+                    model: M::NAME,
+                    argument: "out",
+                    expected: count,
+                    got: count,
+                })?;
+            for (out, result) in out.chunks_exact_mut(nx).zip(&outs) {
+                out.copy_from_slice(result.as_ref());
+            }
         }
         Ok(states)
     }

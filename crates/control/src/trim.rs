@@ -215,7 +215,7 @@ fn full_wrench_hover<const NU: usize>(
         .map_err(|_| TrimError::HoverWrench { residual: f64::NAN })?;
     let made = allocation * SVector::<f64, NU>::from_fn(|i, _| squared[i]);
     let residual = (made - wrench).amax();
-    if !(residual <= 1e-9 * weight) {
+    if residual.is_nan() || residual > 1e-9 * weight {
         return Err(TrimError::HoverWrench { residual });
     }
     let largest = squared.iter().fold(0.0_f64, |m, s| m.max(s.abs()));

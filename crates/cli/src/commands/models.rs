@@ -8,9 +8,10 @@ use crate::table::format_number;
 use drone_dynamics::{Attitude, Model, Multirotor, RotorPositions, TypeVisitor, state};
 use std::io::Write;
 
-/// One rotor of a table: position (m), turning direction, PX4 motor.
+/// One rotor of a table: position (m), thrust axis, turning direction, PX4 motor.
 struct Row {
     position: [f64; 3],
+    axis: [f64; 3],
     counter_clockwise: bool,
     px4_motor: usize,
 }
@@ -29,21 +30,31 @@ fn table_rows<E: Multirotor<{ state::LEN }, NU>, const NU: usize>() -> Vec<Row> 
                     i + 1
                 )
             }),
+            axis: E::AXIS[i],
             counter_clockwise: E::COUNTER_CLOCKWISE[i],
             px4_motor: E::PX4_MOTOR[i] as usize,
         })
         .collect()
 }
 
+/// The table; with the thrust axes when one is off `-z_b` (every axis is
+/// `[0, 0, -1]` otherwise, as the footer says).
 fn write_table(text: &mut String, labels: &[&str], rows: &[Row]) {
-    text.push_str("  rotor       x (m)       y (m)       z (m)  turning  PX4 motor\n");
+    let tilted = rows.iter().any(|r| r.axis != [0.0, 0.0, -1.0]);
+    text.push_str("  rotor       x (m)       y (m)       z (m)  turning  PX4 motor");
+    text.push_str(if tilted { "  axis (body FRD)\n" } else { "\n" });
     for (label, row) in labels.iter().zip(rows) {
         let [x, y, z] = row.position.map(format_number);
         let turning = if row.counter_clockwise { "ccw" } else { "cw" };
         text.push_str(&format!(
-            "  {label:<5} {x:>11} {y:>11} {z:>11}  {turning:<7}  {:>9}\n",
+            "  {label:<5} {x:>11} {y:>11} {z:>11}  {turning:<7}  {:>9}",
             row.px4_motor
         ));
+        if tilted {
+            let [ax, ay, az] = row.axis.map(|a| format!("{a:.6}"));
+            text.push_str(&format!("  [{ax}, {ay}, {az}]"));
+        }
+        text.push('\n');
     }
 }
 
@@ -92,7 +103,8 @@ pub fn run(out: &mut dyn Write) -> Result<(), CliError> {
         drone_dynamics::visit_model_type(name, Listing(&mut text));
     }
     text.push_str(
-        "Turning direction seen from above (PX4's sign of CA_ROTOR{i}_KM: ccw positive). \
+        "Turning direction seen from above (PX4's sign of CA_ROTOR{i}_KM: ccw positive); \
+         thrust axes [0, 0, -1] (up) unless listed. \
          eval, step, linearize and params take every model; trim and simulate every rotor-speed model.\n",
     );
     out.write_all(text.as_bytes()).map_err(CliError::Stdout)

@@ -85,3 +85,56 @@ fn steady_flight_of_every_table() {
     steady(&HexX::new(HexXParams::default()).unwrap());
     steady(&OctaCox::new(OctaCoxParams::default()).unwrap());
 }
+
+/// Every rotor table with a thrust axis off `-z_b` (the registry's, so a
+/// new file is checked too): its hover solves the whole wrench
+/// (docs/model.md "Static allocation and PX4's effectiveness matrix"), so
+/// at the trim the generated dynamics have no velocity or rate derivative,
+/// the rotors turn, and each carries its share of the weight along its
+/// axis: `sum_i k n_i^2 (-a_i,z) = m g`. Steady flight trims as well.
+#[test]
+fn tilted_tables_hover_on_the_whole_wrench_and_fly_steady() {
+    struct Tilted(usize);
+    impl drone_dynamics::TypeVisitor for Tilted {
+        type Output = usize;
+        fn visit<M: Model>(self) -> usize {
+            self.0
+        }
+        fn visit_multirotor<const NX: usize, const NU: usize, M: Multirotor<NX, NU>>(
+            self,
+        ) -> usize {
+            use drone_dynamics::{Attitude, Rotorcraft};
+            if M::ATTITUDE != Attitude::Euler || M::AXIS.iter().all(|a| *a == [0.0, 0.0, -1.0]) {
+                return self.0;
+            }
+            let model = M::Euler::new(Default::default()).unwrap();
+            let trim = hover_trim(&model).unwrap_or_else(|e| panic!("{}: {e}", M::NAME));
+            let g = param(&model, "g");
+            let f = model.dynamics(&trim.x, &trim.u);
+            for (i, v) in f.iter().enumerate().skip(state::U) {
+                assert!(v.abs() <= 1e-12 * g, "{}: xdot[{i}] = {v:e}", M::NAME);
+            }
+            let k = param(&model, "rho") * param(&model, "D").powi(4) * param(&model, "CT0");
+            let up: f64 = trim
+                .u
+                .iter()
+                .zip(M::AXIS)
+                .map(|(n, a)| k * n * n * -a[2])
+                .sum();
+            let weight = param(&model, "m") * g;
+            assert!(
+                (up - weight).abs() <= 1e-12 * weight,
+                "{}: {up} N up vs m g = {weight} N",
+                M::NAME
+            );
+            assert!(trim.u.iter().all(|n| *n > 0.0), "{}: {:?}", M::NAME, trim.u);
+            steady(&model);
+            self.0 + 1
+        }
+    }
+    let mut tilted = 0;
+    for name in drone_dynamics::MODELS {
+        tilted = drone_dynamics::visit_model_type(name, Tilted(tilted)).unwrap();
+    }
+    assert!(tilted > 0, "no shipped table has a tilted axis");
+}
