@@ -17,8 +17,8 @@
 use std::collections::BTreeMap;
 
 use dronegen_emit::Ir;
-use dronegen_emit::Scalar;
 use dronegen_emit::ir::{KindType, Representation, Vector};
+use dronegen_emit::{Scalar, camel_case};
 use proc_macro2::{Literal, TokenStream};
 use quote::{format_ident, quote};
 
@@ -34,19 +34,6 @@ struct Entry<'a> {
     params: &'a Vector,
     /// The model that owns the parameter struct (itself or its Euler twin).
     owner: &'a Ir,
-}
-
-/// `hex_x_quat` -> `HexXQuat`.
-fn camel_case(name: &str) -> String {
-    name.split('_')
-        .filter(|part| !part.is_empty())
-        .map(|part| {
-            let mut chars = part.chars();
-            chars.next().map_or_else(String::new, |first| {
-                first.to_ascii_uppercase().to_string() + chars.as_str()
-            })
-        })
-        .collect()
 }
 
 fn dynamics_vectors(ir: &Ir) -> Option<[&Vector; 3]> {
@@ -144,7 +131,12 @@ fn f64_lit(x: f64) -> TokenStream {
 impl Entry<'_> {
     fn params_ty(&self) -> TokenStream {
         let owner = ident(self.owner.model());
-        let name = ident(&(camel_case(self.owner.model()) + &camel_case(self.params.name())));
+        let [_, _, owner_params] =
+            dynamics_vectors(self.owner).expect("the owner's dynamics were checked");
+        let name = ident(&dronegen_emit::parameter_struct_name(
+            self.owner,
+            owner_params,
+        ));
         quote!(#owner::#name)
     }
 

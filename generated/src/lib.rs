@@ -30,6 +30,15 @@
 //!   and `dynamics_batch`, which evaluates many states at once,
 //!   [`BATCH_LANES`] at a time through the generated `dynamics_lanes`, bit
 //!   for bit `dynamics` of each.
+//! - One model interface, generated from each IR file's `kind`
+//!   (build.rs, `build/registry.rs`): every model type implements
+//!   [`Model`] (sizes, labels, units, the attitude, every function, the
+//!   checked forms, `type Single`, its `f32` twin), a rotor-speed model
+//!   [`Rotorcraft`] too (rotor table, allocation, its Euler and quaternion
+//!   twins), and code on nalgebra matrices uses [`Multirotor`] (nothing to
+//!   implement). A caller with a name has [`AnyModel`] (one variant per
+//!   model, over slices, lengths checked once), [`MODELS`] and
+//!   [`visit_model_type`].
 //! - Hand-written: the rules that relate several parameters
 //!   ([`QuadrotorParams::validate`]; each parameter's own constraint is
 //!   declared in the derivation and checked by the generated

@@ -83,7 +83,7 @@ pub use error::{EmitError, ErrorKind, Location};
 pub use eval::evaluate;
 pub use ir::Ir;
 pub use scalar::Scalar;
-pub use typed::{ParameterTypes, parameter_struct_name};
+pub use typed::{ParameterTypes, camel_case, parameter_struct_name};
 
 /// How [`emit_with`] writes a file.
 #[derive(Clone, Debug, PartialEq, Eq)]

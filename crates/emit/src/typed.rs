@@ -62,8 +62,9 @@ impl ParsedTypes {
     }
 }
 
-/// `rigid_body` -> `RigidBody`.
-pub(crate) fn camel_case(name: &str) -> String {
+/// `rigid_body` -> `RigidBody`: the type name of a model or vector name.
+#[must_use]
+pub fn camel_case(name: &str) -> String {
     name.split('_')
         .filter(|part| !part.is_empty())
         .map(|part| {

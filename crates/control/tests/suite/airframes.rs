@@ -103,7 +103,7 @@ fn tilted_tables_hover_on_the_whole_wrench_and_fly_steady() {
         fn visit_multirotor<const NX: usize, const NU: usize, M: Multirotor<NX, NU>>(
             self,
         ) -> usize {
-            use drone_dynamics::{Attitude, Rotorcraft};
+            use drone_dynamics::Attitude;
             if M::ATTITUDE != Attitude::Euler || M::AXIS.iter().all(|a| *a == [0.0, 0.0, -1.0]) {
                 return self.0;
             }
