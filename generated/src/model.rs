@@ -22,7 +22,7 @@ pub(crate) use batch::batch;
 /// of `-4.4e-8`.
 pub const SINGULAR_COS_THETA: Real = super::scalar::SINGULAR_COS_THETA;
 
-/// Largest `| |q| - 1 |` the checked APIs of [`QuadrotorQuat`] accept for the
+/// Largest `| |q| - 1 |` the checked APIs of [`super::QuadrotorQuat`] accept for the
 /// attitude quaternion `q = x[3..7]`.
 ///
 /// The model's rotation `R_b^E(q)` is written for `|q| = 1`; off the unit

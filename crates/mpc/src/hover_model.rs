@@ -3,7 +3,7 @@
 //!
 //! `x_next ~ x_trim + A dx + B du` with `A = d x_next / dx` and
 //! `B = d x_next / du` the exact Jacobians of one RK4 step of the generated
-//! dynamics ([`Model::step_and_jacobians`]) of length `dt` (the
+//! dynamics ([`drone_dynamics::Model::step_and_jacobians`]) of length `dt` (the
 //! controller period) from the trim, the input held over the step (zero-order
 //! hold, as the simulator applies it). [`hover_model`] is the one place that
 //! builds it: the trim in `f64`, the step's Jacobians on the generated `f32`
