@@ -10,9 +10,9 @@
 use drone_dynamics::f32 as single;
 use drone_dynamics::{AnyModel, CallError, Model, ModelInfo, ModelVisitor, TypeVisitor};
 
-use crate::ParamArgs;
 use crate::error::CliError;
 use crate::input::parse_values;
+use crate::params_source::ParamArgs;
 use crate::params_source::load_model;
 
 /// The precision `eval` and `step` compute in.

@@ -9,11 +9,13 @@ mod commands;
 mod error;
 mod evaluation;
 mod input;
+mod output;
 mod params_source;
 mod px4;
 mod table;
 
-use clap::{Args, Parser, Subcommand};
+use clap::{Parser, Subcommand};
+use params_source::ParamArgs;
 use std::io::Write;
 use std::process::ExitCode;
 
@@ -25,22 +27,6 @@ use std::process::ExitCode;
 struct Cli {
     #[command(subcommand)]
     command: Command,
-}
-
-/// Parameter sources shared by every subcommand.
-#[derive(Debug, Args)]
-pub struct ParamArgs {
-    /// TOML file of `name = value` parameters (docs/model.md names), applied first.
-    #[arg(long = "params", value_name = "FILE")]
-    pub file: Option<String>,
-    /// PX4 parameter file (`param set CA_ROTOR0_PX 0.13` lines of an
-    /// airframe script, or a QGroundControl dump): the rotor geometry and
-    /// torque ratio of a multirotor model (docs/px4.md), after --params.
-    #[arg(long = "px4", value_name = "FILE")]
-    pub px4: Option<String>,
-    /// Override one parameter (docs/model.md name), after the files; repeatable.
-    #[arg(long = "param", value_name = "NAME=VALUE")]
-    pub overrides: Vec<String>,
 }
 
 #[derive(Debug, Subcommand)]

@@ -1,10 +1,27 @@
-//! Parameters from `--params FILE` (TOML, `name = value`) and `--param NAME=VALUE`.
+//! Parameters from `--params FILE` (TOML, `name = value`), `--px4 FILE` and
+//! `--param NAME=VALUE`: the flags every subcommand shares ([`ParamArgs`]),
+//! applied in that order onto the defaults and validated once ([`load`]).
 
-use crate::ParamArgs;
 use crate::error::CliError;
 use crate::input::parse_number;
 use crate::px4::{self, Px4Layout};
 use drone_dynamics::{Model as ModelTrait, ParameterSet};
+
+/// Parameter sources shared by every subcommand.
+#[derive(Debug, clap::Args)]
+pub struct ParamArgs {
+    /// TOML file of `name = value` parameters (docs/model.md names), applied first.
+    #[arg(long = "params", value_name = "FILE")]
+    pub file: Option<String>,
+    /// PX4 parameter file (`param set CA_ROTOR0_PX 0.13` lines of an
+    /// airframe script, or a QGroundControl dump): the rotor geometry and
+    /// torque ratio of a multirotor model (docs/px4.md), after --params.
+    #[arg(long = "px4", value_name = "FILE")]
+    pub px4: Option<String>,
+    /// Override one parameter (docs/model.md name), after the files; repeatable.
+    #[arg(long = "param", value_name = "NAME=VALUE")]
+    pub overrides: Vec<String>,
+}
 
 fn set_named<P: ParameterSet>(
     params: &mut P,

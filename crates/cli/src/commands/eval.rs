@@ -1,9 +1,9 @@
 //! `dronegen eval MODEL --x ... --u ...`: `xdot`, `A`, `B` as JSON.
 
-use super::{ensure_finite, print_json, row_major};
-use crate::ParamArgs;
 use crate::error::CliError;
 use crate::evaluation::{self, Precision};
+use crate::output::{ensure_finite, print_json, row_major};
+use crate::params_source::ParamArgs;
 use serde_json::json;
 use std::io::Write;
 

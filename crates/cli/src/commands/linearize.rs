@@ -13,10 +13,10 @@
 //! The discrete forms are built in [`discrete_forms`], one [`Discrete`] each:
 //! today the zero-order hold of the continuous `(A, B)`.
 
-use super::{ensure_finite, print_json, row_major};
-use crate::ParamArgs;
 use crate::error::CliError;
 use crate::input::{parse_number, parse_vector};
+use crate::output::{ensure_finite, print_json, row_major};
+use crate::params_source::ParamArgs;
 use crate::params_source::{build_model, load};
 use crate::table::{format_number, matrix_table};
 use drone_dynamics::nalgebra::SMatrix;

@@ -1,7 +1,7 @@
 //! `dronegen params [MODEL]`: the parameters as TOML, one `name = value` a line.
 
-use crate::ParamArgs;
 use crate::error::CliError;
+use crate::params_source::ParamArgs;
 use crate::params_source::load;
 use crate::px4::{self, Px4Layout};
 use drone_dynamics::{Model, ParameterSet, TypeVisitor};

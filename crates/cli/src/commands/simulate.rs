@@ -14,9 +14,9 @@
 //! `--compare lqr|tinympc` flies the other controller too, prints its summary
 //! and draws it thin behind the run in `--plot`.
 
-use crate::ParamArgs;
 use crate::error::CliError;
 use crate::input::parse_number;
+use crate::params_source::ParamArgs;
 use crate::params_source::{build_model, load, load_model};
 use drone_dynamics::{Attitude, Model, Multirotor, TypeVisitor, state};
 use dronegen_control::HoverReference;

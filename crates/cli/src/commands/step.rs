@@ -1,10 +1,10 @@
 //! `dronegen step MODEL --x ... --u ... --dt DT`: one RK4 step `x_next` and
 //! its Jacobians `F = d x_next / dx`, `G = d x_next / du` as JSON.
 
-use super::{ensure_finite, print_json, row_major};
-use crate::ParamArgs;
 use crate::error::CliError;
 use crate::evaluation::{self, Precision};
+use crate::output::{ensure_finite, print_json, row_major};
+use crate::params_source::ParamArgs;
 use serde_json::json;
 use std::io::Write;
 

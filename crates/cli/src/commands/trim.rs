@@ -2,10 +2,10 @@
 //! steady-flight trim; a quaternion model is trimmed on its Euler-angle twin
 //! and its state converted.
 
-use super::{ensure_finite, print_json};
-use crate::ParamArgs;
 use crate::error::CliError;
 use crate::input::{parse_number, parse_vector};
+use crate::output::{ensure_finite, print_json};
+use crate::params_source::ParamArgs;
 use crate::params_source::load_model;
 use drone_dynamics::{Model, Multirotor, TypeVisitor, state};
 use dronegen_control::{SteadyFlight, TrimOptions, hover_trim, steady_trim};
