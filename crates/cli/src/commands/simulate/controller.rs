@@ -1,0 +1,129 @@
+//! The controllers `simulate` flies: the hover LQR, or the TinyMPC hover
+//! MPC timed on the host, and what each adds to the summary line.
+
+use crate::error::CliError;
+use drone_dynamics::{Multirotor, state};
+use dronegen_control::HoverReference;
+use dronegen_mpc::{HoverMpc, MpcSettings};
+use dronegen_sim::{
+    Controller, Progress, Scenario, SimConfig, Trajectory, run_scenario, run_scenario_with,
+};
+use std::time::{Duration, Instant};
+
+/// The controllers `--controller` and `--compare` name.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum ControllerKind {
+    /// The hover LQR.
+    Lqr,
+    /// The hover MPC of `dronegen-mpc`.
+    TinyMpc,
+}
+
+impl ControllerKind {
+    const NAMES: [&'static str; 2] = ["lqr", "tinympc"];
+
+    /// The controller `name` given to `flag`.
+    pub fn parse(flag: &str, name: &str) -> Result<Self, CliError> {
+        match name {
+            "lqr" => Ok(Self::Lqr),
+            "tinympc" => Ok(Self::TinyMpc),
+            _ => Err(CliError::BadValue {
+                origin: flag.to_string(),
+                message: format!(
+                    "unknown controller `{name}` (expected one of: {})",
+                    Self::NAMES.join(", ")
+                ),
+            }),
+        }
+    }
+
+    /// The name `--controller` takes.
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::Lqr => Self::NAMES[0],
+            Self::TinyMpc => Self::NAMES[1],
+        }
+    }
+}
+
+/// A controller whose every command is timed on the host.
+struct Timed<'a, C> {
+    inner: &'a mut C,
+    times: Vec<Duration>,
+}
+
+impl<const N: usize, const NU: usize, C: Controller<N, NU>> Controller<N, NU> for Timed<'_, C> {
+    fn command(&mut self, t: f64, x: &[f64; N], reference: &HoverReference) -> [f64; NU] {
+        let start = Instant::now();
+        let u = self.inner.command(t, x, reference);
+        self.times.push(start.elapsed());
+        u
+    }
+
+    fn design_rate(&self) -> Option<f64> {
+        self.inner.design_rate()
+    }
+}
+
+/// The largest rotor speed of a run, rev/s.
+fn max_rotor_speed<const N: usize, const NU: usize>(trajectory: &Trajectory<N, NU>) -> f64 {
+    trajectory
+        .samples
+        .iter()
+        .flat_map(|s| s.u)
+        .fold(0.0, f64::max)
+}
+
+/// Flies `kind` on the Euler-angle model `vehicle`: the run, and what the
+/// summary adds for it.
+pub fn fly<E, const NU: usize>(
+    vehicle: &E,
+    kind: ControllerKind,
+    scenario: Scenario,
+    config: &SimConfig<NU>,
+    progress: &mut dyn FnMut(Progress),
+) -> Result<(Trajectory<{ state::LEN }, NU>, String), CliError>
+where
+    E: Multirotor<{ state::LEN }, NU>,
+{
+    match kind {
+        ControllerKind::Lqr => {
+            let trajectory = run_scenario(vehicle, scenario, config, progress)?;
+            let extra = format!(
+                "; lqr: max rotor speed {:.2} rev/s",
+                max_rotor_speed(&trajectory)
+            );
+            Ok((trajectory, extra))
+        }
+        ControllerKind::TinyMpc => {
+            let settings = MpcSettings {
+                rate: config.controller_rate,
+                weights: config.weights,
+                ..MpcSettings::default()
+            };
+            let mut mpc = HoverMpc::new(vehicle, &settings)?;
+            let mut timed = Timed {
+                inner: &mut mpc,
+                times: Vec::new(),
+            };
+            let trajectory = run_scenario_with(vehicle, &mut timed, scenario, config, progress)?;
+            let times = timed.times;
+            let micros = |d: &Duration| d.as_secs_f64() * 1e6;
+            let mean = times.iter().map(micros).sum::<f64>() / times.len().max(1) as f64;
+            let max = times.iter().map(micros).fold(0.0, f64::max);
+            let stats = mpc.stats();
+            let extra = format!(
+                "; tinympc: max rotor speed {:.2} rev/s of n_max {:.2} rev/s (thrust/weight {}), on the bound in {} of {} periods, ADMM iterations mean {:.2} max {} ({} at the limit), solve time mean {mean:.1} us max {max:.1} us (host)",
+                max_rotor_speed(&trajectory),
+                mpc.max_rotor_speed(),
+                settings.thrust_to_weight,
+                stats.on_bound,
+                stats.solves,
+                stats.iterations as f64 / stats.solves.max(1) as f64,
+                stats.max_iterations,
+                stats.unconverged,
+            );
+            Ok((trajectory, extra))
+        }
+    }
+}
