@@ -1,8 +1,10 @@
 //! The CLI's errors: each says what was wrong and where, on one line.
 
+use crate::px4::Px4Error;
 use drone_dynamics::{InputError, Num, ParamError};
 use dronegen_control::TrimError;
 use dronegen_sim::SimError;
+use std::fmt;
 
 /// Everything that makes `dronegen` exit with status 2.
 #[derive(Debug, thiserror::Error)]
@@ -21,16 +23,16 @@ pub enum CliError {
         supported: &'static str,
     },
     /// A parameter name the model does not have.
-    #[error("{origin}: unknown {model} parameter `{name}` (known: {known})")]
+    #[error("{origin}: unknown {model} parameter `{name}` (known: {})", .known.join(", "))]
     UnknownParam {
-        /// Where the name came from (`--param ...` or the file).
-        origin: String,
+        /// Where the name came from.
+        origin: Origin,
         /// The model.
         model: &'static str,
         /// The name.
         name: String,
         /// The model's parameter names.
-        known: String,
+        known: &'static [&'static str],
     },
     /// Malformed command-line input (not a number, wrong length, bad syntax).
     #[error("{origin}: {message}")]
@@ -40,30 +42,64 @@ pub enum CliError {
         /// What is wrong.
         message: String,
     },
-    /// The parameter file cannot be read or parsed.
-    #[error("--params {path}: {message}")]
-    ParamsFile {
+    /// A file of `--params` or `--px4` cannot be read.
+    #[error("{flag} {path}: cannot read: {source}")]
+    ReadFile {
+        /// `--params` or `--px4`.
+        flag: &'static str,
         /// The file.
         path: String,
-        /// What went wrong.
-        message: String,
+        /// What the system said.
+        source: std::io::Error,
     },
-    /// The PX4 parameter file of `--px4` cannot be read, or does not fit
-    /// the model.
-    #[error("--px4 {path}: {message}")]
-    Px4File {
+    /// The `--params` file is not TOML.
+    #[error(
+        "--params {path}: {}{}",
+        Position(*.at),
+        .source.message().trim().replace('\n', " ")
+    )]
+    ParamsToml {
         /// The file.
         path: String,
-        /// What went wrong.
-        message: String,
+        /// 1-based line and column of the error, where TOML gives one.
+        at: Option<(usize, usize)>,
+        /// The TOML error (boxed, like [`CliError::Px4`]'s).
+        source: Box<toml::de::Error>,
+    },
+    /// A `--params` entry that is not a number.
+    #[error("--params {path}: `{name}` must be a number, got a {found}")]
+    ParamNotANumber {
+        /// The file.
+        path: String,
+        /// The entry.
+        name: String,
+        /// The TOML type it has (`string`).
+        found: &'static str,
+    },
+    /// The `--px4` file is malformed, or does not fit the model.
+    #[error("--px4 {path}: {source}")]
+    Px4 {
+        /// The file.
+        path: String,
+        /// What is wrong, with the line and the parameter (boxed: it is
+        /// large, and every `Result` of the CLI carries the error's size).
+        source: Box<Px4Error>,
+    },
+    /// `--px4` for a model without rotors.
+    #[error("--px4 {path}: {model} has no rotors to map")]
+    Px4NoRotors {
+        /// The file.
+        path: String,
+        /// The model.
+        model: &'static str,
     },
     /// The parameters are not physical (drone_dynamics validation).
-    #[error("invalid {model} parameters ({origin}): {source}")]
+    #[error("invalid {model} parameters ({sources}): {source}")]
     InvalidParams {
         /// The model.
         model: &'static str,
-        /// Which sources were applied.
-        origin: String,
+        /// Which sources were applied, or which step refused them.
+        sources: Sources,
         /// The validation failure.
         source: ParamError,
     },
@@ -103,4 +139,70 @@ pub enum CliError {
     /// Writing to stdout failed.
     #[error("cannot write to stdout: {0}")]
     Stdout(std::io::Error),
+}
+
+/// Where a parameter value came from.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub enum Origin {
+    /// The `--params` file.
+    File(String),
+    /// The `--px4` file.
+    Px4(String),
+    /// One `--param NAME=VALUE`, as typed.
+    Override(String),
+}
+
+impl fmt::Display for Origin {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            Origin::File(path) => write!(f, "--params {path}"),
+            Origin::Px4(path) => write!(f, "--px4 {path}"),
+            Origin::Override(item) => write!(f, "--param {item}"),
+        }
+    }
+}
+
+/// What made the parameters that validation refused.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub enum Sources {
+    /// The defaults with these sources applied, in order (none: `defaults`).
+    Applied(Vec<Origin>),
+    /// The model built from parameters that were valid as a set.
+    Validated,
+    /// The parameters rounded to `f32` by name (`--f32`).
+    RoundedToF32,
+    /// The `f32` model built from the rounded parameters.
+    RoundedAndValidated,
+}
+
+impl fmt::Display for Sources {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            Sources::Applied(origins) if origins.is_empty() => f.write_str("defaults"),
+            Sources::Applied(origins) => {
+                for (i, origin) in origins.iter().enumerate() {
+                    if i > 0 {
+                        f.write_str(", ")?;
+                    }
+                    write!(f, "{origin}")?;
+                }
+                Ok(())
+            }
+            Sources::Validated => f.write_str("validated"),
+            Sources::RoundedToF32 => f.write_str("rounded to f32"),
+            Sources::RoundedAndValidated => f.write_str("rounded to f32 and validated"),
+        }
+    }
+}
+
+/// `line L, column C: ` of a TOML error, where it has a position.
+struct Position(Option<(usize, usize)>);
+
+impl fmt::Display for Position {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self.0 {
+            Some((line, column)) => write!(f, "line {line}, column {column}: "),
+            None => Ok(()),
+        }
+    }
 }

@@ -10,7 +10,7 @@
 use drone_dynamics::f32 as single;
 use drone_dynamics::{AnyModel, CallError, Model, ModelInfo, ModelVisitor, TypeVisitor};
 
-use crate::error::CliError;
+use crate::error::{CliError, Sources};
 use crate::input::parse_values;
 use crate::params_source::ParamArgs;
 use crate::params_source::load_model;
@@ -116,13 +116,13 @@ impl ModelVisitor for Narrow {
         let narrowed =
             single::rounded_params(model.params()).map_err(|source| CliError::InvalidParams {
                 model: model_name,
-                origin: "rounded to f32".to_string(),
+                sources: Sources::RoundedToF32,
                 source,
             })?;
         let twin = <M::Single as single::Model>::new(narrowed).map_err(|source| {
             CliError::InvalidParams {
                 model: model_name,
-                origin: "rounded to f32 and validated".to_string(),
+                sources: Sources::RoundedAndValidated,
                 source,
             }
         })?;

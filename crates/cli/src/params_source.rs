@@ -2,7 +2,7 @@
 //! `--param NAME=VALUE`: the flags every subcommand shares ([`ParamArgs`]),
 //! applied in that order onto the defaults and validated once ([`load`]).
 
-use crate::error::CliError;
+use crate::error::{CliError, Origin, Sources};
 use crate::input::parse_number;
 use crate::px4::{self, Px4Layout};
 use drone_dynamics::{Model as ModelTrait, ParameterSet};
@@ -25,7 +25,7 @@ pub struct ParamArgs {
 
 fn set_named<P: ParameterSet>(
     params: &mut P,
-    origin: String,
+    origin: Origin,
     name: &str,
     value: f64,
 ) -> Result<(), CliError> {
@@ -33,7 +33,7 @@ fn set_named<P: ParameterSet>(
         origin,
         model: P::MODEL,
         name: name.to_string(),
-        known: P::NAMES.join(", "),
+        known: P::NAMES,
     })
 }
 
@@ -45,19 +45,20 @@ fn line_col(text: &str, offset: usize) -> (usize, usize) {
     (line, col)
 }
 
-fn apply_file<P: ParameterSet>(params: &mut P, path: &str) -> Result<(), CliError> {
-    let fail = |message: String| CliError::ParamsFile {
+fn read(flag: &'static str, path: &str) -> Result<String, CliError> {
+    std::fs::read_to_string(path).map_err(|source| CliError::ReadFile {
+        flag,
         path: path.to_string(),
-        message,
-    };
-    let text = std::fs::read_to_string(path).map_err(|e| fail(format!("cannot read: {e}")))?;
-    let table: toml::Table = toml::from_str(&text).map_err(|e| {
-        let at = e.span().map(|s| line_col(&text, s.start));
-        let message = e.message().trim().replace('\n', " ");
-        match at {
-            Some((line, col)) => fail(format!("line {line}, column {col}: {message}")),
-            None => fail(message),
-        }
+        source,
+    })
+}
+
+fn apply_file<P: ParameterSet>(params: &mut P, path: &str) -> Result<(), CliError> {
+    let text = read("--params", path)?;
+    let table: toml::Table = toml::from_str(&text).map_err(|source| CliError::ParamsToml {
+        path: path.to_string(),
+        at: source.span().map(|s| line_col(&text, s.start)),
+        source: Box::new(source),
     })?;
     for (name, value) in &table {
         let number = match value {
@@ -65,13 +66,14 @@ fn apply_file<P: ParameterSet>(params: &mut P, path: &str) -> Result<(), CliErro
             // integers convert exactly up to 2^53, far beyond any parameter
             toml::Value::Integer(i) => *i as f64,
             other => {
-                return Err(fail(format!(
-                    "`{name}` must be a number, got a {}",
-                    other.type_str()
-                )));
+                return Err(CliError::ParamNotANumber {
+                    path: path.to_string(),
+                    name: name.clone(),
+                    found: other.type_str(),
+                });
             }
         };
-        set_named(params, format!("--params {path}"), name, number)?;
+        set_named(params, Origin::File(path.to_string()), name, number)?;
     }
     Ok(())
 }
@@ -79,15 +81,17 @@ fn apply_file<P: ParameterSet>(params: &mut P, path: &str) -> Result<(), CliErro
 /// Applies the PX4 parameter file `path` to `params` (docs/px4.md); its
 /// notes (what it did not map, and why) go to stderr.
 fn apply_px4<P: ParameterSet>(params: &mut P, path: &str) -> Result<(), CliError> {
-    let fail = |message: String| CliError::Px4File {
+    let layout = Px4Layout::for_model(P::MODEL).ok_or_else(|| CliError::Px4NoRotors {
         path: path.to_string(),
-        message,
+        model: P::MODEL,
+    })?;
+    let text = read("--px4", path)?;
+    let px4_error = |source| CliError::Px4 {
+        path: path.to_string(),
+        source: Box::new(source),
     };
-    let layout = Px4Layout::for_model(P::MODEL)
-        .ok_or_else(|| fail(format!("{} has no rotors to map", P::MODEL)))?;
-    let text = std::fs::read_to_string(path).map_err(|e| fail(format!("cannot read: {e}")))?;
-    let parsed = px4::parse(&text, path).map_err(|e| fail(e.to_string()))?;
-    let notes = px4::apply(params, &layout, &parsed).map_err(|e| fail(e.to_string()))?;
+    let parsed = px4::parse(&text, path).map_err(px4_error)?;
+    let notes = px4::apply(params, &layout, &parsed).map_err(px4_error)?;
     for note in notes {
         eprintln!("note: --px4 {path}: {note}");
     }
@@ -101,21 +105,22 @@ pub fn load<P: ParameterSet>(args: &ParamArgs) -> Result<P, CliError> {
     let mut origins = Vec::new();
     if let Some(path) = &args.file {
         apply_file(&mut params, path)?;
-        origins.push(format!("--params {path}"));
+        origins.push(Origin::File(path.clone()));
     }
     if let Some(path) = &args.px4 {
         apply_px4(&mut params, path)?;
-        origins.push(format!("--px4 {path}"));
+        origins.push(Origin::Px4(path.clone()));
     }
     for item in &args.overrides {
-        let origin = format!("--param {item}");
+        let flag = format!("--param {item}");
         let Some((name, value)) = item.split_once('=') else {
             return Err(CliError::BadValue {
-                origin,
+                origin: flag,
                 message: "expected NAME=VALUE".to_string(),
             });
         };
-        let value = parse_number(&origin, value)?;
+        let value = parse_number(&flag, value)?;
+        let origin = Origin::Override(item.clone());
         set_named(&mut params, origin.clone(), name.trim(), value)?;
         origins.push(origin);
     }
@@ -123,11 +128,7 @@ pub fn load<P: ParameterSet>(args: &ParamArgs) -> Result<P, CliError> {
         .validate()
         .map_err(|source| CliError::InvalidParams {
             model: P::MODEL,
-            origin: if origins.is_empty() {
-                "defaults".to_string()
-            } else {
-                origins.join(", ")
-            },
+            sources: Sources::Applied(origins),
             source,
         })?;
     Ok(params)
@@ -143,7 +144,7 @@ pub fn load_model<M: ModelTrait>(args: &ParamArgs) -> Result<M, CliError> {
 pub fn build_model<M: ModelTrait>(params: M::Params) -> Result<M, CliError> {
     M::new(params).map_err(|source| CliError::InvalidParams {
         model: <M::Params as ParameterSet>::MODEL,
-        origin: "validated".to_string(),
+        sources: Sources::Validated,
         source,
     })
 }

@@ -27,6 +27,7 @@ mod params;
 mod rules;
 mod script;
 
+pub use error::Px4Error;
 pub use export::to_px4;
 pub use layout::Px4Layout;
 pub use model_params::rotor_position;
