@@ -1,8 +1,9 @@
 //! The CLI's errors: each says what was wrong and where, on one line.
 
+use crate::input::ValueError;
 use crate::px4::Px4Error;
-use drone_dynamics::{InputError, Num, ParamError};
-use dronegen_control::TrimError;
+use drone_dynamics::{InputError, LengthError, Num, ParamError};
+use dronegen_control::{DiscretizeError, TrimError};
 use dronegen_sim::SimError;
 use std::fmt;
 
@@ -34,14 +35,9 @@ pub enum CliError {
         /// The model's parameter names.
         known: &'static [&'static str],
     },
-    /// Malformed command-line input (not a number, wrong length, bad syntax).
-    #[error("{origin}: {message}")]
-    BadValue {
-        /// The flag or file position.
-        origin: String,
-        /// What is wrong.
-        message: String,
-    },
+    /// A value typed on the command line that its flag does not take.
+    #[error(transparent)]
+    Value(#[from] ValueError),
     /// A file of `--params` or `--px4` cannot be read.
     #[error("{flag} {path}: cannot read: {source}")]
     ReadFile {
@@ -111,16 +107,62 @@ pub enum CliError {
         /// What the model rejected.
         source: InputError,
     },
+    /// A slice of another length than the model's, where the lengths were
+    /// checked before (the run-time interface checks again).
+    #[error("{}: {source}", .source.argument)]
+    Length {
+        /// The argument and both lengths.
+        source: LengthError,
+    },
+    /// `step --dt` is a step length the model refuses.
+    #[error("--dt: {source}")]
+    StepLength {
+        /// Why.
+        source: InputError,
+    },
+    /// `linearize --dt`: the zero-order hold failed.
+    #[error("--dt: {source}")]
+    Discretize {
+        /// Why.
+        source: DiscretizeError,
+    },
+    /// `linearize --dt`: a sample time that is not positive and finite.
+    #[error(
+        "--dt: the sample time must be positive and finite, got {} s",
+        Num(*.dt)
+    )]
+    SampleTime {
+        /// The sample time, s.
+        dt: f64,
+    },
+    /// A flight condition for a model without a trim solver.
+    #[error(
+        "{flag}: {model} has no trim solver and is linearized at rest; flight conditions are for quadrotor and quadrotor_quat"
+    )]
+    NoTrimSolver {
+        /// The flag (`--velocity`, `--climb`, `--yaw`).
+        flag: &'static str,
+        /// The model.
+        model: &'static str,
+    },
+    /// `simulate --compare` names the controller of `--controller`.
+    #[error("--compare: `{name}` is the --controller already: compare with the other one")]
+    SameController {
+        /// The controller.
+        name: &'static str,
+    },
     /// A result is not finite (input far out of range).
     #[error(
-        "{command}: {what} is not finite ({}); the input is out of the model's range",
+        "{command}: {output}[{index}] is not finite ({}); the input is out of the model's range",
         Num(*.value)
     )]
     NotFinite {
         /// The subcommand.
         command: &'static str,
-        /// Which output entry.
-        what: String,
+        /// Which output (`xdot`, `A (column-major)`).
+        output: String,
+        /// The entry's position in it.
+        index: usize,
         /// Its value.
         value: f64,
     },

@@ -11,9 +11,8 @@ use drone_dynamics::f32 as single;
 use drone_dynamics::{AnyModel, CallError, Model, ModelInfo, ModelVisitor, TypeVisitor};
 
 use crate::error::{CliError, Sources};
-use crate::input::parse_values;
-use crate::params_source::ParamArgs;
-use crate::params_source::load_model;
+use crate::input::{ValueError, fixed_length};
+use crate::params_source::{ParamArgs, load_model};
 
 /// The precision `eval` and `step` compute in.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -58,12 +57,13 @@ fn narrow(value: f64) -> f32 {
 
 /// `wide` given to `flag`, each value rounded once to `f32`; an error for a
 /// finite value beyond the range of `f32`.
-fn narrow_values(wide: &[f64], flag: &str) -> Result<Vec<f32>, CliError> {
+fn narrow_values(wide: &[f64], flag: &'static str) -> Result<Vec<f32>, ValueError> {
     let values: Vec<f32> = wide.iter().copied().map(narrow).collect();
     match values.iter().position(|v| !v.is_finite()) {
-        Some(i) if wide[i].is_finite() => Err(CliError::BadValue {
-            origin: format!("{flag} value {i}"),
-            message: format!("{} is beyond the range of f32", wide[i]),
+        Some(index) if wide[index].is_finite() => Err(ValueError::BeyondF32 {
+            flag,
+            index,
+            value: wide[index],
         }),
         _ => Ok(values),
     }
@@ -145,26 +145,23 @@ impl Loaded {
 fn call_error(command: &'static str) -> impl Fn(CallError) -> CliError {
     move |error| match error {
         CallError::Input(source) => CliError::Input { command, source },
-        CallError::Length(length) => CliError::BadValue {
-            origin: length.argument.to_string(),
-            message: length.to_string(),
-        },
+        CallError::Length(source) => CliError::Length { source },
     }
 }
 
-/// `x` and `u` of the model `info` parsed from what was typed, checked to
+/// `x` and `u` as typed, checked to be the model `info`'s lengths, and to
 /// fit an `f32` for `--f32`.
 fn point(
     info: &ModelInfo,
-    (x, u): (&str, &str),
+    (x, u): (&[f64], &[f64]),
     precision: Precision,
 ) -> Result<(Vec<f64>, Vec<f64>), CliError> {
-    let x = parse_values("--x", x, "the state", info.state_labels)?;
+    let x = fixed_length::<Vec<f64>>("--x", x, "the state", info.state_labels)?;
     if precision == Precision::F32 {
         narrow_values(&x, "--x")?;
     }
     let what = format!("{} input", info.name);
-    let u = parse_values("--u", u, &what, info.input_labels)?;
+    let u = fixed_length::<Vec<f64>>("--u", u, &what, info.input_labels)?;
     if precision == Precision::F32 {
         narrow_values(&u, "--u")?;
     }
@@ -177,7 +174,7 @@ trait Slices {
     /// `f64` or `f32`.
     type Real: Copy + Default;
     /// The typed values in this precision (rounded once to `f32`).
-    fn values(wide: &[f64], flag: &str) -> Result<Vec<Self::Real>, CliError>;
+    fn values(wide: &[f64], flag: &'static str) -> Result<Vec<Self::Real>, ValueError>;
     /// The results as printed.
     fn shown(values: &[Self::Real]) -> Vec<f64>;
     fn check(&self, x: &[Self::Real], u: &[Self::Real]) -> Result<(), CallError>;
@@ -198,7 +195,7 @@ trait Slices {
 
 impl Slices for AnyModel {
     type Real = f64;
-    fn values(wide: &[f64], _: &str) -> Result<Vec<f64>, CliError> {
+    fn values(wide: &[f64], _: &'static str) -> Result<Vec<f64>, ValueError> {
         Ok(wide.to_vec())
     }
     fn shown(values: &[f64]) -> Vec<f64> {
@@ -228,7 +225,7 @@ impl Slices for AnyModel {
 
 impl Slices for single::AnyModel {
     type Real = f32;
-    fn values(wide: &[f64], flag: &str) -> Result<Vec<f32>, CliError> {
+    fn values(wide: &[f64], flag: &'static str) -> Result<Vec<f32>, ValueError> {
         narrow_values(wide, flag)
     }
     fn shown(values: &[f32]) -> Vec<f64> {
@@ -324,7 +321,7 @@ fn run(
 /// typed `(x, u)`, checked.
 pub fn evaluate(
     name: &str,
-    vectors: (&str, &str),
+    vectors: (&[f64], &[f64]),
     params: &ParamArgs,
     precision: Precision,
 ) -> Result<Results, CliError> {
@@ -336,17 +333,13 @@ pub fn evaluate(
 /// `dronegen step`: `x_next`, `F`, `G` of one RK4 step of length `dt`.
 pub fn step(
     name: &str,
-    (x, u, dt): (&str, &str, &str),
+    (x, u, dt): (&[f64], &[f64], f64),
     params: &ParamArgs,
     precision: Precision,
 ) -> Result<Results, CliError> {
     let info = info(name)?;
     let point = point(&info, (x, u), precision)?;
-    let dt = crate::input::parse_number("--dt", dt)?;
-    let refused = |e: drone_dynamics::InputError| CliError::BadValue {
-        origin: "--dt".to_string(),
-        message: e.to_string(),
-    };
+    let refused = |source| CliError::StepLength { source };
     match precision {
         Precision::F64 => drone_dynamics::check_step_length(dt).map_err(refused)?,
         Precision::F32 => single::check_step_length(narrow(dt)).map_err(refused)?,

@@ -15,10 +15,11 @@ pub fn row_major(flat: &[f64], rows: usize, cols: usize) -> Vec<Vec<f64>> {
 /// Fails on the first non-finite entry of `values` (JSON has no NaN).
 pub fn ensure_finite(command: &'static str, name: &str, values: &[f64]) -> Result<(), CliError> {
     match values.iter().position(|v| !v.is_finite()) {
-        Some(i) => Err(CliError::NotFinite {
+        Some(index) => Err(CliError::NotFinite {
             command,
-            what: format!("{name}[{i}]"),
-            value: values[i],
+            output: name.to_string(),
+            index,
+            value: values[index],
         }),
         None => Ok(()),
     }

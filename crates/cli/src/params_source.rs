@@ -3,7 +3,7 @@
 //! applied in that order onto the defaults and validated once ([`load`]).
 
 use crate::error::{CliError, Origin, Sources};
-use crate::input::parse_number;
+use crate::input::{OverrideError, Parsed, ValueError, number};
 use crate::px4::{self, Px4Layout};
 use drone_dynamics::{Model as ModelTrait, ParameterSet};
 
@@ -19,8 +19,39 @@ pub struct ParamArgs {
     #[arg(long = "px4", value_name = "FILE")]
     pub px4: Option<String>,
     /// Override one parameter (docs/model.md name), after the files; repeatable.
-    #[arg(long = "param", value_name = "NAME=VALUE")]
-    pub overrides: Vec<String>,
+    #[arg(long = "param", value_name = "NAME=VALUE", value_parser = OVERRIDE)]
+    pub overrides: Vec<Override>,
+}
+
+/// One `--param NAME=VALUE`.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Override {
+    /// The text as typed, for messages (`m=2`).
+    pub item: String,
+    /// The parameter name, blanks around it removed.
+    pub name: String,
+    /// The value.
+    pub value: f64,
+}
+
+/// The value parser of `--param`.
+const OVERRIDE: Parsed<Override> = Parsed(parse_override);
+
+fn parse_override(flag: &str, item: &str) -> Result<Override, ValueError> {
+    let fail = |problem| ValueError::Override {
+        flag: flag.to_string(),
+        item: item.to_string(),
+        problem,
+    };
+    let (name, value) = item
+        .split_once('=')
+        .ok_or_else(|| fail(OverrideError::NoEquals))?;
+    let value = number(value).map_err(|e| fail(OverrideError::Value(e)))?;
+    Ok(Override {
+        item: item.to_string(),
+        name: name.trim().to_string(),
+        value,
+    })
 }
 
 fn set_named<P: ParameterSet>(
@@ -111,17 +142,9 @@ pub fn load<P: ParameterSet>(args: &ParamArgs) -> Result<P, CliError> {
         apply_px4(&mut params, path)?;
         origins.push(Origin::Px4(path.clone()));
     }
-    for item in &args.overrides {
-        let flag = format!("--param {item}");
-        let Some((name, value)) = item.split_once('=') else {
-            return Err(CliError::BadValue {
-                origin: flag,
-                message: "expected NAME=VALUE".to_string(),
-            });
-        };
-        let value = parse_number(&flag, value)?;
-        let origin = Origin::Override(item.clone());
-        set_named(&mut params, origin.clone(), name.trim(), value)?;
+    for o in &args.overrides {
+        let origin = Origin::Override(o.item.clone());
+        set_named(&mut params, origin.clone(), &o.name, o.value)?;
         origins.push(origin);
     }
     params
@@ -147,4 +170,34 @@ pub fn build_model<M: ModelTrait>(params: M::Params) -> Result<M, CliError> {
         sources: Sources::Validated,
         source,
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn an_override_is_a_name_and_a_number() {
+        let o = parse_override("--param", " m = 2.5").unwrap();
+        assert_eq!(
+            (o.item.as_str(), o.name.as_str(), o.value),
+            (" m = 2.5", "m", 2.5)
+        );
+        assert_eq!(
+            parse_override("--param", "m").unwrap_err().to_string(),
+            "--param m: expected NAME=VALUE"
+        );
+        assert_eq!(
+            parse_override("--param", "m=heavy")
+                .unwrap_err()
+                .to_string(),
+            "--param m=heavy: `heavy` is not a number"
+        );
+    }
+
+    #[test]
+    fn toml_positions_are_one_based() {
+        assert_eq!(line_col("a = 1\nb = = 2\n", 10), (2, 5));
+        assert_eq!(line_col("x", 0), (1, 1));
+    }
 }

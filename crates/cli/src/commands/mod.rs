@@ -1,4 +1,4 @@
-//! One module per subcommand.
+//! One module per subcommand: its flags (`Args`) and what it does (`run`).
 
 pub mod eval;
 pub mod linearize;

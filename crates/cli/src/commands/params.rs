@@ -1,11 +1,24 @@
 //! `dronegen params [MODEL]`: the parameters as TOML, one `name = value` a line.
 
 use crate::error::CliError;
-use crate::params_source::ParamArgs;
-use crate::params_source::load;
+use crate::params_source::{ParamArgs, load};
 use crate::px4::{self, Px4Layout};
 use drone_dynamics::{Model, ParameterSet, TypeVisitor};
 use std::io::Write;
+
+/// The flags of `dronegen params`.
+#[derive(Debug, clap::Args)]
+pub struct Args {
+    /// A model of `dronegen models` (default `quadrotor`; a quaternion model
+    /// has the parameters of its airframe).
+    pub model: Option<String>,
+    /// Print PX4's control-allocation parameters (CA_ROTOR_COUNT,
+    /// CA_ROTOR{i}_PX/PY/PZ/AX/AY/AZ/KM) instead of TOML.
+    #[arg(long = "to-px4")]
+    pub to_px4: bool,
+    #[command(flatten)]
+    pub params: ParamArgs,
+}
 
 /// TOML of a parameter set of `model`, with the unit of each value as a comment.
 fn to_toml<P: ParameterSet>(model: &str, params: &P) -> String {
@@ -61,13 +74,13 @@ impl TypeVisitor for Print<'_> {
 }
 
 /// Runs the subcommand.
-pub fn run(
-    model: &str,
-    to_px4: bool,
-    params: &ParamArgs,
-    out: &mut dyn Write,
-) -> Result<(), CliError> {
-    let text = drone_dynamics::visit_model_type(model, Print { to_px4, params })
+pub fn run(args: &Args, out: &mut dyn Write) -> Result<(), CliError> {
+    let model = args.model.as_deref().unwrap_or("quadrotor");
+    let print = Print {
+        to_px4: args.to_px4,
+        params: &args.params,
+    };
+    let text = drone_dynamics::visit_model_type(model, print)
         .ok_or_else(|| CliError::UnknownModel(model.to_string()))??;
     out.write_all(text.as_bytes()).map_err(CliError::Stdout)
 }

@@ -3,21 +3,62 @@
 //! and its state converted.
 
 use crate::error::CliError;
-use crate::input::{parse_number, parse_vector};
+use crate::input::{NUMBER, VELOCITY};
 use crate::output::{ensure_finite, print_json};
-use crate::params_source::ParamArgs;
-use crate::params_source::load_model;
+use crate::params_source::{ParamArgs, load_model};
 use drone_dynamics::{Model, Multirotor, TypeVisitor, state};
 use dronegen_control::{SteadyFlight, TrimOptions, hover_trim, steady_trim};
 use dronegen_sim::FlightState;
 use serde_json::json;
 use std::io::Write;
 
+/// The flags of `dronegen trim`.
+#[derive(Debug, clap::Args)]
+pub struct Args {
+    /// A rotor-speed model (see `dronegen models`); default `quadrotor`.
+    pub model: Option<String>,
+    /// Steady vertical flight at this down velocity, m/s (negative climbs).
+    #[arg(
+        long,
+        value_name = "M_PER_S",
+        allow_hyphen_values = true,
+        conflicts_with = "velocity",
+        value_parser = NUMBER
+    )]
+    pub w: Option<f64>,
+    /// Steady rectilinear flight at this NED velocity, m/s.
+    #[arg(long, value_name = "VN,VE,VD", allow_hyphen_values = true, value_parser = VELOCITY)]
+    pub velocity: Option<[f64; 3]>,
+    /// Heading for --w / --velocity, rad.
+    #[arg(long, value_name = "RAD", allow_hyphen_values = true, value_parser = NUMBER)]
+    pub yaw: Option<f64>,
+    #[command(flatten)]
+    pub params: ParamArgs,
+}
+
+impl Args {
+    /// The steady flight asked for: `None` (hover) without `--w`,
+    /// `--velocity` or `--yaw`.
+    fn flight(&self) -> Option<SteadyFlight> {
+        let velocity_ned = match (self.w, self.velocity) {
+            (Some(w), _) => Some([0.0, 0.0, w]),
+            (None, velocity) => velocity,
+        };
+        match (velocity_ned, self.yaw) {
+            (None, None) => None,
+            (v, yaw) => Some(SteadyFlight {
+                velocity_ned: v.unwrap_or([0.0; 3]),
+                yaw: yaw.unwrap_or(0.0),
+            }),
+        }
+    }
+}
+
 /// The trim of the rotor-speed model `M` (on its Euler-angle twin, the
 /// state converted to `M`'s attitude): hover (least-norm squared speeds)
-/// without `w`/`velocity`/`yaw`, Newton with.
+/// without a flight condition, Newton with.
 struct Trim<'a> {
-    flags: (Option<&'a str>, Option<&'a str>, Option<&'a str>),
+    flight: Option<SteadyFlight>,
     params: &'a ParamArgs,
     out: &'a mut dyn Write,
 }
@@ -34,8 +75,7 @@ impl TypeVisitor for Trim<'_> {
     fn visit_multirotor<const NX: usize, const NU: usize, M: Multirotor<NX, NU>>(
         self,
     ) -> Self::Output {
-        let (w, velocity, yaw) = self.flags;
-        trim::<M::Euler, NU>(M::ATTITUDE, w, velocity, yaw, self.params, self.out)
+        trim::<M::Euler, NU>(M::ATTITUDE, self.flight, self.params, self.out)
     }
 }
 
@@ -49,34 +89,14 @@ pub fn in_attitude(attitude: drone_dynamics::Attitude, x: &[f64; state::LEN]) ->
 
 fn trim<E: Multirotor<{ state::LEN }, NU>, const NU: usize>(
     attitude: drone_dynamics::Attitude,
-    w: Option<&str>,
-    velocity: Option<&str>,
-    yaw: Option<&str>,
+    flight: Option<SteadyFlight>,
     params: &ParamArgs,
     out: &mut dyn Write,
 ) -> Result<(), CliError> {
     let design = load_model::<E>(params)?;
-    let velocity_ned = match (w, velocity) {
-        (Some(w), _) => Some([0.0, 0.0, parse_number("--w", w)?]),
-        (None, Some(v)) => Some(parse_vector(
-            "--velocity",
-            v,
-            "the NED velocity",
-            &["v_n", "v_e", "v_d"],
-        )?),
-        (None, None) => None,
-    };
-    let yaw = yaw.map(|y| parse_number("--yaw", y)).transpose()?;
-    let trim = match (velocity_ned, yaw) {
-        (None, None) => hover_trim(&design)?,
-        (v, yaw) => steady_trim(
-            &design,
-            &SteadyFlight {
-                velocity_ned: v.unwrap_or([0.0; 3]),
-                yaw: yaw.unwrap_or(0.0),
-            },
-            &TrimOptions::default(),
-        )?,
+    let trim = match flight {
+        None => hover_trim(&design)?,
+        Some(flight) => steady_trim(&design, &flight, &TrimOptions::default())?,
     };
     let x = in_attitude(attitude, &trim.x);
     ensure_finite("trim", "x", &x)?;
@@ -84,13 +104,14 @@ fn trim<E: Multirotor<{ state::LEN }, NU>, const NU: usize>(
     print_json(out, &[("x", json!(x)), ("u", json!(trim.u.as_slice()))])
 }
 
-/// Runs the subcommand for `model`.
-pub fn run(
-    model: &str,
-    flags: (Option<&str>, Option<&str>, Option<&str>),
-    params: &ParamArgs,
-    out: &mut dyn Write,
-) -> Result<(), CliError> {
-    drone_dynamics::visit_model_type(model, Trim { flags, params, out })
+/// Runs the subcommand.
+pub fn run(args: &Args, out: &mut dyn Write) -> Result<(), CliError> {
+    let model = args.model.as_deref().unwrap_or("quadrotor");
+    let trim = Trim {
+        flight: args.flight(),
+        params: &args.params,
+        out,
+    };
+    drone_dynamics::visit_model_type(model, trim)
         .ok_or_else(|| CliError::UnknownModel(model.to_string()))?
 }

@@ -785,3 +785,38 @@ fn models_lists_the_rotor_tables() {
     );
     assert_eq!(section("quadrotor").len(), 4);
 }
+
+/// A value of `--x` or `--u` that is not a number is named by the label of
+/// the model given on the same line, wherever the model is.
+#[test]
+fn a_value_that_is_not_a_number_is_named_by_the_models_label() {
+    assert_error(
+        &[
+            "eval",
+            "--x",
+            "0,0,0,one,0,0,0,0,0,0,0,0,0",
+            "--u",
+            "72,72,72,72",
+            "quadrotor_quat",
+        ],
+        &["--x value 3 (q_w): `one` is not a number"],
+    );
+    assert_error(
+        &[
+            "step",
+            "rigid_body",
+            "--x",
+            &csv(&[0.0; state::LEN]),
+            "--u",
+            "0,0,,0,0,0",
+            "--dt",
+            "0.01",
+        ],
+        &["--u value 2 (Z): expected a number, got nothing"],
+    );
+    // a model that is not one leaves the value unlabelled
+    assert_error(
+        &["eval", "plane", "--x", "x", "--u", "0"],
+        &["--x value 0: `x` is not a number"],
+    );
+}

@@ -29,10 +29,7 @@ fn zoh<const N: usize, const M: usize>(
         &SMatrix::<f64, N, M>::from_column_slice(b),
         dt,
     )
-    .map_err(|e| CliError::BadValue {
-        origin: "--dt".to_string(),
-        message: e.to_string(),
-    })?;
+    .map_err(|source| CliError::Discretize { source })?;
     let dt = format_number(dt);
     Ok(Discrete {
         a_key: "Ad",

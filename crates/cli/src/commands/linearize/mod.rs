@@ -1,6 +1,6 @@
 //! `dronegen linearize MODEL [--velocity VN,VE,VD | --climb RATE] [--yaw RAD]
 //! [--dt DT] [--json]`: `A`, `B` at a trim point, and with `--dt` the discrete
-//! `Ad`, `Bd` as well.
+//! forms as well.
 //!
 //! The trim point: hover in closed form by default; with `--velocity`,
 //! `--climb` or `--yaw`, the Newton trim of `dronegen_control::steady_trim`
@@ -17,66 +17,73 @@ mod at_trim;
 mod discrete;
 
 use crate::error::CliError;
-use crate::input::{parse_number, parse_vector};
+use crate::input::{NUMBER, VELOCITY};
 use crate::output::{ensure_finite, print_json, row_major};
 use crate::params_source::ParamArgs;
 use crate::table::matrix_table;
 use at_trim::{TrimPoint, linearize};
-use drone_dynamics::{ModelInfo, ModelType, Num};
+use drone_dynamics::{ModelInfo, ModelType};
 use dronegen_control::SteadyFlight;
 use serde_json::json;
 use std::io::Write;
 
-/// The subcommand's options, as typed.
-pub struct Options<'a> {
-    /// Model name.
-    pub model: &'a str,
-    /// `--velocity VN,VE,VD`, m/s (NED).
-    pub velocity: Option<&'a str>,
-    /// `--climb RATE`, m/s (positive up).
-    pub climb: Option<&'a str>,
-    /// `--yaw RAD`.
-    pub yaw: Option<&'a str>,
-    /// `--dt DT`, s.
-    pub dt: Option<&'a str>,
-    /// JSON instead of tables.
+/// The flags of `dronegen linearize`.
+#[derive(Debug, clap::Args)]
+pub struct Args {
+    /// A model of `dronegen models` (a quaternion model: A 13x13, the
+    /// trim of its Euler-angle twin converted to a quaternion).
+    pub model: String,
+    /// Trim in steady rectilinear flight at this NED velocity, m/s.
+    #[arg(
+        long,
+        value_name = "VN,VE,VD",
+        allow_hyphen_values = true,
+        conflicts_with = "climb",
+        value_parser = VELOCITY
+    )]
+    pub velocity: Option<[f64; 3]>,
+    /// Trim in a steady vertical climb at this rate, m/s (positive up,
+    /// negative descends: the state's w is -RATE).
+    #[arg(long, value_name = "RATE", allow_hyphen_values = true, value_parser = NUMBER)]
+    pub climb: Option<f64>,
+    /// Heading of the trim, rad (steady-flight trim; default 0).
+    #[arg(long, value_name = "RAD", allow_hyphen_values = true, value_parser = NUMBER)]
+    pub yaw: Option<f64>,
+    /// Also print the discrete Ad, Bd of a zero-order hold over this
+    /// sample time, s (in addition to A and B).
+    #[arg(long, value_name = "DT", allow_hyphen_values = true, value_parser = NUMBER)]
+    pub dt: Option<f64>,
+    /// Print JSON {"model", "trim", "x", "u", "A", "B"} (with --dt also
+    /// "dt", "Ad", "Bd") instead of tables.
+    #[arg(long)]
     pub json: bool,
+    #[command(flatten)]
+    pub params: ParamArgs,
 }
 
 /// The steady flight of the flags (`None`: hover); a model without rotors
 /// (`rigid_body`) takes none.
-fn flight(info: &ModelInfo, options: &Options<'_>) -> Result<Option<SteadyFlight>, CliError> {
-    let velocity = match (options.velocity, options.climb) {
-        (Some(v), _) => Some(parse_vector(
-            "--velocity",
-            v,
-            "the NED velocity",
-            &["v_n", "v_e", "v_d"],
-        )?),
-        (None, Some(rate)) => Some([0.0, 0.0, -parse_number("--climb", rate)?]),
+fn flight(info: &ModelInfo, args: &Args) -> Result<Option<SteadyFlight>, CliError> {
+    if info.model_type != ModelType::Multirotor {
+        let given = [
+            ("--velocity", args.velocity.is_some()),
+            ("--climb", args.climb.is_some()),
+            ("--yaw", args.yaw.is_some()),
+        ];
+        return match given.into_iter().find(|&(_, given)| given) {
+            Some((flag, _)) => Err(CliError::NoTrimSolver {
+                flag,
+                model: info.name,
+            }),
+            None => Ok(None),
+        };
+    }
+    let velocity = match (args.velocity, args.climb) {
+        (Some(v), _) => Some(v),
+        (None, Some(rate)) => Some([0.0, 0.0, -rate]),
         (None, None) => None,
     };
-    let yaw = options.yaw.map(|y| parse_number("--yaw", y)).transpose()?;
-    if info.model_type != ModelType::Multirotor {
-        let flag = [
-            ("--velocity", options.velocity),
-            ("--climb", options.climb),
-            ("--yaw", options.yaw),
-        ]
-        .into_iter()
-        .find_map(|(flag, value)| value.map(|_| flag));
-        if let Some(flag) = flag {
-            return Err(CliError::BadValue {
-                origin: flag.to_string(),
-                message: format!(
-                    "{} has no trim solver and is linearized at rest; flight conditions are for quadrotor and quadrotor_quat",
-                    info.name
-                ),
-            });
-        }
-        return Ok(None);
-    }
-    Ok(match (velocity, yaw) {
+    Ok(match (velocity, args.yaw) {
         (None, None) => None,
         (velocity, yaw) => Some(SteadyFlight {
             velocity_ned: velocity.unwrap_or([0.0; 3]),
@@ -86,21 +93,11 @@ fn flight(info: &ModelInfo, options: &Options<'_>) -> Result<Option<SteadyFlight
 }
 
 /// `--dt`: a positive, finite sample time.
-fn sample_time(dt: Option<&str>) -> Result<Option<f64>, CliError> {
-    let Some(text) = dt else {
-        return Ok(None);
-    };
-    let dt = parse_number("--dt", text)?;
-    if !(dt.is_finite() && dt > 0.0) {
-        return Err(CliError::BadValue {
-            origin: "--dt".to_string(),
-            message: format!(
-                "the sample time must be positive and finite, got {} s",
-                Num(dt)
-            ),
-        });
+fn sample_time(dt: Option<f64>) -> Result<Option<f64>, CliError> {
+    match dt {
+        Some(dt) if !(dt.is_finite() && dt > 0.0) => Err(CliError::SampleTime { dt }),
+        dt => Ok(dt),
     }
-    Ok(Some(dt))
 }
 
 /// The `trim` object of the JSON output.
@@ -115,11 +112,11 @@ fn trim_json(trim: &TrimPoint) -> serde_json::Value {
 }
 
 /// Runs the subcommand.
-pub fn run(options: &Options<'_>, params: &ParamArgs, out: &mut dyn Write) -> Result<(), CliError> {
-    let info = crate::evaluation::info(options.model)?;
-    let dt = sample_time(options.dt)?;
-    let flight = flight(&info, options)?;
-    let lin = linearize(options.model, flight, dt, params)?;
+pub fn run(args: &Args, out: &mut dyn Write) -> Result<(), CliError> {
+    let info = crate::evaluation::info(&args.model)?;
+    let dt = sample_time(args.dt)?;
+    let flight = flight(&info, args)?;
+    let lin = linearize(&args.model, flight, dt, &args.params)?;
     ensure_finite("linearize", "A (column-major)", &lin.a)?;
     ensure_finite("linearize", "B (column-major)", &lin.b)?;
     for d in &lin.discrete {
@@ -127,7 +124,7 @@ pub fn run(options: &Options<'_>, params: &ParamArgs, out: &mut dyn Write) -> Re
         ensure_finite("linearize", &format!("{} (column-major)", d.b_key), &d.b)?;
     }
     let (nx, nu) = (lin.state_labels.len(), lin.input_labels.len());
-    if options.json {
+    if args.json {
         let mut fields = vec![
             ("model", json!(info.name)),
             ("trim", trim_json(&lin.trim)),

@@ -2,6 +2,7 @@
 //! MPC timed on the host, and what each adds to the summary line.
 
 use crate::error::CliError;
+use crate::input::{Parsed, ValueError};
 use drone_dynamics::{Multirotor, state};
 use dronegen_control::HoverReference;
 use dronegen_mpc::{HoverMpc, MpcSettings};
@@ -19,20 +20,22 @@ pub enum ControllerKind {
     TinyMpc,
 }
 
+/// The value parser of `--controller` and `--compare`.
+pub const CONTROLLER: Parsed<ControllerKind> = Parsed(ControllerKind::parse);
+
 impl ControllerKind {
     const NAMES: [&'static str; 2] = ["lqr", "tinympc"];
 
     /// The controller `name` given to `flag`.
-    pub fn parse(flag: &str, name: &str) -> Result<Self, CliError> {
+    fn parse(flag: &str, name: &str) -> Result<Self, ValueError> {
         match name {
             "lqr" => Ok(Self::Lqr),
             "tinympc" => Ok(Self::TinyMpc),
-            _ => Err(CliError::BadValue {
-                origin: flag.to_string(),
-                message: format!(
-                    "unknown controller `{name}` (expected one of: {})",
-                    Self::NAMES.join(", ")
-                ),
+            _ => Err(ValueError::UnknownName {
+                flag: flag.to_string(),
+                kind: "controller",
+                name: name.to_string(),
+                known: &Self::NAMES,
             }),
         }
     }

@@ -18,9 +18,9 @@ mod controller;
 mod report;
 
 use crate::error::CliError;
-use crate::input::parse_number;
+use crate::input::{NUMBER, Parsed, ValueError};
 use crate::params_source::{ParamArgs, build_model, load, load_model};
-use controller::{ControllerKind, fly};
+use controller::{CONTROLLER, ControllerKind, fly};
 use drone_dynamics::{Attitude, Model, Multirotor, TypeVisitor};
 use dronegen_sim::{Progress, Scenario, SimConfig, run_scenario_quaternion};
 use report::{Files, report};
@@ -29,28 +29,74 @@ use std::io::Write;
 /// Runs of at least this many integration steps report progress on stderr.
 pub const PROGRESS_MIN_STEPS: f64 = 20_000.0;
 
-/// The subcommand's options, as typed.
-pub struct Options<'a> {
-    /// Scenario name.
-    pub scenario: &'a str,
-    /// Model name.
-    pub model: &'a str,
+/// The value parser of `--scenario`.
+const SCENARIO: Parsed<Scenario> = Parsed(scenario);
+
+fn scenario(flag: &str, name: &str) -> Result<Scenario, ValueError> {
+    name.parse().map_err(|source| ValueError::Scenario {
+        flag: flag.to_string(),
+        source,
+    })
+}
+
+/// The flags of `dronegen simulate`.
+#[derive(Debug, clap::Args)]
+pub struct Args {
+    /// `hover-recovery`, `step` or `flip` (a backflip through theta = 90
+    /// deg: quaternion models only).
+    #[arg(long, value_name = "NAME", value_parser = SCENARIO)]
+    pub scenario: Scenario,
+    /// A rotor-speed model: `quadrotor`, `quad_x`, `hex_x`, `octa_cox`
+    /// (Euler angles, 12 states) or their `*_quat` twins (unit quaternion,
+    /// 13 states, renormalised after every step).
+    #[arg(long, value_name = "MODEL", default_value = "quadrotor")]
+    pub model: String,
     /// Simulated time, s.
-    pub duration: &'a str,
-    /// CSV output file.
-    pub csv: Option<&'a str>,
-    /// SVG output file.
-    pub plot: Option<&'a str>,
+    #[arg(
+        long,
+        value_name = "S",
+        default_value = "10",
+        allow_hyphen_values = true,
+        value_parser = NUMBER
+    )]
+    pub duration: f64,
+    /// Write the trajectory as CSV (t, the 12 or 13 states, n1..nN) to this file.
+    #[arg(long, value_name = "FILE.csv")]
+    pub out: Option<String>,
+    /// Draw position, attitude and rotor speeds as SVG into this file.
+    #[arg(long, value_name = "FILE.svg")]
+    pub plot: Option<String>,
     /// Integration step, s.
-    pub dt: &'a str,
-    /// Controller rate, Hz.
-    pub rate: &'a str,
-    /// No progress lines.
+    #[arg(
+        long,
+        value_name = "S",
+        default_value = "0.001",
+        allow_hyphen_values = true,
+        value_parser = NUMBER
+    )]
+    pub dt: f64,
+    /// Controller rate, Hz (its period must be a multiple of --dt).
+    #[arg(
+        long,
+        value_name = "HZ",
+        default_value = "200",
+        allow_hyphen_values = true,
+        value_parser = NUMBER
+    )]
+    pub rate: f64,
+    /// No progress lines on stderr (shown for runs of 20000 steps or more).
+    #[arg(long)]
     pub quiet: bool,
-    /// `--controller`: `lqr` or `tinympc`.
-    pub controller: &'a str,
-    /// `--compare`: the other controller, if any.
-    pub compare: Option<&'a str>,
+    /// The controller in the loop: `lqr` (the hover LQR) or `tinympc` (the
+    /// hover MPC of dronegen-mpc, rotor speeds boxed; Euler-angle models).
+    #[arg(long, value_name = "NAME", default_value = "lqr", value_parser = CONTROLLER)]
+    pub controller: ControllerKind,
+    /// Also fly this controller (`lqr` or `tinympc`) in the same scenario,
+    /// print its summary and draw it thin behind the run in --plot.
+    #[arg(long, value_name = "NAME", value_parser = CONTROLLER)]
+    pub compare: Option<ControllerKind>,
+    #[command(flatten)]
+    pub params: ParamArgs,
 }
 
 /// The run's settings `(duration, dt, controller rate)` with the default LQR
@@ -65,23 +111,10 @@ fn sim_config<const NU: usize>((duration, dt, controller_rate): (f64, f64, f64))
 }
 
 /// Runs the subcommand; a summary goes to `out`, progress to stderr.
-pub fn run(options: &Options<'_>, params: &ParamArgs, out: &mut dyn Write) -> Result<(), CliError> {
-    let scenario: Scenario =
-        options
-            .scenario
-            .parse()
-            .map_err(|e: dronegen_sim::UnknownScenario| CliError::BadValue {
-                origin: "--scenario".to_string(),
-                message: e.to_string(),
-            })?;
-    let model = crate::evaluation::info(options.model)?.name;
-    let (duration, dt, controller_rate) = (
-        parse_number("--duration", options.duration)?,
-        parse_number("--dt", options.dt)?,
-        parse_number("--rate", options.rate)?,
-    );
-    let settings = (duration, dt, controller_rate);
-    let show = !options.quiet && duration / dt >= PROGRESS_MIN_STEPS;
+pub fn run(args: &Args, out: &mut dyn Write) -> Result<(), CliError> {
+    let model = crate::evaluation::info(&args.model)?.name;
+    let settings = (args.duration, args.dt, args.rate);
+    let show = !args.quiet && args.duration / args.dt >= PROGRESS_MIN_STEPS;
     let mut progress = |p: Progress| {
         if show {
             eprintln!(
@@ -92,30 +125,21 @@ pub fn run(options: &Options<'_>, params: &ParamArgs, out: &mut dyn Write) -> Re
             );
         }
     };
-    let controller = ControllerKind::parse("--controller", options.controller)?;
-    let compare = options
-        .compare
-        .map(|name| ControllerKind::parse("--compare", name))
-        .transpose()?;
-    if compare == Some(controller) {
-        return Err(CliError::BadValue {
-            origin: "--compare".to_string(),
-            message: format!(
-                "`{}` is the --controller already: compare with the other one",
-                controller.name()
-            ),
+    if args.compare == Some(args.controller) {
+        return Err(CliError::SameController {
+            name: args.controller.name(),
         });
     }
     let run = Run {
-        scenario,
-        controller,
-        compare,
+        scenario: args.scenario,
+        controller: args.controller,
+        compare: args.compare,
         settings,
         files: Files {
-            csv: options.csv,
-            plot: options.plot,
+            csv: args.out.as_deref(),
+            plot: args.plot.as_deref(),
         },
-        params,
+        params: &args.params,
         progress: &mut progress,
         out,
     };
