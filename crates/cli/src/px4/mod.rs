@@ -15,7 +15,7 @@
 //!   either, line by line ([`parse`]);
 //! - [`rules`]: the file applied onto the model's parameters ([`apply`]);
 //! - [`export`]: the model's parameters as `param set` lines ([`to_px4`]);
-//! - [`error`]: what is wrong, with file, line and parameter ([`Px4Error`](error::Px4Error)).
+//! - [`error`]: what is wrong, with file, line and parameter ([`Px4Error`]).
 
 mod error;
 mod export;
