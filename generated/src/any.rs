@@ -10,21 +10,6 @@ use super::{AnyModel, ParameterSet, visit_model_type};
 use crate::error::{InputError, LengthError};
 use crate::kind::ModelInfo;
 
-/// `slice` as the array `T`, or the error naming `argument`.
-fn array<T: Array>(
-    model: &'static str,
-    argument: &'static str,
-    slice: &[Real],
-    expected: usize,
-) -> Result<T, LengthError> {
-    T::try_from(slice).map_err(|_| LengthError {
-        model,
-        argument,
-        expected,
-        got: slice.len(),
-    })
-}
-
 /// `slice`, checked to hold `expected` values, or the error naming `argument`.
 fn checked_mut<'s>(
     model: &'static str,
@@ -75,11 +60,45 @@ impl TypeVisitor for InfoOf {
     }
 }
 
-/// `(x, u)` of a call as the model's arrays.
-fn point<M: Model>(x: &[Real], u: &[Real]) -> Result<(M::State, M::Input), LengthError> {
+/// `slice` seen as the array `T` (no copy), or the error naming `argument`.
+#[inline]
+fn view<'s, T: Array>(
+    model: &'static str,
+    argument: &'static str,
+    slice: &'s [Real],
+    expected: usize,
+) -> Result<&'s T, LengthError> {
+    T::from_slice(slice).ok_or(LengthError {
+        model,
+        argument,
+        expected,
+        got: slice.len(),
+    })
+}
+
+/// `slice` seen as the mutable array `T`, or the error naming `argument`.
+#[inline]
+fn view_mut<'s, T: Array>(
+    model: &'static str,
+    argument: &'static str,
+    slice: &'s mut [Real],
+    expected: usize,
+) -> Result<&'s mut T, LengthError> {
+    let got = slice.len();
+    T::from_slice_mut(slice).ok_or(LengthError {
+        model,
+        argument,
+        expected,
+        got,
+    })
+}
+
+/// `(x, u)` of a call seen as the model's arrays.
+#[inline]
+fn point<'s, M: Model>(x: &'s [Real], u: &'s [Real]) -> Result<(&'s M::State, &'s M::Input), LengthError> {
     Ok((
-        array(M::NAME, "x", x, M::STATE_LEN)?,
-        array(M::NAME, "u", u, M::INPUT_LEN)?,
+        view(M::NAME, "x", x, M::STATE_LEN)?,
+        view(M::NAME, "u", u, M::INPUT_LEN)?,
     ))
 }
 
@@ -104,8 +123,8 @@ impl ModelVisitor for Dynamics<'_> {
     #[inline]
     fn visit<M: Model>(self, model: &M) -> Self::Output {
         let (x, u) = point::<M>(self.x, self.u)?;
-        let out = checked_mut(M::NAME, "out", self.out, M::STATE_LEN)?;
-        out.copy_from_slice(model.dynamics(&x, &u).as_ref());
+        let out: &mut M::State = view_mut(M::NAME, "out", self.out, M::STATE_LEN)?;
+        *out = model.dynamics(x, u);
         Ok(())
     }
 }
@@ -128,13 +147,13 @@ impl ModelVisitor for Jacobians<'_> {
         match self.f {
             Some(f) => {
                 let f = checked_mut(M::NAME, "f", f, nx)?;
-                let (fx, ax, bx) = model.dynamics_and_jacobians(&x, &u);
+                let (fx, ax, bx) = model.dynamics_and_jacobians(x, u);
                 f.copy_from_slice(fx.as_ref());
                 a.copy_from_slice(ax.as_ref());
                 b.copy_from_slice(bx.as_ref());
             }
             None => {
-                let (ax, bx) = model.jacobians(&x, &u);
+                let (ax, bx) = model.jacobians(x, u);
                 a.copy_from_slice(ax.as_ref());
                 b.copy_from_slice(bx.as_ref());
             }
@@ -156,17 +175,17 @@ impl ModelVisitor for Step<'_> {
         let (x, u) = point::<M>(self.x, self.u)?;
         let nx = M::STATE_LEN;
         let x_next = checked_mut(M::NAME, "x_next", self.x_next, nx)?;
-        M::check_step(&x, &u, self.dt)?;
+        M::check_step(x, u, self.dt)?;
         match self.jacobians {
             Some((f, g)) => {
                 let f = checked_mut(M::NAME, "F", f, nx * nx)?;
                 let g = checked_mut(M::NAME, "G", g, nx * M::INPUT_LEN)?;
-                let (xn, fx, gx) = model.step_and_jacobians(&x, &u, self.dt);
+                let (xn, fx, gx) = model.step_and_jacobians(x, u, self.dt);
                 x_next.copy_from_slice(xn.as_ref());
                 f.copy_from_slice(fx.as_ref());
                 g.copy_from_slice(gx.as_ref());
             }
-            None => x_next.copy_from_slice(model.step(&x, &u, self.dt).as_ref()),
+            None => x_next.copy_from_slice(model.step(x, u, self.dt).as_ref()),
         }
         Ok(())
     }
@@ -180,7 +199,7 @@ impl ModelVisitor for Check<'_> {
     type Output = Result<(), CallError>;
     fn visit<M: Model>(self, _: &M) -> Self::Output {
         let (x, u) = point::<M>(self.x, self.u)?;
-        Ok(M::check(&x, &u)?)
+        Ok(M::check(x, u)?)
     }
 }
 

@@ -21,6 +21,10 @@ pub trait Array:
 {
     /// Every entry zero.
     const ZERO: Self;
+    /// `slice` seen as this array, when it has the array's length (no copy).
+    fn from_slice(slice: &[Real]) -> Option<&Self>;
+    /// `slice` seen as this array, mutably, when it has the array's length.
+    fn from_slice_mut(slice: &mut [Real]) -> Option<&mut Self>;
     /// The array of the same length in `f32`.
     #[cfg(feature = "f32")]
     type Single: crate::f32::Array;
@@ -31,6 +35,14 @@ pub trait Array:
 
 impl<const N: usize> Array for [Real; N] {
     const ZERO: Self = [0.0; N];
+    #[inline]
+    fn from_slice(slice: &[Real]) -> Option<&Self> {
+        slice.try_into().ok()
+    }
+    #[inline]
+    fn from_slice_mut(slice: &mut [Real]) -> Option<&mut Self> {
+        slice.try_into().ok()
+    }
     type Single = [f32; N];
 }
 
