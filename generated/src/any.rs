@@ -95,7 +95,10 @@ fn view_mut<'s, T: Array>(
 
 /// `(x, u)` of a call seen as the model's arrays.
 #[inline]
-fn point<'s, M: Model>(x: &'s [Real], u: &'s [Real]) -> Result<(&'s M::State, &'s M::Input), LengthError> {
+fn point<'s, M: Model>(
+    x: &'s [Real],
+    u: &'s [Real],
+) -> Result<(&'s M::State, &'s M::Input), LengthError> {
     Ok((
         view(M::NAME, "x", x, M::STATE_LEN)?,
         view(M::NAME, "u", u, M::INPUT_LEN)?,
