@@ -23,7 +23,7 @@ import frames
 import models
 import momentum
 from artifacts import check_files, rust_check, write_files
-from ir import Constant, FunctionSpec, InputSpec, ModelKind, ModelSpec, OutputSpec, RotorRow, dumps, model_ir
+from ir import FunctionSpec, InputSpec, ModelKind, ModelSpec, OutputSpec, RotorRow, dumps, model_ir
 from params import (
     BLOCK_PARAMETERS,
     EULER,
@@ -131,53 +131,6 @@ def _model_functions(dynamics, state, input_vector, parameters, valid_where):
 EULER_VALIDITY = "at any point where `cos(theta) != 0`"
 
 
-def _and(items):
-    items = list(items)
-    return items[0] if len(items) == 1 else ", ".join(items[:-1]) + " and " + items[-1]
-
-
-def _rotor_constants(af=QUADROTOR_AIRFRAME, rotors=ROTOR_SPEEDS):
-    """The rotor layout tables of a model whose positions are in units of a parameter (the quadrotor's `l/2`).
-
-    From the rotor table of `codegen/airframes/NAME.toml`: the positions `(x, y)`
-    in the file's unit, and the spin `s_i = -k_i` about `z_b` (+1 clockwise seen from above).
-    """
-    names = ", ".join(r.name for r in af.rotors)
-    clockwise = _and(str(r.number) for r in af.rotors if r.direction == "cw")
-    return [
-        Constant(
-            "position",
-            f"Rotor position `(x, y)` in body axes, in units of `{af.position_unit}`: {names}.",
-            rotors, ("x", "y"), tuple(r.position[:2] for r in af.rotors),
-        ),
-        Constant(
-            "spin",
-            f"Spin direction `s_i`: rotor `i` spins about `s_i * z_b` ({clockwise} clockwise seen from above).",
-            rotors, ("s",), tuple((-r.turning,) for r in af.rotors),
-        ),
-    ]
-
-
-def _airframe_constants(af, rotors):
-    """The rotor table of an airframe whose positions are parameters: thrust axes, turning directions, PX4 motors."""
-    return [
-        Constant(
-            "axis", "Unit thrust axis `a_i` of each rotor in body axes (FRD); `[0, 0, -1]` pushes up.",
-            rotors, ("x", "y", "z"), tuple(r.axis for r in af.rotors),
-        ),
-        Constant(
-            "turning",
-            "Turning direction `k_i` seen from where the thrust points: +1 counter-clockwise, -1 clockwise"
-            " (the sign of PX4's `CA_ROTOR{i}_KM`).",
-            rotors, ("k",), tuple((r.turning,) for r in af.rotors),
-        ),
-        Constant(
-            "px4_motor", "PX4 motor number of each rotor (output function `Motor N`, parameters `CA_ROTOR{N-1}_*`).",
-            rotors, ("motor",), tuple((r.px4_motor,) for r in af.rotors),
-        ),
-    ]
-
-
 ATTITUDE_SUFFIXES = {"euler": "", "quaternion": "_quat"}
 # The state entries of each attitude representation (README "KIND").
 ATTITUDE_ENTRIES = {
@@ -254,7 +207,7 @@ def quadrotor_model():
         "rotors' angular momentum. Rotors on the corners of a square of side `l`:",
         "1 front-right, 2 rear-right, 3 rear-left, 4 front-left; spin `s = [+1, -1, +1, -1]` about `z_b`.",
     ]
-    return ModelSpec("quadrotor", doc, functions, _rotor_constants(), multirotor_kind(QUADROTOR_AIRFRAME, "euler"))
+    return ModelSpec("quadrotor", doc, functions, [], multirotor_kind(QUADROTOR_AIRFRAME, "euler"))
 
 
 def _quaternion_conversions():
@@ -300,7 +253,7 @@ def quadrotor_quat_model():
         "Conversions to and from Z-Y-X Euler angles.",
     ]
     return ModelSpec(
-        "quadrotor_quat", doc, functions, _rotor_constants(), multirotor_kind(QUADROTOR_AIRFRAME, "quaternion"),
+        "quadrotor_quat", doc, functions, [], multirotor_kind(QUADROTOR_AIRFRAME, "quaternion"),
     )
 
 
@@ -487,7 +440,7 @@ def airframe_model(name, attitude):
         f"{af.rotor_count} rotors, rotor-speed input; "
         + ("Z-Y-X Euler angles." if attitude == "euler" else "a unit quaternion attitude, no singular attitude."),
     ]
-    return ModelSpec(model, doc, functions, _airframe_constants(af, rotors), multirotor_kind(af, attitude))
+    return ModelSpec(model, doc, functions, [], multirotor_kind(af, attitude))
 
 
 def airframe_models(name):

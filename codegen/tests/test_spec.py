@@ -127,11 +127,13 @@ def test_state_table_is_params_py():
     assert [r["unit"] for r in rows] == list(params.STATE.units), f"{where}: units"
 
 
-def test_rotor_layout_is_the_ir_constant_tables():
-    tables = {c["name"]: c for c in ir_files()["quadrotor.json"]["constants"]}
-    where = 'docs/model.md "Rotor layout and spin" table vs the IR constants (the rotor table of codegen/airframes/quadrotor.toml)'
-    assert tables["position"]["values"] == CORNERS.tolist(), where
-    assert tables["spin"]["values"] == [[s] for s in SPIN], where
+def test_rotor_layout_is_the_ir_rotor_table():
+    rotors = ir_files()["quadrotor.json"]["kind"]["rotors"]
+    where = 'docs/model.md "Rotor layout and spin" table vs the IR kind (the rotor table of codegen/airframes/quadrotor.toml)'
+    # positions `scale * l`, the corners in units of `l/2`; the seed's spin is the opposite of PX4's turning
+    assert [[2 * c["scale"] for c in r["position"][:2]] for r in rotors] == CORNERS.tolist(), where
+    assert all(c["parameter"] == "l" for r in rotors for c in r["position"]), where
+    assert [-r["turning"] for r in rotors] == list(SPIN), where
 
 
 # Gravity (seed eq. 15), errata 3 and 4 -----------------------------------------

@@ -36,9 +36,21 @@ fn names_are_the_irs() {
         QuadrotorParams::NAMES[..RigidBodyParams::LEN],
         "the quadrotor's parameters start with the rigid body's"
     );
-    // The rotor table against the oracle's own.
-    assert_eq!(rotor::SPIN, rotors::SPIN, "update {}", rotors::SOURCE);
-    assert_eq!(rotor::POSITION, rotors::LAYOUT, "update {}", rotors::SOURCE);
+    // The rotor table against the oracle's own: the generated turning
+    // direction is PX4's (ccw positive), the seed's spin its opposite; the
+    // positions `scale * l` with the corners in units of `l/2`.
+    let table = <drone_dynamics::Quadrotor as drone_dynamics::Rotorcraft>::ROTORS;
+    for (i, row) in table.iter().enumerate() {
+        assert_eq!(
+            -f64::from(row.turning),
+            rotors::SPIN[i],
+            "update {}",
+            rotors::SOURCE
+        );
+        let corner = [2.0 * row.position[0].scale, 2.0 * row.position[1].scale];
+        assert_eq!(corner, rotors::LAYOUT[i], "update {}", rotors::SOURCE);
+        assert!(row.position.iter().all(|c| c.name == "l"));
+    }
 }
 
 #[test]

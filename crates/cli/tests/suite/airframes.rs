@@ -3,7 +3,7 @@
 //! against finite differences of the library's `f`, `step` against the
 //! library, the scenarios settling, and PX4 parameters in and out.
 
-use drone_dynamics::{HexX, HexXParams, HexXQuat, QuadXParams, hex_x, hex_x_quat, quad_x, state};
+use drone_dynamics::{HexX, HexXParams, HexXQuat, QuadXParams, hex_x, hex_x_quat, state};
 
 use crate::common;
 
@@ -125,9 +125,12 @@ fn px4_parameters_in_and_out() {
     let table: toml::Table = toml::from_str(&std::fs::read_to_string(&toml_path).unwrap()).unwrap();
     let get = |name: &str| table[name].as_float().unwrap();
     // PX4 motor m is our rotor with that PX4 number
-    for (i, motor) in quad_x::rotor::PX4_MOTOR.iter().enumerate() {
-        let (px, py) =
-            [(0.15, 0.24), (-0.15, -0.22), (0.15, -0.24), (-0.15, 0.22)][*motor as usize - 1];
+    for (i, rotor) in <drone_dynamics::QuadX as drone_dynamics::Rotorcraft>::ROTORS
+        .iter()
+        .enumerate()
+    {
+        let (px, py) = [(0.15, 0.24), (-0.15, -0.22), (0.15, -0.24), (-0.15, 0.22)]
+            [rotor.px4_motor as usize - 1];
         assert_eq!(get(&format!("x{}", i + 1)), px);
         assert_eq!(get(&format!("y{}", i + 1)), py);
     }

@@ -731,7 +731,7 @@ fn overflowing_singular_inertia_is_rejected() {
 /// motor from the generated tables, its position the default parameters.
 #[test]
 fn models_lists_the_rotor_tables() {
-    use drone_dynamics::{HexXParams, OctaCoxParams, QuadXParams, hex_x, octa_cox, quad_x};
+    use drone_dynamics::{HexXParams, OctaCoxParams, QuadXParams};
     // each table's header starts a line
     let text = format!("\n{}", ok(&["models"]));
     let section = |model: &str| -> Vec<Vec<String>> {
@@ -745,6 +745,14 @@ fn models_lists_the_rotor_tables() {
             .map(|line| line.split_whitespace().map(str::to_owned).collect())
             .collect()
     };
+    /// Per rotor of `M`'s table (the generated registry's): `+1` ccw, `-1` cw.
+    fn turnings<M: drone_dynamics::Rotorcraft>() -> Vec<f64> {
+        M::ROTORS.iter().map(|r| f64::from(r.turning)).collect()
+    }
+    /// Per rotor of `M`'s table: its PX4 motor number.
+    fn motors<M: drone_dynamics::Rotorcraft>() -> Vec<f64> {
+        M::ROTORS.iter().map(|r| f64::from(r.px4_motor)).collect()
+    }
     fn check(rows: &[Vec<String>], turning: &[f64], motors: &[f64], get: impl Fn(&str) -> f64) {
         assert_eq!(rows.len(), turning.len());
         for (i, row) in rows.iter().enumerate() {
@@ -765,22 +773,22 @@ fn models_lists_the_rotor_tables() {
     let q = QuadXParams::default();
     check(
         &section("quad_x"),
-        &quad_x::rotor::TURNING,
-        &quad_x::rotor::PX4_MOTOR,
+        &turnings::<drone_dynamics::QuadX>(),
+        &motors::<drone_dynamics::QuadX>(),
         |n| q.get(n).unwrap(),
     );
     let h = HexXParams::default();
     check(
         &section("hex_x"),
-        &hex_x::rotor::TURNING,
-        &hex_x::rotor::PX4_MOTOR,
+        &turnings::<drone_dynamics::HexX>(),
+        &motors::<drone_dynamics::HexX>(),
         |n| h.get(n).unwrap(),
     );
     let o = OctaCoxParams::default();
     check(
         &section("octa_cox"),
-        &octa_cox::rotor::TURNING,
-        &octa_cox::rotor::PX4_MOTOR,
+        &turnings::<drone_dynamics::OctaCox>(),
+        &motors::<drone_dynamics::OctaCox>(),
         |n| o.get(n).unwrap(),
     );
     assert_eq!(section("quadrotor").len(), 4);

@@ -234,7 +234,10 @@ fn schedule_is_one_turn_on_the_generated_dynamics() {
             );
         }
         // pitching up at hover: front rotors + dn, rear - dn
-        let u = rotor::POSITION.map(|r| s.mean_speed + r[0].signum() * s.differential);
+        let table = <drone_dynamics::Quadrotor as drone_dynamics::Rotorcraft>::ROTORS;
+        let u: [f64; 4] = core::array::from_fn(|i| {
+            s.mean_speed + table[i].position[0].scale.signum() * s.differential
+        });
         let q_dot = quad.dynamics(&hover.x, &u)[state::Q];
         assert!(
             (q_dot - s.pitch_acceleration).abs() <= 1e-9 * s.pitch_acceleration,

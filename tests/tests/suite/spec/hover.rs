@@ -5,6 +5,7 @@
 
 use drone_dynamics::{Quadrotor, QuadrotorParams, quadrotor, rotor, state};
 use dronegen_tests::compare::TERM_ROUNDING;
+use dronegen_tests::oracle::rotors;
 use dronegen_tests::scale::ScaledFunction;
 use dronegen_tests::{SplitMix64, sampling};
 
@@ -67,11 +68,11 @@ fn hover_closed_form(p: &QuadrotorParams, psi: f64) -> Vec<(Entry, f64)> {
             Entry::B(state::W, i, "B[8, j] = -2*k*n_h/m"),
             -2.0 * k * n_h / m,
         ));
-        let [x_i, y_i] = rotor::POSITION[i].map(|v| v * p.l / 2.0);
+        let [x_i, y_i] = rotors::LAYOUT[i].map(|v| v * p.l / 2.0);
         let dmoment = [
             -2.0 * n_h * y_i * k,
             2.0 * n_h * x_i * k,
-            -2.0 * n_h * rotor::SPIN[i] * k_q,
+            -2.0 * n_h * rotors::SPIN[i] * k_q,
         ];
         for (row, j_row) in j_inv.iter().enumerate() {
             let value: f64 = j_row.iter().zip(dmoment).map(|(a, b)| a * b).sum();

@@ -81,7 +81,7 @@ fn motors_map_through_the_px4_motor_number() {
         labels: &quad_x::rotor::LABELS,
         px4_motor: &[2, 1, 3, 4],
         counter_clockwise: &[true, true, false, false],
-        axis: &quad_x::rotor::AXIS,
+        axis: &[[0.0, 0.0, -1.0]; 4],
         positions: Positions::PerRotor,
     };
     let text = to_px4(&QuadXParams::default(), &layout);
