@@ -4,6 +4,7 @@
 #   make generate   re-derive the model (CasADi) into generated/ir/*.json and crates/bench/casadi/*.{c,h}, crates/bench/wrenfold/*.rs
 #   make snapshots  after a model edit: re-derive if stale, accept the snapshots (symbolic view, generated Rust), redraw docs/flip.svg, print what moved
 #   make bench      criterion benchmarks of the generated code against its anchors (CasADi C, wrenfold, AD, finite differences), one table
+#   make python     build the Python package `dronegen` (crates/python, maturin, release) into the project's .venv
 
 SHELL := /bin/bash
 .SHELLFLAGS := -eu -o pipefail -c
@@ -20,7 +21,7 @@ CARGO ?= cargo
 export CARGO_INCREMENTAL ?= 0
 OUT ?= $(or $(CARGO_TARGET_DIR),target)/dronegen
 
-.PHONY: all venv generate snapshots build demo test test-rust test-python check-ir lint nostd docs bench bench-sincos figures clean
+.PHONY: all venv python generate snapshots build demo test test-rust test-python check-ir lint nostd docs bench bench-sincos figures clean
 
 all: generate build demo
 
@@ -31,6 +32,12 @@ $(VENV)/.installed: codegen/requirements.txt
 	touch $@
 
 venv: $(VENV)/.installed
+
+# The Python package, built by maturin (release) and installed into the venv;
+# `make test` runs its pytest suite on the extension `cargo test` builds
+# (crates/python/tests/pytest.rs), without this step.
+python: venv
+	VIRTUAL_ENV=$(abspath $(VENV)) $(VENV)/bin/maturin develop --release --quiet -m crates/python/Cargo.toml
 
 generate: venv
 	$(PY) codegen/export.py --out generated/ir
@@ -140,9 +147,10 @@ figures:
 # (CasADi's C then gets the same -march):
 #   CARGO_TARGET_DIR=target/x86-64-v3 RUSTFLAGS="-C target-cpu=x86-64-v3" make bench
 BENCH_ARGS ?=
-bench:
+bench: python
 	$(CARGO) bench -p dronegen-bench --bench anchors -- $(BENCH_ARGS)
 	$(CARGO) run --quiet -p dronegen-bench --bin bench_table
+	$(PY) crates/python/bench/bench_python.py
 
 # The sine/cosine pair of crates/sincos against std's and libm's.
 bench-sincos:

@@ -206,6 +206,72 @@ impl ModelVisitor for Check<'_> {
     }
 }
 
+/// The number of states in `x` when `x`, `u` (and `out`, of `outputs`
+/// values) hold whole states of one count, or the error naming the first
+/// argument that does not.
+fn whole_states<M: Model>(
+    x: &[Real],
+    u: &[Real],
+    out: Option<usize>,
+) -> Result<usize, LengthError> {
+    let (nx, nu) = (M::STATE_LEN, M::INPUT_LEN);
+    let states = x.len() / nx;
+    let whole = |argument, len: usize, width: usize| {
+        if len == states * width {
+            Ok(())
+        } else {
+            Err(LengthError {
+                model: M::NAME,
+                argument,
+                expected: states * width,
+                got: len,
+            })
+        }
+    };
+    whole("x", x.len(), nx)?;
+    whole("u", u.len(), nu)?;
+    if let Some(outputs) = out {
+        whole("out", outputs, nx)?;
+    }
+    Ok(states)
+}
+
+/// What a batch check through [`AnyModel`] can refuse.
+#[derive(Clone, Copy, Debug, PartialEq, thiserror::Error)]
+pub enum BatchError {
+    /// Slices that are not whole states of one count.
+    #[error(transparent)]
+    Length(#[from] LengthError),
+    /// The first state and input the model refuses, and its row.
+    #[error("row {row}: {source}")]
+    Input {
+        /// The index of the state in the batch.
+        row: usize,
+        /// What the model refuses.
+        source: InputError,
+    },
+}
+
+struct CheckBatch<'a> {
+    x: &'a [Real],
+    u: &'a [Real],
+}
+impl ModelVisitor for CheckBatch<'_> {
+    type Output = Result<usize, BatchError>;
+    fn visit<M: Model>(self, _: &M) -> Self::Output {
+        let states = whole_states::<M>(self.x, self.u, None)?;
+        let rows = self
+            .x
+            .chunks_exact(M::STATE_LEN)
+            .zip(self.u.chunks_exact(M::INPUT_LEN));
+        for (row, (x, u)) in rows.enumerate() {
+            let (x, u) = point::<M>(x, u)?;
+            M::check(x, u).map_err(|source| BatchError::Input { row, source })?;
+        }
+        Ok(states)
+    }
+}
+
 struct Batch<'a> {
     x: &'a [Real],
     u: &'a [Real],
@@ -215,22 +281,7 @@ impl ModelVisitor for Batch<'_> {
     type Output = Result<usize, LengthError>;
     fn visit<M: Model>(self, model: &M) -> Self::Output {
         let (nx, nu) = (M::STATE_LEN, M::INPUT_LEN);
-        let states = self.x.len() / nx;
-        let whole = |argument, slice: &[Real], width: usize| {
-            if slice.len() == states * width && slice.len() % width == 0 {
-                Ok(())
-            } else {
-                Err(LengthError {
-                    model: M::NAME,
-                    argument,
-                    expected: states * width,
-                    got: slice.len(),
-                })
-            }
-        };
-        whole("x", self.x, nx)?;
-        whole("u", self.u, nu)?;
-        whole("out", self.out, nx)?;
+        let states = whole_states::<M>(self.x, self.u, Some(self.out.len()))?;
         // Through the model's lane-wise batch, BATCH_LANES states at a
         // time copied into arrays of the model's types (bit for bit the
         // per-call results, as the typed batch is).
@@ -382,6 +433,17 @@ impl AnyModel {
     /// [`CallError`]: a slice of the wrong length or an entry the model refuses.
     pub fn check(&self, x: &[Real], u: &[Real]) -> Result<(), CallError> {
         self.visit(Check { x, u })
+    }
+
+    /// Checks `N` states and inputs at once (`x` holds `N * nx` values,
+    /// state after state, `u` `N * nu`) with the model's rules; returns `N`.
+    ///
+    /// # Errors
+    ///
+    /// [`BatchError`]: lengths that are not whole states of one `N`, or the
+    /// first row the model refuses.
+    pub fn check_batch(&self, x: &[Real], u: &[Real]) -> Result<usize, BatchError> {
+        self.visit(CheckBatch { x, u })
     }
 
     /// `f` of `N` states at once: `x` holds `N * nx` values (state after

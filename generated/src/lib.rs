@@ -134,7 +134,7 @@ include!(concat!(env!("OUT_DIR"), "/models.rs"));
 /// conversions, and `rotor`.
 macro_rules! model_exports {
     ($types:literal) => {
-        pub use any::CallError;
+        pub use any::{BatchError, CallError};
         pub use interface::{Array, Model, ModelVisitor, Multirotor, Rotorcraft, TypeVisitor};
         pub use model::{BATCH_LANES, QUATERNION_NORM_TOLERANCE, SINGULAR_COS_THETA, Trim};
         pub use multirotor::RotorPositions;

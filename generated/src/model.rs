@@ -38,6 +38,11 @@ pub const QUATERNION_NORM_TOLERANCE: Real = super::scalar::QUATERNION_NORM_TOLER
 
 /// Checks the entries of a state for finite values.
 fn check_finite_state(x: &[Real], labels: &[&'static str]) -> Result<(), InputError> {
+    // One branch-free pass first (the common case); the entry is named on
+    // the slow path only.
+    if x.iter().all(|v| v.is_finite()) {
+        return Ok(());
+    }
     for (index, (&value, &label)) in x.iter().zip(labels).enumerate() {
         if !value.is_finite() {
             return Err(InputError::StateNotFinite {
@@ -59,7 +64,9 @@ pub(crate) fn check_euler_state(
 ) -> Result<(), InputError> {
     check_finite_state(x, labels)?;
     let theta = x[theta];
-    if math::fabs(math::cos(theta)) < SINGULAR_COS_THETA {
+    // Below |theta| = 1.57 (pi/2 - 7.96e-4) the cosine is at least 7.96e-4,
+    // far above SINGULAR_COS_THETA in either precision: no cosine to take.
+    if math::fabs(theta) > 1.57 && math::fabs(math::cos(theta)) < SINGULAR_COS_THETA {
         return Err(InputError::SingularAttitude { theta: wide(theta) });
     }
     Ok(())
@@ -83,6 +90,9 @@ pub(crate) fn check_quaternion_state(
 
 /// Checks an input vector for finite values.
 pub(crate) fn check_finite_input(u: &[Real], labels: &[&'static str]) -> Result<(), InputError> {
+    if u.iter().all(|v| v.is_finite()) {
+        return Ok(());
+    }
     for (index, (&value, &label)) in u.iter().zip(labels).enumerate() {
         if !value.is_finite() {
             return Err(InputError::InputNotFinite {

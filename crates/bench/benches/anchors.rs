@@ -42,6 +42,13 @@
 //! `f32::Quadrotor::dynamics_batch` over the same states rounded to `f32`
 //! ([`BatchF32`]), `f32::BATCH_LANES` at a time.
 //!
+//! The `large_batch` group times `f` over [`LARGE_BATCH`] states (the
+//! batch the Python package's benchmark passes, crates/python/bench), the
+//! [`Batch`]'s points over and over: `rust_batch`, the typed
+//! `Quadrotor::dynamics_batch`; `rust_any_model`, `AnyModel::check_batch`
+//! then `AnyModel::dynamics_batch` on flat slices, the calls the Python
+//! package makes for a batch.
+//!
 //! The `airframes` group times `f` and `f_A_B` of every Euler-angle
 //! rotor-speed model the generated crate registers, each at its default
 //! parameters on a [`RotorRing`] around its hover speed (the table puts
@@ -334,6 +341,53 @@ fn batch(c: &mut Criterion) {
     group.finish();
 }
 
+/// States per call of the `large_batch` group.
+const LARGE_BATCH: usize = 100_000;
+
+fn large_batch(c: &mut Criterion) {
+    let point = OperatingPoint::new();
+    let model = &point.model;
+    let batch = Batch::new();
+    let states: Vec<[f64; 12]> = batch
+        .states
+        .iter()
+        .copied()
+        .cycle()
+        .take(LARGE_BATCH)
+        .collect();
+    let inputs: Vec<[f64; 4]> = batch
+        .inputs
+        .iter()
+        .copied()
+        .cycle()
+        .take(LARGE_BATCH)
+        .collect();
+    let mut out = vec![[0.0; 12]; LARGE_BATCH];
+    let mut group = c.benchmark_group("large_batch");
+    group.throughput(Throughput::Elements(LARGE_BATCH as u64));
+    group.bench_function("rust_batch", |b| {
+        b.iter(|| {
+            black_box(model)
+                .dynamics_batch(black_box(&states), black_box(&inputs), &mut out)
+                .expect("one input and one output per state");
+            consume(&mut out);
+        });
+    });
+    let any = model.into_any();
+    let (x, u) = (states.as_flattened(), inputs.as_flattened());
+    let flat = out.as_flattened_mut();
+    group.bench_function("rust_any_model", |b| {
+        b.iter(|| {
+            let any = black_box(&any);
+            any.check_batch(black_box(x), black_box(u))
+                .expect("states the model takes");
+            any.dynamics_batch(x, u, flat).expect("whole states");
+            consume(&mut *flat);
+        });
+    });
+    group.finish();
+}
+
 /// `f` and `f_A_B` of the Euler-angle model `E` at its default parameters,
 /// as `airframes/NAME_f` and `airframes/NAME_f_A_B`, on a [`RotorRing`]
 /// around its hover speed.
@@ -393,6 +447,6 @@ fn config() -> Criterion {
 criterion_group! {
     name = anchors;
     config = config();
-    targets = dynamics, jacobians, dynamics_and_jacobians, step, batch, airframes
+    targets = dynamics, jacobians, dynamics_and_jacobians, step, batch, large_batch, airframes
 }
 criterion_main!(anchors);

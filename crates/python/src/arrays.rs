@@ -68,12 +68,7 @@ impl Points {
 /// The points of `x` and `u` of the model `model` (`nx` states, `nu`
 /// inputs): one when `x` is a vector, a batch when it is a matrix; an
 /// error naming the argument and both shapes otherwise.
-pub fn points(
-    model: &str,
-    (nx, nu): (usize, usize),
-    x: &[usize],
-    u: &[usize],
-) -> PyResult<Points> {
+pub fn points(model: &str, (nx, nu): (usize, usize), x: &[usize], u: &[usize]) -> PyResult<Points> {
     let wrong = |name: &str, expected: String, got: &[usize]| {
         PyValueError::new_err(format!(
             "{name}: model `{model}` expects shape {expected}, got {}",
@@ -99,6 +94,10 @@ pub fn output<'py, R: Element>(py: Python<'py>, shape: &[usize]) -> Bound<'py, P
 }
 
 /// The values of an array [`output`] made, to fill before Python sees it.
+#[allow(
+    clippy::mut_from_ref,
+    reason = "a numpy array is shared mutable memory behind a Python reference; exclusive here because it is new"
+)]
 pub fn values_mut<'a, R: Element>(array: &'a Bound<'_, PyArrayDyn<R>>) -> PyResult<&'a mut [R]> {
     // SAFETY: `array` is new (from `output`), C-contiguous, and no other
     // reference to it exists until it is returned to Python, after the

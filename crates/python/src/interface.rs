@@ -6,6 +6,9 @@
 use drone_dynamics::f32 as single;
 use drone_dynamics::{AnyModel, ModelVisitor, ParameterSet};
 
+/// `F` and `G` of a step, written when asked.
+pub type StepJacobians<'a, R> = Option<(&'a mut [R], &'a mut [R])>;
+
 /// The calls the Python class makes, in the model's precision.
 pub trait Interface: Send + Sync {
     /// `f64` or `f32`.
@@ -18,8 +21,15 @@ pub trait Interface: Send + Sync {
     fn params(&self) -> Vec<(&'static str, f64)>;
     /// The model's rules on `x` and `u` (finite, attitude, rotor speeds).
     fn check(&self, x: &[Self::Real], u: &[Self::Real]) -> Result<(), String>;
+    /// The model's rules on whole states and inputs at once (an error names the row).
+    fn check_batch(&self, x: &[Self::Real], u: &[Self::Real]) -> Result<(), String>;
     /// `out = f(x, u)`, unchecked.
-    fn dynamics(&self, x: &[Self::Real], u: &[Self::Real], out: &mut [Self::Real]) -> Result<(), String>;
+    fn dynamics(
+        &self,
+        x: &[Self::Real],
+        u: &[Self::Real],
+        out: &mut [Self::Real],
+    ) -> Result<(), String>;
     /// `A`, `B` (flat column-major), and `f` when asked, unchecked.
     fn jacobians(
         &self,
@@ -36,10 +46,15 @@ pub trait Interface: Send + Sync {
         u: &[Self::Real],
         dt: Self::Real,
         x_next: &mut [Self::Real],
-        jacobians: Option<(&mut [Self::Real], &mut [Self::Real])>,
+        jacobians: StepJacobians<'_, Self::Real>,
     ) -> Result<(), String>;
     /// `f` of whole states at once (state after state), unchecked.
-    fn dynamics_batch(&self, x: &[Self::Real], u: &[Self::Real], out: &mut [Self::Real]) -> Result<(), String>;
+    fn dynamics_batch(
+        &self,
+        x: &[Self::Real],
+        u: &[Self::Real],
+        out: &mut [Self::Real],
+    ) -> Result<(), String>;
 }
 
 /// The interface's error as its message (the lengths are checked against
@@ -92,6 +107,9 @@ impl Interface for AnyModel {
     fn check(&self, x: &[f64], u: &[f64]) -> Result<(), String> {
         AnyModel::check(self, x, u).map_err(|e| e.to_string())
     }
+    fn check_batch(&self, x: &[f64], u: &[f64]) -> Result<(), String> {
+        message(AnyModel::check_batch(self, x, u).map(drop))
+    }
     #[inline]
     fn dynamics(&self, x: &[f64], u: &[f64], out: &mut [f64]) -> Result<(), String> {
         message(AnyModel::dynamics(self, x, u, out))
@@ -115,7 +133,7 @@ impl Interface for AnyModel {
         u: &[f64],
         dt: f64,
         x_next: &mut [f64],
-        jacobians: Option<(&mut [f64], &mut [f64])>,
+        jacobians: StepJacobians<'_, f64>,
     ) -> Result<(), String> {
         match jacobians {
             Some((f, g)) => AnyModel::step_and_jacobians(self, x, u, dt, x_next, f, g),
@@ -141,6 +159,9 @@ impl Interface for single::AnyModel {
     fn check(&self, x: &[f32], u: &[f32]) -> Result<(), String> {
         single::AnyModel::check(self, x, u).map_err(|e| e.to_string())
     }
+    fn check_batch(&self, x: &[f32], u: &[f32]) -> Result<(), String> {
+        message(single::AnyModel::check_batch(self, x, u).map(drop))
+    }
     #[inline]
     fn dynamics(&self, x: &[f32], u: &[f32], out: &mut [f32]) -> Result<(), String> {
         message(single::AnyModel::dynamics(self, x, u, out))
@@ -164,7 +185,7 @@ impl Interface for single::AnyModel {
         u: &[f32],
         dt: f32,
         x_next: &mut [f32],
-        jacobians: Option<(&mut [f32], &mut [f32])>,
+        jacobians: StepJacobians<'_, f32>,
     ) -> Result<(), String> {
         match jacobians {
             Some((f, g)) => single::AnyModel::step_and_jacobians(self, x, u, dt, x_next, f, g),

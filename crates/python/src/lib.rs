@@ -22,6 +22,10 @@ use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyTuple};
 
 /// The model in the precision asked for.
+#[allow(
+    clippy::large_enum_variant,
+    reason = "one per Python object, which lives on the heap"
+)]
 enum Inner {
     F64(AnyModel),
     F32(single::AnyModel),
@@ -143,13 +147,12 @@ fn dynamics<'py, I: Interface>(
             model.check(x, u).map_err(value_error)?;
             model.dynamics(x, u, values).map_err(value_error)?;
         }
-        Points::Many(_) => {
-            run(py, call.points, (call.nx, call.nu), (x, u), |_, x, u| {
-                model.check(x, u)
-            })?;
-            py.detach(|| model.dynamics_batch(x, u, values))
-                .map_err(value_error)?;
-        }
+        Points::Many(_) => py
+            .detach(|| {
+                model.check_batch(x, u)?;
+                model.dynamics_batch(x, u, values)
+            })
+            .map_err(value_error)?,
     }
     Ok(out.into_any())
 }

@@ -39,8 +39,14 @@ fn pytest_suite() {
         .args(["-m", "pytest", "-q", "-rf", "-p", "no:cacheprovider"])
         .arg(root.join("tests"))
         .env("PYTHONPATH", &module_dir)
-        .env("DRONEGEN_PACKAGE_UNDER_TEST", module_dir.join("dronegen.so"))
+        .env(
+            "DRONEGEN_PACKAGE_UNDER_TEST",
+            module_dir.join("dronegen.so"),
+        )
         .status()
         .expect("the venv's python runs");
-    assert!(status.success(), "the Python package's pytest suite failed (output above)");
+    assert!(
+        status.success(),
+        "the Python package's pytest suite failed (output above)"
+    );
 }
