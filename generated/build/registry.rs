@@ -430,6 +430,25 @@ fn model_type(entry: &Entry<'_>, entries: &[Entry<'_>], scalar: Scalar) -> Token
                 model::batch(x, u, out, |x, u, out| #module::dynamics_lanes(x, u, &self.dynamics, out), |x, u| self.dynamics(x, u))
             }
 
+            /// [`Self::step`] of every state with its input held, one `dt`:
+            /// bit for bit what `self.step(&x[k], &u[k], dt)` returns, the
+            /// four stages computed [`BATCH_LANES`] states at a time.
+            /// Unchecked, like [`Self::step`].
+            ///
+            /// # Errors
+            ///
+            /// [`BatchLengthError`] when `x`, `u` and `out` differ in length;
+            /// then `out` is left as it was.
+            pub fn step_batch(
+                &self,
+                x: &[[Real; #nx]],
+                u: &[[Real; #nu]],
+                dt: Real,
+                out: &mut [[Real; #nx]],
+            ) -> Result<(), BatchLengthError> {
+                model::step_batch(x, u, dt, out, |x, u, out| #module::dynamics_lanes(x, u, &self.dynamics, out), |x, u| self.step(x, u, dt))
+            }
+
             /// One classical RK4 step of length `dt` (s) with the input `u`
             /// held: `x_next = x + dt/6 (k1 + 2 k2 + 2 k3 + k4)` over
             /// [`Self::dynamics`]. Unchecked; see [`Self::checked_step`].
@@ -566,6 +585,9 @@ fn model_type(entry: &Entry<'_>, entries: &[Entry<'_>], scalar: Scalar) -> Token
             }
             fn dynamics_batch(&self, x: &[Self::State], u: &[Self::Input], out: &mut [Self::State]) -> Result<(), BatchLengthError> {
                 Self::dynamics_batch(self, x, u, out)
+            }
+            fn step_batch(&self, x: &[Self::State], u: &[Self::Input], dt: Real, out: &mut [Self::State]) -> Result<(), BatchLengthError> {
+                Self::step_batch(self, x, u, dt, out)
             }
             #[inline]
             fn step(&self, x: &Self::State, u: &Self::Input, dt: Real) -> Self::State {

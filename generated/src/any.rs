@@ -7,8 +7,9 @@ use super::interface::{Array, Model, ModelVisitor, TypeVisitor};
 use super::model::BATCH_LANES;
 use super::scalar::Real;
 use super::{AnyModel, ParameterSet, visit_model_type};
-use crate::error::{InputError, LengthError};
+use crate::error::{BatchError, CallError, LengthError, ModelError};
 use crate::kind::ModelInfo;
+use crate::slices::SliceModel;
 
 /// `slice`, checked to hold `expected` values, or the error naming `argument`.
 fn checked_mut<'s>(
@@ -103,17 +104,6 @@ fn point<'s, M: Model>(
         view(M::NAME, "x", x, M::STATE_LEN)?,
         view(M::NAME, "u", u, M::INPUT_LEN)?,
     ))
-}
-
-/// What an evaluation through [`AnyModel`] can refuse.
-#[derive(Clone, Copy, Debug, PartialEq, thiserror::Error)]
-pub enum CallError {
-    /// A slice of the wrong length.
-    #[error(transparent)]
-    Length(#[from] LengthError),
-    /// A state, input or step length the checked call refuses.
-    #[error(transparent)]
-    Input(#[from] InputError),
 }
 
 struct Dynamics<'a> {
@@ -236,22 +226,6 @@ fn whole_states<M: Model>(
     Ok(states)
 }
 
-/// What a batch check through [`AnyModel`] can refuse.
-#[derive(Clone, Copy, Debug, PartialEq, thiserror::Error)]
-pub enum BatchError {
-    /// Slices that are not whole states of one count.
-    #[error(transparent)]
-    Length(#[from] LengthError),
-    /// The first state and input the model refuses, and its row.
-    #[error("row {row}: {source}")]
-    Input {
-        /// The index of the state in the batch.
-        row: usize,
-        /// What the model refuses.
-        source: InputError,
-    },
-}
-
 struct CheckBatch<'a> {
     x: &'a [Real],
     u: &'a [Real],
@@ -272,9 +246,11 @@ impl ModelVisitor for CheckBatch<'_> {
     }
 }
 
+/// `dynamics_batch`, or `step_batch` of length `dt` when there is one.
 struct Batch<'a> {
     x: &'a [Real],
     u: &'a [Real],
+    dt: Option<Real>,
     out: &'a mut [Real],
 }
 impl ModelVisitor for Batch<'_> {
@@ -299,14 +275,17 @@ impl ModelVisitor for Batch<'_> {
                 xs[k].as_mut().copy_from_slice(x);
                 us[k].as_mut().copy_from_slice(u);
             }
-            model
-                .dynamics_batch(&xs[..count], &us[..count], &mut outs[..count])
-                .map_err(|_| LengthError {
-                    model: M::NAME,
-                    argument: "out",
-                    expected: count,
-                    got: count,
-                })?;
+            let (xs, us, results) = (&xs[..count], &us[..count], &mut outs[..count]);
+            match self.dt {
+                None => model.dynamics_batch(xs, us, results),
+                Some(dt) => model.step_batch(xs, us, dt, results),
+            }
+            .map_err(|_| LengthError {
+                model: M::NAME,
+                argument: "out",
+                expected: count,
+                got: count,
+            })?;
             for (out, result) in out.chunks_exact_mut(nx).zip(&outs) {
                 out.copy_from_slice(result.as_ref());
             }
@@ -458,6 +437,119 @@ impl AnyModel {
         u: &[Real],
         out: &mut [Real],
     ) -> Result<usize, LengthError> {
-        self.visit(Batch { x, u, out })
+        self.visit(Batch {
+            x,
+            u,
+            dt: None,
+            out,
+        })
+    }
+
+    /// One RK4 step of length `dt` of `N` states at once, each with its
+    /// input held: `x` holds `N * nx` values (state after state), `u`
+    /// `N * nu`, `x_next` `N * nx`; bit for bit [`AnyModel::step`] of each.
+    /// Checked: `dt`, then every row ([`AnyModel::check_batch`]); returns `N`.
+    ///
+    /// # Errors
+    ///
+    /// [`BatchError`]: lengths that are not whole states of one `N`, the
+    /// step length, or the first row the model refuses.
+    pub fn step_batch(
+        &self,
+        x: &[Real],
+        u: &[Real],
+        dt: Real,
+        x_next: &mut [Real],
+    ) -> Result<usize, BatchError> {
+        super::step::check_step_length(dt).map_err(BatchError::StepLength)?;
+        self.check_batch(x, u)?;
+        Ok(self.visit(Batch {
+            x,
+            u,
+            dt: Some(dt),
+            out: x_next,
+        })?)
+    }
+}
+
+impl SliceModel for AnyModel {
+    type Real = Real;
+    fn new<'a>(name: &'a str, params: &[(&'a str, f64)]) -> Result<Self, ModelError<'a>> {
+        AnyModel::new(name, params)
+    }
+    fn info(&self) -> ModelInfo {
+        AnyModel::info(self)
+    }
+    fn param(&self, name: &str) -> Option<f64> {
+        self.visit(Param(name))
+    }
+    fn check(&self, x: &[Real], u: &[Real]) -> Result<(), CallError> {
+        AnyModel::check(self, x, u)
+    }
+    fn check_batch(&self, x: &[Real], u: &[Real]) -> Result<usize, BatchError> {
+        AnyModel::check_batch(self, x, u)
+    }
+    #[inline]
+    fn dynamics(&self, x: &[Real], u: &[Real], out: &mut [Real]) -> Result<(), LengthError> {
+        AnyModel::dynamics(self, x, u, out)
+    }
+    fn jacobians(
+        &self,
+        x: &[Real],
+        u: &[Real],
+        a: &mut [Real],
+        b: &mut [Real],
+    ) -> Result<(), LengthError> {
+        AnyModel::jacobians(self, x, u, a, b)
+    }
+    fn dynamics_and_jacobians(
+        &self,
+        x: &[Real],
+        u: &[Real],
+        f: &mut [Real],
+        a: &mut [Real],
+        b: &mut [Real],
+    ) -> Result<(), LengthError> {
+        AnyModel::dynamics_and_jacobians(self, x, u, f, a, b)
+    }
+    fn step(&self, x: &[Real], u: &[Real], dt: Real, x_next: &mut [Real]) -> Result<(), CallError> {
+        AnyModel::step(self, x, u, dt, x_next)
+    }
+    fn step_and_jacobians(
+        &self,
+        x: &[Real],
+        u: &[Real],
+        dt: Real,
+        x_next: &mut [Real],
+        f: &mut [Real],
+        g: &mut [Real],
+    ) -> Result<(), CallError> {
+        AnyModel::step_and_jacobians(self, x, u, dt, x_next, f, g)
+    }
+    fn dynamics_batch(
+        &self,
+        x: &[Real],
+        u: &[Real],
+        out: &mut [Real],
+    ) -> Result<usize, LengthError> {
+        AnyModel::dynamics_batch(self, x, u, out)
+    }
+    fn step_batch(
+        &self,
+        x: &[Real],
+        u: &[Real],
+        dt: Real,
+        x_next: &mut [Real],
+    ) -> Result<usize, BatchError> {
+        AnyModel::step_batch(self, x, u, dt, x_next)
+    }
+}
+
+/// The value of the parameter called `.0`, widened to `f64` exactly.
+struct Param<'a>(&'a str);
+impl ModelVisitor for Param<'_> {
+    type Output = Option<f64>;
+    fn visit<M: Model>(self, model: &M) -> Option<f64> {
+        model.params().get(self.0).map(super::scalar::wide)
     }
 }

@@ -97,6 +97,32 @@ pub fn rk4_step<const N: usize>(
     combine(x, dt, [&k1, &k2, &k3, &k4])
 }
 
+/// [`rk4_step`] of `L` states at once: `f(x, out)` is the model over `L`
+/// states (the generated `dynamics_lanes`, bit for bit the per-call `f` of
+/// each), called once per stage; each state's result is bit for bit
+/// [`rk4_step`]'s (the same operations on the same values).
+#[inline]
+#[must_use]
+pub fn rk4_step_lanes<const N: usize, const L: usize>(
+    f: impl Fn(&[[Real; N]; L], &mut [[Real; N]; L]),
+    x: &[[Real; N]; L],
+    dt: Real,
+) -> [[Real; N]; L] {
+    let half = dt / 2.0;
+    let stage = |c: Real, k: &[[Real; N]; L]| -> [[Real; N]; L] {
+        core::array::from_fn(|lane| offset(&x[lane], c, &k[lane]))
+    };
+    let mut k1 = [[0.0; N]; L];
+    f(x, &mut k1);
+    let mut k2 = [[0.0; N]; L];
+    f(&stage(half, &k1), &mut k2);
+    let mut k3 = [[0.0; N]; L];
+    f(&stage(half, &k2), &mut k3);
+    let mut k4 = [[0.0; N]; L];
+    f(&stage(dt, &k3), &mut k4);
+    core::array::from_fn(|lane| combine(&x[lane], dt, [&k1[lane], &k2[lane], &k3[lane], &k4[lane]]))
+}
+
 /// One RK4 step of `x_dot = f(x)` of length `dt` and its Jacobians
 /// `(x_next, F, G)`: `F = d x_next / dx` (`N x N`, `NN = N * N` entries) and
 /// `G = d x_next / du` (`N x NU`, `NG = N * NU` entries), flat column-major.

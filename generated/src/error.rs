@@ -252,3 +252,33 @@ pub struct LengthError {
     /// The length given.
     pub got: usize,
 }
+
+/// What an evaluation through `AnyModel` (either precision) can refuse.
+#[derive(Clone, Copy, Debug, PartialEq, thiserror::Error)]
+pub enum CallError {
+    /// A slice of the wrong length.
+    #[error(transparent)]
+    Length(#[from] LengthError),
+    /// A state, input or step length the checked call refuses.
+    #[error(transparent)]
+    Input(#[from] InputError),
+}
+
+/// What a batch check through `AnyModel` (either precision) can refuse.
+#[derive(Clone, Copy, Debug, PartialEq, thiserror::Error)]
+pub enum BatchError {
+    /// Slices that are not whole states of one count.
+    #[error(transparent)]
+    Length(#[from] LengthError),
+    /// The step length of a batch step.
+    #[error(transparent)]
+    StepLength(InputError),
+    /// The first state and input the model refuses, and its row.
+    #[error("row {row}: {source}")]
+    Input {
+        /// The index of the state in the batch.
+        row: usize,
+        /// What the model refuses.
+        source: InputError,
+    },
+}

@@ -60,6 +60,9 @@ include!(concat!(env!("OUT_DIR"), "/models_f32.rs"));
 
 model_exports!("model_types_f32.rs");
 
+/// The errors are the crate root's (they carry `f64`, widened exactly).
+pub use crate::error::{BatchError, CallError};
+
 /// The `f32` model of the `f64` model `W`, built from named `f64`
 /// parameters: validated in `f64`, rounded once to `f32` by name, and
 /// validated again (a set valid in `f64` can fail in `f32`).

@@ -170,6 +170,19 @@ pub trait Model: Copy + core::fmt::Debug + PartialEq {
         u: &[Self::Input],
         out: &mut [Self::State],
     ) -> Result<(), BatchLengthError>;
+    /// [`Model::step`] of every state with its input held, one `dt`, bit
+    /// for bit the per-call results.
+    ///
+    /// # Errors
+    ///
+    /// [`BatchLengthError`] when `x`, `u` and `out` differ in length.
+    fn step_batch(
+        &self,
+        x: &[Self::State],
+        u: &[Self::Input],
+        dt: Real,
+        out: &mut [Self::State],
+    ) -> Result<(), BatchLengthError>;
     /// One classical RK4 step of length `dt` (s), the input held.
     fn step(&self, x: &Self::State, u: &Self::Input, dt: Real) -> Self::State;
     /// `(x_next, F, G)` of one RK4 step, exact to rounding.

@@ -38,7 +38,9 @@
 //!   twins), and code on nalgebra matrices uses [`Multirotor`] (nothing to
 //!   implement). A caller with a name has [`AnyModel`] (one variant per
 //!   model, over slices, lengths checked once), [`MODELS`] and
-//!   [`visit_model_type`].
+//!   [`visit_model_type`]; code generic over the precision (the Python
+//!   package, the C library, the CLI) has [`SliceModel`], which `AnyModel`
+//!   and `f32::AnyModel` implement.
 //! - Hand-written: the rules that relate several parameters
 //!   ([`QuadrotorParams::validate`]; each parameter's own constraint is
 //!   declared in the derivation and checked by the generated
@@ -118,12 +120,16 @@ pub mod math;
 pub mod model;
 pub mod multirotor;
 pub mod params;
+pub mod slices;
 pub mod step;
 
 pub use display::{Num, NumList};
 pub use entries::{Constraint, Sample};
-pub use error::{BatchLengthError, InputError, LengthError, ModelError, ParamError};
+pub use error::{
+    BatchError, BatchLengthError, CallError, InputError, LengthError, ModelError, ParamError,
+};
 pub use kind::{Attitude, Coordinate, ModelInfo, ModelType, RotorGeometry};
+pub use slices::SliceModel;
 
 // One module per `generated/ir/*.json`, written by build.rs.
 include!(concat!(env!("OUT_DIR"), "/models.rs"));
@@ -134,7 +140,6 @@ include!(concat!(env!("OUT_DIR"), "/models.rs"));
 /// conversions, and `rotor`.
 macro_rules! model_exports {
     ($types:literal) => {
-        pub use any::{BatchError, CallError};
         pub use interface::{Array, Model, ModelVisitor, Multirotor, Rotorcraft, TypeVisitor};
         pub use model::{BATCH_LANES, QUATERNION_NORM_TOLERANCE, SINGULAR_COS_THETA, Trim};
         pub use multirotor::RotorPositions;

@@ -175,6 +175,9 @@ pub enum CliError {
     /// The MPC could not be designed.
     #[error("{0}")]
     Mpc(#[from] dronegen_mpc::MpcError),
+    /// MPPI could not be designed.
+    #[error("{0}")]
+    Mppi(#[from] dronegen_mpc::MppiError),
     /// JSON serialization failed.
     #[error("cannot serialize the output: {0}")]
     Json(#[from] serde_json::Error),

@@ -8,7 +8,9 @@
 //! decimal, so that the JSON reads back as the exact `f32` values.
 
 use drone_dynamics::f32 as single;
-use drone_dynamics::{AnyModel, CallError, Model, ModelInfo, ModelVisitor, TypeVisitor};
+use drone_dynamics::{
+    AnyModel, CallError, Model, ModelInfo, ModelVisitor, SliceModel, TypeVisitor,
+};
 
 use crate::error::{CliError, Sources};
 use crate::input::{ValueError, fixed_length};
@@ -168,96 +170,30 @@ fn point(
     Ok((x, u))
 }
 
-/// The slice calls of a model of either precision: one evaluation path
-/// over both run-time interfaces.
-trait Slices {
-    /// `f64` or `f32`.
-    type Real: Copy + Default;
+/// The values of either precision as the CLI reads and prints them: one
+/// evaluation path over both run-time interfaces (`SliceModel`).
+trait Printed: Copy + Default {
     /// The typed values in this precision (rounded once to `f32`).
-    fn values(wide: &[f64], flag: &'static str) -> Result<Vec<Self::Real>, ValueError>;
+    fn values(wide: &[f64], flag: &'static str) -> Result<Vec<Self>, ValueError>;
     /// The results as printed.
-    fn shown(values: &[Self::Real]) -> Vec<f64>;
-    fn check(&self, x: &[Self::Real], u: &[Self::Real]) -> Result<(), CallError>;
-    fn dynamics_and_jacobians(
-        &self,
-        x: &[Self::Real],
-        u: &[Self::Real],
-        outputs: [&mut [Self::Real]; 3],
-    ) -> Result<(), CallError>;
-    fn step_and_jacobians(
-        &self,
-        x: &[Self::Real],
-        u: &[Self::Real],
-        dt: Self::Real,
-        outputs: [&mut [Self::Real]; 3],
-    ) -> Result<(), CallError>;
+    fn shown(values: &[Self]) -> Vec<f64>;
 }
 
-impl Slices for AnyModel {
-    type Real = f64;
+impl Printed for f64 {
     fn values(wide: &[f64], _: &'static str) -> Result<Vec<f64>, ValueError> {
         Ok(wide.to_vec())
     }
     fn shown(values: &[f64]) -> Vec<f64> {
         values.to_vec()
     }
-    fn check(&self, x: &[f64], u: &[f64]) -> Result<(), CallError> {
-        AnyModel::check(self, x, u)
-    }
-    fn dynamics_and_jacobians(
-        &self,
-        x: &[f64],
-        u: &[f64],
-        [f, a, b]: [&mut [f64]; 3],
-    ) -> Result<(), CallError> {
-        Ok(AnyModel::dynamics_and_jacobians(self, x, u, f, a, b)?)
-    }
-    fn step_and_jacobians(
-        &self,
-        x: &[f64],
-        u: &[f64],
-        dt: f64,
-        [x_next, f, g]: [&mut [f64]; 3],
-    ) -> Result<(), CallError> {
-        AnyModel::step_and_jacobians(self, x, u, dt, x_next, f, g)
-    }
 }
 
-impl Slices for single::AnyModel {
-    type Real = f32;
+impl Printed for f32 {
     fn values(wide: &[f64], flag: &'static str) -> Result<Vec<f32>, ValueError> {
         narrow_values(wide, flag)
     }
     fn shown(values: &[f32]) -> Vec<f64> {
         shown(values)
-    }
-    fn check(&self, x: &[f32], u: &[f32]) -> Result<(), CallError> {
-        single::AnyModel::check(self, x, u).map_err(widen)
-    }
-    fn dynamics_and_jacobians(
-        &self,
-        x: &[f32],
-        u: &[f32],
-        [f, a, b]: [&mut [f32]; 3],
-    ) -> Result<(), CallError> {
-        single::AnyModel::dynamics_and_jacobians(self, x, u, f, a, b).map_err(CallError::Length)
-    }
-    fn step_and_jacobians(
-        &self,
-        x: &[f32],
-        u: &[f32],
-        dt: f32,
-        [x_next, f, g]: [&mut [f32]; 3],
-    ) -> Result<(), CallError> {
-        single::AnyModel::step_and_jacobians(self, x, u, dt, x_next, f, g).map_err(widen)
-    }
-}
-
-/// The `f32` interface's error as the `f64` one's (the same variants).
-fn widen(error: single::CallError) -> CallError {
-    match error {
-        single::CallError::Length(e) => CallError::Length(e),
-        single::CallError::Input(e) => CallError::Input(e),
     }
 }
 
@@ -269,13 +205,13 @@ enum Call {
 }
 
 /// `call` of `model` at `(x, u)`, checked.
-fn run_on<M: Slices>(
+fn run_on<M: SliceModel<Real: Printed>>(
     model: &M,
     call: Call,
     (x, u): (&[f64], &[f64]),
     (nx, nu): (usize, usize),
 ) -> Result<Results, CliError> {
-    let (x, u) = (M::values(x, "--x")?, M::values(u, "--u")?);
+    let (x, u) = (M::Real::values(x, "--x")?, M::Real::values(u, "--u")?);
     let zeros = |n: usize| vec![M::Real::default(); n];
     let (mut v, mut sj, mut ij) = (zeros(nx), zeros(nx * nx), zeros(nx * nu));
     match call {
@@ -283,20 +219,20 @@ fn run_on<M: Slices>(
             let fail = call_error("eval");
             model.check(&x, &u).map_err(&fail)?;
             model
-                .dynamics_and_jacobians(&x, &u, [&mut v, &mut sj, &mut ij])
-                .map_err(&fail)?;
+                .dynamics_and_jacobians(&x, &u, &mut v, &mut sj, &mut ij)
+                .map_err(|source| CliError::Length { source })?;
         }
         Call::Step(dt) => {
-            let dt = M::values(&[dt], "--dt")?[0];
+            let dt = M::Real::values(&[dt], "--dt")?[0];
             model
-                .step_and_jacobians(&x, &u, dt, [&mut v, &mut sj, &mut ij])
+                .step_and_jacobians(&x, &u, dt, &mut v, &mut sj, &mut ij)
                 .map_err(call_error("step"))?;
         }
     }
     Ok(Results {
-        vector: M::shown(&v),
-        state_jacobian: M::shown(&sj),
-        input_jacobian: M::shown(&ij),
+        vector: M::Real::shown(&v),
+        state_jacobian: M::Real::shown(&sj),
+        input_jacobian: M::Real::shown(&ij),
         states: nx,
         inputs: nu,
     })

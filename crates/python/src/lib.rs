@@ -14,8 +14,10 @@ mod interface;
 
 use arrays::{Points, output, points, real_array, transpose_into, values_mut};
 use drone_dynamics::f32 as single;
-use drone_dynamics::{AnyModel, Attitude, Model, ModelInfo, ModelType, ModelVisitor, Multirotor};
-use interface::Interface;
+use drone_dynamics::{
+    AnyModel, Attitude, Model, ModelInfo, ModelType, ModelVisitor, Multirotor, SliceModel,
+};
+use interface::Real;
 use numpy::PyArrayDyn;
 use pyo3::exceptions::{PyTypeError, PyValueError};
 use pyo3::prelude::*;
@@ -53,6 +55,11 @@ struct PyModel {
 
 fn value_error(message: String) -> PyErr {
     PyValueError::new_err(message)
+}
+
+/// What the model refuses, as Python's `ValueError` with its message.
+fn refused(error: impl std::fmt::Display) -> PyErr {
+    PyValueError::new_err(error.to_string())
 }
 
 /// The named parameters of a `params` dict.
@@ -106,16 +113,12 @@ struct Call<'py, R: numpy::Element> {
     points: Points,
 }
 
-impl<'py, R: numpy::Element> Call<'py, R> {
-    fn new<I: Interface<Real = R>>(
-        info: &ModelInfo,
-        x: &Bound<'py, PyAny>,
-        u: &Bound<'py, PyAny>,
-    ) -> PyResult<Self> {
+impl<'py, R: Real> Call<'py, R> {
+    fn new(info: &ModelInfo, x: &Bound<'py, PyAny>, u: &Bound<'py, PyAny>) -> PyResult<Self> {
         use numpy::PyUntypedArrayMethods;
         let (nx, nu) = (info.state_len(), info.input_len());
-        let x = real_array::<R>("x", I::DTYPE, x)?;
-        let u = real_array::<R>("u", I::DTYPE, u)?;
+        let x = real_array::<R>("x", R::DTYPE, x)?;
+        let u = real_array::<R>("u", R::DTYPE, u)?;
         let points = points(info.name, (nx, nu), x.shape(), u.shape())?;
         Ok(Call {
             nx,
@@ -131,41 +134,44 @@ impl<'py, R: numpy::Element> Call<'py, R> {
     }
 }
 
-fn dynamics<'py, I: Interface>(
+fn dynamics<'py, I: SliceModel<Real: Real>>(
     py: Python<'py>,
     model: &I,
     info: &ModelInfo,
     x: &Bound<'py, PyAny>,
     u: &Bound<'py, PyAny>,
 ) -> PyResult<Bound<'py, PyAny>> {
-    let call = Call::<I::Real>::new::<I>(info, x, u)?;
+    let call = Call::<I::Real>::new(info, x, u)?;
     let (x, u) = (call.x.as_slice()?, call.u.as_slice()?);
     let out = call.output(py, &[call.nx]);
     let values = values_mut(&out)?;
     match call.points {
         Points::One => {
-            model.check(x, u).map_err(value_error)?;
-            model.dynamics(x, u, values).map_err(value_error)?;
+            model.check(x, u).map_err(refused)?;
+            model.dynamics(x, u, values).map_err(refused)?;
         }
         Points::Many(_) => py
             .detach(|| {
-                model.check_batch(x, u)?;
-                model.dynamics_batch(x, u, values)
+                model.check_batch(x, u).map_err(|e| e.to_string())?;
+                model
+                    .dynamics_batch(x, u, values)
+                    .map_err(|e| e.to_string())
             })
-            .map_err(value_error)?,
+            .map_err(value_error)
+            .map(drop)?,
     }
     Ok(out.into_any())
 }
 
 /// `(A, B)`, or `(f, A, B)` with `with_f`.
-fn jacobians<'py, I: Interface>(
+fn jacobians<'py, I: SliceModel<Real: Real>>(
     py: Python<'py>,
     model: &I,
     info: &ModelInfo,
     (x, u): (&Bound<'py, PyAny>, &Bound<'py, PyAny>),
     with_f: bool,
 ) -> PyResult<Bound<'py, PyTuple>> {
-    let call = Call::<I::Real>::new::<I>(info, x, u)?;
+    let call = Call::<I::Real>::new(info, x, u)?;
     let (nx, nu) = (call.nx, call.nu);
     let (x, u) = (call.x.as_slice()?, call.u.as_slice()?);
     let f = call.output(py, &[nx]);
@@ -176,10 +182,15 @@ fn jacobians<'py, I: Interface>(
     // the point's row-major block.
     let mut column_major = vec![I::Real::default(); nx * (nx + nu)];
     run(py, call.points, (nx, nu), (x, u), |k, x, u| {
-        model.check(x, u)?;
+        model.check(x, u).map_err(|e| e.to_string())?;
         let (a_cm, b_cm) = column_major.split_at_mut(nx * nx);
-        let f_k = with_f.then(|| &mut fs[k * nx..(k + 1) * nx]);
-        model.jacobians(x, u, f_k, a_cm, b_cm)?;
+        if with_f {
+            let f_k = &mut fs[k * nx..(k + 1) * nx];
+            model.dynamics_and_jacobians(x, u, f_k, a_cm, b_cm)
+        } else {
+            model.jacobians(x, u, a_cm, b_cm)
+        }
+        .map_err(|e| e.to_string())?;
         transpose_into(a_cm, nx, &mut as_[k * nx * nx..(k + 1) * nx * nx]);
         transpose_into(b_cm, nx, &mut bs[k * nx * nu..(k + 1) * nx * nu]);
         Ok(())
@@ -193,23 +204,27 @@ fn jacobians<'py, I: Interface>(
 }
 
 /// `x_next`, or `(x_next, F, G)` with `with_jacobians`.
-fn step<'py, I: Interface>(
+fn step<'py, I: SliceModel<Real: Real>>(
     py: Python<'py>,
     model: &I,
     info: &ModelInfo,
     (x, u, dt): (&Bound<'py, PyAny>, &Bound<'py, PyAny>, f64),
     with_jacobians: bool,
 ) -> PyResult<Bound<'py, PyAny>> {
-    let call = Call::<I::Real>::new::<I>(info, x, u)?;
+    let call = Call::<I::Real>::new(info, x, u)?;
     let (nx, nu) = (call.nx, call.nu);
     let (x, u) = (call.x.as_slice()?, call.u.as_slice()?);
-    let dt = I::narrow(dt);
+    let dt = I::Real::narrow(dt);
     let x_next = call.output(py, &[nx]);
     let xs = values_mut(&x_next)?;
     if !with_jacobians {
-        run(py, call.points, (nx, nu), (x, u), |k, x, u| {
-            model.step(x, u, dt, &mut xs[k * nx..(k + 1) * nx], None)
-        })?;
+        match call.points {
+            Points::One => model.step(x, u, dt, xs).map_err(refused)?,
+            Points::Many(_) => py
+                .detach(|| model.step_batch(x, u, dt, xs))
+                .map_err(refused)
+                .map(drop)?,
+        }
         return Ok(x_next.into_any());
     }
     let f = call.output(py, &[nx, nx]);
@@ -219,7 +234,9 @@ fn step<'py, I: Interface>(
     run(py, call.points, (nx, nu), (x, u), |k, x, u| {
         let (f_cm, g_cm) = column_major.split_at_mut(nx * nx);
         let x_next = &mut xs[k * nx..(k + 1) * nx];
-        model.step(x, u, dt, x_next, Some((&mut *f_cm, &mut *g_cm)))?;
+        model
+            .step_and_jacobians(x, u, dt, x_next, f_cm, g_cm)
+            .map_err(|e| e.to_string())?;
         transpose_into(f_cm, nx, &mut fs[k * nx * nx..(k + 1) * nx * nx]);
         transpose_into(g_cm, nx, &mut gs[k * nx * nu..(k + 1) * nx * nu]);
         Ok(())
@@ -227,17 +244,17 @@ fn step<'py, I: Interface>(
     Ok(PyTuple::new(py, [x_next.into_any(), f.into_any(), g.into_any()])?.into_any())
 }
 
-fn check<I: Interface>(
+fn check<I: SliceModel<Real: Real>>(
     py: Python<'_>,
     model: &I,
     info: &ModelInfo,
     x: &Bound<'_, PyAny>,
     u: &Bound<'_, PyAny>,
 ) -> PyResult<()> {
-    let call = Call::<I::Real>::new::<I>(info, x, u)?;
+    let call = Call::<I::Real>::new(info, x, u)?;
     let (x, u) = (call.x.as_slice()?, call.u.as_slice()?);
     run(py, call.points, (call.nx, call.nu), (x, u), |_, x, u| {
-        model.check(x, u)
+        model.check(x, u).map_err(|e| e.to_string())
     })
 }
 
@@ -281,10 +298,13 @@ impl ModelVisitor for Airframe {
 }
 
 /// The values in the model's precision, as a new array.
-fn array_of<'py, I: Interface>(py: Python<'py>, values: &[f64]) -> PyResult<Bound<'py, PyAny>> {
+fn array_of<'py, I: SliceModel<Real: Real>>(
+    py: Python<'py>,
+    values: &[f64],
+) -> PyResult<Bound<'py, PyAny>> {
     let array = output::<I::Real>(py, &[values.len()]);
     for (out, &value) in values_mut(&array)?.iter_mut().zip(values) {
-        *out = I::narrow(value);
+        *out = I::Real::narrow(value);
     }
     Ok(array.into_any())
 }
@@ -403,7 +423,8 @@ impl PyModel {
     #[getter]
     fn params<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
         let params = PyDict::new(py);
-        for (name, value) in with_model!(self, model => model.params()) {
+        for &name in self.info.param_names {
+            let value = with_model!(self, model => SliceModel::param(model, name));
             params.set_item(name, value)?;
         }
         Ok(params)
@@ -482,12 +503,12 @@ impl PyModel {
     }
 }
 
-fn interface_dtype<I: Interface>(_: &I) -> &'static str {
-    I::DTYPE
+fn interface_dtype<I: SliceModel<Real: Real>>(_: &I) -> &'static str {
+    I::Real::DTYPE
 }
 
 /// `x` and `u` as arrays in the precision of `_model`.
-fn pair<'py, I: Interface>(
+fn pair<'py, I: SliceModel<Real: Real>>(
     py: Python<'py>,
     _model: &I,
     x: &[f64],

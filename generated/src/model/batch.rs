@@ -10,6 +10,7 @@
 //! values, and the sines and cosines of the angles from `sin_cos_lanes_inlined`,
 //! which is `sin_cos` lane by lane.
 
+use super::super::discrete::rk4_step_lanes;
 use super::super::scalar::Real;
 use crate::error::BatchLengthError;
 
@@ -66,6 +67,51 @@ pub(crate) fn batch<const NX: usize, const NU: usize>(
         ) {
             (Ok(x), Ok(u), Ok(out)) => lanes(x, u, out),
             // The last chunk, shorter than `BATCH_LANES`.
+            _ => {
+                for ((x, u), out) in x.iter().zip(u).zip(out.iter_mut()) {
+                    *out = single(x, u);
+                }
+            }
+        }
+    }
+    Ok(())
+}
+
+/// The batch loop of every model type's `step_batch`: `out[k]` the RK4
+/// step of length `dt` from `x[k]` with `u[k]` held, in chunks of
+/// [`BATCH_LANES`] through `lanes` (the generated `dynamics_lanes`) once per
+/// stage, the last, shorter chunk through `single` (the per-call step).
+/// Bit for bit the per-call step of each state.
+///
+/// # Errors
+///
+/// [`BatchLengthError`] when `x`, `u` and `out` differ in length; then
+/// `out` is left as it was.
+#[inline]
+pub(crate) fn step_batch<const NX: usize, const NU: usize>(
+    x: &[[Real; NX]],
+    u: &[[Real; NU]],
+    dt: Real,
+    out: &mut [[Real; NX]],
+    lanes: impl Fn(
+        &[[Real; NX]; BATCH_LANES],
+        &[[Real; NU]; BATCH_LANES],
+        &mut [[Real; NX]; BATCH_LANES],
+    ),
+    single: impl Fn(&[Real; NX], &[Real; NU]) -> [Real; NX],
+) -> Result<(), BatchLengthError> {
+    check_lengths(x.len(), u.len(), out.len())?;
+    let chunks = x
+        .chunks(BATCH_LANES)
+        .zip(u.chunks(BATCH_LANES))
+        .zip(out.chunks_mut(BATCH_LANES));
+    for ((x, u), out) in chunks {
+        match (
+            <&[_; BATCH_LANES]>::try_from(x),
+            <&[_; BATCH_LANES]>::try_from(u),
+            <&mut [_; BATCH_LANES]>::try_from(&mut *out),
+        ) {
+            (Ok(x), Ok(u), Ok(out)) => *out = rk4_step_lanes(|x, k| lanes(x, u, k), x, dt),
             _ => {
                 for ((x, u), out) in x.iter().zip(u).zip(out.iter_mut()) {
                     *out = single(x, u);

@@ -1,4 +1,5 @@
-//! `dynamics_batch` of both model types: bit for bit `dynamics` of every
+//! `dynamics_batch` and `step_batch` of both model types: bit for bit
+//! `dynamics` (`step`) of every
 //! state, whatever the length (empty, below, at and above one chunk of
 //! `BATCH_LANES`, many chunks and a remainder), on varied states and
 //! airframes, including angles beyond the fast path of the sine/cosine and
@@ -88,6 +89,36 @@ fn quadrotor_batch_is_dynamics_bit_for_bit() {
             |x, u, out| model.dynamics_batch(x, u, out),
         );
     }
+}
+
+/// The step length of the `step_batch` checks.
+const DT: f64 = 0.01;
+
+#[test]
+fn quadrotor_step_batch_is_step_bit_for_bit() {
+    let mut rng = SplitMix64::new(0xba7c_0003);
+    let params = sampling::airframe(&mut rng);
+    let model = Quadrotor::new(params).expect("a valid airframe");
+    check(
+        "quadrotor step",
+        &mut rng,
+        |rng| sampling::rotor_speeds(rng, &params),
+        |x, u| model.step(x, u, DT),
+        |x, u, out| model.step_batch(x, u, DT, out),
+    );
+}
+
+#[test]
+fn rigid_body_step_batch_is_step_bit_for_bit() {
+    let mut rng = SplitMix64::new(0xba7c_0004);
+    let model = RigidBody::new(RigidBodyParams::default()).expect("valid mass properties");
+    check(
+        "rigid_body step",
+        &mut rng,
+        sampling::wrench,
+        |x, u| model.step(x, u, DT),
+        |x, u, out| model.step_batch(x, u, DT, out),
+    );
 }
 
 #[test]

@@ -4,8 +4,8 @@
 //! errors that name the model, the parameter or the argument.
 
 use drone_dynamics::{
-    AnyModel, Model, ModelError, Multirotor, ParameterSet, Rotorcraft, TypeVisitor,
-    visit_model_type,
+    AnyModel, Attitude, BatchError, CallError, Model, ModelError, Multirotor, ParameterSet,
+    Rotorcraft, SliceModel, TypeVisitor, visit_model_type,
 };
 use dronegen_tests::oracle::multirotor::RotorTable;
 
@@ -141,6 +141,14 @@ impl TypeVisitor for SlicesAgainstTyped {
         for chunk in out.chunks(nx) {
             assert_eq!(chunk, tf.as_ref());
         }
+        let mut next = vec![0.0; 3 * nx];
+        assert_eq!(any.step_batch(&xs, &us, 0.01, &mut next), Ok(3));
+        let step = typed.step(&x, &u, 0.01);
+        for chunk in next.chunks(nx) {
+            assert_eq!(chunk, step.as_ref());
+        }
+        let error = any.step_batch(&xs, &us, 0.0, &mut next).unwrap_err();
+        assert!(matches!(error, BatchError::StepLength(_)), "{error:?}");
         // wrong lengths name the argument and both lengths
         let error = any
             .dynamics(&x.as_ref()[1..], u.as_ref(), &mut f)
@@ -211,4 +219,136 @@ fn the_single_precision_registry_rounds_the_f64_parameters_once() {
     // a set valid in f64 that does not fit an f32
     let error = single::AnyModel::new("quadrotor", &[("m", 1e39)]).unwrap_err();
     assert!(matches!(error, ModelError::Params(_)), "{error:?}");
+}
+
+/// `check_batch` refuses what the per-state `check` refuses, naming the
+/// row; every rule of `check` reaches it (a NaN entry, a negative rotor
+/// speed, gimbal lock past the cosine-free range, a quaternion off unit).
+struct BatchCheck;
+
+impl TypeVisitor for BatchCheck {
+    type Output = ();
+    fn visit<M: Model>(self) {
+        let any = AnyModel::new(M::NAME, &[]).unwrap();
+        let (nx, nu) = (M::STATE_LEN, M::INPUT_LEN);
+        let rows = 5;
+        let mut xs: Vec<f64> = (0..rows).flat_map(|_| M::REST.as_ref().to_vec()).collect();
+        let mut us = vec![1.0; rows * nu];
+        assert_eq!(any.check_batch(&xs, &us), Ok(rows), "{}", M::NAME);
+        assert_eq!(any.check_batch(&[], &[]), Ok(0));
+        // lengths that are not whole states name the argument
+        let error = any.check_batch(&xs[1..], &us).unwrap_err();
+        assert!(
+            matches!(error, BatchError::Length(e) if e.argument == "x"),
+            "{error:?}"
+        );
+        let error = any.check_batch(&xs, &us[1..]).unwrap_err();
+        assert!(
+            matches!(error, BatchError::Length(e) if e.argument == "u"),
+            "{error:?}"
+        );
+        // a NaN in row 3: the batch names the row, the per-state check the entry
+        xs[3 * nx + nx - 1] = f64::NAN;
+        let per_state = any
+            .check(&xs[3 * nx..4 * nx], &us[3 * nu..4 * nu])
+            .unwrap_err();
+        let error = any.check_batch(&xs, &us).unwrap_err();
+        let CallError::Input(expected) = per_state else {
+            panic!("{per_state:?}")
+        };
+        assert_eq!(
+            error,
+            BatchError::Input {
+                row: 3,
+                source: expected
+            }
+        );
+        assert!(error.to_string().starts_with("row 3: "), "{error}");
+        xs[3 * nx + nx - 1] = 0.0;
+        // the input rule (a rotor-speed model refuses a negative speed)
+        us[nu] = -1.0;
+        let refused = any.check(&xs[..nx], &us[nu..2 * nu]).is_err();
+        assert_eq!(any.check_batch(&xs, &us).is_err(), refused, "{}", M::NAME);
+        if refused {
+            assert!(matches!(
+                any.check_batch(&xs, &us),
+                Err(BatchError::Input { row: 1, .. })
+            ));
+        }
+        us[nu] = 1.0;
+        // the attitude rules, in the last row
+        let last = (rows - 1) * nx;
+        match M::ATTITUDE {
+            Attitude::Euler => {
+                let theta = M::ATTITUDE_ENTRIES[1];
+                for (pitch, singular) in [
+                    (1.569_999, false),
+                    (1.571, false),
+                    (core::f64::consts::FRAC_PI_2, true),
+                    (-core::f64::consts::FRAC_PI_2, true),
+                    (3.0 * core::f64::consts::FRAC_PI_2, true),
+                ] {
+                    xs[last + theta] = pitch;
+                    let error = any.check_batch(&xs, &us);
+                    assert_eq!(
+                        error.is_err(),
+                        singular,
+                        "{} theta = {pitch}: {error:?}",
+                        M::NAME
+                    );
+                    assert_eq!(any.check(&xs[last..], &us[..nu]).is_err(), singular);
+                }
+            }
+            Attitude::Quaternion => {
+                xs[last + M::ATTITUDE_ENTRIES[0]] = 1.1;
+                let error = any.check_batch(&xs, &us).unwrap_err();
+                assert!(
+                    matches!(error, BatchError::Input { row: 4, .. }),
+                    "{error:?}"
+                );
+            }
+        }
+    }
+}
+
+#[test]
+fn check_batch_names_the_first_refused_row() {
+    for name in drone_dynamics::MODELS {
+        visit_model_type(name, BatchCheck).unwrap();
+    }
+}
+
+/// What code generic over the precision computes through `SliceModel`.
+fn through_slices<S: SliceModel>(name: &str, x: &[S::Real], u: &[S::Real]) -> Vec<S::Real> {
+    let model = S::new(name, &[("m", 1.5)]).unwrap();
+    assert_eq!(model.param("m"), Some(1.5));
+    assert_eq!(model.param("mass"), None);
+    let info = model.info();
+    let mut out = vec![S::Real::default(); info.state_len()];
+    model.check(x, u).unwrap();
+    model.dynamics(x, u, &mut out).unwrap();
+    out
+}
+
+#[test]
+fn slice_model_is_any_model_in_either_precision() {
+    use drone_dynamics::f32 as single;
+    let wide = AnyModel::new("hex_x", &[("m", 1.5)]).unwrap();
+    let narrow = single::AnyModel::new("hex_x", &[("m", 1.5)]).unwrap();
+    let info = wide.info();
+    let x: Vec<f64> = (0..info.state_len()).map(|i| 0.01 * i as f64).collect();
+    let u = vec![70.0; info.input_len()];
+    let mut expected = vec![0.0; info.state_len()];
+    wide.dynamics(&x, &u, &mut expected).unwrap();
+    assert_eq!(through_slices::<AnyModel>("hex_x", &x, &u), expected);
+    let (x32, u32): (Vec<f32>, Vec<f32>) = (
+        x.iter().map(|&v| v as f32).collect(),
+        u.iter().map(|&v| v as f32).collect(),
+    );
+    let mut expected32 = vec![0.0_f32; info.state_len()];
+    narrow.dynamics(&x32, &u32, &mut expected32).unwrap();
+    assert_eq!(
+        through_slices::<single::AnyModel>("hex_x", &x32, &u32),
+        expected32
+    );
 }

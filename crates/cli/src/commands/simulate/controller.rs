@@ -1,11 +1,12 @@
-//! The controllers `simulate` flies: the hover LQR, or the TinyMPC hover
-//! MPC timed on the host, and what each adds to the summary line.
+//! The controllers `simulate` flies: the hover LQR, the TinyMPC hover MPC
+//! or MPPI, the MPCs timed on the host, and what each adds to the summary
+//! line.
 
 use crate::error::CliError;
 use crate::input::{Parsed, ValueError};
 use drone_dynamics::{Multirotor, state};
 use dronegen_control::HoverReference;
-use dronegen_mpc::{HoverMpc, MpcSettings};
+use dronegen_mpc::{HoverMpc, MpcSettings, Mppi, MppiSettings};
 use dronegen_sim::{
     Controller, Progress, Scenario, SimConfig, Trajectory, run_scenario, run_scenario_with,
 };
@@ -18,19 +19,22 @@ pub enum ControllerKind {
     Lqr,
     /// The hover MPC of `dronegen-mpc`.
     TinyMpc,
+    /// MPPI of `dronegen-mpc`, on the batch step.
+    Mppi,
 }
 
 /// The value parser of `--controller` and `--compare`.
 pub const CONTROLLER: Parsed<ControllerKind> = Parsed(ControllerKind::parse);
 
 impl ControllerKind {
-    const NAMES: [&'static str; 2] = ["lqr", "tinympc"];
+    const NAMES: [&'static str; 3] = ["lqr", "tinympc", "mppi"];
 
     /// The controller `name` given to `flag`.
     fn parse(flag: &str, name: &str) -> Result<Self, ValueError> {
         match name {
             "lqr" => Ok(Self::Lqr),
             "tinympc" => Ok(Self::TinyMpc),
+            "mppi" => Ok(Self::Mppi),
             _ => Err(ValueError::UnknownName {
                 flag: flag.to_string(),
                 kind: "controller",
@@ -45,6 +49,7 @@ impl ControllerKind {
         match self {
             Self::Lqr => Self::NAMES[0],
             Self::TinyMpc => Self::NAMES[1],
+            Self::Mppi => Self::NAMES[2],
         }
     }
 }
@@ -65,6 +70,15 @@ impl<const N: usize, const NU: usize, C: Controller<N, NU>> Controller<N, NU> fo
 
     fn design_rate(&self) -> Option<f64> {
         self.inner.design_rate()
+    }
+}
+
+impl<C> Timed<'_, C> {
+    /// The mean and the largest time of a command, in `unit` seconds.
+    fn summary(&self, unit: f64) -> (f64, f64) {
+        let scaled = |d: &Duration| d.as_secs_f64() / unit;
+        let mean = self.times.iter().map(scaled).sum::<f64>() / self.times.len().max(1) as f64;
+        (mean, self.times.iter().map(scaled).fold(0.0, f64::max))
     }
 }
 
@@ -110,10 +124,7 @@ where
                 times: Vec::new(),
             };
             let trajectory = run_scenario_with(vehicle, &mut timed, scenario, config, progress)?;
-            let times = timed.times;
-            let micros = |d: &Duration| d.as_secs_f64() * 1e6;
-            let mean = times.iter().map(micros).sum::<f64>() / times.len().max(1) as f64;
-            let max = times.iter().map(micros).fold(0.0, f64::max);
+            let (mean, max) = timed.summary(1e-6);
             let stats = mpc.stats();
             let extra = format!(
                 "; tinympc: max rotor speed {:.2} rev/s of n_max {:.2} rev/s (thrust/weight {}), on the bound in {} of {} periods, ADMM iterations mean {:.2} max {} ({} at the limit), solve time mean {mean:.1} us max {max:.1} us (host)",
@@ -125,6 +136,28 @@ where
                 stats.iterations as f64 / stats.solves.max(1) as f64,
                 stats.max_iterations,
                 stats.unconverged,
+            );
+            Ok((trajectory, extra))
+        }
+        ControllerKind::Mppi => {
+            let settings = MppiSettings::default();
+            let mut mppi = Mppi::new(vehicle, &settings)?;
+            let mut timed = Timed {
+                inner: &mut mppi,
+                times: Vec::new(),
+            };
+            let trajectory = run_scenario_with(vehicle, &mut timed, scenario, config, progress)?;
+            let (mean, max) = timed.summary(1e-3);
+            let stats = mppi.stats();
+            let extra = format!(
+                "; mppi: K = {}, H = {} at {} Hz, max rotor speed {:.2} rev/s of n_max {:.2} rev/s, host time per period mean {mean:.2} ms max {max:.2} ms (a 200 Hz loop has 5 ms), rollouts refused in {} of {} periods",
+                settings.samples,
+                settings.horizon,
+                settings.rate,
+                max_rotor_speed(&trajectory),
+                mppi.max_rotor_speed(),
+                stats.refused,
+                stats.periods,
             );
             Ok((trajectory, extra))
         }

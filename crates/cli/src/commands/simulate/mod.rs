@@ -11,7 +11,10 @@
 //! Euler-angle models), with the LQR's weights at the same rate; its summary
 //! adds the rotor speed bound, the ADMM iterations and the host time of one
 //! solve (mean and max over the control periods, `std::time::Instant`).
-//! `--compare lqr|tinympc` flies the other controller too, prints its summary
+//! `--controller mppi` flies MPPI (sampling-based MPC on the batch step,
+//! `dronegen_mpc::Mppi`, K = 1024 sequences of H = 25 steps at 50 Hz); its
+//! summary adds K, H and the host time per control period.
+//! `--compare lqr|tinympc|mppi` flies the other controller too, prints its summary
 //! and draws it thin behind the run in `--plot`.
 
 mod controller;
@@ -87,11 +90,12 @@ pub struct Args {
     /// No progress lines on stderr (shown for runs of 20000 steps or more).
     #[arg(long)]
     pub quiet: bool,
-    /// The controller in the loop: `lqr` (the hover LQR) or `tinympc` (the
-    /// hover MPC of dronegen-mpc, rotor speeds boxed; Euler-angle models).
+    /// The controller in the loop: `lqr` (the hover LQR), `tinympc` (the
+    /// hover MPC of dronegen-mpc, rotor speeds boxed) or `mppi` (sampling
+    /// MPC on the batch step, the same box); the MPCs fly Euler-angle models.
     #[arg(long, value_name = "NAME", default_value = "lqr", value_parser = CONTROLLER)]
     pub controller: ControllerKind,
-    /// Also fly this controller (`lqr` or `tinympc`) in the same scenario,
+    /// Also fly this controller (`lqr`, `tinympc` or `mppi`) in the same scenario,
     /// print its summary and draw it thin behind the run in --plot.
     #[arg(long, value_name = "NAME", value_parser = CONTROLLER)]
     pub compare: Option<ControllerKind>,
@@ -194,9 +198,9 @@ impl TypeVisitor for Run<'_> {
                 .map(|(kind, (run, extra))| (kind.name(), run, extra.as_str()));
             return report(scenario, &trajectory, &extra, comparison, &files, out);
         }
-        if controller == ControllerKind::TinyMpc || compare.is_some() {
+        if controller != ControllerKind::Lqr || compare.is_some() {
             return Err(CliError::UnsupportedModel {
-                command: "simulate --controller tinympc (or --compare tinympc)",
+                command: "simulate --controller tinympc|mppi (or --compare)",
                 model: M::NAME,
                 supported: "the Euler-angle rotor-speed models: quadrotor, quad_x, hex_x, octa_cox",
             });
