@@ -256,13 +256,12 @@ impl TypeVisitor for BatchCheck {
         let CallError::Input(expected) = per_state else {
             panic!("{per_state:?}")
         };
-        assert_eq!(
-            error,
-            BatchError::Input {
-                row: 3,
-                source: expected
-            }
+        // (the values are NaN, so compared by their messages)
+        assert!(
+            matches!(error, BatchError::Input { row: 3, .. }),
+            "{error:?}"
         );
+        assert_eq!(error.to_string(), format!("row 3: {expected}"));
         assert!(error.to_string().starts_with("row 3: "), "{error}");
         xs[3 * nx + nx - 1] = 0.0;
         // the input rule (a rotor-speed model refuses a negative speed)

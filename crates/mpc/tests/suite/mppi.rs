@@ -10,12 +10,12 @@ use dronegen_sim::{Scenario, SimConfig, Trajectory, run_scenario_with};
 const POSITION: f64 = 0.05; // m
 const ATTITUDE_DEG: f64 = 0.5;
 
-/// Fewer samples than the default, so that the test profile's build flies
+/// Half the default's samples, so that the test profile's build flies
 /// each scenario in about a second; the default's run is `dronegen simulate
 /// --controller mppi` (docs/mpc.md).
 fn settings() -> MppiSettings {
     MppiSettings {
-        samples: 256,
+        samples: 512,
         ..MppiSettings::default()
     }
 }
