@@ -79,16 +79,21 @@ class Model:
         """The parameters the model evaluates with, in the model's order (f32: the rounded values)."""
     @property
     def param_units(self) -> dict[str, str]: ...
-    def dynamics(self, x: ArrayLike, u: ArrayLike) -> np.ndarray:
-        """``f(x, u)``: shape ``(nx,)``, or ``(N, nx)``."""
+    def dynamics(self, x: ArrayLike, u: ArrayLike, out: Optional[np.ndarray] = None) -> np.ndarray:
+        """``f(x, u)``: shape ``(nx,)``, or ``(N, nx)``.
+
+        ``out``: an array of the result's shape and the model's dtype,
+        C-contiguous, writeable, sharing no memory with ``x`` or ``u``; the
+        result is written there (no allocation) and ``out`` returned.
+        """
     def jacobians(self, x: ArrayLike, u: ArrayLike) -> Tuple[np.ndarray, np.ndarray]:
         """``(A, B)``: shapes ``(nx, nx)``, ``(nx, nu)`` (each with a leading ``N`` for a batch)."""
     def dynamics_and_jacobians(
         self, x: ArrayLike, u: ArrayLike
     ) -> Tuple[np.ndarray, np.ndarray, np.ndarray]:
         """``(f, A, B)`` in one pass."""
-    def step(self, x: ArrayLike, u: ArrayLike, dt: float) -> np.ndarray:
-        """One classical RK4 step of ``dt`` seconds, ``u`` held: ``x_next``."""
+    def step(self, x: ArrayLike, u: ArrayLike, dt: float, out: Optional[np.ndarray] = None) -> np.ndarray:
+        """One classical RK4 step of ``dt`` seconds, ``u`` held: ``x_next`` (into ``out`` as ``dynamics``)."""
     def step_and_jacobians(
         self, x: ArrayLike, u: ArrayLike, dt: float
     ) -> Tuple[np.ndarray, np.ndarray, np.ndarray]:

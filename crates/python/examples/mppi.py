@@ -50,21 +50,24 @@ class Mppi:
 
     def control(self, x):
         K, H = self.samples, self.horizon
-        noise = self.rng.normal(0.0, 1.0, (K, H, self.model.nu)) * self.sigma
-        noise[0] = 0.0  # the warm-started plan itself is one of the samples
-        inputs = np.clip(self.plan + noise, 0.0, self.upper)
-        states = np.tile(x, (K, 1))
+        # Inputs step after step, (H, K, nu): each step's K inputs are one
+        # C-contiguous block, read by the batch step without a copy.
+        noise = self.rng.normal(0.0, 1.0, (H, K, self.model.nu)) * self.sigma
+        noise[:, 0] = 0.0  # the warm-started plan itself is one of the samples
+        inputs = np.clip(self.plan[:, None, :] + noise, 0.0, self.upper)
+        states, ahead = np.tile(x, (K, 1)), np.empty((K, self.model.nx))
         cost = np.zeros(K)
         start = time.perf_counter()
         for t in range(H):
-            states = self.model.step(states, inputs[:, t], self.period)
-            cost += self.cost(states, inputs[:, t])
+            self.model.step(states, inputs[t], self.period, out=ahead)
+            states, ahead = ahead, states
+            cost += self.cost(states, inputs[t])
         self.rollout_time += time.perf_counter() - start
         self.rollouts += K
-        cost += 10.0 * self.cost(states, inputs[:, -1])
+        cost += 10.0 * self.cost(states, inputs[-1])
         weights = np.exp(-(cost - cost.min()) / self.lam)
         weights /= weights.sum()
-        self.plan = np.einsum("k,khj->hj", weights, inputs)
+        self.plan = np.einsum("k,hkj->hj", weights, inputs)
         u = self.plan[0].copy()
         self.plan = np.vstack([self.plan[1:], self.hover])
         return u

@@ -4,7 +4,10 @@
 //! the argument's name), their shapes checked against the model's sizes,
 //! and the results created as C-contiguous arrays.
 
-use numpy::{Element, PyArrayDyn, PyArrayMethods, PyReadonlyArrayDyn, PyUntypedArrayMethods};
+use numpy::{
+    Element, PyArrayDyn, PyArrayMethods, PyReadonlyArrayDyn, PyReadwriteArrayDyn,
+    PyUntypedArrayMethods,
+};
 use pyo3::exceptions::{PyTypeError, PyValueError};
 use pyo3::prelude::*;
 
@@ -103,6 +106,73 @@ pub fn values_mut<'a, R: Element>(array: &'a Bound<'_, PyArrayDyn<R>>) -> PyResu
     // reference to it exists until it is returned to Python, after the
     // slice is last used.
     Ok(unsafe { array.as_slice_mut() }?)
+}
+
+/// Where a result goes: a new array, or the caller's `out` (borrowed for
+/// writing, so that it cannot be an argument of the same call).
+pub enum Destination<'py, R: Element> {
+    /// A new array ([`output`]).
+    New(Bound<'py, PyArrayDyn<R>>),
+    /// The caller's array, borrowed for writing.
+    Given(PyReadwriteArrayDyn<'py, R>, Bound<'py, PyAny>),
+}
+
+impl<'py, R: Element> Destination<'py, R> {
+    /// `out` when given (checked to be a writeable C-contiguous array of
+    /// `R` of this shape, not overlapping an argument), else a new array.
+    pub fn new(
+        py: Python<'py>,
+        dtype: &str,
+        out: Option<&Bound<'py, PyAny>>,
+        shape: &[usize],
+    ) -> PyResult<Self> {
+        let Some(out) = out else {
+            return Ok(Destination::New(output(py, shape)));
+        };
+        let expected = format!(
+            "out: expected a writeable C-contiguous numpy array of dtype {dtype} and shape {}",
+            shape_text(shape)
+        );
+        let array = out.cast::<PyArrayDyn<R>>().map_err(|_| {
+            let found = out
+                .getattr("dtype")
+                .map_or_else(|_| out.get_type().to_string(), |d| d.to_string());
+            PyTypeError::new_err(format!("{expected}, got {found}"))
+        })?;
+        if array.shape() != shape || !array.is_c_contiguous() {
+            let layout = if array.is_c_contiguous() {
+                ""
+            } else {
+                ", not C-contiguous"
+            };
+            return Err(PyValueError::new_err(format!(
+                "{expected}, got shape {}{layout}",
+                shape_text(array.shape())
+            )));
+        }
+        let writer = array.try_readwrite().map_err(|error| {
+            PyValueError::new_err(format!(
+                "out: {error} (out must be writeable and not share memory with x or u)"
+            ))
+        })?;
+        Ok(Destination::Given(writer, out.clone()))
+    }
+
+    /// The values to fill.
+    pub fn values(&mut self) -> PyResult<&mut [R]> {
+        match self {
+            Destination::New(array) => values_mut(array),
+            Destination::Given(writer, _) => Ok(writer.as_slice_mut()?),
+        }
+    }
+
+    /// The array, for Python.
+    pub fn into_any(self) -> Bound<'py, PyAny> {
+        match self {
+            Destination::New(array) => array.into_any(),
+            Destination::Given(_, out) => out,
+        }
+    }
 }
 
 /// `column_major` (`rows x cols`) written row-major into `row_major`.

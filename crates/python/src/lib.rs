@@ -12,7 +12,7 @@
 mod arrays;
 mod interface;
 
-use arrays::{Points, output, points, real_array, transpose_into, values_mut};
+use arrays::{Destination, Points, output, points, real_array, transpose_into, values_mut};
 use drone_dynamics::f32 as single;
 use drone_dynamics::{
     AnyModel, Attitude, Model, ModelInfo, ModelType, ModelVisitor, Multirotor, SliceModel,
@@ -138,13 +138,14 @@ fn dynamics<'py, I: SliceModel<Real: Real>>(
     py: Python<'py>,
     model: &I,
     info: &ModelInfo,
-    x: &Bound<'py, PyAny>,
-    u: &Bound<'py, PyAny>,
+    (x, u): (&Bound<'py, PyAny>, &Bound<'py, PyAny>),
+    out: Option<&Bound<'py, PyAny>>,
 ) -> PyResult<Bound<'py, PyAny>> {
     let call = Call::<I::Real>::new(info, x, u)?;
     let (x, u) = (call.x.as_slice()?, call.u.as_slice()?);
-    let out = call.output(py, &[call.nx]);
-    let values = values_mut(&out)?;
+    let shape = call.points.shape(&[call.nx]);
+    let mut out = Destination::<I::Real>::new(py, I::Real::DTYPE, out, &shape)?;
+    let values = out.values()?;
     match call.points {
         Points::One => {
             model.check(x, u).map_err(refused)?;
@@ -209,14 +210,16 @@ fn step<'py, I: SliceModel<Real: Real>>(
     model: &I,
     info: &ModelInfo,
     (x, u, dt): (&Bound<'py, PyAny>, &Bound<'py, PyAny>, f64),
+    out: Option<&Bound<'py, PyAny>>,
     with_jacobians: bool,
 ) -> PyResult<Bound<'py, PyAny>> {
     let call = Call::<I::Real>::new(info, x, u)?;
     let (nx, nu) = (call.nx, call.nu);
     let (x, u) = (call.x.as_slice()?, call.u.as_slice()?);
     let dt = I::Real::narrow(dt);
-    let x_next = call.output(py, &[nx]);
-    let xs = values_mut(&x_next)?;
+    let mut x_next =
+        Destination::<I::Real>::new(py, I::Real::DTYPE, out, &call.points.shape(&[nx]))?;
+    let xs = x_next.values()?;
     if !with_jacobians {
         match call.points {
             Points::One => model.step(x, u, dt, xs).map_err(refused)?,
@@ -438,14 +441,16 @@ impl PyModel {
         )
     }
 
-    /// `f(x, u)`: `(nx,)`, or `(N, nx)` for a batch.
+    /// `f(x, u)`: `(nx,)`, or `(N, nx)` for a batch; into `out` when given.
+    #[pyo3(signature = (x, u, out = None))]
     fn dynamics<'py>(
         &self,
         py: Python<'py>,
         x: &Bound<'py, PyAny>,
         u: &Bound<'py, PyAny>,
+        out: Option<&Bound<'py, PyAny>>,
     ) -> PyResult<Bound<'py, PyAny>> {
-        with_model!(self, model => dynamics(py, model, &self.info, x, u))
+        with_model!(self, model => dynamics(py, model, &self.info, (x, u), out))
     }
 
     /// `(A, B)`: `A = df/dx`, `B = df/du`.
@@ -468,15 +473,17 @@ impl PyModel {
         with_model!(self, model => jacobians(py, model, &self.info, (x, u), true))
     }
 
-    /// One RK4 step of length `dt` (s), input held.
+    /// One RK4 step of length `dt` (s), input held; into `out` when given.
+    #[pyo3(signature = (x, u, dt, out = None))]
     fn step<'py>(
         &self,
         py: Python<'py>,
         x: &Bound<'py, PyAny>,
         u: &Bound<'py, PyAny>,
         dt: f64,
+        out: Option<&Bound<'py, PyAny>>,
     ) -> PyResult<Bound<'py, PyAny>> {
-        with_model!(self, model => step(py, model, &self.info, (x, u, dt), false))
+        with_model!(self, model => step(py, model, &self.info, (x, u, dt), out, false))
     }
 
     /// `(x_next, F, G)`: the RK4 step and `F = dx_next/dx`, `G = dx_next/du`.
@@ -487,7 +494,7 @@ impl PyModel {
         u: &Bound<'py, PyAny>,
         dt: f64,
     ) -> PyResult<Bound<'py, PyAny>> {
-        with_model!(self, model => step(py, model, &self.info, (x, u, dt), true))
+        with_model!(self, model => step(py, model, &self.info, (x, u, dt), None, true))
     }
 
     /// Raises `ValueError` when `x` or `u` breaks a rule of the model.

@@ -68,3 +68,38 @@ def test_empty_batch():
     model = dronegen.Model("quadrotor")
     f = model.dynamics(np.zeros((0, model.nx)), np.zeros((0, model.nu)))
     assert f.shape == (0, model.nx)
+
+
+@pytest.mark.parametrize("precision", ["f64", "f32"])
+def test_out_receives_the_result(precision):
+    model = dronegen.Model("hex_x", precision=precision)
+    X, U = points(model, np.random.default_rng(9))
+    X, U = X.astype(model.dtype), U.astype(model.dtype)
+    out = np.full((N, model.nx), np.nan, dtype=model.dtype)
+    assert model.dynamics(X, U, out=out) is out
+    assert np.array_equal(out, model.dynamics(X, U))
+    assert model.step(X, U, 0.01, out=out) is out
+    assert np.array_equal(out, model.step(X, U, 0.01))
+    one = np.zeros(model.nx, dtype=model.dtype)
+    assert model.step(X[0], U[0], 0.01, out=one) is one
+    assert np.array_equal(one, model.step(X[0], U[0], 0.01))
+
+
+def test_a_bad_out_is_refused_by_name():
+    model = dronegen.Model("quadrotor")
+    X, U = points(model, np.random.default_rng(10), n=4)
+    with pytest.raises(ValueError, match=r"out: expected .* shape \(4, 12\), got shape \(4, 13\)"):
+        model.dynamics(X, U, out=np.zeros((4, 13)))
+    with pytest.raises(TypeError, match=r"out: expected .* dtype float64 .*, got float32"):
+        model.dynamics(X, U, out=np.zeros((4, 12), dtype=np.float32))
+    with pytest.raises(TypeError, match="out: "):
+        model.dynamics(X, U, out=[0.0] * 48)
+    with pytest.raises(ValueError, match="not C-contiguous"):
+        model.dynamics(X, U, out=np.zeros((12, 4)).T)
+    frozen = np.zeros((4, 12))
+    frozen.flags.writeable = False
+    with pytest.raises(ValueError, match="out: "):
+        model.dynamics(X, U, out=frozen)
+    # an out that is the state itself: the step would read what it writes
+    with pytest.raises(ValueError, match="share memory with x or u"):
+        model.step(X, U, 0.01, out=X)
