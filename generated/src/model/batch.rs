@@ -100,24 +100,11 @@ pub(crate) fn step_batch<const NX: usize, const NU: usize>(
     ),
     single: impl Fn(&[Real; NX], &[Real; NU]) -> [Real; NX],
 ) -> Result<(), BatchLengthError> {
-    check_lengths(x.len(), u.len(), out.len())?;
-    let chunks = x
-        .chunks(BATCH_LANES)
-        .zip(u.chunks(BATCH_LANES))
-        .zip(out.chunks_mut(BATCH_LANES));
-    for ((x, u), out) in chunks {
-        match (
-            <&[_; BATCH_LANES]>::try_from(x),
-            <&[_; BATCH_LANES]>::try_from(u),
-            <&mut [_; BATCH_LANES]>::try_from(&mut *out),
-        ) {
-            (Ok(x), Ok(u), Ok(out)) => *out = rk4_step_lanes(|x, k| lanes(x, u, k), x, dt),
-            _ => {
-                for ((x, u), out) in x.iter().zip(u).zip(out.iter_mut()) {
-                    *out = single(x, u);
-                }
-            }
-        }
-    }
-    Ok(())
+    batch(
+        x,
+        u,
+        out,
+        |x, u, out| *out = rk4_step_lanes(|x, k| lanes(x, u, k), x, dt),
+        single,
+    )
 }
