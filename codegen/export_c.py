@@ -1,13 +1,16 @@
-"""Exporter of the quadrotor's CasADi functions to CasADi's own C code, the
-benchmark anchor of `crates/bench` (`crates/bench/casadi/quadrotor.{c,h}`).
+"""Exporter of the quadrotor's and the hexacopter's CasADi functions to
+CasADi's own C code, the anchor of the benchmarks (`crates/bench`, the
+quadrotor) and of the firmware (`crates/firmware`, both):
+`crates/bench/casadi/{quadrotor,hex_x}.{c,h}`.
 
     python codegen/export_c.py --out crates/bench/casadi     # write (make generate)
     python codegen/export_c.py --check crates/bench/casadi   # fail if stale (make test)
 
 The functions are the ones the IR is lowered from: `export.quadrotor_model()`
 built by `ir.build_casadi_function` (sparsified outputs, one `casadi.cse` pass),
-so the C and the generated Rust run the same algorithm. Only the names change:
-`dynamics` becomes the C symbol `quadrotor_dynamics`, and so on.
+so the C and the generated Rust run the same algorithm; the hexacopter's are
+`export.airframe_model("hex_x", "euler")`'s. Only the names change:
+`dynamics` becomes the C symbol `quadrotor_dynamics` (`hex_x_dynamics`), and so on.
 """
 
 import os
@@ -21,8 +24,11 @@ import export
 from artifacts import check_files, write_files
 from ir import build_casadi_function
 
-MODEL = "quadrotor"
-FILES = (f"{MODEL}.c", f"{MODEL}.h")
+# The models, each a C file and its header named after it, and how each is built.
+MODELS = {
+    "quadrotor": export.quadrotor_model,
+    "hex_x": lambda: export.airframe_model("hex_x", "euler"),
+}
 
 # Plain C99 over doubles, no DLL export macros, no `main`, no MEX: a static
 # library that `crates/bench/build.rs` compiles with the `cc` crate.
@@ -44,22 +50,30 @@ HEADER = (
 )
 
 
-def casadi_functions():
-    """The quadrotor's `dynamics`, `jacobians`, `dynamics_and_jacobians` as `casadi.Function`s named `quadrotor_*`."""
-    model = export.quadrotor_model()
-    assert model.name == MODEL, model.name
-    return [build_casadi_function(spec._replace(name=f"{MODEL}_{spec.name}")) for spec in model.functions]
+def casadi_functions(name):
+    """The model `name`'s functions (`dynamics`, `jacobians`, `dynamics_and_jacobians`, ...) as `casadi.Function`s named `NAME_*`."""
+    model = MODELS[name]()
+    assert model.name == name, model.name
+    return [build_casadi_function(spec._replace(name=f"{name}_{spec.name}")) for spec in model.functions]
 
 
 def render():
-    """`{file name: C text}` of the generated source and header."""
-    generator = ca.CodeGenerator(MODEL, CODEGEN_OPTIONS)
-    for function in casadi_functions():
+    """`{file name: C text}` of every model's generated source and header."""
+    files = {}
+    for model in MODELS:
+        files.update(render_model(model))
+    return files
+
+
+def render_model(model):
+    """`{file name: C text}` of the source and header of the model `model`."""
+    generator = ca.CodeGenerator(model, CODEGEN_OPTIONS)
+    for function in casadi_functions(model):
         generator.add(function)
     with tempfile.TemporaryDirectory() as scratch:
         generator.generate(scratch + os.sep)
         files = {}
-        for name in FILES:
+        for name in (f"{model}.c", f"{model}.h"):
             with open(os.path.join(scratch, name), encoding="utf-8") as generated:
                 text = generated.read()
             # Nothing machine-dependent may leak in: CasADi writes no paths or
@@ -85,7 +99,7 @@ def check(directory):
 
 def main(argv=None):
     return artifacts.main(
-        "Export the quadrotor's CasADi functions as CasADi's own C code.", "CasADi C files", write, check, argv
+        "Export the quadrotor's and the hexacopter's CasADi functions as CasADi's own C code.", "CasADi C files", write, check, argv
     )
 
 
