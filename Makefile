@@ -4,6 +4,7 @@
 #   make generate   re-derive the model (CasADi) into generated/ir/*.json and crates/bench/casadi/*.{c,h}, crates/bench/wrenfold/*.rs
 #   make snapshots  after a model edit: re-derive if stale, accept the snapshots (symbolic view, generated Rust), redraw docs/flip.svg, print what moved
 #   make bench      criterion benchmarks of the generated code against its anchors (CasADi C, wrenfold, AD, finite differences), one table
+#   make embedded   the f32 models and CasADi's float C on an emulated Cortex-M4F (QEMU mps2-an386): results checked against the host's, flash, stack, instructions per call, the TinyMPC solve
 
 SHELL := /bin/bash
 .SHELLFLAGS := -eu -o pipefail -c
@@ -21,6 +22,7 @@ export CARGO_INCREMENTAL ?= 0
 OUT ?= $(or $(CARGO_TARGET_DIR),target)/dronegen
 
 .PHONY: all venv generate snapshots build demo test test-rust test-python check-ir lint nostd docs bench bench-sincos figures clean
+.PHONY: embedded embedded-packages
 
 all: generate build demo
 
@@ -147,6 +149,50 @@ bench:
 # The sine/cosine pair of crates/sincos against std's and libm's.
 bench-sincos:
 	$(CARGO) bench -p dronegen-bench --bench sincos -- $(BENCH_ARGS)
+
+# The firmware (crates/firmware, a workspace of its own) for the Cortex-M4F,
+# built by Debian's Rust (rustc-web, cargo-web) with `core` from its source
+# (rust-web-src), linked by arm-none-eabi-gcc with newlib's libm, run in
+# QEMU's mps2-an386 under `-icount shift=0` (1 ns per instruction, what the
+# instruction counter reads) with a time limit; then the host check
+# (`src/bin/check`, the same Debian toolchain) compares its results with the
+# host's f32 results and prints the table (also in $(OUT)/embedded.md).
+# The MPC's design is made on the host first (crates/mpc/examples/firmware_design.rs).
+EMBEDDED_PACKAGES := rustc-web cargo-web rust-web-src qemu-system-arm gcc-arm-none-eabi libnewlib-arm-none-eabi
+DEB_RUSTC = $(shell dpkg -L rustc-web 2>/dev/null | grep '/bin/rustc$$' | head -n 1)
+DEB_CARGO = $(shell dpkg -L cargo-web 2>/dev/null | grep '/bin/cargo$$' | head -n 1)
+FIRMWARE_TARGET := $(abspath $(or $(CARGO_TARGET_DIR),target))/firmware
+FIRMWARE_ELF := $(FIRMWARE_TARGET)/thumbv7em-none-eabihf/release/firmware
+FIRMWARE_CARGO = cd crates/firmware && RUSTC=$(DEB_RUSTC) RUSTC_BOOTSTRAP=1 CARGO_TARGET_DIR=$(FIRMWARE_TARGET) \
+	DRONEGEN_MPC_DESIGN=$(abspath $(OUT))/mpc_design.rs $(DEB_CARGO)
+QEMU_TIMEOUT ?= 300
+
+embedded:
+	@missing=""; \
+	  for p in $(EMBEDDED_PACKAGES); do \
+	    dpkg-query -W -f='$${Status}' $$p 2> /dev/null | grep -q 'install ok installed' || missing="$$missing $$p"; \
+	  done; \
+	  if [ -n "$$missing" ]; then \
+	    echo "make embedded needs Debian packages; install them with:"; \
+	    echo "  apt-get install -y --no-install-recommends$$missing"; exit 1; fi
+	@test -x "$(DEB_RUSTC)" -a -x "$(DEB_CARGO)" || { echo "rustc-web's rustc or cargo-web's cargo not found"; exit 1; }
+	mkdir -p $(OUT)
+	$(CARGO) run --quiet --profile test -p dronegen-mpc --example firmware_design -- $(abspath $(OUT))/mpc_design.rs
+	$(FIRMWARE_CARGO) build --release -Zbuild-std=core -Zbuild-std-features=compiler-builtins-mem \
+	  --target thumbv7em-none-eabihf --features target --bin firmware
+	$(FIRMWARE_CARGO) build --release --features host --bin check
+	@status=0; timeout $(QEMU_TIMEOUT) qemu-system-arm -M mps2-an386 -cpu cortex-m4 -nographic -monitor none \
+	  -serial none -semihosting-config enable=on,target=native -icount shift=0,align=off \
+	  -kernel $(FIRMWARE_ELF) > $(OUT)/firmware.txt || status=$$?; \
+	  if [ $$status -ne 0 ]; then \
+	    echo "the firmware failed in QEMU (exit $$status, 124: over $(QEMU_TIMEOUT) s); its output ends with:"; \
+	    tail -n 5 $(OUT)/firmware.txt; exit 1; fi; \
+	  echo "ran the firmware in qemu-system-arm -M mps2-an386: $(OUT)/firmware.txt"
+	$(FIRMWARE_TARGET)/release/check $(OUT)/firmware.txt $(FIRMWARE_ELF) | tee $(OUT)/embedded.md
+
+# The packages, for .ci/run to install.
+embedded-packages:
+	@echo $(EMBEDDED_PACKAGES)
 
 clean:
 	$(CARGO) clean

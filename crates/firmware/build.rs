@@ -41,6 +41,16 @@ const SINGLE: &str = "#include <math.h>\n\
 #define tan(x) tanf(x)\n";
 
 fn main() {
+    // The hover MPC's design and runs (`src/lib.rs`, `mod mpc`), written by
+    // `make embedded`.
+    println!("cargo:rerun-if-env-changed=DRONEGEN_MPC_DESIGN");
+    match env::var("DRONEGEN_MPC_DESIGN") {
+        Ok(path) => println!("cargo:rerun-if-changed={path}"),
+        Err(_) => panic!(
+            "DRONEGEN_MPC_DESIGN is not set: build the firmware with `make embedded`, \
+             which writes the MPC's design with crates/mpc/examples/firmware_design.rs"
+        ),
+    }
     let target = env::var("TARGET").expect("TARGET");
     if !target.starts_with("thumb") {
         return;

@@ -3,6 +3,8 @@
 //! points, each result printed as the hex bit patterns of its `f32`
 //! entries, so that the two sides compare bit for bit.
 //!
+//! [`mpc`] replays the TinyMPC hover controller's solves the same way.
+//!
 //! A result line is
 //! `R MODEL FUNCTION POINT OUTPUT HEX...` (`OUTPUT` one of `f`, `A`, `B`,
 //! `x_next`, `F`, `G`; matrices flat column-major, every entry).
@@ -124,6 +126,46 @@ impl<W: Write> TypeVisitor for Results<'_, W> {
             result_line(out, "R", name, step, k, "x_next", x_next.as_ref())?;
             result_line(out, "R", name, step, k, "F", f.as_ref())?;
             result_line(out, "R", name, step, k, "G", g.as_ref())?;
+        }
+        Ok(())
+    }
+}
+
+/// The TinyMPC hover controller on the design the host made
+/// (`crates/mpc/examples/firmware_design.rs`, written by `make embedded`
+/// to the file `DRONEGEN_MPC_DESIGN` names): `DESIGN`, and `RUNS`, the
+/// deviations from the trim its solves were given in each run.
+pub mod mpc {
+    use core::fmt::{self, Write};
+
+    use dronegen_mpc::{HoverSolver, SolverDesign};
+
+    include!(env!("DRONEGEN_MPC_DESIGN"));
+
+    /// Replays every run on a fresh solver, one line per solve:
+    /// `P RUN INDEX ITERATIONS CONVERGED INSTRUCTIONS DU-HEX...`, where
+    /// `measure` runs the solve and returns its instructions (0 on the host).
+    ///
+    /// # Errors
+    ///
+    /// What `out` returns, or TinyMPC's refusal of the design.
+    pub fn replay<W: Write>(
+        out: &mut W,
+        mut measure: impl FnMut(&mut dyn FnMut()) -> u64,
+    ) -> fmt::Result {
+        for (run, deviations) in RUNS {
+            let mut solver = HoverSolver::new(&DESIGN).map_err(|_| fmt::Error)?;
+            for (k, dx) in deviations.iter().enumerate() {
+                let mut solve = None;
+                let instructions = measure(&mut || solve = Some(solver.solve(*dx)));
+                let solve = solve.ok_or(fmt::Error)?;
+                let (iterations, converged) = (solve.iterations, solve.converged);
+                write!(out, "P {run} {k} {iterations} {converged} {instructions}")?;
+                for v in solve.du {
+                    write!(out, " {:08x}", v.to_bits())?;
+                }
+                writeln!(out)?;
+            }
         }
         Ok(())
     }

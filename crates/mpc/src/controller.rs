@@ -2,27 +2,13 @@
 //! the rotor speeds boxed in `[0, n_max]`.
 
 use crate::hover_model::{HoverModel, HoverModelError, hover_model};
+use crate::solver::{HoverSolver, SolverDesign};
 use drone_dynamics::nalgebra as na;
 use drone_dynamics::{Multirotor, Num, state};
 use dronegen_control::{
     DareOptions, HoverReference, LqrWeights, RiccatiError, Trim, dlqr, hover_deviation,
 };
 use dronegen_sim::Controller;
-use nalgebra_tinympc::{SMatrix, SVector};
-use tinympc_rs::policy::FixedPolicy;
-use tinympc_rs::project::{Box as InputBox, time::Fixed};
-use tinympc_rs::{Constraint, Solver, TerminationReason};
-
-/// Prediction horizon, in controller periods: the states `x_0 .. x_24`, the
-/// inputs `u_0 .. u_23`. At the default 200 Hz that is 0.12 s: longer than
-/// the rotor-speed transients the box cuts (a step's first tenth of a second)
-/// so that the plan sees a saturation end, short enough that one solve stays
-/// far below the period; beyond it the terminal cost is the LQR's cost-to-go,
-/// so the slow position modes need no long horizon.
-pub const HORIZON: usize = 25;
-
-/// Inputs in the horizon (TinyMPC: one fewer than states).
-const INPUT_HORIZON: usize = HORIZON - 1;
 
 /// What the MPC is designed with, besides the model.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -113,20 +99,17 @@ pub struct MpcStats {
     pub max_violation: f64,
 }
 
-type Mpc<const NU: usize> = Solver<f32, FixedPolicy<f32, 12, NU>, 12, NU, HORIZON, INPUT_HORIZON>;
-type BoxConstraint<const NU: usize> = Constraint<f32, Fixed<InputBox<f32, NU>>, NU, INPUT_HORIZON>;
-
 /// TinyMPC hover controller of a vehicle with `NU` rotors on the Euler-angle
-/// state: it regulates the [`hover_deviation`] to zero over [`HORIZON`]
-/// periods, rotor speeds within `[0, n_max]`. The solver and its box (the
-/// slack and dual variables, shifted by one period) persist between calls:
-/// each solve is warm-started from the last.
+/// state: it regulates the [`hover_deviation`] to zero over
+/// [`crate::HORIZON`] periods, rotor speeds within `[0, n_max]`. The solver
+/// and its box (the slack and dual variables, shifted by one period) persist
+/// between calls: each solve is warm-started from the last.
 pub struct HoverMpc<const NU: usize = 4> {
     model: HoverModel<NU>,
     rate: f64,
     max_rotor_speed: f64,
-    solver: Mpc<NU>,
-    input_box: [BoxConstraint<NU>; 1],
+    design: SolverDesign<NU>,
+    solver: HoverSolver<NU>,
     stats: MpcStats,
 }
 
@@ -242,37 +225,40 @@ impl<const NU: usize> HoverMpc<NU> {
         }
 
         let hover = hover_model(model, 1.0 / s.rate)?;
-        let a = SMatrix::<f32, 12, 12>::from(hover.a);
-        let b = SMatrix::<f32, 12, NU>::from(hover.b);
         // TinyMPC caches the LQR of `Q + rho I`, `R + rho I`: the `rho I` on
         // `R` is ADMM's penalty on the boxed input, but the state has no
         // constraint here, so `Q - rho I` makes the state cost exactly `Q`.
         let rho = single(s.rho);
-        let q = SMatrix::<f32, 12, 12>::from_diagonal(&SVector::from(s.weights.state.map(single)))
-            - SMatrix::from_diagonal_element(rho);
-        let r = SMatrix::<f32, NU, NU>::from_diagonal(&SVector::from(s.weights.input.map(single)));
-        let iterations = riccati_iterations(&hover, s)?;
-        let policy = FixedPolicy::new(rho, iterations, &a, &b, &q, &r, &SMatrix::zeros())
-            .map_err(MpcError::Policy)?;
-        let mut solver = Mpc::new(a, b, policy);
-        solver.config.max_iter = s.max_iterations;
-        solver.config.prim_tol = single(s.tolerance);
-        solver.config.dual_tol = single(s.tolerance);
-
         let hover_speed = hover.trim.u.iter().fold(0.0_f64, |m, n| m.max(*n));
         let max_rotor_speed = s.thrust_to_weight.sqrt() * hover_speed;
-        let bounds = InputBox {
-            lower: SVector::from(hover.trim.u.map(|n| single(-n))),
-            upper: SVector::from(hover.trim.u.map(|n| single(max_rotor_speed - n))),
+        let design = SolverDesign {
+            a: hover.a,
+            b: hover.b,
+            q: s.weights.state.map(|w| single(w) - rho),
+            r: s.weights.input.map(single),
+            rho,
+            riccati_iterations: riccati_iterations(&hover, s)?,
+            lower: hover.trim.u.map(|n| single(-n)),
+            upper: hover.trim.u.map(|n| single(max_rotor_speed - n)),
+            max_iterations: s.max_iterations,
+            tolerance: single(s.tolerance),
         };
+        let solver = HoverSolver::new(&design).map_err(MpcError::Policy)?;
         Ok(Self {
             model: hover,
             rate: s.rate,
             max_rotor_speed,
+            design,
             solver,
-            input_box: [Constraint::new(Fixed::new(bounds))],
             stats: MpcStats::default(),
         })
+    }
+
+    /// What the per-period solve runs on ([`HoverSolver::new`]): the
+    /// flight code's share of the design, in `f32`.
+    #[must_use]
+    pub fn design(&self) -> &SolverDesign<NU> {
+        &self.design
     }
 
     /// The prediction model (trim, `A`, `B`).
@@ -310,19 +296,13 @@ impl<const NU: usize> HoverMpc<NU> {
     /// (rev/s). A NaN state gives a NaN command, for the model to refuse.
     pub fn control(&mut self, x: &[f64; 12], reference: &HoverReference) -> [f64; NU] {
         let dx = hover_deviation(&self.model.trim.x, x, reference);
-        let solution = self.solver.solve(
-            SVector::from(dx.map(single)),
-            None,
-            None,
-            None::<&mut [Constraint<f32, (), 12, HORIZON>]>,
-            Some(&mut self.input_box),
-        );
-        let (du, reason, iterations) = (solution.u_now(), solution.reason, solution.iterations);
+        let solve = self.solver.solve(dx.map(single));
+        let (du, iterations) = (solve.du, solve.iterations);
         let stats = &mut self.stats;
         stats.solves += 1;
         stats.iterations += iterations;
         stats.max_iterations = stats.max_iterations.max(iterations);
-        if reason == TerminationReason::MaxIters {
+        if !solve.converged {
             stats.unconverged += 1;
         }
         let n_max = self.max_rotor_speed;

@@ -6,13 +6,24 @@
 //!   at the hover trim;
 //! - [`HoverMpc`]: the hover controller, a [`dronegen_sim::Controller`] for
 //!   the Euler-angle model of any rotor table, with the hover LQR's costs
-//!   and the rotor speeds boxed in `[0, n_max]`.
+//!   and the rotor speeds boxed in `[0, n_max]`;
+//! - [`solver`]: the per-period solve alone, `no_std` (without the default
+//!   feature `std`, which the design needs: the trim and the LQR in `f64`,
+//!   the simulator's `Controller`), for a flight controller that receives
+//!   the design's [`SolverDesign`]; `make embedded` runs it on a Cortex-M4F.
 //!
 //! docs/mpc.md has the design and the measured behaviour.
+#![cfg_attr(not(feature = "std"), no_std)]
 #![warn(missing_docs)]
 
+#[cfg(feature = "std")]
 pub mod controller;
+#[cfg(feature = "std")]
 pub mod hover_model;
+pub mod solver;
 
-pub use controller::{HORIZON, HoverMpc, MpcError, MpcSettings, MpcStats};
+#[cfg(feature = "std")]
+pub use controller::{HoverMpc, MpcError, MpcSettings, MpcStats};
+#[cfg(feature = "std")]
 pub use hover_model::{HoverModel, HoverModelError, hover_model};
+pub use solver::{HORIZON, HoverSolver, Solve, SolverDesign};

@@ -35,7 +35,10 @@ pub fn parse(text: &str, tag: &str) -> Result<BTreeMap<Key, Vec<u32>>, String> {
             .map(|w| u32::from_str_radix(w, 16).map_err(|_| bad()))
             .collect::<Result<Vec<_>, _>>()?;
         if out.insert((model, function, point, output), bits).is_some() {
-            return Err(format!("line {}: a second result of the same key: {line}", number + 1));
+            return Err(format!(
+                "line {}: a second result of the same key: {line}",
+                number + 1
+            ));
         }
     }
     Ok(out)
@@ -52,11 +55,19 @@ pub fn bit_for_bit(
     for (key, bits) in host {
         let (model, function, point, output) = key;
         let Some(theirs) = target.get(key) else {
-            let _ = writeln!(errors, "{model} {function} point {point} {output}: missing from the image's output");
+            let _ = writeln!(
+                errors,
+                "{model} {function} point {point} {output}: missing from the image's output"
+            );
             continue;
         };
         if theirs.len() != bits.len() {
-            let _ = writeln!(errors, "{model} {function} point {point} {output}: {} entries on the core, {} on the host", theirs.len(), bits.len());
+            let _ = writeln!(
+                errors,
+                "{model} {function} point {point} {output}: {} entries on the core, {} on the host",
+                theirs.len(),
+                bits.len()
+            );
             continue;
         }
         for (i, (a, b)) in bits.iter().zip(theirs).enumerate() {
@@ -72,9 +83,17 @@ pub fn bit_for_bit(
         }
     }
     for key in target.keys().filter(|key| !host.contains_key(*key)) {
-        let _ = writeln!(errors, "{} {} point {} {}: on the core only", key.0, key.1, key.2, key.3);
+        let _ = writeln!(
+            errors,
+            "{} {} point {} {}: on the core only",
+            key.0, key.1, key.2, key.3
+        );
     }
-    if errors.is_empty() { Ok(entries) } else { Err(errors) }
+    if errors.is_empty() {
+        Ok(entries)
+    } else {
+        Err(errors)
+    }
 }
 
 /// CasADi's results against ours within [`C_BOUND`]. Returns the largest
@@ -88,14 +107,21 @@ pub fn within_bound(
     for (key, bits) in casadi {
         let (model, function, point, output) = key;
         let Some(reference) = ours.get(key) else {
-            let _ = writeln!(errors, "CasADi {model} {function} point {point} {output}: no result of ours");
+            let _ = writeln!(
+                errors,
+                "CasADi {model} {function} point {point} {output}: no result of ours"
+            );
             continue;
         };
         let value = |b: &u32| f64::from(f32::from_bits(*b));
         let scale = reference.iter().map(|b| value(b).abs()).fold(0.0, f64::max);
         for (i, (c, r)) in bits.iter().zip(reference).enumerate() {
             let difference = (value(c) - value(r)).abs();
-            let relative = if scale > 0.0 { difference / scale } else { difference };
+            let relative = if scale > 0.0 {
+                difference / scale
+            } else {
+                difference
+            };
             let worst = largest.entry(model.clone()).or_insert((0.0, String::new()));
             if relative > worst.0 || relative.is_nan() {
                 *worst = (relative, format!("{function} point {point} {output}[{i}]"));
@@ -110,5 +136,9 @@ pub fn within_bound(
             }
         }
     }
-    if errors.is_empty() { Ok(largest) } else { Err(errors) }
+    if errors.is_empty() {
+        Ok(largest)
+    } else {
+        Err(errors)
+    }
 }

@@ -27,7 +27,10 @@ fn run(tool: &str, args: &[&str], elf: &Path) -> Result<String, String> {
         .output()
         .map_err(|e| format!("{tool}: {e}"))?;
     if !output.status.success() {
-        return Err(format!("{tool} failed: {}", String::from_utf8_lossy(&output.stderr)));
+        return Err(format!(
+            "{tool} failed: {}",
+            String::from_utf8_lossy(&output.stderr)
+        ));
     }
     Ok(String::from_utf8_lossy(&output.stdout).into_owned())
 }
@@ -50,7 +53,13 @@ impl Image {
         let mut calls: BTreeMap<u64, BTreeSet<u64>> = BTreeMap::new();
         let mut slow: BTreeMap<u64, u64> = BTreeMap::new();
         let mut current = None;
-        for line in run(&format!("{prefix}objdump"), &["-d", "--no-show-raw-insn"], elf)?.lines() {
+        for line in run(
+            &format!("{prefix}objdump"),
+            &["-d", "--no-show-raw-insn"],
+            elf,
+        )?
+        .lines()
+        {
             if let Some(head) = line.strip_suffix(">:") {
                 current = head
                     .split_whitespace()

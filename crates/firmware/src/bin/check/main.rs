@@ -13,6 +13,7 @@
 
 mod compare;
 mod flash;
+mod mpc;
 mod report;
 
 use std::path::Path;
@@ -65,7 +66,9 @@ fn run(output: &Path, elf: &Path) -> Result<(), String> {
         );
     }
     let image = flash::Image::read(elf, "arm-none-eabi-")?;
-    report::print(&text, &image)
+    report::print(&text, &image)?;
+    println!();
+    mpc::check(&text, &image)
 }
 
 /// The last lines of `text`.

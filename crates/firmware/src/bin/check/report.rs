@@ -29,13 +29,17 @@ fn kernels(text: &str) -> Result<Kernels, String> {
             return Err(bad());
         };
         let number = |w: &str| w.parse::<u64>().map_err(|_| bad());
-        let address = u64::from_str_radix(address.trim_start_matches("0x"), 16).map_err(|_| bad())?;
+        let address =
+            u64::from_str_radix(address.trim_start_matches("0x"), 16).map_err(|_| bad())?;
         let kernel = Kernel {
             address,
             instructions: number(instructions)?,
             stack: number(stack)?,
         };
-        out.insert((model.to_owned(), function.to_owned(), side.to_owned()), kernel);
+        out.insert(
+            (model.to_owned(), function.to_owned(), side.to_owned()),
+            kernel,
+        );
     }
     Ok(out)
 }
@@ -44,8 +48,15 @@ fn kernels(text: &str) -> Result<Kernels, String> {
 /// tick must be QEMU's 40 (1 ns per instruction under `-icount shift=0`,
 /// SysTick at the board's 25 MHz).
 fn calibration(text: &str) -> Result<(), String> {
-    let line = text.lines().find(|l| l.starts_with("N ")).ok_or("no calibration line (N)")?;
-    let words: Vec<u64> = line.split_whitespace().skip(1).filter_map(|w| w.parse().ok()).collect();
+    let line = text
+        .lines()
+        .find(|l| l.starts_with("N "))
+        .ok_or("no calibration line (N)")?;
+    let words: Vec<u64> = line
+        .split_whitespace()
+        .skip(1)
+        .filter_map(|w| w.parse().ok())
+        .collect();
     let [instructions, ticks] = words[..] else {
         return Err(format!("not a calibration line: {line}"));
     };
@@ -71,6 +82,24 @@ pub fn print(text: &str, image: &Image) -> Result<(), String> {
             return Err(format!("no function at {:#x} in the ELF", kernel.address));
         }
     }
+    // Code reached from the calls of more than one model (the sine and
+    // cosine, libm, newlib, memset, the RK4 composition of a size) is shared.
+    let mut reached_by: BTreeMap<u64, BTreeSet<&str>> = BTreeMap::new();
+    for ((model, _, _), kernel) in &kernels {
+        for f in image.reachable(kernel.address) {
+            reached_by.entry(f).or_default().insert(model);
+        }
+    }
+    let shared: BTreeSet<u64> = reached_by
+        .iter()
+        .filter(|(_, models)| models.len() > 1)
+        .map(|(f, _)| *f)
+        .collect();
+    let flash = |reach: &BTreeSet<u64>| {
+        let own: BTreeSet<u64> = reach.difference(&shared).copied().collect();
+        let common: BTreeSet<u64> = reach.intersection(&shared).copied().collect();
+        format!("{} + {}", image.bytes(&own), image.bytes(&common))
+    };
     let cost = |model: &str, function: &str, side: &str| {
         kernels
             .get(&(model.to_owned(), function.to_owned(), side.to_owned()))
@@ -80,9 +109,13 @@ pub fn print(text: &str, image: &Image) -> Result<(), String> {
     println!();
     println!("Ours against CasADi's float C (arm-none-eabi-gcc -O2), on the emulated Cortex-M4F:");
     println!("instructions per call, and cycles estimated as instructions + 13 per vdiv/vsqrt;");
-    println!("flash: bytes of the code the call reaches.");
+    println!(
+        "flash: bytes of the code the call reaches, its own + what it shares with other models' calls."
+    );
     println!();
-    println!("| model | call | ours: flash | CasADi: flash | ours: instructions | CasADi: instructions | ratio | ours: cycles (est.) | CasADi: cycles (est.) | ratio |");
+    println!(
+        "| model | call | ours: flash | CasADi: flash | ours: instructions | CasADi: instructions | ratio | ours: cycles (est.) | CasADi: cycles (est.) | ratio |"
+    );
     println!("|---|---|---:|---:|---:|---:|---:|---:|---:|---:|");
     let anchors: BTreeSet<&str> = kernels
         .keys()
@@ -91,18 +124,38 @@ pub fn print(text: &str, image: &Image) -> Result<(), String> {
         .collect();
     let rows = [
         ("f", "dynamics", "dynamics", 1),
-        ("f, A, B", "dynamics_and_jacobians_into", "dynamics_and_jacobians", 1),
-        ("f, A, B (by value)", "dynamics_and_jacobians", "dynamics_and_jacobians", 1),
+        (
+            "f, A, B",
+            "dynamics_and_jacobians_into",
+            "dynamics_and_jacobians",
+            1,
+        ),
+        (
+            "f, A, B (by value)",
+            "dynamics_and_jacobians",
+            "dynamics_and_jacobians",
+            1,
+        ),
         ("A, B", "jacobians_into", "jacobians", 1),
-        ("RK4 step, F, G", "step_and_jacobians", "step_and_jacobians", 4),
+        (
+            "RK4 step, F, G",
+            "step_and_jacobians",
+            "step_and_jacobians",
+            4,
+        ),
     ];
     for model in &anchors {
         for (label, ours, theirs, stages) in rows {
-            let (Some((a, reach_a)), Some((c, reach_c))) =
+            let (Some((a, reach_a)), Some((c, mut reach_c))) =
                 (cost(model, ours, "ours"), cost(model, theirs, "casadi"))
             else {
                 return Err(format!("{model} {label}: a K line is missing"));
             };
+            if stages > 1 {
+                // CasADi's step calls the C through a pointer: add its code.
+                let fused = cost(model, "dynamics_and_jacobians", "casadi");
+                reach_c.extend(fused.into_iter().flat_map(|(_, r)| r));
+            }
             // The step runs its f, A, B four times: the slow operations are
             // counted in that function, once per stage.
             let slow = |reach: &BTreeSet<u64>, side: &str, function: &str| {
@@ -113,14 +166,16 @@ pub fn print(text: &str, image: &Image) -> Result<(), String> {
                 };
                 per_stage * stages
             };
-            let cycles_a = a.instructions + SLOW_EXTRA * slow(&reach_a, "ours", "dynamics_and_jacobians");
-            let cycles_c = c.instructions + SLOW_EXTRA * slow(&reach_c, "casadi", "dynamics_and_jacobians");
+            let cycles_a =
+                a.instructions + SLOW_EXTRA * slow(&reach_a, "ours", "dynamics_and_jacobians");
+            let cycles_c =
+                c.instructions + SLOW_EXTRA * slow(&reach_c, "casadi", "dynamics_and_jacobians");
             #[allow(clippy::cast_precision_loss, reason = "counts far below 2^52")]
             let ratio = |x: u64, y: u64| x as f64 / y as f64;
             println!(
                 "| {model} | {label} | {} | {} | {} | {} | {:.2} | {cycles_a} | {cycles_c} | {:.2} |",
-                image.bytes(&reach_a),
-                image.bytes(&reach_c),
+                flash(&reach_a),
+                flash(&reach_c),
                 a.instructions,
                 c.instructions,
                 ratio(a.instructions, c.instructions),
@@ -130,7 +185,9 @@ pub fn print(text: &str, image: &Image) -> Result<(), String> {
     }
 
     println!();
-    println!("Every model (ours): instructions per call / flash bytes reached / stack bytes:");
+    println!(
+        "Every model (ours): instructions per call / flash bytes (own + shared) / stack bytes:"
+    );
     println!();
     let functions = [
         "dynamics",
@@ -145,7 +202,7 @@ pub fn print(text: &str, image: &Image) -> Result<(), String> {
     let models: BTreeSet<&str> = kernels.keys().map(|k| k.0.as_str()).collect();
     let mut all_ours = BTreeSet::new();
     let mut all_casadi = BTreeSet::new();
-    let mut deepest = (0, String::new());
+    let mut deepest: BTreeMap<&str, (u64, String)> = BTreeMap::new();
     for ((model, function, side), kernel) in &kernels {
         let reach = image.reachable(kernel.address);
         if side == "ours" {
@@ -153,15 +210,16 @@ pub fn print(text: &str, image: &Image) -> Result<(), String> {
         } else if function != "step_and_jacobians" {
             all_casadi.extend(reach);
         }
-        if kernel.stack > deepest.0 {
-            deepest = (kernel.stack, format!("{model} {function} ({side})"));
+        let side_deepest = deepest.entry(side).or_default();
+        if kernel.stack > side_deepest.0 {
+            *side_deepest = (kernel.stack, format!("{model} {function}"));
         }
     }
     for model in &models {
         let cells: Vec<String> = functions
             .iter()
             .map(|f| match cost(model, f, "ours") {
-                Some((k, reach)) => format!("{} / {} / {}", k.instructions, image.bytes(&reach), k.stack),
+                Some((k, reach)) => format!("{} / {} / {}", k.instructions, flash(&reach), k.stack),
                 None => "-".to_owned(),
             })
             .collect();
@@ -175,6 +233,8 @@ pub fn print(text: &str, image: &Image) -> Result<(), String> {
         anchors.len(),
         image.bytes(&all_casadi)
     );
-    println!("stack: the deepest call {} bytes, {}", deepest.0, deepest.1);
+    for (side, (bytes, call)) in &deepest {
+        println!("stack, {side}: the deepest call {bytes} bytes, {call}");
+    }
     Ok(())
 }

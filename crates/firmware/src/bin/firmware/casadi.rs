@@ -13,14 +13,20 @@ use core::ptr;
 type CasadiInt = i64;
 
 /// A generated function's evaluation.
-pub type Eval =
-    unsafe extern "C" fn(*const *const f32, *const *mut f32, *mut CasadiInt, *mut f32, c_int) -> c_int;
+pub type Eval = unsafe extern "C" fn(
+    *const *const f32,
+    *const *mut f32,
+    *mut CasadiInt,
+    *mut f32,
+    c_int,
+) -> c_int;
 
 /// A generated function's output patterns.
 type SparsityOut = unsafe extern "C" fn(CasadiInt) -> *const CasadiInt;
 
 /// Its work vector sizes.
-type Work = unsafe extern "C" fn(*mut CasadiInt, *mut CasadiInt, *mut CasadiInt, *mut CasadiInt) -> c_int;
+type Work =
+    unsafe extern "C" fn(*mut CasadiInt, *mut CasadiInt, *mut CasadiInt, *mut CasadiInt) -> c_int;
 
 /// One generated C function.
 #[derive(Clone, Copy)]
@@ -112,7 +118,15 @@ pub fn call(eval: Eval, arg: &[*const f32; 3], res: &[*mut f32; 3]) -> c_int {
     // function reads (its inputs are dense: the models' x, u, params);
     // `res` to buffers of `SPARSE` floats, more than any output's non-zeros;
     // the function needs no `iw`, `w` (both checked by `Function::check`).
-    unsafe { eval(arg.as_ptr(), res.as_ptr(), ptr::null_mut(), ptr::null_mut(), 0) }
+    unsafe {
+        eval(
+            arg.as_ptr(),
+            res.as_ptr(),
+            ptr::null_mut(),
+            ptr::null_mut(),
+            0,
+        )
+    }
 }
 
 impl Function {
@@ -137,12 +151,20 @@ impl Function {
             let p = (self.sparsity_out)(i as CasadiInt);
             let (rows, cols) = (*p as usize, *p.add(1) as usize);
             if *p.add(2) == 1 {
-                return Pattern { rows, cols, sparse: None };
+                return Pattern {
+                    rows,
+                    cols,
+                    sparse: None,
+                };
             }
             let colind = core::slice::from_raw_parts(p.add(2), cols + 1);
             let nnz = colind[cols] as usize;
             let row = core::slice::from_raw_parts(p.add(3 + cols), nnz);
-            Pattern { rows, cols, sparse: Some((colind, row)) }
+            Pattern {
+                rows,
+                cols,
+                sparse: Some((colind, row)),
+            }
         }
     }
 
@@ -166,7 +188,11 @@ impl Function {
         let status = call(self.eval, &[x.as_ptr(), u.as_ptr(), params.as_ptr()], &res);
         assert!(status == 0, "CasADi function failed");
         for (i, out) in outputs.iter_mut().enumerate() {
-            let Pattern { rows, cols, sparse: pattern } = self.pattern(i);
+            let Pattern {
+                rows,
+                cols,
+                sparse: pattern,
+            } = self.pattern(i);
             assert!(out.len() == rows * cols, "output size");
             // SAFETY (both reads): the function wrote the non-zeros of output `i`.
             let Some((colind, row)) = pattern else {
@@ -187,7 +213,11 @@ impl Function {
     /// Evaluates at `arg` into the sparse buffers only, for timing.
     pub fn sparse(&self, arg: &[*const f32; 3], sparse: &mut SparseOutputs) -> c_int {
         let [a, b, c] = sparse;
-        call(self.eval, arg, &[a.as_mut_ptr(), b.as_mut_ptr(), c.as_mut_ptr()])
+        call(
+            self.eval,
+            arg,
+            &[a.as_mut_ptr(), b.as_mut_ptr(), c.as_mut_ptr()],
+        )
     }
 }
 

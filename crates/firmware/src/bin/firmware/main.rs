@@ -78,11 +78,7 @@ fn dynamics<M: Model>(m: &M, x: &M::State, u: &M::Input) -> M::State {
 }
 
 #[inline(never)]
-fn jacobians<M: Model>(
-    m: &M,
-    x: &M::State,
-    u: &M::Input,
-) -> (M::StateJacobian, M::InputJacobian) {
+fn jacobians<M: Model>(m: &M, x: &M::State, u: &M::Input) -> (M::StateJacobian, M::InputJacobian) {
     m.jacobians(x, u)
 }
 
@@ -165,37 +161,71 @@ impl<W: Write> TypeVisitor for Measure<'_, W> {
         let name = M::NAME;
         type Call<M, R> = fn(&M, &<M as Model>::State, &<M as Model>::Input) -> R;
         let address: Call<M, M::State> = dynamics::<M>;
-        kernel(out, counter, (name, "dynamics", "ours"), address as usize, || {
-            let (m, x, u) = args();
-            dynamics(m, x, u)
-        })?;
+        kernel(
+            out,
+            counter,
+            (name, "dynamics", "ours"),
+            address as usize,
+            || {
+                let (m, x, u) = args();
+                dynamics(m, x, u)
+            },
+        )?;
         let address: Call<M, (M::StateJacobian, M::InputJacobian)> = jacobians::<M>;
-        kernel(out, counter, (name, "jacobians", "ours"), address as usize, || {
-            let (m, x, u) = args();
-            jacobians(m, x, u)
-        })?;
+        kernel(
+            out,
+            counter,
+            (name, "jacobians", "ours"),
+            address as usize,
+            || {
+                let (m, x, u) = args();
+                jacobians(m, x, u)
+            },
+        )?;
         let address: Call<M, (M::State, M::StateJacobian, M::InputJacobian)> =
             dynamics_and_jacobians::<M>;
         let fused = "dynamics_and_jacobians";
-        kernel(out, counter, (name, fused, "ours"), address as usize, || {
-            let (m, x, u) = args();
-            dynamics_and_jacobians(m, x, u)
-        })?;
+        kernel(
+            out,
+            counter,
+            (name, fused, "ours"),
+            address as usize,
+            || {
+                let (m, x, u) = args();
+                dynamics_and_jacobians(m, x, u)
+            },
+        )?;
         type Into<M, T> = fn(&M, &<M as Model>::State, &<M as Model>::Input, &mut T);
         let mut ab = (M::StateJacobian::ZERO, M::InputJacobian::ZERO);
         let address: Into<M, (M::StateJacobian, M::InputJacobian)> = jacobians_into::<M>;
-        kernel(out, counter, (name, "jacobians_into", "ours"), address as usize, || {
-            let (m, x, u) = args();
-            jacobians_into(m, x, u, black_box(&mut ab));
-        })?;
-        let mut fab = (M::State::ZERO, M::StateJacobian::ZERO, M::InputJacobian::ZERO);
+        kernel(
+            out,
+            counter,
+            (name, "jacobians_into", "ours"),
+            address as usize,
+            || {
+                let (m, x, u) = args();
+                jacobians_into(m, x, u, black_box(&mut ab));
+            },
+        )?;
+        let mut fab = (
+            M::State::ZERO,
+            M::StateJacobian::ZERO,
+            M::InputJacobian::ZERO,
+        );
         let address: Into<M, (M::State, M::StateJacobian, M::InputJacobian)> =
             dynamics_and_jacobians_into::<M>;
         let fused_into = "dynamics_and_jacobians_into";
-        kernel(out, counter, (name, fused_into, "ours"), address as usize, || {
-            let (m, x, u) = args();
-            dynamics_and_jacobians_into(m, x, u, black_box(&mut fab));
-        })?;
+        kernel(
+            out,
+            counter,
+            (name, fused_into, "ours"),
+            address as usize,
+            || {
+                let (m, x, u) = args();
+                dynamics_and_jacobians_into(m, x, u, black_box(&mut fab));
+            },
+        )?;
         let address: Call<M, (M::State, M::StateJacobian, M::InputJacobian)> =
             step_and_jacobians::<M>;
         let step = "step_and_jacobians";
@@ -241,7 +271,9 @@ fn measure_anchor<W: Write, M: Model>(
         let mut b = M::InputJacobian::ZERO;
         anchor.dynamics.dense(x, u, p, &mut [f.as_mut()]);
         result_line(out, "C", name, "dynamics", k, "f", f.as_ref())?;
-        anchor.jacobians.dense(x, u, p, &mut [a.as_mut(), b.as_mut()]);
+        anchor
+            .jacobians
+            .dense(x, u, p, &mut [a.as_mut(), b.as_mut()]);
         result_line(out, "C", name, "jacobians", k, "A", a.as_ref())?;
         result_line(out, "C", name, "jacobians", k, "B", b.as_ref())?;
         let fused = "dynamics_and_jacobians";
@@ -267,9 +299,13 @@ fn measure_anchor<W: Write, M: Model>(
         ("dynamics_and_jacobians", &anchor.dynamics_and_jacobians),
     ];
     for (function, c) in functions {
-        kernel(out, counter, (name, function, "casadi"), c.eval as usize, || {
-            c.sparse(black_box(&arg), &mut scratch)
-        })?;
+        kernel(
+            out,
+            counter,
+            (name, function, "casadi"),
+            c.eval as usize,
+            || c.sparse(black_box(&arg), &mut scratch),
+        )?;
     }
     let address: StepFn = anchor_step;
     kernel(
@@ -277,7 +313,14 @@ fn measure_anchor<W: Write, M: Model>(
         counter,
         (name, "step_and_jacobians", "casadi"),
         address as usize,
-        || anchor_step(black_box(&anchor.dynamics_and_jacobians), x.as_ref(), u.as_ref(), p),
+        || {
+            anchor_step(
+                black_box(&anchor.dynamics_and_jacobians),
+                x.as_ref(),
+                u.as_ref(),
+                p,
+            )
+        },
     )
 }
 
