@@ -126,7 +126,7 @@ pub fn within_bound(
             if relative > worst.0 || relative.is_nan() {
                 *worst = (relative, format!("{function} point {point} {output}[{i}]"));
             }
-            if !(relative <= C_BOUND) {
+            if relative.is_nan() || relative > C_BOUND {
                 let _ = writeln!(
                     errors,
                     "CasADi {model} {function} point {point} {output}[{i}]: {:e} against ours {:e}, {relative:.2e} of the output's largest entry (bound {C_BOUND:.2e})",

@@ -4,8 +4,8 @@
 //! of the anchors at the same points (`C` lines), and per model and
 //! function the instructions per call, the stack high-water mark and the
 //! function's address (`K` lines, for the flash sizes read from the ELF),
-//! then the TinyMPC hover controller's solves (`P` lines). Output over
-//! semihosting; the host check (`src/bin/check.rs`) reads it.
+//! then the TinyMPC hover controller's solves (`P` lines), and `E` at the
+//! end. Output over semihosting; the host check (`src/bin/check`) reads it.
 #![no_std]
 #![no_main]
 
@@ -71,6 +71,10 @@ fn run() -> fmt::Result {
     mpc::run(&mut out, &counter)?;
     writeln!(out, "E")
 }
+
+// One function per call kind and model type, never inlined: the
+// instruction counts are of these calls, and their addresses (the `K`
+// lines) name the code whose flash the check adds up.
 
 #[inline(never)]
 fn dynamics<M: Model>(m: &M, x: &M::State, u: &M::Input) -> M::State {
