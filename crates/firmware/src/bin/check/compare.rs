@@ -14,8 +14,8 @@ pub type Key = (String, String, usize, String);
 /// reciprocals, its `sinf`/`cosf`/`tanf` from newlib against our sine and
 /// cosine pair), each within a few `u = 2^-24` of its terms of the exact
 /// value (docs/f32.md "How accurate"); the step's `F`, `G` compose four
-/// evaluations. 2^-16 (256 u) leaves a margin of several times the largest
-/// difference measured (printed by the check).
+/// evaluations. 2^-16 (256 u) is about 12 times the largest difference
+/// measured, 1.2e-6 (21 u; the check prints it per model).
 pub const C_BOUND: f64 = 1.0 / 65536.0;
 
 /// The results of one side: key to the entries' bits.
