@@ -234,6 +234,7 @@ fn model_type(entry: &Entry<'_>, entries: &[Entry<'_>], scalar: Scalar) -> Token
         Scalar::F32 => quote!(Self),
     };
     let conversions = attitude_conversions(entry, entries);
+    let sparsity = jacobian_sparsity(entry);
     let mut out = quote! {
         #[doc = #first_doc]
         #[doc = ""]
@@ -516,6 +517,7 @@ fn model_type(entry: &Entry<'_>, entries: &[Entry<'_>], scalar: Scalar) -> Token
             const INPUT_LABELS: &'static [&'static str] = &#module::#input::LABELS;
             const INPUT_UNITS: &'static [&'static str] = &#module::#input::UNITS;
             const REST: [Real; #nx] = #rest;
+            #sparsity
             type Params = #params;
             type State = [Real; #nx];
             type Input = [Real; #nu];
@@ -582,6 +584,44 @@ fn model_type(entry: &Entry<'_>, entries: &[Entry<'_>], scalar: Scalar) -> Token
     }
     if std::ptr::eq(entry.owner, entry.ir) {
         out.extend(parameter_set(entry));
+    }
+    out
+}
+
+/// The `Model` constants `A_COLIND`, `A_ROW`, `B_COLIND`, `B_ROW`: the
+/// compressed-column patterns of the outputs `A` and `B` of the IR's
+/// `jacobians`, from its structural non-zeros (sorted by column, then row).
+fn jacobian_sparsity(entry: &Entry<'_>) -> TokenStream {
+    let jacobians = entry
+        .ir
+        .function("jacobians")
+        .expect("a model type's IR has `jacobians`");
+    let mut out = TokenStream::new();
+    for (name, output) in ["A", "B"].into_iter().zip(jacobians.outputs()) {
+        assert_eq!(
+            output.name(),
+            name,
+            "{}: the outputs of `jacobians` are (A, B)",
+            entry.ir.file()
+        );
+        let index = |n: usize| {
+            Literal::u16_unsuffixed(u16::try_from(n).expect("a Jacobian has fewer than 2^16 entries"))
+        };
+        let mut colind = vec![0; output.cols() + 1];
+        for nonzero in output.nonzeros() {
+            colind[nonzero.col + 1] += 1;
+        }
+        for c in 0..output.cols() {
+            colind[c + 1] += colind[c];
+        }
+        let colind = colind.into_iter().map(index);
+        let rows = output.nonzeros().iter().map(|nonzero| index(nonzero.row));
+        let colind_name = format_ident!("{name}_COLIND");
+        let row_name = format_ident!("{name}_ROW");
+        out.extend(quote! {
+            const #colind_name: &'static [u16] = &[#(#colind),*];
+            const #row_name: &'static [u16] = &[#(#rows),*];
+        });
     }
     out
 }

@@ -78,6 +78,22 @@ pub trait Model: Copy + core::fmt::Debug + PartialEq {
     /// The state of level rest at the origin, heading 0 (zero angles, or
     /// the identity quaternion).
     const REST: Self::State;
+    /// The structural non-zeros of `A` in compressed-column form, CasADi's
+    /// sparsity pattern of the IR's `jacobians` output `A`: the non-zeros
+    /// of column `j` are `A_COLIND[j]..A_COLIND[j + 1]` (`STATE_LEN + 1`
+    /// entries, the last the number of non-zeros), in the rows
+    /// [`Model::A_ROW`] of that range, increasing. The non-zeros in this
+    /// order are what CasADi's generated C writes; an entry of `A` outside
+    /// the pattern is exactly zero at every point.
+    const A_COLIND: &'static [u16];
+    /// The row of each structural non-zero of `A`, column after column
+    /// (see [`Model::A_COLIND`]).
+    const A_ROW: &'static [u16];
+    /// The column pointers of `B`'s structural non-zeros (`INPUT_LEN + 1`
+    /// entries), as [`Model::A_COLIND`] for `A`.
+    const B_COLIND: &'static [u16];
+    /// The row of each structural non-zero of `B`, column after column.
+    const B_ROW: &'static [u16];
 
     /// The parameter set.
     type Params: ParameterSet;
