@@ -11,6 +11,7 @@ use std::fmt::Write as _;
 use std::io::Write as _;
 use std::path::{Path, PathBuf};
 use std::process::{Command, Stdio};
+use std::sync::atomic::{AtomicUsize, Ordering};
 
 use drone_dynamics::{MODELS, Model, ParameterSet, TypeVisitor, visit_model_type};
 
@@ -392,7 +393,10 @@ pub fn header(models: &str) -> Result<String, String> {
     config.after_includes = Some(format!("\n{}", x_macro(&self::models())));
     // cbindgen follows `mod` from `lib.rs`: a copy of the sources with the
     // fresh `models.rs` in place of the committed one.
-    let staging = std::env::temp_dir().join(format!("dronegen-capi-gen-{}", std::process::id()));
+    // One folder per call, so that calls on several threads do not share it.
+    static CALLS: AtomicUsize = AtomicUsize::new(0);
+    let call = CALLS.fetch_add(1, Ordering::Relaxed);
+    let staging = std::env::temp_dir().join(format!("dronegen-capi-gen-{}-{call}", std::process::id()));
     let copy = || -> Result<(), String> {
         std::fs::create_dir_all(&staging).map_err(|e| format!("{}: {e}", staging.display()))?;
         let src = capi.join("src");
