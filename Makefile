@@ -148,6 +148,13 @@ bench:
 bench-sincos:
 	$(CARGO) bench -p dronegen-bench --bench sincos -- $(BENCH_ARGS)
 
+# The C library's per-model functions (crates/capi/src/models.rs) and its
+# header (crates/capi/include/dronegen.h, cbindgen), from the registry of the
+# generated crate; `make test` fails when they are stale.
+.PHONY: capi-header
+capi-header:
+	$(CARGO) run --quiet --profile test -p dronegen-capi-gen
+
 clean:
 	$(CARGO) clean
 	rm -rf $(VENV)

@@ -605,7 +605,9 @@ fn jacobian_sparsity(entry: &Entry<'_>) -> TokenStream {
             entry.ir.file()
         );
         let index = |n: usize| {
-            Literal::u16_unsuffixed(u16::try_from(n).expect("a Jacobian has fewer than 2^16 entries"))
+            Literal::u16_unsuffixed(
+                u16::try_from(n).expect("a Jacobian has fewer than 2^16 entries"),
+            )
         };
         let mut colind = vec![0; output.cols() + 1];
         for nonzero in output.nonzeros() {

@@ -175,10 +175,21 @@ pub extern \"C\" fn dronegen_{name}_b_sparsity() -> DronegenSparsity {{
     );
     for (precision, suffix, real, c_real, module, model_ty) in [
         ("double", "", "f64", "double", "double", wide.clone()),
-        ("single", "F32", "f32", "float", "single", format!("drone_dynamics::f32::{ty}")),
+        (
+            "single",
+            "F32",
+            "f32",
+            "float",
+            "single",
+            format!("drone_dynamics::f32::{ty}"),
+        ),
     ] {
         let handle = format!("Dronegen{ty}{suffix}");
-        let sfx = if suffix.is_empty() { String::new() } else { "_f32".to_owned() };
+        let sfx = if suffix.is_empty() {
+            String::new()
+        } else {
+            "_f32".to_owned()
+        };
         let rounding = if suffix.is_empty() {
             String::new()
         } else {
@@ -366,7 +377,13 @@ fn x_macro(models: &[ModelFacts]) -> String {
         "/* Every model: X(name, Type, NAME) per model, for C code written once over\n   all of them (dronegen_##name##_new, Dronegen##Type, DRONEGEN_##NAME##_NX). */\n#define DRONEGEN_MODELS(X)",
     );
     for m in models {
-        let _ = write!(out, " \\\n  X({}, {}, {})", m.name, m.type_name, m.name.to_uppercase());
+        let _ = write!(
+            out,
+            " \\\n  X({}, {}, {})",
+            m.name,
+            m.type_name,
+            m.name.to_uppercase()
+        );
     }
     out.push('\n');
     out
@@ -396,17 +413,23 @@ pub fn header(models: &str) -> Result<String, String> {
     // One folder per call, so that calls on several threads do not share it.
     static CALLS: AtomicUsize = AtomicUsize::new(0);
     let call = CALLS.fetch_add(1, Ordering::Relaxed);
-    let staging = std::env::temp_dir().join(format!("dronegen-capi-gen-{}-{call}", std::process::id()));
+    let staging =
+        std::env::temp_dir().join(format!("dronegen-capi-gen-{}-{call}", std::process::id()));
     let copy = || -> Result<(), String> {
         std::fs::create_dir_all(&staging).map_err(|e| format!("{}: {e}", staging.display()))?;
         let src = capi.join("src");
         for entry in std::fs::read_dir(&src).map_err(|e| format!("crates/capi/src: {e}"))? {
             let path = entry.map_err(|e| format!("crates/capi/src: {e}"))?.path();
-            if let Some(file) = path.file_name().filter(|_| path.extension().is_some_and(|e| e == "rs")) {
-                std::fs::copy(&path, staging.join(file)).map_err(|e| format!("{}: {e}", path.display()))?;
+            if let Some(file) = path
+                .file_name()
+                .filter(|_| path.extension().is_some_and(|e| e == "rs"))
+            {
+                std::fs::copy(&path, staging.join(file))
+                    .map_err(|e| format!("{}: {e}", path.display()))?;
             }
         }
-        std::fs::write(staging.join("models.rs"), models).map_err(|e| format!("{}: {e}", staging.display()))
+        std::fs::write(staging.join("models.rs"), models)
+            .map_err(|e| format!("{}: {e}", staging.display()))
     };
     let bindings = copy().and_then(|()| {
         cbindgen::Builder::new()
@@ -441,4 +464,7 @@ pub fn artifacts() -> Result<Artifacts, String> {
 }
 
 /// The committed paths of [`Artifacts`], relative to the workspace.
-pub const PATHS: [&str; 2] = ["crates/capi/src/models.rs", "crates/capi/include/dronegen.h"];
+pub const PATHS: [&str; 2] = [
+    "crates/capi/src/models.rs",
+    "crates/capi/include/dronegen.h",
+];

@@ -19,7 +19,10 @@ fn run(check: bool) -> Result<(), String> {
     let artifacts = dronegen_capi_gen::artifacts()?;
     let root = dronegen_capi_gen::capi_dir().join("../..");
     let mut stale = Vec::new();
-    for (path, text) in dronegen_capi_gen::PATHS.iter().zip([&artifacts.models_rs, &artifacts.header]) {
+    for (path, text) in dronegen_capi_gen::PATHS
+        .iter()
+        .zip([&artifacts.models_rs, &artifacts.header])
+    {
         let file = root.join(path);
         if std::fs::read_to_string(&file).ok().as_deref() == Some(text.as_str()) {
             continue;

@@ -9,7 +9,10 @@ fn the_committed_c_library_files_are_fresh() {
     let artifacts = dronegen_capi_gen::artifacts().expect("the generator runs");
     let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");
     let mut stale = Vec::new();
-    for (path, fresh) in dronegen_capi_gen::PATHS.iter().zip([&artifacts.models_rs, &artifacts.header]) {
+    for (path, fresh) in dronegen_capi_gen::PATHS
+        .iter()
+        .zip([&artifacts.models_rs, &artifacts.header])
+    {
         let committed = std::fs::read_to_string(root.join(path)).unwrap_or_default();
         if committed != *fresh {
             stale.push(*path);
@@ -33,9 +36,17 @@ fn the_generator_is_deterministic() {
 
 #[test]
 fn every_model_of_the_registry_has_its_functions_in_the_header() {
-    let header = dronegen_capi_gen::artifacts().expect("the generator runs").header;
+    let header = dronegen_capi_gen::artifacts()
+        .expect("the generator runs")
+        .header;
     for name in drone_dynamics::MODELS {
-        for function in ["new", "free", "dynamics", "jacobians_into", "step_and_jacobians"] {
+        for function in [
+            "new",
+            "free",
+            "dynamics",
+            "jacobians_into",
+            "step_and_jacobians",
+        ] {
             for suffix in ["", "_f32"] {
                 let symbol = format!("dronegen_{name}_{function}{suffix}(");
                 assert!(header.contains(&symbol), "dronegen.h lacks {symbol}");

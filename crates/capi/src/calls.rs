@@ -45,7 +45,12 @@ unsafe fn model_of<'h, H: Handle + 'h>(handle: *const H) -> Result<&'h H::Model,
 /// # Safety
 ///
 /// `ptr` is null or points to `len` readable values.
-unsafe fn read<A: Array>(model: &str, name: &str, ptr: *const Real, len: usize) -> Result<A, Failure> {
+unsafe fn read<A: Array>(
+    model: &str,
+    name: &str,
+    ptr: *const Real,
+    len: usize,
+) -> Result<A, Failure> {
     non_null(model, name, ptr)?;
     let mut out = A::ZERO;
     let values = out.as_mut();
@@ -57,7 +62,13 @@ unsafe fn read<A: Array>(model: &str, name: &str, ptr: *const Real, len: usize) 
 }
 
 /// `ptr` checked for an output of `expected` values: non-null, `len` right.
-fn writable(model: &str, name: &str, ptr: *mut Real, len: usize, expected: usize) -> Result<(), Failure> {
+fn writable(
+    model: &str,
+    name: &str,
+    ptr: *mut Real,
+    len: usize,
+    expected: usize,
+) -> Result<(), Failure> {
     non_null(model, name, ptr.cast_const())?;
     length(model, name, len, expected)
 }
@@ -143,7 +154,10 @@ pub unsafe fn dynamics<H: Handle>(
 /// # Safety
 ///
 /// As [`dynamics`].
-#[allow(clippy::too_many_arguments, reason = "the C signature: a pointer and a length per buffer")]
+#[allow(
+    clippy::too_many_arguments,
+    reason = "the C signature: a pointer and a length per buffer"
+)]
 pub unsafe fn jacobians_into<H: Handle>(
     handle: *const H,
     x: *const Real,
@@ -185,7 +199,10 @@ pub unsafe fn jacobians_into<H: Handle>(
 /// # Safety
 ///
 /// As [`dynamics`].
-#[allow(clippy::too_many_arguments, reason = "the C signature: a pointer and a length per buffer")]
+#[allow(
+    clippy::too_many_arguments,
+    reason = "the C signature: a pointer and a length per buffer"
+)]
 pub unsafe fn step_and_jacobians<H: Handle>(
     handle: *const H,
     x: *const Real,
@@ -206,7 +223,10 @@ pub unsafe fn step_and_jacobians<H: Handle>(
         let name = <H::Model as Model>::NAME;
         // SAFETY: the caller's contract.
         let (x, u) = unsafe { point::<H::Model>(x, x_len, u, u_len)? };
-        let (nx, nu) = (<H::Model as Model>::STATE_LEN, <H::Model as Model>::INPUT_LEN);
+        let (nx, nu) = (
+            <H::Model as Model>::STATE_LEN,
+            <H::Model as Model>::INPUT_LEN,
+        );
         writable(name, "x_next", x_next, x_next_len, nx)?;
         writable(name, "F", f, f_len, nx * nx)?;
         writable(name, "G", g, g_len, nx * nu)?;

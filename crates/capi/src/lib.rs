@@ -30,6 +30,8 @@
 // The C ABI is raw pointers; every dereference is behind the checks of
 // `calls.rs` and the contract the header states.
 #![allow(unsafe_code)]
+// `calls.rs` is compiled twice on purpose: in `double` (f64) and `single` (f32).
+#![allow(clippy::duplicate_mod)]
 
 pub mod double;
 mod models;

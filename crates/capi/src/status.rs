@@ -10,7 +10,10 @@ use std::panic::{AssertUnwindSafe, catch_unwind};
 /// The result of every call.
 #[repr(C)]
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
-#[allow(non_camel_case_types, reason = "the C names, as the header spells them")]
+#[allow(
+    non_camel_case_types,
+    reason = "the C names, as the header spells them"
+)]
 pub enum DronegenStatus {
     /// Success.
     DRONEGEN_OK = 0,
@@ -215,6 +218,10 @@ pub fn params_from<P: drone_dynamics::ParameterSet>(
 ///
 /// `params` is null or points to `params_len` readable `f64`; `status` is
 /// null or writable; `msg` is null or points to `msg_len` writable bytes.
+#[allow(
+    clippy::too_many_arguments,
+    reason = "the C signature's five, the model's name and parameter names, the builder"
+)]
 pub unsafe fn new_handle<H>(
     model: &str,
     names: &[&str],
@@ -306,16 +313,19 @@ pub unsafe fn param_index(
         non_null(model, "index", index)?;
         // SAFETY: a NUL-terminated string by the contract.
         let name = unsafe { core::ffi::CStr::from_ptr(name) }.to_bytes();
-        let found = names.iter().position(|n| n.as_bytes() == name).ok_or_else(|| {
-            Failure::new(
-                DronegenStatus::DRONEGEN_UNKNOWN_PARAMETER,
-                format_args!(
-                    "{model}: unknown parameter `{}`; the parameters are {}",
-                    core::str::from_utf8(name).unwrap_or("(not UTF-8)"),
-                    Names(names)
-                ),
-            )
-        })?;
+        let found = names
+            .iter()
+            .position(|n| n.as_bytes() == name)
+            .ok_or_else(|| {
+                Failure::new(
+                    DronegenStatus::DRONEGEN_UNKNOWN_PARAMETER,
+                    format_args!(
+                        "{model}: unknown parameter `{}`; the parameters are {}",
+                        core::str::from_utf8(name).unwrap_or("(not UTF-8)"),
+                        Names(names)
+                    ),
+                )
+            })?;
         // SAFETY: checked non-null and aligned; writable by the contract.
         unsafe { index.write(found) };
         Ok(())

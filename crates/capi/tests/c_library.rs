@@ -16,7 +16,9 @@
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
-use drone_dynamics::{Array, MODELS, Model, Multirotor, ParameterSet, TypeVisitor, visit_model_type};
+use drone_dynamics::{
+    Array, MODELS, Model, Multirotor, ParameterSet, TypeVisitor, visit_model_type,
+};
 use dronegen_tests::rng::SplitMix64;
 
 /// Points per model and precision.
@@ -64,7 +66,10 @@ fn header(out: &mut Vec<u8>, name: &str, size: usize, nx: usize, nu: usize, para
 
 /// The parameter array of `params`, in its order.
 fn values<P: ParameterSet>(params: &P) -> Vec<f64> {
-    P::NAMES.iter().map(|n| params.get(n).expect("its own name")).collect()
+    P::NAMES
+        .iter()
+        .map(|n| params.get(n).expect("its own name"))
+        .collect()
 }
 
 /// The defaults, each moved by up to 1 % (the same draw for every model
@@ -73,11 +78,20 @@ fn parameters<M: Model>(rng: &mut SplitMix64) -> M::Params {
     let mut moved = M::Params::default();
     for name in <M::Params as ParameterSet>::NAMES {
         let value = moved.get(name).expect("its own name");
-        moved.set(name, value * (1.0 + rng.symmetric(0.01))).expect("its own name");
+        moved
+            .set(name, value * (1.0 + rng.symmetric(0.01)))
+            .expect("its own name");
     }
-    let single_ok = drone_dynamics::f32::rounded_params::<_, <M::Single as drone_dynamics::f32::Model>::Params>(&moved)
-        .is_ok_and(|p| <M::Single as drone_dynamics::f32::Model>::new(p).is_ok());
-    if M::new(moved).is_ok() && single_ok { moved } else { M::Params::default() }
+    let single_ok = drone_dynamics::f32::rounded_params::<
+        _,
+        <M::Single as drone_dynamics::f32::Model>::Params,
+    >(&moved)
+    .is_ok_and(|p| <M::Single as drone_dynamics::f32::Model>::new(p).is_ok());
+    if M::new(moved).is_ok() && single_ok {
+        moved
+    } else {
+        M::Params::default()
+    }
 }
 
 impl Reference<'_> {
@@ -85,7 +99,8 @@ impl Reference<'_> {
         let params = parameters::<M>(self.rng);
         let wide = M::new(params).expect("valid parameters");
         let narrow_params = drone_dynamics::f32::rounded_params(&params).expect("the same names");
-        let narrow = <M::Single as drone_dynamics::f32::Model>::new(narrow_params).expect("valid in f32");
+        let narrow =
+            <M::Single as drone_dynamics::f32::Model>::new(narrow_params).expect("valid in f32");
         let inputs = inputs(&wide, self.rng);
         let (nx, nu) = (M::STATE_LEN, M::INPUT_LEN);
         let mut points = Vec::new();
@@ -109,22 +124,40 @@ impl Reference<'_> {
             put_f64(self.out, x.as_ref());
             put_f64(self.out, u.as_ref());
             put_f64(self.out, &[*dt]);
-            let (f, a, b) = (wide.dynamics(x, u), wide.jacobians(x, u).0, wide.jacobians(x, u).1);
+            let (f, a, b) = (
+                wide.dynamics(x, u),
+                wide.jacobians(x, u).0,
+                wide.jacobians(x, u).1,
+            );
             let (x_next, ff, g) = wide.step_and_jacobians(x, u, *dt);
-            for part in [f.as_ref(), a.as_ref(), b.as_ref(), x_next.as_ref(), ff.as_ref(), g.as_ref()] {
+            for part in [
+                f.as_ref(),
+                a.as_ref(),
+                b.as_ref(),
+                x_next.as_ref(),
+                ff.as_ref(),
+                g.as_ref(),
+            ] {
                 put_f64(self.out, part);
             }
         }
         header(self.out, M::NAME, 4, nx, nu, &values(&params));
         for (x, u, dt) in &points {
-            #[allow(clippy::cast_possible_truncation, reason = "rounded once to f32, as a C caller does")]
+            #[allow(
+                clippy::cast_possible_truncation,
+                reason = "rounded once to f32, as a C caller does"
+            )]
             let narrow_of = |v: &[f64]| -> Vec<f32> { v.iter().map(|&v| v as f32).collect() };
-            let xs = <M::Single as drone_dynamics::f32::Model>::State::try_from(&narrow_of(x.as_ref())[..])
-                .ok()
-                .expect("the state's length");
-            let us = <M::Single as drone_dynamics::f32::Model>::Input::try_from(&narrow_of(u.as_ref())[..])
-                .ok()
-                .expect("the input's length");
+            let xs = <M::Single as drone_dynamics::f32::Model>::State::try_from(
+                &narrow_of(x.as_ref())[..],
+            )
+            .ok()
+            .expect("the state's length");
+            let us = <M::Single as drone_dynamics::f32::Model>::Input::try_from(
+                &narrow_of(u.as_ref())[..],
+            )
+            .ok()
+            .expect("the input's length");
             #[allow(clippy::cast_possible_truncation, reason = "rounded once to f32")]
             let dts = *dt as f32;
             use drone_dynamics::f32::Model as _;
@@ -134,7 +167,14 @@ impl Reference<'_> {
             let f = narrow.dynamics(&xs, &us);
             let (a, b) = narrow.jacobians(&xs, &us);
             let (x_next, ff, g) = narrow.step_and_jacobians(&xs, &us, dts);
-            for part in [f.as_ref(), a.as_ref(), b.as_ref(), x_next.as_ref(), ff.as_ref(), g.as_ref()] {
+            for part in [
+                f.as_ref(),
+                a.as_ref(),
+                b.as_ref(),
+                x_next.as_ref(),
+                ff.as_ref(),
+                g.as_ref(),
+            ] {
                 put_f32(self.out, part);
             }
         }
@@ -151,7 +191,9 @@ impl TypeVisitor for Reference<'_> {
             // Hover: the weight over the upward thrust per (rev/s)^2 of all rotors.
             let allocation = model.allocation();
             let up: f64 = (0..NU).map(|j| -allocation[(2, j)]).sum();
-            Inputs::Rotors { hover_speed: (model.weight() / up).sqrt() }
+            Inputs::Rotors {
+                hover_speed: (model.weight() / up).sqrt(),
+            }
         });
     }
 }
@@ -161,7 +203,14 @@ fn reference() -> Vec<u8> {
     let mut out = Vec::new();
     let mut rng = SplitMix64::new(0xc0ff_ee25);
     for name in MODELS {
-        visit_model_type(name, Reference { out: &mut out, rng: &mut rng }).expect("a model of MODELS");
+        visit_model_type(
+            name,
+            Reference {
+                out: &mut out,
+                rng: &mut rng,
+            },
+        )
+        .expect("a model of MODELS");
     }
     out
 }
@@ -172,7 +221,11 @@ fn reference() -> Vec<u8> {
 fn static_library() -> PathBuf {
     let exe = std::env::current_exe().expect("the test's path");
     let lib = exe.with_file_name("libdronegen_capi.a");
-    assert!(lib.exists(), "{}: the static library is missing (cargo builds it with this test)", lib.display());
+    assert!(
+        lib.exists(),
+        "{}: the static library is missing (cargo builds it with this test)",
+        lib.display()
+    );
     lib
 }
 
@@ -180,7 +233,14 @@ fn compile(c_file: &Path, exe: &Path) {
     let capi = Path::new(env!("CARGO_MANIFEST_DIR"));
     let gcc = std::env::var_os("CC").unwrap_or_else(|| "gcc".into());
     let output = Command::new(&gcc)
-        .args(["-std=c11", "-Wall", "-Wextra", "-Werror", "-pedantic", "-O1"])
+        .args([
+            "-std=c11",
+            "-Wall",
+            "-Wextra",
+            "-Werror",
+            "-pedantic",
+            "-O1",
+        ])
         .arg("-I")
         .arg(capi.join("include"))
         .arg(c_file)
@@ -204,13 +264,25 @@ fn c_results_are_the_rust_results_bit_for_bit_and_bad_input_is_refused() {
     let data = dir.join("reference.bin");
     std::fs::write(&data, reference()).expect("the reference file");
     let exe = dir.join("test_capi");
-    compile(&Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/c/test_capi.c"), &exe);
-    let output = Command::new(&exe).arg(&data).output().expect("the C test runs");
+    compile(
+        &Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/c/test_capi.c"),
+        &exe,
+    );
+    let output = Command::new(&exe)
+        .arg(&data)
+        .output()
+        .expect("the C test runs");
     let stdout = String::from_utf8_lossy(&output.stdout);
     let stderr = String::from_utf8_lossy(&output.stderr);
-    assert!(output.status.success(), "tests/c/test_capi.c failed:\n{stdout}{stderr}");
+    assert!(
+        output.status.success(),
+        "tests/c/test_capi.c failed:\n{stdout}{stderr}"
+    );
     println!("{stdout}");
     // Every model, both precisions, was compared (the C program's own count).
     let expected = format!("{} models x 2 precisions x {POINTS} points", MODELS.len());
-    assert!(stdout.contains(&expected), "tests/c/test_capi.c did not report `{expected}`:\n{stdout}");
+    assert!(
+        stdout.contains(&expected),
+        "tests/c/test_capi.c did not report `{expected}`:\n{stdout}"
+    );
 }
