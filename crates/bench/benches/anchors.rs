@@ -7,6 +7,10 @@
 //! - `rust_model_into`: `Quadrotor::jacobians_into` and
 //!   `dynamics_and_jacobians_into`, writing only the structural non-zeros
 //!   into buffers zeroed once, like CasADi's C;
+//! - `c_api`: the workspace's C library (`crates/capi`) through its C ABI:
+//!   `dronegen_quadrotor_dynamics`, `_jacobians_into` (the structural
+//!   non-zeros, as CasADi) and `_step_and_jacobians`, each checking its
+//!   pointers, lengths, state and input, into buffers it is handed;
 //! - `casadi_c`: CasADi's C code (`-O3`) through FFI, writing only the 60 + 24
 //!   structural non-zeros of `A` and `B` into buffers it is handed, as CasADi
 //!   does (the Rust returns all 144 + 48 entries, zeros included);
@@ -22,6 +26,7 @@
 //!
 //! - `rust_model_f32`, `rust_model_into_f32`: `drone_dynamics::f32::Quadrotor`'s
 //!   methods, the parameters rounded to `f32`;
+//! - `c_api_f32` (in `f`): the C library's `dronegen_quadrotor_dynamics_f32`;
 //! - `casadi_c_f32`: the same C file compiled with `casadi_real` as `float`
 //!   (`build.rs`), through the same FFI, writing only the structural non-zeros.
 //!
@@ -58,9 +63,10 @@ use criterion::{BenchmarkGroup, Criterion, Throughput, criterion_group, criterio
 use drone_dynamics::{Attitude, Model, Multirotor, TypeVisitor, quadrotor};
 use dronegen_bench::operating_point::{BATCH_LEN, Batch, BatchF32, Ring, RingF32, RotorRing};
 use dronegen_bench::{
-    CasadiQuadrotor, CasadiQuadrotorF32, OperatingPoint, finite_difference, forward_ad, reference,
-    wrenfold_quadrotor,
+    CapiQuadrotor, CapiQuadrotorF32, CasadiQuadrotor, CasadiQuadrotorF32, OperatingPoint,
+    finite_difference, forward_ad, reference, wrenfold_quadrotor,
 };
+use dronegen_capi::{DRONEGEN_QUADROTOR_A_NNZ, DRONEGEN_QUADROTOR_B_NNZ};
 
 /// Keeps `out` observable without moving it.
 #[inline(always)]
@@ -128,6 +134,14 @@ fn dynamics(c: &mut Criterion) {
             .expect("the quadrotor's lengths");
         consume(out);
     });
+    // The C library's call through its C ABI (checked, into a buffer).
+    let capi = CapiQuadrotor::new(&params).expect("the C library's quadrotor");
+    on_ring(&mut group, "c_api", |x, u| {
+        black_box(&capi)
+            .dynamics(x, u, &mut out)
+            .expect("the C library's call");
+        consume(out);
+    });
     on_ring(&mut group, "casadi_c", |x, u| {
         consume(casadi.dynamics(x, u).expect("CasADi C call"));
     });
@@ -141,6 +155,14 @@ fn dynamics(c: &mut Criterion) {
     let mut casadi = casadi_f32(model);
     on_ring_f32(&mut group, "rust_model_f32", |x, u| {
         consume(black_box(model).dynamics(x, u));
+    });
+    let capi = CapiQuadrotorF32::new(&params).expect("the C library's quadrotor");
+    let mut out = [0.0_f32; 12];
+    on_ring_f32(&mut group, "c_api_f32", |x, u| {
+        black_box(&capi)
+            .dynamics(x, u, &mut out)
+            .expect("the C library's call");
+        consume(out);
     });
     on_ring_f32(&mut group, "casadi_c_f32", |x, u| {
         consume(casadi.dynamics(x, u).expect("CasADi C call"));
@@ -165,6 +187,18 @@ fn jacobians(c: &mut Criterion) {
     on_ring(&mut group, "rust_model_into", |x, u| {
         black_box(model).jacobians_into(x, u, &mut a, &mut b);
         consume((&a, &b));
+    });
+    // The C library's `_jacobians_into`: the structural non-zeros, as CasADi.
+    let capi = CapiQuadrotor::new(&params).expect("the C library's quadrotor");
+    let (mut a_nz, mut b_nz) = (
+        [0.0; DRONEGEN_QUADROTOR_A_NNZ],
+        [0.0; DRONEGEN_QUADROTOR_B_NNZ],
+    );
+    on_ring(&mut group, "c_api", |x, u| {
+        black_box(&capi)
+            .jacobian_nonzeros(x, u, &mut a_nz, &mut b_nz)
+            .expect("the C library's call");
+        consume((&a_nz, &b_nz));
     });
     on_ring(&mut group, "casadi_c", |x, u| {
         consume(casadi.jacobian_nonzeros(x, u).expect("CasADi C call"));
@@ -258,6 +292,14 @@ fn step(c: &mut Criterion) {
     let mut group = c.benchmark_group("step");
     on_ring(&mut group, "rust_model", |x, u| {
         consume(black_box(model).step_and_jacobians(x, u, black_box(STEP_DT)));
+    });
+    let capi = CapiQuadrotor::new(&point.param_array()).expect("the C library's quadrotor");
+    let (mut x_next, mut f, mut g) = ([0.0; 12], [0.0; 144], [0.0; 48]);
+    on_ring(&mut group, "c_api", |x, u| {
+        black_box(&capi)
+            .step_and_jacobians(x, u, black_box(STEP_DT), &mut x_next, &mut f, &mut g)
+            .expect("the C library's call");
+        consume((&x_next, &f, &g));
     });
     on_ring(&mut group, "finite_diff", |x, u| {
         consume(finite_difference::step_jacobians(

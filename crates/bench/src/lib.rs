@@ -32,14 +32,20 @@
 //! anchor computes the generated code's numbers, so a benchmark cannot
 //! silently compare different things.
 //!
-//! The only `unsafe` of the workspace outside generated code is the FFI in
-//! [`casadi`], each block with its reason.
+//! [`capi`] calls the workspace's own C library (`crates/capi`) through its
+//! C ABI, the call a C or C++ caller makes.
+//!
+//! The only `unsafe` of this crate is the FFI in [`casadi`] and [`capi`],
+//! each block with its reason.
 
 #![warn(missing_docs)]
 #![deny(unsafe_code)]
 #![deny(unsafe_op_in_unsafe_fn)]
 #![warn(clippy::undocumented_unsafe_blocks)]
 
+// The C library's quadrotor through its C ABI (`extern "C"` declarations).
+#[allow(unsafe_code)]
+pub mod capi;
 #[allow(unsafe_code)]
 pub mod casadi;
 pub mod casadi_quadrotor;
@@ -51,6 +57,7 @@ pub mod reference;
 pub mod sparsity;
 pub mod wrenfold_quadrotor;
 
+pub use capi::{CapiQuadrotor, CapiQuadrotorF32};
 pub use casadi::CasadiError;
 pub use casadi_quadrotor::{CasadiQuadrotor, CasadiQuadrotorF32};
 pub use dronegen_tests::{Dual, Scalar};

@@ -229,30 +229,24 @@ fn static_library() -> PathBuf {
     lib
 }
 
-fn compile(c_file: &Path, exe: &Path) {
+/// `source` compiled by `compiler` with `flags` against the header and the
+/// static library into `exe`, without a warning.
+fn compile(compiler: &str, flags: &[&str], source: &Path, exe: &Path) {
     let capi = Path::new(env!("CARGO_MANIFEST_DIR"));
-    let gcc = std::env::var_os("CC").unwrap_or_else(|| "gcc".into());
-    let output = Command::new(&gcc)
-        .args([
-            "-std=c11",
-            "-Wall",
-            "-Wextra",
-            "-Werror",
-            "-pedantic",
-            "-O1",
-        ])
+    let output = Command::new(compiler)
+        .args(flags)
         .arg("-I")
         .arg(capi.join("include"))
-        .arg(c_file)
+        .arg(source)
         .arg(static_library())
         .args(["-lm", "-lpthread", "-ldl", "-o"])
         .arg(exe)
         .output()
-        .unwrap_or_else(|e| panic!("cannot run {}: {e}", gcc.to_string_lossy()));
+        .unwrap_or_else(|e| panic!("cannot run {compiler}: {e}"));
     assert!(
         output.status.success(),
         "{} did not compile without a warning:\n{}",
-        c_file.display(),
+        source.display(),
         String::from_utf8_lossy(&output.stderr)
     );
 }
@@ -265,6 +259,15 @@ fn c_results_are_the_rust_results_bit_for_bit_and_bad_input_is_refused() {
     std::fs::write(&data, reference()).expect("the reference file");
     let exe = dir.join("test_capi");
     compile(
+        "gcc",
+        &[
+            "-std=c11",
+            "-Wall",
+            "-Wextra",
+            "-Werror",
+            "-pedantic",
+            "-O1",
+        ],
         &Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/c/test_capi.c"),
         &exe,
     );
@@ -285,4 +288,35 @@ fn c_results_are_the_rust_results_bit_for_bit_and_bad_input_is_refused() {
         stdout.contains(&expected),
         "tests/c/test_capi.c did not report `{expected}`:\n{stdout}"
     );
+}
+
+/// The README's C++: a PX4-style class holding the handle, stepping in its
+/// update (`tests/cpp/px4_module.cpp`), compiled by g++ without a warning;
+/// its `main` checks a free fall and the refusals.
+#[test]
+fn the_px4_style_cpp_module_compiles_and_runs() {
+    let dir = Path::new(env!("CARGO_TARGET_TMPDIR")).join("capi");
+    std::fs::create_dir_all(&dir).expect("the test's folder");
+    let exe = dir.join("px4_module");
+    compile(
+        "g++",
+        &[
+            "-std=c++17",
+            "-Wall",
+            "-Wextra",
+            "-Werror",
+            "-pedantic",
+            "-O1",
+        ],
+        &Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/cpp/px4_module.cpp"),
+        &exe,
+    );
+    let output = Command::new(&exe).output().expect("the C++ example runs");
+    let stdout = String::from_utf8_lossy(&output.stdout);
+    assert!(
+        output.status.success(),
+        "tests/cpp/px4_module.cpp failed:\n{stdout}{}",
+        String::from_utf8_lossy(&output.stderr)
+    );
+    println!("{stdout}");
 }

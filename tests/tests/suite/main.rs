@@ -20,6 +20,7 @@ mod quaternion;
 mod registry;
 mod single_precision;
 mod snapshots;
+mod sparsity;
 mod spec;
 mod step;
 mod symbolic;

@@ -55,10 +55,11 @@ const FUNCTIONS: [(&str, &str); 5] = [
 ];
 
 /// Columns: benchmark name in `benches/anchors.rs`, label.
-const IMPLEMENTATIONS: [(&str, &str); 7] = [
+const IMPLEMENTATIONS: [(&str, &str); 8] = [
     ("rust_model", "ours (`Quadrotor`)"),
     ("rust_model_into", "ours, `_into`"),
     ("rust_any_model", "ours by name (`AnyModel`)"),
+    ("c_api", "ours through C (`dronegen_quadrotor_*`)"),
     ("casadi_c", "CasADi C"),
     ("wrenfold", "wrenfold"),
     ("forward_ad", "forward AD"),
@@ -79,9 +80,10 @@ const BATCH_IMPLEMENTATIONS: [(&str, &str); 3] = [
 /// The single-precision table's rows (criterion group, label) and columns:
 /// the `f32` benchmark, its `f64` twin in the same group, label.
 const F32_FUNCTIONS: [(&str, &str); 2] = [("f", "`f`"), ("f_A_B", "`f_A_B`")];
-const F32_IMPLEMENTATIONS: [(&str, &str, &str); 3] = [
+const F32_IMPLEMENTATIONS: [(&str, &str, &str); 4] = [
     ("rust_model_f32", "rust_model", "ours (`f32::Quadrotor`)"),
     ("rust_model_into_f32", "rust_model_into", "ours, `_into`"),
+    ("c_api_f32", "c_api", "ours through C (`_f32`)"),
     ("casadi_c_f32", "casadi_c", "CasADi C (`float`)"),
 ];
 /// The column the single-precision cells' ratios divide by.
