@@ -7,9 +7,22 @@
 use core::ffi::c_char;
 
 use dronegen_capi::{
-    DRONEGEN_QUADROTOR_A_NNZ, DRONEGEN_QUADROTOR_B_NNZ, DRONEGEN_QUADROTOR_NP, DronegenQuadrotor,
-    DronegenQuadrotorF32, DronegenStatus,
+    DRONEGEN_QUADROTOR_A_NNZ, DRONEGEN_QUADROTOR_B_NNZ, DRONEGEN_QUADROTOR_NP, DronegenStatus,
 };
+
+/// The opaque handle as the header declares it (an incomplete type).
+#[repr(C)]
+#[derive(Debug)]
+pub struct DronegenQuadrotor {
+    _opaque: [u8; 0],
+}
+
+/// The opaque single-precision handle.
+#[repr(C)]
+#[derive(Debug)]
+pub struct DronegenQuadrotorF32 {
+    _opaque: [u8; 0],
+}
 
 /// Number of states.
 const NX: usize = 12;

@@ -475,14 +475,15 @@ fn main() -> ExitCode {
 mod tests {
     use super::*;
 
-    /// A criterion folder with `f/casadi_c` at 200 ns, `f/wrenfold` at 150 ns
-    /// and `A_B/rust_model` at 1234.4 ns (no baseline in that row); one per
+    /// A criterion folder with `f/casadi_c` at 200 ns, `f/wrenfold` at 150 ns,
+    /// `f/c_api` at 230 ns and `A_B/rust_model` at 1234.4 ns (no baseline in that row); one per
     /// test (`name`), as tests run in parallel.
     fn fake_criterion_dir(name: &str) -> PathBuf {
         let dir = env::temp_dir().join(format!("bench_table_{name}_{}", std::process::id()));
         for (group, bench, ns) in [
             ("f", "casadi_c", 200.0),
             ("f", "wrenfold", 150.0),
+            ("f", "c_api", 230.0),
             ("A_B", "rust_model", 1234.4),
         ] {
             let new = dir.join(group).join(bench).join("new");
@@ -503,10 +504,10 @@ mod tests {
         let rows: Vec<&str> = table.lines().collect();
         assert_eq!(
             rows[2],
-            "| `f` | - | - | - | 200 ns (1.00x) | 150 ns (0.75x) | - | - |"
+            "| `f` | - | - | - | 230 ns (1.15x) | 200 ns (1.00x) | 150 ns (0.75x) | - | - |"
         );
-        assert_eq!(rows[3], "| `A_B` | 1234 ns | - | - | - | - | - | - |");
-        assert_eq!(rows[4], "| `f_A_B` | - | - | - | - | - | - | - |");
+        assert_eq!(rows[3], "| `A_B` | 1234 ns | - | - | - | - | - | - | - |");
+        assert_eq!(rows[4], "| `f_A_B` | - | - | - | - | - | - | - | - |");
     }
 
     #[test]
@@ -555,6 +556,7 @@ mod tests {
         for (group, bench, ns) in [
             ("f", "rust_model", 40.0),
             ("f", "rust_model_f32", 30.0),
+            ("f", "c_api_f32", 46.0),
             ("f", "casadi_c_f32", 120.0),
             ("f_A_B", "rust_model_into", 100.0),
             ("f_A_B", "rust_model_into_f32", 90.0),
@@ -575,17 +577,18 @@ mod tests {
         let header = at("| `f32` |");
         assert_eq!(
             lines[header],
-            "| `f32` | ours (`f32::Quadrotor`) | ours, `_into` | CasADi C (`float`) | \
-             ours (`f32::Quadrotor`), `f32` / `f64` | ours, `_into`, `f32` / `f64` | \
+            "| `f32` | ours (`f32::Quadrotor`) | ours, `_into` | ours through C (`_f32`) | \
+             CasADi C (`float`) | ours (`f32::Quadrotor`), `f32` / `f64` | \
+             ours, `_into`, `f32` / `f64` | ours through C (`_f32`), `f32` / `f64` | \
              CasADi C (`float`), `f32` / `f64` |"
         );
         assert_eq!(
             lines[header + 2],
-            "| `f` | 30.0 ns (0.25x) | - | 120 ns (1.00x) | 0.75x | - | 0.60x |"
+            "| `f` | 30.0 ns (0.25x) | - | 46.0 ns (0.38x) | 120 ns (1.00x) | 0.75x | - | 0.20x | 0.60x |"
         );
         assert_eq!(
             lines[header + 3],
-            "| `f_A_B` | - | 90.0 ns | - | - | 0.90x | - |"
+            "| `f_A_B` | - | 90.0 ns | - | - | - | 0.90x | - | - |"
         );
         let batch = at(&format!("| `f` over {BATCH_LEN} states | ours `f32`"));
         assert_eq!(lines[batch + 2], "| per state | 8.0 ns | 20.0 ns | 2.50x |");
