@@ -150,10 +150,11 @@ bench-sincos:
 
 # The C library's per-model functions (crates/capi/src/models.rs) and its
 # header (crates/capi/include/dronegen.h, cbindgen), from the registry of the
-# generated crate; `make test` fails when they are stale.
+# generated crate; `make test` fails when they are stale (it checks the
+# header by the digests on its second line, without compiling cbindgen).
 .PHONY: capi-header
 capi-header:
-	$(CARGO) run --quiet --profile test -p dronegen-capi-gen
+	$(CARGO) run --quiet --profile test -p dronegen-capi-gen --features cbindgen
 
 clean:
 	$(CARGO) clean

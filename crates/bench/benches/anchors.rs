@@ -7,6 +7,8 @@
 //! - `rust_model_into`: `Quadrotor::jacobians_into` and
 //!   `dynamics_and_jacobians_into`, writing only the structural non-zeros
 //!   into buffers zeroed once, like CasADi's C;
+//! - `rust_model_checked` (in `f`): `Quadrotor::checked_dynamics`, the typed
+//!   call with the checks of the C library's;
 //! - `c_api`: the workspace's C library (`crates/capi`) through its C ABI:
 //!   `dronegen_quadrotor_dynamics`, `_jacobians_into` (the structural
 //!   non-zeros, as CasADi) and `_step_and_jacobians`, each checking its
@@ -133,6 +135,16 @@ fn dynamics(c: &mut Criterion) {
             .dynamics(x, u, &mut out)
             .expect("the quadrotor's lengths");
         consume(out);
+    });
+    // The typed call with the checks every C call makes (finite values, the
+    // attitude's `cos(theta)`, no negative rotor speed): what of the C
+    // call's cost is the check, and what the boundary.
+    on_ring(&mut group, "rust_model_checked", |x, u| {
+        consume(
+            black_box(model)
+                .checked_dynamics(x, u)
+                .expect("a valid point"),
+        );
     });
     // The C library's call through its C ABI (checked, into a buffer).
     let capi = CapiQuadrotor::new(&params).expect("the C library's quadrotor");

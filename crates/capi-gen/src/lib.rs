@@ -1,8 +1,11 @@
 //! Writes the C library's per-model Rust (`crates/capi/src/models.rs`) by
 //! walking the registry of `drone-dynamics` at run time, and its header
 //! (`crates/capi/include/dronegen.h`) with cbindgen from the capi's
-//! sources. `make capi-header` runs the binary; the test `fresh` fails
-//! when a committed file is not what this writes.
+//! sources (the feature `cbindgen`). `make capi-header` runs the binary;
+//! the test `fresh` fails when a committed file is not what this writes:
+//! `models.rs` regenerated and compared, the header by the digests of its
+//! inputs and text on its second line ([`check_header`]), so that
+//! `make test` does not compile cbindgen.
 //!
 //! The output is deterministic: the models in registry order, no paths,
 //! dates or versions.
@@ -11,6 +14,7 @@ use std::fmt::Write as _;
 use std::io::Write as _;
 use std::path::{Path, PathBuf};
 use std::process::{Command, Stdio};
+#[cfg(feature = "cbindgen")]
 use std::sync::atomic::{AtomicUsize, Ordering};
 
 use drone_dynamics::{MODELS, Model, ParameterSet, TypeVisitor, visit_model_type};
@@ -395,30 +399,156 @@ pub fn capi_dir() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("../capi")
 }
 
+/// FNV-1a over `parts`, 64 bits: a digest that no Rust release changes
+/// (std's hashers may), each part followed by a 0xff byte.
+fn fnv1a<'a>(parts: impl IntoIterator<Item = &'a [u8]>) -> u64 {
+    let mut hash: u64 = 0xcbf2_9ce4_8422_2325;
+    for part in parts {
+        for &byte in part.iter().chain(&[0xff]) {
+            hash ^= u64::from(byte);
+            hash = hash.wrapping_mul(0x0100_0000_01b3);
+        }
+    }
+    hash
+}
+
+fn read(path: &Path) -> Result<String, String> {
+    std::fs::read_to_string(path).map_err(|e| format!("{}: {e}", path.display()))
+}
+
+/// The version of cbindgen the workspace's lock file pins (`0.29.4`).
+///
+/// # Errors
+///
+/// `Cargo.lock` unreadable or without cbindgen.
+pub fn cbindgen_version() -> Result<String, String> {
+    let lock = read(&capi_dir().join("../../Cargo.lock"))?;
+    let entry = lock
+        .split("[[package]]")
+        .find(|p| p.contains("\nname = \"cbindgen\"\n"))
+        .ok_or("Cargo.lock has no cbindgen")?;
+    entry
+        .lines()
+        .find_map(|l| l.strip_prefix("version = \""))
+        .and_then(|v| v.strip_suffix('"'))
+        .map(str::to_owned)
+        .ok_or_else(|| "Cargo.lock: cbindgen has no version".to_owned())
+}
+
+/// What cbindgen's output is a function of: every `crates/capi/src/*.rs`
+/// by name (with `models` as `models.rs`), `crates/capi/cbindgen.toml`, the
+/// first line and the X-macro this crate adds, and cbindgen's version.
+fn header_inputs(models: &str) -> Result<Vec<(String, String)>, String> {
+    let capi = capi_dir();
+    let mut inputs = Vec::new();
+    for entry in std::fs::read_dir(capi.join("src")).map_err(|e| format!("crates/capi/src: {e}"))? {
+        let path = entry.map_err(|e| format!("crates/capi/src: {e}"))?.path();
+        let name = path
+            .file_name()
+            .and_then(|n| n.to_str())
+            .unwrap_or_default()
+            .to_owned();
+        if name.ends_with(".rs") {
+            let text = if name == "models.rs" {
+                models.to_owned()
+            } else {
+                read(&path)?
+            };
+            inputs.push((name, text));
+        }
+    }
+    inputs.sort();
+    inputs.push((
+        "cbindgen.toml".to_owned(),
+        read(&capi.join("cbindgen.toml"))?,
+    ));
+    inputs.push(("first line".to_owned(), HEADER_LINE.to_owned()));
+    inputs.push(("x-macro".to_owned(), x_macro(&crate::models())));
+    inputs.push(("cbindgen".to_owned(), cbindgen_version()?));
+    Ok(inputs)
+}
+
+/// The digest of [`header_inputs`].
+fn inputs_digest(models: &str) -> Result<u64, String> {
+    let inputs = header_inputs(models)?;
+    Ok(fnv1a(inputs.iter().flat_map(|(name, text)| {
+        [name.as_bytes(), text.as_bytes()]
+    })))
+}
+
+/// The second line of the header: the digests of its inputs and of its
+/// other lines.
+const DIGEST_LINE: &str = "/* inputs ";
+
+#[cfg(feature = "cbindgen")]
+fn digest_line(inputs: u64, text: u64) -> String {
+    format!(
+        "{DIGEST_LINE}{inputs:016x}, text {text:016x}: digests that `make test` checks (crates/capi-gen/tests/fresh.rs) */"
+    )
+}
+
+/// The header without its digest line, and the digests that line records.
+fn split_digests(header: &str) -> Option<(String, u64, u64)> {
+    let (first, rest) = header.split_once('\n')?;
+    let (line, rest) = rest.split_once('\n')?;
+    let digests = line.strip_prefix(DIGEST_LINE)?;
+    let inputs = u64::from_str_radix(digests.get(..16)?, 16).ok()?;
+    let text =
+        u64::from_str_radix(digests.get(16..)?.strip_prefix(", text ")?.get(..16)?, 16).ok()?;
+    Some((format!("{first}\n{rest}"), inputs, text))
+}
+
+/// Checks, without running cbindgen, that `header` is what cbindgen writes
+/// from today's inputs (with `models` as `models.rs`): the inputs' digest
+/// it records is theirs, and its text is the one recorded (no hand edit).
+/// cbindgen's output is a function of those inputs, its version among
+/// them, so this is the check of a full regeneration, at the cost of
+/// reading the files.
+///
+/// # Errors
+///
+/// What is stale, and the command that refreshes it.
+pub fn check_header(header: &str, models: &str) -> Result<(), String> {
+    let path = PATHS[1];
+    let (text, inputs, recorded_text) = split_digests(header)
+        .ok_or_else(|| format!("{path} has no digest line; run `{REFRESH}`"))?;
+    if fnv1a([text.as_bytes()]) != recorded_text {
+        return Err(format!("{path} was edited by hand; run `{REFRESH}`"));
+    }
+    if inputs_digest(models)? != inputs {
+        return Err(format!(
+            "{path} is not up to date (crates/capi/src, cbindgen.toml, the registry or cbindgen changed); run `{REFRESH}`"
+        ));
+    }
+    Ok(())
+}
+
 /// `crates/capi/include/dronegen.h` as cbindgen writes it from the capi's
 /// sources, with `models` (the text of `models.rs`) in place of the
-/// committed `models.rs`, and the config `crates/capi/cbindgen.toml`.
+/// committed `models.rs`, and the config `crates/capi/cbindgen.toml`, its
+/// second line the digests [`check_header`] checks.
 ///
 /// # Errors
 ///
 /// A source cbindgen cannot parse, or a file it cannot read.
+#[cfg(feature = "cbindgen")]
 pub fn header(models: &str) -> Result<String, String> {
     let capi = capi_dir();
     let mut config = cbindgen::Config::from_file(capi.join("cbindgen.toml"))
         .map_err(|e| format!("crates/capi/cbindgen.toml: {e}"))?;
     config.header = Some(format!("/* {HEADER_LINE} */"));
-    config.after_includes = Some(format!("\n{}", x_macro(&self::models())));
+    config.after_includes = Some(format!("\n{}", x_macro(&crate::models())));
     // cbindgen follows `mod` from `lib.rs`: a copy of the sources with the
-    // fresh `models.rs` in place of the committed one.
-    // One folder per call, so that calls on several threads do not share it.
+    // fresh `models.rs` in place of the committed one, one folder per call.
     static CALLS: AtomicUsize = AtomicUsize::new(0);
     let call = CALLS.fetch_add(1, Ordering::Relaxed);
     let staging =
         std::env::temp_dir().join(format!("dronegen-capi-gen-{}-{call}", std::process::id()));
     let copy = || -> Result<(), String> {
         std::fs::create_dir_all(&staging).map_err(|e| format!("{}: {e}", staging.display()))?;
-        let src = capi.join("src");
-        for entry in std::fs::read_dir(&src).map_err(|e| format!("crates/capi/src: {e}"))? {
+        for entry in
+            std::fs::read_dir(capi.join("src")).map_err(|e| format!("crates/capi/src: {e}"))?
+        {
             let path = entry.map_err(|e| format!("crates/capi/src: {e}"))?.path();
             if let Some(file) = path
                 .file_name()
@@ -441,10 +571,14 @@ pub fn header(models: &str) -> Result<String, String> {
     let _ = std::fs::remove_dir_all(&staging);
     let mut out = Vec::new();
     bindings?.write(&mut out);
-    String::from_utf8(out).map_err(|e| format!("cbindgen wrote non-UTF-8: {e}"))
+    let text = String::from_utf8(out).map_err(|e| format!("cbindgen wrote non-UTF-8: {e}"))?;
+    let (first, rest) = text.split_once('\n').ok_or("cbindgen wrote one line")?;
+    let digests = digest_line(inputs_digest(models)?, fnv1a([text.as_bytes()]));
+    Ok(format!("{first}\n{digests}\n{rest}"))
 }
 
 /// The two committed files and what they should hold.
+#[cfg(feature = "cbindgen")]
 pub struct Artifacts {
     /// `crates/capi/src/models.rs`.
     pub models_rs: String,
@@ -457,13 +591,14 @@ pub struct Artifacts {
 /// # Errors
 ///
 /// rustfmt or cbindgen failing.
+#[cfg(feature = "cbindgen")]
 pub fn artifacts() -> Result<Artifacts, String> {
     let models_rs = models_rs()?;
     let header = header(&models_rs)?;
     Ok(Artifacts { models_rs, header })
 }
 
-/// The committed paths of [`Artifacts`], relative to the workspace.
+/// The committed files, relative to the workspace: `models.rs`, the header.
 pub const PATHS: [&str; 2] = [
     "crates/capi/src/models.rs",
     "crates/capi/include/dronegen.h",

@@ -1,6 +1,6 @@
-//! `dronegen-capi-gen`: writes `crates/capi/src/models.rs` and
-//! `crates/capi/include/dronegen.h` (`make capi-header`); with `--check`,
-//! only reports whether they are up to date.
+//! `dronegen-capi-gen` (`make capi-header`, with the feature `cbindgen`):
+//! writes `crates/capi/src/models.rs` and `crates/capi/include/dronegen.h`;
+//! with `--check`, only reports whether they are what it would write.
 
 use std::process::ExitCode;
 

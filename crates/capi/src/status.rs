@@ -128,6 +128,9 @@ pub struct Failure(DronegenStatus);
 
 impl Failure {
     /// A failure with the status `status` and the message `args`.
+    // Off the path of a call that succeeds.
+    #[cold]
+    #[inline(never)]
     pub fn new(status: DronegenStatus, args: fmt::Arguments<'_>) -> Self {
         set_last_error(args);
         Self(status)

@@ -3,7 +3,7 @@
 //! and the static library cargo built for this test
 //! (`libdronegen_capi.a`), evaluates every model in both precisions at the
 //! points this test writes and compares each result bit for bit with the
-//! typed Rust API's (`drone_dynamics` directly, not through the capi); it
+//! Rust API's (`drone_dynamics`'s registry directly, not through the capi); it
 //! also checks that bad input returns its status and message.
 //!
 //! The reference file, native endianness, one section per model and
@@ -16,9 +16,7 @@
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
-use drone_dynamics::{
-    Array, MODELS, Model, Multirotor, ParameterSet, TypeVisitor, visit_model_type,
-};
+use drone_dynamics::{MODELS, Model, Multirotor, ParameterSet, TypeVisitor, visit_model_type};
 use dronegen_tests::rng::SplitMix64;
 
 /// Points per model and precision.
@@ -72,109 +70,97 @@ fn values<P: ParameterSet>(params: &P) -> Vec<f64> {
         .collect()
 }
 
-/// The defaults, each moved by up to 1 % (the same draw for every model
-/// type), or the defaults themselves when the moved set breaks a rule.
-fn parameters<M: Model>(rng: &mut SplitMix64) -> M::Params {
-    let mut moved = M::Params::default();
-    for name in <M::Params as ParameterSet>::NAMES {
-        let value = moved.get(name).expect("its own name");
-        moved
-            .set(name, value * (1.0 + rng.symmetric(0.01)))
-            .expect("its own name");
-    }
-    let single_ok = drone_dynamics::f32::rounded_params::<
-        _,
-        <M::Single as drone_dynamics::f32::Model>::Params,
-    >(&moved)
-    .is_ok_and(|p| <M::Single as drone_dynamics::f32::Model>::new(p).is_ok());
-    if M::new(moved).is_ok() && single_ok {
-        moved
-    } else {
-        M::Params::default()
-    }
+/// `values` named by `P`'s parameter names.
+fn named<P: ParameterSet>(values: &[f64]) -> Vec<(&'static str, f64)> {
+    P::NAMES
+        .iter()
+        .copied()
+        .zip(values.iter().copied())
+        .collect()
+}
+
+/// The model `name` in both precisions from the named parameters: the
+/// registry's `AnyModel`s (the typed models' results bit for bit,
+/// `tests/tests/suite/registry.rs`), so that this test does not compile
+/// every model's functions once more.
+fn any_models(
+    name: &str,
+    params: &[(&'static str, f64)],
+) -> Option<(drone_dynamics::AnyModel, drone_dynamics::f32::AnyModel)> {
+    Some((
+        drone_dynamics::AnyModel::new(name, params).ok()?,
+        drone_dynamics::f32::AnyModel::new(name, params).ok()?,
+    ))
 }
 
 impl Reference<'_> {
     fn model<M: Model>(self, inputs: impl Fn(&M, &mut SplitMix64) -> Inputs) {
-        let params = parameters::<M>(self.rng);
-        let wide = M::new(params).expect("valid parameters");
-        let narrow_params = drone_dynamics::f32::rounded_params(&params).expect("the same names");
-        let narrow =
-            <M::Single as drone_dynamics::f32::Model>::new(narrow_params).expect("valid in f32");
-        let inputs = inputs(&wide, self.rng);
+        // The defaults, each moved by up to 1 %, or the defaults themselves
+        // when the moved set breaks a rule in either precision.
+        let defaults = values(&M::Params::default());
+        let moved: Vec<f64> = defaults
+            .iter()
+            .map(|v| v * (1.0 + self.rng.symmetric(0.01)))
+            .collect();
+        let (params, (wide, narrow)) = match any_models(M::NAME, &named::<M::Params>(&moved)) {
+            Some(models) => (moved, models),
+            None => (
+                defaults.clone(),
+                any_models(M::NAME, &named::<M::Params>(&defaults))
+                    .expect("the defaults are valid"),
+            ),
+        };
+        let inputs = inputs(
+            &M::new(M::Params::default()).expect("the defaults are valid"),
+            self.rng,
+        );
         let (nx, nu) = (M::STATE_LEN, M::INPUT_LEN);
         let mut points = Vec::new();
         for _ in 0..POINTS {
             // About hover: a metre, 0.3 rad, 1 m/s and 0.5 rad/s of noise.
             let scales = [1.0, 1.0, 1.0, 0.3, 0.3, 0.3, 1.0, 1.0, 1.0, 0.5, 0.5, 0.5];
             let euler: [f64; 12] = scales.map(|s| self.rng.symmetric(s));
-            let x = M::from_euler_state(&euler);
-            let mut u = M::Input::ZERO;
-            for value in u.as_mut() {
-                *value = match inputs {
+            let x = M::from_euler_state(&euler).as_ref().to_vec();
+            let u: Vec<f64> = (0..nu)
+                .map(|_| match inputs {
                     Inputs::Rotors { hover_speed } => hover_speed * (1.0 + self.rng.symmetric(0.2)),
                     Inputs::Wrench => self.rng.symmetric(2.0),
-                };
-            }
+                })
+                .collect();
             let dt = 0.01 * (1.0 + self.rng.symmetric(0.5));
             points.push((x, u, dt));
         }
-        header(self.out, M::NAME, 8, nx, nu, &values(&params));
+        let (mut f, mut a, mut b) = (vec![0.0; nx], vec![0.0; nx * nx], vec![0.0; nx * nu]);
+        let (mut x_next, mut ff, mut g) = (vec![0.0; nx], vec![0.0; nx * nx], vec![0.0; nx * nu]);
+        header(self.out, M::NAME, 8, nx, nu, &params);
         for (x, u, dt) in &points {
-            put_f64(self.out, x.as_ref());
-            put_f64(self.out, u.as_ref());
-            put_f64(self.out, &[*dt]);
-            let (f, a, b) = (
-                wide.dynamics(x, u),
-                wide.jacobians(x, u).0,
-                wide.jacobians(x, u).1,
-            );
-            let (x_next, ff, g) = wide.step_and_jacobians(x, u, *dt);
-            for part in [
-                f.as_ref(),
-                a.as_ref(),
-                b.as_ref(),
-                x_next.as_ref(),
-                ff.as_ref(),
-                g.as_ref(),
-            ] {
+            wide.dynamics(x, u, &mut f).expect("the lengths");
+            wide.jacobians(x, u, &mut a, &mut b).expect("the lengths");
+            wide.step_and_jacobians(x, u, *dt, &mut x_next, &mut ff, &mut g)
+                .expect("a valid step");
+            for part in [x, u, &vec![*dt], &f, &a, &b, &x_next, &ff, &g] {
                 put_f64(self.out, part);
             }
         }
-        header(self.out, M::NAME, 4, nx, nu, &values(&params));
+        let (mut f, mut a, mut b) = (vec![0.0_f32; nx], vec![0.0; nx * nx], vec![0.0; nx * nu]);
+        let (mut x_next, mut ff, mut g) =
+            (vec![0.0_f32; nx], vec![0.0; nx * nx], vec![0.0; nx * nu]);
+        header(self.out, M::NAME, 4, nx, nu, &params);
         for (x, u, dt) in &points {
             #[allow(
                 clippy::cast_possible_truncation,
                 reason = "rounded once to f32, as a C caller does"
             )]
             let narrow_of = |v: &[f64]| -> Vec<f32> { v.iter().map(|&v| v as f32).collect() };
-            let xs = <M::Single as drone_dynamics::f32::Model>::State::try_from(
-                &narrow_of(x.as_ref())[..],
-            )
-            .ok()
-            .expect("the state's length");
-            let us = <M::Single as drone_dynamics::f32::Model>::Input::try_from(
-                &narrow_of(u.as_ref())[..],
-            )
-            .ok()
-            .expect("the input's length");
-            #[allow(clippy::cast_possible_truncation, reason = "rounded once to f32")]
-            let dts = *dt as f32;
-            use drone_dynamics::f32::Model as _;
-            put_f32(self.out, xs.as_ref());
-            put_f32(self.out, us.as_ref());
-            put_f32(self.out, &[dts]);
-            let f = narrow.dynamics(&xs, &us);
-            let (a, b) = narrow.jacobians(&xs, &us);
-            let (x_next, ff, g) = narrow.step_and_jacobians(&xs, &us, dts);
-            for part in [
-                f.as_ref(),
-                a.as_ref(),
-                b.as_ref(),
-                x_next.as_ref(),
-                ff.as_ref(),
-                g.as_ref(),
-            ] {
+            let (xs, us, dts) = (narrow_of(x), narrow_of(u), narrow_of(&[*dt]));
+            narrow.dynamics(&xs, &us, &mut f).expect("the lengths");
+            narrow
+                .jacobians(&xs, &us, &mut a, &mut b)
+                .expect("the lengths");
+            narrow
+                .step_and_jacobians(&xs, &us, dts[0], &mut x_next, &mut ff, &mut g)
+                .expect("a valid step");
+            for part in [&xs, &us, &dts, &f, &a, &b, &x_next, &ff, &g] {
                 put_f32(self.out, part);
             }
         }
