@@ -5,6 +5,7 @@
 #   make snapshots  after a model edit: re-derive if stale, accept the snapshots (symbolic view, generated Rust), redraw docs/flip.svg, print what moved
 #   make bench      criterion benchmarks of the generated code against its anchors (CasADi C, wrenfold, AD, finite differences), one table
 #   make python     build the Python package `dronegen` (crates/python, maturin, release) into the project's .venv
+#   make capi-header regenerate the C library's per-model functions and its header (crates/capi, cbindgen)
 #   make embedded   the f32 models and CasADi's float C on an emulated Cortex-M4F (QEMU mps2-an386): results checked against the host's, flash, stack, instructions per call, the TinyMPC solve
 
 SHELL := /bin/bash
@@ -201,6 +202,14 @@ embedded:
 # The packages, for .ci/run to install.
 embedded-packages:
 	@echo $(EMBEDDED_PACKAGES)
+
+# The C library's per-model functions (crates/capi/src/models.rs) and its
+# header (crates/capi/include/dronegen.h, cbindgen), from the registry of the
+# generated crate; `make test` fails when they are stale (it checks the
+# header by the digests on its second line, without compiling cbindgen).
+.PHONY: capi-header
+capi-header:
+	$(CARGO) run --quiet --profile test -p dronegen-capi-gen --features cbindgen
 
 clean:
 	$(CARGO) clean
