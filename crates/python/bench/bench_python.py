@@ -5,7 +5,8 @@
 Per call (one state of the seed quadrotor): `Model.dynamics` and
 `Model.dynamics_and_jacobians` against CasADi's Python call of the same
 functions (the `casadi.Function`s the IR is exported from, numpy in, DM out).
-Per state of a batch of N (10^5) states: `Model.dynamics` on `(N, 12)`
+Per state of a batch of N (10^5) states: `Model.dynamics` on `(N, 12)` (into a
+new array, and into a preallocated `out=`)
 against the Rust batch of the same N read from this run's criterion
 estimates (`large_batch/rust_batch`, `large_batch/rust_any_model`), CasADi's
 `map` of the same function (serial), and the numpy reference vectorized
@@ -123,6 +124,8 @@ def main():
                                    table.xdot(X[k], U[k], a), rtol=1e-12, atol=1e-12)
     np.testing.assert_allclose(xdot_vectorized(table, X, U, a), model.dynamics(X, U), rtol=1e-10, atol=1e-10)
     t_batch = best(lambda: model.dynamics(X, U), 3) / N
+    out = np.empty((N, model.nx))
+    t_out = best(lambda: model.dynamics(X, U, out=out), 3) / N
     casadi_map = casadi_f.map(N, "serial")
     Xt, Ut = np.ascontiguousarray(X.T), np.ascontiguousarray(U.T)
     c_map = best(lambda: casadi_map(Xt, Ut, p), 1) / N
@@ -133,6 +136,7 @@ def main():
         if ns is not None:
             anchors.append((label, ns * 1e-9 / 100_000))
     rows.append((f"batch of {N}: dynamics, per state", t_batch, anchors))
+    rows.append((f"batch of {N}: dynamics into out=, per state", t_out, anchors[2:]))
 
     print(f"Python package `dronegen` ({MODEL}, numpy {np.__version__}, casadi {ca.__version__})")
     print(f"{'':<44}{'ns':>10}   against")
