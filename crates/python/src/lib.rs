@@ -300,9 +300,10 @@ impl ModelVisitor for Airframe {
     }
 }
 
-/// The values in the model's precision, as a new array.
+/// The values in the precision of `_model` (which only names it), as a new array.
 fn array_of<'py, I: SliceModel<Real: Real>>(
     py: Python<'py>,
+    _model: &I,
     values: &[f64],
 ) -> PyResult<Bound<'py, PyAny>> {
     let array = output::<I::Real>(py, &[values.len()]);
@@ -356,7 +357,10 @@ impl PyModel {
     /// The numpy dtype of every array in and out.
     #[getter]
     fn dtype(&self) -> &'static str {
-        with_model!(self, model => interface_dtype(model))
+        match self.inner {
+            Inner::F64(_) => f64::DTYPE,
+            Inner::F32(_) => f32::DTYPE,
+        }
     }
 
     /// `"multirotor"` or `"rigid_body"`.
@@ -505,23 +509,10 @@ impl PyModel {
     /// The hover trim `(x, u)` of a rotor-speed model.
     fn hover_trim<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyTuple>> {
         let (x, u) = self.wide.visit(HoverTrim).map_err(value_error)?;
-        let (x, u) = with_model!(self, model => pair(py, model, &x, &u)?);
+        let (x, u) =
+            with_model!(self, model => (array_of(py, model, &x)?, array_of(py, model, &u)?));
         PyTuple::new(py, [x, u])
     }
-}
-
-fn interface_dtype<I: SliceModel<Real: Real>>(_: &I) -> &'static str {
-    I::Real::DTYPE
-}
-
-/// `x` and `u` as arrays in the precision of `_model`.
-fn pair<'py, I: SliceModel<Real: Real>>(
-    py: Python<'py>,
-    _model: &I,
-    x: &[f64],
-    u: &[f64],
-) -> PyResult<(Bound<'py, PyAny>, Bound<'py, PyAny>)> {
-    Ok((array_of::<I>(py, x)?, array_of::<I>(py, u)?))
 }
 
 /// The names of the compiled models, for `dronegen.Model(name)`.

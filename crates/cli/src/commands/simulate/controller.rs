@@ -82,6 +82,28 @@ impl<C> Timed<'_, C> {
     }
 }
 
+/// Flies `controller` on `vehicle`, timing each command on the host: the
+/// run, and the mean and the largest command time in `unit` seconds.
+fn fly_timed<E, C, const NU: usize>(
+    vehicle: &E,
+    controller: &mut C,
+    scenario: Scenario,
+    config: &SimConfig<NU>,
+    progress: &mut dyn FnMut(Progress),
+    unit: f64,
+) -> Result<(Trajectory<{ state::LEN }, NU>, (f64, f64)), CliError>
+where
+    E: Multirotor<{ state::LEN }, NU>,
+    C: Controller<{ state::LEN }, NU>,
+{
+    let mut timed = Timed {
+        inner: controller,
+        times: Vec::new(),
+    };
+    let trajectory = run_scenario_with(vehicle, &mut timed, scenario, config, progress)?;
+    Ok((trajectory, timed.summary(unit)))
+}
+
 /// The largest rotor speed of a run, rev/s.
 fn max_rotor_speed<const N: usize, const NU: usize>(trajectory: &Trajectory<N, NU>) -> f64 {
     trajectory
@@ -119,12 +141,8 @@ where
                 ..MpcSettings::default()
             };
             let mut mpc = HoverMpc::new(vehicle, &settings)?;
-            let mut timed = Timed {
-                inner: &mut mpc,
-                times: Vec::new(),
-            };
-            let trajectory = run_scenario_with(vehicle, &mut timed, scenario, config, progress)?;
-            let (mean, max) = timed.summary(1e-6);
+            let (trajectory, (mean, max)) =
+                fly_timed(vehicle, &mut mpc, scenario, config, progress, 1e-6)?;
             let stats = mpc.stats();
             let extra = format!(
                 "; tinympc: max rotor speed {:.2} rev/s of n_max {:.2} rev/s (thrust/weight {}), on the bound in {} of {} periods, ADMM iterations mean {:.2} max {} ({} at the limit), solve time mean {mean:.1} us max {max:.1} us (host)",
@@ -142,12 +160,8 @@ where
         ControllerKind::Mppi => {
             let settings = MppiSettings::default();
             let mut mppi = Mppi::new(vehicle, &settings)?;
-            let mut timed = Timed {
-                inner: &mut mppi,
-                times: Vec::new(),
-            };
-            let trajectory = run_scenario_with(vehicle, &mut timed, scenario, config, progress)?;
-            let (mean, max) = timed.summary(1e-3);
+            let (trajectory, (mean, max)) =
+                fly_timed(vehicle, &mut mppi, scenario, config, progress, 1e-3)?;
             let stats = mppi.stats();
             let extra = format!(
                 "; mppi: K = {}, H = {} at {} Hz, max rotor speed {:.2} rev/s of n_max {:.2} rev/s, host time per period mean {mean:.2} ms max {max:.2} ms (a 200 Hz loop has 5 ms), rollouts refused in {} of {} periods",
