@@ -1,7 +1,9 @@
 """Exporter of the quadrotor's and the hexacopter's CasADi functions to
 CasADi's own C code, the anchor of the benchmarks (`crates/bench`, the
 quadrotor) and of the firmware (`crates/firmware`, both):
-`crates/bench/casadi/{quadrotor,hex_x}.{c,h}`.
+`crates/bench/casadi/{quadrotor,hex_x}.{c,h}`; and of the quadrotor's RK4
+step derived in CasADi, the anchor of the step benchmarks:
+`crates/bench/casadi/quadrotor_step.{c,h}`.
 
     python codegen/export_c.py --out crates/bench/casadi     # write (make generate)
     python codegen/export_c.py --check crates/bench/casadi   # fail if stale (make test)
@@ -11,6 +13,13 @@ built by `ir.build_casadi_function` (sparsified outputs, one `casadi.cse` pass),
 so the C and the generated Rust run the same algorithm; the hexacopter's are
 `export.airframe_model("hex_x", "euler")`'s. Only the names change:
 `dynamics` becomes the C symbol `quadrotor_dynamics` (`hex_x_dynamics`), and so on.
+
+The step is not in the IR (the generated crate composes it from
+`dynamics_and_jacobians` by the chain rule, docs/model.md "Discrete step"):
+here CasADi composes the quadrotor's `dynamics` four times symbolically
+(`rk4_step`, the same stages and weights) and differentiates the result, so
+the benchmarks compare the generated step with CasADi's best own version of
+it, not with a composition of CasADi's `f`, `A` and `B`.
 """
 
 import os
@@ -50,6 +59,10 @@ HEADER = (
 )
 
 
+# The models whose RK4 step is exported too, into `NAME_step.{c,h}`.
+STEPS = ("quadrotor",)
+
+
 def casadi_functions(name):
     """The model `name`'s functions (`dynamics`, `jacobians`, `dynamics_and_jacobians`, ...) as `casadi.Function`s named `NAME_*`."""
     model = MODELS[name]()
@@ -57,18 +70,56 @@ def casadi_functions(name):
     return [build_casadi_function(spec._replace(name=f"{name}_{spec.name}")) for spec in model.functions]
 
 
+def rk4_step(f, x, dt):
+    """`x + dt/6 (k1 + 2 k2 + 2 k3 + k4)` of `x_dot = f(x)` (docs/model.md "Discrete step")."""
+    k1 = f(x)
+    k2 = f(x + dt / 2 * k1)
+    k3 = f(x + dt / 2 * k2)
+    k4 = f(x + dt * k3)
+    return x + dt / 6 * (k1 + 2 * k2 + 2 * k3 + k4)
+
+
+def step_functions(name):
+    """`NAME_step(x, u, params, dt) -> x_next` and `NAME_step_and_jacobians(...) -> (x_next, F, G)`.
+
+    The model's `dynamics` (as the IR is lowered from it) called symbolically
+    at the four stages, `F = d x_next / dx` and `G = d x_next / du` by
+    CasADi's `jacobian`, outputs sparsified and CSE'd together like the
+    model's own functions.
+    """
+    model = MODELS[name]()
+    spec = next(spec for spec in model.functions if spec.name == "dynamics")
+    dynamics = build_casadi_function(spec)
+    x, u, params = (ca.SX.sym(inp.name, len(inp.labels)) for inp in spec.inputs)
+    dt = ca.SX.sym("dt")
+    x_next = rk4_step(lambda state: dynamics(state, u, params), x, dt)
+    jacobians = [ca.jacobian(x_next, x), ca.jacobian(x_next, u)]
+    inputs, names = [x, u, params, dt], [inp.name for inp in spec.inputs] + ["dt"]
+
+    def function(suffix, outputs, output_names):
+        shared = ca.cse([ca.sparsify(ca.SX(e)) for e in outputs])
+        return ca.Function(f"{name}_{suffix}", inputs, shared, names, output_names)
+
+    return [
+        function("step", [x_next], ["x_next"]),
+        function("step_and_jacobians", [x_next, *jacobians], ["x_next", "F", "G"]),
+    ]
+
+
 def render():
-    """`{file name: C text}` of every model's generated source and header."""
+    """`{file name: C text}` of every model's generated source and header, and of the steps'."""
     files = {}
     for model in MODELS:
-        files.update(render_model(model))
+        files.update(render_file(model, casadi_functions(model)))
+    for model in STEPS:
+        files.update(render_file(f"{model}_step", step_functions(model)))
     return files
 
 
-def render_model(model):
-    """`{file name: C text}` of the source and header of the model `model`."""
+def render_file(model, functions):
+    """`{file name: C text}` of the source and header `model.{c,h}` of `functions`."""
     generator = ca.CodeGenerator(model, CODEGEN_OPTIONS)
-    for function in casadi_functions(model):
+    for function in functions:
         generator.add(function)
     with tempfile.TemporaryDirectory() as scratch:
         generator.generate(scratch + os.sep)

@@ -3,7 +3,8 @@
 //! anchors: as written (`casadi_real` is `double`), and in single precision,
 //! the same text with `casadi_real` defined as `float` and every exported
 //! symbol's prefix `quadrotor_` renamed to `quadrotor_f32_`, so that both
-//! link into one binary.
+//! link into one binary. The quadrotor's RK4 step derived in CasADi
+//! (`casadi/quadrotor_step.c`) is a third library, in `double` only.
 //!
 //! `-O3` whatever the profile, and the Rust build's target: no `-march` by
 //! default (the baseline), `-march=CPU` when the Rust is built with
@@ -49,6 +50,12 @@ fn main() {
         .flag("-include")
         .flag("tgmath.h")
         .compile("casadi_quadrotor_f32");
+
+    // The RK4 step derived in CasADi, in `double` only.
+    println!("cargo:rerun-if-changed=casadi/quadrotor_step.c");
+    build()
+        .file("casadi/quadrotor_step.c")
+        .compile("casadi_quadrotor_step");
 }
 
 /// The flags both libraries are compiled with.

@@ -72,8 +72,8 @@ use criterion::{BenchmarkGroup, Criterion, Throughput, criterion_group, criterio
 use drone_dynamics::{Attitude, Model, Multirotor, TypeVisitor, quadrotor};
 use dronegen_bench::operating_point::{BATCH_LEN, Batch, BatchF32, Ring, RingF32, RotorRing};
 use dronegen_bench::{
-    CapiQuadrotor, CapiQuadrotorF32, CasadiQuadrotor, CasadiQuadrotorF32, OperatingPoint,
-    finite_difference, forward_ad, reference, wrenfold_quadrotor,
+    CapiQuadrotor, CapiQuadrotorF32, CasadiQuadrotor, CasadiQuadrotorF32, CasadiStep,
+    OperatingPoint, finite_difference, forward_ad, reference, wrenfold_quadrotor,
 };
 use dronegen_capi::{DRONEGEN_QUADROTOR_A_NNZ, DRONEGEN_QUADROTOR_B_NNZ};
 
@@ -298,19 +298,34 @@ const STEP_DT: f64 = 0.01;
 /// - `rust_model`: `Quadrotor::step_and_jacobians`, the generated
 ///   `dynamics_and_jacobians` at the four stages and the chain rule at run
 ///   time (the one the model types call); `Quadrotor::step` in `step_x`;
+/// - `c_api`: the C library's `dronegen_quadrotor_step_and_jacobians`;
+/// - `casadi_c`: CasADi's C of the same RK4, `dynamics` composed at the four
+///   stages and differentiated by CasADi (`casadi/quadrotor_step.c`), writing
+///   the 102 + 48 structural non-zeros of `F` and `G`; `quadrotor_step` in
+///   `step_x`;
 /// - `finite_diff`: RK4 over the generated `f`, `F` and `G` by central
 ///   differences of the step: 1 + 2 * (12 + 4) steps, four `f` each;
 /// - `forward_ad`: forward AD through the oracle's RK4 step, four
 ///   evaluations of the hand-written `f` on 16-wide duals.
 ///
-/// (The step derived in CasADi and emitted as one function is about twice
-/// as slow: docs/performance.md, "The discrete step".)
+/// The `step_batch` group steps the [`BATCH_LEN`] states of a [`Batch`]
+/// per iteration: `rust_batch`, `Quadrotor::step_batch`; `rust_model`,
+/// `Quadrotor::step` once per state; `casadi_c`, CasADi's `quadrotor_step`
+/// once per state.
 fn step(c: &mut Criterion) {
     let point = OperatingPoint::new();
     let model = &point.model;
+    let mut casadi = CasadiStep::new(model.params()).expect("CasADi C metadata");
     let mut group = c.benchmark_group("step");
     on_ring(&mut group, "rust_model", |x, u| {
         consume(black_box(model).step_and_jacobians(x, u, black_box(STEP_DT)));
+    });
+    on_ring(&mut group, "casadi_c", |x, u| {
+        consume(
+            casadi
+                .step_and_jacobian_nonzeros(x, u, black_box(STEP_DT))
+                .expect("CasADi C call"),
+        );
     });
     let capi = CapiQuadrotor::new(&point.param_array()).expect("the C library's quadrotor");
     let (mut x_next, mut f, mut g) = ([0.0; 12], [0.0; 144], [0.0; 48]);
@@ -340,6 +355,51 @@ fn step(c: &mut Criterion) {
     let mut group = c.benchmark_group("step_x");
     on_ring(&mut group, "rust_model", |x, u| {
         consume(black_box(model).step(x, u, black_box(STEP_DT)));
+    });
+    on_ring(&mut group, "casadi_c", |x, u| {
+        consume(
+            casadi
+                .step(x, u, black_box(STEP_DT))
+                .expect("CasADi C call"),
+        );
+    });
+    group.finish();
+    let batch = Batch::new();
+    let (states, inputs) = (&batch.states, &batch.inputs);
+    let mut out = vec![[0.0; 12]; BATCH_LEN];
+    let mut group = c.benchmark_group("step_batch");
+    group.throughput(Throughput::Elements(BATCH_LEN as u64));
+    group.bench_function("rust_batch", |b| {
+        b.iter(|| {
+            black_box(model)
+                .step_batch(
+                    black_box(states),
+                    black_box(inputs),
+                    black_box(STEP_DT),
+                    &mut out,
+                )
+                .expect("one input and one output per state");
+            consume(&mut out);
+        });
+    });
+    group.bench_function("rust_model", |b| {
+        b.iter(|| {
+            let model = black_box(model);
+            for ((x, u), out) in states.iter().zip(inputs).zip(&mut out) {
+                *out = model.step(black_box(x), black_box(u), black_box(STEP_DT));
+            }
+            consume(&mut out);
+        });
+    });
+    group.bench_function("casadi_c", |b| {
+        b.iter(|| {
+            for ((x, u), out) in states.iter().zip(inputs).zip(&mut out) {
+                *out = casadi
+                    .step(black_box(x), black_box(u), black_box(STEP_DT))
+                    .expect("CasADi C call");
+            }
+            consume(&mut out);
+        });
     });
     group.finish();
 }

@@ -1,5 +1,6 @@
-//! CasADi's own C code of the quadrotor (`casadi/quadrotor.c`), behind a safe
-//! wrapper over CasADi's C calling convention. The crate's only `unsafe`.
+//! CasADi's own C code of the quadrotor (`casadi/quadrotor.c`) and of its
+//! RK4 step (`casadi/quadrotor_step.c`), behind a safe wrapper over CasADi's
+//! C calling convention. The crate's only `unsafe`.
 //!
 //! The file is linked twice (`build.rs`): as written, `casadi_real` being
 //! `double` (the `quadrotor_*` symbols, [`QUADROTOR_DYNAMICS`], ...), and
@@ -159,8 +160,13 @@ entry_points! {
 }
 
 entry_points! {
+    /// `quadrotor_step(x, u, params, dt[1]) -> (x_next)`, dense (`casadi/quadrotor_step.c`).
+    QUADROTOR_STEP: f64 = "quadrotor_step_", "quadrotor_step"
+}
+
+entry_points! {
     /// `quadrotor_step_and_jacobians(x, u, params, dt[1]) -> (x_next, F, G)`, sparse.
-    QUADROTOR_STEP_AND_JACOBIANS: f64 = "quadrotor_", "quadrotor_step_and_jacobians"
+    QUADROTOR_STEP_AND_JACOBIANS: f64 = "quadrotor_step_", "quadrotor_step_and_jacobians"
 }
 
 entry_points! {

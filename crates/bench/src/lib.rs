@@ -21,8 +21,11 @@
 //!   no code with the derivation: the workspace tests' independent oracle
 //!   (`dronegen_tests::oracle`).
 //!
-//! The RK4 step with its Jacobians `F`, `G` (group `step`) is timed against
-//! central differences of the step over the generated `f`
+//! The RK4 step with its Jacobians `F`, `G` (group `step`) and the step
+//! alone (`step_x`, and `step_batch` per state) are timed against CasADi's C
+//! of the same RK4 composed and differentiated by CasADi
+//! (`casadi/quadrotor_step.c`, [`CasadiStep`]), central differences of the
+//! step over the generated `f`
 //! ([`finite_difference::step_jacobians`]) and forward AD through the
 //! oracle's step ([`forward_ad::step_and_jacobians`]).
 //!
@@ -49,6 +52,7 @@ pub mod capi;
 #[allow(unsafe_code)]
 pub mod casadi;
 pub mod casadi_quadrotor;
+pub mod casadi_step;
 pub use dronegen_tests::dual;
 pub mod finite_difference;
 pub mod forward_ad;
@@ -60,6 +64,7 @@ pub mod wrenfold_quadrotor;
 pub use capi::{CapiQuadrotor, CapiQuadrotorF32};
 pub use casadi::CasadiError;
 pub use casadi_quadrotor::{CasadiQuadrotor, CasadiQuadrotorF32};
+pub use casadi_step::CasadiStep;
 pub use dronegen_tests::{Dual, Scalar};
 pub use operating_point::OperatingPoint;
 pub use sparsity::Sparsity;

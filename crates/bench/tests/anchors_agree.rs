@@ -9,7 +9,10 @@
 //! the entry's row: the size of the terms a cancelling entry is summed from.
 
 use drone_dynamics::{quadrotor, rotor, state};
-use dronegen_bench::{CasadiQuadrotor, OperatingPoint, finite_difference, forward_ad, reference};
+use dronegen_bench::operating_point::Ring;
+use dronegen_bench::{
+    CasadiQuadrotor, CasadiStep, OperatingPoint, finite_difference, forward_ad, reference,
+};
 use dronegen_tests::compare::assert_agrees_with_oracle;
 use dronegen_tests::{ir, oracle};
 
@@ -159,6 +162,41 @@ fn casadi_c_matches_generated_rust() {
     }
     let (a_nz, b_nz) = casadi.jacobian_nonzeros(x, u).unwrap();
     assert_eq!(a_nz.len() + b_nz.len(), ir_a.len() + ir_b.len());
+}
+
+/// CasADi's step (the four stages composed and differentiated by CasADi)
+/// against the generated step (the chain rule at run time): two derivations
+/// of the same RK4, equal to rounding, at every point of the benchmarks'
+/// ring and at three step lengths.
+#[test]
+fn casadi_c_step_matches_generated_step() {
+    let point = OperatingPoint::new();
+    let model = &point.model;
+    let mut casadi = CasadiStep::new(model.params()).expect("CasADi C metadata");
+    let ring = Ring::new();
+    let mut worst = 0.0_f64;
+    for (x, u) in ring.points() {
+        for dt in [1e-3, 0.01, 0.05] {
+            let (x_next, f, g) = model.step_and_jacobians(x, u, dt);
+            let (cx, cf, cg) = casadi.step_and_jacobians(x, u, dt).unwrap();
+            worst = worst.max(assert_close(
+                "x_next",
+                state::LEN,
+                &cx,
+                &x_next,
+                1e-12,
+                Floor::Row,
+            ));
+            worst = worst.max(assert_close("F", state::LEN, &cf, &f, 1e-12, Floor::Row));
+            worst = worst.max(assert_close("G", state::LEN, &cg, &g, 1e-12, Floor::Row));
+            assert_eq!(
+                casadi.step(x, u, dt).unwrap(),
+                cx,
+                "quadrotor_step is the x_next of quadrotor_step_and_jacobians"
+            );
+        }
+    }
+    println!("CasADi C step: worst relative error {worst:e}");
 }
 
 #[test]
