@@ -235,6 +235,7 @@ fn model_type(entry: &Entry<'_>, entries: &[Entry<'_>], scalar: Scalar) -> Token
     };
     let conversions = attitude_conversions(entry, entries);
     let sparsity = jacobian_sparsity(entry);
+    let (tangents, na, width) = step_tangents(entry, scalar);
     let mut out = quote! {
         #[doc = #first_doc]
         #[doc = ""]
@@ -252,6 +253,8 @@ fn model_type(entry: &Entry<'_>, entries: &[Entry<'_>], scalar: Scalar) -> Token
         impl #ty {
             /// Number of inputs.
             pub const INPUTS: usize = #nu;
+
+            #tangents
 
             /// Validates the parameters once and does the parameter-only work of
             /// every function (the generated `prepare_*`); every evaluation after
@@ -461,7 +464,9 @@ fn model_type(entry: &Entry<'_>, entries: &[Entry<'_>], scalar: Scalar) -> Token
 
             /// `(x_next, F, G)` of one RK4 step: `F = d x_next / dx` and
             /// `G = d x_next / du`, flat column-major, exact to rounding (the
-            /// chain rule through the four stages of [`Self::dynamics_and_jacobians`]).
+            /// chain rule through the four stages of
+            /// [`Self::dynamics_and_jacobians_into`], over the structural
+            /// non-zeros of `A`: [`discrete::rk4_step_and_jacobians_sparse`]).
             #[inline]
             #[must_use]
             pub fn step_and_jacobians(
@@ -470,7 +475,12 @@ fn model_type(entry: &Entry<'_>, entries: &[Entry<'_>], scalar: Scalar) -> Token
                 u: &[Real; #nu],
                 dt: Real,
             ) -> ([Real; #nx], [Real; #module::JACOBIANS_A_LEN], [Real; #module::JACOBIANS_B_LEN]) {
-                discrete::rk4_step_and_jacobians(|x| self.dynamics_and_jacobians(x, u), x, dt)
+                discrete::rk4_step_and_jacobians_sparse::<_, #na, #width, _, _>(
+                    |x, f, a, b| self.dynamics_and_jacobians_into(x, u, f, a, b),
+                    &Self::TANGENTS,
+                    x,
+                    dt,
+                )
             }
 
             /// Checks a step's arguments: `dt` finite and positive, then `x`
@@ -648,6 +658,59 @@ fn jacobian_sparsity(entry: &Entry<'_>) -> TokenStream {
         });
     }
     out
+}
+
+/// The private constant `TANGENTS` of a model type (the structural
+/// non-zeros of `A` row by row, [`discrete::Tangents`]), its number of
+/// active state columns, and the width of a tangent row: the active columns
+/// and the inputs, rounded up to whole 16-byte vectors of the scalar.
+fn step_tangents(entry: &Entry<'_>, scalar: Scalar) -> (TokenStream, Literal, Literal) {
+    let jacobians = entry
+        .ir
+        .function("jacobians")
+        .expect("a model type's IR has `jacobians`");
+    let a = &jacobians.outputs()[0];
+    let n = a.rows();
+    let mut active: Vec<usize> = a.nonzeros().iter().map(|nonzero| nonzero.col).collect();
+    active.sort_unstable();
+    active.dedup();
+    let mut by_row: Vec<(usize, usize)> = a
+        .nonzeros()
+        .iter()
+        .map(|nonzero| (nonzero.row, nonzero.col))
+        .collect();
+    by_row.sort_unstable();
+    let mut start = vec![0; n + 1];
+    for &(row, _) in &by_row {
+        start[row + 1] += 1;
+    }
+    for r in 0..n {
+        start[r + 1] += start[r];
+    }
+    let index = |i: usize| {
+        Literal::u16_unsuffixed(u16::try_from(i).expect("a Jacobian has fewer than 2^16 entries"))
+    };
+    let active_lit = active.iter().map(|&c| index(c));
+    let start_lit = start.iter().map(|&i| index(i));
+    let entries = by_row.iter().map(|&(row, col)| {
+        let (flat, col) = (index(row + n * col), index(col));
+        quote!([#flat, #col])
+    });
+    let lanes = match scalar {
+        Scalar::F64 => 2,
+        Scalar::F32 => 4,
+    };
+    let width = (active.len() + entry.input.len()).div_ceil(lanes) * lanes;
+    let tokens = quote! {
+        /// Where `A` is structurally non-zero, row by row, for the sparse
+        /// chain rule of [`Self::step_and_jacobians`].
+        const TANGENTS: discrete::Tangents<'static> = discrete::Tangents {
+            active: &[#(#active_lit),*],
+            a_start: &[#(#start_lit),*],
+            a: &[#(#entries),*],
+        };
+    };
+    (tokens, usize_lit(active.len()), usize_lit(width))
 }
 
 /// `from_euler_state` and `to_euler_state` of `entry`: the identity for an

@@ -11,7 +11,8 @@
 //! stages, carried through the step (`step_scales`).
 
 use drone_dynamics::{
-    InputError, Model, Quadrotor, QuadrotorParams, RigidBody, rotor, state, wrench,
+    Array, InputError, MODELS, Model, Multirotor, Quadrotor, QuadrotorParams, RigidBody,
+    TypeVisitor, rotor, state, visit_model_type, wrench,
 };
 use dronegen_tests::compare::{Reference, allowance, assert_entries_agree};
 use dronegen_tests::finite_difference::{central_difference, step};
@@ -598,4 +599,136 @@ fn ekf_covariance_prediction_as_in_the_readme() {
     // the drag's dt^2 g Kc / 2): 1 + 1e-4 within 10 %, plus Q.
     let var_pn = predicted[(state::P_N, state::P_N)];
     assert!((var_pn - 1.0 - 1e-6 - 1e-4).abs() < 1e-5, "{var_pn}");
+}
+
+/// Points per model of [`sparse_chain_rule_is_the_dense_composition`].
+const COMPOSITION_SAMPLES: usize = 1000;
+
+/// The chain rule of docs/model.md "Discrete step" with dense products over
+/// the model's `dynamics_and_jacobians` (flat column-major `n x n` and
+/// `n x nu`), written out here: `(F, G)` of one RK4 step.
+fn dense_step_jacobians<M: Model>(
+    model: &M,
+    x: &M::State,
+    u: &M::Input,
+    dt: f64,
+) -> (Vec<f64>, Vec<f64>) {
+    let (n, nu) = (M::STATE_LEN, M::INPUT_LEN);
+    let (mut d, mut e) = (vec![0.0; n * n], vec![0.0; n * nu]);
+    let (mut f, mut g) = (vec![0.0; n * n], vec![0.0; n * nu]);
+    let mut k = vec![0.0; n];
+    for (stage, (c, weight)) in [(0.0, 1.0), (dt / 2.0, 2.0), (dt / 2.0, 2.0), (dt, 1.0)]
+        .into_iter()
+        .enumerate()
+    {
+        let mut point = *x;
+        if stage > 0 {
+            for (p, &k) in point.as_mut().iter_mut().zip(&k) {
+                *p += c * k;
+            }
+        }
+        let (xdot, a, b) = model.dynamics_and_jacobians(&point, u);
+        let a = a.as_ref();
+        // dk/dx = A (I + c D), dk/du = B + c A E.
+        let mut next_d = a.to_vec();
+        let mut next_e = b.as_ref().to_vec();
+        for row in 0..n {
+            for inner in 0..n {
+                let a_ri = a[row + n * inner];
+                for col in 0..n {
+                    next_d[row + n * col] += a_ri * c * d[inner + n * col];
+                }
+                for col in 0..nu {
+                    next_e[row + n * col] += a_ri * c * e[inner + n * col];
+                }
+            }
+        }
+        (d, e) = (next_d, next_e);
+        for (f, &d) in f.iter_mut().zip(&d) {
+            *f += dt / 6.0 * weight * d;
+        }
+        for (g, &e) in g.iter_mut().zip(&e) {
+            *g += dt / 6.0 * weight * e;
+        }
+        k = xdot.as_ref().to_vec();
+    }
+    for diagonal in f.iter_mut().step_by(n + 1) {
+        *diagonal += 1.0;
+    }
+    (f, g)
+}
+
+/// `step_and_jacobians` (the chain rule over the structural non-zeros of
+/// `A`, `discrete::rk4_step_and_jacobians_sparse`) against the dense chain
+/// rule of [`dense_step_jacobians`], for every registered model at
+/// [`COMPOSITION_SAMPLES`] random points and step lengths: `x_next` that
+/// of `step` to rounding (the stages' `x_dot` are the fused function's), `F`
+/// and `G` to rounding (within `64 eps` of each matrix's
+/// largest entry: the two sum the same products in other orders).
+struct SparseIsDense;
+
+impl SparseIsDense {
+    fn check<M: Model>(inputs: impl Fn(&M, &mut SplitMix64) -> M::Input) -> f64 {
+        let model = M::new(M::Params::default()).expect("the defaults are valid");
+        let mut rng = SplitMix64::new(0x5a05_e027);
+        let mut worst = 0.0_f64;
+        for _ in 0..COMPOSITION_SAMPLES {
+            let x = M::from_euler_state(&sampling::state(&mut rng));
+            let u = inputs(&model, &mut rng);
+            let dt = STEP_LENGTHS[(rng.next_u64() % STEP_LENGTHS.len() as u64) as usize];
+            let (x_next, f, g) = model.step_and_jacobians(&x, &u, dt);
+            let alone = model.step(&x, &u, dt);
+            for (i, (&fused, &alone)) in x_next.as_ref().iter().zip(alone.as_ref()).enumerate() {
+                assert!(
+                    (fused - alone).abs() <= 64.0 * f64::EPSILON * alone.abs().max(1.0),
+                    "{} x_next[{i}]: {fused:e} against step's {alone:e} at x = {x:?}, u = {u:?}, dt = {dt}",
+                    M::NAME
+                );
+            }
+            let (dense_f, dense_g) = dense_step_jacobians(&model, &x, &u, dt);
+            for (what, sparse, dense) in [("F", f.as_ref(), &dense_f), ("G", g.as_ref(), &dense_g)]
+            {
+                let scale = dense.iter().fold(1.0_f64, |m, v| m.max(v.abs()));
+                for (k, (&s, &d)) in sparse.iter().zip(dense).enumerate() {
+                    let error = (s - d).abs() / scale;
+                    assert!(
+                        error <= 64.0 * f64::EPSILON,
+                        "{} {what}[{}, {}]: sparse {s:e}, dense {d:e} (error {error:e} of the largest entry {scale:e}) at x = {x:?}, u = {u:?}, dt = {dt}",
+                        M::NAME,
+                        k % M::STATE_LEN,
+                        k / M::STATE_LEN
+                    );
+                    worst = worst.max(error);
+                }
+            }
+        }
+        worst
+    }
+}
+
+impl TypeVisitor for SparseIsDense {
+    type Output = f64;
+    fn visit<M: Model>(self) -> f64 {
+        Self::check::<M>(|_, rng| {
+            let mut u = M::Input::ZERO;
+            u.as_mut().iter_mut().for_each(|v| *v = rng.symmetric(5.0));
+            u
+        })
+    }
+    fn visit_multirotor<const NX: usize, const NU: usize, M: Multirotor<NX, NU>>(self) -> f64 {
+        Self::check::<M>(|model, rng| {
+            let allocation = model.allocation();
+            let up: f64 = (0..NU).map(|j| -allocation[(2, j)]).sum();
+            let hover = (model.weight() / up).sqrt();
+            core::array::from_fn(|_| rng.uniform(0.0, 2.0 * hover))
+        })
+    }
+}
+
+#[test]
+fn sparse_chain_rule_is_the_dense_composition() {
+    for name in MODELS {
+        let worst = visit_model_type(name, SparseIsDense).expect("a model of MODELS");
+        println!("{name}: worst |sparse - dense| / max |entry| = {worst:e}");
+    }
 }
