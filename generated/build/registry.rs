@@ -235,7 +235,7 @@ fn model_type(entry: &Entry<'_>, entries: &[Entry<'_>], scalar: Scalar) -> Token
     };
     let conversions = attitude_conversions(entry, entries);
     let sparsity = jacobian_sparsity(entry);
-    let (tangents, na, width) = step_tangents(entry, scalar);
+    let tangents = step_tangents(entry, scalar);
     let mut out = quote! {
         #[doc = #first_doc]
         #[doc = ""]
@@ -475,9 +475,11 @@ fn model_type(entry: &Entry<'_>, entries: &[Entry<'_>], scalar: Scalar) -> Token
                 u: &[Real; #nu],
                 dt: Real,
             ) -> ([Real; #nx], [Real; #module::JACOBIANS_A_LEN], [Real; #module::JACOBIANS_B_LEN]) {
-                discrete::rk4_step_and_jacobians_sparse::<_, #na, #width, _, _>(
+                discrete::rk4_step_and_jacobians_sparse(
                     |x, f, a, b| self.dynamics_and_jacobians_into(x, u, f, a, b),
-                    &Self::TANGENTS,
+                    Self::first_tangents,
+                    Self::next_tangents,
+                    &Self::ACTIVE,
                     x,
                     dt,
                 )
@@ -660,57 +662,93 @@ fn jacobian_sparsity(entry: &Entry<'_>) -> TokenStream {
     out
 }
 
-/// The private constant `TANGENTS` of a model type (the structural
-/// non-zeros of `A` row by row, [`discrete::Tangents`]), its number of
-/// active state columns, and the width of a tangent row: the active columns
-/// and the inputs, rounded up to whole 16-byte vectors of the scalar.
-fn step_tangents(entry: &Entry<'_>, scalar: Scalar) -> (TokenStream, Literal, Literal) {
+/// The private items of a model type that [`Self::step_and_jacobians`]'s
+/// sparse chain rule (`discrete::rk4_step_and_jacobians_sparse`) calls:
+/// `ACTIVE`, the state columns where `A` has a structural non-zero (the
+/// first slots of a tangent row; the inputs follow, padded to whole 16-byte
+/// vectors of the scalar), and the stage rows as straight-line code over
+/// the IR's patterns of `jacobians`: `first_tangents` (`[A | B]` over the
+/// slots) and `next_tangents` (row `r` is `[A | B]`'s row plus the sum
+/// over `A[r, k] != 0` of `c A[r, k] t[k]`).
+fn step_tangents(entry: &Entry<'_>, scalar: Scalar) -> TokenStream {
+    let module = &entry.module;
     let jacobians = entry
         .ir
         .function("jacobians")
         .expect("a model type's IR has `jacobians`");
-    let a = &jacobians.outputs()[0];
-    let n = a.rows();
+    let (a, b) = (&jacobians.outputs()[0], &jacobians.outputs()[1]);
+    let (n, nu) = (a.rows(), b.cols());
     let mut active: Vec<usize> = a.nonzeros().iter().map(|nonzero| nonzero.col).collect();
     active.sort_unstable();
     active.dedup();
-    let mut by_row: Vec<(usize, usize)> = a
-        .nonzeros()
-        .iter()
-        .map(|nonzero| (nonzero.row, nonzero.col))
-        .collect();
-    by_row.sort_unstable();
-    let mut start = vec![0; n + 1];
-    for &(row, _) in &by_row {
-        start[row + 1] += 1;
-    }
-    for r in 0..n {
-        start[r + 1] += start[r];
-    }
-    let index = |i: usize| {
-        Literal::u16_unsuffixed(u16::try_from(i).expect("a Jacobian has fewer than 2^16 entries"))
-    };
-    let active_lit = active.iter().map(|&c| index(c));
-    let start_lit = start.iter().map(|&i| index(i));
-    let entries = by_row.iter().map(|&(row, col)| {
-        let (flat, col) = (index(row + n * col), index(col));
-        quote!([#flat, #col])
-    });
+    let slot = |col: usize| active.iter().position(|&c| c == col).expect("an active column");
     let lanes = match scalar {
         Scalar::F64 => 2,
         Scalar::F32 => 4,
     };
-    let width = (active.len() + entry.input.len()).div_ceil(lanes) * lanes;
-    let tokens = quote! {
-        /// Where `A` is structurally non-zero, row by row, for the sparse
-        /// chain rule of [`Self::step_and_jacobians`].
-        const TANGENTS: discrete::Tangents<'static> = discrete::Tangents {
-            active: &[#(#active_lit),*],
-            a_start: &[#(#start_lit),*],
-            a: &[#(#entries),*],
-        };
-    };
-    (tokens, usize_lit(active.len()), usize_lit(width))
+    let width = usize_lit((active.len() + nu).div_ceil(lanes) * lanes);
+    let (na, nx) = (usize_lit(active.len()), usize_lit(n));
+    let mut first = Vec::new();
+    let mut rows = Vec::new();
+    for r in 0..n {
+        let row = usize_lit(r);
+        let mut terms = Vec::new();
+        for nonzero in a.nonzeros().iter().filter(|nonzero| nonzero.row == r) {
+            let (index, k) = (usize_lit(r + n * nonzero.col), usize_lit(nonzero.col));
+            let s = usize_lit(slot(nonzero.col));
+            first.push(quote!(t[#row][#s] = a[#index];));
+            terms.push(quote! {
+                row[#s] += a[#index];
+                discrete::multiply_add(&mut row, c * a[#index], &t[#k]);
+            });
+        }
+        for nonzero in b.nonzeros().iter().filter(|nonzero| nonzero.row == r) {
+            let index = usize_lit(r + n * nonzero.col);
+            let s = usize_lit(active.len() + nonzero.col);
+            first.push(quote!(t[#row][#s] = b[#index];));
+            terms.push(quote!(row[#s] += b[#index];));
+        }
+        rows.push(quote! {
+            {
+                let mut row = [0.0; #width];
+                #(#terms)*
+                discrete::multiply_add(&mut sum[#row], weight, &row);
+                out[#row] = row;
+            }
+        });
+    }
+    let active_lit = active.iter().map(|&c| usize_lit(c));
+    quote! {
+        /// The state columns where `A` is structurally non-zero: the first
+        /// slots of the tangent rows of [`Self::step_and_jacobians`].
+        const ACTIVE: [usize; #na] = [#(#active_lit),*];
+
+        /// Stage 1's tangent rows `[A | B]` over the slots, into the zeroed `t`.
+        #[inline(always)]
+        fn first_tangents(
+            a: &[Real; #module::JACOBIANS_A_LEN],
+            b: &[Real; #module::JACOBIANS_B_LEN],
+            t: &mut [[Real; #width]; #nx],
+        ) {
+            #(#first)*
+        }
+
+        /// A later stage's tangent rows into `out`: `A (I + c dk/dx)` and
+        /// `B + A c dk/du` over the slots, from the rows `t` (`[dk/dx | dk/du]`)
+        /// of the stage before; `weight` times each is added to `sum`.
+        #[inline(always)]
+        fn next_tangents(
+            a: &[Real; #module::JACOBIANS_A_LEN],
+            b: &[Real; #module::JACOBIANS_B_LEN],
+            c: Real,
+            t: &[[Real; #width]; #nx],
+            out: &mut [[Real; #width]; #nx],
+            weight: Real,
+            sum: &mut [[Real; #width]; #nx],
+        ) {
+            #(#rows)*
+        }
+    }
 }
 
 /// `from_euler_state` and `to_euler_state` of `entry`: the identity for an

@@ -173,25 +173,15 @@ pub fn rk4_step_and_jacobians<const N: usize, const NN: usize, const NG: usize>(
     (combine(x, dt, [&k[0], &k[1], &k[2], &k[3]]), f, g)
 }
 
-/// Where a model's `A` is structurally non-zero, in the form
-/// [`rk4_step_and_jacobians_sparse`] walks it; printed per model by the
-/// build step from the IR's patterns (the `TANGENTS` of each model type).
-///
-/// The stages' tangents `[dk_i/dx | dk_i/du]` are kept row by row over
-/// *slots*: slot `j < active.len()` is state column `active[j]`, the
-/// columns where `A` has a structural non-zero (any other column of
-/// `dk_i/dx` is zero at every stage: `F` is the identity there), and the
-/// slots after them are the inputs, in order.
-#[derive(Clone, Copy, Debug)]
-pub struct Tangents<'a> {
-    /// The state columns of the slots.
-    pub active: &'a [u16],
-    /// Row `r`'s non-zeros of `A` are `a[a_start[r]..a_start[r + 1]]`
-    /// (`N + 1` entries).
-    pub a_start: &'a [u16],
-    /// `[index, col]` of each structural non-zero of `A`, row by row: its
-    /// index in the flat column-major `A` (`row + N * col`) and its column.
-    pub a: &'a [[u16; 2]],
+/// `acc += v * m`, entrywise over a tangent row: whole vector registers
+/// when `W` is a multiple of the target's vector width. The rows that the
+/// build step prints for [`rk4_step_and_jacobians_sparse`] are sums of these
+/// with constant indices, so they compile to straight-line vector code.
+#[inline(always)]
+pub fn multiply_add<const W: usize>(acc: &mut [Real; W], v: Real, m: &[Real; W]) {
+    for (a, &m) in acc.iter_mut().zip(m) {
+        *a += v * m;
+    }
 }
 
 /// [`rk4_step_and_jacobians`] over the structural non-zeros of `A`: the
@@ -201,20 +191,23 @@ pub struct Tangents<'a> {
 /// `f_jacobians_into(x, x_dot, A, B)` is the model at a fixed input,
 /// writing every entry of `x_dot` and only the structural non-zeros of the
 /// flat column-major `A` (`N x N`) and `B` (`N x NU`, `NG = N * NU`), as
-/// the generated `dynamics_and_jacobians_into` does; `tangents` is where
-/// `A` is non-zero. The stage derivatives `dk_i/dx = A_i (I + c_i
-/// dk_{i-1}/dx)` and `dk_i/du = B_i + A_i c_i dk_{i-1}/du` are computed
-/// row by row: row `r` of stage `i` is the sum over the non-zeros `A_i[r,
-/// k]` of `A_i[r, k]` times row `k` of `[I + c_i dk_{i-1}/dx | c_i
-/// dk_{i-1}/du]`, each row `W` slots wide (`NA` state columns, then the
-/// inputs, padded to a multiple of the target's vector width so that a row
-/// is whole vector registers). The work is `(nnz(A) + N) W` multiply-adds
-/// per stage, against `N^2 (N + NU)` for dense products.
+/// the generated `dynamics_and_jacobians_into` does.
 ///
-/// # Panics
-///
-/// When `tangents` does not describe an `N x N` matrix with `NA` active
-/// columns (a table the build step prints wrong).
+/// The stages' derivatives `[dk_i/dx | dk_i/du]` are kept row by row over
+/// `W` *slots*: slot `j < NA` is state column `active[j]`, the columns where
+/// `A` has a structural non-zero (every other column of `dk_i/dx` is zero
+/// at every stage, so `F` is the identity there), then the inputs, padded
+/// to whole vector registers. `first(A, B, t)` writes stage 1's rows
+/// (`[A | B]` over the slots) into the zeroed `t`; `next(A, B, c, t, out,
+/// w, sum)` writes stage `i`'s into `out`, `dk_i/dx = A_i (I + c_i
+/// dk_{i-1}/dx)` and `dk_i/du = B_i + A_i c_i dk_{i-1}/du` from the rows
+/// `t` of stage `i - 1` (row `r` is `[A | B]`'s row plus the sum over the
+/// structural non-zeros `A[r, k]` of `c A[r, k]` times row `k` of `t`), and
+/// adds `w` times each row to `sum`. The build step prints both per model as
+/// straight-line code over the IR's pattern (each model type's
+/// `step_and_jacobians`): `(nnz(A) + N) W` multiply-adds per stage, against
+/// `N^2 (N + NU)` for the dense products of [`rk4_step_and_jacobians`].
+#[inline]
 #[must_use]
 pub fn rk4_step_and_jacobians_sparse<
     const N: usize,
@@ -224,68 +217,34 @@ pub fn rk4_step_and_jacobians_sparse<
     const NG: usize,
 >(
     f_jacobians_into: impl Fn(&[Real; N], &mut [Real; N], &mut [Real; NN], &mut [Real; NG]),
-    tangents: &Tangents<'_>,
+    first: impl Fn(&[Real; NN], &[Real; NG], &mut [[Real; W]; N]),
+    next: impl Fn(&[Real; NN], &[Real; NG], Real, &[[Real; W]; N], &mut [[Real; W]; N], Real, &mut [[Real; W]; N]),
+    active: &[usize; NA],
     x: &[Real; N],
     dt: Real,
 ) -> ([Real; N], [Real; NN], [Real; NG]) {
     const {
         assert!(NN == N * N, "A and F are N x N");
         assert!(N > 0 && NG % N == 0, "B and G are N x NU");
-        assert!(
-            NA + NG / N <= W,
-            "a row holds the active columns and the inputs"
-        );
+        assert!(NA + NG / N <= W, "a row holds the active columns and the inputs");
     };
-    assert!(
-        tangents.active.len() == NA && tangents.a_start.len() == N + 1,
-        "the tangent table is the model's"
-    );
     let nu = NG / N;
     let half = dt / 2.0;
-    // The stages' derivatives, tangent rows over the slots: `t` the last
-    // stage's, `sum` the weighted sum of all of them.
-    let mut t = [[0.0; W]; N];
-    let mut sum = [[0.0; W]; N];
     let (mut a, mut b) = ([0.0; NN], [0.0; NG]);
     let mut k = [[0.0; N]; 4];
-    for (stage, (c, weight)) in [(0.0, 1.0), (half, 2.0), (half, 2.0), (dt, 1.0)]
-        .into_iter()
-        .enumerate()
-    {
-        let point = if stage == 0 {
-            *x
-        } else {
-            offset(x, c, &k[stage - 1])
-        };
-        f_jacobians_into(&point, &mut k[stage], &mut a, &mut b);
-        // Row `k` of `[I + c dk/dx | c dk/du]` over the slots.
-        let mut m = t;
-        for row in &mut m {
-            for v in row.iter_mut() {
-                *v *= c;
-            }
-        }
-        for (slot, &col) in tangents.active.iter().enumerate() {
-            m[usize::from(col)][slot] += 1.0;
-        }
-        for (r, (t_row, sum_row)) in t.iter_mut().zip(&mut sum).enumerate() {
-            let mut row = [0.0; W];
-            let entries = usize::from(tangents.a_start[r])..usize::from(tangents.a_start[r + 1]);
-            for &[index, col] in &tangents.a[entries] {
-                let value = a[usize::from(index)];
-                for (v, &m_v) in row.iter_mut().zip(&m[usize::from(col)]) {
-                    *v += value * m_v;
-                }
-            }
-            for j in 0..nu {
-                row[NA + j] += b[r + N * j];
-            }
-            *t_row = row;
-            for (s, &v) in sum_row.iter_mut().zip(&row) {
-                *s += weight * v;
-            }
-        }
-    }
+    // Stage 1 at x itself; `sum` accumulates w_i dk_i, w = [1, 2, 2, 1].
+    f_jacobians_into(x, &mut k[0], &mut a, &mut b);
+    let (mut odd, mut even) = ([[0.0; W]; N], [[0.0; W]; N]);
+    first(&a, &b, &mut odd);
+    let mut sum = odd;
+    // Stages 2, 3, 4, each from the rows of the one before, alternating buffers.
+    let [k1, k2, k3, k4] = &mut k;
+    f_jacobians_into(&offset(x, half, k1), k2, &mut a, &mut b);
+    next(&a, &b, half, &odd, &mut even, 2.0, &mut sum);
+    f_jacobians_into(&offset(x, half, k2), k3, &mut a, &mut b);
+    next(&a, &b, half, &even, &mut odd, 2.0, &mut sum);
+    f_jacobians_into(&offset(x, dt, k3), k4, &mut a, &mut b);
+    next(&a, &b, dt, &odd, &mut even, 1.0, &mut sum);
     let sixth = dt / 6.0;
     let mut f = [0.0; NN];
     for diagonal in f.iter_mut().step_by(N + 1) {
@@ -293,8 +252,8 @@ pub fn rk4_step_and_jacobians_sparse<
     }
     let mut g = [0.0; NG];
     for (r, sum_row) in sum.iter().enumerate() {
-        for (slot, &col) in tangents.active.iter().enumerate() {
-            f[r + N * usize::from(col)] += sixth * sum_row[slot];
+        for (slot, &col) in active.iter().enumerate() {
+            f[r + N * col] += sixth * sum_row[slot];
         }
         for j in 0..nu {
             g[r + N * j] = sixth * sum_row[NA + j];
