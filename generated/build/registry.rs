@@ -681,7 +681,12 @@ fn step_tangents(entry: &Entry<'_>, scalar: Scalar) -> TokenStream {
     let mut active: Vec<usize> = a.nonzeros().iter().map(|nonzero| nonzero.col).collect();
     active.sort_unstable();
     active.dedup();
-    let slot = |col: usize| active.iter().position(|&c| c == col).expect("an active column");
+    let slot = |col: usize| {
+        active
+            .iter()
+            .position(|&c| c == col)
+            .expect("an active column")
+    };
     let lanes = match scalar {
         Scalar::F64 => 2,
         Scalar::F32 => 4,

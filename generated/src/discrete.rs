@@ -97,30 +97,49 @@ pub fn rk4_step<const N: usize>(
     combine(x, dt, [&k1, &k2, &k3, &k4])
 }
 
-/// [`rk4_step`] of `L` states at once: `f(x, out)` is the model over `L`
-/// states (the generated `dynamics_lanes`, bit for bit the per-call `f` of
-/// each), called once per stage; each state's result is bit for bit
-/// [`rk4_step`]'s (the same operations on the same values).
+/// [`rk4_step`] of `L` states at once, into `out`: `f(x, out)` is the model
+/// over `L` states (the generated `dynamics_lanes`, bit for bit the per-call
+/// `f` of each, writing every entry of `out`), called once per stage; each
+/// state's result is bit for bit [`rk4_step`]'s (the same operations on the
+/// same values: the weighted sum of the stages is accumulated in `out` in
+/// [`rk4_step`]'s order, `((k1 + 2 k2) + 2 k3) + k4`).
+///
+/// `k` and `point` are scratch (the current stage's `x_dot` and the next
+/// stage's state), so that a batch allocates and clears them once, not per
+/// chunk; nothing is read from them.
 #[inline]
-#[must_use]
 pub fn rk4_step_lanes<const N: usize, const L: usize>(
     f: impl Fn(&[[Real; N]; L], &mut [[Real; N]; L]),
     x: &[[Real; N]; L],
     dt: Real,
-) -> [[Real; N]; L] {
+    out: &mut [[Real; N]; L],
+    k: &mut [[Real; N]; L],
+    point: &mut [[Real; N]; L],
+) {
     let half = dt / 2.0;
-    let stage = |c: Real, k: &[[Real; N]; L]| -> [[Real; N]; L] {
-        core::array::from_fn(|lane| offset(&x[lane], c, &k[lane]))
-    };
-    let mut k1 = [[0.0; N]; L];
-    f(x, &mut k1);
-    let mut k2 = [[0.0; N]; L];
-    f(&stage(half, &k1), &mut k2);
-    let mut k3 = [[0.0; N]; L];
-    f(&stage(half, &k2), &mut k3);
-    let mut k4 = [[0.0; N]; L];
-    f(&stage(dt, &k3), &mut k4);
-    core::array::from_fn(|lane| combine(&x[lane], dt, [&k1[lane], &k2[lane], &k3[lane], &k4[lane]]))
+    f(x, k);
+    for (((out, point), x), k) in out.iter_mut().zip(point.iter_mut()).zip(x).zip(&*k) {
+        for i in 0..N {
+            out[i] = k[i];
+            point[i] = x[i] + half * k[i];
+        }
+    }
+    for c in [half, dt] {
+        f(point, k);
+        for (((out, point), x), k) in out.iter_mut().zip(point.iter_mut()).zip(x).zip(&*k) {
+            for i in 0..N {
+                out[i] += 2.0 * k[i];
+                point[i] = x[i] + c * k[i];
+            }
+        }
+    }
+    f(point, k);
+    let sixth = dt / 6.0;
+    for ((out, x), k) in out.iter_mut().zip(x).zip(&*k) {
+        for i in 0..N {
+            out[i] = x[i] + sixth * (out[i] + k[i]);
+        }
+    }
 }
 
 /// One RK4 step of `x_dot = f(x)` of length `dt` and its Jacobians
@@ -218,7 +237,15 @@ pub fn rk4_step_and_jacobians_sparse<
 >(
     f_jacobians_into: impl Fn(&[Real; N], &mut [Real; N], &mut [Real; NN], &mut [Real; NG]),
     first: impl Fn(&[Real; NN], &[Real; NG], &mut [[Real; W]; N]),
-    next: impl Fn(&[Real; NN], &[Real; NG], Real, &[[Real; W]; N], &mut [[Real; W]; N], Real, &mut [[Real; W]; N]),
+    next: impl Fn(
+        &[Real; NN],
+        &[Real; NG],
+        Real,
+        &[[Real; W]; N],
+        &mut [[Real; W]; N],
+        Real,
+        &mut [[Real; W]; N],
+    ),
     active: &[usize; NA],
     x: &[Real; N],
     dt: Real,
@@ -226,7 +253,10 @@ pub fn rk4_step_and_jacobians_sparse<
     const {
         assert!(NN == N * N, "A and F are N x N");
         assert!(N > 0 && NG % N == 0, "B and G are N x NU");
-        assert!(NA + NG / N <= W, "a row holds the active columns and the inputs");
+        assert!(
+            NA + NG / N <= W,
+            "a row holds the active columns and the inputs"
+        );
     };
     let nu = NG / N;
     let half = dt / 2.0;

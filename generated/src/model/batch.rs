@@ -47,7 +47,7 @@ pub(crate) fn batch<const NX: usize, const NU: usize>(
     x: &[[Real; NX]],
     u: &[[Real; NU]],
     out: &mut [[Real; NX]],
-    lanes: impl Fn(
+    mut lanes: impl FnMut(
         &[[Real; NX]; BATCH_LANES],
         &[[Real; NU]; BATCH_LANES],
         &mut [[Real; NX]; BATCH_LANES],
@@ -100,11 +100,12 @@ pub(crate) fn step_batch<const NX: usize, const NU: usize>(
     ),
     single: impl Fn(&[Real; NX], &[Real; NU]) -> [Real; NX],
 ) -> Result<(), BatchLengthError> {
+    let (mut k, mut point) = ([[0.0; NX]; BATCH_LANES], [[0.0; NX]; BATCH_LANES]);
     batch(
         x,
         u,
         out,
-        |x, u, out| *out = rk4_step_lanes(|x, k| lanes(x, u, k), x, dt),
+        |x, u, out| rk4_step_lanes(|x, k| lanes(x, u, k), x, dt, out, &mut k, &mut point),
         single,
     )
 }
