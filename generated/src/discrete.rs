@@ -90,11 +90,17 @@ pub fn rk4_step<const N: usize>(
     dt: Real,
 ) -> [Real; N] {
     let half = dt / 2.0;
-    let k1 = f(x);
-    let k2 = f(&offset(x, half, &k1));
-    let k3 = f(&offset(x, half, &k2));
-    let k4 = f(&offset(x, dt, &k3));
-    combine(x, dt, [&k1, &k2, &k3, &k4])
+    let k = f(x);
+    let mut sum = k;
+    let mut k = f(&offset(x, half, &k));
+    for c in [half, dt] {
+        for (s, &k) in sum.iter_mut().zip(&k) {
+            *s += 2.0 * k;
+        }
+        k = f(&offset(x, c, &k));
+    }
+    let sixth = dt / 6.0;
+    core::array::from_fn(|i| x[i] + sixth * (sum[i] + k[i]))
 }
 
 /// [`rk4_step`] of `L` states at once, into `out`: `f(x, out)` is the model
