@@ -4,17 +4,15 @@
 //! `step_and_jacobians` of every model type ([`crate::Model`]), and the check
 //! of a step length.
 //!
-//! The step is composed at run time from the generated `dynamics_and_jacobians`
-//! by the chain rule through the four stages ([`crate::discrete`]). The
-//! derivation also exports the same step derived in CasADi
-//! (`quadrotor::step`, `quadrotor::step_and_jacobians`); both are exact to
-//! rounding (they agree to 1e-12 per column, `tests/tests/suite/step.rs`), and the
-//! composition is about twice as fast (`crates/bench`, groups `step` and
-//! `step_x`; docs/performance.md): the derived function is one straight line
-//! of about 9500 scalar operations, larger than the instruction cache, where
-//! the composition runs the small fused `dynamics_and_jacobians` four times
-//! and the chain rule as dense column operations the compiler vectorizes.
-//! So the composition is what the methods call.
+//! The step is composed at run time from the generated
+//! `dynamics_and_jacobians_into` by the chain rule through the four stages,
+//! over the structural non-zeros of `A` ([`crate::discrete`]; the stage
+//! rows are printed per model by the build step). The same step derived in
+//! CasADi (the stages composed symbolically and differentiated, one straight
+//! line of about 9500 operations) is the benchmarks' anchor
+//! (`crates/bench/casadi/quadrotor_step.c`); the two agree to 1e-12
+//! (`crates/bench/tests/anchors_agree.rs`), and `docs/performance.md` ("The
+//! discrete step") has their times.
 
 use super::scalar::{Real, wide};
 use crate::error::InputError;

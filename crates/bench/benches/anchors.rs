@@ -296,8 +296,12 @@ const STEP_DT: f64 = 0.01;
 /// `G = d x_next / du` (group `step`), and the step alone (group `step_x`):
 ///
 /// - `rust_model`: `Quadrotor::step_and_jacobians`, the generated
-///   `dynamics_and_jacobians` at the four stages and the chain rule at run
-///   time (the one the model types call); `Quadrotor::step` in `step_x`;
+///   `dynamics_and_jacobians_into` at the four stages and the chain rule
+///   over the structural non-zeros of `A`, printed per model
+///   (`discrete::rk4_step_and_jacobians_sparse`); `Quadrotor::step` in
+///   `step_x`;
+/// - `rust_dense`: the same stages composed with dense products
+///   (`discrete::rk4_step_and_jacobians` over `dynamics_and_jacobians`);
 /// - `c_api`: the C library's `dronegen_quadrotor_step_and_jacobians`;
 /// - `casadi_c`: CasADi's C of the same RK4, `dynamics` composed at the four
 ///   stages and differentiated by CasADi (`casadi/quadrotor_step.c`), writing
@@ -319,6 +323,14 @@ fn step(c: &mut Criterion) {
     let mut group = c.benchmark_group("step");
     on_ring(&mut group, "rust_model", |x, u| {
         consume(black_box(model).step_and_jacobians(x, u, black_box(STEP_DT)));
+    });
+    on_ring(&mut group, "rust_dense", |x, u| {
+        let model = black_box(model);
+        consume(drone_dynamics::discrete::rk4_step_and_jacobians(
+            |x| model.dynamics_and_jacobians(x, u),
+            x,
+            black_box(STEP_DT),
+        ));
     });
     on_ring(&mut group, "casadi_c", |x, u| {
         consume(

@@ -102,6 +102,10 @@ impl CasadiStep {
     ///
     /// # Errors
     /// When the C code reports a failure.
+    #[allow(
+        clippy::type_complexity,
+        reason = "the nonzero form of the generated Rust's return type"
+    )]
     pub fn step_and_jacobian_nonzeros(
         &mut self,
         x: &[f64; NX],

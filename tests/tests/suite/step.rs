@@ -2,9 +2,9 @@
 //! docs/model.md "Discrete step"): `x_next` against the simulator's RK4 over
 //! the generated `f` (bit for bit); `F = d x_next / dx` and `G = d x_next / du`
 //! against forward-mode AD through the oracle's own RK4 step (independent,
-//! exact), against central differences of `step`, and against the other way
-//! of computing them (the CasADi-derived `quadrotor::step_and_jacobians`);
-//! bad step lengths are errors.
+//! exact), against central differences of `step`, and against a dense chain
+//! rule written out here; bad step lengths are errors. (CasADi's C of the
+//! same step is checked against it in `crates/bench/tests/anchors_agree.rs`.)
 //!
 //! Every comparison is entry by entry, within the size of the terms the
 //! entry is summed from: the IR's term scales of `f`, `A`, `B` at the four

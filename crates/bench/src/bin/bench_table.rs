@@ -2,10 +2,10 @@
 //! a row per function (`f`, `A_B`, `f_A_B`, the RK4 step with and without
 //! its Jacobians), a column per implementation,
 //! each cell the median time per call and its ratio to CasADi's C in the
-//! same run; then one row for `f` over a batch of states (`batch` group):
-//! the median time per state of `dynamics_batch`, of `dynamics` and of
-//! CasADi's C once per state, and the batch's throughput relative to
-//! CasADi's C; then the single-precision rows: `f` and `f_A_B` of
+//! same run; then the rows over a batch of states, `f` (`batch` group) and
+//! the RK4 step (`step_batch`): the median time per state of the batch
+//! call, of the per-call function and of CasADi's C once per state, and
+//! the batch's throughput relative to CasADi's C; then the single-precision rows: `f` and `f_A_B` of
 //! `drone_dynamics::f32` and of CasADi's C compiled with `float`, each
 //! relative to the `f64` one of the same run, and the `f32` batch's
 //! throughput relative to the `f64` batch's; then the `airframes` group:
@@ -55,9 +55,10 @@ const FUNCTIONS: [(&str, &str); 5] = [
 ];
 
 /// Columns: benchmark name in `benches/anchors.rs`, label.
-const IMPLEMENTATIONS: [(&str, &str); 8] = [
+const IMPLEMENTATIONS: [(&str, &str); 9] = [
     ("rust_model", "ours (`Quadrotor`)"),
     ("rust_model_into", "ours, `_into`"),
+    ("rust_dense", "ours, dense chain rule"),
     ("rust_any_model", "ours by name (`AnyModel`)"),
     ("c_api", "ours through C (`dronegen_quadrotor_*`)"),
     ("casadi_c", "CasADi C"),
@@ -69,11 +70,16 @@ const IMPLEMENTATIONS: [(&str, &str); 8] = [
 /// The column every ratio divides by.
 const BASELINE: &str = "casadi_c";
 
-/// The batch row: criterion group and its columns (benchmark name, label).
+/// The batch rows (criterion group, label) and their columns (benchmark
+/// name, label).
 const BATCH_GROUP: &str = "batch";
+const BATCH_ROWS: [(&str, &str); 2] = [
+    (BATCH_GROUP, "`f` (`dynamics_batch`)"),
+    ("step_batch", "RK4 `step`, `dt` = 0.01 s (`step_batch`)"),
+];
 const BATCH_IMPLEMENTATIONS: [(&str, &str); 3] = [
-    ("rust_batch", "ours (`dynamics_batch`)"),
-    ("rust_model", "ours (`dynamics`, once per state)"),
+    ("rust_batch", "ours (batch)"),
+    ("rust_model", "ours (once per state)"),
     ("casadi_c", "CasADi C (once per state)"),
 ];
 
@@ -273,38 +279,42 @@ fn table(criterion: &Path) -> Result<Option<String>, String> {
     Ok(found.then_some(out))
 }
 
-/// The batch row, appended to `out`; whether it had any result.
+/// The batch rows, appended to `out`; whether they had any result.
 fn batch_table(criterion: &Path, out: &mut String) -> Result<bool, String> {
     #[allow(
         clippy::cast_precision_loss,
         reason = "BATCH_LEN is a small integer, exact in an f64"
     )]
     let states = BATCH_LEN as f64;
-    let per_state = |bench: &str| -> Result<Option<f64>, String> {
-        Ok(median_ns(criterion, BATCH_GROUP, bench)?.map(|ns| ns / states))
-    };
-    let baseline = per_state(BASELINE)?;
-    let mut cells = Vec::with_capacity(BATCH_IMPLEMENTATIONS.len());
+    let mut rows = String::new();
     let mut found = false;
-    for (bench, _) in BATCH_IMPLEMENTATIONS {
-        let ns = per_state(bench)?;
-        found |= ns.is_some();
-        cells.push(cell(ns, baseline));
+    for (group, label) in BATCH_ROWS {
+        let per_state = |bench: &str| -> Result<Option<f64>, String> {
+            Ok(median_ns(criterion, group, bench)?.map(|ns| ns / states))
+        };
+        let baseline = per_state(BASELINE)?;
+        let mut cells = Vec::with_capacity(BATCH_IMPLEMENTATIONS.len());
+        for (bench, _) in BATCH_IMPLEMENTATIONS {
+            let ns = per_state(bench)?;
+            found |= ns.is_some();
+            cells.push(cell(ns, baseline));
+        }
+        let speedup = match (per_state(BATCH_IMPLEMENTATIONS[0].0)?, baseline) {
+            (Some(ns), Some(base)) => format!("{:.2}x", base / ns),
+            _ => "-".to_owned(),
+        };
+        let _ = writeln!(rows, "| {label} | {} | {speedup} |", cells.join(" | "));
     }
     if !found {
         return Ok(false);
     }
-    let speedup = match (per_state(BATCH_IMPLEMENTATIONS[0].0)?, baseline) {
-        (Some(ns), Some(base)) => format!("{:.2}x", base / ns),
-        _ => "-".to_owned(),
-    };
     let header: Vec<&str> = BATCH_IMPLEMENTATIONS
         .iter()
         .map(|&(_, label)| label)
         .collect();
     let _ = writeln!(
         out,
-        "\n| `f` over {BATCH_LEN} states | {} | batch throughput / CasADi C |",
+        "\n| over {BATCH_LEN} states, per state | {} | batch throughput / CasADi C |",
         header.join(" | ")
     );
     let _ = writeln!(
@@ -312,7 +322,7 @@ fn batch_table(criterion: &Path, out: &mut String) -> Result<bool, String> {
         "|---|{}---:|",
         "---:|".repeat(BATCH_IMPLEMENTATIONS.len())
     );
-    let _ = writeln!(out, "| per state | {} | {speedup} |", cells.join(" | "));
+    out.push_str(&rows);
     let _ = writeln!(
         out,
         "\nmedian time per state over one batch of {BATCH_LEN} varied states; \
