@@ -434,6 +434,28 @@ fn model_type(entry: &Entry<'_>, entries: &[Entry<'_>], scalar: Scalar) -> Token
                 model::batch(x, u, out, |x, u, out| #module::dynamics_lanes(x, u, &self.dynamics, out), |x, u| self.dynamics(x, u))
             }
 
+            /// [`Self::dynamics_batch`] in the entry-major layout: each chunk
+            /// holds [`BATCH_LANES`] states entry by entry
+            /// ([`Columns`](math::Columns)), `out[c]` the derivatives of
+            /// chunk `c`'s states, bit for bit what [`Self::dynamics`] returns
+            /// for each. The generated lane-wise code reads and writes such a
+            /// chunk with contiguous loads and stores, where an array of states
+            /// has each entry gathered from [`BATCH_LANES`] vectors: the layout
+            /// for a sampling controller that keeps its rollouts in it.
+            ///
+            /// # Errors
+            ///
+            /// [`BatchLengthError`] (counting states) when `x`, `u` and `out`
+            /// differ in length; then `out` is left as it was.
+            pub fn dynamics_batch_columns(
+                &self,
+                x: &[math::Columns<{ #nx }, BATCH_LANES>],
+                u: &[math::Columns<{ #nu }, BATCH_LANES>],
+                out: &mut [math::Columns<{ #nx }, BATCH_LANES>],
+            ) -> Result<(), BatchLengthError> {
+                model::batch_columns(x, u, out, |x, u, out| #module::dynamics_lanes(x, u, &self.dynamics, out))
+            }
+
             /// [`Self::step`] of every state with its input held, one `dt`:
             /// bit for bit what `self.step(&x[k], &u[k], dt)` returns, the
             /// four stages computed [`BATCH_LANES`] states at a time.

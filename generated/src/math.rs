@@ -122,3 +122,66 @@ pub fn sign(x: Real) -> Real {
         x
     }
 }
+
+/// `N` calls' vectors of `M` entries, as the generated lane-wise functions
+/// (`F_lanes`) read their inputs and write their results: lane `k` is call
+/// `k`. Two layouts: an array of `N` vectors (`[[Real; M]; N]`, how a batch
+/// of states is usually held), and entry-major [`Columns`] (`M` arrays of
+/// `N` lanes), which the vectorised loop of `F_lanes` reads and writes with
+/// contiguous loads and stores instead of gathering each entry from `N`
+/// vectors. Both give every lane the same bits.
+pub trait Lanes<const M: usize, const N: usize> {
+    /// The vector of lane `lane`.
+    fn lane(&self, lane: usize) -> [Real; M];
+    /// Sets the vector of lane `lane`.
+    fn set_lane(&mut self, lane: usize, values: [Real; M]);
+}
+
+impl<const M: usize, const N: usize> Lanes<M, N> for [[Real; M]; N] {
+    #[inline(always)]
+    fn lane(&self, lane: usize) -> [Real; M] {
+        self[lane]
+    }
+    #[inline(always)]
+    fn set_lane(&mut self, lane: usize, values: [Real; M]) {
+        self[lane] = values;
+    }
+}
+
+/// `N` vectors of `M` entries stored entry by entry: `self.0[i][k]` is
+/// entry `i` of vector `k` (a structure of arrays of `N` lanes; a batch of
+/// them is the chunked layout the `_columns` batch methods take).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Columns<const M: usize, const N: usize>(pub [[Real; N]; M]);
+
+impl<const M: usize, const N: usize> Columns<M, N> {
+    /// Every entry zero.
+    pub const ZERO: Self = Self([[0.0; N]; M]);
+
+    /// The `N` vectors `vectors` entry by entry.
+    #[must_use]
+    pub fn from_vectors(vectors: &[[Real; M]; N]) -> Self {
+        Self(core::array::from_fn(|i| {
+            core::array::from_fn(|k| vectors[k][i])
+        }))
+    }
+
+    /// The `N` vectors, each as an array.
+    #[must_use]
+    pub fn to_vectors(&self) -> [[Real; M]; N] {
+        core::array::from_fn(|k| self.lane(k))
+    }
+}
+
+impl<const M: usize, const N: usize> Lanes<M, N> for Columns<M, N> {
+    #[inline(always)]
+    fn lane(&self, lane: usize) -> [Real; M] {
+        core::array::from_fn(|i| self.0[i][lane])
+    }
+    #[inline(always)]
+    fn set_lane(&mut self, lane: usize, values: [Real; M]) {
+        for (column, value) in self.0.iter_mut().zip(values) {
+            column[lane] = value;
+        }
+    }
+}

@@ -15,7 +15,7 @@ use crate::error::InputError;
 #[path = "model/batch.rs"]
 mod batch;
 pub use batch::BATCH_LANES;
-pub(crate) use batch::{batch, step_batch};
+pub(crate) use batch::{batch, batch_columns, step_batch};
 
 /// Below this `|cos(theta)|` the checked APIs report gimbal lock: `1e-9`
 /// in `f64`; `1e-6` in `f32`, where the nearest value to pi/2 has a cosine

@@ -93,8 +93,10 @@ pub struct EmitOptions {
     /// `sin_cos(f64) -> (f64, f64)`, `sin_cos_lanes::<N>(&[f64; N]) ->
     /// ([f64; N], [f64; N])` and `sin_cos_lanes_inlined` (the same, always
     /// inlined: what functions with structural zeros and the lane-wise
-    /// functions call), as the generated
-    /// code sees it. Default `crate::math`.
+    /// functions call), and the trait `Lanes<M, N>` the lane-wise functions
+    /// read and write their calls' vectors through (`fn lane(&self, lane:
+    /// usize) -> [f64; M]`, `fn set_lane(&mut self, lane: usize, [f64; M])`),
+    /// as the generated code sees it. Default `crate::math`.
     pub math_path: String,
     /// The text placed before the code, verbatim except that `{file}` and
     /// `{model}` are replaced by the IR's file and model names, and that a

@@ -11,6 +11,7 @@
 //! which is `sin_cos` lane by lane.
 
 use super::super::discrete::rk4_step_lanes;
+use super::super::math::Columns;
 use super::super::scalar::Real;
 use crate::error::BatchLengthError;
 
@@ -108,4 +109,30 @@ pub(crate) fn step_batch<const NX: usize, const NU: usize>(
         |x, u, out| rk4_step_lanes(|x, k| lanes(x, u, k), x, dt, out, &mut k, &mut point),
         single,
     )
+}
+
+/// The batch loop of every model type's `dynamics_batch_columns`: `out[c]`
+/// is `lanes(x[c], u[c])` (the generated `dynamics_lanes` over entry-major
+/// chunks of [`BATCH_LANES`] states).
+///
+/// # Errors
+///
+/// [`BatchLengthError`], counting states, when `x`, `u` and `out` differ in
+/// length; then `out` is left as it was.
+#[inline]
+pub(crate) fn batch_columns<const NX: usize, const NU: usize>(
+    x: &[Columns<NX, BATCH_LANES>],
+    u: &[Columns<NU, BATCH_LANES>],
+    out: &mut [Columns<NX, BATCH_LANES>],
+    lanes: impl Fn(&Columns<NX, BATCH_LANES>, &Columns<NU, BATCH_LANES>, &mut Columns<NX, BATCH_LANES>),
+) -> Result<(), BatchLengthError> {
+    check_lengths(
+        x.len() * BATCH_LANES,
+        u.len() * BATCH_LANES,
+        out.len() * BATCH_LANES,
+    )?;
+    for ((x, u), out) in x.iter().zip(u).zip(out) {
+        lanes(x, u, out);
+    }
+    Ok(())
 }

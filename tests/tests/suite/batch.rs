@@ -1,10 +1,12 @@
-//! `dynamics_batch` and `step_batch` of both model types: bit for bit
+//! `dynamics_batch`, `dynamics_batch_columns` and `step_batch` of the model
+//! types: bit for bit
 //! `dynamics` (`step`) of every
 //! state, whatever the length (empty, below, at and above one chunk of
 //! `BATCH_LANES`, many chunks and a remainder), on varied states and
 //! airframes, including angles beyond the fast path of the sine/cosine and
 //! non-finite states; slices of different lengths are an error.
 
+use drone_dynamics::math::Columns;
 use drone_dynamics::{
     BATCH_LANES, BatchLengthError, Quadrotor, QuadrotorParams, RigidBody, RigidBodyParams,
 };
@@ -176,4 +178,98 @@ fn slices_of_different_lengths_are_an_error_and_write_nothing() {
         body.dynamics_batch(&x[..1], &[[0.0; 6]; 2], &mut out)
             .is_err()
     );
+}
+
+/// `dynamics_batch_columns` as a batch over slices of states: the states
+/// put into entry-major chunks of `BATCH_LANES` (the last chunk filled up
+/// with copies of the first state), the chunks' results read back.
+fn by_columns<const NU: usize>(
+    x: &[[f64; 12]],
+    u: &[[f64; NU]],
+    out: &mut [[f64; 12]],
+    columns: impl Fn(
+        &[Columns<12, BATCH_LANES>],
+        &[Columns<NU, BATCH_LANES>],
+        &mut [Columns<12, BATCH_LANES>],
+    ) -> Result<(), BatchLengthError>,
+) -> Result<(), BatchLengthError> {
+    let chunk = |vectors: &[[f64; 12]]| -> [[f64; 12]; BATCH_LANES] {
+        core::array::from_fn(|k| *vectors.get(k).unwrap_or(&vectors[0]))
+    };
+    let chunk_u = |vectors: &[[f64; NU]]| -> [[f64; NU]; BATCH_LANES] {
+        core::array::from_fn(|k| *vectors.get(k).unwrap_or(&vectors[0]))
+    };
+    let xc: Vec<_> = x
+        .chunks(BATCH_LANES)
+        .map(|c| Columns::from_vectors(&chunk(c)))
+        .collect();
+    let uc: Vec<_> = u
+        .chunks(BATCH_LANES)
+        .map(|c| Columns::from_vectors(&chunk_u(c)))
+        .collect();
+    let mut oc = vec![Columns::ZERO; xc.len()];
+    columns(&xc, &uc, &mut oc)?;
+    for (out, chunk) in out.chunks_mut(BATCH_LANES).zip(&oc) {
+        out.copy_from_slice(&chunk.to_vectors()[..out.len()]);
+    }
+    Ok(())
+}
+
+#[test]
+fn quadrotor_columns_batch_is_dynamics_bit_for_bit() {
+    let mut rng = SplitMix64::new(0xba7c_0005);
+    let params = sampling::airframe(&mut rng);
+    let model = Quadrotor::new(params).expect("a valid airframe");
+    check(
+        "quadrotor columns",
+        &mut rng,
+        |rng| sampling::rotor_speeds(rng, &params),
+        |x, u| model.dynamics(x, u),
+        |x, u, out| {
+            by_columns(x, u, out, |x, u, out| {
+                model.dynamics_batch_columns(x, u, out)
+            })
+        },
+    );
+    let mut out = vec![Columns::ZERO; 2];
+    assert_eq!(
+        model.dynamics_batch_columns(&[Columns::ZERO; 2], &[Columns::ZERO; 1], &mut out),
+        Err(BatchLengthError {
+            states: 2 * BATCH_LANES,
+            inputs: BATCH_LANES,
+            outputs: 2 * BATCH_LANES
+        })
+    );
+}
+
+#[test]
+fn single_precision_columns_batch_is_dynamics_bit_for_bit() {
+    use drone_dynamics::f32;
+    let mut rng = SplitMix64::new(0xba7c_0006);
+    let params = sampling::airframe(&mut rng);
+    let model = f32::Quadrotor::new(f32::QuadrotorParams::from_f64(&params.to_array()))
+        .expect("a valid airframe in f32");
+    for _ in 0..40 {
+        let vectors: [[f32; 12]; f32::BATCH_LANES] =
+            core::array::from_fn(|_| sampling::state(&mut rng).map(|v| v as f32));
+        let inputs: [[f32; 4]; f32::BATCH_LANES] =
+            core::array::from_fn(|_| sampling::rotor_speeds(&mut rng, &params).map(|v| v as f32));
+        let mut out = [f32::math::Columns::ZERO];
+        model
+            .dynamics_batch_columns(
+                &[f32::math::Columns::from_vectors(&vectors)],
+                &[f32::math::Columns::from_vectors(&inputs)],
+                &mut out,
+            )
+            .expect("one chunk each");
+        for (k, got) in out[0].to_vectors().iter().enumerate() {
+            let want = model.dynamics(&vectors[k], &inputs[k]);
+            assert_eq!(
+                got.map(f32::to_bits),
+                want.map(f32::to_bits),
+                "state {k}: {:?}",
+                vectors[k]
+            );
+        }
+    }
 }

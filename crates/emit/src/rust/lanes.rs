@@ -2,12 +2,14 @@
 //! `F_prepared` for `N` calls at once (sampling controllers roll out
 //! thousands of states), from one set of prepared values.
 //!
-//! The layout: the calls' inputs as the caller holds them, an array of
-//! `N` input vectors (`x: &[[f64; 12]; N]`), the results written into an
-//! array of `N` output vectors (`out: &mut [[f64; 12]; N]`), and the body
-//! one loop over the lanes whose iteration is the per-call code, which the
-//! compiler vectorises across the lanes, one vector operation per scalar
-//! one. So the code stays plain arrays of `f64`: no SIMD dependency, and
+//! The layout: the calls' inputs and results in any layout of the math
+//! module's `Lanes` trait (`x: &impl math::Lanes<12, N>`: an array of `N`
+//! vectors, `[[f64; 12]; N]`, as a batch of states is held, or entry-major
+//! `math::Columns`, `N` lanes per entry, whose loads are contiguous), read
+//! with `x.lane(lane)` and written with `out.set_lane(lane, ..)`, and the
+//! body one loop over the lanes whose iteration is the per-call code, which
+//! the compiler vectorises across the lanes, one vector operation per
+//! scalar one. So the code stays plain arrays of `f64`: no SIMD dependency, and
 //! `no_std`. The sines and cosines that the per-call code takes with one
 //! `sin_cos_lanes` call over its input angles are taken before the loop,
 //! one `sin_cos_lanes_inlined` over the `N` lanes per angle, inlined
@@ -116,7 +118,7 @@ impl Emitter<'_> {
                     let source = if shared(input) {
                         quote!(*#name)
                     } else {
-                        quote!(#name[#lane])
+                        quote!(#name.lane(#lane))
                     };
                     let len = Some(program.inputs()[input].len());
                     let (read, copies) = destructure(nodes, len, local_of, &source, &real)
@@ -141,7 +143,7 @@ impl Emitter<'_> {
                         let argument = if shared(angle.input) {
                             quote!(#name[#index])
                         } else {
-                            quote!(#name[#lane][#index])
+                            quote!(#name.lane(#lane)[#index])
                         };
                         before.push(quote! {
                             let (#sin, #cos): ([#real; #lanes], [#real; #lanes]) =
@@ -175,10 +177,10 @@ impl Emitter<'_> {
                 let values: Vec<TokenStream> = ids.iter().map(|&id| v(id)).collect();
                 let array = output_array(output, &values, &quote!(0.0));
                 if function.outputs.len() == 1 {
-                    quote!(#out[#lane] = #array;)
+                    quote!(#out.set_lane(#lane, #array);)
                 } else {
                     let position = Literal::usize_unsuffixed(position);
-                    quote!(#out.#position[#lane] = #array;)
+                    quote!(#out.#position.set_lane(#lane, #array);)
                 }
             })
             .collect();
@@ -192,7 +194,7 @@ impl Emitter<'_> {
         })
     }
 
-    /// `F_lanes::<N>(inputs as arrays of N, prepared, out)`: the per-call
+    /// `F_lanes::<N>(inputs as lanes of N, prepared, out)`: the per-call
     /// function of `function` on `N` calls at once.
     pub(crate) fn lanes_item(
         &mut self,
@@ -211,6 +213,7 @@ impl Emitter<'_> {
         let lane = format_ident!("{}", LANE);
         let lanes = format_ident!("{}", LANES);
         let real = self.real();
+        let math = self.math().clone();
         let mut arguments: Vec<TokenStream> = per_call
             .inputs
             .iter()
@@ -218,7 +221,7 @@ impl Emitter<'_> {
                 let input = function.inputs.get(i)?;
                 let name = names.get(i)?;
                 let len = Literal::usize_unsuffixed(input.len());
-                Some(quote!(#name: &[[#real; #len]; #lanes]))
+                Some(quote!(#name: &impl #math::Lanes<#len, #lanes>))
             })
             .collect();
         let prepared = self.input_name(names, per_call.prepared_input)?;
@@ -229,7 +232,7 @@ impl Emitter<'_> {
             .iter()
             .map(|output| {
                 let len = Literal::usize_unsuffixed(output.len());
-                quote!(&mut [[#real; #len]; #lanes])
+                quote!(&mut impl #math::Lanes<#len, #lanes>)
             })
             .collect();
         // One destination per output, as the per-call function returns one

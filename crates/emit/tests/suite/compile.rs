@@ -49,6 +49,14 @@ mod math {
     pub fn sin_cos_lanes_inlined<const N: usize>(x: &[f64; N]) -> ([f64; N], [f64; N]) {
         sin_cos_lanes(x)
     }
+    pub trait Lanes<const M: usize, const N: usize> {
+        fn lane(&self, lane: usize) -> [f64; M];
+        fn set_lane(&mut self, lane: usize, values: [f64; M]);
+    }
+    impl<const M: usize, const N: usize> Lanes<M, N> for [[f64; M]; N] {
+        fn lane(&self, lane: usize) -> [f64; M] { self[lane] }
+        fn set_lane(&mut self, lane: usize, values: [f64; M]) { self[lane] = values; }
+    }
 }
 "#;
 
