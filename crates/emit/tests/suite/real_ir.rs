@@ -76,10 +76,10 @@ fn rigid_body_and_quadrotor_have_the_documented_signatures() {
             );
             assert!(all.iter().any(|s| s.starts_with(&format!("{function}_prepared(x:&[f64;{x}],u:&[f64;{u}],prepared:&[f64;{upper}_PREPARED_LEN])->"))), "{all:?}");
             // ... and its lane-wise variant, N calls at once, writing into `out`.
-            assert!(all.iter().any(|s| s.starts_with(&format!("{function}_lanes(x:&[[f64;{x}];N],u:&[[f64;{u}];N],prepared:&[f64;{upper}_PREPARED_LEN],out:"))), "{all:?}");
+            assert!(all.iter().any(|s| s.starts_with(&format!("{function}_lanes(x:&implcrate::math::Lanes<{x},N>,u:&implcrate::math::Lanes<{u},N>,prepared:&[f64;{upper}_PREPARED_LEN],out:"))), "{all:?}");
         }
         assert!(all.contains(&format!(
-            "dynamics_lanes(x:&[[f64;{x}];N],u:&[[f64;{u}];N],prepared:&[f64;DYNAMICS_PREPARED_LEN],out:&mut[[f64;{x}];N])"
+            "dynamics_lanes(x:&implcrate::math::Lanes<{x},N>,u:&implcrate::math::Lanes<{u},N>,prepared:&[f64;DYNAMICS_PREPARED_LEN],out:&mutimplcrate::math::Lanes<{x},N>)"
         )));
         // The Jacobians have structural zeros: `_into` variants write only
         // the non-zeros into caller-owned arrays; `dynamics` is dense.
