@@ -13,7 +13,7 @@ use proc_macro2::Ident;
 
 use crate::ir::Function;
 use crate::lower::{Form, Lowered, lower};
-use crate::names::{input_entries, local_names, prepared_entries};
+use crate::names::{input_entries, output_positions, per_call_names, prepare_names};
 use crate::opt::{self, NodeMap, Program};
 
 /// How much of the middle end [`crate::emit_with`] runs.
@@ -39,6 +39,20 @@ pub(crate) struct Named {
     pub(crate) lowered: Lowered,
     /// The local of node `id` (for the live nodes, distinct).
     pub(crate) locals: NodeMap<Ident>,
+}
+
+impl Named {
+    /// `program` lowered to `form`, its nodes named by `name`
+    /// ([`crate::names`]).
+    fn new(program: Program, form: Form, name: impl FnOnce(&Program) -> NodeMap<Ident>) -> Self {
+        let lowered = lower(&program, form);
+        let locals = name(&program);
+        Named {
+            program,
+            lowered,
+            locals,
+        }
+    }
 }
 
 /// How the per-call functions hand back their outputs, decided once per
@@ -109,7 +123,8 @@ impl<'a> Compiled<'a> {
     /// names every value.
     pub(crate) fn new(function: &'a Function, optimization: Optimization) -> Self {
         let program = opt::from_function(function);
-        let mut entries = input_entries(function);
+        let entries = input_entries(function);
+        let positions = output_positions(function);
         let outputs = if function
             .outputs
             .iter()
@@ -121,10 +136,13 @@ impl<'a> Compiled<'a> {
         };
         let options = match optimization {
             Optimization::None => {
+                let per_call = Named::new(program, outputs.form(), |program| {
+                    per_call_names(program, &entries, &positions, None).0
+                });
                 return Compiled {
                     function,
                     outputs,
-                    per_call: named(program, &entries, outputs.form()),
+                    per_call,
                     optimized: None,
                 };
             }
@@ -132,27 +150,38 @@ impl<'a> Compiled<'a> {
             Optimization::Full => opt::Options::default(),
         };
         let split = opt::optimize(&program, &options);
-        // The prepared values are named by what they compute, like any other value.
-        let prepare_entries: Vec<_> = split
+        let prepared_input = split.prepared_input();
+        // The per-call part names the prepared values by the outputs they
+        // feed; `prepare` computes them under the same names.
+        let mut prepared = None;
+        let per_call = Named::new(split.per_call, outputs.form(), |program| {
+            let (locals, names) =
+                per_call_names(program, &entries, &positions, Some(prepared_input));
+            prepared = Some(names);
+            locals
+        });
+        let lanes = (!split.parameter_inputs.is_empty()).then(|| {
+            Named::new(
+                opt::schedule_for_lanes(&per_call.program),
+                Form::Lanes,
+                |program| per_call_names(program, &entries, &positions, Some(prepared_input)).0,
+            )
+        });
+        let prepare_entries: Vec<Vec<String>> = split
             .parameter_inputs
             .iter()
             .map(|&i| entries[i].clone())
             .collect();
-        entries.push(prepared_entries(&split.prepare, &prepare_entries));
-        let prepared_input = split.prepared_input();
-        let lanes = (!split.parameter_inputs.is_empty()).then(|| {
-            named(
-                opt::schedule_for_lanes(&split.per_call),
-                &entries,
-                Form::Lanes,
-            )
+        let prepared = prepared.expect("compiled: the per-call part is named");
+        let prepare = Named::new(split.prepare, Form::Returned, |program| {
+            prepare_names(program, &prepare_entries, &prepared)
         });
         Compiled {
             function,
             outputs,
-            per_call: named(split.per_call, &entries, outputs.form()),
+            per_call,
             optimized: Some(Optimized {
-                prepare: named(split.prepare, &prepare_entries, Form::Returned),
+                prepare,
                 parameter_inputs: split.parameter_inputs,
                 prepared_len: split.prepared_len,
                 prepared_input,
@@ -171,16 +200,6 @@ impl<'a> Compiled<'a> {
         (0..self.function.inputs.len())
             .filter(|i| !prepared.contains(i))
             .collect()
-    }
-}
-
-fn named(program: Program, entries: &[Vec<crate::names::Entry>], form: Form) -> Named {
-    let lowered = lower(&program, form);
-    let locals = local_names(&program, entries, &lowered.live);
-    Named {
-        program,
-        lowered,
-        locals,
     }
 }
 
@@ -241,5 +260,28 @@ mod tests {
                 .collect()
         };
         assert_eq!(names(&compiled.per_call), names(lanes));
+        // `prepare` returns each prepared value under the name the per-call
+        // part reads it by.
+        let per_call = &compiled.per_call;
+        let mut read: Vec<(usize, String)> = per_call
+            .program
+            .nodes()
+            .iter_enumerated()
+            .filter_map(|(id, node)| match *node {
+                opt::Node::Input { input, index } if input == optimized.prepared_input => {
+                    Some((index, per_call.locals[id].to_string()))
+                }
+                _ => None,
+            })
+            .collect();
+        read.sort();
+        let prepare = &optimized.prepare;
+        let returned: Vec<(usize, String)> = prepare.program.outputs()[0]
+            .iter()
+            .enumerate()
+            .map(|(index, &id)| (index, prepare.locals[id].to_string()))
+            .collect();
+        assert!(!read.is_empty());
+        assert_eq!(read, returned);
     }
 }

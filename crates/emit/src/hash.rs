@@ -1,13 +1,9 @@
 //! The structural hash: FNV-1a, fixed so that everything named or ordered
-//! by it is the same on every platform and in every build. Three users
+//! by it is the same on every platform and in every build. Two users
 //! frame their input differently and must keep doing so (the hash values
-//! name the locals of the emitted Rust, order the factors of products and
-//! name the symbolic view's definitions; a change of framing renames or
-//! reorders the output):
+//! order the factors of products and name the symbolic view's
+//! definitions; a change of framing renames or reorders the output):
 //!
-//! - the Rust printer's value locals (`t_` and six hex digits), hashing an
-//!   expression's op name, call name and operands' hashes, inputs by the
-//!   name of the local they are read into;
 //! - the products' canonical order ([`crate::opt`]'s shapes), hashing a
 //!   tag and 64-bit words;
 //! - the symbolic view's names, hashing tagged byte strings each followed

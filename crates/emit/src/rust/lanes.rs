@@ -41,8 +41,8 @@ use super::printer::{Emitter, Operands, node_value, output_array};
 /// the per-call function reads it.
 pub(crate) struct PerCall<'a> {
     /// The per-call part of the split in the lane-wise order, lowered, its
-    /// locals named as the scalar functions name them (by expression), so
-    /// that a model edit renames as little here as there.
+    /// locals named as the scalar functions name them (by where they
+    /// stand, not by node order), so the same values have the same names.
     pub(crate) named: &'a Named,
     /// Input `i` of the program is named `names[i]` (the last is `prepared`).
     pub(crate) names: &'a [Ident],

@@ -133,10 +133,10 @@ fn readme_example_emits_as_expected() {
     assert_eq!(
         body,
         "    let [x_a, x_b] = *x;
-    let t_848535: f64 = crate::math::sin(x_a);
-    let t_6d7455: f64 = t_848535 * x_b;
-    let t_cbb129: f64 = 2.0 * x_a;
-    [t_6d7455, t_cbb129, 3.0]
+    let t_0_2: f64 = crate::math::sin(x_a);
+    let t_0: f64 = t_0_2 * x_b;
+    let t_1: f64 = 2.0 * x_a;
+    [t_0, t_1, 3.0]
 }
 "
     );
@@ -163,42 +163,42 @@ fn every_op_is_lowered_as_documented() {
     for line in [
         "let _ = unused;",
         "let [x_p, x_q] = *x;",
-        "let t_190c37: f64 = x_p + x_q;",
-        "let t_60f7c7: f64 = x_p - x_q;",
-        "let t_04d32a: f64 = x_p * 0.1;",
-        "let t_d3e2f7: f64 = x_p / x_q;",
-        "let t_01cd37: f64 = -x_p;",
-        "let t_3e1939: f64 = x_p * x_p;",
-        "let t_9b2514: f64 = 2.0 * x_p;",
-        "let t_cb18fa: f64 = 1.0 / x_p;",
-        "let t_dbd9a5: f64 = crate::math::sqrt(x_p);",
-        "let t_b0405e: f64 = crate::math::exp(0.1);",
-        "let t_6cdd93: f64 = crate::math::log(x_p);",
-        "let (t_6108a2, t_2df85e): (f64, f64) = crate::math::sin_cos(x_p);",
-        "let t_f0db59: f64 = crate::math::tan(0.1);",
-        "let t_b034b8: f64 = crate::math::asin(0.1);",
-        "let t_f7db11: f64 = crate::math::acos(0.1);",
-        "let t_93500e: f64 = crate::math::atan(x_p);",
-        "let t_dde075: f64 = crate::math::sinh(0.1);",
-        "let t_c7fe41: f64 = crate::math::cosh(0.1);",
-        "let t_fadd1d: f64 = crate::math::tanh(x_p);",
-        "let t_ef5d57: f64 = crate::math::fabs(t_01cd37);",
-        "let t_65ab1c: f64 = if t_01cd37 > 0.0 {",
-        "let t_5bb8fd: f64 = crate::math::floor(x_p);",
-        "let t_d3830d: f64 = crate::math::ceil(x_p);",
-        "let t_f0237c: f64 = crate::math::pow(x_p, x_q);",
-        "let t_3e1939_2: f64 = x_p * x_p;",
-        "let t_0bbef5: f64 = crate::math::atan2(x_p, x_q);",
-        "let t_db55ba: f64 = crate::math::fmin(x_p, x_q);",
-        "let t_133142: f64 = crate::math::fmax(x_p, x_q);",
-        "let t_bf57cd: f64 = crate::math::copysign(x_p, t_01cd37);",
+        "let t_0: f64 = x_p + x_q;",
+        "let t_1: f64 = x_p - x_q;",
+        "let t_2: f64 = x_p * 0.1;",
+        "let t_3: f64 = x_p / x_q;",
+        "let t_4: f64 = -x_p;",
+        "let t_5: f64 = x_p * x_p;",
+        "let t_6: f64 = 2.0 * x_p;",
+        "let t_7: f64 = 1.0 / x_p;",
+        "let t_8: f64 = crate::math::sqrt(x_p);",
+        "let t_9: f64 = crate::math::exp(0.1);",
+        "let t_10: f64 = crate::math::log(x_p);",
+        "let (t_11, t_12): (f64, f64) = crate::math::sin_cos(x_p);",
+        "let t_13: f64 = crate::math::tan(0.1);",
+        "let t_14: f64 = crate::math::asin(0.1);",
+        "let t_15: f64 = crate::math::acos(0.1);",
+        "let t_16: f64 = crate::math::atan(x_p);",
+        "let t_17: f64 = crate::math::sinh(0.1);",
+        "let t_18: f64 = crate::math::cosh(0.1);",
+        "let t_19: f64 = crate::math::tanh(x_p);",
+        "let t_20: f64 = crate::math::fabs(t_4);",
+        "let t_21: f64 = if t_4 > 0.0 { 1.0 } else if t_4 < 0.0 { -1.0 } else { t_4 };",
+        "let t_22: f64 = crate::math::floor(x_p);",
+        "let t_23: f64 = crate::math::ceil(x_p);",
+        "let t_24: f64 = crate::math::pow(x_p, x_q);",
+        "let t_25: f64 = x_p * x_p;",
+        "let t_26: f64 = crate::math::atan2(x_p, x_q);",
+        "let t_27: f64 = crate::math::fmin(x_p, x_q);",
+        "let t_28: f64 = crate::math::fmax(x_p, x_q);",
+        "let t_29: f64 = crate::math::copysign(x_p, t_4);",
         "let [w_r] = *w;",
-        "let t_1c6736: f64 = crate::math::pow(x_p, 2.5);",
-        "let t_b31174: f64 = crate::math::hypot(x_p, w_r);",
-        "let t_952ae2: f64 = if (-0.0) > 0.0 {",
-        "let t_8c4f95: f64 = 1.0 / x_q;",
-        "let t_3e1939_3: f64 = x_p * x_p;",
-        "let t_04f1fa: f64 = t_3e1939_3 * x_p;",
+        "let t_30: f64 = crate::math::pow(x_p, 2.5);",
+        "let t_31: f64 = crate::math::hypot(x_p, w_r);",
+        "let t_32: f64 = if (-0.0) > 0.0 { 1.0 } else if (-0.0) < 0.0 { -1.0 } else { -0.0 };",
+        "let t_34: f64 = 1.0 / x_q;",
+        "let t_40_2: f64 = x_p * x_p;",
+        "let t_40: f64 = t_40_2 * x_p;",
     ] {
         assert!(
             code.lines().any(|l| l.trim() == line),
@@ -224,12 +224,12 @@ fn every_op_is_lowered_as_documented() {
     let function = functions(&file)[0];
     let arrays = built_in_place(function, &[40, 3]);
     assert_eq!(arrays[0].len(), 40);
-    assert_eq!(arrays[0][0], "t_190c37");
-    assert_eq!(arrays[0][30], "t_1c6736");
+    assert_eq!(arrays[0][0], "t_0");
+    assert_eq!(arrays[0][30], "t_30");
     assert_eq!(arrays[0][33], "- 1.0");
     assert_eq!(arrays[0][35], "3.0");
     assert!(arrays[0][36..].iter().all(|e| e == "0.0"));
-    assert_eq!(arrays[1], ["t_04f1fa", "0.0", "x_q"]);
+    assert_eq!(arrays[1], ["t_40", "0.0", "x_q"]);
     // No method calls (`x.sin()`), no `powf`, no `mut` but the output
     // arrays of `_into` and the result built in place, no `unsafe`.
     for banned in [".sin(", "powf", "unsafe", "unwrap", "panic", "vec!", "Vec"] {
@@ -321,7 +321,7 @@ fn options_set_the_math_path_and_the_header() {
     assert_eq!(lines.next(), Some("// first line for example"));
     assert_eq!(lines.next(), Some("// second line from example.json"));
     assert!(
-        code.contains("let t_848535: f64 = super::libm_shim::sin(x_a);"),
+        code.contains("let t_0_2: f64 = super::libm_shim::sin(x_a);"),
         "{code}"
     );
     assert!(!code.contains("crate::math"));
@@ -389,7 +389,7 @@ fn special_constants_are_exact() {
             });
         });
         let code = emit_plain(&ir);
-        let line = format!("[t_6d7455, t_cbb129, {expected}]");
+        let line = format!("[t_0, t_1, {expected}]");
         assert!(code.contains(&line), "missing `{line}` in:\n{code}");
         let listing = dronegen_emit::listing(&ir, "readme").unwrap();
         assert!(

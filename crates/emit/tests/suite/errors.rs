@@ -551,12 +551,12 @@ fn op_counts_must_match_the_instructions() {
 
 #[test]
 fn input_named_like_a_local_is_rejected_by_parse() {
-    // The emitted functions name their values `t_` and hex digits...
-    let (message, error) = broken(|v| function(v, 0)["inputs"][0]["name"] = json!("t_00ab12"));
+    // The emitted functions name their values `t_` and digits...
+    let (message, error) = broken(|v| function(v, 0)["inputs"][0]["name"] = json!("t_12_2b"));
     assert_eq!(error.kind(), ErrorKind::InvalidIdentifier);
     assert_eq!(
         message,
-        "example.json: function `readme`, input 0, name: `t_00ab12` clashes with the emitter's local names (`t_` or `c_` and hex digits, `INPUT_LABEL`), `prepared`, `lane`, `out`, `N`"
+        "example.json: function `readme`, input 0, name: `t_12_2b` clashes with the emitter's local names (`t_` or `c_` and digits, `INPUT_LABEL`), `prepared`, `lane`, `out`, `N`"
     );
     // ...the prepared values of the per-call functions `prepared`...
     let (message, _) = broken(|v| function(v, 1)["inputs"][2]["name"] = json!("prepared"));
@@ -577,7 +577,7 @@ fn output_named_like_an_argument_of_into_is_rejected_by_parse() {
     assert_eq!(error.kind(), ErrorKind::InvalidIdentifier);
     assert_eq!(
         message,
-        "example.json: function `all_ops`, output 1, name: output `x` clashes with an input name or the emitter's local names (`t_` or `c_` and hex digits, `prepared`), as an argument of `all_ops_into`"
+        "example.json: function `all_ops`, output 1, name: output `x` clashes with an input name or the emitter's local names (`t_` or `c_` and digits, `prepared`), as an argument of `all_ops_into`"
     );
     let (message, _) = broken(|v| function(v, 1)["outputs"][0]["name"] = json!("prepared"));
     assert!(message.contains("output `prepared` clashes"), "{message}");
