@@ -2,11 +2,16 @@
 //! (`dronegen_emit::emit_function`), one per function, named
 //! `rust__MODEL__FUNCTION`, in `tests/tests/snapshots/` (the symbolic view,
 //! the review surface of a model edit, has its own: `symbolic.rs`). The
+//! per-call function's statements are printed once: the lane-wise and
+//! `_into` forms are checked to be them and folded to a line that says so
+//! ([`derived`]). The
 //! instruction listing, for debugging the emitter, is not snapshotted:
 //! `cargo run -p dronegen-emit --example emit -- generated/ir/MODEL.json --listing FUNCTION`.
 //!
 //! Accept new snapshots with `make snapshots`; with `CI=true` a mismatch
 //! fails and nothing is written.
+
+mod derived;
 
 use crate::common;
 
@@ -21,7 +26,8 @@ const FAMILY: &str = "rust";
 
 fn body(ir: &dronegen_emit::Ir, function: &str) -> String {
     let rust = dronegen_emit::emit_function(ir, function).unwrap_or_else(|e| panic!("{e}"));
-    common::page(ir, function, "rust", &rust)
+    let folded = derived::fold(&rust, function);
+    common::page(ir, function, "rust", &folded)
 }
 
 #[test]
