@@ -6,7 +6,8 @@
 //!
 //! - `F_lanes`: per lane, the per-call function's value statements (each
 //!   value of the sines and cosines over the lanes read in lane `lane`) in
-//!   the lane-wise order, then its result written into `out[lane]`;
+//!   the lane-wise order, then its result written into lane `lane` of `out`
+//!   (`out.set_lane(lane, [..])`);
 //! - `F_into`: the per-call function's statements in its order, each store
 //!   into the output's argument instead of the zeroed result.
 //!
@@ -170,7 +171,9 @@ fn check_lanes(name: &str, per_call: &ItemFn, lanes: &ItemFn) {
     let writes: Vec<Vec<String>> = body
         .iter()
         .filter_map(|statement| match statement {
-            Stmt::Expr(Expr::Assign(assign), _) => Some(elements(&assign.right)),
+            Stmt::Expr(Expr::MethodCall(call), _) if call.method == "set_lane" => {
+                call.args.iter().nth(1).map(elements)
+            }
             _ => None,
         })
         .collect();
@@ -257,16 +260,16 @@ fn fold_lanes(rust: &str, name: &str, per_call: &str) -> String {
         lines[loop_end], "    }",
         "{name}: the loop does not end the body"
     );
-    // The reads of the lane: `let [..] = x[lane];`, maybe over several lines.
+    // The reads of the lane: `let [..] = x.lane(lane);`, maybe over several lines.
     let mut reads_end = loop_start + 1;
     while lines[reads_end].starts_with("        let [") {
-        while !lines[reads_end].ends_with("[lane];") {
+        while !lines[reads_end].ends_with(".lane(lane);") {
             reads_end += 1;
         }
         reads_end += 1;
     }
     let note = format!(
-        "        // the value statements of {per_call}() in the lane-wise order, then its result into out[lane]"
+        "        // the value statements of {per_call}() in the lane-wise order, then its result into lane `lane` of out"
     );
     join(&lines[..reads_end], &note, &lines[loop_end..])
 }
@@ -310,16 +313,16 @@ mod tests {
     [t_0, t_1]
 }
 pub fn f_lanes<const N: usize>(
-    x: &[[f64; 1]; N],
+    x: &impl crate::math::Lanes<1, N>,
     prepared: &[f64; 1],
-    out: &mut [[f64; 2]; N],
+    out: &mut impl crate::math::Lanes<2, N>,
 ) {
     let [c_0_2] = *prepared;
     for lane in 0..N {
-        let [x_a] = x[lane];
+        let [x_a] = x.lane(lane);
         let t_0: f64 = x_a * c_0_2;
         let t_1: f64 = t_0 + x_a;
-        out[lane] = [t_0, t_1];
+        out.set_lane(lane, [t_0, t_1]);
     }
 }
 ";
@@ -328,9 +331,9 @@ pub fn f_lanes<const N: usize>(
     fn the_lane_wise_body_is_folded() {
         let folded = fold(EXAMPLE, "f");
         assert!(folded.contains(
-            "        let [x_a] = x[lane];\n        // the value statements of f_prepared()"
+            "        let [x_a] = x.lane(lane);\n        // the value statements of f_prepared()"
         ));
-        assert!(!folded.contains("out[lane] = [t_0, t_1];"));
+        assert!(!folded.contains("out.set_lane(lane, [t_0, t_1]);"));
         assert_eq!(folded.lines().count(), EXAMPLE.lines().count() - 2);
     }
 
@@ -346,9 +349,6 @@ pub fn f_lanes<const N: usize>(
     #[test]
     #[should_panic(expected = "the lane-wise result is not the per-call function's")]
     fn a_lane_wise_result_of_its_own_is_caught() {
-        fold(
-            &EXAMPLE.replace("out[lane] = [t_0, t_1]", "out[lane] = [t_1, t_0]"),
-            "f",
-        );
+        fold(&EXAMPLE.replace("[t_0, t_1]);", "[t_1, t_0]);"), "f");
     }
 }
