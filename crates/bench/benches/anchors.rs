@@ -45,9 +45,12 @@
 //! per iteration (the table divides by it): `rust_batch`,
 //! `Quadrotor::dynamics_batch` on the slices; `rust_model`,
 //! `Quadrotor::dynamics` once per state; `casadi_c`, CasADi's C once per
-//! state; all three writing into the same output slice; `rust_batch_f32`,
+//! state; all three writing into the same output slice; `rust_columns`,
+//! `Quadrotor::dynamics_batch_columns` over the same states in entry-major
+//! chunks of `BATCH_LANES`; `rust_batch_f32`,
 //! `f32::Quadrotor::dynamics_batch` over the same states rounded to `f32`
-//! ([`BatchF32`]), `f32::BATCH_LANES` at a time.
+//! ([`BatchF32`]), `f32::BATCH_LANES` at a time, and `rust_columns_f32`
+//! over those in chunks of `f32::BATCH_LANES`.
 //!
 //! The `large_batch` group times `f` over [`LARGE_BATCH`] states (the
 //! batch the Python package's benchmark passes, crates/python/bench), the
@@ -69,7 +72,8 @@ use std::time::Duration;
 
 use criterion::measurement::WallTime;
 use criterion::{BenchmarkGroup, Criterion, Throughput, criterion_group, criterion_main};
-use drone_dynamics::{Attitude, Model, Multirotor, TypeVisitor, quadrotor};
+use drone_dynamics::math::Columns;
+use drone_dynamics::{Attitude, BATCH_LANES, Model, Multirotor, TypeVisitor, f32, quadrotor};
 use dronegen_bench::operating_point::{BATCH_LEN, Batch, BatchF32, Ring, RingF32, RotorRing};
 use dronegen_bench::{
     CapiQuadrotor, CapiQuadrotorF32, CasadiQuadrotor, CasadiQuadrotorF32, CasadiStep,
@@ -416,6 +420,25 @@ fn step(c: &mut Criterion) {
     group.finish();
 }
 
+/// `vectors` in entry-major chunks of `L` (whole chunks: [`BATCH_LEN`] is a
+/// multiple of both precisions' lanes).
+fn columns<const M: usize, const L: usize>(vectors: &[[f64; M]]) -> Vec<Columns<M, L>> {
+    vectors
+        .chunks_exact(L)
+        .map(|chunk| Columns::from_vectors(chunk.try_into().expect("whole chunks")))
+        .collect()
+}
+
+/// [`columns`] in `f32`.
+fn columns_f32<const M: usize, const L: usize>(
+    vectors: &[[f32; M]],
+) -> Vec<f32::math::Columns<M, L>> {
+    vectors
+        .chunks_exact(L)
+        .map(|chunk| f32::math::Columns::from_vectors(chunk.try_into().expect("whole chunks")))
+        .collect()
+}
+
 fn batch(c: &mut Criterion) {
     let point = OperatingPoint::new();
     let mut casadi = casadi(&point);
@@ -452,6 +475,21 @@ fn batch(c: &mut Criterion) {
             consume(&mut out);
         });
     });
+    // The same states in entry-major chunks, as a caller keeps them for
+    // `dynamics_batch_columns`.
+    let (states, inputs) = (
+        columns::<12, BATCH_LANES>(states),
+        columns::<4, BATCH_LANES>(inputs),
+    );
+    let mut out = vec![Columns::ZERO; states.len()];
+    group.bench_function("rust_columns", |b| {
+        b.iter(|| {
+            black_box(model)
+                .dynamics_batch_columns(black_box(&states), black_box(&inputs), &mut out)
+                .expect("one input and one output per state");
+            consume(&mut out);
+        });
+    });
     let model = &point.model_f32();
     let batch = BatchF32::new();
     let (states, inputs) = (&batch.states, &batch.inputs);
@@ -460,6 +498,19 @@ fn batch(c: &mut Criterion) {
         b.iter(|| {
             black_box(model)
                 .dynamics_batch(black_box(states), black_box(inputs), &mut out)
+                .expect("one input and one output per state");
+            consume(&mut out);
+        });
+    });
+    let (states, inputs) = (
+        columns_f32::<12, { f32::BATCH_LANES }>(states),
+        columns_f32::<4, { f32::BATCH_LANES }>(inputs),
+    );
+    let mut out = vec![f32::math::Columns::ZERO; states.len()];
+    group.bench_function("rust_columns_f32", |b| {
+        b.iter(|| {
+            black_box(model)
+                .dynamics_batch_columns(black_box(&states), black_box(&inputs), &mut out)
                 .expect("one input and one output per state");
             consume(&mut out);
         });

@@ -94,8 +94,21 @@ const F32_IMPLEMENTATIONS: [(&str, &str, &str); 4] = [
 ];
 /// The column the single-precision cells' ratios divide by.
 const F32_BASELINE: &str = "casadi_c_f32";
-/// The `f32` batch and the `f64` batch it is compared with, in [`BATCH_GROUP`].
-const F32_BATCH: (&str, &str) = ("rust_batch_f32", "rust_batch");
+/// The `f32` batches and the `f64` batches they are compared with, in
+/// [`BATCH_GROUP`], with the layout's label: arrays of states, and
+/// entry-major chunks.
+const F32_BATCHES: [(&str, &str, &str); 2] = [
+    (
+        "rust_batch_f32",
+        "rust_batch",
+        "array of states (`dynamics_batch`)",
+    ),
+    (
+        "rust_columns_f32",
+        "rust_columns",
+        "entry-major chunks (`dynamics_batch_columns`)",
+    ),
+];
 
 /// The group of the airframes' table: benchmarks `MODEL_f`, `MODEL_f_A_B`.
 const AIRFRAME_GROUP: &str = "airframes";
@@ -388,23 +401,29 @@ fn f32_table(criterion: &Path, out: &mut String) -> Result<bool, String> {
     let per_state = |bench: &str| -> Result<Option<f64>, String> {
         Ok(median_ns(criterion, BATCH_GROUP, bench)?.map(|ns| ns / states))
     };
-    let (batch32, batch64) = (per_state(F32_BATCH.0)?, per_state(F32_BATCH.1)?);
-    if batch32.is_none() {
+    let mut batch_rows = String::new();
+    for (bench32, bench64, layout) in F32_BATCHES {
+        let (batch32, batch64) = (per_state(bench32)?, per_state(bench64)?);
+        if batch32.is_some() {
+            let _ = writeln!(
+                batch_rows,
+                "| {layout} | {} | {} | {} |",
+                cell(batch32, None),
+                cell(batch64, None),
+                ratio(batch64, batch32)
+            );
+        }
+    }
+    if batch_rows.is_empty() {
         return Ok(found);
     }
     let _ = writeln!(
         out,
-        "\n| `f` over {BATCH_LEN} states | ours `f32` (`dynamics_batch`) | \
-         ours `f64` (`dynamics_batch`) | `f32` batch throughput / `f64` batch |"
+        "\n| `f` over {BATCH_LEN} states, per state | ours `f32` | ours `f64` | \
+         `f32` batch throughput / `f64` batch |"
     );
     let _ = writeln!(out, "|---|---:|---:|---:|");
-    let _ = writeln!(
-        out,
-        "| per state | {} | {} | {} |",
-        cell(batch32, None),
-        cell(batch64, None),
-        ratio(batch64, batch32)
-    );
+    out.push_str(&batch_rows);
     let _ = writeln!(
         out,
         "\nmedian time per state over one batch of {BATCH_LEN} varied states \
