@@ -1,4 +1,10 @@
-//! Best-of-rounds timing of the step functions (scratch).
+//! Best-of-rounds timing of the RK4 step against CasADi's derived step,
+//! interleaved in one process (300 rounds of 100 calls over the ring):
+//! `Quadrotor::step_and_jacobians` (the sparse chain rule), the dense chain
+//! rule over the same stages, CasADi's `quadrotor_step_and_jacobians`, the
+//! four `dynamics_and_jacobians_into` calls alone, and `step` against
+//! CasADi's `quadrotor_step`. The quick check while changing the step; not
+//! a benchmark of record (`make bench` is).
 use dronegen_bench::{CasadiStep, OperatingPoint};
 use std::hint::black_box;
 use std::time::Instant;
@@ -74,7 +80,15 @@ fn main() {
         }
     }
     println!(
-        "sparse {:.0} dense {:.0} casadi {:.0} | 4x f_A_B_into {:.0} | step {:.1} casadi step {:.1} ns",
-        best[0], best[1], best[2], best[3], best[4], best[5]
+        "step_and_jacobians {:.0} ns, dense chain rule {:.0} ns, CasADi {:.0} ns ({:.2}x); \
+         4 x dynamics_and_jacobians_into {:.0} ns; step {:.1} ns, CasADi {:.1} ns ({:.2}x)",
+        best[0],
+        best[1],
+        best[2],
+        best[0] / best[2],
+        best[3],
+        best[4],
+        best[5],
+        best[4] / best[5]
     );
 }
