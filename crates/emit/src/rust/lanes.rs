@@ -18,7 +18,8 @@
 //! statements are in the one-sweep depth-first order of
 //! `opt::schedule_for_lanes`, since inside the loop nothing waits for a
 //! sine. `docs/performance.md` has what each choice measured, against the
-//! layouts not taken (returning the results, structure of arrays, `wide`).
+//! layouts not taken (returning the results, a transposition per call,
+//! `wide`).
 //!
 //! Each lane runs the per-call code's operations, on the same values, in
 //! the same order, so each lane's result is bit for bit what `F_prepared`
