@@ -7,7 +7,10 @@
 
 use crate::oracle::Airframe;
 use crate::rng::SplitMix64;
-use drone_dynamics::{QuadrotorParams, RigidBodyParams, Sample, quadrotor_quat, state, wrench};
+use drone_dynamics::{
+    Array, Model, Multirotor, QuadrotorParams, RigidBodyParams, Sample, quadrotor_quat, state,
+    wrench,
+};
 
 /// One value of `range` at a uniform random fraction of it.
 pub fn draw(rng: &mut SplitMix64, range: Sample) -> f64 {
@@ -72,6 +75,27 @@ pub fn quaternion_state(rng: &mut SplitMix64) -> [f64; quadrotor_quat::state::LE
 pub fn rotor_speeds(rng: &mut SplitMix64, p: &QuadrotorParams) -> [f64; 4] {
     let top = 2.0 * Airframe::from(p).hover_rotor_speed();
     core::array::from_fn(|_| rng.uniform(0.0, top))
+}
+
+/// An input of any model type: each entry uniform in `[-5, 5]` (for the
+/// checks that hold at any input, such as a sparsity pattern).
+pub fn any_input<M: Model>(rng: &mut SplitMix64) -> M::Input {
+    let mut u = M::Input::ZERO;
+    u.as_mut().iter_mut().for_each(|v| *v = rng.symmetric(5.0));
+    u
+}
+
+/// Random rotor speeds in `[0, 2*n_h)` for any multirotor `model`, with
+/// `n_h` the common speed at which its rotors carry its weight along the
+/// allocation's `Z` row.
+pub fn multirotor_speeds<const NX: usize, const NU: usize, M: Multirotor<NX, NU>>(
+    model: &M,
+    rng: &mut SplitMix64,
+) -> [f64; NU] {
+    let allocation = model.allocation();
+    let up: f64 = (0..NU).map(|j| -allocation[(2, j)]).sum();
+    let hover = (model.weight() / up).sqrt();
+    core::array::from_fn(|_| rng.uniform(0.0, 2.0 * hover))
 }
 
 /// A random wrench `[X, Y, Z, L, M, N]`, each entry from its declared range.

@@ -5,8 +5,9 @@
 //! pattern is exactly zero in the dense Jacobian, and the central finite
 //! difference of `dynamics` there is zero to rounding.
 
-use drone_dynamics::{Array, MODELS, Model, Multirotor, TypeVisitor, visit_model_type};
+use drone_dynamics::{MODELS, Model, Multirotor, TypeVisitor, visit_model_type};
 use dronegen_tests::rng::SplitMix64;
+use dronegen_tests::sampling;
 
 /// The `(row, col)` of each entry of a compressed-column pattern, checked
 /// to be well formed for `rows x cols`.
@@ -117,19 +118,10 @@ impl Patterns {
 impl TypeVisitor for Patterns {
     type Output = ();
     fn visit<M: Model>(self) {
-        Self::check::<M>(|_, rng| {
-            let mut u = M::Input::ZERO;
-            u.as_mut().iter_mut().for_each(|v| *v = rng.symmetric(5.0));
-            u
-        });
+        Self::check::<M>(|_, rng| sampling::any_input::<M>(rng))
     }
     fn visit_multirotor<const NX: usize, const NU: usize, M: Multirotor<NX, NU>>(self) {
-        Self::check::<M>(|model, rng| {
-            let allocation = model.allocation();
-            let up: f64 = (0..NU).map(|j| -allocation[(2, j)]).sum();
-            let hover = (model.weight() / up).sqrt();
-            core::array::from_fn(|_| rng.uniform(0.0, 2.0 * hover))
-        });
+        Self::check::<M>(sampling::multirotor_speeds)
     }
 }
 

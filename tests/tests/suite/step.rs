@@ -11,8 +11,8 @@
 //! stages, carried through the step (`step_scales`).
 
 use drone_dynamics::{
-    Array, InputError, MODELS, Model, Multirotor, Quadrotor, QuadrotorParams, RigidBody,
-    TypeVisitor, rotor, state, visit_model_type, wrench,
+    InputError, MODELS, Model, Multirotor, Quadrotor, QuadrotorParams, RigidBody, TypeVisitor,
+    rotor, state, visit_model_type, wrench,
 };
 use dronegen_tests::compare::{Reference, allowance, assert_entries_agree};
 use dronegen_tests::finite_difference::{central_difference, step};
@@ -709,19 +709,10 @@ impl SparseIsDense {
 impl TypeVisitor for SparseIsDense {
     type Output = f64;
     fn visit<M: Model>(self) -> f64 {
-        Self::check::<M>(|_, rng| {
-            let mut u = M::Input::ZERO;
-            u.as_mut().iter_mut().for_each(|v| *v = rng.symmetric(5.0));
-            u
-        })
+        Self::check::<M>(|_, rng| sampling::any_input::<M>(rng))
     }
     fn visit_multirotor<const NX: usize, const NU: usize, M: Multirotor<NX, NU>>(self) -> f64 {
-        Self::check::<M>(|model, rng| {
-            let allocation = model.allocation();
-            let up: f64 = (0..NU).map(|j| -allocation[(2, j)]).sum();
-            let hover = (model.weight() / up).sqrt();
-            core::array::from_fn(|_| rng.uniform(0.0, 2.0 * hover))
-        })
+        Self::check::<M>(sampling::multirotor_speeds)
     }
 }
 

@@ -533,36 +533,44 @@ mod tests {
         let rows: Vec<&str> = table.lines().collect();
         assert_eq!(
             rows[2],
-            "| `f` | - | - | - | 230 ns (1.15x) | 200 ns (1.00x) | 150 ns (0.75x) | - | - |"
+            "| `f` | - | - | - | - | 230 ns (1.15x) | 200 ns (1.00x) | 150 ns (0.75x) | - | - |"
         );
-        assert_eq!(rows[3], "| `A_B` | 1234 ns | - | - | - | - | - | - | - |");
-        assert_eq!(rows[4], "| `f_A_B` | - | - | - | - | - | - | - | - |");
+        assert_eq!(
+            rows[3],
+            "| `A_B` | 1234 ns | - | - | - | - | - | - | - | - |"
+        );
+        assert_eq!(rows[4], "| `f_A_B` | - | - | - | - | - | - | - | - | - |");
     }
 
     #[test]
-    fn the_batch_row_is_per_state_with_the_throughput_ratio() {
+    fn the_batch_rows_are_per_state_with_the_throughput_ratio() {
         let dir = fake_criterion_dir("batch");
         #[allow(clippy::cast_precision_loss, reason = "a small integer")]
         let states = BATCH_LEN as f64;
-        for (bench, per_state) in [("rust_batch", 20.0), ("casadi_c", 60.0)] {
-            let new = dir.join("batch").join(bench).join("new");
-            fs::create_dir_all(&new).unwrap();
-            let ns = per_state * states;
-            fs::write(
-                new.join("estimates.json"),
-                format!(r#"{{"median":{{"point_estimate":{ns}}}}}"#),
-            )
-            .unwrap();
+        for (group, bench, per_state) in [
+            ("batch", "rust_batch", 20.0),
+            ("batch", "casadi_c", 60.0),
+            ("step_batch", "rust_batch", 90.0),
+            ("step_batch", "rust_model", 180.0),
+            ("step_batch", "casadi_c", 360.0),
+        ] {
+            write_median(&dir, group, bench, per_state * states);
         }
         let table = table(&dir).unwrap().unwrap();
         fs::remove_dir_all(&dir).unwrap();
-        let row = table
-            .lines()
-            .find(|line| line.starts_with("| per state |"))
-            .unwrap();
+        let row = |start: &str| {
+            table
+                .lines()
+                .find(|line| line.starts_with(start))
+                .unwrap_or_else(|| panic!("no line {start:?} in\n{table}"))
+        };
         assert_eq!(
-            row,
-            "| per state | 20.0 ns (0.33x) | - | 60.0 ns (1.00x) | 3.00x |"
+            row("| `f` (`dynamics_batch`) |"),
+            "| `f` (`dynamics_batch`) | 20.0 ns (0.33x) | - | 60.0 ns (1.00x) | 3.00x |"
+        );
+        assert_eq!(
+            row("| RK4 `step`, `dt`"),
+            "| RK4 `step`, `dt` = 0.01 s (`step_batch`) | 90.0 ns (0.25x) | 180 ns (0.50x) | 360 ns (1.00x) | 4.00x |"
         );
     }
 
@@ -591,6 +599,8 @@ mod tests {
             ("f_A_B", "rust_model_into_f32", 90.0),
             ("batch", "rust_batch", 20.0 * states),
             ("batch", "rust_batch_f32", 8.0 * states),
+            ("batch", "rust_columns", 16.0 * states),
+            ("batch", "rust_columns_f32", 7.0 * states),
         ] {
             write_median(&dir, group, bench, ns);
         }
@@ -619,8 +629,17 @@ mod tests {
             lines[header + 3],
             "| `f_A_B` | - | 90.0 ns | - | - | - | 0.90x | - | - |"
         );
-        let batch = at(&format!("| `f` over {BATCH_LEN} states | ours `f32`"));
-        assert_eq!(lines[batch + 2], "| per state | 8.0 ns | 20.0 ns | 2.50x |");
+        let batch = at(&format!(
+            "| `f` over {BATCH_LEN} states, per state | ours `f32`"
+        ));
+        assert_eq!(
+            lines[batch + 2],
+            "| array of states (`dynamics_batch`) | 8.0 ns | 20.0 ns | 2.50x |"
+        );
+        assert_eq!(
+            lines[batch + 3],
+            "| entry-major chunks (`dynamics_batch_columns`) | 7.0 ns | 16.0 ns | 2.29x |"
+        );
     }
 
     #[test]
