@@ -22,7 +22,11 @@
 //! ```
 //!
 //! The result is exact to rounding: the derivative of the computed step, not
-//! an approximation of it.
+//! an approximation of it. Two compositions of it: [`rk4_step_and_jacobians`]
+//! with dense products, for any `(f, A, B)`, and
+//! [`rk4_step_and_jacobians_sparse`] over the structural non-zeros of `A`,
+//! with the stage rows printed per model by the build step, which the model
+//! types call.
 //!
 //! Matrices are flat and column-major like the generated functions'
 //! (`A[row + N * col]`); their lengths are const parameters that the compiler
