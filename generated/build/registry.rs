@@ -235,7 +235,7 @@ fn model_type(entry: &Entry<'_>, entries: &[Entry<'_>], scalar: Scalar) -> Token
     };
     let conversions = attitude_conversions(entry, entries);
     let sparsity = jacobian_sparsity(entry);
-    let tangents = step_tangents(entry, scalar);
+    let (tangents, na, width) = step_tangents(entry, scalar);
     let mut out = quote! {
         #[doc = #first_doc]
         #[doc = ""]
@@ -253,8 +253,6 @@ fn model_type(entry: &Entry<'_>, entries: &[Entry<'_>], scalar: Scalar) -> Token
         impl #ty {
             /// Number of inputs.
             pub const INPUTS: usize = #nu;
-
-            #tangents
 
             /// Validates the parameters once and does the parameter-only work of
             /// every function (the generated `prepare_*`); every evaluation after
@@ -497,11 +495,15 @@ fn model_type(entry: &Entry<'_>, entries: &[Entry<'_>], scalar: Scalar) -> Token
                 u: &[Real; #nu],
                 dt: Real,
             ) -> ([Real; #nx], [Real; #module::JACOBIANS_A_LEN], [Real; #module::JACOBIANS_B_LEN]) {
-                discrete::rk4_step_and_jacobians_sparse(
+                discrete::rk4_step_and_jacobians_sparse::<
+                    Self,
+                    { #nx },
+                    #na,
+                    #width,
+                    { #module::JACOBIANS_A_LEN },
+                    { #module::JACOBIANS_B_LEN },
+                >(
                     |x, f, a, b| self.dynamics_and_jacobians_into(x, u, f, a, b),
-                    Self::first_tangents,
-                    Self::next_tangents,
-                    &Self::ACTIVE,
                     x,
                     dt,
                 )
@@ -635,6 +637,7 @@ fn model_type(entry: &Entry<'_>, entries: &[Entry<'_>], scalar: Scalar) -> Token
             }
         }
     };
+    out.extend(tangents);
     if entry.is_multirotor() {
         out.extend(rotorcraft(entry, entries));
     }
@@ -684,15 +687,17 @@ fn jacobian_sparsity(entry: &Entry<'_>) -> TokenStream {
     out
 }
 
-/// The private items of a model type that [`Self::step_and_jacobians`]'s
-/// sparse chain rule (`discrete::rk4_step_and_jacobians_sparse`) calls:
+/// The `discrete::TangentRows` impl of a model type, which its
+/// `step_and_jacobians` (`discrete::rk4_step_and_jacobians_sparse`) calls:
 /// `ACTIVE`, the state columns where `A` has a structural non-zero (the
 /// first slots of a tangent row; the inputs follow, padded to whole 16-byte
 /// vectors of the scalar), and the stage rows as straight-line code over
-/// the IR's patterns of `jacobians`: `first_tangents` (`[A | B]` over the
-/// slots) and `next_tangents` (row `r` is `[A | B]`'s row plus the sum
-/// over `A[r, k] != 0` of `c A[r, k] t[k]`).
-fn step_tangents(entry: &Entry<'_>, scalar: Scalar) -> TokenStream {
+/// the IR's patterns of `jacobians`: `first` (`[A | B]` over the slots) and
+/// `next` (row `r` is `[A | B]`'s row plus the sum over `A[r, k] != 0` of
+/// `c A[r, k] t[k]`). With it, the number of active columns and the row
+/// width.
+fn step_tangents(entry: &Entry<'_>, scalar: Scalar) -> (TokenStream, Literal, Literal) {
+    let ty = &entry.ty;
     let module = &entry.module;
     let jacobians = entry
         .ir
@@ -745,37 +750,42 @@ fn step_tangents(entry: &Entry<'_>, scalar: Scalar) -> TokenStream {
         });
     }
     let active_lit = active.iter().map(|&c| usize_lit(c));
-    quote! {
-        /// The state columns where `A` is structurally non-zero: the first
-        /// slots of the tangent rows of [`Self::step_and_jacobians`].
-        const ACTIVE: [usize; #na] = [#(#active_lit),*];
+    let tokens = quote! {
+        impl discrete::TangentRows<
+            #nx,
+            #na,
+            #width,
+            { #module::JACOBIANS_A_LEN },
+            { #module::JACOBIANS_B_LEN },
+        > for #ty {
+            const ACTIVE: [usize; #na] = [#(#active_lit),*];
 
-        /// Stage 1's tangent rows `[A | B]` over the slots, into the zeroed `t`.
-        #[inline(always)]
-        fn first_tangents(
-            a: &[Real; #module::JACOBIANS_A_LEN],
-            b: &[Real; #module::JACOBIANS_B_LEN],
-            t: &mut [[Real; #width]; #nx],
-        ) {
-            #(#first)*
-        }
+            #[inline]
+            fn first(
+                a: &[Real; #module::JACOBIANS_A_LEN],
+                b: &[Real; #module::JACOBIANS_B_LEN],
+                t: &mut [[Real; #width]; #nx],
+            ) {
+                #(#first)*
+            }
 
-        /// A later stage's tangent rows into `out`: `A (I + c dk/dx)` and
-        /// `B + A c dk/du` over the slots, from the rows `t` (`[dk/dx | dk/du]`)
-        /// of the stage before; `weight` times each is added to `sum`.
-        #[inline(always)]
-        fn next_tangents(
-            a: &[Real; #module::JACOBIANS_A_LEN],
-            b: &[Real; #module::JACOBIANS_B_LEN],
-            c: Real,
-            t: &[[Real; #width]; #nx],
-            out: &mut [[Real; #width]; #nx],
-            weight: Real,
-            sum: &mut [[Real; #width]; #nx],
-        ) {
-            #(#rows)*
+            // One copy, called once per stage: three inlined copies of the
+            // rows measure slower (the instruction cache).
+            #[inline(never)]
+            fn next(
+                a: &[Real; #module::JACOBIANS_A_LEN],
+                b: &[Real; #module::JACOBIANS_B_LEN],
+                c: Real,
+                t: &[[Real; #width]; #nx],
+                out: &mut [[Real; #width]; #nx],
+                weight: Real,
+                sum: &mut [[Real; #width]; #nx],
+            ) {
+                #(#rows)*
+            }
         }
-    }
+    };
+    (tokens, na, width)
 }
 
 /// `from_euler_state` and `to_euler_state` of `entry`: the identity for an

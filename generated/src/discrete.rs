@@ -25,8 +25,8 @@
 //! an approximation of it. Two compositions of it: [`rk4_step_and_jacobians`]
 //! with dense products, for any `(f, A, B)`, and
 //! [`rk4_step_and_jacobians_sparse`] over the structural non-zeros of `A`,
-//! with the stage rows printed per model by the build step, which the model
-//! types call.
+//! with the stage rows printed per model by the build step ([`TangentRows`]),
+//! which the model types call.
 //!
 //! Matrices are flat and column-major like the generated functions'
 //! (`A[row + N * col]`); their lengths are const parameters that the compiler
@@ -213,6 +213,51 @@ pub fn multiply_add<const W: usize>(acc: &mut [Real; W], v: Real, m: &[Real; W])
     }
 }
 
+/// The stage rows of one model's sparse chain rule
+/// ([`rk4_step_and_jacobians_sparse`]), printed per model type by the build
+/// step as straight-line code over the IR's patterns of `A` and `B`.
+///
+/// The stages' derivatives `[dk_i/dx | dk_i/du]` are kept row by row over
+/// `W` *slots*: slot `j < NA` is state column `ACTIVE[j]`, the columns where
+/// `A` has a structural non-zero (every other column of `dk_i/dx` is zero
+/// at every stage, so `F` is the identity there), then the inputs, padded
+/// to whole vector registers. Trait functions rather than closures, so that
+/// the rows are inlined into the step wherever it is instantiated (the C
+/// library's too).
+pub trait TangentRows<
+    const N: usize,
+    const NA: usize,
+    const W: usize,
+    const NN: usize,
+    const NG: usize,
+>
+{
+    /// The state column of each of the first `NA` slots.
+    const ACTIVE: [usize; NA];
+
+    /// Stage 1's rows, `[A | B]` over the slots, into the zeroed `t`.
+    fn first(a: &[Real; NN], b: &[Real; NG], t: &mut [[Real; W]; N]);
+
+    /// Stage `i`'s rows into `out`, `dk_i/dx = A_i (I + c dk_{i-1}/dx)` and
+    /// `dk_i/du = B_i + A_i c dk_{i-1}/du`, from the rows `t` of stage
+    /// `i - 1` (row `r` is `[A | B]`'s row plus the sum over the structural
+    /// non-zeros `A[r, k]` of `c A[r, k]` times row `k` of `t`); `weight`
+    /// times each row is added to `sum`.
+    #[allow(
+        clippy::too_many_arguments,
+        reason = "the two stage matrices, the stage's offset, and three row buffers"
+    )]
+    fn next(
+        a: &[Real; NN],
+        b: &[Real; NG],
+        c: Real,
+        t: &[[Real; W]; N],
+        out: &mut [[Real; W]; N],
+        weight: Real,
+        sum: &mut [[Real; W]; N],
+    );
+}
+
 /// [`rk4_step_and_jacobians`] over the structural non-zeros of `A`: the
 /// same `(x_next, F, G)` to rounding, with `x_next` bit for bit
 /// [`rk4_step`]'s over the `x_dot` of `f_jacobians_into`.
@@ -220,25 +265,15 @@ pub fn multiply_add<const W: usize>(acc: &mut [Real; W], v: Real, m: &[Real; W])
 /// `f_jacobians_into(x, x_dot, A, B)` is the model at a fixed input,
 /// writing every entry of `x_dot` and only the structural non-zeros of the
 /// flat column-major `A` (`N x N`) and `B` (`N x NU`, `NG = N * NU`), as
-/// the generated `dynamics_and_jacobians_into` does.
-///
-/// The stages' derivatives `[dk_i/dx | dk_i/du]` are kept row by row over
-/// `W` *slots*: slot `j < NA` is state column `active[j]`, the columns where
-/// `A` has a structural non-zero (every other column of `dk_i/dx` is zero
-/// at every stage, so `F` is the identity there), then the inputs, padded
-/// to whole vector registers. `first(A, B, t)` writes stage 1's rows
-/// (`[A | B]` over the slots) into the zeroed `t`; `next(A, B, c, t, out,
-/// w, sum)` writes stage `i`'s into `out`, `dk_i/dx = A_i (I + c_i
-/// dk_{i-1}/dx)` and `dk_i/du = B_i + A_i c_i dk_{i-1}/du` from the rows
-/// `t` of stage `i - 1` (row `r` is `[A | B]`'s row plus the sum over the
-/// structural non-zeros `A[r, k]` of `c A[r, k]` times row `k` of `t`), and
-/// adds `w` times each row to `sum`. The build step prints both per model as
-/// straight-line code over the IR's pattern (each model type's
-/// `step_and_jacobians`): `(nnz(A) + N) W` multiply-adds per stage, against
-/// `N^2 (N + NU)` for the dense products of [`rk4_step_and_jacobians`].
+/// the generated `dynamics_and_jacobians_into` does; `R` is the model's
+/// [`TangentRows`], which every model type implements (each model type's
+/// `step_and_jacobians`). The work is `(nnz(A) + N) W` multiply-adds per
+/// stage, against `N^2 (N + NU)` for the dense products of
+/// [`rk4_step_and_jacobians`].
 #[inline]
 #[must_use]
 pub fn rk4_step_and_jacobians_sparse<
+    R: TangentRows<N, NA, W, NN, NG>,
     const N: usize,
     const NA: usize,
     const W: usize,
@@ -246,17 +281,6 @@ pub fn rk4_step_and_jacobians_sparse<
     const NG: usize,
 >(
     f_jacobians_into: impl Fn(&[Real; N], &mut [Real; N], &mut [Real; NN], &mut [Real; NG]),
-    first: impl Fn(&[Real; NN], &[Real; NG], &mut [[Real; W]; N]),
-    next: impl Fn(
-        &[Real; NN],
-        &[Real; NG],
-        Real,
-        &[[Real; W]; N],
-        &mut [[Real; W]; N],
-        Real,
-        &mut [[Real; W]; N],
-    ),
-    active: &[usize; NA],
     x: &[Real; N],
     dt: Real,
 ) -> ([Real; N], [Real; NN], [Real; NG]) {
@@ -275,16 +299,16 @@ pub fn rk4_step_and_jacobians_sparse<
     // Stage 1 at x itself; `sum` accumulates w_i dk_i, w = [1, 2, 2, 1].
     f_jacobians_into(x, &mut k[0], &mut a, &mut b);
     let (mut odd, mut even) = ([[0.0; W]; N], [[0.0; W]; N]);
-    first(&a, &b, &mut odd);
+    R::first(&a, &b, &mut odd);
     let mut sum = odd;
     // Stages 2, 3, 4, each from the rows of the one before, alternating buffers.
     let [k1, k2, k3, k4] = &mut k;
     f_jacobians_into(&offset(x, half, k1), k2, &mut a, &mut b);
-    next(&a, &b, half, &odd, &mut even, 2.0, &mut sum);
+    R::next(&a, &b, half, &odd, &mut even, 2.0, &mut sum);
     f_jacobians_into(&offset(x, half, k2), k3, &mut a, &mut b);
-    next(&a, &b, half, &even, &mut odd, 2.0, &mut sum);
+    R::next(&a, &b, half, &even, &mut odd, 2.0, &mut sum);
     f_jacobians_into(&offset(x, dt, k3), k4, &mut a, &mut b);
-    next(&a, &b, dt, &odd, &mut even, 1.0, &mut sum);
+    R::next(&a, &b, dt, &odd, &mut even, 1.0, &mut sum);
     let sixth = dt / 6.0;
     let mut f = [0.0; NN];
     for diagonal in f.iter_mut().step_by(N + 1) {
@@ -292,7 +316,7 @@ pub fn rk4_step_and_jacobians_sparse<
     }
     let mut g = [0.0; NG];
     for (r, sum_row) in sum.iter().enumerate() {
-        for (slot, &col) in active.iter().enumerate() {
+        for (slot, &col) in R::ACTIVE.iter().enumerate() {
             f[r + N * col] += sixth * sum_row[slot];
         }
         for j in 0..nu {
