@@ -60,14 +60,6 @@ fn add_scaled_product<const N: usize, const NN: usize, const S: usize>(
     }
 }
 
-/// `acc += w * m`, entrywise.
-#[inline]
-fn accumulate<const L: usize>(acc: &mut [Real; L], w: Real, m: &[Real; L]) {
-    for (a, &v) in acc.iter_mut().zip(m) {
-        *a += w * v;
-    }
-}
-
 /// `x + c * k`.
 #[inline]
 fn offset<const N: usize>(x: &[Real; N], c: Real, k: &[Real; N]) -> [Real; N] {
@@ -182,8 +174,8 @@ pub fn rk4_step_and_jacobians<const N: usize, const NN: usize, const NG: usize>(
         *diagonal = 1.0;
     }
     let mut g = [0.0; NG];
-    accumulate(&mut f, sixth, &dk_dx);
-    accumulate(&mut g, sixth, &dk_du);
+    multiply_add(&mut f, sixth, &dk_dx);
+    multiply_add(&mut g, sixth, &dk_du);
     let mut k = [k1; 4];
     for (stage, (c, weight)) in [(half, 2.0), (half, 2.0), (dt, 1.0)]
         .into_iter()
@@ -195,17 +187,18 @@ pub fn rk4_step_and_jacobians<const N: usize, const NN: usize, const NG: usize>(
         add_scaled_product::<N, NN, NN>(&mut dk_dx, &a, c, &previous_dx);
         let previous_du = core::mem::replace(&mut dk_du, b);
         add_scaled_product::<N, NN, NG>(&mut dk_du, &a, c, &previous_du);
-        accumulate(&mut f, sixth * weight, &dk_dx);
-        accumulate(&mut g, sixth * weight, &dk_du);
+        multiply_add(&mut f, sixth * weight, &dk_dx);
+        multiply_add(&mut g, sixth * weight, &dk_du);
         k[stage + 1] = k_next;
     }
     (combine(x, dt, [&k[0], &k[1], &k[2], &k[3]]), f, g)
 }
 
-/// `acc += v * m`, entrywise over a tangent row: whole vector registers
+/// `acc += v * m`, entrywise: over a tangent row, whole vector registers
 /// when `W` is a multiple of the target's vector width. The rows that the
 /// build step prints for [`rk4_step_and_jacobians_sparse`] are sums of these
-/// with constant indices, so they compile to straight-line vector code.
+/// with constant indices, so they compile to straight-line vector code; the
+/// dense composition accumulates `F` and `G` with it too.
 #[inline(always)]
 pub fn multiply_add<const W: usize>(acc: &mut [Real; W], v: Real, m: &[Real; W]) {
     for (a, &m) in acc.iter_mut().zip(m) {
