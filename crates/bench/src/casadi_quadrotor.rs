@@ -257,7 +257,7 @@ impl<T: Library> CasadiQuadrotor<T> {
 }
 
 /// Writes `nonzeros` at `indices` of the all-zero, column-major `dense`.
-fn scatter<T: Copy>(indices: &[usize], nonzeros: &[T], dense: &mut [T]) {
+pub(crate) fn scatter<T: Copy>(indices: &[usize], nonzeros: &[T], dense: &mut [T]) {
     for (&index, &value) in indices.iter().zip(nonzeros) {
         dense[index] = value;
     }

@@ -7,6 +7,7 @@
 use drone_dynamics::{QuadrotorParams, state};
 
 use crate::casadi::{self, CasadiError, Function};
+use crate::casadi_quadrotor::scatter;
 use crate::sparsity::Sparsity;
 
 const NX: usize = state::LEN;
@@ -25,10 +26,10 @@ pub struct CasadiStep {
     params: [f64; NP],
     step: Function,
     step_and_jacobians: Function,
-    f_pattern: Sparsity,
-    g_pattern: Sparsity,
     f_nonzeros: Vec<f64>,
     g_nonzeros: Vec<f64>,
+    f_indices: Vec<usize>,
+    g_indices: Vec<usize>,
 }
 
 impl CasadiStep {
@@ -74,10 +75,10 @@ impl CasadiStep {
             params: params.to_array(),
             f_nonzeros: vec![0.0; f_pattern.nnz()],
             g_nonzeros: vec![0.0; g_pattern.nnz()],
+            f_indices: f_pattern.dense_indices(),
+            g_indices: g_pattern.dense_indices(),
             step,
             step_and_jacobians,
-            f_pattern,
-            g_pattern,
         })
     }
 
@@ -136,14 +137,8 @@ impl CasadiStep {
     ) -> Result<([f64; NX], [f64; NX * NX], [f64; NX * NU]), CasadiError> {
         let (x_next, _, _) = self.step_and_jacobian_nonzeros(x, u, dt)?;
         let (mut f, mut g) = ([0.0; NX * NX], [0.0; NX * NU]);
-        for (pattern, nonzeros, dense) in [
-            (&self.f_pattern, &self.f_nonzeros, &mut f[..]),
-            (&self.g_pattern, &self.g_nonzeros, &mut g[..]),
-        ] {
-            for (index, &value) in pattern.dense_indices().into_iter().zip(nonzeros) {
-                dense[index] = value;
-            }
-        }
+        scatter(&self.f_indices, &self.f_nonzeros, &mut f);
+        scatter(&self.g_indices, &self.g_nonzeros, &mut g);
         Ok((x_next, f, g))
     }
 }
