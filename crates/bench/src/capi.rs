@@ -7,7 +7,8 @@
 use core::ffi::c_char;
 
 use dronegen_capi::{
-    DRONEGEN_QUADROTOR_A_NNZ, DRONEGEN_QUADROTOR_B_NNZ, DRONEGEN_QUADROTOR_NP, DronegenStatus,
+    DRONEGEN_QUADROTOR_A_NNZ, DRONEGEN_QUADROTOR_B_NNZ, DRONEGEN_QUADROTOR_NP,
+    DRONEGEN_QUADROTOR_NU, DRONEGEN_QUADROTOR_NX, DronegenStatus,
 };
 
 /// The opaque handle as the header declares it (an incomplete type).
@@ -25,9 +26,9 @@ pub struct DronegenQuadrotorF32 {
 }
 
 /// Number of states.
-const NX: usize = 12;
+const NX: usize = DRONEGEN_QUADROTOR_NX;
 /// Number of rotors.
-const NU: usize = 4;
+const NU: usize = DRONEGEN_QUADROTOR_NU;
 
 // The declarations of include/dronegen.h, as a C caller sees them.
 unsafe extern "C" {
@@ -101,13 +102,71 @@ fn ok(status: DronegenStatus) -> Result<(), DronegenStatus> {
     }
 }
 
-/// A handle of the C library's `quadrotor` in double precision.
-#[derive(Debug)]
-pub struct CapiQuadrotor(*mut DronegenQuadrotor);
+/// A handle of one precision of the C library's `quadrotor`: the type, its
+/// `new` (from the `f64` parameter array, the quadrotor's order), its
+/// `dynamics` into a buffer, and `Drop`, over that precision's symbols.
+macro_rules! handle {
+    ($(#[$doc:meta])* $name:ident($raw:ty, $real:ty): $new:ident, $dynamics:ident, $free:ident) => {
+        $(#[$doc])*
+        #[derive(Debug)]
+        pub struct $name(*mut $raw);
 
-/// A handle of the C library's `quadrotor` in single precision.
-#[derive(Debug)]
-pub struct CapiQuadrotorF32(*mut DronegenQuadrotorF32);
+        impl $name {
+            /// The model of the parameter array `params` (the quadrotor's order).
+            ///
+            /// # Errors
+            ///
+            /// The status the library's `new` returns.
+            pub fn new(params: &[f64]) -> Result<Self, DronegenStatus> {
+                parameter_count(params)?;
+                let mut status = DronegenStatus::DRONEGEN_PANIC;
+                // SAFETY: `params` holds `params.len()` values; `status` is
+                // ours; no message buffer.
+                let handle = unsafe {
+                    $new(params.as_ptr(), params.len(), &mut status, core::ptr::null_mut(), 0)
+                };
+                ok(status)?;
+                Ok(Self(handle))
+            }
+
+            /// `xdot = f(x, u)` into `xdot`.
+            ///
+            /// # Errors
+            ///
+            /// The status of the call.
+            pub fn dynamics(
+                &self,
+                x: &[$real; NX],
+                u: &[$real; NU],
+                xdot: &mut [$real; NX],
+            ) -> Result<(), DronegenStatus> {
+                // SAFETY: a live handle; each buffer its length.
+                ok(unsafe {
+                    $dynamics(self.0, x.as_ptr(), NX, u.as_ptr(), NU, xdot.as_mut_ptr(), NX)
+                })
+            }
+        }
+
+        impl Drop for $name {
+            fn drop(&mut self) {
+                // SAFETY: the handle `new` made, freed once.
+                unsafe { $free(self.0) }
+            }
+        }
+    };
+}
+
+handle! {
+    /// A handle of the C library's `quadrotor` in double precision.
+    CapiQuadrotor(DronegenQuadrotor, f64):
+        dronegen_quadrotor_new, dronegen_quadrotor_dynamics, dronegen_quadrotor_free
+}
+
+handle! {
+    /// A handle of the C library's `quadrotor` in single precision.
+    CapiQuadrotorF32(DronegenQuadrotorF32, f32):
+        dronegen_quadrotor_new_f32, dronegen_quadrotor_dynamics_f32, dronegen_quadrotor_free_f32
+}
 
 /// `params` checked to be the quadrotor's count.
 fn parameter_count(params: &[f64]) -> Result<(), DronegenStatus> {
@@ -119,53 +178,6 @@ fn parameter_count(params: &[f64]) -> Result<(), DronegenStatus> {
 }
 
 impl CapiQuadrotor {
-    /// The model of the parameter array `params` (the quadrotor's order).
-    ///
-    /// # Errors
-    ///
-    /// The status `dronegen_quadrotor_new` returns.
-    pub fn new(params: &[f64]) -> Result<Self, DronegenStatus> {
-        parameter_count(params)?;
-        let mut status = DronegenStatus::DRONEGEN_PANIC;
-        // SAFETY: `params` holds `params.len()` values; `status` is ours; no message buffer.
-        let handle = unsafe {
-            dronegen_quadrotor_new(
-                params.as_ptr(),
-                params.len(),
-                &mut status,
-                core::ptr::null_mut(),
-                0,
-            )
-        };
-        ok(status)?;
-        Ok(Self(handle))
-    }
-
-    /// `xdot = f(x, u)` into `xdot`.
-    ///
-    /// # Errors
-    ///
-    /// The status of the call.
-    pub fn dynamics(
-        &self,
-        x: &[f64; NX],
-        u: &[f64; NU],
-        xdot: &mut [f64; NX],
-    ) -> Result<(), DronegenStatus> {
-        // SAFETY: a live handle; each buffer its length.
-        ok(unsafe {
-            dronegen_quadrotor_dynamics(
-                self.0,
-                x.as_ptr(),
-                NX,
-                u.as_ptr(),
-                NU,
-                xdot.as_mut_ptr(),
-                NX,
-            )
-        })
-    }
-
     /// The structural non-zeros of `A` and `B`, in their patterns' order.
     ///
     /// # Errors
@@ -225,68 +237,5 @@ impl CapiQuadrotor {
                 g.len(),
             )
         })
-    }
-}
-
-impl Drop for CapiQuadrotor {
-    fn drop(&mut self) {
-        // SAFETY: the handle `new` made, freed once.
-        unsafe { dronegen_quadrotor_free(self.0) }
-    }
-}
-
-impl CapiQuadrotorF32 {
-    /// The single-precision model of the `f64` parameter array `params`.
-    ///
-    /// # Errors
-    ///
-    /// The status `dronegen_quadrotor_new_f32` returns.
-    pub fn new(params: &[f64]) -> Result<Self, DronegenStatus> {
-        parameter_count(params)?;
-        let mut status = DronegenStatus::DRONEGEN_PANIC;
-        // SAFETY: as `CapiQuadrotor::new`.
-        let handle = unsafe {
-            dronegen_quadrotor_new_f32(
-                params.as_ptr(),
-                params.len(),
-                &mut status,
-                core::ptr::null_mut(),
-                0,
-            )
-        };
-        ok(status)?;
-        Ok(Self(handle))
-    }
-
-    /// `xdot = f(x, u)` in `f32` into `xdot`.
-    ///
-    /// # Errors
-    ///
-    /// The status of the call.
-    pub fn dynamics(
-        &self,
-        x: &[f32; NX],
-        u: &[f32; NU],
-        xdot: &mut [f32; NX],
-    ) -> Result<(), DronegenStatus> {
-        // SAFETY: a live handle; each buffer its length.
-        ok(unsafe {
-            dronegen_quadrotor_dynamics_f32(
-                self.0,
-                x.as_ptr(),
-                NX,
-                u.as_ptr(),
-                NU,
-                xdot.as_mut_ptr(),
-                NX,
-            )
-        })
-    }
-}
-
-impl Drop for CapiQuadrotorF32 {
-    fn drop(&mut self) {
-        // SAFETY: the handle `new` made, freed once.
-        unsafe { dronegen_quadrotor_free_f32(self.0) }
     }
 }
